@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.18)
+project(eeh VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(EEH_WERROR "Treat warnings as errors" ON)
+option(EEH_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
+option(EEH_FUZZ "Build the libFuzzer target (clang)" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(EEH_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(EEH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_definitions(_POSIX_C_SOURCE=200809L)
+
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode)
+find_package(NLopt 2.7 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
+find_package(Threads REQUIRED)
+
+# The library: every source under src/ except the CLI.
+file(GLOB_RECURSE EEH_LIB_SOURCES CONFIGURE_DEPENDS src/*.c)
+list(FILTER EEH_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
+add_library(libeeh ${EEH_LIB_SOURCES})
+set_target_properties(libeeh PROPERTIES OUTPUT_NAME eeh)
+target_include_directories(libeeh
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_definitions(libeeh PRIVATE EEH_VERSION="${PROJECT_VERSION}")
+target_link_libraries(libeeh PUBLIC SUNDIALS::cvode NLopt::nlopt PkgConfig::INIH PkgConfig::JANSSON Threads::Threads m)
+
+# The command.
+file(GLOB EEH_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.c)
+add_executable(eeh ${EEH_CLI_SOURCES})
+target_include_directories(eeh PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_definitions(eeh PRIVATE EEH_VERSION="${PROJECT_VERSION}")
+target_link_libraries(eeh PRIVATE libeeh)
+
+include(GNUInstallDirs)
+install(TARGETS eeh libeeh RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/eeh DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+enable_testing()
+add_subdirectory(tests)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

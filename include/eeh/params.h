@@ -1,0 +1,184 @@
+/* eeh/params.h: every model parameter, with its unit, and the registry.
+ *
+ * The struct below holds the values; the registry (eeh_param_table) is the
+ * ONE table that names them: key, unit, default, allowed range and meaning.
+ * Problem files, `--set key=value`, design variables of a study, range
+ * checks and `eeh keys` all go through the registry, so a parameter added
+ * there is available everywhere.
+ *
+ * Units are SI throughout. Sign convention: vertical displacements are
+ * positive DOWNWARD (Zhai's convention), so static deflections and gravity
+ * are positive. */
+#ifndef EEH_PARAMS_H
+#define EEH_PARAMS_H
+
+#include <stddef.h>
+#include "eeh/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum { EEH_VEH_CAR = 0, EEH_VEH_LOADS = 1, EEH_VEH_WHEELSET = 2 } eeh_vehicle_kind;
+typedef enum { EEH_CONTACT_LINEAR = 0, EEH_CONTACT_HERTZ = 1 } eeh_contact_law;
+typedef enum {
+    EEH_IRR_NONE = 0,
+    EEH_IRR_HARMONIC,
+    EEH_IRR_DIP,
+    EEH_IRR_BUMP,
+    EEH_IRR_GERMAN_LOW,
+    EEH_IRR_GERMAN_HIGH,
+    EEH_IRR_CHINESE,
+    EEH_IRR_FRA6,
+    EEH_IRR_CSV
+} eeh_irr_kind;
+typedef enum { EEH_INT_NEWMARK = 0, EEH_INT_CVODE = 1 } eeh_integrator;
+typedef enum { EEH_MOUNT_NONE = 0, EEH_MOUNT_LEVER = 1, EEH_MOUNT_RAIL = 2 } eeh_mount;
+typedef enum { EEH_COUPLING_TWO_WAY = 0, EEH_COUPLING_ONE_WAY = 1 } eeh_coupling;
+typedef enum { EEH_RUN_TRACK = 0, EEH_RUN_SHAKER = 1 } eeh_run_kind;
+
+#define EEH_PATH_LEN 256
+
+typedef struct eeh_params {
+    int run_kind;               /* eeh_run_kind: coupled track run or shaker test */
+
+    /* --- vehicle: paper Table 2, FULL-CAR values; the model runs the half
+     *     car on one rail (all masses, inertias, suspension values x 0.5) --- */
+    int vehicle_kind;           /* eeh_vehicle_kind */
+    double speed;               /* m/s, train speed */
+    double car_mass;            /* kg, car body M_c (full car) */
+    double car_inertia;         /* kg m^2, car body pitch J_c (full car) */
+    double bogie_mass;          /* kg, M_t per bogie (full car) */
+    double bogie_inertia;       /* kg m^2, J_t per bogie (full car) */
+    double wheelset_mass;       /* kg, M_w per wheelset (full car) */
+    double k_primary;           /* N/m, K_z1 per wheelset (both axle boxes) */
+    double c_primary;           /* N s/m, C_z1 per wheelset */
+    double k_secondary;         /* N/m, K_z2 per bogie (both air springs) */
+    double c_secondary;         /* N s/m, C_z2 per bogie */
+    double half_bogie_spacing;  /* m, l_c (half distance between bogie centres) */
+    double half_axle_spacing;   /* m, l_t (half distance between axles of a bogie) */
+    double wheel_radius;        /* m, for the Hertz constant */
+    double gravity;             /* m/s^2 */
+    double wheel_load;          /* N per wheel for kinds loads/wheelset; 0 = car's static share */
+    int n_loads;                /* count of constant loads (kind loads), laid out like the car's wheels */
+
+    /* --- rail: CHN60, one rail, Euler-Bernoulli beam --- */
+    double rail_EI;             /* N m^2 */
+    double rail_mass;           /* kg/m */
+
+    /* --- discrete supports: chain pad -> mass1 -> layer2 -> mass2 -> layer3 -> ground --- */
+    double spacing;             /* m, rail seat spacing */
+    int layers;                 /* 1 = rail on pads over rigid ground; 2 = + slab share; 3 = + further mass */
+    double pad_k;               /* N/m per rail seat */
+    double pad_c;               /* N s/m per rail seat */
+    double mass1;               /* kg per rail seat (slab share, or sleeper) */
+    double k2;                  /* N/m per rail seat, layer under mass1 */
+    double c2;                  /* N s/m per rail seat */
+    double mass2;               /* kg per rail seat (e.g. ballast), layers = 3 */
+    double k3;                  /* N/m per rail seat, layer under mass2 */
+    double c3;                  /* N s/m per rail seat */
+    int elements_per_bay;       /* rail finite elements per support bay */
+    double end_margin;          /* m, rail beyond the extreme wheel positions at each end */
+
+    /* --- wheel-rail contact --- */
+    int contact_law;            /* eeh_contact_law */
+    double hertz_G;             /* m/N^(2/3), Hertz constant; 0 = Zhai's cone tread 4.57e-8 R^-0.149 */
+    double contact_k;           /* N/m, linear contact stiffness; 0 = linearise the Hertz law at the static load */
+
+    /* --- track irregularity (r positive = rail surface lower, a dip) --- */
+    int irr_kind;               /* eeh_irr_kind */
+    double irr_amplitude;       /* m, harmonic amplitude, or depth/height of a dip/bump */
+    double irr_wavelength;      /* m, harmonic wavelength, or length of a dip/bump */
+    double irr_position;        /* m, dip/bump centre relative to the observation point */
+    double irr_lambda_min;      /* m, shortest wavelength of a random sample */
+    double irr_lambda_max;      /* m, longest wavelength of a random sample */
+    double irr_scale;           /* 1, multiplies the irregularity (random and csv) */
+    int irr_seed;               /* seed of the random sample */
+    int irr_components;         /* cosine components of a random sample */
+    char irr_file[EEH_PATH_LEN];/* CSV (x m, r m) for kind csv */
+
+    /* --- time integration --- */
+    int integrator;             /* eeh_integrator */
+    double dt;                  /* s, Newmark step; CVODE output interval */
+    double newmark_beta;        /* 1 */
+    double newmark_gamma;       /* 1 */
+    double rtol;                /* 1, CVODE relative tolerance */
+    double atol;                /* m, CVODE absolute tolerance on displacements (velocities: x 1000 1/s) */
+    double duration;            /* s, simulated time; 0 = derived from the travel */
+
+    /* --- observation and evaluation window --- */
+    double obs_offset;          /* m, observation point (= harvester position) past a support */
+    double window_margin;       /* m, window starts with the first wheel this far before the point */
+    double run_in;              /* m, travel before the window (start-up transient) */
+
+    /* --- the EEH: lever --- */
+    int mount;                  /* eeh_mount: none, lever, or harvester directly on the rail */
+    int coupling;               /* eeh_coupling */
+    double lever_ratio;         /* 1, r_l = l_a / l_b */
+    double lever_EI;            /* N m^2, E_l I_l (ignored when lever_E > 0) */
+    double lever_mass;          /* kg/m, m_l (ignored when lever_E > 0) */
+    double lever_lb;            /* m, near arm l_b (rail to hinge) */
+    double lever_loss;          /* 1, structural loss factor (viscous equivalent at the first mode) */
+    double lever_tip_mass;      /* kg, harvester moving part at the far end */
+    int lever_elements;         /* finite elements along the lever */
+    double lever_k_conn;        /* N/m, rail-lever connection stiffness; 0 = rigid */
+    double lever_E;             /* Pa, material modulus; > 0 = lever given by section */
+    double lever_density;       /* kg/m^3 */
+    double lever_width;         /* m, rectangular section width */
+    double lever_height;        /* m, rectangular section height (bending direction) */
+
+    /* --- the EEH: electromagnetic harvester --- */
+    double Cl;                  /* N s/m, equivalent damping C_l (ignored when Bl > 0) */
+    double Bl;                  /* V s/m = N/A, flux-linkage coefficient; > 0 = physical harvester */
+    double R_internal;          /* ohm, coil resistance R_i */
+    double R_load;              /* ohm, load resistance R_l */
+    double inductance;          /* H, coil inductance L */
+
+    /* --- shaker test (run kind shaker): magnet on a magnetic spring --- */
+    double shaker_mass;         /* kg, floating magnet */
+    double shaker_k;            /* N/m, linearised magnetic spring */
+    double shaker_k3;           /* N/m^3, cubic term of the magnetic spring (0 = linear) */
+    double shaker_c;            /* N s/m, mechanical damping */
+    double shaker_frequency;    /* Hz, base excitation */
+    double shaker_amplitude;    /* m, base displacement amplitude */
+    double shaker_cycles;       /* 1, excitation cycles simulated */
+} eeh_params;
+
+typedef enum { EEH_PT_REAL = 0, EEH_PT_INT = 1, EEH_PT_ENUM = 2, EEH_PT_PATH = 3 } eeh_param_type;
+
+typedef struct eeh_param_info {
+    const char *key;          /* "section.name" as in problem files */
+    eeh_param_type type;
+    size_t offset;            /* offsetof(eeh_params, field) */
+    const char *unit;         /* SI unit, "1" for dimensionless, "-" for enums/paths */
+    double def;               /* default (enum: index; path: unused) */
+    double lo, hi;            /* allowed closed range (enum: 0..n-1) */
+    int lo_open;              /* 1: the lower bound itself is not allowed */
+    const char *const *names; /* enum value names, NULL-terminated; NULL otherwise */
+    const char *doc;          /* meaning and source */
+} eeh_param_info;
+
+/* The registry. */
+const eeh_param_info *eeh_param_table(size_t *count);
+const eeh_param_info *eeh_param_find(const char *key);
+
+/* Defaults from the registry. */
+void eeh_params_default(eeh_params *p);
+
+/* Parse a textual value through the registry and store it (range checked).
+ * The error names the key and what is allowed; callers prefix the source. */
+eeh_status eeh_params_set(eeh_params *p, const char *key, const char *value, eeh_error *err);
+/* Numeric set/get by key (REAL and INT keys; enums by index). */
+eeh_status eeh_params_set_number(eeh_params *p, const char *key, double v, eeh_error *err);
+eeh_status eeh_params_get_number(const eeh_params *p, const char *key, double *v, eeh_error *err);
+/* Value as text (for reports and `eeh keys`). */
+void eeh_params_format(const eeh_params *p, const eeh_param_info *info, char *buf, size_t n);
+/* Range text such as "(0, 150]" or "one of: newmark, cvode". */
+void eeh_param_range_text(const eeh_param_info *info, char *buf, size_t n);
+/* Checks that involve several keys; run after all sets. */
+eeh_status eeh_params_check(const eeh_params *p, eeh_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,51 @@
+/* eeh/problem.h: problem files and `--set key=value` overrides.
+ *
+ * A problem file is INI (read with libinih). Model parameters live in
+ * sections named after the first part of their registry key:
+ *
+ *     [vehicle]
+ *     speed = 83.33      ; m/s   -> key vehicle.speed
+ *
+ * Sections that describe a study ([study], [variable KEY], [objective],
+ * [constraint NAME], [scan], [pareto], [check]) are not model parameters:
+ * the reader keeps their entries, with line numbers, for src/study to
+ * interpret, so every error can still name file:line. */
+#ifndef EEH_PROBLEM_H
+#define EEH_PROBLEM_H
+
+#include <stddef.h>
+#include "eeh/params.h"
+#include "eeh/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct eeh_problem_entry {
+    char section[96];  /* full section name, e.g. "variable lever.EI" */
+    char key[64];
+    char value[256];
+    int line;          /* 1-based line in the file; 0 for --set */
+} eeh_problem_entry;
+
+typedef struct eeh_problem {
+    char path[EEH_PATH_LEN];   /* "" for the built-in default problem */
+    char name[128];            /* file name without directory and extension; "default" */
+    eeh_params params;
+    size_t n_extra, cap_extra;
+    eeh_problem_entry *extra;  /* study-section entries, in file order */
+} eeh_problem;
+
+/* Defaults of every parameter, no study sections. */
+void eeh_problem_init(eeh_problem *pb);
+/* Read a file on top of what pb holds. Errors: "FILE:LINE: ..." */
+eeh_status eeh_problem_read(eeh_problem *pb, const char *path, eeh_error *err);
+/* Apply "key=value" (a model key, or "section.key" of a study section is not
+ * allowed here). Errors: "--set KEY=VALUE: ..." */
+eeh_status eeh_problem_set(eeh_problem *pb, const char *assignment, eeh_error *err);
+void eeh_problem_free(eeh_problem *pb);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

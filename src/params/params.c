@@ -1,0 +1,151 @@
+/* params.c: defaults, parsing, range checks and formatting, all driven by
+ * the registry in registry.c. Nothing here knows what a parameter means. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "eeh/params.h"
+
+static void *field(eeh_params *p, const eeh_param_info *in) { return (char *)p + in->offset; }
+static const void *cfield(const eeh_params *p, const eeh_param_info *in) { return (const char *)p + in->offset; }
+
+void eeh_params_default(eeh_params *p)
+{
+    size_t n;
+    const eeh_param_info *t = eeh_param_table(&n);
+    memset(p, 0, sizeof *p);
+    for (size_t i = 0; i < n; i++) {
+        if (t[i].type == EEH_PT_REAL)
+            *(double *)field(p, &t[i]) = t[i].def;
+        else if (t[i].type == EEH_PT_INT || t[i].type == EEH_PT_ENUM)
+            *(int *)field(p, &t[i]) = (int)t[i].def;
+    }
+}
+
+void eeh_param_range_text(const eeh_param_info *in, char *buf, size_t n)
+{
+    if (in->type == EEH_PT_ENUM) {
+        size_t off = (size_t)snprintf(buf, n, "one of:");
+        for (int i = 0; in->names[i] && off < n; i++)
+            off += (size_t)snprintf(buf + off, n - off, "%s %s", i ? "," : "", in->names[i]);
+    } else if (in->type == EEH_PT_PATH) {
+        snprintf(buf, n, "a file path (< %d chars)", EEH_PATH_LEN);
+    } else if (in->type == EEH_PT_INT) {
+        snprintf(buf, n, "integer in [%.0f, %.0f]", in->lo, in->hi);
+    } else {
+        snprintf(buf, n, "%c%.6g, %.6g]", in->lo_open ? '(' : '[', in->lo, in->hi);
+    }
+}
+
+static eeh_status range_error(const eeh_param_info *in, const char *value, eeh_error *err)
+{
+    char r[256];
+    eeh_param_range_text(in, r, sizeof r);
+    return eeh_fail(err, EEH_E_INPUT, "key '%s' = '%s': allowed %s%s%s", in->key, value, r,
+                    in->unit[0] != '-' && strcmp(in->unit, "1") ? " " : "",
+                    in->unit[0] != '-' && strcmp(in->unit, "1") ? in->unit : "");
+}
+
+static int in_range(const eeh_param_info *in, double v)
+{
+    if (!isfinite(v)) return 0;
+    if (in->lo_open ? !(v > in->lo) : !(v >= in->lo)) return 0;
+    return v <= in->hi;
+}
+
+static eeh_status unknown_key(const char *key, eeh_error *err)
+{
+    return eeh_fail(err, EEH_E_INPUT, "unknown key '%s' (run `eeh keys` for the list)", key);
+}
+
+eeh_status eeh_params_set(eeh_params *p, const char *key, const char *value, eeh_error *err)
+{
+    const eeh_param_info *in = eeh_param_find(key);
+    if (!in) return unknown_key(key, err);
+    while (*value == ' ' || *value == '\t') value++;
+    if (in->type == EEH_PT_PATH) {
+        if (strlen(value) >= EEH_PATH_LEN) return range_error(in, value, err);
+        snprintf((char *)field(p, in), EEH_PATH_LEN, "%s", value);
+        return EEH_OK;
+    }
+    if (in->type == EEH_PT_ENUM) {
+        for (int i = 0; in->names[i]; i++)
+            if (strcmp(in->names[i], value) == 0) {
+                *(int *)field(p, in) = i;
+                return EEH_OK;
+            }
+        return range_error(in, value, err);
+    }
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(value, &end);
+    if (end == value) return eeh_fail(err, EEH_E_INPUT, "key '%s' = '%s': not a number", key, value);
+    while (*end == ' ' || *end == '\t') end++;
+    if (*end != '\0') return eeh_fail(err, EEH_E_INPUT, "key '%s' = '%s': not a number", key, value);
+    if (in->type == EEH_PT_INT && (v != floor(v)))
+        return eeh_fail(err, EEH_E_INPUT, "key '%s' = '%s': not an integer", key, value);
+    if (!in_range(in, v)) return range_error(in, value, err);
+    if (in->type == EEH_PT_INT)
+        *(int *)field(p, in) = (int)v;
+    else
+        *(double *)field(p, in) = v;
+    return EEH_OK;
+}
+
+eeh_status eeh_params_set_number(eeh_params *p, const char *key, double v, eeh_error *err)
+{
+    const eeh_param_info *in = eeh_param_find(key);
+    if (!in) return unknown_key(key, err);
+    char txt[64];
+    snprintf(txt, sizeof txt, "%.17g", v);
+    if (in->type == EEH_PT_PATH)
+        return eeh_fail(err, EEH_E_INPUT, "key '%s' is a path, not a number", key);
+    if (in->type != EEH_PT_REAL) v = nearbyint(v);
+    if (!in_range(in, v)) return range_error(in, txt, err);
+    if (in->type == EEH_PT_REAL)
+        *(double *)field(p, in) = v;
+    else
+        *(int *)field(p, in) = (int)v;
+    return EEH_OK;
+}
+
+eeh_status eeh_params_get_number(const eeh_params *p, const char *key, double *v, eeh_error *err)
+{
+    const eeh_param_info *in = eeh_param_find(key);
+    if (!in) return unknown_key(key, err);
+    if (in->type == EEH_PT_PATH)
+        return eeh_fail(err, EEH_E_INPUT, "key '%s' is a path, not a number", key);
+    *v = in->type == EEH_PT_REAL ? *(const double *)cfield(p, in) : (double)*(const int *)cfield(p, in);
+    return EEH_OK;
+}
+
+void eeh_params_format(const eeh_params *p, const eeh_param_info *in, char *buf, size_t n)
+{
+    switch (in->type) {
+    case EEH_PT_REAL: snprintf(buf, n, "%.10g", *(const double *)cfield(p, in)); break;
+    case EEH_PT_INT: snprintf(buf, n, "%d", *(const int *)cfield(p, in)); break;
+    case EEH_PT_ENUM: snprintf(buf, n, "%s", in->names[*(const int *)cfield(p, in)]); break;
+    case EEH_PT_PATH: snprintf(buf, n, "%s", (const char *)cfield(p, in)); break;
+    }
+}
+
+eeh_status eeh_params_check(const eeh_params *p, eeh_error *err)
+{
+    if (p->obs_offset >= p->spacing)
+        return eeh_fail(err, EEH_E_INPUT, "key 'observe.offset' = %g: allowed [0, track.spacing = %g) m",
+                        p->obs_offset, p->spacing);
+    if (p->irr_lambda_min >= p->irr_lambda_max)
+        return eeh_fail(err, EEH_E_INPUT,
+                        "key 'irregularity.lambda_min' = %g: allowed below irregularity.lambda_max = %g m",
+                        p->irr_lambda_min, p->irr_lambda_max);
+    if (p->irr_kind == EEH_IRR_CSV && p->irr_file[0] == '\0')
+        return eeh_fail(err, EEH_E_INPUT, "key 'irregularity.file': required when irregularity.kind = csv");
+    if (p->half_axle_spacing >= p->half_bogie_spacing)
+        return eeh_fail(err, EEH_E_INPUT, "key 'vehicle.lt' = %g: allowed below vehicle.lc = %g m",
+                        p->half_axle_spacing, p->half_bogie_spacing);
+    if (p->Bl > 0 && !(p->R_internal + p->R_load > 0))
+        return eeh_fail(err, EEH_E_INPUT, "key 'harvester.R_load': R_internal + R_load must be > 0 ohm");
+    return EEH_OK;
+}

@@ -1,0 +1,155 @@
+/* registry.c: the ONE table of parameters (key, unit, default, range, doc).
+ *
+ * Sources cited in the docs: "Table 2" = paper Table 2 (full car, Zhai's
+ * CRH2-class set); "TP" = shared/reference/track-parameters.md; "MN" =
+ * shared/reference/model-notes.md. */
+#include <float.h>
+#include <stddef.h>
+#include <string.h>
+
+#include "eeh/params.h"
+
+static const char *const run_names[] = {"track", "shaker", NULL};
+static const char *const vehicle_names[] = {"car", "loads", "wheelset", NULL};
+static const char *const contact_names[] = {"linear", "hertz", NULL};
+static const char *const irr_names[] = {"none",       "harmonic",    "dip",     "bump", "german_low",
+                                        "german_high", "chinese",    "fra6",    "csv",  NULL};
+static const char *const int_names[] = {"newmark", "cvode", NULL};
+static const char *const mount_names[] = {"none", "lever", "rail", NULL};
+static const char *const coupling_names[] = {"two_way", "one_way", NULL};
+
+#define OFF(f) offsetof(eeh_params, f)
+#define R(key, f, unit, def, lo, hi, doc) {key, EEH_PT_REAL, OFF(f), unit, def, lo, hi, 0, NULL, doc}
+#define RP(key, f, unit, def, hi, doc) {key, EEH_PT_REAL, OFF(f), unit, def, 0.0, hi, 1, NULL, doc}
+#define I(key, f, def, lo, hi, doc) {key, EEH_PT_INT, OFF(f), "1", def, lo, hi, 0, NULL, doc}
+#define E(key, f, names, n, def, doc) {key, EEH_PT_ENUM, OFF(f), "-", def, 0, (n) - 1, 0, names, doc}
+
+static const eeh_param_info table[] = {
+    E("run.kind", run_kind, run_names, 2, 0,
+      "what is simulated: the coupled vehicle-track system, or the harvester alone on a shaker (paper Sec. 3)"),
+
+    /* vehicle */
+    E("vehicle.kind", vehicle_kind, vehicle_names, 3, 0,
+      "car: 10-DOF half car on one rail (paper Eq. 1); loads: constant moving loads; wheelset: one wheelset under a static load"),
+    R("vehicle.speed", speed, "m/s", 300.0 / 3.6, 0.0, 150.0, "train speed (default 300 km/h; TP: the car runs 250-350 km/h)"),
+    RP("vehicle.car_mass", car_mass, "kg", 34000.0, 1e6, "car body mass M_c, full car (Table 2)"),
+    RP("vehicle.car_inertia", car_inertia, "kg m^2", 2.278e6, 1e9, "car body pitch inertia J_c, full car (Table 2)"),
+    RP("vehicle.bogie_mass", bogie_mass, "kg", 3000.0, 1e5, "bogie mass M_t (Table 2)"),
+    RP("vehicle.bogie_inertia", bogie_inertia, "kg m^2", 2710.0, 1e6, "bogie pitch inertia J_t (Table 2)"),
+    RP("vehicle.wheelset_mass", wheelset_mass, "kg", 1400.0, 1e5, "wheelset mass M_w (Table 2)"),
+    RP("vehicle.k_primary", k_primary, "N/m", 1.1e6, 1e10, "primary suspension stiffness K_z1 per wheelset (Table 2)"),
+    R("vehicle.c_primary", c_primary, "N s/m", 1.2e4, 0.0, 1e9, "primary suspension damping C_z1 per wheelset (Table 2)"),
+    RP("vehicle.k_secondary", k_secondary, "N/m", 8.0e5, 1e10, "secondary suspension stiffness K_z2 per bogie (Table 2)"),
+    R("vehicle.c_secondary", c_secondary, "N s/m", 1.6e5, 0.0, 1e9, "secondary suspension damping C_z2 per bogie (Table 2)"),
+    RP("vehicle.lc", half_bogie_spacing, "m", 9.0, 50.0, "half distance between bogie centres l_c (Table 2: 2 l_c = 18 m)"),
+    RP("vehicle.lt", half_axle_spacing, "m", 1.2, 5.0, "half distance between the axles of a bogie l_t (Table 2: 2 l_t = 2.4 m)"),
+    RP("vehicle.wheel_radius", wheel_radius, "m", 0.4575, 2.0, "wheel rolling radius, for the Hertz constant (TP)"),
+    R("vehicle.gravity", gravity, "m/s^2", 9.81, 0.0, 100.0, "gravitational acceleration"),
+    R("vehicle.wheel_load", wheel_load, "N", 0.0, 0.0, 1e7,
+      "static load per wheel for kinds loads and wheelset; 0 = the car's static wheel load"),
+    I("vehicle.n_loads", n_loads, 4, 1, 4, "number of constant loads (kind loads), spaced like the car's wheels"),
+
+    /* rail */
+    RP("rail.EI", rail_EI, "N m^2", 6.624e6, 1e10, "rail bending stiffness, CHN60: E = 2.059e11 Pa, I = 3.217e-5 m^4 (TP)"),
+    RP("rail.mass", rail_mass, "kg/m", 60.64, 1e4, "rail mass per metre, CHN60 (TP)"),
+
+    /* supports */
+    RP("track.spacing", spacing, "m", 0.6, 5.0, "rail seat spacing (paper Sec. 5: fastener interval 0.6 m)"),
+    I("track.layers", layers, 2, 1, 3,
+      "support layers: 1 = rail on pads over rigid ground (paper Eq. 2-3); 2 = pads, slab share, CA mortar (default, TP); 3 = ballasted"),
+    RP("track.pad_k", pad_k, "N/m", 6.0e7, 1e11, "rail pad / fastener stiffness per rail seat (TP: Zhai-type fastener)"),
+    R("track.pad_c", pad_c, "N s/m", 5.0e4, 0.0, 1e9, "rail pad damping per rail seat (TP)"),
+    RP("track.mass1", mass1, "kg", 382.5, 1e6, "mass under the pad per rail seat: CRTS II slab 637.5 kg/m x 0.6 m (TP), or half sleeper"),
+    RP("track.k2", k2, "N/m", 6.0e8, 1e12, "layer under mass1 per rail seat: CA mortar + base, 1e9 N/m per m x 0.6 m (TP)"),
+    R("track.c2", c2, "N s/m", 4.98e4, 0.0, 1e10, "damping of the layer under mass1 per rail seat: 8.3e4 N s/m per m x 0.6 m (TP)"),
+    RP("track.mass2", mass2, "kg", 531.4, 1e6, "second mass per rail seat (layers = 3; ballast 531.4 kg, Zhai 2004)"),
+    RP("track.k3", k3, "N/m", 7.75e7, 1e12, "layer under mass2 per rail seat (layers = 3; subgrade 77.5 MN/m, Zhai 2004)"),
+    R("track.c3", c3, "N s/m", 3.115e4, 0.0, 1e10, "damping of the layer under mass2 (layers = 3; 31.15 kN s/m, Zhai 2004)"),
+    I("track.elements_per_bay", elements_per_bay, 4, 1, 40, "rail beam elements per support bay (convergence: tests/solve)"),
+    R("track.end_margin", end_margin, "m", 6.0, 0.0, 500.0, "rail length beyond the extreme wheel positions at each end"),
+
+    /* contact */
+    E("contact.law", contact_law, contact_names, 2, 0,
+      "linear: Hertz spring linearised at the static load (paper Eq. 4); hertz: P = (delta/G)^1.5; both lose contact at zero force"),
+    R("contact.G", hertz_G, "m/N^(2/3)", 0.0, 0.0, 1e-5, "Hertz constant; 0 = Zhai's cone tread 4.57e-8 R^-0.149 (TP)"),
+    R("contact.k", contact_k, "N/m", 0.0, 0.0, 1e12, "linear contact stiffness; 0 = 1.5 P0^(1/3) / G at the static wheel load P0 (TP)"),
+
+    /* irregularity */
+    E("irregularity.kind", irr_kind, irr_names, 9, 4,
+      "track irregularity: none, harmonic, dip, bump, german_low, german_high, chinese (TB/T 3352-2014), fra6 (US FRA class 6), csv"),
+    R("irregularity.amplitude", irr_amplitude, "m", 1e-4, 0.0, 0.1, "harmonic amplitude, or the depth (dip) / height (bump)"),
+    RP("irregularity.wavelength", irr_wavelength, "m", 1.0, 1000.0, "harmonic wavelength, or the length of the dip/bump"),
+    R("irregularity.position", irr_position, "m", 0.0, -1000.0, 1000.0, "dip/bump centre, relative to the observation point"),
+    RP("irregularity.lambda_min", irr_lambda_min, "m", 1.0, 1000.0, "shortest wavelength of a random sample (TP: German band 1-80 m)"),
+    RP("irregularity.lambda_max", irr_lambda_max, "m", 80.0, 10000.0, "longest wavelength of a random sample"),
+    R("irregularity.scale", irr_scale, "1", 1.0, 0.0, 1000.0, "factor applied to random and csv irregularity"),
+    I("irregularity.seed", irr_seed, 1, 0, 2147483647, "seed of the random sample (same seed, same sample)"),
+    I("irregularity.components", irr_components, 1024, 8, 1000000, "cosine components of a random sample (log-spaced in wavenumber)"),
+    {"irregularity.file", EEH_PT_PATH, OFF(irr_file), "-", 0, 0, 0, 0, NULL,
+     "CSV of x (m, along the track, observation point at x = 0) and r (m) for kind csv"},
+
+    /* solver */
+    E("solver.integrator", integrator, int_names, 2, 0,
+      "newmark: Newmark-beta (paper Sec. 2.3); cvode: SUNDIALS CVODE BDF, Newton-GMRES with the exact linear-part preconditioner"),
+    RP("solver.dt", dt, "s", 1e-4, 1e-2, "Newmark time step; output interval of CVODE"),
+    RP("solver.beta", newmark_beta, "1", 0.25, 0.5, "Newmark beta (0.25 = average acceleration, unconditionally stable)"),
+    R("solver.gamma", newmark_gamma, "1", 0.5, 0.5, 1.0, "Newmark gamma (0.5 = no numerical damping)"),
+    RP("solver.rtol", rtol, "1", 1e-5, 0.1, "CVODE relative tolerance"),
+    RP("solver.atol", atol, "m", 1e-10, 1.0, "CVODE absolute tolerance on displacements (velocities: atol x 1000 1/s)"),
+    R("solver.duration", duration, "s", 0.0, 0.0, 1000.0,
+      "simulated time; 0 = from the start position until the last wheel leaves the window (required when speed = 0)"),
+
+    /* observation */
+    R("observe.offset", obs_offset, "m", 0.3, 0.0, 5.0,
+      "observation point (= harvester position) past a support; 0.3 m = mid-bay; must be < track.spacing"),
+    R("observe.window_margin", window_margin, "m", 3.0, 0.0, 500.0,
+      "window: from the first wheel this far before the point to the last wheel this far past it"),
+    R("observe.run_in", run_in, "m", 6.0, 0.0, 500.0, "travel before the window opens (start-up transient decays)"),
+
+    /* lever */
+    E("eeh.mount", mount, mount_names, 3, 1,
+      "none: no harvester; lever: harvester on the far end of the elastic lever; rail: harvester directly on the rail (PAF reference)"),
+    E("eeh.coupling", coupling, coupling_names, 2, 0,
+      "two_way: lever in the coupled system; one_way: lever driven by the recorded rail motion of a track-only run"),
+    R("lever.ratio", lever_ratio, "1", 10.0, 0.1, 50.0, "leverage ratio r_l = l_a / l_b (paper Sec. 2.4)"),
+    RP("lever.EI", lever_EI, "N m^2", 1.29e4, 1e12, "lever bending stiffness E_l I_l (paper Fig. 10b optimum 1.29e4)"),
+    RP("lever.mass", lever_mass, "kg/m", 5.0, 1e4, "lever mass per metre m_l (TP: reduced-model starting value)"),
+    RP("lever.lb", lever_lb, "m", 0.085, 10.0, "near arm l_b, rail to hinge; l_a = r_l l_b (TP, MN)"),
+    R("lever.loss_factor", lever_loss, "1", 0.01, 0.0, 1.0, "structural loss factor; viscous equivalent at the first lever mode (TP)"),
+    R("lever.tip_mass", lever_tip_mass, "kg", 0.0, 0.0, 1000.0, "harvester moving part carried at the far end"),
+    I("lever.elements", lever_elements, 16, 4, 400, "lever beam elements (at least 2 on the near arm)"),
+    R("lever.k_connection", lever_k_conn, "N/m", 0.0, 0.0, 1e14, "rail-lever connection stiffness; 0 = rigid"),
+    R("lever.E", lever_E, "Pa", 0.0, 0.0, 1e13, "lever material modulus; > 0 = lever given by section (EI, m_l from E, density, width, height)"),
+    RP("lever.density", lever_density, "kg/m^3", 7850.0, 1e5, "lever material density (section form)"),
+    RP("lever.width", lever_width, "m", 0.05, 10.0, "lever section width (section form)"),
+    RP("lever.height", lever_height, "m", 0.01, 10.0, "lever section height in the bending direction (section form)"),
+
+    /* harvester */
+    R("harvester.Cl", Cl, "N s/m", 100.0, 0.0, 1e7, "equivalent electromagnetic damping C_l (paper Eq. 15); ignored when harvester.Bl > 0"),
+    R("harvester.Bl", Bl, "N/A", 0.0, 0.0, 1e5, "flux-linkage coefficient B l (per turn x turns); > 0 = physical harvester"),
+    RP("harvester.R_internal", R_internal, "ohm", 1.0, 1e9, "coil resistance R_i"),
+    RP("harvester.R_load", R_load, "ohm", 1.0, 1e9, "load resistance R_l"),
+    R("harvester.L", inductance, "H", 0.0, 0.0, 100.0, "coil inductance L; > 0 makes the current a state (paper Eq. 7)"),
+
+    /* shaker */
+    RP("shaker.mass", shaker_mass, "kg", 0.02, 100.0, "floating magnet mass"),
+    RP("shaker.k", shaker_k, "N/m", 40.0, 1e8, "linearised magnetic spring stiffness"),
+    R("shaker.k3", shaker_k3, "N/m^3", 0.0, -1e12, 1e12, "cubic magnetic spring term (0 = linear)"),
+    R("shaker.c", shaker_c, "N s/m", 0.05, 0.0, 1e6, "mechanical damping of the magnet"),
+    RP("shaker.frequency", shaker_frequency, "Hz", 10.0, 1e4, "base excitation frequency (paper Sec. 3: 10 Hz)"),
+    R("shaker.amplitude", shaker_amplitude, "m", 0.004, 0.0, 0.1, "base displacement amplitude (paper Sec. 3: 4-16 mm)"),
+    RP("shaker.cycles", shaker_cycles, "1", 60.0, 1e5, "excitation cycles simulated (the last 10 give the steady state)"),
+};
+
+const eeh_param_info *eeh_param_table(size_t *count)
+{
+    if (count) *count = sizeof table / sizeof table[0];
+    return table;
+}
+
+const eeh_param_info *eeh_param_find(const char *key)
+{
+    for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
+        if (strcmp(table[i].key, key) == 0) return &table[i];
+    return NULL;
+}

@@ -1,0 +1,40 @@
+/* skyline.h: symmetric matrices in skyline (column profile) storage, and
+ * their in-place LDL^T factorisation.
+ *
+ * Why skyline: the assembled track is a long chain (rail nodes, support
+ * masses) with a few local attachments (the lever, the vehicle). Ordered
+ * along the track, each column's profile is a handful of entries, so one
+ * factorisation costs O(n b^2) and one solve O(n b) with b ~ 4, while a
+ * banded solver would pay the widest attachment on every row. Several
+ * matrices (M, C, K) share one profile so a M + b C + c K is a plain
+ * element-wise combination. */
+#ifndef EEH_SKYLINE_H
+#define EEH_SKYLINE_H
+
+#include <stddef.h>
+
+typedef struct eeh_profile {
+    size_t n;       /* order */
+    size_t *first;  /* first[j]: first stored row of column j (<= j) */
+    size_t *ptr;    /* column j occupies values[ptr[j] .. ptr[j+1]-1], rows first[j]..j */
+    size_t nnz;     /* ptr[n] */
+} eeh_profile;
+
+/* Build from per-column first rows (copied). Returns 0 on success. */
+int eeh_profile_init(eeh_profile *pr, size_t n, const size_t *first);
+void eeh_profile_free(eeh_profile *pr);
+
+/* Address of entry (i, j) of values (i, j in either order); NULL if outside the profile. */
+double *eeh_sky_at(const eeh_profile *pr, double *values, size_t i, size_t j);
+void eeh_sky_add(const eeh_profile *pr, double *values, size_t i, size_t j, double v);
+/* y = A x (A symmetric); y may not alias x. */
+void eeh_sky_mul(const eeh_profile *pr, const double *a, const double *x, double *y);
+/* y += s A x */
+void eeh_sky_muladd(const eeh_profile *pr, const double *a, double s, const double *x, double *y);
+/* In-place LDL^T (no pivoting). Returns 0, or 1 + the column of a zero or
+ * non-finite pivot. */
+size_t eeh_sky_factor(const eeh_profile *pr, double *a);
+/* Solve with a factored matrix, in place on b. */
+void eeh_sky_solve(const eeh_profile *pr, const double *a, double *b);
+
+#endif
