@@ -26,7 +26,12 @@ void eeh_error_prefix(eeh_error *err, const char *fmt, ...)
     vsnprintf(pre, sizeof pre, fmt, ap);
     va_end(ap);
     memcpy(old, err->msg, sizeof old);
-    snprintf(err->msg, sizeof err->msg, "%s%s", pre, old);
+    size_t lp = strnlen(pre, sizeof pre - 1), lo = strnlen(old, sizeof old - 1);
+    if (lp > sizeof err->msg - 1) lp = sizeof err->msg - 1;
+    if (lo > sizeof err->msg - 1 - lp) lo = sizeof err->msg - 1 - lp;
+    memcpy(err->msg, pre, lp);
+    memcpy(err->msg + lp, old, lo);
+    err->msg[lp + lo] = '\0';
 }
 
 const char *eeh_status_name(eeh_status st)

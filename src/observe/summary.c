@@ -1,0 +1,63 @@
+/* summary.c: the table of summary figures (name, unit, meaning), so a study
+ * or a report can refer to any figure by name. */
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+#include "eeh/sim.h"
+
+#define S(f, unit, doc) {#f, unit, offsetof(eeh_summary, f), doc}
+static const eeh_summary_info table[] = {
+    S(static_wheel_load, "N", "static wheel-rail force per wheel"),
+    S(force_max, "N", "max wheel-rail force over the window, all wheels"),
+    S(force_min, "N", "min wheel-rail force over the window, all wheels"),
+    S(rail_disp_max, "m", "max downward rail displacement at the observation point"),
+    S(rail_vel_rms, "m/s", "rail velocity rms at the observation point"),
+    S(rail_acc_rms, "m/s^2", "rail acceleration rms at the observation point"),
+    S(rail_acc_max, "m/s^2", "max |rail acceleration| at the observation point"),
+    S(body_acc_rms, "m/s^2", "car body vertical acceleration rms"),
+    S(support_force_max, "N", "max force in the rail pad nearest the observation point"),
+    S(contact_lost, "1", "1 if a wheel left the rail in the window"),
+    S(loss_samples, "1", "samples in the window with a wheel off the rail"),
+    S(window_start, "s", "start of the evaluation window"),
+    S(window_end, "s", "end of the evaluation window"),
+    S(steps, "1", "time steps taken"),
+    S(wall_time, "s", "wall-clock time of the evaluation"),
+    S(paf, "1", "power amplification factor (rms v_tip / rms v_ref)^2, paper Eq. 18"),
+    S(paf_rigid, "1", "rigid-lever PAF r_l^2"),
+    S(power_mean, "W", "mean electrical power C_l mean(v^2) over the window, paper Eq. 16"),
+    S(power_load, "W", "mean power delivered to the load resistance"),
+    S(power_peak, "W", "peak instantaneous electrical power"),
+    S(energy, "J", "electrical energy over the window (one passage)"),
+    S(tip_vel_rms, "m/s", "far-end velocity rms relative to the coil"),
+    S(ref_vel_rms, "m/s", "rail velocity rms with the same harvester on the rail (PAF reference)"),
+    S(ref_power_mean, "W", "mean power of the reference harvester on the rail"),
+    S(stroke, "m", "max |far-end displacement relative to the coil|"),
+    S(stress_max, "Pa", "max lever bending stress (section form)"),
+    S(voltage_oc_peak, "V", "peak open-circuit voltage"),
+    S(voltage_load_peak, "V", "peak load voltage"),
+    S(oneway_error, "1", "estimated relative error of a one-way result"),
+    S(lever_f1, "Hz", "first lever natural frequency"),
+    S(noeeh_force_max, "N", "max wheel-rail force without the EEH"),
+    S(noeeh_acc_rms, "m/s^2", "rail acceleration rms without the EEH"),
+    S(noeeh_acc_max, "m/s^2", "max |rail acceleration| without the EEH"),
+    S(force_increase, "1", "relative increase of the max wheel-rail force caused by the EEH"),
+    S(acc_rms_change, "1", "relative change of the rail acceleration rms caused by the EEH"),
+    S(acc_max_change, "1", "relative change of the max rail acceleration caused by the EEH"),
+};
+
+const eeh_summary_info *eeh_summary_table(size_t *count)
+{
+    if (count) *count = sizeof table / sizeof table[0];
+    return table;
+}
+
+eeh_status eeh_summary_get(const eeh_summary *s, const char *name, double *v, eeh_error *err)
+{
+    for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
+        if (strcmp(table[i].name, name) == 0) {
+            *v = *(const double *)((const char *)s + table[i].offset);
+            return EEH_OK;
+        }
+    return eeh_fail(err, EEH_E_INPUT, "unknown summary figure '%s'", name);
+}
