@@ -35,12 +35,14 @@ typedef enum {
 typedef enum { EEH_INT_NEWMARK = 0, EEH_INT_CVODE = 1 } eeh_integrator;
 typedef enum { EEH_MOUNT_NONE = 0, EEH_MOUNT_LEVER = 1, EEH_MOUNT_RAIL = 2 } eeh_mount;
 typedef enum { EEH_COUPLING_TWO_WAY = 0, EEH_COUPLING_ONE_WAY = 1 } eeh_coupling;
-typedef enum { EEH_RUN_TRACK = 0, EEH_RUN_SHAKER = 1 } eeh_run_kind;
+typedef enum { EEH_RUN_TRACK = 0, EEH_RUN_SHAKER = 1, EEH_RUN_ANALYTIC = 2 } eeh_run_kind;
 
 #define EEH_PATH_LEN 256
 
 typedef struct eeh_params {
-    int run_kind;               /* eeh_run_kind: coupled track run or shaker test */
+    int run_kind;               /* eeh_run_kind: coupled track run, shaker test, analytic test objective */
+    double analytic_x;          /* 1, variables of the analytic test objective */
+    double analytic_y;          /* 1 */
 
     /* --- vehicle: paper Table 2, FULL-CAR values; the model runs the half
      *     car on one rail (all masses, inertias, suspension values x 0.5) --- */

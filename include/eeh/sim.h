@@ -73,6 +73,12 @@ typedef struct eeh_summary {
     double force_increase;     /* 1, force_max / noeeh_force_max - 1 */
     double acc_rms_change;     /* 1, rail_acc_rms / noeeh_acc_rms - 1 */
     double acc_max_change;     /* 1, rail_acc_max / noeeh_acc_max - 1 */
+    /* run.kind = shaker */
+    double shaker_voltage_peak;/* V, steady-state peak coil voltage */
+    double shaker_rel_amp;     /* m, steady-state relative displacement amplitude of the magnet */
+    double shaker_power;       /* W, mean electrical power in steady state */
+    /* run.kind = analytic */
+    double analytic_f;         /* 1, shifted Rastrigin: global minimum 0 at (x, y) = (0.3, -0.7) */
 } eeh_summary;
 
 typedef struct eeh_summary_info {

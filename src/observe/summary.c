@@ -44,6 +44,10 @@ static const eeh_summary_info table[] = {
     S(force_increase, "1", "relative increase of the max wheel-rail force caused by the EEH"),
     S(acc_rms_change, "1", "relative change of the rail acceleration rms caused by the EEH"),
     S(acc_max_change, "1", "relative change of the max rail acceleration caused by the EEH"),
+    S(shaker_voltage_peak, "V", "shaker test: steady-state peak coil voltage"),
+    S(shaker_rel_amp, "m", "shaker test: steady-state relative displacement amplitude of the magnet"),
+    S(shaker_power, "W", "shaker test: mean electrical power in steady state"),
+    S(analytic_f, "1", "analytic test objective: shifted Rastrigin, global minimum 0 at (0.3, -0.7)"),
 };
 
 const eeh_summary_info *eeh_summary_table(size_t *count)

@@ -9,7 +9,7 @@
 
 #include "eeh/params.h"
 
-static const char *const run_names[] = {"track", "shaker", NULL};
+static const char *const run_names[] = {"track", "shaker", "analytic", NULL};
 static const char *const vehicle_names[] = {"car", "loads", "wheelset", NULL};
 static const char *const contact_names[] = {"linear", "hertz", NULL};
 static const char *const irr_names[] = {"none",       "harmonic",    "dip",     "bump", "german_low",
@@ -25,8 +25,11 @@ static const char *const coupling_names[] = {"two_way", "one_way", NULL};
 #define E(key, f, names, n, def, doc) {key, EEH_PT_ENUM, OFF(f), "-", def, 0, (n) - 1, 0, names, doc}
 
 static const eeh_param_info table[] = {
-    E("run.kind", run_kind, run_names, 2, 0,
-      "what is simulated: the coupled vehicle-track system, or the harvester alone on a shaker (paper Sec. 3)"),
+    E("run.kind", run_kind, run_names, 3, 0,
+      "track: the coupled vehicle-track system; shaker: the harvester alone on a shaker (paper Sec. 3); "
+      "analytic: a closed-form test objective (summary figure analytic_f) for verifying the optimiser"),
+    R("analytic.x", analytic_x, "1", 2.0, -100.0, 100.0, "first variable of the analytic test objective"),
+    R("analytic.y", analytic_y, "1", 2.0, -100.0, 100.0, "second variable of the analytic test objective"),
 
     /* vehicle */
     E("vehicle.kind", vehicle_kind, vehicle_names, 3, 0,

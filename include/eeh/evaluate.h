@@ -1,0 +1,32 @@
+/* eeh/evaluate.h: one design evaluation = the run the parameters describe
+ * plus its companion runs (the PAF reference with the same harvester on the
+ * rail, and the same problem without the EEH), reduced to an eeh_summary.
+ *
+ * An evaluator caches companion runs that do not depend on the lever (the
+ * no-EEH run also drives the one-way fast path), so a study that varies
+ * only lever or harvester keys pays for them once. One evaluator per
+ * thread; evaluators share nothing. */
+#ifndef EEH_EVALUATE_H
+#define EEH_EVALUATE_H
+
+#include "eeh/params.h"
+#include "eeh/sim.h"
+#include "eeh/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct eeh_evaluator eeh_evaluator;
+
+eeh_status eeh_evaluator_create(eeh_evaluator **out, eeh_error *err);
+void eeh_evaluator_destroy(eeh_evaluator *ev);
+
+/* Evaluate; tr (may be NULL) receives the main run's trace. On failure
+ * (EEH_E_DIVERGED, ...) the summary is undefined and err says why. */
+eeh_status eeh_evaluate(eeh_evaluator *ev, const eeh_params *p, eeh_trace *tr, eeh_summary *s, eeh_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
