@@ -1,7 +1,50 @@
-/* run.c: TEMPORARY stub, replaced by the core simulator. */
+/* run.c: one run: model -> static equilibrium -> integrator -> trace ->
+ * window metrics. */
+#include <math.h>
+#include <stdlib.h>
+#include <time.h>
+
 #include "eeh/sim.h"
-eeh_status eeh_run(const eeh_params *p, eeh_trace *tr, eeh_summary *s, eeh_error *err)
+#include "model/model.h"
+#include "observe/record.h"
+#include "solve/integrator.h"
+
+static double now(void)
 {
-    (void)p; (void)tr; (void)s;
-    return eeh_fail(err, EEH_E_SOLVER, "simulator not built yet");
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+eeh_status eeh_run(const eeh_params *p, eeh_trace *tr_out, eeh_summary *s, eeh_error *err)
+{
+    double t0 = now();
+    eeh_model *m = NULL;
+    eeh_status st = eeh_model_create(p, &m, err);
+    if (st != EEH_OK) return st;
+    eeh_trace local = {0}, *tr = tr_out ? tr_out : &local;
+    double *q0 = malloc(m->n * sizeof *q0), P0[4];
+    if (!q0) {
+        eeh_model_destroy(m);
+        return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    }
+    st = eeh_model_static(m, q0, P0, err);
+    eeh_recorder rec;
+    eeh_recorder_init(&rec, m, tr);
+    size_t steps = 0;
+    if (st == EEH_OK) {
+        eeh_observer obs = {&rec, eeh_recorder_sample};
+        st = p->integrator == EEH_INT_CVODE ? eeh_cvode_run(m, q0, P0, &obs, &steps, err)
+                                            : eeh_newmark_run(m, q0, P0, &obs, &steps, err);
+        if (st == EEH_OK && rec.failed) st = eeh_fail(err, EEH_E_NOMEM, "out of memory recording the trace");
+    }
+    if (st == EEH_OK) {
+        eeh_recorder_metrics(&rec, s);
+        s->steps = (double)steps;
+    }
+    free(q0);
+    eeh_model_destroy(m);
+    if (!tr_out) eeh_trace_free(&local);
+    s->wall_time = now() - t0;
+    return st;
 }

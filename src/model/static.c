@@ -1,0 +1,124 @@
+/* static.c: static equilibrium of the coupled system at t = 0.
+ *
+ * The vehicle floats on its suspension and only the contacts hold it up, so
+ * K alone is singular: the static matrix K + sum k_i u_i u_i^T couples each
+ * wheel DOF to the rail under it. The vehicle DOFs are numbered last, so
+ * extending the wheel columns' profile up to the rail DOFs they touch keeps
+ * the skyline factorisation cheap (a few tall columns). Newton on q handles
+ * the nonlinear Hertz law and loss of contact. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model/model.h"
+
+eeh_status eeh_model_static(const eeh_model *m, double *q, double *P, eeh_error *err)
+{
+    const size_t n = m->n;
+    eeh_cgeom g[4];
+    eeh_model_contacts(m, 0.0, g);
+    size_t *first = malloc(n * sizeof *first);
+    if (!first) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    memcpy(first, m->prof.first, n * sizeof *first);
+    for (int i = 0; i < m->n_wheels; i++) {
+        size_t w = m->wheel[i].dof;
+        if (w == EEH_NONE) continue;
+        for (int k = 0; k < 4; k++)
+            if (g[i].rdof[k] < first[w]) first[w] = g[i].rdof[k];
+    }
+    /* columns after a wheel column need no change: the profile of column j
+     * only has to cover its own nonzeros */
+    eeh_profile pr;
+    if (eeh_profile_init(&pr, n, first) != 0) {
+        free(first);
+        return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    }
+    free(first);
+    double *A = malloc(pr.nnz * sizeof *A), *r = malloc(n * sizeof *r), *Kq = malloc(n * sizeof *Kq);
+    eeh_status st = EEH_OK;
+    if (!A || !r || !Kq) {
+        st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
+        goto done;
+    }
+    memset(q, 0, n * sizeof *q);
+    double kt[4];
+    for (int i = 0; i < m->n_wheels; i++) {
+        P[i] = m->wheel[i].dof == EEH_NONE ? m->wheel[i].load : m->P0;
+        kt[i] = m->law == EEH_CONTACT_LINEAR ? m->kh : 1.5 * cbrt(m->P0) / m->G;
+    }
+    for (int it = 0; it < 60; it++) {
+        /* residual r = f0 + sum u_i P_i(q) - K q, tangent A = K + sum k_i u u^T */
+        eeh_sky_mul(&m->prof, m->K, q, Kq);
+        for (size_t j = 0; j < n; j++) r[j] = m->f0[j] - Kq[j];
+        memset(A, 0, pr.nnz * sizeof *A);
+        for (size_t j = 0; j < n; j++)
+            for (size_t i = m->prof.first[j]; i <= j; i++)
+                *eeh_sky_at(&pr, A, i, j) = m->K[m->prof.ptr[j] + (i - m->prof.first[j])];
+        for (int w = 0; w < m->n_wheels; w++) {
+            size_t wd = m->wheel[w].dof;
+            if (wd != EEH_NONE && it > 0) {
+                double d = -eeh_cgeom_dot(m, &g[w], wd, q) - g[w].r;
+                P[w] = eeh_contact_force(m, d, &kt[w]);
+                if (kt[w] == 0) kt[w] = m->kh * 1e-6; /* keep the wheel attached while iterating */
+            }
+            eeh_cgeom_axpy(&g[w], wd, P[w], r);
+            if (wd == EEH_NONE) continue;
+            /* it == 0: linearised start, P = kt d with d measured from q = 0 */
+            if (it == 0) eeh_cgeom_axpy(&g[w], wd, -P[w], r);
+            size_t d[5] = {g[w].rdof[0], g[w].rdof[1], g[w].rdof[2], g[w].rdof[3], wd};
+            double c[5] = {g[w].N[0], g[w].N[1], g[w].N[2], g[w].N[3], -1.0};
+            for (int a = 0; a < 5; a++)
+                for (int b = 0; b < 5; b++)
+                    if (d[a] <= d[b]) *eeh_sky_at(&pr, A, d[a], d[b]) += kt[w] * c[a] * c[b];
+        }
+        /* DOFs without stiffness (the circuit charge) stay at zero */
+        for (size_t j = 0; j < n; j++) {
+            double *djj = eeh_sky_at(&pr, A, j, j);
+            if (*djj == 0.0) *djj = 1.0;
+        }
+        if (it == 0) {
+            /* linear start: A q = f0 - sum u k r */
+            for (size_t j = 0; j < n; j++) r[j] = m->f0[j];
+            for (int w = 0; w < m->n_wheels; w++) {
+                size_t wd = m->wheel[w].dof;
+                if (wd == EEH_NONE)
+                    eeh_cgeom_axpy(&g[w], wd, P[w], r);
+                else
+                    eeh_cgeom_axpy(&g[w], wd, -kt[w] * g[w].r, r);
+            }
+        }
+        size_t bad = eeh_sky_factor(&pr, A);
+        if (bad) {
+            st = eeh_fail(err, EEH_E_SOLVER, "static solve: singular stiffness at DOF %zu", bad - 1);
+            goto done;
+        }
+        eeh_sky_solve(&pr, A, r);
+        double dmax = 0, qmax = 0;
+        for (size_t j = 0; j < n; j++) {
+            if (it == 0)
+                q[j] = r[j];
+            else
+                q[j] += r[j];
+            if (fabs(r[j]) > dmax) dmax = fabs(r[j]);
+            if (fabs(q[j]) > qmax) qmax = fabs(q[j]);
+        }
+        if (!isfinite(qmax)) {
+            st = eeh_fail(err, EEH_E_DIVERGED, "static solve diverged");
+            goto done;
+        }
+        if (it > 0 && dmax <= 1e-13 * (qmax > 1e-6 ? qmax : 1e-6)) break;
+        if (it == 59) st = eeh_fail(err, EEH_E_SOLVER, "static solve did not converge");
+    }
+    for (int w = 0; w < m->n_wheels; w++) {
+        size_t wd = m->wheel[w].dof;
+        if (wd == EEH_NONE) continue;
+        double d = -eeh_cgeom_dot(m, &g[w], wd, q) - g[w].r;
+        P[w] = eeh_contact_force(m, d, &kt[w]);
+    }
+done:
+    free(A);
+    free(r);
+    free(Kq);
+    eeh_profile_free(&pr);
+    return st;
+}

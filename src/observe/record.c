@@ -1,0 +1,168 @@
+/* record.c: the recorded channels and the window metrics. Every rms, mean
+ * and max of a run is taken over the window [t_win0, t_win1] only. */
+#include "observe/record.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const wname_F[4] = {"F_w1", "F_w2", "F_w3", "F_w4"};
+static const char *const wname_r[4] = {"r_w1", "r_w2", "r_w3", "r_w4"};
+
+static int add(eeh_trace *tr, const char *name, const char *unit)
+{
+    int c = (int)tr->n_channels++;
+    tr->names[c] = name;
+    tr->units[c] = unit;
+    return c;
+}
+
+int eeh_recorder_init(eeh_recorder *rec, const eeh_model *m, eeh_trace *tr)
+{
+    memset(rec, 0, sizeof *rec);
+    rec->m = m;
+    rec->tr = tr;
+    eeh_trace_free(tr);
+    rec->c_t = add(tr, "t", "s");
+    rec->c_x = add(tr, "x_front", "m");
+    rec->c_z = add(tr, "z_rail", "m");
+    rec->c_v = add(tr, "v_rail", "m/s");
+    rec->c_a = add(tr, "a_rail", "m/s^2");
+    rec->c_F = (int)tr->n_channels;
+    for (int i = 0; i < m->n_wheels; i++) add(tr, wname_F[i], "N");
+    rec->c_r = (int)tr->n_channels;
+    for (int i = 0; i < m->n_wheels; i++) add(tr, wname_r[i], "m");
+    rec->c_body = m->body_dof != EEH_NONE ? add(tr, "a_body", "m/s^2") : -1;
+    rec->c_pad = add(tr, "F_pad", "N");
+    rec->c_ztip = rec->c_vtip = rec->c_Fh = rec->c_P = -1;
+    if (m->tip_dof != EEH_NONE) {
+        rec->c_ztip = add(tr, "z_tip", "m");
+        rec->c_vtip = add(tr, "v_tip", "m/s");
+        rec->c_Fh = add(tr, "F_harvester", "N");
+        rec->c_P = add(tr, "P_electric", "W");
+    }
+    return 0;
+}
+
+static double rel(const double *q, size_t a, size_t b) { return q[a] - (b == EEH_NONE ? 0.0 : q[b]); }
+
+int eeh_recorder_sample(void *ctx, double t, const double *q, const double *v, const double *a, const double *P,
+                        const eeh_cgeom *g)
+{
+    eeh_recorder *rec = ctx;
+    const eeh_model *m = rec->m;
+    eeh_trace *tr = rec->tr;
+    if (tr->n_samples == tr->cap) {
+        size_t cap = tr->cap ? 2 * tr->cap : 4096;
+        double *d = realloc(tr->data, cap * tr->n_channels * sizeof *d);
+        if (!d) {
+            rec->failed = 1;
+            return 1;
+        }
+        tr->data = d;
+        tr->cap = cap;
+    }
+    double *row = tr->data + tr->n_samples * tr->n_channels;
+    size_t od = m->node_dof[m->obs_node];
+    row[rec->c_t] = t;
+    row[rec->c_x] = m->x_front0 + m->speed * t - m->obs_x;
+    row[rec->c_z] = q[od];
+    row[rec->c_v] = v[od];
+    row[rec->c_a] = a[od];
+    for (int i = 0; i < m->n_wheels; i++) {
+        row[rec->c_F + i] = P[i];
+        row[rec->c_r + i] = g[i].r;
+    }
+    if (rec->c_body >= 0) row[rec->c_body] = a[m->body_dof];
+    row[rec->c_pad] = m->pad_k * rel(q, m->pad_rail_dof, m->pad_mass_dof) + m->pad_c * rel(v, m->pad_rail_dof, m->pad_mass_dof);
+    if (rec->c_ztip >= 0) {
+        double vt = rel(v, m->tip_dof, m->coil_dof);
+        row[rec->c_ztip] = rel(q, m->tip_dof, m->coil_dof);
+        row[rec->c_vtip] = vt;
+        row[rec->c_Fh] = m->Cl * vt;
+        row[rec->c_P] = m->Cl * vt * vt;
+    }
+    tr->n_samples++;
+    return 0;
+}
+
+void eeh_recorder_metrics(const eeh_recorder *rec, eeh_summary *s)
+{
+    const eeh_model *m = rec->m;
+    const eeh_trace *tr = rec->tr;
+    double fmax = -INFINITY, fmin = INFINITY, zmax = -INFINITY, v2 = 0, a2 = 0, amax = 0, b2 = 0, padmax = 0;
+    double tv2 = 0, tzmax = 0, pmax = 0, energy = 0;
+    size_t cnt = 0, lost = 0;
+    double tprev = NAN;
+    for (size_t i = 0; i < tr->n_samples; i++) {
+        double t = eeh_trace_at(tr, i, rec->c_t);
+        if (t < m->t_win0 - 1e-12 || t > m->t_win1 + 1e-12) {
+            tprev = t;
+            continue;
+        }
+        cnt++;
+        int off = 0;
+        for (int w = 0; w < m->n_wheels; w++) {
+            double f = eeh_trace_at(tr, i, rec->c_F + w);
+            if (f > fmax) fmax = f;
+            if (f < fmin) fmin = f;
+            if (m->wheel[w].dof != EEH_NONE && f <= 0) off = 1;
+        }
+        lost += (size_t)off;
+        double z = eeh_trace_at(tr, i, rec->c_z), v = eeh_trace_at(tr, i, rec->c_v), a = eeh_trace_at(tr, i, rec->c_a);
+        if (z > zmax) zmax = z;
+        v2 += v * v;
+        a2 += a * a;
+        if (fabs(a) > amax) amax = fabs(a);
+        if (rec->c_body >= 0) {
+            double b = eeh_trace_at(tr, i, rec->c_body);
+            b2 += b * b;
+        }
+        double fp = fabs(eeh_trace_at(tr, i, rec->c_pad));
+        if (fp > padmax) padmax = fp;
+        if (rec->c_vtip >= 0) {
+            double vt = eeh_trace_at(tr, i, rec->c_vtip), zt = fabs(eeh_trace_at(tr, i, rec->c_ztip));
+            double pw = eeh_trace_at(tr, i, rec->c_P);
+            tv2 += vt * vt;
+            if (zt > tzmax) tzmax = zt;
+            if (pw > pmax) pmax = pw;
+            if (!isnan(tprev) && tprev >= m->t_win0 - 1e-12) energy += pw * (t - tprev); /* rectangle rule on the uniform grid */
+        }
+        tprev = t;
+    }
+    double nn = cnt ? (double)cnt : NAN;
+    s->static_wheel_load = m->P0;
+    s->force_max = fmax;
+    s->force_min = fmin;
+    s->rail_disp_max = zmax;
+    s->rail_vel_rms = sqrt(v2 / nn);
+    s->rail_acc_rms = sqrt(a2 / nn);
+    s->rail_acc_max = amax;
+    s->body_acc_rms = rec->c_body >= 0 ? sqrt(b2 / nn) : NAN;
+    s->support_force_max = padmax;
+    s->contact_lost = lost > 0;
+    s->loss_samples = (double)lost;
+    s->window_start = m->t_win0;
+    s->window_end = m->t_win1;
+    if (rec->c_vtip >= 0) {
+        s->tip_vel_rms = sqrt(tv2 / nn);
+        s->power_mean = m->Cl * tv2 / nn;
+        s->power_peak = pmax;
+        s->energy = energy;
+        s->stroke = tzmax;
+    }
+}
+
+void eeh_trace_free(eeh_trace *tr)
+{
+    if (!tr) return;
+    free(tr->data);
+    memset(tr, 0, sizeof *tr);
+}
+
+int eeh_trace_channel(const eeh_trace *tr, const char *name)
+{
+    for (size_t c = 0; c < tr->n_channels; c++)
+        if (strcmp(tr->names[c], name) == 0) return (int)c;
+    return -1;
+}

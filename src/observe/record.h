@@ -1,0 +1,26 @@
+/* record.h: what is recorded each output sample, and the metrics over the
+ * evaluation window (internal). */
+#ifndef EEH_OBSERVE_RECORD_H
+#define EEH_OBSERVE_RECORD_H
+
+#include "eeh/sim.h"
+#include "model/model.h"
+#include "solve/integrator.h"
+
+typedef struct eeh_recorder {
+    const eeh_model *m;
+    eeh_trace *tr;
+    /* column indices */
+    int c_t, c_x, c_z, c_v, c_a, c_F, c_r, c_body, c_pad, c_ztip, c_vtip, c_Fh, c_P;
+    int failed; /* out of memory */
+} eeh_recorder;
+
+/* Define the channels of the model's run; tr is emptied. */
+int eeh_recorder_init(eeh_recorder *rec, const eeh_model *m, eeh_trace *tr);
+/* The observer callback for the integrators (ctx = eeh_recorder *). */
+int eeh_recorder_sample(void *ctx, double t, const double *q, const double *v, const double *a, const double *P,
+                        const eeh_cgeom *g);
+/* Vehicle-track and harvester figures over the model's window. */
+void eeh_recorder_metrics(const eeh_recorder *rec, eeh_summary *s);
+
+#endif
