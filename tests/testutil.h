@@ -5,6 +5,7 @@
  * - eeht_dense: a skyline matrix of the model densified (column-major n x n);
  * - eeht_gauss_solve: dense Gaussian elimination with partial pivoting, an
  *   independent check of the skyline LDL^T;
+ * - eeht_eig: LAPACK dsygv (K x = lambda M x);
  * - eeht_run_suite: the main() boilerplate of one Check suite.
  * Physics tests state their reference and tolerance next to each assertion. */
 #ifndef EEH_TESTUTIL_H
@@ -75,6 +76,24 @@ static inline int eeht_gauss_solve(size_t n, double *A, double *b)
         b[r] = s / A[r + r * n];
     }
     return 0;
+}
+
+/* LAPACK (Fortran ABI, hidden string lengths last). */
+void dsygv_(const int *itype, const char *jobz, const char *uplo, const int *n, double *a, const int *lda,
+            double *b, const int *ldb, double *w, double *work, const int *lwork, int *info, size_t ljobz,
+            size_t luplo);
+
+/* Generalised symmetric eigenproblem K x = lambda M x (column-major n x n):
+ * eigenvalues ascending in lam; K is overwritten by the M-orthonormal
+ * eigenvectors (column j = mode j); M by its Cholesky factor. */
+static inline int eeht_eig(int n, double *K, double *M, double *lam)
+{
+    int itype = 1, lwork = 64 * n, info = 0;
+    double *work = malloc((size_t)lwork * sizeof *work);
+    if (!work) return -1;
+    dsygv_(&itype, "V", "U", &n, K, &n, M, &n, lam, work, &lwork, &info, 1, 1);
+    free(work);
+    return info;
 }
 
 /* Parameters of the track-only default: no harvester, no irregularity. */
