@@ -187,9 +187,12 @@ static eeh_status build(eeh_model *m, eeh_error *err)
         m->t_win1 = m->t_end;
         m->x_front0 = m->obs_x; /* standing on the observation point */
     }
+    /* the rail spans every wheel position of the run AND the observation
+     * point (a solver.duration shorter than the travel must not leave the
+     * point off the mesh), with end_margin beyond both */
     double x_front_end = m->x_front0 + p->speed * m->t_end;
-    double xmin = m->x_front0 - d_last - p->end_margin;
-    double xmax = (x_front_end > m->x_front0 ? x_front_end : m->x_front0) + p->end_margin;
+    double xmin = fmin(m->x_front0 - d_last, m->obs_x) - p->end_margin;
+    double xmax = fmax(fmax(x_front_end, m->x_front0), m->obs_x) + p->end_margin;
     double s = p->spacing;
     long kmin = (long)floor(xmin / s), kmax = (long)ceil(xmax / s);
     if (kmax - kmin < 2) kmax = kmin + 2;
@@ -210,6 +213,8 @@ static eeh_status build(eeh_model *m, eeh_error *err)
     m->obs_node = 0;
     for (size_t i = 0; i < m->n_nodes; i++)
         if (fabs(m->node_x[i] - m->obs_x) < fabs(m->node_x[m->obs_node] - m->obs_x)) m->obs_node = i;
+    if (fabs(m->node_x[m->obs_node] - m->obs_x) > 1e-9 * s)
+        return eeh_fail(err, EEH_E_SOLVER, "internal: no rail node at the observation point x = %g m", m->obs_x);
 
     /* ---- numbering ---- */
     int nmass = p->layers - 1;
