@@ -48,6 +48,8 @@ static void standstill_params(eeh_params *p)
     SET(p, "solver.duration", "1.5");
 }
 
+/* _i = 0: linear contact (default); 1: nonlinear Hertz law (the static
+ * Newton iteration and the contact Newton in every step are exercised). */
 START_TEST(wheel_loads_are_weight_shares_without_drift)
 {
     /* Table 2 values written out, so a changed default is caught too. */
@@ -55,6 +57,7 @@ START_TEST(wheel_loads_are_weight_shares_without_drift)
     const double Pref = g * (0.5 * Mc / 4 + 0.5 * Mt / 2 + 0.5 * Mw);
     eeh_params p;
     standstill_params(&p);
+    SET(&p, "contact.law", _i == 0 ? "linear" : "hertz");
     eeh_error err = {0};
     eeh_model *m = NULL;
     ck_assert_msg(eeh_model_create(&p, &m, &err) == EEH_OK, "%s", err.msg);
@@ -72,9 +75,9 @@ START_TEST(wheel_loads_are_weight_shares_without_drift)
     eeh_observer obs = {&o, sample};
     size_t steps = 0;
     ck_assert_msg(eeh_newmark_run(m, q0, P0, &obs, &steps, &err) == EEH_OK, "%s", err.msg);
-    printf("P_ref %.3f N; static P = %.6f %.6f %.6f %.6f N; over %zu steps: max |dq| = %.3g m (rail static %.3g m), "
+    printf("%s: P_ref %.3f N; static P = %.6f %.6f %.6f %.6f N; over %zu steps: max |dq| = %.3g m (rail static %.3g m), "
            "max |dP| = %.3g N, max |P - P_ref| / P_ref = %.3g\n",
-           Pref, P0[0], P0[1], P0[2], P0[3], steps, o.dq, qmax, o.dP, o.Pdev / Pref);
+           p.contact_law == EEH_CONTACT_HERTZ ? "hertz" : "linear", Pref, P0[0], P0[1], P0[2], P0[3], steps, o.dq, qmax, o.dP, o.Pdev / Pref);
     ck_assert_uint_eq(o.samples, steps + 1);
     ck_assert_msg(o.Pdev <= 1e-3 * Pref, "wheel load off the weight share by %g N", o.Pdev);
     ck_assert_msg(o.dq <= 1e-9 * qmax, "displacement drift %g m", o.dq);
@@ -109,7 +112,7 @@ int main(void)
 {
     Suite *s = suite_create("standstill");
     TCase *tc = tcase_create("core");
-    tcase_add_test(tc, wheel_loads_are_weight_shares_without_drift);
+    tcase_add_loop_test(tc, wheel_loads_are_weight_shares_without_drift, 0, 2);
     tcase_add_test(tc, summary_of_standstill_run);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
