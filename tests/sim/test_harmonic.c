@@ -78,11 +78,45 @@ START_TEST(force_oscillates_at_passing_frequency)
 }
 END_TEST
 
+START_TEST(contact_loss_is_clipped_and_reported)
+{
+    /* A 1 m, 0.5 mm harmonic at 300 km/h (83 Hz, rail acceleration ~14 g)
+     * unloads the wheels completely: the force is clipped at zero (no
+     * tension, issue 2 item 3) and the loss is reported. Exact checks: no
+     * negative sample, force_min = 0, contact_lost = 1, loss_samples > 0. */
+    eeh_params p;
+    eeh_params_default(&p);
+    SET(&p, "eeh.mount", "none");
+    SET(&p, "irregularity.kind", "harmonic");
+    SET(&p, "irregularity.amplitude", "5e-4");
+    SET(&p, "irregularity.wavelength", "1");
+    eeh_error err = {0};
+    eeh_trace tr = {0};
+    eeh_summary s;
+    ck_assert_msg(eeh_run(&p, &tr, &s, &err) == EEH_OK, "%s", err.msg);
+    int c = eeh_trace_channel(&tr, "F_w1");
+    size_t zero = 0;
+    for (size_t i = 0; i < tr.n_samples; i++)
+        for (int w = 0; w < 4; w++) {
+            double f = eeh_trace_at(&tr, i, c + w);
+            ck_assert_msg(f >= 0, "tensile contact force %g N", f);
+            zero += f == 0;
+        }
+    printf("loss: force_max %.0f N, force_min %g N, loss samples %g, zero-force samples %zu\n", s.force_max,
+           s.force_min, s.loss_samples, zero);
+    ck_assert(s.contact_lost == 1);
+    ck_assert(s.force_min == 0);
+    ck_assert(s.loss_samples > 0);
+    eeh_trace_free(&tr);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("harmonic");
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, force_oscillates_at_passing_frequency);
+    tcase_add_test(tc, contact_loss_is_clipped_and_reported);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }
