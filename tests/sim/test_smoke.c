@@ -11,6 +11,11 @@ START_TEST(default_runs)
     ck_assert_msg(st == EEH_OK, "%s", err.msg);
     printf("P0 %g Fmax %g Fmin %g zmax %g vrms %g arms %g steps %g wall %g n %zu\n", s.static_wheel_load, s.force_max, s.force_min, s.rail_disp_max, s.rail_vel_rms, s.rail_acc_rms, s.steps, s.wall_time, tr.n_samples);
     eeh_trace_free(&tr);
+    p.integrator = EEH_INT_CVODE;
+    st = eeh_run(&p, &tr, &s, &err);
+    ck_assert_msg(st == EEH_OK, "%s", err.msg);
+    printf("CV P0 %g Fmax %g Fmin %g zmax %g vrms %g arms %g steps %g wall %g n %zu\n", s.static_wheel_load, s.force_max, s.force_min, s.rail_disp_max, s.rail_vel_rms, s.rail_acc_rms, s.steps, s.wall_time, tr.n_samples);
+    eeh_trace_free(&tr);
 }
 END_TEST
 int main(void)
