@@ -1,0 +1,9 @@
+# Benchmarks: every bench/bench_*.c is one executable (not a test: timings
+# are not checked). Run them from the build tree, e.g. ./bench/bench_irregularity.
+file(GLOB EEH_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.c)
+foreach(src ${EEH_BENCHES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${name} PRIVATE libeeh)
+endforeach()
