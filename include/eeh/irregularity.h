@@ -38,9 +38,12 @@ typedef struct eeh_irreg eeh_irreg;
  * sample variance converges to the integral of G over the band for every
  * seed, and the expected periodogram is G (the jitter makes the band
  * integral of a_k^2/2 unbiased; without it, log-spaced lines sit on a fixed
- * grid). Log spacing puts as many components in every octave, where a
- * uniform grid with dn <= 1/(s_max - s_min) would leave only a handful in
- * the long-wavelength octaves that carry most of the variance. The widest
+ * grid). Log spacing puts as many components in every octave (162 per
+ * octave at the defaults), where a uniform grid with dn = 1/(s_max - s_min)
+ * (0.015 1/m on the default 65 m rail) would put at most one component in
+ * the 40-80 m octave that carries most of the variance, so each sample's
+ * variance would scatter by tens of % and the long-wave PSD would not be
+ * represented; it would also repeat exactly after 1/dn. The widest
  * bin (at n_max) must still satisfy 1/dn >= s_max - s_min, so the sample
  * does not look periodic over the simulated track; otherwise this fails
  * naming irregularity.components and the smallest allowed count.
