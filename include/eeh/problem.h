@@ -9,7 +9,13 @@
  * Sections that describe a study ([study], [variable KEY], [objective],
  * [constraint NAME], [scan], [pareto], [check]) are not model parameters:
  * the reader keeps their entries, with line numbers, for src/study to
- * interpret, so every error can still name file:line. */
+ * interpret, so every error can still name file:line.
+ *
+ * The complete format is described in docs/problem-format.md. In short:
+ * '#' or ';' start a comment (at the start of a line, or after a blank);
+ * indentation is ignored; a key may be given once per file; a value is
+ * taken verbatim (no quotes); relative paths are relative to the file's
+ * directory; after reading, the cross-key checks (eeh_params_check) run. */
 #ifndef EEH_PROBLEM_H
 #define EEH_PROBLEM_H
 
@@ -38,10 +44,18 @@ typedef struct eeh_problem {
 
 /* Defaults of every parameter, no study sections. */
 void eeh_problem_init(eeh_problem *pb);
-/* Read a file on top of what pb holds. Errors: "FILE:LINE: ..." */
+/* Read a file on top of what pb holds; sets pb->path and pb->name.
+ * Errors: "FILE:LINE: ..." (EEH_E_INPUT; EEH_E_IO if it cannot be read).
+ * On failure pb is unchanged. */
 eeh_status eeh_problem_read(eeh_problem *pb, const char *path, eeh_error *err);
-/* Apply "key=value" (a model key, or "section.key" of a study section is not
- * allowed here). Errors: "--set KEY=VALUE: ..." */
+/* The core of eeh_problem_read: parse len bytes of problem text (need not
+ * be NUL-terminated; may contain anything). source names the text in
+ * messages and gives the directory for relative paths. Does not touch
+ * pb->path or pb->name. On failure pb is unchanged. */
+eeh_status eeh_problem_parse(eeh_problem *pb, const char *source, const char *text, size_t len, eeh_error *err);
+/* Apply "key=value" to a model key (keys of study sections are not allowed
+ * here). Errors: "--set KEY=VALUE: ...". On failure pb is unchanged. Run
+ * eeh_params_check after the last one. */
 eeh_status eeh_problem_set(eeh_problem *pb, const char *assignment, eeh_error *err);
 void eeh_problem_free(eeh_problem *pb);
 

@@ -1,3 +1,60 @@
-/* main.c: TEMPORARY entry point, replaced by the CLI. */
+/* main.c: `eeh COMMAND ...` dispatch, --help, --version. */
 #include <stdio.h>
-int main(void) { puts("eeh: not built yet"); return 1; }
+#include <string.h>
+
+#include "cli/cli.h"
+#include "eeh/report.h"
+
+static void overview(FILE *fp)
+{
+    fputs("eeh: vehicle-track simulation with an elastic-lever electromagnetic energy harvester\n\n"
+          "usage: eeh COMMAND [ARGS...]\n"
+          "       eeh help COMMAND | eeh --help | eeh --version\n\ncommands:\n",
+          fp);
+    for (const eeh_cli_command *c = eeh_cli_commands; c->name; c++) fprintf(fp, "  %-14s %s\n", c->name, c->summary);
+    fputs("\nProblem files: docs/problem-format.md; parameter keys: `eeh keys`.\n"
+          "Exit status: 0 success, 1 runtime failure, 2 bad input.\n",
+          fp);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        overview(stderr);
+        return EEH_EXIT_INPUT;
+    }
+    const char *cmd = argv[1];
+    if (eeh_cli_is_help(cmd)) {
+        overview(stdout);
+        return EEH_EXIT_OK;
+    }
+    if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "-V") == 0) {
+        printf("eeh %s\n", eeh_version());
+        return EEH_EXIT_OK;
+    }
+    if (strcmp(cmd, "help") == 0) {
+        if (argc == 2) {
+            overview(stdout);
+            return EEH_EXIT_OK;
+        }
+        if (!eeh_cli_find(argv[2])) {
+            fprintf(stderr, "eeh: help: unknown command '%s' (see `eeh --help`)\n", argv[2]);
+            return EEH_EXIT_INPUT;
+        }
+        eeh_cli_print_usage(stdout, argv[2]);
+        return EEH_EXIT_OK;
+    }
+    const eeh_cli_command *c = eeh_cli_find(cmd);
+    if (!c) {
+        fprintf(stderr, "eeh: unknown command '%s' (see `eeh --help`)\n", cmd);
+        return EEH_EXIT_INPUT;
+    }
+    for (int i = 2; i < argc; i++) {
+        if (strcmp(argv[i], "--") == 0) break;
+        if (eeh_cli_is_help(argv[i])) {
+            eeh_cli_print_usage(stdout, cmd);
+            return EEH_EXIT_OK;
+        }
+    }
+    return c->run(argc - 1, argv + 1);
+}

@@ -1,0 +1,74 @@
+/* eeh/io.h: atomic output files and output directories.
+ *
+ * Every file eeh writes goes first to a temporary name in the target's own
+ * directory ("DIR/.NAME.tmp.XXXXXX", made with mkstemp) and is renamed over
+ * the target only once it is complete, so a reader never sees a half-written
+ * file and a failure leaves the old file (or nothing) in place.
+ *
+ * A commit group does this for several files at once: all temporary files
+ * are written first, and only if every one of them succeeded are they all
+ * renamed. Directories the group had to create are removed again when the
+ * group is aborted (if still empty), so a failed command leaves no trace.
+ *
+ * While a group is open, SIGINT, SIGTERM and SIGHUP are blocked in the
+ * calling thread (and restored by finish/abort), so Ctrl-C during writing
+ * takes effect just after the group is finished or aborted and never leaves
+ * temporary files behind. Always end a group with eeh_commit_finish or
+ * eeh_commit_abort. */
+#ifndef EEH_IO_H
+#define EEH_IO_H
+
+#include <signal.h>
+#include <stddef.h>
+#include <stdio.h>
+#include "eeh/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define EEH_IO_PATH_MAX 4096
+
+typedef struct eeh_commit_item eeh_commit_item;
+
+typedef struct eeh_commit {
+    eeh_commit_item *items;   /* files of the group, in the order added */
+    size_t n_items, cap_items;
+    char **dirs;              /* directories this group created, outermost first */
+    size_t n_dirs, cap_dirs;
+    int sync;                 /* 1: fsync each file before the rename (default 0) */
+    int failed;               /* an open/reserve failed: finish will abort */
+    sigset_t saved_mask;      /* signal mask of the thread before eeh_commit_begin */
+} eeh_commit;
+
+/* Start a group (blocks SIGINT/SIGTERM/SIGHUP in this thread). */
+void eeh_commit_begin(eeh_commit *g);
+/* Add the file PATH to the group: creates missing parent directories and a
+ * temporary file next to PATH, opened for writing in *fp (owned by the
+ * group: do not fclose it). */
+eeh_status eeh_commit_open(eeh_commit *g, const char *path, FILE **fp, eeh_error *err);
+/* Like eeh_commit_open, but the temporary file is created empty and closed;
+ * its name is written to tmp (size n) for another program to fill. */
+eeh_status eeh_commit_reserve(eeh_commit *g, const char *path, char *tmp, size_t n, eeh_error *err);
+/* The temporary name of the group's file for target path. */
+eeh_status eeh_commit_tmpname(const eeh_commit *g, const char *path, char *tmp, size_t n, eeh_error *err);
+/* Close every file (checking write errors), optionally fsync, and rename
+ * them all over their targets. On any failure nothing is renamed, every
+ * temporary file and every directory the group created is removed, and the
+ * error names the file. The group is finished either way. */
+eeh_status eeh_commit_finish(eeh_commit *g, eeh_error *err);
+/* Remove every temporary file and created directory; nothing is renamed. */
+void eeh_commit_abort(eeh_commit *g);
+
+/* Write one file atomically: calls write(fp, ctx, err) on a temporary file
+ * and renames it over path only if write returned EEH_OK. */
+typedef eeh_status (*eeh_write_fn)(FILE *fp, void *ctx, eeh_error *err);
+eeh_status eeh_write_atomic(const char *path, eeh_write_fn write, void *ctx, eeh_error *err);
+
+/* mkdir -p (mode 0777 before umask). Existing directories are fine. */
+eeh_status eeh_mkdir_p(const char *dir, eeh_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

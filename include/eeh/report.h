@@ -1,0 +1,97 @@
+/* eeh/report.h: what eeh writes — summary JSON, trace CSV, Markdown tables
+ * and plots.
+ *
+ * The JSON and CSV writers are pure functions of the results (no file
+ * system); callers write them with the atomic helpers of eeh/io.h. The plot
+ * functions are the project's ONE place that talks to gnuplot. */
+#ifndef EEH_REPORT_H
+#define EEH_REPORT_H
+
+#include <jansson.h>
+#include <stddef.h>
+#include <stdio.h>
+#include "eeh/io.h"
+#include "eeh/params.h"
+#include "eeh/sim.h"
+#include "eeh/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Flags for json_dump*: doubles round-trip exactly (17 significant digits). */
+#define EEH_JSON_FLAGS (JSON_INDENT(2) | JSON_REAL_PRECISION(17))
+
+/* A double as JSON: json_real, or null for NAN/inf. */
+json_t *eeh_json_number(double v);
+/* {"key": value} of every registry key: numbers as numbers, enums and paths
+ * as strings. */
+json_t *eeh_params_json(const eeh_params *p);
+
+typedef struct eeh_report_info {
+    const char *problem;  /* problem name, or NULL */
+    const char *path;     /* problem file, or NULL / "" for the built-in one */
+} eeh_report_info;
+
+/* The summary document of one run:
+ *   {"tool": "eeh", "version": EEH_VERSION, "problem": ..., "problem_file": ...,
+ *    "integrator": "newmark", "window": [t0, t1],
+ *    "summary": {name: value (null = not applicable)}, "units": {name: unit},
+ *    "params": {key: value}}
+ * Returns a new reference (NULL only when out of memory). */
+json_t *eeh_summary_json(const eeh_params *p, const eeh_summary *s, const eeh_report_info *info);
+/* Dump j to fp with EEH_JSON_FLAGS and a final newline. */
+eeh_status eeh_json_write(FILE *fp, const json_t *j, eeh_error *err);
+/* The library version, EEH_VERSION ("0.1.0"). */
+const char *eeh_version(void);
+
+/* Every summary figure set to NAN ("not computed"). */
+void eeh_summary_clear(eeh_summary *s);
+
+/* Trace as CSV: header "name [unit],..." then one row per sample, %.9g. */
+eeh_status eeh_trace_write_csv(FILE *fp, const eeh_trace *tr, eeh_error *err);
+
+/* A Markdown table: header of ncols cells, then nrows rows of ncols cells
+ * (cells row-major; NULL cell = empty). '|' in cells is escaped. */
+eeh_status eeh_md_table(FILE *fp, size_t ncols, const char *const *header, size_t nrows, const char *const *cells,
+                        eeh_error *err);
+
+/* --- plots (gnuplot) ---
+ * A plot PATH.png (or PATH.svg when the name ends with .svg) is made from
+ * two files written next to it, PATH.dat (data) and PATH.gp (the gnuplot
+ * script; `gnuplot PATH.gp` in that directory redraws the plot). If g is
+ * not NULL the three files join that commit group, else they are committed
+ * on their own. If gnuplot is not installed the error says so (EEH_E_IO);
+ * callers may treat plots as optional. */
+
+typedef struct eeh_plot_series {
+    const char *label;  /* legend entry */
+    const double *x, *y;
+    size_t n;           /* points */
+    size_t stride;      /* distance between consecutive x (and y) values in doubles; 0 = 1 */
+} eeh_plot_series;
+
+typedef struct eeh_plot_style {
+    const char *title;   /* or NULL */
+    const char *xlabel;  /* with the unit, e.g. "time [s]" */
+    const char *ylabel;
+    const char *zlabel;  /* surface plots: colour bar label */
+    int logx, logy;      /* 1 = logarithmic axis */
+    int points;          /* 1 = lines with point markers */
+    int has_ref;         /* 1 = draw the horizontal line y = yref */
+    double yref;
+    const char *ref_label;
+} eeh_plot_style;
+
+/* Several series y(x) as lines. */
+eeh_status eeh_plot_lines(eeh_commit *g, const char *path, const eeh_plot_style *style,
+                          const eeh_plot_series *series, size_t n_series, eeh_error *err);
+/* A 2-D map z(x_i, y_j) as a heatmap (scan results): z[j * nx + i];
+ * NAN = no value (left blank). Grids need not be uniform. */
+eeh_status eeh_plot_surface(eeh_commit *g, const char *path, const eeh_plot_style *style, const double *x,
+                            size_t nx, const double *y, size_t ny, const double *z, eeh_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

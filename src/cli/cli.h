@@ -1,0 +1,69 @@
+/* cli.h: the `eeh` command's internals. Each subcommand lives in its own
+ * cmd_NAME.c and is listed once in commands.c. Subcommands parse their
+ * arguments and call the library; nothing else happens here. */
+#ifndef EEH_CLI_H
+#define EEH_CLI_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "eeh/problem.h"
+#include "eeh/status.h"
+
+/* Exit codes. */
+enum { EEH_EXIT_OK = 0, EEH_EXIT_RUNTIME = 1, EEH_EXIT_INPUT = 2 };
+
+typedef struct eeh_cli_command {
+    const char *name;                   /* e.g. "simulate" */
+    int (*run)(int argc, char **argv);  /* argv[0] is the command name */
+    const char *summary;                /* one line for `eeh --help` */
+    const char *usage;                  /* full text for `eeh help NAME` */
+} eeh_cli_command;
+
+/* The command table (commands.c), terminated by a {NULL} entry. */
+extern const eeh_cli_command eeh_cli_commands[];
+const eeh_cli_command *eeh_cli_find(const char *name);
+
+/* Subcommands. */
+int eeh_cmd_simulate(int argc, char **argv);
+int eeh_cmd_keys(int argc, char **argv);
+int eeh_cmd_modes(int argc, char **argv);
+int eeh_cmd_irregularity(int argc, char **argv);
+extern const char eeh_usage_simulate[], eeh_usage_keys[], eeh_usage_modes[], eeh_usage_irregularity[];
+
+/* --- helpers (common.c) --- */
+
+/* Print "eeh: MESSAGE" on stderr and return the exit code for st
+ * (EEH_EXIT_INPUT for EEH_E_INPUT, else EEH_EXIT_RUNTIME). */
+int eeh_cli_error(const eeh_error *err);
+/* Print "eeh: CMD: printf-message (see `eeh help CMD`)" and return EEH_EXIT_INPUT. */
+int eeh_cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* Option matching while walking argv. For an option with a value, accepts
+ * "--name VALUE" and "--name=VALUE": returns 1 and sets *value (advancing
+ * *i past VALUE), 0 if argv[*i] is not this option, -1 if the value is
+ * missing (message printed). */
+int eeh_cli_value(int argc, char **argv, int *i, const char *name, const char **value);
+/* 1 if argv[i] is exactly the flag name. */
+int eeh_cli_flag(const char *arg, const char *name);
+/* 1 if arg is -h or --help. */
+int eeh_cli_is_help(const char *arg);
+/* Print the usage of a command to fp. */
+void eeh_cli_print_usage(FILE *fp, const char *cmd);
+
+/* The problem options shared by the model commands: [PROBLEM] [--set k=v]... */
+typedef struct eeh_cli_problem {
+    const char *file;    /* NULL = built-in default */
+    const char **sets;   /* "--set" values in order (argv pointers) */
+    size_t n_sets;
+} eeh_cli_problem;
+
+/* Handle argv[*i] if it is --set or a positional PROBLEM: 1 = consumed,
+ * 0 = not ours, -1 = error (message printed, exit EEH_EXIT_INPUT). */
+int eeh_cli_problem_arg(eeh_cli_problem *po, const char *cmd, int argc, char **argv, int *i);
+void eeh_cli_problem_free(eeh_cli_problem *po);
+/* Read the problem, apply the --set values in order, run the cross-key
+ * checks. */
+eeh_status eeh_cli_problem_load(const eeh_cli_problem *po, eeh_problem *pb, eeh_error *err);
+
+#endif

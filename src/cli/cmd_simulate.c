@@ -1,0 +1,173 @@
+/* cmd_simulate.c: `eeh simulate` — one run of the model: trace.csv,
+ * summary.json (and plots) in the output directory, a short table on
+ * stdout. All files of a run are committed together, or none. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli/cli.h"
+#include "eeh/io.h"
+#include "eeh/report.h"
+#include "eeh/sim.h"
+
+const char eeh_usage_simulate[] =
+    "usage: eeh simulate [PROBLEM] [--set SECTION.KEY=VALUE]... [--out DIR]\n"
+    "                    [--json FILE|-] [--plot] [--quiet]\n\n"
+    "Runs the simulation the problem describes and writes\n"
+    "  DIR/trace.csv     recorded channels, header \"name [unit]\"\n"
+    "  DIR/summary.json  summary figures, their units, and every parameter\n"
+    "and prints the summary figures. Nothing is written if anything fails.\n\n"
+    "  PROBLEM      problem file (default: the built-in default problem)\n"
+    "  --set K=V    override a parameter (repeatable, applied in order; see `eeh keys`)\n"
+    "  --out DIR    output directory (default: results/<problem name>/simulate)\n"
+    "  --json F     also write the summary JSON to F; '-' = print it on stdout\n"
+    "               instead of the table\n"
+    "  --plot       also write DIR/rail_velocity.png and DIR/wheel_rail_forces.png\n"
+    "               (needs gnuplot)\n"
+    "  --quiet      print nothing on success\n";
+
+typedef struct sim_opts {
+    eeh_cli_problem po;
+    const char *out, *json;
+    int plot, quiet;
+} sim_opts;
+
+/* Channels for a time-history plot: unit u and a name starting with prefix
+ * (or, if none has that prefix, every channel of unit u). */
+static size_t pick_channels(const eeh_trace *tr, const char *unit, const char *prefix, int *cols, size_t max)
+{
+    size_t n = 0;
+    for (int pass = 0; pass < 2 && n == 0; pass++)
+        for (size_t c = 1; c < tr->n_channels && n < max; c++)
+            if (tr->units[c] && strcmp(tr->units[c], unit) == 0 &&
+                (pass == 1 || (tr->names[c] && strncmp(tr->names[c], prefix, strlen(prefix)) == 0)))
+                cols[n++] = (int)c;
+    return n;
+}
+
+static eeh_status time_plot(eeh_commit *g, const char *path, const eeh_trace *tr, const char *title,
+                            const char *ylabel, const char *unit, const char *prefix, eeh_error *err)
+{
+    int cols[48];
+    size_t n = pick_channels(tr, unit, prefix, cols, 48);
+    int t = eeh_trace_channel(tr, "t");
+    if (t < 0) t = 0;
+    if (n == 0 || tr->n_samples == 0)
+        return eeh_fail(err, EEH_E_SOLVER, "plot '%s': the trace has no %s channel", path, unit);
+    eeh_plot_series s[48];
+    char labels[48][80];
+    for (size_t k = 0; k < n; k++) {
+        snprintf(labels[k], sizeof labels[k], "%s", tr->names[cols[k]]);
+        s[k] = (eeh_plot_series){labels[k], tr->data + t, tr->data + cols[k], tr->n_samples, tr->n_channels};
+    }
+    char xl[64], yl[128];
+    snprintf(xl, sizeof xl, "time [%s]", tr->units[t] ? tr->units[t] : "s");
+    snprintf(yl, sizeof yl, "%s [%s]", ylabel, unit);
+    eeh_plot_style st = {.title = title, .xlabel = xl, .ylabel = yl};
+    return eeh_plot_lines(g, path, &st, s, n, err);
+}
+
+typedef struct csv_ctx {
+    const eeh_trace *tr;
+} csv_ctx;
+
+static eeh_status write_outputs(const sim_opts *o, const char *dir, const eeh_trace *tr, const json_t *doc,
+                                eeh_error *err)
+{
+    char path[EEH_IO_PATH_MAX];
+    eeh_commit g;
+    FILE *fp;
+    eeh_status st;
+    eeh_commit_begin(&g);
+    snprintf(path, sizeof path, "%s/trace.csv", dir);
+    if ((st = eeh_commit_open(&g, path, &fp, err)) || (st = eeh_trace_write_csv(fp, tr, err))) goto fail;
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    if ((st = eeh_commit_open(&g, path, &fp, err)) || (st = eeh_json_write(fp, doc, err))) goto fail;
+    if (o->json && strcmp(o->json, "-") != 0)
+        if ((st = eeh_commit_open(&g, o->json, &fp, err)) || (st = eeh_json_write(fp, doc, err))) goto fail;
+    if (o->plot) {
+        snprintf(path, sizeof path, "%s/rail_velocity.png", dir);
+        if ((st = time_plot(&g, path, tr, "rail velocity at the observation point", "rail velocity", "m/s", "v_rail",
+                            err)))
+            goto fail;
+        snprintf(path, sizeof path, "%s/wheel_rail_forces.png", dir);
+        if ((st = time_plot(&g, path, tr, "wheel-rail contact forces", "wheel-rail force", "N", "F_w", err)))
+            goto fail;
+    }
+    return eeh_commit_finish(&g, err);
+fail:
+    eeh_commit_abort(&g);
+    return st;
+}
+
+static void print_table(const eeh_problem *pb, const eeh_summary *s, const char *dir, int plot)
+{
+    size_t n;
+    const eeh_summary_info *t = eeh_summary_table(&n);
+    const eeh_param_info *integ = eeh_param_find("solver.integrator");
+    char integrator[64] = "";
+    if (integ) eeh_params_format(&pb->params, integ, integrator, sizeof integrator);
+    printf("problem %s%s%s%s, integrator %s, window [%.6g, %.6g] s\n", pb->name, pb->path[0] ? " (" : " (built-in",
+           pb->path, ")", integrator, s->window_start, s->window_end);
+    for (size_t i = 0; i < n; i++) {
+        double v = *(const double *)((const char *)s + t[i].offset);
+        if (isnan(v) || strcmp(t[i].name, "window_start") == 0 || strcmp(t[i].name, "window_end") == 0) continue;
+        printf("  %-18s %14.6g %-6s  %s\n", t[i].name, v, strcmp(t[i].unit, "1") ? t[i].unit : "", t[i].doc);
+    }
+    printf("wrote %s/trace.csv, %s/summary.json%s\n", dir, dir, plot ? " and plots" : "");
+}
+
+int eeh_cmd_simulate(int argc, char **argv)
+{
+    sim_opts o = {0};
+    for (int i = 1; i < argc; i++) {
+        int r = eeh_cli_problem_arg(&o.po, "simulate", argc, argv, &i);
+        if (r == 0) r = eeh_cli_value(argc, argv, &i, "--out", &o.out);
+        if (r == 0) r = eeh_cli_value(argc, argv, &i, "--json", &o.json);
+        if (r == 0 && eeh_cli_flag(argv[i], "--plot")) r = o.plot = 1;
+        if (r == 0 && eeh_cli_flag(argv[i], "--quiet")) r = o.quiet = 1;
+        if (r == 0) r = -eeh_cli_usage_error("simulate", "unknown option '%s'", argv[i]);
+        if (r < 0) {
+            eeh_cli_problem_free(&o.po);
+            return EEH_EXIT_INPUT;
+        }
+    }
+    if ((o.out && !o.out[0]) || (o.json && !o.json[0])) {
+        eeh_cli_problem_free(&o.po);
+        return eeh_cli_usage_error("simulate", "empty file name");
+    }
+    eeh_problem pb;
+    eeh_error err = {0};
+    eeh_status st = eeh_cli_problem_load(&o.po, &pb, &err);
+    eeh_cli_problem_free(&o.po);
+    if (st) {
+        eeh_problem_free(&pb);
+        return eeh_cli_error(&err);
+    }
+    char dir[EEH_IO_PATH_MAX];
+    if (o.out) snprintf(dir, sizeof dir, "%s", o.out);
+    else snprintf(dir, sizeof dir, "results/%s/simulate", pb.name);
+
+    eeh_trace tr = {0};
+    eeh_summary s;
+    eeh_summary_clear(&s);
+    st = eeh_run(&pb.params, &tr, &s, &err);
+    json_t *doc = NULL;
+    if (st == EEH_OK) {
+        eeh_report_info info = {pb.name, pb.path};
+        doc = eeh_summary_json(&pb.params, &s, &info);
+        if (!doc) st = eeh_fail(&err, EEH_E_NOMEM, "out of memory building the summary");
+    }
+    if (st == EEH_OK) st = write_outputs(&o, dir, &tr, doc, &err);
+    int code = EEH_EXIT_OK;
+    if (st) code = eeh_cli_error(&err);
+    else if (o.json && strcmp(o.json, "-") == 0) {
+        if (eeh_json_write(stdout, doc, &err) || fflush(stdout)) code = EEH_EXIT_RUNTIME;
+    } else if (!o.quiet) {
+        print_table(&pb, &s, dir, o.plot);
+    }
+    json_decref(doc);
+    eeh_trace_free(&tr);
+    eeh_problem_free(&pb);
+    return code;
+}

@@ -1,0 +1,238 @@
+/* atomic.c: output files are written under a temporary name and renamed
+ * into place only when complete (see eeh/io.h for the contract). */
+#include <errno.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "eeh/io.h"
+
+struct eeh_commit_item {
+    char *target; /* final path */
+    char *tmp;    /* temporary path in the same directory */
+    FILE *fp;     /* open stream, or NULL for reserved files */
+};
+
+static char *dup_str(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *d = malloc(n);
+    if (d) memcpy(d, s, n);
+    return d;
+}
+
+void eeh_commit_begin(eeh_commit *g)
+{
+    memset(g, 0, sizeof *g);
+    sigset_t block;
+    sigemptyset(&block);
+    sigaddset(&block, SIGINT);
+    sigaddset(&block, SIGTERM);
+    sigaddset(&block, SIGHUP);
+    pthread_sigmask(SIG_BLOCK, &block, &g->saved_mask);
+}
+
+/* Forget everything the group holds and restore the signal mask (a pending
+ * Ctrl-C is delivered here, once no temporary file is left). */
+static void release(eeh_commit *g)
+{
+    for (size_t i = 0; i < g->n_items; i++) {
+        free(g->items[i].target);
+        free(g->items[i].tmp);
+    }
+    for (size_t i = 0; i < g->n_dirs; i++) free(g->dirs[i]);
+    free(g->items);
+    free(g->dirs);
+    sigset_t saved = g->saved_mask;
+    memset(g, 0, sizeof *g);
+    pthread_sigmask(SIG_SETMASK, &saved, NULL);
+}
+
+void eeh_commit_abort(eeh_commit *g)
+{
+    for (size_t i = 0; i < g->n_items; i++) {
+        if (g->items[i].fp) fclose(g->items[i].fp);
+        g->items[i].fp = NULL;
+        unlink(g->items[i].tmp);
+    }
+    for (size_t i = g->n_dirs; i-- > 0;) rmdir(g->dirs[i]);
+    release(g);
+}
+
+/* mkdir -p, recording each directory created in g (if g != NULL). */
+static eeh_status mkdir_p(eeh_commit *g, const char *dir, eeh_error *err)
+{
+    size_t len = strlen(dir);
+    if (len == 0) return EEH_OK;
+    if (len >= EEH_IO_PATH_MAX) return eeh_fail(err, EEH_E_IO, "%.60s...: path too long", dir);
+    char buf[EEH_IO_PATH_MAX];
+    memcpy(buf, dir, len + 1);
+    for (size_t i = 1; i <= len; i++) {
+        if (buf[i] != '/' && buf[i] != '\0') continue;
+        if (buf[i - 1] == '/') continue;
+        char saved = buf[i];
+        buf[i] = '\0';
+        if (mkdir(buf, 0777) == 0) {
+            if (g) {
+                if (g->n_dirs == g->cap_dirs) {
+                    size_t cap = g->cap_dirs ? 2 * g->cap_dirs : 4;
+                    char **d = realloc(g->dirs, cap * sizeof *d);
+                    if (!d) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+                    g->dirs = d;
+                    g->cap_dirs = cap;
+                }
+                if (!(g->dirs[g->n_dirs] = dup_str(buf))) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+                g->n_dirs++;
+            }
+        } else if (errno != EEXIST) {
+            return eeh_fail(err, EEH_E_IO, "cannot create directory '%s': %s", buf, strerror(errno));
+        } else {
+            struct stat st;
+            if (stat(buf, &st) != 0 || !S_ISDIR(st.st_mode))
+                return eeh_fail(err, EEH_E_IO, "cannot create directory '%s': a file of that name exists", buf);
+        }
+        buf[i] = saved;
+    }
+    return EEH_OK;
+}
+
+eeh_status eeh_mkdir_p(const char *dir, eeh_error *err) { return mkdir_p(NULL, dir, err); }
+
+/* Create the temporary file for path (and its parent directories). */
+static eeh_status add_item(eeh_commit *g, const char *path, FILE **fp, eeh_error *err)
+{
+    if (g->failed) return eeh_fail(err, EEH_E_IO, "%s: an earlier file of this output group failed", path);
+    size_t len = strlen(path);
+    const char *slash = strrchr(path, '/');
+    const char *base = slash ? slash + 1 : path;
+    if (len == 0 || *base == '\0') {
+        g->failed = 1;
+        return eeh_fail(err, EEH_E_IO, "'%s': not a file name", path);
+    }
+    if (len + 16 >= EEH_IO_PATH_MAX) {
+        g->failed = 1;
+        return eeh_fail(err, EEH_E_IO, "%.60s...: path too long", path);
+    }
+    if (slash && slash != path) {
+        char dir[EEH_IO_PATH_MAX];
+        memcpy(dir, path, (size_t)(slash - path));
+        dir[slash - path] = '\0';
+        eeh_status st = mkdir_p(g, dir, err);
+        if (st) {
+            g->failed = 1;
+            return st;
+        }
+    }
+    if (g->n_items == g->cap_items) {
+        size_t cap = g->cap_items ? 2 * g->cap_items : 4;
+        eeh_commit_item *it = realloc(g->items, cap * sizeof *it);
+        if (!it) {
+            g->failed = 1;
+            return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+        }
+        g->items = it;
+        g->cap_items = cap;
+    }
+    /* DIR/.NAME.tmp.XXXXXX: hidden, in the target's directory so that the
+     * rename stays within one file system. */
+    char tmp[EEH_IO_PATH_MAX];
+    snprintf(tmp, sizeof tmp, "%.*s.%s.tmp.XXXXXX", (int)(base - path), path, base);
+    int fd = mkstemp(tmp);
+    if (fd < 0) {
+        g->failed = 1;
+        return eeh_fail(err, EEH_E_IO, "cannot create a temporary file for '%s': %s", path, strerror(errno));
+    }
+    eeh_commit_item *it = &g->items[g->n_items];
+    it->fp = NULL;
+    it->target = dup_str(path);
+    it->tmp = dup_str(tmp);
+    if (fp) it->fp = fdopen(fd, "w");
+    else close(fd);
+    if (!it->target || !it->tmp || (fp && !it->fp)) {
+        if (fp && !it->fp) close(fd);
+        if (it->fp) fclose(it->fp);
+        unlink(tmp);
+        free(it->target);
+        free(it->tmp);
+        g->failed = 1;
+        return eeh_fail(err, EEH_E_NOMEM, "cannot open a temporary file for '%s'", path);
+    }
+    g->n_items++;
+    if (fp) *fp = it->fp;
+    return EEH_OK;
+}
+
+eeh_status eeh_commit_open(eeh_commit *g, const char *path, FILE **fp, eeh_error *err)
+{
+    *fp = NULL;
+    return add_item(g, path, fp, err);
+}
+
+eeh_status eeh_commit_reserve(eeh_commit *g, const char *path, char *tmp, size_t n, eeh_error *err)
+{
+    eeh_status st = add_item(g, path, NULL, err);
+    if (st == EEH_OK && (st = eeh_commit_tmpname(g, path, tmp, n, err)) != EEH_OK) g->failed = 1;
+    return st;
+}
+
+eeh_status eeh_commit_tmpname(const eeh_commit *g, const char *path, char *tmp, size_t n, eeh_error *err)
+{
+    for (size_t i = g->n_items; i-- > 0;)
+        if (strcmp(g->items[i].target, path) == 0) {
+            if (strlen(g->items[i].tmp) >= n) return eeh_fail(err, EEH_E_IO, "%s: temporary name too long", path);
+            memcpy(tmp, g->items[i].tmp, strlen(g->items[i].tmp) + 1);
+            return EEH_OK;
+        }
+    return eeh_fail(err, EEH_E_IO, "%s: not in this output group", path);
+}
+
+eeh_status eeh_commit_finish(eeh_commit *g, eeh_error *err)
+{
+    if (g->failed) {
+        eeh_commit_abort(g);
+        if (err && err->status == EEH_OK) eeh_fail(err, EEH_E_IO, "output group failed");
+        return err ? err->status : EEH_E_IO;
+    }
+    /* Close everything first: a write error (disk full) shows up here. */
+    for (size_t i = 0; i < g->n_items; i++) {
+        eeh_commit_item *it = &g->items[i];
+        if (!it->fp) continue;
+        int bad = fflush(it->fp) != 0 || ferror(it->fp);
+        int e = errno;
+        if (!bad && g->sync && fsync(fileno(it->fp)) != 0) bad = 1, e = errno;
+        if (fclose(it->fp) != 0 && !bad) bad = 1, e = errno;
+        it->fp = NULL;
+        if (bad) {
+            eeh_fail(err, EEH_E_IO, "cannot write '%s': %s", it->target, strerror(e));
+            eeh_commit_abort(g);
+            return EEH_E_IO;
+        }
+    }
+    for (size_t i = 0; i < g->n_items; i++) {
+        if (rename(g->items[i].tmp, g->items[i].target) != 0) {
+            eeh_fail(err, EEH_E_IO, "cannot rename into '%s': %s", g->items[i].target, strerror(errno));
+            /* Files already renamed are complete; the rest are removed. */
+            for (size_t j = i; j < g->n_items; j++) unlink(g->items[j].tmp);
+            release(g);
+            return EEH_E_IO;
+        }
+    }
+    release(g);
+    return EEH_OK;
+}
+
+eeh_status eeh_write_atomic(const char *path, eeh_write_fn write, void *ctx, eeh_error *err)
+{
+    eeh_commit g;
+    FILE *fp;
+    eeh_commit_begin(&g);
+    eeh_status st = eeh_commit_open(&g, path, &fp, err);
+    if (st == EEH_OK) st = write(fp, ctx, err);
+    if (st) {
+        eeh_commit_abort(&g);
+        return st;
+    }
+    return eeh_commit_finish(&g, err);
+}

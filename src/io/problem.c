@@ -1,0 +1,397 @@
+/* problem.c: problem files (INI, read with libinih) and `--set key=value`.
+ *
+ * libinih does not pass line numbers to the handler, so the text is fed to
+ * ini_parse_stream through our own line reader, which counts lines and
+ * also does what libinih would otherwise do silently wrong for us:
+ *   - a line longer than libinih's buffer would be split into pieces; we
+ *     refuse it with a clear message instead;
+ *   - an indented line would be taken as the continuation of the previous
+ *     value (multi-line values); we strip leading blanks, so indentation
+ *     is only cosmetic;
+ *   - section names longer than libinih's 50-byte buffer would be cut;
+ *   - NUL bytes would hide the rest of a line.
+ * Inline comments start with ';' or '#' after a blank and are removed here.
+ *
+ * Every value goes through the registry (eeh_params_set), which checks it
+ * and writes the message; this file adds the source ("FILE:LINE: "). The
+ * problem is parsed into a copy and committed only on success, so a failed
+ * read leaves the caller's problem unchanged. */
+#include <ini.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "eeh/problem.h"
+
+/* libinih's section buffer (MAX_SECTION in ini.c) holds 49 characters. */
+#define INIH_MAX_SECTION 49
+/* Largest problem file we read (a problem file is a few kB). */
+#define MAX_FILE_BYTES (1u << 20)
+
+static const char *const study_words[] = {"study", "variable", "objective", "constraint",
+                                          "scan",  "pareto",   "check",     NULL};
+
+typedef struct reader {
+    /* input */
+    const char *source; /* file name for messages */
+    const char *text;
+    size_t len, pos;
+    const char *dir;    /* directory of the file, for relative paths; "" = none */
+    size_t dir_len;
+    /* state */
+    int line;           /* line most recently handed to libinih (1-based) */
+    int section_line;   /* line of the latest [section] header */
+    eeh_problem *pb;    /* the working copy */
+    size_t extra_start; /* first study entry added by this read */
+    int *key_line;      /* per registry entry: line where this read set it, 0 = not */
+    /* first error */
+    int failed;
+    eeh_error *err;
+} reader;
+
+static int is_blank(char c) { return c == ' ' || c == '\t'; }
+
+/* The fgets-style reader: one line per call, cleaned up (see above). */
+static char *read_line(char *str, int num, void *stream)
+{
+    reader *r = stream;
+    if (r->failed || r->pos >= r->len || num < 4) return NULL;
+    const char *s = r->text + r->pos;
+    size_t avail = r->len - r->pos;
+    const char *nl = memchr(s, '\n', avail);
+    size_t n = nl ? (size_t)(nl - s) : avail;
+    r->pos += nl ? n + 1 : n;
+    r->line++;
+    if (memchr(s, '\0', n)) {
+        r->failed = 1;
+        eeh_fail(r->err, EEH_E_INPUT, "%s:%d: line contains a NUL byte (not a text file?)", r->source, r->line);
+        return NULL;
+    }
+    if (r->line == 1 && n >= 3 && memcmp(s, "\xEF\xBB\xBF", 3) == 0) s += 3, n -= 3; /* UTF-8 BOM */
+    while (n > 0 && is_blank(*s)) s++, n--;
+    while (n > 0 && (s[n - 1] == '\r' || is_blank(s[n - 1]))) n--;
+    if (n > 0 && (*s == ';' || *s == '#')) n = 0; /* whole-line comment */
+    for (size_t i = 1; i < n; i++)                /* inline comment */
+        if ((s[i] == ';' || s[i] == '#') && is_blank(s[i - 1])) {
+            n = i;
+            while (n > 0 && is_blank(s[n - 1])) n--;
+            break;
+        }
+    /* libinih needs room for the newline and the terminator. */
+    size_t max = (size_t)num - 2;
+    if (n > max) {
+        r->failed = 1;
+        eeh_fail(r->err, EEH_E_INPUT, "%s:%d: line too long (%zu characters without comments; at most %zu)",
+                 r->source, r->line, n, max);
+        return NULL;
+    }
+    if (n > 0 && *s == '[') {
+        r->section_line = r->line;
+        const char *close = memchr(s, ']', n);
+        if (close && (size_t)(close - s - 1) > INIH_MAX_SECTION) {
+            r->failed = 1;
+            eeh_fail(r->err, EEH_E_INPUT, "%s:%d: section name too long (at most %d characters)", r->source, r->line,
+                     INIH_MAX_SECTION);
+            return NULL;
+        }
+    }
+    memcpy(str, s, n);
+    str[n] = '\n';
+    str[n + 1] = '\0';
+    return str;
+}
+
+static int fail_here(reader *r, const char *fmt, const char *a, const char *b)
+{
+    r->failed = 1;
+    eeh_fail(r->err, EEH_E_INPUT, fmt, r->source, r->line, a, b);
+    return 0;
+}
+
+/* Section name with surrounding blanks removed and inner runs of blanks
+ * collapsed: "[ variable   lever.EI ]" -> "variable lever.EI". */
+static void normalise_section(const char *in, char *out, size_t n)
+{
+    size_t k = 0;
+    int pending = 0;
+    for (; *in && k + 1 < n; in++) {
+        if (is_blank(*in)) {
+            pending = k > 0;
+            continue;
+        }
+        if (pending && k + 2 < n) out[k++] = ' ';
+        pending = 0;
+        out[k++] = *in;
+    }
+    out[k] = '\0';
+}
+
+static int is_study_section(const char *section)
+{
+    size_t w = strcspn(section, " ");
+    for (int i = 0; study_words[i]; i++)
+        if (strlen(study_words[i]) == w && strncmp(section, study_words[i], w) == 0) return 1;
+    return 0;
+}
+
+static int is_model_section(const char *section)
+{
+    size_t n, len = strlen(section);
+    const eeh_param_info *t = eeh_param_table(&n);
+    for (size_t i = 0; i < n; i++)
+        if (strncmp(t[i].key, section, len) == 0 && t[i].key[len] == '.') return 1;
+    return 0;
+}
+
+/* "vehicle, rail, track, ..." in registry order, each once. */
+static void model_sections(char *buf, size_t size)
+{
+    size_t n, off = 0;
+    const eeh_param_info *t = eeh_param_table(&n);
+    buf[0] = '\0';
+    for (size_t i = 0; i < n && off < size; i++) {
+        size_t w = strcspn(t[i].key, ".");
+        int seen = 0;
+        for (size_t j = 0; j < i && !seen; j++) seen = strncmp(t[j].key, t[i].key, w + 1) == 0;
+        if (!seen) off += (size_t)snprintf(buf + off, size - off, "%s%.*s", off ? ", " : "", (int)w, t[i].key);
+    }
+}
+
+static int add_study_entry(reader *r, const char *section, const char *name, const char *value)
+{
+    eeh_problem *pb = r->pb;
+    if (strlen(name) >= sizeof pb->extra[0].key)
+        return fail_here(r, "%s:%d: key '%s' in [%s] too long", name, section);
+    if (strlen(value) >= sizeof pb->extra[0].value)
+        return fail_here(r, "%s:%d: value of key '%s' in [%s] too long", name, section);
+    for (size_t i = r->extra_start; i < pb->n_extra; i++)
+        if (strcmp(pb->extra[i].section, section) == 0 && strcmp(pb->extra[i].key, name) == 0) {
+            r->failed = 1;
+            eeh_fail(r->err, EEH_E_INPUT, "%s:%d: key '%s' in [%s] given twice (first at line %d)", r->source,
+                     r->line, name, section, pb->extra[i].line);
+            return 0;
+        }
+    if (pb->n_extra == pb->cap_extra) {
+        size_t cap = pb->cap_extra ? 2 * pb->cap_extra : 16;
+        eeh_problem_entry *e = realloc(pb->extra, cap * sizeof *e);
+        if (!e) {
+            r->failed = 1;
+            eeh_fail(r->err, EEH_E_NOMEM, "%s:%d: out of memory", r->source, r->line);
+            return 0;
+        }
+        pb->extra = e;
+        pb->cap_extra = cap;
+    }
+    eeh_problem_entry *e = &pb->extra[pb->n_extra++];
+    memset(e, 0, sizeof *e);
+    snprintf(e->section, sizeof e->section, "%s", section);
+    snprintf(e->key, sizeof e->key, "%s", name);
+    snprintf(e->value, sizeof e->value, "%s", value);
+    e->line = r->line;
+    return 1;
+}
+
+static int handler(void *user, const char *raw_section, const char *name, const char *value)
+{
+    reader *r = user;
+    if (r->failed) return 0;
+    char section[INIH_MAX_SECTION + 2];
+    normalise_section(raw_section, section, sizeof section);
+    if (section[0] == '\0')
+        return fail_here(r, "%s:%d: key '%s' outside a section%s (put it under its [section]; run `eeh keys`)", name,
+                         "");
+    if (is_study_section(section)) return add_study_entry(r, section, name, value);
+
+    if (!is_model_section(section)) {
+        char list[512];
+        model_sections(list, sizeof list);
+        r->failed = 1;
+        eeh_fail(r->err, EEH_E_INPUT,
+                 "%s:%d: unknown section [%s] (model sections: %s; study sections: study, variable KEY, objective, "
+                 "constraint NAME, scan, pareto, check; run `eeh keys`)",
+                 r->source, r->section_line ? r->section_line : r->line, section, list);
+        return 0;
+    }
+    char key[128];
+    if ((size_t)snprintf(key, sizeof key, "%s.%s", section, name) >= sizeof key)
+        return fail_here(r, "%s:%d: key '%s' in [%s] too long", name, section);
+    size_t n;
+    const eeh_param_info *t = eeh_param_table(&n);
+    const eeh_param_info *info = eeh_param_find(key);
+    if (info) {
+        size_t idx = (size_t)(info - t);
+        if (r->key_line[idx]) {
+            r->failed = 1;
+            eeh_fail(r->err, EEH_E_INPUT, "%s:%d: key '%s' given twice (first at line %d)", r->source, r->line, key,
+                     r->key_line[idx]);
+            return 0;
+        }
+        r->key_line[idx] = r->line;
+    }
+    char path[EEH_PATH_LEN + 1];
+    if (info && info->type == EEH_PT_PATH && value[0] != '/' && value[0] != '\0' && r->dir_len > 0) {
+        /* Paths in a problem file are relative to the file's directory. */
+        if ((size_t)snprintf(path, sizeof path, "%.*s/%s", (int)r->dir_len, r->dir, value) >= EEH_PATH_LEN)
+            return fail_here(r, "%s:%d: key '%s': path too long after adding the problem file's directory%s", key,
+                             "");
+        value = path;
+    }
+    if (eeh_params_set(&r->pb->params, key, value, r->err) != EEH_OK) {
+        r->failed = 1;
+        eeh_error_prefix(r->err, "%s:%d: ", r->source, r->line);
+        return 0;
+    }
+    return 1;
+}
+
+/* Prefix a cross-key check message "key 'K' ..." with the line that set K. */
+static void locate_check_error(const reader *r, eeh_error *err)
+{
+    int line = 0;
+    if (err && strncmp(err->msg, "key '", 5) == 0) {
+        const char *k = err->msg + 5, *q = strchr(k, '\'');
+        char key[128];
+        if (q && (size_t)(q - k) < sizeof key) {
+            memcpy(key, k, (size_t)(q - k));
+            key[q - k] = '\0';
+            size_t n;
+            const eeh_param_info *t = eeh_param_table(&n);
+            const eeh_param_info *info = eeh_param_find(key);
+            if (info) line = r->key_line[info - t];
+        }
+    }
+    if (line) eeh_error_prefix(err, "%s:%d: ", r->source, line);
+    else eeh_error_prefix(err, "%s: ", r->source);
+}
+
+eeh_status eeh_problem_parse(eeh_problem *pb, const char *source, const char *text, size_t len, eeh_error *err)
+{
+    size_t n;
+    eeh_param_table(&n);
+    eeh_error local = {0};
+    if (!err) err = &local;
+    err->status = EEH_OK;
+    err->msg[0] = '\0';
+
+    eeh_problem work = *pb; /* params copied; extra shared, new entries appended */
+    reader r = {0};
+    r.source = source;
+    r.text = text;
+    r.len = len;
+    r.pb = &work;
+    r.extra_start = pb->n_extra;
+    r.err = err;
+    const char *slash = strrchr(source, '/');
+    r.dir = source;
+    r.dir_len = slash ? (size_t)(slash - source) + (slash == source) : 0;
+    r.key_line = calloc(n, sizeof *r.key_line);
+    if (!r.key_line) return eeh_fail(err, EEH_E_NOMEM, "%s: out of memory", source);
+
+    int ret = ini_parse_stream(read_line, &r, handler, &r);
+    eeh_status st = EEH_OK;
+    if (ret > 0 && (!r.failed || ret < r.line)) {
+        /* libinih found a line that is neither [section] nor key = value
+         * (and it came before any error of ours). */
+        st = eeh_fail(err, EEH_E_INPUT, "%s:%d: expected '[section]' or 'key = value'", source, ret);
+    } else if (r.failed) {
+        st = err->status ? err->status : EEH_E_INPUT;
+    } else if (ret == -2) {
+        st = eeh_fail(err, EEH_E_NOMEM, "%s: out of memory", source);
+    } else if (ret != 0) {
+        st = eeh_fail(err, EEH_E_IO, "%s: cannot be parsed", source);
+    } else if ((st = eeh_params_check(&work.params, err)) != EEH_OK) {
+        locate_check_error(&r, err);
+    }
+    free(r.key_line);
+    /* The entry array may have moved; commit it either way, but drop the
+     * entries of a failed read. */
+    pb->extra = work.extra;
+    pb->cap_extra = work.cap_extra;
+    if (st == EEH_OK) {
+        pb->params = work.params;
+        pb->n_extra = work.n_extra;
+    }
+    return st;
+}
+
+eeh_status eeh_problem_read(eeh_problem *pb, const char *path, eeh_error *err)
+{
+    if (strlen(path) >= sizeof pb->path) return eeh_fail(err, EEH_E_INPUT, "%.60s...: path too long", path);
+    FILE *fp = fopen(path, "rb");
+    if (!fp) return eeh_fail(err, EEH_E_IO, "%s: cannot open problem file", path);
+    char *buf = malloc(MAX_FILE_BYTES + 1);
+    if (!buf) {
+        fclose(fp);
+        return eeh_fail(err, EEH_E_NOMEM, "%s: out of memory", path);
+    }
+    size_t len = fread(buf, 1, MAX_FILE_BYTES + 1, fp);
+    int bad = ferror(fp);
+    fclose(fp);
+    eeh_status st;
+    if (bad) st = eeh_fail(err, EEH_E_IO, "%s: read error (a directory?)", path);
+    else if (len > MAX_FILE_BYTES) st = eeh_fail(err, EEH_E_INPUT, "%s: larger than %u bytes; not a problem file", path, MAX_FILE_BYTES);
+    else st = eeh_problem_parse(pb, path, buf, len, err);
+    free(buf);
+    if (st) return st;
+
+    snprintf(pb->path, sizeof pb->path, "%s", path);
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    const char *dot = strrchr(base, '.');
+    size_t w = dot && dot != base ? (size_t)(dot - base) : strlen(base);
+    if (w >= sizeof pb->name) w = sizeof pb->name - 1;
+    memcpy(pb->name, base, w);
+    pb->name[w] = '\0';
+    return EEH_OK;
+}
+
+void eeh_problem_init(eeh_problem *pb)
+{
+    memset(pb, 0, sizeof *pb);
+    snprintf(pb->name, sizeof pb->name, "default");
+    eeh_params_default(&pb->params);
+}
+
+eeh_status eeh_problem_set(eeh_problem *pb, const char *assignment, eeh_error *err)
+{
+    const char *eq = strchr(assignment, '=');
+    const char *k = assignment;
+    while (is_blank(*k)) k++;
+    size_t kl = eq ? (size_t)(eq - k) : 0;
+    while (kl > 0 && is_blank(k[kl - 1])) kl--;
+    if (!eq || kl == 0)
+        return eeh_fail(err, EEH_E_INPUT, "--set %s: expected key=value, e.g. --set vehicle.speed=80", assignment);
+    char key[128];
+    if (kl >= sizeof key) return eeh_fail(err, EEH_E_INPUT, "--set %.60s...: key too long", assignment);
+    memcpy(key, k, kl);
+    key[kl] = '\0';
+    const char *v = eq + 1;
+    char value[EEH_PATH_LEN + 8];
+    while (is_blank(*v)) v++;
+    size_t vl = strlen(v);
+    while (vl > 0 && is_blank(v[vl - 1])) vl--;
+    if (vl >= sizeof value) return eeh_fail(err, EEH_E_INPUT, "--set %s=...: value too long", key);
+    memcpy(value, v, vl);
+    value[vl] = '\0';
+    char section[64];
+    snprintf(section, sizeof section, "%.*s", (int)strcspn(key, "."), key);
+    if (is_study_section(section))
+        return eeh_fail(err, EEH_E_INPUT,
+                        "--set %s=%s: study settings ([%s]) are not model keys; edit them in the problem file", key,
+                        value, section);
+    eeh_params work = pb->params;
+    eeh_status st = eeh_params_set(&work, key, value, err);
+    if (st) {
+        eeh_error_prefix(err, "--set %s=%s: ", key, value);
+        return st;
+    }
+    pb->params = work;
+    return EEH_OK;
+}
+
+void eeh_problem_free(eeh_problem *pb)
+{
+    free(pb->extra);
+    pb->extra = NULL;
+    pb->n_extra = pb->cap_extra = 0;
+}

@@ -1,0 +1,100 @@
+/* json.c: the summary document of a run, as a jansson value. Pure: no file
+ * system; the caller writes it (atomically). */
+#include <math.h>
+#include <string.h>
+
+#include "eeh/report.h"
+
+#ifndef EEH_VERSION
+#define EEH_VERSION "unknown"
+#endif
+
+const char *eeh_version(void) { return EEH_VERSION; }
+
+json_t *eeh_json_number(double v) { return isfinite(v) ? json_real(v) : json_null(); }
+
+void eeh_summary_clear(eeh_summary *s)
+{
+    size_t n;
+    const eeh_summary_info *t = eeh_summary_table(&n);
+    memset(s, 0, sizeof *s);
+    for (size_t i = 0; i < n; i++) *(double *)((char *)s + t[i].offset) = NAN;
+}
+
+json_t *eeh_params_json(const eeh_params *p)
+{
+    size_t n;
+    const eeh_param_info *t = eeh_param_table(&n);
+    json_t *o = json_object();
+    if (!o) return NULL;
+    for (size_t i = 0; i < n; i++) {
+        const void *f = (const char *)p + t[i].offset;
+        json_t *v = NULL;
+        char buf[EEH_PATH_LEN + 16];
+        switch (t[i].type) {
+        case EEH_PT_REAL: v = eeh_json_number(*(const double *)f); break;
+        case EEH_PT_INT: v = json_integer(*(const int *)f); break;
+        case EEH_PT_ENUM:
+        case EEH_PT_PATH:
+            eeh_params_format(p, &t[i], buf, sizeof buf);
+            v = json_string(buf);
+            break;
+        }
+        if (!v || json_object_set_new(o, t[i].key, v)) {
+            json_decref(o);
+            return NULL;
+        }
+    }
+    return o;
+}
+
+json_t *eeh_summary_json(const eeh_params *p, const eeh_summary *s, const eeh_report_info *info)
+{
+    size_t n;
+    const eeh_summary_info *t = eeh_summary_table(&n);
+    const eeh_param_info *integ = eeh_param_find("solver.integrator");
+    char integrator[64] = "";
+    if (integ) eeh_params_format(p, integ, integrator, sizeof integrator);
+
+    json_t *summary = json_object(), *units = json_object();
+    json_t *doc = json_object();
+    int bad = !summary || !units || !doc;
+    for (size_t i = 0; i < n && !bad; i++) {
+        double v = *(const double *)((const char *)s + t[i].offset);
+        bad |= json_object_set_new(summary, t[i].name, eeh_json_number(v)) != 0;
+        bad |= json_object_set_new(units, t[i].name, json_string(t[i].unit)) != 0;
+    }
+    if (!bad) {
+        const char *problem = info && info->problem ? info->problem : "default";
+        const char *path = info && info->path ? info->path : "";
+        bad |= json_object_set_new(doc, "tool", json_string("eeh")) != 0;
+        bad |= json_object_set_new(doc, "version", json_string(eeh_version())) != 0;
+        bad |= json_object_set_new(doc, "problem", json_string(problem)) != 0;
+        bad |= json_object_set_new(doc, "problem_file", path[0] ? json_string(path) : json_null()) != 0;
+        bad |= json_object_set_new(doc, "integrator", json_string(integrator)) != 0;
+        bad |= json_object_set_new(doc, "window",
+                                   json_pack("[oo]", eeh_json_number(s->window_start), eeh_json_number(s->window_end))) != 0;
+        bad |= json_object_set(doc, "summary", summary) != 0;
+        bad |= json_object_set(doc, "units", units) != 0;
+        bad |= json_object_set_new(doc, "params", eeh_params_json(p)) != 0;
+    }
+    json_decref(summary);
+    json_decref(units);
+    if (bad) {
+        json_decref(doc);
+        return NULL;
+    }
+    return doc;
+}
+
+static int dump_cb(const char *buf, size_t size, void *data)
+{
+    return fwrite(buf, 1, size, (FILE *)data) == size ? 0 : -1;
+}
+
+eeh_status eeh_json_write(FILE *fp, const json_t *j, eeh_error *err)
+{
+    if (json_dump_callback(j, dump_cb, fp, EEH_JSON_FLAGS) != 0 || fputc('\n', fp) == EOF)
+        return eeh_fail(err, EEH_E_IO, "cannot write JSON");
+    return EEH_OK;
+}

@@ -1,0 +1,270 @@
+/* plot.c: the project's one place that draws plots (with gnuplot).
+ *
+ * A plot NAME.png comes with NAME.dat (the numbers) and NAME.gp (the
+ * script), so that a user can restyle it with `gnuplot NAME.gp`. The three
+ * files are written through a commit group: gnuplot draws into the
+ * reserved temporary name, and nothing appears unless everything worked.
+ * The script reads the names of its data and output files from the
+ * variables `datafile` and `outfile` when they are set (we set them to the
+ * temporary names with -e), and falls back to the final names. */
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "eeh/report.h"
+
+typedef struct plot_files {
+    char dir[EEH_IO_PATH_MAX];   /* directory of the plot ("." if none) */
+    char stem[EEH_IO_PATH_MAX];  /* path without the .png/.svg extension */
+    const char *out_base;        /* final names, without directory */
+    char dat_base[512], gp_base[512];
+    int svg;
+} plot_files;
+
+static eeh_status split_path(const char *path, plot_files *pf, eeh_error *err)
+{
+    size_t len = strlen(path);
+    if (len + 8 >= EEH_IO_PATH_MAX) return eeh_fail(err, EEH_E_IO, "%.60s...: path too long", path);
+    const char *slash = strrchr(path, '/');
+    const char *base = slash ? slash + 1 : path;
+    if (strpbrk(base, "'\"\\") || strlen(base) + 8 >= sizeof pf->dat_base)
+        return eeh_fail(err, EEH_E_IO, "plot '%s': the file name must be short and without quotes", path);
+    if (slash) snprintf(pf->dir, sizeof pf->dir, "%.*s", (int)(slash == path ? 1 : slash - path), path);
+    else snprintf(pf->dir, sizeof pf->dir, ".");
+    pf->out_base = base;
+    const char *dot = strrchr(base, '.');
+    pf->svg = dot && strcmp(dot, ".svg") == 0;
+    size_t stem_len = dot && dot != base ? (size_t)(dot - path) : len;
+    snprintf(pf->stem, sizeof pf->stem, "%.*s", (int)stem_len, path);
+    size_t bl = dot && dot != base ? (size_t)(dot - base) : strlen(base);
+    snprintf(pf->dat_base, sizeof pf->dat_base, "%.*s.dat", (int)bl, base);
+    snprintf(pf->gp_base, sizeof pf->gp_base, "%.*s.gp", (int)bl, base);
+    return EEH_OK;
+}
+
+/* A gnuplot double-quoted string. */
+static void put_str(FILE *fp, const char *s)
+{
+    fputc('"', fp);
+    for (; s && *s; s++) {
+        if (*s == '"' || *s == '\\') fputc('\\', fp);
+        fputc(*s == '\n' ? ' ' : *s, fp);
+    }
+    fputc('"', fp);
+}
+
+static void script_head(FILE *fp, const plot_files *pf, const eeh_plot_style *st)
+{
+    fprintf(fp, "# Written by eeh %s. Redraw with `gnuplot %s` in this directory.\n", eeh_version(), pf->gp_base);
+    fprintf(fp, "if (!exists(\"outfile\")) outfile = '%s'\n", pf->out_base);
+    fprintf(fp, "if (!exists(\"datafile\")) datafile = '%s'\n", pf->dat_base);
+    if (pf->svg) fputs("set terminal svg size 1000,600 dynamic noenhanced font 'sans,12'\n", fp);
+    else fputs("set terminal pngcairo size 1000,600 noenhanced font 'sans,10'\n", fp);
+    fputs("set output outfile\nset grid\nset key outside right top\n", fp);
+    if (st && st->title) fputs("set title ", fp), put_str(fp, st->title), fputc('\n', fp);
+    if (st && st->xlabel) fputs("set xlabel ", fp), put_str(fp, st->xlabel), fputc('\n', fp);
+    if (st && st->ylabel) fputs("set ylabel ", fp), put_str(fp, st->ylabel), fputc('\n', fp);
+    if (st && st->logx) fputs("set logscale x\n", fp);
+    if (st && st->logy) fputs("set logscale y\n", fp);
+}
+
+static void put_num(FILE *fp, double v)
+{
+    if (isfinite(v)) fprintf(fp, "%.9g", v);
+    else fputs("NaN", fp);
+}
+
+/* Run gnuplot on the temporary script in dir; gnuplot draws into tmp_out. */
+static eeh_status run_gnuplot(const plot_files *pf, const char *tmp_dat, const char *tmp_gp, const char *tmp_out,
+                              const char *target, eeh_error *err)
+{
+    const char *b_dat = strrchr(tmp_dat, '/'), *b_gp = strrchr(tmp_gp, '/'), *b_out = strrchr(tmp_out, '/');
+    b_dat = b_dat ? b_dat + 1 : tmp_dat;
+    b_gp = b_gp ? b_gp + 1 : tmp_gp;
+    b_out = b_out ? b_out + 1 : tmp_out;
+    char vars[1200];
+    snprintf(vars, sizeof vars, "outfile='%s'; datafile='%s'", b_out, b_dat);
+    int pipefd[2];
+    if (pipe(pipefd) != 0) return eeh_fail(err, EEH_E_IO, "plot '%s': pipe: %s", target, strerror(errno));
+    pid_t pid = fork();
+    if (pid < 0) {
+        close(pipefd[0]);
+        close(pipefd[1]);
+        return eeh_fail(err, EEH_E_IO, "plot '%s': fork: %s", target, strerror(errno));
+    }
+    if (pid == 0) {
+        int devnull = open("/dev/null", O_RDWR);
+        if (devnull >= 0) dup2(devnull, 0), dup2(devnull, 1);
+        dup2(pipefd[1], 2);
+        close(pipefd[0]);
+        if (chdir(pf->dir) != 0) _exit(126);
+        execlp("gnuplot", "gnuplot", "-e", vars, b_gp, (char *)NULL);
+        _exit(127);
+    }
+    close(pipefd[1]);
+    char msg[4096];
+    size_t got = 0;
+    for (;;) {
+        ssize_t r = read(pipefd[0], msg + got, sizeof msg - 1 - got);
+        if (r < 0 && errno == EINTR) continue;
+        if (r <= 0) break;
+        got += (size_t)r;
+        if (got == sizeof msg - 1) { /* keep draining, keep the start */
+            char sink[512];
+            while (read(pipefd[0], sink, sizeof sink) > 0) {}
+            break;
+        }
+    }
+    msg[got] = '\0';
+    close(pipefd[0]);
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR) return eeh_fail(err, EEH_E_IO, "plot '%s': waitpid: %s", target, strerror(errno));
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+        return eeh_fail(err, EEH_E_IO, "plot '%s': gnuplot not found (install gnuplot-nox, or leave out the plots)",
+                        target);
+    /* The first line that gnuplot flags as an error, else its last line. */
+    const char *line = strstr(msg, "error");
+    if (!line) line = msg;
+    while (line > msg && line[-1] != '\n') line--;
+    char first[200];
+    snprintf(first, sizeof first, "%.*s", (int)strcspn(line, "\n"), line);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+        return eeh_fail(err, EEH_E_IO, "plot '%s': gnuplot failed: %s", target, first[0] ? first : "(no message)");
+    struct stat sb;
+    if (stat(tmp_out, &sb) != 0 || sb.st_size == 0)
+        return eeh_fail(err, EEH_E_IO, "plot '%s': gnuplot wrote nothing: %s", target, first);
+    return EEH_OK;
+}
+
+typedef eeh_status (*write_fn)(FILE *dat, FILE *gp, const void *ctx, eeh_error *err);
+
+/* The common frame: files into a group, gnuplot, commit. */
+static eeh_status make_plot(eeh_commit *g, const char *path, const eeh_plot_style *style, write_fn write,
+                            const void *ctx, eeh_error *err)
+{
+    plot_files pf;
+    eeh_status st = split_path(path, &pf, err);
+    if (st) return st;
+    eeh_commit own;
+    eeh_commit *grp = g ? g : &own;
+    if (!g) eeh_commit_begin(&own);
+    char dat_path[EEH_IO_PATH_MAX + 8], gp_path[EEH_IO_PATH_MAX + 8];
+    char tmp_out[EEH_IO_PATH_MAX + 32], tmp_dat[EEH_IO_PATH_MAX + 32], tmp_gp[EEH_IO_PATH_MAX + 32];
+    snprintf(dat_path, sizeof dat_path, "%s.dat", pf.stem);
+    snprintf(gp_path, sizeof gp_path, "%s.gp", pf.stem);
+    FILE *dat = NULL, *gp = NULL;
+    st = eeh_commit_reserve(grp, path, tmp_out, sizeof tmp_out, err);
+    if (!st) st = eeh_commit_open(grp, dat_path, &dat, err);
+    if (!st) st = eeh_commit_open(grp, gp_path, &gp, err);
+    if (!st) {
+        script_head(gp, &pf, style);
+        st = write(dat, gp, ctx, err);
+    }
+    if (!st && (fflush(dat) != 0 || fflush(gp) != 0 || ferror(dat) || ferror(gp)))
+        st = eeh_fail(err, EEH_E_IO, "plot '%s': cannot write its data or script", path);
+    if (!st) {
+        /* The group knows the temporary names; find them by target. */
+        st = eeh_commit_tmpname(grp, dat_path, tmp_dat, sizeof tmp_dat, err);
+        if (!st) st = eeh_commit_tmpname(grp, gp_path, tmp_gp, sizeof tmp_gp, err);
+        if (!st) st = run_gnuplot(&pf, tmp_dat, tmp_gp, tmp_out, path, err);
+    }
+    if (st) {
+        if (g) g->failed = 1;
+        else eeh_commit_abort(&own);
+        return st;
+    }
+    return g ? EEH_OK : eeh_commit_finish(&own, err);
+}
+
+typedef struct lines_ctx {
+    const eeh_plot_style *style;
+    const eeh_plot_series *s;
+    size_t n;
+} lines_ctx;
+
+static eeh_status write_lines(FILE *dat, FILE *gp, const void *vctx, eeh_error *err)
+{
+    const lines_ctx *c = vctx;
+    (void)err;
+    for (size_t k = 0; k < c->n; k++) {
+        const eeh_plot_series *s = &c->s[k];
+        size_t stride = s->stride ? s->stride : 1;
+        fprintf(dat, "# %s\n", s->label ? s->label : "");
+        for (size_t i = 0; i < s->n; i++) {
+            put_num(dat, s->x[i * stride]);
+            fputc(' ', dat);
+            put_num(dat, s->y[i * stride]);
+            fputc('\n', dat);
+        }
+        fputs("\n\n", dat);
+    }
+    const char *with = c->style && c->style->points ? "linespoints pt 7 ps 0.6" : "lines";
+    fputs("plot ", gp);
+    for (size_t k = 0; k < c->n; k++) {
+        fprintf(gp, "%sdatafile index %zu using 1:2 with %s lw 1.5 title ", k ? ", \\\n     " : "", k, with);
+        put_str(gp, c->s[k].label ? c->s[k].label : "");
+    }
+    if (c->style && c->style->has_ref) {
+        fprintf(gp, "%s%.17g with lines dt 2 lw 1.5 lc rgb 'black' title ", c->n ? ", \\\n     " : "",
+                c->style->yref);
+        put_str(gp, c->style->ref_label ? c->style->ref_label : "");
+    }
+    fputc('\n', gp);
+    return EEH_OK;
+}
+
+eeh_status eeh_plot_lines(eeh_commit *g, const char *path, const eeh_plot_style *style,
+                          const eeh_plot_series *series, size_t n_series, eeh_error *err)
+{
+    if (n_series == 0 && !(style && style->has_ref))
+        return eeh_fail(err, EEH_E_INPUT, "plot '%s': nothing to plot", path);
+    for (size_t k = 0; k < n_series; k++)
+        if (series[k].n == 0 || !series[k].x || !series[k].y)
+            return eeh_fail(err, EEH_E_INPUT, "plot '%s': series '%s' has no points", path,
+                            series[k].label ? series[k].label : "");
+    lines_ctx c = {style, series, n_series};
+    return make_plot(g, path, style, write_lines, &c, err);
+}
+
+typedef struct surf_ctx {
+    const eeh_plot_style *style;
+    const double *x, *y, *z;
+    size_t nx, ny;
+} surf_ctx;
+
+static eeh_status write_surface(FILE *dat, FILE *gp, const void *vctx, eeh_error *err)
+{
+    const surf_ctx *c = vctx;
+    (void)err;
+    for (size_t j = 0; j < c->ny; j++) {
+        for (size_t i = 0; i < c->nx; i++) {
+            put_num(dat, c->x[i]);
+            fputc(' ', dat);
+            put_num(dat, c->y[j]);
+            fputc(' ', dat);
+            put_num(dat, c->z[j * c->nx + i]);
+            fputc('\n', dat);
+        }
+        fputc('\n', dat);
+    }
+    if (c->style && c->style->zlabel) fputs("set cblabel ", gp), put_str(gp, c->style->zlabel), fputc('\n', gp);
+    fputs("set view map\nset pm3d map corners2color mean\nset key off\nset grid front\n"
+          "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n"
+          "splot datafile using 1:2:3 with pm3d notitle\n",
+          gp);
+    return EEH_OK;
+}
+
+eeh_status eeh_plot_surface(eeh_commit *g, const char *path, const eeh_plot_style *style, const double *x,
+                            size_t nx, const double *y, size_t ny, const double *z, eeh_error *err)
+{
+    if (nx < 2 || ny < 2) return eeh_fail(err, EEH_E_INPUT, "plot '%s': a surface needs at least 2 x 2 points", path);
+    surf_ctx c = {style, x, y, z, nx, ny};
+    return make_plot(g, path, style, write_surface, &c, err);
+}
