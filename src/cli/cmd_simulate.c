@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli/cli.h"
+#include "eeh/evaluate.h"
 #include "eeh/io.h"
 #include "eeh/report.h"
 #include "eeh/sim.h"
@@ -52,8 +53,7 @@ static eeh_status time_plot(eeh_commit *g, const char *path, const eeh_trace *tr
     size_t n = pick_channels(tr, unit, prefix, cols, 48);
     int t = eeh_trace_channel(tr, "t");
     if (t < 0) t = 0;
-    if (n == 0 || tr->n_samples == 0)
-        return eeh_fail(err, EEH_E_SOLVER, "plot '%s': the trace has no %s channel", path, unit);
+    if (n == 0 || tr->n_samples == 0) return EEH_OK; /* not recorded in this kind of run: no plot */
     eeh_plot_series s[48];
     char labels[48][80];
     for (size_t k = 0; k < n; k++) {
@@ -148,10 +148,15 @@ int eeh_cmd_simulate(int argc, char **argv)
     if (o.out) snprintf(dir, sizeof dir, "%s", o.out);
     else snprintf(dir, sizeof dir, "results/%s/simulate", pb.name);
 
+    /* eeh_evaluate = eeh_run plus the companion runs (PAF reference,
+     * no-EEH run) that fill the harvester part of the summary. */
     eeh_trace tr = {0};
     eeh_summary s;
     eeh_summary_clear(&s);
-    st = eeh_run(&pb.params, &tr, &s, &err);
+    eeh_evaluator *ev = NULL;
+    st = eeh_evaluator_create(&ev, &err);
+    if (st == EEH_OK) st = eeh_evaluate(ev, &pb.params, &tr, &s, &err);
+    eeh_evaluator_destroy(ev);
     json_t *doc = NULL;
     if (st == EEH_OK) {
         eeh_report_info info = {pb.name, pb.path};

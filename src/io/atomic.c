@@ -144,6 +144,9 @@ static eeh_status add_item(eeh_commit *g, const char *path, FILE **fp, eeh_error
         g->failed = 1;
         return eeh_fail(err, EEH_E_IO, "cannot create a temporary file for '%s': %s", path, strerror(errno));
     }
+    /* mkstemp makes the file 0600; outputs are ordinary files. (The umask
+     * cannot be read without changing it, which is not thread-safe.) */
+    fchmod(fd, 0644);
     eeh_commit_item *it = &g->items[g->n_items];
     it->fp = NULL;
     it->target = dup_str(path);
