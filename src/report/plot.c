@@ -238,23 +238,39 @@ typedef struct surf_ctx {
     size_t nx, ny;
 } surf_ctx;
 
+/* Cell edges around grid values v[0..n-1] (n >= 2): midpoints between
+ * neighbours (geometric on a log axis), mirrored at the ends. */
+static double edge(const double *v, size_t n, size_t k, int logscale)
+{
+    size_t a = k == 0 ? 0 : k - 1, b = k == 0 ? 1 : k;
+    if (k == n) a = n - 2, b = n - 1;
+    double mid = logscale ? sqrt(v[a] * v[b]) : 0.5 * (v[a] + v[b]);
+    if (k == 0) return logscale ? v[0] * v[0] / mid : 2 * v[0] - mid;
+    if (k == n) return logscale ? v[n - 1] * v[n - 1] / mid : 2 * v[n - 1] - mid;
+    return mid;
+}
+
 static eeh_status write_surface(FILE *dat, FILE *gp, const void *vctx, eeh_error *err)
 {
     const surf_ctx *c = vctx;
     (void)err;
-    for (size_t j = 0; j < c->ny; j++) {
+    int lx = c->style && c->style->logx, ly = c->style && c->style->logy;
+    /* One cell per grid point, centred on it and drawn in its own colour:
+     * each cell is a data block of two scans of two corners, so pm3d
+     * paints it flat (corners2color c1). Cells without a value are left
+     * out. */
+    for (size_t j = 0; j < c->ny; j++)
         for (size_t i = 0; i < c->nx; i++) {
-            put_num(dat, c->x[i]);
-            fputc(' ', dat);
-            put_num(dat, c->y[j]);
-            fputc(' ', dat);
-            put_num(dat, c->z[j * c->nx + i]);
-            fputc('\n', dat);
+            double v = c->z[j * c->nx + i];
+            if (!isfinite(v)) continue;
+            double x0 = edge(c->x, c->nx, i, lx), x1 = edge(c->x, c->nx, i + 1, lx);
+            double y0 = edge(c->y, c->ny, j, ly), y1 = edge(c->y, c->ny, j + 1, ly);
+            fprintf(dat, "%.9g %.9g %.9g\n%.9g %.9g %.9g\n\n%.9g %.9g %.9g\n%.9g %.9g %.9g\n\n\n", x0, y0, v, x1,
+                    y0, v, x0, y1, v, x1, y1, v);
         }
-        fputc('\n', dat);
-    }
     if (c->style && c->style->zlabel) fputs("set cblabel ", gp), put_str(gp, c->style->zlabel), fputc('\n', gp);
-    fputs("set view map\nset pm3d map corners2color mean\nset key off\nset grid front\n"
+    fputs("set view map\nset pm3d map corners2color c1\nset key off\nset grid front\n"
+          "set autoscale xfix\nset autoscale yfix\n"
           "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n"
           "splot datafile using 1:2:3 with pm3d notitle\n",
           gp);
@@ -265,6 +281,16 @@ eeh_status eeh_plot_surface(eeh_commit *g, const char *path, const eeh_plot_styl
                             size_t nx, const double *y, size_t ny, const double *z, eeh_error *err)
 {
     if (nx < 2 || ny < 2) return eeh_fail(err, EEH_E_INPUT, "plot '%s': a surface needs at least 2 x 2 points", path);
+    int lx = style && style->logx, ly = style && style->logy;
+    for (size_t i = 0; i < nx; i++)
+        if (!isfinite(x[i]) || (lx && !(x[i] > 0)))
+            return eeh_fail(err, EEH_E_INPUT, "plot '%s': x value %g not allowed on this axis", path, x[i]);
+    for (size_t j = 0; j < ny; j++)
+        if (!isfinite(y[j]) || (ly && !(y[j] > 0)))
+            return eeh_fail(err, EEH_E_INPUT, "plot '%s': y value %g not allowed on this axis", path, y[j]);
+    int any = 0;
+    for (size_t k = 0; k < nx * ny && !any; k++) any = isfinite(z[k]);
+    if (!any) return eeh_fail(err, EEH_E_INPUT, "plot '%s': no finite value to plot", path);
     surf_ctx c = {style, x, y, z, nx, ny};
     return make_plot(g, path, style, write_surface, &c, err);
 }

@@ -1,0 +1,120 @@
+/* test_plot.c: the gnuplot wrapper draws PNG/SVG line plots and heatmaps,
+ * leaves its .dat/.gp beside them, and fails cleanly without gnuplot. */
+#include <check.h>
+#include <math.h>
+#include <string.h>
+
+#include "eeh/report.h"
+#include "io/io_testutil.h"
+
+static int is_png(const char *path)
+{
+    char *s = read_text(path);
+    int ok = s && memcmp(s, "\x89PNG", 4) == 0;
+    free(s);
+    return ok;
+}
+
+START_TEST(lines_png_and_svg)
+{
+    const char *dir = tmp_path("lines");
+    remove_tree(dir);
+    /* series 0 interleaved (x, y) rows like a trace: stride 2; series 1
+     * contiguous, with a missing value (NAN is allowed). */
+    double x[50], xy[100];
+    for (int i = 0; i < 50; i++) {
+        x[i] = 1.0 + i;
+        xy[2 * i] = x[i];
+        xy[2 * i + 1] = sin(0.2 * i) + 2.0;
+    }
+    double y1[50];
+    memcpy(y1, x, sizeof y1);
+    y1[7] = NAN;
+    eeh_plot_series s[2] = {{"sine", xy, xy + 1, 50, 2}, {"identity", x, y1, 50, 0}};
+    eeh_plot_style st = {.title = "test \"quoted\"", .xlabel = "x [m]", .ylabel = "y [m/s^2]", .logx = 1, .logy = 1,
+                         .has_ref = 1, .yref = 2.0, .ref_label = "reference"};
+    char path[4200];
+    snprintf(path, sizeof path, "%s/sub/plot.png", dir);
+    eeh_error err = {0};
+    ck_assert_msg(eeh_plot_lines(NULL, path, &st, s, 2, &err) == EEH_OK, "%s", err.msg);
+    ck_assert(is_png(path));
+    snprintf(path, sizeof path, "%s/sub/plot.gp", dir);
+    ck_assert(path_exists(path));
+    snprintf(path, sizeof path, "%s/sub/plot.dat", dir);
+    ck_assert(path_exists(path));
+    snprintf(path, sizeof path, "%s/sub", dir);
+    ck_assert_int_eq(dir_entries(path), 3); /* png, dat, gp; no temporaries */
+
+    snprintf(path, sizeof path, "%s/sub/plot.svg", dir);
+    ck_assert_msg(eeh_plot_lines(NULL, path, &st, s, 1, &err) == EEH_OK, "%s", err.msg);
+    char *svg = read_text(path);
+    ck_assert_ptr_nonnull(strstr(svg, "<svg"));
+    free(svg);
+}
+END_TEST
+
+START_TEST(surface)
+{
+    const char *dir = tmp_path("surface");
+    remove_tree(dir);
+    double x[4] = {1, 10, 100, 1000}, y[3] = {0.1, 0.2, 0.4}, z[12];
+    for (int j = 0; j < 3; j++)
+        for (int i = 0; i < 4; i++) z[j * 4 + i] = log10(x[i]) * y[j];
+    z[5] = NAN;
+    eeh_plot_style st = {.xlabel = "lever.EI [N m^2]", .ylabel = "lever.lb [m]", .zlabel = "paf [1]", .logx = 1};
+    char path[4200];
+    snprintf(path, sizeof path, "%s/map.png", dir);
+    eeh_error err = {0};
+    ck_assert_msg(eeh_plot_surface(NULL, path, &st, x, 4, y, 3, z, &err) == EEH_OK, "%s", err.msg);
+    ck_assert(is_png(path));
+    ck_assert_int_eq(eeh_plot_surface(NULL, path, &st, x, 1, y, 3, z, &err), EEH_E_INPUT);
+    /* the plot is left in the scratch directory for a look */
+}
+END_TEST
+
+START_TEST(group_and_missing_gnuplot)
+{
+    const char *dir = tmp_path("nognuplot");
+    remove_tree(dir);
+    double x[3] = {0, 1, 2};
+    eeh_plot_series s = {"y", x, x, 3, 0};
+    eeh_plot_style st = {.xlabel = "x [1]", .ylabel = "y [1]"};
+    char path[4200], other[4200];
+    snprintf(path, sizeof path, "%s/out/p.png", dir);
+    snprintf(other, sizeof other, "%s/out/data.txt", dir);
+    /* Without gnuplot on PATH: a clear error, and the whole group (with
+     * another file in it) leaves nothing behind. */
+    const char *old = getenv("PATH");
+    char *saved = old ? strdup(old) : NULL;
+    setenv("PATH", "/nonexistent", 1);
+    eeh_commit g;
+    FILE *fp;
+    eeh_error err = {0};
+    eeh_commit_begin(&g);
+    ck_assert_int_eq(eeh_commit_open(&g, other, &fp, &err), EEH_OK);
+    fputs("x\n", fp);
+    eeh_status rc = eeh_plot_lines(&g, path, &st, &s, 1, &err);
+    if (saved) setenv("PATH", saved, 1);
+    free(saved);
+    ck_assert_int_eq(rc, EEH_E_IO);
+    ck_assert_msg(strstr(err.msg, "gnuplot not found"), "%s", err.msg);
+    ck_assert_int_ne(eeh_commit_finish(&g, &err), EEH_OK);
+    ck_assert_int_eq(dir_entries(dir), -1); /* even the directory the group made is gone */
+    remove_tree(dir);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("plot");
+    TCase *tc = tcase_create("core");
+    tcase_add_test(tc, lines_png_and_svg);
+    tcase_add_test(tc, surface);
+    tcase_add_test(tc, group_and_missing_gnuplot);
+    suite_add_tcase(s, tc);
+    SRunner *sr = srunner_create(s);
+    srunner_run_all(sr, CK_NORMAL);
+    int failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? 1 : 0;
+}
