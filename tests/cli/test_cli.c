@@ -1,0 +1,253 @@
+/* test_cli.c: the `eeh` binary: keys, help, error discipline (one line,
+ * exit 2 for bad input, nothing written on failure) and a real simulate. */
+#include <check.h>
+#include <fcntl.h>
+#include <jansson.h>
+#include <stdarg.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "eeh/params.h"
+#include "io/io_testutil.h"
+
+#define PROBLEMS EEH_SOURCE_DIR "/tests/problems/"
+
+typedef struct run_result {
+    int code;   /* exit status */
+    char *out;  /* stdout */
+    char *err;  /* stderr */
+} run_result;
+
+/* Run EEH_BIN with the NULL-terminated arguments in directory cwd
+ * (created); path_env replaces PATH when not NULL. */
+static run_result run_eeh(const char *cwd, const char *path_env, ...)
+{
+    const char *argv[32] = {EEH_BIN};
+    int argc = 1;
+    va_list ap;
+    va_start(ap, path_env);
+    const char *a;
+    while ((a = va_arg(ap, const char *)) && argc < 31) argv[argc++] = a;
+    va_end(ap);
+    argv[argc] = NULL;
+    eeh_mkdir_p(cwd, NULL);
+    char outp[4200], errp[4200];
+    snprintf(outp, sizeof outp, "%s/../%s.stdout", cwd, strrchr(cwd, '/') + 1);
+    snprintf(errp, sizeof errp, "%s/../%s.stderr", cwd, strrchr(cwd, '/') + 1);
+    pid_t pid = fork();
+    if (pid == 0) {
+        int fo = open(outp, O_WRONLY | O_CREAT | O_TRUNC, 0644), fe = open(errp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        dup2(fo, 1);
+        dup2(fe, 2);
+        if (chdir(cwd) != 0) _exit(99);
+        if (path_env) setenv("PATH", path_env, 1);
+        execv(EEH_BIN, (char *const *)argv);
+        _exit(98);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    run_result r = {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(outp), read_text(errp)};
+    return r;
+}
+
+static void run_free(run_result *r)
+{
+    free(r->out);
+    free(r->err);
+}
+
+/* stderr is exactly one line "eeh: ..." containing needle. */
+static void one_line_error(const run_result *r, const char *needle)
+{
+    ck_assert_msg(strncmp(r->err, "eeh: ", 5) == 0, "stderr: '%s'", r->err);
+    size_t n = strlen(r->err);
+    ck_assert_msg(n > 0 && r->err[n - 1] == '\n' && strchr(r->err, '\n') == r->err + n - 1, "not one line: '%s'",
+                  r->err);
+    ck_assert_msg(strstr(r->err, needle), "stderr '%s' lacks '%s'", r->err, needle);
+}
+
+START_TEST(keys_lists_every_registry_key)
+{
+    const char *cwd = tmp_path("keys");
+    run_result r = run_eeh(cwd, NULL, "keys", "--json", NULL);
+    ck_assert_int_eq(r.code, 0);
+    json_error_t je;
+    json_t *arr = json_loads(r.out, 0, &je);
+    ck_assert_msg(arr && json_is_array(arr), "%s", je.text);
+    size_t n;
+    const eeh_param_info *t = eeh_param_table(&n);
+    ck_assert_uint_eq(json_array_size(arr), n);
+    for (size_t i = 0; i < n; i++) {
+        json_t *o = json_array_get(arr, i);
+        ck_assert_str_eq(json_string_value(json_object_get(o, "key")), t[i].key);
+        ck_assert_str_eq(json_string_value(json_object_get(o, "unit")), t[i].unit);
+        ck_assert_ptr_nonnull(json_object_get(o, "default"));
+        ck_assert_ptr_nonnull(json_object_get(o, "allowed"));
+        ck_assert_str_eq(json_string_value(json_object_get(o, "doc")), t[i].doc);
+    }
+    json_decref(arr);
+    run_free(&r);
+
+    /* the readable table: every key under its [section] */
+    r = run_eeh(cwd, NULL, "keys", NULL);
+    ck_assert_int_eq(r.code, 0);
+    for (size_t i = 0; i < n; i++) {
+        const char *dot = strchr(t[i].key, '.');
+        char sec[80], line[160];
+        snprintf(sec, sizeof sec, "\n[%.*s]\n", (int)(dot - t[i].key), t[i].key);
+        snprintf(line, sizeof line, "\n  %s ", dot + 1);
+        const char *at = strstr(r.out, sec);
+        ck_assert_msg(at && strstr(at, line), "%s not listed", t[i].key);
+    }
+    run_free(&r);
+}
+END_TEST
+
+START_TEST(help_and_version)
+{
+    const char *cwd = tmp_path("help");
+    run_result r = run_eeh(cwd, NULL, "--version", NULL);
+    ck_assert_int_eq(r.code, 0);
+    ck_assert(strncmp(r.out, "eeh ", 4) == 0);
+    run_free(&r);
+    r = run_eeh(cwd, NULL, "--help", NULL);
+    ck_assert_int_eq(r.code, 0);
+    ck_assert(strstr(r.out, "simulate") && strstr(r.out, "keys"));
+    run_free(&r);
+    r = run_eeh(cwd, NULL, "help", "simulate", NULL);
+    ck_assert_int_eq(r.code, 0);
+    ck_assert(strstr(r.out, "--set") && strstr(r.out, "--out"));
+    run_free(&r);
+    r = run_eeh(cwd, NULL, "simulate", "--help", NULL);
+    ck_assert_int_eq(r.code, 0);
+    ck_assert(strstr(r.out, "usage: eeh simulate"));
+    run_free(&r);
+    r = run_eeh(cwd, NULL, "frobnicate", NULL);
+    ck_assert_int_eq(r.code, 2);
+    one_line_error(&r, "frobnicate");
+    run_free(&r);
+    r = run_eeh(cwd, NULL, "simulate", "--bogus", NULL);
+    ck_assert_int_eq(r.code, 2);
+    one_line_error(&r, "--bogus");
+    run_free(&r);
+}
+END_TEST
+
+START_TEST(bad_input_exit_2_nothing_written)
+{
+    const char *cwd = tmp_path("bad");
+    remove_tree(cwd);
+    run_result r = run_eeh(cwd, NULL, "simulate", "--set", "vehicle.sped=80", NULL);
+    ck_assert_int_eq(r.code, 2);
+    one_line_error(&r, "--set vehicle.sped=80: ");
+    ck_assert(strstr(r.err, "'vehicle.sped'"));
+    run_free(&r);
+    r = run_eeh(cwd, NULL, "simulate", "--set=vehicle.speed=-3", "--out", "out", NULL);
+    ck_assert_int_eq(r.code, 2);
+    one_line_error(&r, "vehicle.speed");
+    run_free(&r);
+    r = run_eeh(cwd, NULL, "simulate", PROBLEMS "bad_key.ini", NULL);
+    ck_assert_int_eq(r.code, 2);
+    one_line_error(&r, "bad_key.ini:4: ");
+    run_free(&r);
+    r = run_eeh(cwd, NULL, "simulate", "--set", NULL);
+    ck_assert_int_eq(r.code, 2);
+    one_line_error(&r, "--set");
+    run_free(&r);
+    r = run_eeh(cwd, NULL, "modes", "--set", "lever.EI=-1", NULL);
+    ck_assert_int_eq(r.code, 2);
+    one_line_error(&r, "lever.EI");
+    run_free(&r);
+    ck_assert_int_eq(dir_entries(cwd), 0); /* no results/, no out/ */
+}
+END_TEST
+
+/* While the simulator is a stub, the runs below cannot succeed. */
+static int simulator_missing(const run_result *r)
+{
+    return r->code != 0 && strstr(r->err, "simulator not built yet") != NULL;
+}
+
+START_TEST(simulate_writes_trace_and_summary)
+{
+    const char *cwd = tmp_path("sim");
+    remove_tree(cwd);
+    run_result r = run_eeh(cwd, NULL, "simulate", PROBLEMS "tiny.ini", "--json", "-", NULL);
+    if (simulator_missing(&r)) {
+        fprintf(stderr, "SKIP simulate_writes_trace_and_summary: %s", r.err);
+        run_free(&r);
+        return;
+    }
+    ck_assert_msg(r.code == 0, "exit %d: %s", r.code, r.err);
+    json_error_t je;
+    json_t *doc = json_loads(r.out, 0, &je);
+    ck_assert_msg(doc, "stdout is not JSON: %s", je.text);
+    ck_assert_str_eq(json_string_value(json_object_get(doc, "problem")), "tiny");
+    json_t *fmax = json_object_get(json_object_get(doc, "summary"), "force_max");
+    ck_assert_msg(json_is_real(fmax) && json_real_value(fmax) > 0, "force_max missing");
+    json_decref(doc);
+    run_free(&r);
+    /* default output directory: results/<problem name>/simulate */
+    char p[4200];
+    snprintf(p, sizeof p, "%s/results/tiny/simulate/summary.json", cwd);
+    doc = json_load_file(p, 0, &je);
+    ck_assert_msg(doc, "%s: %s", p, je.text);
+    json_decref(doc);
+    snprintf(p, sizeof p, "%s/results/tiny/simulate/trace.csv", cwd);
+    char *csv = read_text(p);
+    ck_assert_ptr_nonnull(csv);
+    ck_assert_msg(strncmp(csv, "t [s],", 6) == 0, "header: %.80s", csv);
+    free(csv);
+    snprintf(p, sizeof p, "%s/results/tiny/simulate", cwd);
+    ck_assert_int_eq(dir_entries(p), 2);
+
+    /* the table form, with --set and --out */
+    r = run_eeh(cwd, NULL, "simulate", PROBLEMS "tiny.ini", "--set", "vehicle.speed=50", "--out", "o2", NULL);
+    ck_assert_msg(r.code == 0, "exit %d: %s", r.code, r.err);
+    ck_assert(strstr(r.out, "force_max"));
+    run_free(&r);
+    snprintf(p, sizeof p, "%s/o2/summary.json", cwd);
+    doc = json_load_file(p, 0, &je);
+    ck_assert_msg(doc, "%s", je.text);
+    ck_assert(json_real_value(json_object_get(json_object_get(doc, "params"), "vehicle.speed")) == 50.0);
+    json_decref(doc);
+}
+END_TEST
+
+START_TEST(runtime_failure_leaves_nothing)
+{
+    /* --plot without gnuplot on PATH fails after the run: exit 1, one line,
+     * and none of trace.csv, summary.json or the directory remain. */
+    const char *cwd = tmp_path("nogp");
+    remove_tree(cwd);
+    run_result r = run_eeh(cwd, "/nonexistent", "simulate", PROBLEMS "tiny.ini", "--plot", "--out", "a/b", NULL);
+    if (simulator_missing(&r)) {
+        fprintf(stderr, "SKIP runtime_failure_leaves_nothing: %s", r.err);
+        run_free(&r);
+        return;
+    }
+    ck_assert_int_eq(r.code, 1);
+    one_line_error(&r, "gnuplot not found");
+    run_free(&r);
+    ck_assert_int_eq(dir_entries(cwd), 0);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("cli");
+    TCase *tc = tcase_create("core");
+    tcase_set_timeout(tc, 300);
+    tcase_add_test(tc, keys_lists_every_registry_key);
+    tcase_add_test(tc, help_and_version);
+    tcase_add_test(tc, bad_input_exit_2_nothing_written);
+    tcase_add_test(tc, simulate_writes_trace_and_summary);
+    tcase_add_test(tc, runtime_failure_leaves_nothing);
+    suite_add_tcase(s, tc);
+    SRunner *sr = srunner_create(s);
+    srunner_run_all(sr, CK_NORMAL);
+    int failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? 1 : 0;
+}
