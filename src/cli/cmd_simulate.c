@@ -67,9 +67,13 @@ static eeh_status time_plot(eeh_commit *g, const char *path, const eeh_trace *tr
     return eeh_plot_lines(g, path, &st, s, n, err);
 }
 
-typedef struct csv_ctx {
-    const eeh_trace *tr;
-} csv_ctx;
+/* path = dir/name; EEH_E_INPUT if it does not fit. */
+static eeh_status join(char *path, size_t n, const char *dir, const char *name, eeh_error *err)
+{
+    if ((size_t)snprintf(path, n, "%s/%s", dir, name) >= n)
+        return eeh_fail(err, EEH_E_INPUT, "--out %.60s...: path too long", dir);
+    return EEH_OK;
+}
 
 static eeh_status write_outputs(const sim_opts *o, const char *dir, const eeh_trace *tr, const json_t *doc,
                                 eeh_error *err)
@@ -79,19 +83,21 @@ static eeh_status write_outputs(const sim_opts *o, const char *dir, const eeh_tr
     FILE *fp;
     eeh_status st;
     eeh_commit_begin(&g);
-    snprintf(path, sizeof path, "%s/trace.csv", dir);
-    if ((st = eeh_commit_open(&g, path, &fp, err)) || (st = eeh_trace_write_csv(fp, tr, err))) goto fail;
-    snprintf(path, sizeof path, "%s/summary.json", dir);
-    if ((st = eeh_commit_open(&g, path, &fp, err)) || (st = eeh_json_write(fp, doc, err))) goto fail;
+    if ((st = join(path, sizeof path, dir, "trace.csv", err)) || (st = eeh_commit_open(&g, path, &fp, err)) ||
+        (st = eeh_trace_write_csv(fp, tr, err)))
+        goto fail;
+    if ((st = join(path, sizeof path, dir, "summary.json", err)) || (st = eeh_commit_open(&g, path, &fp, err)) ||
+        (st = eeh_json_write(fp, doc, err)))
+        goto fail;
     if (o->json && strcmp(o->json, "-") != 0)
         if ((st = eeh_commit_open(&g, o->json, &fp, err)) || (st = eeh_json_write(fp, doc, err))) goto fail;
     if (o->plot) {
-        snprintf(path, sizeof path, "%s/rail_velocity.png", dir);
-        if ((st = time_plot(&g, path, tr, "rail velocity at the observation point", "rail velocity", "m/s", "v_rail",
-                            err)))
+        if ((st = join(path, sizeof path, dir, "rail_velocity.png", err)) ||
+            (st = time_plot(&g, path, tr, "rail velocity at the observation point", "rail velocity", "m/s",
+                            "v_rail", err)))
             goto fail;
-        snprintf(path, sizeof path, "%s/wheel_rail_forces.png", dir);
-        if ((st = time_plot(&g, path, tr, "wheel-rail contact forces", "wheel-rail force", "N", "F_w", err)))
+        if ((st = join(path, sizeof path, dir, "wheel_rail_forces.png", err)) ||
+            (st = time_plot(&g, path, tr, "wheel-rail contact forces", "wheel-rail force", "N", "F_w", err)))
             goto fail;
     }
     return eeh_commit_finish(&g, err);

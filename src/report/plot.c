@@ -87,8 +87,9 @@ static eeh_status run_gnuplot(const plot_files *pf, const char *tmp_dat, const c
     b_dat = b_dat ? b_dat + 1 : tmp_dat;
     b_gp = b_gp ? b_gp + 1 : tmp_gp;
     b_out = b_out ? b_out + 1 : tmp_out;
-    char vars[1200];
-    snprintf(vars, sizeof vars, "outfile='%s'; datafile='%s'", b_out, b_dat);
+    char vars[2 * EEH_IO_PATH_MAX + 128];
+    if ((size_t)snprintf(vars, sizeof vars, "outfile='%s'; datafile='%s'", b_out, b_dat) >= sizeof vars)
+        return eeh_fail(err, EEH_E_IO, "plot '%s': path too long", target);
     int pipefd[2];
     if (pipe(pipefd) != 0) return eeh_fail(err, EEH_E_IO, "plot '%s': pipe: %s", target, strerror(errno));
     pid_t pid = fork();
