@@ -47,7 +47,7 @@ static size_t pick_channels(const eeh_trace *tr, const char *unit, const char *p
 }
 
 static eeh_status time_plot(eeh_commit *g, const char *path, const eeh_trace *tr, const char *title,
-                            const char *ylabel, const char *unit, const char *prefix, eeh_error *err)
+                            const char *ylabel, const char *unit, const char *prefix, int *n_plots, eeh_error *err)
 {
     int cols[48];
     size_t n = pick_channels(tr, unit, prefix, cols, 48);
@@ -64,7 +64,9 @@ static eeh_status time_plot(eeh_commit *g, const char *path, const eeh_trace *tr
     snprintf(xl, sizeof xl, "time [%s]", tr->units[t] ? tr->units[t] : "s");
     snprintf(yl, sizeof yl, "%s [%s]", ylabel, unit);
     eeh_plot_style st = {.title = title, .xlabel = xl, .ylabel = yl};
-    return eeh_plot_lines(g, path, &st, s, n, err);
+    eeh_status rc = eeh_plot_lines(g, path, &st, s, n, err);
+    if (rc == EEH_OK) ++*n_plots;
+    return rc;
 }
 
 /* path = dir/name; EEH_E_INPUT if it does not fit. */
@@ -76,7 +78,7 @@ static eeh_status join(char *path, size_t n, const char *dir, const char *name, 
 }
 
 static eeh_status write_outputs(const sim_opts *o, const char *dir, const eeh_trace *tr, const json_t *doc,
-                                eeh_error *err)
+                                int *n_plots, eeh_error *err)
 {
     char path[EEH_IO_PATH_MAX];
     eeh_commit g;
@@ -94,10 +96,10 @@ static eeh_status write_outputs(const sim_opts *o, const char *dir, const eeh_tr
     if (o->plot) {
         if ((st = join(path, sizeof path, dir, "rail_velocity.png", err)) ||
             (st = time_plot(&g, path, tr, "rail velocity at the observation point", "rail velocity", "m/s",
-                            "v_rail", err)))
+                            "v_rail", n_plots, err)))
             goto fail;
         if ((st = join(path, sizeof path, dir, "wheel_rail_forces.png", err)) ||
-            (st = time_plot(&g, path, tr, "wheel-rail contact forces", "wheel-rail force", "N", "F_w", err)))
+            (st = time_plot(&g, path, tr, "wheel-rail contact forces", "wheel-rail force", "N", "F_w", n_plots, err)))
             goto fail;
     }
     return eeh_commit_finish(&g, err);
@@ -106,21 +108,24 @@ fail:
     return st;
 }
 
-static void print_table(const eeh_problem *pb, const eeh_summary *s, const char *dir, int plot)
+static void print_table(const eeh_problem *pb, const eeh_summary *s, const char *dir, int n_plots)
 {
     size_t n;
     const eeh_summary_info *t = eeh_summary_table(&n);
     const eeh_param_info *integ = eeh_param_find("solver.integrator");
     char integrator[64] = "";
     if (integ) eeh_params_format(&pb->params, integ, integrator, sizeof integrator);
-    printf("problem %s%s%s%s, integrator %s, window [%.6g, %.6g] s\n", pb->name, pb->path[0] ? " (" : " (built-in",
-           pb->path, ")", integrator, s->window_start, s->window_end);
+    printf("problem %s (%s), integrator %s", pb->name, pb->path[0] ? pb->path : "built-in", integrator);
+    if (isfinite(s->window_start)) printf(", window [%.6g, %.6g] s", s->window_start, s->window_end);
+    putchar('\n');
     for (size_t i = 0; i < n; i++) {
         double v = *(const double *)((const char *)s + t[i].offset);
         if (isnan(v) || strcmp(t[i].name, "window_start") == 0 || strcmp(t[i].name, "window_end") == 0) continue;
         printf("  %-18s %14.6g %-6s  %s\n", t[i].name, v, strcmp(t[i].unit, "1") ? t[i].unit : "", t[i].doc);
     }
-    printf("wrote %s/trace.csv, %s/summary.json%s\n", dir, dir, plot ? " and plots" : "");
+    printf("wrote %s/trace.csv, %s/summary.json", dir, dir);
+    if (n_plots) printf(" and %d plot%s", n_plots, n_plots > 1 ? "s" : "");
+    putchar('\n');
 }
 
 int eeh_cmd_simulate(int argc, char **argv)
@@ -169,13 +174,14 @@ int eeh_cmd_simulate(int argc, char **argv)
         doc = eeh_summary_json(&pb.params, &s, &info);
         if (!doc) st = eeh_fail(&err, EEH_E_NOMEM, "out of memory building the summary");
     }
-    if (st == EEH_OK) st = write_outputs(&o, dir, &tr, doc, &err);
+    int n_plots = 0;
+    if (st == EEH_OK) st = write_outputs(&o, dir, &tr, doc, &n_plots, &err);
     int code = EEH_EXIT_OK;
     if (st) code = eeh_cli_error(&err);
     else if (o.json && strcmp(o.json, "-") == 0) {
         if (eeh_json_write(stdout, doc, &err) || fflush(stdout)) code = EEH_EXIT_RUNTIME;
     } else if (!o.quiet) {
-        print_table(&pb, &s, dir, o.plot);
+        print_table(&pb, &s, dir, n_plots);
     }
     json_decref(doc);
     eeh_trace_free(&tr);
