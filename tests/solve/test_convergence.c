@@ -6,22 +6,26 @@
  *
  * Reference: the refined run itself (a Richardson-style self-convergence
  * check). Tolerance: 1 % (issue 2), not loosened.
- * Problem: the default (car at 300 km/h on the slab track, Newmark,
- * eeh.mount = none) with a harmonic irregularity, wavelength 2 m (41.7 Hz at
- * 300 km/h), amplitude 0.5 mm: a severe short-wave excitation (force
- * 14-96 kN) that exercises the rail discretisation and time step harder than
- * the default random profile's short-wave end. Measured on this problem:
- * dt/2 -0.006 % / -0.004 %, elements x2 +0.005 % / +0.032 %, margin x2
- * < 0.001 % (v_rms / F_max). */
+ * Problems: (a) the default problem itself (car at 300 km/h on the slab
+ * track, Newmark, German low-interference irregularity 1-80 m, fixed seed;
+ * eeh.mount = none); (b) the same with a harmonic irregularity, wavelength
+ * 2 m (41.7 Hz), amplitude 0.5 mm: a severe short-wave excitation (force
+ * 14-96 kN) that exercises the rail mesh and time step harder.
+ * Measured (v_rms / F_max): (a) dt/2 -0.007 % / -0.000 %, elements x2
+ * +0.005 % / -0.035 %, margin x2 < 0.001 %; (b) dt/2 -0.006 % / -0.004 %,
+ * elements x2 +0.005 % / +0.032 %, margin x2 < 0.001 %. */
 #include "testutil.h"
 
-static void problem(eeh_params *p)
+/* _i = 0: the default problem; 1: harmonic 2 m, 0.5 mm */
+static void problem(eeh_params *p, int which)
 {
     eeh_params_default(p);
     SET(p, "eeh.mount", "none");
-    SET(p, "irregularity.kind", "harmonic");
-    SET(p, "irregularity.wavelength", "2");
-    SET(p, "irregularity.amplitude", "5e-4");
+    if (which == 1) {
+        SET(p, "irregularity.kind", "harmonic");
+        SET(p, "irregularity.wavelength", "2");
+        SET(p, "irregularity.amplitude", "5e-4");
+    }
 }
 
 static void run(const eeh_params *p, eeh_summary *s)
@@ -34,18 +38,19 @@ static void run(const eeh_params *p, eeh_summary *s)
 START_TEST(defaults_are_converged)
 {
     eeh_params p;
-    problem(&p);
+    problem(&p, _i);
     /* the defaults this test certifies */
     ck_assert_double_eq(p.dt, 1e-4);
     ck_assert_int_eq(p.elements_per_bay, 4);
     ck_assert_double_eq(p.end_margin, 6.0);
     eeh_summary base;
     run(&p, &base);
+    printf("%s problem\n", _i == 0 ? "default" : "harmonic 2 m, 0.5 mm");
     printf("base: v_rms %.6e m/s, F_max %.1f N, F_min %.1f N\n", base.rail_vel_rms, base.force_max, base.force_min);
     const char *var[3][2] = {{"solver.dt", "5e-5"}, {"track.elements_per_bay", "8"}, {"track.end_margin", "12"}};
     for (int i = 0; i < 3; i++) {
         eeh_params q;
-        problem(&q);
+        problem(&q, _i);
         SET(&q, var[i][0], var[i][1]);
         eeh_summary s;
         run(&q, &s);
@@ -64,7 +69,7 @@ int main(void)
 {
     Suite *s = suite_create("convergence");
     TCase *tc = tcase_create("core");
-    tcase_add_test(tc, defaults_are_converged);
+    tcase_add_loop_test(tc, defaults_are_converged, 0, 2);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }
