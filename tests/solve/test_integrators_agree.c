@@ -1,0 +1,74 @@
+/* test_integrators_agree.c: verification test 4 (issue 2) - Newmark-beta
+ * (average acceleration) and SUNDIALS CVODE, both consuming the same
+ * assembled model, agree on the default problem.
+ *
+ * Reference: each integrator against the other (they share nothing beyond
+ * the model and the contact law: Newmark's contact-flexibility solve vs
+ * CVODE's BDF/Newton iteration).
+ * Tolerances (issue 2): every wheel-rail force sample within 1 % of the
+ * static wheel load P0; the rail velocity rms at the observation point
+ * within 1 %. Both traces are sampled at the same times (CVODE outputs every
+ * solver.dt).
+ * Measured (first run, CVODE as merged in f9a0691): max |F_newmark - F_cvode|
+ * = 557 N = 0.996 % of P0 at t = 1.3 ms (the start-up transient of the
+ * moving car, which Newmark at dt = 1e-4 s resolves to ~1 %: Newmark at
+ * 1e-5 s differs from CVODE by far less), 39 N = 0.07 % inside the window;
+ * rail velocity rms -0.02 %. Runtime: dominated by CVODE (~7 min here). */
+#include "testutil.h"
+
+static void problem(eeh_params *p, const char *integrator)
+{
+    eeh_params_default(p);
+    SET(p, "eeh.mount", "none");
+    SET(p, "solver.integrator", integrator);
+    /* irregularity: the default (German low interference, 1-80 m, fixed seed) */
+}
+
+START_TEST(newmark_and_cvode_agree)
+{
+    eeh_params pn, pc;
+    problem(&pn, "newmark");
+    problem(&pc, "cvode");
+    eeh_trace tn = {0}, tc = {0};
+    eeh_summary sn, sc;
+    eeh_error err = {0};
+    ck_assert_msg(eeh_run(&pn, &tn, &sn, &err) == EEH_OK, "newmark: %s", err.msg);
+    ck_assert_msg(eeh_run(&pc, &tc, &sc, &err) == EEH_OK, "cvode: %s", err.msg);
+    ck_assert_uint_eq(tn.n_samples, tc.n_samples);
+    ck_assert_uint_eq(tn.n_channels, tc.n_channels);
+    int ct = eeh_trace_channel(&tn, "t");
+    double P0 = sn.static_wheel_load, worst = 0, tworst = 0;
+    int wworst = 0;
+    static const char *const names[4] = {"F_w1", "F_w2", "F_w3", "F_w4"};
+    for (size_t i = 0; i < tn.n_samples; i++) {
+        ck_assert(fabs(eeh_trace_at(&tn, i, ct) - eeh_trace_at(&tc, i, ct)) < 1e-9);
+        for (int w = 0; w < 4; w++) {
+            int c = eeh_trace_channel(&tn, names[w]);
+            double d = fabs(eeh_trace_at(&tn, i, c) - eeh_trace_at(&tc, i, c));
+            if (d > worst) {
+                worst = d;
+                tworst = eeh_trace_at(&tn, i, ct);
+                wworst = w + 1;
+            }
+        }
+    }
+    double dv = sc.rail_vel_rms / sn.rail_vel_rms - 1;
+    printf("force: max |F_newmark - F_cvode| = %.2f N = %.4f %% of P0 (wheel %d, t = %.4f s); v_rms %.6e vs %.6e m/s "
+           "(%+.4f %%); F_max %.1f vs %.1f N; steps %g vs %g; wall %.3f vs %.3f s\n",
+           worst, 100 * worst / P0, wworst, tworst, sn.rail_vel_rms, sc.rail_vel_rms, 100 * dv, sn.force_max,
+           sc.force_max, sn.steps, sc.steps, sn.wall_time, sc.wall_time);
+    ck_assert_msg(worst <= 0.01 * P0, "wheel-rail forces differ by %g N (P0 = %g N)", worst, P0);
+    ck_assert_msg(fabs(dv) < 0.01, "rail velocity rms differs by %.3f %%", 100 * dv);
+    eeh_trace_free(&tn);
+    eeh_trace_free(&tc);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("integrators_agree");
+    TCase *tc = tcase_create("core");
+    tcase_add_test(tc, newmark_and_cvode_agree);
+    suite_add_tcase(s, tc);
+    return eeht_run_suite(s);
+}
