@@ -1,0 +1,172 @@
+/* eeh/study.h: studies over the model: optimisation (NLopt), parameter
+ * scans, Pareto fronts and re-checks of committed reports.
+ *
+ * A study is described by the study sections of a problem file (format:
+ * docs/study-format.md). eeh_study_from_problem validates them into an
+ * eeh_study; the runners below evaluate designs through eeh_evaluate, with
+ * a cache (a design vector is never simulated twice in a study), an
+ * append-only journal (resume after an interruption) and a report written
+ * atomically into a results directory.
+ *
+ * Design vectors are in the parameters' own SI units; log-scale variables
+ * are searched in log space and integer steps are rounded before a design
+ * is evaluated, so the cache sees the design actually simulated. */
+#ifndef EEH_STUDY_H
+#define EEH_STUDY_H
+
+#include <signal.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include "eeh/params.h"
+#include "eeh/problem.h"
+#include "eeh/sim.h"
+#include "eeh/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define EEH_STUDY_MAX_VARS 16
+#define EEH_STUDY_MAX_CONS 16
+#define EEH_STUDY_NAME_LEN 64
+
+typedef struct eeh_study_var {
+    char key[EEH_STUDY_NAME_LEN]; /* registry key (REAL or INT) */
+    double lower, upper;          /* bounds, in the key's unit */
+    int log_scale;                /* 1: searched in log10 space (lower > 0) */
+    double step;                  /* key's unit; > 0: values are lower + k step; 0 = continuous */
+    double initial;               /* key's unit, first start point */
+    int line;                     /* line of the [variable] section header entry */
+} eeh_study_var;
+
+typedef struct eeh_study_con {
+    char figure[EEH_STUDY_NAME_LEN]; /* summary figure constrained */
+    int has_min, has_max;
+    double min, max;                 /* figure's unit */
+    int line;
+} eeh_study_con;
+
+typedef enum { EEH_SCAN_GRID = 0, EEH_SCAN_LHS = 1 } eeh_scan_method;
+
+typedef struct eeh_study {
+    eeh_params base;             /* model parameters of the problem */
+    char path[EEH_PATH_LEN];     /* problem file ("" = built in) */
+    char name[128];              /* problem name: results/<name>/ */
+    uint64_t problem_hash;       /* FNV-1a 64 of the problem file contents (0 if built in) */
+
+    int algorithm;               /* nlopt_algorithm of the global phase, -1 = none */
+    int local;                   /* nlopt_algorithm of the polish (and MLSL's local search), -1 = none */
+    int maxeval;                 /* 1, evaluations per start for the global phase */
+    int local_maxeval;           /* 1, evaluations per start for the polish */
+    double maxtime;              /* s, wall time of the whole study; 0 = unlimited */
+    double xtol_rel;             /* 1, relative tolerance on each variable */
+    double ftol_rel;             /* 1, relative tolerance on the objective */
+    double local_step;           /* 1, polish initial step as a fraction of each variable's search range */
+    double penalty;              /* 1, weight of the constraint penalty for algorithms without constraints */
+    uint64_t seed;               /* NLopt and start-point seed */
+    int starts;                  /* 1, independent starts (multi-start) */
+    int threads;                 /* 1, worker threads for multi-start and scans */
+    int slice_points;            /* 1, points of each objective slice through the optimum in the report; 0 = none */
+
+    size_t n_var;
+    eeh_study_var var[EEH_STUDY_MAX_VARS];
+
+    char objective[EEH_STUDY_NAME_LEN]; /* summary figure */
+    int maximize;                       /* 1: maximise, 0: minimise */
+    int has_objective;
+
+    size_t n_con;
+    eeh_study_con con[EEH_STUDY_MAX_CONS];
+
+    int scan_method;             /* eeh_scan_method */
+    int scan_points;             /* 1, grid points per variable */
+    int scan_samples;            /* 1, Latin hypercube samples */
+
+    char objective2[EEH_STUDY_NAME_LEN]; /* second Pareto objective ("" = none) */
+    int maximize2;
+    int pareto_points;           /* 1, points on the front including its ends */
+
+    double x_tol_rel, x_tol_abs; /* `eeh check`: tolerance on each variable (abs in its unit) */
+    double f_tol_rel, f_tol_abs; /* `eeh check`: tolerance on the objective (abs in its unit) */
+    int has_expected_f;
+    double expected_f;           /* [check] expected objective, overrides the report's */
+    int has_expected_x[EEH_STUDY_MAX_VARS];
+    double expected_x[EEH_STUDY_MAX_VARS];
+} eeh_study;
+
+/* Validate the study sections of a problem into st. Errors are one line:
+ * "FILE:LINE: [section] key = value: what is allowed". */
+eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_error *err);
+
+/* Optional replacement of eeh_evaluate (tests and benchmarks). */
+typedef eeh_status (*eeh_study_eval_fn)(void *user, const eeh_params *p, eeh_summary *s, eeh_error *err);
+
+typedef struct eeh_study_options {
+    const char *out_dir;         /* reports and journal go here; NULL = write nothing */
+    int resume;                  /* 1: pre-fill the cache from out_dir's journal */
+    int quiet;                   /* 1: no progress line even on a terminal */
+    volatile sig_atomic_t *stop; /* set to non-zero (e.g. by a SIGINT handler) to stop cleanly; may be NULL */
+    long stop_after;             /* > 0: behave as if stopped after this many new simulations (tests) */
+    eeh_study_eval_fn eval;      /* NULL = eeh_evaluate */
+    void *eval_user;
+} eeh_study_options;
+
+/* One evaluated design. */
+typedef struct eeh_study_point {
+    double x[EEH_STUDY_MAX_VARS]; /* variables' units */
+    int ok;                       /* 1 = evaluated; 0 = failed (reason) */
+    char reason[160];
+    double f;                     /* objective figure (NAN if failed) */
+    double g[EEH_STUDY_MAX_CONS]; /* constraint figures (NAN if failed) */
+    int feasible;                 /* ok and every constraint holds */
+    long seq;                     /* evaluation number in the study (journal order, from 1) */
+} eeh_study_point;
+
+typedef struct eeh_study_counts {
+    long simulated;   /* new simulations in this run */
+    long resumed;     /* designs taken from the journal */
+    long cache_hits;  /* evaluations answered by the cache */
+    long failed;      /* failed evaluations (new or resumed) */
+} eeh_study_counts;
+
+typedef struct eeh_study_result {
+    eeh_study_point best;        /* optimum (best feasible; least infeasible if none) */
+    int found;                   /* 1 if any evaluation succeeded */
+    int interrupted;             /* stopped by the stop flag / stop_after */
+    eeh_study_counts counts;
+    double wall_time;            /* s */
+    size_t n_points;             /* scan points or Pareto front points */
+    eeh_study_point *points;     /* scan table, or the non-dominated front (f, f2 in g[n_con]) */
+    long pareto_dominated;       /* candidates removed as dominated */
+    eeh_study_point end1, end2;  /* Pareto: the single-objective optima */
+    size_t n_all;                /* every distinct design evaluated (cache contents) */
+    eeh_study_point *all;
+} eeh_study_result;
+
+void eeh_study_result_free(eeh_study_result *r);
+
+eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err);
+eeh_status eeh_study_scan(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err);
+/* Pareto front between the objective and [pareto] objective2; in each
+ * point of r->points the second objective is in g[st->n_con]. */
+eeh_status eeh_study_pareto(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err);
+
+/* Re-run the problem an optimisation report came from and compare with the
+ * [check] tolerances; prints a table to out (may be NULL). *pass = 1 only if
+ * every figure holds. An error (unreadable report, changed problem) is not a
+ * failed comparison: it returns non-OK. */
+eeh_status eeh_study_check(const char *report_json, FILE *out, int *pass, eeh_error *err);
+
+/* Load a problem file and its study (the problem reader plus validation);
+ * path NULL = the built-in default problem (paper Fig. 10b: maximise PAF
+ * over lever.EI in [1.2e4, 1.31e4] N m^2 with r_l = 10, C_l = 100 N s/m). */
+eeh_status eeh_study_load(eeh_study *st, const char *path, eeh_error *err);
+
+/* FNV-1a 64-bit hash (h = 0 starts a new hash). */
+uint64_t eeh_fnv1a64(const void *data, size_t n, uint64_t h);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

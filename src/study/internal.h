@@ -1,0 +1,108 @@
+/* study/internal.h: what the study modules share (not public).
+ *
+ * engine.c    evaluation of designs: variable transforms, cache, journal,
+ *             counters, stop flag, progress line
+ * spec.c      study sections -> eeh_study (validation)
+ * optimize.c  NLopt driver (global + polish, multi-start, threads)
+ * scan.c      grid / Latin hypercube scans
+ * pareto.c    epsilon-constraint fronts
+ * check.c     `eeh check`
+ * report.c    report files (JSON, Markdown, CSV, plots), written atomically */
+#ifndef EEH_STUDY_INTERNAL_H
+#define EEH_STUDY_INTERNAL_H
+
+#include <pthread.h>
+#include <stdio.h>
+
+#include "eeh/evaluate.h"
+#include "eeh/study.h"
+
+/* ---- problem loading (temporary shim until src/io/problem.c lands) ---- */
+eeh_status study_problem_read(eeh_problem *pb, const char *path, eeh_error *err);
+void study_problem_init(eeh_problem *pb);
+void study_problem_free(eeh_problem *pb);
+
+/* ---- algorithms ---- */
+int study_alg_constrained(int alg);  /* supports NLopt inequality constraints */
+int study_alg_tolerant(int alg);     /* tolerates a finite penalty for failed evaluations */
+const char *study_alg_name(int alg); /* "GN_DIRECT_L", "none" for -1 */
+
+/* ---- variable transforms: u in [0, 1] <-> x in the variable's unit ---- */
+double study_u_to_x(const eeh_study_var *v, double u); /* rounds integer steps */
+double study_x_to_u(const eeh_study_var *v, double x);
+
+/* ---- the engine ---- */
+typedef struct study_engine study_engine;
+
+/* Second objective of a Pareto study is stored as an extra constraint
+ * figure (index n_con) so the cache keeps it with the point. */
+eeh_status study_engine_create(study_engine **out, const eeh_study *st, const eeh_study_options *o,
+                               const char *command, const char *figure2, double budget, eeh_error *err);
+void study_engine_destroy(study_engine *e);
+/* Per-thread evaluator. */
+typedef struct study_worker {
+    study_engine *e;
+    eeh_evaluator *ev;
+    eeh_error err;
+} study_worker;
+eeh_status study_worker_init(study_worker *w, study_engine *e, eeh_error *err);
+void study_worker_free(study_worker *w);
+/* Evaluate the design x (variables' units, already rounded). Thread-safe.
+ * Returns 0 normally, 1 if the study must stop (flag or stop_after). */
+int study_eval(study_worker *w, const double *x, eeh_study_point *pt);
+int study_stopped(study_engine *e);
+eeh_study_counts study_counts(study_engine *e);
+/* Every distinct design evaluated, in seq order (caller frees). */
+eeh_study_point *study_all_points(study_engine *e, size_t *n);
+double study_elapsed(study_engine *e);
+const eeh_study *study_engine_study(study_engine *e);
+size_t study_engine_ncon(study_engine *e); /* n_con (+1 for a Pareto figure) */
+
+/* Objective in minimisation form (maximised figures negated). */
+static inline double study_F(const eeh_study *st, double f) { return st->maximize ? -f : f; }
+/* Normalised constraint violation values g_i <= 0 when satisfied. */
+void study_con_values(const eeh_study *st, const eeh_study_point *pt, double *g);
+double study_violation(const eeh_study *st, const eeh_study_point *pt);
+/* a better than b for the optimum: feasible first, then lower F, then less violation. */
+int study_point_better(const eeh_study *st, const eeh_study_point *a, const eeh_study_point *b);
+
+/* ---- monotonic clock ---- */
+double study_now(void);
+
+/* ---- reports ---- */
+typedef struct study_slice {
+    size_t n;
+    double x[64], f[64]; /* variable value, objective (NAN if failed) */
+} study_slice;
+
+/* Write a file atomically (temporary name + rename). */
+eeh_status study_write_atomic(const char *path, const char *text, size_t n, eeh_error *err);
+/* mkdir -p */
+eeh_status study_mkdir_p(const char *dir, eeh_error *err);
+/* Run gnuplot on a script; the script writes to `out`.tmp, renamed on success. */
+eeh_status study_plot(const char *dir, const char *name, const char *script, eeh_error *err);
+
+eeh_status study_report_optimize(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r,
+                                 const study_slice *slices, const char *const *start_results, eeh_error *err);
+eeh_status study_report_scan(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r,
+                             eeh_error *err);
+eeh_status study_report_pareto(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r,
+                               eeh_error *err);
+
+/* Build a search for the optimum (shared by optimize and pareto). */
+typedef struct study_search {
+    const eeh_study *st;
+    int algorithm, local;        /* as in eeh_study; overrides for Pareto sub-problems */
+    int use_f2;                  /* optimise the Pareto figure instead of the objective */
+    int eps_active;              /* constrain the Pareto figure: sense2 * f2 <= eps */
+    double eps;
+    int maximize2;
+} study_search;
+
+/* Run every start of a search over `threads` workers; best is the best
+ * point found (by the search's own objective). Returns EEH_OK even when
+ * stopped; *any is 0 if nothing succeeded. */
+eeh_status study_search_run(study_engine *e, const study_search *s, eeh_study_point *best, int *any,
+                            char (*start_results)[96], eeh_error *err);
+
+#endif

@@ -1,0 +1,417 @@
+/* optimize.c: the NLopt driver.
+ *
+ * The search runs in the unit cube u in [0, 1]^n (log-scale variables map
+ * through log10, integer steps are rounded in study_u_to_x), so every
+ * algorithm sees a well-scaled problem and xtol_rel becomes one absolute
+ * tolerance per coordinate. Each start is a global phase (optional) then a
+ * local polish (optional) from the best point found; starts are shared out
+ * over the worker threads, each of which calls nlopt_srand(seed + start) so
+ * a start repeats bit for bit whichever thread runs it.
+ *
+ * Constraints go to NLopt as inequality constraints for the algorithms
+ * that take them (COBYLA, ISRES, ORIG_DIRECT); otherwise the objective gets
+ * penalty * (sum of normalised violations). Failed evaluations never reach
+ * NLopt as NaN: tolerant algorithms see a finite value worse than anything
+ * seen so far in the start; the others are force-stopped and keep the best
+ * point so far (toolchain-notes.md). */
+#include <math.h>
+#include <nlopt.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "eeh/irregularity.h"
+#include "study/internal.h"
+
+/* ---- the search's own objective and constraints ---- */
+
+static size_t n_limits(const study_search *s)
+{
+    size_t m = 0;
+    for (size_t k = 0; k < s->st->n_con; k++) m += (size_t)(s->st->con[k].has_max + s->st->con[k].has_min);
+    return m + (s->eps_active ? 1 : 0);
+}
+
+static double f2_min_form(const study_search *s, const eeh_study_point *pt)
+{
+    double v = pt->g[s->st->n_con];
+    return s->maximize2 ? -v : v;
+}
+
+static double search_f(const study_search *s, const eeh_study_point *pt)
+{
+    return s->use_f2 ? f2_min_form(s, pt) : study_F(s->st, pt->f);
+}
+
+static void search_cons(const study_search *s, const eeh_study_point *pt, double *g)
+{
+    study_con_values(s->st, pt, g);
+    if (s->eps_active) {
+        size_t m = n_limits(s) - 1;
+        double sc = s->eps != 0 ? fabs(s->eps) : 1.0;
+        g[m] = pt->ok ? (f2_min_form(s, pt) - s->eps) / sc : 1.0;
+    }
+}
+
+static double search_viol(const study_search *s, const eeh_study_point *pt)
+{
+    double g[2 * EEH_STUDY_MAX_CONS + 1], v = 0;
+    search_cons(s, pt, g);
+    for (size_t i = 0, m = n_limits(s); i < m; i++)
+        if (g[i] > 0) v += g[i];
+    return v;
+}
+
+static int search_better(const study_search *s, const eeh_study_point *a, const eeh_study_point *b)
+{
+    if (a->ok != b->ok) return a->ok > b->ok;
+    if (!a->ok) return 0;
+    double va = search_viol(s, a), vb = search_viol(s, b);
+    int fa = a->feasible && va == 0, fb = b->feasible && vb == 0;
+    if (fa != fb) return fa > fb;
+    if (!fa) return va < vb;
+    return search_f(s, a) < search_f(s, b);
+}
+
+/* ---- one start ---- */
+
+typedef struct start_ctx {
+    study_worker *w;
+    const study_search *s;
+    nlopt_opt opt;          /* the run in progress, for force_stop */
+    int tolerant;           /* current run tolerates a finite penalty for failures */
+    int penalised;          /* constraints folded into the objective */
+    double worst;           /* worst value returned to NLopt in this start */
+    int have_worst;
+    eeh_study_point best;   /* best point of this start */
+    int have_best;
+    int stopped;            /* the study was stopped */
+    int failed_stop;        /* a failed evaluation stopped an intolerant algorithm */
+    eeh_study_point last;   /* last point (constraints are asked at the objective's x) */
+    int have_last;
+} start_ctx;
+
+static void u_to_x(const eeh_study *st, const double *u, double *x)
+{
+    for (size_t i = 0; i < st->n_var; i++) x[i] = study_u_to_x(&st->var[i], u[i]);
+}
+
+static const eeh_study_point *point_at(start_ctx *c, const double *u)
+{
+    const eeh_study *st = c->s->st;
+    double x[EEH_STUDY_MAX_VARS];
+    u_to_x(st, u, x);
+    if (c->have_last && !memcmp(c->last.x, x, st->n_var * sizeof *x)) return &c->last;
+    int stop = study_eval(c->w, x, &c->last);
+    memcpy(c->last.x, x, st->n_var * sizeof *x);
+    c->have_last = 1;
+    if (stop) {
+        c->stopped = 1;
+        nlopt_force_stop(c->opt);
+    }
+    const eeh_study_point *pt = &c->last;
+    if (pt->ok > 0 && (!c->have_best || search_better(c->s, pt, &c->best))) {
+        c->best = *pt;
+        c->have_best = 1;
+    }
+    if (!pt->ok && !c->stopped && !c->tolerant) {
+        c->failed_stop = 1;
+        nlopt_force_stop(c->opt);
+    }
+    return pt;
+}
+
+static double fallback(start_ctx *c)
+{
+    /* finite and worse than anything seen in this start */
+    return c->have_worst ? c->worst + fmax(1.0, fabs(c->worst)) : 1e10;
+}
+
+static double obj_cb(unsigned n, const double *u, double *grad, void *data)
+{
+    (void)n, (void)grad;
+    start_ctx *c = data;
+    const eeh_study_point *pt = point_at(c, u);
+    if (!pt->ok) return fallback(c);
+    double F = search_f(c->s, pt);
+    if (c->penalised) F += c->s->st->penalty * search_viol(c->s, pt);
+    if (!c->have_worst || F > c->worst) c->worst = F, c->have_worst = 1;
+    return F;
+}
+
+static void con_cb(unsigned m, double *res, unsigned n, const double *u, double *grad, void *data)
+{
+    (void)n, (void)grad;
+    start_ctx *c = data;
+    const eeh_study_point *pt = point_at(c, u);
+    if (!pt->ok) {
+        for (unsigned i = 0; i < m; i++) res[i] = 1.0;
+        return;
+    }
+    search_cons(c->s, pt, res);
+}
+
+static void set_common(nlopt_opt opt, const eeh_study *st, int maxeval, study_engine *e)
+{
+    size_t n = st->n_var;
+    double tol[EEH_STUDY_MAX_VARS];
+    for (size_t i = 0; i < n; i++) {
+        const eeh_study_var *v = &st->var[i];
+        if (v->log_scale)
+            tol[i] = st->xtol_rel / log(10.0) / (log10(v->upper) - log10(v->lower));
+        else
+            tol[i] = st->xtol_rel * fmax(fabs(v->lower), fabs(v->upper)) / (v->upper - v->lower);
+    }
+    nlopt_set_lower_bounds1(opt, 0.0);
+    nlopt_set_upper_bounds1(opt, 1.0);
+    nlopt_set_xtol_abs(opt, tol); /* also avoids the MLSL/AUGLAG crash of NLopt 2.7.1 */
+    nlopt_set_ftol_rel(opt, st->ftol_rel);
+    nlopt_set_maxeval(opt, maxeval);
+    if (st->maxtime > 0) nlopt_set_maxtime(opt, fmax(1e-3, st->maxtime - study_elapsed(e)));
+}
+
+static void add_constraints(nlopt_opt opt, start_ctx *c, int alg)
+{
+    size_t m = n_limits(c->s);
+    c->penalised = m > 0 && !study_alg_constrained(alg);
+    if (m > 0 && !c->penalised) {
+        double tol[2 * EEH_STUDY_MAX_CONS + 1];
+        for (size_t i = 0; i < m; i++) tol[i] = 1e-9;
+        nlopt_add_inequality_mconstraint(opt, (unsigned)m, con_cb, c, tol);
+    }
+}
+
+static void start_point(const eeh_study *st, int k, double *u)
+{
+    if (k == 0) {
+        for (size_t i = 0; i < st->n_var; i++) u[i] = study_x_to_u(&st->var[i], st->var[i].initial);
+        return;
+    }
+    eeh_rng rng;
+    eeh_rng_seed(&rng, st->seed * 1000003ULL + (uint64_t)k);
+    for (size_t i = 0; i < st->n_var; i++) u[i] = eeh_rng_uniform(&rng);
+}
+
+static void run_start(start_ctx *c, int k, char *text)
+{
+    const study_search *s = c->s;
+    const eeh_study *st = s->st;
+    study_engine *e = c->w->e;
+    unsigned n = (unsigned)st->n_var;
+    double u[EEH_STUDY_MAX_VARS], f;
+    const char *r1 = "-", *r2 = "-";
+    nlopt_srand((unsigned long)(st->seed + (uint64_t)k));
+    start_point(st, k, u);
+
+    if (st->maxtime > 0 && study_elapsed(e) >= st->maxtime) {
+        snprintf(text, 96, "start %d: skipped (maxtime)", k);
+        return;
+    }
+    if (s->algorithm >= 0 && !study_stopped(e)) {
+        nlopt_opt opt = nlopt_create((nlopt_algorithm)s->algorithm, n);
+        set_common(opt, st, st->maxeval, e);
+        c->tolerant = study_alg_tolerant(s->algorithm);
+        if (s->algorithm == NLOPT_GN_MLSL || s->algorithm == NLOPT_GN_MLSL_LDS) {
+            nlopt_opt lo = nlopt_create((nlopt_algorithm)s->local, n);
+            set_common(lo, st, st->local_maxeval, e);
+            nlopt_set_local_optimizer(opt, lo);
+            nlopt_destroy(lo);
+            c->tolerant = study_alg_tolerant(s->local);
+        }
+        if (s->algorithm == NLOPT_GN_ISRES || s->algorithm == NLOPT_GN_CRS2_LM || s->algorithm == NLOPT_GN_ESCH) {
+            /* population size: NLopt's default; nothing to set */
+        }
+        add_constraints(opt, c, s->algorithm);
+        nlopt_set_min_objective(opt, obj_cb, c);
+        c->opt = opt;
+        nlopt_result res = nlopt_optimize(opt, u, &f);
+        r1 = nlopt_result_to_string(res);
+        nlopt_destroy(opt);
+        c->opt = NULL;
+        if (c->have_best)
+            for (size_t i = 0; i < n; i++) u[i] = study_x_to_u(&st->var[i], c->best.x[i]);
+    }
+    if (s->local >= 0 && !c->stopped && !c->failed_stop && !study_stopped(e) &&
+        !(st->maxtime > 0 && study_elapsed(e) >= st->maxtime)) {
+        nlopt_opt opt = nlopt_create((nlopt_algorithm)s->local, n);
+        set_common(opt, st, st->local_maxeval, e);
+        double step[EEH_STUDY_MAX_VARS];
+        for (size_t i = 0; i < n; i++) {
+            double sp = s->algorithm >= 0 ? st->local_step : fmax(st->local_step, 0.1);
+            step[i] = fmin(sp, 0.5);
+        }
+        nlopt_set_initial_step(opt, step);
+        c->tolerant = study_alg_tolerant(s->local);
+        c->have_worst = 0;
+        add_constraints(opt, c, s->local);
+        nlopt_set_min_objective(opt, obj_cb, c);
+        c->opt = opt;
+        nlopt_result res = nlopt_optimize(opt, u, &f);
+        r2 = nlopt_result_to_string(res);
+        nlopt_destroy(opt);
+        c->opt = NULL;
+    }
+    if (c->have_best)
+        snprintf(text, 96, "start %d: global %s, polish %s, best %.10g%s", k, r1, r2,
+                 s->use_f2 ? c->best.g[st->n_con] : c->best.f, search_viol(s, &c->best) > 0 ? " (infeasible)" : "");
+    else
+        snprintf(text, 96, "start %d: global %s, polish %s, no successful evaluation", k, r1, r2);
+}
+
+/* ---- starts over threads ---- */
+
+typedef struct pool {
+    study_engine *e;
+    const study_search *s;
+    pthread_mutex_t mu;
+    int next, starts;
+    eeh_study_point *best; /* per start */
+    int *have;
+    char (*text)[96];
+    eeh_status status;
+    eeh_error err;
+} pool;
+
+static void *worker_main(void *arg)
+{
+    pool *p = arg;
+    study_worker w;
+    eeh_error err = {0};
+    if (study_worker_init(&w, p->e, &err) != EEH_OK) {
+        pthread_mutex_lock(&p->mu);
+        if (!p->status) p->status = err.status ? err.status : EEH_E_NOMEM, p->err = err;
+        pthread_mutex_unlock(&p->mu);
+        return NULL;
+    }
+    for (;;) {
+        pthread_mutex_lock(&p->mu);
+        int k = p->next < p->starts ? p->next++ : -1;
+        pthread_mutex_unlock(&p->mu);
+        if (k < 0) break;
+        start_ctx c;
+        memset(&c, 0, sizeof c);
+        c.w = &w;
+        c.s = p->s;
+        run_start(&c, k, p->text[k]);
+        p->best[k] = c.best;
+        p->have[k] = c.have_best;
+    }
+    study_worker_free(&w);
+    return NULL;
+}
+
+eeh_status study_search_run(study_engine *e, const study_search *s, eeh_study_point *best, int *any,
+                            char (*start_results)[96], eeh_error *err)
+{
+    const eeh_study *st = s->st;
+    pool p;
+    memset(&p, 0, sizeof p);
+    p.e = e, p.s = s, p.starts = st->starts;
+    p.best = calloc((size_t)st->starts, sizeof *p.best);
+    p.have = calloc((size_t)st->starts, sizeof *p.have);
+    p.text = start_results ? start_results : calloc((size_t)st->starts, sizeof *p.text);
+    if (!p.best || !p.have || !p.text) {
+        free(p.best), free(p.have);
+        if (!start_results) free(p.text);
+        return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    }
+    pthread_mutex_init(&p.mu, NULL);
+    int nt = st->threads < st->starts ? st->threads : st->starts;
+    if (nt <= 1) {
+        worker_main(&p);
+    } else {
+        pthread_t th[64];
+        int started = 0;
+        for (int i = 0; i < nt; i++)
+            if (pthread_create(&th[i], NULL, worker_main, &p) == 0) started++;
+            else break;
+        if (started == 0) worker_main(&p);
+        for (int i = 0; i < started; i++) pthread_join(th[i], NULL);
+    }
+    pthread_mutex_destroy(&p.mu);
+    *any = 0;
+    for (int k = 0; k < st->starts; k++)
+        if (p.have[k] && (!*any || search_better(s, &p.best[k], best))) {
+            *best = p.best[k];
+            *any = 1;
+        }
+    eeh_status rs = p.status;
+    if (rs && err) *err = p.err;
+    free(p.best), free(p.have);
+    if (!start_results) free(p.text);
+    return rs;
+}
+
+/* ---- eeh_study_optimize ---- */
+
+void eeh_study_result_free(eeh_study_result *r)
+{
+    free(r->points);
+    free(r->all);
+    r->points = r->all = NULL;
+    r->n_points = r->n_all = 0;
+}
+
+eeh_status study_eval_list(study_engine *e, const double *xs, size_t n, eeh_study_point *out, eeh_error *err);
+
+eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
+{
+    memset(r, 0, sizeof *r);
+    study_engine *e;
+    double budget = (double)st->starts * (st->maxeval + (st->local >= 0 ? st->local_maxeval : 0));
+    eeh_status rs = study_engine_create(&e, st, o, "optimize", NULL, budget, err);
+    if (rs) return rs;
+    study_search s = {st, st->algorithm, st->local, 0, 0, 0, 0};
+    char(*text)[96] = calloc((size_t)st->starts, sizeof *text);
+    if (!text) {
+        study_engine_destroy(e);
+        return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    }
+    rs = study_search_run(e, &s, &r->best, &r->found, text, err);
+
+    /* objective along each variable through the optimum (report plots) */
+    study_slice slices[EEH_STUDY_MAX_VARS];
+    memset(slices, 0, sizeof slices);
+    if (rs == EEH_OK && r->found && st->slice_points > 1 && !study_stopped(e)) {
+        size_t np = (size_t)st->slice_points;
+        for (size_t i = 0; i < st->n_var && rs == EEH_OK; i++) {
+            double *xs = malloc(np * st->n_var * sizeof *xs);
+            eeh_study_point *pts = malloc(np * sizeof *pts);
+            if (!xs || !pts) {
+                free(xs), free(pts);
+                rs = eeh_fail(err, EEH_E_NOMEM, "out of memory");
+                break;
+            }
+            double uc = study_x_to_u(&st->var[i], r->best.x[i]);
+            double ua = fmax(0, uc - 0.05), ub = fmin(1, uc + 0.05);
+            for (size_t j = 0; j < np; j++) {
+                memcpy(xs + j * st->n_var, r->best.x, st->n_var * sizeof *xs);
+                xs[j * st->n_var + i] = study_u_to_x(&st->var[i], ua + (ub - ua) * (double)j / (double)(np - 1));
+            }
+            rs = study_eval_list(e, xs, np, pts, err);
+            slices[i].n = np;
+            for (size_t j = 0; j < np; j++) {
+                slices[i].x[j] = xs[j * st->n_var + i];
+                slices[i].f[j] = pts[j].ok ? pts[j].f : NAN;
+            }
+            free(xs), free(pts);
+        }
+    }
+    r->interrupted = study_stopped(e);
+    r->counts = study_counts(e);
+    r->wall_time = study_elapsed(e);
+    r->all = study_all_points(e, &r->n_all);
+    study_engine_destroy(e);
+    if (rs == EEH_OK && o && o->out_dir) {
+        const char *tp[EEH_STUDY_MAX_VARS + 1];
+        (void)tp;
+        char **lines = malloc(((size_t)st->starts + 1) * sizeof *lines);
+        if (lines) {
+            for (int k = 0; k < st->starts; k++) lines[k] = text[k];
+            lines[st->starts] = NULL;
+            rs = study_report_optimize(st, o, r, st->slice_points > 1 ? slices : NULL, (const char *const *)lines, err);
+            free(lines);
+        }
+    }
+    free(text);
+    return rs;
+}

@@ -1,0 +1,110 @@
+/* pareto.c: a front between the objective and [pareto] objective2 by the
+ * epsilon-constraint method.
+ *
+ * The two ends are the single-objective optima. Between them, for
+ * points - 2 levels eps evenly spaced in the second objective, the first
+ * objective is optimised subject to (second objective) <= eps, on NLopt's
+ * constrained algorithms (ISRES / ORIG_DIRECT global, COBYLA local). The
+ * candidates are then filtered against every feasible design evaluated in
+ * the study: a candidate dominated by any of them is removed and counted. */
+#include <math.h>
+#include <nlopt.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "study/internal.h"
+
+static void forms(const eeh_study *st, const eeh_study_point *p, double *a, double *b)
+{
+    *a = study_F(st, p->f);
+    *b = st->maximize2 ? -p->g[st->n_con] : p->g[st->n_con];
+}
+
+/* a dominates b (both in minimisation form) */
+static int dominates(const eeh_study *st, const eeh_study_point *a, const eeh_study_point *b)
+{
+    double a1, a2, b1, b2;
+    forms(st, a, &a1, &a2);
+    forms(st, b, &b1, &b2);
+    return a1 <= b1 && a2 <= b2 && (a1 < b1 || a2 < b2);
+}
+
+static int by_f1(const void *pa, const void *pb)
+{
+    const eeh_study_point *a = pa, *b = pb;
+    return (a->f > b->f) - (a->f < b->f);
+}
+
+eeh_status eeh_study_pareto(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
+{
+    memset(r, 0, sizeof *r);
+    const char *file = st->path[0] ? st->path : "(built-in problem)";
+    if (!st->objective2[0])
+        return eeh_fail(err, EEH_E_INPUT, "%s: missing [pareto] objective2 = FIGURE (the second objective)", file);
+    if ((st->algorithm >= 0 && !study_alg_constrained(st->algorithm)) ||
+        (st->local >= 0 && st->local != NLOPT_LN_COBYLA))
+        return eeh_fail(err, EEH_E_INPUT,
+                        "%s: [study] algorithm = %s, local = %s: pareto needs constrained algorithms: algorithm = "
+                        "GN_ISRES | GN_ORIG_DIRECT | GN_ORIG_DIRECT_L | none, local = LN_COBYLA | none",
+                        file, study_alg_name(st->algorithm), study_alg_name(st->local));
+
+    study_engine *e;
+    int P = st->pareto_points;
+    double budget = (double)P * st->starts * (st->maxeval + (st->local >= 0 ? st->local_maxeval : 0));
+    eeh_status rs = study_engine_create(&e, st, o, "pareto", st->objective2, budget, err);
+    if (rs) return rs;
+
+    eeh_study_point *cand = calloc((size_t)P, sizeof *cand);
+    int *have = calloc((size_t)P, sizeof *have);
+    if (!cand || !have) {
+        free(cand), free(have);
+        study_engine_destroy(e);
+        return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    }
+    study_search s1 = {st, st->algorithm, st->local, 0, 0, 0, st->maximize2};
+    study_search s2 = {st, st->algorithm, st->local, 1, 0, 0, st->maximize2};
+    int any1 = 0, any2 = 0;
+    rs = study_search_run(e, &s1, &r->end1, &any1, NULL, err);
+    if (!rs) rs = study_search_run(e, &s2, &r->end2, &any2, NULL, err);
+    if (!rs && (!any1 || !any2 || !r->end1.feasible || !r->end2.feasible) && !study_stopped(e))
+        rs = eeh_fail(err, EEH_E_SOLVER, "%s: pareto: no feasible optimum of %s", file,
+                      !any1 || !r->end1.feasible ? st->objective : st->objective2);
+    if (!rs && !study_stopped(e)) {
+        cand[0] = r->end1, have[0] = 1;
+        cand[P - 1] = r->end2, have[P - 1] = 1;
+        double d, a, b;
+        forms(st, &r->end1, &d, &a);
+        forms(st, &r->end2, &d, &b);
+        for (int k = 1; k < P - 1 && !rs && !study_stopped(e); k++) {
+            study_search sk = {st, st->algorithm, st->local, 0, 1, a + (b - a) * k / (P - 1), st->maximize2};
+            int any = 0;
+            rs = study_search_run(e, &sk, &cand[k], &any, NULL, err);
+            /* keep only candidates that satisfy their own eps level (the filter below does the rest) */
+            have[k] = any && cand[k].feasible;
+        }
+    }
+    r->interrupted = study_stopped(e);
+    r->counts = study_counts(e);
+    r->all = study_all_points(e, &r->n_all);
+    r->wall_time = study_elapsed(e);
+    study_engine_destroy(e);
+
+    r->points = calloc((size_t)P, sizeof *r->points);
+    if (!rs && !r->points) rs = eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    for (int k = 0; !rs && k < P; k++) {
+        if (!have[k]) continue;
+        int dom = 0;
+        for (size_t i = 0; i < r->n_all && !dom; i++)
+            if (r->all[i].feasible && dominates(st, &r->all[i], &cand[k])) dom = 1;
+        for (size_t i = 0; i < r->n_points && !dom; i++)
+            if (!memcmp(r->points[i].x, cand[k].x, st->n_var * sizeof(double))) dom = -1; /* duplicate */
+        if (dom > 0) r->pareto_dominated++;
+        if (dom == 0) r->points[r->n_points++] = cand[k];
+    }
+    if (r->points) qsort(r->points, r->n_points, sizeof *r->points, by_f1);
+    r->found = r->n_points > 0;
+    if (r->found) r->best = r->end1;
+    free(cand), free(have);
+    if (rs == EEH_OK && o && o->out_dir) rs = study_report_pareto(st, o, r, err);
+    return rs;
+}

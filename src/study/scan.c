@@ -1,0 +1,151 @@
+/* scan.c: parameter studies (full grid or Latin hypercube) and the shared
+ * "evaluate this list of designs on the worker threads" helper. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "eeh/irregularity.h"
+#include "study/internal.h"
+
+eeh_status study_eval_list(study_engine *e, const double *xs, size_t n, eeh_study_point *out, eeh_error *err);
+
+typedef struct list_job {
+    study_engine *e;
+    const double *xs;
+    size_t n, next;
+    eeh_study_point *out;
+    pthread_mutex_t mu;
+    eeh_status status;
+    eeh_error err;
+} list_job;
+
+static void *list_main(void *arg)
+{
+    list_job *j = arg;
+    study_worker w;
+    eeh_error err = {0};
+    size_t nv = study_engine_study(j->e)->n_var;
+    if (study_worker_init(&w, j->e, &err) != EEH_OK) {
+        pthread_mutex_lock(&j->mu);
+        if (!j->status) j->status = err.status ? err.status : EEH_E_NOMEM, j->err = err;
+        pthread_mutex_unlock(&j->mu);
+        return NULL;
+    }
+    for (;;) {
+        pthread_mutex_lock(&j->mu);
+        size_t i = j->next < j->n ? j->next++ : (size_t)-1;
+        pthread_mutex_unlock(&j->mu);
+        if (i == (size_t)-1) break;
+        study_eval(&w, j->xs + i * nv, &j->out[i]); /* a stop leaves "stopped" points */
+    }
+    study_worker_free(&w);
+    return NULL;
+}
+
+eeh_status study_eval_list(study_engine *e, const double *xs, size_t n, eeh_study_point *out, eeh_error *err)
+{
+    list_job j;
+    memset(&j, 0, sizeof j);
+    j.e = e, j.xs = xs, j.n = n, j.out = out;
+    pthread_mutex_init(&j.mu, NULL);
+    int nt = study_engine_study(e)->threads;
+    if ((size_t)nt > n) nt = (int)n;
+    if (nt <= 1) {
+        list_main(&j);
+    } else {
+        pthread_t th[64];
+        int started = 0;
+        for (int i = 0; i < nt; i++)
+            if (pthread_create(&th[i], NULL, list_main, &j) == 0) started++;
+            else break;
+        if (!started) list_main(&j);
+        for (int i = 0; i < started; i++) pthread_join(th[i], NULL);
+    }
+    pthread_mutex_destroy(&j.mu);
+    if (j.status && err) *err = j.err;
+    return j.status;
+}
+
+/* Design points of the scan, row-major n x n_var. */
+static eeh_status scan_points(const eeh_study *st, double **xs_out, size_t *n_out, eeh_error *err)
+{
+    size_t nv = st->n_var, n;
+    if (st->scan_method == EEH_SCAN_GRID) {
+        double total = pow((double)st->scan_points, (double)nv);
+        if (total > 1e7)
+            return eeh_fail(err, EEH_E_INPUT, "%s: [scan] points = %d over %zu variables is %.3g designs; allowed up to 1e7",
+                            st->path[0] ? st->path : "(built-in problem)", st->scan_points, nv, total);
+        n = (size_t)total;
+    } else {
+        n = (size_t)st->scan_samples;
+    }
+    double *xs = malloc(n * nv * sizeof *xs);
+    if (!xs) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    if (st->scan_method == EEH_SCAN_GRID) {
+        size_t P = (size_t)st->scan_points;
+        for (size_t i = 0; i < n; i++) {
+            size_t r = i;
+            /* last variable fastest, so 2-D tables come out in gnuplot's block order */
+            for (size_t v = nv; v-- > 0;) {
+                size_t k = r % P;
+                r /= P;
+                xs[i * nv + v] = study_u_to_x(&st->var[v], (double)k / (double)(P - 1));
+            }
+        }
+    } else {
+        /* Latin hypercube: one sample per stratum of every variable, strata
+         * shuffled independently (Fisher-Yates), position in the stratum random. */
+        eeh_rng rng;
+        eeh_rng_seed(&rng, st->seed);
+        size_t *perm = malloc(n * sizeof *perm);
+        if (!perm) {
+            free(xs);
+            return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+        }
+        for (size_t v = 0; v < nv; v++) {
+            for (size_t i = 0; i < n; i++) perm[i] = i;
+            for (size_t i = n; i > 1; i--) {
+                size_t k = (size_t)(eeh_rng_next(&rng) % i);
+                size_t t = perm[i - 1];
+                perm[i - 1] = perm[k], perm[k] = t;
+            }
+            for (size_t i = 0; i < n; i++)
+                xs[i * nv + v] = study_u_to_x(&st->var[v], ((double)perm[i] + eeh_rng_uniform(&rng)) / (double)n);
+        }
+        free(perm);
+    }
+    *xs_out = xs;
+    *n_out = n;
+    return EEH_OK;
+}
+
+eeh_status eeh_study_scan(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
+{
+    memset(r, 0, sizeof *r);
+    double *xs;
+    size_t n;
+    eeh_status rs = scan_points(st, &xs, &n, err);
+    if (rs) return rs;
+    study_engine *e;
+    if ((rs = study_engine_create(&e, st, o, "scan", NULL, (double)n, err))) {
+        free(xs);
+        return rs;
+    }
+    r->points = calloc(n, sizeof *r->points);
+    if (!r->points) rs = eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    if (!rs) rs = study_eval_list(e, xs, n, r->points, err);
+    free(xs);
+    r->n_points = r->points ? n : 0;
+    for (size_t i = 0; i < r->n_points; i++)
+        if (r->points[i].ok > 0 && (!r->found || study_point_better(st, &r->points[i], &r->best))) {
+            r->best = r->points[i];
+            r->found = 1;
+        }
+    r->interrupted = study_stopped(e);
+    r->counts = study_counts(e);
+    r->wall_time = study_elapsed(e);
+    r->all = study_all_points(e, &r->n_all);
+    study_engine_destroy(e);
+    if (rs == EEH_OK && o && o->out_dir) rs = study_report_scan(st, o, r, err);
+    return rs;
+}

@@ -1,0 +1,474 @@
+/* spec.c: the study sections of a problem file -> eeh_study.
+ *
+ * Every rule of docs/study-format.md is checked here, before any
+ * evaluation, and every error is one line naming FILE:LINE, the section,
+ * the key and what is allowed. */
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <nlopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "study/internal.h"
+
+/* ---- algorithms ---- */
+
+const char *study_alg_name(int alg)
+{
+    if (alg < 0) return "none";
+    const char *s = nlopt_algorithm_to_string((nlopt_algorithm)alg);
+    return s ? s : "?";
+}
+
+int study_alg_constrained(int alg)
+{
+    return alg == NLOPT_LN_COBYLA || alg == NLOPT_GN_ISRES || alg == NLOPT_GN_ORIG_DIRECT ||
+           alg == NLOPT_GN_ORIG_DIRECT_L;
+}
+
+int study_alg_tolerant(int alg)
+{
+    switch (alg) {
+    case NLOPT_GN_DIRECT: case NLOPT_GN_DIRECT_L: case NLOPT_GN_DIRECT_L_RAND:
+    case NLOPT_GN_DIRECT_NOSCAL: case NLOPT_GN_DIRECT_L_NOSCAL: case NLOPT_GN_DIRECT_L_RAND_NOSCAL:
+    case NLOPT_GN_ORIG_DIRECT: case NLOPT_GN_ORIG_DIRECT_L:
+    case NLOPT_GN_CRS2_LM: case NLOPT_GN_ISRES: case NLOPT_GN_ESCH:
+    case NLOPT_LN_SBPLX: case NLOPT_LN_NELDERMEAD:
+        return 1;
+    default:
+        return 0;
+    }
+}
+
+static int is_mlsl(int alg) { return alg == NLOPT_GN_MLSL || alg == NLOPT_GN_MLSL_LDS; }
+
+/* ---- error helpers ---- */
+
+typedef struct ctx {
+    const eeh_problem *pb;
+    const char *file;
+    eeh_error *err;
+} ctx;
+
+static eeh_status bad(ctx *c, const eeh_problem_entry *en, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static eeh_status bad(ctx *c, const eeh_problem_entry *en, const char *fmt, ...)
+{
+    char what[320];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    if (en)
+        return eeh_fail(c->err, EEH_E_INPUT, "%s:%d: [%s] %s = '%s': %s", c->file, en->line, en->section, en->key,
+                        en->value, what);
+    return eeh_fail(c->err, EEH_E_INPUT, "%s: %s", c->file, what);
+}
+
+static eeh_status num(ctx *c, const eeh_problem_entry *en, double *v)
+{
+    char *end = NULL;
+    errno = 0;
+    *v = strtod(en->value, &end);
+    while (end && (*end == ' ' || *end == '\t')) end++;
+    if (end == en->value || !end || *end != '\0') return bad(c, en, "not a number");
+    if (!isfinite(*v)) return bad(c, en, "allowed a finite number");
+    return EEH_OK;
+}
+
+static eeh_status num_range(ctx *c, const eeh_problem_entry *en, double lo, int lo_open, double hi, double *v)
+{
+    eeh_status s = num(c, en, v);
+    if (s) return s;
+    if ((lo_open ? !(*v > lo) : !(*v >= lo)) || !(*v <= hi))
+        return bad(c, en, "allowed %c%g, %g]", lo_open ? '(' : '[', lo, hi);
+    return EEH_OK;
+}
+
+static eeh_status integer(ctx *c, const eeh_problem_entry *en, double lo, double hi, int *out)
+{
+    double v;
+    eeh_status s = num(c, en, &v);
+    if (s) return s;
+    if (v != floor(v) || v < lo || v > hi) return bad(c, en, "allowed an integer in [%.0f, %.0f]", lo, hi);
+    *out = (int)v;
+    return EEH_OK;
+}
+
+static eeh_status figure(ctx *c, const eeh_problem_entry *en, const char *name, char *out)
+{
+    double v;
+    eeh_summary s;
+    memset(&s, 0, sizeof s);
+    if (eeh_summary_get(&s, name, &v, NULL) != EEH_OK)
+        return bad(c, en, "unknown summary figure '%s' (the figures are listed in docs/study-format.md)", name);
+    snprintf(out, EEH_STUDY_NAME_LEN, "%s", name);
+    return EEH_OK;
+}
+
+static eeh_status algorithm(ctx *c, const eeh_problem_entry *en, int local, int *out)
+{
+    if (strcmp(en->value, "none") == 0) {
+        *out = -1;
+        return EEH_OK;
+    }
+    const char *allowed = local ? "LN_BOBYQA, LN_COBYLA, LN_SBPLX, LN_NELDERMEAD, LN_PRAXIS, LN_NEWUOA_BOUND or none"
+                                : "GN_DIRECT_L, GN_DIRECT, GN_DIRECT_L_RAND, GN_ORIG_DIRECT, GN_ORIG_DIRECT_L, "
+                                  "GN_CRS2_LM, GN_MLSL_LDS, GN_MLSL, GN_ISRES, GN_ESCH or none";
+    int a = (int)nlopt_algorithm_from_string(en->value);
+    if (a < 0 || a >= NLOPT_NUM_ALGORITHMS) return bad(c, en, "unknown algorithm; allowed %s", allowed);
+    if (strstr(nlopt_algorithm_name((nlopt_algorithm)a), "NOT COMPILED"))
+        return bad(c, en, "not compiled into this NLopt build; allowed %s", allowed);
+    const char *nm = nlopt_algorithm_to_string((nlopt_algorithm)a);
+    if (local ? strncmp(nm, "LN_", 3) != 0 || a == NLOPT_LN_AUGLAG || a == NLOPT_LN_AUGLAG_EQ
+              : strncmp(nm, "GN_", 3) != 0)
+        return bad(c, en, "not a %s derivative-free algorithm; allowed %s", local ? "local" : "global", allowed);
+    *out = a;
+    return EEH_OK;
+}
+
+static int parse_bool_sense(const char *v, int *maximize)
+{
+    if (strcmp(v, "maximize") == 0 || strcmp(v, "max") == 0) return *maximize = 1, 1;
+    if (strcmp(v, "minimize") == 0 || strcmp(v, "min") == 0) return *maximize = 0, 1;
+    return 0;
+}
+
+/* ---- sections ---- */
+
+static const char *const study_keys =
+    "algorithm, local, maxeval, maxtime, xtol_rel, ftol_rel, seed, starts, local_maxeval, local_step, threads, "
+    "penalty, slice_points";
+
+static eeh_status study_entry(ctx *c, eeh_study *st, const eeh_problem_entry *en)
+{
+    const char *k = en->key;
+    if (!strcmp(k, "algorithm")) return algorithm(c, en, 0, &st->algorithm);
+    if (!strcmp(k, "local")) return algorithm(c, en, 1, &st->local);
+    if (!strcmp(k, "maxeval")) return integer(c, en, 1, 1e8, &st->maxeval);
+    if (!strcmp(k, "local_maxeval")) return integer(c, en, 1, 1e8, &st->local_maxeval);
+    if (!strcmp(k, "maxtime")) return num_range(c, en, 0, 0, 1e9, &st->maxtime);
+    if (!strcmp(k, "xtol_rel")) return num_range(c, en, 0, 0, 1, &st->xtol_rel);
+    if (!strcmp(k, "ftol_rel")) return num_range(c, en, 0, 0, 1, &st->ftol_rel);
+    if (!strcmp(k, "local_step")) return num_range(c, en, 0, 1, 1, &st->local_step);
+    if (!strcmp(k, "penalty")) return num_range(c, en, 0, 1, 1e30, &st->penalty);
+    if (!strcmp(k, "starts")) return integer(c, en, 1, 10000, &st->starts);
+    if (!strcmp(k, "threads")) return integer(c, en, 1, 64, &st->threads);
+    if (!strcmp(k, "slice_points")) return integer(c, en, 0, 64, &st->slice_points);
+    if (!strcmp(k, "seed")) {
+        int s;
+        eeh_status r = integer(c, en, 0, 2147483647.0, &s);
+        st->seed = (uint64_t)s;
+        return r;
+    }
+    return bad(c, en, "unknown key; allowed %s", study_keys);
+}
+
+static eeh_status variable_entry(ctx *c, eeh_study_var *v, const eeh_problem_entry *en, int *seen)
+{
+    const char *k = en->key;
+    double d;
+    eeh_status s;
+    if (!strcmp(k, "lower") || !strcmp(k, "upper") || !strcmp(k, "initial") || !strcmp(k, "step")) {
+        if ((s = num(c, en, &d))) return s;
+        if (!strcmp(k, "lower")) v->lower = d, seen[0] = en->line;
+        else if (!strcmp(k, "upper")) v->upper = d, seen[1] = en->line;
+        else if (!strcmp(k, "initial")) v->initial = d, seen[2] = en->line;
+        else {
+            if (!(d > 0)) return bad(c, en, "allowed a step > 0");
+            v->step = d, seen[3] = en->line;
+        }
+        return EEH_OK;
+    }
+    if (!strcmp(k, "scale")) {
+        if (!strcmp(en->value, "linear")) v->log_scale = 0;
+        else if (!strcmp(en->value, "log")) v->log_scale = 1;
+        else return bad(c, en, "allowed linear or log");
+        seen[4] = en->line;
+        return EEH_OK;
+    }
+    return bad(c, en, "unknown key; allowed lower, upper, scale, step, initial");
+}
+
+/* Finish one variable: bounds present, ordered, inside the key's range. */
+static eeh_status variable_done(ctx *c, eeh_study *st, eeh_study_var *v, const int *seen,
+                                const eeh_problem_entry *hdr)
+{
+    const eeh_problem_entry *at = hdr;
+    const eeh_param_info *info = eeh_param_find(v->key);
+    char r[200];
+    if (!seen[0] || !seen[1])
+        return eeh_fail(c->err, EEH_E_INPUT, "%s:%d: [variable %s]: needs both lower and upper bounds", c->file,
+                        hdr->line, v->key);
+    if (!(v->lower < v->upper))
+        return eeh_fail(c->err, EEH_E_INPUT, "%s:%d: [variable %s] lower = %g, upper = %g: allowed lower < upper",
+                        c->file, seen[0], v->key, v->lower, v->upper);
+    eeh_params tmp = st->base;
+    eeh_error e2;
+    if (eeh_params_set_number(&tmp, v->key, v->lower, &e2) != EEH_OK ||
+        eeh_params_set_number(&tmp, v->key, v->upper, &e2) != EEH_OK) {
+        eeh_param_range_text(info, r, sizeof r);
+        return eeh_fail(c->err, EEH_E_INPUT, "%s:%d: [variable %s] bounds [%g, %g]: outside the key's range %s %s",
+                        c->file, seen[0], v->key, v->lower, v->upper, r, info->unit);
+    }
+    if (v->log_scale && !(v->lower > 0))
+        return eeh_fail(c->err, EEH_E_INPUT, "%s:%d: [variable %s] scale = log: allowed only with lower > 0",
+                        c->file, seen[4], v->key);
+    if (info->type == EEH_PT_INT) {
+        if (!seen[3]) v->step = 1;
+        if (v->step != floor(v->step) || v->lower != floor(v->lower))
+            return eeh_fail(c->err, EEH_E_INPUT,
+                            "%s:%d: [variable %s]: an integer key needs an integer lower bound and step", c->file,
+                            seen[3] ? seen[3] : seen[0], v->key);
+    }
+    if (v->step > 0 && v->step > v->upper - v->lower)
+        return eeh_fail(c->err, EEH_E_INPUT, "%s:%d: [variable %s] step = %g: allowed at most upper - lower = %g",
+                        c->file, seen[3], v->key, v->step, v->upper - v->lower);
+    if (seen[2]) {
+        if (!(v->initial >= v->lower && v->initial <= v->upper))
+            return eeh_fail(c->err, EEH_E_INPUT, "%s:%d: [variable %s] initial = %g: allowed [%g, %g]", c->file,
+                            seen[2], v->key, v->initial, v->lower, v->upper);
+    } else {
+        double cur;
+        eeh_params_get_number(&st->base, v->key, &cur, NULL);
+        if (cur >= v->lower && cur <= v->upper)
+            v->initial = cur;
+        else
+            v->initial = v->log_scale ? sqrt(v->lower * v->upper) : 0.5 * (v->lower + v->upper);
+    }
+    v->initial = study_u_to_x(v, study_x_to_u(v, v->initial));
+    (void)at;
+    return EEH_OK;
+}
+
+static void defaults(eeh_study *st)
+{
+    memset(st, 0, sizeof *st);
+    st->algorithm = NLOPT_GN_DIRECT_L;
+    st->local = NLOPT_LN_BOBYQA;
+    st->maxeval = 200;
+    st->local_maxeval = 100;
+    st->maxtime = 0;
+    st->xtol_rel = 1e-6;
+    st->ftol_rel = 1e-10;
+    st->local_step = 0.01;
+    st->penalty = 1e3;
+    st->seed = 1;
+    st->starts = 1;
+    st->threads = 2;
+    st->slice_points = 11;
+    st->scan_method = EEH_SCAN_GRID;
+    st->scan_points = 21;
+    st->scan_samples = 100;
+    st->pareto_points = 11;
+    st->x_tol_rel = 1e-3;
+    st->f_tol_rel = 1e-3;
+}
+
+eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_error *err)
+{
+    ctx c = {pb, pb->path[0] ? pb->path : "(built-in problem)", err};
+    defaults(st);
+    st->base = pb->params;
+    snprintf(st->path, sizeof st->path, "%s", pb->path);
+    snprintf(st->name, sizeof st->name, "%s", pb->name[0] ? pb->name : "default");
+
+    int seen_var[EEH_STUDY_MAX_VARS][5];
+    memset(seen_var, 0, sizeof seen_var);
+    const eeh_problem_entry *var_hdr[EEH_STUDY_MAX_VARS] = {0};
+    const eeh_problem_entry *obj_entry = NULL, *scan_method = NULL;
+    int con_seen[EEH_STUDY_MAX_CONS][2];
+    memset(con_seen, 0, sizeof con_seen);
+    eeh_status s;
+
+    for (size_t i = 0; i < pb->n_extra; i++) {
+        const eeh_problem_entry *en = &pb->extra[i];
+        /* a key given twice in one section is a mistake, not an override */
+        for (size_t j = 0; j < i; j++)
+            if (!strcmp(pb->extra[j].section, en->section) && !strcmp(pb->extra[j].key, en->key))
+                return bad(&c, en, "given twice in this section (first at line %d)", pb->extra[j].line);
+        const char *sec = en->section;
+        if (!strcmp(sec, "study")) {
+            if ((s = study_entry(&c, st, en))) return s;
+        } else if (!strncmp(sec, "variable ", 9)) {
+            const char *key = sec + 9;
+            size_t k;
+            for (k = 0; k < st->n_var; k++)
+                if (!strcmp(st->var[k].key, key)) break;
+            if (k == st->n_var) {
+                const eeh_param_info *info = eeh_param_find(key);
+                if (!info)
+                    return eeh_fail(err, EEH_E_INPUT, "%s:%d: [variable %s]: unknown key '%s' (run `eeh keys` for the list)",
+                                    c.file, en->line, key, key);
+                if (info->type != EEH_PT_REAL && info->type != EEH_PT_INT)
+                    return eeh_fail(err, EEH_E_INPUT,
+                                    "%s:%d: [variable %s]: '%s' is %s, not a number; allowed a real or integer key",
+                                    c.file, en->line, key, key,
+                                    info->type == EEH_PT_ENUM ? "a choice" : "a file path");
+                if (st->n_var == EEH_STUDY_MAX_VARS)
+                    return eeh_fail(err, EEH_E_INPUT, "%s:%d: [variable %s]: allowed at most %d variables", c.file,
+                                    en->line, key, EEH_STUDY_MAX_VARS);
+                snprintf(st->var[k].key, sizeof st->var[k].key, "%s", key);
+                st->var[k].line = en->line;
+                var_hdr[k] = en;
+                st->n_var++;
+            }
+            if ((s = variable_entry(&c, &st->var[k], en, seen_var[k]))) return s;
+        } else if (!strcmp(sec, "objective")) {
+            if (strcmp(en->key, "maximize") && strcmp(en->key, "minimize"))
+                return bad(&c, en, "unknown key; allowed maximize = FIGURE or minimize = FIGURE");
+            if (obj_entry)
+                return bad(&c, en, "one objective only (already %s at line %d)", obj_entry->key, obj_entry->line);
+            if ((s = figure(&c, en, en->value, st->objective))) return s;
+            st->maximize = !strcmp(en->key, "maximize");
+            st->has_objective = 1;
+            obj_entry = en;
+        } else if (!strncmp(sec, "constraint ", 11)) {
+            const char *fig = sec + 11;
+            size_t k;
+            for (k = 0; k < st->n_con; k++)
+                if (!strcmp(st->con[k].figure, fig)) break;
+            if (k == st->n_con) {
+                if (st->n_con == EEH_STUDY_MAX_CONS)
+                    return bad(&c, en, "allowed at most %d constraints", EEH_STUDY_MAX_CONS);
+                if ((s = figure(&c, en, fig, st->con[k].figure))) return s;
+                st->con[k].line = en->line;
+                st->n_con++;
+            }
+            double d;
+            if (!strcmp(en->key, "max") || !strcmp(en->key, "min")) {
+                if ((s = num(&c, en, &d))) return s;
+                if (en->key[1] == 'a') st->con[k].max = d, st->con[k].has_max = 1, con_seen[k][1] = en->line;
+                else st->con[k].min = d, st->con[k].has_min = 1, con_seen[k][0] = en->line;
+            } else {
+                return bad(&c, en, "unknown key; allowed min, max");
+            }
+        } else if (!strcmp(sec, "scan")) {
+            if (!strcmp(en->key, "method")) {
+                if (!strcmp(en->value, "grid")) st->scan_method = EEH_SCAN_GRID;
+                else if (!strcmp(en->value, "lhs")) st->scan_method = EEH_SCAN_LHS;
+                else return bad(&c, en, "allowed grid or lhs");
+                scan_method = en;
+            } else if (!strcmp(en->key, "points")) {
+                if ((s = integer(&c, en, 2, 100000, &st->scan_points))) return s;
+            } else if (!strcmp(en->key, "samples")) {
+                if ((s = integer(&c, en, 1, 10000000, &st->scan_samples))) return s;
+            } else {
+                return bad(&c, en, "unknown key; allowed method, points, samples");
+            }
+        } else if (!strcmp(sec, "pareto")) {
+            if (!strcmp(en->key, "objective2")) {
+                if ((s = figure(&c, en, en->value, st->objective2))) return s;
+            } else if (!strcmp(en->key, "sense")) {
+                if (!parse_bool_sense(en->value, &st->maximize2)) return bad(&c, en, "allowed maximize or minimize");
+            } else if (!strcmp(en->key, "points")) {
+                if ((s = integer(&c, en, 2, 1000, &st->pareto_points))) return s;
+            } else {
+                return bad(&c, en, "unknown key; allowed objective2, sense, points");
+            }
+        } else if (!strcmp(sec, "check")) {
+            const char *k = en->key;
+            if (!strcmp(k, "x_tol_rel")) s = num_range(&c, en, 0, 0, 1e9, &st->x_tol_rel);
+            else if (!strcmp(k, "x_tol_abs")) s = num_range(&c, en, 0, 0, 1e300, &st->x_tol_abs);
+            else if (!strcmp(k, "f_tol_rel")) s = num_range(&c, en, 0, 0, 1e9, &st->f_tol_rel);
+            else if (!strcmp(k, "f_tol_abs")) s = num_range(&c, en, 0, 0, 1e300, &st->f_tol_abs);
+            else if (!strcmp(k, "expected_f")) {
+                s = num(&c, en, &st->expected_f);
+                st->has_expected_f = 1;
+            } else if (!strncmp(k, "expected.", 9)) {
+                /* resolved against the variables after the loop */
+                s = EEH_OK;
+            } else
+                return bad(&c, en, "unknown key; allowed x_tol_rel, x_tol_abs, f_tol_rel, f_tol_abs, expected_f, "
+                                   "expected.KEY (KEY a variable)");
+            if (s) return s;
+        } else {
+            return eeh_fail(err, EEH_E_INPUT,
+                            "%s:%d: [%s]: unknown section; allowed study, variable KEY, objective, constraint FIGURE, "
+                            "scan, pareto, check",
+                            c.file, en->line, sec);
+        }
+    }
+
+    for (size_t k = 0; k < st->n_var; k++)
+        if ((s = variable_done(&c, st, &st->var[k], seen_var[k], var_hdr[k]))) return s;
+    for (size_t k = 0; k < st->n_con; k++) {
+        eeh_study_con *cn = &st->con[k];
+        if (!cn->has_min && !cn->has_max)
+            return eeh_fail(err, EEH_E_INPUT, "%s:%d: [constraint %s]: needs min and/or max", c.file, cn->line,
+                            cn->figure);
+        if (cn->has_min && cn->has_max && !(cn->min <= cn->max))
+            return eeh_fail(err, EEH_E_INPUT, "%s:%d: [constraint %s] min = %g, max = %g: allowed min <= max", c.file,
+                            con_seen[k][0], cn->figure, cn->min, cn->max);
+    }
+    for (size_t i = 0; i < pb->n_extra; i++) {
+        const eeh_problem_entry *en = &pb->extra[i];
+        if (strcmp(en->section, "check") || strncmp(en->key, "expected.", 9)) continue;
+        size_t k;
+        for (k = 0; k < st->n_var; k++)
+            if (!strcmp(st->var[k].key, en->key + 9)) break;
+        if (k == st->n_var) return bad(&c, en, "'%s' is not a variable of this study", en->key + 9);
+        if ((s = num(&c, en, &st->expected_x[k]))) return s;
+        st->has_expected_x[k] = 1;
+    }
+
+    if (st->n_var == 0)
+        return eeh_fail(err, EEH_E_INPUT, "%s: no design variable; add a [variable KEY] section with lower and upper",
+                        c.file);
+    if (!st->has_objective)
+        return eeh_fail(err, EEH_E_INPUT,
+                        "%s: missing objective; add [objective] with maximize = FIGURE or minimize = FIGURE", c.file);
+    if (st->algorithm < 0 && st->local < 0) {
+        for (size_t i = 0; i < pb->n_extra; i++)
+            if (!strcmp(pb->extra[i].section, "study") && !strcmp(pb->extra[i].key, "local"))
+                return bad(&c, &pb->extra[i], "algorithm and local cannot both be none");
+        return eeh_fail(err, EEH_E_INPUT, "%s: [study] algorithm and local cannot both be none", c.file);
+    }
+    if (is_mlsl(st->algorithm) && st->local < 0) {
+        for (size_t i = 0; i < pb->n_extra; i++)
+            if (!strcmp(pb->extra[i].section, "study") && !strcmp(pb->extra[i].key, "algorithm"))
+                return bad(&c, &pb->extra[i], "MLSL needs a local optimiser: set [study] local = LN_BOBYQA (or another LN_ algorithm)");
+    }
+    if (st->objective2[0] && !strcmp(st->objective2, st->objective) && st->maximize2 == st->maximize)
+        return eeh_fail(err, EEH_E_INPUT, "%s: [pareto] objective2 = %s: allowed a figure or sense different from the objective",
+                        c.file, st->objective2);
+    (void)scan_method;
+    return EEH_OK;
+}
+
+/* ---- transforms ---- */
+
+double study_u_to_x(const eeh_study_var *v, double u)
+{
+    if (u < 0) u = 0;
+    if (u > 1) u = 1;
+    double x;
+    if (v->log_scale) {
+        double a = log10(v->lower), b = log10(v->upper);
+        x = pow(10.0, a + u * (b - a));
+    } else {
+        x = v->lower + u * (v->upper - v->lower);
+    }
+    if (v->step > 0) {
+        double k = nearbyint((x - v->lower) / v->step);
+        x = v->lower + k * v->step;
+        while (x > v->upper + 1e-12 * fabs(v->upper)) x -= v->step;
+    }
+    if (u == 0 && v->step <= 0) x = v->lower;
+    if (u == 1 && v->step <= 0) x = v->upper;
+    if (x < v->lower) x = v->lower;
+    if (x > v->upper) x = v->upper;
+    return x;
+}
+
+double study_x_to_u(const eeh_study_var *v, double x)
+{
+    double u;
+    if (v->log_scale)
+        u = (log10(x) - log10(v->lower)) / (log10(v->upper) - log10(v->lower));
+    else
+        u = (x - v->lower) / (v->upper - v->lower);
+    return u < 0 ? 0 : u > 1 ? 1 : u;
+}
