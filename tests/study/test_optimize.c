@@ -1,0 +1,144 @@
+/* test_optimize.c: every listed global algorithm + polish finds the
+ * analytic optimum through the front end (problem file -> study -> report).
+ *
+ * Reference: the analytic test objective (run.kind = analytic) is a
+ * shifted Rastrigin f = dx^2 + dy^2 + 10 (2 - cos 2 pi dx - cos 2 pi dy),
+ * dx = x - 0.3, dy = y + 0.7, whose unique global minimum is f = 0 at
+ * (0.3, -0.7) (src/sim/evaluate.c); the local minima nearest to it are
+ * f ~ 1 at unit offsets, so f < 1e-6 can only be the global basin.
+ * Tolerance: |x - x*| <= 1e-4 on each variable and f <= 1e-6, well above
+ * the polish's xtol_rel 1e-8 and below any other basin. */
+#include <math.h>
+
+#include "study_test.h"
+
+typedef struct cfg {
+    const char *name, *algorithm, *local;
+    int maxeval, local_maxeval, starts;
+} cfg;
+
+static const cfg cfgs[] = {
+    {"direct_l", "GN_DIRECT_L", "LN_BOBYQA", 600, 200, 1},
+    {"crs2", "GN_CRS2_LM", "LN_BOBYQA", 2000, 200, 2},
+    {"mlsl", "GN_MLSL_LDS", "LN_BOBYQA", 3000, 200, 1},
+    {"isres", "GN_ISRES", "LN_SBPLX", 6000, 400, 2},
+    {"esch", "GN_ESCH", "LN_NELDERMEAD", 6000, 400, 2},
+    {"direct_cobyla", "GN_DIRECT_L", "LN_COBYLA", 600, 200, 1},
+};
+
+START_TEST(algorithm_finds_optimum)
+{
+    const cfg *c = &cfgs[_i];
+    char text[2048], name[128], dir[512];
+    snprintf(text, sizeof text,
+             "[run]\nkind = analytic\n"
+             "[variable analytic.x]\nlower = -3\nupper = 3\n"
+             "[variable analytic.y]\nlower = -3\nupper = 3\ninitial = 2.5\n"
+             "[objective]\nminimize = analytic_f\n"
+             "[study]\nalgorithm = %s\nlocal = %s\nmaxeval = %d\nlocal_maxeval = %d\nstarts = %d\n"
+             "xtol_rel = 1e-8\nftol_rel = 1e-14\nseed = 7\nslice_points = 5\n",
+             c->algorithm, c->local, c->maxeval, c->local_maxeval, c->starts);
+    snprintf(name, sizeof name, "opt_%s.ini", c->name);
+    eeh_study st;
+    load_text(&st, name, text);
+    snprintf(name, sizeof name, "opt_%s", c->name);
+    tmp_dir(dir, sizeof dir, name);
+    eeh_study_options o = {0};
+    o.out_dir = dir;
+    o.quiet = 1;
+    eeh_study_result r;
+    eeh_error err = {0};
+    ck_assert_msg(eeh_study_optimize(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    ck_assert(r.found);
+    ck_assert_msg(fabs(r.best.x[0] - 0.3) <= 1e-4 && fabs(r.best.x[1] + 0.7) <= 1e-4 && r.best.f <= 1e-6,
+                  "%s: x = (%.9g, %.9g), f = %.3g after %ld evaluations", c->name, r.best.x[0], r.best.x[1],
+                  r.best.f, r.counts.simulated);
+    /* the report says the same */
+    json_t *j = load_json(dir, "report.json");
+    json_t *opt = json_object_get(j, "optimum");
+    ck_assert_double_eq_tol(json_real_value(json_object_get(json_object_get(opt, "x"), "analytic.x")), 0.3, 1e-4);
+    ck_assert_double_eq_tol(json_real_value(json_object_get(json_object_get(opt, "x"), "analytic.y")), -0.7, 1e-4);
+    ck_assert_str_eq(json_string_value(json_object_get(j, "algorithm")), c->algorithm);
+    ck_assert_int_eq(json_integer_value(json_object_get(json_object_get(j, "evaluations"), "simulated")),
+                     r.counts.simulated);
+    ck_assert(json_array_size(json_object_get(j, "history")) == r.n_all);
+    json_decref(j);
+    char p[600];
+    struct stat sb;
+    snprintf(p, sizeof p, "%s/report.md", dir);
+    ck_assert_int_eq(stat(p, &sb), 0);
+    snprintf(p, sizeof p, "%s/history.csv", dir);
+    ck_assert_int_eq(stat(p, &sb), 0);
+    /* the cache: the same design is never simulated twice */
+    for (size_t a = 1; a < r.n_all; a++) ck_assert_int_gt(r.all[a].seq, r.all[a - 1].seq);
+    ck_assert_int_eq((long)r.n_all, r.counts.simulated);
+    eeh_study_result_free(&r);
+}
+END_TEST
+
+START_TEST(same_seed_repeats)
+{
+    /* With the same seed a stochastic study repeats bit for bit (NLopt's
+     * generator is seeded per start), also with two threads. */
+    const char *text = "[run]\nkind = analytic\n"
+                       "[variable analytic.x]\nlower = -3\nupper = 3\n"
+                       "[variable analytic.y]\nlower = -3\nupper = 3\n"
+                       "[objective]\nminimize = analytic_f\n"
+                       "[study]\nalgorithm = GN_CRS2_LM\nlocal = LN_BOBYQA\nmaxeval = 500\nstarts = 4\nthreads = 2\n"
+                       "seed = 3\nslice_points = 0\n";
+    eeh_study st;
+    load_text(&st, "seed.ini", text);
+    eeh_study_options o = {0};
+    o.quiet = 1;
+    eeh_study_result a, b;
+    eeh_error err = {0};
+    ck_assert_int_eq(eeh_study_optimize(&st, &o, &a, &err), EEH_OK);
+    ck_assert_int_eq(eeh_study_optimize(&st, &o, &b, &err), EEH_OK);
+    ck_assert(a.best.x[0] == b.best.x[0] && a.best.x[1] == b.best.x[1] && a.best.f == b.best.f);
+    ck_assert_int_eq(a.counts.simulated, b.counts.simulated);
+    eeh_study_result_free(&a);
+    eeh_study_result_free(&b);
+}
+END_TEST
+
+START_TEST(constraint_is_respected)
+{
+    /* Minimise analytic_f with analytic.x as an integer variable (step 1):
+     * the optimum on the lattice x in {..., 0, 1, ...} is x = 0, y = -0.7
+     * with f = 0.09 + 10 (1 - cos 0.6 pi) = 13.18 (closed form). */
+    const char *text = "[run]\nkind = analytic\n"
+                       "[variable analytic.x]\nlower = -3\nupper = 3\nstep = 1\n"
+                       "[variable analytic.y]\nlower = -3\nupper = 3\n"
+                       "[objective]\nminimize = analytic_f\n"
+                       "[study]\nalgorithm = GN_DIRECT_L\nlocal = LN_SBPLX\nmaxeval = 400\nxtol_rel = 1e-8\n";
+    eeh_study st;
+    load_text(&st, "step.ini", text);
+    eeh_study_options o = {0};
+    o.quiet = 1;
+    eeh_study_result r;
+    eeh_error err = {0};
+    ck_assert_int_eq(eeh_study_optimize(&st, &o, &r, &err), EEH_OK);
+    double f = 0.09 + 10 * (1 - cos(0.6 * 3.14159265358979323846));
+    ck_assert_double_eq(r.best.x[0], 0.0);
+    ck_assert_double_eq_tol(r.best.x[1], -0.7, 1e-4);
+    ck_assert_double_eq_tol(r.best.f, f, 1e-6);
+    for (size_t i = 0; i < r.n_all; i++) ck_assert_double_eq(r.all[i].x[0], nearbyint(r.all[i].x[0]));
+    eeh_study_result_free(&r);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("study_optimize");
+    TCase *tc = tcase_create("core");
+    tcase_set_timeout(tc, 600);
+    tcase_add_loop_test(tc, algorithm_finds_optimum, 0, (int)(sizeof cfgs / sizeof cfgs[0]));
+    tcase_add_test(tc, same_seed_repeats);
+    tcase_add_test(tc, constraint_is_respected);
+    suite_add_tcase(s, tc);
+    SRunner *sr = srunner_create(s);
+    srunner_run_all(sr, CK_NORMAL);
+    int failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? 1 : 0;
+}
