@@ -3,6 +3,10 @@
 #define EEH_STUDY_TEST_H
 
 #include <check.h>
+#include <math.h>
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
 #include <jansson.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -1,0 +1,123 @@
+/* test_scan.c: on a 1-D problem `optimize` and a dense grid scan agree on
+ * the optimum's location and value; Latin hypercube strata; 2-D grid.
+ *
+ * Reference: analytic_f along x with y = -0.7 is dx^2 + 10 (1 - cos 2 pi dx),
+ * minimum 0 at x = 0.3, curvature f'' = 2 + 40 pi^2 = 396.8 there
+ * (closed form). A grid of spacing h brackets the minimum within h/2, so the
+ * scan's best is within h of the optimiser's and its value exceeds the
+ * optimum by at most f'' (h/2)^2 / 2 (+ round-off). */
+#include <math.h>
+
+#include "study_test.h"
+
+static const char *one_d = "[run]\nkind = analytic\n[analytic]\ny = -0.7\n"
+                           "[variable analytic.x]\nlower = -1\nupper = 1.5\n"
+                           "[objective]\nminimize = analytic_f\n"
+                           "[study]\nalgorithm = GN_DIRECT_L\nlocal = LN_BOBYQA\nmaxeval = 200\nxtol_rel = 1e-9\n"
+                           "[scan]\nmethod = grid\npoints = 2501\n";
+
+START_TEST(optimize_and_scan_agree)
+{
+    eeh_study st;
+    load_text(&st, "scan1d.ini", one_d);
+    char dir[512];
+    tmp_dir(dir, sizeof dir, "scan1d");
+    eeh_study_options o = {0};
+    o.out_dir = dir;
+    o.quiet = 1;
+    eeh_study_result ro, rs;
+    eeh_error err = {0};
+    ck_assert_msg(eeh_study_optimize(&st, &o, &ro, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_msg(eeh_study_scan(&st, &o, &rs, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_int_eq(rs.n_points, 2501);
+    double h = 2.5 / 2500, fpp = 2 + 40 * M_PI * M_PI;
+    ck_assert_double_eq_tol(ro.best.x[0], 0.3, 1e-6);
+    ck_assert_double_le(fabs(rs.best.x[0] - ro.best.x[0]), h);
+    ck_assert_double_le(ro.best.f, rs.best.f + 1e-12);
+    ck_assert_double_le(rs.best.f - ro.best.f, fpp * h * h / 8 + 1e-12);
+    /* the scan table and plot are written */
+    json_t *j = load_json(dir, "scan.json");
+    ck_assert_int_eq(json_integer_value(json_object_get(j, "points")), 2501);
+    json_decref(j);
+    char p[600];
+    struct stat sb;
+    snprintf(p, sizeof p, "%s/scan.csv", dir);
+    ck_assert_int_eq(stat(p, &sb), 0);
+    snprintf(p, sizeof p, "%s/scan.md", dir);
+    ck_assert_int_eq(stat(p, &sb), 0);
+    eeh_study_result_free(&ro);
+    eeh_study_result_free(&rs);
+}
+END_TEST
+
+START_TEST(lhs_fills_every_stratum)
+{
+    /* Latin hypercube: each of the N strata of each variable holds exactly
+     * one sample (definition of the design). Log-scale variable: strata
+     * equal in log10. */
+    const char *text = "[run]\nkind = analytic\n"
+                       "[variable analytic.x]\nlower = 0.01\nupper = 100\nscale = log\n"
+                       "[variable analytic.y]\nlower = -3\nupper = 3\n"
+                       "[objective]\nminimize = analytic_f\n"
+                       "[scan]\nmethod = lhs\nsamples = 50\n";
+    eeh_study st;
+    load_text(&st, "lhs.ini", text);
+    eeh_study_options o = {0};
+    o.quiet = 1;
+    eeh_study_result r;
+    eeh_error err = {0};
+    ck_assert_int_eq(eeh_study_scan(&st, &o, &r, &err), EEH_OK);
+    ck_assert_int_eq(r.n_points, 50);
+    int cx[50] = {0}, cy[50] = {0};
+    for (size_t i = 0; i < 50; i++) {
+        int kx = (int)floor((log10(r.points[i].x[0]) + 2) / 4 * 50);
+        int ky = (int)floor((r.points[i].x[1] + 3) / 6 * 50);
+        ck_assert(kx >= 0 && kx < 50 && ky >= 0 && ky < 50);
+        cx[kx]++, cy[ky]++;
+    }
+    for (int k = 0; k < 50; k++) ck_assert(cx[k] == 1 && cy[k] == 1);
+    eeh_study_result_free(&r);
+}
+END_TEST
+
+START_TEST(grid_2d)
+{
+    /* 2-D grid 11 x 11 over [-0.7, 1.3] x [-1.7, 0.3] contains (0.3, -0.7)
+     * exactly at its centre, where f = 0. */
+    const char *text = "[run]\nkind = analytic\n"
+                       "[variable analytic.x]\nlower = -0.7\nupper = 1.3\n"
+                       "[variable analytic.y]\nlower = -1.7\nupper = 0.3\n"
+                       "[objective]\nminimize = analytic_f\n"
+                       "[scan]\npoints = 11\n";
+    eeh_study st;
+    load_text(&st, "grid2.ini", text);
+    char dir[512];
+    tmp_dir(dir, sizeof dir, "grid2");
+    eeh_study_options o = {0};
+    o.out_dir = dir;
+    o.quiet = 1;
+    eeh_study_result r;
+    eeh_error err = {0};
+    ck_assert_int_eq(eeh_study_scan(&st, &o, &r, &err), EEH_OK);
+    ck_assert_int_eq(r.n_points, 121);
+    ck_assert_double_eq_tol(r.best.x[0], 0.3, 1e-12);
+    ck_assert_double_eq_tol(r.best.x[1], -0.7, 1e-12);
+    ck_assert_double_le(r.best.f, 1e-20);
+    eeh_study_result_free(&r);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("study_scan");
+    TCase *tc = tcase_create("core");
+    tcase_add_test(tc, optimize_and_scan_agree);
+    tcase_add_test(tc, lhs_fills_every_stratum);
+    tcase_add_test(tc, grid_2d);
+    suite_add_tcase(s, tc);
+    SRunner *sr = srunner_create(s);
+    srunner_run_all(sr, CK_NORMAL);
+    int failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? 1 : 0;
+}
