@@ -150,7 +150,7 @@ static void con_cb(unsigned m, double *res, unsigned n, const double *u, double 
     search_cons(c->s, pt, res);
 }
 
-static void set_common(nlopt_opt opt, const eeh_study *st, int maxeval, study_engine *e)
+static void set_common(nlopt_opt opt, const eeh_study *st, int maxeval, double ftol_rel, study_engine *e)
 {
     size_t n = st->n_var;
     double tol[EEH_STUDY_MAX_VARS];
@@ -164,7 +164,7 @@ static void set_common(nlopt_opt opt, const eeh_study *st, int maxeval, study_en
     nlopt_set_lower_bounds1(opt, 0.0);
     nlopt_set_upper_bounds1(opt, 1.0);
     nlopt_set_xtol_abs(opt, tol); /* also avoids the MLSL/AUGLAG crash of NLopt 2.7.1 */
-    nlopt_set_ftol_rel(opt, st->ftol_rel);
+    nlopt_set_ftol_rel(opt, ftol_rel);
     nlopt_set_maxeval(opt, maxeval);
     if (st->maxtime > 0) nlopt_set_maxtime(opt, fmax(1e-3, st->maxtime - study_elapsed(e)));
 }
@@ -208,11 +208,11 @@ static void run_start(start_ctx *c, int k, char *text)
     }
     if (s->algorithm >= 0 && !study_stopped(e)) {
         nlopt_opt opt = nlopt_create((nlopt_algorithm)s->algorithm, n);
-        set_common(opt, st, st->maxeval, e);
+        set_common(opt, st, st->maxeval, 0.0, e); /* ftol would end a global search on a plateau */
         c->tolerant = study_alg_tolerant(s->algorithm);
         if (s->algorithm == NLOPT_GN_MLSL || s->algorithm == NLOPT_GN_MLSL_LDS) {
             nlopt_opt lo = nlopt_create((nlopt_algorithm)s->local, n);
-            set_common(lo, st, st->local_maxeval, e);
+            set_common(lo, st, st->local_maxeval, st->ftol_rel, e);
             nlopt_set_local_optimizer(opt, lo);
             nlopt_destroy(lo);
             c->tolerant = study_alg_tolerant(s->local);
@@ -233,7 +233,7 @@ static void run_start(start_ctx *c, int k, char *text)
     if (s->local >= 0 && !c->stopped && !c->failed_stop && !study_stopped(e) &&
         !(st->maxtime > 0 && study_elapsed(e) >= st->maxtime)) {
         nlopt_opt opt = nlopt_create((nlopt_algorithm)s->local, n);
-        set_common(opt, st, st->local_maxeval, e);
+        set_common(opt, st, st->local_maxeval, st->ftol_rel, e);
         double step[EEH_STUDY_MAX_VARS];
         for (size_t i = 0; i < n; i++) {
             double sp = s->algorithm >= 0 ? st->local_step : fmax(st->local_step, 0.1);

@@ -1,0 +1,108 @@
+/* cmd_optimize.c: `eeh optimize [PROBLEM]`, and the argument handling the
+ * study runners share (`eeh scan`, `eeh pareto`).
+ *
+ *   eeh optimize|scan|pareto [PROBLEM] [--out DIR] [--resume] [--quiet]
+ *
+ * Reports go to results/<problem name>/ unless --out says otherwise.
+ * Ctrl-C stops the study cleanly: the search is force-stopped, the
+ * best-so-far report is written, the journal allows --resume. */
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli/cmd_study.h"
+#include "eeh/study.h"
+
+/* The one piece of global state: a signal handler can only reach a global. */
+static volatile sig_atomic_t interrupted;
+
+static void on_sigint(int sig)
+{
+    (void)sig;
+    interrupted = 1;
+}
+
+static const char *const names[] = {"optimize", "scan", "pareto"};
+
+static int usage(int which)
+{
+    fprintf(stderr, "usage: eeh %s %s [--out DIR] [--resume] [--quiet]\n", names[which],
+            which == EEH_CMD_OPTIMIZE ? "[PROBLEM]" : "PROBLEM");
+    return 2;
+}
+
+static const char *unit_of(const char *key)
+{
+    const eeh_param_info *in = eeh_param_find(key);
+    return in && strcmp(in->unit, "1") ? in->unit : "";
+}
+
+int eeh_cmd_study_run(int which, int argc, char **argv)
+{
+    const char *problem = NULL, *out = NULL;
+    eeh_study_options o = {0};
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--resume")) o.resume = 1;
+        else if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q")) o.quiet = 1;
+        else if (!strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
+        else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) return usage(which), 0;
+        else if (argv[i][0] == '-') {
+            fprintf(stderr, "eeh %s: unknown option '%s'\n", names[which], argv[i]);
+            return usage(which);
+        } else if (!problem) problem = argv[i];
+        else return usage(which);
+    }
+    if (!problem && which != EEH_CMD_OPTIMIZE) return usage(which);
+
+    eeh_study st;
+    eeh_error err = {0};
+    if (eeh_study_load(&st, problem, &err)) {
+        fprintf(stderr, "eeh %s: %s\n", names[which], err.msg);
+        return 1;
+    }
+    char dir[EEH_PATH_LEN + 16];
+    snprintf(dir, sizeof dir, "%s", out ? out : "results/");
+    if (!out) strncat(dir, st.name, sizeof dir - strlen(dir) - 1);
+    o.out_dir = dir;
+    o.stop = &interrupted;
+
+    struct sigaction sa, old;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_sigint;
+    sa.sa_flags = (int)SA_RESETHAND; /* a second Ctrl-C ends the process */
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old);
+
+    eeh_study_result r;
+    eeh_status s = which == EEH_CMD_OPTIMIZE ? eeh_study_optimize(&st, &o, &r, &err)
+                   : which == EEH_CMD_SCAN   ? eeh_study_scan(&st, &o, &r, &err)
+                                             : eeh_study_pareto(&st, &o, &r, &err);
+    sigaction(SIGINT, &old, NULL);
+    if (s) {
+        fprintf(stderr, "eeh %s: %s\n", names[which], err.msg);
+        return 1;
+    }
+    if (which == EEH_CMD_PARETO) {
+        printf("front: %zu non-dominated points (%ld dominated removed) between %s and %s\n", r.n_points,
+               r.pareto_dominated, st.objective, st.objective2);
+    } else if (r.found) {
+        printf("%s%s:", which == EEH_CMD_SCAN ? "best scanned design" : "optimum",
+               r.best.feasible ? "" : " (violates a constraint)");
+        for (size_t i = 0; i < st.n_var; i++)
+            printf("%s %s = %.8g%s%s", i ? "," : "", st.var[i].key, r.best.x[i], unit_of(st.var[i].key)[0] ? " " : "",
+                   unit_of(st.var[i].key));
+        printf("; %s = %.8g (%s)\n", st.objective, r.best.f, st.maximize ? "maximised" : "minimised");
+        for (size_t k = 0; k < st.n_con; k++) printf("  %s = %.6g\n", st.con[k].figure, r.best.g[k]);
+    } else {
+        printf("no successful evaluation\n");
+    }
+    printf("%ld evaluations simulated (%ld from the journal, %ld cache hits, %ld failed), %.2f s; report in %s/\n",
+           r.counts.simulated, r.counts.resumed, r.counts.cache_hits, r.counts.failed, r.wall_time, dir);
+    int rc = r.interrupted ? 130 : (r.found ? 0 : 1);
+    if (r.interrupted) fprintf(stderr, "eeh %s: interrupted; best so far reported; continue with --resume\n", names[which]);
+    eeh_study_result_free(&r);
+    return rc;
+}
+
+int eeh_cmd_optimize(int argc, char **argv) { return eeh_cmd_study_run(EEH_CMD_OPTIMIZE, argc, argv); }
