@@ -35,6 +35,7 @@ struct study_engine {
     long best; /* index of the best point so far, -1 */
     double t0, budget;
     int progress, progress_shown;
+    double last_progress; /* s, study_now() of the last progress line */
 };
 
 double study_now(void)
@@ -412,7 +413,10 @@ eeh_study_point *study_all_points(study_engine *e, size_t *n)
 static void progress(study_engine *e)
 {
     if (!e->progress) return;
-    double el = study_elapsed(e);
+    double now = study_now();
+    if (now - e->last_progress < 0.1) return; /* at most 10 lines a second */
+    e->last_progress = now;
+    double el = now - e->t0;
     long done = e->simulated + e->hits;
     char best[96] = "none yet";
     if (e->best >= 0 && e->pts[e->best].ok)
