@@ -97,8 +97,8 @@ static const eeh_param_info table[] = {
     RP("solver.dt", dt, "s", 1e-4, 1e-2, "Newmark time step; output interval of CVODE"),
     RP("solver.beta", newmark_beta, "1", 0.25, 0.5, "Newmark beta (0.25 = average acceleration, unconditionally stable)"),
     R("solver.gamma", newmark_gamma, "1", 0.5, 0.5, 1.0, "Newmark gamma (0.5 = no numerical damping)"),
-    RP("solver.rtol", rtol, "1", 1e-5, 0.1, "CVODE relative tolerance"),
-    RP("solver.atol", atol, "m", 1e-10, 1.0, "CVODE absolute tolerance on displacements (velocities: atol x 1000 1/s)"),
+    RP("solver.rtol", rtol, "1", 1e-4, 0.1, "CVODE relative tolerance"),
+    RP("solver.atol", atol, "m", 1e-8, 1.0, "CVODE absolute tolerance on displacements (velocities: atol x 1000 1/s)"),
     R("solver.duration", duration, "s", 0.0, 0.0, 1000.0,
       "simulated time; 0 = from the start position until the last wheel leaves the window (required when speed = 0)"),
 

@@ -12,9 +12,11 @@
  * contact tangents Kc = sum k_i u_i u_i^T through the contact flexibility
  * (Woodbury). Used as GMRES's preconditioner it makes GMRES converge in one
  * or two iterations while CVODE keeps its own error control.
+ * The order is capped at 2: the rail's undamped high-frequency element modes
+ * sit near the imaginary axis, where BDF3-5 are not stable at large steps
+ * (measured on the default run: order 5 took 25x more steps than order 2).
  * State ordering: y = [q; v]. */
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -233,7 +235,7 @@ eeh_status eeh_cvode_run(const eeh_model *m, const double *q0, const double *P0,
     mem = CVodeCreate(CV_BDF, ctx);
     if (!mem || CVodeInit(mem, rhs, 0.0, y) || CVodeSVtolerances(mem, p->rtol, atol) ||
         CVodeSetUserData(mem, &d) || CVodeSetMaxNumSteps(mem, 100000) || CVodeSetMaxStep(mem, p->dt) ||
-        CVodeSetMaxOrd(mem, getenv("EEH_CV_ORD") ? atoi(getenv("EEH_CV_ORD")) : 5)) {
+        CVodeSetMaxOrd(mem, 2)) {
         st = eeh_fail(err, EEH_E_SOLVER, "cvode: initialisation failed");
         goto done;
     }
@@ -267,13 +269,8 @@ eeh_status eeh_cvode_run(const eeh_model *m, const double *q0, const double *P0,
         }
         if (obs->sample(obs->ctx, tret, yv, yv + n, a, d.P, d.g)) goto done;
     }
-    long nst = 0, nni = 0, nli = 0, ncf = 0, netf = 0, nps = 0;
+    long nst = 0;
     CVodeGetNumSteps(mem, &nst);
-    if (getenv("EEH_CV_STATS")) {
-        CVodeGetNumNonlinSolvIters(mem, &nni); CVodeGetNumLinIters(mem, &nli); CVodeGetNumNonlinSolvConvFails(mem, &ncf);
-        CVodeGetNumErrTestFails(mem, &netf); CVodeGetNumPrecEvals(mem, &nps);
-        fprintf(stderr, "nst %ld nni %ld nli %ld ncf %ld netf %ld nps %ld\n", nst, nni, nli, ncf, netf, nps);
-    }
     *steps = (size_t)nst;
 done:
     if (mem) CVodeFree(&mem);
