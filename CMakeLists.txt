@@ -28,6 +28,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 find_package(Threads REQUIRED)
+find_package(LAPACK REQUIRED) # dsygv: lever natural frequencies (src/model/lever.c)
 
 # The library: every source under src/ except the CLI.
 file(GLOB_RECURSE EEH_LIB_SOURCES CONFIGURE_DEPENDS src/*.c)
@@ -38,7 +39,7 @@ target_include_directories(libeeh
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(libeeh PRIVATE EEH_VERSION="${PROJECT_VERSION}")
-target_link_libraries(libeeh PUBLIC SUNDIALS::cvode NLopt::nlopt PkgConfig::INIH PkgConfig::JANSSON Threads::Threads m)
+target_link_libraries(libeeh PUBLIC SUNDIALS::cvode NLopt::nlopt PkgConfig::INIH PkgConfig::JANSSON Threads::Threads LAPACK::LAPACK m)
 
 # The command.
 file(GLOB EEH_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.c)

@@ -1,4 +1,17 @@
-/* lever.h: the EEH's part of the assembled system (internal). */
+/* lever.h: the EEH's part of the assembled system (internal).
+ *
+ * Lever layout (model-notes.md, "Lever"): x from the near end (rail, x = 0)
+ * to the far end (x = L = l_b + l_a), hinge at x = l_b on the slab share of
+ * the nearest support (rigid ground with track.layers = 1). Nodes
+ * i = 0..N (N = lever.elements), n_b of the elements on the near arm (in
+ * proportion to length, at least 2), node n_b exactly at the hinge. DOFs
+ * (own DOFs numbered from m->lever_first_dof in this order):
+ *   node 0:    w = the rail DOF at the observation node (rigid connection)
+ *              or an own DOF joined to it by lever.k_connection; theta own;
+ *   node n_b:  w = m->coil_dof (slab share) or none (ground); theta own;
+ *   others:    w, theta own;
+ *   last:      the circuit charge (harvester.Bl > 0 and harvester.L > 0).
+ * The harvester acts between the far-end w and the coil (m->coil_dof). */
 #ifndef EEH_MODEL_LEVER_H
 #define EEH_MODEL_LEVER_H
 
@@ -11,9 +24,44 @@ struct eeh_model;
 /* DOFs the EEH adds after the observation node (0 without a lever). */
 size_t eeh_lever_ndof(const eeh_params *p);
 /* Add the EEH to the system (called in the pattern and in the value pass;
- * m->lever_first_dof, m->coil_dof and m->obs_node are set). Sets tip_dof. */
+ * m->lever_first_dof, m->coil_dof and m->obs_node are set). Sets tip_dof,
+ * charge_dof and Cl. */
 eeh_status eeh_lever_assemble(struct eeh_model *m, eeh_error *err);
 /* C_l in use: given directly, or (B l)^2 / (R_i + R_l). */
 double eeh_harvester_Cl(const eeh_params *p);
+/* B l in use: given, or implied by a directly given C_l and the circuit,
+ * sqrt(C_l (R_i + R_l)) (so voltages and currents are defined either way). */
+double eeh_harvester_Bl(const eeh_params *p);
+
+/* Section properties: EI (N m^2), mass per metre (kg/m), section modulus
+ * I/c (m^3; NAN when the lever is given by EI and m_l directly). */
+void eeh_lever_section(const eeh_params *p, double *EI, double *mu, double *W);
+
+/* Lever natural frequencies (Hz, ascending) with the rail DOF and the hinge
+ * held, far end free (tip mass included, no harvester damping). Fills
+ * f[0..nf-1] (NAN beyond the model's DOF count). */
+eeh_status eeh_lever_freqs(const eeh_params *p, double *f, int nf, eeh_error *err);
+
+/* The lever alone as an eeh_model: DOF 0 = the rail at the near end, DOF 1 =
+ * the slab at the hinge (and coil), lever DOFs from 2 (same layout and same
+ * elements as in the coupled system). No vehicle, no rail nodes beyond the
+ * one. M, C, K hold the full lever matrices including the rows of DOFs 0 and
+ * 1 (the forces the lever exerts on rail and slab). */
+eeh_status eeh_lever_model_create(const eeh_params *p, struct eeh_model **out, eeh_error *err);
+
+/* Harvester state at one instant. */
+typedef struct eeh_harv_sample {
+    double z_rel;      /* m, far end (magnet) displacement relative to the coil */
+    double v_rel;      /* m/s, its velocity */
+    double current;    /* A, coil current */
+    double force;      /* N, transducer force on the far end (positive = downward) */
+    double power;      /* W, electrical power: (R_i + R_l) I^2 (= C_l v^2 with L = 0) */
+    double u_oc;       /* V, open-circuit voltage B l v_rel */
+    double u_load;     /* V, load voltage R_l I */
+    double moment;     /* N m, max |bending moment| along the lever (NAN without a lever) */
+} eeh_harv_sample;
+
+/* Evaluate the harvester channels from a model state. */
+void eeh_harvester_sample(const struct eeh_model *m, const double *q, const double *v, eeh_harv_sample *hs);
 
 #endif

@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "observe/harvest.h"
+
 static const char *const wname_F[4] = {"F_w1", "F_w2", "F_w3", "F_w4"};
 static const char *const wname_r[4] = {"r_w1", "r_w2", "r_w3", "r_w4"};
 
@@ -35,11 +37,21 @@ int eeh_recorder_init(eeh_recorder *rec, const eeh_model *m, eeh_trace *tr)
     rec->c_body = m->body_dof != EEH_NONE ? add(tr, "a_body", "m/s^2") : -1;
     rec->c_pad = add(tr, "F_pad", "N");
     rec->c_ztip = rec->c_vtip = rec->c_Fh = rec->c_P = -1;
+    rec->c_zs = rec->c_vs = rec->c_as = rec->c_I = rec->c_Uoc = rec->c_Ul = rec->c_M = -1;
+    if (m->coil_dof != EEH_NONE) { /* the one-way lever run is driven by these */
+        rec->c_zs = add(tr, "z_slab", "m");
+        rec->c_vs = add(tr, "v_slab", "m/s");
+        rec->c_as = add(tr, "a_slab", "m/s^2");
+    }
     if (m->tip_dof != EEH_NONE) {
         rec->c_ztip = add(tr, "z_tip", "m");
         rec->c_vtip = add(tr, "v_tip", "m/s");
         rec->c_Fh = add(tr, "F_harvester", "N");
         rec->c_P = add(tr, "P_electric", "W");
+        rec->c_I = add(tr, "I_coil", "A");
+        rec->c_Uoc = add(tr, "U_oc", "V");
+        rec->c_Ul = add(tr, "U_load", "V");
+        if (m->p.mount == EEH_MOUNT_LEVER) rec->c_M = add(tr, "M_lever", "N m");
     }
     return 0;
 }
@@ -75,12 +87,22 @@ int eeh_recorder_sample(void *ctx, double t, const double *q, const double *v, c
     }
     if (rec->c_body >= 0) row[rec->c_body] = a[m->body_dof];
     row[rec->c_pad] = m->pad_k * rel(q, m->pad_rail_dof, m->pad_mass_dof) + m->pad_c * rel(v, m->pad_rail_dof, m->pad_mass_dof);
+    if (rec->c_zs >= 0) {
+        row[rec->c_zs] = q[m->coil_dof];
+        row[rec->c_vs] = v[m->coil_dof];
+        row[rec->c_as] = a[m->coil_dof];
+    }
     if (rec->c_ztip >= 0) {
-        double vt = rel(v, m->tip_dof, m->coil_dof);
-        row[rec->c_ztip] = rel(q, m->tip_dof, m->coil_dof);
-        row[rec->c_vtip] = vt;
-        row[rec->c_Fh] = m->Cl * vt;
-        row[rec->c_P] = m->Cl * vt * vt;
+        eeh_harv_sample hs;
+        eeh_harvester_sample(m, q, v, &hs);
+        row[rec->c_ztip] = hs.z_rel;
+        row[rec->c_vtip] = hs.v_rel;
+        row[rec->c_Fh] = hs.force;
+        row[rec->c_P] = hs.power;
+        row[rec->c_I] = hs.current;
+        row[rec->c_Uoc] = hs.u_oc;
+        row[rec->c_Ul] = hs.u_load;
+        if (rec->c_M >= 0) row[rec->c_M] = hs.moment;
     }
     tr->n_samples++;
     return 0;
@@ -91,15 +113,12 @@ void eeh_recorder_metrics(const eeh_recorder *rec, eeh_summary *s)
     const eeh_model *m = rec->m;
     const eeh_trace *tr = rec->tr;
     double fmax = -INFINITY, fmin = INFINITY, zmax = -INFINITY, v2 = 0, a2 = 0, amax = 0, b2 = 0, padmax = 0;
-    double tv2 = 0, tzmax = 0, pmax = 0, energy = 0;
     size_t cnt = 0, lost = 0;
-    double tprev = NAN;
+    eeh_harv_acc ha;
+    eeh_harv_acc_init(&ha, m->t_win0, m->t_win1);
     for (size_t i = 0; i < tr->n_samples; i++) {
         double t = eeh_trace_at(tr, i, rec->c_t);
-        if (t < m->t_win0 - 1e-12 || t > m->t_win1 + 1e-12) {
-            tprev = t;
-            continue;
-        }
+        if (t < m->t_win0 - 1e-12 || t > m->t_win1 + 1e-12) continue;
         cnt++;
         int off = 0;
         for (int w = 0; w < m->n_wheels; w++) {
@@ -121,14 +140,12 @@ void eeh_recorder_metrics(const eeh_recorder *rec, eeh_summary *s)
         double fp = fabs(eeh_trace_at(tr, i, rec->c_pad));
         if (fp > padmax) padmax = fp;
         if (rec->c_vtip >= 0) {
-            double vt = eeh_trace_at(tr, i, rec->c_vtip), zt = fabs(eeh_trace_at(tr, i, rec->c_ztip));
-            double pw = eeh_trace_at(tr, i, rec->c_P);
-            tv2 += vt * vt;
-            if (zt > tzmax) tzmax = zt;
-            if (pw > pmax) pmax = pw;
-            if (!isnan(tprev) && tprev >= m->t_win0 - 1e-12) energy += pw * (t - tprev); /* rectangle rule on the uniform grid */
+            eeh_harv_sample hs = {eeh_trace_at(tr, i, rec->c_ztip), eeh_trace_at(tr, i, rec->c_vtip),
+                                  eeh_trace_at(tr, i, rec->c_I),    eeh_trace_at(tr, i, rec->c_Fh),
+                                  eeh_trace_at(tr, i, rec->c_P),    eeh_trace_at(tr, i, rec->c_Uoc),
+                                  eeh_trace_at(tr, i, rec->c_Ul),   rec->c_M >= 0 ? eeh_trace_at(tr, i, rec->c_M) : NAN};
+            eeh_harv_acc_add(&ha, t, &hs);
         }
-        tprev = t;
     }
     double nn = cnt ? (double)cnt : NAN;
     s->static_wheel_load = m->P0;
@@ -144,13 +161,7 @@ void eeh_recorder_metrics(const eeh_recorder *rec, eeh_summary *s)
     s->loss_samples = (double)lost;
     s->window_start = m->t_win0;
     s->window_end = m->t_win1;
-    if (rec->c_vtip >= 0) {
-        s->tip_vel_rms = sqrt(tv2 / nn);
-        s->power_mean = m->Cl * tv2 / nn;
-        s->power_peak = pmax;
-        s->energy = energy;
-        s->stroke = tzmax;
-    }
+    if (rec->c_vtip >= 0) eeh_harv_acc_finish(&ha, &m->p, s);
 }
 
 void eeh_trace_free(eeh_trace *tr)

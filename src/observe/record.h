@@ -12,6 +12,8 @@ typedef struct eeh_recorder {
     eeh_trace *tr;
     /* column indices */
     int c_t, c_x, c_z, c_v, c_a, c_F, c_r, c_body, c_pad, c_ztip, c_vtip, c_Fh, c_P;
+    int c_zs, c_vs, c_as;      /* slab (coil, hinge) motion; -1 over rigid ground */
+    int c_I, c_Uoc, c_Ul, c_M; /* coil current, voltages, lever max moment; -1 without */
     int failed; /* out of memory */
 } eeh_recorder;
 

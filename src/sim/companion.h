@@ -1,0 +1,29 @@
+/* companion.h: the EEH's companion computations of one evaluation
+ * (internal): the one-way lever run and the shaker test. */
+#ifndef EEH_SIM_COMPANION_H
+#define EEH_SIM_COMPANION_H
+
+#include "eeh/params.h"
+#include "eeh/sim.h"
+#include "eeh/status.h"
+
+/* One-way lever run: the lever alone, its near end driven by the rail
+ * motion (z_rail, v_rail, a_rail) and its hinge and coil by the slab motion
+ * (z_slab, ...; absent = rigid ground) recorded in `base` (the same problem
+ * without the EEH, same solver.dt), over base's time span. Fills the
+ * harvester figures of s (tip_vel_rms, power_*, energy, stroke, voltages,
+ * stress_max) over [t_win0, t_win1], ref_vel_rms (rms of v_rail - v_slab of
+ * the base run: the reference harvester on the undisturbed rail) and
+ * *F_rms, the rms of the force the lever would exert on the rail (N). tr
+ * (may be NULL) receives the lever run's channels. */
+eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, double t_win0, double t_win1, eeh_trace *tr,
+                          eeh_summary *s, double *F_rms, eeh_error *err);
+
+/* Estimated relative error of a one-way PAF / power (see oneway.c). */
+double eeh_oneway_error(const eeh_params *p, double F_rms, double rail_vel_rms, double rail_acc_rms);
+
+/* The shaker test (run.kind = shaker): fills shaker_voltage_peak,
+ * shaker_rel_amp, shaker_power, voltage_oc_peak, voltage_load_peak, steps. */
+eeh_status eeh_shaker_run(const eeh_params *p, eeh_trace *tr, eeh_summary *s, eeh_error *err);
+
+#endif

@@ -1,0 +1,283 @@
+/* oneway.c: the one-way fast path: the lever alone, driven by the rail and
+ * slab motion recorded in a run without the EEH.
+ *
+ * The lever model is the one of the coupled run (model/lever.c, same
+ * elements) with DOF 0 = rail at the near end and DOF 1 = slab at the hinge
+ * (and the coil). Both are prescribed: their rows and columns are taken out
+ * of M, C, K (unit mass left on the diagonal, zero load, so they stay at
+ * zero inside the integrator) and their coupling terms go to the right-hand
+ * side through the model's force hook,
+ *     f_lever(t) -= M_lp a_p(t) + C_lp v_p(t) + K_lp q_p(t),
+ * so the same Newmark code integrates it. The recorded samples sit on the
+ * same time grid (same solver.dt), so the drive is read, not interpolated,
+ * in the default case.
+ *
+ * Error estimate (eeh_oneway_error): one-way ignores the rail's response to
+ * the force F the lever exerts on it. That response is about F / Z, with Z
+ * the rail's point impedance; relative to the rail velocity it is
+ *     eps = rms(F) / (|Z(w_c)| rms(v_rail)),
+ * where Z is the point impedance of an infinite Euler-Bernoulli rail on a
+ * continuous viscoelastic foundation (the supports smeared: pad in series
+ * with the layers below per rail seat, divided by the spacing; pad damping),
+ * |Z| = 8 EI |lambda|^3 / w with lambda^4 = (k_f + i w c_f - m w^2) / (4 EI),
+ * at the rail velocity's centroid frequency w_c = rms(a_rail)/rms(v_rail).
+ * PAF and power go with the velocity squared, so oneway_error = 2 eps.
+ * Its calibration against two-way runs is in tests/sim/test_eeh.c. */
+#include <complex.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model/lever.h"
+#include "model/model.h"
+#include "observe/harvest.h"
+#include "sim/companion.h"
+#include "solve/integrator.h"
+
+typedef struct coupling {
+    size_t row;   /* lever DOF */
+    int col;      /* 0 = rail, 1 = slab */
+    double m, c, k;
+} coupling;
+
+typedef struct drive {
+    const eeh_trace *base;
+    int cz[2], cv[2], ca[2]; /* channels of rail and slab (-1: ground) */
+    double dt;
+    size_t nc;
+    coupling *e;
+} drive;
+
+static void prescribed(const drive *d, double t, double q[2], double v[2], double a[2])
+{
+    const eeh_trace *b = d->base;
+    double x = t / d->dt;
+    size_t i = (size_t)floor(x + 1e-9);
+    double w = x - (double)i;
+    if (fabs(w) < 1e-9) w = 0;
+    if (i + 1 >= b->n_samples) {
+        i = b->n_samples - 1;
+        w = 0;
+    }
+    for (int k = 0; k < 2; k++) {
+        if (d->cz[k] < 0) {
+            q[k] = v[k] = a[k] = 0;
+            continue;
+        }
+        double q0 = eeh_trace_at(b, i, d->cz[k]), v0 = eeh_trace_at(b, i, d->cv[k]), a0 = eeh_trace_at(b, i, d->ca[k]);
+        if (w != 0) {
+            q0 += w * (eeh_trace_at(b, i + 1, d->cz[k]) - q0);
+            v0 += w * (eeh_trace_at(b, i + 1, d->cv[k]) - v0);
+            a0 += w * (eeh_trace_at(b, i + 1, d->ca[k]) - a0);
+        }
+        q[k] = q0;
+        v[k] = v0;
+        a[k] = a0;
+    }
+}
+
+static void drive_force(const void *ctx, double t, double *f)
+{
+    const drive *d = ctx;
+    double q[2], v[2], a[2];
+    prescribed(d, t, q, v, a);
+    for (size_t i = 0; i < d->nc; i++) {
+        const coupling *e = &d->e[i];
+        f[e->row] -= e->m * a[e->col] + e->c * v[e->col] + e->k * q[e->col];
+    }
+}
+
+typedef struct obs_ctx {
+    const eeh_model *m;
+    const drive *d;
+    double *qf, *vf;          /* full state with the prescribed DOFs filled in */
+    const double *r0[3];      /* rows of DOF 0 (rail) of M, C, K before decoupling, dense */
+    eeh_harv_acc acc;
+    double t0, t1, F2, v2;    /* window; sums of F^2 and (v_rail - v_slab)^2 */
+    size_t nF;
+    eeh_trace *tr;
+    int failed;
+} obs_ctx;
+
+static const char *const ow_names[] = {"t", "z_rail", "v_rail", "z_tip", "v_tip", "F_harvester", "P_electric",
+                                       "I_coil", "U_oc", "U_load", "M_lever", "F_lever_rail"};
+static const char *const ow_units[] = {"s", "m", "m/s", "m", "m/s", "N", "W", "A", "V", "V", "N m", "N"};
+#define OW_NCH 12
+
+static int ow_sample(void *ctx, double t, const double *q, const double *v, const double *a, const double *P,
+                     const eeh_cgeom *g)
+{
+    (void)P;
+    (void)g;
+    obs_ctx *o = ctx;
+    const eeh_model *m = o->m;
+    double qp[2], vp[2], ap[2];
+    prescribed(o->d, t, qp, vp, ap);
+    memcpy(o->qf, q, m->n * sizeof *q);
+    memcpy(o->vf, v, m->n * sizeof *v);
+    o->qf[0] = qp[0];
+    o->qf[1] = qp[1];
+    o->vf[0] = vp[0];
+    o->vf[1] = vp[1];
+    eeh_harv_sample hs;
+    eeh_harvester_sample(m, o->qf, o->vf, &hs);
+    eeh_harv_acc_add(&o->acc, t, &hs);
+    /* force of the lever on the rail = -(row 0 of M a + C v + K q) */
+    double F = 0;
+    for (size_t j = 0; j < m->n; j++) {
+        double aj = j == 0 ? ap[0] : j == 1 ? ap[1] : a[j];
+        F -= o->r0[0][j] * aj + o->r0[1][j] * o->vf[j] + o->r0[2][j] * o->qf[j];
+    }
+    if (t >= o->t0 - 1e-12 && t <= o->t1 + 1e-12) {
+        o->F2 += F * F;
+        o->v2 += (vp[0] - vp[1]) * (vp[0] - vp[1]);
+        o->nF++;
+    }
+    if (o->tr) {
+        eeh_trace *tr = o->tr;
+        if (tr->n_samples == tr->cap) {
+            size_t cap = tr->cap ? 2 * tr->cap : 4096;
+            double *dd = realloc(tr->data, cap * tr->n_channels * sizeof *dd);
+            if (!dd) {
+                o->failed = 1;
+                return 1;
+            }
+            tr->data = dd;
+            tr->cap = cap;
+        }
+        double *row = tr->data + tr->n_samples * tr->n_channels;
+        double vals[OW_NCH] = {t,        qp[0],       vp[0],     hs.z_rel,  hs.v_rel,  hs.force,
+                               hs.power, hs.current, hs.u_oc,   hs.u_load, hs.moment, F};
+        memcpy(row, vals, sizeof vals);
+        tr->n_samples++;
+    }
+    return 0;
+}
+
+static double sky(const eeh_model *m, const double *A, size_t i, size_t j)
+{
+    double *e = eeh_sky_at(&m->prof, (double *)A, i, j);
+    return e ? *e : 0.0;
+}
+
+eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, double t_win0, double t_win1, eeh_trace *tr,
+                          eeh_summary *s, double *F_rms, eeh_error *err)
+{
+    if (!base || base->n_samples < 2)
+        return eeh_fail(err, EEH_E_INPUT, "one-way lever run: no recorded rail motion to drive it");
+    eeh_model *m = NULL;
+    eeh_status st = eeh_lever_model_create(p, &m, err);
+    if (st != EEH_OK) return st;
+    const size_t n = m->n;
+    drive d = {0};
+    d.base = base;
+    d.dt = p->dt;
+    const char *zn[2] = {"z_rail", "z_slab"}, *vn[2] = {"v_rail", "v_slab"}, *an[2] = {"a_rail", "a_slab"};
+    for (int k = 0; k < 2; k++) {
+        d.cz[k] = eeh_trace_channel(base, zn[k]);
+        d.cv[k] = eeh_trace_channel(base, vn[k]);
+        d.ca[k] = eeh_trace_channel(base, an[k]);
+        if (d.cz[k] < 0 || d.cv[k] < 0 || d.ca[k] < 0) d.cz[k] = d.cv[k] = d.ca[k] = -1;
+    }
+    double *rows = calloc(3 * n, sizeof *rows), *q0 = calloc(n, sizeof *q0), *Kf = NULL;
+    double *qf = malloc(n * sizeof *qf), *vf = malloc(n * sizeof *vf);
+    d.e = malloc(2 * n * sizeof *d.e);
+    if (!rows || !q0 || !qf || !vf || !d.e || d.cz[0] < 0) {
+        st = d.cz[0] < 0 ? eeh_fail(err, EEH_E_INPUT, "one-way lever run: the drive run recorded no rail motion")
+                         : eeh_fail(err, EEH_E_NOMEM, "out of memory");
+        goto done;
+    }
+    /* keep the rail row, collect the couplings, then take DOFs 0 and 1 out */
+    for (size_t j = 0; j < n; j++) {
+        rows[j] = sky(m, m->M, 0, j);
+        rows[n + j] = sky(m, m->C, 0, j);
+        rows[2 * n + j] = sky(m, m->K, 0, j);
+    }
+    for (size_t j = 2; j < n; j++)
+        for (int c = 0; c < 2; c++) {
+            coupling e = {j, c, sky(m, m->M, (size_t)c, j), sky(m, m->C, (size_t)c, j), sky(m, m->K, (size_t)c, j)};
+            if (e.m != 0 || e.c != 0 || e.k != 0) d.e[d.nc++] = e;
+        }
+    for (size_t c = 0; c < 2; c++)
+        for (size_t j = 0; j < n; j++) {
+            double *A[3] = {m->M, m->C, m->K};
+            for (int k = 0; k < 3; k++) {
+                double *x = eeh_sky_at(&m->prof, A[k], c, j);
+                if (x) *x = 0.0;
+            }
+        }
+    *eeh_sky_at(&m->prof, m->M, 0, 0) = 1.0;
+    *eeh_sky_at(&m->prof, m->M, 1, 1) = 1.0;
+    /* initial state: static under the recorded q_p(0) (base starts at rest) */
+    {
+        double qp[2], vp[2], ap[2];
+        prescribed(&d, 0.0, qp, vp, ap);
+        Kf = malloc(m->prof.nnz * sizeof *Kf);
+        if (!Kf) {
+            st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
+            goto done;
+        }
+        memcpy(Kf, m->K, m->prof.nnz * sizeof *Kf);
+        for (size_t j = 0; j < n; j++) {
+            double *dj = eeh_sky_at(&m->prof, Kf, j, j);
+            if (*dj == 0.0) *dj = 1.0; /* prescribed DOFs and the circuit charge */
+        }
+        for (size_t i = 0; i < d.nc; i++) q0[d.e[i].row] -= d.e[i].k * qp[d.e[i].col];
+        if (eeh_sky_factor(&m->prof, Kf)) {
+            st = eeh_fail(err, EEH_E_SOLVER, "one-way lever run: singular lever stiffness");
+            goto done;
+        }
+        eeh_sky_solve(&m->prof, Kf, q0);
+        q0[0] = q0[1] = 0.0;
+    }
+    m->t_end = eeh_trace_at(base, base->n_samples - 1, 0);
+    m->t_win0 = t_win0;
+    m->t_win1 = t_win1;
+    m->force = drive_force;
+    m->force_ctx = &d;
+    obs_ctx o = {.m = m, .d = &d, .qf = qf, .vf = vf, .r0 = {rows, rows + n, rows + 2 * n}, .t0 = t_win0, .t1 = t_win1};
+    eeh_harv_acc_init(&o.acc, t_win0, t_win1);
+    if (tr) {
+        eeh_trace_free(tr);
+        tr->n_channels = OW_NCH;
+        for (int c = 0; c < OW_NCH; c++) {
+            tr->names[c] = ow_names[c];
+            tr->units[c] = ow_units[c];
+        }
+        o.tr = tr;
+    }
+    eeh_observer obs = {&o, ow_sample};
+    size_t steps = 0;
+    double P0[1] = {0};
+    st = eeh_newmark_run(m, q0, P0, &obs, &steps, err);
+    if (st == EEH_OK && o.failed) st = eeh_fail(err, EEH_E_NOMEM, "out of memory recording the trace");
+    if (st == EEH_OK) {
+        eeh_harv_acc_finish(&o.acc, p, s);
+        double nn = o.nF ? (double)o.nF : NAN;
+        s->ref_vel_rms = sqrt(o.v2 / nn);
+        *F_rms = sqrt(o.F2 / nn);
+        s->steps = (double)steps;
+    }
+done:
+    free(rows);
+    free(q0);
+    free(Kf);
+    free(qf);
+    free(vf);
+    free(d.e);
+    eeh_model_destroy(m);
+    return st;
+}
+
+double eeh_oneway_error(const eeh_params *p, double F_rms, double rail_vel_rms, double rail_acc_rms)
+{
+    double w = rail_acc_rms / rail_vel_rms;
+    double flex = 1.0 / p->pad_k;
+    if (p->layers >= 2) flex += 1.0 / p->k2;
+    if (p->layers >= 3) flex += 1.0 / p->k3;
+    double kf = 1.0 / (flex * p->spacing), cf = p->pad_c / p->spacing;
+    double complex kap = (kf + I * w * cf - p->rail_mass * w * w) / (4.0 * p->rail_EI);
+    double lam = cabs(cpow(kap, 0.25));
+    double Z = 8.0 * p->rail_EI * lam * lam * lam / w;
+    return 2.0 * F_rms / (Z * rail_vel_rms);
+}
