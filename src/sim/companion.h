@@ -14,13 +14,14 @@
  * harvester figures of s (tip_vel_rms, power_*, energy, stroke, voltages,
  * stress_max) over [t_win0, t_win1], ref_vel_rms (rms of v_rail - v_slab of
  * the base run: the reference harvester on the undisturbed rail) and
- * *F_rms, the rms of the force the lever would exert on the rail (N). tr
+ * *F_rms, the rms of the force the lever would exert on the rail (N), and
+ * *F_freq, its centroid angular frequency rms(dF/dt)/rms(F) (rad/s). tr
  * (may be NULL) receives the lever run's channels. */
 eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, double t_win0, double t_win1, eeh_trace *tr,
-                          eeh_summary *s, double *F_rms, eeh_error *err);
+                          eeh_summary *s, double *F_rms, double *F_freq, eeh_error *err);
 
 /* Estimated relative error of a one-way PAF / power (see oneway.c). */
-double eeh_oneway_error(const eeh_params *p, double F_rms, double rail_vel_rms, double rail_acc_rms);
+double eeh_oneway_error(const eeh_params *p, double F_rms, double F_freq, double rail_vel_rms);
 
 /* The shaker test (run.kind = shaker): fills shaker_voltage_peak,
  * shaker_rel_amp, shaker_power, voltage_oc_peak, voltage_load_peak, steps. */

@@ -151,12 +151,12 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
     st = eeh_lever_modes(p, &f1, 1, err);
     if (st != EEH_OK) return st;
     if (p->coupling == EEH_COUPLING_ONE_WAY) {
-        double F_rms = NAN;
+        double F_rms = NAN, F_freq = NAN;
         copy_track_part(s, ns);
-        st = eeh_oneway_run(p, &ev->noeeh.tr, ns->window_start, ns->window_end, tr, s, &F_rms, err);
+        st = eeh_oneway_run(p, &ev->noeeh.tr, ns->window_start, ns->window_end, tr, s, &F_rms, &F_freq, err);
         if (st != EEH_OK) return st;
         s->ref_power_mean = eeh_harvester_Cl(p) * s->ref_vel_rms * s->ref_vel_rms;
-        s->oneway_error = eeh_oneway_error(p, F_rms, ns->rail_vel_rms, ns->rail_acc_rms);
+        s->oneway_error = eeh_oneway_error(p, F_rms, F_freq, ns->rail_vel_rms);
     } else {
         st = companion(&ev->ref, p, EEH_MOUNT_RAIL, 0, err);
         if (st != EEH_OK) return st;

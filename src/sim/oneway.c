@@ -20,7 +20,7 @@
  * continuous viscoelastic foundation (the supports smeared: pad in series
  * with the layers below per rail seat, divided by the spacing; pad damping),
  * |Z| = 8 EI |lambda|^3 / w with lambda^4 = (k_f + i w c_f - m w^2) / (4 EI),
- * at the rail velocity's centroid frequency w_c = rms(a_rail)/rms(v_rail).
+ * at the force's centroid frequency w_F = rms(dF/dt) / rms(F).
  * PAF and power go with the velocity squared, so oneway_error = 2 eps.
  * Its calibration against two-way runs is in tests/sim/test_eeh.c. */
 #include <complex.h>
@@ -94,6 +94,7 @@ typedef struct obs_ctx {
     const double *r0[3];      /* rows of DOF 0 (rail) of M, C, K before decoupling, dense */
     eeh_harv_acc acc;
     double t0, t1, F2, v2;    /* window; sums of F^2 and (v_rail - v_slab)^2 */
+    double Fd2, F_prev, t_prev; /* sum of (dF/dt)^2 (backward differences); previous sample */
     size_t nF;
     eeh_trace *tr;
     int failed;
@@ -129,10 +130,14 @@ static int ow_sample(void *ctx, double t, const double *q, const double *v, cons
         F -= o->r0[0][j] * aj + o->r0[1][j] * o->vf[j] + o->r0[2][j] * o->qf[j];
     }
     if (t >= o->t0 - 1e-12 && t <= o->t1 + 1e-12) {
+        double Fd = t > o->t_prev ? (F - o->F_prev) / (t - o->t_prev) : 0.0;
+        o->Fd2 += Fd * Fd;
         o->F2 += F * F;
         o->v2 += (vp[0] - vp[1]) * (vp[0] - vp[1]);
         o->nF++;
     }
+    o->F_prev = F;
+    o->t_prev = t;
     if (o->tr) {
         eeh_trace *tr = o->tr;
         if (tr->n_samples == tr->cap) {
@@ -161,7 +166,7 @@ static double sky(const eeh_model *m, const double *A, size_t i, size_t j)
 }
 
 eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, double t_win0, double t_win1, eeh_trace *tr,
-                          eeh_summary *s, double *F_rms, eeh_error *err)
+                          eeh_summary *s, double *F_rms, double *F_freq, eeh_error *err)
 {
     if (!base || base->n_samples < 2)
         return eeh_fail(err, EEH_E_INPUT, "one-way lever run: no recorded rail motion to drive it");
@@ -235,7 +240,7 @@ eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, double t_w
     m->t_win1 = t_win1;
     m->force = drive_force;
     m->force_ctx = &d;
-    obs_ctx o = {.m = m, .d = &d, .qf = qf, .vf = vf, .r0 = {rows, rows + n, rows + 2 * n}, .t0 = t_win0, .t1 = t_win1};
+    obs_ctx o = {.t_prev = -1.0, .m = m, .d = &d, .qf = qf, .vf = vf, .r0 = {rows, rows + n, rows + 2 * n}, .t0 = t_win0, .t1 = t_win1};
     eeh_harv_acc_init(&o.acc, t_win0, t_win1);
     if (tr) {
         eeh_trace_free(tr);
@@ -256,6 +261,7 @@ eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, double t_w
         double nn = o.nF ? (double)o.nF : NAN;
         s->ref_vel_rms = sqrt(o.v2 / nn);
         *F_rms = sqrt(o.F2 / nn);
+        *F_freq = o.F2 > 0 ? sqrt(o.Fd2 / o.F2) : 0.0;
         s->steps = (double)steps;
     }
 done:
@@ -269,9 +275,9 @@ done:
     return st;
 }
 
-double eeh_oneway_error(const eeh_params *p, double F_rms, double rail_vel_rms, double rail_acc_rms)
+double eeh_oneway_error(const eeh_params *p, double F_rms, double F_freq, double rail_vel_rms)
 {
-    double w = rail_acc_rms / rail_vel_rms;
+    double w = F_freq > 0 ? F_freq : 1.0;
     double flex = 1.0 / p->pad_k;
     if (p->layers >= 2) flex += 1.0 / p->k2;
     if (p->layers >= 3) flex += 1.0 / p->k3;
