@@ -22,7 +22,9 @@ typedef struct eeh_evaluator eeh_evaluator;
 eeh_status eeh_evaluator_create(eeh_evaluator **out, eeh_error *err);
 void eeh_evaluator_destroy(eeh_evaluator *ev);
 
-/* Evaluate; tr (may be NULL) receives the main run's trace. On failure
+/* Evaluate; tr (may be NULL) receives the main run's trace (one-way: the
+ * lever run's channels; shaker: the magnet's). ev may be NULL for run kinds
+ * shaker and analytic, which have no companion runs. On failure
  * (EEH_E_DIVERGED, ...) the summary is undefined and err says why. */
 eeh_status eeh_evaluate(eeh_evaluator *ev, const eeh_params *p, eeh_trace *tr, eeh_summary *s, eeh_error *err);
 

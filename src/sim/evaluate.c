@@ -185,6 +185,8 @@ eeh_status eeh_evaluate(eeh_evaluator *ev, const eeh_params *p, eeh_trace *tr, e
     }
     if (p->run_kind == EEH_RUN_SHAKER)
         st = eeh_shaker_run(p, tr, s, err);
+    else if (!ev)
+        st = eeh_fail(err, EEH_E_INPUT, "eeh_evaluate: a track run needs an evaluator (eeh_evaluator_create)");
     else
         st = evaluate_track(ev, p, tr, s, err);
     s->wall_time = now() - t0;
