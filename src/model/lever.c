@@ -203,7 +203,9 @@ void eeh_harvester_sample(const eeh_model *m, const double *q, const double *v, 
     hs->u_oc = Bl * hs->v_rel;
     hs->u_load = p->R_load * hs->current;
     hs->moment = NAN;
-    if (p->mount != EEH_MOUNT_LEVER) return;
+    /* only the section form turns the moment into a stress; skipping it
+     * otherwise keeps the one-way step cheap */
+    if (p->mount != EEH_MOUNT_LEVER || !(p->lever_E > 0)) return;
     /* moment EI w'' at both ends of every element (Hermite curvature) */
     layout ly;
     get_layout(p, &ly);

@@ -58,7 +58,7 @@ typedef struct eeh_harv_sample {
     double power;      /* W, electrical power: (R_i + R_l) I^2 (= C_l v^2 with L = 0) */
     double u_oc;       /* V, open-circuit voltage B l v_rel */
     double u_load;     /* V, load voltage R_l I */
-    double moment;     /* N m, max |bending moment| along the lever (NAN without a lever) */
+    double moment;     /* N m, max |bending moment| along the lever (section form only, else NAN) */
 } eeh_harv_sample;
 
 /* Evaluate the harvester channels from a model state. */

@@ -51,7 +51,7 @@ int eeh_recorder_init(eeh_recorder *rec, const eeh_model *m, eeh_trace *tr)
         rec->c_I = add(tr, "I_coil", "A");
         rec->c_Uoc = add(tr, "U_oc", "V");
         rec->c_Ul = add(tr, "U_load", "V");
-        if (m->p.mount == EEH_MOUNT_LEVER) rec->c_M = add(tr, "M_lever", "N m");
+        if (m->p.mount == EEH_MOUNT_LEVER && m->p.lever_E > 0) rec->c_M = add(tr, "M_lever", "N m");
     }
     return 0;
 }

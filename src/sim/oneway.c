@@ -91,7 +91,9 @@ typedef struct obs_ctx {
     const eeh_model *m;
     const drive *d;
     double *qf, *vf;          /* full state with the prescribed DOFs filled in */
-    const double *r0[3];      /* rows of DOF 0 (rail) of M, C, K before decoupling, dense */
+    size_t nr;                /* nonzero entries of the rail row (DOF 0) before decoupling */
+    const size_t *rj;         /* their columns */
+    const double *r0[3];      /* their values in M, C, K */
     eeh_harv_acc acc;
     double t0, t1, F2, v2;    /* window; sums of F^2 and (v_rail - v_slab)^2 */
     double Fd2, F_prev, t_prev; /* sum of (dF/dt)^2 (backward differences); previous sample */
@@ -125,9 +127,10 @@ static int ow_sample(void *ctx, double t, const double *q, const double *v, cons
     eeh_harv_acc_add(&o->acc, t, &hs);
     /* force of the lever on the rail = -(row 0 of M a + C v + K q) */
     double F = 0;
-    for (size_t j = 0; j < m->n; j++) {
+    for (size_t k = 0; k < o->nr; k++) {
+        size_t j = o->rj[k];
         double aj = j == 0 ? ap[0] : j == 1 ? ap[1] : a[j];
-        F -= o->r0[0][j] * aj + o->r0[1][j] * o->vf[j] + o->r0[2][j] * o->qf[j];
+        F -= o->r0[0][k] * aj + o->r0[1][k] * o->vf[j] + o->r0[2][k] * o->qf[j];
     }
     if (t >= o->t0 - 1e-12 && t <= o->t1 + 1e-12) {
         double Fd = t > o->t_prev ? (F - o->F_prev) / (t - o->t_prev) : 0.0;
@@ -184,19 +187,24 @@ eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, double t_w
         d.ca[k] = eeh_trace_channel(base, an[k]);
         if (d.cz[k] < 0 || d.cv[k] < 0 || d.ca[k] < 0) d.cz[k] = d.cv[k] = d.ca[k] = -1;
     }
+    size_t *rj = malloc(n * sizeof *rj), nr = 0;
     double *rows = calloc(3 * n, sizeof *rows), *q0 = calloc(n, sizeof *q0), *Kf = NULL;
     double *qf = malloc(n * sizeof *qf), *vf = malloc(n * sizeof *vf);
     d.e = malloc(2 * n * sizeof *d.e);
-    if (!rows || !q0 || !qf || !vf || !d.e || d.cz[0] < 0) {
+    if (!rj || !rows || !q0 || !qf || !vf || !d.e || d.cz[0] < 0) {
         st = d.cz[0] < 0 ? eeh_fail(err, EEH_E_INPUT, "one-way lever run: the drive run recorded no rail motion")
                          : eeh_fail(err, EEH_E_NOMEM, "out of memory");
         goto done;
     }
     /* keep the rail row, collect the couplings, then take DOFs 0 and 1 out */
     for (size_t j = 0; j < n; j++) {
-        rows[j] = sky(m, m->M, 0, j);
-        rows[n + j] = sky(m, m->C, 0, j);
-        rows[2 * n + j] = sky(m, m->K, 0, j);
+        double mj = sky(m, m->M, 0, j), cj = sky(m, m->C, 0, j), kj = sky(m, m->K, 0, j);
+        if (mj == 0 && cj == 0 && kj == 0) continue;
+        rj[nr] = j;
+        rows[nr] = mj;
+        rows[n + nr] = cj;
+        rows[2 * n + nr] = kj;
+        nr++;
     }
     for (size_t j = 2; j < n; j++)
         for (int c = 0; c < 2; c++) {
@@ -240,7 +248,7 @@ eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, double t_w
     m->t_win1 = t_win1;
     m->force = drive_force;
     m->force_ctx = &d;
-    obs_ctx o = {.t_prev = -1.0, .m = m, .d = &d, .qf = qf, .vf = vf, .r0 = {rows, rows + n, rows + 2 * n}, .t0 = t_win0, .t1 = t_win1};
+    obs_ctx o = {.t_prev = -1.0, .m = m, .d = &d, .qf = qf, .vf = vf, .nr = nr, .rj = rj, .r0 = {rows, rows + n, rows + 2 * n}, .t0 = t_win0, .t1 = t_win1};
     eeh_harv_acc_init(&o.acc, t_win0, t_win1);
     if (tr) {
         eeh_trace_free(tr);
@@ -265,6 +273,7 @@ eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, double t_w
         s->steps = (double)steps;
     }
 done:
+    free(rj);
     free(rows);
     free(q0);
     free(Kf);

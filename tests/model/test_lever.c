@@ -141,6 +141,39 @@ START_TEST(section_form)
 }
 END_TEST
 
+START_TEST(stress_from_moment)
+{
+    /* Section form: stress_max = max |M| c / I = max |M| / W over the window,
+     * M from the element curvature EI w'' (exact consistency with the
+     * recorded M_lever channel); a steel 40 x 12 mm bar with the default arms. */
+    eeh_params p;
+    eeh_params_default(&p);
+    p.irr_kind = EEH_IRR_NONE;
+    p.vehicle_kind = EEH_VEH_LOADS;
+    p.lever_E = 2.0e11;
+    p.lever_width = 0.04;
+    p.lever_height = 0.012;
+    eeh_trace tr = {0};
+    eeh_summary s;
+    eeh_error err = {0};
+    ck_assert_msg(eeh_run(&p, &tr, &s, &err) == EEH_OK, "%s", err.msg);
+    int cM = eeh_trace_channel(&tr, "M_lever"), ct = eeh_trace_channel(&tr, "t");
+    ck_assert_int_ge(cM, 0);
+    double mmax = 0;
+    for (size_t i = 0; i < tr.n_samples; i++) {
+        double t = eeh_trace_at(&tr, i, ct);
+        if (t >= s.window_start - 1e-12 && t <= s.window_end + 1e-12 && eeh_trace_at(&tr, i, cM) > mmax)
+            mmax = eeh_trace_at(&tr, i, cM);
+    }
+    double EI, mu, W;
+    eeh_lever_section(&p, &EI, &mu, &W);
+    printf("section lever: stress_max %.4g Pa (max moment %.4g N m)\n", s.stress_max, mmax);
+    ck_assert_double_gt(mmax, 0);
+    ck_assert_double_eq_tol(s.stress_max, mmax / W, 1e-12 * s.stress_max);
+    eeh_trace_free(&tr);
+}
+END_TEST
+
 /* ---- energy balance over a passage ----
  * The coupled run is recorded; the lever alone (eeh_lever_model_create, the
  * same elements) gives the lever's own matrices, so that
@@ -294,6 +327,7 @@ int main(void)
     tcase_set_timeout(tc, 300);
     tcase_add_test(tc, frequencies_match_closed_form);
     tcase_add_test(tc, section_form);
+    tcase_add_test(tc, stress_from_moment);
     tcase_add_test(tc, energy_balance_damper);
     tcase_add_test(tc, energy_balance_circuit);
     suite_add_tcase(s, tc);
