@@ -87,6 +87,34 @@ START_TEST(physical_harvester_equals_its_Cl)
 }
 END_TEST
 
+START_TEST(stiff_connection_tends_to_rigid)
+{
+    /* Reference: the rigid rail-lever connection (lever.k_connection = 0,
+     * shared DOF). A connection spring of 1e10 N/m (~70x the rail's point
+     * stiffness) must give the same PAF within 0.05 % (measured 0.002 %),
+     * and 1e8 N/m must be farther off (measured 0.9 %): the limit is
+     * approached from the elastic side. Constant loads: cheaper, same claim. */
+    eeh_params p;
+    base(&p);
+    p.vehicle_kind = EEH_VEH_LOADS;
+    eeh_evaluator *ev;
+    eeh_error err = {0};
+    ck_assert_int_eq(eeh_evaluator_create(&ev, &err), EEH_OK);
+    const double ks[3] = {0.0, 1e8, 1e10};
+    double paf[3];
+    for (int i = 0; i < 3; i++) {
+        p.lever_k_conn = ks[i];
+        eeh_summary s;
+        ck_assert_msg(eeh_evaluate(ev, &p, NULL, &s, &err) == EEH_OK, "%s", err.msg);
+        paf[i] = s.paf;
+    }
+    printf("connection: PAF rigid %.6g, k 1e8 %.6g, k 1e10 %.6g\n", paf[0], paf[1], paf[2]);
+    ck_assert_double_le(fabs(paf[2] / paf[0] - 1), 5e-4);
+    ck_assert_double_gt(fabs(paf[1] / paf[0] - 1), fabs(paf[2] / paf[0] - 1));
+    eeh_evaluator_destroy(ev);
+}
+END_TEST
+
 typedef struct owcase {
     const char *id;
     double EI, Cl, r;
@@ -173,6 +201,7 @@ int main(void)
     tcase_set_timeout(tc, 600);
     tcase_add_test(tc, rigid_limit);
     tcase_add_test(tc, physical_harvester_equals_its_Cl);
+    tcase_add_test(tc, stiff_connection_tends_to_rigid);
     tcase_add_test(tc, oneway_vs_twoway);
     tcase_add_test(tc, paper_figures_shape);
     suite_add_tcase(s, tc);
