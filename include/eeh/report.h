@@ -11,6 +11,7 @@
 #include <stddef.h>
 #include <stdio.h>
 #include "eeh/io.h"
+#include "eeh/modes.h"
 #include "eeh/params.h"
 #include "eeh/sim.h"
 #include "eeh/status.h"
@@ -40,6 +41,15 @@ typedef struct eeh_report_info {
  *    "params": {key: value}}
  * Returns a new reference (NULL only when out of memory). */
 json_t *eeh_summary_json(const eeh_params *p, const eeh_summary *s, const eeh_report_info *info);
+/* The `eeh modes` document:
+ *   {"tool": "eeh", "version": ..., "problem": ..., "problem_file": ...,
+ *    "speed": v, "contact_k": N/m, "point_stiffness": N/m,
+ *    "point_stiffness_zimmermann": N/m,
+ *    "groups": {"vehicle": [{"label", "f", "note"}...], "track": [...],
+ *               "excitation": [...], "lever": [...]},   (every group present, maybe empty)
+ *    "units": {"f": "Hz", "speed": "m/s", ...}}
+ * f = null where not defined. New reference, NULL only when out of memory. */
+json_t *eeh_modes_json(const eeh_modes_report *r, const eeh_report_info *info);
 /* Dump j to fp with EEH_JSON_FLAGS and a final newline. */
 eeh_status eeh_json_write(FILE *fp, const json_t *j, eeh_error *err);
 /* The library version, EEH_VERSION ("0.1.0"). */

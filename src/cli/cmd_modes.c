@@ -1,21 +1,44 @@
-/* cmd_modes.c: `eeh modes` — natural frequencies of the track and lever.
- *
- * TODO(lead): the library function is not decided yet (something like
- * eeh_modes(const eeh_params *, eeh_modes_report *, eeh_error *)). The
- * arguments are parsed and the problem is loaded and checked, so bad input
- * is reported now; the computation is dispatched at the marked line once
- * the function exists. */
+/* cmd_modes.c: `eeh modes` — the frequencies a designer tunes against:
+ * the vehicle's (rigid track), the track's characteristic ones, the
+ * excitation frequencies at the problem's speed and the lever's (library:
+ * eeh_modes in eeh/modes.h). */
+#include <math.h>
 #include <string.h>
 
 #include "cli/cli.h"
+#include "eeh/modes.h"
+#include "eeh/report.h"
 
 const char eeh_usage_modes[] =
     "usage: eeh modes [PROBLEM] [--set SECTION.KEY=VALUE]... [--json FILE|-]\n\n"
-    "Natural frequencies of the track (rail on its supports) and of the lever\n"
-    "of the problem. (Not available yet in this build.)\n\n"
+    "Natural and excitation frequencies of the problem, as a table:\n"
+    "  vehicle     the vehicle on rigid track (wheels on their contact springs):\n"
+    "              eigenvalues of the model's M, K, labelled by the dominant DOF\n"
+    "  track       rail seat chain (rail on pad, slab share on its layer),\n"
+    "              pinned-pinned, P2-type wheelset on the track point stiffness\n"
+    "              (closed forms; the point stiffness from a static solve)\n"
+    "  excitation  axle, bogie, car and support passing at vehicle.speed, and the\n"
+    "              irregularity's wavelength band\n"
+    "  lever       first 3 lever frequencies (eeh.mount = lever; near end held by\n"
+    "              the rail, far end free)\n\n"
     "  PROBLEM      problem file (default: the built-in default problem)\n"
     "  --set K=V    override a parameter (repeatable, applied in order)\n"
-    "  --json F     write the result as JSON to F ('-' = stdout)\n";
+    "  --json F     write the result as JSON to F ('-' = print it on stdout\n"
+    "               instead of the table)\n";
+
+static void print_table(const eeh_problem *pb, const eeh_modes_report *r)
+{
+    printf("problem %s (%s), speed %.6g m/s\n", pb->name, pb->path[0] ? pb->path : "built-in", r->speed);
+    printf("%-11s %-40s %12s\n", "group", "label", "f [Hz]");
+    for (size_t i = 0; i < r->n; i++) {
+        const eeh_mode_entry *e = &r->e[i];
+        if (isfinite(e->f)) printf("%-11s %-40s %12.5g\n", eeh_mode_group_name(e->group), e->label, e->f);
+        else printf("%-11s %-40s %12s\n", eeh_mode_group_name(e->group), e->label, "-");
+    }
+    if (isfinite(r->point_stiffness))
+        printf("track point stiffness at the observation point %.5g N/m (Zimmermann, continuous: %.5g N/m)\n",
+               r->point_stiffness, r->point_stiffness_zimmermann);
+}
 
 int eeh_cmd_modes(int argc, char **argv)
 {
@@ -30,17 +53,41 @@ int eeh_cmd_modes(int argc, char **argv)
             return EEH_EXIT_INPUT;
         }
     }
+    if (json && !json[0]) {
+        eeh_cli_problem_free(&po);
+        return eeh_cli_usage_error("modes", "empty file name");
+    }
     eeh_problem pb;
     eeh_error err = {0};
     eeh_status st = eeh_cli_problem_load(&po, &pb, &err);
     eeh_cli_problem_free(&po);
-    if (st) {
-        eeh_problem_free(&pb);
-        return eeh_cli_error(&err);
+    eeh_modes_report rep;
+    if (st == EEH_OK) st = eeh_modes(&pb.params, &rep, &err);
+    json_t *doc = NULL;
+    if (st == EEH_OK && json) {
+        eeh_report_info info = {pb.name, pb.path};
+        doc = eeh_modes_json(&rep, &info);
+        if (!doc) st = eeh_fail(&err, EEH_E_NOMEM, "out of memory building the modes report");
     }
-    /* TODO(lead): call the modal analysis here and print/write its report. */
-    (void)json;
+    int to_stdout = json && strcmp(json, "-") == 0;
+    if (st == EEH_OK && json && !to_stdout) {
+        eeh_commit g;
+        FILE *fp;
+        eeh_commit_begin(&g);
+        if ((st = eeh_commit_open(&g, json, &fp, &err)) == EEH_OK && (st = eeh_json_write(fp, doc, &err)) == EEH_OK)
+            st = eeh_commit_finish(&g, &err);
+        else
+            eeh_commit_abort(&g);
+    }
+    int code = EEH_EXIT_OK;
+    if (st != EEH_OK) code = eeh_cli_error(&err);
+    else if (to_stdout) {
+        if (eeh_json_write(stdout, doc, &err) || fflush(stdout)) code = EEH_EXIT_RUNTIME;
+    } else {
+        print_table(&pb, &rep);
+        if (json) printf("wrote %s\n", json);
+    }
+    json_decref(doc);
     eeh_problem_free(&pb);
-    fprintf(stderr, "eeh: modes: not available yet\n");
-    return EEH_EXIT_RUNTIME;
+    return code;
 }

@@ -12,6 +12,7 @@
  * The effective Newmark matrix is then quasi-definite, which LDL^T without
  * pivoting factors in any order. Power balance (tests/model/test_lever.c):
  * d/dt(mechanical energy + L I^2 / 2) + R I^2 + structural loss = work in. */
+#include "model/lapack.h"
 #include "model/lever.h"
 
 #include <math.h>
@@ -280,10 +281,6 @@ fail:
     return st;
 }
 
-/* LAPACK: generalised symmetric-definite eigenproblem A x = lambda B x. */
-extern void dsygv_(const int *itype, const char *jobz, const char *uplo, const int *n, double *a, const int *lda,
-                   double *b, const int *ldb, double *w, double *work, const int *lwork, int *info, size_t ljobz,
-                   size_t luplo);
 
 eeh_status eeh_lever_freqs(const eeh_params *p, double *f, int nf, eeh_error *err)
 {

@@ -1,0 +1,14 @@
+/* lapack.h: the LAPACK routines libeeh calls (Fortran ABI, hidden string
+ * lengths last). LAPACK is linked in CMakeLists.txt. */
+#ifndef EEH_MODEL_LAPACK_H
+#define EEH_MODEL_LAPACK_H
+
+#include <stddef.h>
+
+/* Generalised symmetric-definite eigenproblem A x = lambda B x (itype 1);
+ * jobz "N" = values only, "V" = vectors too (into a, B-orthonormal). */
+extern void dsygv_(const int *itype, const char *jobz, const char *uplo, const int *n, double *a, const int *lda,
+                   double *b, const int *ldb, double *w, double *work, const int *lwork, int *info, size_t ljobz,
+                   size_t luplo);
+
+#endif
