@@ -28,6 +28,15 @@ void eeh_evaluator_destroy(eeh_evaluator *ev);
  * (EEH_E_DIVERGED, ...) the summary is undefined and err says why. */
 eeh_status eeh_evaluate(eeh_evaluator *ev, const eeh_params *p, eeh_trace *tr, eeh_summary *s, eeh_error *err);
 
+/* eeh_evaluate, and also the trace of the same problem without the EEH
+ * (the no-EEH companion run, eeh.mount = none, same time steps) in
+ * tr_noeeh (may be NULL; a copy, owned by the caller: eeh_trace_free). It is
+ * left empty (n_samples = 0) when the evaluation has no such run: eeh.mount =
+ * none (tr itself is then the run without EEH), run kinds shaker and
+ * analytic. With one-way coupling it is the run that drove the lever. */
+eeh_status eeh_evaluate_traces(eeh_evaluator *ev, const eeh_params *p, eeh_trace *tr, eeh_trace *tr_noeeh,
+                               eeh_summary *s, eeh_error *err);
+
 #ifdef __cplusplus
 }
 #endif

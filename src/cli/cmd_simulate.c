@@ -23,8 +23,11 @@ const char eeh_usage_simulate[] =
     "  --out DIR    output directory (default: results/<problem name>/simulate)\n"
     "  --json F     also write the summary JSON to F; '-' = print it on stdout\n"
     "               instead of the table\n"
-    "  --plot       also write DIR/rail_velocity.png and DIR/wheel_rail_forces.png\n"
-    "               (needs gnuplot)\n"
+    "  --plot       also write DIR/rail_velocity.png and DIR/wheel_rail_forces.png;\n"
+    "               with a lever: DIR/fig8_velocities.png (rail vs far-end velocity,\n"
+    "               paper Fig. 8) and, two-way, DIR/fig12_wheel_rail_force.png and\n"
+    "               DIR/fig12_rail_acceleration.png (with and without the EEH,\n"
+    "               paper Fig. 12). Each PNG comes with its .dat and .gp (needs gnuplot)\n"
     "  --quiet      print nothing on success\n";
 
 typedef struct sim_opts {
@@ -69,6 +72,31 @@ static eeh_status time_plot(eeh_commit *g, const char *path, const eeh_trace *tr
     return rc;
 }
 
+/* One channel of each of two traces against time (with / without, or two
+ * channels of one trace); skipped (EEH_OK, no plot) if a channel is missing. */
+typedef struct curve {
+    const eeh_trace *tr;
+    const char *channel;
+    const char *label;
+} curve;
+
+static eeh_status compare_plot(eeh_commit *g, const char *path, const char *title, const char *ylabel, curve a,
+                               curve b, int *n_plots, eeh_error *err)
+{
+    const curve cv[2] = {a, b};
+    eeh_plot_series s[2];
+    for (int k = 0; k < 2; k++) {
+        const eeh_trace *tr = cv[k].tr;
+        int t = tr ? eeh_trace_channel(tr, "t") : -1, c = tr ? eeh_trace_channel(tr, cv[k].channel) : -1;
+        if (t < 0 || c < 0 || tr->n_samples == 0) return EEH_OK;
+        s[k] = (eeh_plot_series){cv[k].label, tr->data + t, tr->data + c, tr->n_samples, tr->n_channels};
+    }
+    eeh_plot_style st = {.title = title, .xlabel = "time [s]", .ylabel = ylabel};
+    eeh_status rc = eeh_plot_lines(g, path, &st, s, 2, err);
+    if (rc == EEH_OK) ++*n_plots;
+    return rc;
+}
+
 /* path = dir/name; EEH_E_INPUT if it does not fit. */
 static eeh_status join(char *path, size_t n, const char *dir, const char *name, eeh_error *err)
 {
@@ -77,8 +105,35 @@ static eeh_status join(char *path, size_t n, const char *dir, const char *name, 
     return EEH_OK;
 }
 
-static eeh_status write_outputs(const sim_opts *o, const char *dir, const eeh_trace *tr, const json_t *doc,
-                                int *n_plots, eeh_error *err)
+/* Paper Fig. 8 (rail vs far-end velocity) and Fig. 12 (wheel-rail force and
+ * rail acceleration with and without the EEH); each only when its channels
+ * were recorded (Fig. 12 needs the no-EEH trace and the two-way run's
+ * vehicle channels). */
+static eeh_status eeh_figures(eeh_commit *g, const char *dir, const eeh_trace *tr, const eeh_trace *tr0, int *n_plots,
+                              eeh_error *err)
+{
+    char path[EEH_IO_PATH_MAX];
+    eeh_status st;
+    if ((st = join(path, sizeof path, dir, "fig8_velocities.png", err)) ||
+        (st = compare_plot(g, path, "rail velocity at the harvester vs lever far-end velocity (paper Fig. 8)",
+                           "velocity [m/s]", (curve){tr, "v_rail", "rail v_rail"},
+                           (curve){tr, "v_tip", "far end v_tip (rel. to coil)"}, n_plots, err)))
+        return st;
+    if ((st = join(path, sizeof path, dir, "fig12_wheel_rail_force.png", err)) ||
+        (st = compare_plot(g, path, "wheel-rail force of the leading wheel, with and without the EEH (paper Fig. 12)",
+                           "wheel-rail force F_w1 [N]", (curve){tr, "F_w1", "with EEH"},
+                           (curve){tr0, "F_w1", "without EEH"}, n_plots, err)))
+        return st;
+    if ((st = join(path, sizeof path, dir, "fig12_rail_acceleration.png", err)) ||
+        (st = compare_plot(g, path, "rail acceleration at the harvester, with and without the EEH (paper Fig. 12)",
+                           "rail acceleration a_rail [m/s^2]", (curve){tr, "a_rail", "with EEH"},
+                           (curve){tr0, "a_rail", "without EEH"}, n_plots, err)))
+        return st;
+    return EEH_OK;
+}
+
+static eeh_status write_outputs(const sim_opts *o, const char *dir, const eeh_trace *tr, const eeh_trace *tr0,
+                                const json_t *doc, int *n_plots, eeh_error *err)
 {
     char path[EEH_IO_PATH_MAX];
     eeh_commit g;
@@ -101,6 +156,7 @@ static eeh_status write_outputs(const sim_opts *o, const char *dir, const eeh_tr
         if ((st = join(path, sizeof path, dir, "wheel_rail_forces.png", err)) ||
             (st = time_plot(&g, path, tr, "wheel-rail contact forces", "wheel-rail force", "N", "F_w", n_plots, err)))
             goto fail;
+        if ((st = eeh_figures(&g, dir, tr, tr0, n_plots, err))) goto fail;
     }
     return eeh_commit_finish(&g, err);
 fail:
@@ -161,12 +217,12 @@ int eeh_cmd_simulate(int argc, char **argv)
 
     /* eeh_evaluate = eeh_run plus the companion runs (PAF reference,
      * no-EEH run) that fill the harvester part of the summary. */
-    eeh_trace tr = {0};
+    eeh_trace tr = {0}, tr0 = {0};
     eeh_summary s;
     eeh_summary_clear(&s);
     eeh_evaluator *ev = NULL;
     st = eeh_evaluator_create(&ev, &err);
-    if (st == EEH_OK) st = eeh_evaluate(ev, &pb.params, &tr, &s, &err);
+    if (st == EEH_OK) st = eeh_evaluate_traces(ev, &pb.params, &tr, o.plot ? &tr0 : NULL, &s, &err);
     eeh_evaluator_destroy(ev);
     json_t *doc = NULL;
     if (st == EEH_OK) {
@@ -175,7 +231,7 @@ int eeh_cmd_simulate(int argc, char **argv)
         if (!doc) st = eeh_fail(&err, EEH_E_NOMEM, "out of memory building the summary");
     }
     int n_plots = 0;
-    if (st == EEH_OK) st = write_outputs(&o, dir, &tr, doc, &n_plots, &err);
+    if (st == EEH_OK) st = write_outputs(&o, dir, &tr, &tr0, doc, &n_plots, &err);
     int code = EEH_EXIT_OK;
     if (st) code = eeh_cli_error(&err);
     else if (o.json && strcmp(o.json, "-") == 0) {
@@ -185,6 +241,7 @@ int eeh_cmd_simulate(int argc, char **argv)
     }
     json_decref(doc);
     eeh_trace_free(&tr);
+    eeh_trace_free(&tr0);
     eeh_problem_free(&pb);
     return code;
 }

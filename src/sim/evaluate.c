@@ -172,6 +172,30 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
     return EEH_OK;
 }
 
+/* dst = a copy of src (names and units are static strings, shared) */
+static eeh_status trace_copy(eeh_trace *dst, const eeh_trace *src, eeh_error *err)
+{
+    eeh_trace_free(dst);
+    if (src->n_samples == 0) return EEH_OK;
+    size_t n = src->n_samples * src->n_channels;
+    double *d = malloc(n * sizeof *d);
+    if (!d) return eeh_fail(err, EEH_E_NOMEM, "out of memory copying the no-EEH trace");
+    memcpy(d, src->data, n * sizeof *d);
+    *dst = *src;
+    dst->data = d;
+    dst->cap = src->n_samples;
+    return EEH_OK;
+}
+
+eeh_status eeh_evaluate_traces(eeh_evaluator *ev, const eeh_params *p, eeh_trace *tr, eeh_trace *tr_noeeh,
+                               eeh_summary *s, eeh_error *err)
+{
+    if (tr_noeeh) eeh_trace_free(tr_noeeh);
+    eeh_status st = eeh_evaluate(ev, p, tr, s, err);
+    if (st != EEH_OK || !tr_noeeh || !ev || p->run_kind != EEH_RUN_TRACK || p->mount == EEH_MOUNT_NONE) return st;
+    return ev->noeeh.valid ? trace_copy(tr_noeeh, &ev->noeeh.tr, err) : EEH_OK;
+}
+
 eeh_status eeh_evaluate(eeh_evaluator *ev, const eeh_params *p, eeh_trace *tr, eeh_summary *s, eeh_error *err)
 {
     double t0 = now();
