@@ -4,7 +4,14 @@
  *     (M + gamma dt C + beta dt^2 K) a = f0 - C v* - K q* + sum u_i P_i
  * The matrix A0 on the left is constant and factored once. The contact
  * forces P_i enter through the contact flexibility (solve/contact.h):
- * a = z + sum_j y_j P_j with z = A0^-1 r and y_j = A0^-1 u_j. */
+ * a = z + sum_j y_j P_j with z = A0^-1 r and y_j = A0^-1 u_j.
+ *
+ * Only the few entries u_i^T y_j are needed to find P, and u_j touches five
+ * DOFs (the rail element under wheel j and the wheel), so the columns of
+ * A0^-1 for those DOFs are cached: a wheel stays on one rail element for
+ * ~10 steps, and the next element shares two DOFs with it. A step then
+ * costs two solves (z, and the final a = A0^-1 (r + sum u_j P_j)) plus one
+ * solve per newly entered DOF. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -54,6 +61,46 @@ out:
     return lam > 0 ? sqrt(lam) : 0;
 }
 
+/* Columns of A0^-1 for the DOFs under the wheels, least recently used out. */
+#define COLS 40
+typedef struct colcache {
+    size_t n;
+    size_t tag[COLS];
+    unsigned long used[COLS];
+    unsigned long clock;
+    double *col; /* COLS x n */
+} colcache;
+
+static const double *column(colcache *cc, const eeh_profile *pr, const double *A, size_t d)
+{
+    int lru = 0;
+    for (int k = 0; k < COLS; k++) {
+        if (cc->tag[k] == d) {
+            cc->used[k] = ++cc->clock;
+            return cc->col + (size_t)k * cc->n;
+        }
+        if (cc->used[k] < cc->used[lru]) lru = k;
+    }
+    double *c = cc->col + (size_t)lru * cc->n;
+    memset(c, 0, cc->n * sizeof *c);
+    c[d] = 1.0;
+    eeh_sky_solve(pr, A, c);
+    cc->tag[lru] = d;
+    cc->used[lru] = ++cc->clock;
+    return c;
+}
+
+/* u_i^T A0^-1 u_j from cached columns. */
+static double flex(colcache *cc, const eeh_model *m, const double *A, const eeh_cgeom *gi, size_t wi,
+                   const eeh_cgeom *gj, size_t wj)
+{
+    double s = 0;
+    for (int l = 0; l < 4; l++)
+        if (gj->N[l] != 0.0) s += gj->N[l] * eeh_cgeom_dot(m, gi, wi, column(cc, &m->prof, A, gj->rdof[l]));
+    if (wj != EEH_NONE) s -= eeh_cgeom_dot(m, gi, wi, column(cc, &m->prof, A, wj));
+    return s;
+}
+
 eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *P0, const eeh_observer *obs,
                            size_t *steps, eeh_error *err)
 {
@@ -78,9 +125,15 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *P
     double *A = malloc(nnz * sizeof *A);
     double *q = malloc(n * sizeof *q), *v = calloc(n, sizeof *v), *a = calloc(n, sizeof *a);
     double *qs = malloc(n * sizeof *qs), *vs = malloc(n * sizeof *vs), *r = malloc(n * sizeof *r);
-    double *Y = malloc((size_t)nw * n * sizeof *Y);
+    colcache cc = {.n = n, .clock = 1};
+    cc.col = malloc(COLS * n * sizeof *cc.col);
+    for (int k = 0; k < COLS; k++) {
+        cc.tag[k] = EEH_NONE;
+        cc.used[k] = 0;
+    }
+    double *z = malloc(n * sizeof *z);
     eeh_status st = EEH_OK;
-    if (!A || !q || !v || !a || !qs || !vs || !r || !Y) {
+    if (!A || !q || !v || !a || !qs || !vs || !r || !cc.col || !z) {
         st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
         goto done;
     }
@@ -106,31 +159,24 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *P
             vs[i] = v[i] + dt * (1.0 - gam) * a[i];
         }
         memcpy(r, m->f0, n * sizeof *r);
-        eeh_sky_muladd(&m->prof, m->C, -1.0, vs, r);
-        eeh_sky_muladd(&m->prof, m->K, -1.0, qs, r);
+        eeh_sky_sub2(&m->prof, m->C, vs, m->K, qs, r);
         if (m->force) m->force(m->force_ctx, t, r);
-        eeh_sky_solve(&m->prof, A, r); /* r := z */
+        memcpy(z, r, n * sizeof *z);
+        eeh_sky_solve(&m->prof, A, z);
         eeh_model_contacts(m, t, g);
         double ub[4], F[16];
-        for (int j = 0; j < nw; j++) {
-            double *y = Y + (size_t)j * n;
-            memset(y, 0, n * sizeof *y);
-            eeh_cgeom_axpy(&g[j], m->wheel[j].dof, 1.0, y);
-            eeh_sky_solve(&m->prof, A, y);
-        }
         for (int i = 0; i < nw; i++) {
             size_t wd = m->wheel[i].dof;
-            ub[i] = eeh_cgeom_dot(m, &g[i], wd, qs) + bdt2 * eeh_cgeom_dot(m, &g[i], wd, r);
-            for (int j = 0; j < nw; j++) F[i * nw + j] = bdt2 * eeh_cgeom_dot(m, &g[i], wd, Y + (size_t)j * n);
+            ub[i] = eeh_cgeom_dot(m, &g[i], wd, qs) + bdt2 * eeh_cgeom_dot(m, &g[i], wd, z);
+            for (int j = 0; j < nw; j++) F[i * nw + j] = bdt2 * flex(&cc, m, A, &g[i], wd, &g[j], m->wheel[j].dof);
         }
         if (eeh_contact_solve(m, g, ub, F, P, kt) != 0) {
             st = eeh_fail(err, EEH_E_DIVERGED, "wheel-rail contact iteration failed at t = %.6g s", t);
             goto done;
         }
-        for (int j = 0; j < nw; j++) {
-            const double *y = Y + (size_t)j * n;
-            for (size_t i = 0; i < n; i++) r[i] += P[j] * y[i];
-        }
+        /* a = A0^-1 (r + sum_j u_j P_j) */
+        for (int j = 0; j < nw; j++) eeh_cgeom_axpy(&g[j], m->wheel[j].dof, P[j], r);
+        eeh_sky_solve(&m->prof, A, r);
         for (size_t i = 0; i < n; i++) {
             a[i] = r[i];
             q[i] = qs[i] + bdt2 * a[i];
@@ -151,6 +197,7 @@ done:
     free(qs);
     free(vs);
     free(r);
-    free(Y);
+    free(z);
+    free(cc.col);
     return st;
 }

@@ -64,6 +64,22 @@ void eeh_sky_muladd(const eeh_profile *pr, const double *a, double s, const doub
     }
 }
 
+void eeh_sky_sub2(const eeh_profile *pr, const double *a, const double *x, const double *b, const double *z,
+                  double *y)
+{
+    for (size_t j = 0; j < pr->n; j++) {
+        const double *ca = a + pr->ptr[j], *cb = b + pr->ptr[j];
+        size_t f = pr->first[j];
+        double xj = x[j], zj = z[j], acc = 0.0;
+        for (size_t i = f; i < j; i++) {
+            double aij = ca[i - f], bij = cb[i - f];
+            y[i] -= aij * xj + bij * zj;
+            acc += aij * x[i] + bij * z[i];
+        }
+        y[j] -= ca[j - f] * xj + cb[j - f] * zj + acc;
+    }
+}
+
 void eeh_sky_mul(const eeh_profile *pr, const double *a, const double *x, double *y)
 {
     memset(y, 0, pr->n * sizeof *y);

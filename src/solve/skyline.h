@@ -31,6 +31,10 @@ void eeh_sky_add(const eeh_profile *pr, double *values, size_t i, size_t j, doub
 void eeh_sky_mul(const eeh_profile *pr, const double *a, const double *x, double *y);
 /* y += s A x */
 void eeh_sky_muladd(const eeh_profile *pr, const double *a, double s, const double *x, double *y);
+/* y -= A x + B z for two matrices on the same profile, in one pass (the
+ * restoring forces C v + K q of every time step). */
+void eeh_sky_sub2(const eeh_profile *pr, const double *a, const double *x, const double *b, const double *z,
+                  double *y);
 /* In-place LDL^T (no pivoting). Returns 0, or 1 + the column of a zero or
  * non-finite pivot. */
 size_t eeh_sky_factor(const eeh_profile *pr, double *a);
