@@ -4,9 +4,7 @@
 #include <math.h>
 #include <string.h>
 
-/* Solve the n x n system J x = b in place (Gaussian elimination with
- * partial pivoting); n <= 4. Returns -1 if singular. */
-static int small_solve(int n, double *J, double *b)
+int eeh_small_solve(int n, double *J, double *b)
 {
     for (int c = 0; c < n; c++) {
         int piv = c;
@@ -68,7 +66,7 @@ int eeh_contact_solve(const eeh_model *m, const eeh_cgeom *g, const double *ub, 
             if (fabs(R[i]) > maxr) maxr = fabs(R[i]);
         }
         if (maxr <= tol) return 0;
-        if (small_solve(nw, J, R) != 0) return -1;
+        if (eeh_small_solve(nw, J, R) != 0) return -1;
         for (int i = 0; i < nw; i++) P[i] -= R[i];
         if (!(fabs(P[0]) < 1e12)) return -1;
     }

@@ -19,4 +19,9 @@
 int eeh_contact_solve(const eeh_model *m, const eeh_cgeom *g, const double *ub, const double *F, double *P,
                       double *k);
 
+/* Solve the small dense n x n system J x = b in place on b (Gaussian
+ * elimination with partial pivoting; J is overwritten). Returns -1 if
+ * singular. */
+int eeh_small_solve(int n, double *J, double *b);
+
 #endif

@@ -25,6 +25,7 @@
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
 
+#include "solve/contact.h"
 #include "solve/integrator.h"
 
 typedef struct cv_data {
@@ -121,31 +122,7 @@ static int contact_woodbury(cv_data *d, double t, const double *q, double *b)
         for (int c = 0; c < na; c++)
             S[a * na + c] = (a == c) + Di * eeh_cgeom_dot(m, &d->g[i], m->wheel[i].dof, d->Y + (size_t)c * n);
     }
-    /* Gaussian elimination, na <= 4 */
-    for (int c = 0; c < na; c++) {
-        int piv = c;
-        for (int r = c + 1; r < na; r++)
-            if (fabs(S[r * na + c]) > fabs(S[piv * na + c])) piv = r;
-        if (S[piv * na + c] == 0) return 1;
-        for (int kk = 0; kk < na; kk++) {
-            double tt = S[c * na + kk];
-            S[c * na + kk] = S[piv * na + kk];
-            S[piv * na + kk] = tt;
-        }
-        double tt = lam[c];
-        lam[c] = lam[piv];
-        lam[piv] = tt;
-        for (int r = c + 1; r < na; r++) {
-            double f = S[r * na + c] / S[c * na + c];
-            for (int kk = c; kk < na; kk++) S[r * na + kk] -= f * S[c * na + kk];
-            lam[r] -= f * lam[c];
-        }
-    }
-    for (int r = na - 1; r >= 0; r--) {
-        double s = lam[r];
-        for (int kk = r + 1; kk < na; kk++) s -= S[r * na + kk] * lam[kk];
-        lam[r] = s / S[r * na + r];
-    }
+    if (eeh_small_solve(na, S, lam)) return 1;
     for (int a = 0; a < na; a++) {
         const double *y = d->Y + (size_t)a * n;
         for (size_t i = 0; i < n; i++) b[i] -= lam[a] * y[i];
