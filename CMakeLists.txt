@@ -46,6 +46,19 @@ target_include_directories(libeeh
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(libeeh PRIVATE EEH_VERSION="${PROJECT_VERSION}")
+# The built-in default problem IS problems/fig10b_ei_peak.ini, embedded as
+# bytes (src/study/check.c), so `eeh optimize` without arguments and the file
+# cannot drift apart; re-configured whenever the file changes.
+set(EEH_DEFAULT_PROBLEM ${CMAKE_CURRENT_SOURCE_DIR}/problems/fig10b_ei_peak.ini)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${EEH_DEFAULT_PROBLEM})
+file(READ ${EEH_DEFAULT_PROBLEM} EEH_DEFAULT_HEX HEX)
+string(REGEX REPLACE "([0-9a-f][0-9a-f])" "0x\\1," EEH_DEFAULT_HEX "${EEH_DEFAULT_HEX}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/default_problem.h.tmp
+  "/* generated from problems/fig10b_ei_peak.ini by CMakeLists.txt */\n"
+  "static const unsigned char eeh_default_problem[] = {${EEH_DEFAULT_HEX}};\n")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/default_problem.h.tmp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/default_problem.h COPYONLY)
+target_include_directories(libeeh PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(libeeh PUBLIC SUNDIALS::cvode NLopt::nlopt PkgConfig::INIH PkgConfig::JANSSON Threads::Threads LAPACK::LAPACK m)
 
 # The command.

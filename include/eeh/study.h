@@ -68,6 +68,9 @@ typedef struct eeh_study {
     int starts;                  /* 1, independent starts (multi-start) */
     int threads;                 /* 1, worker threads for multi-start and scans */
     int slice_points;            /* 1, points of each objective slice through the optimum in the report; 0 = none */
+    int confirm;                 /* 1: confirm the optimum two-way (search runs with the problem's eeh.coupling = one_way) */
+    int confirm_maxeval;         /* 1, evaluations of the two-way confirmation polish */
+    double confirm_step;         /* 1, its first step as a fraction of each variable's search range */
 
     size_t n_var;
     eeh_study_var var[EEH_STUDY_MAX_VARS];
@@ -107,7 +110,7 @@ typedef struct eeh_study_options {
     int resume;                  /* 1: pre-fill the cache from out_dir's journal */
     int quiet;                   /* 1: no progress line even on a terminal */
     volatile sig_atomic_t *stop; /* set to non-zero (e.g. by a SIGINT handler) to stop cleanly; may be NULL */
-    long stop_after;             /* > 0: behave as if stopped after this many new simulations (tests) */
+    long stop_after;             /* > 0: stop once this many new simulations have begun (exact across threads; tests) */
     eeh_study_eval_fn eval;      /* NULL = eeh_evaluate */
     void *eval_user;
 } eeh_study_options;
@@ -140,6 +143,11 @@ typedef struct eeh_study_result {
     eeh_study_point *points;     /* scan table, or the non-dominated front (f, f2 in g[n_con]) */
     long pareto_dominated;       /* candidates removed as dominated */
     eeh_study_point end1, end2;  /* Pareto: the single-objective optima */
+    int confirmed;               /* 1: best is the two-way confirmation of search_best */
+    eeh_study_point search_best; /* optimum of the (one-way) search before the confirmation */
+    eeh_study_point confirm_start; /* two-way evaluation at search_best's design */
+    eeh_study_counts confirm_counts; /* evaluations of the confirmation (also in counts) */
+    double confirm_time;         /* s, wall time of the confirmation (also in wall_time) */
     size_t n_all;                /* every distinct design evaluated (cache contents) */
     eeh_study_point *all;
 } eeh_study_result;

@@ -8,20 +8,10 @@
 #include "study/internal.h"
 
 /* The built-in default problem: the paper's resonance-peak search (Fig.
- * 10b): r_l = 10, C_l = 100 N s/m, EI over [1.2e4, 1.31e4] N m^2,
- * maximise PAF. Its hash is that of this text. */
-static const char *const default_entries[][3] = {
-    {"variable lever.EI", "lower", "1.2e4"},
-    {"variable lever.EI", "upper", "1.31e4"},
-    {"objective", "maximize", "paf"},
-    {"study", "algorithm", "GN_DIRECT_L"},
-    {"study", "local", "LN_BOBYQA"},
-    {"study", "maxeval", "30"},
-    {"study", "local_maxeval", "20"},
-    {"study", "xtol_rel", "1e-4"},
-    {"check", "x_tol_rel", "1e-3"},
-    {"check", "f_tol_rel", "1e-3"},
-};
+ * 10b): r_l = 10, C_l = 100 N s/m, EI over [1.2e4, 1.31e4] N m^2, maximise
+ * PAF. It is the bytes of problems/fig10b_ei_peak.ini, embedded by
+ * CMakeLists.txt, so its hash is that of the file. */
+#include "default_problem.h"
 
 static eeh_status read_all(const char *path, char **data, size_t *n, eeh_error *err)
 {
@@ -58,17 +48,9 @@ eeh_status eeh_study_load(eeh_study *st, const char *path, eeh_error *err)
         free(data);
         s = eeh_problem_read(&pb, path, err);
     } else {
-        size_t n = sizeof default_entries / sizeof default_entries[0];
-        pb.extra = calloc(n, sizeof *pb.extra);
-        if (!pb.extra) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
-        pb.n_extra = pb.cap_extra = n;
-        for (size_t i = 0; i < n; i++) {
-            snprintf(pb.extra[i].section, sizeof pb.extra[i].section, "%s", default_entries[i][0]);
-            snprintf(pb.extra[i].key, sizeof pb.extra[i].key, "%s", default_entries[i][1]);
-            snprintf(pb.extra[i].value, sizeof pb.extra[i].value, "%s", default_entries[i][2]);
-            pb.extra[i].line = (int)i + 1;
-            for (int j = 0; j < 3; j++) h = eeh_fnv1a64(default_entries[i][j], strlen(default_entries[i][j]) + 1, h);
-        }
+        h = eeh_fnv1a64(eeh_default_problem, sizeof eeh_default_problem, 0);
+        s = eeh_problem_parse(&pb, "(built-in problems/fig10b_ei_peak.ini)", (const char *)eeh_default_problem,
+                              sizeof eeh_default_problem, err);
     }
     if (s == EEH_OK) s = eeh_study_from_problem(st, &pb, err);
     if (s == EEH_OK) st->problem_hash = h;

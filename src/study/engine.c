@@ -31,6 +31,8 @@ struct study_engine {
 
     FILE *journal;
     long seq, simulated, resumed, hits, failed;
+    long started; /* new simulations begun in this run (counted when begun, so
+                     stop_after holds exactly across threads) */
     int stop;
     long best; /* index of the best point so far, -1 */
     double t0, budget;
@@ -449,7 +451,10 @@ int study_eval(study_worker *w, const double *x, eeh_study_point *pt)
         pthread_mutex_unlock(&e->mu);
         return 0;
     }
-    if (e->o.stop_after > 0 && e->simulated >= e->o.stop_after) e->stop = 1;
+    /* stop_after counts simulations begun, not finished: with several
+     * threads, one still running is not yet in `simulated`, and counting
+     * finished ones let every thread start one more (151 of 150). */
+    if (e->o.stop_after > 0 && e->started >= e->o.stop_after) e->stop = 1;
     if (e->stop) {
         pthread_mutex_unlock(&e->mu);
         pt->ok = 0;
@@ -459,6 +464,7 @@ int study_eval(study_worker *w, const double *x, eeh_study_point *pt)
     }
     pt->ok = -1;
     pt->seq = ++e->seq;
+    e->started++;
     r = insert(e, pt);
     pthread_mutex_unlock(&e->mu);
 

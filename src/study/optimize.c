@@ -353,6 +353,58 @@ void eeh_study_result_free(eeh_study_result *r)
 
 eeh_status study_eval_list(study_engine *e, const double *xs, size_t n, eeh_study_point *out, eeh_error *err);
 
+/* The two-way confirmation ([study] confirm = two_way): the search above
+ * ran on the one-way fast path (the problem's eeh.coupling = one_way); a
+ * local polish in two-way coupling, started at the one-way optimum with a
+ * first step of confirm_step of each range, then gives the optimum that is
+ * reported. It has its own engine (cache and journal-confirm.tsv: a design
+ * has another value two-way), so --resume covers it as well. */
+static eeh_status confirm(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
+{
+    eeh_study *two = malloc(sizeof *two);
+    if (!two) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    *two = *st;
+    eeh_status rs = eeh_params_set(&two->base, "eeh.coupling", "two_way", err);
+    two->algorithm = -1;
+    if (two->local < 0) two->local = NLOPT_LN_BOBYQA;
+    two->local_maxeval = st->confirm_maxeval;
+    two->local_step = st->confirm_step;
+    two->starts = 1;
+    two->threads = 1;
+    for (size_t i = 0; i < st->n_var; i++) two->var[i].initial = r->best.x[i];
+    study_engine *e = NULL;
+    if (rs == EEH_OK) rs = study_engine_create(&e, two, o, "confirm", NULL, st->confirm_maxeval, err);
+    if (rs) {
+        free(two);
+        return rs;
+    }
+    study_search s = {two, two->algorithm, two->local, 0, 0, 0, 0};
+    char text[1][96];
+    eeh_study_point best;
+    int any = 0;
+    rs = study_search_run(e, &s, &best, &any, text, err);
+    if (rs == EEH_OK && any) {
+        r->search_best = r->best;
+        r->best = best;
+        r->confirmed = 1;
+        eeh_study_point *pts;
+        size_t n;
+        if ((pts = study_all_points(e, &n)) && n) r->confirm_start = pts[0]; /* first polish point = x0 */
+        free(pts);
+    }
+    r->confirm_counts = study_counts(e);
+    r->confirm_time = study_elapsed(e);
+    r->counts.simulated += r->confirm_counts.simulated;
+    r->counts.resumed += r->confirm_counts.resumed;
+    r->counts.cache_hits += r->confirm_counts.cache_hits;
+    r->counts.failed += r->confirm_counts.failed;
+    r->wall_time += r->confirm_time;
+    if (study_stopped(e)) r->interrupted = 1;
+    study_engine_destroy(e);
+    free(two);
+    return rs;
+}
+
 eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
 {
     memset(r, 0, sizeof *r);
@@ -401,6 +453,7 @@ eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, e
     r->wall_time = study_elapsed(e);
     r->all = study_all_points(e, &r->n_all);
     study_engine_destroy(e);
+    if (rs == EEH_OK && st->confirm && r->found && !r->interrupted) rs = confirm(st, o, r, err);
     if (rs == EEH_OK && o && o->out_dir) {
         const char *tp[EEH_STUDY_MAX_VARS + 1];
         (void)tp;

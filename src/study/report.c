@@ -328,6 +328,23 @@ eeh_status study_report_optimize(const eeh_study *st, const eeh_study_options *o
         json_array_append_new(h, row);
     }
     json_object_set_new(root, "history", h);
+    if (r->confirmed) {
+        json_t *c = json_object();
+        json_object_set_new(c, "coupling", json_string("two_way"));
+        json_object_set_new(c, "search_coupling", json_string("one_way"));
+        json_object_set_new(c, "search_optimum", point_json(st, &r->search_best));
+        json_object_set_new(c, "two_way_at_search_optimum", point_json(st, &r->confirm_start));
+        json_t *mv = json_object();
+        for (size_t i = 0; i < st->n_var; i++) {
+            double a = r->search_best.x[i];
+            json_object_set_new(mv, st->var[i].key, jreal(a != 0 ? (r->best.x[i] - a) / fabs(a) : r->best.x[i] - a));
+        }
+        json_object_set_new(c, "moved_rel", mv);
+        json_object_set_new(c, "simulated", json_integer(r->confirm_counts.simulated));
+        json_object_set_new(c, "resumed", json_integer(r->confirm_counts.resumed));
+        json_object_set_new(c, "wall_time", json_real(r->confirm_time));
+        json_object_set_new(root, "confirmation", c);
+    }
     if ((s = jwrite(root, dir, "report.json", err))) return s;
 
     buf csv = {0}, dat = {0}, md = {0}, gp = {0};
@@ -340,6 +357,24 @@ eeh_status study_report_optimize(const eeh_study *st, const eeh_study_options *o
     if (!r->found) bprintf(&md, "No evaluation succeeded.\n\n");
     if (r->found && !r->best.feasible) bprintf(&md, "**The best point found violates a constraint.**\n\n");
     md_point(&md, st, &r->best);
+    if (r->confirmed) {
+        bprintf(&md, "## Two-way confirmation\n\n");
+        bprintf(&md, "The search ran one-way (the fast path); the optimum above is a two-way polish from its optimum "
+                     "(%ld simulations, %.3f s).\n\n", r->confirm_counts.simulated, r->confirm_time);
+        bprintf(&md, "| design | %s", st->objective);
+        for (size_t i = 0; i < st->n_var; i++) bprintf(&md, " | %s", st->var[i].key);
+        bprintf(&md, " |\n|---|---");
+        for (size_t i = 0; i < st->n_var; i++) bprintf(&md, "|---");
+        bprintf(&md, "|\n");
+        const eeh_study_point *rows[3] = {&r->search_best, &r->confirm_start, &r->best};
+        const char *names[3] = {"one-way optimum, one-way value", "one-way optimum, two-way value", "two-way optimum"};
+        for (int k = 0; k < 3; k++) {
+            bprintf(&md, "| %s | %.8g", names[k], rows[k]->f);
+            for (size_t i = 0; i < st->n_var; i++) bprintf(&md, " | %.8g", rows[k]->x[i]);
+            bprintf(&md, " |\n");
+        }
+        bprintf(&md, "\n");
+    }
     bprintf(&md, "## Starts\n\n");
     for (size_t k = 0; start_results && start_results[k]; k++) bprintf(&md, "- %s\n", start_results[k]);
     bprintf(&md, "\n## Plots\n\n");
@@ -356,14 +391,15 @@ eeh_status study_report_optimize(const eeh_study *st, const eeh_study_options *o
         buf g = {0};
         char name[128];
         snprintf(name, sizeof name, "slice-%zu.png", i + 1);
-        bprintf(&g, "set title '%s along %s through the optimum'\nset xlabel '%s [%s]'\nset ylabel '%s [%s]'\n%s",
-                st->objective, st->var[i].key, st->var[i].key, unit_of(st->var[i].key), st->objective,
+        bprintf(&g, "set title '%s along %s through the %soptimum'\nset xlabel '%s [%s]'\nset ylabel '%s [%s]'\n%s",
+                st->objective, st->var[i].key, r->confirmed ? "search (one-way) " : "", st->var[i].key, unit_of(st->var[i].key), st->objective,
                 fig_unit(st->objective), st->var[i].log_scale ? "set logscale x\n" : "");
         bprintf(&g, "$d << EOD\n");
         for (size_t j = 0; j < slices[i].n; j++) bprintf(&g, "%.17g %.17g\n", slices[i].x[j], slices[i].f[j]);
         bprintf(&g, "EOD\n$o << EOD\n%.17g %.17g\nEOD\nplot $d with linespoints title '%s', $o with points pt 7 ps 2 "
                     "title 'optimum'\n",
-                r->best.x[i], r->best.f, st->objective);
+                (r->confirmed ? &r->search_best : &r->best)->x[i], (r->confirmed ? &r->search_best : &r->best)->f,
+                st->objective);
         md_plot(&md, dir, name, name, g.s);
         free(g.s);
     }

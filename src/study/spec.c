@@ -140,7 +140,7 @@ static int parse_bool_sense(const char *v, int *maximize)
 
 static const char *const study_keys =
     "algorithm, local, maxeval, maxtime, xtol_rel, ftol_rel, seed, starts, local_maxeval, local_step, threads, "
-    "penalty, slice_points";
+    "penalty, slice_points, confirm, confirm_maxeval, confirm_step";
 
 static eeh_status study_entry(ctx *c, eeh_study *st, const eeh_problem_entry *en)
 {
@@ -157,6 +157,13 @@ static eeh_status study_entry(ctx *c, eeh_study *st, const eeh_problem_entry *en
     if (!strcmp(k, "starts")) return integer(c, en, 1, 10000, &st->starts);
     if (!strcmp(k, "threads")) return integer(c, en, 1, 64, &st->threads);
     if (!strcmp(k, "slice_points")) return integer(c, en, 0, 64, &st->slice_points);
+    if (!strcmp(k, "confirm")) {
+        if (!strcmp(en->value, "two_way")) return st->confirm = 1, EEH_OK;
+        if (!strcmp(en->value, "none")) return st->confirm = 0, EEH_OK;
+        return bad(c, en, "allowed two_way or none");
+    }
+    if (!strcmp(k, "confirm_maxeval")) return integer(c, en, 1, 1e8, &st->confirm_maxeval);
+    if (!strcmp(k, "confirm_step")) return num_range(c, en, 0, 1, 1, &st->confirm_step);
     if (!strcmp(k, "seed")) {
         int s = 0;
         eeh_status r = integer(c, en, 0, 2147483647.0, &s);
@@ -259,6 +266,9 @@ static void defaults(eeh_study *st)
     st->starts = 1;
     st->threads = 2;
     st->slice_points = 11;
+    st->confirm = 0;
+    st->confirm_maxeval = 12;
+    st->confirm_step = 0.1;
     st->scan_method = EEH_SCAN_GRID;
     st->scan_points = 21;
     st->scan_samples = 100;
@@ -434,6 +444,11 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
     if (st->objective2[0] && !strcmp(st->objective2, st->objective) && st->maximize2 == st->maximize)
         return eeh_fail(err, EEH_E_INPUT, "%s: [pareto] objective2 = %s: allowed a figure or sense different from the objective",
                         c.file, st->objective2);
+    if (st->confirm && st->base.coupling != EEH_COUPLING_ONE_WAY) {
+        for (size_t i = 0; i < pb->n_extra; i++)
+            if (!strcmp(pb->extra[i].section, "study") && !strcmp(pb->extra[i].key, "confirm"))
+                return bad(&c, &pb->extra[i], "a two-way confirmation needs a one-way search: set [eeh] coupling = one_way");
+    }
     (void)scan_method;
     return EEH_OK;
 }
