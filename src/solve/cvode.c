@@ -12,9 +12,11 @@
  * contact tangents Kc = sum k_i u_i u_i^T through the contact flexibility
  * (Woodbury). Used as GMRES's preconditioner it makes GMRES converge in one
  * or two iterations while CVODE keeps its own error control.
+ * The order is capped at 2: the rail's undamped high-frequency element modes
+ * sit near the imaginary axis, where BDF3-5 are not stable at large steps
+ * (measured on the default run: order 5 took 25x more steps than order 2).
  * State ordering: y = [q; v]. */
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -23,6 +25,7 @@
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
 
+#include "solve/contact.h"
 #include "solve/integrator.h"
 
 typedef struct cv_data {
@@ -119,31 +122,7 @@ static int contact_woodbury(cv_data *d, double t, const double *q, double *b)
         for (int c = 0; c < na; c++)
             S[a * na + c] = (a == c) + Di * eeh_cgeom_dot(m, &d->g[i], m->wheel[i].dof, d->Y + (size_t)c * n);
     }
-    /* Gaussian elimination, na <= 4 */
-    for (int c = 0; c < na; c++) {
-        int piv = c;
-        for (int r = c + 1; r < na; r++)
-            if (fabs(S[r * na + c]) > fabs(S[piv * na + c])) piv = r;
-        if (S[piv * na + c] == 0) return 1;
-        for (int kk = 0; kk < na; kk++) {
-            double tt = S[c * na + kk];
-            S[c * na + kk] = S[piv * na + kk];
-            S[piv * na + kk] = tt;
-        }
-        double tt = lam[c];
-        lam[c] = lam[piv];
-        lam[piv] = tt;
-        for (int r = c + 1; r < na; r++) {
-            double f = S[r * na + c] / S[c * na + c];
-            for (int kk = c; kk < na; kk++) S[r * na + kk] -= f * S[c * na + kk];
-            lam[r] -= f * lam[c];
-        }
-    }
-    for (int r = na - 1; r >= 0; r--) {
-        double s = lam[r];
-        for (int kk = r + 1; kk < na; kk++) s -= S[r * na + kk] * lam[kk];
-        lam[r] = s / S[r * na + r];
-    }
+    if (eeh_small_solve(na, S, lam)) return 1;
     for (int a = 0; a < na; a++) {
         const double *y = d->Y + (size_t)a * n;
         for (size_t i = 0; i < n; i++) b[i] -= lam[a] * y[i];
@@ -233,7 +212,7 @@ eeh_status eeh_cvode_run(const eeh_model *m, const double *q0, const double *P0,
     mem = CVodeCreate(CV_BDF, ctx);
     if (!mem || CVodeInit(mem, rhs, 0.0, y) || CVodeSVtolerances(mem, p->rtol, atol) ||
         CVodeSetUserData(mem, &d) || CVodeSetMaxNumSteps(mem, 100000) || CVodeSetMaxStep(mem, p->dt) ||
-        CVodeSetMaxOrd(mem, getenv("EEH_CV_ORD") ? atoi(getenv("EEH_CV_ORD")) : 5)) {
+        CVodeSetMaxOrd(mem, 2)) {
         st = eeh_fail(err, EEH_E_SOLVER, "cvode: initialisation failed");
         goto done;
     }
@@ -267,13 +246,8 @@ eeh_status eeh_cvode_run(const eeh_model *m, const double *q0, const double *P0,
         }
         if (obs->sample(obs->ctx, tret, yv, yv + n, a, d.P, d.g)) goto done;
     }
-    long nst = 0, nni = 0, nli = 0, ncf = 0, netf = 0, nps = 0;
+    long nst = 0;
     CVodeGetNumSteps(mem, &nst);
-    if (getenv("EEH_CV_STATS")) {
-        CVodeGetNumNonlinSolvIters(mem, &nni); CVodeGetNumLinIters(mem, &nli); CVodeGetNumNonlinSolvConvFails(mem, &ncf);
-        CVodeGetNumErrTestFails(mem, &netf); CVodeGetNumPrecEvals(mem, &nps);
-        fprintf(stderr, "nst %ld nni %ld nli %ld ncf %ld netf %ld nps %ld\n", nst, nni, nli, ncf, netf, nps);
-    }
     *steps = (size_t)nst;
 done:
     if (mem) CVodeFree(&mem);
