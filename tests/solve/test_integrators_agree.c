@@ -9,11 +9,12 @@
  * static wheel load P0; the rail velocity rms at the observation point
  * within 1 %. Both traces are sampled at the same times (CVODE outputs every
  * solver.dt).
- * Measured (first run, CVODE as merged in f9a0691): max |F_newmark - F_cvode|
- * = 557 N = 0.996 % of P0 at t = 1.3 ms (the start-up transient of the
- * moving car, which Newmark at dt = 1e-4 s resolves to ~1 %: Newmark at
- * 1e-5 s differs from CVODE by far less), 39 N = 0.07 % inside the window;
- * rail velocity rms -0.02 %. Runtime: dominated by CVODE (~7 min here). */
+ * Measured (CVODE BDF order <= 2, rtol 1e-4, main at 44f3f0f):
+ * max |F_newmark - F_cvode| = 557 N = 0.996 % of P0 at t = 1.3 ms, in the
+ * start-up transient of the moving car (it starts from the static
+ * equilibrium at full speed); that is Newmark's own time-step error at
+ * dt = 1e-4 s (Newmark at 1e-4 vs 1e-5 s: 550 N there). Inside the window
+ * 39 N = 0.07 %; rail velocity rms +0.018 %. CVODE 11166 steps, 4.4 s. */
 #include "testutil.h"
 
 static void problem(eeh_params *p, const char *integrator)
