@@ -60,6 +60,18 @@ eeh_status eeh_commit_finish(eeh_commit *g, eeh_error *err);
 /* Remove every temporary file and created directory; nothing is renamed. */
 void eeh_commit_abort(eeh_commit *g);
 
+/* A savepoint of a group, for optional parts of an output (a plot that may
+ * fail because gnuplot is missing): eeh_commit_rollback drops every file
+ * added since the mark (closing and removing its temporary file), removes
+ * the directories created since then (if empty) and restores the failure
+ * state of the mark, so the rest of the group can still be finished. */
+typedef struct eeh_commit_mark {
+    size_t n_items, n_dirs; /* sizes of the group at the mark */
+    int failed;             /* its failure state at the mark */
+} eeh_commit_mark;
+eeh_commit_mark eeh_commit_save(const eeh_commit *g);
+void eeh_commit_rollback(eeh_commit *g, eeh_commit_mark mark);
+
 /* Write one file atomically: calls write(fp, ctx, err) on a temporary file
  * and renames it over path only if write returned EEH_OK. */
 typedef eeh_status (*eeh_write_fn)(FILE *fp, void *ctx, eeh_error *err);

@@ -74,8 +74,18 @@ eeh_status eeh_md_table(FILE *fp, size_t ncols, const char *const *header, size_
  * on their own. If gnuplot is not installed the error says so (EEH_E_IO);
  * callers may treat plots as optional. */
 
+/* How one series of a line plot is drawn. */
+typedef enum eeh_plot_draw {
+    EEH_DRAW_DEFAULT = 0,  /* the plot's style: lines, or lines with markers if style->points */
+    EEH_DRAW_LINES,        /* lines only */
+    EEH_DRAW_POINTS,       /* small markers only (a cloud of evaluated designs) */
+    EEH_DRAW_LINESPOINTS,  /* lines with markers */
+    EEH_DRAW_STEPS,        /* a staircase (a running best) */
+    EEH_DRAW_MARKER        /* large markers only (a highlighted design) */
+} eeh_plot_draw;
+
 typedef struct eeh_plot_series {
-    const char *label;  /* legend entry */
+    const char *label;  /* legend entry ("" = none) */
     const double *x, *y;
     size_t n;           /* points */
     size_t stride;      /* distance between consecutive x (and y) values in doubles; 0 = 1 */
@@ -88,6 +98,7 @@ typedef struct eeh_plot_style {
     const char *zlabel;  /* surface plots: colour bar label */
     int logx, logy;      /* 1 = logarithmic axis */
     int points;          /* 1 = lines with point markers */
+    const eeh_plot_draw *draw; /* line plots: how each series is drawn (n_series entries); NULL = all default */
     int has_ref;         /* 1 = draw the horizontal line y = yref */
     double yref;
     const char *ref_label;

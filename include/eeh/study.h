@@ -85,6 +85,9 @@ typedef struct eeh_study {
     int scan_method;             /* eeh_scan_method */
     int scan_points;             /* 1, grid points per variable */
     int scan_samples;            /* 1, Latin hypercube samples */
+    int has_scan_ref;            /* 1: [scan] reference given */
+    double scan_ref;             /* objective's unit: horizontal reference line on the scan's line plots */
+    char scan_ref_label[128];    /* its legend entry ([scan] reference_label; "" = "reference") */
 
     char objective2[EEH_STUDY_NAME_LEN]; /* second Pareto objective ("" = none) */
     int maximize2;

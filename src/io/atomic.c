@@ -50,14 +50,33 @@ static void release(eeh_commit *g)
     pthread_sigmask(SIG_SETMASK, &saved, NULL);
 }
 
+eeh_commit_mark eeh_commit_save(const eeh_commit *g)
+{
+    eeh_commit_mark m = {g->n_items, g->n_dirs, g->failed};
+    return m;
+}
+
+void eeh_commit_rollback(eeh_commit *g, eeh_commit_mark mark)
+{
+    while (g->n_items > mark.n_items) {
+        eeh_commit_item *it = &g->items[--g->n_items];
+        if (it->fp) fclose(it->fp);
+        unlink(it->tmp);
+        free(it->target);
+        free(it->tmp);
+    }
+    while (g->n_dirs > mark.n_dirs) {
+        char *d = g->dirs[--g->n_dirs];
+        rmdir(d);
+        free(d);
+    }
+    g->failed = mark.failed;
+}
+
 void eeh_commit_abort(eeh_commit *g)
 {
-    for (size_t i = 0; i < g->n_items; i++) {
-        if (g->items[i].fp) fclose(g->items[i].fp);
-        g->items[i].fp = NULL;
-        unlink(g->items[i].tmp);
-    }
-    for (size_t i = g->n_dirs; i-- > 0;) rmdir(g->dirs[i]);
+    eeh_commit_mark none = {0, 0, 0};
+    eeh_commit_rollback(g, none);
     release(g);
 }
 

@@ -205,10 +205,19 @@ static eeh_status write_lines(FILE *dat, FILE *gp, const void *vctx, eeh_error *
         }
         fputs("\n\n", dat);
     }
-    const char *with = c->style && c->style->points ? "linespoints pt 7 ps 0.6" : "lines";
+    const char *dflt = c->style && c->style->points ? "linespoints pt 7 ps 0.6 lw 1.5" : "lines lw 1.5";
     fputs("plot ", gp);
     for (size_t k = 0; k < c->n; k++) {
-        fprintf(gp, "%sdatafile index %zu using 1:2 with %s lw 1.5 title ", k ? ", \\\n     " : "", k, with);
+        const char *with = dflt;
+        switch (c->style && c->style->draw ? c->style->draw[k] : EEH_DRAW_DEFAULT) {
+        case EEH_DRAW_LINES: with = "lines lw 1.5"; break;
+        case EEH_DRAW_POINTS: with = "points pt 7 ps 0.5"; break;
+        case EEH_DRAW_LINESPOINTS: with = "linespoints pt 7 ps 0.6 lw 1.5"; break;
+        case EEH_DRAW_STEPS: with = "steps lw 2"; break;
+        case EEH_DRAW_MARKER: with = "points pt 7 ps 2"; break;
+        default: break;
+        }
+        fprintf(gp, "%sdatafile index %zu using 1:2 with %s title ", k ? ", \\\n     " : "", k, with);
         put_str(gp, c->s[k].label ? c->s[k].label : "");
     }
     if (c->style && c->style->has_ref) {

@@ -13,6 +13,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "eeh/io.h"
 #include "study/internal.h"
 
 struct study_engine {
@@ -324,7 +325,7 @@ eeh_status study_engine_create(study_engine **out, const eeh_study *st, const ee
     pthread_mutex_init(&e->mu, NULL);
     pthread_cond_init(&e->done, NULL);
     if (e->o.out_dir) {
-        eeh_status s = study_mkdir_p(e->o.out_dir, err);
+        eeh_status s = eeh_mkdir_p(e->o.out_dir, err);
         if (s) {
             study_engine_destroy(e);
             return s;

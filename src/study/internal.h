@@ -7,7 +7,7 @@
  * scan.c      grid / Latin hypercube scans
  * pareto.c    epsilon-constraint fronts
  * check.c     `eeh check`
- * report.c    report files (JSON, Markdown, CSV, plots), written atomically */
+ * report.c    report files (JSON, Markdown, CSV, plots), one commit group each */
 #ifndef EEH_STUDY_INTERNAL_H
 #define EEH_STUDY_INTERNAL_H
 
@@ -71,13 +71,8 @@ typedef struct study_slice {
     double x[64], f[64]; /* variable value, objective (NAN if failed) */
 } study_slice;
 
-/* Write a file atomically (temporary name + rename). */
-eeh_status study_write_atomic(const char *path, const char *text, size_t n, eeh_error *err);
-/* mkdir -p */
-eeh_status study_mkdir_p(const char *dir, eeh_error *err);
-/* Run gnuplot on a script; the script writes to `out`.tmp, renamed on success. */
-eeh_status study_plot(const char *dir, const char *name, const char *script, eeh_error *err);
-
+/* The report files of each command, as one commit group (eeh/io.h); the
+ * plots through eeh/report.h. */
 eeh_status study_report_optimize(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r,
                                  const study_slice *slices, const char *const *start_results, eeh_error *err);
 eeh_status study_report_scan(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r,

@@ -1,147 +1,132 @@
 /* report.c: study reports in results/<problem>/ (JSON, Markdown, CSV and
- * gnuplot PNG plots), every file written to a temporary name and renamed.
+ * plots), through the shared writers of eeh/io.h and eeh/report.h.
  *
- * The file-level helpers (study_write_atomic, study_mkdir_p, study_plot)
- * are the small internal interface meant to be switched to the shared
- * src/report/ helpers once those land on main. */
-#include <errno.h>
-#include <fcntl.h>
+ * All files of one report (report.json, report.md, history.csv and the
+ * plots; scan.*; pareto.*) are ONE commit group: they appear together,
+ * complete, or not at all. Plots are optional, as before: one that cannot
+ * be drawn (gnuplot missing or failing) is rolled back out of the group and
+ * the Markdown says why. The journal is not part of the group: engine.c
+ * appends it live, so that an interrupted study can be resumed. */
 #include <jansson.h>
 #include <math.h>
-#include <spawn.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
+#include "eeh/io.h"
+#include "eeh/report.h"
 #include "study/internal.h"
 
-#ifndef EEH_VERSION
-#define EEH_VERSION "unknown"
-#endif
+/* ---- the report's commit group ---- */
 
-extern char **environ;
+typedef struct report {
+    eeh_commit g;
+    const char *dir; /* results directory */
+    eeh_error *err;
+} report;
 
-/* ---- files ---- */
-
-eeh_status study_mkdir_p(const char *dir, eeh_error *err)
+static eeh_status rep_path(const report *r, const char *name, char *path, size_t n, eeh_error *err)
 {
-    char buf[EEH_PATH_LEN + 64];
-    snprintf(buf, sizeof buf, "%s", dir);
-    for (char *p = buf + 1;; p++) {
-        if (*p == '/' || *p == '\0') {
-            char c = *p;
-            *p = '\0';
-            if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-                return eeh_fail(err, EEH_E_IO, "%s: cannot create directory: %s", buf, strerror(errno));
-            *p = c;
-            if (!c) break;
-        }
-    }
+    if ((size_t)snprintf(path, n, "%s/%s", r->dir, name) >= n)
+        return eeh_fail(err, EEH_E_IO, "%.60s...: path too long", r->dir);
     return EEH_OK;
 }
 
-eeh_status study_write_atomic(const char *path, const char *text, size_t n, eeh_error *err)
+/* Add DIR/NAME to the group, open for writing in *fp (owned by the group). */
+static eeh_status rep_open(report *r, const char *name, FILE **fp)
 {
-    char tmp[EEH_PATH_LEN + 96];
-    snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid());
-    FILE *f = fopen(tmp, "wb");
-    if (!f) return eeh_fail(err, EEH_E_IO, "%s: cannot write: %s", tmp, strerror(errno));
-    int bad = fwrite(text, 1, n, f) != n;
-    bad |= fflush(f) != 0;
-    bad |= fclose(f) != 0;
-    if (bad || rename(tmp, path) != 0) {
-        remove(tmp);
-        return eeh_fail(err, EEH_E_IO, "%s: cannot write: %s", path, strerror(errno));
-    }
-    return EEH_OK;
+    char path[EEH_IO_PATH_MAX];
+    eeh_status s = rep_path(r, name, path, sizeof path, r->err);
+    return s ? s : eeh_commit_open(&r->g, path, fp, r->err);
 }
 
-/* A growing text buffer. */
-typedef struct buf {
-    char *s;
-    size_t n, cap;
-    int oom;
-} buf;
-
-static void bprintf(buf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void bprintf(buf *b, const char *fmt, ...)
+/* DIR/NAME as JSON; takes the reference to root. */
+static eeh_status rep_json(report *r, const char *name, json_t *root)
 {
-    for (;;) {
-        va_list ap;
-        va_start(ap, fmt);
-        int k = b->oom ? 0 : vsnprintf(b->s ? b->s + b->n : NULL, b->s ? b->cap - b->n : 0, fmt, ap);
-        va_end(ap);
-        if (b->oom || k < 0) return;
-        if (b->s && b->n + (size_t)k < b->cap) {
-            b->n += (size_t)k;
-            return;
-        }
-        size_t cap = (b->cap ? 2 * b->cap : 4096) + (size_t)k;
-        char *s = realloc(b->s, cap);
-        if (!s) {
-            b->oom = 1;
-            return;
-        }
-        b->s = s, b->cap = cap;
-    }
-}
-
-static eeh_status bwrite(buf *b, const char *dir, const char *name, eeh_error *err)
-{
-    char path[EEH_PATH_LEN + 96];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    eeh_status s = b->oom ? eeh_fail(err, EEH_E_NOMEM, "out of memory")
-                          : study_write_atomic(path, b->s ? b->s : "", b->n, err);
-    free(b->s);
-    memset(b, 0, sizeof *b);
+    FILE *fp;
+    eeh_status s = root ? rep_open(r, name, &fp) : eeh_fail(r->err, EEH_E_NOMEM, "out of memory");
+    if (!s) s = eeh_json_write(fp, root, r->err);
+    json_decref(root);
     return s;
 }
 
-/* Run gnuplot on a script whose "set output" names OUT.tmp; rename on success. */
-eeh_status study_plot(const char *dir, const char *name, const char *script, eeh_error *err)
+/* Commit the group if s is EEH_OK, else abort it; returns the outcome. */
+static eeh_status rep_end(report *r, eeh_status s)
 {
-    char sp[EEH_PATH_LEN + 96], out[EEH_PATH_LEN + 96], tmp[EEH_PATH_LEN + 100];
-    snprintf(sp, sizeof sp, "%s/.%s.gp", dir, name);
-    snprintf(out, sizeof out, "%s/%s", dir, name);
-    snprintf(tmp, sizeof tmp, "%s.tmp", out);
-    FILE *f = fopen(sp, "w");
-    if (!f) return eeh_fail(err, EEH_E_IO, "%s: cannot write: %s", sp, strerror(errno));
-    fprintf(f, "set terminal pngcairo size 800,560 noenhanced\nset output '%s'\n%s", tmp, script);
-    fclose(f);
-    pid_t pid;
-    char *argv[] = {"gnuplot", sp, NULL};
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-    int rc = posix_spawnp(&pid, "gnuplot", &fa, NULL, argv, environ);
-    posix_spawn_file_actions_destroy(&fa);
-    int status = 0;
-    if (rc == 0) waitpid(pid, &status, 0);
-    remove(sp);
-    if (rc != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0 || rename(tmp, out) != 0) {
-        remove(tmp);
-        return eeh_fail(err, EEH_E_IO, "%s: plot not written (gnuplot %s)", out, rc ? "not found" : "failed");
+    if (s) {
+        eeh_commit_abort(&r->g);
+        return s;
     }
-    return EEH_OK;
+    return eeh_commit_finish(&r->g, r->err);
 }
 
-/* ---- JSON helpers ---- */
-
-static json_t *jreal(double v) { return isfinite(v) ? json_real(v) : json_null(); }
-
-static eeh_status jwrite(json_t *root, const char *dir, const char *name, eeh_error *err)
+/* After an optional plot: link it from the Markdown, or drop its files from
+ * the group again and say in the Markdown why it is missing. */
+static void plot_done(report *r, FILE *md, eeh_commit_mark m, const char *name, const char *title, eeh_status s,
+                      const eeh_error *pe)
 {
-    char *s = json_dumps(root, JSON_INDENT(2) | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);
-    json_decref(root);
-    if (!s) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
-    buf b = {0};
-    bprintf(&b, "%s\n", s);
-    free(s);
-    return bwrite(&b, dir, name, err);
+    if (s == EEH_OK) {
+        fprintf(md, "![%s](%s)\n\n", title, name);
+        return;
+    }
+    eeh_commit_rollback(&r->g, m);
+    fprintf(md, "(%s: %s)\n\n", title, pe->msg);
+}
+
+static void rep_lines(report *r, FILE *md, const char *name, const char *title, const eeh_plot_style *style,
+                      const eeh_plot_series *series, size_t n_series)
+{
+    char path[EEH_IO_PATH_MAX];
+    eeh_error pe = {0};
+    eeh_commit_mark m = eeh_commit_save(&r->g);
+    eeh_status s = rep_path(r, name, path, sizeof path, &pe);
+    if (!s) s = eeh_plot_lines(&r->g, path, style, series, n_series, &pe);
+    plot_done(r, md, m, name, title, s, &pe);
+}
+
+static void rep_surface(report *r, FILE *md, const char *name, const char *title, const eeh_plot_style *style,
+                        const double *x, size_t nx, const double *y, size_t ny, const double *z)
+{
+    char path[EEH_IO_PATH_MAX];
+    eeh_error pe = {0};
+    eeh_commit_mark m = eeh_commit_save(&r->g);
+    eeh_status s = rep_path(r, name, path, sizeof path, &pe);
+    if (!s) s = eeh_plot_surface(&r->g, path, style, x, nx, y, ny, z, &pe);
+    plot_done(r, md, m, name, title, s, &pe);
+}
+
+/* ---- Markdown tables (eeh_md_table): header row first, then the rows ---- */
+
+#define MD_MAX_CELLS 128
+
+typedef struct md_tab {
+    size_t ncols, n;                /* columns, cells filled (header included) */
+    const char *cell[MD_MAX_CELLS];
+    char text[MD_MAX_CELLS][160];   /* formatted cells */
+} md_tab;
+
+static void md_cell(md_tab *t, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void md_cell(md_tab *t, const char *fmt, ...)
+{
+    if (t->n == MD_MAX_CELLS) return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(t->text[t->n], sizeof t->text[t->n], fmt, ap);
+    va_end(ap);
+    t->cell[t->n] = t->text[t->n];
+    t->n++;
+}
+
+/* A cell that is a string kept alive by the caller (NULL = empty). */
+static void md_str(md_tab *t, const char *s)
+{
+    if (t->n < MD_MAX_CELLS) t->cell[t->n++] = s;
+}
+
+static void md_put(FILE *md, const md_tab *t)
+{
+    eeh_error e = {0}; /* write errors show up when the group is finished */
+    eeh_md_table(md, t->ncols, t->cell, t->n / t->ncols - 1, t->cell + t->ncols, &e);
 }
 
 static const char *unit_of(const char *key)
@@ -165,7 +150,7 @@ static json_t *common(const eeh_study *st, const eeh_study_result *r, const char
     char hash[40];
     snprintf(hash, sizeof hash, "fnv1a64:%016llx", (unsigned long long)st->problem_hash);
     json_object_set_new(o, "tool", json_string("eeh"));
-    json_object_set_new(o, "version", json_string(EEH_VERSION));
+    json_object_set_new(o, "version", json_string(eeh_version()));
     json_object_set_new(o, "command", json_string(command));
     json_t *pb = json_object();
     json_object_set_new(pb, "path", json_string(st->path));
@@ -212,7 +197,7 @@ static json_t *point_json(const eeh_study *st, const eeh_study_point *p)
     json_object_set_new(f, "figure", json_string(st->objective));
     json_object_set_new(f, "sense", json_string(st->maximize ? "maximize" : "minimize"));
     json_object_set_new(f, "unit", json_string(fig_unit(st->objective)));
-    json_object_set_new(f, "value", jreal(p->f));
+    json_object_set_new(f, "value", eeh_json_number(p->f));
     json_object_set_new(o, "objective", f);
     json_object_set_new(o, "feasible", json_boolean(p->feasible));
     json_t *cs = json_array();
@@ -222,7 +207,7 @@ static json_t *point_json(const eeh_study *st, const eeh_study_point *p)
         json_object_set_new(j, "figure", json_string(c->figure));
         json_object_set_new(j, "min", c->has_min ? json_real(c->min) : json_null());
         json_object_set_new(j, "max", c->has_max ? json_real(c->max) : json_null());
-        json_object_set_new(j, "value", jreal(p->g[k]));
+        json_object_set_new(j, "value", eeh_json_number(p->g[k]));
         int ok = p->ok && isfinite(p->g[k]) && (!c->has_min || p->g[k] >= c->min) && (!c->has_max || p->g[k] <= c->max);
         json_object_set_new(j, "satisfied", json_boolean(ok));
         json_array_append_new(cs, j);
@@ -232,84 +217,105 @@ static json_t *point_json(const eeh_study *st, const eeh_study_point *p)
     return o;
 }
 
-/* history.csv and the convergence data: best feasible objective so far. */
-static void history(const eeh_study *st, const eeh_study_result *r, buf *csv, buf *dat)
+/* history.csv, and the convergence data (evaluation, objective, best
+ * feasible objective so far) from the first feasible point on: *n_conv rows
+ * of conv (3 per row, caller frees; NULL if out of memory). */
+static void history(FILE *csv, const eeh_study *st, const eeh_study_result *r, double **conv, size_t *n_conv)
 {
-    bprintf(csv, "eval,status");
-    for (size_t i = 0; i < st->n_var; i++) bprintf(csv, ",%s", st->var[i].key);
-    bprintf(csv, ",%s,best_so_far", st->objective);
-    for (size_t k = 0; k < st->n_con; k++) bprintf(csv, ",%s", st->con[k].figure);
-    bprintf(csv, ",reason\n");
+    fprintf(csv, "eval,status");
+    for (size_t i = 0; i < st->n_var; i++) fprintf(csv, ",%s", st->var[i].key);
+    fprintf(csv, ",%s,best_so_far", st->objective);
+    for (size_t k = 0; k < st->n_con; k++) fprintf(csv, ",%s", st->con[k].figure);
+    fprintf(csv, ",reason\n");
+    double *c = malloc((r->n_all ? r->n_all : 1) * 3 * sizeof *c);
+    size_t n = 0;
     double best = NAN;
     for (size_t j = 0; j < r->n_all; j++) {
         const eeh_study_point *p = &r->all[j];
         if (p->feasible && (isnan(best) || study_F(st, p->f) < study_F(st, best))) best = p->f;
-        bprintf(csv, "%ld,%s", p->seq, p->ok ? (p->feasible ? "ok" : "infeasible") : "failed");
-        for (size_t i = 0; i < st->n_var; i++) bprintf(csv, ",%.17g", p->x[i]);
-        bprintf(csv, ",%.17g,%.17g", p->f, best);
-        for (size_t k = 0; k < st->n_con; k++) bprintf(csv, ",%.17g", p->g[k]);
+        fprintf(csv, "%ld,%s", p->seq, p->ok ? (p->feasible ? "ok" : "infeasible") : "failed");
+        for (size_t i = 0; i < st->n_var; i++) fprintf(csv, ",%.17g", p->x[i]);
+        fprintf(csv, ",%.17g,%.17g", p->f, best);
+        for (size_t k = 0; k < st->n_con; k++) fprintf(csv, ",%.17g", p->g[k]);
         char reason[sizeof p->reason];
         snprintf(reason, sizeof reason, "%s", p->ok ? "" : p->reason);
-        for (char *c = reason; *c; c++)
-            if (*c == ',' || *c == '"' || *c == '\n') *c = ' ';
-        bprintf(csv, ",%s\n", reason);
-        if (dat && isfinite(best)) bprintf(dat, "%ld %.17g %.17g\n", p->seq, p->ok ? p->f : NAN, best);
+        for (char *ch = reason; *ch; ch++)
+            if (*ch == ',' || *ch == '"' || *ch == '\n') *ch = ' ';
+        fprintf(csv, ",%s\n", reason);
+        if (c && isfinite(best)) {
+            c[3 * n] = (double)p->seq, c[3 * n + 1] = p->ok ? p->f : NAN, c[3 * n + 2] = best;
+            n++;
+        }
     }
+    *conv = c;
+    *n_conv = n;
 }
 
-static void md_header(buf *md, const eeh_study *st, const eeh_study_result *r, const char *what)
+static void md_header(FILE *md, const eeh_study *st, const eeh_study_result *r, const char *what)
 {
-    bprintf(md, "# %s: %s\n\n", what, st->name);
-    bprintf(md, "| item | value |\n|---|---|\n");
-    bprintf(md, "| problem | `%s` (fnv1a64 %016llx) |\n", st->path[0] ? st->path : "built-in default",
-            (unsigned long long)st->problem_hash);
-    bprintf(md, "| tool | eeh %s |\n", EEH_VERSION);
-    bprintf(md, "| algorithm | %s + %s, %d start(s), seed %llu |\n", study_alg_name(st->algorithm),
-            study_alg_name(st->local), st->starts, (unsigned long long)st->seed);
-    bprintf(md, "| evaluations | %ld simulated, %ld from the journal, %ld cache hits, %ld failed |\n",
-            r->counts.simulated, r->counts.resumed, r->counts.cache_hits, r->counts.failed);
-    bprintf(md, "| wall time | %.3f s |\n", r->wall_time);
-    if (r->interrupted) bprintf(md, "| status | **interrupted**: best so far |\n");
-    bprintf(md, "\n");
+    fprintf(md, "# %s: %s\n\n", what, st->name);
+    md_tab t = {.ncols = 2};
+    char problem[EEH_PATH_LEN + 64];
+    snprintf(problem, sizeof problem, "`%s` (fnv1a64 %016llx)", st->path[0] ? st->path : "built-in default",
+             (unsigned long long)st->problem_hash);
+    md_str(&t, "item"), md_str(&t, "value");
+    md_str(&t, "problem"), md_str(&t, problem);
+    md_str(&t, "tool"), md_cell(&t, "eeh %s", eeh_version());
+    md_str(&t, "algorithm");
+    md_cell(&t, "%s + %s, %d start(s), seed %llu", study_alg_name(st->algorithm), study_alg_name(st->local),
+            st->starts, (unsigned long long)st->seed);
+    md_str(&t, "evaluations");
+    md_cell(&t, "%ld simulated, %ld from the journal, %ld cache hits, %ld failed", r->counts.simulated,
+            r->counts.resumed, r->counts.cache_hits, r->counts.failed);
+    md_str(&t, "wall time"), md_cell(&t, "%.3f s", r->wall_time);
+    if (r->interrupted) md_str(&t, "status"), md_str(&t, "**interrupted**: best so far");
+    md_put(md, &t);
+    fprintf(md, "\n");
 }
 
-static void md_point(buf *md, const eeh_study *st, const eeh_study_point *p)
+static void md_point(FILE *md, const eeh_study *st, const eeh_study_point *p)
 {
-    bprintf(md, "| variable | value | unit | bounds |\n|---|---|---|---|\n");
-    for (size_t i = 0; i < st->n_var; i++)
-        bprintf(md, "| %s | %.10g | %s | [%g, %g]%s |\n", st->var[i].key, p->x[i], unit_of(st->var[i].key),
-                st->var[i].lower, st->var[i].upper, st->var[i].log_scale ? " log" : "");
-    bprintf(md, "\n| figure | value | unit | limit | holds |\n|---|---|---|---|---|\n");
-    bprintf(md, "| %s (%s) | %.10g | %s | | |\n", st->objective, st->maximize ? "maximised" : "minimised", p->f,
-            fig_unit(st->objective));
+    md_tab t = {.ncols = 4};
+    md_str(&t, "variable"), md_str(&t, "value"), md_str(&t, "unit"), md_str(&t, "bounds");
+    for (size_t i = 0; i < st->n_var; i++) {
+        md_str(&t, st->var[i].key);
+        md_cell(&t, "%.10g", p->x[i]);
+        md_str(&t, unit_of(st->var[i].key));
+        md_cell(&t, "[%g, %g]%s", st->var[i].lower, st->var[i].upper, st->var[i].log_scale ? " log" : "");
+    }
+    md_put(md, &t);
+    fprintf(md, "\n");
+    md_tab f = {.ncols = 5};
+    md_str(&f, "figure"), md_str(&f, "value"), md_str(&f, "unit"), md_str(&f, "limit"), md_str(&f, "holds");
+    md_cell(&f, "%s (%s)", st->objective, st->maximize ? "maximised" : "minimised");
+    md_cell(&f, "%.10g", p->f);
+    md_str(&f, fig_unit(st->objective));
+    md_str(&f, NULL), md_str(&f, NULL);
     for (size_t k = 0; k < st->n_con; k++) {
         const eeh_study_con *c = &st->con[k];
-        char lim[96] = "";
-        if (c->has_min && c->has_max) snprintf(lim, sizeof lim, "[%g, %g]", c->min, c->max);
-        else if (c->has_min) snprintf(lim, sizeof lim, ">= %g", c->min);
-        else snprintf(lim, sizeof lim, "<= %g", c->max);
+        md_str(&f, c->figure);
+        md_cell(&f, "%.10g", p->g[k]);
+        md_str(&f, fig_unit(c->figure));
+        if (c->has_min && c->has_max) md_cell(&f, "[%g, %g]", c->min, c->max);
+        else if (c->has_min) md_cell(&f, ">= %g", c->min);
+        else md_cell(&f, "<= %g", c->max);
         int ok = p->ok && isfinite(p->g[k]) && (!c->has_min || p->g[k] >= c->min) && (!c->has_max || p->g[k] <= c->max);
-        bprintf(md, "| %s | %.10g | %s | %s | %s |\n", c->figure, p->g[k], fig_unit(c->figure), lim, ok ? "yes" : "**no**");
+        md_str(&f, ok ? "yes" : "**no**");
     }
-    bprintf(md, "\n");
+    md_put(md, &f);
+    fprintf(md, "\n");
 }
 
-static void md_plot(buf *md, const char *dir, const char *name, const char *title, const char *script)
+/* "KEY [unit]" of a variable or a figure. */
+static void axis_label(char *out, size_t n, const char *name, const char *unit)
 {
-    eeh_error e = {0};
-    if (study_plot(dir, name, script, &e) == EEH_OK)
-        bprintf(md, "![%s](%s)\n\n", title, name);
-    else
-        bprintf(md, "(%s: %s)\n\n", title, e.msg);
+    snprintf(out, n, "%s [%s]", name, unit);
 }
 
 /* ---- optimize ---- */
 
-eeh_status study_report_optimize(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r,
-                                 const study_slice *slices, const char *const *start_results, eeh_error *err)
+static json_t *optimize_json(const eeh_study *st, const eeh_study_result *r, const char *const *start_results)
 {
-    const char *dir = o->out_dir;
-    eeh_status s;
     json_t *root = common(st, r, "optimize");
     json_object_set_new(root, "found", json_boolean(r->found));
     json_object_set_new(root, "optimum", point_json(st, &r->best));
@@ -323,8 +329,8 @@ eeh_status study_report_optimize(const eeh_study *st, const eeh_study_options *o
         if (p->feasible && (isnan(best) || study_F(st, p->f) < study_F(st, best))) best = p->f;
         json_t *row = json_array();
         json_array_append_new(row, json_integer(p->seq));
-        json_array_append_new(row, jreal(p->ok ? p->f : NAN));
-        json_array_append_new(row, jreal(best));
+        json_array_append_new(row, eeh_json_number(p->ok ? p->f : NAN));
+        json_array_append_new(row, eeh_json_number(best));
         json_array_append_new(h, row);
     }
     json_object_set_new(root, "history", h);
@@ -337,7 +343,8 @@ eeh_status study_report_optimize(const eeh_study *st, const eeh_study_options *o
         json_t *mv = json_object();
         for (size_t i = 0; i < st->n_var; i++) {
             double a = r->search_best.x[i];
-            json_object_set_new(mv, st->var[i].key, jreal(a != 0 ? (r->best.x[i] - a) / fabs(a) : r->best.x[i] - a));
+            json_object_set_new(mv, st->var[i].key,
+                                eeh_json_number(a != 0 ? (r->best.x[i] - a) / fabs(a) : r->best.x[i] - a));
         }
         json_object_set_new(c, "moved_rel", mv);
         json_object_set_new(c, "simulated", json_integer(r->confirm_counts.simulated));
@@ -345,136 +352,188 @@ eeh_status study_report_optimize(const eeh_study *st, const eeh_study_options *o
         json_object_set_new(c, "wall_time", json_real(r->confirm_time));
         json_object_set_new(root, "confirmation", c);
     }
-    if ((s = jwrite(root, dir, "report.json", err))) return s;
+    return root;
+}
 
-    buf csv = {0}, dat = {0}, md = {0}, gp = {0};
-    history(st, r, &csv, &dat);
-    if ((s = bwrite(&csv, dir, "history.csv", err))) {
-        free(dat.s);
-        return s;
-    }
-    md_header(&md, st, r, "Optimum");
-    if (!r->found) bprintf(&md, "No evaluation succeeded.\n\n");
-    if (r->found && !r->best.feasible) bprintf(&md, "**The best point found violates a constraint.**\n\n");
-    md_point(&md, st, &r->best);
+static void optimize_md(FILE *md, const eeh_study *st, const eeh_study_result *r, const char *const *start_results)
+{
+    md_header(md, st, r, "Optimum");
+    if (!r->found) fprintf(md, "No evaluation succeeded.\n\n");
+    if (r->found && !r->best.feasible) fprintf(md, "**The best point found violates a constraint.**\n\n");
+    md_point(md, st, &r->best);
     if (r->confirmed) {
-        bprintf(&md, "## Two-way confirmation\n\n");
-        bprintf(&md, "The search ran one-way (the fast path); the optimum above is a two-way polish from its optimum "
-                     "(%ld simulations, %.3f s).\n\n", r->confirm_counts.simulated, r->confirm_time);
-        bprintf(&md, "| design | %s", st->objective);
-        for (size_t i = 0; i < st->n_var; i++) bprintf(&md, " | %s", st->var[i].key);
-        bprintf(&md, " |\n|---|---");
-        for (size_t i = 0; i < st->n_var; i++) bprintf(&md, "|---");
-        bprintf(&md, "|\n");
+        fprintf(md, "## Two-way confirmation\n\n");
+        fprintf(md, "The search ran one-way (the fast path); the optimum above is a two-way polish from its optimum "
+                    "(%ld simulations, %.3f s).\n\n", r->confirm_counts.simulated, r->confirm_time);
+        md_tab t = {.ncols = 2 + st->n_var};
+        md_str(&t, "design"), md_str(&t, st->objective);
+        for (size_t i = 0; i < st->n_var; i++) md_str(&t, st->var[i].key);
         const eeh_study_point *rows[3] = {&r->search_best, &r->confirm_start, &r->best};
         const char *names[3] = {"one-way optimum, one-way value", "one-way optimum, two-way value", "two-way optimum"};
         for (int k = 0; k < 3; k++) {
-            bprintf(&md, "| %s | %.8g", names[k], rows[k]->f);
-            for (size_t i = 0; i < st->n_var; i++) bprintf(&md, " | %.8g", rows[k]->x[i]);
-            bprintf(&md, " |\n");
+            md_str(&t, names[k]);
+            md_cell(&t, "%.8g", rows[k]->f);
+            for (size_t i = 0; i < st->n_var; i++) md_cell(&t, "%.8g", rows[k]->x[i]);
         }
-        bprintf(&md, "\n");
+        md_put(md, &t);
+        fprintf(md, "\n");
     }
-    bprintf(&md, "## Starts\n\n");
-    for (size_t k = 0; start_results && start_results[k]; k++) bprintf(&md, "- %s\n", start_results[k]);
-    bprintf(&md, "\n## Plots\n\n");
-    bprintf(&gp, "set title 'convergence: %s'\nset xlabel 'evaluation'\nset ylabel '%s'\nset key bottom right\n",
-            st->name, st->objective);
-    bprintf(&gp, "$d << EOD\n%sEOD\nplot $d using 1:2 with points pt 7 ps 0.5 title 'evaluated', "
-                 "$d using 1:3 with steps lw 2 title 'best so far'\n",
-            dat.s ? dat.s : "");
-    free(dat.s);
-    if (r->n_all) md_plot(&md, dir, "convergence.png", "convergence", gp.s);
-    free(gp.s);
+    fprintf(md, "## Starts\n\n");
+    for (size_t k = 0; start_results && start_results[k]; k++) fprintf(md, "- %s\n", start_results[k]);
+    fprintf(md, "\n## Plots\n\n");
+}
+
+eeh_status study_report_optimize(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r,
+                                 const study_slice *slices, const char *const *start_results, eeh_error *err)
+{
+    report rp = {.dir = o->out_dir, .err = err};
+    FILE *csv, *md;
+    double *conv = NULL;
+    size_t n_conv = 0;
+    eeh_commit_begin(&rp.g);
+    eeh_status s = rep_json(&rp, "report.json", optimize_json(st, r, start_results));
+    if (!s) s = rep_open(&rp, "history.csv", &csv);
+    if (!s) {
+        history(csv, st, r, &conv, &n_conv);
+        if (!conv) s = eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    }
+    if (!s) s = rep_open(&rp, "report.md", &md);
+    if (s) {
+        free(conv);
+        return rep_end(&rp, s);
+    }
+    optimize_md(md, st, r, start_results);
+
+    char title[256], xl[160], yl[160];
+    axis_label(yl, sizeof yl, st->objective, fig_unit(st->objective));
+    if (r->n_all) {
+        snprintf(title, sizeof title, "convergence: %s", st->name);
+        const eeh_plot_draw draw[2] = {EEH_DRAW_POINTS, EEH_DRAW_STEPS};
+        eeh_plot_style sty = {.title = title, .xlabel = "evaluation", .ylabel = yl, .draw = draw};
+        eeh_plot_series sr[2] = {{"evaluated", conv, conv + 1, n_conv, 3}, {"best so far", conv, conv + 2, n_conv, 3}};
+        rep_lines(&rp, md, "convergence.png", "convergence", &sty, sr, 2);
+    }
+    free(conv);
+    const eeh_study_point *opt = r->confirmed ? &r->search_best : &r->best;
     for (size_t i = 0; slices && i < st->n_var; i++) {
         if (!slices[i].n) continue;
-        buf g = {0};
-        char name[128];
+        char name[64];
         snprintf(name, sizeof name, "slice-%zu.png", i + 1);
-        bprintf(&g, "set title '%s along %s through the %soptimum'\nset xlabel '%s [%s]'\nset ylabel '%s [%s]'\n%s",
-                st->objective, st->var[i].key, r->confirmed ? "search (one-way) " : "", st->var[i].key, unit_of(st->var[i].key), st->objective,
-                fig_unit(st->objective), st->var[i].log_scale ? "set logscale x\n" : "");
-        bprintf(&g, "$d << EOD\n");
-        for (size_t j = 0; j < slices[i].n; j++) bprintf(&g, "%.17g %.17g\n", slices[i].x[j], slices[i].f[j]);
-        bprintf(&g, "EOD\n$o << EOD\n%.17g %.17g\nEOD\nplot $d with linespoints title '%s', $o with points pt 7 ps 2 "
-                    "title 'optimum'\n",
-                (r->confirmed ? &r->search_best : &r->best)->x[i], (r->confirmed ? &r->search_best : &r->best)->f,
-                st->objective);
-        md_plot(&md, dir, name, name, g.s);
-        free(g.s);
+        snprintf(title, sizeof title, "%s along %s through the %soptimum", st->objective, st->var[i].key,
+                 r->confirmed ? "search (one-way) " : "");
+        axis_label(xl, sizeof xl, st->var[i].key, unit_of(st->var[i].key));
+        const eeh_plot_draw draw[2] = {EEH_DRAW_LINESPOINTS, EEH_DRAW_MARKER};
+        eeh_plot_style sty = {.title = title, .xlabel = xl, .ylabel = yl, .logx = st->var[i].log_scale, .draw = draw};
+        eeh_plot_series sr[2] = {{st->objective, slices[i].x, slices[i].f, slices[i].n, 1},
+                                 {"optimum", &opt->x[i], &opt->f, 1, 1}};
+        rep_lines(&rp, md, name, name, &sty, sr, 2);
     }
-    return bwrite(&md, dir, "report.md", err);
+    return rep_end(&rp, EEH_OK);
 }
 
 /* ---- scan ---- */
 
-eeh_status study_report_scan(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r, eeh_error *err)
+static json_t *scan_json(const eeh_study *st, const eeh_study_result *r)
 {
-    const char *dir = o->out_dir;
-    eeh_status s;
     json_t *root = common(st, r, "scan");
     json_object_set_new(root, "method", json_string(st->scan_method == EEH_SCAN_GRID ? "grid" : "lhs"));
     json_object_set_new(root, "points", json_integer((json_int_t)r->n_points));
     json_object_set_new(root, "found", json_boolean(r->found));
     json_object_set_new(root, "best", point_json(st, &r->best));
-    if ((s = jwrite(root, dir, "scan.json", err))) return s;
+    return root;
+}
 
-    buf csv = {0}, md = {0};
-    bprintf(&csv, "status");
-    for (size_t i = 0; i < st->n_var; i++) bprintf(&csv, ",%s", st->var[i].key);
-    bprintf(&csv, ",%s", st->objective);
-    for (size_t k = 0; k < st->n_con; k++) bprintf(&csv, ",%s", st->con[k].figure);
-    bprintf(&csv, "\n");
+static void scan_csv(FILE *csv, const eeh_study *st, const eeh_study_result *r)
+{
+    fprintf(csv, "status");
+    for (size_t i = 0; i < st->n_var; i++) fprintf(csv, ",%s", st->var[i].key);
+    fprintf(csv, ",%s", st->objective);
+    for (size_t k = 0; k < st->n_con; k++) fprintf(csv, ",%s", st->con[k].figure);
+    fprintf(csv, "\n");
     for (size_t j = 0; j < r->n_points; j++) {
         const eeh_study_point *p = &r->points[j];
-        bprintf(&csv, "%s", p->ok ? (p->feasible ? "ok" : "infeasible") : "failed");
-        for (size_t i = 0; i < st->n_var; i++) bprintf(&csv, ",%.17g", p->x[i]);
-        bprintf(&csv, ",%.17g", p->f);
-        for (size_t k = 0; k < st->n_con; k++) bprintf(&csv, ",%.17g", p->g[k]);
-        bprintf(&csv, "\n");
+        fprintf(csv, "%s", p->ok ? (p->feasible ? "ok" : "infeasible") : "failed");
+        for (size_t i = 0; i < st->n_var; i++) fprintf(csv, ",%.17g", p->x[i]);
+        fprintf(csv, ",%.17g", p->f);
+        for (size_t k = 0; k < st->n_con; k++) fprintf(csv, ",%.17g", p->g[k]);
+        fprintf(csv, "\n");
     }
-    if ((s = bwrite(&csv, dir, "scan.csv", err))) return s;
+}
 
-    md_header(&md, st, r, "Scan");
-    bprintf(&md, "%s, %zu designs; table: `scan.csv`.\n\nBest design of the scan:\n\n",
-            st->scan_method == EEH_SCAN_GRID ? "Full grid" : "Latin hypercube", r->n_points);
-    md_point(&md, st, &r->best);
-    int grid2 = st->n_var == 2 && st->scan_method == EEH_SCAN_GRID;
-    for (size_t i = 0; i < (grid2 ? 1 : st->n_var); i++) {
-        buf g = {0};
-        char name[64];
-        snprintf(name, sizeof name, st->n_var == 1 || grid2 ? "scan.png" : "scan-%zu.png", i + 1);
-        if (grid2) {
-            bprintf(&g, "set title '%s'\nset xlabel '%s'\nset ylabel '%s'\nset view map\n%s%s$d << EOD\n",
-                    st->objective, st->var[0].key, st->var[1].key, st->var[0].log_scale ? "set logscale x\n" : "",
-                    st->var[1].log_scale ? "set logscale y\n" : "");
-            for (size_t j = 0; j < r->n_points; j++) {
-                const eeh_study_point *p = &r->points[j];
-                bprintf(&g, "%.17g %.17g %.17g\n", p->x[0], p->x[1], p->ok ? p->f : NAN);
-                if ((j + 1) % (size_t)st->scan_points == 0) bprintf(&g, "\n");
+/* The objective over a full 2-D grid (last variable fastest, see scan.c)
+ * as a map. */
+static void scan_map(report *rp, FILE *md, const eeh_study *st, const eeh_study_result *r)
+{
+    size_t P = (size_t)st->scan_points;
+    double *x = malloc(P * sizeof *x), *y = malloc(P * sizeof *y), *z = malloc(P * P * sizeof *z);
+    if (!x || !y || !z || r->n_points != P * P) {
+        fprintf(md, "(scan.png: %s)\n\n", !x || !y || !z ? "out of memory" : "incomplete grid");
+    } else {
+        for (size_t i = 0; i < P; i++) x[i] = r->points[i * P].x[0], y[i] = r->points[i].x[1];
+        for (size_t i = 0; i < P; i++)
+            for (size_t j = 0; j < P; j++) {
+                const eeh_study_point *p = &r->points[i * P + j];
+                z[j * P + i] = p->ok ? p->f : NAN;
             }
-            bprintf(&g, "EOD\nsplot $d using 1:2:3 with pm3d title ''\n");
-        } else {
-            bprintf(&g, "set title '%s along %s'\nset xlabel '%s [%s]'\nset ylabel '%s [%s]'\n%s$d << EOD\n",
-                    st->objective, st->var[i].key, st->var[i].key, unit_of(st->var[i].key), st->objective,
-                    fig_unit(st->objective), st->var[i].log_scale ? "set logscale x\n" : "");
-            for (size_t j = 0; j < r->n_points; j++)
-                bprintf(&g, "%.17g %.17g\n", r->points[j].x[i], r->points[j].ok ? r->points[j].f : NAN);
-            bprintf(&g, "EOD\nplot $d with %s title ''\n", st->n_var == 1 ? "linespoints pt 7 ps 0.5" : "points pt 7 ps 0.5");
-        }
-        md_plot(&md, dir, name, name, g.s);
-        free(g.s);
+        char xl[160], yl[160], zl[160];
+        axis_label(xl, sizeof xl, st->var[0].key, unit_of(st->var[0].key));
+        axis_label(yl, sizeof yl, st->var[1].key, unit_of(st->var[1].key));
+        axis_label(zl, sizeof zl, st->objective, fig_unit(st->objective));
+        eeh_plot_style sty = {.title = st->objective, .xlabel = xl, .ylabel = yl, .zlabel = zl,
+                              .logx = st->var[0].log_scale, .logy = st->var[1].log_scale};
+        rep_surface(rp, md, "scan.png", "scan.png", &sty, x, P, y, P, z);
     }
-    return bwrite(&md, dir, "scan.md", err);
+    free(x), free(y), free(z);
+}
+
+/* The objective against variable i (every design of the scan), with the
+ * [scan] reference line if given. */
+static void scan_line(report *rp, FILE *md, const eeh_study *st, const eeh_study_result *r, size_t i, int only)
+{
+    char name[64], title[256], xl[160], yl[160];
+    snprintf(name, sizeof name, only ? "scan.png" : "scan-%zu.png", i + 1);
+    double *xy = malloc((r->n_points ? r->n_points : 1) * 2 * sizeof *xy);
+    if (!xy) {
+        fprintf(md, "(%s: out of memory)\n\n", name);
+        return;
+    }
+    for (size_t j = 0; j < r->n_points; j++)
+        xy[2 * j] = r->points[j].x[i], xy[2 * j + 1] = r->points[j].ok ? r->points[j].f : NAN;
+    snprintf(title, sizeof title, "%s along %s", st->objective, st->var[i].key);
+    axis_label(xl, sizeof xl, st->var[i].key, unit_of(st->var[i].key));
+    axis_label(yl, sizeof yl, st->objective, fig_unit(st->objective));
+    const eeh_plot_draw draw = only ? EEH_DRAW_LINESPOINTS : EEH_DRAW_POINTS;
+    eeh_plot_style sty = {.title = title, .xlabel = xl, .ylabel = yl, .logx = st->var[i].log_scale,
+                          .has_ref = st->has_scan_ref, .yref = st->scan_ref,
+                          .ref_label = st->scan_ref_label[0] ? st->scan_ref_label : "reference", .draw = &draw};
+    eeh_plot_series sr = {"", xy, xy + 1, r->n_points, 2};
+    rep_lines(rp, md, name, name, &sty, &sr, 1);
+    free(xy);
+}
+
+eeh_status study_report_scan(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r, eeh_error *err)
+{
+    report rp = {.dir = o->out_dir, .err = err};
+    FILE *csv, *md;
+    eeh_commit_begin(&rp.g);
+    eeh_status s = rep_json(&rp, "scan.json", scan_json(st, r));
+    if (!s && !(s = rep_open(&rp, "scan.csv", &csv))) scan_csv(csv, st, r);
+    if (!s) s = rep_open(&rp, "scan.md", &md);
+    if (s) return rep_end(&rp, s);
+    md_header(md, st, r, "Scan");
+    fprintf(md, "%s, %zu designs; table: `scan.csv`.\n\nBest design of the scan:\n\n",
+            st->scan_method == EEH_SCAN_GRID ? "Full grid" : "Latin hypercube", r->n_points);
+    md_point(md, st, &r->best);
+    if (st->n_var == 2 && st->scan_method == EEH_SCAN_GRID) scan_map(&rp, md, st, r);
+    else
+        for (size_t i = 0; i < st->n_var; i++) scan_line(&rp, md, st, r, i, st->n_var == 1);
+    return rep_end(&rp, EEH_OK);
 }
 
 /* ---- pareto ---- */
 
-eeh_status study_report_pareto(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r,
-                               eeh_error *err)
+static json_t *pareto_json(const eeh_study *st, const eeh_study_result *r)
 {
-    const char *dir = o->out_dir;
-    eeh_status s;
     json_t *root = common(st, r, "pareto");
     json_object_set_new(root, "objective2", json_string(st->objective2));
     json_object_set_new(root, "sense2", json_string(st->maximize2 ? "maximize" : "minimize"));
@@ -482,34 +541,62 @@ eeh_status study_report_pareto(const eeh_study *st, const eeh_study_options *o, 
     json_t *front = json_array();
     for (size_t j = 0; j < r->n_points; j++) {
         json_t *p = point_json(st, &r->points[j]);
-        json_object_set_new(p, "objective2", jreal(r->points[j].g[st->n_con]));
+        json_object_set_new(p, "objective2", eeh_json_number(r->points[j].g[st->n_con]));
         json_array_append_new(front, p);
     }
     json_object_set_new(root, "front", front);
-    if ((s = jwrite(root, dir, "pareto.json", err))) return s;
+    return root;
+}
 
-    buf csv = {0}, md = {0}, g = {0};
-    for (size_t i = 0; i < st->n_var; i++) bprintf(&csv, "%s,", st->var[i].key);
-    bprintf(&csv, "%s,%s\n", st->objective, st->objective2);
-    for (size_t j = 0; j < r->n_points; j++) {
-        for (size_t i = 0; i < st->n_var; i++) bprintf(&csv, "%.17g,", r->points[j].x[i]);
-        bprintf(&csv, "%.17g,%.17g\n", r->points[j].f, r->points[j].g[st->n_con]);
+/* Every feasible evaluated design (grey cloud) and the front, in the plane
+ * of the two objectives. */
+static void pareto_plot(report *rp, FILE *md, const eeh_study *st, const eeh_study_result *r)
+{
+    double *a = malloc((r->n_all + r->n_points + 1) * 2 * sizeof *a);
+    if (!a) {
+        fprintf(md, "(Pareto front: out of memory)\n\n");
+        return;
     }
-    if ((s = bwrite(&csv, dir, "pareto.csv", err))) return s;
-    md_header(&md, st, r, "Pareto front");
-    bprintf(&md, "%s (%s) against %s (%s): %zu non-dominated points, %ld candidates removed as dominated; table: "
-                 "`pareto.csv`.\n\n",
+    size_t na = 0;
+    for (size_t j = 0; j < r->n_all; j++)
+        if (r->all[j].feasible) a[2 * na] = r->all[j].f, a[2 * na + 1] = r->all[j].g[st->n_con], na++;
+    double *f = a + 2 * na;
+    for (size_t j = 0; j < r->n_points; j++) f[2 * j] = r->points[j].f, f[2 * j + 1] = r->points[j].g[st->n_con];
+    char xl[160], yl[160];
+    axis_label(xl, sizeof xl, st->objective, fig_unit(st->objective));
+    axis_label(yl, sizeof yl, st->objective2, fig_unit(st->objective2));
+    eeh_plot_draw draw[2];
+    eeh_plot_series sr[2];
+    size_t n = 0;
+    if (na) draw[n] = EEH_DRAW_POINTS, sr[n++] = (eeh_plot_series){"evaluated", a, a + 1, na, 2};
+    if (r->n_points) draw[n] = EEH_DRAW_LINESPOINTS, sr[n++] = (eeh_plot_series){"front", f, f + 1, r->n_points, 2};
+    eeh_plot_style sty = {.title = "Pareto front", .xlabel = xl, .ylabel = yl, .draw = draw};
+    rep_lines(rp, md, "pareto.png", "Pareto front", &sty, sr, n);
+    free(a);
+}
+
+eeh_status study_report_pareto(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r,
+                               eeh_error *err)
+{
+    report rp = {.dir = o->out_dir, .err = err};
+    FILE *csv, *md;
+    eeh_commit_begin(&rp.g);
+    eeh_status s = rep_json(&rp, "pareto.json", pareto_json(st, r));
+    if (!s && !(s = rep_open(&rp, "pareto.csv", &csv))) {
+        for (size_t i = 0; i < st->n_var; i++) fprintf(csv, "%s,", st->var[i].key);
+        fprintf(csv, "%s,%s\n", st->objective, st->objective2);
+        for (size_t j = 0; j < r->n_points; j++) {
+            for (size_t i = 0; i < st->n_var; i++) fprintf(csv, "%.17g,", r->points[j].x[i]);
+            fprintf(csv, "%.17g,%.17g\n", r->points[j].f, r->points[j].g[st->n_con]);
+        }
+    }
+    if (!s) s = rep_open(&rp, "pareto.md", &md);
+    if (s) return rep_end(&rp, s);
+    md_header(md, st, r, "Pareto front");
+    fprintf(md, "%s (%s) against %s (%s): %zu non-dominated points, %ld candidates removed as dominated; table: "
+                "`pareto.csv`.\n\n",
             st->objective, st->maximize ? "max" : "min", st->objective2, st->maximize2 ? "max" : "min", r->n_points,
             r->pareto_dominated);
-    bprintf(&g, "set title 'Pareto front'\nset xlabel '%s [%s]'\nset ylabel '%s [%s]'\n$a << EOD\n", st->objective,
-            fig_unit(st->objective), st->objective2, fig_unit(st->objective2));
-    for (size_t j = 0; j < r->n_all; j++)
-        if (r->all[j].feasible) bprintf(&g, "%.17g %.17g\n", r->all[j].f, r->all[j].g[st->n_con]);
-    bprintf(&g, "EOD\n$f << EOD\n");
-    for (size_t j = 0; j < r->n_points; j++) bprintf(&g, "%.17g %.17g\n", r->points[j].f, r->points[j].g[st->n_con]);
-    bprintf(&g, "EOD\nplot $a with points pt 7 ps 0.3 lc rgb 'gray' title 'evaluated', $f with linespoints pt 7 lw 2 "
-                "title 'front'\n");
-    md_plot(&md, dir, "pareto.png", "Pareto front", g.s);
-    free(g.s);
-    return bwrite(&md, dir, "pareto.md", err);
+    pareto_plot(&rp, md, st, r);
+    return rep_end(&rp, EEH_OK);
 }

@@ -288,7 +288,7 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
     int seen_var[EEH_STUDY_MAX_VARS][5];
     memset(seen_var, 0, sizeof seen_var);
     const eeh_problem_entry *var_hdr[EEH_STUDY_MAX_VARS] = {0};
-    const eeh_problem_entry *obj_entry = NULL, *scan_method = NULL;
+    const eeh_problem_entry *obj_entry = NULL, *scan_method = NULL, *scan_ref_label = NULL;
     int con_seen[EEH_STUDY_MAX_CONS][2];
     memset(con_seen, 0, sizeof con_seen);
     eeh_status s;
@@ -365,8 +365,16 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
                 if ((s = integer(&c, en, 2, 100000, &st->scan_points))) return s;
             } else if (!strcmp(en->key, "samples")) {
                 if ((s = integer(&c, en, 1, 10000000, &st->scan_samples))) return s;
+            } else if (!strcmp(en->key, "reference")) {
+                if ((s = num(&c, en, &st->scan_ref))) return s;
+                st->has_scan_ref = 1;
+            } else if (!strcmp(en->key, "reference_label")) {
+                if (!en->value[0] || strlen(en->value) >= sizeof st->scan_ref_label)
+                    return bad(&c, en, "allowed a text of 1 to %zu characters", sizeof st->scan_ref_label - 1);
+                snprintf(st->scan_ref_label, sizeof st->scan_ref_label, "%s", en->value);
+                scan_ref_label = en;
             } else {
-                return bad(&c, en, "unknown key; allowed method, points, samples");
+                return bad(&c, en, "unknown key; allowed method, points, samples, reference, reference_label");
             }
         } else if (!strcmp(sec, "pareto")) {
             if (!strcmp(en->key, "objective2")) {
@@ -449,6 +457,8 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
             if (!strcmp(pb->extra[i].section, "study") && !strcmp(pb->extra[i].key, "confirm"))
                 return bad(&c, &pb->extra[i], "a two-way confirmation needs a one-way search: set [eeh] coupling = one_way");
     }
+    if (scan_ref_label && !st->has_scan_ref)
+        return bad(&c, scan_ref_label, "a label needs its line: add reference = VALUE (objective's unit) to [scan]");
     (void)scan_method;
     return EEH_OK;
 }

@@ -108,6 +108,51 @@ START_TEST(group_all_or_nothing)
 }
 END_TEST
 
+START_TEST(group_rollback_to_mark)
+{
+    /* An optional part of a group fails (here: its directory cannot be
+     * made); rolling back to the mark taken before it drops only that part
+     * and the rest of the group is still committed. */
+    const char *dir = tmp_path("rollback");
+    remove_tree(dir);
+    char keep[4200], opt1[4200], opt2[4200], blocker[4200], sub[4200];
+    snprintf(keep, sizeof keep, "%s/out/keep.txt", dir);
+    snprintf(opt1, sizeof opt1, "%s/out/new/opt1.txt", dir);
+    snprintf(blocker, sizeof blocker, "%s/blocker", dir);
+    snprintf(opt2, sizeof opt2, "%s/blocker/opt2.txt", dir);
+    eeh_mkdir_p(dir, NULL);
+    write_text(blocker, "x");
+    eeh_error err = {0};
+    eeh_commit g;
+    FILE *fp;
+    eeh_commit_begin(&g);
+    ck_assert_int_eq(eeh_commit_open(&g, keep, &fp, &err), EEH_OK);
+    fputs("kept\n", fp);
+    eeh_commit_mark m = eeh_commit_save(&g);
+    ck_assert_int_eq(eeh_commit_open(&g, opt1, &fp, &err), EEH_OK);
+    fputs("optional\n", fp);
+    ck_assert_int_ne(eeh_commit_open(&g, opt2, &fp, &err), EEH_OK);
+    ck_assert_int_eq(g.failed, 1);
+    eeh_commit_rollback(&g, m);
+    ck_assert_int_eq(g.failed, 0);
+    snprintf(sub, sizeof sub, "%s/out/new", dir);
+    ck_assert_int_eq(dir_entries(sub), -1); /* created after the mark: removed */
+    ck_assert_msg(eeh_commit_finish(&g, &err) == EEH_OK, "%s", err.msg);
+    char *s = read_text(keep);
+    ck_assert_str_eq(s, "kept\n");
+    free(s);
+    snprintf(sub, sizeof sub, "%s/out", dir);
+    ck_assert_int_eq(dir_entries(sub), 1); /* keep.txt only; no temporaries */
+    /* a failure before the mark is not forgiven by the rollback */
+    eeh_commit_begin(&g);
+    ck_assert_int_ne(eeh_commit_open(&g, opt2, &fp, &err), EEH_OK);
+    m = eeh_commit_save(&g);
+    eeh_commit_rollback(&g, m);
+    ck_assert_int_ne(eeh_commit_finish(&g, &err), EEH_OK);
+    remove_tree(dir);
+}
+END_TEST
+
 START_TEST(mkdir_p)
 {
     const char *dir = tmp_path("mk");
@@ -133,6 +178,7 @@ int main(void)
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, single_file);
     tcase_add_test(tc, group_all_or_nothing);
+    tcase_add_test(tc, group_rollback_to_mark);
     tcase_add_test(tc, mkdir_p);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);

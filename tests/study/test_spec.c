@@ -39,6 +39,9 @@ static const bad_case cases[] = {
     {"duplicate_key", "[variable analytic.x]\nlower = 0\nlower = 1\nupper = 2\n" OBJ, {":3: key 'lower' in [variable analytic.x]", "given twice", NULL}},
     {"bad_maxeval", VX OBJ "[study]\nmaxeval = 2.5\n", {":7: [study] maxeval = '2.5'", "integer", NULL}},
     {"bad_scan_method", VX OBJ "[scan]\nmethod = sobol\n", {":7: [scan] method = 'sobol'", "grid or lhs", NULL}},
+    {"bad_scan_reference", VX OBJ "[scan]\nreference = lots\n", {":7: [scan] reference = 'lots'", "not a number", NULL}},
+    {"inf_scan_reference", VX OBJ "[scan]\nreference = inf\n", {":7: [scan] reference = 'inf'", "finite", NULL}},
+    {"scan_label_without_line", VX OBJ "[scan]\nreference_label = rigid\n", {":7: [scan] reference_label = 'rigid'", "reference = VALUE", NULL}},
     {"int_key_fraction_step", "[variable lever.elements]\nlower = 4\nupper = 40\nstep = 1.5\n" OBJ, {":4: [variable lever.elements]", "integer", NULL}},
     {"unknown_section", VX OBJ "[studdy]\nalgorithm = GN_DIRECT_L\n", {":6:", "studdy", "unknown"}},
 };
@@ -68,7 +71,7 @@ START_TEST(good_study_validates)
               "[constraint stroke]\nmax = 0.02\n"
               "[constraint force_increase]\nmax = 0.05\nmin = -1\n"
               "[study]\nalgorithm = GN_ISRES\nlocal = LN_COBYLA\nmaxeval = 100\nseed = 5\nstarts = 3\n"
-              "[scan]\nmethod = lhs\nsamples = 20\n"
+              "[scan]\nmethod = lhs\nsamples = 20\nreference = 100\nreference_label = rigid lever r_l^2 = 100\n"
               "[pareto]\nobjective2 = force_increase\nsense = minimize\n"
               "[check]\nx_tol_rel = 1e-3\nexpected.lever.EI = 1.29e4\n");
     ck_assert_int_eq(st.n_var, 3);
@@ -80,6 +83,9 @@ START_TEST(good_study_validates)
     ck_assert_int_eq(st.n_con, 2);
     ck_assert(st.con[1].has_min && st.con[1].has_max);
     ck_assert_int_eq(st.starts, 3);
+    ck_assert(st.has_scan_ref);
+    ck_assert_double_eq(st.scan_ref, 100);
+    ck_assert_str_eq(st.scan_ref_label, "rigid lever r_l^2 = 100");
     ck_assert(st.has_expected_x[0]);
     ck_assert_double_eq(st.expected_x[0], 1.29e4);
     /* log mapping: u = 0.5 is the geometric midpoint */
