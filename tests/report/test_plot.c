@@ -53,6 +53,32 @@ START_TEST(lines_png_and_svg)
 }
 END_TEST
 
+START_TEST(per_series_draw)
+{
+    /* a point cloud, a running best as steps, a highlighted design and a
+     * default series side by side (the study reports' plots) */
+    const char *dir = tmp_path("draw");
+    remove_tree(dir);
+    double x[5] = {1, 2, 3, 4, 5}, y[5] = {3, 1, 2, 0.5, 0.7}, b[5] = {3, 1, 1, 0.5, 0.5};
+    eeh_plot_series s[4] = {{"evaluated", x, y, 5, 0}, {"best", x, b, 5, 0}, {"optimum", x + 3, y + 3, 1, 0},
+                            {"plain", x, x, 5, 0}};
+    const eeh_plot_draw draw[4] = {EEH_DRAW_POINTS, EEH_DRAW_STEPS, EEH_DRAW_MARKER, EEH_DRAW_DEFAULT};
+    eeh_plot_style st = {.xlabel = "evaluation", .ylabel = "f [1]", .draw = draw};
+    char path[4200];
+    snprintf(path, sizeof path, "%s/d.png", dir);
+    eeh_error err = {0};
+    ck_assert_msg(eeh_plot_lines(NULL, path, &st, s, 4, &err) == EEH_OK, "%s", err.msg);
+    ck_assert(is_png(path));
+    snprintf(path, sizeof path, "%s/d.gp", dir);
+    char *gp = read_text(path);
+    ck_assert_ptr_nonnull(strstr(gp, "index 0 using 1:2 with points pt 7 ps 0.5 title"));
+    ck_assert_ptr_nonnull(strstr(gp, "index 1 using 1:2 with steps"));
+    ck_assert_ptr_nonnull(strstr(gp, "index 2 using 1:2 with points pt 7 ps 2 title"));
+    ck_assert_ptr_nonnull(strstr(gp, "index 3 using 1:2 with lines lw 1.5 title"));
+    free(gp);
+}
+END_TEST
+
 START_TEST(surface)
 {
     const char *dir = tmp_path("surface");
@@ -109,6 +135,7 @@ int main(void)
     Suite *s = suite_create("plot");
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, lines_png_and_svg);
+    tcase_add_test(tc, per_series_draw);
     tcase_add_test(tc, surface);
     tcase_add_test(tc, group_and_missing_gnuplot);
     suite_add_tcase(s, tc);

@@ -5,8 +5,14 @@
  * minimum 0 at x = 0.3, curvature f'' = 2 + 40 pi^2 = 396.8 there
  * (closed form). A grid of spacing h brackets the minimum within h/2, so the
  * scan's best is within h of the optimiser's and its value exceeds the
- * optimum by at most f'' (h/2)^2 / 2 (+ round-off). */
+ * optimum by at most f'' (h/2)^2 / 2 (+ round-off).
+ *
+ * Report files: one commit group (all present, no temporaries left); the
+ * plot is optional (without gnuplot the report is written without it and
+ * says why); the [scan] reference line is drawn on the 1-D plot. */
+#include <dirent.h>
 #include <math.h>
+#include <unistd.h>
 
 #include "study_test.h"
 
@@ -107,6 +113,82 @@ START_TEST(grid_2d)
 }
 END_TEST
 
+/* Number of entries of dir (without . and ..), none a temporary file; *has: must_have is one. */
+static int entries(const char *dir, const char *must_have, int *has)
+{
+    DIR *d = opendir(dir);
+    ck_assert_ptr_nonnull(d);
+    int n = 0;
+    *has = 0;
+    struct dirent *e;
+    while ((e = readdir(d))) {
+        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+        ck_assert_msg(!strstr(e->d_name, ".tmp."), "temporary file left: %s", e->d_name);
+        if (!strcmp(e->d_name, must_have)) *has = 1;
+        n++;
+    }
+    closedir(d);
+    return n;
+}
+
+static char *read_all(const char *dir, const char *name)
+{
+    char path[600];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "rb");
+    ck_assert_msg(f != NULL, "%s missing", path);
+    static char buf[65536];
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    buf[n] = '\0';
+    fclose(f);
+    return buf;
+}
+
+START_TEST(report_files_and_reference_line)
+{
+    const char *text = "[run]\nkind = analytic\n[analytic]\ny = -0.7\n"
+                       "[variable analytic.x]\nlower = -1\nupper = 1.5\n"
+                       "[objective]\nminimize = analytic_f\n"
+                       "[scan]\npoints = 11\nreference = 12.5\nreference_label = level \"L\" = 12.5\n";
+    eeh_study st;
+    load_text(&st, "scanref.ini", text);
+    char dir[512];
+    tmp_dir(dir, sizeof dir, "scanref");
+    eeh_study_options o = {0};
+    o.out_dir = dir;
+    o.quiet = 1;
+    eeh_study_result r;
+    eeh_error err = {0};
+    ck_assert_msg(eeh_study_scan(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    eeh_study_result_free(&r);
+    int has;
+    /* journal, scan.json, scan.csv, scan.md, scan.png, scan.dat, scan.gp */
+    ck_assert_int_eq(entries(dir, "scan.png", &has), 7);
+    ck_assert(has);
+    const char *gp = read_all(dir, "scan.gp");
+    ck_assert_msg(strstr(gp, "12.5 with lines") && strstr(gp, "\"level \\\"L\\\" = 12.5\""), "%s", gp);
+    ck_assert_ptr_nonnull(strstr(read_all(dir, "scan.md"), "![scan.png](scan.png)"));
+
+    /* without gnuplot: the report is written without its plot, which the
+     * Markdown explains; the old plot files are left as they were */
+    char sub[512];
+    tmp_dir(sub, sizeof sub, "scanref_nognuplot");
+    o.out_dir = sub;
+    const char *old = getenv("PATH");
+    char *saved = old ? strdup(old) : NULL;
+    setenv("PATH", "/nonexistent", 1);
+    eeh_status rc = eeh_study_scan(&st, &o, &r, &err);
+    if (saved) setenv("PATH", saved, 1);
+    free(saved);
+    ck_assert_msg(rc == EEH_OK, "%s", err.msg);
+    eeh_study_result_free(&r);
+    ck_assert_int_eq(entries(sub, "scan.md", &has), 4); /* journal, scan.json, scan.csv, scan.md */
+    ck_assert(has);
+    ck_assert_ptr_nonnull(strstr(read_all(sub, "scan.md"), "(scan.png: plot '"));
+    ck_assert_ptr_nonnull(strstr(read_all(sub, "scan.md"), "gnuplot not found"));
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("study_scan");
@@ -114,6 +196,7 @@ int main(void)
     tcase_add_test(tc, optimize_and_scan_agree);
     tcase_add_test(tc, lhs_fills_every_stratum);
     tcase_add_test(tc, grid_2d);
+    tcase_add_test(tc, report_files_and_reference_line);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
