@@ -186,6 +186,24 @@ START_TEST(report_files_and_reference_line)
     ck_assert(has);
     ck_assert_ptr_nonnull(strstr(read_all(sub, "scan.md"), "(scan.png: plot '"));
     ck_assert_ptr_nonnull(strstr(read_all(sub, "scan.md"), "gnuplot not found"));
+
+    /* one file of the report cannot be committed (a directory is in the
+     * way of scan.json): none of the others appears either */
+    char blocked[512], in_way[600];
+    tmp_dir(blocked, sizeof blocked, "scanref_blocked");
+    mkdir(blocked, 0777);
+    snprintf(in_way, sizeof in_way, "%s/scan.json", blocked);
+    mkdir(in_way, 0777);
+    snprintf(in_way, sizeof in_way, "%s/scan.json/keep", blocked);
+    FILE *f = fopen(in_way, "w");
+    ck_assert_ptr_nonnull(f);
+    fclose(f);
+    o.out_dir = blocked;
+    ck_assert_int_eq(eeh_study_scan(&st, &o, &r, &err), EEH_E_IO);
+    ck_assert_msg(strstr(err.msg, "scan.json"), "%s", err.msg);
+    eeh_study_result_free(&r);
+    ck_assert_int_eq(entries(blocked, "scan.json", &has), 2); /* the journal and the directory in the way */
+    ck_assert(has);
 }
 END_TEST
 
