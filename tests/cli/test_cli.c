@@ -10,6 +10,7 @@
 
 #include "eeh/params.h"
 #include "cli/cli_testutil.h"
+#include "testutil.h"
 
 #define PROBLEMS EEH_SOURCE_DIR "/tests/problems/"
 
@@ -191,9 +192,5 @@ int main(void)
     tcase_add_test(tc, simulate_writes_trace_and_summary);
     tcase_add_test(tc, runtime_failure_leaves_nothing);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return eeht_run_suite(s);
 }

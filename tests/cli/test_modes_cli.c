@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "cli/cli_testutil.h"
+#include "testutil.h"
 
 #define PROBLEMS EEH_SOURCE_DIR "/tests/problems/"
 
@@ -148,9 +149,5 @@ int main(void)
     tcase_add_test(tc, irregularity_writes_its_files);
     tcase_add_test(tc, simulate_plot_with_eeh_writes_fig8_fig12);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return eeht_run_suite(s);
 }

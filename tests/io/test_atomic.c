@@ -4,6 +4,7 @@
 
 #include "eeh/io.h"
 #include "io/io_testutil.h"
+#include "testutil.h"
 
 static eeh_status write_hello(FILE *fp, void *ctx, eeh_error *err)
 {
@@ -135,9 +136,5 @@ int main(void)
     tcase_add_test(tc, group_all_or_nothing);
     tcase_add_test(tc, mkdir_p);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return eeht_run_suite(s);
 }

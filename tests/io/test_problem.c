@@ -7,6 +7,7 @@
 
 #include "eeh/problem.h"
 #include "io/io_testutil.h"
+#include "testutil.h"
 
 #define PROBLEMS EEH_SOURCE_DIR "/tests/problems/"
 
@@ -218,9 +219,5 @@ int main(void)
     tcase_add_test(tc, set_overrides);
     tcase_add_test(tc, missing_file);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return eeht_run_suite(s);
 }

@@ -14,6 +14,7 @@
 #include <sys/stat.h>
 
 #include "eeh/irregularity.h"
+#include "testutil.h"
 
 static const int random_kinds[4] = {EEH_IRR_GERMAN_LOW, EEH_IRR_GERMAN_HIGH, EEH_IRR_CHINESE, EEH_IRR_FRA6};
 static const char *const random_names[4] = {"german_low", "german_high", "chinese", "fra6"};
@@ -515,9 +516,5 @@ int main(void)
     tcase_add_test(tc, csv_profile);
     tcase_add_test(tc, csv_errors_name_file_line);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return eeht_run_suite(s);
 }

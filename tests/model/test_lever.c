@@ -12,6 +12,7 @@
 #include "model/model.h"
 #include "observe/harvest.h"
 #include "solve/integrator.h"
+#include "testutil.h"
 
 #define PI 3.14159265358979323846
 
@@ -331,9 +332,5 @@ int main(void)
     tcase_add_test(tc, energy_balance_damper);
     tcase_add_test(tc, energy_balance_circuit);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return eeht_run_suite(s);
 }

@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "eeh/modes.h"
+#include "testutil.h"
 
 #define PI 3.14159265358979323846
 
@@ -262,9 +263,5 @@ int main(void)
     tcase_add_test(tc, track_closed_forms);
     tcase_add_test(tc, excitation_exact_and_lever);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return eeht_run_suite(s);
 }

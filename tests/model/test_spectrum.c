@@ -5,6 +5,7 @@
 
 #include "eeh/irregularity.h"
 #include "model/spectrum.h"
+#include "testutil.h"
 
 START_TEST(fft_matches_direct_dft)
 {
@@ -77,9 +78,5 @@ int main(void)
     tcase_add_test(tc, fft_matches_direct_dft);
     tcase_add_test(tc, welch_white_noise_level);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return eeht_run_suite(s);
 }

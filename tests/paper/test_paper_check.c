@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "eeh/study.h"
+#include "testutil.h"
 
 static int check_report(const char *problem)
 {
@@ -57,9 +58,5 @@ int main(void)
     tcase_add_loop_test(tc, paper_optimum_holds, 0, (int)(sizeof fast / sizeof fast[0]));
     tcase_add_test(tc, default_is_fig10b_file);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int nf = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+    return eeht_run_suite(s);
 }

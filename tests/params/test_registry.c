@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "eeh/params.h"
+#include "testutil.h"
 
 START_TEST(defaults_are_in_range)
 {
@@ -52,9 +53,5 @@ int main(void)
     tcase_add_test(tc, defaults_are_in_range);
     tcase_add_test(tc, bad_values_are_refused);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return eeht_run_suite(s);
 }

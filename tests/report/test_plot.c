@@ -6,6 +6,7 @@
 
 #include "eeh/report.h"
 #include "io/io_testutil.h"
+#include "testutil.h"
 
 static int is_png(const char *path)
 {
@@ -112,9 +113,5 @@ int main(void)
     tcase_add_test(tc, surface);
     tcase_add_test(tc, group_and_missing_gnuplot);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return eeht_run_suite(s);
 }

@@ -5,6 +5,7 @@
 
 #include "eeh/report.h"
 #include "io/io_testutil.h"
+#include "testutil.h"
 
 START_TEST(json_doubles_round_trip)
 {
@@ -98,9 +99,5 @@ int main(void)
     tcase_add_test(tc, csv_header_has_units);
     tcase_add_test(tc, markdown_table);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return eeht_run_suite(s);
 }

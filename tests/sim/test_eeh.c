@@ -7,6 +7,7 @@
 
 #include "eeh/evaluate.h"
 #include "eeh/sim.h"
+#include "testutil.h"
 
 static void base(eeh_params *p)
 {
@@ -205,9 +206,5 @@ int main(void)
     tcase_add_test(tc, oneway_vs_twoway);
     tcase_add_test(tc, paper_figures_shape);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return eeht_run_suite(s);
 }

@@ -6,6 +6,7 @@
 #include <stdio.h>
 
 #include "eeh/evaluate.h"
+#include "testutil.h"
 
 #define PI 3.14159265358979323846
 
@@ -93,9 +94,5 @@ int main(void)
     tcase_add_test(tc, linear_response);
     tcase_add_test(tc, voltage_proportional_to_amplitude);
     suite_add_tcase(s, tc);
-    SRunner *sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    int failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return eeht_run_suite(s);
 }
