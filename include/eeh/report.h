@@ -55,9 +55,6 @@ eeh_status eeh_json_write(FILE *fp, const json_t *j, eeh_error *err);
 /* The library version, EEH_VERSION ("0.1.0"). */
 const char *eeh_version(void);
 
-/* Every summary figure set to NAN ("not computed"). */
-void eeh_summary_clear(eeh_summary *s);
-
 /* Trace as CSV: header "name [unit],..." then one row per sample, %.9g. */
 eeh_status eeh_trace_write_csv(FILE *fp, const eeh_trace *tr, eeh_error *err);
 

@@ -89,6 +89,8 @@ typedef struct eeh_summary_info {
 } eeh_summary_info;
 
 const eeh_summary_info *eeh_summary_table(size_t *count);
+/* Every figure set to NAN ("not computed"). */
+void eeh_summary_clear(eeh_summary *s);
 /* Value of a figure by name; EEH_E_INPUT for an unknown name. */
 eeh_status eeh_summary_get(const eeh_summary *s, const char *name, double *v, eeh_error *err);
 

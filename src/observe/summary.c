@@ -56,6 +56,12 @@ const eeh_summary_info *eeh_summary_table(size_t *count)
     return table;
 }
 
+void eeh_summary_clear(eeh_summary *s)
+{
+    memset(s, 0, sizeof *s);
+    for (size_t i = 0; i < sizeof table / sizeof table[0]; i++) *(double *)((char *)s + table[i].offset) = NAN;
+}
+
 eeh_status eeh_summary_get(const eeh_summary *s, const char *name, double *v, eeh_error *err)
 {
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)

@@ -13,14 +13,6 @@ const char *eeh_version(void) { return EEH_VERSION; }
 
 json_t *eeh_json_number(double v) { return isfinite(v) ? json_real(v) : json_null(); }
 
-void eeh_summary_clear(eeh_summary *s)
-{
-    size_t n;
-    const eeh_summary_info *t = eeh_summary_table(&n);
-    memset(s, 0, sizeof *s);
-    for (size_t i = 0; i < n; i++) *(double *)((char *)s + t[i].offset) = NAN;
-}
-
 json_t *eeh_params_json(const eeh_params *p)
 {
     size_t n;

@@ -66,12 +66,6 @@ static double analytic(const eeh_params *p)
     return dx * dx + dy * dy + 10.0 * (2.0 - cos(2 * pi * dx) - cos(2 * pi * dy));
 }
 
-static void summary_nan(eeh_summary *s)
-{
-    double *d = (double *)s;
-    for (size_t i = 0; i < sizeof *s / sizeof(double); i++) d[i] = NAN;
-}
-
 static int skipped(const char *key, int skip_harvester)
 {
     return strncmp(key, "lever.", 6) == 0 || strncmp(key, "eeh.", 4) == 0 ||
@@ -106,7 +100,7 @@ static eeh_status companion(cached_run *c, const eeh_params *p, int mount, int k
     c->p = *p;
     c->p.mount = mount;
     c->p.coupling = EEH_COUPLING_TWO_WAY;
-    summary_nan(&c->s);
+    eeh_summary_clear(&c->s);
     eeh_status st = eeh_run(&c->p, keep_trace ? &c->tr : NULL, &c->s, err);
     if (st != EEH_OK) {
         eeh_error_prefix(err, "%s run: ", mount == EEH_MOUNT_NONE ? "no-EEH companion" : "PAF reference");
@@ -199,7 +193,7 @@ eeh_status eeh_evaluate_traces(eeh_evaluator *ev, const eeh_params *p, eeh_trace
 eeh_status eeh_evaluate(eeh_evaluator *ev, const eeh_params *p, eeh_trace *tr, eeh_summary *s, eeh_error *err)
 {
     double t0 = now();
-    summary_nan(s);
+    eeh_summary_clear(s);
     eeh_status st;
     if (p->run_kind == EEH_RUN_ANALYTIC) {
         s->analytic_f = analytic(p);

@@ -19,6 +19,7 @@ static double now(void)
 eeh_status eeh_run(const eeh_params *p, eeh_trace *tr_out, eeh_summary *s, eeh_error *err)
 {
     double t0 = now();
+    eeh_summary_clear(s);
     eeh_model *m = NULL;
     eeh_status st = eeh_model_create(p, &m, err);
     if (st != EEH_OK) return st;
