@@ -1,0 +1,12 @@
+# Written by eeh 0.1.0. Redraw with `gnuplot pareto.gp` in this directory.
+if (!exists("outfile")) outfile = 'pareto.png'
+if (!exists("datafile")) datafile = 'pareto.dat'
+set terminal pngcairo size 1000,600 noenhanced font 'sans,10'
+set output outfile
+set grid
+set key outside right top
+set title "Pareto front"
+set xlabel "power_mean [W]"
+set ylabel "stroke [m]"
+plot datafile index 0 using 1:2 with points pt 7 ps 0.5 title "evaluated", \
+     datafile index 1 using 1:2 with linespoints pt 7 ps 0.6 lw 1.5 title "front"
