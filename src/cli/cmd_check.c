@@ -17,7 +17,7 @@ int eeh_cmd_check(int argc, char **argv)
         int pass = 0;
         eeh_error err = {0};
         if (eeh_study_check(argv[i], stdout, &pass, &err)) {
-            fprintf(stderr, "eeh check: %s\n", err.msg);
+            fprintf(stderr, "eeh: %s\n", err.msg);
             pass = 0;
         }
         all &= pass;

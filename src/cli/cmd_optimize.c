@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cli/cli.h"
 #include "cli/cmd_study.h"
 #include "eeh/study.h"
 
@@ -57,10 +58,7 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
 
     eeh_study st;
     eeh_error err = {0};
-    if (eeh_study_load(&st, problem, &err)) {
-        fprintf(stderr, "eeh %s: %s\n", names[which], err.msg);
-        return 1;
-    }
+    if (eeh_study_load(&st, problem, &err)) return eeh_cli_error(&err);
     char dir[EEH_PATH_LEN + 16];
     snprintf(dir, sizeof dir, "%s", out ? out : "results/");
     if (!out) strncat(dir, st.name, sizeof dir - strlen(dir) - 1);
@@ -79,10 +77,7 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
                    : which == EEH_CMD_SCAN   ? eeh_study_scan(&st, &o, &r, &err)
                                              : eeh_study_pareto(&st, &o, &r, &err);
     sigaction(SIGINT, &old, NULL);
-    if (s) {
-        fprintf(stderr, "eeh %s: %s\n", names[which], err.msg);
-        return 1;
-    }
+    if (s) return eeh_cli_error(&err);
     if (which == EEH_CMD_PARETO) {
         printf("front: %zu non-dominated points (%ld dominated removed) between %s and %s\n", r.n_points,
                r.pareto_dominated, st.objective, st.objective2);

@@ -106,26 +106,21 @@ START_TEST(bad_input_exit_2_nothing_written)
     ck_assert_int_eq(r.code, 2);
     one_line_error(&r, "lever.EI");
     run_free(&r);
+    /* a study file with lower > upper: exit 2, file:line, nothing written */
+    r = run_eeh(cwd, NULL, "optimize", PROBLEMS "bad_bounds.ini", NULL);
+    ck_assert_int_eq(r.code, 2);
+    one_line_error(&r, "bad_bounds.ini:3: ");
+    ck_assert(strstr(r.err, "lower < upper"));
+    run_free(&r);
     ck_assert_int_eq(dir_entries(cwd), 0); /* no results/, no out/ */
 }
 END_TEST
-
-/* While the simulator is a stub, the runs below cannot succeed. */
-static int simulator_missing(const run_result *r)
-{
-    return r->code != 0 && strstr(r->err, "simulator not built yet") != NULL;
-}
 
 START_TEST(simulate_writes_trace_and_summary)
 {
     const char *cwd = tmp_path("sim");
     remove_tree(cwd);
     run_result r = run_eeh(cwd, NULL, "simulate", PROBLEMS "tiny.ini", "--json", "-", NULL);
-    if (simulator_missing(&r)) {
-        fprintf(stderr, "SKIP simulate_writes_trace_and_summary: %s", r.err);
-        run_free(&r);
-        return;
-    }
     ck_assert_msg(r.code == 0, "exit %d: %s", r.code, r.err);
     json_error_t je;
     json_t *doc = json_loads(r.out, 0, &je);
@@ -169,11 +164,6 @@ START_TEST(runtime_failure_leaves_nothing)
     const char *cwd = tmp_path("nogp");
     remove_tree(cwd);
     run_result r = run_eeh(cwd, "/nonexistent", "simulate", PROBLEMS "tiny.ini", "--plot", "--out", "a/b", NULL);
-    if (simulator_missing(&r)) {
-        fprintf(stderr, "SKIP runtime_failure_leaves_nothing: %s", r.err);
-        run_free(&r);
-        return;
-    }
     ck_assert_int_eq(r.code, 1);
     one_line_error(&r, "gnuplot not found");
     run_free(&r);
