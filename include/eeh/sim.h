@@ -15,8 +15,6 @@
 extern "C" {
 #endif
 
-#define EEH_MAX_WHEELS 4
-
 /* Recorded channels of one run: n_samples rows of n_channels columns. */
 typedef struct eeh_trace {
     size_t n_samples, n_channels, cap;

@@ -43,12 +43,6 @@ double *eeh_sky_at(const eeh_profile *pr, double *values, size_t i, size_t j)
     return &values[pr->ptr[j] + (i - pr->first[j])];
 }
 
-void eeh_sky_add(const eeh_profile *pr, double *values, size_t i, size_t j, double v)
-{
-    double *e = eeh_sky_at(pr, values, i, j);
-    if (e) *e += v;
-}
-
 void eeh_sky_muladd(const eeh_profile *pr, const double *a, double s, const double *x, double *y)
 {
     for (size_t j = 0; j < pr->n; j++) {

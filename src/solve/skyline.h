@@ -26,7 +26,6 @@ void eeh_profile_free(eeh_profile *pr);
 
 /* Address of entry (i, j) of values (i, j in either order); NULL if outside the profile. */
 double *eeh_sky_at(const eeh_profile *pr, double *values, size_t i, size_t j);
-void eeh_sky_add(const eeh_profile *pr, double *values, size_t i, size_t j, double v);
 /* y = A x (A symmetric); y may not alias x. */
 void eeh_sky_mul(const eeh_profile *pr, const double *a, const double *x, double *y);
 /* y += s A x */
