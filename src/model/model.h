@@ -101,8 +101,13 @@ double eeh_contact_force(const eeh_model *m, double d, double *k);
 /* Rail displacement-like interpolation at the observation point. */
 static inline double eeh_model_obs(const eeh_model *m, const double *q) { return q[m->node_dof[m->obs_node]]; }
 
-/* Static equilibrium at t = 0 (vehicle weight on the irregular track). */
+/* Static equilibrium at t = 0 (vehicle weight on the irregular track), or
+ * with the wheels where they are at time t. */
 eeh_status eeh_model_static(const eeh_model *m, double *q, double *P, eeh_error *err);
+eeh_status eeh_model_static_at(const eeh_model *m, double t, double *q, double *P, eeh_error *err);
+/* Start state of a run: q0 the static equilibrium, v0 its velocity when
+ * carried along at the vehicle speed (static.c explains why). */
+eeh_status eeh_model_start(const eeh_model *m, double *q0, double *v0, double *P0, eeh_error *err);
 
 /* Assembly helpers shared by track, vehicle and lever code: add k g g^T to
  * the matrix values A, where g has coefficients c[0..nc-1] on DOFs d[]. */

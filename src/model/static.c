@@ -12,11 +12,11 @@
 
 #include "model/model.h"
 
-eeh_status eeh_model_static(const eeh_model *m, double *q, double *P, eeh_error *err)
+eeh_status eeh_model_static_at(const eeh_model *m, double t, double *q, double *P, eeh_error *err)
 {
     const size_t n = m->n;
     eeh_cgeom g[4];
-    eeh_model_contacts(m, 0.0, g);
+    eeh_model_contacts(m, t, g);
     size_t *first = malloc(n * sizeof *first);
     if (!first) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     memcpy(first, m->prof.first, n * sizeof *first);
@@ -120,5 +120,43 @@ done:
     free(r);
     free(Kq);
     eeh_profile_free(&pr);
+    return st;
+}
+
+eeh_status eeh_model_static(const eeh_model *m, double *q, double *P, eeh_error *err)
+{
+    return eeh_model_static_at(m, 0.0, q, P, err);
+}
+
+/* The start state: the static equilibrium at t = 0, carried along with the
+ * vehicle. A vehicle moving at speed V over the track carries its static
+ * deflection bowl with it, q(t) ~ q_s(x_front(t)), so the consistent
+ * initial velocity is v0 = V dq_s/dx, here a central difference of two more
+ * static solves a tenth of the shortest element's crossing time apart. It
+ * covers every DOF (rail, supports, lever, and the vehicle following the
+ * irregularity). Starting from rest instead (v0 = 0) leaves the moving bowl
+ * to build up dynamically and rings the rail's undamped high modes:
+ * measured on the default problem, Newmark and CVODE then differed by
+ * 0.996 % of the static wheel load at t = 1.3 ms (this start: 0.21 %) and
+ * the window's rail acceleration rms depended on observe.run_in (5.09,
+ * 4.95, 4.69 m/s^2 for 6, 15, 30 m; this start: 4.52, 4.52, 4.51). */
+eeh_status eeh_model_start(const eeh_model *m, double *q0, double *v0, double *P0, eeh_error *err)
+{
+    const size_t n = m->n;
+    eeh_status st = eeh_model_static_at(m, 0.0, q0, P0, err);
+    if (st != EEH_OK) return st;
+    memset(v0, 0, n * sizeof *v0);
+    if (!(m->speed > 0)) return EEH_OK;
+    double h = INFINITY, Ps[4];
+    for (size_t i = 1; i < m->n_nodes; i++)
+        if (m->node_x[i] - m->node_x[i - 1] < h) h = m->node_x[i] - m->node_x[i - 1];
+    double tau = 0.1 * h / m->speed;
+    double *qm = malloc(n * sizeof *qm);
+    if (!qm) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    st = eeh_model_static_at(m, tau, v0, Ps, err);
+    if (st == EEH_OK) st = eeh_model_static_at(m, -tau, qm, Ps, err);
+    if (st == EEH_OK)
+        for (size_t i = 0; i < n; i++) v0[i] = (v0[i] - qm[i]) / (2 * tau);
+    free(qm);
     return st;
 }

@@ -188,10 +188,10 @@ eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, double t_w
         if (d.cz[k] < 0 || d.cv[k] < 0 || d.ca[k] < 0) d.cz[k] = d.cv[k] = d.ca[k] = -1;
     }
     size_t *rj = malloc(n * sizeof *rj), nr = 0;
-    double *rows = calloc(3 * n, sizeof *rows), *q0 = calloc(n, sizeof *q0), *Kf = NULL;
+    double *rows = calloc(3 * n, sizeof *rows), *q0 = calloc(n, sizeof *q0), *v0 = calloc(n, sizeof *v0), *Kf = NULL;
     double *qf = malloc(n * sizeof *qf), *vf = malloc(n * sizeof *vf);
     d.e = malloc(2 * n * sizeof *d.e);
-    if (!rj || !rows || !q0 || !qf || !vf || !d.e || d.cz[0] < 0) {
+    if (!rj || !rows || !q0 || !v0 || !qf || !vf || !d.e || d.cz[0] < 0) {
         st = d.cz[0] < 0 ? eeh_fail(err, EEH_E_INPUT, "one-way lever run: the drive run recorded no rail motion")
                          : eeh_fail(err, EEH_E_NOMEM, "out of memory");
         goto done;
@@ -221,7 +221,9 @@ eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, double t_w
         }
     *eeh_sky_at(&m->prof, m->M, 0, 0) = 1.0;
     *eeh_sky_at(&m->prof, m->M, 1, 1) = 1.0;
-    /* initial state: static under the recorded q_p(0) (base starts at rest) */
+    /* initial state: static under the recorded q_p(0), moving with it: the
+     * static map is linear, so v0 is the same map applied to v_p(0) (the
+     * quasi-static start of the drive run, model/static.c) */
     {
         double qp[2], vp[2], ap[2];
         prescribed(&d, 0.0, qp, vp, ap);
@@ -235,13 +237,17 @@ eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, double t_w
             double *dj = eeh_sky_at(&m->prof, Kf, j, j);
             if (*dj == 0.0) *dj = 1.0; /* prescribed DOFs and the circuit charge */
         }
-        for (size_t i = 0; i < d.nc; i++) q0[d.e[i].row] -= d.e[i].k * qp[d.e[i].col];
+        for (size_t i = 0; i < d.nc; i++) {
+            q0[d.e[i].row] -= d.e[i].k * qp[d.e[i].col];
+            v0[d.e[i].row] -= d.e[i].k * vp[d.e[i].col];
+        }
         if (eeh_sky_factor(&m->prof, Kf)) {
             st = eeh_fail(err, EEH_E_SOLVER, "one-way lever run: singular lever stiffness");
             goto done;
         }
         eeh_sky_solve(&m->prof, Kf, q0);
-        q0[0] = q0[1] = 0.0;
+        eeh_sky_solve(&m->prof, Kf, v0);
+        q0[0] = q0[1] = v0[0] = v0[1] = 0.0;
     }
     m->t_end = eeh_trace_at(base, base->n_samples - 1, 0);
     m->t_win0 = t_win0;
@@ -262,7 +268,7 @@ eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, double t_w
     eeh_observer obs = {&o, ow_sample};
     size_t steps = 0;
     double P0[1] = {0};
-    st = eeh_newmark_run(m, q0, P0, &obs, &steps, err);
+    st = eeh_newmark_run(m, q0, v0, P0, &obs, &steps, err);
     if (st == EEH_OK && o.failed) st = eeh_fail(err, EEH_E_NOMEM, "out of memory recording the trace");
     if (st == EEH_OK) {
         eeh_harv_acc_finish(&o.acc, p, s);
@@ -276,6 +282,7 @@ done:
     free(rj);
     free(rows);
     free(q0);
+    free(v0);
     free(Kf);
     free(qf);
     free(vf);

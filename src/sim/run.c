@@ -24,19 +24,21 @@ eeh_status eeh_run(const eeh_params *p, eeh_trace *tr_out, eeh_summary *s, eeh_e
     eeh_status st = eeh_model_create(p, &m, err);
     if (st != EEH_OK) return st;
     eeh_trace local = {0}, *tr = tr_out ? tr_out : &local;
-    double *q0 = malloc(m->n * sizeof *q0), P0[4];
-    if (!q0) {
+    double *q0 = malloc(m->n * sizeof *q0), *v0 = malloc(m->n * sizeof *v0), P0[4];
+    if (!q0 || !v0) {
+        free(q0);
+        free(v0);
         eeh_model_destroy(m);
         return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     }
-    st = eeh_model_static(m, q0, P0, err);
+    st = eeh_model_start(m, q0, v0, P0, err);
     eeh_recorder rec;
     eeh_recorder_init(&rec, m, tr);
     size_t steps = 0;
     if (st == EEH_OK) {
         eeh_observer obs = {&rec, eeh_recorder_sample};
-        st = p->integrator == EEH_INT_CVODE ? eeh_cvode_run(m, q0, P0, &obs, &steps, err)
-                                            : eeh_newmark_run(m, q0, P0, &obs, &steps, err);
+        st = p->integrator == EEH_INT_CVODE ? eeh_cvode_run(m, q0, v0, P0, &obs, &steps, err)
+                                            : eeh_newmark_run(m, q0, v0, P0, &obs, &steps, err);
         if (st == EEH_OK && rec.failed) st = eeh_fail(err, EEH_E_NOMEM, "out of memory recording the trace");
     }
     if (st == EEH_OK) {
@@ -44,6 +46,7 @@ eeh_status eeh_run(const eeh_params *p, eeh_trace *tr_out, eeh_summary *s, eeh_e
         s->steps = (double)steps;
     }
     free(q0);
+    free(v0);
     eeh_model_destroy(m);
     if (!tr_out) eeh_trace_free(&local);
     s->wall_time = now() - t0;

@@ -162,8 +162,8 @@ static int psolve(sunrealtype t, N_Vector y, N_Vector fy, N_Vector r, N_Vector z
     return 0;
 }
 
-eeh_status eeh_cvode_run(const eeh_model *m, const double *q0, const double *P0, const eeh_observer *obs,
-                         size_t *steps, eeh_error *err)
+eeh_status eeh_cvode_run(const eeh_model *m, const double *q0, const double *v0, const double *P0,
+                         const eeh_observer *obs, size_t *steps, eeh_error *err)
 {
     const eeh_params *p = &m->p;
     const size_t n = m->n;
@@ -205,7 +205,7 @@ eeh_status eeh_cvode_run(const eeh_model *m, const double *q0, const double *P0,
     double *yv = N_VGetArrayPointer(y), *av = N_VGetArrayPointer(atol);
     for (size_t i = 0; i < n; i++) {
         yv[i] = q0[i];
-        yv[n + i] = 0.0;
+        yv[n + i] = v0 ? v0[i] : 0.0;
         av[i] = p->atol;
         av[n + i] = p->atol * 1000.0;
     }

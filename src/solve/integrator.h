@@ -16,13 +16,15 @@ typedef struct eeh_observer {
                   const eeh_cgeom *g);
 } eeh_observer;
 
-/* Newmark-beta from (q0, v0 = 0). */
-eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *P0, const eeh_observer *obs,
-                           size_t *steps, eeh_error *err);
+/* Newmark-beta from (q0, v0) (v0 NULL = at rest) with a0 = 0: the start of
+ * eeh_model_start is the static field carried along, whose acceleration
+ * V^2 q_s'' is negligible; P0: contact forces at q0. */
+eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v0, const double *P0,
+                           const eeh_observer *obs, size_t *steps, eeh_error *err);
 /* SUNDIALS CVODE (BDF, Newton-GMRES preconditioned by the exact linear part
  * plus the contact tangents), output every dt. */
-eeh_status eeh_cvode_run(const eeh_model *m, const double *q0, const double *P0, const eeh_observer *obs,
-                         size_t *steps, eeh_error *err);
+eeh_status eeh_cvode_run(const eeh_model *m, const double *q0, const double *v0, const double *P0,
+                         const eeh_observer *obs, size_t *steps, eeh_error *err);
 
 /* Shared: largest natural frequency estimate (rad/s) of K x = w^2 M x by
  * power iteration, for the conditional-stability check. */

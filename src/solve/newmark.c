@@ -101,8 +101,8 @@ static double flex(colcache *cc, const eeh_model *m, const double *A, const eeh_
     return s;
 }
 
-eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *P0, const eeh_observer *obs,
-                           size_t *steps, eeh_error *err)
+eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v0, const double *P0,
+                           const eeh_observer *obs, size_t *steps, eeh_error *err)
 {
     const eeh_params *p = &m->p;
     const size_t n = m->n, nnz = m->prof.nnz;
@@ -144,11 +144,12 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *P
         goto done;
     }
     memcpy(q, q0, n * sizeof *q);
+    if (v0) memcpy(v, v0, n * sizeof *v);
     double P[4] = {0}, kt[4] = {0};
     for (int i = 0; i < nw; i++) P[i] = P0[i];
     eeh_cgeom g[4];
     eeh_model_contacts(m, 0.0, g);
-    /* start from static equilibrium: v = 0 and a = 0 */
+    /* start: static equilibrium, carried along (v0) or at rest; a = 0 */
     if (obs->sample(obs->ctx, 0.0, q, v, a, P, g)) goto done;
 
     size_t nsteps = (size_t)ceil(m->t_end / dt - 1e-9);

@@ -289,7 +289,7 @@ static void energy_case(double Bl, double L, double dt)
     ck_assert_int_eq(eeh_model_static(m, q0, P0, &err), EEH_OK);
     eeh_observer obs = {&r, esample};
     size_t steps;
-    ck_assert_msg(eeh_newmark_run(m, q0, P0, &obs, &steps, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_msg(eeh_newmark_run(m, q0, NULL, P0, &obs, &steps, &err) == EEH_OK, "%s", err.msg);
     double rhs = r.E_h + r.D_s + (r.E1 - r.E0);
     printf("energy (Bl %g, L %g, dt %g): W_in %.6g J = harvested %.6g + structural %.6g + dE %.6g (residual %.3g %%)\n",
            Bl, L, dt, r.W_in, r.E_h, r.D_s, r.E1 - r.E0, 100 * (r.W_in - rhs) / r.W_in);

@@ -136,7 +136,7 @@ START_TEST(free_decay_matches_eigenvalues)
         modal_obs o = {.v0 = v0, .qs = qs, .Mphi = Mphi, .Pmin = INFINITY};
         eeh_observer obs = {&o, sample};
         size_t steps;
-        ck_assert_msg(eeh_newmark_run(m, q0, Ps, &obs, &steps, &err) == EEH_OK, "%s", err.msg);
+        ck_assert_msg(eeh_newmark_run(m, q0, NULL, Ps, &obs, &steps, &err) == EEH_OK, "%s", err.msg);
         ck_assert_msg(o.crossings >= 20, "mode %d: only %d zero crossings", j + 1, o.crossings);
         double fsim = 0.5 * (o.crossings - 1) / (o.t_last - o.t_first);
         double e = fsim / f - 1;

@@ -74,7 +74,7 @@ START_TEST(wheel_loads_are_weight_shares_without_drift)
     memcpy(o.P0, P0, sizeof o.P0);
     eeh_observer obs = {&o, sample};
     size_t steps = 0;
-    ck_assert_msg(eeh_newmark_run(m, q0, P0, &obs, &steps, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_msg(eeh_newmark_run(m, q0, NULL, P0, &obs, &steps, &err) == EEH_OK, "%s", err.msg);
     printf("%s: P_ref %.3f N; static P = %.6f %.6f %.6f %.6f N; over %zu steps: max |dq| = %.3g m (rail static %.3g m), "
            "max |dP| = %.3g N, max |P - P_ref| / P_ref = %.3g\n",
            p.contact_law == EEH_CONTACT_HERTZ ? "hertz" : "linear", Pref, P0[0], P0[1], P0[2], P0[3], steps, o.dq, qmax, o.dP, o.Pdev / Pref);

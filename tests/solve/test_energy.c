@@ -102,7 +102,7 @@ static void run_energy(eeh_params *p, double amp, const char *label)
                     .Pmin = INFINITY};
     eeh_observer obs = {&o, sample};
     size_t steps;
-    ck_assert_msg(eeh_newmark_run(m, q0, Ps, &obs, &steps, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_msg(eeh_newmark_run(m, q0, NULL, Ps, &obs, &steps, &err) == EEH_OK, "%s", err.msg);
     printf("%s: n = %zu DOFs, %zu steps; E0 = %.6e J, E1/E0 - 1 = %.3g (first step), max |E - E1| / E1 = %.3g\n",
            label, m->n, steps, o.E0, o.E1 / o.E0 - 1, o.dmax / o.E1);
     ck_assert_uint_ge(steps, 10000);
