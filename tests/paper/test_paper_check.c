@@ -25,7 +25,8 @@ static int check_report(const char *problem)
     return rc == -1 ? -1 : WEXITSTATUS(rc);
 }
 
-static const char *const fast[] = {"fig10b_ei_peak", "fig9a_ratio_opt_cl100", "fig10a_ratio_ei100", "fig9b_power_cl"};
+static const char *const fast[] = {"fig10b_ei_peak", "fig9a_ratio_opt_cl100", "fig10a_ratio_ei100", "fig9b_power_cl",
+                                   "speed_250kmh_ei_peak", "speed_350kmh_ei_peak"};
 
 START_TEST(paper_optimum_holds)
 {
