@@ -24,6 +24,9 @@ typedef struct eeh_trace {
 } eeh_trace;
 
 void eeh_trace_free(eeh_trace *tr);
+/* A new row at the end of the trace (its n_channels values left for the
+ * caller to fill), growing the storage as needed; NULL when out of memory. */
+double *eeh_trace_append(eeh_trace *tr);
 /* Column index of a channel, or -1. */
 int eeh_trace_channel(const eeh_trace *tr, const char *name);
 static inline double eeh_trace_at(const eeh_trace *tr, size_t i, int c) { return tr->data[i * tr->n_channels + (size_t)c]; }

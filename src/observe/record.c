@@ -64,17 +64,11 @@ int eeh_recorder_sample(void *ctx, double t, const double *q, const double *v, c
     eeh_recorder *rec = ctx;
     const eeh_model *m = rec->m;
     eeh_trace *tr = rec->tr;
-    if (tr->n_samples == tr->cap) {
-        size_t cap = tr->cap ? 2 * tr->cap : 4096;
-        double *d = realloc(tr->data, cap * tr->n_channels * sizeof *d);
-        if (!d) {
-            rec->failed = 1;
-            return 1;
-        }
-        tr->data = d;
-        tr->cap = cap;
+    double *row = eeh_trace_append(tr);
+    if (!row) {
+        rec->failed = 1;
+        return 1;
     }
-    double *row = tr->data + tr->n_samples * tr->n_channels;
     size_t od = m->node_dof[m->obs_node];
     row[rec->c_t] = t;
     row[rec->c_x] = m->x_front0 + m->speed * t - m->obs_x;
@@ -104,7 +98,6 @@ int eeh_recorder_sample(void *ctx, double t, const double *q, const double *v, c
         row[rec->c_Ul] = hs.u_load;
         if (rec->c_M >= 0) row[rec->c_M] = hs.moment;
     }
-    tr->n_samples++;
     return 0;
 }
 
@@ -169,6 +162,18 @@ void eeh_trace_free(eeh_trace *tr)
     if (!tr) return;
     free(tr->data);
     memset(tr, 0, sizeof *tr);
+}
+
+double *eeh_trace_append(eeh_trace *tr)
+{
+    if (tr->n_samples == tr->cap) {
+        size_t cap = tr->cap ? 2 * tr->cap : 4096;
+        double *d = realloc(tr->data, cap * tr->n_channels * sizeof *d);
+        if (!d) return NULL;
+        tr->data = d;
+        tr->cap = cap;
+    }
+    return tr->data + tr->n_samples++ * tr->n_channels;
 }
 
 int eeh_trace_channel(const eeh_trace *tr, const char *name)

@@ -143,21 +143,14 @@ static int ow_sample(void *ctx, double t, const double *q, const double *v, cons
     o->t_prev = t;
     if (o->tr) {
         eeh_trace *tr = o->tr;
-        if (tr->n_samples == tr->cap) {
-            size_t cap = tr->cap ? 2 * tr->cap : 4096;
-            double *dd = realloc(tr->data, cap * tr->n_channels * sizeof *dd);
-            if (!dd) {
-                o->failed = 1;
-                return 1;
-            }
-            tr->data = dd;
-            tr->cap = cap;
+        double *row = eeh_trace_append(tr);
+        if (!row) {
+            o->failed = 1;
+            return 1;
         }
-        double *row = tr->data + tr->n_samples * tr->n_channels;
         double vals[OW_NCH] = {t,        qp[0],       vp[0],     hs.z_rel,  hs.v_rel,  hs.force,
                                hs.power, hs.current, hs.u_oc,   hs.u_load, hs.moment, F};
         memcpy(row, vals, sizeof vals);
-        tr->n_samples++;
     }
     return 0;
 }

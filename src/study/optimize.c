@@ -217,9 +217,7 @@ static void run_start(start_ctx *c, int k, char *text)
             nlopt_destroy(lo);
             c->tolerant = study_alg_tolerant(s->local);
         }
-        if (s->algorithm == NLOPT_GN_ISRES || s->algorithm == NLOPT_GN_CRS2_LM || s->algorithm == NLOPT_GN_ESCH) {
-            /* population size: NLopt's default; nothing to set */
-        }
+        /* ISRES, CRS2 and ESCH keep NLopt's default population size */
         add_constraints(opt, c, s->algorithm);
         nlopt_set_min_objective(opt, obj_cb, c);
         c->opt = opt;
