@@ -34,6 +34,11 @@ typedef struct eeh_report_info {
     const char *path;     /* problem file, or NULL / "" for the built-in one */
 } eeh_report_info;
 
+/* The fields every eeh document starts with: "tool", "version", "problem"
+ * (name, "default" for the built-in one) and "problem_file" (null for the
+ * built-in one). Returns 0, or -1 when out of memory. */
+int eeh_json_header(json_t *doc, const eeh_report_info *info);
+
 /* The summary document of one run:
  *   {"tool": "eeh", "version": EEH_VERSION, "problem": ..., "problem_file": ...,
  *    "integrator": "newmark", "window": [t0, t1],

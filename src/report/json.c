@@ -40,6 +40,17 @@ json_t *eeh_params_json(const eeh_params *p)
     return o;
 }
 
+int eeh_json_header(json_t *doc, const eeh_report_info *info)
+{
+    const char *problem = info && info->problem ? info->problem : "default";
+    const char *path = info && info->path ? info->path : "";
+    int bad = json_object_set_new(doc, "tool", json_string("eeh")) != 0;
+    bad |= json_object_set_new(doc, "version", json_string(eeh_version())) != 0;
+    bad |= json_object_set_new(doc, "problem", json_string(problem)) != 0;
+    bad |= json_object_set_new(doc, "problem_file", path[0] ? json_string(path) : json_null()) != 0;
+    return bad ? -1 : 0;
+}
+
 json_t *eeh_summary_json(const eeh_params *p, const eeh_summary *s, const eeh_report_info *info)
 {
     size_t n;
@@ -57,12 +68,7 @@ json_t *eeh_summary_json(const eeh_params *p, const eeh_summary *s, const eeh_re
         bad |= json_object_set_new(units, t[i].name, json_string(t[i].unit)) != 0;
     }
     if (!bad) {
-        const char *problem = info && info->problem ? info->problem : "default";
-        const char *path = info && info->path ? info->path : "";
-        bad |= json_object_set_new(doc, "tool", json_string("eeh")) != 0;
-        bad |= json_object_set_new(doc, "version", json_string(eeh_version())) != 0;
-        bad |= json_object_set_new(doc, "problem", json_string(problem)) != 0;
-        bad |= json_object_set_new(doc, "problem_file", path[0] ? json_string(path) : json_null()) != 0;
+        bad |= eeh_json_header(doc, info) != 0;
         bad |= json_object_set_new(doc, "integrator", json_string(integrator)) != 0;
         bad |= json_object_set_new(doc, "window",
                                    json_pack("[oo]", eeh_json_number(s->window_start), eeh_json_number(s->window_end))) != 0;

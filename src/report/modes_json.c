@@ -17,12 +17,7 @@ json_t *eeh_modes_json(const eeh_modes_report *r, const eeh_report_info *info)
         bad |= !o || json_array_append_new(arr[e->group], o) != 0;
     }
     if (!bad) {
-        const char *problem = info && info->problem ? info->problem : "default";
-        const char *path = info && info->path ? info->path : "";
-        bad |= json_object_set_new(doc, "tool", json_string("eeh")) != 0;
-        bad |= json_object_set_new(doc, "version", json_string(eeh_version())) != 0;
-        bad |= json_object_set_new(doc, "problem", json_string(problem)) != 0;
-        bad |= json_object_set_new(doc, "problem_file", path[0] ? json_string(path) : json_null()) != 0;
+        bad |= eeh_json_header(doc, info) != 0;
         bad |= json_object_set_new(doc, "speed", eeh_json_number(r->speed)) != 0;
         bad |= json_object_set_new(doc, "contact_k", eeh_json_number(r->contact_k)) != 0;
         bad |= json_object_set_new(doc, "point_stiffness", eeh_json_number(r->point_stiffness)) != 0;
