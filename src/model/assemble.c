@@ -477,6 +477,16 @@ void eeh_cgeom_axpy(const eeh_cgeom *g, size_t wdof, double s, double *y)
     if (wdof != EEH_NONE) y[wdof] -= s;
 }
 
+double eeh_wheel_force(const eeh_model *m, int i, const eeh_cgeom *g, const double *q, double *k)
+{
+    size_t wd = m->wheel[i].dof;
+    if (wd == EEH_NONE) {
+        *k = 0;
+        return m->wheel[i].load;
+    }
+    return eeh_contact_force(m, -eeh_cgeom_dot(m, g, wd, q) - g->r, k);
+}
+
 double eeh_contact_force(const eeh_model *m, double d, double *k)
 {
     if (d <= 0) {

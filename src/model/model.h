@@ -97,6 +97,10 @@ double eeh_cgeom_dot(const eeh_model *m, const eeh_cgeom *g, size_t wheel_dof, c
 void eeh_cgeom_axpy(const eeh_cgeom *g, size_t wheel_dof, double s, double *y);
 /* Contact law: force (N, >= 0) and tangent stiffness (N/m) at compression d (m). */
 double eeh_contact_force(const eeh_model *m, double d, double *k);
+/* Force (N) and tangent stiffness (N/m) of wheel i at state q, contact g:
+ * the law at the compression -u_i^T q - r, or the prescribed load of a
+ * constant moving load (k = 0). */
+double eeh_wheel_force(const eeh_model *m, int i, const eeh_cgeom *g, const double *q, double *k);
 
 /* Rail displacement-like interpolation at the observation point. */
 static inline double eeh_model_obs(const eeh_model *m, const double *q) { return q[m->node_dof[m->obs_node]]; }

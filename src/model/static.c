@@ -57,8 +57,7 @@ eeh_status eeh_model_static_at(const eeh_model *m, double t, double *q, double *
         for (int w = 0; w < m->n_wheels; w++) {
             size_t wd = m->wheel[w].dof;
             if (wd != EEH_NONE && it > 0) {
-                double d = -eeh_cgeom_dot(m, &g[w], wd, q) - g[w].r;
-                P[w] = eeh_contact_force(m, d, &kt[w]);
+                P[w] = eeh_wheel_force(m, w, &g[w], q, &kt[w]);
                 if (kt[w] == 0) kt[w] = m->kh * 1e-6; /* keep the wheel attached while iterating */
             }
             eeh_cgeom_axpy(&g[w], wd, P[w], r);
@@ -110,10 +109,7 @@ eeh_status eeh_model_static_at(const eeh_model *m, double t, double *q, double *
         if (it == 59) st = eeh_fail(err, EEH_E_SOLVER, "static solve did not converge");
     }
     for (int w = 0; w < m->n_wheels; w++) {
-        size_t wd = m->wheel[w].dof;
-        if (wd == EEH_NONE) continue;
-        double d = -eeh_cgeom_dot(m, &g[w], wd, q) - g[w].r;
-        P[w] = eeh_contact_force(m, d, &kt[w]);
+        if (m->wheel[w].dof != EEH_NONE) P[w] = eeh_wheel_force(m, w, &g[w], q, &kt[w]);
     }
 done:
     free(A);

@@ -45,16 +45,7 @@ static void contact_forces(cv_data *d, double t, const double *q, double *k)
 {
     const eeh_model *m = d->m;
     eeh_model_contacts(m, t, d->g);
-    for (int i = 0; i < d->nw; i++) {
-        size_t wd = m->wheel[i].dof;
-        if (wd == EEH_NONE) {
-            d->P[i] = m->wheel[i].load;
-            k[i] = 0;
-            continue;
-        }
-        double delta = -eeh_cgeom_dot(m, &d->g[i], wd, q) - d->g[i].r;
-        d->P[i] = eeh_contact_force(m, delta, &k[i]);
-    }
+    for (int i = 0; i < d->nw; i++) d->P[i] = eeh_wheel_force(m, i, &d->g[i], q, &k[i]);
 }
 
 static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
