@@ -85,14 +85,15 @@ static int psetup(sunrealtype t, N_Vector y, N_Vector fy, sunbooleantype jok, su
     return 0;
 }
 
-/* Solve (A + g^2 sum k_i u_i u_i^T) x = b in place on b (Woodbury). */
-static int contact_woodbury(cv_data *d, double t, const double *q, double *b)
+/* Solve (A + g^2 sum k_i u_i u_i^T) x = b in place on b (Woodbury), with
+ * the tangents k and the contact geometry d->g of the caller's
+ * contact_forces. */
+static int contact_woodbury(cv_data *d, const double *k, double *b)
 {
     const eeh_model *m = d->m;
     const size_t n = d->n;
     const int nw = d->nw;
-    double k[4], g2 = d->gamma_p * d->gamma_p;
-    contact_forces(d, t, q, k);
+    double g2 = d->gamma_p * d->gamma_p;
     eeh_sky_solve(&m->prof, d->A, b);
     int act[4], na = 0;
     for (int i = 0; i < nw; i++)
@@ -145,7 +146,7 @@ static int psolve(sunrealtype t, N_Vector y, N_Vector fy, N_Vector r, N_Vector z
             size_t wd = m->wheel[i].dof;
             eeh_cgeom_axpy(&d->g[i], wd, -g * k[i] * eeh_cgeom_dot(m, &d->g[i], wd, r1), d->tmp);
         }
-    if (contact_woodbury(d, t, q, d->tmp)) return 1;
+    if (contact_woodbury(d, k, d->tmp)) return 1;
     for (size_t i = 0; i < n; i++) {
         z2[i] = d->tmp[i];
         z1[i] = r1[i] + g * d->tmp[i];
