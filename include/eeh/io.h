@@ -53,9 +53,15 @@ eeh_status eeh_commit_reserve(eeh_commit *g, const char *path, char *tmp, size_t
 /* The temporary name of the group's file for target path. */
 eeh_status eeh_commit_tmpname(const eeh_commit *g, const char *path, char *tmp, size_t n, eeh_error *err);
 /* Close every file (checking write errors), optionally fsync, and rename
- * them all over their targets. On any failure nothing is renamed, every
- * temporary file and every directory the group created is removed, and the
- * error names the file. The group is finished either way. */
+ * them all over their targets. All or nothing: on any failure, also a
+ * rename failing after others succeeded (a target that became a directory,
+ * a full or read-only directory), every file already renamed is put back
+ * as it was (the file it replaced restored, or removed if it is new; old
+ * files are kept under a hard-link backup name until the group is
+ * through), every temporary file and every directory the group created
+ * is removed, and the error names the file and the reason. The group is
+ * finished either way. A target that is a directory already fails at
+ * eeh_commit_open/reserve. */
 eeh_status eeh_commit_finish(eeh_commit *g, eeh_error *err);
 /* Remove every temporary file and created directory; nothing is renamed. */
 void eeh_commit_abort(eeh_commit *g);

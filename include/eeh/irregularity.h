@@ -18,6 +18,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 #include "eeh/params.h"
 #include "eeh/status.h"
 
@@ -58,6 +59,21 @@ typedef struct eeh_irreg eeh_irreg;
  * Outside [s_min, s_max] the cosine sum is evaluated directly (exact, O(N)). */
 eeh_status eeh_irreg_create(const eeh_params *p, double s_min, double s_max, eeh_irreg **out, eeh_error *err);
 void eeh_irreg_destroy(eeh_irreg *ir);
+
+/* Limits of a CSV profile (kind csv; docs/problem-format.md): bytes in the
+ * file, data rows, characters in a line. Larger input is refused with
+ * FILE:LINE, never cut. 5e6 rows are 1250 km at 0.25 m spacing. */
+#define EEH_IRREG_CSV_MAX_BYTES (256ul << 20)
+#define EEH_IRREG_CSV_MAX_ROWS 5000000
+#define EEH_IRREG_CSV_MAX_LINE 1024
+/* Read a CSV profile from f (path names it in messages): an optional header
+ * line, then rows "x,r" (m, m; x strictly increasing), '#' comments, blank
+ * lines; LF, CRLF or CR line ends. r is multiplied by scale. On success
+ * *x and *r are malloc'ed arrays of *n >= 2 values (the caller frees them).
+ * Errors name "FILE:LINE: key 'irregularity.file'": a malformed, non-finite
+ * or unsorted row, a NUL byte, a limit above, fewer than 2 rows. */
+eeh_status eeh_irreg_csv_read(FILE *f, const char *path, double scale, double **x, double **r, size_t *n,
+                              eeh_error *err);
 /* r(s) in m. */
 double eeh_irreg_at(const eeh_irreg *ir, double s);
 /* dr/ds (1), consistent with eeh_irreg_at (for the contact velocity v dr/ds). */

@@ -34,13 +34,21 @@ typedef struct eeh_problem_entry {
     int line;          /* 1-based line in the file; 0 for --set */
 } eeh_problem_entry;
 
+/* Upper bound on the registry's size (eeh_param_table), for key_line. */
+#define EEH_PROBLEM_MAX_KEYS 1024
+
 typedef struct eeh_problem {
     char path[EEH_PATH_LEN];   /* "" for the built-in default problem */
     char name[128];            /* file name without directory and extension; "default" */
     eeh_params params;
     size_t n_extra, cap_extra;
     eeh_problem_entry *extra;  /* study-section entries, in file order */
+    /* Where each model key got its value, by registry index: > 0 the line
+     * of the last file read (path), EEH_KEY_FROM_SET (--set), 0 default. */
+    int key_line[EEH_PROBLEM_MAX_KEYS];
 } eeh_problem;
+
+#define EEH_KEY_FROM_SET (-1)
 
 /* Defaults of every parameter, no study sections. */
 void eeh_problem_init(eeh_problem *pb);
@@ -58,6 +66,18 @@ eeh_status eeh_problem_parse(eeh_problem *pb, const char *source, const char *te
  * eeh_params_check after the last one. */
 eeh_status eeh_problem_set(eeh_problem *pb, const char *assignment, eeh_error *err);
 void eeh_problem_free(eeh_problem *pb);
+
+/* Give an error raised later from these parameters (building the model,
+ * running it) its source: a message "key 'K' ..." for a key set in the file
+ * gets "FILE:LINE: " in front, one set by --set gets "--set K=V: ". If K
+ * itself is a default, the first other key the message names that came
+ * from the file or --set is used; else "FILE: " (nothing for the built-in
+ * problem). Messages that do not start with "key '" are left alone (they
+ * already name their source, e.g. a CSV file's FILE:LINE). */
+void eeh_problem_locate(const eeh_problem *pb, eeh_error *err);
+/* The same from its parts (source = file name, "" = none; key_line as in
+ * eeh_problem): for holders of a copy of the lines, e.g. eeh_study. */
+void eeh_locate_error(const char *source, const int *key_line, const eeh_params *p, eeh_error *err);
 
 #ifdef __cplusplus
 }

@@ -99,11 +99,28 @@ typedef struct eeh_study {
     double expected_f;           /* [check] expected objective, overrides the report's */
     int has_expected_x[EEH_STUDY_MAX_VARS];
     double expected_x[EEH_STUDY_MAX_VARS];
+
+    int key_line[EEH_PROBLEM_MAX_KEYS]; /* where each base key came from (eeh_problem.key_line; --set = EEH_KEY_FROM_SET) */
 } eeh_study;
 
 /* Validate the study sections of a problem into st. Errors are one line:
  * "FILE:LINE: [section] key = value: what is allowed". */
 eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_error *err);
+
+/* Apply "key=value" (as `--set`, after the problem file) to the study's
+ * base parameters: validated like eeh_problem_set (errors "--set K=V: ...";
+ * study-section keys and the study's design variables are refused). The
+ * assignment is folded into problem_hash, so a journal or report made
+ * without it (or with another value) is not taken for this study's. Run
+ * eeh_study_check_base after the last one. On failure st is unchanged. */
+eeh_status eeh_study_set(eeh_study *st, const char *assignment, eeh_error *err);
+/* The cross-key checks of the base parameters (eeh_params_check), the
+ * message located like eeh_study_locate. */
+eeh_status eeh_study_check_base(const eeh_study *st, eeh_error *err);
+/* Give an error raised from the study's base parameters (building or
+ * running the model) its source, "FILE:LINE: " or "--set K=V: "; see
+ * eeh_problem_locate. */
+void eeh_study_locate(const eeh_study *st, eeh_error *err);
 
 /* Optional replacement of eeh_evaluate (tests and benchmarks). */
 typedef eeh_status (*eeh_study_eval_fn)(void *user, const eeh_params *p, eeh_summary *s, eeh_error *err);
@@ -116,6 +133,12 @@ typedef struct eeh_study_options {
     long stop_after;             /* > 0: stop once this many new simulations have begun (exact across threads; tests) */
     eeh_study_eval_fn eval;      /* NULL = eeh_evaluate */
     void *eval_user;
+    /* The uniform study command options (parsed by the CLI, src/cli/study_args.c). */
+    const char *const *sets;     /* --set KEY=VALUE in order, already applied to the study's base (eeh_study_set); for reports */
+    size_t n_sets;
+    int jobs;                    /* -j N: worker threads, > 0 overrides [study] threads (already in eeh_study.threads); 0 = the problem's */
+    int progress;                /* --progress: periodic progress lines on stderr even when it is not a terminal */
+    const char *plot_format;     /* --format: "png", "svg" or "pdf"; NULL = png */
 } eeh_study_options;
 
 /* One evaluated design. */

@@ -9,6 +9,7 @@
 
 #include "eeh/problem.h"
 #include "eeh/status.h"
+#include "eeh/study.h"
 
 /* Exit codes. */
 enum { EEH_EXIT_OK = 0, EEH_EXIT_RUNTIME = 1, EEH_EXIT_INPUT = 2 };
@@ -33,6 +34,9 @@ extern const char eeh_usage_simulate[], eeh_usage_keys[], eeh_usage_modes[], eeh
 
 /* --- helpers (common.c) --- */
 
+/* Print "eeh: MSG" as one line on stderr, control characters escaped
+ * (\xNN). Every error of the command goes through here. */
+void eeh_cli_print_error(const char *msg);
 /* Print "eeh: MESSAGE" on stderr and return the exit code for st
  * (EEH_EXIT_INPUT for EEH_E_INPUT, else EEH_EXIT_RUNTIME). */
 int eeh_cli_error(const eeh_error *err);
@@ -65,5 +69,27 @@ void eeh_cli_problem_free(eeh_cli_problem *po);
 /* Read the problem, apply the --set values in order, run the cross-key
  * checks. */
 eeh_status eeh_cli_problem_load(const eeh_cli_problem *po, eeh_problem *pb, eeh_error *err);
+
+/* The options every study command shares (study_args.c):
+ *   [PROBLEM] --out DIR|--out=DIR --resume --quiet|-q --set KEY=VALUE...
+ *   -j N|--jobs N --progress --format png|svg|pdf
+ * o carries resume, quiet, sets, jobs, progress and plot_format for the
+ * library (the caller sets out_dir, stop, ...). */
+typedef struct eeh_cli_study {
+    eeh_cli_problem po;   /* PROBLEM and the --set values */
+    const char *out;      /* --out DIR; NULL = the command's default */
+    eeh_study_options o;
+} eeh_cli_study;
+/* A command's own options: handle argv[*i] like eeh_cli_problem_arg
+ * (1 consumed, 0 not ours, -1 error printed). */
+typedef int (*eeh_cli_extra_fn)(void *user, int argc, char **argv, int *i);
+/* Parse argv[1..]; need_problem: PROBLEM is required. 0 = ok, -1 = error
+ * printed (exit EEH_EXIT_INPUT; nothing to free). */
+int eeh_cli_study_args(eeh_cli_study *s, const char *cmd, int need_problem, int argc, char **argv,
+                       eeh_cli_extra_fn extra, void *user);
+/* Load the study (eeh_study_load), apply the --set values, their cross-key
+ * checks, and -j (st->threads). */
+eeh_status eeh_cli_study_load(const eeh_cli_study *s, eeh_study *st, eeh_error *err);
+void eeh_cli_study_free(eeh_cli_study *s);
 
 #endif

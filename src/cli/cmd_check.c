@@ -2,22 +2,26 @@
  * from and compare with the problem's [check] tolerances. Exit 0 only if
  * every figure of every report holds. */
 #include <stdio.h>
+#include <string.h>
+
+#include "cli/cli.h"
 
 #include "cli/cmd_study.h"
 #include "eeh/study.h"
 
 int eeh_cmd_check(int argc, char **argv)
 {
-    if (argc < 2) {
-        fprintf(stderr, "usage: eeh check REPORT.json...\n");
-        return 2;
-    }
+    if (argc < 2) return eeh_cli_usage_error("check", "a report is needed (eeh check REPORT.json...)");
+    for (int i = 1; i < argc; i++)
+        if (argv[i][0] == '-' && argv[i][1] != '\0' && strcmp(argv[i], "--") != 0)
+            return eeh_cli_usage_error("check", "unknown option '%s'", argv[i]);
     int all = 1;
     for (int i = 1; i < argc; i++) {
         int pass = 0;
         eeh_error err = {0};
+        if (strcmp(argv[i], "--") == 0) continue;
         if (eeh_study_check(argv[i], stdout, &pass, &err)) {
-            fprintf(stderr, "eeh: %s\n", err.msg);
+            eeh_cli_error(&err);
             pass = 0;
         }
         all &= pass;

@@ -199,6 +199,7 @@ int eeh_cmd_irregularity(int argc, char **argv)
 
     eeh_irreg_psd_table t;
     st = random ? eeh_irreg_sample_psd(p, L, 0, &t, &err) : sample_plain(p, L, &t, &err);
+    if (st) eeh_problem_locate(&pb, &err);
     if (st == EEH_OK) {
         eeh_commit g;
         eeh_commit_begin(&g);

@@ -62,7 +62,7 @@ int eeh_cmd_modes(int argc, char **argv)
     eeh_status st = eeh_cli_problem_load(&po, &pb, &err);
     eeh_cli_problem_free(&po);
     eeh_modes_report rep;
-    if (st == EEH_OK) st = eeh_modes(&pb.params, &rep, &err);
+    if (st == EEH_OK && (st = eeh_modes(&pb.params, &rep, &err)) != EEH_OK) eeh_problem_locate(&pb, &err);
     json_t *doc = NULL;
     if (st == EEH_OK && json) {
         eeh_report_info info = {pb.name, pb.path};

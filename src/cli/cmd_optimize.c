@@ -1,7 +1,9 @@
 /* cmd_optimize.c: `eeh optimize [PROBLEM]`, and the argument handling the
  * study runners share (`eeh scan`, `eeh pareto`).
  *
- *   eeh optimize|scan|pareto [PROBLEM] [--out DIR] [--resume] [--quiet]
+ *   eeh optimize|scan|pareto [PROBLEM] [--out DIR] [--resume] [--quiet] [--set K=V]...
+ *                            [-j N] [--progress] [--format png|svg|pdf]
+ * (the options are parsed by eeh_cli_study_args, study_args.c)
  *
  * Reports go to results/<problem name>/ unless --out says otherwise.
  * Ctrl-C stops the study cleanly: the search is force-stopped, the
@@ -26,13 +28,6 @@ static void on_sigint(int sig)
 
 static const char *const names[] = {"optimize", "scan", "pareto"};
 
-static int usage(int which)
-{
-    fprintf(stderr, "usage: eeh %s %s [--out DIR] [--resume] [--quiet]\n", names[which],
-            which == EEH_CMD_OPTIMIZE ? "[PROBLEM]" : "PROBLEM");
-    return 2;
-}
-
 static const char *unit_of(const char *key)
 {
     const eeh_param_info *in = eeh_param_find(key);
@@ -41,27 +36,19 @@ static const char *unit_of(const char *key)
 
 int eeh_cmd_study_run(int which, int argc, char **argv)
 {
-    const char *problem = NULL, *out = NULL;
-    eeh_study_options o = {0};
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--resume")) o.resume = 1;
-        else if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q")) o.quiet = 1;
-        else if (!strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
-        else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) return usage(which), 0;
-        else if (argv[i][0] == '-') {
-            fprintf(stderr, "eeh %s: unknown option '%s'\n", names[which], argv[i]);
-            return usage(which);
-        } else if (!problem) problem = argv[i];
-        else return usage(which);
-    }
-    if (!problem && which != EEH_CMD_OPTIMIZE) return usage(which);
+    eeh_cli_study a;
+    if (eeh_cli_study_args(&a, names[which], which != EEH_CMD_OPTIMIZE, argc, argv, NULL, NULL)) return EEH_EXIT_INPUT;
+    eeh_study_options o = a.o;
 
     eeh_study st;
     eeh_error err = {0};
-    if (eeh_study_load(&st, problem, &err)) return eeh_cli_error(&err);
+    if (eeh_cli_study_load(&a, &st, &err)) {
+        eeh_cli_study_free(&a);
+        return eeh_cli_error(&err);
+    }
     char dir[EEH_PATH_LEN + 16];
-    snprintf(dir, sizeof dir, "%s", out ? out : "results/");
-    if (!out) strncat(dir, st.name, sizeof dir - strlen(dir) - 1);
+    snprintf(dir, sizeof dir, "%s", a.out ? a.out : "results/");
+    if (!a.out) strncat(dir, st.name, sizeof dir - strlen(dir) - 1);
     o.out_dir = dir;
     o.stop = &interrupted;
 
@@ -77,7 +64,11 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
                    : which == EEH_CMD_SCAN   ? eeh_study_scan(&st, &o, &r, &err)
                                              : eeh_study_pareto(&st, &o, &r, &err);
     sigaction(SIGINT, &old, NULL);
-    if (s) return eeh_cli_error(&err);
+    if (s) {
+        eeh_study_locate(&st, &err);
+        eeh_cli_study_free(&a);
+        return eeh_cli_error(&err);
+    }
     if (which == EEH_CMD_PARETO) {
         printf("front: %zu non-dominated points (%ld dominated removed) between %s and %s\n", r.n_points,
                r.pareto_dominated, st.objective, st.objective2);
@@ -97,6 +88,7 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
     int rc = r.interrupted ? 130 : (r.found ? 0 : 1);
     if (r.interrupted) fprintf(stderr, "eeh %s: interrupted; best so far reported; continue with --resume\n", names[which]);
     eeh_study_result_free(&r);
+    eeh_cli_study_free(&a);
     return rc;
 }
 

@@ -13,14 +13,15 @@
 
 const char eeh_usage_simulate[] =
     "usage: eeh simulate [PROBLEM] [--set SECTION.KEY=VALUE]... [--out DIR]\n"
-    "                    [--json FILE|-] [--plot] [--quiet]\n\n"
+    "                    [--json FILE|-] [--plot] [--quiet|-q]\n\n"
     "Runs the simulation the problem describes and writes\n"
     "  DIR/trace.csv     recorded channels, header \"name [unit]\"\n"
     "  DIR/summary.json  summary figures, their units, and every parameter\n"
     "and prints the summary figures. Nothing is written if anything fails.\n\n"
     "  PROBLEM      problem file (default: the built-in default problem)\n"
     "  --set K=V    override a parameter (repeatable, applied in order; see `eeh keys`)\n"
-    "  --out DIR    output directory (default: results/<problem name>/simulate)\n"
+    "  --out DIR    output directory (default: results/<problem name>/simulate);\n"
+    "               also --out=DIR, like every option with a value\n"
     "  --json F     also write the summary JSON to F; '-' = print it on stdout\n"
     "               instead of the table\n"
     "  --plot       also write DIR/rail_velocity.png and DIR/wheel_rail_forces.png;\n"
@@ -28,7 +29,7 @@ const char eeh_usage_simulate[] =
     "               paper Fig. 8) and, two-way, DIR/fig12_wheel_rail_force.png and\n"
     "               DIR/fig12_rail_acceleration.png (with and without the EEH,\n"
     "               paper Fig. 12). Each PNG comes with its .dat and .gp (needs gnuplot)\n"
-    "  --quiet      print nothing on success\n";
+    "  --quiet, -q  print nothing on success\n";
 
 typedef struct sim_opts {
     eeh_cli_problem po;
@@ -192,7 +193,7 @@ int eeh_cmd_simulate(int argc, char **argv)
         if (r == 0) r = eeh_cli_value(argc, argv, &i, "--out", &o.out);
         if (r == 0) r = eeh_cli_value(argc, argv, &i, "--json", &o.json);
         if (r == 0 && eeh_cli_flag(argv[i], "--plot")) r = o.plot = 1;
-        if (r == 0 && eeh_cli_flag(argv[i], "--quiet")) r = o.quiet = 1;
+        if (r == 0 && (eeh_cli_flag(argv[i], "--quiet") || eeh_cli_flag(argv[i], "-q"))) r = o.quiet = 1;
         if (r == 0) r = -eeh_cli_usage_error("simulate", "unknown option '%s'", argv[i]);
         if (r < 0) {
             eeh_cli_problem_free(&o.po);
@@ -224,6 +225,7 @@ int eeh_cmd_simulate(int argc, char **argv)
     st = eeh_evaluator_create(&ev, &err);
     if (st == EEH_OK) st = eeh_evaluate_traces(ev, &pb.params, &tr, o.plot ? &tr0 : NULL, &s, &err);
     eeh_evaluator_destroy(ev);
+    if (st) eeh_problem_locate(&pb, &err);
     json_t *doc = NULL;
     if (st == EEH_OK) {
         eeh_report_info info = {pb.name, pb.path};

@@ -6,14 +6,28 @@
 #include "cli/cli.h"
 #include "cli/cmd_study.h"
 
+/* The options every study command shares (parsed by eeh_cli_study_args). */
+#define STUDY_OPTIONS                                                                                        \
+    "  --out DIR, --out=DIR  output directory (default results/<problem name>/)\n"                           \
+    "  --resume              continue from DIR's journal without redoing evaluations\n"                      \
+    "  --quiet, -q           no progress line on stderr\n"                                  \
+    "  --set KEY=VALUE       override a model parameter of the problem (repeatable, applied in order\n"     \
+    "                        after the file; not a design variable; see `eeh keys`)\n"                       \
+    "  -j N, --jobs N        worker threads (default [study] threads); the results do not depend on it\n"   \
+    "  --progress            progress lines on stderr also when it is not a terminal\n"                     \
+    "  --format png|svg|pdf  format of the plots (default png)\n"
+#define STUDY_SYNOPSIS "[--out DIR] [--resume] [--quiet] [--set K=V]... [-j N] [--progress] [--format F]"
+
 static const char usage_optimize[] =
-    "eeh optimize [PROBLEM] [--out DIR] [--resume] [--quiet]\n"
+    "eeh optimize [PROBLEM] " STUDY_SYNOPSIS "\n"
     "  Global search then local polish of the problem's design variables; without PROBLEM the built-in\n"
-    "  paper problem (Fig. 10b). Writes results/<problem>/report.json, report.md, history.csv, plots.\n";
+    "  paper problem (Fig. 10b). Writes results/<problem>/report.json, report.md, history.csv, plots.\n\n" STUDY_OPTIONS;
 static const char usage_scan[] =
-    "eeh scan PROBLEM [--out DIR] [--resume] [--quiet]\n  Grid or Latin-hypercube parameter study over the variables (table and plot).\n";
+    "eeh scan PROBLEM " STUDY_SYNOPSIS "\n"
+    "  Grid or Latin-hypercube parameter study over the variables (table and plot).\n\n" STUDY_OPTIONS;
 static const char usage_pareto[] =
-    "eeh pareto PROBLEM [--out DIR] [--resume] [--quiet]\n  Epsilon-constraint front between two objectives (non-dominated set and plot).\n";
+    "eeh pareto PROBLEM " STUDY_SYNOPSIS "\n"
+    "  Epsilon-constraint front between two objectives (non-dominated set and plot).\n\n" STUDY_OPTIONS;
 static const char usage_check[] =
     "eeh check REPORT...\n  Re-run the problem of each committed report and compare the optimum with the problem's\n"
     "  [check] tolerances; exit 0 only if all hold.\n";

@@ -5,9 +5,24 @@
 
 #include "cli/cli.h"
 
+void eeh_cli_print_error(const char *msg)
+{
+    const unsigned char *m = (const unsigned char *)msg;
+    fputs("eeh: ", stderr);
+    for (size_t i = 0; m[i]; i++) {
+        /* C0 controls, DEL and the C1 controls (UTF-8 C2 80..C2 9F) are
+         * shown as \xNN: an echoed value must not drive the terminal. */
+        if (m[i] < 0x20 || m[i] == 0x7f) fprintf(stderr, "\\x%02x", m[i]);
+        else if (m[i] == 0xc2 && m[i + 1] >= 0x80 && m[i + 1] <= 0x9f) fprintf(stderr, "\\xc2\\x%02x", m[++i]);
+        else if (m[i] == '\\' && m[i + 1] == 'x') fputs("\\\\", stderr); /* keep \xNN unambiguous */
+        else fputc(m[i], stderr);
+    }
+    fputc('\n', stderr);
+}
+
 int eeh_cli_error(const eeh_error *err)
 {
-    fprintf(stderr, "eeh: %s\n", err->msg[0] ? err->msg : eeh_status_name(err->status));
+    eeh_cli_print_error(err->msg[0] ? err->msg : eeh_status_name(err->status));
     return err->status == EEH_E_INPUT ? EEH_EXIT_INPUT : EEH_EXIT_RUNTIME;
 }
 
@@ -18,7 +33,9 @@ int eeh_cli_usage_error(const char *cmd, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    fprintf(stderr, "eeh: %s: %s (see `eeh help %s`)\n", cmd, msg, cmd);
+    char line[700];
+    snprintf(line, sizeof line, "%s: %s (see `eeh help %s`)", cmd, msg, cmd);
+    eeh_cli_print_error(line);
     return EEH_EXIT_INPUT;
 }
 
@@ -35,7 +52,9 @@ int eeh_cli_value(int argc, char **argv, int *i, const char *name, const char **
         return 1;
     }
     if (a[n] != '\0') return 0;
-    if (*i + 1 >= argc) {
+    /* "--out --resume" is a missing value, not a directory named --resume
+     * (such a value can still be given as --out=--resume) */
+    if (*i + 1 >= argc || strncmp(argv[*i + 1], "--", 2) == 0) {
         eeh_cli_usage_error(argv[0], "option %s needs a value", name);
         return -1;
     }
@@ -88,7 +107,10 @@ eeh_status eeh_cli_problem_load(const eeh_cli_problem *po, eeh_problem *pb, eeh_
     for (size_t k = 0; k < po->n_sets; k++)
         if ((st = eeh_problem_set(pb, po->sets[k], err)) != EEH_OK) return st;
     if (po->n_sets && (st = eeh_params_check(&pb->params, err)) != EEH_OK) {
-        eeh_error_prefix(err, "after --set: ");
+        char before[sizeof err->msg];
+        memcpy(before, err->msg, sizeof before);
+        eeh_problem_locate(pb, err);
+        if (strcmp(before, err->msg) == 0) eeh_error_prefix(err, "after --set: ");
         return st;
     }
     return EEH_OK;

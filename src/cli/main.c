@@ -38,7 +38,9 @@ int main(int argc, char **argv)
             return EEH_EXIT_OK;
         }
         if (!eeh_cli_find(argv[2])) {
-            fprintf(stderr, "eeh: help: unknown command '%s' (see `eeh --help`)\n", argv[2]);
+            char msg[400];
+            snprintf(msg, sizeof msg, "help: unknown command '%.300s' (see `eeh --help`)", argv[2]);
+            eeh_cli_print_error(msg);
             return EEH_EXIT_INPUT;
         }
         eeh_cli_print_usage(stdout, argv[2]);
@@ -46,7 +48,9 @@ int main(int argc, char **argv)
     }
     const eeh_cli_command *c = eeh_cli_find(cmd);
     if (!c) {
-        fprintf(stderr, "eeh: unknown command '%s' (see `eeh --help`)\n", cmd);
+        char msg[400];
+        snprintf(msg, sizeof msg, "unknown command '%.300s' (see `eeh --help`)", cmd);
+        eeh_cli_print_error(msg);
         return EEH_EXIT_INPUT;
     }
     for (int i = 2; i < argc; i++) {

@@ -13,6 +13,10 @@ struct eeh_commit_item {
     char *target; /* final path */
     char *tmp;    /* temporary path in the same directory */
     FILE *fp;     /* open stream, or NULL for reserved files */
+    /* while renaming (eeh_commit_finish) */
+    char *backup; /* the file target replaces, kept until the group is through; NULL = none */
+    int moved;    /* 1: backup is the old file moved away (not a hard link) */
+    int renamed;  /* 1: tmp is now target */
 };
 
 static char *dup_str(const char *s)
@@ -134,6 +138,12 @@ static eeh_status add_item(eeh_commit *g, const char *path, FILE **fp, eeh_error
         g->failed = 1;
         return eeh_fail(err, EEH_E_IO, "%.60s...: path too long", path);
     }
+    struct stat tst;
+    if (stat(path, &tst) == 0 && S_ISDIR(tst.st_mode)) {
+        /* found now rather than at the rename, after the work is done */
+        g->failed = 1;
+        return eeh_fail(err, EEH_E_IO, "cannot write '%s': it is a directory (give a file name)", path);
+    }
     if (slash && slash != path) {
         char dir[EEH_IO_PATH_MAX];
         memcpy(dir, path, (size_t)(slash - path));
@@ -168,6 +178,8 @@ static eeh_status add_item(eeh_commit *g, const char *path, FILE **fp, eeh_error
     fchmod(fd, 0644);
     eeh_commit_item *it = &g->items[g->n_items];
     it->fp = NULL;
+    it->backup = NULL;
+    it->moved = it->renamed = 0;
     it->target = dup_str(path);
     it->tmp = dup_str(tmp);
     if (fp) it->fp = fdopen(fd, "w");
@@ -232,14 +244,66 @@ eeh_status eeh_commit_finish(eeh_commit *g, eeh_error *err)
             return EEH_E_IO;
         }
     }
-    for (size_t i = 0; i < g->n_items; i++) {
-        if (rename(g->items[i].tmp, g->items[i].target) != 0) {
-            eeh_fail(err, EEH_E_IO, "cannot rename into '%s': %s", g->items[i].target, strerror(errno));
-            /* Files already renamed are complete; the rest are removed. */
-            for (size_t j = i; j < g->n_items; j++) unlink(g->items[j].tmp);
-            release(g);
-            return EEH_E_IO;
+    /* All or nothing: a file that is replaced is first kept under a backup
+     * name (a hard link, so the target itself is replaced atomically); if
+     * a later rename fails, every file renamed so far is put back (or
+     * removed, if it is new) and the group's directories are removed. */
+    int failed_at = -1, e = 0;
+    for (size_t i = 0; i < g->n_items && failed_at < 0; i++) {
+        eeh_commit_item *it = &g->items[i];
+        struct stat tst;
+        if (lstat(it->target, &tst) == 0 && !S_ISDIR(tst.st_mode)) {
+            size_t n = strlen(it->tmp) + 5;
+            it->backup = malloc(n);
+            if (!it->backup) {
+                e = ENOMEM, failed_at = (int)i;
+                break;
+            }
+            snprintf(it->backup, n, "%s.old", it->tmp);
+            if (link(it->target, it->backup) != 0) {
+                /* no hard links here (some file systems): move it aside */
+                if (rename(it->target, it->backup) != 0) {
+                    e = errno, failed_at = (int)i;
+                    free(it->backup), it->backup = NULL;
+                    break;
+                }
+                it->moved = 1;
+            }
         }
+        if (rename(it->tmp, it->target) != 0) {
+            e = errno, failed_at = (int)i;
+            if (it->moved && rename(it->backup, it->target) == 0) it->moved = 0;
+            break;
+        }
+        it->renamed = 1;
+    }
+    if (failed_at >= 0) {
+        eeh_fail(err, EEH_E_IO, "cannot rename into '%s': %s; no file of this output written",
+                 g->items[failed_at].target, strerror(e));
+        for (size_t j = g->n_items; j-- > 0;) {
+            eeh_commit_item *it = &g->items[j];
+            if (it->renamed) {
+                if (it->backup) rename(it->backup, it->target);
+                else unlink(it->target);
+            } else {
+                unlink(it->tmp);
+                if (it->backup && it->moved) rename(it->backup, it->target);
+                else if (it->backup) unlink(it->backup);
+            }
+            free(it->backup), it->backup = NULL;
+        }
+        while (g->n_dirs > 0) {
+            char *d = g->dirs[--g->n_dirs];
+            rmdir(d);
+            free(d);
+        }
+        release(g);
+        return EEH_E_IO;
+    }
+    for (size_t i = 0; i < g->n_items; i++) {
+        if (g->items[i].backup) unlink(g->items[i].backup);
+        free(g->items[i].backup);
+        g->items[i].backup = NULL;
     }
     release(g);
     return EEH_OK;

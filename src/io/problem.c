@@ -9,13 +9,19 @@
  *     value (multi-line values); we strip leading blanks, so indentation
  *     is only cosmetic;
  *   - section names longer than libinih's 50-byte buffer would be cut;
- *   - NUL bytes would hide the rest of a line.
+ *   - NUL bytes would hide the rest of a line;
+ *   - a line is ended by LF, CRLF or a lone CR (old Mac files): libinih
+ *     alone would see a CR-only file as one line and drop every key;
+ *   - text after a section header's ']' ("[vehicle] speed = 10") would
+ *     be ignored by libinih; we refuse it with file:line (a comment after
+ *     ']' is fine). A key is never dropped: it is set, or the read fails.
  * Inline comments start with ';' or '#' after a blank and are removed here.
  *
  * Every value goes through the registry (eeh_params_set), which checks it
  * and writes the message; this file adds the source ("FILE:LINE: "). The
  * problem is parsed into a copy and committed only on success, so a failed
  * read leaves the caller's problem unchanged. */
+#include <errno.h>
 #include <ini.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -58,9 +64,12 @@ static char *read_line(char *str, int num, void *stream)
     if (r->failed || r->pos >= r->len || num < 4) return NULL;
     const char *s = r->text + r->pos;
     size_t avail = r->len - r->pos;
-    const char *nl = memchr(s, '\n', avail);
-    size_t n = nl ? (size_t)(nl - s) : avail;
-    r->pos += nl ? n + 1 : n;
+    size_t n = 0;
+    while (n < avail && s[n] != '\n' && s[n] != '\r') n++;
+    /* the line end: LF, CRLF or CR */
+    size_t end = n;
+    if (end < avail) end += (s[end] == '\r' && end + 1 < avail && s[end + 1] == '\n') ? 2 : 1;
+    r->pos += end;
     r->line++;
     if (memchr(s, '\0', n)) {
         r->failed = 1;
@@ -69,7 +78,7 @@ static char *read_line(char *str, int num, void *stream)
     }
     if (r->line == 1 && n >= 3 && memcmp(s, "\xEF\xBB\xBF", 3) == 0) s += 3, n -= 3; /* UTF-8 BOM */
     while (n > 0 && is_blank(*s)) s++, n--;
-    while (n > 0 && (s[n - 1] == '\r' || is_blank(s[n - 1]))) n--;
+    while (n > 0 && is_blank(s[n - 1])) n--;
     if (n > 0 && (*s == ';' || *s == '#')) n = 0; /* whole-line comment */
     for (size_t i = 1; i < n; i++)                /* inline comment */
         if ((s[i] == ';' || s[i] == '#') && is_blank(s[i - 1])) {
@@ -93,6 +102,20 @@ static char *read_line(char *str, int num, void *stream)
             eeh_fail(r->err, EEH_E_INPUT, "%s:%d: section name too long (at most %d characters)", r->source, r->line,
                      INIH_MAX_SECTION);
             return NULL;
+        }
+        if (close) {
+            /* Only blanks or a comment may follow ']'. */
+            const char *after = close + 1, *stop = s + n;
+            while (after < stop && is_blank(*after)) after++;
+            if (after < stop && *after != ';' && *after != '#') {
+                r->failed = 1;
+                eeh_fail(r->err, EEH_E_INPUT,
+                         "%s:%d: text after ']' of [%.*s]: '%.*s'; put each 'key = value' on a line of its own",
+                         r->source, r->line, (int)(close - s - 1), s + 1, (int)(stop - after > 60 ? 60 : stop - after),
+                         after);
+                return NULL;
+            }
+            n = (size_t)(close + 1 - s);
         }
     }
     memcpy(str, s, n);
@@ -247,21 +270,59 @@ static int handler(void *user, const char *raw_section, const char *name, const 
 /* Prefix a cross-key check message "key 'K' ..." with the line that set K. */
 static void locate_check_error(const reader *r, eeh_error *err)
 {
-    int line = 0;
-    if (err && strncmp(err->msg, "key '", 5) == 0) {
-        const char *k = err->msg + 5, *q = strchr(k, '\'');
-        char key[128];
-        if (q && (size_t)(q - k) < sizeof key) {
-            memcpy(key, k, (size_t)(q - k));
-            key[q - k] = '\0';
-            size_t n;
-            const eeh_param_info *t = eeh_param_table(&n);
-            const eeh_param_info *info = eeh_param_find(key);
-            if (info) line = r->key_line[info - t];
+    if (strncmp(err->msg, "key '", 5) == 0) eeh_locate_error(r->source, r->key_line, &r->pb->params, err);
+    else eeh_error_prefix(err, "%s: ", r->source);
+}
+
+static int is_key_char(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '.'; }
+
+/* Registry index of the key named at msg ("NAME..." up to a non-key
+ * character), or -1. */
+static long key_at(const char *msg, size_t len)
+{
+    char key[128];
+    if (len == 0 || len >= sizeof key) return -1;
+    memcpy(key, msg, len);
+    key[len] = '\0';
+    size_t n;
+    const eeh_param_info *t = eeh_param_table(&n);
+    const eeh_param_info *info = eeh_param_find(key);
+    return info ? (long)(info - t) : -1;
+}
+
+void eeh_locate_error(const char *source, const int *key_line, const eeh_params *p, eeh_error *err)
+{
+    if (!err || err->status == EEH_OK || strncmp(err->msg, "key '", 5) != 0) return;
+    size_t n;
+    const eeh_param_info *t = eeh_param_table(&n);
+    const char *k = err->msg + 5, *q = strchr(k, '\'');
+    long idx = q ? key_at(k, (size_t)(q - k)) : -1;
+    if (idx < 0 || !key_line[idx]) {
+        /* the key itself is a default: the first other key named that is not */
+        idx = -1;
+        for (const char *c = err->msg + 5; *c && idx < 0; c++) {
+            if (!is_key_char(*c) || is_key_char(c[-1])) continue;
+            size_t w = 0;
+            while (is_key_char(c[w])) w++;
+            while (w > 0 && c[w - 1] == '.') w--; /* a full stop after the key */
+            long j = key_at(c, w);
+            if (j >= 0 && key_line[j]) idx = j;
         }
     }
-    if (line) eeh_error_prefix(err, "%s:%d: ", r->source, line);
-    else eeh_error_prefix(err, "%s: ", r->source);
+    if (idx >= 0 && key_line[idx] > 0 && source && source[0]) {
+        eeh_error_prefix(err, "%s:%d: ", source, key_line[idx]);
+    } else if (idx >= 0 && key_line[idx] == EEH_KEY_FROM_SET) {
+        char v[EEH_PATH_LEN + 8] = "";
+        eeh_params_format(p, &t[idx], v, sizeof v);
+        eeh_error_prefix(err, "--set %s=%s: ", t[idx].key, v);
+    } else if (source && source[0]) {
+        eeh_error_prefix(err, "%s: ", source);
+    }
+}
+
+void eeh_problem_locate(const eeh_problem *pb, eeh_error *err)
+{
+    eeh_locate_error(pb->path, pb->key_line, &pb->params, err);
 }
 
 eeh_status eeh_problem_parse(eeh_problem *pb, const char *source, const char *text, size_t len, eeh_error *err)
@@ -289,6 +350,10 @@ eeh_status eeh_problem_parse(eeh_problem *pb, const char *source, const char *te
 
     int ret = ini_parse_stream(read_line, &r, handler, &r);
     eeh_status st = EEH_OK;
+    if (n > EEH_PROBLEM_MAX_KEYS) {
+        free(r.key_line);
+        return eeh_fail(err, EEH_E_INPUT, "internal: %zu registry keys, more than EEH_PROBLEM_MAX_KEYS", n);
+    }
     if (ret > 0 && (!r.failed || ret < r.line)) {
         /* libinih found a line that is neither [section] nor key = value
          * (and it came before any error of ours). */
@@ -302,7 +367,6 @@ eeh_status eeh_problem_parse(eeh_problem *pb, const char *source, const char *te
     } else if ((st = eeh_params_check(&work.params, err)) != EEH_OK) {
         locate_check_error(&r, err);
     }
-    free(r.key_line);
     /* The entry array may have moved; commit it either way, but drop the
      * entries of a failed read. */
     pb->extra = work.extra;
@@ -310,7 +374,11 @@ eeh_status eeh_problem_parse(eeh_problem *pb, const char *source, const char *te
     if (st == EEH_OK) {
         pb->params = work.params;
         pb->n_extra = work.n_extra;
+        /* lines refer to this source only: keys of an earlier read lose theirs */
+        for (size_t i = 0; i < n; i++)
+            if (r.key_line[i] || pb->key_line[i] > 0) pb->key_line[i] = r.key_line[i];
     }
+    free(r.key_line);
     return st;
 }
 
@@ -318,17 +386,18 @@ eeh_status eeh_problem_read(eeh_problem *pb, const char *path, eeh_error *err)
 {
     if (strlen(path) >= sizeof pb->path) return eeh_fail(err, EEH_E_INPUT, "%.60s...: path too long", path);
     FILE *fp = fopen(path, "rb");
-    if (!fp) return eeh_fail(err, EEH_E_IO, "%s: cannot open problem file", path);
+    if (!fp) return eeh_fail(err, EEH_E_IO, "%s: cannot open problem file: %s", path, strerror(errno));
     char *buf = malloc(MAX_FILE_BYTES + 1);
     if (!buf) {
         fclose(fp);
         return eeh_fail(err, EEH_E_NOMEM, "%s: out of memory", path);
     }
+    errno = 0;
     size_t len = fread(buf, 1, MAX_FILE_BYTES + 1, fp);
-    int bad = ferror(fp);
+    int bad = ferror(fp), e = errno;
     fclose(fp);
     eeh_status st;
-    if (bad) st = eeh_fail(err, EEH_E_IO, "%s: read error (a directory?)", path);
+    if (bad) st = eeh_fail(err, EEH_E_IO, "%s: cannot read problem file: %s", path, strerror(e ? e : EIO));
     else if (len > MAX_FILE_BYTES) st = eeh_fail(err, EEH_E_INPUT, "%s: larger than %u bytes; not a problem file", path, MAX_FILE_BYTES);
     else st = eeh_problem_parse(pb, path, buf, len, err);
     free(buf);
@@ -386,6 +455,10 @@ eeh_status eeh_problem_set(eeh_problem *pb, const char *assignment, eeh_error *e
         return st;
     }
     pb->params = work;
+    size_t n;
+    const eeh_param_info *t = eeh_param_table(&n);
+    const eeh_param_info *info = eeh_param_find(key);
+    if (info && (size_t)(info - t) < EEH_PROBLEM_MAX_KEYS) pb->key_line[info - t] = EEH_KEY_FROM_SET;
     return EEH_OK;
 }
 

@@ -319,14 +319,14 @@ static eeh_status build_random(eeh_irreg *ir, const eeh_params *p, double s_min,
 
 /* -------------------------------------------------------------------- csv */
 
-/* Strip a '#' comment, the line end and surrounding blanks, in place. */
+/* Strip a '#' comment and surrounding blanks, in place. */
 static char *trim_line(char *s)
 {
     char *hash = strchr(s, '#');
     if (hash) *hash = '\0';
     while (*s == ' ' || *s == '\t') s++;
     size_t n = strlen(s);
-    while (n > 0 && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r' || s[n - 1] == '\n')) s[--n] = '\0';
+    while (n > 0 && (s[n - 1] == ' ' || s[n - 1] == '\t')) s[--n] = '\0';
     return s;
 }
 
@@ -348,19 +348,57 @@ static int parse_row(const char *s, double *x, double *r)
 /* A header line is one whose first character cannot start a number. */
 static int looks_like_header(const char *s) { return !strchr("0123456789+-.", *s); }
 
-static eeh_status build_csv(eeh_irreg *ir, const eeh_params *p, eeh_error *err)
+/* One line of at most EEH_IRREG_CSV_MAX_LINE bytes into buf (line end
+ * LF, CRLF or CR removed). 1 = a line, 0 = end of file, -1 = error (message
+ * in err). *bytes counts every byte read, for the size limit. */
+static int csv_line(FILE *f, const char *path, size_t lineno, char *buf, size_t *bytes, eeh_error *err)
 {
-    const char *path = p->irr_file;
-    if (path[0] == '\0')
-        return eeh_fail(err, EEH_E_INPUT, "key 'irregularity.file': required when irregularity.kind = csv");
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return eeh_fail(err, EEH_E_IO, "%s: key 'irregularity.file': cannot open: %s", path, strerror(errno));
-    char *line = NULL;
-    size_t cap = 0, lineno = 0, n = 0, ncap = 0;
-    int seen_content = 0;
+    size_t n = 0;
+    int c, any = 0;
+    while ((c = getc(f)) != EOF) {
+        any = 1;
+        if (++*bytes > EEH_IRREG_CSV_MAX_BYTES) {
+            eeh_fail(err, EEH_E_INPUT, "%s:%zu: key 'irregularity.file': larger than %lu bytes (the limit of a profile)", path,
+                     lineno, (unsigned long)EEH_IRREG_CSV_MAX_BYTES);
+            return -1;
+        }
+        if (c == '\n') break;
+        if (c == '\r') {
+            int d = getc(f);
+            if (d == '\n') ++*bytes;
+            else if (d != EOF) ungetc(d, f);
+            break;
+        }
+        if (c == '\0') {
+            eeh_fail(err, EEH_E_INPUT, "%s:%zu: key 'irregularity.file': line contains a NUL byte (not a text file?)",
+                     path, lineno);
+            return -1;
+        }
+        if (n == EEH_IRREG_CSV_MAX_LINE) {
+            eeh_fail(err, EEH_E_INPUT, "%s:%zu: key 'irregularity.file': line longer than %d characters", path, lineno,
+                     EEH_IRREG_CSV_MAX_LINE);
+            return -1;
+        }
+        buf[n++] = (char)c;
+    }
+    buf[n] = '\0';
+    if (c == EOF && ferror(f)) {
+        eeh_fail(err, EEH_E_IO, "%s: key 'irregularity.file': read error: %s", path, strerror(errno ? errno : EIO));
+        return -1;
+    }
+    return any ? 1 : 0;
+}
+
+eeh_status eeh_irreg_csv_read(FILE *f, const char *path, double scale, double **xs, double **rs, size_t *count,
+                              eeh_error *err)
+{
+    char line[EEH_IRREG_CSV_MAX_LINE + 1];
+    size_t lineno = 0, n = 0, ncap = 0, bytes = 0;
+    double *cx = NULL, *cr = NULL;
+    int seen_content = 0, got;
     eeh_status st = EEH_OK;
-    while (getline(&line, &cap, f) != -1) {
+    errno = 0;
+    while ((got = csv_line(f, path, lineno + 1, line, &bytes, err)) > 0) {
         lineno++;
         char *s = trim_line(line);
         if (*s == '\0') continue;
@@ -380,37 +418,61 @@ static eeh_status build_csv(eeh_irreg *ir, const eeh_params *p, eeh_error *err)
                           path, lineno, s);
             break;
         }
-        if (n > 0 && !(x > ir->cx[n - 1])) {
+        if (n > 0 && !(x > cx[n - 1])) {
             st = eeh_fail(err, EEH_E_INPUT,
                           "%s:%zu: key 'irregularity.file': x = %g m does not increase (previous x = %g m); "
                           "rows must be sorted by x",
-                          path, lineno, x, ir->cx[n - 1]);
+                          path, lineno, x, cx[n - 1]);
+            break;
+        }
+        if (n == EEH_IRREG_CSV_MAX_ROWS) {
+            st = eeh_fail(err, EEH_E_INPUT, "%s:%zu: key 'irregularity.file': more than %d rows (the limit of a profile)", path,
+                          lineno, EEH_IRREG_CSV_MAX_ROWS);
             break;
         }
         if (n == ncap) {
             size_t nc = ncap ? 2 * ncap : 256;
-            double *nx = realloc(ir->cx, nc * sizeof *nx);
-            if (nx) ir->cx = nx;
-            double *nr = nx ? realloc(ir->cr, nc * sizeof *nr) : NULL;
-            if (nr) ir->cr = nr;
+            if (nc > EEH_IRREG_CSV_MAX_ROWS) nc = EEH_IRREG_CSV_MAX_ROWS;
+            double *nx = realloc(cx, nc * sizeof *nx);
+            if (nx) cx = nx;
+            double *nr = nx ? realloc(cr, nc * sizeof *nr) : NULL;
+            if (nr) cr = nr;
             if (!nx || !nr) {
                 st = eeh_fail(err, EEH_E_NOMEM, "%s: out of memory reading irregularity.file", path);
                 break;
             }
             ncap = nc;
         }
-        ir->cx[n] = x;
-        ir->cr[n] = p->irr_scale * r;
+        cx[n] = x;
+        cr[n] = scale * r;
         n++;
     }
-    if (st == EEH_OK && ferror(f))
-        st = eeh_fail(err, EEH_E_IO, "%s: key 'irregularity.file': read error: %s", path, strerror(errno));
-    free(line);
-    fclose(f);
+    if (got < 0) st = err ? err->status : EEH_E_INPUT;
     if (st == EEH_OK && n < 2)
         st = eeh_fail(err, EEH_E_INPUT, "%s:%zu: key 'irregularity.file': needs at least 2 rows 'x,r', found %zu", path,
                       lineno, n);
-    ir->nx = n;
+    if (st != EEH_OK) {
+        free(cx);
+        free(cr);
+        cx = cr = NULL;
+        n = 0;
+    }
+    *xs = cx;
+    *rs = cr;
+    *count = n;
+    return st;
+}
+
+static eeh_status build_csv(eeh_irreg *ir, const eeh_params *p, eeh_error *err)
+{
+    const char *path = p->irr_file;
+    if (path[0] == '\0')
+        return eeh_fail(err, EEH_E_INPUT, "key 'irregularity.file': required when irregularity.kind = csv");
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return eeh_fail(err, EEH_E_IO, "key 'irregularity.file' = '%s': cannot open: %s", path, strerror(errno));
+    eeh_status st = eeh_irreg_csv_read(f, path, p->irr_scale, &ir->cx, &ir->cr, &ir->nx, err);
+    fclose(f);
     return st;
 }
 

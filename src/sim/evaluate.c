@@ -103,7 +103,11 @@ static eeh_status companion(cached_run *c, const eeh_params *p, int mount, int k
     eeh_summary_clear(&c->s);
     eeh_status st = eeh_run(&c->p, keep_trace ? &c->tr : NULL, &c->s, err);
     if (st != EEH_OK) {
-        eeh_error_prefix(err, "%s run: ", mount == EEH_MOUNT_NONE ? "no-EEH companion" : "PAF reference");
+        /* Bad input (or a data file that cannot be read) is the problem's,
+         * whichever run found it: the message stays "key 'K' ..." so that
+         * the caller can locate K (file:line). */
+        if (st == EEH_E_SOLVER || st == EEH_E_DIVERGED)
+            eeh_error_prefix(err, "%s run: ", mount == EEH_MOUNT_NONE ? "no-EEH companion" : "PAF reference");
         return st;
     }
     c->valid = 1;

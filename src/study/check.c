@@ -1,5 +1,6 @@
 /* check.c: loading a study (problem file or the built-in default) and
  * `eeh check`: re-run the problem a report came from and compare. */
+#include <errno.h>
 #include <jansson.h>
 #include <math.h>
 #include <stdlib.h>
@@ -16,7 +17,7 @@
 static eeh_status read_all(const char *path, char **data, size_t *n, eeh_error *err)
 {
     FILE *f = fopen(path, "rb");
-    if (!f) return eeh_fail(err, EEH_E_IO, "%s: cannot open", path);
+    if (!f) return eeh_fail(err, EEH_E_IO, "%s: cannot open problem file: %s", path, strerror(errno));
     size_t cap = 4096, len = 0;
     char *b = malloc(cap);
     size_t k;
@@ -74,6 +75,8 @@ eeh_status eeh_study_check(const char *report_json, FILE *out, int *pass, eeh_er
     *pass = 0;
     json_error_t je;
     json_t *root = json_load_file(report_json, 0, &je);
+    if (!root && je.line < 1) /* not opened, or empty: no line to name */
+        return eeh_fail(err, EEH_E_IO, "%s: cannot read report: %s", report_json, je.text);
     if (!root) return eeh_fail(err, EEH_E_IO, "%s:%d: cannot read report: %s", report_json, je.line, je.text);
     eeh_status s = EEH_OK;
     const char *cmd = json_string_value(json_object_get(root, "command"));

@@ -282,6 +282,7 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
     ctx c = {pb, pb->path[0] ? pb->path : "(built-in problem)", err};
     defaults(st);
     st->base = pb->params;
+    memcpy(st->key_line, pb->key_line, sizeof st->key_line);
     snprintf(st->path, sizeof st->path, "%s", pb->path);
     snprintf(st->name, sizeof st->name, "%s", pb->name[0] ? pb->name : "default");
 
@@ -461,6 +462,52 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
         return bad(&c, scan_ref_label, "a label needs its line: add reference = VALUE (objective's unit) to [scan]");
     (void)scan_method;
     return EEH_OK;
+}
+
+eeh_status eeh_study_set(eeh_study *st, const char *assignment, eeh_error *err)
+{
+    eeh_problem *pb = malloc(sizeof *pb);
+    if (!pb) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    eeh_problem_init(pb);
+    pb->params = st->base;
+    memcpy(pb->key_line, st->key_line, sizeof pb->key_line);
+    eeh_status s = eeh_problem_set(pb, assignment, err);
+    if (s == EEH_OK) {
+        size_t n;
+        const eeh_param_info *t = eeh_param_table(&n);
+        for (size_t k = 0; k < st->n_var; k++) {
+            const eeh_param_info *info = eeh_param_find(st->var[k].key);
+            if (info && pb->key_line[info - t] == EEH_KEY_FROM_SET && st->key_line[info - t] != EEH_KEY_FROM_SET) {
+                s = eeh_fail(err, EEH_E_INPUT,
+                             "--set %s: %s is a design variable of this study ([variable %s], line %d); allowed "
+                             "only other keys (change the variable's bounds in the problem file)",
+                             assignment, st->var[k].key, st->var[k].key, st->var[k].line);
+                break;
+            }
+        }
+    }
+    if (s == EEH_OK) {
+        st->base = pb->params;
+        memcpy(st->key_line, pb->key_line, sizeof st->key_line);
+        /* the problem is the file plus its overrides */
+        st->problem_hash = eeh_fnv1a64("--set ", 6, st->problem_hash);
+        st->problem_hash = eeh_fnv1a64(assignment, strlen(assignment) + 1, st->problem_hash);
+    }
+    eeh_problem_free(pb);
+    free(pb);
+    return s;
+}
+
+eeh_status eeh_study_check_base(const eeh_study *st, eeh_error *err)
+{
+    eeh_status s = eeh_params_check(&st->base, err);
+    if (s) eeh_study_locate(st, err);
+    return s;
+}
+
+void eeh_study_locate(const eeh_study *st, eeh_error *err)
+{
+    eeh_locate_error(st->path, st->key_line, &st->base, err);
 }
 
 /* ---- transforms ---- */

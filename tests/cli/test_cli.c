@@ -171,6 +171,63 @@ START_TEST(runtime_failure_leaves_nothing)
 }
 END_TEST
 
+/* The uniform study options: -j changes the threads, never the result;
+ * --set reaches the study's base parameters (after the file); --out=DIR. */
+START_TEST(study_jobs_and_set)
+{
+    char cwd[4096]; /* tmp_path's buffer is reused below */
+    snprintf(cwd, sizeof cwd, "%s", tmp_path("studyopts"));
+    remove_tree(cwd);
+    eeh_mkdir_p(cwd, NULL);
+    char prob[4200];
+    snprintf(prob, sizeof prob, "%s/../studyopts.ini", cwd);
+    write_text(prob, "[run]\nkind = analytic\n"
+                     "[variable analytic.x]\nlower = -3\nupper = 3\n"
+                     "[objective]\nminimize = analytic_f\n"
+                     "[study]\nalgorithm = GN_CRS2_LM\nlocal = LN_BOBYQA\nmaxeval = 120\nstarts = 4\nthreads = 2\n"
+                     "seed = 5\nslice_points = 0\nxtol_rel = 1e-10\n");
+    run_result a = run_eeh(cwd, NULL, "optimize", prob, "--out=one", "-j", "1", "-q", NULL);
+    ck_assert_msg(a.code == 0, "%s", a.err);
+    run_result b = run_eeh(cwd, NULL, "optimize", prob, "--out", "three", "--jobs=3", "--quiet", NULL);
+    ck_assert_msg(b.code == 0, "%s", b.err);
+    /* the optimum line (%.8g of x and f) is the same */
+    char *la = strstr(a.out, "optimum:"), *lb = strstr(b.out, "optimum:");
+    ck_assert_ptr_nonnull(la);
+    ck_assert_ptr_nonnull(lb);
+    ck_assert_int_eq(strcspn(la, "\n"), strcspn(lb, "\n"));
+    ck_assert_msg(strncmp(la, lb, strcspn(la, "\n")) == 0, "-j1: %s\n-j3: %s", la, lb);
+    ck_assert_int_eq(dir_entries(tmp_path("studyopts/one")) > 0, 1);
+    ck_assert_int_eq(dir_entries(tmp_path("studyopts/three")) > 0, 1);
+    /* threads recorded as used */
+    char *rep = read_text(tmp_path("studyopts/three/report.json"));
+    ck_assert_ptr_nonnull(rep);
+    ck_assert_msg(strstr(rep, "\"threads\": 3"), "%s", rep);
+    free(rep);
+    /* analytic.y is 2 by default (f >= 2.7^2 = 7.29 at best); --set
+     * analytic.y=-0.7 moves the minimum to f = 0 at x = 0.3 (closed form,
+     * src/sim/evaluate.c) */
+    ck_assert_ptr_null(strstr(a.out, "analytic_f = 0 "));
+    run_result c = run_eeh(cwd, NULL, "optimize", prob, "--out=set", "--set", "analytic.y=-0.7", NULL);
+    ck_assert_msg(c.code == 0, "%s", c.err);
+    char *lc = strstr(c.out, "optimum: analytic.x = ");
+    ck_assert_ptr_nonnull(lc);
+    double x = strtod(lc + strlen("optimum: analytic.x = "), NULL);
+    ck_assert_double_eq_tol(x, 0.3, 1e-6);
+    char *fc = strstr(lc, "analytic_f = ");
+    ck_assert_ptr_nonnull(fc);
+    ck_assert_double_le(strtod(fc + strlen("analytic_f = "), NULL), 1e-10);
+    /* the --set is part of the problem: a journal made without it is not resumed */
+    run_result d = run_eeh(cwd, NULL, "optimize", prob, "--out=one", "--resume", "--set", "analytic.y=-0.7", NULL);
+    ck_assert_int_ne(d.code, 0);
+    one_line_error(&d, "journal of another problem");
+    run_free(&a);
+    run_free(&b);
+    run_free(&c);
+    run_free(&d);
+    remove_tree(cwd);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("cli");
@@ -181,6 +238,7 @@ int main(void)
     tcase_add_test(tc, bad_input_exit_2_nothing_written);
     tcase_add_test(tc, simulate_writes_trace_and_summary);
     tcase_add_test(tc, runtime_failure_leaves_nothing);
+    tcase_add_test(tc, study_jobs_and_set);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }

@@ -154,6 +154,63 @@ START_TEST(group_rollback_to_mark)
 }
 END_TEST
 
+/* Item 3 of issue 7: a rename that fails after others succeeded used to
+ * keep the files already renamed. Here the last target becomes a directory
+ * between open and finish (so only the rename can fail): the replaced file
+ * must get its old content back, the new file must go, the group's new
+ * directory must go, and no temporary or backup file may stay. */
+START_TEST(group_rename_failure_rolls_back)
+{
+    const char *dir = tmp_path("renamefail");
+    remove_tree(dir);
+    char old[4200], fresh[4200], newdir[4200], last[4200], sub[4200];
+    snprintf(old, sizeof old, "%s/out/old.txt", dir);
+    snprintf(newdir, sizeof newdir, "%s/out/made", dir);
+    snprintf(fresh, sizeof fresh, "%s/out/made/fresh.txt", dir);
+    snprintf(last, sizeof last, "%s/out/last.json", dir);
+    snprintf(sub, sizeof sub, "%s/out", dir);
+    eeh_mkdir_p(sub, NULL);
+    write_text(old, "before\n");
+    eeh_error err = {0};
+    eeh_commit g;
+    FILE *fp;
+    eeh_commit_begin(&g);
+    ck_assert_int_eq(eeh_commit_open(&g, old, &fp, &err), EEH_OK);
+    fputs("after\n", fp);
+    ck_assert_int_eq(eeh_commit_open(&g, fresh, &fp, &err), EEH_OK);
+    fputs("new\n", fp);
+    ck_assert_int_eq(eeh_commit_open(&g, last, &fp, &err), EEH_OK);
+    fputs("{}\n", fp);
+    ck_assert_int_eq(eeh_mkdir_p(last, &err), EEH_OK); /* now a directory: its rename fails */
+    ck_assert_int_eq(eeh_commit_finish(&g, &err), EEH_E_IO);
+    ck_assert_msg(strstr(err.msg, "last.json") && strstr(err.msg, "directory"), "%s", err.msg);
+    char *s = read_text(old);
+    ck_assert_str_eq(s, "before\n");
+    free(s);
+    ck_assert(!path_exists(fresh));
+    ck_assert_int_eq(dir_entries(newdir), -1);
+    ck_assert_int_eq(dir_entries(sub), 2); /* old.txt and the directory last.json */
+    ck_assert_int_eq(dir_entries(last), 0);
+    /* a target that is a directory already fails when it is opened */
+    eeh_commit_begin(&g);
+    ck_assert_int_eq(eeh_commit_open(&g, old, &fp, &err), EEH_OK);
+    ck_assert_int_eq(eeh_commit_open(&g, last, &fp, &err), EEH_E_IO);
+    ck_assert_msg(strstr(err.msg, "last.json") && strstr(err.msg, "is a directory"), "%s", err.msg);
+    ck_assert_int_ne(eeh_commit_finish(&g, &err), EEH_OK);
+    ck_assert_int_eq(dir_entries(sub), 2);
+    /* and a successful group replacing a file leaves no backup behind */
+    eeh_commit_begin(&g);
+    ck_assert_int_eq(eeh_commit_open(&g, old, &fp, &err), EEH_OK);
+    fputs("third\n", fp);
+    ck_assert_msg(eeh_commit_finish(&g, &err) == EEH_OK, "%s", err.msg);
+    s = read_text(old);
+    ck_assert_str_eq(s, "third\n");
+    free(s);
+    ck_assert_int_eq(dir_entries(sub), 2);
+    remove_tree(dir);
+}
+END_TEST
+
 START_TEST(mkdir_p)
 {
     const char *dir = tmp_path("mk");
@@ -180,6 +237,7 @@ int main(void)
     tcase_add_test(tc, single_file);
     tcase_add_test(tc, group_all_or_nothing);
     tcase_add_test(tc, group_rollback_to_mark);
+    tcase_add_test(tc, group_rename_failure_rolls_back);
     tcase_add_test(tc, mkdir_p);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);

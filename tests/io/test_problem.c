@@ -195,13 +195,86 @@ START_TEST(set_overrides)
 }
 END_TEST
 
+/* Issue 7 item 2: no key is ever dropped silently. libinih alone ignores
+ * text after a section's ']' (so "[vehicle] speed = 10" set nothing) and
+ * sees a CR-only file as one line (every key ignored). */
+START_TEST(no_key_dropped)
+{
+    /* one line: refused with file:line (a comment after ']' is fine) */
+    FAILS("[vehicle] speed = 10\n", "t.ini:1: ", "text after ']'");
+    FAILS("; c\n[vehicle]x\nspeed = 10\n", "t.ini:2: ", "text after ']' of [vehicle]: 'x'");
+    FAILS("[vehicle]]\n", "t.ini:1: ", "text after ']'");
+    FAILS("[vehicle]\n[solver] dt = 1e-4\n", "t.ini:2: ", "'dt = 1e-4'");
+    eeh_problem pb;
+    eeh_error err = {0};
+    eeh_problem_init(&pb);
+    ck_assert_msg(parse(&pb, "[vehicle] ; comment\nspeed = 10\n[solver];x\ndt = 1e-4\n", &err) == EEH_OK, "%s",
+                  err.msg);
+    ck_assert_double_eq(pb.params.speed, 10.0);
+    ck_assert_double_eq(pb.params.dt, 1e-4);
+    eeh_problem_free(&pb);
+    /* CR-only and CRLF line ends are line ends (lines counted the same) */
+    const char *ends[] = {"\r", "\r\n", "\n"};
+    for (int k = 0; k < 3; k++) {
+        char text[256];
+        snprintf(text, sizeof text, "[vehicle]%sspeed = 12.5%s%s[solver]%sdt = 2e-4%s", ends[k], ends[k], ends[k],
+                 ends[k], ends[k]);
+        eeh_problem_init(&pb);
+        ck_assert_msg(parse(&pb, text, &err) == EEH_OK, "ends %d: %s", k, err.msg);
+        ck_assert_double_eq(pb.params.speed, 12.5);
+        ck_assert_double_eq(pb.params.dt, 2e-4);
+        eeh_problem_free(&pb);
+        snprintf(text, sizeof text, "[vehicle]%sspeed = 12.5%s%s[solver]%sdt = x%s", ends[k], ends[k], ends[k], ends[k],
+                 ends[k]);
+        FAILS(text, "t.ini:5: ", "solver.dt");
+    }
+}
+END_TEST
+
+/* Issue 7 item 11: an error raised later from the parameters (building the
+ * model) is located at the key's line, or its --set. */
+START_TEST(later_errors_located)
+{
+    eeh_problem pb;
+    eeh_problem_init(&pb);
+    eeh_error err = {0};
+    const char *text = "[vehicle]\n\nspeed = 0\n[irregularity]\nkind = harmonic\n";
+    ck_assert_msg(eeh_problem_parse(&pb, "d/p.ini", text, strlen(text), &err) == EEH_OK, "%s", err.msg);
+    snprintf(pb.path, sizeof pb.path, "d/p.ini");
+    eeh_fail(&err, EEH_E_INPUT, "key 'irregularity.kind' = 7: allowed ...");
+    eeh_problem_locate(&pb, &err);
+    ck_assert_str_eq(err.msg, "d/p.ini:5: key 'irregularity.kind' = 7: allowed ...");
+    /* the key named first is a default: the next one named from the file */
+    eeh_fail(&err, EEH_E_INPUT, "key 'solver.duration': must be > 0 s when vehicle.speed = 0");
+    eeh_problem_locate(&pb, &err);
+    ck_assert_str_eq(err.msg, "d/p.ini:3: key 'solver.duration': must be > 0 s when vehicle.speed = 0");
+    /* --set */
+    ck_assert_int_eq(eeh_problem_set(&pb, "solver.duration=0", &err), EEH_OK);
+    eeh_fail(&err, EEH_E_INPUT, "key 'solver.duration': must be > 0 s");
+    eeh_problem_locate(&pb, &err);
+    ck_assert_str_eq(err.msg, "--set solver.duration=0: key 'solver.duration': must be > 0 s");
+    /* nothing known: the file; other messages are left alone */
+    eeh_fail(&err, EEH_E_INPUT, "key 'rail.EI': bad");
+    eeh_problem_locate(&pb, &err);
+    ck_assert_str_eq(err.msg, "d/p.ini: key 'rail.EI': bad");
+    eeh_fail(&err, EEH_E_INPUT, "x.csv:3: key 'irregularity.file': bad row");
+    eeh_problem_locate(&pb, &err);
+    ck_assert_str_eq(err.msg, "x.csv:3: key 'irregularity.file': bad row");
+    eeh_problem_free(&pb);
+    /* the registry fits the line table */
+    size_t n;
+    eeh_param_table(&n);
+    ck_assert_uint_le(n, EEH_PROBLEM_MAX_KEYS);
+}
+END_TEST
+
 START_TEST(missing_file)
 {
     eeh_problem pb;
     eeh_problem_init(&pb);
     eeh_error err = {0};
     ck_assert_int_eq(eeh_problem_read(&pb, PROBLEMS "no_such_file.ini", &err), EEH_E_IO);
-    ck_assert_msg(strstr(err.msg, "no_such_file.ini"), "%s", err.msg);
+    ck_assert_msg(strstr(err.msg, "no_such_file.ini") && strstr(err.msg, "No such file"), "%s", err.msg);
     eeh_problem_free(&pb);
 }
 END_TEST
@@ -217,6 +290,8 @@ int main(void)
     tcase_add_test(tc, indentation_is_not_continuation);
     tcase_add_test(tc, relative_paths_follow_the_file);
     tcase_add_test(tc, set_overrides);
+    tcase_add_test(tc, no_key_dropped);
+    tcase_add_test(tc, later_errors_located);
     tcase_add_test(tc, missing_file);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);

@@ -5,6 +5,7 @@
  * ("Irregularity spectra"), evaluated independently in Python (values pinned
  * below); closed forms for harmonic/dip/bump; the published splitmix64 and
  * xoshiro256** reference code (Vigna, prng.di.unimi.it) for the PRNG. */
+#define _GNU_SOURCE /* fopencookie, fmemopen */
 #include <check.h>
 #include <errno.h>
 #include <math.h>
@@ -498,6 +499,88 @@ START_TEST(csv_errors_name_file_line)
 }
 END_TEST
 
+/* An endless stream (fopencookie): rows "k,0" (k = 0, 1, ...) or lines of
+ * 1000 '#' (a comment), to reach the reader's limits without a file. */
+typedef struct endless {
+    int rows;
+    unsigned long k;
+    char buf[1100];
+    size_t len, pos;
+} endless;
+
+static ssize_t endless_read(void *c, char *out, size_t n)
+{
+    endless *e = c;
+    size_t done = 0;
+    while (done < n) {
+        if (e->pos == e->len) {
+            if (e->rows) e->len = (size_t)snprintf(e->buf, sizeof e->buf, "%lu,0\n", e->k++);
+            else memset(e->buf, '#', 1000), e->buf[1000] = '\n', e->len = 1001;
+            e->pos = 0;
+        }
+        size_t m = e->len - e->pos < n - done ? e->len - e->pos : n - done;
+        memcpy(out + done, e->buf + e->pos, m);
+        e->pos += m, done += m;
+    }
+    return (ssize_t)done;
+}
+
+/* Issue 7 item 8: the reader had no size limit (file = /dev/zero grew past
+ * 1.2 GB) and a NUL in a row dropped the row. Now: stated limits
+ * (EEH_IRREG_CSV_MAX_ROWS/BYTES/LINE) and errors naming file:line. */
+START_TEST(csv_limits_and_nul)
+{
+    cookie_io_functions_t io = {.read = endless_read};
+    double *x = NULL, *r = NULL;
+    size_t n = 0;
+    eeh_error err = {0};
+    endless rows = {.rows = 1};
+    FILE *f = fopencookie(&rows, "r", io);
+    ck_assert_int_eq(eeh_irreg_csv_read(f, "rows.csv", 1.0, &x, &r, &n, &err), EEH_E_INPUT);
+    fclose(f);
+    ck_assert_msg(strstr(err.msg, "rows.csv:5000001: key 'irregularity.file': more than 5000000 rows"), "%s", err.msg);
+    ck_assert_ptr_null(x);
+    ck_assert_uint_eq(n, 0);
+    endless bytes = {.rows = 0};
+    f = fopencookie(&bytes, "r", io);
+    ck_assert_int_eq(eeh_irreg_csv_read(f, "big.csv", 1.0, &x, &r, &n, &err), EEH_E_INPUT);
+    fclose(f);
+    /* 256 MiB of 1001-byte lines: the limit falls in line 268168 (268167 x 1001 < 2^28) */
+    ck_assert_msg(strstr(err.msg, "big.csv:268168: key 'irregularity.file': larger than 268435456 bytes"), "%s",
+                  err.msg);
+    /* a NUL byte (here the whole of /dev/zero) */
+    f = fopen("/dev/zero", "rb");
+    ck_assert_ptr_nonnull(f);
+    ck_assert_int_eq(eeh_irreg_csv_read(f, "/dev/zero", 1.0, &x, &r, &n, &err), EEH_E_INPUT);
+    fclose(f);
+    ck_assert_msg(strstr(err.msg, "/dev/zero:1: key 'irregularity.file': line contains a NUL byte"), "%s", err.msg);
+    static const char nul_row[] = "x,r\n0,0\n1,\0 0.5\n2,0\n";
+    f = fmemopen((void *)nul_row, sizeof nul_row - 1, "r");
+    ck_assert_int_eq(eeh_irreg_csv_read(f, "n.csv", 1.0, &x, &r, &n, &err), EEH_E_INPUT);
+    fclose(f);
+    ck_assert_msg(strstr(err.msg, "n.csv:3: ") && strstr(err.msg, "NUL"), "%s", err.msg);
+    /* a long line */
+    char longline[1200];
+    memset(longline, '1', sizeof longline);
+    memcpy(longline, "0,0\n1,", 6);
+    longline[sizeof longline - 1] = '\n';
+    f = fmemopen(longline, sizeof longline, "r");
+    ck_assert_int_eq(eeh_irreg_csv_read(f, "l.csv", 1.0, &x, &r, &n, &err), EEH_E_INPUT);
+    fclose(f);
+    ck_assert_msg(strstr(err.msg, "l.csv:2: key 'irregularity.file': line longer than 1024 characters"), "%s", err.msg);
+    /* CR-only line ends are line ends (the old reader saw one line) */
+    static const char cr[] = "x,r\r0,0\r1,0.5\r\r2,0\r";
+    f = fmemopen((void *)cr, sizeof cr - 1, "r");
+    ck_assert_msg(eeh_irreg_csv_read(f, "cr.csv", 2.0, &x, &r, &n, &err) == EEH_OK, "%s", err.msg);
+    fclose(f);
+    ck_assert_uint_eq(n, 3);
+    ck_assert_double_eq(x[2], 2.0);
+    ck_assert_double_eq(r[1], 1.0);
+    free(x);
+    free(r);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("irregularity");
@@ -515,6 +598,7 @@ int main(void)
     tcase_add_test(tc, harmonic_dip_bump_closed_form);
     tcase_add_test(tc, csv_profile);
     tcase_add_test(tc, csv_errors_name_file_line);
+    tcase_add_test(tc, csv_limits_and_nul);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }
