@@ -7,7 +7,9 @@
  * scan.c      grid / Latin hypercube scans
  * pareto.c    epsilon-constraint fronts
  * check.c     `eeh check`
- * report.c    report files (JSON, Markdown, CSV, plots), one commit group each */
+ * report.c    report files (JSON, Markdown, CSV, plots), one commit group each
+ * overrides.c `set = KEY=VALUE, ...` lists of [target] and [scenario] sections
+ *             (overrides.h) */
 #ifndef EEH_STUDY_INTERNAL_H
 #define EEH_STUDY_INTERNAL_H
 
