@@ -63,6 +63,11 @@ eeh_status eeh_commit_tmpname(const eeh_commit *g, const char *path, char *tmp, 
  * finished either way. A target that is a directory already fails at
  * eeh_commit_open/reserve. */
 eeh_status eeh_commit_finish(eeh_commit *g, eeh_error *err);
+/* A writer failed on fp, a stream of g (say "cannot write CSV: No space
+ * left on device"): put the file's name in front of the message, "cannot
+ * write 'PATH': ...", so that every I/O error names its path and reason.
+ * Does nothing if fp is not one of g's streams. Returns err->status. */
+eeh_status eeh_commit_blame(const eeh_commit *g, const FILE *fp, eeh_error *err);
 /* Remove every temporary file and created directory; nothing is renamed. */
 void eeh_commit_abort(eeh_commit *g);
 

@@ -10,6 +10,7 @@
 #include "eeh/problem.h"
 #include "eeh/status.h"
 #include "eeh/study.h"
+#include <jansson.h>
 
 /* Exit codes. */
 enum { EEH_EXIT_OK = 0, EEH_EXIT_RUNTIME = 1, EEH_EXIT_INPUT = 2 };
@@ -37,6 +38,8 @@ extern const char eeh_usage_simulate[], eeh_usage_keys[], eeh_usage_modes[], eeh
 /* Print "eeh: MSG" as one line on stderr, control characters escaped
  * (\xNN). Every error of the command goes through here. */
 void eeh_cli_print_error(const char *msg);
+/* `--json -`: doc on stdout, flushed; errors "cannot write ... to stdout: strerror". */
+eeh_status eeh_cli_stdout_json(const json_t *doc, eeh_error *err);
 /* Print "eeh: MESSAGE" on stderr and return the exit code for st
  * (EEH_EXIT_INPUT for EEH_E_INPUT, else EEH_EXIT_RUNTIME). */
 int eeh_cli_error(const eeh_error *err);

@@ -67,8 +67,8 @@ static eeh_status write_sample(eeh_commit *g, const char *dir, const eeh_irreg_p
         tr.data[2 * i + 1] = t->r[i];
     }
     if (!(st = join(path, sizeof path, dir, "irregularity_sample.csv", err)) &&
-        !(st = eeh_commit_open(g, path, &fp, err)))
-        st = eeh_trace_write_csv(fp, &tr, err);
+        !(st = eeh_commit_open(g, path, &fp, err)) && (st = eeh_trace_write_csv(fp, &tr, err)))
+        eeh_commit_blame(g, fp, err);
     eeh_trace_free(&tr);
     if (st) return st;
     size_t np = 0;
@@ -102,8 +102,9 @@ static eeh_status write_psd(eeh_commit *g, const char *dir, const eeh_irreg_psd_
         d[5] = r->n_hi;
         d[6] = (double)r->bins;
     }
-    if (!(st = join(path, sizeof path, dir, "irregularity_psd.csv", err)) && !(st = eeh_commit_open(g, path, &fp, err)))
-        st = eeh_trace_write_csv(fp, &tr, err);
+    if (!(st = join(path, sizeof path, dir, "irregularity_psd.csv", err)) &&
+        !(st = eeh_commit_open(g, path, &fp, err)) && (st = eeh_trace_write_csv(fp, &tr, err)))
+        eeh_commit_blame(g, fp, err);
     if (!st) {
         char title[200];
         snprintf(title, sizeof title, "irregularity PSD: Welch estimate (%zu segments of %.6g m) vs target",

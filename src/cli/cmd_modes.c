@@ -74,15 +74,16 @@ int eeh_cmd_modes(int argc, char **argv)
         eeh_commit g;
         FILE *fp;
         eeh_commit_begin(&g);
+        fp = NULL;
         if ((st = eeh_commit_open(&g, json, &fp, &err)) == EEH_OK && (st = eeh_json_write(fp, doc, &err)) == EEH_OK)
             st = eeh_commit_finish(&g, &err);
         else
-            eeh_commit_abort(&g);
+            eeh_commit_blame(&g, fp, &err), eeh_commit_abort(&g);
     }
     int code = EEH_EXIT_OK;
     if (st != EEH_OK) code = eeh_cli_error(&err);
     else if (to_stdout) {
-        if (eeh_json_write(stdout, doc, &err) || fflush(stdout)) code = EEH_EXIT_RUNTIME;
+        if (eeh_cli_stdout_json(doc, &err)) code = eeh_cli_error(&err);
     } else {
         print_table(&pb, &rep);
         if (json) printf("wrote %s\n", json);

@@ -138,7 +138,7 @@ static eeh_status write_outputs(const sim_opts *o, const char *dir, const eeh_tr
 {
     char path[EEH_IO_PATH_MAX];
     eeh_commit g;
-    FILE *fp;
+    FILE *fp = NULL;
     eeh_status st;
     eeh_commit_begin(&g);
     if ((st = join(path, sizeof path, dir, "trace.csv", err)) || (st = eeh_commit_open(&g, path, &fp, err)) ||
@@ -159,8 +159,15 @@ static eeh_status write_outputs(const sim_opts *o, const char *dir, const eeh_tr
             goto fail;
         if ((st = eeh_figures(&g, dir, tr, tr0, n_plots, err))) goto fail;
     }
+    /* --json -: on stdout before the files are committed, so that a failed
+     * write to stdout leaves no file either */
+    if (o->json && strcmp(o->json, "-") == 0 && (st = eeh_cli_stdout_json(doc, err))) {
+        eeh_commit_abort(&g);
+        return st;
+    }
     return eeh_commit_finish(&g, err);
 fail:
+    eeh_commit_blame(&g, fp, err);
     eeh_commit_abort(&g);
     return st;
 }
@@ -236,9 +243,7 @@ int eeh_cmd_simulate(int argc, char **argv)
     if (st == EEH_OK) st = write_outputs(&o, dir, &tr, &tr0, doc, &n_plots, &err);
     int code = EEH_EXIT_OK;
     if (st) code = eeh_cli_error(&err);
-    else if (o.json && strcmp(o.json, "-") == 0) {
-        if (eeh_json_write(stdout, doc, &err) || fflush(stdout)) code = EEH_EXIT_RUNTIME;
-    } else if (!o.quiet) {
+    else if (!(o.json && strcmp(o.json, "-") == 0) && !o.quiet) {
         print_table(&pb, &s, dir, n_plots);
     }
     json_decref(doc);

@@ -1,9 +1,11 @@
 /* common.c: helpers shared by the subcommands (errors, options, problem). */
+#include <errno.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli/cli.h"
+#include "eeh/report.h"
 
 void eeh_cli_print_error(const char *msg)
 {
@@ -18,6 +20,14 @@ void eeh_cli_print_error(const char *msg)
         else fputc(m[i], stderr);
     }
     fputc('\n', stderr);
+}
+
+eeh_status eeh_cli_stdout_json(const json_t *doc, eeh_error *err)
+{
+    errno = 0;
+    if (eeh_json_write(stdout, doc, err) || fflush(stdout) != 0)
+        return eeh_fail(err, EEH_E_IO, "cannot write the JSON to stdout: %s", strerror(errno ? errno : EIO));
+    return EEH_OK;
 }
 
 int eeh_cli_error(const eeh_error *err)

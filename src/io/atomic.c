@@ -222,6 +222,17 @@ eeh_status eeh_commit_tmpname(const eeh_commit *g, const char *path, char *tmp, 
     return eeh_fail(err, EEH_E_IO, "%s: not in this output group", path);
 }
 
+eeh_status eeh_commit_blame(const eeh_commit *g, const FILE *fp, eeh_error *err)
+{
+    if (!err) return EEH_E_IO;
+    for (size_t i = 0; fp && i < g->n_items; i++)
+        if (g->items[i].fp == fp && !strstr(err->msg, g->items[i].target)) {
+            eeh_error_prefix(err, "'%s': ", g->items[i].target);
+            break;
+        }
+    return err->status;
+}
+
 eeh_status eeh_commit_finish(eeh_commit *g, eeh_error *err)
 {
     if (g->failed) {

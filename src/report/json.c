@@ -1,5 +1,6 @@
 /* json.c: the summary document of a run, as a jansson value. Pure: no file
  * system; the caller writes it (atomically). */
+#include <errno.h>
 #include <math.h>
 #include <string.h>
 
@@ -92,7 +93,8 @@ static int dump_cb(const char *buf, size_t size, void *data)
 
 eeh_status eeh_json_write(FILE *fp, const json_t *j, eeh_error *err)
 {
+    errno = 0;
     if (json_dump_callback(j, dump_cb, fp, EEH_JSON_FLAGS) != 0 || fputc('\n', fp) == EOF)
-        return eeh_fail(err, EEH_E_IO, "cannot write JSON");
+        return eeh_fail(err, EEH_E_IO, "cannot write JSON: %s", strerror(errno ? errno : EIO));
     return EEH_OK;
 }

@@ -1,4 +1,7 @@
 /* markdown.c: Markdown tables for report.md files. */
+#include <errno.h>
+#include <string.h>
+
 #include "eeh/report.h"
 
 static int cell(FILE *fp, const char *s)
@@ -14,6 +17,7 @@ static int cell(FILE *fp, const char *s)
 eeh_status eeh_md_table(FILE *fp, size_t ncols, const char *const *header, size_t nrows, const char *const *cells,
                         eeh_error *err)
 {
+    errno = 0;
     int bad = 0;
     for (size_t c = 0; c < ncols; c++) bad |= cell(fp, header[c]);
     bad |= fputs("|\n", fp) == EOF;
@@ -23,5 +27,5 @@ eeh_status eeh_md_table(FILE *fp, size_t ncols, const char *const *header, size_
         for (size_t c = 0; c < ncols; c++) bad |= cell(fp, cells[r * ncols + c]);
         bad |= fputs("|\n", fp) == EOF;
     }
-    return bad ? eeh_fail(err, EEH_E_IO, "cannot write Markdown table") : EEH_OK;
+    return bad ? eeh_fail(err, EEH_E_IO, "cannot write Markdown table: %s", strerror(errno ? errno : EIO)) : EEH_OK;
 }

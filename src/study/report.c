@@ -45,7 +45,7 @@ static eeh_status rep_json(report *r, const char *name, json_t *root)
 {
     FILE *fp;
     eeh_status s = root ? rep_open(r, name, &fp) : eeh_fail(r->err, EEH_E_NOMEM, "out of memory");
-    if (!s) s = eeh_json_write(fp, root, r->err);
+    if (!s && (s = eeh_json_write(fp, root, r->err))) eeh_commit_blame(&r->g, fp, r->err);
     json_decref(root);
     return s;
 }

@@ -171,6 +171,44 @@ START_TEST(runtime_failure_leaves_nothing)
 }
 END_TEST
 
+/* Issue 7 item 11: a full disk gave "cannot write CSV" without the path or
+ * the reason. With the file size limited (ulimit -f 10: 10 KiB; SIGXFSZ
+ * ignored, so write() fails with EFBIG) the message names the file and
+ * strerror, and nothing is left; the same for --json - on a full stdout. */
+START_TEST(write_errors_name_path_and_reason)
+{
+    char cwd[4096];
+    snprintf(cwd, sizeof cwd, "%s", tmp_path("fsize"));
+    remove_tree(cwd);
+    eeh_mkdir_p(cwd, NULL);
+    char cmd[9000];
+    snprintf(cmd, sizeof cmd,
+             "cd '%s' && (trap '' XFSZ; ulimit -f 10; exec '%s' simulate --set vehicle.speed=0 --set "
+             "solver.duration=0.05 --out D -q) 2>../fsize.err",
+             cwd, EEH_BIN);
+    int rc = system(cmd);
+    ck_assert_int_eq(WEXITSTATUS(rc), 1);
+    char errp[4200];
+    snprintf(errp, sizeof errp, "%s/../fsize.err", cwd);
+    char *e = read_text(errp);
+    ck_assert_ptr_nonnull(e);
+    ck_assert_msg(strcmp(e, "eeh: 'D/trace.csv': cannot write CSV: File too large\n") == 0, "%s", e);
+    free(e);
+    ck_assert_int_eq(dir_entries(cwd), 0);
+    snprintf(cmd, sizeof cmd,
+             "cd '%s' && '%s' simulate --set vehicle.speed=0 --set solver.duration=0.05 --out D --json - "
+             ">/dev/full 2>../fsize.err",
+             cwd, EEH_BIN);
+    rc = system(cmd);
+    ck_assert_int_eq(WEXITSTATUS(rc), 1);
+    e = read_text(errp);
+    ck_assert_msg(strcmp(e, "eeh: cannot write the JSON to stdout: No space left on device\n") == 0, "%s", e);
+    free(e);
+    ck_assert_int_eq(dir_entries(cwd), 0);
+    remove_tree(cwd);
+}
+END_TEST
+
 /* The uniform study options: -j changes the threads, never the result;
  * --set reaches the study's base parameters (after the file); --out=DIR. */
 START_TEST(study_jobs_and_set)
@@ -239,6 +277,7 @@ int main(void)
     tcase_add_test(tc, simulate_writes_trace_and_summary);
     tcase_add_test(tc, runtime_failure_leaves_nothing);
     tcase_add_test(tc, study_jobs_and_set);
+    tcase_add_test(tc, write_errors_name_path_and_reason);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }
