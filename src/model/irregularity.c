@@ -355,7 +355,7 @@ static int csv_line(FILE *f, const char *path, size_t lineno, char *buf, size_t 
 {
     size_t n = 0;
     int c, any = 0;
-    while ((c = getc(f)) != EOF) {
+    while ((c = getc_unlocked(f)) != EOF) { /* the caller holds the lock */
         any = 1;
         if (++*bytes > EEH_IRREG_CSV_MAX_BYTES) {
             eeh_fail(err, EEH_E_INPUT, "%s:%zu: key 'irregularity.file': larger than %lu bytes (the limit of a profile)", path,
@@ -364,7 +364,7 @@ static int csv_line(FILE *f, const char *path, size_t lineno, char *buf, size_t 
         }
         if (c == '\n') break;
         if (c == '\r') {
-            int d = getc(f);
+            int d = getc_unlocked(f);
             if (d == '\n') ++*bytes;
             else if (d != EOF) ungetc(d, f);
             break;
@@ -398,6 +398,7 @@ eeh_status eeh_irreg_csv_read(FILE *f, const char *path, double scale, double **
     int seen_content = 0, got;
     eeh_status st = EEH_OK;
     errno = 0;
+    flockfile(f);
     while ((got = csv_line(f, path, lineno + 1, line, &bytes, err)) > 0) {
         lineno++;
         char *s = trim_line(line);
@@ -447,6 +448,7 @@ eeh_status eeh_irreg_csv_read(FILE *f, const char *path, double scale, double **
         cr[n] = scale * r;
         n++;
     }
+    funlockfile(f);
     if (got < 0) st = err ? err->status : EEH_E_INPUT;
     if (st == EEH_OK && n < 2)
         st = eeh_fail(err, EEH_E_INPUT, "%s:%zu: key 'irregularity.file': needs at least 2 rows 'x,r', found %zu", path,
