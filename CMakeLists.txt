@@ -11,6 +11,7 @@ endif()
 option(EEH_WERROR "Treat warnings as errors" ON)
 option(EEH_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
 option(EEH_FUZZ "Build the libFuzzer target (clang)" OFF)
+option(EEH_SHARED "Build the shared library libeeh.so next to the static libeeh.a" ON)
 
 add_compile_options(-Wall -Wextra)
 if(EEH_WERROR)
@@ -29,23 +30,32 @@ if(EEH_FUZZ)
 endif()
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
 
-find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode)
-find_package(NLopt 2.7 REQUIRED)
+set(EEH_SUNDIALS_MIN 6.4)
+set(EEH_NLOPT_MIN 2.7)
+include(GNUInstallDirs)
+find_package(SUNDIALS ${EEH_SUNDIALS_MIN} REQUIRED COMPONENTS cvode)
+find_package(NLopt ${EEH_NLOPT_MIN} REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 find_package(Threads REQUIRED)
 find_package(LAPACK REQUIRED) # dsygv: lever natural frequencies (src/model/lever.c)
 
-# The library: every source under src/ except the CLI.
+# The library: every source under src/ except the CLI, compiled once
+# (position-independent) into an object library that makes both libeeh.a
+# (target libeeh: the eeh binary, tests, benchmarks and fuzzers link it, as
+# they use internal headers under src/) and libeeh.so (target libeeh_shared,
+# EEH_SHARED; it exports only the functions of the public headers).
 file(GLOB_RECURSE EEH_LIB_SOURCES CONFIGURE_DEPENDS src/*.c)
 list(FILTER EEH_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
-add_library(libeeh ${EEH_LIB_SOURCES})
-set_target_properties(libeeh PROPERTIES OUTPUT_NAME eeh)
-target_include_directories(libeeh
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_compile_definitions(libeeh PRIVATE EEH_VERSION="${PROJECT_VERSION}")
+set(EEH_DEPS SUNDIALS::cvode NLopt::nlopt PkgConfig::INIH PkgConfig::JANSSON Threads::Threads LAPACK::LAPACK m)
+configure_file(include/eeh/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/eeh/version.h @ONLY)
+set(EEH_PUBLIC_INCLUDES $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+add_library(eeh_objects OBJECT ${EEH_LIB_SOURCES})
+set_target_properties(eeh_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(eeh_objects PUBLIC ${EEH_PUBLIC_INCLUDES} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_definitions(eeh_objects PRIVATE EEH_VERSION="${PROJECT_VERSION}")
 # The built-in default problem IS problems/fig10b_ei_peak.ini, embedded as
 # bytes (src/study/check.c), so `eeh optimize` without arguments and the file
 # cannot drift apart; re-configured whenever the file changes.
@@ -58,8 +68,31 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/default_problem.h.tmp
   "static const unsigned char eeh_default_problem[] = {${EEH_DEFAULT_HEX}};\n")
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/default_problem.h.tmp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/default_problem.h COPYONLY)
-target_include_directories(libeeh PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(libeeh PUBLIC SUNDIALS::cvode NLopt::nlopt PkgConfig::INIH PkgConfig::JANSSON Threads::Threads LAPACK::LAPACK m)
+target_include_directories(eeh_objects PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(eeh_objects PUBLIC ${EEH_DEPS})
+
+add_library(libeeh STATIC $<TARGET_OBJECTS:eeh_objects>)
+target_include_directories(libeeh PUBLIC ${EEH_PUBLIC_INCLUDES})
+target_link_libraries(libeeh PUBLIC ${EEH_DEPS})
+set_target_properties(libeeh PROPERTIES OUTPUT_NAME eeh EXPORT_NAME eeh_static)
+set(EEH_LIB_TARGETS libeeh)
+if(EEH_SHARED)
+  include(cmake/EehExports.cmake)
+  file(GLOB EEH_PUBLIC_HEADERS CONFIGURE_DEPENDS include/eeh/*.h)
+  set(EEH_VERSION_SCRIPT ${CMAKE_CURRENT_BINARY_DIR}/generated/libeeh.map)
+  eeh_write_version_script(${EEH_VERSION_SCRIPT} ${EEH_PUBLIC_HEADERS})
+  add_library(libeeh_shared SHARED $<TARGET_OBJECTS:eeh_objects>)
+  target_include_directories(libeeh_shared PUBLIC ${EEH_PUBLIC_INCLUDES})
+  # Public headers include no third-party header: the dependencies are private.
+  target_link_libraries(libeeh_shared PRIVATE ${EEH_DEPS})
+  target_link_options(libeeh_shared PRIVATE -Wl,--version-script=${EEH_VERSION_SCRIPT} -Wl,--no-undefined)
+  set_property(TARGET libeeh_shared APPEND PROPERTY LINK_DEPENDS ${EEH_VERSION_SCRIPT})
+  set_target_properties(libeeh_shared PROPERTIES OUTPUT_NAME eeh EXPORT_NAME eeh
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  list(APPEND EEH_LIB_TARGETS libeeh_shared)
+else()
+  set_target_properties(libeeh PROPERTIES EXPORT_NAME eeh)
+endif()
 
 # The command.
 file(GLOB EEH_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.c)
@@ -68,10 +101,54 @@ target_include_directories(eeh PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(eeh PRIVATE EEH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(eeh PRIVATE libeeh)
 
-include(GNUInstallDirs)
-install(TARGETS eeh libeeh RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/eeh DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The man page and the bash completion, generated by the command itself
+# from its help texts and the parameter registry (src/cli/gendoc.c).
+foreach(doc "eeh.1:--man" "eeh.bash-completion:--bash-completion")
+  string(REPLACE ":" ";" doc "${doc}")
+  list(GET doc 0 file)
+  list(GET doc 1 what)
+  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/${file}
+    COMMAND ${CMAKE_COMMAND} -DEEH=$<TARGET_FILE:eeh> -DWHAT=${what} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${file}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/eeh_gendoc.cmake
+    DEPENDS eeh ${CMAKE_CURRENT_SOURCE_DIR}/cmake/eeh_gendoc.cmake
+    COMMENT "Generating ${file} from `eeh help ${what}`" VERBATIM)
+endforeach()
+add_custom_target(eeh_docs ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/eeh.1 ${CMAKE_CURRENT_BINARY_DIR}/eeh.bash-completion)
+
+# Installation (`cmake --install build [--prefix DIR]`): the command, both
+# libraries, the headers, a CMake package (find_package(eeh) -> eeh::eeh,
+# eeh::eeh_static), a pkg-config file (eeh.pc), the man page and the bash
+# completion; the Python module with EEH_PYTHON_INSTALL_DIR.
+install(TARGETS eeh RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ${EEH_LIB_TARGETS} EXPORT eehTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/eeh.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/eeh.bash-completion DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+        RENAME eeh)
+install(DIRECTORY include/eeh DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/eeh/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/eeh)
+include(CMakePackageConfigHelpers)
+set(EEH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/eeh)
+install(EXPORT eehTargets NAMESPACE eeh:: DESTINATION ${EEH_CMAKE_DIR})
+configure_package_config_file(cmake/eehConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/eehConfig.cmake
+  INSTALL_DESTINATION ${EEH_CMAKE_DIR})
+# 0.x: a new minor version may change the API.
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/eehConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/eehConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/eehConfigVersion.cmake
+  DESTINATION ${EEH_CMAKE_DIR})
+# eeh.pc finds its prefix from its own place (${pcfiledir}), so it is right
+# whatever --prefix the install used.
+foreach(d LIBDIR INCLUDEDIR)
+  if(IS_ABSOLUTE ${CMAKE_INSTALL_${d}})
+    set(EEH_PC_${d} ${CMAKE_INSTALL_${d}})
+  else()
+    set(EEH_PC_${d} "\${prefix}/${CMAKE_INSTALL_${d}}")
+  endif()
+endforeach()
+file(RELATIVE_PATH EEH_PC_RELPREFIX /_/${CMAKE_INSTALL_LIBDIR}/pkgconfig /_)
+configure_file(cmake/eeh.pc.in ${CMAKE_CURRENT_BINARY_DIR}/eeh.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/eeh.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 enable_testing()
 add_subdirectory(tests)

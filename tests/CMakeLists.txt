@@ -16,3 +16,19 @@ foreach(src ${EEH_TESTS})
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "CK_DEFAULT_TIMEOUT=600" TIMEOUT 900)
 endforeach()
+
+# The installed tree used by another project: `cmake --install` into a
+# temporary prefix, a consumer program built with find_package(eeh) (shared
+# and static) and with pkg-config, and run (tests/install/install_test.sh);
+# libeeh.so exports exactly the public headers' functions.
+if(EEH_SHARED)
+  set(EEH_CONSUMER_FLAGS "")
+  if(EEH_SANITIZE)
+    set(EEH_CONSUMER_FLAGS "-fsanitize=address,undefined")
+  endif()
+  add_test(NAME install_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
+           ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_C_COMPILER} "${EEH_CONSUMER_FLAGS}")
+  set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+  add_test(NAME library_exports COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/exports.sh
+           $<TARGET_FILE:libeeh_shared> ${EEH_VERSION_SCRIPT})
+endif()

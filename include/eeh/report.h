@@ -1,13 +1,14 @@
-/* eeh/report.h: what eeh writes — summary JSON, trace CSV, Markdown tables
- * and plots.
+/* eeh/report.h: what eeh writes — trace CSV, Markdown tables and plots.
  *
- * The JSON and CSV writers are pure functions of the results (no file
- * system); callers write them with the atomic helpers of eeh/io.h. The plot
- * functions are the project's ONE place that talks to gnuplot. */
+ * The CSV writer is a pure function of the results (no file system);
+ * callers write it with the atomic helpers of eeh/io.h. The plot functions
+ * are the project's ONE place that talks to gnuplot. The JSON documents
+ * (summary, modes) are built with jansson inside the library
+ * (src/report/json.h, not installed: public headers include no third-party
+ * header); programs get them as text through eeh/api.h. */
 #ifndef EEH_REPORT_H
 #define EEH_REPORT_H
 
-#include <jansson.h>
 #include <stddef.h>
 #include <stdio.h>
 #include "eeh/io.h"
@@ -19,46 +20,6 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/* Flags for json_dump*: doubles round-trip exactly (17 significant digits). */
-#define EEH_JSON_FLAGS (JSON_INDENT(2) | JSON_REAL_PRECISION(17))
-
-/* A double as JSON: json_real, or null for NAN/inf. */
-json_t *eeh_json_number(double v);
-/* {"key": value} of every registry key: numbers as numbers, enums and paths
- * as strings. */
-json_t *eeh_params_json(const eeh_params *p);
-
-typedef struct eeh_report_info {
-    const char *problem;  /* problem name, or NULL */
-    const char *path;     /* problem file, or NULL / "" for the built-in one */
-} eeh_report_info;
-
-/* The fields every eeh document starts with: "tool", "version", "problem"
- * (name, "default" for the built-in one) and "problem_file" (null for the
- * built-in one). Returns 0, or -1 when out of memory. */
-int eeh_json_header(json_t *doc, const eeh_report_info *info);
-
-/* The summary document of one run:
- *   {"tool": "eeh", "version": EEH_VERSION, "problem": ..., "problem_file": ...,
- *    "integrator": "newmark", "window": [t0, t1],
- *    "summary": {name: value (null = not applicable)}, "units": {name: unit},
- *    "params": {key: value}}
- * Returns a new reference (NULL only when out of memory). */
-json_t *eeh_summary_json(const eeh_params *p, const eeh_summary *s, const eeh_report_info *info);
-/* The `eeh modes` document:
- *   {"tool": "eeh", "version": ..., "problem": ..., "problem_file": ...,
- *    "speed": v, "contact_k": N/m, "point_stiffness": N/m,
- *    "point_stiffness_zimmermann": N/m,
- *    "groups": {"vehicle": [{"label", "f", "note"}...], "track": [...],
- *               "excitation": [...], "lever": [...]},   (every group present, maybe empty)
- *    "units": {"f": "Hz", "speed": "m/s", ...}}
- * f = null where not defined. New reference, NULL only when out of memory. */
-json_t *eeh_modes_json(const eeh_modes_report *r, const eeh_report_info *info);
-/* Dump j to fp with EEH_JSON_FLAGS and a final newline. */
-eeh_status eeh_json_write(FILE *fp, const json_t *j, eeh_error *err);
-/* The library version, EEH_VERSION ("0.1.0"). */
-const char *eeh_version(void);
 
 /* Trace as CSV: header "name [unit],..." then one row per sample, %.9g. */
 eeh_status eeh_trace_write_csv(FILE *fp, const eeh_trace *tr, eeh_error *err);

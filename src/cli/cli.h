@@ -24,6 +24,14 @@ typedef struct eeh_cli_command {
 extern const eeh_cli_command eeh_cli_commands[];
 const eeh_cli_command *eeh_cli_find(const char *name);
 
+/* The text of `eeh --help` (main.c). */
+void eeh_cli_overview(FILE *fp);
+/* The man page eeh(1) and the bash completion script, generated from the
+ * help texts and the registry (gendoc.c; `eeh help --man`,
+ * `eeh help --bash-completion`). Return an exit code. */
+int eeh_cli_man(FILE *fp);
+int eeh_cli_bash_completion(FILE *fp);
+
 /* Subcommands. */
 int eeh_cmd_simulate(int argc, char **argv);
 int eeh_cmd_keys(int argc, char **argv);

@@ -6,6 +6,7 @@
 #include "cli/cli.h"
 #include "eeh/params.h"
 #include "eeh/report.h"
+#include "report/json.h"
 
 const char eeh_usage_keys[] =
     "usage: eeh keys [--json]\n\n"
@@ -15,47 +16,11 @@ const char eeh_usage_keys[] =
     "uses the same keys.\n\n"
     "  --json   print the table as a JSON array instead\n";
 
-static const char *type_name(eeh_param_type t)
+static int keys_json(void)
 {
-    switch (t) {
-    case EEH_PT_REAL: return "real";
-    case EEH_PT_INT: return "integer";
-    case EEH_PT_ENUM: return "enum";
-    case EEH_PT_PATH: return "path";
-    }
-    return "?";
-}
-
-static int keys_json(const eeh_param_info *t, size_t n, const eeh_params *def)
-{
-    json_t *arr = json_array();
-    for (size_t i = 0; i < n; i++) {
-        char buf[EEH_PATH_LEN + 16], range[512];
-        eeh_params_format(def, &t[i], buf, sizeof buf);
-        eeh_param_range_text(&t[i], range, sizeof range);
-        json_t *o = json_object();
-        json_object_set_new(o, "key", json_string(t[i].key));
-        json_object_set_new(o, "type", json_string(type_name(t[i].type)));
-        json_object_set_new(o, "unit", json_string(t[i].unit));
-        if (t[i].type == EEH_PT_REAL) json_object_set_new(o, "default", eeh_json_number(t[i].def));
-        else if (t[i].type == EEH_PT_INT) json_object_set_new(o, "default", json_integer((json_int_t)t[i].def));
-        else json_object_set_new(o, "default", json_string(buf));
-        json_object_set_new(o, "allowed", json_string(range));
-        if (t[i].type == EEH_PT_REAL || t[i].type == EEH_PT_INT) {
-            json_object_set_new(o, "min", eeh_json_number(t[i].lo));
-            json_object_set_new(o, "max", eeh_json_number(t[i].hi));
-            json_object_set_new(o, "min_excluded", json_boolean(t[i].lo_open));
-        }
-        if (t[i].names) {
-            json_t *v = json_array();
-            for (int k = 0; t[i].names[k]; k++) json_array_append_new(v, json_string(t[i].names[k]));
-            json_object_set_new(o, "values", v);
-        }
-        json_object_set_new(o, "doc", json_string(t[i].doc));
-        json_array_append_new(arr, o);
-    }
     eeh_error err = {0};
-    eeh_status st = eeh_json_write(stdout, arr, &err);
+    json_t *arr = eeh_keys_doc();
+    eeh_status st = arr ? eeh_json_write(stdout, arr, &err) : eeh_fail(&err, EEH_E_NOMEM, "out of memory");
     json_decref(arr);
     if (st == EEH_OK && fflush(stdout) != 0) st = eeh_fail(&err, EEH_E_IO, "cannot write to stdout");
     return st ? eeh_cli_error(&err) : EEH_EXIT_OK;
@@ -72,7 +37,7 @@ int eeh_cmd_keys(int argc, char **argv)
     const eeh_param_info *t = eeh_param_table(&n);
     eeh_params def;
     eeh_params_default(&def);
-    if (json) return keys_json(t, n, &def);
+    if (json) return keys_json();
 
     /* Readable form, grouped by section like a problem file:
      *   [vehicle]

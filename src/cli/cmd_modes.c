@@ -8,6 +8,7 @@
 #include "cli/cli.h"
 #include "eeh/modes.h"
 #include "eeh/report.h"
+#include "report/json.h"
 
 const char eeh_usage_modes[] =
     "usage: eeh modes [PROBLEM] [--set SECTION.KEY=VALUE]... [--json FILE|-]\n\n"

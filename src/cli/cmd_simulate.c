@@ -9,6 +9,7 @@
 #include "eeh/evaluate.h"
 #include "eeh/io.h"
 #include "eeh/report.h"
+#include "report/json.h"
 #include "eeh/sim.h"
 
 const char eeh_usage_simulate[] =

@@ -3,9 +3,9 @@
 #include <string.h>
 
 #include "cli/cli.h"
-#include "eeh/report.h"
+#include "eeh/api.h"
 
-static void overview(FILE *fp)
+void eeh_cli_overview(FILE *fp)
 {
     fputs("eeh: vehicle-track simulation with an elastic-lever electromagnetic energy harvester\n\n"
           "usage: eeh COMMAND [ARGS...]\n"
@@ -20,12 +20,12 @@ static void overview(FILE *fp)
 int main(int argc, char **argv)
 {
     if (argc < 2) {
-        overview(stderr);
+        eeh_cli_overview(stderr);
         return EEH_EXIT_INPUT;
     }
     const char *cmd = argv[1];
     if (eeh_cli_is_help(cmd)) {
-        overview(stdout);
+        eeh_cli_overview(stdout);
         return EEH_EXIT_OK;
     }
     if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "-V") == 0) {
@@ -34,9 +34,12 @@ int main(int argc, char **argv)
     }
     if (strcmp(cmd, "help") == 0) {
         if (argc == 2) {
-            overview(stdout);
+            eeh_cli_overview(stdout);
             return EEH_EXIT_OK;
         }
+        /* hidden: the generators of the man page and the bash completion (gendoc.c) */
+        if (argc == 3 && strcmp(argv[2], "--man") == 0) return eeh_cli_man(stdout);
+        if (argc == 3 && strcmp(argv[2], "--bash-completion") == 0) return eeh_cli_bash_completion(stdout);
         if (!eeh_cli_find(argv[2])) {
             fprintf(stderr, "eeh: help: unknown command '%s' (see `eeh --help`)\n", argv[2]);
             return EEH_EXIT_INPUT;

@@ -3,13 +3,9 @@
 #include <math.h>
 #include <string.h>
 
+#include "eeh/api.h"
 #include "eeh/report.h"
-
-#ifndef EEH_VERSION
-#define EEH_VERSION "unknown"
-#endif
-
-const char *eeh_version(void) { return EEH_VERSION; }
+#include "report/json.h"
 
 json_t *eeh_json_number(double v) { return isfinite(v) ? json_real(v) : json_null(); }
 
@@ -95,4 +91,55 @@ eeh_status eeh_json_write(FILE *fp, const json_t *j, eeh_error *err)
     if (json_dump_callback(j, dump_cb, fp, EEH_JSON_FLAGS) != 0 || fputc('\n', fp) == EOF)
         return eeh_fail(err, EEH_E_IO, "cannot write JSON");
     return EEH_OK;
+}
+
+static const char *type_name(eeh_param_type t)
+{
+    switch (t) {
+    case EEH_PT_REAL: return "real";
+    case EEH_PT_INT: return "integer";
+    case EEH_PT_ENUM: return "enum";
+    case EEH_PT_PATH: return "path";
+    }
+    return "?";
+}
+
+json_t *eeh_keys_doc(void)
+{
+    size_t n;
+    const eeh_param_info *t = eeh_param_table(&n);
+    eeh_params defaults;
+    eeh_params_default(&defaults);
+    const eeh_params *def = &defaults;
+    json_t *arr = json_array();
+    if (!arr) return NULL;
+    for (size_t i = 0; i < n; i++) {
+        char buf[EEH_PATH_LEN + 16], range[512];
+        eeh_params_format(def, &t[i], buf, sizeof buf);
+        eeh_param_range_text(&t[i], range, sizeof range);
+        json_t *o = json_object();
+        if (!o || json_array_append_new(arr, o)) {
+            json_decref(arr);
+            return NULL;
+        }
+        json_object_set_new(o, "key", json_string(t[i].key));
+        json_object_set_new(o, "type", json_string(type_name(t[i].type)));
+        json_object_set_new(o, "unit", json_string(t[i].unit));
+        if (t[i].type == EEH_PT_REAL) json_object_set_new(o, "default", eeh_json_number(t[i].def));
+        else if (t[i].type == EEH_PT_INT) json_object_set_new(o, "default", json_integer((json_int_t)t[i].def));
+        else json_object_set_new(o, "default", json_string(buf));
+        json_object_set_new(o, "allowed", json_string(range));
+        if (t[i].type == EEH_PT_REAL || t[i].type == EEH_PT_INT) {
+            json_object_set_new(o, "min", eeh_json_number(t[i].lo));
+            json_object_set_new(o, "max", eeh_json_number(t[i].hi));
+            json_object_set_new(o, "min_excluded", json_boolean(t[i].lo_open));
+        }
+        if (t[i].names) {
+            json_t *v = json_array();
+            for (int k = 0; t[i].names[k]; k++) json_array_append_new(v, json_string(t[i].names[k]));
+            json_object_set_new(o, "values", v);
+        }
+        json_object_set_new(o, "doc", json_string(t[i].doc));
+    }
+    return arr;
 }

@@ -1,5 +1,6 @@
-/* modes_json.c: the `eeh modes` report as JSON (layout in eeh/report.h). */
+/* modes_json.c: the `eeh modes` report as JSON (layout in report/json.h). */
 #include "eeh/report.h"
+#include "report/json.h"
 
 json_t *eeh_modes_json(const eeh_modes_report *r, const eeh_report_info *info)
 {

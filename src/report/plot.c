@@ -16,6 +16,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "eeh/api.h"
 #include "eeh/report.h"
 
 typedef struct plot_files {

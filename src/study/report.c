@@ -15,6 +15,7 @@
 
 #include "eeh/io.h"
 #include "eeh/report.h"
+#include "report/json.h"
 #include "study/internal.h"
 
 /* ---- the report's commit group ---- */

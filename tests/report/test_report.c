@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "eeh/report.h"
+#include "report/json.h"
 #include "io/io_testutil.h"
 #include "testutil.h"
 

@@ -1,0 +1,91 @@
+/* eeh/api.h: the stable entry points of libeeh — opaque handles, keys and
+ * text. For programs in other languages (the Python module python/eeh uses
+ * only these) and for programs that should keep working with a newer
+ * libeeh.so without being recompiled.
+ *
+ * A problem is an eeh_case: opened from a problem file (or the built-in
+ * default), changed key by key through the parameter registry (the same
+ * keys, parsing and range checks as problem files and `--set`, listed by
+ * `eeh keys`), and run. Results come back as the JSON documents the command
+ * line writes (summary.json, report.json, scan.json, pareto.json) as text
+ * the caller releases with eeh_free.
+ *
+ * No struct whose layout depends on the registry or on the summary figures
+ * (eeh_params, eeh_summary, eeh_study) crosses this interface, so adding a
+ * parameter key or a summary figure changes neither these signatures nor
+ * the ABI. The one struct is the caller-owned eeh_error (eeh/status.h):
+ * an int status and a fixed EEH_ERROR_LEN-byte message. The design is
+ * described in docs/library.md. All functions are re-entrant; one eeh_case
+ * must not be used by two threads at once. */
+#ifndef EEH_API_H
+#define EEH_API_H
+
+#include "eeh/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The library version, e.g. "0.1.0" (EEH_VERSION_STRING of eeh/version.h
+ * for the headers compiled against). */
+const char *eeh_version(void);
+
+/* Release a string returned by this API (NULL is fine). */
+void eeh_free(void *p);
+
+typedef struct eeh_case eeh_case;
+
+/* Open a problem file; problem NULL = the built-in default: the registry's
+ * defaults for eeh_case_simulate (as `eeh simulate` without a file), the
+ * built-in study problems/fig10b_ei_peak.ini for eeh_case_study (as
+ * `eeh optimize` without a file). Errors: "FILE:LINE: ..." (EEH_E_INPUT),
+ * EEH_E_IO if the file cannot be read. *out is NULL on failure. */
+eeh_status eeh_case_open(eeh_case **out, const char *problem, eeh_error *err);
+void eeh_case_close(eeh_case *c);
+
+/* Set a model parameter by registry key from text ("83.3", "cvode", a
+ * path), exactly as `--set key=value`; the assignments apply in order, to
+ * simulations and to the base parameters of studies. Study settings
+ * ([study], [variable ...], ...) are not keys here. On failure nothing
+ * changes and err names the key and what is allowed (EEH_E_INPUT). The
+ * checks that involve several keys run when the case is run. */
+eeh_status eeh_case_set(eeh_case *c, const char *key, const char *value, eeh_error *err);
+/* The same with a number (REAL and INT keys; an enum by its index). */
+eeh_status eeh_case_set_number(eeh_case *c, const char *key, double value, eeh_error *err);
+/* Current value of a model parameter (the simulation's; eeh_case_study
+ * starts from the same values for a problem file). */
+eeh_status eeh_case_get_number(const eeh_case *c, const char *key, double *value, eeh_error *err);
+/* ... as text (as in reports and `eeh keys`); *value to be eeh_free'd. */
+eeh_status eeh_case_get(const eeh_case *c, const char *key, char **value, eeh_error *err);
+/* Every model parameter as a JSON object {key: value} (numbers as numbers,
+ * enums and paths as strings); *json to be eeh_free'd. */
+eeh_status eeh_case_params_json(const eeh_case *c, char **json, eeh_error *err);
+
+/* Run the simulation with its companion runs (as `eeh simulate`) and return
+ * the summary document (the contents of summary.json) in *json
+ * (eeh_free). out_dir NULL = write no file; else DIR/trace.csv and
+ * DIR/summary.json are written together (atomically, or none). */
+eeh_status eeh_case_simulate(eeh_case *c, const char *out_dir, char **json, eeh_error *err);
+
+/* Run the problem's study: command "optimize", "scan" or "pareto" (as
+ * `eeh optimize|scan|pareto`), silently, and return its report document
+ * (report.json, scan.json or pareto.json) in *json (eeh_free). Every report
+ * file, the history and the journal go to out_dir (existing journal:
+ * resume = 1 continues it, else the run starts afresh and replaces it);
+ * out_dir NULL = a temporary directory removed afterwards. The problem needs
+ * the study sections the command reads (docs/study-format.md).
+ * EEH_E_INTERRUPTED is not returned: a study always runs to its end. */
+eeh_status eeh_case_study(eeh_case *c, const char *command, const char *out_dir, int resume, char **json,
+                          eeh_error *err);
+
+/* The parameter registry as JSON text (the `eeh keys --json` array: key,
+ * type, unit, default, allowed, min, max, values, doc); eeh_free it. NULL
+ * when out of memory. */
+char *eeh_keys_json(void);
+/* The summary figures as JSON text: [{"name", "unit", "doc"}, ...]. */
+char *eeh_figures_json(void);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

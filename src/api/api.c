@@ -1,0 +1,330 @@
+/* api.c: the stable, key-based entry points of eeh/api.h over the rest of
+ * the library (problem reader, registry, evaluator, studies, JSON writers).
+ * Nothing here computes anything of its own. */
+#define _XOPEN_SOURCE 700 /* nftw */
+#include <errno.h>
+#include <ftw.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "eeh/api.h"
+#include "eeh/evaluate.h"
+#include "eeh/io.h"
+#include "eeh/problem.h"
+#include "eeh/report.h"
+#include "eeh/study.h"
+#include "report/json.h"
+
+#ifndef EEH_VERSION
+#define EEH_VERSION "unknown"
+#endif
+
+const char *eeh_version(void) { return EEH_VERSION; }
+
+void eeh_free(void *p) { free(p); }
+
+struct eeh_case {
+    char *path;        /* problem file, NULL = built in */
+    eeh_problem pb;    /* what eeh_case_simulate runs: file + assignments */
+    char **sets;       /* "key=value" assignments in order (re-applied to a study's base) */
+    size_t n_sets, cap_sets;
+};
+
+eeh_status eeh_case_open(eeh_case **out, const char *problem, eeh_error *err)
+{
+    *out = NULL;
+    eeh_case *c = calloc(1, sizeof *c);
+    if (!c || (problem && !(c->path = strdup(problem)))) {
+        free(c);
+        return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    }
+    eeh_problem_init(&c->pb);
+    eeh_status st = problem ? eeh_problem_read(&c->pb, problem, err) : EEH_OK;
+    if (st) {
+        eeh_case_close(c);
+        return st;
+    }
+    *out = c;
+    return EEH_OK;
+}
+
+void eeh_case_close(eeh_case *c)
+{
+    if (!c) return;
+    for (size_t i = 0; i < c->n_sets; i++) free(c->sets[i]);
+    free(c->sets);
+    eeh_problem_free(&c->pb);
+    free(c->path);
+    free(c);
+}
+
+/* Apply "key=value" to the simulation's parameters (eeh_problem_set: the
+ * `--set` path) and remember it for studies. */
+static eeh_status case_assign(eeh_case *c, const char *key, const char *value, eeh_error *err)
+{
+    if (!key || !value) return eeh_fail(err, EEH_E_INPUT, "a key and a value are needed");
+    size_t n = strlen(key) + strlen(value) + 2;
+    char *a = malloc(n);
+    if (!a) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    snprintf(a, n, "%s=%s", key, value);
+    if (strchr(key, '=')) {
+        free(a);
+        return eeh_fail(err, EEH_E_INPUT, "key '%s': a key has no '='", key);
+    }
+    eeh_status st = eeh_problem_set(&c->pb, a, err);
+    if (st == EEH_OK && c->n_sets == c->cap_sets) {
+        size_t cap = c->cap_sets ? 2 * c->cap_sets : 8;
+        char **s = realloc(c->sets, cap * sizeof *s);
+        if (!s) st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
+        else {
+            c->sets = s;
+            c->cap_sets = cap;
+        }
+    }
+    if (st) {
+        free(a);
+        return st;
+    }
+    c->sets[c->n_sets++] = a;
+    return EEH_OK;
+}
+
+eeh_status eeh_case_set(eeh_case *c, const char *key, const char *value, eeh_error *err)
+{
+    return case_assign(c, key, value, err);
+}
+
+eeh_status eeh_case_set_number(eeh_case *c, const char *key, double value, eeh_error *err)
+{
+    const eeh_param_info *in = key ? eeh_param_find(key) : NULL;
+    if (in && in->type == EEH_PT_ENUM) {
+        /* an enum by index: as its name, so studies see the same text */
+        int k = (int)value, n = 0;
+        while (in->names[n]) n++;
+        if ((double)k != value || k < 0 || k >= n) {
+            char range[256];
+            eeh_param_range_text(in, range, sizeof range);
+            return eeh_fail(err, EEH_E_INPUT, "%s = %.17g: index of one of %s (0..%d)", key, value, range, n - 1);
+        }
+        return case_assign(c, key, in->names[k], err);
+    }
+    if (in && in->type == EEH_PT_PATH) return eeh_fail(err, EEH_E_INPUT, "%s: a path, not a number", key);
+    char buf[40];
+    snprintf(buf, sizeof buf, "%.17g", value);
+    return case_assign(c, key, buf, err);
+}
+
+eeh_status eeh_case_get_number(const eeh_case *c, const char *key, double *value, eeh_error *err)
+{
+    return eeh_params_get_number(&c->pb.params, key, value, err);
+}
+
+eeh_status eeh_case_get(const eeh_case *c, const char *key, char **value, eeh_error *err)
+{
+    *value = NULL;
+    const eeh_param_info *in = key ? eeh_param_find(key) : NULL;
+    if (!in) return eeh_fail(err, EEH_E_INPUT, "unknown key '%s' (see `eeh keys`)", key ? key : "(null)");
+    char buf[EEH_PATH_LEN + 32];
+    eeh_params_format(&c->pb.params, in, buf, sizeof buf);
+    if (!(*value = strdup(buf))) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    return EEH_OK;
+}
+
+/* j as text (EEH_JSON_FLAGS, no final newline); steals the reference. */
+static eeh_status dump(json_t *j, char **json, eeh_error *err)
+{
+    *json = j ? json_dumps(j, EEH_JSON_FLAGS) : NULL;
+    json_decref(j);
+    if (!*json) return eeh_fail(err, EEH_E_NOMEM, "out of memory building JSON");
+    return EEH_OK;
+}
+
+eeh_status eeh_case_params_json(const eeh_case *c, char **json, eeh_error *err)
+{
+    return dump(eeh_params_json(&c->pb.params), json, err);
+}
+
+static eeh_status join(char *path, size_t n, const char *dir, const char *name, eeh_error *err)
+{
+    if ((size_t)snprintf(path, n, "%s/%s", dir, name) >= n)
+        return eeh_fail(err, EEH_E_INPUT, "%.60s...: path too long", dir);
+    return EEH_OK;
+}
+
+static eeh_status write_run(const char *dir, const eeh_trace *tr, const json_t *doc, eeh_error *err)
+{
+    char path[EEH_IO_PATH_MAX];
+    eeh_commit g;
+    FILE *fp;
+    eeh_status st;
+    eeh_commit_begin(&g);
+    if ((st = join(path, sizeof path, dir, "trace.csv", err)) || (st = eeh_commit_open(&g, path, &fp, err)) ||
+        (st = eeh_trace_write_csv(fp, tr, err)) || (st = join(path, sizeof path, dir, "summary.json", err)) ||
+        (st = eeh_commit_open(&g, path, &fp, err)) || (st = eeh_json_write(fp, doc, err))) {
+        eeh_commit_abort(&g);
+        return st;
+    }
+    return eeh_commit_finish(&g, err);
+}
+
+eeh_status eeh_case_simulate(eeh_case *c, const char *out_dir, char **json, eeh_error *err)
+{
+    *json = NULL;
+    eeh_status st = eeh_params_check(&c->pb.params, err);
+    if (st) return st;
+    eeh_trace tr = {0};
+    eeh_summary s;
+    eeh_summary_clear(&s);
+    eeh_evaluator *ev = NULL;
+    st = eeh_evaluator_create(&ev, err);
+    if (st == EEH_OK) st = eeh_evaluate(ev, &c->pb.params, out_dir ? &tr : NULL, &s, err);
+    eeh_evaluator_destroy(ev);
+    json_t *doc = NULL;
+    if (st == EEH_OK) {
+        eeh_report_info info = {c->pb.name, c->pb.path};
+        if (!(doc = eeh_summary_json(&c->pb.params, &s, &info)))
+            st = eeh_fail(err, EEH_E_NOMEM, "out of memory building the summary");
+    }
+    if (st == EEH_OK && out_dir) st = write_run(out_dir, &tr, doc, err);
+    eeh_trace_free(&tr);
+    if (st) {
+        json_decref(doc);
+        return st;
+    }
+    return dump(doc, json, err);
+}
+
+static int rm_entry(const char *path, const struct stat *sb, int flag, struct FTW *ftw)
+{
+    (void)sb;
+    (void)flag;
+    (void)ftw;
+    return remove(path) == 0 ? 0 : -1;
+}
+
+static eeh_status read_text(const char *path, char **text, eeh_error *err)
+{
+    *text = NULL;
+    FILE *f = fopen(path, "rb");
+    if (!f) return eeh_fail(err, EEH_E_IO, "%s: cannot read the report: %s", path, strerror(errno));
+    size_t n = 0, cap = 1 << 16;
+    char *b = malloc(cap);
+    while (b) {
+        n += fread(b + n, 1, cap - n - 1, f);
+        if (n < cap - 1) break;
+        char *nb = realloc(b, 2 * cap);
+        if (!nb) {
+            free(b);
+            b = NULL;
+        } else {
+            b = nb;
+            cap *= 2;
+        }
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (!b) return eeh_fail(err, EEH_E_NOMEM, "out of memory reading %s", path);
+    if (bad) {
+        free(b);
+        return eeh_fail(err, EEH_E_IO, "%s: read error", path);
+    }
+    while (n > 0 && (b[n - 1] == '\n' || b[n - 1] == '\r')) n--;
+    b[n] = '\0';
+    *text = b;
+    return EEH_OK;
+}
+
+/* The study of the case: the problem file (or the built-in one) with the
+ * case's assignments applied to its base parameters; the assignments also
+ * enter the problem hash, so a journal of the file without them is not
+ * resumed with them (and `eeh check` sees the difference). */
+static eeh_status case_study_load(const eeh_case *c, eeh_study *st, eeh_error *err)
+{
+    eeh_status s = eeh_study_load(st, c->path, err);
+    if (s || c->n_sets == 0) return s;
+    eeh_problem work;
+    eeh_problem_init(&work);
+    work.params = st->base;
+    uint64_t h = st->problem_hash;
+    for (size_t i = 0; i < c->n_sets && s == EEH_OK; i++) {
+        s = eeh_problem_set(&work, c->sets[i], err);
+        h = eeh_fnv1a64(c->sets[i], strlen(c->sets[i]) + 1, h);
+    }
+    if (s == EEH_OK && (s = eeh_params_check(&work.params, err))) eeh_error_prefix(err, "after the assignments: ");
+    if (s == EEH_OK) {
+        st->base = work.params;
+        st->problem_hash = h;
+    }
+    eeh_problem_free(&work);
+    return s;
+}
+
+eeh_status eeh_case_study(eeh_case *c, const char *command, const char *out_dir, int resume, char **json,
+                          eeh_error *err)
+{
+    *json = NULL;
+    const char *doc = !command                        ? NULL
+                      : strcmp(command, "optimize") == 0 ? "report.json"
+                      : strcmp(command, "scan") == 0     ? "scan.json"
+                      : strcmp(command, "pareto") == 0   ? "pareto.json"
+                                                          : NULL;
+    if (!doc)
+        return eeh_fail(err, EEH_E_INPUT, "study '%s': one of optimize, scan, pareto", command ? command : "(null)");
+    eeh_study *st = malloc(sizeof *st);
+    if (!st) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    eeh_status s = case_study_load(c, st, err);
+    char tmp[EEH_IO_PATH_MAX] = "";
+    if (s == EEH_OK && !out_dir) {
+        const char *t = getenv("TMPDIR");
+        if (!t || !t[0]) t = "/tmp";
+        if ((size_t)snprintf(tmp, sizeof tmp, "%s/eeh-study-XXXXXX", t) >= sizeof tmp || !mkdtemp(tmp)) {
+            s = eeh_fail(err, EEH_E_IO, "cannot create a temporary directory in %s: %s", t, strerror(errno));
+            tmp[0] = '\0';
+        }
+        out_dir = tmp;
+    }
+    eeh_study_result r;
+    memset(&r, 0, sizeof r);
+    if (s == EEH_OK) {
+        eeh_study_options o = {0};
+        o.out_dir = out_dir;
+        o.resume = resume;
+        o.quiet = 1;
+        s = command[0] == 'o' ? eeh_study_optimize(st, &o, &r, err)
+            : command[0] == 's' ? eeh_study_scan(st, &o, &r, err)
+                                : eeh_study_pareto(st, &o, &r, err);
+        eeh_study_result_free(&r);
+    }
+    char path[EEH_IO_PATH_MAX];
+    if (s == EEH_OK && (s = join(path, sizeof path, out_dir, doc, err)) == EEH_OK) s = read_text(path, json, err);
+    if (tmp[0]) nftw(tmp, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
+    free(st);
+    return s;
+}
+
+char *eeh_keys_json(void)
+{
+    char *out = NULL;
+    eeh_error err;
+    return dump(eeh_keys_doc(), &out, &err) == EEH_OK ? out : NULL;
+}
+
+char *eeh_figures_json(void)
+{
+    size_t n;
+    const eeh_summary_info *t = eeh_summary_table(&n);
+    json_t *arr = json_array();
+    int bad = !arr;
+    for (size_t i = 0; i < n && !bad; i++)
+        bad |= json_array_append_new(arr, json_pack("{ssssss}", "name", t[i].name, "unit", t[i].unit, "doc",
+                                                      t[i].doc)) != 0;
+    if (bad) {
+        json_decref(arr);
+        return NULL;
+    }
+    char *out = NULL;
+    eeh_error err;
+    return dump(arr, &out, &err) == EEH_OK ? out : NULL;
+}
