@@ -150,6 +150,48 @@ file(RELATIVE_PATH EEH_PC_RELPREFIX /_/${CMAKE_INSTALL_LIBDIR}/pkgconfig /_)
 configure_file(cmake/eeh.pc.in ${CMAKE_CURRENT_BINARY_DIR}/eeh.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/eeh.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
+# The Python module python/eeh (ctypes over libeeh.so): copied next to
+# the other Python packages of the prefix, with _libpath.py naming the
+# installed libeeh.so. EEH_PYTHON: Debian's python3 (/usr/bin) first, for
+# the tests and for the install directory (lib/python3/dist-packages under
+# /usr, lib/python3.X/dist-packages elsewhere on Debian, site-packages on
+# other systems).
+find_program(EEH_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(EEH_PYTHON NAMES python3)
+if(EEH_SHARED AND EEH_PYTHON)
+  if(NOT EEH_PYTHON_INSTALL_DIR)
+    execute_process(COMMAND ${EEH_PYTHON} -c
+      "import sys, sysconfig; print('%d.%d' % sys.version_info[:2]); print('dist-packages' in sysconfig.get_path('purelib'))"
+      OUTPUT_VARIABLE _eeh_py OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _eeh_py_rc)
+    if(_eeh_py_rc EQUAL 0)
+      string(REPLACE "\n" ";" _eeh_py "${_eeh_py}")
+      list(GET _eeh_py 0 _eeh_pyver)
+      list(GET _eeh_py 1 _eeh_debian)
+      if(_eeh_debian STREQUAL "True" AND CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+        set(_eeh_pydir lib/python3/dist-packages)
+      elseif(_eeh_debian STREQUAL "True")
+        set(_eeh_pydir lib/python${_eeh_pyver}/dist-packages)
+      else()
+        set(_eeh_pydir lib/python${_eeh_pyver}/site-packages)
+      endif()
+      set(EEH_PYTHON_INSTALL_DIR ${_eeh_pydir} CACHE STRING "Where `cmake --install` puts the Python module (relative to the prefix)")
+    endif()
+  endif()
+  if(EEH_PYTHON_INSTALL_DIR)
+    install(DIRECTORY python/eeh DESTINATION ${EEH_PYTHON_INSTALL_DIR} FILES_MATCHING PATTERN "*.py"
+            PATTERN "__pycache__" EXCLUDE PATTERN "_libpath.py" EXCLUDE)
+    install(CODE "
+      set(_dir \"\${CMAKE_INSTALL_PREFIX}/${EEH_PYTHON_INSTALL_DIR}\")
+      if(IS_ABSOLUTE \"${EEH_PYTHON_INSTALL_DIR}\")
+        set(_dir \"${EEH_PYTHON_INSTALL_DIR}\")
+      endif()
+      file(WRITE \"\$ENV{DESTDIR}\${_dir}/eeh/_libpath.py\"
+        \"# written by cmake --install: the libeeh.so this package was installed with\\n\"
+        \"LIBRARY = '\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/$<TARGET_SONAME_FILE_NAME:libeeh_shared>'\\n\")
+      message(STATUS \"Installing: \$ENV{DESTDIR}\${_dir}/eeh/_libpath.py\")")
+  endif()
+endif()
+
 enable_testing()
 add_subdirectory(tests)
 if(EEH_FUZZ)

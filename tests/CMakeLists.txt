@@ -23,12 +23,26 @@ endforeach()
 # libeeh.so exports exactly the public headers' functions.
 if(EEH_SHARED)
   set(EEH_CONSUMER_FLAGS "")
+  set(EEH_PYTHON_TEST "${EEH_PYTHON}")
   if(EEH_SANITIZE)
+    # the consumer links the instrumented library; Python cannot load it
+    # (the sanitizer runtime must come first), so no Python there
     set(EEH_CONSUMER_FLAGS "-fsanitize=address,undefined")
+    set(EEH_PYTHON_TEST "")
   endif()
   add_test(NAME install_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
-           ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_C_COMPILER} "${EEH_CONSUMER_FLAGS}")
+           ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_C_COMPILER} "${EEH_CONSUMER_FLAGS}" "${EEH_PYTHON_TEST}")
   set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
   add_test(NAME library_exports COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/exports.sh
            $<TARGET_FILE:libeeh_shared> ${EEH_VERSION_SCRIPT})
+endif()
+
+# The Python module (python/eeh, ctypes over the built libeeh.so), with
+# Debian's python3; numpy/pandas parts are skipped where not installed.
+# Not in sanitizer builds: python3 cannot dlopen an ASan-instrumented library.
+if(EEH_SHARED AND EEH_PYTHON AND NOT EEH_SANITIZE)
+  add_test(NAME python_module COMMAND ${EEH_PYTHON} -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/python
+           -p "test_*.py" -v)
+  set_tests_properties(python_module PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "PYTHONPATH=${PROJECT_SOURCE_DIR}/python;EEH_LIBRARY=$<TARGET_FILE:libeeh_shared>;EEH_BIN=$<TARGET_FILE:eeh>;EEH_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()

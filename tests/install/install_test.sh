@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# install_test.sh BUILD_DIR SOURCE_DIR CC [CFLAGS]: install the built eeh
+# install_test.sh BUILD_DIR SOURCE_DIR CC [CFLAGS [PYTHON]]: install the built eeh
 # into a temporary prefix (`cmake --install BUILD_DIR --prefix TMP`) and use
 # it as another project would:
 #   1. the installed layout: headers, both libraries, CMake package,
@@ -8,11 +8,16 @@
 #   3. tests/install/consumer built with find_package(eeh) against eeh::eeh
 #      (shared) and eeh::eeh_static, and run;
 #   4. the same program built with `pkg-config --cflags --libs eeh`, run,
-#      and checked to have loaded the installed libeeh.so.
+#      and checked to have loaded the installed libeeh.so; the C example of
+#      docs/library.md built the same way and run;
+#   5. with PYTHON: the installed Python module imports from the prefix and
+#      loads the installed libeeh.so by itself; `pip install --no-build-isolation
+#      --no-deps --no-index` of a copy of python/ works offline (if pip is
+#      there) and carries the project's version.
 # Exit 0 only if all hold; the temporary prefix is removed. (No `cmd | grep -q`:
 # with pipefail, grep's early exit can fail the pipeline.)
 set -euo pipefail
-build=$1 src=$2 cc=$3 cflags=${4:-}
+build=$1 src=$2 cc=$3 cflags=${4:-} py=${5:-}
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/eeh-install-test.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
 prefix=$tmp/prefix
@@ -64,3 +69,43 @@ pkg-config --exists eeh || fail "pkg-config cannot read eeh.pc"
 "$tmp/consumer_pc" || fail "consumer built with pkg-config"
 ldd "$tmp/consumer_pc" >"$tmp/ldd" && grep -q "$libdir/libeeh.so" "$tmp/ldd" || fail "consumer_pc does not load the installed libeeh.so"
 echo "install_test: pkg-config consumer ok"
+# ... and the complete example of docs/library.md, as written (run in the tree: it opens problems/)
+awk '/^```c$/ {on = 1; next} /^```$/ {if (on) exit} on' "$src/docs/library.md" >"$tmp/doc_example.c"
+[ -s "$tmp/doc_example.c" ] || fail "no \`\`\`c example in docs/library.md"
+# shellcheck disable=SC2046,SC2086
+"$cc" $cflags -o "$tmp/doc_example" "$tmp/doc_example.c" $(pkg-config --cflags --libs eeh) -Wl,-rpath,"$libdir" ||
+  fail "docs/library.md example does not build"
+(cd "$src" && "$tmp/doc_example" >"$tmp/doc_example.out") || fail "docs/library.md example failed"
+grep -q '"paf":' "$tmp/doc_example.out" || fail "docs/library.md example printed no summary"
+echo "install_test: docs/library.md example ok"
+
+# 5. Python
+[ -n "$py" ] || { echo "install_test: no python3, Python module not checked"; exit 0; }
+lp=$(find "$prefix" -name _libpath.py -path '*/eeh/*' | head -n 1)
+[ -n "$lp" ] || fail "no Python module installed (eeh/_libpath.py)"
+pydir=$(dirname "$(dirname "$lp")")
+check_py='
+import sys, eeh
+want_lib, want_version = sys.argv[1], sys.argv[2]
+assert eeh.library_path().startswith(want_lib), (eeh.library_path(), want_lib)
+assert eeh.version() == want_version, eeh.version()
+d = eeh.simulate(set={"run.kind": "analytic", "analytic.x": 1.3, "analytic.y": -0.7})
+assert abs(d["summary"]["analytic_f"] - 1.0) < 1e-9, d["summary"]["analytic_f"]
+print("python: eeh", eeh.version(), "from", eeh.__file__, "with", eeh.library_path())
+'
+version=$("$prefix/bin/eeh" --version | cut -d' ' -f2)
+(cd "$tmp" && env -u EEH_LIBRARY -u EEH_BUILD_DIR PYTHONPATH="$pydir" "$py" -c "$check_py" "$libdir/libeeh.so" "$version") ||
+  fail "installed Python module"
+if "$py" -m pip --version >/dev/null 2>&1; then
+  cp -r "$src/python" "$tmp/pysrc"
+  rm -rf "$tmp/pysrc/build" "$tmp/pysrc"/*.egg-info
+  "$py" -m pip install --quiet --no-build-isolation --no-deps --no-index --no-cache-dir --target "$tmp/pip" "$tmp/pysrc" \
+    >"$tmp/pip.log" 2>&1 || { cat "$tmp/pip.log"; fail "pip install of python/"; }
+  grep -qx "Version: $version" "$tmp"/pip/eeh-*.dist-info/METADATA || fail "python/pyproject.toml version is not $version"
+  (cd "$tmp" && env -u EEH_BUILD_DIR EEH_LIBRARY="$libdir/libeeh.so" PYTHONPATH="$tmp/pip" "$py" -c "$check_py" "$libdir/libeeh.so" "$version") ||
+    fail "pip-installed Python module"
+  echo "install_test: pip install --no-build-isolation --no-deps of python/ ok"
+else
+  echo "install_test: no pip, pip install not checked"
+fi
+echo "install_test: Python module ok"

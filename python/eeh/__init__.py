@@ -1,0 +1,220 @@
+"""eeh from Python: the simulation and the studies of libeeh, and loaders
+for the files they write.
+
+    import eeh
+    s = eeh.simulate("problems/fig10b_ei_peak.ini", set={"lever.EI": 12600})
+    s["summary"]["paf"], s["units"]["paf"]          # the summary.json document
+    r = eeh.optimize("problems/fig10b_ei_peak.ini", out="work/fig10b")
+    r["optimum"]                                    # the report.json document
+    h = eeh.load_history("work/fig10b/history.csv") # columns; pandas.DataFrame(h)
+
+This is ctypes over the shared library libeeh.so (no compiled extension):
+the C entry points of eeh/api.h take parameters by registry key (the keys of
+``eeh keys``, SI units) and return the JSON documents the command line
+writes, so this module mirrors no C struct. Which libeeh is used: see
+``eeh._native`` (EEH_LIBRARY, the installed one, build/ of the source tree).
+numpy is optional: with it the loaders return numpy arrays, without it lists.
+"""
+
+import json as _json
+
+from . import _native
+from ._native import EehError, InputError
+from .tables import Table, load_csv, load_history, load_journal, load_trace
+
+__all__ = [
+    "Case",
+    "EehError",
+    "InputError",
+    "Table",
+    "figures",
+    "keys",
+    "library_path",
+    "load_csv",
+    "load_history",
+    "load_journal",
+    "load_trace",
+    "optimize",
+    "pareto",
+    "scan",
+    "simulate",
+    "version",
+]
+
+library_path = _native.library_path
+_c = _native._c
+
+
+class _Lib:
+    """libeeh, loaded on first use (so the loaders work without it)."""
+
+    def __getattr__(self, name):
+        return getattr(_native.lib(), name)
+
+
+_lib = _Lib()
+
+
+def version():
+    """The version of the libeeh loaded, e.g. '0.1.0'."""
+    return _lib.eeh_version().decode()
+
+
+def _value_text(v):
+    if isinstance(v, bool):
+        raise TypeError("a parameter value is a number or a name, not a bool")
+    if isinstance(v, float):
+        return repr(v)  # shortest text that round-trips
+    return str(v)
+
+
+class Case:
+    """A problem to run: a problem file (None = the built-in default) whose
+    model parameters are changed by key, as ``--set KEY=VALUE`` does.
+
+        with eeh.Case("problems/fig10b_ei_peak.ini") as c:
+            c.set("lever.EI", 12600)
+            c["vehicle.speed"] = 80.0        # m/s
+            summary = c.simulate()
+
+    Problem None: simulate() runs the registry's defaults (as
+    ``eeh simulate``), the studies the built-in paper problem (as
+    ``eeh optimize``)."""
+
+    def __init__(self, problem=None, set=None):
+        self._h = _c.c_void_p()
+        err = _native._Error()
+        st = _lib.eeh_case_open(_c.byref(self._h), _native.encode(problem), _c.byref(err))
+        _native.raise_for(st, err)
+        try:
+            for k, v in (set or {}).items():
+                self.set(k, v)
+        except Exception:
+            self.close()
+            raise
+
+    def close(self):
+        if self._h:
+            _lib.eeh_case_close(self._h)
+            self._h = _c.c_void_p()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:
+            pass
+
+    def _handle(self):
+        if not self._h:
+            raise ValueError("eeh.Case is closed")
+        return self._h
+
+    def set(self, key, value):
+        """Set a model parameter by key: a number (in the key's SI unit),
+        or text (an enum name such as 'cvode', a path, or a number)."""
+        err = _native._Error()
+        st = _lib.eeh_case_set(self._handle(), _native.encode(key), _native.encode(_value_text(value)), _c.byref(err))
+        _native.raise_for(st, err)
+
+    __setitem__ = set
+
+    def get(self, key):
+        """A parameter's value: a float for numeric keys, the name for enum
+        and path keys."""
+        err = _native._Error()
+        out = _c.c_void_p()
+        st = _lib.eeh_case_get(self._handle(), _native.encode(key), _c.byref(out), _c.byref(err))
+        _native.raise_for(st, err)
+        text = _native.take_string(out.value)
+        v = _c.c_double()
+        if _lib.eeh_case_get_number(self._handle(), _native.encode(key), _c.byref(v), _c.byref(err)) == 0:
+            try:
+                float(text)
+                return v.value
+            except ValueError:
+                pass
+        return text
+
+    __getitem__ = get
+
+    def params(self):
+        """Every model parameter: {key: value}."""
+        err = _native._Error()
+        out = _c.c_void_p()
+        st = _lib.eeh_case_params_json(self._handle(), _c.byref(out), _c.byref(err))
+        _native.raise_for(st, err)
+        return _json.loads(_native.take_string(out.value))
+
+    def simulate(self, out=None):
+        """Run the simulation (with its companion runs) and return the
+        summary document (what summary.json holds: "summary", "units",
+        "window", "integrator", "params", ...). With out, DIR/trace.csv and
+        DIR/summary.json are written too."""
+        err = _native._Error()
+        res = _c.c_void_p()
+        st = _lib.eeh_case_simulate(self._handle(), _native.encode(out), _c.byref(res), _c.byref(err))
+        _native.raise_for(st, err)
+        return _json.loads(_native.take_string(res.value))
+
+    def study(self, command="optimize", out=None, resume=False):
+        """Run the problem's study ('optimize', 'scan' or 'pareto') and
+        return its report document (report.json, scan.json, pareto.json).
+        out: the directory for every report file, the history and the
+        journal (None = a temporary directory, removed afterwards);
+        resume=True continues the journal found there."""
+        err = _native._Error()
+        res = _c.c_void_p()
+        st = _lib.eeh_case_study(
+            self._handle(), _native.encode(command), _native.encode(out), 1 if resume else 0, _c.byref(res), _c.byref(err)
+        )
+        _native.raise_for(st, err)
+        return _json.loads(_native.take_string(res.value))
+
+
+def simulate(problem=None, set=None, out=None):
+    """Run a problem (None = the registry defaults, as ``eeh simulate``)
+    with the overrides set = {key: value} applied in order, and return the
+    summary document as a dict: ``d["summary"][figure]`` (None = not
+    applicable), ``d["units"][figure]``, ``d["params"][key]``. With out,
+    trace.csv and summary.json are written there (load_trace reads the
+    first)."""
+    with Case(problem, set) as c:
+        return c.simulate(out)
+
+
+def optimize(problem=None, set=None, out=None, resume=False):
+    """Run the problem's optimisation (None = the built-in paper problem,
+    as ``eeh optimize``) with set = {key: value} applied to its base
+    parameters, and return the report (report.json) as a dict. out: where
+    the report, history.csv and the journal go (None = nowhere kept)."""
+    with Case(problem, set) as c:
+        return c.study("optimize", out, resume)
+
+
+def scan(problem, set=None, out=None, resume=False):
+    """The problem's [scan] study; returns scan.json as a dict."""
+    with Case(problem, set) as c:
+        return c.study("scan", out, resume)
+
+
+def pareto(problem, set=None, out=None, resume=False):
+    """The problem's [pareto] study; returns pareto.json as a dict."""
+    with Case(problem, set) as c:
+        return c.study("pareto", out, resume)
+
+
+def keys():
+    """The parameter registry (as ``eeh keys --json``): a list of dicts with
+    key, type, unit, default, allowed, min, max, values, doc."""
+    return _json.loads(_native.take_string(_lib.eeh_keys_json()))
+
+
+def figures():
+    """The summary figures: a list of dicts with name, unit, doc."""
+    return _json.loads(_native.take_string(_lib.eeh_figures_json()))

@@ -1,0 +1,241 @@
+"""Tests of the Python module python/eeh (ctypes over libeeh.so), run by
+ctest as `python3 -m unittest` with PYTHONPATH=python and EEH_LIBRARY = the
+built libeeh.so; EEH_BIN is the built command, EEH_SOURCE_DIR the tree.
+
+References: the shifted Rastrigin function of run.kind = analytic
+(src/sim/evaluate.c: f = dx^2 + dy^2 + 10 (2 - cos 2 pi dx - cos 2 pi dy),
+dx = x - 0.3, dy = y + 0.7) in closed form, and the command line itself:
+the module must return exactly what `eeh simulate --json -` prints for the
+same problem and overrides. numpy / pandas parts are skipped when absent."""
+
+import json
+import math
+import os
+import shutil
+import subprocess
+import tempfile
+import unittest
+
+import eeh
+
+SRC = os.environ.get("EEH_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+BIN = os.environ.get("EEH_BIN", os.path.join(SRC, "build", "eeh"))
+TINY = os.path.join(SRC, "tests", "problems", "tiny.ini")
+RASTRIGIN = os.path.join(SRC, "problems", "analytic-rastrigin.ini")
+
+try:
+    import numpy
+except ImportError:
+    numpy = None
+try:
+    import pandas
+except ImportError:
+    pandas = None
+
+
+def rastrigin(x, y):
+    dx, dy = x - 0.3, y + 0.7
+    return dx * dx + dy * dy + 10.0 * (2.0 - math.cos(2 * math.pi * dx) - math.cos(2 * math.pi * dy))
+
+
+def cli_json(*args):
+    out = subprocess.run([BIN, *args], check=True, stdout=subprocess.PIPE).stdout
+    return json.loads(out)
+
+
+def without_wall_time(summary):
+    return {k: v for k, v in summary.items() if k != "wall_time"}
+
+
+class Library(unittest.TestCase):
+    def test_version_is_the_commands(self):
+        out = subprocess.run([BIN, "--version"], check=True, stdout=subprocess.PIPE, text=True).stdout
+        self.assertEqual(out.strip(), "eeh " + eeh.version())
+        self.assertTrue(os.path.exists(eeh.library_path()))
+
+    def test_keys_and_figures_are_the_registry(self):
+        self.assertEqual(eeh.keys(), cli_json("keys", "--json"))
+        names = [f["name"] for f in eeh.figures()]
+        self.assertIn("paf", names)
+        self.assertIn("force_increase", names)
+        summary = eeh.simulate(set={"run.kind": "analytic"})["summary"]
+        self.assertEqual(sorted(names), sorted(summary))
+
+
+class Simulate(unittest.TestCase):
+    def test_analytic_closed_form(self):
+        for x, y in [(1.3, -0.7), (0.3, -0.7), (-1.25, 2.5)]:
+            d = eeh.simulate(set={"run.kind": "analytic", "analytic.x": x, "analytic.y": y})
+            # closed form, to rounding (|f| <= 1e2 here)
+            self.assertAlmostEqual(d["summary"]["analytic_f"], rastrigin(x, y), delta=1e-12)
+            self.assertEqual(d["params"]["analytic.x"], x)  # set as text with repr: exact
+
+    def test_same_as_the_command_line(self):
+        sets = {"vehicle.speed": 50.0, "solver.integrator": "cvode"}
+        mine = eeh.simulate(TINY, set=sets)
+        cli = cli_json("simulate", TINY, "--set", "vehicle.speed=50.0", "--set", "solver.integrator=cvode",
+                       "--json", "-", "--out", tempfile.mkdtemp(prefix="eeh-py-cli-"))
+        self.assertEqual(without_wall_time(mine["summary"]), without_wall_time(cli["summary"]))
+        self.assertEqual(mine["params"], cli["params"])
+        self.assertEqual(mine["units"], cli["units"])
+        self.assertEqual(mine["params"]["vehicle.speed"], 50.0)
+        self.assertEqual(mine["integrator"], "cvode")
+
+    def test_trace_written_and_loaded(self):
+        d = tempfile.mkdtemp(prefix="eeh-py-sim-")
+        try:
+            s = eeh.simulate(TINY, out=d)
+            with open(os.path.join(d, "summary.json")) as f:
+                self.assertEqual(json.load(f)["params"], s["params"])
+            tr = eeh.load_trace(os.path.join(d, "trace.csv"))
+            with open(os.path.join(d, "trace.csv")) as f:
+                rows = sum(1 for _ in f) - 1
+            self.assertEqual(len(tr), rows)
+            self.assertGreater(rows, 10)
+            self.assertEqual(tr.units["t"], "s")
+            self.assertEqual(tr.units["F_w1"], "N")
+            self.assertEqual(tr["t"][0], 0.0)
+            # the static wheel load is where the trace starts (moving static equilibrium)
+            self.assertAlmostEqual(tr["F_w1"][0], s["summary"]["static_wheel_load"], delta=1.0)
+            if numpy is not None:
+                self.assertIsInstance(tr["t"], numpy.ndarray)
+                self.assertTrue(numpy.all(numpy.diff(tr["t"]) > 0))
+            if pandas is not None:
+                df = tr.to_pandas()
+                self.assertEqual(len(df), rows)
+                self.assertEqual(df.attrs["units"]["F_w1"], "N")
+        finally:
+            shutil.rmtree(d)
+
+    def test_bad_input(self):
+        with self.assertRaises(eeh.InputError) as e:
+            eeh.simulate(set={"vehicle.no_such_key": 1})
+        self.assertEqual(e.exception.status, 1)
+        self.assertIn("no_such_key", str(e.exception))
+        with self.assertRaises(eeh.InputError) as e:
+            eeh.simulate(set={"vehicle.speed": -1})
+        self.assertIn("vehicle.speed", str(e.exception))
+        with self.assertRaises(eeh.InputError):
+            eeh.simulate(set={"solver.integrator": "euler"})
+        with self.assertRaises(eeh.EehError) as e:
+            eeh.simulate(os.path.join(SRC, "no", "such", "problem.ini"))
+        self.assertEqual(e.exception.status, 2)  # EEH_E_IO
+        with self.assertRaises(eeh.InputError):
+            eeh.simulate(os.path.join(SRC, "tests", "problems", "bad_key.ini"))
+
+
+class CaseApi(unittest.TestCase):
+    def test_get_set_round_trip(self):
+        with eeh.Case() as c:
+            v = 12345.678901234567
+            c["lever.EI"] = v
+            self.assertEqual(c["lever.EI"], v)
+            c.set("solver.integrator", "cvode")
+            self.assertEqual(c["solver.integrator"], "cvode")
+            c.set("irregularity.seed", 7)
+            self.assertEqual(c["irregularity.seed"], 7.0)
+            p = c.params()
+            self.assertEqual(p["lever.EI"], v)
+            self.assertEqual(len(p), len(eeh.keys()))
+            with self.assertRaises(eeh.InputError):
+                c.set("study.algorithm", "GN_DIRECT_L")  # a study setting, not a model key
+            self.assertEqual(c["lever.EI"], v)  # a refused set changes nothing
+
+    def test_closed_case(self):
+        c = eeh.Case()
+        c.close()
+        with self.assertRaises(ValueError):
+            c.simulate()
+
+
+class Optimize(unittest.TestCase):
+    def test_rastrigin_optimum_and_its_tables(self):
+        d = tempfile.mkdtemp(prefix="eeh-py-opt-")
+        try:
+            r = eeh.optimize(RASTRIGIN, out=d)
+            x = r["optimum"]["x"]
+            # global minimum of the shifted Rastrigin: (0.3, -0.7), f = 0;
+            # tolerances of the problem's [check] section (x 1e-5, f 1e-8)
+            self.assertAlmostEqual(x["analytic.x"], 0.3, delta=1e-5)
+            self.assertAlmostEqual(x["analytic.y"], -0.7, delta=1e-5)
+            self.assertLess(abs(r["optimum"]["objective"]["value"]), 1e-8)
+            with open(os.path.join(d, "report.json")) as f:
+                self.assertEqual(json.load(f), r)
+
+            h = eeh.load_history(os.path.join(d, "history.csv"))
+            self.assertEqual(h.units.get("analytic.x"), "1")
+            best = list(h["best_so_far"])
+            self.assertTrue(all(b2 <= b1 for b1, b2 in zip(best, best[1:])))  # minimised: never rises
+            self.assertAlmostEqual(min(h["analytic_f"]), r["optimum"]["objective"]["value"], delta=1e-15)
+
+            j = eeh.load_journal(os.path.join(d, "journal-optimize.tsv"))
+            self.assertEqual(j.meta["command"], "optimize")
+            self.assertEqual(j.meta["problem"], "analytic-rastrigin")
+            self.assertEqual(j.meta["variables"], ["analytic.x", "analytic.y"])
+            self.assertEqual(set(j["status"]), {"ok"})
+            self.assertEqual(j.units["paf"], "1")
+            # every simulation is journaled; each row's figure is the closed form at its design
+            for xi, yi, fi in list(zip(j["analytic.x"], j["analytic.y"], j["analytic_f"]))[:50]:
+                self.assertAlmostEqual(fi, rastrigin(xi, yi), delta=1e-9)
+            self.assertAlmostEqual(min(j["analytic_f"]), r["optimum"]["objective"]["value"], delta=1e-15)
+            if pandas is not None:
+                df = pandas.DataFrame(j)
+                self.assertEqual(len(df), len(j))
+                self.assertEqual(df["analytic_f"].idxmin(), int(numpy.argmin(j["analytic_f"])))
+        finally:
+            shutil.rmtree(d)
+
+    def test_overrides_reach_the_study_and_nothing_is_left_behind(self):
+        tmp = tempfile.mkdtemp(prefix="eeh-py-tmp-")
+        old = os.environ.get("TMPDIR")
+        os.environ["TMPDIR"] = tmp
+        try:
+            # analytic.x is a design variable; the override of a model key
+            # outside the variables reaches the base parameters
+            r = eeh.optimize(RASTRIGIN, set={"vehicle.speed": 40.0})
+            self.assertEqual(r["optimum"]["x"].keys(), {"analytic.x", "analytic.y"})
+            self.assertEqual(os.listdir(tmp), [])  # out=None: the temporary directory is gone
+            # the overrides enter the problem hash (a journal or `eeh check`
+            # of the plain file does not pass for the changed problem) ...
+            plain = eeh.optimize(RASTRIGIN)
+            self.assertNotEqual(r["problem"]["hash"], plain["problem"]["hash"])
+            # ... and without overrides the report is the command's
+            out = tempfile.mkdtemp(prefix="eeh-py-cli-", dir=tmp)
+            subprocess.run([BIN, "optimize", RASTRIGIN, "--out", out, "--quiet"], check=True, stdout=subprocess.DEVNULL)
+            with open(os.path.join(out, "report.json")) as f:
+                cli = json.load(f)
+            self.assertEqual(plain["problem"]["hash"], cli["problem"]["hash"])
+            self.assertEqual(plain["optimum"], cli["optimum"])
+            with self.assertRaises(eeh.InputError):
+                eeh.optimize(RASTRIGIN, set={"vehicle.speed": "fast"})
+        finally:
+            if old is None:
+                del os.environ["TMPDIR"]
+            else:
+                os.environ["TMPDIR"] = old
+            shutil.rmtree(tmp)
+
+    def test_study_without_its_sections(self):
+        with self.assertRaises(eeh.EehError):
+            eeh.scan(TINY)
+
+
+class Loaders(unittest.TestCase):
+    def test_csv_without_numpy_semantics(self):
+        d = tempfile.mkdtemp(prefix="eeh-py-csv-")
+        try:
+            p = os.path.join(d, "x.csv")
+            with open(p, "w") as f:
+                f.write("a [m],b,c\n1,x,\n2.5,y,nan\n")
+            t = eeh.load_csv(p)
+            self.assertEqual(t.columns, ["a", "b", "c"])
+            self.assertEqual(t.units, {"a": "m"})
+            self.assertEqual(list(t["a"]), [1.0, 2.5])
+            self.assertEqual(t["b"], ["x", "y"])
+            self.assertTrue(all(math.isnan(v) for v in t["c"]))
+        finally:
+            shutil.rmtree(d)
+
+
+if __name__ == "__main__":
+    unittest.main()
