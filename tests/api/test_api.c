@@ -1,0 +1,241 @@
+/* test_api.c: the stable API of eeh/api.h from C (the Python module's
+ * tests cover it through ctypes, but not under the sanitizers): a case
+ * opened, set by key (text, number, enum by index), read back, simulated,
+ * its study run with and without an output directory; every refusal
+ * changes nothing and names the key. Reference values: the shifted
+ * Rastrigin function of run.kind = analytic in closed form
+ * (src/sim/evaluate.c) and its optimum (0.3, -0.7), f = 0. */
+#include <check.h>
+#include <dirent.h>
+#include <jansson.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "eeh/api.h"
+#include "io/io_testutil.h"
+#include "testutil.h"
+
+#define RASTRIGIN EEH_SOURCE_DIR "/problems/analytic-rastrigin.ini"
+
+static double rastrigin(double x, double y)
+{
+    double dx = x - 0.3, dy = y + 0.7;
+    return dx * dx + dy * dy + 10.0 * (2.0 - cos(2 * EEHT_PI * dx) - cos(2 * EEHT_PI * dy));
+}
+
+static json_t *parse(char *text)
+{
+    ck_assert_ptr_nonnull(text);
+    json_error_t je;
+    json_t *j = json_loads(text, 0, &je);
+    ck_assert_msg(j, "not JSON: %s", je.text);
+    eeh_free(text);
+    return j;
+}
+
+START_TEST(set_get_and_simulate)
+{
+    eeh_error err = {0};
+    eeh_case *c = NULL;
+    ck_assert_int_eq(eeh_case_open(&c, NULL, &err), EEH_OK);
+    ck_assert_int_eq(eeh_case_set(c, "run.kind", "analytic", &err), EEH_OK);
+    ck_assert_int_eq(eeh_case_set_number(c, "analytic.x", -1.25, &err), EEH_OK);
+    ck_assert_int_eq(eeh_case_set(c, "analytic.y", "2.5", &err), EEH_OK);
+    double v = 0;
+    ck_assert_int_eq(eeh_case_get_number(c, "analytic.x", &v, &err), EEH_OK);
+    ck_assert(v == -1.25);
+    /* an enum by index is stored by its name */
+    ck_assert_int_eq(eeh_case_set_number(c, "solver.integrator", 1, &err), EEH_OK);
+    char *text = NULL;
+    ck_assert_int_eq(eeh_case_get(c, "solver.integrator", &text, &err), EEH_OK);
+    ck_assert_str_eq(text, "cvode");
+    eeh_free(text);
+    /* refusals change nothing and name the key */
+    ck_assert_int_eq(eeh_case_set_number(c, "solver.integrator", 7, &err), EEH_E_INPUT);
+    ck_assert_ptr_nonnull(strstr(err.msg, "solver.integrator"));
+    ck_assert_int_eq(eeh_case_set(c, "analytic.x", "1e9", &err), EEH_E_INPUT);
+    ck_assert_ptr_nonnull(strstr(err.msg, "analytic.x"));
+    ck_assert_int_eq(eeh_case_set(c, "no.such", "1", &err), EEH_E_INPUT);
+    ck_assert_int_eq(eeh_case_set(c, "study.algorithm", "GN_DIRECT_L", &err), EEH_E_INPUT);
+    ck_assert_int_eq(eeh_case_set(c, "a=b", "1", &err), EEH_E_INPUT);
+    ck_assert_int_eq(eeh_case_set_number(c, "irregularity.file", 1, &err), EEH_E_INPUT);
+    ck_assert_int_eq(eeh_case_get_number(c, "analytic.x", &v, &err), EEH_OK);
+    ck_assert(v == -1.25);
+    text = NULL;
+    ck_assert_int_eq(eeh_case_get(c, "no.such", &text, &err), EEH_E_INPUT);
+    ck_assert_ptr_null(text);
+
+    ck_assert_int_eq(eeh_case_params_json(c, &text, &err), EEH_OK);
+    json_t *p = parse(text);
+    ck_assert(json_real_value(json_object_get(p, "analytic.x")) == -1.25);
+    ck_assert_str_eq(json_string_value(json_object_get(p, "solver.integrator")), "cvode");
+    json_decref(p);
+
+    ck_assert_int_eq(eeh_case_simulate(c, NULL, &text, &err), EEH_OK);
+    json_t *doc = parse(text);
+    double f = json_real_value(json_object_get(json_object_get(doc, "summary"), "analytic_f"));
+    ck_assert_msg(fabs(f - rastrigin(-1.25, 2.5)) < 1e-12, "f = %.17g, closed form %.17g", f, rastrigin(-1.25, 2.5));
+    ck_assert_str_eq(json_string_value(json_object_get(doc, "tool")), "eeh");
+    ck_assert_str_eq(json_string_value(json_object_get(doc, "version")), eeh_version());
+    json_decref(doc);
+    eeh_case_close(c);
+    eeh_case_close(NULL);
+}
+END_TEST
+
+START_TEST(simulate_writes_trace_and_summary)
+{
+    const char *dir = tmp_path("simulate");
+    remove_tree(dir);
+    eeh_error err = {0};
+    eeh_case *c = NULL;
+    ck_assert_int_eq(eeh_case_open(&c, EEH_SOURCE_DIR "/tests/problems/tiny.ini", &err), EEH_OK);
+    char *text = NULL;
+    ck_assert_int_eq(eeh_case_simulate(c, dir, &text, &err), EEH_OK);
+    json_t *doc = parse(text);
+    char path[4400];
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    json_error_t je;
+    json_t *file = json_load_file(path, 0, &je);
+    ck_assert_msg(file, "%s: %s", path, je.text);
+    ck_assert(json_equal(file, doc));
+    snprintf(path, sizeof path, "%s/trace.csv", dir);
+    char *csv = read_text(path);
+    ck_assert_ptr_nonnull(csv);
+    ck_assert(strncmp(csv, "t [s],", 6) == 0);
+    free(csv);
+    json_decref(file);
+    json_decref(doc);
+    /* a run that fails (its irregularity file is missing) writes nothing */
+    remove_tree(dir);
+    ck_assert_int_eq(eeh_case_set(c, "irregularity.kind", "csv", &err), EEH_OK);
+    ck_assert_int_eq(eeh_case_set(c, "irregularity.file", EEH_SOURCE_DIR "/no/such.csv", &err), EEH_OK);
+    text = NULL;
+    ck_assert_int_eq(eeh_case_simulate(c, dir, &text, &err), EEH_E_IO);
+    ck_assert_ptr_null(text);
+    ck_assert_ptr_nonnull(strstr(err.msg, "such.csv"));
+    struct stat sb;
+    ck_assert_msg(stat(dir, &sb) != 0, "a failed run left %s", dir);
+    eeh_case_close(c);
+}
+END_TEST
+
+static size_t entries(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d) return 0;
+    size_t n = 0;
+    struct dirent *e;
+    while ((e = readdir(d)))
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) n++;
+    closedir(d);
+    return n;
+}
+
+START_TEST(study_with_and_without_a_directory)
+{
+    char tmp[4096], out[4096]; /* tmp_path returns a static buffer */
+    snprintf(tmp, sizeof tmp, "%s", tmp_path("tmpdir"));
+    snprintf(out, sizeof out, "%s", tmp_path("optimize"));
+    remove_tree(tmp);
+    remove_tree(out);
+    ck_assert_int_eq(eeh_mkdir_p(tmp, NULL), EEH_OK);
+    setenv("TMPDIR", tmp, 1);
+    eeh_error err = {0};
+    eeh_case *c = NULL;
+    ck_assert_int_eq(eeh_case_open(&c, RASTRIGIN, &err), EEH_OK);
+    char *text = NULL;
+    ck_assert_int_eq(eeh_case_study(c, "optimize", NULL, 0, &text, &err), EEH_OK);
+    ck_assert_uint_eq(entries(tmp), 0); /* the temporary directory is gone */
+    json_t *r1 = parse(text);
+    json_t *x = json_object_get(json_object_get(r1, "optimum"), "x");
+    /* the problem's [check] tolerance: 1e-5 in x */
+    ck_assert(fabs(json_real_value(json_object_get(x, "analytic.x")) - 0.3) < 1e-5);
+    ck_assert(fabs(json_real_value(json_object_get(x, "analytic.y")) + 0.7) < 1e-5);
+
+    ck_assert_int_eq(eeh_case_study(c, "optimize", out, 0, &text, &err), EEH_OK);
+    json_t *r2 = parse(text);
+    ck_assert(json_equal(json_object_get(r1, "optimum"), json_object_get(r2, "optimum"))); /* deterministic */
+    char path[4400];
+    snprintf(path, sizeof path, "%s/report.json", out);
+    json_error_t je;
+    json_t *file = json_load_file(path, 0, &je);
+    ck_assert_msg(file, "%s: %s", path, je.text);
+    ck_assert(json_equal(file, r2));
+    json_decref(file);
+    /* resume: everything from the journal, same report optimum */
+    ck_assert_int_eq(eeh_case_study(c, "optimize", out, 1, &text, &err), EEH_OK);
+    json_t *r3 = parse(text);
+    ck_assert(json_equal(json_object_get(r2, "optimum"), json_object_get(r3, "optimum")));
+    ck_assert_int_eq(json_integer_value(json_object_get(json_object_get(r3, "evaluations"), "simulated")), 0);
+
+    /* an assignment changes the problem hash */
+    ck_assert_int_eq(eeh_case_set(c, "vehicle.speed", "40", &err), EEH_OK);
+    ck_assert_int_eq(eeh_case_study(c, "optimize", NULL, 0, &text, &err), EEH_OK);
+    json_t *r4 = parse(text);
+    ck_assert_str_ne(json_string_value(json_object_get(json_object_get(r4, "problem"), "hash")),
+                     json_string_value(json_object_get(json_object_get(r1, "problem"), "hash")));
+    /* a scan: its own document */
+    ck_assert_int_eq(eeh_case_study(c, "scan", NULL, 0, &text, &err), EEH_OK);
+    json_t *sc = parse(text);
+    ck_assert_str_eq(json_string_value(json_object_get(sc, "command")), "scan");
+    ck_assert_uint_eq(entries(tmp), 0);
+
+    text = NULL;
+    ck_assert_int_eq(eeh_case_study(c, "calibrate", NULL, 0, &text, &err), EEH_E_INPUT);
+    ck_assert_int_eq(eeh_case_study(c, NULL, NULL, 0, &text, &err), EEH_E_INPUT);
+    ck_assert_ptr_null(text);
+    json_decref(r1);
+    json_decref(r2);
+    json_decref(r3);
+    json_decref(r4);
+    json_decref(sc);
+    eeh_case_close(c);
+    unsetenv("TMPDIR");
+}
+END_TEST
+
+START_TEST(open_failures)
+{
+    eeh_error err = {0};
+    eeh_case *c = (eeh_case *)&err; /* must be reset to NULL */
+    ck_assert_int_eq(eeh_case_open(&c, EEH_SOURCE_DIR "/no/such.ini", &err), EEH_E_IO);
+    ck_assert_ptr_null(c);
+    ck_assert_int_eq(eeh_case_open(&c, EEH_SOURCE_DIR "/tests/problems/bad_key.ini", &err), EEH_E_INPUT);
+    ck_assert_ptr_null(c);
+    ck_assert_ptr_nonnull(strstr(err.msg, "bad_key.ini:"));
+}
+END_TEST
+
+START_TEST(registry_documents)
+{
+    json_t *keys = parse(eeh_keys_json()), *figs = parse(eeh_figures_json());
+    size_t n;
+    eeh_param_table(&n);
+    ck_assert_uint_eq(json_array_size(keys), n);
+    eeh_summary_table(&n);
+    ck_assert_uint_eq(json_array_size(figs), n);
+    json_decref(keys);
+    json_decref(figs);
+    ck_assert_ptr_nonnull(eeh_version());
+    eeh_free(NULL);
+}
+END_TEST
+
+static Suite *suite(void)
+{
+    Suite *s = suite_create("api");
+    TCase *tc = tcase_create("api");
+    tcase_set_timeout(tc, 600);
+    tcase_add_test(tc, set_get_and_simulate);
+    tcase_add_test(tc, simulate_writes_trace_and_summary);
+    tcase_add_test(tc, study_with_and_without_a_directory);
+    tcase_add_test(tc, open_failures);
+    tcase_add_test(tc, registry_documents);
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+int main(void) { return eeht_run_suite(suite()); }
