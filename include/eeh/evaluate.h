@@ -5,7 +5,11 @@
  * An evaluator caches companion runs that do not depend on the lever (the
  * no-EEH run also drives the one-way fast path), so a study that varies
  * only lever or harvester keys pays for them once. One evaluator per
- * thread; evaluators share nothing. */
+ * thread. Evaluators made with eeh_evaluator_create keep their own last
+ * two companion runs; evaluators made with eeh_evaluator_create_shared on
+ * one eeh_companions store share its runs (thread-safe): every distinct
+ * companion run is computed once, whichever thread asks first, and a
+ * thread asking for a run in progress waits for it. */
 #ifndef EEH_EVALUATE_H
 #define EEH_EVALUATE_H
 
@@ -18,9 +22,22 @@ extern "C" {
 #endif
 
 typedef struct eeh_evaluator eeh_evaluator;
+typedef struct eeh_companions eeh_companions;
 
 eeh_status eeh_evaluator_create(eeh_evaluator **out, eeh_error *err);
 void eeh_evaluator_destroy(eeh_evaluator *ev);
+
+/* A store of companion runs for evaluators of several threads. max_runs
+ * bounds the runs kept (0 = no bound; a run held by an evaluation is never
+ * dropped, the least recently used others are); a no-EEH run keeps its
+ * trace (the one-way drive: channels x samples doubles). Destroy it after
+ * every evaluator using it. */
+eeh_status eeh_companions_create(eeh_companions **out, size_t max_runs, eeh_error *err);
+void eeh_companions_destroy(eeh_companions *c);
+/* Companion runs computed so far, and requests answered from the store. */
+void eeh_companions_counts(eeh_companions *c, long *runs, long *hits);
+/* An evaluator on the store cc (cc NULL = eeh_evaluator_create). */
+eeh_status eeh_evaluator_create_shared(eeh_evaluator **out, eeh_companions *cc, eeh_error *err);
 
 /* Evaluate; tr (may be NULL) receives the main run's trace (one-way: the
  * lever run's channels; shaker: the magnet's). ev may be NULL for run kinds

@@ -43,6 +43,7 @@ typedef struct eeh_params {
     int run_kind;               /* eeh_run_kind: coupled track run, shaker test, analytic test objective */
     double analytic_x;          /* 1, variables of the analytic test objective */
     double analytic_y;          /* 1 */
+    double analytic_s;          /* 1, scenario parameter s of the robust test objective analytic_q = (x - s)^2 */
 
     /* --- vehicle: paper Table 2, FULL-CAR values; the model runs the half
      *     car on one rail (all masses, inertias, suspension values x 0.5) --- */

@@ -58,6 +58,8 @@ typedef struct eeh_summary {
     double power_load;         /* W, the load's share R_l/(R_i+R_l) of power_mean */
     double power_peak;         /* W, max instantaneous electrical power */
     double energy;             /* J, electrical energy over the window (one passage) */
+    double energy_per_day;     /* J/day, [traffic] trains_per_day x energy (NAN without [traffic]; a study figure) */
+    double power_day_mean;     /* W, energy_per_day / 86400 s: the day-average power a sensor can budget on */
     double tip_vel_rms;        /* m/s, far-end velocity rms relative to the coil */
     double ref_vel_rms;        /* m/s, velocity rms of the same harvester on the rail (PAF reference) */
     double ref_power_mean;     /* W, mean power of the reference harvester */
@@ -80,6 +82,7 @@ typedef struct eeh_summary {
     double shaker_power;       /* W, mean electrical power in steady state */
     /* run.kind = analytic */
     double analytic_f;         /* 1, shifted Rastrigin: global minimum 0 at (x, y) = (0.3, -0.7) */
+    double analytic_q;         /* 1, robust test objective (analytic.x - analytic.s)^2 */
 } eeh_summary;
 
 typedef struct eeh_summary_info {

@@ -18,6 +18,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include "eeh/evaluate.h"
 #include "eeh/params.h"
 #include "eeh/problem.h"
 #include "eeh/sim.h"
@@ -40,12 +41,43 @@ typedef struct eeh_study_var {
     int line;                     /* line of the [variable] section header entry */
 } eeh_study_var;
 
+/* How a figure is reduced over a study's scenarios (docs/study-format.md,
+ * "Designing for service"). Weights w_j > 0 are normalised to sum 1. */
+typedef enum {
+    EEH_AGG_MEAN = 0,     /* sum w_j v_j */
+    EEH_AGG_MIN = 1,      /* min v_j (weights ignored) */
+    EEH_AGG_MAX = 2,      /* max v_j (weights ignored) */
+    EEH_AGG_QUANTILE = 3, /* weighted lower quantile: smallest v_(k) (ascending) with sum_{i<=k} w_(i) >= P */
+    EEH_AGG_CVAR = 4,     /* mean of the worst fraction A of the weight (worst: lowest for a maximised figure
+                             or a min bound, highest otherwise) */
+    EEH_AGG_WORST = 5     /* constraints only: the scenario value that violates the bounds most (max for a
+                             max bound, min for a min bound; the default) */
+} eeh_study_aggregate;
+
 typedef struct eeh_study_con {
     char figure[EEH_STUDY_NAME_LEN]; /* summary figure constrained */
     int has_min, has_max;
     double min, max;                 /* figure's unit */
     int line;
+    int aggregate;                   /* eeh_study_aggregate over the scenarios (default EEH_AGG_WORST) */
+    double aggregate_p;              /* 1, P of quantile:P or A of cvar:A */
 } eeh_study_con;
+
+#define EEH_STUDY_MAX_SCENARIOS 128
+#define EEH_STUDY_SCENARIO_SET_LEN 320
+
+/* One operating scenario: the study's base parameters with `set` applied
+ * after the design variables (a [scenario NAME] section, or one point of a
+ * [scenarios] vary grid). */
+typedef struct eeh_study_scenario {
+    char name[EEH_STUDY_NAME_LEN];         /* section name, or "g<k>" for grid point k (from 1) */
+    char set[EEH_STUDY_SCENARIO_SET_LEN];  /* override list "KEY=VALUE, ..." (registry text, keys' units) */
+    double weight;                         /* 1, > 0, relative (normalised over the scenarios) */
+    double trains_per_day;                 /* 1/day, this scenario's share of [traffic] (NAN without it) */
+    double vary_value[4];                  /* grid point: its value of each vary key (key's unit; NAN if not numeric
+                                              or a named scenario) */
+    int line;                              /* line of its set / vary entry */
+} eeh_study_scenario;
 
 typedef enum { EEH_SCAN_GRID = 0, EEH_SCAN_LHS = 1 } eeh_scan_method;
 
@@ -82,6 +114,18 @@ typedef struct eeh_study {
     size_t n_con;
     eeh_study_con con[EEH_STUDY_MAX_CONS];
 
+    /* Designing for service: every design is evaluated under each scenario
+     * and the objective and constraint figures are aggregated over them
+     * (n_scen = 0: the base problem alone, as before). */
+    size_t n_scen;
+    eeh_study_scenario scen[EEH_STUDY_MAX_SCENARIOS];
+    int aggregate;               /* eeh_study_aggregate of the objective (and of every other figure) */
+    double aggregate_p;          /* 1, its P (quantile) or A (cvar) */
+    int nominal;                 /* 1: optimize also optimises the base problem alone and compares ([scenarios] nominal) */
+    size_t n_vary;               /* [scenarios] vary: keys of the grid (0 = named scenarios only) */
+    char vary_key[4][EEH_STUDY_NAME_LEN];
+    double trains_per_day;       /* 1/day, [traffic] trains over the harvester per day (NAN = no [traffic]) */
+
     int scan_method;             /* eeh_scan_method */
     int scan_points;             /* 1, grid points per variable */
     int scan_samples;            /* 1, Latin hypercube samples */
@@ -114,8 +158,10 @@ typedef struct eeh_study_options {
     int quiet;                   /* 1: no progress line even on a terminal */
     volatile sig_atomic_t *stop; /* set to non-zero (e.g. by a SIGINT handler) to stop cleanly; may be NULL */
     long stop_after;             /* > 0: stop once this many new simulations have begun (exact across threads; tests) */
-    eeh_study_eval_fn eval;      /* NULL = eeh_evaluate */
+    eeh_study_eval_fn eval;      /* NULL = eeh_evaluate (must be thread-safe: scenarios run concurrently) */
     void *eval_user;
+    eeh_companions *companions;  /* companion-run store shared by the study's evaluators; NULL = the study
+                                    makes one for its own runs (eeh/evaluate.h) */
 } eeh_study_options;
 
 /* One evaluated design. */
@@ -134,6 +180,7 @@ typedef struct eeh_study_counts {
     long resumed;     /* designs taken from the journal */
     long cache_hits;  /* evaluations answered by the cache */
     long failed;      /* failed evaluations (new or resumed) */
+    long companion_runs; /* no-EEH and PAF-reference runs computed (shared cache; once per scenario per study) */
 } eeh_study_counts;
 
 typedef struct eeh_study_result {

@@ -28,8 +28,8 @@
 /* Largest problem file we read (a problem file is a few kB). */
 #define MAX_FILE_BYTES (1u << 20)
 
-static const char *const study_words[] = {"study", "variable", "objective", "constraint",
-                                          "scan",  "pareto",   "check",     NULL};
+static const char *const study_words[] = {"study", "variable", "objective", "constraint", "scan",
+                                          "pareto", "check", "scenario", "scenarios", "traffic", NULL};
 
 typedef struct reader {
     /* input */
@@ -208,7 +208,7 @@ static int handler(void *user, const char *raw_section, const char *name, const 
         r->failed = 1;
         eeh_fail(r->err, EEH_E_INPUT,
                  "%s:%d: unknown section [%s] (model sections: %s; study sections: study, variable KEY, objective, "
-                 "constraint NAME, scan, pareto, check; run `eeh keys`)",
+                 "constraint NAME, scan, pareto, check, scenario NAME, scenarios, traffic; run `eeh keys`)",
                  r->source, r->section_line ? r->section_line : r->line, section, list);
         return 0;
     }

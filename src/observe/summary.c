@@ -29,6 +29,8 @@ static const eeh_summary_info table[] = {
     S(power_load, "W", "mean power delivered to the load resistance"),
     S(power_peak, "W", "peak instantaneous electrical power"),
     S(energy, "J", "electrical energy over the window (one passage)"),
+    S(energy_per_day, "J/day", "[traffic] trains_per_day x energy; aggregated with mean over [scenarios]: the energy delivered per day (study figure, null outside a study with [traffic])"),
+    S(power_day_mean, "W", "energy_per_day / 86400 s: the day-average power (study figure, with [traffic])"),
     S(tip_vel_rms, "m/s", "far-end velocity rms relative to the coil"),
     S(ref_vel_rms, "m/s", "rail velocity rms with the same harvester on the rail (PAF reference)"),
     S(ref_power_mean, "W", "mean power of the reference harvester on the rail"),
@@ -48,6 +50,7 @@ static const eeh_summary_info table[] = {
     S(shaker_rel_amp, "m", "shaker test: steady-state relative displacement amplitude of the magnet"),
     S(shaker_power, "W", "shaker test: mean electrical power in steady state"),
     S(analytic_f, "1", "analytic test objective: shifted Rastrigin, global minimum 0 at (0.3, -0.7)"),
+    S(analytic_q, "1", "analytic robust test objective (analytic.x - analytic.s)^2, s set per scenario"),
 };
 
 const eeh_summary_info *eeh_summary_table(size_t *count)

@@ -30,6 +30,8 @@ static const eeh_param_info table[] = {
       "analytic: a closed-form test objective (summary figure analytic_f) for verifying the optimiser"),
     R("analytic.x", analytic_x, "1", 2.0, -100.0, 100.0, "first variable of the analytic test objective"),
     R("analytic.y", analytic_y, "1", 2.0, -100.0, 100.0, "second variable of the analytic test objective"),
+    R("analytic.s", analytic_s, "1", 0.0, -100.0, 100.0,
+      "scenario parameter of the robust test objective analytic_q = (analytic.x - analytic.s)^2 (set per [scenario])"),
 
     /* vehicle */
     E("vehicle.kind", vehicle_kind, vehicle_names, 3, 0,

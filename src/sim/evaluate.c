@@ -13,8 +13,15 @@
  * Cache: the no-EEH run (with its trace, the one-way drive) is keyed by every
  * registry parameter except lever.*, harvester.* and eeh.*; the reference
  * run by every parameter except lever.* and eeh.* (it depends on the
- * harvester). A study that varies only lever keys pays for each once. */
+ * harvester). A study that varies only lever keys pays for each once.
+ * The runs live in an eeh_companions store: private to one evaluator (the
+ * last two runs), or shared by every evaluator of a study, its threads and
+ * its scenarios, so each scenario's companions are computed once per study.
+ * The store's lock guards only its list; runs are computed outside it, and
+ * a second request for a run in progress waits for the first. */
 #include <math.h>
+#include <pthread.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -24,28 +31,97 @@
 #include "model/lever.h"
 #include "sim/companion.h"
 
-typedef struct cached_run {
-    int valid;
-    eeh_params p;    /* the parameters it was run with */
+/* One companion run in a store: its parameters (mount and coupling already
+ * set), summary and (no-EEH run only) trace. Immutable once done, so any
+ * number of threads may read it while they hold it (users > 0). */
+typedef struct comp_entry {
+    int done;              /* 0 while being computed (others wait on cv) */
+    int mount;             /* EEH_MOUNT_NONE or EEH_MOUNT_RAIL */
+    uint64_t key;          /* hash of the parameters it depends on */
+    eeh_params p;
     eeh_summary s;
-    eeh_trace tr;    /* kept for the no-EEH run only */
-} cached_run;
+    eeh_trace tr;
+    int users;             /* evaluations holding it */
+    unsigned long used;    /* tick of the last use (least recently used is evicted first) */
+    struct comp_entry *next;
+} comp_entry;
 
-struct eeh_evaluator {
-    cached_run noeeh, ref;
+struct eeh_companions {
+    pthread_mutex_t mu;
+    pthread_cond_t cv;
+    comp_entry *head;
+    size_t n, max;         /* entries held, bound (0 = unbounded) */
+    unsigned long tick;
+    long runs, hits;
 };
 
-eeh_status eeh_evaluator_create(eeh_evaluator **out, eeh_error *err)
+struct eeh_evaluator {
+    eeh_companions *cc;
+    int own;               /* cc is private (eeh_evaluator_create) */
+};
+
+eeh_status eeh_companions_create(eeh_companions **out, size_t max_runs, eeh_error *err)
 {
-    *out = calloc(1, sizeof **out);
-    return *out ? EEH_OK : eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    eeh_companions *c = calloc(1, sizeof *c);
+    if (!c) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    pthread_mutex_init(&c->mu, NULL);
+    pthread_cond_init(&c->cv, NULL);
+    c->max = max_runs;
+    *out = c;
+    return EEH_OK;
 }
+
+static void entry_free(comp_entry *en)
+{
+    eeh_trace_free(&en->tr);
+    free(en);
+}
+
+void eeh_companions_destroy(eeh_companions *c)
+{
+    if (!c) return;
+    for (comp_entry *en = c->head, *nx; en; en = nx) {
+        nx = en->next;
+        entry_free(en);
+    }
+    pthread_mutex_destroy(&c->mu);
+    pthread_cond_destroy(&c->cv);
+    free(c);
+}
+
+void eeh_companions_counts(eeh_companions *c, long *runs, long *hits)
+{
+    pthread_mutex_lock(&c->mu);
+    if (runs) *runs = c->runs;
+    if (hits) *hits = c->hits;
+    pthread_mutex_unlock(&c->mu);
+}
+
+eeh_status eeh_evaluator_create_shared(eeh_evaluator **out, eeh_companions *cc, eeh_error *err)
+{
+    eeh_evaluator *ev = calloc(1, sizeof *ev);
+    if (!ev) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    ev->cc = cc;
+    if (!cc) {
+        /* private: the last no-EEH and reference runs, as a study that
+         * varies only lever keys needs */
+        eeh_status st = eeh_companions_create(&ev->cc, 2, err);
+        if (st) {
+            free(ev);
+            return st;
+        }
+        ev->own = 1;
+    }
+    *out = ev;
+    return EEH_OK;
+}
+
+eeh_status eeh_evaluator_create(eeh_evaluator **out, eeh_error *err) { return eeh_evaluator_create_shared(out, NULL, err); }
 
 void eeh_evaluator_destroy(eeh_evaluator *ev)
 {
     if (!ev) return;
-    eeh_trace_free(&ev->noeeh.tr);
-    eeh_trace_free(&ev->ref.tr);
+    if (ev->own) eeh_companions_destroy(ev->cc);
     free(ev);
 }
 
@@ -72,6 +148,33 @@ static int skipped(const char *key, int skip_harvester)
            (skip_harvester && strncmp(key, "harvester.", 10) == 0);
 }
 
+/* Hash of every registry parameter except the skipped groups (read through
+ * the table's offsets: this runs once per evaluation). */
+static uint64_t params_key(const eeh_params *p, int skip_harvester)
+{
+    size_t n;
+    const eeh_param_info *t = eeh_param_table(&n);
+    uint64_t h = 14695981039346656037ULL;
+    for (size_t i = 0; i < n; i++) {
+        if (skipped(t[i].key, skip_harvester)) continue;
+        const unsigned char *f = (const unsigned char *)p + t[i].offset, *b = f;
+        size_t len;
+        double d;
+        if (t[i].type == EEH_PT_PATH) {
+            len = strlen((const char *)f);
+        } else if (t[i].type == EEH_PT_REAL) {
+            d = *(const double *)f;
+            if (d == 0) d = 0.0;
+            b = (const unsigned char *)&d, len = sizeof d;
+        } else {
+            len = sizeof(int);
+        }
+        for (size_t k = 0; k < len; k++) h = (h ^ b[k]) * 1099511628211ULL;
+        h = (h ^ 0xff) * 1099511628211ULL; /* field separator */
+    }
+    return h;
+}
+
 /* Equal in every registry parameter except the skipped groups. */
 static int same_params(const eeh_params *a, const eeh_params *b, int skip_harvester)
 {
@@ -79,35 +182,107 @@ static int same_params(const eeh_params *a, const eeh_params *b, int skip_harves
     const eeh_param_info *t = eeh_param_table(&n);
     for (size_t i = 0; i < n; i++) {
         if (skipped(t[i].key, skip_harvester)) continue;
+        const char *x = (const char *)a + t[i].offset, *y = (const char *)b + t[i].offset;
         if (t[i].type == EEH_PT_PATH) {
-            if (strcmp((const char *)a + t[i].offset, (const char *)b + t[i].offset) != 0) return 0;
-            continue;
+            if (strcmp(x, y) != 0) return 0;
+        } else if (t[i].type == EEH_PT_REAL) {
+            if (!(*(const double *)x == *(const double *)y)) return 0;
+        } else if (*(const int *)x != *(const int *)y) {
+            return 0;
         }
-        double x, y;
-        eeh_params_get_number(a, t[i].key, &x, NULL);
-        eeh_params_get_number(b, t[i].key, &y, NULL);
-        if (!(x == y)) return 0;
     }
     return 1;
 }
 
-/* The cached companion run with mount (none or rail), run if needed. */
-static eeh_status companion(cached_run *c, const eeh_params *p, int mount, int keep_trace, eeh_error *err)
+/* Drop least recently used entries nobody holds while over the bound. */
+static void evict(eeh_companions *c)
+{
+    while (c->max && c->n > c->max) {
+        comp_entry **victim = NULL;
+        for (comp_entry **pp = &c->head; *pp; pp = &(*pp)->next)
+            if ((*pp)->done && (*pp)->users == 0 && (!victim || (*pp)->used < (*victim)->used)) victim = pp;
+        if (!victim) return;
+        comp_entry *en = *victim;
+        *victim = en->next;
+        entry_free(en);
+        c->n--;
+    }
+}
+
+static void release(eeh_companions *c, comp_entry *en)
+{
+    if (!en) return;
+    pthread_mutex_lock(&c->mu);
+    en->users--;
+    evict(c);
+    pthread_mutex_unlock(&c->mu);
+}
+
+/* The companion run with mount (none or rail) for p, from the store or run
+ * now (once: a second thread asking for the same run waits for the first).
+ * The caller holds *out until release(). */
+static eeh_status companion(eeh_companions *c, const eeh_params *p, int mount, int keep_trace, comp_entry **out,
+                            eeh_error *err)
 {
     int skip_h = mount == EEH_MOUNT_NONE;
-    if (c->valid && same_params(&c->p, p, skip_h)) return EEH_OK;
-    c->valid = 0;
-    c->p = *p;
-    c->p.mount = mount;
-    c->p.coupling = EEH_COUPLING_TWO_WAY;
-    eeh_summary_clear(&c->s);
-    eeh_status st = eeh_run(&c->p, keep_trace ? &c->tr : NULL, &c->s, err);
-    if (st != EEH_OK) {
-        eeh_error_prefix(err, "%s run: ", mount == EEH_MOUNT_NONE ? "no-EEH companion" : "PAF reference");
-        return st;
+    uint64_t key = params_key(p, skip_h);
+    pthread_mutex_lock(&c->mu);
+    for (;;) {
+        comp_entry *en = c->head;
+        for (; en; en = en->next)
+            if (en->mount == mount && en->key == key && same_params(&en->p, p, skip_h)) break;
+        if (!en) break;
+        if (!en->done) {
+            pthread_cond_wait(&c->cv, &c->mu); /* it may be gone on failure: search again */
+            continue;
+        }
+        en->users++;
+        en->used = ++c->tick;
+        c->hits++;
+        pthread_mutex_unlock(&c->mu);
+        *out = en;
+        return EEH_OK;
     }
-    c->valid = 1;
-    return EEH_OK;
+    comp_entry *en = calloc(1, sizeof *en);
+    if (!en) {
+        pthread_mutex_unlock(&c->mu);
+        return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    }
+    en->mount = mount;
+    en->key = key;
+    en->p = *p;
+    en->p.mount = mount;
+    en->p.coupling = EEH_COUPLING_TWO_WAY;
+    en->users = 1;
+    en->used = ++c->tick;
+    en->next = c->head;
+    c->head = en;
+    c->n++;
+    c->runs++;
+    pthread_mutex_unlock(&c->mu);
+
+    eeh_summary_clear(&en->s);
+    eeh_status st = eeh_run(&en->p, keep_trace ? &en->tr : NULL, &en->s, err);
+
+    pthread_mutex_lock(&c->mu);
+    if (st != EEH_OK) {
+        for (comp_entry **pp = &c->head; *pp; pp = &(*pp)->next)
+            if (*pp == en) {
+                *pp = en->next;
+                break;
+            }
+        c->n--;
+        entry_free(en);
+        en = NULL;
+        eeh_error_prefix(err, "%s run: ", mount == EEH_MOUNT_NONE ? "no-EEH companion" : "PAF reference");
+    } else {
+        en->done = 1;
+        evict(c);
+    }
+    pthread_cond_broadcast(&c->cv);
+    pthread_mutex_unlock(&c->mu);
+    *out = en;
+    return st;
 }
 
 static void with_without(eeh_summary *s, const eeh_summary *ns)
@@ -126,44 +301,56 @@ static void copy_track_part(eeh_summary *dst, const eeh_summary *src)
     memcpy(dst, src, offsetof(eeh_summary, paf));
 }
 
-static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_trace *tr, eeh_summary *s, eeh_error *err)
+/* held: the no-EEH entry is left held in *held for the caller (release),
+ * or released here if held is NULL. */
+static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_trace *tr, eeh_summary *s,
+                                 comp_entry **held, eeh_error *err)
 {
+    if (held) *held = NULL;
     if (p->mount == EEH_MOUNT_NONE) return eeh_run(p, tr, s, err);
-    eeh_status st = companion(&ev->noeeh, p, EEH_MOUNT_NONE, 1, err);
+    comp_entry *ne = NULL, *re = NULL;
+    eeh_status st = companion(ev->cc, p, EEH_MOUNT_NONE, 1, &ne, err);
     if (st != EEH_OK) return st;
-    const eeh_summary *ns = &ev->noeeh.s;
+    const eeh_summary *ns = &ne->s;
+    double f1;
     if (p->mount == EEH_MOUNT_RAIL) {
         st = eeh_run(p, tr, s, err);
-        if (st != EEH_OK) return st;
-        s->paf = s->paf_rigid = 1.0;
-        s->ref_vel_rms = s->tip_vel_rms;
-        s->ref_power_mean = s->power_mean;
-        with_without(s, ns);
-        return EEH_OK;
+        if (st == EEH_OK) {
+            s->paf = s->paf_rigid = 1.0;
+            s->ref_vel_rms = s->tip_vel_rms;
+            s->ref_power_mean = s->power_mean;
+            with_without(s, ns);
+        }
+        goto out;
     }
-    double f1;
     st = eeh_lever_modes(p, &f1, 1, err);
-    if (st != EEH_OK) return st;
+    if (st != EEH_OK) goto out;
     if (p->coupling == EEH_COUPLING_ONE_WAY) {
         double F_rms = NAN, F_freq = NAN;
         copy_track_part(s, ns);
-        st = eeh_oneway_run(p, &ev->noeeh.tr, ns->window_start, ns->window_end, tr, s, &F_rms, &F_freq, err);
-        if (st != EEH_OK) return st;
+        st = eeh_oneway_run(p, &ne->tr, ns->window_start, ns->window_end, tr, s, &F_rms, &F_freq, err);
+        if (st != EEH_OK) goto out;
         s->ref_power_mean = eeh_harvester_Cl(p) * s->ref_vel_rms * s->ref_vel_rms;
         s->oneway_error = eeh_oneway_error(p, F_rms, F_freq, ns->rail_vel_rms);
     } else {
-        st = companion(&ev->ref, p, EEH_MOUNT_RAIL, 0, err);
-        if (st != EEH_OK) return st;
+        st = companion(ev->cc, p, EEH_MOUNT_RAIL, 0, &re, err);
+        if (st != EEH_OK) goto out;
         st = eeh_run(p, tr, s, err);
-        if (st != EEH_OK) return st;
-        s->ref_vel_rms = ev->ref.s.tip_vel_rms;
-        s->ref_power_mean = ev->ref.s.power_mean;
+        if (st != EEH_OK) goto out;
+        s->ref_vel_rms = re->s.tip_vel_rms;
+        s->ref_power_mean = re->s.power_mean;
         with_without(s, ns);
     }
     s->lever_f1 = f1;
     s->paf_rigid = p->lever_ratio * p->lever_ratio;
     s->paf = (s->tip_vel_rms / s->ref_vel_rms) * (s->tip_vel_rms / s->ref_vel_rms);
-    return EEH_OK;
+out:
+    release(ev->cc, re);
+    if (held && st == EEH_OK)
+        *held = ne;
+    else
+        release(ev->cc, ne);
+    return st;
 }
 
 /* dst = a copy of src (names and units are static strings, shared) */
@@ -181,22 +368,16 @@ static eeh_status trace_copy(eeh_trace *dst, const eeh_trace *src, eeh_error *er
     return EEH_OK;
 }
 
-eeh_status eeh_evaluate_traces(eeh_evaluator *ev, const eeh_params *p, eeh_trace *tr, eeh_trace *tr_noeeh,
-                               eeh_summary *s, eeh_error *err)
-{
-    if (tr_noeeh) eeh_trace_free(tr_noeeh);
-    eeh_status st = eeh_evaluate(ev, p, tr, s, err);
-    if (st != EEH_OK || !tr_noeeh || !ev || p->run_kind != EEH_RUN_TRACK || p->mount == EEH_MOUNT_NONE) return st;
-    return ev->noeeh.valid ? trace_copy(tr_noeeh, &ev->noeeh.tr, err) : EEH_OK;
-}
-
-eeh_status eeh_evaluate(eeh_evaluator *ev, const eeh_params *p, eeh_trace *tr, eeh_summary *s, eeh_error *err)
+static eeh_status evaluate(eeh_evaluator *ev, const eeh_params *p, eeh_trace *tr, eeh_summary *s,
+                           comp_entry **held, eeh_error *err)
 {
     double t0 = now();
     eeh_summary_clear(s);
+    if (held) *held = NULL;
     eeh_status st;
     if (p->run_kind == EEH_RUN_ANALYTIC) {
         s->analytic_f = analytic(p);
+        s->analytic_q = (p->analytic_x - p->analytic_s) * (p->analytic_x - p->analytic_s);
         s->steps = 0;
         s->wall_time = 0;
         return EEH_OK;
@@ -206,7 +387,24 @@ eeh_status eeh_evaluate(eeh_evaluator *ev, const eeh_params *p, eeh_trace *tr, e
     else if (!ev)
         st = eeh_fail(err, EEH_E_INPUT, "eeh_evaluate: a track run needs an evaluator (eeh_evaluator_create)");
     else
-        st = evaluate_track(ev, p, tr, s, err);
+        st = evaluate_track(ev, p, tr, s, held, err);
     s->wall_time = now() - t0;
     return st;
+}
+
+eeh_status eeh_evaluate_traces(eeh_evaluator *ev, const eeh_params *p, eeh_trace *tr, eeh_trace *tr_noeeh,
+                               eeh_summary *s, eeh_error *err)
+{
+    if (!tr_noeeh) return evaluate(ev, p, tr, s, NULL, err);
+    eeh_trace_free(tr_noeeh);
+    comp_entry *ne = NULL;
+    eeh_status st = evaluate(ev, p, tr, s, &ne, err);
+    if (st == EEH_OK && ne) st = trace_copy(tr_noeeh, &ne->tr, err);
+    if (ne) release(ev->cc, ne);
+    return st;
+}
+
+eeh_status eeh_evaluate(eeh_evaluator *ev, const eeh_params *p, eeh_trace *tr, eeh_summary *s, eeh_error *err)
+{
+    return evaluate(ev, p, tr, s, NULL, err);
 }

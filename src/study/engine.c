@@ -15,6 +15,7 @@
 
 #include "eeh/io.h"
 #include "study/internal.h"
+#include "study/scenario.h"
 
 struct study_engine {
     const eeh_study *st;
@@ -39,6 +40,12 @@ struct study_engine {
     double t0, budget;
     int progress, progress_shown;
     double last_progress; /* s, study_now() of the last progress line */
+
+    eeh_companions *cc;   /* companion runs of every worker and scenario */
+    int own_cc;
+    study_scen *sc;       /* the scenarios (scenario.c) */
+    eeh_summary *best_per; /* per-scenario summaries of pts[best_per_r] (n_scen), or NULL */
+    long best_per_r;      /* -1: none */
 };
 
 double study_now(void)
@@ -324,6 +331,21 @@ eeh_status study_engine_create(study_engine **out, const eeh_study *st, const ee
     e->progress = !e->o.quiet && isatty(2);
     pthread_mutex_init(&e->mu, NULL);
     pthread_cond_init(&e->done, NULL);
+    e->best_per_r = -1;
+    eeh_status cs = EEH_OK;
+    if (e->o.companions) {
+        e->cc = e->o.companions;
+    } else {
+        cs = eeh_companions_create(&e->cc, study_companions_bound(st), err);
+        e->own_cc = cs == EEH_OK;
+    }
+    if (cs == EEH_OK) cs = study_scen_create(&e->sc, st, e->cc, e->o.eval, e->o.eval_user, err);
+    if (cs == EEH_OK && st->n_scen && !(e->best_per = calloc(st->n_scen, sizeof *e->best_per)))
+        cs = eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    if (cs) {
+        study_engine_destroy(e);
+        return cs;
+    }
     if (e->o.out_dir) {
         eeh_status s = eeh_mkdir_p(e->o.out_dir, err);
         if (s) {
@@ -356,6 +378,9 @@ void study_engine_destroy(study_engine *e)
     if (e->journal) fclose(e->journal);
     pthread_mutex_destroy(&e->mu);
     pthread_cond_destroy(&e->done);
+    study_scen_destroy(e->sc);
+    if (e->own_cc) eeh_companions_destroy(e->cc);
+    free(e->best_per);
     free(e->pts);
     free(e->slot);
     free(e);
@@ -366,7 +391,7 @@ eeh_status study_worker_init(study_worker *w, study_engine *e, eeh_error *err)
     memset(w, 0, sizeof *w);
     w->e = e;
     if (e->o.eval) return EEH_OK;
-    return eeh_evaluator_create(&w->ev, err);
+    return eeh_evaluator_create_shared(&w->ev, e->cc, err);
 }
 
 void study_worker_free(study_worker *w)
@@ -389,8 +414,9 @@ double study_elapsed(study_engine *e) { return study_now() - e->t0; }
 eeh_study_counts study_counts(study_engine *e)
 {
     pthread_mutex_lock(&e->mu);
-    eeh_study_counts c = {e->simulated, e->resumed, e->hits, e->failed};
+    eeh_study_counts c = {e->simulated, e->resumed, e->hits, e->failed, 0};
     pthread_mutex_unlock(&e->mu);
+    eeh_companions_counts(e->cc, &c.companion_runs, NULL);
     return c;
 }
 
@@ -471,13 +497,14 @@ int study_eval(study_worker *w, const double *x, eeh_study_point *pt)
 
     eeh_summary s;
     memset(&s, 0, sizeof s);
+    eeh_summary *per = st->n_scen ? malloc(st->n_scen * sizeof *per) : NULL;
     eeh_params p = st->base;
     eeh_error err = {0};
     eeh_status rs = EEH_OK;
     for (size_t i = 0; i < st->n_var && rs == EEH_OK; i++) rs = eeh_params_set_number(&p, st->var[i].key, pt->x[i], &err);
     if (rs == EEH_OK) rs = eeh_params_check(&p, &err);
-    if (rs == EEH_OK)
-        rs = e->o.eval ? e->o.eval(e->o.eval_user, &p, &s, &err) : eeh_evaluate(w->ev, &p, NULL, &s, &err);
+    if (rs == EEH_OK && st->n_scen && !per) rs = eeh_fail(&err, EEH_E_NOMEM, "out of memory");
+    if (rs == EEH_OK) rs = study_scen_eval(e->sc, w->ev, &p, &s, per, &err);
     pt->ok = rs == EEH_OK;
     if (!pt->ok) {
         int k = snprintf(pt->reason, sizeof pt->reason, "%s: ", eeh_status_name(rs));
@@ -494,7 +521,13 @@ int study_eval(study_worker *w, const double *x, eeh_study_point *pt)
         e->pts[r] = *pt;
         e->simulated++;
         if (!pt->ok) e->failed++;
-        if (e->best < 0 || study_point_better(st, pt, &e->pts[e->best])) e->best = r;
+        if (e->best < 0 || study_point_better(st, pt, &e->pts[e->best])) {
+            e->best = r;
+            if (per && pt->ok) {
+                memcpy(e->best_per, per, st->n_scen * sizeof *per);
+                e->best_per_r = r;
+            }
+        }
         journal_line(e, pt, &s);
     }
     if (e->o.stop && *e->o.stop) e->stop = 1;
@@ -502,5 +535,37 @@ int study_eval(study_worker *w, const double *x, eeh_study_point *pt)
     pthread_cond_broadcast(&e->done);
     int stop = e->stop;
     pthread_mutex_unlock(&e->mu);
+    free(per);
     return stop;
+}
+
+/* ---- scenarios (scenario.c) ---- */
+
+size_t study_companions_bound(const eeh_study *st)
+{
+    /* every scenario's no-EEH and reference runs, plus the base problem's,
+     * plus slack for threads varying other keys */
+    return 2 * (st->n_scen + 1) + 4 * (size_t)(st->threads > 0 ? st->threads : 1);
+}
+
+void study_engine_set_fan(study_engine *e, int threads) { study_scen_set_fan(e->sc, threads); }
+
+eeh_status study_engine_scenarios_at(study_engine *e, const double *x, eeh_summary *per, eeh_error *err)
+{
+    const eeh_study *st = e->st;
+    pthread_mutex_lock(&e->mu);
+    int have = e->best_per_r >= 0 && same_x(e->pts[e->best_per_r].x, x, st->n_var);
+    if (have) memcpy(per, e->best_per, st->n_scen * sizeof *per);
+    pthread_mutex_unlock(&e->mu);
+    if (have) return EEH_OK;
+    eeh_params p = st->base;
+    eeh_status rs = EEH_OK;
+    for (size_t i = 0; i < st->n_var && rs == EEH_OK; i++) rs = eeh_params_set_number(&p, st->var[i].key, x[i], err);
+    if (rs == EEH_OK) rs = eeh_params_check(&p, err);
+    eeh_evaluator *ev = NULL;
+    if (rs == EEH_OK && !e->o.eval) rs = eeh_evaluator_create_shared(&ev, e->cc, err);
+    eeh_summary s;
+    if (rs == EEH_OK) rs = study_scen_eval(e->sc, ev, &p, &s, per, err);
+    eeh_evaluator_destroy(ev);
+    return rs;
 }

@@ -56,6 +56,14 @@ double study_elapsed(study_engine *e);
 const eeh_study *study_engine_study(study_engine *e);
 size_t study_engine_ncon(study_engine *e); /* n_con (+1 for a Pareto figure) */
 
+/* Scenarios: how many design evaluations run their scenarios concurrently
+ * (default 1: the runner's own threads are busy); the scenario summaries at
+ * x (those of the best point if x is it, else evaluated now, not counted);
+ * the bound of a study's companion store. */
+void study_engine_set_fan(study_engine *e, int threads);
+eeh_status study_engine_scenarios_at(study_engine *e, const double *x, eeh_summary *per, eeh_error *err);
+size_t study_companions_bound(const eeh_study *st);
+
 /* Objective in minimisation form (maximised figures negated). */
 static inline double study_F(const eeh_study *st, double f) { return st->maximize ? -f : f; }
 /* Normalised constraint violation values g_i <= 0 when satisfied. */

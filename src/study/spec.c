@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "study/internal.h"
+#include "study/scenario.h"
 
 /* ---- algorithms ---- */
 
@@ -327,8 +328,12 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
             }
             if ((s = variable_entry(&c, &st->var[k], en, seen_var[k]))) return s;
         } else if (!strcmp(sec, "objective")) {
+            if (!strcmp(en->key, "aggregate")) {
+                if ((s = study_aggregate_parse(c.file, en, 0, &st->aggregate, &st->aggregate_p, err))) return s;
+                continue;
+            }
             if (strcmp(en->key, "maximize") && strcmp(en->key, "minimize"))
-                return bad(&c, en, "unknown key; allowed maximize = FIGURE or minimize = FIGURE");
+                return bad(&c, en, "unknown key; allowed maximize = FIGURE, minimize = FIGURE, aggregate");
             if (obj_entry)
                 return bad(&c, en, "one objective only (already %s at line %d)", obj_entry->key, obj_entry->line);
             if ((s = figure(&c, en, en->value, st->objective))) return s;
@@ -345,6 +350,7 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
                     return bad(&c, en, "allowed at most %d constraints", EEH_STUDY_MAX_CONS);
                 if ((s = figure(&c, en, fig, st->con[k].figure))) return s;
                 st->con[k].line = en->line;
+                st->con[k].aggregate = EEH_AGG_WORST;
                 st->n_con++;
             }
             double d;
@@ -352,8 +358,11 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
                 if ((s = num(&c, en, &d))) return s;
                 if (en->key[1] == 'a') st->con[k].max = d, st->con[k].has_max = 1, con_seen[k][1] = en->line;
                 else st->con[k].min = d, st->con[k].has_min = 1, con_seen[k][0] = en->line;
+            } else if (!strcmp(en->key, "aggregate")) {
+                if ((s = study_aggregate_parse(c.file, en, 1, &st->con[k].aggregate, &st->con[k].aggregate_p, err)))
+                    return s;
             } else {
-                return bad(&c, en, "unknown key; allowed min, max");
+                return bad(&c, en, "unknown key; allowed min, max, aggregate");
             }
         } else if (!strcmp(sec, "scan")) {
             if (!strcmp(en->key, "method")) {
@@ -402,10 +411,12 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
                 return bad(&c, en, "unknown key; allowed x_tol_rel, x_tol_abs, f_tol_rel, f_tol_abs, expected_f, "
                                    "expected.KEY (KEY a variable)");
             if (s) return s;
+        } else if (study_scen_section(sec)) {
+            continue; /* study_scen_build, below */
         } else {
             return eeh_fail(err, EEH_E_INPUT,
                             "%s:%d: [%s]: unknown section; allowed study, variable KEY, objective, constraint FIGURE, "
-                            "scan, pareto, check",
+                            "scan, pareto, check, scenario NAME, scenarios, traffic",
                             c.file, en->line, sec);
         }
     }
@@ -457,6 +468,7 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
             if (!strcmp(pb->extra[i].section, "study") && !strcmp(pb->extra[i].key, "confirm"))
                 return bad(&c, &pb->extra[i], "a two-way confirmation needs a one-way search: set [eeh] coupling = one_way");
     }
+    if ((s = study_scen_build(st, pb, c.file, err))) return s;
     if (scan_ref_label && !st->has_scan_ref)
         return bad(&c, scan_ref_label, "a label needs its line: add reference = VALUE (objective's unit) to [scan]");
     (void)scan_method;
