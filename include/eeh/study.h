@@ -200,6 +200,13 @@ typedef struct eeh_study_result {
     double confirm_time;         /* s, wall time of the confirmation (also in wall_time) */
     size_t n_all;                /* every distinct design evaluated (cache contents) */
     eeh_study_point *all;
+    /* scenarios (st->n_scen > 0) */
+    eeh_summary *scen_best;      /* n_scen: every figure of each scenario at best.x (NULL if not evaluated) */
+    int has_nominal;             /* optimize with [scenarios] nominal = yes: the base problem was optimised alone */
+    eeh_study_point nominal;     /* that optimum (its f, g: the base problem alone, same search and confirmation) */
+    eeh_summary *scen_nominal;   /* n_scen: each scenario at nominal.x */
+    eeh_study_point nominal_agg; /* nominal.x over the scenarios: the aggregated objective and constraints */
+    eeh_study_point best_at_base; /* best.x on the base problem alone (the design point) */
 } eeh_study_result;
 
 void eeh_study_result_free(eeh_study_result *r);

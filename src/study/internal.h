@@ -63,6 +63,9 @@ size_t study_engine_ncon(study_engine *e); /* n_con (+1 for a Pareto figure) */
 void study_engine_set_fan(study_engine *e, int threads);
 eeh_status study_engine_scenarios_at(study_engine *e, const double *x, eeh_summary *per, eeh_error *err);
 size_t study_companions_bound(const eeh_study *st);
+/* *out = a new array of the n_scen summaries at x (study_engine_scenarios_at) */
+eeh_status study_scenarios_new(study_engine *e, const eeh_study *st, const double *x, eeh_summary **out,
+                               eeh_error *err);
 
 /* Objective in minimisation form (maximised figures negated). */
 static inline double study_F(const eeh_study *st, double f) { return st->maximize ? -f : f; }

@@ -21,6 +21,7 @@
 
 #include "eeh/irregularity.h"
 #include "study/internal.h"
+#include "study/scenario.h"
 
 /* ---- the search's own objective and constraints ---- */
 
@@ -345,11 +346,37 @@ void eeh_study_result_free(eeh_study_result *r)
 {
     free(r->points);
     free(r->all);
+    free(r->scen_best);
+    free(r->scen_nominal);
+    r->scen_best = r->scen_nominal = NULL;
     r->points = r->all = NULL;
     r->n_points = r->n_all = 0;
 }
 
 eeh_status study_eval_list(study_engine *e, const double *xs, size_t n, eeh_study_point *out, eeh_error *err);
+
+/* *out = the n_scen summaries at x (new array) */
+eeh_status study_scenarios_new(study_engine *e, const eeh_study *st, const double *x, eeh_summary **out,
+                               eeh_error *err)
+{
+    free(*out);
+    *out = calloc(st->n_scen, sizeof **out);
+    if (!*out) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    eeh_status rs = study_engine_scenarios_at(e, x, *out, err);
+    if (rs) {
+        free(*out);
+        *out = NULL;
+    }
+    return rs;
+}
+
+/* How many designs run at once (starts over threads), and so how many
+ * threads each design's scenarios get. */
+static int fan_of(const eeh_study *st)
+{
+    int busy = st->starts < st->threads ? st->starts : st->threads;
+    return busy > 0 ? st->threads / busy : 1;
+}
 
 /* The two-way confirmation ([study] confirm = two_way): the search above
  * ran on the one-way fast path (the problem's eeh.coupling = one_way); a
@@ -367,8 +394,7 @@ static eeh_status confirm(const eeh_study *st, const eeh_study_options *o, eeh_s
     if (two->local < 0) two->local = NLOPT_LN_BOBYQA;
     two->local_maxeval = st->confirm_maxeval;
     two->local_step = st->confirm_step;
-    two->starts = 1;
-    two->threads = 1;
+    two->starts = 1; /* one polish: its threads run the scenarios of each design */
     for (size_t i = 0; i < st->n_var; i++) two->var[i].initial = r->best.x[i];
     study_engine *e = NULL;
     if (rs == EEH_OK) rs = study_engine_create(&e, two, o, "confirm", NULL, st->confirm_maxeval, err);
@@ -376,6 +402,7 @@ static eeh_status confirm(const eeh_study *st, const eeh_study_options *o, eeh_s
         free(two);
         return rs;
     }
+    study_engine_set_fan(e, st->threads);
     study_search s = {two, two->algorithm, two->local, 0, 0, 0, 0};
     char text[1][96];
     eeh_study_point best;
@@ -389,6 +416,7 @@ static eeh_status confirm(const eeh_study *st, const eeh_study_options *o, eeh_s
         size_t n;
         if ((pts = study_all_points(e, &n)) && n) r->confirm_start = pts[0]; /* first polish point = x0 */
         free(pts);
+        if (st->n_scen) rs = study_scenarios_new(e, st, best.x, &r->scen_best, err);
     }
     r->confirm_counts = study_counts(e);
     r->confirm_time = study_elapsed(e);
@@ -403,13 +431,15 @@ static eeh_status confirm(const eeh_study *st, const eeh_study_options *o, eeh_s
     return rs;
 }
 
-eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
+static eeh_status nominal(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err);
+
+static eeh_status optimize_one(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
 {
-    memset(r, 0, sizeof *r);
     study_engine *e;
     double budget = (double)st->starts * (st->maxeval + (st->local >= 0 ? st->local_maxeval : 0));
     eeh_status rs = study_engine_create(&e, st, o, "optimize", NULL, budget, err);
     if (rs) return rs;
+    study_engine_set_fan(e, fan_of(st));
     study_search s = {st, st->algorithm, st->local, 0, 0, 0, 0};
     char(*text)[96] = calloc((size_t)st->starts, sizeof *text);
     if (!text) {
@@ -450,8 +480,12 @@ eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, e
     r->counts = study_counts(e);
     r->wall_time = study_elapsed(e);
     r->all = study_all_points(e, &r->n_all);
+    int do_confirm = rs == EEH_OK && st->confirm && r->found && !r->interrupted;
+    if (rs == EEH_OK && st->n_scen && r->found && !do_confirm) rs = study_scenarios_new(e, st, r->best.x, &r->scen_best, err);
     study_engine_destroy(e);
-    if (rs == EEH_OK && st->confirm && r->found && !r->interrupted) rs = confirm(st, o, r, err);
+    if (do_confirm) rs = confirm(st, o, r, err);
+    if (rs == EEH_OK && st->n_scen && st->nominal && r->found && !r->interrupted) rs = nominal(st, o, r, err);
+    if (o && o->companions) eeh_companions_counts(o->companions, &r->counts.companion_runs, NULL);
     if (rs == EEH_OK && o && o->out_dir) {
         const char *tp[EEH_STUDY_MAX_VARS + 1];
         (void)tp;
@@ -464,5 +498,111 @@ eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, e
         }
     }
     free(text);
+    return rs;
+}
+
+/* A copy of st without scenarios: the base problem alone. */
+static eeh_study *base_study(const eeh_study *st, int two_way, eeh_error *err)
+{
+    eeh_study *b = malloc(sizeof *b);
+    if (!b) {
+        eeh_fail(err, EEH_E_NOMEM, "out of memory");
+        return NULL;
+    }
+    *b = *st;
+    b->n_scen = 0;
+    b->n_vary = 0;
+    if (two_way) {
+        b->base.coupling = EEH_COUPLING_TWO_WAY;
+        b->confirm = 0;
+    }
+    return b;
+}
+
+/* The nominal comparison of a study with scenarios ([scenarios] nominal):
+ * the same search on the base problem alone (reported in OUT/nominal/),
+ * then the nominal optimum over the scenarios and the robust optimum on the
+ * base problem, both in the coupling of the reported optimum. Every run
+ * shares the study's companion store. */
+static eeh_status nominal(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
+{
+    eeh_study *b = base_study(st, 0, err);
+    if (!b) return EEH_E_NOMEM;
+    eeh_study_options on = *o;
+    char dir[EEH_PATH_LEN + 16];
+    if (o->out_dir) {
+        snprintf(dir, sizeof dir, "%s/nominal", o->out_dir);
+        on.out_dir = dir;
+    }
+    eeh_study_result rn;
+    eeh_status rs = eeh_study_optimize(b, &on, &rn, err);
+    if (rs == EEH_OK && !rn.found) rs = eeh_fail(err, EEH_E_DIVERGED, "nominal optimisation: no evaluation succeeded");
+    if (rs == EEH_OK) {
+        r->nominal = rn.best;
+        r->has_nominal = 1;
+    }
+    long extra = rs == EEH_OK ? rn.counts.simulated : 0;
+    eeh_study_result_free(&rn);
+    free(b);
+    if (rs) return rs;
+
+    /* cross evaluations, in the reported optimum's coupling */
+    eeh_study *sc = malloc(sizeof *sc), *b2 = base_study(st, r->confirmed, err);
+    if (!sc || !b2) {
+        free(sc), free(b2);
+        return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    }
+    *sc = *st;
+    if (r->confirmed) {
+        sc->base.coupling = EEH_COUPLING_TWO_WAY;
+        sc->confirm = 0;
+    }
+    eeh_study_options ox = *o;
+    ox.out_dir = NULL;
+    ox.resume = 0;
+    study_engine *e = NULL;
+    rs = study_engine_create(&e, sc, &ox, "nominal", NULL, 1, err);
+    if (rs == EEH_OK) {
+        study_engine_set_fan(e, st->threads);
+        study_worker w;
+        rs = study_worker_init(&w, e, err);
+        if (rs == EEH_OK) {
+            study_eval(&w, r->nominal.x, &r->nominal_agg);
+            study_worker_free(&w);
+            rs = study_scenarios_new(e, sc, r->nominal.x, &r->scen_nominal, err);
+        }
+        extra += study_counts(e).simulated;
+        study_engine_destroy(e);
+    }
+    if (rs == EEH_OK) rs = study_engine_create(&e, b2, &ox, "nominal", NULL, 1, err);
+    if (rs == EEH_OK) {
+        study_worker w;
+        rs = study_worker_init(&w, e, err);
+        if (rs == EEH_OK) {
+            study_eval(&w, r->best.x, &r->best_at_base);
+            study_worker_free(&w);
+        }
+        extra += study_counts(e).simulated;
+        study_engine_destroy(e);
+    }
+    r->counts.simulated += extra;
+    free(sc), free(b2);
+    return rs;
+}
+
+eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
+{
+    memset(r, 0, sizeof *r);
+    eeh_study_options oo = {0};
+    if (o) oo = *o;
+    eeh_companions *cc = NULL;
+    if (!oo.companions) {
+        eeh_status rs = eeh_companions_create(&cc, study_companions_bound(st), err);
+        if (rs) return rs;
+        oo.companions = cc;
+    }
+    eeh_status rs = optimize_one(st, &oo, r, err);
+    eeh_companions_counts(oo.companions, &r->counts.companion_runs, NULL);
+    eeh_companions_destroy(cc);
     return rs;
 }

@@ -53,6 +53,8 @@ eeh_status eeh_study_pareto(const eeh_study *st, const eeh_study_options *o, eeh
     double budget = (double)P * st->starts * (st->maxeval + (st->local >= 0 ? st->local_maxeval : 0));
     eeh_status rs = study_engine_create(&e, st, o, "pareto", st->objective2, budget, err);
     if (rs) return rs;
+    int busy = st->starts < st->threads ? st->starts : st->threads;
+    study_engine_set_fan(e, busy > 0 ? st->threads / busy : 1); /* spare threads run each design's scenarios */
 
     eeh_study_point *cand = calloc((size_t)P, sizeof *cand);
     int *have = calloc((size_t)P, sizeof *have);

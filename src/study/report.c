@@ -16,6 +16,7 @@
 #include "eeh/io.h"
 #include "eeh/report.h"
 #include "study/internal.h"
+#include "study/scenario.h"
 
 /* ---- the report's commit group ---- */
 
@@ -181,6 +182,7 @@ static json_t *common(const eeh_study *st, const eeh_study_result *r, const char
     json_object_set_new(ev, "cache_hits", json_integer(r->counts.cache_hits));
     json_object_set_new(ev, "failed", json_integer(r->counts.failed));
     json_object_set_new(ev, "distinct", json_integer((json_int_t)r->n_all));
+    json_object_set_new(ev, "companion_runs", json_integer(r->counts.companion_runs));
     json_object_set_new(o, "evaluations", ev);
     json_object_set_new(o, "interrupted", json_boolean(r->interrupted));
     json_object_set_new(o, "wall_time", json_real(r->wall_time));
@@ -312,6 +314,256 @@ static void axis_label(char *out, size_t n, const char *name, const char *unit)
     snprintf(out, n, "%s [%s]", name, unit);
 }
 
+/* ---- scenarios (designing for service) ---- */
+
+static json_t *summary_obj(const eeh_summary *s)
+{
+    size_t n;
+    const eeh_summary_info *t = eeh_summary_table(&n);
+    json_t *o = json_object();
+    for (size_t i = 0; i < n; i++)
+        json_object_set_new(o, t[i].name, eeh_json_number(*(const double *)((const char *)s + t[i].offset)));
+    return o;
+}
+
+static double sum_weights(const eeh_study *st)
+{
+    double sw = 0;
+    for (size_t j = 0; j < st->n_scen; j++) sw += st->scen[j].weight;
+    return sw;
+}
+
+static double fig_of(const eeh_summary *s, const char *name)
+{
+    double v = NAN;
+    eeh_summary_get(s, name, &v, NULL);
+    return v;
+}
+
+/* "scenarios": the aggregate, every scenario with its overrides, weight and
+ * every figure at the optimum (and at the nominal optimum), and the
+ * robust-against-nominal comparison. */
+static json_t *scen_json(const eeh_study *st, const eeh_study_result *r)
+{
+    json_t *o = json_object();
+    char agg[48];
+    study_aggregate_text(st->aggregate, st->aggregate_p, agg, sizeof agg);
+    json_object_set_new(o, "aggregate", json_string(agg));
+    json_object_set_new(o, "count", json_integer((json_int_t)st->n_scen));
+    json_t *vk = json_array();
+    for (size_t k = 0; k < st->n_vary; k++) json_array_append_new(vk, json_string(st->vary_key[k]));
+    json_object_set_new(o, "vary", vk);
+    json_object_set_new(o, "trains_per_day", eeh_json_number(st->trains_per_day));
+    json_t *cons = json_array();
+    for (size_t k = 0; k < st->n_con; k++) {
+        json_t *c = json_object();
+        study_aggregate_text(st->con[k].aggregate, st->con[k].aggregate_p, agg, sizeof agg);
+        json_object_set_new(c, "figure", json_string(st->con[k].figure));
+        json_object_set_new(c, "aggregate", json_string(agg));
+        json_array_append_new(cons, c);
+    }
+    json_object_set_new(o, "constraint_aggregates", cons);
+    double sw = sum_weights(st);
+    json_t *list = json_array();
+    for (size_t j = 0; j < st->n_scen; j++) {
+        const eeh_study_scenario *sc = &st->scen[j];
+        json_t *e = json_object();
+        json_object_set_new(e, "name", json_string(sc->name));
+        json_object_set_new(e, "set", json_string(sc->set));
+        json_object_set_new(e, "weight", json_real(sc->weight));
+        json_object_set_new(e, "weight_normalised", json_real(sc->weight / sw));
+        json_object_set_new(e, "trains_per_day", eeh_json_number(sc->trains_per_day));
+        json_object_set_new(e, "objective", r->scen_best ? eeh_json_number(fig_of(&r->scen_best[j], st->objective))
+                                                         : json_null());
+        json_object_set_new(e, "figures", r->scen_best ? summary_obj(&r->scen_best[j]) : json_null());
+        if (r->has_nominal && r->scen_nominal) {
+            json_object_set_new(e, "nominal_objective", eeh_json_number(fig_of(&r->scen_nominal[j], st->objective)));
+            json_object_set_new(e, "nominal_figures", summary_obj(&r->scen_nominal[j]));
+        }
+        json_array_append_new(list, e);
+    }
+    json_object_set_new(o, "list", list);
+    if (r->has_nominal) {
+        json_t *n = json_object();
+        json_t *x = json_object();
+        for (size_t i = 0; i < st->n_var; i++) json_object_set_new(x, st->var[i].key, json_real(r->nominal.x[i]));
+        json_object_set_new(n, "x", x);
+        json_object_set_new(n, "objective_at_design_point", eeh_json_number(r->nominal.f));
+        json_object_set_new(n, "objective_aggregate", eeh_json_number(r->nominal_agg.ok > 0 ? r->nominal_agg.f : NAN));
+        json_object_set_new(n, "feasible_over_scenarios", json_boolean(r->nominal_agg.feasible));
+        json_object_set_new(o, "nominal", n);
+        json_t *b = json_object();
+        json_object_set_new(b, "objective_aggregate", eeh_json_number(r->best.f));
+        json_object_set_new(b, "objective_at_design_point",
+                            eeh_json_number(r->best_at_base.ok > 0 ? r->best_at_base.f : NAN));
+        json_object_set_new(o, "robust", b);
+    }
+    return o;
+}
+
+/* Relative advantage of a over b in the objective's sense (a better: > 0). */
+static double gain(const eeh_study *st, double a, double b)
+{
+    return (st->maximize ? a - b : b - a) / fabs(b);
+}
+
+/* A table of any size through eeh_md_table (md_tab holds 128 cells). */
+static void md_big(FILE *md, size_t ncols, const char *const *hdr, size_t nrows, char (*cells)[96])
+{
+    const char **c = malloc((nrows * ncols + 1) * sizeof *c);
+    if (!c) return;
+    for (size_t i = 0; i < nrows * ncols; i++) c[i] = cells[i];
+    eeh_error e = {0};
+    eeh_md_table(md, ncols, hdr, nrows, c, &e);
+    free(c);
+}
+
+/* The figure against the first vary key (or the scenario number): each
+ * scenario's value for the robust and the nominal design, and their
+ * weighted means over the other keys at each value of the first. */
+static void scen_plot(report *rp, FILE *md, const eeh_study *st, const eeh_study_result *r)
+{
+    size_t n = st->n_scen;
+    if (!r->scen_best || n < 2) return;
+    int by_key = st->n_vary > 0;
+    for (size_t j = 0; j < n && by_key; j++)
+        if (!isfinite(st->scen[j].vary_value[0])) by_key = 0;
+    double *a = calloc(8 * n, sizeof *a);
+    if (!a) return;
+    double *xr = a, *yr = a + n, *yn = a + 2 * n, *ux = a + 3 * n, *mr = a + 4 * n, *mn = a + 5 * n, *wu = a + 6 * n;
+    size_t nu = 0;
+    for (size_t j = 0; j < n; j++) {
+        xr[j] = by_key ? st->scen[j].vary_value[0] : (double)(j + 1);
+        yr[j] = fig_of(&r->scen_best[j], st->objective);
+        yn[j] = r->scen_nominal ? fig_of(&r->scen_nominal[j], st->objective) : NAN;
+        if (!by_key) continue;
+        size_t u;
+        for (u = 0; u < nu; u++)
+            if (ux[u] == xr[j]) break;
+        if (u == nu) ux[nu] = xr[j], mr[nu] = mn[nu] = wu[nu] = 0, nu++;
+        mr[u] += st->scen[j].weight * yr[j];
+        mn[u] += st->scen[j].weight * yn[j];
+        wu[u] += st->scen[j].weight;
+    }
+    for (size_t u = 0; u < nu; u++) mr[u] /= wu[u], mn[u] /= wu[u];
+    eeh_plot_series sr[4];
+    eeh_plot_draw draw[4];
+    size_t ns = 0;
+    int multi = by_key && nu < n; /* several scenarios per value of the first key */
+    draw[ns] = multi ? EEH_DRAW_POINTS : EEH_DRAW_LINESPOINTS, sr[ns++] = (eeh_plot_series){"robust optimum", xr, yr, n, 1};
+    if (r->scen_nominal)
+        draw[ns] = multi ? EEH_DRAW_POINTS : EEH_DRAW_LINESPOINTS,
+        sr[ns++] = (eeh_plot_series){"nominal optimum", xr, yn, n, 1};
+    if (multi) {
+        draw[ns] = EEH_DRAW_LINESPOINTS, sr[ns++] = (eeh_plot_series){"robust, weighted mean", ux, mr, nu, 1};
+        if (r->scen_nominal)
+            draw[ns] = EEH_DRAW_LINESPOINTS, sr[ns++] = (eeh_plot_series){"nominal, weighted mean", ux, mn, nu, 1};
+    }
+    char xl[160], yl[160], title[256];
+    if (by_key) axis_label(xl, sizeof xl, st->vary_key[0], unit_of(st->vary_key[0]));
+    else snprintf(xl, sizeof xl, "scenario");
+    axis_label(yl, sizeof yl, st->objective, fig_unit(st->objective));
+    snprintf(title, sizeof title, "%s per scenario: robust and nominal designs", st->objective);
+    eeh_plot_style sty = {.title = title, .xlabel = xl, .ylabel = yl, .draw = draw};
+    rep_lines(rp, md, "scenarios.png", "scenarios", &sty, sr, ns);
+    free(a);
+}
+
+/* The headline of a study with scenarios. */
+static void scen_md(report *rp, FILE *md, const eeh_study *st, const eeh_study_result *r)
+{
+    char agg[48];
+    study_aggregate_text(st->aggregate, st->aggregate_p, agg, sizeof agg);
+    const char *fu = fig_unit(st->objective);
+    fprintf(md, "## Designing for service: %zu scenarios\n\n", st->n_scen);
+    fprintf(md, "The objective is the **%s** of `%s` over the scenarios", agg, st->objective);
+    if (st->n_vary) {
+        fprintf(md, " (the grid of");
+        for (size_t k = 0; k < st->n_vary; k++) fprintf(md, "%s `%s`", k ? " x" : "", st->vary_key[k]);
+        fprintf(md, ")");
+    }
+    fprintf(md, "; constraints:");
+    for (size_t k = 0; k < st->n_con; k++) {
+        study_aggregate_text(st->con[k].aggregate, st->con[k].aggregate_p, agg, sizeof agg);
+        fprintf(md, "%s %s of `%s`", k ? "," : "", agg, st->con[k].figure);
+    }
+    fprintf(md, "%s.\n\n", st->n_con ? "" : " none");
+    if (r->has_nominal) {
+        md_tab t = {.ncols = 3 + st->n_var};
+        md_str(&t, "design");
+        for (size_t i = 0; i < st->n_var; i++) md_str(&t, st->var[i].key);
+        md_cell(&t, "over the scenarios [%s]", fu);
+        md_cell(&t, "at the design point (base problem) [%s]", fu);
+        md_str(&t, "robust optimum");
+        for (size_t i = 0; i < st->n_var; i++) md_cell(&t, "%.8g", r->best.x[i]);
+        md_cell(&t, "%.6g", r->best.f);
+        md_cell(&t, "%.6g", r->best_at_base.ok > 0 ? r->best_at_base.f : NAN);
+        md_str(&t, "nominal optimum (base problem alone)");
+        for (size_t i = 0; i < st->n_var; i++) md_cell(&t, "%.8g", r->nominal.x[i]);
+        md_cell(&t, "%.6g%s", r->nominal_agg.ok > 0 ? r->nominal_agg.f : NAN,
+                r->nominal_agg.feasible ? "" : " (violates a constraint)");
+        md_cell(&t, "%.6g", r->nominal.f);
+        md_put(md, &t);
+        /* both relative to the nominal design's value */
+        double g1 = gain(st, r->best.f, r->nominal_agg.f);
+        double g2 = -gain(st, r->best_at_base.f, r->nominal.f);
+        fprintf(md, "\nOff its design point the nominal design loses: over the scenarios the robust design is "
+                    "**%.2f %% better** (%.6g against %.6g %s). At the design point the robust design gives up "
+                    "**%.2f %%** of the nominal optimum (%.6g against %.6g %s).\n\n",
+                100 * g1, r->best.f, r->nominal_agg.f, fu, 100 * g2, r->best_at_base.f, r->nominal.f, fu);
+    }
+    if (isfinite(st->trains_per_day) && r->scen_best) {
+        eeh_summary s;
+        study_scen_reduce(st, r->scen_best, &s);
+        fprintf(md, "Traffic: %.6g trains per day; the robust optimum delivers %.6g J/day (a day-average %.6g W)",
+                st->trains_per_day, s.energy_per_day, s.power_day_mean);
+        if (r->scen_nominal) {
+            eeh_summary sn;
+            study_scen_reduce(st, r->scen_nominal, &sn);
+            fprintf(md, ", the nominal optimum %.6g J/day (%.6g W)", sn.energy_per_day, sn.power_day_mean);
+        }
+        fprintf(md, ". (`energy_per_day` is the traffic-weighted sum of each scenario's trains x energy per "
+                    "passage, whatever the objective's aggregate.)\n\n");
+    }
+    if (r->scen_best) {
+        size_t nc = 4 + (r->scen_nominal ? 1 : 0) + st->n_con, n = st->n_scen;
+        char (*cells)[96] = calloc((n + 1) * nc, sizeof *cells);
+        const char *hdr[4 + 1 + EEH_STUDY_MAX_CONS];
+        char hbuf[2 + EEH_STUDY_MAX_CONS][96];
+        if (cells) {
+            size_t h = 0;
+            hdr[h++] = "scenario", hdr[h++] = "overrides", hdr[h++] = "weight";
+            snprintf(hbuf[0], sizeof hbuf[0], "%s, robust [%s]", st->objective, fu);
+            hdr[h++] = hbuf[0];
+            if (r->scen_nominal) {
+                snprintf(hbuf[1], sizeof hbuf[1], "%s, nominal [%s]", st->objective, fu);
+                hdr[h++] = hbuf[1];
+            }
+            for (size_t k = 0; k < st->n_con; k++) {
+                snprintf(hbuf[2 + k], sizeof hbuf[2 + k], "%s, robust [%s]", st->con[k].figure,
+                         fig_unit(st->con[k].figure));
+                hdr[h++] = hbuf[2 + k];
+            }
+            double sw = sum_weights(st);
+            for (size_t j = 0; j < n; j++) {
+                char (*row)[96] = cells + j * nc;
+                size_t c = 0;
+                snprintf(row[c++], 96, "%s", st->scen[j].name);
+                snprintf(row[c++], 96, "%s", st->scen[j].set);
+                snprintf(row[c++], 96, "%.4g", st->scen[j].weight / sw);
+                snprintf(row[c++], 96, "%.6g", fig_of(&r->scen_best[j], st->objective));
+                if (r->scen_nominal) snprintf(row[c++], 96, "%.6g", fig_of(&r->scen_nominal[j], st->objective));
+                for (size_t k = 0; k < st->n_con; k++)
+                    snprintf(row[c++], 96, "%.6g", fig_of(&r->scen_best[j], st->con[k].figure));
+            }
+            md_big(md, nc, hdr, n, cells);
+            fprintf(md, "\n");
+            free(cells);
+        }
+        scen_plot(rp, md, st, r);
+    }
+}
+
 /* ---- optimize ---- */
 
 static json_t *optimize_json(const eeh_study *st, const eeh_study_result *r, const char *const *start_results)
@@ -352,12 +604,15 @@ static json_t *optimize_json(const eeh_study *st, const eeh_study_result *r, con
         json_object_set_new(c, "wall_time", json_real(r->confirm_time));
         json_object_set_new(root, "confirmation", c);
     }
+    if (st->n_scen) json_object_set_new(root, "scenarios", scen_json(st, r));
     return root;
 }
 
-static void optimize_md(FILE *md, const eeh_study *st, const eeh_study_result *r, const char *const *start_results)
+static void optimize_md(report *rp, FILE *md, const eeh_study *st, const eeh_study_result *r,
+                        const char *const *start_results)
 {
     md_header(md, st, r, "Optimum");
+    if (st->n_scen) scen_md(rp, md, st, r);
     if (!r->found) fprintf(md, "No evaluation succeeded.\n\n");
     if (r->found && !r->best.feasible) fprintf(md, "**The best point found violates a constraint.**\n\n");
     md_point(md, st, &r->best);
@@ -402,7 +657,7 @@ eeh_status study_report_optimize(const eeh_study *st, const eeh_study_options *o
         free(conv);
         return rep_end(&rp, s);
     }
-    optimize_md(md, st, r, start_results);
+    optimize_md(&rp, md, st, r, start_results);
 
     char title[256], xl[160], yl[160];
     axis_label(yl, sizeof yl, st->objective, fig_unit(st->objective));
@@ -440,6 +695,7 @@ static json_t *scan_json(const eeh_study *st, const eeh_study_result *r)
     json_object_set_new(root, "points", json_integer((json_int_t)r->n_points));
     json_object_set_new(root, "found", json_boolean(r->found));
     json_object_set_new(root, "best", point_json(st, &r->best));
+    if (st->n_scen) json_object_set_new(root, "scenarios", scen_json(st, r));
     return root;
 }
 
@@ -524,6 +780,7 @@ eeh_status study_report_scan(const eeh_study *st, const eeh_study_options *o, co
     fprintf(md, "%s, %zu designs; table: `scan.csv`.\n\nBest design of the scan:\n\n",
             st->scan_method == EEH_SCAN_GRID ? "Full grid" : "Latin hypercube", r->n_points);
     md_point(md, st, &r->best);
+    if (st->n_scen) scen_md(&rp, md, st, r);
     if (st->n_var == 2 && st->scan_method == EEH_SCAN_GRID) scan_map(&rp, md, st, r);
     else
         for (size_t i = 0; i < st->n_var; i++) scan_line(&rp, md, st, r, i, st->n_var == 1);
@@ -545,6 +802,7 @@ static json_t *pareto_json(const eeh_study *st, const eeh_study_result *r)
         json_array_append_new(front, p);
     }
     json_object_set_new(root, "front", front);
+    if (st->n_scen) json_object_set_new(root, "scenarios", scen_json(st, r));
     return root;
 }
 

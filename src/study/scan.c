@@ -145,6 +145,7 @@ eeh_status eeh_study_scan(const eeh_study *st, const eeh_study_options *o, eeh_s
     r->counts = study_counts(e);
     r->wall_time = study_elapsed(e);
     r->all = study_all_points(e, &r->n_all);
+    if (rs == EEH_OK && st->n_scen && r->found) rs = study_scenarios_new(e, st, r->best.x, &r->scen_best, err);
     study_engine_destroy(e);
     if (rs == EEH_OK && o && o->out_dir) rs = study_report_scan(st, o, r, err);
     return rs;
