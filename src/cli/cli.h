@@ -27,8 +27,10 @@ const eeh_cli_command *eeh_cli_find(const char *name);
 /* Subcommands. */
 int eeh_cmd_simulate(int argc, char **argv);
 int eeh_cmd_keys(int argc, char **argv);
+int eeh_cmd_figures(int argc, char **argv);
 int eeh_cmd_modes(int argc, char **argv);
 int eeh_cmd_irregularity(int argc, char **argv);
+extern const char eeh_usage_figures[];
 extern const char eeh_usage_simulate[], eeh_usage_keys[], eeh_usage_modes[], eeh_usage_irregularity[];
 
 /* --- helpers (common.c) --- */

@@ -21,6 +21,8 @@ static const char usage_check[] =
 const eeh_cli_command eeh_cli_commands[] = {
     {"simulate", eeh_cmd_simulate, "run one simulation; write the trace, the summary and plots", eeh_usage_simulate},
     {"keys", eeh_cmd_keys, "list every parameter key: unit, default, allowed range, meaning", eeh_usage_keys},
+    {"figures", eeh_cmd_figures, "list every summary figure: unit and meaning (what [objective] accepts)",
+     eeh_usage_figures},
     {"modes", eeh_cmd_modes, "natural frequencies and mode shapes of the track and the lever", eeh_usage_modes},
     {"irregularity", eeh_cmd_irregularity, "generate and inspect the track irregularity of a problem",
      eeh_usage_irregularity},

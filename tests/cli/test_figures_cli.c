@@ -1,0 +1,54 @@
+/* test_figures_cli.c: `eeh figures` lists every summary figure of the
+ * table (observe/summary.c) with its unit, in text and JSON. */
+#include <jansson.h>
+
+#include "cli/cli_testutil.h"
+#include "eeh/sim.h"
+#include "testutil.h"
+
+START_TEST(every_figure_listed)
+{
+    size_t n;
+    const eeh_summary_info *t = eeh_summary_table(&n);
+    run_result r = run_eeh(tmp_path("figures_text"), NULL, "figures", (const char *)NULL);
+    ck_assert_int_eq(r.code, 0);
+    for (size_t i = 0; i < n; i++) {
+        char line[256];
+        snprintf(line, sizeof line, "\n%s ", t[i].name);
+        const char *at = strstr(r.out, line);
+        ck_assert_msg(at != NULL, "figure %s missing", t[i].name);
+        const char *eol = strchr(at + 1, '\n');
+        char unit[32];
+        snprintf(unit, sizeof unit, " %s ", t[i].unit);
+        const char *u = strstr(at, unit);
+        ck_assert_msg(u && (!eol || u < eol), "figure %s: unit %s missing", t[i].name, t[i].unit);
+    }
+    run_free(&r);
+    r = run_eeh(tmp_path("figures_json"), NULL, "figures", "--json", (const char *)NULL);
+    ck_assert_int_eq(r.code, 0);
+    json_error_t je;
+    json_t *j = json_loads(r.out, 0, &je);
+    ck_assert_msg(j && json_array_size(j) == n, "%s", je.text);
+    for (size_t i = 0; i < n; i++) {
+        json_t *o = json_array_get(j, i);
+        ck_assert_str_eq(json_string_value(json_object_get(o, "name")), t[i].name);
+        ck_assert_str_eq(json_string_value(json_object_get(o, "unit")), t[i].unit);
+        ck_assert_str_eq(json_string_value(json_object_get(o, "doc")), t[i].doc);
+    }
+    json_decref(j);
+    run_free(&r);
+    r = run_eeh(tmp_path("figures_bad"), NULL, "figures", "--bogus", (const char *)NULL);
+    ck_assert_int_eq(r.code, 2);
+    one_line_error(&r, "unexpected argument '--bogus'");
+    run_free(&r);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("figures_cli");
+    TCase *tc = tcase_create("core");
+    tcase_add_test(tc, every_figure_listed);
+    suite_add_tcase(s, tc);
+    return eeht_run_suite(s);
+}
