@@ -313,18 +313,7 @@ char *eeh_keys_json(void)
 
 char *eeh_figures_json(void)
 {
-    size_t n;
-    const eeh_summary_info *t = eeh_summary_table(&n);
-    json_t *arr = json_array();
-    int bad = !arr;
-    for (size_t i = 0; i < n && !bad; i++)
-        bad |= json_array_append_new(arr, json_pack("{ssssss}", "name", t[i].name, "unit", t[i].unit, "doc",
-                                                      t[i].doc)) != 0;
-    if (bad) {
-        json_decref(arr);
-        return NULL;
-    }
     char *out = NULL;
     eeh_error err;
-    return dump(arr, &out, &err) == EEH_OK ? out : NULL;
+    return dump(eeh_figures_doc(), &out, &err) == EEH_OK ? out : NULL;
 }

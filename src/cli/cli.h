@@ -35,8 +35,10 @@ int eeh_cli_bash_completion(FILE *fp);
 /* Subcommands. */
 int eeh_cmd_simulate(int argc, char **argv);
 int eeh_cmd_keys(int argc, char **argv);
+int eeh_cmd_figures(int argc, char **argv);
 int eeh_cmd_modes(int argc, char **argv);
 int eeh_cmd_irregularity(int argc, char **argv);
+extern const char eeh_usage_figures[];
 extern const char eeh_usage_simulate[], eeh_usage_keys[], eeh_usage_modes[], eeh_usage_irregularity[];
 
 /* --- helpers (common.c) --- */

@@ -143,3 +143,19 @@ json_t *eeh_keys_doc(void)
     }
     return arr;
 }
+
+json_t *eeh_figures_doc(void)
+{
+    size_t n;
+    const eeh_summary_info *t = eeh_summary_table(&n);
+    json_t *arr = json_array();
+    int bad = !arr;
+    for (size_t i = 0; i < n && !bad; i++)
+        bad |= json_array_append_new(arr, json_pack("{ssssss}", "name", t[i].name, "unit", t[i].unit, "doc",
+                                                      t[i].doc)) != 0;
+    if (bad) {
+        json_decref(arr);
+        return NULL;
+    }
+    return arr;
+}

@@ -56,6 +56,9 @@ json_t *eeh_modes_json(const eeh_modes_report *r, const eeh_report_info *info);
  * "min_excluded" (numbers), "values" (enums), "doc"}]. NULL when out of
  * memory. */
 json_t *eeh_keys_doc(void);
+/* The summary figures as the `eeh figures --json` array: [{"name", "unit",
+ * "doc"}]. NULL when out of memory. */
+json_t *eeh_figures_doc(void);
 /* Dump j to fp with EEH_JSON_FLAGS and a final newline. */
 eeh_status eeh_json_write(FILE *fp, const json_t *j, eeh_error *err);
 

@@ -55,6 +55,7 @@ class Library(unittest.TestCase):
 
     def test_keys_and_figures_are_the_registry(self):
         self.assertEqual(eeh.keys(), cli_json("keys", "--json"))
+        self.assertEqual(eeh.figures(), cli_json("figures", "--json"))
         names = [f["name"] for f in eeh.figures()]
         self.assertIn("paf", names)
         self.assertIn("force_increase", names)
