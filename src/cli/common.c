@@ -6,6 +6,7 @@
 
 #include "cli/cli.h"
 #include "eeh/report.h"
+#include "report/json.h"
 
 void eeh_cli_print_error(const char *msg)
 {
