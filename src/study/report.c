@@ -507,10 +507,28 @@ static void scen_md(report *rp, FILE *md, const eeh_study *st, const eeh_study_r
         /* both relative to the nominal design's value */
         double g1 = gain(st, r->best.f, r->nominal_agg.f);
         double g2 = -gain(st, r->best_at_base.f, r->nominal.f);
-        fprintf(md, "\nOff its design point the nominal design loses: over the scenarios the robust design is "
-                    "**%.2f %% better** (%.6g against %.6g %s). At the design point the robust design gives up "
-                    "**%.2f %%** of the nominal optimum (%.6g against %.6g %s).\n\n",
-                100 * g1, r->best.f, r->nominal_agg.f, fu, 100 * g2, r->best_at_base.f, r->nominal.f, fu);
+        fprintf(md, "\nOver the scenarios the robust design is **%.2f %% %s** than the nominal one (%.6g against "
+                    "%.6g %s). At the design point the robust design gives up **%.2f %%** of the nominal optimum "
+                    "(%.6g against %.6g %s).",
+                100 * fabs(g1), g1 >= 0 ? "better" : "worse", r->best.f, r->nominal_agg.f, fu, 100 * g2,
+                r->best_at_base.f, r->nominal.f, fu);
+        for (size_t k = 0; k < st->n_con && r->scen_nominal; k++) {
+            const eeh_study_con *c = &st->con[k];
+            size_t nv = 0;
+            double worst = NAN;
+            for (size_t j = 0; j < st->n_scen; j++) {
+                double v = fig_of(&r->scen_nominal[j], c->figure);
+                int bad = !isfinite(v) || (c->has_max && v > c->max) || (c->has_min && v < c->min);
+                if (bad) nv++;
+                if (isfinite(v) && (isnan(worst) || (c->has_max ? v > worst : v < worst))) worst = v;
+            }
+            if (nv)
+                fprintf(md, " Off its design point the nominal design violates `%s` %s %g %s in **%zu of %zu "
+                            "scenarios** (worst %.6g).",
+                        c->figure, c->has_max ? "<=" : ">=", c->has_max ? c->max : c->min, fig_unit(c->figure), nv,
+                        st->n_scen, worst);
+        }
+        fprintf(md, "\n\n");
     }
     if (isfinite(st->trains_per_day) && r->scen_best) {
         eeh_summary s;
