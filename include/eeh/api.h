@@ -16,7 +16,7 @@
  * the ABI. The one struct is the caller-owned eeh_error (eeh/status.h):
  * an int status and a fixed EEH_ERROR_LEN-byte message. The design is
  * described in docs/library.md. All functions are re-entrant; one eeh_case
- * must not be used by two threads at once. */
+ * must not be used by two threads at once (except eeh_case_interrupt). */
 #ifndef EEH_API_H
 #define EEH_API_H
 
@@ -74,9 +74,16 @@ eeh_status eeh_case_simulate(eeh_case *c, const char *out_dir, char **json, eeh_
  * resume = 1 continues it, else the run starts afresh and replaces it);
  * out_dir NULL = a temporary directory removed afterwards. The problem needs
  * the study sections the command reads (docs/study-format.md).
- * EEH_E_INTERRUPTED is not returned: a study always runs to its end. */
+ * eeh_case_interrupt stops it early, as Ctrl-C stops the command: the
+ * result is still EEH_OK with the best-so-far report, whose "interrupted"
+ * is true; the journal in out_dir lets resume = 1 continue it. */
 eeh_status eeh_case_study(eeh_case *c, const char *command, const char *out_dir, int resume, char **json,
                           eeh_error *err);
+/* Ask the eeh_case_study running on c (in another thread; or from a signal
+ * handler) to stop cleanly at the next evaluation. The one call that may be
+ * made on a case while another thread uses it. The request is cleared when
+ * that study returns (one made just before it began still stops it). */
+void eeh_case_interrupt(eeh_case *c);
 
 /* The parameter registry as JSON text (the `eeh keys --json` array: key,
  * type, unit, default, allowed, min, max, values, doc); eeh_free it. NULL

@@ -17,6 +17,7 @@ numpy is optional: with it the loaders return numpy arrays, without it lists.
 """
 
 import json as _json
+import threading as _threading
 
 from . import _native
 from ._native import EehError, InputError
@@ -167,14 +168,46 @@ class Case:
         return its report document (report.json, scan.json, pareto.json).
         out: the directory for every report file, the history and the
         journal (None = a temporary directory, removed afterwards);
-        resume=True continues the journal found there."""
-        err = _native._Error()
-        res = _c.c_void_p()
-        st = _lib.eeh_case_study(
-            self._handle(), _native.encode(command), _native.encode(out), 1 if resume else 0, _c.byref(res), _c.byref(err)
-        )
-        _native.raise_for(st, err)
-        return _json.loads(_native.take_string(res.value))
+        resume=True continues the journal found there.
+
+        Ctrl-C (KeyboardInterrupt) stops the study as it stops the command:
+        the best-so-far report and the journal are written to out (continue
+        with resume=True), then KeyboardInterrupt is raised."""
+        h = self._handle()
+        box = {}
+        done = _threading.Event()
+
+        def run():
+            try:
+                err = _native._Error()
+                res = _c.c_void_p()
+                box["st"] = _lib.eeh_case_study(
+                    h, _native.encode(command), _native.encode(out), 1 if resume else 0, _c.byref(res), _c.byref(err)
+                )
+                box["err"], box["res"] = err, res
+            finally:
+                done.set()
+
+        # The study runs in a worker thread (ctypes releases the GIL) so that
+        # the main thread can take Ctrl-C and pass it on (eeh_case_interrupt).
+        t = _threading.Thread(target=run, name="eeh-study", daemon=True)
+        t.start()
+        interrupted = False
+        while not done.is_set():  # (an Event: Thread.join interrupted by Ctrl-C is unreliable)
+            try:
+                done.wait(0.2)
+            except KeyboardInterrupt:
+                interrupted = True
+                _lib.eeh_case_interrupt(h)
+        t.join()
+        if "st" not in box:
+            raise EehError(1, "the study did not run")
+        _native.raise_for(box["st"], box["err"])
+        doc = _json.loads(_native.take_string(box["res"].value))
+        if interrupted:
+            raise KeyboardInterrupt("eeh %s interrupted: best-so-far report%s" % (
+                command, " in %s; continue with resume=True" % out if out else " discarded (out=None)"))
+        return doc
 
 
 def simulate(problem=None, set=None, out=None):

@@ -108,6 +108,7 @@ _SIGNATURES = {
     "eeh_case_params_json": (_c.c_int, [_p, _out, _err]),
     "eeh_case_simulate": (_c.c_int, [_p, _s, _out, _err]),
     "eeh_case_study": (_c.c_int, [_p, _s, _s, _c.c_int, _out, _err]),
+    "eeh_case_interrupt": (None, [_p]),
     "eeh_keys_json": (_p, []),
     "eeh_figures_json": (_p, []),
 }

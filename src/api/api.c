@@ -4,6 +4,7 @@
 #define _XOPEN_SOURCE 700 /* nftw */
 #include <errno.h>
 #include <ftw.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -30,7 +31,13 @@ struct eeh_case {
     eeh_problem pb;    /* what eeh_case_simulate runs: file + assignments */
     char **sets;       /* "key=value" assignments in order (re-applied to a study's base) */
     size_t n_sets, cap_sets;
+    volatile sig_atomic_t stop; /* eeh_case_interrupt: the running study's stop flag */
 };
+
+void eeh_case_interrupt(eeh_case *c)
+{
+    if (c) c->stop = 1;
+}
 
 eeh_status eeh_case_open(eeh_case **out, const char *problem, eeh_error *err)
 {
@@ -292,11 +299,13 @@ eeh_status eeh_case_study(eeh_case *c, const char *command, const char *out_dir,
         o.out_dir = out_dir;
         o.resume = resume;
         o.quiet = 1;
+        o.stop = &c->stop;
         s = command[0] == 'o' ? eeh_study_optimize(st, &o, &r, err)
             : command[0] == 's' ? eeh_study_scan(st, &o, &r, err)
                                 : eeh_study_pareto(st, &o, &r, err);
         eeh_study_result_free(&r);
     }
+    c->stop = 0; /* cleared when the study returns (an interrupt just before it began still counts) */
     char path[EEH_IO_PATH_MAX];
     if (s == EEH_OK && (s = join(path, sizeof path, out_dir, doc, err)) == EEH_OK) s = read_text(path, json, err);
     if (tmp[0]) nftw(tmp, rm_entry, 16, FTW_DEPTH | FTW_PHYS);

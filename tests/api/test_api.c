@@ -9,9 +9,11 @@
 #include <dirent.h>
 #include <jansson.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 
 #include "eeh/api.h"
 #include "io/io_testutil.h"
@@ -197,6 +199,56 @@ START_TEST(study_with_and_without_a_directory)
 }
 END_TEST
 
+static void *interrupt_later(void *c)
+{
+    struct timespec ts = {1, 0};
+    nanosleep(&ts, NULL);
+    eeh_case_interrupt(c);
+    return NULL;
+}
+
+/* A 400-point scan of track runs (~30 s on the 2-core CI machine) stopped
+ * from another thread after 1 s: a clean early end with the best-so-far
+ * report, as Ctrl-C gives the command; the case runs normally afterwards. */
+START_TEST(interrupt_from_another_thread)
+{
+    char dir[4096], problem[4200];
+    snprintf(dir, sizeof dir, "%s", tmp_path("interrupt"));
+    remove_tree(dir);
+    ck_assert_int_eq(eeh_mkdir_p(dir, NULL), EEH_OK);
+    snprintf(problem, sizeof problem, "%s/slow.ini", dir);
+    write_text(problem, "[eeh]\nmount = none\n[irregularity]\nkind = none\n[solver]\nduration = 0.2\n"
+                        "[variable vehicle.speed]\nlower = 20\nupper = 80\n[objective]\nmaximize = force_max\n"
+                        "[scan]\npoints = 400\n[study]\nthreads = 1\n");
+    eeh_error err = {0};
+    eeh_case *c = NULL;
+    ck_assert_int_eq(eeh_case_open(&c, problem, &err), EEH_OK);
+    pthread_t th;
+    ck_assert_int_eq(pthread_create(&th, NULL, interrupt_later, c), 0);
+    char *text = NULL;
+    ck_assert_int_eq(eeh_case_study(c, "scan", NULL, 0, &text, &err), EEH_OK);
+    pthread_join(th, NULL);
+    json_t *r = parse(text);
+    ck_assert(json_is_true(json_object_get(r, "interrupted")));
+    json_int_t n = json_integer_value(json_object_get(json_object_get(r, "evaluations"), "simulated"));
+    ck_assert_msg(n > 0 && n < 400, "%lld simulated", (long long)n);
+    json_decref(r);
+    /* the request was cleared: the next study is not stopped (a quick one) */
+    eeh_case_close(c);
+    ck_assert_int_eq(eeh_case_open(&c, RASTRIGIN, &err), EEH_OK);
+    eeh_case_interrupt(c); /* made before a study begins: that study stops at once */
+    ck_assert_int_eq(eeh_case_study(c, "optimize", NULL, 0, &text, &err), EEH_OK);
+    r = parse(text);
+    ck_assert(json_is_true(json_object_get(r, "interrupted")));
+    json_decref(r);
+    ck_assert_int_eq(eeh_case_study(c, "optimize", NULL, 0, &text, &err), EEH_OK);
+    r = parse(text);
+    ck_assert(json_is_false(json_object_get(r, "interrupted")));
+    json_decref(r);
+    eeh_case_close(c);
+}
+END_TEST
+
 START_TEST(open_failures)
 {
     eeh_error err = {0};
@@ -232,6 +284,7 @@ static Suite *suite(void)
     tcase_add_test(tc, set_get_and_simulate);
     tcase_add_test(tc, simulate_writes_trace_and_summary);
     tcase_add_test(tc, study_with_and_without_a_directory);
+    tcase_add_test(tc, interrupt_from_another_thread);
     tcase_add_test(tc, open_failures);
     tcase_add_test(tc, registry_documents);
     suite_add_tcase(s, tc);

@@ -14,7 +14,10 @@ import os
 import shutil
 import subprocess
 import tempfile
+import threading
+import time
 import unittest
+import _thread
 
 import eeh
 
@@ -215,6 +218,32 @@ class Optimize(unittest.TestCase):
             else:
                 os.environ["TMPDIR"] = old
             shutil.rmtree(tmp)
+
+    def test_ctrl_c_stops_a_study_cleanly(self):
+        d = tempfile.mkdtemp(prefix="eeh-py-int-")
+        try:
+            # a scan of 400 track runs (several s each on 2 cores... at least 40 s in all)
+            p = os.path.join(d, "slow.ini")
+            with open(p, "w") as f:
+                f.write("[eeh]\nmount = none\n[irregularity]\nkind = none\n[solver]\nduration = 0.2\n"
+                        "[variable vehicle.speed]\nlower = 20\nupper = 80\n[objective]\nmaximize = force_max\n"
+                        "[scan]\npoints = 400\n[study]\nthreads = 1\n")
+            out = os.path.join(d, "out")
+            timer = threading.Timer(1.5, _thread.interrupt_main)  # Ctrl-C after 1.5 s
+            t0 = time.monotonic()
+            timer.start()
+            with self.assertRaises(KeyboardInterrupt) as e:
+                eeh.scan(p, out=out)
+            elapsed = time.monotonic() - t0
+            self.assertIn("resume=True", str(e.exception))
+            self.assertLess(elapsed, 30.0)  # stopped at the next evaluation, not after 400
+            with open(os.path.join(out, "scan.json")) as f:
+                self.assertTrue(json.load(f)["interrupted"])
+            j = eeh.load_journal(os.path.join(out, "journal-scan.tsv"))
+            self.assertGreater(len(j), 0)
+            self.assertLess(len(j), 400)
+        finally:
+            shutil.rmtree(d)
 
     def test_study_without_its_sections(self):
         with self.assertRaises(eeh.EehError):
