@@ -90,8 +90,6 @@ if(EEH_SHARED)
   set_target_properties(libeeh_shared PROPERTIES OUTPUT_NAME eeh EXPORT_NAME eeh
     VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
   list(APPEND EEH_LIB_TARGETS libeeh_shared)
-else()
-  set_target_properties(libeeh PROPERTIES EXPORT_NAME eeh)
 endif()
 
 # The command.
