@@ -93,6 +93,8 @@ typedef struct eeh_study {
     int maximize2;
     int pareto_points;           /* 1, points on the front including its ends */
 
+    int n_targets;               /* [target NAME] sections: a calibration problem (eeh_calibration_load) */
+
     double x_tol_rel, x_tol_abs; /* `eeh check`: tolerance on each variable (abs in its unit) */
     double f_tol_rel, f_tol_abs; /* `eeh check`: tolerance on the objective (abs in its unit) */
     int has_expected_f;
@@ -162,6 +164,71 @@ eeh_status eeh_study_scan(const eeh_study *st, const eeh_study_options *o, eeh_s
 /* Pareto front between the objective and [pareto] objective2; in each
  * point of r->points the second objective is in g[st->n_con]. */
 eeh_status eeh_study_pareto(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err);
+
+/* ---- calibration: `eeh calibrate` (docs/calibration-format in docs/study-format.md) ----
+ *
+ * A calibration fits the problem's [variable KEY] parameters to targets,
+ * [target NAME] sections: a summary figure at a setting (`set =` override
+ * list), or the location / the extreme value of a figure over one more key
+ * (`argmax|argmin|max|min = KEY` over [lower, upper], an inner 1-D search),
+ * against a value given or measured (`trace = CSV`: a statistic of one
+ * column). The objective is the sum of squared weighted residuals (relative
+ * or log); NLopt global search then local polish ([study] settings), every
+ * design cached and journaled; optional two-way confirmation; local
+ * sensitivity (finite-difference Jacobian, covariance, correlations,
+ * singular values) at the optimum. */
+
+#define EEH_CAL_MAX_TARGETS 32
+
+typedef struct eeh_calibration eeh_calibration; /* the study plus its targets */
+
+/* Load a calibration problem (a problem file with [target NAME] sections).
+ * Errors are one line "FILE:LINE: [target NAME] key = value: what is allowed". */
+eeh_status eeh_calibration_load(eeh_calibration **out, const char *path, eeh_error *err);
+void eeh_calibration_free(eeh_calibration *c);
+const eeh_study *eeh_calibration_study(const eeh_calibration *c);
+size_t eeh_calibration_n_targets(const eeh_calibration *c);
+const char *eeh_calibration_target_name(const eeh_calibration *c, size_t i);
+double eeh_calibration_target_value(const eeh_calibration *c, size_t i); /* target's unit; NAN if i is out of range */
+
+typedef struct eeh_calibration_fit {
+    int ok;                              /* 1: every target evaluated */
+    double x[EEH_STUDY_MAX_VARS];        /* variables' units */
+    double cost;                         /* 1, sum of squared weighted residuals */
+    double fitted[EEH_CAL_MAX_TARGETS];  /* target's unit (figure, or the KEY's unit for argmax/argmin) */
+    double residual[EEH_CAL_MAX_TARGETS];/* 1, weighted residual (its square enters the cost) */
+    long seq;                            /* design number in its journal */
+} eeh_calibration_fit;
+
+typedef struct eeh_calibration_result {
+    int found;                   /* 1 if any design succeeded */
+    int interrupted;
+    eeh_calibration_fit best;    /* the reported fit (two-way if confirmed) */
+    int confirmed;               /* 1: best is the two-way confirmation of search_best */
+    eeh_calibration_fit search_best; /* optimum of the search (its coupling) */
+    eeh_calibration_fit confirm_start; /* two-way re-evaluation at search_best.x */
+    eeh_study_counts counts;     /* designs (simulated = new designs evaluated) */
+    long runs;                   /* model evaluations (eeh_evaluate calls) of new designs */
+    long confirm_designs;        /* designs of the confirmation (also in counts) */
+    double wall_time, confirm_time; /* s */
+    /* local sensitivity at search_best (the search's coupling), in u = the
+     * fraction of each variable's search range (log10 range for log-scale) */
+    int has_sensitivity;
+    double fd_step;              /* 1, finite-difference step in u */
+    double jac[EEH_CAL_MAX_TARGETS][EEH_STUDY_MAX_VARS]; /* d residual_i / d u_j */
+    double sv[EEH_STUDY_MAX_VARS];                       /* singular values of jac, descending */
+    double vt[EEH_STUDY_MAX_VARS][EEH_STUDY_MAX_VARS];   /* vt[k][j]: right singular vector k (unit, u space) */
+    int has_cov;                 /* 1 if targets > variables (residual variance estimable) */
+    double sigma2;               /* cost / (targets - variables) */
+    double cov[EEH_STUDY_MAX_VARS][EEH_STUDY_MAX_VARS];  /* variables' units squared: sigma2 (J^T J)^+ mapped to x */
+    double corr[EEH_STUDY_MAX_VARS][EEH_STUDY_MAX_VARS];
+    size_t n_all;                /* designs of the search, in journal order (caller frees with the result) */
+    eeh_calibration_fit *all;
+} eeh_calibration_result;
+
+eeh_status eeh_study_calibrate(const eeh_calibration *c, const eeh_study_options *o, eeh_calibration_result *r,
+                               eeh_error *err);
+void eeh_calibration_result_free(eeh_calibration_result *r);
 
 /* Re-run the problem an optimisation report came from and compare with the
  * [check] tolerances; prints a table to out (may be NULL). *pass = 1 only if

@@ -1,7 +1,7 @@
 /* cmd_optimize.c: `eeh optimize [PROBLEM]`, and the argument handling the
  * study runners share (`eeh scan`, `eeh pareto`).
  *
- *   eeh optimize|scan|pareto [PROBLEM] [--out DIR] [--resume] [--quiet]
+ *   eeh optimize|scan|pareto|calibrate [PROBLEM] [--out DIR] [--resume] [--quiet]
  *
  * Reports go to results/<problem name>/ unless --out says otherwise.
  * Ctrl-C stops the study cleanly: the search is force-stopped, the
@@ -9,6 +9,7 @@
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli/cli.h"
@@ -24,7 +25,7 @@ static void on_sigint(int sig)
     interrupted = 1;
 }
 
-static const char *const names[] = {"optimize", "scan", "pareto"};
+static const char *const names[] = {"optimize", "scan", "pareto", "calibrate"};
 
 static int usage(int which)
 {
@@ -38,6 +39,8 @@ static const char *unit_of(const char *key)
     const eeh_param_info *in = eeh_param_find(key);
     return in && strcmp(in->unit, "1") ? in->unit : "";
 }
+
+static int calibrate(const char *problem, const char *out, eeh_study_options *o);
 
 int eeh_cmd_study_run(int which, int argc, char **argv)
 {
@@ -58,6 +61,7 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
 
     eeh_study st;
     eeh_error err = {0};
+    if (which == EEH_CMD_CALIBRATE) return calibrate(problem, out, &o);
     if (eeh_study_load(&st, problem, &err)) return eeh_cli_error(&err);
     char dir[EEH_PATH_LEN + 16];
     snprintf(dir, sizeof dir, "%s", out ? out : "results/");
@@ -101,3 +105,53 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
 }
 
 int eeh_cmd_optimize(int argc, char **argv) { return eeh_cmd_study_run(EEH_CMD_OPTIMIZE, argc, argv); }
+
+int eeh_cmd_calibrate(int argc, char **argv) { return eeh_cmd_study_run(EEH_CMD_CALIBRATE, argc, argv); }
+
+/* `eeh calibrate`: load, fit, print the parameters and the target table. */
+static int calibrate(const char *problem, const char *out, eeh_study_options *o)
+{
+    eeh_error err = {0};
+    eeh_calibration *c;
+    if (eeh_calibration_load(&c, problem, &err)) return eeh_cli_error(&err);
+    const eeh_study *st = eeh_calibration_study(c);
+    char dir[EEH_PATH_LEN + 16];
+    snprintf(dir, sizeof dir, "%s", out ? out : "results/");
+    if (!out) strncat(dir, st->name, sizeof dir - strlen(dir) - 1);
+    o->out_dir = dir;
+    o->stop = &interrupted;
+    struct sigaction sa, old;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_sigint;
+    sa.sa_flags = (int)SA_RESETHAND;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old);
+    eeh_calibration_result *r = malloc(sizeof *r);
+    eeh_status s = r ? eeh_study_calibrate(c, o, r, &err) : eeh_fail(&err, EEH_E_NOMEM, "out of memory");
+    sigaction(SIGINT, &old, NULL);
+    if (s) {
+        free(r);
+        eeh_calibration_free(c);
+        return eeh_cli_error(&err);
+    }
+    if (r->found) {
+        printf("calibrated%s:", r->confirmed ? " (two-way confirmed)" : "");
+        for (size_t i = 0; i < st->n_var; i++)
+            printf("%s %s = %.8g%s%s", i ? "," : "", st->var[i].key, r->best.x[i], unit_of(st->var[i].key)[0] ? " " : "",
+                   unit_of(st->var[i].key));
+        printf("; cost = %.6g\n", r->best.cost);
+        printf("  %-24s %-14s %-14s %s\n", "target", "value", "fitted", "residual");
+        for (size_t k = 0; k < eeh_calibration_n_targets(c); k++)
+            printf("  %-24s %-14.6g %-14.6g %+.4f\n", eeh_calibration_target_name(c, k), eeh_calibration_target_value(c, k), r->best.fitted[k], r->best.residual[k]);
+    } else {
+        printf("no successful evaluation\n");
+    }
+    printf("%ld designs evaluated (%ld from the journal, %ld cache hits, %ld failed), %ld model runs, %.2f s; report in %s/\n",
+           r->counts.simulated, r->counts.resumed, r->counts.cache_hits, r->counts.failed, r->runs, r->wall_time, dir);
+    int rc = r->interrupted ? 130 : (r->found ? 0 : 1);
+    if (r->interrupted) fprintf(stderr, "eeh calibrate: interrupted; best so far reported; continue with --resume\n");
+    eeh_calibration_result_free(r);
+    free(r);
+    eeh_calibration_free(c);
+    return rc;
+}

@@ -14,6 +14,10 @@ static const char usage_scan[] =
     "eeh scan PROBLEM [--out DIR] [--resume] [--quiet]\n  Grid or Latin-hypercube parameter study over the variables (table and plot).\n";
 static const char usage_pareto[] =
     "eeh pareto PROBLEM [--out DIR] [--resume] [--quiet]\n  Epsilon-constraint front between two objectives (non-dominated set and plot).\n";
+static const char usage_calibrate[] =
+    "eeh calibrate PROBLEM [--out DIR] [--resume] [--quiet]\n"
+    "  Least-squares fit of the problem's variables to its [target NAME] sections (NLopt global search then\n"
+    "  local polish); writes calibration.json, calibration.md (targets, residuals, sensitivity) and fit.png.\n";
 static const char usage_check[] =
     "eeh check REPORT...\n  Re-run the problem of each committed report and compare the optimum with the problem's\n"
     "  [check] tolerances; exit 0 only if all hold.\n";
@@ -27,6 +31,7 @@ const eeh_cli_command eeh_cli_commands[] = {
     {"optimize", eeh_cmd_optimize, "maximise/minimise a figure over design variables (NLopt)", usage_optimize},
     {"scan", eeh_cmd_scan, "grid or Latin-hypercube parameter study", usage_scan},
     {"pareto", eeh_cmd_pareto, "Pareto front between two objectives (epsilon-constraint)", usage_pareto},
+    {"calibrate", eeh_cmd_calibrate, "fit parameters to published or measured targets (least squares)", usage_calibrate},
     {"check", eeh_cmd_check, "re-run committed reports and compare with their tolerances", usage_check},
     {NULL, NULL, NULL, NULL},
 };

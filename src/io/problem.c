@@ -28,8 +28,8 @@
 /* Largest problem file we read (a problem file is a few kB). */
 #define MAX_FILE_BYTES (1u << 20)
 
-static const char *const study_words[] = {"study", "variable", "objective", "constraint",
-                                          "scan",  "pareto",   "check",     NULL};
+static const char *const study_words[] = {"study", "variable", "objective", "constraint", "scan",
+                                          "pareto", "check", "target", "calibrate", NULL};
 
 typedef struct reader {
     /* input */

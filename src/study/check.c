@@ -81,6 +81,11 @@ eeh_status eeh_study_check(const char *report_json, FILE *out, int *pass, eeh_er
     const char *path = json_string_value(json_object_get(pb, "path"));
     const char *hash = json_string_value(json_object_get(pb, "hash"));
     json_t *opt = json_object_get(root, "optimum");
+    if (cmd && !strcmp(cmd, "calibrate")) {
+        s = study_calibration_check(root, report_json, out, pass, err);
+        json_decref(root);
+        return s;
+    }
     if (!cmd || strcmp(cmd, "optimize") || !path || !hash || !json_is_object(opt)) {
         json_decref(root);
         return eeh_fail(err, EEH_E_INPUT, "%s: not an `eeh optimize` report (needs command, problem.path, problem.hash, optimum)",

@@ -311,6 +311,9 @@ static eeh_status journal_read(study_engine *e, const char *path, int *ends_nl, 
 eeh_status study_engine_create(study_engine **out, const eeh_study *st, const eeh_study_options *o,
                                const char *command, const char *figure2, double budget, eeh_error *err)
 {
+    if (st->n_targets)
+        return eeh_fail(err, EEH_E_INPUT, "%s: a calibration problem ([target NAME] sections): run `eeh calibrate %s`",
+                        st->path[0] ? st->path : st->name, st->path[0] ? st->path : st->name);
     study_engine *e = calloc(1, sizeof *e);
     if (!e) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     e->st = st;

@@ -8,12 +8,15 @@
  * pareto.c    epsilon-constraint fronts
  * check.c     `eeh check`
  * report.c    report files (JSON, Markdown, CSV, plots), one commit group each
+ * calibrate.c `eeh calibrate`: [target NAME] sections, the fit, its report
  * overrides.c `set = KEY=VALUE, ...` lists of [target] and [scenario] sections
  *             (overrides.h) */
 #ifndef EEH_STUDY_INTERNAL_H
 #define EEH_STUDY_INTERNAL_H
 
+#include <nlopt.h>
 #include <pthread.h>
+#include <jansson.h>
 #include <stdio.h>
 
 #include "eeh/evaluate.h"
@@ -63,6 +66,12 @@ void study_con_values(const eeh_study *st, const eeh_study_point *pt, double *g)
 double study_violation(const eeh_study *st, const eeh_study_point *pt);
 /* a better than b for the optimum: feasible first, then lower F, then less violation. */
 int study_point_better(const eeh_study *st, const eeh_study_point *a, const eeh_study_point *b);
+
+/* NLopt bounds [0, 1]^n, per-variable xtol from xtol_rel, ftol_rel,
+ * maxeval and the rest of maxtime after `elapsed` s (optimize and calibrate). */
+void study_nlopt_set(nlopt_opt opt, const eeh_study *st, int maxeval, double ftol_rel, double elapsed);
+/* `eeh check` of a calibration report (root: the parsed calibration.json). */
+eeh_status study_calibration_check(json_t *root, const char *report_json, FILE *out, int *pass, eeh_error *err);
 
 /* ---- monotonic clock ---- */
 double study_now(void);

@@ -150,7 +150,7 @@ static void con_cb(unsigned m, double *res, unsigned n, const double *u, double 
     search_cons(c->s, pt, res);
 }
 
-static void set_common(nlopt_opt opt, const eeh_study *st, int maxeval, double ftol_rel, study_engine *e)
+void study_nlopt_set(nlopt_opt opt, const eeh_study *st, int maxeval, double ftol_rel, double elapsed)
 {
     size_t n = st->n_var;
     double tol[EEH_STUDY_MAX_VARS];
@@ -166,7 +166,12 @@ static void set_common(nlopt_opt opt, const eeh_study *st, int maxeval, double f
     nlopt_set_xtol_abs(opt, tol); /* also avoids the MLSL/AUGLAG crash of NLopt 2.7.1 */
     nlopt_set_ftol_rel(opt, ftol_rel);
     nlopt_set_maxeval(opt, maxeval);
-    if (st->maxtime > 0) nlopt_set_maxtime(opt, fmax(1e-3, st->maxtime - study_elapsed(e)));
+    if (st->maxtime > 0) nlopt_set_maxtime(opt, fmax(1e-3, st->maxtime - elapsed));
+}
+
+static void set_common(nlopt_opt opt, const eeh_study *st, int maxeval, double ftol_rel, study_engine *e)
+{
+    study_nlopt_set(opt, st, maxeval, ftol_rel, study_elapsed(e));
 }
 
 static void add_constraints(nlopt_opt opt, start_ctx *c, int alg)

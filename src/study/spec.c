@@ -402,10 +402,13 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
                 return bad(&c, en, "unknown key; allowed x_tol_rel, x_tol_abs, f_tol_rel, f_tol_abs, expected_f, "
                                    "expected.KEY (KEY a variable)");
             if (s) return s;
+        } else if (!strncmp(sec, "target ", 7) || !strcmp(sec, "calibrate")) {
+            /* read by the calibration (calibrate.c) */
+            if (!strncmp(sec, "target ", 7) && (i == 0 || strcmp(pb->extra[i - 1].section, sec))) st->n_targets++;
         } else {
             return eeh_fail(err, EEH_E_INPUT,
                             "%s:%d: [%s]: unknown section; allowed study, variable KEY, objective, constraint FIGURE, "
-                            "scan, pareto, check",
+                            "scan, pareto, check, target NAME, calibrate",
                             c.file, en->line, sec);
         }
     }
@@ -435,7 +438,10 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
     if (st->n_var == 0)
         return eeh_fail(err, EEH_E_INPUT, "%s: no design variable; add a [variable KEY] section with lower and upper",
                         c.file);
-    if (!st->has_objective)
+    if (st->n_targets && st->has_objective && obj_entry)
+        return bad(&c, obj_entry, "a calibration ([target NAME] sections) has no objective: its objective is the "
+                                  "sum of squared target residuals; remove [objective] or the targets");
+    if (!st->has_objective && !st->n_targets)
         return eeh_fail(err, EEH_E_INPUT,
                         "%s: missing objective; add [objective] with maximize = FIGURE or minimize = FIGURE", c.file);
     if (st->algorithm < 0 && st->local < 0) {

@@ -1,0 +1,1632 @@
+/* calibrate.c: `eeh calibrate`, a least-squares fit of the [variable KEY]
+ * parameters to [target NAME] sections (docs/study-format.md, "Calibration").
+ *
+ * A design x is evaluated by evaluating every target at base + x + the
+ * target's `set =` overrides (study/overrides.h):
+ *   value target:      the figure there;
+ *   argmax/argmin KEY: the KEY value in [lower, upper] where the figure is
+ *                      largest/smallest (an inner 1-D search);
+ *   max/min KEY:       the figure's largest/smallest value there.
+ * Residual r = weight (fitted - value) / |value| (scale = relative) or
+ * weight ln(fitted / value) (scale = log); cost = sum r^2.
+ *
+ * Inner search (robust on the flat, possibly multi-peaked curves of a
+ * resonance): `points` grid values over the range (linear or log), the
+ * best grid point and its two neighbours bracket the extremum, then Brent's
+ * method (parabolic steps with golden-section safeguard) refines it to
+ * `xtol` (a fraction of the range). Ties on the grid go to the first point.
+ *
+ * Threads: the targets of one design are shared out over [study] threads
+ * (target k on thread k mod threads, always the same, so each thread's
+ * evaluators keep the companion runs of its targets). Each thread keeps one
+ * eeh_evaluator for the targets whose overrides and inner key touch only
+ * lever.*, harvester.* and eeh.* (they share the track's companion run) and
+ * one per other target (its own companion runs, e.g. another speed).
+ *
+ * Designs are cached (never evaluated twice) and journaled, one line each,
+ * in OUT/journal-calibrate.tsv (confirmation: journal-calibrate-confirm.tsv);
+ * --resume pre-fills the cache from them. */
+#include <errno.h>
+#include <math.h>
+#include <nlopt.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "eeh/io.h"
+#include "eeh/irregularity.h"
+#include "eeh/report.h"
+#include "study/internal.h"
+#include "study/overrides.h"
+
+enum { T_VALUE, T_ARGMAX, T_ARGMIN, T_MAX, T_MIN };
+static const char *const kind_names[] = {"value", "argmax", "argmin", "max", "min"};
+
+typedef struct cal_target {
+    char name[EEH_STUDY_NAME_LEN];
+    int kind;
+    char figure[EEH_STUDY_NAME_LEN];
+    double value;                /* target's unit */
+    double weight;               /* 1 */
+    int log_res;                 /* 1: residual ln(fitted/value) */
+    study_overrides ov;
+    eeh_study_var inner;         /* argmax/...: key, lower, upper, log_scale */
+    int points;                  /* inner grid points */
+    double xtol;                 /* inner tolerance, fraction of the range */
+    int line;                    /* first line of the section */
+    int group;                   /* evaluator slot: 0 shared, k + 1 own */
+    char source[400];            /* where value comes from ("given", or the trace) */
+} cal_target;
+
+struct eeh_calibration {
+    eeh_study st;
+    size_t n;
+    cal_target t[EEH_CAL_MAX_TARGETS];
+    double fd_step;        /* [calibrate] fd_step: finite-difference step, fraction of each range */
+    double singular_ratio; /* [calibrate] singular_ratio: sv / sv_max below it = not determined */
+    int sensitivity;       /* [calibrate] sensitivity = yes|no */
+};
+
+const eeh_study *eeh_calibration_study(const eeh_calibration *c) { return &c->st; }
+size_t eeh_calibration_n_targets(const eeh_calibration *c) { return c->n; }
+const char *eeh_calibration_target_name(const eeh_calibration *c, size_t i) { return i < c->n ? c->t[i].name : NULL; }
+double eeh_calibration_target_value(const eeh_calibration *c, size_t i) { return i < c->n ? c->t[i].value : NAN; }
+void eeh_calibration_free(eeh_calibration *c) { free(c); }
+
+/* ---- parsing ---- */
+
+static eeh_status bad(const char *file, const eeh_problem_entry *en, eeh_error *err, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+static eeh_status bad(const char *file, const eeh_problem_entry *en, eeh_error *err, const char *fmt, ...)
+{
+    char what[400];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    return eeh_fail(err, EEH_E_INPUT, "%s:%d: [%s] %s = '%s': %s", file, en->line, en->section, en->key, en->value,
+                    what);
+}
+
+static int parse_num(const char *s, double *v)
+{
+    char *end = NULL;
+    errno = 0;
+    *v = strtod(s, &end);
+    while (end && (*end == ' ' || *end == '\t')) end++;
+    return end != s && end && *end == '\0' && isfinite(*v);
+}
+
+static int known_figure(const char *name)
+{
+    eeh_summary s;
+    double v;
+    memset(&s, 0, sizeof s);
+    return eeh_summary_get(&s, name, &v, NULL) == EEH_OK;
+}
+
+/* The next comma-separated field of *p (cut in place; NULL at the end). */
+static char *next_field(char **p)
+{
+    char *s = *p;
+    if (!s) return NULL;
+    size_t n = strcspn(s, ",\r\n");
+    if (s[n] == ',') *p = s + n + 1;
+    else *p = NULL;
+    s[n] = '\0';
+    return s;
+}
+
+/* A statistic of one column of a CSV trace (header row of names, "name
+ * [unit]" allowed; then rows of numbers). */
+static eeh_status trace_stat(const char *path, const char *column, const char *stat, double *out, char *why, size_t nwhy)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) return snprintf(why, nwhy, "cannot open %s: %s", path, strerror(errno)), EEH_E_IO;
+    char line[65536];
+    int col = -1;
+    if (fgets(line, sizeof line, f)) {
+        int k = 0;
+        for (char *p = line, *tok; (tok = next_field(&p)); k++) {
+            while (*tok == ' ') tok++;
+            size_t len = strcspn(tok, "[");
+            while (len && tok[len - 1] == ' ') len--;
+            if (strlen(column) == len && !strncmp(tok, column, len)) {
+                col = k;
+                break;
+            }
+        }
+    }
+    if (col < 0) {
+        fclose(f);
+        snprintf(why, nwhy, "%s has no column '%s' in its header row", path, column);
+        return EEH_E_INPUT;
+    }
+    double n = 0, sum = 0, sum2 = 0, mx = -INFINITY, mn = INFINITY, amx = 0;
+    int row = 1;
+    while (fgets(line, sizeof line, f)) {
+        row++;
+        if (line[0] == '\n' || line[0] == '\r' || line[0] == '#') continue;
+        char *p = line, *tok = NULL;
+        for (int k = 0; k <= col && (tok = next_field(&p)); k++) {}
+        double v;
+        if (!tok || !parse_num(tok, &v)) {
+            fclose(f);
+            snprintf(why, nwhy, "%s:%d: column '%s' is not a finite number", path, row, column);
+            return EEH_E_INPUT;
+        }
+        n++, sum += v, sum2 += v * v;
+        mx = fmax(mx, v), mn = fmin(mn, v), amx = fmax(amx, fabs(v));
+    }
+    fclose(f);
+    if (n < 1) return snprintf(why, nwhy, "%s: no data rows", path), EEH_E_INPUT;
+    double mean = sum / n;
+    if (!strcmp(stat, "rms")) *out = sqrt(sum2 / n);
+    else if (!strcmp(stat, "mean")) *out = mean;
+    else if (!strcmp(stat, "std")) *out = sqrt(fmax(0, sum2 / n - mean * mean));
+    else if (!strcmp(stat, "max")) *out = mx;
+    else if (!strcmp(stat, "min")) *out = mn;
+    else if (!strcmp(stat, "absmax")) *out = amx;
+    else return snprintf(why, nwhy, "unknown statistic"), EEH_E_INPUT;
+    return EEH_OK;
+}
+
+static int track_free_key(const char *k)
+{
+    return !strncmp(k, "lever.", 6) || !strncmp(k, "harvester.", 10) || !strncmp(k, "eeh.", 4);
+}
+
+typedef struct tseen {
+    const eeh_problem_entry *first, *set, *figure, *value, *weight, *scale, *search, *lower, *upper, *sscale,
+        *points, *xtol, *trace, *column, *statistic;
+} tseen;
+
+static eeh_status target_done(eeh_calibration *c, cal_target *t, const tseen *s, const char *file, eeh_error *err)
+{
+    const eeh_study *st = &c->st;
+    if (!s->figure)
+        return eeh_fail(err, EEH_E_INPUT, "%s:%d: [%s]: needs figure = FIGURE (a summary figure)", file, s->first->line,
+                        s->first->section);
+    if (!s->value && !s->trace)
+        return eeh_fail(err, EEH_E_INPUT, "%s:%d: [%s]: needs value = NUMBER or trace = CSV (with column, statistic)",
+                        file, s->first->line, s->first->section);
+    if (s->value && s->trace)
+        return bad(file, s->trace, err, "give value or trace, not both (value at line %d)", s->value->line);
+    if ((s->column || s->statistic) && !s->trace)
+        return bad(file, s->column ? s->column : s->statistic, err, "needs trace = CSV in this section");
+    if (s->trace) {
+        if (!s->column) return bad(file, s->trace, err, "a trace target needs column = NAME (a column of the CSV header)");
+        if (t->kind != T_VALUE) return bad(file, s->trace, err, "a trace target is a value target (no argmax/argmin/max/min)");
+        char path[EEH_PATH_LEN + 300], why[300];
+        const char *slash = strrchr(file, '/');
+        if (s->trace->value[0] == '/' || !slash)
+            snprintf(path, sizeof path, "%s", s->trace->value);
+        else
+            snprintf(path, sizeof path, "%.*s/%s", (int)(slash - file), file, s->trace->value);
+        const char *stat = s->statistic ? s->statistic->value : "rms";
+        if (trace_stat(path, s->column->value, stat, &t->value, why, sizeof why))
+            return bad(file, s->trace, err, "%s", why);
+        snprintf(t->source, sizeof t->source, "%.8s of column %.60s of %.300s", stat, s->column->value, s->trace->value);
+    } else {
+        snprintf(t->source, sizeof t->source, "given");
+    }
+    const eeh_problem_entry *ve = s->value ? s->value : s->trace;
+    if (t->log_res && !(t->value > 0))
+        return bad(file, ve, err, "scale = log needs a target value > 0 (got %g)", t->value);
+    if (!t->log_res && t->value == 0)
+        return bad(file, ve, err, "a relative residual needs a target value != 0; use a nonzero value");
+    if (t->kind == T_VALUE) {
+        const eeh_problem_entry *x = s->lower ? s->lower : s->upper ? s->upper : s->sscale ? s->sscale : s->points ? s->points : s->xtol;
+        if (x) return bad(file, x, err, "only for an argmax, argmin, max or min target");
+    } else {
+        const eeh_param_info *info = eeh_param_find(t->inner.key);
+        if (!info) return bad(file, s->search, err, "unknown key '%s' (run `eeh keys` for the list)", t->inner.key);
+        if (info->type != EEH_PT_REAL && info->type != EEH_PT_INT)
+            return bad(file, s->search, err, "'%s' is not a number key; allowed a real or integer key", t->inner.key);
+        for (size_t i = 0; i < st->n_var; i++)
+            if (!strcmp(st->var[i].key, t->inner.key))
+                return bad(file, s->search, err,
+                           "'%s' is a calibration variable ([variable %s] at line %d); the inner search would override it",
+                           t->inner.key, t->inner.key, st->var[i].line);
+        if (study_overrides_has(&t->ov, t->inner.key))
+            return bad(file, s->search, err, "'%s' is also in this target's set = list", t->inner.key);
+        if (!s->lower || !s->upper)
+            return eeh_fail(err, EEH_E_INPUT, "%s:%d: [%s]: %s = %s needs lower and upper (the search range)", file,
+                            s->search->line, s->first->section, kind_names[t->kind], t->inner.key);
+        if (!(t->inner.lower < t->inner.upper))
+            return eeh_fail(err, EEH_E_INPUT, "%s:%d: [%s] lower = %g, upper = %g: allowed lower < upper (an empty range)",
+                            file, s->lower->line, s->first->section, t->inner.lower, t->inner.upper);
+        eeh_params tmp = st->base;
+        eeh_error e2 = {0};
+        if (eeh_params_set_number(&tmp, t->inner.key, t->inner.lower, &e2) ||
+            eeh_params_set_number(&tmp, t->inner.key, t->inner.upper, &e2)) {
+            char r[200];
+            eeh_param_range_text(info, r, sizeof r);
+            return eeh_fail(err, EEH_E_INPUT, "%s:%d: [%s] range [%g, %g]: outside the key's range %s %s", file,
+                            s->lower->line, s->first->section, t->inner.lower, t->inner.upper, r, info->unit);
+        }
+        if (t->inner.log_scale && !(t->inner.lower > 0))
+            return bad(file, s->sscale, err, "allowed only with lower > 0");
+        if (info->type == EEH_PT_INT) t->inner.step = 1;
+    }
+    for (size_t i = 0; i < t->ov.n; i++)
+        for (size_t j = 0; j < st->n_var; j++)
+            if (!strcmp(t->ov.key[i], st->var[j].key))
+                return bad(file, s->set, err, "'%s' is a calibration variable ([variable %s] at line %d); a target cannot fix it",
+                           t->ov.key[i], t->ov.key[i], st->var[j].line);
+    t->line = s->first->line;
+    int shared = t->kind == T_VALUE || track_free_key(t->inner.key);
+    for (size_t i = 0; i < t->ov.n; i++) shared &= track_free_key(t->ov.key[i]);
+    t->group = shared ? 0 : (int)c->n + 1;
+    return EEH_OK;
+}
+
+static eeh_status target_entry(eeh_calibration *c, cal_target *t, tseen *s, const eeh_problem_entry *en,
+                               const char *file, eeh_error *err)
+{
+    const char *k = en->key, *v = en->value;
+    double d;
+    if (!s->first) s->first = en;
+    if (!strcmp(k, "set")) {
+        s->set = en;
+        return study_overrides_parse(&t->ov, file, en, v, &c->st.base, err);
+    }
+    if (!strcmp(k, "figure")) {
+        if (!known_figure(v))
+            return bad(file, en, err, "unknown summary figure '%s' (the figures are listed in docs/study-format.md)", v);
+        snprintf(t->figure, sizeof t->figure, "%.*s", (int)sizeof t->figure - 1, v);
+        s->figure = en;
+        return EEH_OK;
+    }
+    if (!strcmp(k, "value") || !strcmp(k, "weight") || !strcmp(k, "lower") || !strcmp(k, "upper") ||
+        !strcmp(k, "xtol")) {
+        if (!parse_num(v, &d)) return bad(file, en, err, "not a finite number");
+        if (!strcmp(k, "value")) t->value = d, s->value = en;
+        else if (!strcmp(k, "weight")) {
+            if (!(d > 0)) return bad(file, en, err, "allowed a weight > 0");
+            t->weight = d, s->weight = en;
+        } else if (!strcmp(k, "lower")) t->inner.lower = d, s->lower = en;
+        else if (!strcmp(k, "upper")) t->inner.upper = d, s->upper = en;
+        else {
+            if (!(d > 0 && d <= 0.1)) return bad(file, en, err, "allowed (0, 0.1] (a fraction of the range)");
+            t->xtol = d, s->xtol = en;
+        }
+        return EEH_OK;
+    }
+    if (!strcmp(k, "points")) {
+        if (!parse_num(v, &d) || d != floor(d) || d < 3 || d > 1000) return bad(file, en, err, "allowed an integer in [3, 1000]");
+        t->points = (int)d, s->points = en;
+        return EEH_OK;
+    }
+    if (!strcmp(k, "scale")) {
+        if (!strcmp(v, "relative")) t->log_res = 0;
+        else if (!strcmp(v, "log")) t->log_res = 1;
+        else return bad(file, en, err, "allowed relative or log");
+        s->scale = en;
+        return EEH_OK;
+    }
+    if (!strcmp(k, "search_scale")) {
+        if (!strcmp(v, "linear")) t->inner.log_scale = 0;
+        else if (!strcmp(v, "log")) t->inner.log_scale = 1;
+        else return bad(file, en, err, "allowed linear or log");
+        s->sscale = en;
+        return EEH_OK;
+    }
+    for (int kind = T_ARGMAX; kind <= T_MIN; kind++)
+        if (!strcmp(k, kind_names[kind])) {
+            if (s->search) return bad(file, en, err, "one of argmax, argmin, max, min only (already %s at line %d)", s->search->key, s->search->line);
+            t->kind = kind;
+            if (strlen(v) >= sizeof t->inner.key) return bad(file, en, err, "key too long");
+            snprintf(t->inner.key, sizeof t->inner.key, "%.*s", (int)sizeof t->inner.key - 1, v);
+            s->search = en;
+            return EEH_OK;
+        }
+    if (!strcmp(k, "trace")) return s->trace = en, EEH_OK;
+    if (!strcmp(k, "column")) return s->column = en, EEH_OK;
+    if (!strcmp(k, "statistic")) {
+        static const char *const ok[] = {"rms", "mean", "std", "max", "min", "absmax", NULL};
+        for (int i = 0; ok[i]; i++)
+            if (!strcmp(v, ok[i])) return s->statistic = en, EEH_OK;
+        return bad(file, en, err, "allowed rms, mean, std, max, min, absmax");
+    }
+    return bad(file, en, err, "unknown key; allowed set, figure, value, weight, scale, argmax, argmin, max, min, lower, "
+                              "upper, search_scale, points, xtol, trace, column, statistic");
+}
+
+static eeh_status calibrate_entry(eeh_calibration *c, const eeh_problem_entry *en, const char *file, eeh_error *err)
+{
+    double d;
+    if (!strcmp(en->key, "fd_step")) {
+        if (!parse_num(en->value, &d) || !(d > 0 && d <= 0.25)) return bad(file, en, err, "allowed (0, 0.25] (a fraction of each range)");
+        c->fd_step = d;
+    } else if (!strcmp(en->key, "singular_ratio")) {
+        if (!parse_num(en->value, &d) || !(d > 0 && d < 1)) return bad(file, en, err, "allowed (0, 1)");
+        c->singular_ratio = d;
+    } else if (!strcmp(en->key, "sensitivity")) {
+        if (!strcmp(en->value, "yes")) c->sensitivity = 1;
+        else if (!strcmp(en->value, "no")) c->sensitivity = 0;
+        else return bad(file, en, err, "allowed yes or no");
+    } else {
+        return bad(file, en, err, "unknown key; allowed fd_step, singular_ratio, sensitivity");
+    }
+    return EEH_OK;
+}
+
+eeh_status eeh_calibration_load(eeh_calibration **out, const char *path, eeh_error *err)
+{
+    *out = NULL;
+    if (!path) return eeh_fail(err, EEH_E_INPUT, "eeh calibrate needs a problem file");
+    eeh_problem pb;
+    eeh_problem_init(&pb);
+    eeh_status s = eeh_problem_read(&pb, path, err);
+    if (s) return s;
+    int any = 0;
+    for (size_t i = 0; i < pb.n_extra; i++) any |= !strncmp(pb.extra[i].section, "target ", 7);
+    eeh_calibration *c = calloc(1, sizeof *c);
+    if (!c) s = eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    else if (!any)
+        s = eeh_fail(err, EEH_E_INPUT, "%s: no target; a calibration needs at least one [target NAME] section with "
+                                       "figure and value (docs/study-format.md)", path);
+    if (!s) s = eeh_study_load(&c->st, path, err);
+    if (!s) {
+        c->fd_step = 0.01;
+        c->singular_ratio = 1e-2;
+        c->sensitivity = 1;
+    }
+    const char *file = path;
+    tseen seen[EEH_CAL_MAX_TARGETS];
+    memset(seen, 0, sizeof seen);
+    for (size_t i = 0; !s && i < pb.n_extra; i++) {
+        const eeh_problem_entry *en = &pb.extra[i];
+        if (!strcmp(en->section, "calibrate")) {
+            s = calibrate_entry(c, en, file, err);
+            continue;
+        }
+        if (strncmp(en->section, "target ", 7)) continue;
+        const char *name = en->section + 7;
+        size_t k;
+        for (k = 0; k < c->n; k++)
+            if (!strcmp(c->t[k].name, name)) break;
+        if (k == c->n) {
+            if (c->n == EEH_CAL_MAX_TARGETS) {
+                s = eeh_fail(err, EEH_E_INPUT, "%s:%d: [%s]: allowed at most %d targets", file, en->line, en->section,
+                             EEH_CAL_MAX_TARGETS);
+                break;
+            }
+            if (strlen(name) >= sizeof c->t[k].name) {
+                s = eeh_fail(err, EEH_E_INPUT, "%s:%d: [%s]: target name too long", file, en->line, en->section);
+                break;
+            }
+            cal_target *t = &c->t[k];
+            memset(t, 0, sizeof *t);
+            snprintf(t->name, sizeof t->name, "%s", name);
+            t->weight = 1;
+            t->points = 9;
+            t->xtol = 1e-4;
+            c->n++;
+        }
+        s = target_entry(c, &c->t[k], &seen[k], en, file, err);
+    }
+    for (size_t k = 0; !s && k < c->n; k++) {
+        size_t n = c->n;
+        c->n = k; /* group numbering */
+        s = target_done(c, &c->t[k], &seen[k], file, err);
+        c->n = n;
+    }
+    if (!s && c->st.n_var == 0)
+        s = eeh_fail(err, EEH_E_INPUT, "%s: no [variable KEY] section: nothing to calibrate", file);
+    eeh_problem_free(&pb);
+    if (s) {
+        free(c);
+        return s;
+    }
+    *out = c;
+    return EEH_OK;
+}
+
+/* ---- the engine: cache, journal, counters ---- */
+
+#define CAL_MAX_THREADS 64
+
+typedef struct cal_engine {
+    const eeh_calibration *c;
+    const eeh_study *st; /* the study whose base and coupling are evaluated (search or two-way copy) */
+    eeh_study_options o;
+    const char *command;
+    int nt;
+    eeh_evaluator *ev[CAL_MAX_THREADS][EEH_CAL_MAX_TARGETS + 1];
+    eeh_calibration_fit *pts;
+    size_t n, cap;
+    FILE *journal;
+    long seq, simulated, resumed, hits, failed, runs, started;
+    int stop;
+    long best;                 /* best of the cache (journal included) */
+    eeh_calibration_fit rbest; /* best design requested in this run (deterministic on --resume) */
+    int have_rbest;
+    double t0;
+    int progress, progress_shown;
+    double last_progress;
+} cal_engine;
+
+static void residuals(const eeh_calibration *c, eeh_calibration_fit *f)
+{
+    f->cost = 0;
+    for (size_t k = 0; k < c->n; k++) {
+        const cal_target *t = &c->t[k];
+        double v = f->fitted[k], r;
+        if (!isfinite(v)) r = NAN;
+        else if (t->log_res) r = v > 0 ? t->weight * log(v / t->value) : NAN;
+        else r = t->weight * (v - t->value) / fabs(t->value);
+        f->residual[k] = r;
+        f->cost += r * r;
+    }
+    if (!isfinite(f->cost)) f->ok = 0;
+}
+
+static long find_design(const cal_engine *e, const double *x)
+{
+    size_t nv = e->st->n_var;
+    for (size_t i = 0; i < e->n; i++)
+        if (!memcmp(e->pts[i].x, x, nv * sizeof *x)) return (long)i;
+    return -1;
+}
+
+static int insert_design(cal_engine *e, const eeh_calibration_fit *f)
+{
+    if (e->n == e->cap) {
+        size_t cap = e->cap ? 2 * e->cap : 128;
+        eeh_calibration_fit *p = realloc(e->pts, cap * sizeof *p);
+        if (!p) return -1;
+        e->pts = p, e->cap = cap;
+    }
+    e->pts[e->n++] = *f;
+    if (f->ok && (e->best < 0 || f->cost < e->pts[e->best].cost)) e->best = (long)e->n - 1;
+    return 0;
+}
+
+static void journal_header(cal_engine *e)
+{
+    fprintf(e->journal, "# eeh journal v1 command=%s problem=%s hash=%016llx\n", e->command, e->st->name,
+            (unsigned long long)e->st->problem_hash);
+    fprintf(e->journal, "seq\tstatus");
+    for (size_t i = 0; i < e->st->n_var; i++) fprintf(e->journal, "\tx:%s", e->st->var[i].key);
+    for (size_t k = 0; k < e->c->n; k++) fprintf(e->journal, "\tt:%s", e->c->t[k].name);
+    fprintf(e->journal, "\treason\n");
+    fflush(e->journal);
+}
+
+static void journal_line(cal_engine *e, const eeh_calibration_fit *f, const char *reason)
+{
+    if (!e->journal) return;
+    fprintf(e->journal, "%ld\t%s", f->seq, f->ok ? "ok" : "failed");
+    for (size_t i = 0; i < e->st->n_var; i++) fprintf(e->journal, "\t%.17g", f->x[i]);
+    for (size_t k = 0; k < e->c->n; k++) fprintf(e->journal, "\t%.17g", f->fitted[k]);
+    char r[200];
+    snprintf(r, sizeof r, "%s", f->ok ? "" : reason);
+    for (char *p = r; *p; p++)
+        if (*p == '\t' || *p == '\n' || *p == '\r') *p = ' ';
+    fprintf(e->journal, "\t%s\n", r);
+    fflush(e->journal);
+}
+
+static eeh_status journal_read(cal_engine *e, const char *path, int *ends_nl, eeh_error *err)
+{
+    *ends_nl = 1;
+    FILE *f = fopen(path, "r");
+    if (!f) return errno == ENOENT ? EEH_OK : eeh_fail(err, EEH_E_IO, "%s: cannot read journal", path);
+    size_t nv = e->st->n_var, nt = e->c->n, ncol = 2 + nv + nt + 1;
+    char want[8192], hash[40];
+    size_t off = (size_t)snprintf(want, sizeof want, "seq\tstatus");
+    for (size_t i = 0; i < nv && off < sizeof want; i++) off += (size_t)snprintf(want + off, sizeof want - off, "\tx:%s", e->st->var[i].key);
+    for (size_t k = 0; k < nt && off < sizeof want; k++) off += (size_t)snprintf(want + off, sizeof want - off, "\tt:%s", e->c->t[k].name);
+    if (off < sizeof want) snprintf(want + off, sizeof want - off, "\treason");
+    snprintf(hash, sizeof hash, "hash=%016llx", (unsigned long long)e->st->problem_hash);
+    char line[16384];
+    int lineno = 0;
+    eeh_status rs = EEH_OK;
+    while (fgets(line, sizeof line, f)) {
+        lineno++;
+        size_t len = strlen(line);
+        *ends_nl = len && line[len - 1] == '\n';
+        if (!*ends_nl) continue;
+        line[--len] = '\0';
+        if (lineno == 1) {
+            if (strncmp(line, "# eeh journal v1", 16) || !strstr(line, hash)) {
+                rs = eeh_fail(err, EEH_E_INPUT, "%s:1: journal of another problem or version (want %s); remove it or run without --resume", path, hash);
+                break;
+            }
+            continue;
+        }
+        if (lineno == 2) {
+            if (strcmp(line, want)) {
+                rs = eeh_fail(err, EEH_E_INPUT, "%s:2: journal has other variables or targets; remove it or run without --resume", path);
+                break;
+            }
+            continue;
+        }
+        char *col[2 + EEH_STUDY_MAX_VARS + EEH_CAL_MAX_TARGETS + 1], *p = line;
+        size_t nc = 0;
+        while (nc < ncol) {
+            col[nc++] = p;
+            char *tab = strchr(p, '\t');
+            if (!tab) break;
+            *tab = '\0';
+            p = tab + 1;
+        }
+        if (nc != ncol) continue;
+        eeh_calibration_fit fit;
+        memset(&fit, 0, sizeof fit);
+        fit.seq = strtol(col[0], NULL, 10);
+        fit.ok = !strcmp(col[1], "ok");
+        for (size_t i = 0; i < nv; i++) fit.x[i] = strtod(col[2 + i], NULL);
+        for (size_t k = 0; k < nt; k++) fit.fitted[k] = strtod(col[2 + nv + k], NULL);
+        if (fit.ok) residuals(e->c, &fit);
+        if (find_design(e, fit.x) >= 0) continue;
+        if (insert_design(e, &fit)) {
+            rs = eeh_fail(err, EEH_E_NOMEM, "out of memory");
+            break;
+        }
+        e->resumed++;
+        if (!fit.ok) e->failed++;
+        if (fit.seq > e->seq) e->seq = fit.seq;
+    }
+    fclose(f);
+    return rs;
+}
+
+static void engine_destroy(cal_engine *e)
+{
+    if (!e) return;
+    if (e->progress_shown) fputc('\n', stderr);
+    if (e->journal) fclose(e->journal);
+    for (int i = 0; i < CAL_MAX_THREADS; i++)
+        for (size_t k = 0; k <= EEH_CAL_MAX_TARGETS; k++)
+            if (e->ev[i][k]) eeh_evaluator_destroy(e->ev[i][k]);
+    free(e->pts);
+    free(e);
+}
+
+static eeh_status engine_create(cal_engine **out, const eeh_calibration *c, const eeh_study *st,
+                                const eeh_study_options *o, const char *command, eeh_error *err)
+{
+    cal_engine *e = calloc(1, sizeof *e);
+    if (!e) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    e->c = c, e->st = st, e->command = command;
+    if (o) e->o = *o;
+    e->nt = st->threads < 1 ? 1 : st->threads > CAL_MAX_THREADS ? CAL_MAX_THREADS : st->threads;
+    if ((size_t)e->nt > c->n) e->nt = (int)c->n;
+    e->best = -1;
+    e->t0 = study_now();
+    e->progress = !e->o.quiet && isatty(2);
+    if (e->o.out_dir) {
+        eeh_status s = eeh_mkdir_p(e->o.out_dir, err);
+        char path[EEH_PATH_LEN + 64];
+        snprintf(path, sizeof path, "%s/journal-%s.tsv", e->o.out_dir, command);
+        int ends_nl = 1;
+        if (!s && e->o.resume) s = journal_read(e, path, &ends_nl, err);
+        if (!s) {
+            e->journal = fopen(path, e->o.resume ? "a" : "w");
+            if (!e->journal) s = eeh_fail(err, EEH_E_IO, "%s: cannot write journal: %s", path, strerror(errno));
+        }
+        if (s) {
+            engine_destroy(e);
+            return s;
+        }
+        if (!ends_nl) fputc('\n', e->journal);
+        if (ftell(e->journal) == 0) journal_header(e);
+    }
+    *out = e;
+    return EEH_OK;
+}
+
+/* ---- one target ---- */
+
+typedef struct tctx {
+    cal_engine *e;
+    int tid;
+    const cal_target *t;
+    eeh_params q; /* base + design + overrides */
+    long runs;
+    eeh_error err;
+} tctx;
+
+static eeh_status figure_at(tctx *c, const eeh_params *p, double *v)
+{
+    eeh_summary s;
+    memset(&s, 0, sizeof s);
+    eeh_status rs;
+    c->runs++;
+    if (c->e->o.eval) {
+        rs = c->e->o.eval(c->e->o.eval_user, p, &s, &c->err);
+    } else {
+        eeh_evaluator **ev = &c->e->ev[c->tid][c->t->group];
+        rs = *ev ? EEH_OK : eeh_evaluator_create(ev, &c->err);
+        if (!rs) rs = eeh_evaluate(*ev, p, NULL, &s, &c->err);
+    }
+    if (rs) return rs;
+    eeh_summary_get(&s, c->t->figure, v, NULL);
+    if (!isfinite(*v)) return eeh_fail(&c->err, EEH_E_DIVERGED, "figure %s is not finite", c->t->figure);
+    return EEH_OK;
+}
+
+/* sign * figure with the inner key at u (fraction of its range) */
+static eeh_status inner_at(tctx *c, double u, double sign, double *g)
+{
+    eeh_params p = c->q;
+    eeh_status rs = eeh_params_set_number(&p, c->t->inner.key, study_u_to_x(&c->t->inner, u), &c->err);
+    if (!rs) rs = eeh_params_check(&p, &c->err);
+    if (!rs) rs = figure_at(c, &p, g);
+    if (!rs) *g *= sign;
+    return rs;
+}
+
+/* Maximise g on [a, b] from x (g(x) = gx known): Brent's method (Brent
+ * 1973, "Algorithms for minimization without derivatives", ch. 5, procedure
+ * localmin) on -g. Returns the best point seen in *xb, *gb. */
+static eeh_status brent_max(tctx *c, double sign, double a, double b, double x, double gx, double tol, double *xb,
+                            double *gb)
+{
+    const double cg = 0.5 * (3.0 - sqrt(5.0)), eps = 1e-10;
+    double w = x, v = x, fx = -gx, fw = fx, fv = fx, d = 0, e = 0;
+    for (int it = 0; it < 100; it++) {
+        double m = 0.5 * (a + b), tol1 = eps * fabs(x) + tol / 3.0, t2 = 2.0 * tol1;
+        if (fabs(x - m) <= t2 - 0.5 * (b - a)) break;
+        double p = 0, q = 0, r = 0;
+        if (fabs(e) > tol1) {
+            r = (x - w) * (fx - fv);
+            q = (x - v) * (fx - fw);
+            p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if (q > 0) p = -p;
+            else q = -q;
+            r = e;
+            e = d;
+        }
+        if (fabs(p) < fabs(0.5 * q * r) && p > q * (a - x) && p < q * (b - x)) {
+            d = p / q; /* parabolic step */
+            double u = x + d;
+            if (u - a < t2 || b - u < t2) d = x < m ? tol1 : -tol1;
+        } else {
+            e = (x < m ? b : a) - x; /* golden section */
+            d = cg * e;
+        }
+        double u = x + (fabs(d) >= tol1 ? d : d > 0 ? tol1 : -tol1), gu;
+        eeh_status rs = inner_at(c, u, sign, &gu);
+        if (rs) return rs;
+        double fu = -gu;
+        if (fu <= fx) {
+            if (u < x) b = x;
+            else a = x;
+            v = w, fv = fw, w = x, fw = fx, x = u, fx = fu;
+        } else {
+            if (u < x) a = u;
+            else b = u;
+            if (fu <= fw || w == x) v = w, fv = fw, w = u, fw = fu;
+            else if (fu <= fv || v == x || v == w) v = u, fv = fu;
+        }
+    }
+    *xb = x, *gb = -fx;
+    return EEH_OK;
+}
+
+static eeh_status target_eval(tctx *c, double *fitted)
+{
+    const cal_target *t = c->t;
+    if (t->kind == T_VALUE) return figure_at(c, &c->q, fitted);
+    double sign = t->kind == T_ARGMAX || t->kind == T_MAX ? 1.0 : -1.0;
+    int np = t->points;
+    double gbest = -INFINITY;
+    int ib = 0;
+    for (int i = 0; i < np; i++) {
+        double g;
+        eeh_status rs = inner_at(c, (double)i / (np - 1), sign, &g);
+        if (rs) return rs;
+        if (g > gbest) gbest = g, ib = i;
+    }
+    double a = ib > 0 ? (double)(ib - 1) / (np - 1) : 0, b = ib < np - 1 ? (double)(ib + 1) / (np - 1) : 1;
+    double ub, gb;
+    eeh_status rs = brent_max(c, sign, a, b, (double)ib / (np - 1), gbest, t->xtol, &ub, &gb);
+    if (rs) return rs;
+    if (t->kind == T_ARGMAX || t->kind == T_ARGMIN) *fitted = study_u_to_x(&t->inner, ub);
+    else *fitted = sign * gb;
+    return EEH_OK;
+}
+
+typedef struct dctx {
+    cal_engine *e;
+    const eeh_params *p;
+    int tid;
+    double fitted[EEH_CAL_MAX_TARGETS];
+    eeh_status rs[EEH_CAL_MAX_TARGETS];
+    eeh_error err[EEH_CAL_MAX_TARGETS];
+    long runs[EEH_CAL_MAX_TARGETS];
+} dctx;
+
+typedef struct dthread {
+    dctx *d;
+    int tid;
+} dthread;
+
+static void *targets_thread(void *arg)
+{
+    dthread *th = arg;
+    dctx *d = th->d;
+    cal_engine *e = d->e;
+    for (size_t k = (size_t)th->tid; k < e->c->n; k += (size_t)e->nt) {
+        tctx c;
+        memset(&c, 0, sizeof c);
+        c.e = e, c.tid = th->tid, c.t = &e->c->t[k], c.q = *d->p;
+        eeh_status rs = study_overrides_apply(&c.t->ov, &c.q, &c.err);
+        if (!rs) rs = eeh_params_check(&c.q, &c.err);
+        if (!rs) rs = target_eval(&c, &d->fitted[k]);
+        if (rs) {
+            d->fitted[k] = NAN;
+            d->err[k] = c.err;
+        }
+        d->rs[k] = rs;
+        d->runs[k] = c.runs;
+    }
+    return NULL;
+}
+
+static void progress(cal_engine *e)
+{
+    if (!e->progress) return;
+    double now = study_now();
+    if (now - e->last_progress < 0.1) return;
+    e->last_progress = now;
+    char best[64] = "none yet";
+    if (e->best >= 0) snprintf(best, sizeof best, "%.6g", e->pts[e->best].cost);
+    fprintf(stderr, "\r%s: %ld designs (%ld cached, %ld failed), %ld runs, best cost %s, %.1f s   ", e->command,
+            e->simulated + e->resumed, e->hits, e->failed, e->runs, best, now - e->t0);
+    e->progress_shown = 1;
+}
+
+/* Evaluate the design x (variables' units, rounded). Returns 1 if the
+ * study must stop (nothing evaluated then: f->ok = 0). */
+static int design_eval(cal_engine *e, const double *xin, eeh_calibration_fit *f)
+{
+    const eeh_study *st = e->st;
+    memset(f, 0, sizeof *f);
+    for (size_t i = 0; i < st->n_var; i++) f->x[i] = xin[i] == 0 ? 0.0 : xin[i];
+    long r = find_design(e, f->x);
+    if (r >= 0) {
+        *f = e->pts[r];
+        e->hits++;
+        if (f->ok && (!e->have_rbest || f->cost < e->rbest.cost)) e->rbest = *f, e->have_rbest = 1;
+        return 0;
+    }
+    if (e->o.stop && *e->o.stop) e->stop = 1;
+    if (e->o.stop_after > 0 && e->started >= e->o.stop_after) e->stop = 1;
+    if (st->maxtime > 0 && study_now() - e->t0 >= st->maxtime) e->stop = 1;
+    if (e->stop) return 1;
+    e->started++;
+    f->seq = ++e->seq;
+    eeh_params p = st->base;
+    eeh_error err = {0};
+    eeh_status rs = EEH_OK;
+    for (size_t i = 0; i < st->n_var && !rs; i++) rs = eeh_params_set_number(&p, st->var[i].key, f->x[i], &err);
+    if (!rs) rs = eeh_params_check(&p, &err);
+    char reason[200] = "";
+    if (rs) {
+        snprintf(reason, sizeof reason, "%s: %.180s", eeh_status_name(rs), err.msg);
+    } else {
+        dctx *d = calloc(1, sizeof *d);
+        if (!d) {
+            snprintf(reason, sizeof reason, "out of memory");
+            rs = EEH_E_NOMEM;
+        } else {
+            d->e = e, d->p = &p;
+            dthread th[CAL_MAX_THREADS];
+            pthread_t tid[CAL_MAX_THREADS];
+            int started = 0;
+            for (int i = 0; i < e->nt; i++) th[i].d = d, th[i].tid = i;
+            for (int i = 1; i < e->nt; i++) {
+                if (pthread_create(&tid[i], NULL, targets_thread, &th[i])) break;
+                started = i;
+            }
+            targets_thread(&th[0]);
+            for (int i = 1; i <= started; i++) pthread_join(tid[i], NULL);
+            for (int i = started + 1; i < e->nt; i++) targets_thread(&th[i]); /* threads that could not start */
+            for (size_t k = 0; k < e->c->n; k++) {
+                f->fitted[k] = d->fitted[k];
+                e->runs += d->runs[k];
+                if (d->rs[k] && !rs) {
+                    rs = d->rs[k];
+                    snprintf(reason, sizeof reason, "target %s: %s: %s", e->c->t[k].name, eeh_status_name(rs), d->err[k].msg);
+                }
+            }
+            free(d);
+        }
+    }
+    f->ok = rs == EEH_OK;
+    if (f->ok) {
+        residuals(e->c, f);
+        if (!f->ok) snprintf(reason, sizeof reason, "a residual is not finite (scale = log with a fitted value <= 0)");
+    } else {
+        for (size_t k = 0; k < e->c->n; k++) f->residual[k] = NAN;
+        f->cost = NAN;
+    }
+    e->simulated++;
+    if (!f->ok) e->failed++;
+    if (insert_design(e, f) == 0) journal_line(e, f, reason);
+    if (f->ok && (!e->have_rbest || f->cost < e->rbest.cost)) e->rbest = *f, e->have_rbest = 1;
+    progress(e);
+    return 0;
+}
+
+/* ---- the outer search ---- */
+
+typedef struct octx {
+    cal_engine *e;
+    nlopt_opt opt;
+    double worst;
+    int have_worst, stopped;
+    eeh_calibration_fit best; /* best of the current start */
+    int have_best;
+} octx;
+
+static double outer_cb(unsigned n, const double *u, double *grad, void *data)
+{
+    (void)grad;
+    octx *c = data;
+    double x[EEH_STUDY_MAX_VARS];
+    for (unsigned i = 0; i < n; i++) x[i] = study_u_to_x(&c->e->st->var[i], u[i]);
+    eeh_calibration_fit f;
+    if (design_eval(c->e, x, &f)) {
+        c->stopped = 1;
+        nlopt_force_stop(c->opt);
+    }
+    if (!f.ok) return c->have_worst ? c->worst + fmax(1.0, fabs(c->worst)) : 1e10;
+    if (!c->have_best || f.cost < c->best.cost) c->best = f, c->have_best = 1;
+    if (!c->have_worst || f.cost > c->worst) c->worst = f.cost, c->have_worst = 1;
+    return f.cost;
+}
+
+static void best_u(const eeh_study *st, const octx *c, double *u)
+{
+    for (size_t i = 0; i < st->n_var; i++)
+        u[i] = study_x_to_u(&st->var[i], c->have_best ? c->best.x[i] : st->var[i].initial);
+}
+
+static void run_nlopt(cal_engine *e, octx *c, int alg, int local, int maxeval, double ftol, const double *step, double *u)
+{
+    const eeh_study *st = e->st;
+    unsigned n = (unsigned)st->n_var;
+    nlopt_opt opt = nlopt_create((nlopt_algorithm)alg, n);
+    study_nlopt_set(opt, st, maxeval, ftol, study_now() - e->t0);
+    if (local >= 0) {
+        nlopt_opt lo = nlopt_create((nlopt_algorithm)local, n);
+        study_nlopt_set(lo, st, st->local_maxeval, st->ftol_rel, study_now() - e->t0);
+        nlopt_set_local_optimizer(opt, lo);
+        nlopt_destroy(lo);
+    }
+    if (step) nlopt_set_initial_step(opt, step);
+    nlopt_set_min_objective(opt, outer_cb, c);
+    c->opt = opt;
+    c->have_worst = 0;
+    double f;
+    nlopt_optimize(opt, u, &f);
+    nlopt_destroy(opt);
+    c->opt = NULL;
+}
+
+static void search(cal_engine *e)
+{
+    const eeh_study *st = e->st;
+    double u[EEH_STUDY_MAX_VARS], step[EEH_STUDY_MAX_VARS];
+    octx c;
+    memset(&c, 0, sizeof c);
+    c.e = e;
+    for (int k = 0; k < st->starts && !c.stopped; k++) {
+        nlopt_srand((unsigned long)(st->seed + (uint64_t)k));
+        if (k == 0) {
+            for (size_t i = 0; i < st->n_var; i++) u[i] = study_x_to_u(&st->var[i], st->var[i].initial);
+        } else {
+            eeh_rng rng;
+            eeh_rng_seed(&rng, st->seed * 1000003ULL + (uint64_t)k);
+            for (size_t i = 0; i < st->n_var; i++) u[i] = eeh_rng_uniform(&rng);
+        }
+        c.have_best = 0;
+        if (st->algorithm >= 0) {
+            int mlsl = st->algorithm == NLOPT_GN_MLSL || st->algorithm == NLOPT_GN_MLSL_LDS;
+            run_nlopt(e, &c, st->algorithm, mlsl ? st->local : -1, st->maxeval, 0.0, NULL, u);
+            best_u(st, &c, u); /* polish from this start's best */
+        }
+        if (st->local >= 0 && !c.stopped) {
+            for (size_t i = 0; i < st->n_var; i++)
+                step[i] = fmin(st->algorithm >= 0 ? st->local_step : fmax(st->local_step, 0.1), 0.5);
+            run_nlopt(e, &c, st->local, -1, st->local_maxeval, st->ftol_rel, step, u);
+        }
+    }
+}
+
+/* ---- sensitivity ---- */
+
+/* Eigen-decomposition of the symmetric n x n matrix A (destroyed) by
+ * cyclic Jacobi rotations: A = V diag(w) V^T, V[i][k] column k. */
+static void jacobi_eig(size_t n, double A[][EEH_STUDY_MAX_VARS], double *w, double V[][EEH_STUDY_MAX_VARS])
+{
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < n; j++) V[i][j] = i == j;
+    for (int sweep = 0; sweep < 100; sweep++) {
+        double off = 0, tot = 0;
+        for (size_t i = 0; i < n; i++)
+            for (size_t j = 0; j < n; j++) *(i == j ? &tot : &off) += A[i][j] * A[i][j];
+        if (off <= 1e-30 * (tot + off) || off == 0) break;
+        for (size_t p = 0; p < n; p++)
+            for (size_t q = p + 1; q < n; q++) {
+                if (A[p][q] == 0) continue;
+                double th = 0.5 * (A[q][q] - A[p][p]) / A[p][q];
+                double t = (th >= 0 ? 1.0 : -1.0) / (fabs(th) + sqrt(th * th + 1.0));
+                double cs = 1.0 / sqrt(t * t + 1.0), sn = t * cs;
+                for (size_t k = 0; k < n; k++) {
+                    double akp = A[k][p], akq = A[k][q];
+                    A[k][p] = cs * akp - sn * akq;
+                    A[k][q] = sn * akp + cs * akq;
+                }
+                for (size_t k = 0; k < n; k++) {
+                    double apk = A[p][k], aqk = A[q][k];
+                    A[p][k] = cs * apk - sn * aqk;
+                    A[q][k] = sn * apk + cs * aqk;
+                }
+                for (size_t k = 0; k < n; k++) {
+                    double vkp = V[k][p], vkq = V[k][q];
+                    V[k][p] = cs * vkp - sn * vkq;
+                    V[k][q] = sn * vkp + cs * vkq;
+                }
+            }
+    }
+    for (size_t i = 0; i < n; i++) w[i] = A[i][i];
+}
+
+/* dx/du of variable v at x */
+static double dxdu(const eeh_study_var *v, double x)
+{
+    return v->log_scale ? x * log(10.0) * (log10(v->upper) - log10(v->lower)) : v->upper - v->lower;
+}
+
+static void sensitivity(cal_engine *e, eeh_calibration_result *r)
+{
+    const eeh_calibration *c = e->c;
+    const eeh_study *st = e->st;
+    size_t n = st->n_var, m = c->n;
+    const eeh_calibration_fit *b = &r->search_best;
+    double h = c->fd_step;
+    r->fd_step = h;
+    for (size_t j = 0; j < n; j++) {
+        const eeh_study_var *v = &st->var[j];
+        double u0 = study_x_to_u(v, b->x[j]), ua = fmax(0, u0 - h), ub = fmin(1, u0 + h);
+        double xa[EEH_STUDY_MAX_VARS], xb[EEH_STUDY_MAX_VARS];
+        memcpy(xa, b->x, sizeof xa), memcpy(xb, b->x, sizeof xb);
+        xa[j] = study_u_to_x(v, ua), xb[j] = study_u_to_x(v, ub);
+        eeh_calibration_fit fa, fb;
+        if (design_eval(e, xa, &fa) || design_eval(e, xb, &fb)) return;
+        if (!fa.ok || !fb.ok) return;
+        double du = study_x_to_u(v, xb[j]) - study_x_to_u(v, xa[j]);
+        for (size_t i = 0; i < m; i++) r->jac[i][j] = du > 0 ? (fb.residual[i] - fa.residual[i]) / du : 0;
+    }
+    double A[EEH_STUDY_MAX_VARS][EEH_STUDY_MAX_VARS], V[EEH_STUDY_MAX_VARS][EEH_STUDY_MAX_VARS], w[EEH_STUDY_MAX_VARS];
+    for (size_t p = 0; p < n; p++)
+        for (size_t q = 0; q < n; q++) {
+            double s = 0;
+            for (size_t i = 0; i < m; i++) s += r->jac[i][p] * r->jac[i][q];
+            A[p][q] = s;
+        }
+    jacobi_eig(n, A, w, V);
+    size_t ord[EEH_STUDY_MAX_VARS];
+    for (size_t k = 0; k < n; k++) ord[k] = k;
+    for (size_t a = 0; a < n; a++)
+        for (size_t bb = a + 1; bb < n; bb++)
+            if (w[ord[bb]] > w[ord[a]]) {
+                size_t t = ord[a];
+                ord[a] = ord[bb], ord[bb] = t;
+            }
+    double lmax = fmax(w[ord[0]], 0);
+    for (size_t k = 0; k < n; k++) {
+        size_t kk = ord[k];
+        r->sv[k] = sqrt(fmax(w[kk], 0));
+        size_t big = 0;
+        for (size_t j = 0; j < n; j++)
+            if (fabs(V[j][kk]) > fabs(V[big][kk])) big = j;
+        double sg = V[big][kk] < 0 ? -1 : 1;
+        for (size_t j = 0; j < n; j++) r->vt[k][j] = sg * V[j][kk];
+    }
+    r->has_sensitivity = 1;
+    if (m > n) {
+        r->has_cov = 1;
+        r->sigma2 = b->cost / (double)(m - n);
+        double cu[EEH_STUDY_MAX_VARS][EEH_STUDY_MAX_VARS];
+        for (size_t p = 0; p < n; p++)
+            for (size_t q = 0; q < n; q++) {
+                double s = 0;
+                int undetermined = 0;
+                for (size_t k = 0; k < n; k++) {
+                    double lam = r->sv[k] * r->sv[k];
+                    if (lam <= 1e-14 * lmax || lam == 0) {
+                        if (r->vt[k][p] != 0 || r->vt[k][q] != 0) undetermined = 1;
+                        continue;
+                    }
+                    s += r->vt[k][p] * r->vt[k][q] / lam;
+                }
+                cu[p][q] = undetermined ? NAN : r->sigma2 * s;
+            }
+        for (size_t p = 0; p < n; p++)
+            for (size_t q = 0; q < n; q++) {
+                r->cov[p][q] = cu[p][q] * dxdu(&st->var[p], b->x[p]) * dxdu(&st->var[q], b->x[q]);
+                r->corr[p][q] = cu[p][q] / sqrt(cu[p][p] * cu[q][q]);
+            }
+    }
+}
+
+/* ---- eeh_study_calibrate ---- */
+
+void eeh_calibration_result_free(eeh_calibration_result *r)
+{
+    free(r->all);
+    r->all = NULL;
+    r->n_all = 0;
+}
+
+static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, const eeh_calibration_result *r,
+                         eeh_error *err);
+
+static void fit_of(const cal_engine *e, eeh_calibration_fit *f, int *found)
+{
+    *found = e->have_rbest;
+    if (*found) *f = e->rbest;
+}
+
+eeh_status eeh_study_calibrate(const eeh_calibration *c, const eeh_study_options *o, eeh_calibration_result *r,
+                               eeh_error *err)
+{
+    memset(r, 0, sizeof *r);
+    const eeh_study *st = &c->st;
+    cal_engine *e;
+    eeh_status rs = engine_create(&e, c, st, o, "calibrate", err);
+    if (rs) return rs;
+    search(e);
+    fit_of(e, &r->search_best, &r->found);
+    r->best = r->search_best;
+    if (r->found && c->sensitivity && !e->stop) sensitivity(e, r);
+    r->interrupted = e->stop;
+    r->counts = (eeh_study_counts){e->simulated, e->resumed, e->hits, e->failed};
+    r->runs = e->runs;
+    r->all = malloc((e->n ? e->n : 1) * sizeof *r->all);
+    if (r->all) {
+        memcpy(r->all, e->pts, e->n * sizeof *r->all);
+        r->n_all = e->n;
+    }
+    r->wall_time = study_now() - e->t0;
+    engine_destroy(e);
+
+    if (st->confirm && r->found && !r->interrupted) {
+        eeh_study *two = malloc(sizeof *two);
+        if (!two) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+        *two = *st;
+        rs = eeh_params_set(&two->base, "eeh.coupling", "two_way", err);
+        if (!rs) rs = engine_create(&e, c, two, o, "calibrate-confirm", err);
+        if (rs) {
+            free(two);
+            return rs;
+        }
+        int stop = design_eval(e, r->search_best.x, &r->confirm_start);
+        if (!stop && st->confirm_maxeval > 1 && r->confirm_start.ok) {
+            octx oc;
+            memset(&oc, 0, sizeof oc);
+            oc.e = e;
+            double u[EEH_STUDY_MAX_VARS], step[EEH_STUDY_MAX_VARS];
+            oc.best = r->confirm_start, oc.have_best = 1;
+            best_u(two, &oc, u);
+            for (size_t i = 0; i < st->n_var; i++) step[i] = st->confirm_step;
+            two->local_maxeval = st->confirm_maxeval;
+            run_nlopt(e, &oc, st->local >= 0 ? st->local : NLOPT_LN_BOBYQA, -1, st->confirm_maxeval, st->ftol_rel, step, u);
+        }
+        int any;
+        eeh_calibration_fit best;
+        fit_of(e, &best, &any);
+        if (any) {
+            r->best = best;
+            r->confirmed = 1;
+        }
+        r->confirm_designs = e->simulated + e->resumed;
+        r->confirm_time = study_now() - e->t0;
+        r->counts.simulated += e->simulated;
+        r->counts.resumed += e->resumed;
+        r->counts.cache_hits += e->hits;
+        r->counts.failed += e->failed;
+        r->runs += e->runs;
+        r->wall_time += r->confirm_time;
+        if (e->stop) r->interrupted = 1;
+        engine_destroy(e);
+        free(two);
+    }
+    if (o && o->out_dir) rs = report(c, o, r, err);
+    return rs;
+}
+
+/* ---- report: calibration.json, calibration.md, fit plot ---- */
+
+static const char *unit_of_key(const char *key)
+{
+    const eeh_param_info *in = eeh_param_find(key);
+    return in ? in->unit : "";
+}
+
+static const char *unit_of_target(const cal_target *t)
+{
+    if (t->kind == T_ARGMAX || t->kind == T_ARGMIN) return unit_of_key(t->inner.key);
+    size_t n;
+    const eeh_summary_info *tab = eeh_summary_table(&n);
+    for (size_t i = 0; i < n; i++)
+        if (!strcmp(tab[i].name, t->figure)) return tab[i].unit;
+    return "";
+}
+
+static void target_what(const cal_target *t, char *buf, size_t n)
+{
+    char ov[600];
+    study_overrides_format(&t->ov, ov, sizeof ov);
+    if (t->kind == T_VALUE)
+        snprintf(buf, n, "%s%s%s", t->figure, ov[0] ? " at " : "", ov);
+    else
+        snprintf(buf, n, "%s %s over %s in [%g, %g]%s%s", kind_names[t->kind], t->figure, t->inner.key, t->inner.lower,
+                 t->inner.upper, ov[0] ? " at " : "", ov);
+}
+
+static json_t *fit_json(const eeh_calibration *c, const eeh_calibration_fit *f)
+{
+    json_t *o = json_object(), *p = json_object(), *ts = json_array();
+    for (size_t i = 0; i < c->st.n_var; i++) json_object_set_new(p, c->st.var[i].key, json_real(f->x[i]));
+    json_object_set_new(o, "parameters", p);
+    for (size_t k = 0; k < c->n; k++) {
+        json_t *t = json_object();
+        json_object_set_new(t, "name", json_string(c->t[k].name));
+        json_object_set_new(t, "value", json_real(c->t[k].value));
+        json_object_set_new(t, "fitted", eeh_json_number(f->fitted[k]));
+        json_object_set_new(t, "residual", eeh_json_number(f->residual[k]));
+        json_array_append_new(ts, t);
+    }
+    json_object_set_new(o, "targets", ts);
+    json_object_set_new(o, "cost", eeh_json_number(f->ok ? f->cost : NAN));
+    json_object_set_new(o, "evaluation", json_integer(f->seq));
+    return o;
+}
+
+static void combination(const eeh_study *st, const double *v, char *buf, size_t n)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (size_t j = 0; j < st->n_var && used + 1 < n; j++) {
+        if (fabs(v[j]) < 0.2) continue;
+        int w = snprintf(buf + used, n - used, "%s%+.2f %s", used ? " " : "", v[j], st->var[j].key);
+        if (w < 0) break;
+        used += (size_t)w;
+        if (used >= n) used = n - 1;
+    }
+}
+
+static int at_bound(const eeh_study_var *v, double x)
+{
+    double u = study_x_to_u(v, x);
+    return u <= 1e-3 ? -1 : u >= 1 - 1e-3 ? 1 : 0;
+}
+
+static json_t *report_json(const eeh_calibration *c, const eeh_calibration_result *r)
+{
+    const eeh_study *st = &c->st;
+    json_t *o = json_object();
+    char hash[40];
+    snprintf(hash, sizeof hash, "fnv1a64:%016llx", (unsigned long long)st->problem_hash);
+    json_object_set_new(o, "tool", json_string("eeh"));
+    json_object_set_new(o, "version", json_string(eeh_version()));
+    json_object_set_new(o, "command", json_string("calibrate"));
+    json_t *pb = json_object();
+    json_object_set_new(pb, "path", json_string(st->path));
+    json_object_set_new(pb, "name", json_string(st->name));
+    json_object_set_new(pb, "hash", json_string(hash));
+    json_object_set_new(o, "problem", pb);
+    json_object_set_new(o, "algorithm", json_string(study_alg_name(st->algorithm)));
+    json_object_set_new(o, "local", json_string(study_alg_name(st->local)));
+    json_object_set_new(o, "seed", json_integer((json_int_t)st->seed));
+    json_object_set_new(o, "starts", json_integer(st->starts));
+    json_object_set_new(o, "threads", json_integer(st->threads));
+    json_object_set_new(o, "search_coupling", json_string(st->base.coupling == EEH_COUPLING_ONE_WAY ? "one_way" : "two_way"));
+    json_t *vars = json_array();
+    for (size_t i = 0; i < st->n_var; i++) {
+        const eeh_study_var *v = &st->var[i];
+        json_t *j = json_object();
+        json_object_set_new(j, "key", json_string(v->key));
+        json_object_set_new(j, "unit", json_string(unit_of_key(v->key)));
+        json_object_set_new(j, "lower", json_real(v->lower));
+        json_object_set_new(j, "upper", json_real(v->upper));
+        json_object_set_new(j, "scale", json_string(v->log_scale ? "log" : "linear"));
+        json_object_set_new(j, "fitted", json_real(r->best.x[i]));
+        int bnd = at_bound(v, r->best.x[i]);
+        json_object_set_new(j, "at_bound", json_string(bnd < 0 ? "lower" : bnd > 0 ? "upper" : "no"));
+        json_object_set_new(j, "std_error", r->has_cov ? eeh_json_number(sqrt(r->cov[i][i])) : json_null());
+        json_array_append_new(vars, j);
+    }
+    json_object_set_new(o, "variables", vars);
+    json_t *params = json_object();
+    for (size_t i = 0; i < st->n_var; i++) json_object_set_new(params, st->var[i].key, json_real(r->best.x[i]));
+    json_object_set_new(o, "parameters", params);
+    json_t *ts = json_array();
+    for (size_t k = 0; k < c->n; k++) {
+        const cal_target *t = &c->t[k];
+        json_t *j = json_object();
+        char what[800], ov[600];
+        target_what(t, what, sizeof what);
+        study_overrides_format(&t->ov, ov, sizeof ov);
+        json_object_set_new(j, "name", json_string(t->name));
+        json_object_set_new(j, "kind", json_string(kind_names[t->kind]));
+        json_object_set_new(j, "figure", json_string(t->figure));
+        json_object_set_new(j, "what", json_string(what));
+        json_object_set_new(j, "set", json_string(ov));
+        if (t->kind != T_VALUE) {
+            json_object_set_new(j, "key", json_string(t->inner.key));
+            json_object_set_new(j, "lower", json_real(t->inner.lower));
+            json_object_set_new(j, "upper", json_real(t->inner.upper));
+        }
+        json_object_set_new(j, "unit", json_string(unit_of_target(t)));
+        json_object_set_new(j, "value", json_real(t->value));
+        json_object_set_new(j, "source", json_string(t->source));
+        json_object_set_new(j, "weight", json_real(t->weight));
+        json_object_set_new(j, "scale", json_string(t->log_res ? "log" : "relative"));
+        json_object_set_new(j, "fitted", eeh_json_number(r->best.fitted[k]));
+        json_object_set_new(j, "residual", eeh_json_number(r->best.residual[k]));
+        json_object_set_new(j, "relative_error", eeh_json_number(r->best.fitted[k] / t->value - 1.0));
+        json_array_append_new(ts, j);
+    }
+    json_object_set_new(o, "targets", ts);
+    json_object_set_new(o, "cost", eeh_json_number(r->found ? r->best.cost : NAN));
+    json_t *ev = json_object();
+    json_object_set_new(ev, "designs", json_integer(r->counts.simulated));
+    json_object_set_new(ev, "resumed", json_integer(r->counts.resumed));
+    json_object_set_new(ev, "cache_hits", json_integer(r->counts.cache_hits));
+    json_object_set_new(ev, "failed", json_integer(r->counts.failed));
+    json_object_set_new(ev, "runs", json_integer(r->runs));
+    json_object_set_new(o, "evaluations", ev);
+    json_object_set_new(o, "wall_time", json_real(r->wall_time));
+    json_object_set_new(o, "interrupted", json_boolean(r->interrupted));
+    if (r->confirmed) {
+        json_t *cf = json_object();
+        json_object_set_new(cf, "search", fit_json(c, &r->search_best));
+        json_object_set_new(cf, "two_way_at_search", fit_json(c, &r->confirm_start));
+        json_object_set_new(cf, "designs", json_integer(r->confirm_designs));
+        json_object_set_new(cf, "wall_time", json_real(r->confirm_time));
+        json_object_set_new(o, "confirmation", cf);
+    } else {
+        json_object_set_new(o, "confirmation", json_null());
+    }
+    if (r->has_sensitivity) {
+        size_t n = st->n_var;
+        json_t *se = json_object(), *jac = json_array(), *svs = json_array(), *dirs = json_array(), *ns = json_array();
+        json_object_set_new(se, "at", json_string(r->confirmed ? "search optimum (search coupling)" : "optimum"));
+        json_object_set_new(se, "coordinates", json_string("u: fraction of each variable's search range (log10 range for log scale)"));
+        json_object_set_new(se, "fd_step", json_real(r->fd_step));
+        for (size_t i = 0; i < c->n; i++) {
+            json_t *row = json_object();
+            for (size_t j = 0; j < n; j++) json_object_set_new(row, st->var[j].key, eeh_json_number(r->jac[i][j]));
+            json_t *rr = json_object();
+            json_object_set_new(rr, "target", json_string(c->t[i].name));
+            json_object_set_new(rr, "d_residual_du", row);
+            json_array_append_new(jac, rr);
+        }
+        json_object_set_new(se, "jacobian", jac);
+        for (size_t k = 0; k < n; k++) {
+            json_array_append_new(svs, eeh_json_number(r->sv[k]));
+            json_t *d = json_object(), *vec = json_object();
+            for (size_t j = 0; j < n; j++) json_object_set_new(vec, st->var[j].key, json_real(r->vt[k][j]));
+            char txt[600];
+            combination(st, r->vt[k], txt, sizeof txt);
+            double ratio = r->sv[0] > 0 ? r->sv[k] / r->sv[0] : 0;
+            json_object_set_new(d, "singular_value", eeh_json_number(r->sv[k]));
+            json_object_set_new(d, "ratio", eeh_json_number(ratio));
+            json_object_set_new(d, "vector", vec);
+            json_object_set_new(d, "combination", json_string(txt));
+            json_array_append_new(dirs, d);
+            if (ratio < c->singular_ratio) json_array_append_new(ns, json_string(txt));
+        }
+        json_object_set_new(se, "singular_values", svs);
+        json_object_set_new(se, "directions", dirs);
+        json_object_set_new(se, "singular_ratio", json_real(c->singular_ratio));
+        json_object_set_new(se, "near_singular", ns);
+        if (r->has_cov) {
+            json_t *cv = json_object(), *cm = json_array(), *cr = json_array();
+            json_object_set_new(cv, "sigma2", json_real(r->sigma2));
+            json_object_set_new(cv, "dof", json_integer((json_int_t)(c->n - n)));
+            for (size_t p = 0; p < n; p++) {
+                json_t *a = json_array(), *b = json_array();
+                for (size_t q = 0; q < n; q++) {
+                    json_array_append_new(a, eeh_json_number(r->cov[p][q]));
+                    json_array_append_new(b, eeh_json_number(r->corr[p][q]));
+                }
+                json_array_append_new(cm, a), json_array_append_new(cr, b);
+            }
+            json_object_set_new(cv, "matrix", cm);
+            json_object_set_new(cv, "correlation", cr);
+            json_object_set_new(se, "covariance", cv);
+        } else {
+            json_object_set_new(se, "covariance", json_null());
+        }
+        json_object_set_new(o, "sensitivity", se);
+    } else {
+        json_object_set_new(o, "sensitivity", json_null());
+    }
+    json_t *h = json_array();
+    for (size_t i = 0; i < r->n_all; i++) {
+        const eeh_calibration_fit *f = &r->all[i];
+        json_t *j = json_object(), *x = json_object();
+        for (size_t v = 0; v < st->n_var; v++) json_object_set_new(x, st->var[v].key, json_real(f->x[v]));
+        json_object_set_new(j, "evaluation", json_integer(f->seq));
+        json_object_set_new(j, "x", x);
+        json_object_set_new(j, "cost", eeh_json_number(f->ok ? f->cost : NAN));
+        json_array_append_new(h, j);
+    }
+    json_object_set_new(o, "history", h);
+    return o;
+}
+
+#define MD_CELLS 1024
+typedef struct mdt {
+    size_t ncols, n;
+    const char *cell[MD_CELLS];
+    char text[MD_CELLS][200];
+} mdt;
+
+static void mdc(mdt *t, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void mdc(mdt *t, const char *fmt, ...)
+{
+    if (t->n == MD_CELLS) return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(t->text[t->n], sizeof t->text[t->n], fmt, ap);
+    va_end(ap);
+    t->cell[t->n] = t->text[t->n];
+    t->n++;
+}
+
+static void mdput(FILE *md, mdt *t)
+{
+    eeh_error e = {0};
+    eeh_md_table(md, t->ncols, t->cell, t->n / t->ncols - 1, t->cell + t->ncols, &e);
+    fputc('\n', md);
+    t->n = 0;
+}
+
+static void md_targets(FILE *md, mdt *t, const eeh_calibration *c, const eeh_calibration_fit *f)
+{
+    t->ncols = 7;
+    const char *h[] = {"target", "what", "value", "fitted", "error", "weight", "residual"};
+    for (int i = 0; i < 7; i++) mdc(t, "%s", h[i]);
+    for (size_t k = 0; k < c->n; k++) {
+        const cal_target *tg = &c->t[k];
+        char what[800];
+        target_what(tg, what, sizeof what);
+        const char *u = unit_of_target(tg);
+        int unit = u[0] && strcmp(u, "1");
+        mdc(t, "%s", tg->name);
+        mdc(t, "%s", what);
+        mdc(t, "%.6g%s%s", tg->value, unit ? " " : "", unit ? u : "");
+        mdc(t, "%.6g", f->fitted[k]);
+        mdc(t, "%+.1f %%", 100 * (f->fitted[k] / tg->value - 1));
+        mdc(t, "%g%s", tg->weight, tg->log_res ? " (log)" : "");
+        mdc(t, "%+.4f", f->residual[k]);
+    }
+    mdput(md, t);
+}
+
+static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, const eeh_calibration_result *r,
+                         eeh_error *err)
+{
+    const eeh_study *st = &c->st;
+    eeh_commit g;
+    char path[EEH_IO_PATH_MAX];
+    FILE *fj = NULL, *md = NULL;
+    eeh_commit_begin(&g);
+    snprintf(path, sizeof path, "%s/calibration.json", o->out_dir);
+    eeh_status s = eeh_commit_open(&g, path, &fj, err);
+    json_t *root = s ? NULL : report_json(c, r);
+    if (!s) s = root ? eeh_json_write(fj, root, err) : eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    json_decref(root);
+    snprintf(path, sizeof path, "%s/calibration.md", o->out_dir);
+    if (!s) s = eeh_commit_open(&g, path, &md, err);
+    if (s) {
+        eeh_commit_abort(&g);
+        return s;
+    }
+    mdt *t = calloc(1, sizeof *t);
+    if (!t) {
+        eeh_commit_abort(&g);
+        return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    }
+    fprintf(md, "# Calibration: %s\n\n", st->name);
+    fprintf(md, "Problem `%s`; %s then %s (seed %llu, %d start%s), search coupling %s%s. "
+                "Cost = sum of squared weighted residuals (relative: w (fitted - value)/|value|; log: w ln(fitted/value)).\n\n",
+            st->path[0] ? st->path : "(built-in)", study_alg_name(st->algorithm), study_alg_name(st->local),
+            (unsigned long long)st->seed, st->starts, st->starts == 1 ? "" : "s",
+            st->base.coupling == EEH_COUPLING_ONE_WAY ? "one-way" : "two-way",
+            r->confirmed ? ", two-way confirmation" : "");
+    if (!r->found) fprintf(md, "**No design could be evaluated.**\n\n");
+    fprintf(md, "## Parameters\n\n");
+    t->ncols = 6;
+    const char *hp[] = {"parameter", "fitted", "unit", "search range", "at bound", "std. error"};
+    for (int i = 0; i < 6; i++) mdc(t, "%s", hp[i]);
+    for (size_t i = 0; i < st->n_var; i++) {
+        const eeh_study_var *v = &st->var[i];
+        int b = at_bound(v, r->best.x[i]);
+        mdc(t, "%s", v->key);
+        mdc(t, "%.6g", r->best.x[i]);
+        mdc(t, "%s", unit_of_key(v->key));
+        mdc(t, "[%g, %g]%s", v->lower, v->upper, v->log_scale ? " log" : "");
+        mdc(t, "%s", b < 0 ? "lower" : b > 0 ? "upper" : "no");
+        if (r->has_cov && isfinite(r->cov[i][i])) mdc(t, "%.3g", sqrt(r->cov[i][i]));
+        else mdc(t, "%s", r->has_cov ? "undetermined" : "n/a (targets <= variables)");
+    }
+    mdput(md, t);
+    fprintf(md, "## Targets%s\n\n", r->confirmed ? " (two-way, reported fit)" : "");
+    md_targets(md, t, c, &r->best);
+    fprintf(md, "Cost %.6g; %ld designs evaluated (%ld from the journal, %ld cache hits, %ld failed), %ld model runs, %.1f s.%s\n\n",
+            r->best.cost, r->counts.simulated, r->counts.resumed, r->counts.cache_hits, r->counts.failed, r->runs,
+            r->wall_time, r->interrupted ? " **Interrupted** (best so far)." : "");
+    if (r->confirmed) {
+        fprintf(md, "## Search optimum (%s)\n\n", st->base.coupling == EEH_COUPLING_ONE_WAY ? "one-way" : "two-way");
+        md_targets(md, t, c, &r->search_best);
+        fprintf(md, "Search cost %.6g; the same parameters two-way: cost %.6g; after the two-way polish (%ld designs, %.1f s): %.6g.\n\n",
+                r->search_best.cost, r->confirm_start.cost, r->confirm_designs, r->confirm_time, r->best.cost);
+    }
+    if (r->has_sensitivity) {
+        size_t n = st->n_var;
+        fprintf(md, "## Local sensitivity\n\nAt the %s, in u = the fraction of each variable's search range "
+                    "(of its log10 range for log scale); central differences, step %g.\n\n",
+                r->confirmed ? "search optimum (search coupling)" : "optimum", r->fd_step);
+        t->ncols = n + 1;
+        mdc(t, "d residual / d u");
+        for (size_t j = 0; j < n; j++) mdc(t, "%s", st->var[j].key);
+        for (size_t i = 0; i < c->n; i++) {
+            mdc(t, "%s", c->t[i].name);
+            for (size_t j = 0; j < n; j++) mdc(t, "%+.3g", r->jac[i][j]);
+        }
+        mdput(md, t);
+        t->ncols = 3;
+        mdc(t, "singular value"), mdc(t, "ratio to largest"), mdc(t, "direction (unit vector in u; components >= 0.2)");
+        for (size_t k = 0; k < n; k++) {
+            char txt[600];
+            combination(st, r->vt[k], txt, sizeof txt);
+            mdc(t, "%.4g", r->sv[k]);
+            mdc(t, "%.3g%s", r->sv[0] > 0 ? r->sv[k] / r->sv[0] : 0,
+                r->sv[0] > 0 && r->sv[k] / r->sv[0] < c->singular_ratio ? " (near-singular)" : "");
+            mdc(t, "%s", txt);
+        }
+        mdput(md, t);
+        int any = 0;
+        for (size_t k = 0; k < n; k++)
+            if (!(r->sv[0] > 0) || r->sv[k] / r->sv[0] < c->singular_ratio) {
+                char txt[600];
+                combination(st, r->vt[k], txt, sizeof txt);
+                if (!any) fprintf(md, "Not determined by the targets (singular value below %g of the largest): ", c->singular_ratio);
+                fprintf(md, "%s`%s`", any ? "; " : "", txt);
+                any = 1;
+            }
+        fprintf(md, "%s\n\n", any ? "." : "Every direction is determined by the targets (no singular value below the ratio).");
+        if (r->has_cov) {
+            fprintf(md, "Correlation of the parameters (covariance = s^2 (J^T J)^-1, s^2 = cost / (targets - variables) = %.4g):\n\n", r->sigma2);
+            t->ncols = n + 1;
+            mdc(t, " ");
+            for (size_t j = 0; j < n; j++) mdc(t, "%s", st->var[j].key);
+            for (size_t p = 0; p < n; p++) {
+                mdc(t, "%s", st->var[p].key);
+                for (size_t q = 0; q < n; q++) mdc(t, "%+.2f", r->corr[p][q]);
+            }
+            mdput(md, t);
+        } else {
+            fprintf(md, "No covariance: %zu targets for %zu variables leave no degree of freedom for the residual variance.\n\n", c->n, n);
+        }
+    }
+    /* plot: target value and fitted value per target, relative to the target */
+    double *xs = malloc(3 * (c->n ? c->n : 1) * sizeof *xs);
+    if (xs && c->n) {
+        double *y1 = xs + c->n, *y2 = y1 + c->n;
+        for (size_t k = 0; k < c->n; k++) xs[k] = (double)(k + 1), y1[k] = 1.0, y2[k] = r->best.fitted[k] / c->t[k].value;
+        eeh_plot_series se[2] = {{"target", xs, y1, c->n, 0}, {"fitted", xs, y2, c->n, 0}};
+        eeh_plot_draw dr[2] = {EEH_DRAW_LINES, EEH_DRAW_MARKER};
+        char title[160];
+        snprintf(title, sizeof title, "fitted / target value (targets 1..%zu as in the table)", c->n);
+        eeh_plot_style sty = {title, "target number", "fitted / target", NULL, 0, 0, 0, dr, 0, 0, NULL};
+        eeh_error pe = {0};
+        eeh_commit_mark m = eeh_commit_save(&g);
+        snprintf(path, sizeof path, "%s/fit.png", o->out_dir);
+        if (eeh_plot_lines(&g, path, &sty, se, 2, &pe) == EEH_OK) {
+            fprintf(md, "![fitted / target](fit.png)\n");
+        } else {
+            eeh_commit_rollback(&g, m);
+            fprintf(md, "(plot: %s)\n", pe.msg);
+        }
+    }
+    free(xs);
+    free(t);
+    return eeh_commit_finish(&g, err);
+}
+
+/* ---- eeh check of a calibration report ---- */
+
+static double jnum(json_t *v) { return json_is_number(v) ? json_number_value(v) : NAN; }
+
+eeh_status study_calibration_check(json_t *root, const char *report_json, FILE *out, int *pass, eeh_error *err)
+{
+    *pass = 0;
+    json_t *pb = json_object_get(root, "problem");
+    const char *path = json_string_value(json_object_get(pb, "path"));
+    const char *hash = json_string_value(json_object_get(pb, "hash"));
+    json_t *params = json_object_get(root, "parameters");
+    if (!path || !path[0] || !hash || !json_is_object(params))
+        return eeh_fail(err, EEH_E_INPUT, "%s: not an `eeh calibrate` report (needs problem.path, problem.hash, parameters)",
+                        report_json);
+    eeh_calibration *c;
+    eeh_status s = eeh_calibration_load(&c, path, err);
+    if (s) {
+        eeh_error_prefix(err, "%s: problem of the report: ", report_json);
+        return s;
+    }
+    char now[40];
+    snprintf(now, sizeof now, "fnv1a64:%016llx", (unsigned long long)c->st.problem_hash);
+    if (strcmp(now, hash)) {
+        s = eeh_fail(err, EEH_E_INPUT, "%s: problem %s changed since the report (hash %s, report %s); re-run `eeh calibrate`",
+                     report_json, path, now, hash);
+        eeh_calibration_free(c);
+        return s;
+    }
+    eeh_study_options o = {0};
+    o.quiet = 1;
+    eeh_calibration_result *r = malloc(sizeof *r);
+    if (!r) {
+        eeh_calibration_free(c);
+        return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    }
+    if ((s = eeh_study_calibrate(c, &o, r, err))) {
+        eeh_calibration_free(c);
+        free(r);
+        return s;
+    }
+    const eeh_study *st = &c->st;
+    if (out) {
+        fprintf(out, "%s: re-ran %s (%ld designs)\n", report_json, path, r->counts.simulated);
+        fprintf(out, "  %-28s %-20s %-20s %-12s %s\n", "figure", "expected", "got", "tolerance", "");
+    }
+    int all = r->found;
+    for (size_t i = 0; i < st->n_var; i++) {
+        double e = st->has_expected_x[i] ? st->expected_x[i] : jnum(json_object_get(params, st->var[i].key));
+        double tol = fmax(st->x_tol_rel * fabs(e), st->x_tol_abs), got = r->best.x[i];
+        int ok = isfinite(e) && isfinite(got) && fabs(got - e) <= tol;
+        if (out) fprintf(out, "  %-28s %-20.10g %-20.10g %-12.3g %s\n", st->var[i].key, e, got, tol, ok ? "ok" : "FAIL");
+        all &= ok;
+    }
+    json_t *ts = json_object_get(root, "targets");
+    for (size_t k = 0; k < c->n; k++) {
+        double e = NAN;
+        for (size_t j = 0; j < json_array_size(ts); j++) {
+            json_t *t = json_array_get(ts, j);
+            const char *nm = json_string_value(json_object_get(t, "name"));
+            if (nm && !strcmp(nm, c->t[k].name)) e = jnum(json_object_get(t, "fitted"));
+        }
+        double tol = fmax(st->f_tol_rel * fabs(e), st->f_tol_abs), got = r->best.fitted[k];
+        int ok = isfinite(e) && isfinite(got) && fabs(got - e) <= tol;
+        char label[96];
+        snprintf(label, sizeof label, "target %s", c->t[k].name);
+        if (out) fprintf(out, "  %-28s %-20.10g %-20.10g %-12.3g %s\n", label, e, got, tol, ok ? "ok" : "FAIL");
+        all &= ok;
+    }
+    double e = st->has_expected_f ? st->expected_f : jnum(json_object_get(root, "cost"));
+    double tol = fmax(st->f_tol_rel * fabs(e), st->f_tol_abs);
+    int ok = isfinite(e) && fabs(r->best.cost - e) <= tol;
+    if (out) fprintf(out, "  %-28s %-20.10g %-20.10g %-12.3g %s\n", "cost", e, r->best.cost, tol, ok ? "ok" : "FAIL");
+    all &= ok;
+    if (out) fprintf(out, "%s: %s\n", report_json, all ? "pass" : "FAIL");
+    *pass = all;
+    eeh_calibration_result_free(r);
+    free(r);
+    eeh_calibration_free(c);
+    return EEH_OK;
+}
