@@ -58,6 +58,24 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/default_problem.h.tmp
   "static const unsigned char eeh_default_problem[] = {${EEH_DEFAULT_HEX}};\n")
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/default_problem.h.tmp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/default_problem.h COPYONLY)
+# Named parameter sets ([problem] parameter_set = NAME, src/params/sets.c):
+# every src/params/sets/NAME.ini, embedded as bytes like the default problem.
+file(GLOB EEH_PARAMETER_SETS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/params/sets/*.ini)
+set(EEH_SETS_TEXT "/* generated from the .ini files of src/params/sets by CMakeLists.txt */\n")
+set(EEH_SETS_TABLE "")
+foreach(set_file ${EEH_PARAMETER_SETS})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${set_file})
+  get_filename_component(set_name ${set_file} NAME_WE)
+  file(READ ${set_file} set_hex HEX)
+  string(REGEX REPLACE "([0-9a-f][0-9a-f])" "0x\\1," set_hex "${set_hex}")
+  string(APPEND EEH_SETS_TEXT "static const unsigned char eeh_set_${set_name}[] = {${set_hex}};\n")
+  string(APPEND EEH_SETS_TABLE "    {\"${set_name}\", eeh_set_${set_name}, sizeof eeh_set_${set_name}},\n")
+endforeach()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/parameter_sets.h.tmp
+  "${EEH_SETS_TEXT}static const struct { const char *name; const unsigned char *text; size_t len; } eeh_sets[] = {\n"
+  "${EEH_SETS_TABLE}    {0, 0, 0}};\n")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/parameter_sets.h.tmp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/parameter_sets.h COPYONLY)
 target_include_directories(libeeh PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(libeeh PUBLIC SUNDIALS::cvode NLopt::nlopt PkgConfig::INIH PkgConfig::JANSSON Threads::Threads LAPACK::LAPACK m)
 

@@ -177,6 +177,12 @@ eeh_status eeh_params_get_number(const eeh_params *p, const char *key, double *v
 void eeh_params_format(const eeh_params *p, const eeh_param_info *info, char *buf, size_t n);
 /* Range text such as "(0, 150]" or "one of: newmark, cvode". */
 void eeh_param_range_text(const eeh_param_info *info, char *buf, size_t n);
+
+/* Named parameter sets (`[problem] parameter_set = NAME` in a problem file,
+ * docs/problem-format.md): the set's text (INI, model sections only) and its
+ * length, or NULL for an unknown name; the names, comma-separated. */
+const char *eeh_parameter_set_text(const char *name, size_t *len);
+void eeh_parameter_set_names(char *buf, size_t n);
 /* Checks that involve several keys; run after all sets. */
 eeh_status eeh_params_check(const eeh_params *p, eeh_error *err);
 

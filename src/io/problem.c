@@ -44,6 +44,7 @@ typedef struct reader {
     eeh_problem *pb;    /* the working copy */
     size_t extra_start; /* first study entry added by this read */
     int *key_line;      /* per registry entry: line where this read set it, 0 = not */
+    int entries;        /* key = value lines handled so far */
     /* first error */
     int failed;
     eeh_error *err;
@@ -191,6 +192,36 @@ static int add_study_entry(reader *r, const char *section, const char *name, con
     return 1;
 }
 
+/* [problem] parameter_set = NAME: the named set (src/params/sets.c) read
+ * first, so that the rest of the file overrides it. */
+static int problem_entry(reader *r, const char *name, const char *value)
+{
+    if (strcmp(name, "parameter_set"))
+        return fail_here(r, "%s:%d: [problem] %s: unknown key; allowed parameter_set = NAME%s", name, "");
+    if (r->entries != 1)
+        return fail_here(r, "%s:%d: [problem] parameter_set = %s: must be the first entry of the file%s", value, "");
+    size_t len = 0;
+    const char *text = eeh_parameter_set_text(value, &len);
+    if (!text) {
+        char names[256];
+        eeh_parameter_set_names(names, sizeof names);
+        r->failed = 1;
+        eeh_fail(r->err, EEH_E_INPUT, "%s:%d: [problem] parameter_set = %s: unknown set; allowed %s", r->source, r->line,
+                 value, names[0] ? names : "(none built in)");
+        return 0;
+    }
+    char source[96];
+    snprintf(source, sizeof source, "(parameter set %.40s)", value);
+    size_t n_extra = r->pb->n_extra;
+    if (eeh_problem_parse(r->pb, source, text, len, r->err) != EEH_OK || r->pb->n_extra != n_extra) {
+        if (r->pb->n_extra != n_extra) eeh_fail(r->err, EEH_E_INPUT, "%s: a parameter set holds model sections only", source);
+        r->failed = 1;
+        eeh_error_prefix(r->err, "%s:%d: ", r->source, r->line);
+        return 0;
+    }
+    return 1;
+}
+
 static int handler(void *user, const char *raw_section, const char *name, const char *value)
 {
     reader *r = user;
@@ -200,6 +231,8 @@ static int handler(void *user, const char *raw_section, const char *name, const 
     if (section[0] == '\0')
         return fail_here(r, "%s:%d: key '%s' outside a section%s (put it under its [section]; run `eeh keys`)", name,
                          "");
+    r->entries++;
+    if (!strcmp(section, "problem")) return problem_entry(r, name, value);
     if (is_study_section(section)) return add_study_entry(r, section, name, value);
 
     if (!is_model_section(section)) {
