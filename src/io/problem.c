@@ -241,7 +241,7 @@ static int handler(void *user, const char *raw_section, const char *name, const 
         r->failed = 1;
         eeh_fail(r->err, EEH_E_INPUT,
                  "%s:%d: unknown section [%s] (model sections: %s; study sections: study, variable KEY, objective, "
-                 "constraint NAME, scan, pareto, check; run `eeh keys`)",
+                 "constraint NAME, scan, pareto, check, target NAME, calibrate; [problem] parameter_set; run `eeh keys`)",
                  r->source, r->section_line ? r->section_line : r->line, section, list);
         return 0;
     }
