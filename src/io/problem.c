@@ -29,7 +29,8 @@
 #define MAX_FILE_BYTES (1u << 20)
 
 static const char *const study_words[] = {"study", "variable", "objective", "constraint", "scan",
-                                          "pareto", "check", "target", "calibrate", NULL};
+                                          "pareto", "check", "scenario", "scenarios", "traffic",
+                                          "target", "calibrate", NULL};
 
 typedef struct reader {
     /* input */
@@ -241,7 +242,8 @@ static int handler(void *user, const char *raw_section, const char *name, const 
         r->failed = 1;
         eeh_fail(r->err, EEH_E_INPUT,
                  "%s:%d: unknown section [%s] (model sections: %s; study sections: study, variable KEY, objective, "
-                 "constraint NAME, scan, pareto, check, target NAME, calibrate; [problem] parameter_set; run `eeh keys`)",
+                 "constraint NAME, scan, pareto, check, scenario NAME, scenarios, traffic, target NAME, calibrate; "
+                 "[problem] parameter_set; run `eeh keys`)",
                  r->source, r->section_line ? r->section_line : r->line, section, list);
         return 0;
     }

@@ -17,11 +17,10 @@
  * `xtol` (a fraction of the range). Ties on the grid go to the first point.
  *
  * Threads: the targets of one design are shared out over [study] threads
- * (target k on thread k mod threads, always the same, so each thread's
- * evaluators keep the companion runs of its targets). Each thread keeps one
- * eeh_evaluator for the targets whose overrides and inner key touch only
- * lever.*, harvester.* and eeh.* (they share the track's companion run) and
- * one per other target (its own companion runs, e.g. another speed).
+ * (target k on thread k mod threads). Each thread has one eeh_evaluator on
+ * one eeh_companions store of the engine, so every distinct companion run
+ * (the no-EEH run a design's targets share, a target's own when it sets
+ * e.g. the speed) is computed once, whichever thread asks first.
  *
  * Designs are cached (never evaluated twice) and journaled, one line each,
  * in OUT/journal-calibrate.tsv (confirmation: journal-calibrate-confirm.tsv);
@@ -55,7 +54,6 @@ typedef struct cal_target {
     int points;                  /* inner grid points */
     double xtol;                 /* inner tolerance, fraction of the range */
     int line;                    /* first line of the section */
-    int group;                   /* evaluator slot: 0 shared, k + 1 own */
     char source[400];            /* where value comes from ("given", or the trace) */
 } cal_target;
 
@@ -172,11 +170,6 @@ static eeh_status trace_stat(const char *path, const char *column, const char *s
     return EEH_OK;
 }
 
-static int track_free_key(const char *k)
-{
-    return !strncmp(k, "lever.", 6) || !strncmp(k, "harvester.", 10) || !strncmp(k, "eeh.", 4);
-}
-
 typedef struct tseen {
     const eeh_problem_entry *first, *set, *figure, *value, *weight, *scale, *search, *lower, *upper, *sscale,
         *points, *xtol, *trace, *column, *statistic;
@@ -256,9 +249,6 @@ static eeh_status target_done(eeh_calibration *c, cal_target *t, const tseen *s,
                 return bad(file, s->set, err, "'%s' is a calibration variable ([variable %s] at line %d); a target cannot fix it",
                            t->ov.key[i], t->ov.key[i], st->var[j].line);
     t->line = s->first->line;
-    int shared = t->kind == T_VALUE || track_free_key(t->inner.key);
-    for (size_t i = 0; i < t->ov.n; i++) shared &= track_free_key(t->ov.key[i]);
-    t->group = shared ? 0 : (int)c->n + 1;
     return EEH_OK;
 }
 
@@ -408,12 +398,7 @@ eeh_status eeh_calibration_load(eeh_calibration **out, const char *path, eeh_err
         }
         s = target_entry(c, &c->t[k], &seen[k], en, file, err);
     }
-    for (size_t k = 0; !s && k < c->n; k++) {
-        size_t n = c->n;
-        c->n = k; /* group numbering */
-        s = target_done(c, &c->t[k], &seen[k], file, err);
-        c->n = n;
-    }
+    for (size_t k = 0; !s && k < c->n; k++) s = target_done(c, &c->t[k], &seen[k], file, err);
     if (!s && c->st.n_var == 0)
         s = eeh_fail(err, EEH_E_INPUT, "%s: no [variable KEY] section: nothing to calibrate", file);
     eeh_problem_free(&pb);
@@ -435,7 +420,8 @@ typedef struct cal_engine {
     eeh_study_options o;
     const char *command;
     int nt;
-    eeh_evaluator *ev[CAL_MAX_THREADS][EEH_CAL_MAX_TARGETS + 1];
+    eeh_companions *cc; /* companion runs shared by the threads' evaluators */
+    eeh_evaluator *ev[CAL_MAX_THREADS];
     eeh_calibration_fit *pts;
     size_t n, cap;
     FILE *journal;
@@ -581,8 +567,8 @@ static void engine_destroy(cal_engine *e)
     if (e->progress_shown) fputc('\n', stderr);
     if (e->journal) fclose(e->journal);
     for (int i = 0; i < CAL_MAX_THREADS; i++)
-        for (size_t k = 0; k <= EEH_CAL_MAX_TARGETS; k++)
-            if (e->ev[i][k]) eeh_evaluator_destroy(e->ev[i][k]);
+        if (e->ev[i]) eeh_evaluator_destroy(e->ev[i]);
+    if (e->cc) eeh_companions_destroy(e->cc);
     free(e->pts);
     free(e);
 }
@@ -599,6 +585,13 @@ static eeh_status engine_create(cal_engine **out, const eeh_calibration *c, cons
     e->best = -1;
     e->t0 = study_now();
     e->progress = !e->o.quiet && isatty(2);
+    /* a few runs: a design's targets share one no-EEH run (and one PAF
+     * reference per C_l two-way); older designs' runs are not asked again */
+    eeh_status cs = eeh_companions_create(&e->cc, 4 + 2 * c->n, err);
+    if (cs) {
+        free(e);
+        return cs;
+    }
     if (e->o.out_dir) {
         eeh_status s = eeh_mkdir_p(e->o.out_dir, err);
         char path[EEH_PATH_LEN + 64];
@@ -640,8 +633,8 @@ static eeh_status figure_at(tctx *c, const eeh_params *p, double *v)
     if (c->e->o.eval) {
         rs = c->e->o.eval(c->e->o.eval_user, p, &s, &c->err);
     } else {
-        eeh_evaluator **ev = &c->e->ev[c->tid][c->t->group];
-        rs = *ev ? EEH_OK : eeh_evaluator_create(ev, &c->err);
+        eeh_evaluator **ev = &c->e->ev[c->tid];
+        rs = *ev ? EEH_OK : eeh_evaluator_create_shared(ev, c->e->cc, &c->err);
         if (!rs) rs = eeh_evaluate(*ev, p, NULL, &s, &c->err);
     }
     if (rs) return rs;
@@ -1091,7 +1084,10 @@ eeh_status eeh_study_calibrate(const eeh_calibration *c, const eeh_study_options
     r->best = r->search_best;
     if (r->found && c->sensitivity && !e->stop) sensitivity(e, r);
     r->interrupted = e->stop;
-    r->counts = (eeh_study_counts){e->simulated, e->resumed, e->hits, e->failed};
+    memset(&r->counts, 0, sizeof r->counts);
+    r->counts.simulated = e->simulated, r->counts.resumed = e->resumed;
+    r->counts.cache_hits = e->hits, r->counts.failed = e->failed;
+    eeh_companions_counts(e->cc, &r->counts.companion_runs, NULL);
     r->runs = e->runs;
     r->all = malloc((e->n ? e->n : 1) * sizeof *r->all);
     if (r->all) {
@@ -1136,6 +1132,9 @@ eeh_status eeh_study_calibrate(const eeh_calibration *c, const eeh_study_options
         r->counts.resumed += e->resumed;
         r->counts.cache_hits += e->hits;
         r->counts.failed += e->failed;
+        long cr = 0;
+        eeh_companions_counts(e->cc, &cr, NULL);
+        r->counts.companion_runs += cr;
         r->runs += e->runs;
         r->wall_time += r->confirm_time;
         if (e->stop) r->interrupted = 1;
@@ -1287,6 +1286,7 @@ static json_t *report_json(const eeh_calibration *c, const eeh_calibration_resul
     json_object_set_new(ev, "cache_hits", json_integer(r->counts.cache_hits));
     json_object_set_new(ev, "failed", json_integer(r->counts.failed));
     json_object_set_new(ev, "runs", json_integer(r->runs));
+    json_object_set_new(ev, "companion_runs", json_integer(r->counts.companion_runs));
     json_object_set_new(o, "evaluations", ev);
     json_object_set_new(o, "wall_time", json_real(r->wall_time));
     json_object_set_new(o, "interrupted", json_boolean(r->interrupted));
