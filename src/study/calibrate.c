@@ -274,7 +274,7 @@ static eeh_status target_entry(eeh_calibration *c, cal_target *t, tseen *s, cons
         if (!parse_num(v, &d)) return bad(file, en, err, "not a finite number");
         if (!strcmp(k, "value")) t->value = d, s->value = en;
         else if (!strcmp(k, "weight")) {
-            if (!(d > 0)) return bad(file, en, err, "allowed a weight > 0");
+            if (!(d >= 0)) return bad(file, en, err, "allowed a weight >= 0 (0 = reported, not fitted)");
             t->weight = d, s->weight = en;
         } else if (!strcmp(k, "lower")) t->inner.lower = d, s->lower = en;
         else if (!strcmp(k, "upper")) t->inner.upper = d, s->upper = en;
@@ -399,6 +399,10 @@ eeh_status eeh_calibration_load(eeh_calibration **out, const char *path, eeh_err
         s = target_entry(c, &c->t[k], &seen[k], en, file, err);
     }
     for (size_t k = 0; !s && k < c->n; k++) s = target_done(c, &c->t[k], &seen[k], file, err);
+    int fitted = 0;
+    for (size_t k = 0; k < c->n; k++) fitted += c->t[k].weight > 0;
+    if (!s && !fitted)
+        s = eeh_fail(err, EEH_E_INPUT, "%s: every target has weight 0: nothing to fit (give one a weight > 0)", file);
     if (!s && c->st.n_var == 0)
         s = eeh_fail(err, EEH_E_INPUT, "%s: no [variable KEY] section: nothing to calibrate", file);
     eeh_problem_free(&pb);
@@ -1000,7 +1004,7 @@ static void sensitivity(cal_engine *e, eeh_calibration_result *r)
         double du = study_x_to_u(v, xb[j]) - study_x_to_u(v, xa[j]);
         for (size_t i = 0; i < m; i++) r->jac[i][j] = du > 0 ? (fb.residual[i] - fa.residual[i]) / du : 0;
     }
-    double A[EEH_STUDY_MAX_VARS][EEH_STUDY_MAX_VARS], V[EEH_STUDY_MAX_VARS][EEH_STUDY_MAX_VARS], w[EEH_STUDY_MAX_VARS];
+    double A[EEH_STUDY_MAX_VARS][EEH_STUDY_MAX_VARS], V[EEH_STUDY_MAX_VARS][EEH_STUDY_MAX_VARS], w[EEH_STUDY_MAX_VARS] = {0};
     for (size_t p = 0; p < n; p++)
         for (size_t q = 0; q < n; q++) {
             double s = 0;
@@ -1008,7 +1012,7 @@ static void sensitivity(cal_engine *e, eeh_calibration_result *r)
             A[p][q] = s;
         }
     jacobi_eig(n, A, w, V);
-    size_t ord[EEH_STUDY_MAX_VARS];
+    size_t ord[EEH_STUDY_MAX_VARS] = {0};
     for (size_t k = 0; k < n; k++) ord[k] = k;
     for (size_t a = 0; a < n; a++)
         for (size_t bb = a + 1; bb < n; bb++)
@@ -1027,9 +1031,11 @@ static void sensitivity(cal_engine *e, eeh_calibration_result *r)
         for (size_t j = 0; j < n; j++) r->vt[k][j] = sg * V[j][kk];
     }
     r->has_sensitivity = 1;
-    if (m > n) {
+    size_t mf = 0; /* fitted targets (weight > 0) */
+    for (size_t i = 0; i < m; i++) mf += c->t[i].weight > 0;
+    if (mf > n) {
         r->has_cov = 1;
-        r->sigma2 = b->cost / (double)(m - n);
+        r->sigma2 = b->cost / (double)(mf - n);
         double cu[EEH_STUDY_MAX_VARS][EEH_STUDY_MAX_VARS];
         for (size_t p = 0; p < n; p++)
             for (size_t q = 0; q < n; q++) {
@@ -1336,7 +1342,9 @@ static json_t *report_json(const eeh_calibration *c, const eeh_calibration_resul
         if (r->has_cov) {
             json_t *cv = json_object(), *cm = json_array(), *cr = json_array();
             json_object_set_new(cv, "sigma2", json_real(r->sigma2));
-            json_object_set_new(cv, "dof", json_integer((json_int_t)(c->n - n)));
+            size_t mf = 0;
+            for (size_t i = 0; i < c->n; i++) mf += c->t[i].weight > 0;
+            json_object_set_new(cv, "dof", json_integer((json_int_t)(mf - n)));
             for (size_t p = 0; p < n; p++) {
                 json_t *a = json_array(), *b = json_array();
                 for (size_t q = 0; q < n; q++) {
@@ -1412,7 +1420,8 @@ static void md_targets(FILE *md, mdt *t, const eeh_calibration *c, const eeh_cal
         mdc(t, "%.6g%s%s", tg->value, unit ? " " : "", unit ? u : "");
         mdc(t, "%.6g", f->fitted[k]);
         mdc(t, "%+.1f %%", 100 * (f->fitted[k] / tg->value - 1));
-        mdc(t, "%g%s", tg->weight, tg->log_res ? " (log)" : "");
+        if (tg->weight > 0) mdc(t, "%g%s", tg->weight, tg->log_res ? " (log)" : "");
+        else mdc(t, "0 (reported, not fitted)");
         mdc(t, "%+.4f", f->residual[k]);
     }
     mdput(md, t);
@@ -1522,7 +1531,7 @@ static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, c
             }
             mdput(md, t);
         } else {
-            fprintf(md, "No covariance: %zu targets for %zu variables leave no degree of freedom for the residual variance.\n\n", c->n, n);
+            fprintf(md, "No covariance: the fitted targets (weight > 0) are not more than the %zu variables: no degree of freedom for the residual variance.\n\n", n);
         }
     }
     /* plot: target value and fitted value per target, relative to the target */
