@@ -1,0 +1,111 @@
+#!/usr/bin/env bash
+# install_test.sh BUILD_DIR SOURCE_DIR CC [CFLAGS [PYTHON]]: install the built eeh
+# into a temporary prefix (`cmake --install BUILD_DIR --prefix TMP`) and use
+# it as another project would:
+#   1. the installed layout: headers, both libraries, CMake package,
+#      pkg-config file, man page, bash completion, the command;
+#   2. the public headers include no third-party header;
+#   3. tests/install/consumer built with find_package(eeh) against eeh::eeh
+#      (shared) and eeh::eeh_static, and run;
+#   4. the same program built with `pkg-config --cflags --libs eeh`, run,
+#      and checked to have loaded the installed libeeh.so; the C example of
+#      docs/library.md built the same way and run;
+#   5. with PYTHON: the installed Python module imports from the prefix and
+#      loads the installed libeeh.so by itself; `pip install --no-build-isolation
+#      --no-deps --no-index` of a copy of python/ works offline (if pip is
+#      there) and carries the project's version.
+# Exit 0 only if all hold; the temporary prefix is removed. (No `cmd | grep -q`:
+# with pipefail, grep's early exit can fail the pipeline.)
+set -euo pipefail
+build=$1 src=$2 cc=$3 cflags=${4:-} py=${5:-}
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/eeh-install-test.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT
+prefix=$tmp/prefix
+fail() { echo "install_test: FAIL: $*" >&2; exit 1; }
+
+cmake --install "$build" --prefix "$prefix" >"$tmp/install.log" || { cat "$tmp/install.log"; fail "cmake --install"; }
+
+# 1. layout (libdir is lib or lib/<multiarch>, as GNUInstallDirs chose)
+pc=$(find "$prefix" -name eeh.pc -path '*/pkgconfig/*' | head -n 1)
+[ -n "$pc" ] || fail "no eeh.pc installed"
+libdir=$(dirname "$(dirname "$pc")")
+for f in bin/eeh include/eeh/eeh.h include/eeh/api.h include/eeh/version.h share/man/man1/eeh.1 \
+         share/bash-completion/completions/eeh; do
+  [ -f "$prefix/$f" ] || fail "$f not installed"
+done
+for f in libeeh.a libeeh.so cmake/eeh/eehConfig.cmake cmake/eeh/eehConfigVersion.cmake cmake/eeh/eehTargets.cmake; do
+  [ -e "$libdir/$f" ] || fail "${libdir#"$prefix"/}/$f not installed"
+done
+[ -z "$(find "$prefix/include" -name '*.in')" ] || fail "a template was installed among the headers"
+"$prefix/bin/eeh" --version >"$tmp/version" && grep -q "^eeh " "$tmp/version" || fail "installed eeh --version"
+echo "install_test: layout ok ($(cd "$prefix" && find . -type f | wc -l) files; libdir ${libdir#"$prefix"/})"
+
+# 2. public headers: only standard C / POSIX headers and eeh's own
+allowed='^(stddef|stdint|stdio|stdlib|signal|string|stdbool|stdarg)\.h$'
+while IFS= read -r inc; do
+  h=${inc#*<}; h=${h%%>*}
+  [[ $h =~ $allowed ]] || fail "public header includes <$h>: $inc"
+done < <(grep -h '^#include <' "$prefix"/include/eeh/*.h || true)
+echo "install_test: public headers include only standard headers"
+
+# 3. find_package(eeh)
+cmake -S "$src/tests/install/consumer" -B "$tmp/cm" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_C_COMPILER="$cc" \
+  -DCMAKE_C_FLAGS="$cflags" -DCMAKE_BUILD_TYPE=Release >"$tmp/cm.log" 2>&1 || { cat "$tmp/cm.log"; fail "find_package(eeh) configure"; }
+cmake --build "$tmp/cm" >"$tmp/cmb.log" 2>&1 || { cat "$tmp/cmb.log"; fail "find_package(eeh) build"; }
+"$tmp/cm/consumer_shared" || fail "consumer_shared (eeh::eeh)"
+"$tmp/cm/consumer_static" || fail "consumer_static (eeh::eeh_static)"
+ldd "$tmp/cm/consumer_shared" >"$tmp/ldd" && grep -q "$libdir/libeeh.so" "$tmp/ldd" || fail "consumer_shared does not load the installed libeeh.so"
+ldd "$tmp/cm/consumer_static" >"$tmp/ldd"
+if grep -q libeeh "$tmp/ldd"; then fail "consumer_static loads libeeh.so"; fi
+echo "install_test: find_package(eeh) consumers ok"
+
+# 4. pkg-config
+export PKG_CONFIG_PATH="$libdir/pkgconfig"
+pkg-config --exists eeh || fail "pkg-config cannot read eeh.pc"
+[ "$(pkg-config --modversion eeh)" = "$("$prefix/bin/eeh" --version | cut -d' ' -f2)" ] || fail "eeh.pc version"
+# shellcheck disable=SC2046,SC2086
+"$cc" $cflags -o "$tmp/consumer_pc" "$src/tests/install/consumer/consumer.c" $(pkg-config --cflags --libs eeh) -lm \
+  -Wl,-rpath,"$libdir" || fail "build with pkg-config"
+"$tmp/consumer_pc" || fail "consumer built with pkg-config"
+ldd "$tmp/consumer_pc" >"$tmp/ldd" && grep -q "$libdir/libeeh.so" "$tmp/ldd" || fail "consumer_pc does not load the installed libeeh.so"
+echo "install_test: pkg-config consumer ok"
+# ... and the complete example of docs/library.md, as written (run in the tree: it opens problems/)
+awk '/^```c$/ {on = 1; next} /^```$/ {if (on) exit} on' "$src/docs/library.md" >"$tmp/doc_example.c"
+[ -s "$tmp/doc_example.c" ] || fail "no \`\`\`c example in docs/library.md"
+# shellcheck disable=SC2046,SC2086
+"$cc" $cflags -o "$tmp/doc_example" "$tmp/doc_example.c" $(pkg-config --cflags --libs eeh) -Wl,-rpath,"$libdir" ||
+  fail "docs/library.md example does not build"
+(cd "$src" && "$tmp/doc_example" >"$tmp/doc_example.out") || fail "docs/library.md example failed"
+grep -q '"paf":' "$tmp/doc_example.out" || fail "docs/library.md example printed no summary"
+echo "install_test: docs/library.md example ok"
+
+# 5. Python
+[ -n "$py" ] || { echo "install_test: no python3, Python module not checked"; exit 0; }
+lp=$(find "$prefix" -name _libpath.py -path '*/eeh/*' | head -n 1)
+[ -n "$lp" ] || fail "no Python module installed (eeh/_libpath.py)"
+pydir=$(dirname "$(dirname "$lp")")
+check_py='
+import sys, eeh
+want_lib, want_version = sys.argv[1], sys.argv[2]
+assert eeh.library_path().startswith(want_lib), (eeh.library_path(), want_lib)
+assert eeh.version() == want_version, eeh.version()
+d = eeh.simulate(set={"run.kind": "analytic", "analytic.x": 1.3, "analytic.y": -0.7})
+assert abs(d["summary"]["analytic_f"] - 1.0) < 1e-9, d["summary"]["analytic_f"]
+print("python: eeh", eeh.version(), "from", eeh.__file__, "with", eeh.library_path())
+'
+version=$("$prefix/bin/eeh" --version | cut -d' ' -f2)
+(cd "$tmp" && env -u EEH_LIBRARY -u EEH_BUILD_DIR PYTHONPATH="$pydir" "$py" -c "$check_py" "$libdir/libeeh.so" "$version") ||
+  fail "installed Python module"
+if "$py" -m pip --version >/dev/null 2>&1; then
+  cp -r "$src/python" "$tmp/pysrc"
+  rm -rf "$tmp/pysrc/build" "$tmp/pysrc"/*.egg-info
+  "$py" -m pip install --quiet --no-build-isolation --no-deps --no-index --no-cache-dir --target "$tmp/pip" "$tmp/pysrc" \
+    >"$tmp/pip.log" 2>&1 || { cat "$tmp/pip.log"; fail "pip install of python/"; }
+  grep -qx "Version: $version" "$tmp"/pip/eeh-*.dist-info/METADATA || fail "python/pyproject.toml version is not $version"
+  (cd "$tmp" && env -u EEH_BUILD_DIR EEH_LIBRARY="$libdir/libeeh.so" PYTHONPATH="$tmp/pip" "$py" -c "$check_py" "$libdir/libeeh.so" "$version") ||
+    fail "pip-installed Python module"
+  echo "install_test: pip install --no-build-isolation --no-deps of python/ ok"
+else
+  echo "install_test: no pip, pip install not checked"
+fi
+echo "install_test: Python module ok"
