@@ -35,7 +35,9 @@
 
 #include "eeh/io.h"
 #include "eeh/irregularity.h"
+#include "eeh/api.h"
 #include "eeh/report.h"
+#include "report/json.h"
 #include "study/internal.h"
 #include "study/overrides.h"
 
