@@ -100,6 +100,14 @@ eeh_status eeh_summary_get(const eeh_summary *s, const char *name, double *v, ee
  * part of the summary. Most callers want eeh_evaluate below. */
 eeh_status eeh_run(const eeh_params *p, eeh_trace *tr, eeh_summary *s, eeh_error *err);
 
+/* A dry build: the parameter checks and the model the parameters describe
+ * (track, vehicle, lever, the irregularity with its CSV file), built and
+ * discarded without a time step, so the input errors a run meets before
+ * its first step come out once, as `eeh simulate` reports them. Studies call
+ * it before their first evaluation. run.kind = shaker / analytic: the
+ * parameter checks only (no model to build). */
+eeh_status eeh_run_check(const eeh_params *p, eeh_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -134,6 +134,7 @@ typedef struct eeh_study_counts {
     long resumed;     /* designs taken from the journal */
     long cache_hits;  /* evaluations answered by the cache */
     long failed;      /* failed evaluations (new or resumed) */
+    long journal_bad; /* journal records skipped on resume (damaged, invalid, repeated, cut short) */
 } eeh_study_counts;
 
 typedef struct eeh_study_result {

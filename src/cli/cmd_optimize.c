@@ -90,10 +90,12 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
         printf("; %s = %.8g (%s)\n", st.objective, r.best.f, st.maximize ? "maximised" : "minimised");
         for (size_t k = 0; k < st.n_con; k++) printf("  %s = %.6g\n", st.con[k].figure, r.best.g[k]);
     } else {
-        printf("no successful evaluation\n");
+        printf("no successful evaluation before the interruption\n");
     }
-    printf("%ld evaluations simulated (%ld from the journal, %ld cache hits, %ld failed), %.2f s; report in %s/\n",
-           r.counts.simulated, r.counts.resumed, r.counts.cache_hits, r.counts.failed, r.wall_time, dir);
+    printf("%ld evaluations simulated (%ld from the journal, %ld cache hits, %ld failed), %.2f s; %s%s%s\n",
+           r.counts.simulated, r.counts.resumed, r.counts.cache_hits, r.counts.failed, r.wall_time,
+           r.found || which == EEH_CMD_PARETO ? "report in " : "no report written", r.found || which == EEH_CMD_PARETO ? dir : "",
+           r.found || which == EEH_CMD_PARETO ? "/" : "");
     int rc = r.interrupted ? 130 : (r.found ? 0 : 1);
     if (r.interrupted) fprintf(stderr, "eeh %s: interrupted; best so far reported; continue with --resume\n", names[which]);
     eeh_study_result_free(&r);

@@ -1,4 +1,5 @@
 /* main.c: `eeh COMMAND ...` dispatch, --help, --version. */
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -19,6 +20,9 @@ static void overview(FILE *fp)
 
 int main(int argc, char **argv)
 {
+    /* a write past a file-size limit (ulimit -f) fails with EFBIG and is
+     * reported with the file's name, instead of killing eeh mid-record */
+    signal(SIGXFSZ, SIG_IGN);
     if (argc < 2) {
         overview(stderr);
         return EEH_EXIT_INPUT;

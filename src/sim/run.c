@@ -52,3 +52,13 @@ eeh_status eeh_run(const eeh_params *p, eeh_trace *tr_out, eeh_summary *s, eeh_e
     s->wall_time = now() - t0;
     return st;
 }
+
+eeh_status eeh_run_check(const eeh_params *p, eeh_error *err)
+{
+    eeh_status st = eeh_params_check(p, err);
+    if (st != EEH_OK || p->run_kind != EEH_RUN_TRACK) return st;
+    eeh_model *m = NULL;
+    st = eeh_model_create(p, &m, err);
+    eeh_model_destroy(m);
+    return st;
+}

@@ -1,5 +1,6 @@
 /* check.c: loading a study (problem file or the built-in default) and
  * `eeh check`: re-run the problem a report came from and compare. */
+#include <errno.h>
 #include <jansson.h>
 #include <math.h>
 #include <stdlib.h>
@@ -13,10 +14,15 @@
  * CMakeLists.txt, so its hash is that of the file. */
 #include "default_problem.h"
 
-static eeh_status read_all(const char *path, char **data, size_t *n, eeh_error *err)
+eeh_status study_read_file(const char *path, char **data, size_t *n, eeh_error *err)
 {
     FILE *f = fopen(path, "rb");
-    if (!f) return eeh_fail(err, EEH_E_IO, "%s: cannot open", path);
+    if (!f) {
+        int en = errno;
+        eeh_fail(err, EEH_E_IO, "%s: cannot open: %s", path, strerror(en));
+        errno = en;
+        return EEH_E_IO;
+    }
     size_t cap = 4096, len = 0;
     char *b = malloc(cap);
     size_t k;
@@ -28,8 +34,15 @@ static eeh_status read_all(const char *path, char **data, size_t *n, eeh_error *
             b = nb;
         }
     }
+    int bad = ferror(f), en = errno;
     fclose(f);
     if (!b) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    if (bad) {
+        free(b);
+        eeh_fail(err, EEH_E_IO, "%s: cannot read: %s", path, strerror(en));
+        errno = en;
+        return EEH_E_IO;
+    }
     *data = b, *n = len;
     return EEH_OK;
 }
@@ -43,7 +56,7 @@ eeh_status eeh_study_load(eeh_study *st, const char *path, eeh_error *err)
     if (path) {
         char *data = NULL;
         size_t n = 0;
-        if ((s = read_all(path, &data, &n, err))) return s;
+        if ((s = study_read_file(path, &data, &n, err))) return s;
         h = eeh_fnv1a64(data, n, 0);
         free(data);
         s = eeh_problem_read(&pb, path, err);

@@ -6,10 +6,16 @@
  * read back by --resume to pre-fill the cache), the counters and the stop
  * flag. Everything mutable is behind one mutex; the simulation itself runs
  * outside it, one eeh_evaluator per worker thread. */
+#include <ctype.h>
 #include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -30,7 +36,13 @@ struct study_engine {
     size_t *slot; /* open addressing: record index + 1, 0 = empty */
     size_t nslot;
 
-    FILE *journal;
+    int jfd;          /* journal, O_APPEND; -1 = none */
+    char jpath[EEH_PATH_LEN + 64];
+    off_t jsize;      /* bytes of whole records in it */
+    struct jbuf_s { char *p; size_t n, cap; int oom; } jb; /* record being formatted */
+    int jfailed;      /* a journal write failed: jerr, the study stops */
+    eeh_error jerr;
+    long journal_bad; /* records skipped on resume */
     long seq, simulated, resumed, hits, failed;
     long started; /* new simulations begun in this run (counted when begun, so
                      stop_after holds exactly across threads) */
@@ -188,109 +200,256 @@ static void fill_point(study_engine *e, const eeh_summary *s, eeh_study_point *p
         if (!isfinite(pt->g[k])) pt->feasible = 0;
 }
 
-/* ---- journal ---- */
+/* ---- journal ----
+ *
+ * Format v2 (docs/study-format.md, "Journal"):
+ *   line 1   # eeh journal v2 command=C problem=NAME hash=HHHHHHHHHHHHHHHH
+ *   line 2   seq, status, x:KEY..., every summary figure, reason, fnv1a64
+ *   records  SEQ  ok|failed  X...  FIGURES...  REASON  CCCCCCCCCCCCCCCC
+ * tab-separated, where C (16 lowercase hex digits) is eeh_fnv1a64 of the
+ * record's bytes before its last tab. A record is formatted in memory and
+ * appended with one write(2) on an O_APPEND descriptor, so a crash cuts at
+ * most the record being written (dropped on resume); a write error removes
+ * the partial record again (ftruncate) and stops the study with the error.
+ * On resume every record is checked (exact column count, numbers that parse
+ * completely, finite design values, no overflow, the checksum, a design not
+ * already journaled); a bad one is counted, reported and skipped. */
 
-static void journal_header(study_engine *e)
+typedef struct jbuf_s jbuf;
+
+static void jb_printf(jbuf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void jb_printf(jbuf *b, const char *fmt, ...)
+{
+    while (!b->oom) {
+        size_t room = b->cap - b->n;
+        va_list ap;
+        va_start(ap, fmt);
+        int k = vsnprintf(b->p ? b->p + b->n : NULL, b->p ? room : 0, fmt, ap);
+        va_end(ap);
+        if (k < 0) break;
+        if (b->p && (size_t)k < room) {
+            b->n += (size_t)k;
+            return;
+        }
+        size_t cap = b->cap ? b->cap : 1024;
+        while (cap - b->n <= (size_t)k) cap *= 2;
+        char *q = realloc(b->p, cap);
+        if (!q) break;
+        b->p = q, b->cap = cap;
+    }
+    b->oom = 1;
+}
+
+static void journal_header_text(const study_engine *e, jbuf *b)
 {
     const eeh_study *st = e->st;
     size_t nf;
     const eeh_summary_info *t = eeh_summary_table(&nf);
-    fprintf(e->journal, "# eeh journal v1 command=%s problem=%s hash=%016llx\n", e->command, st->name,
-            (unsigned long long)st->problem_hash);
-    fprintf(e->journal, "seq\tstatus");
-    for (size_t i = 0; i < st->n_var; i++) fprintf(e->journal, "\tx:%s", st->var[i].key);
-    for (size_t i = 0; i < nf; i++) fprintf(e->journal, "\t%s", t[i].name);
-    fprintf(e->journal, "\treason\n");
-    fflush(e->journal);
+    jb_printf(b, "# eeh journal v2 command=%s problem=%s hash=%016llx\n", e->command, st->name,
+              (unsigned long long)st->problem_hash);
+    jb_printf(b, "seq\tstatus");
+    for (size_t i = 0; i < st->n_var; i++) jb_printf(b, "\tx:%s", st->var[i].key);
+    for (size_t i = 0; i < nf; i++) jb_printf(b, "\t%s", t[i].name);
+    jb_printf(b, "\treason\tfnv1a64\n");
 }
 
-static void journal_line(study_engine *e, const eeh_study_point *pt, const eeh_summary *s)
+static void journal_record(const study_engine *e, const eeh_study_point *pt, const eeh_summary *s, jbuf *b)
 {
-    if (!e->journal) return;
     size_t nf;
     const eeh_summary_info *t = eeh_summary_table(&nf);
-    fprintf(e->journal, "%ld\t%s", pt->seq, pt->ok ? "ok" : "failed");
-    for (size_t i = 0; i < e->st->n_var; i++) fprintf(e->journal, "\t%.17g", pt->x[i]);
+    size_t start = b->n;
+    jb_printf(b, "%ld\t%s", pt->seq, pt->ok ? "ok" : "failed");
+    for (size_t i = 0; i < e->st->n_var; i++) jb_printf(b, "\t%.17g", pt->x[i]);
     for (size_t i = 0; i < nf; i++) {
         double v = pt->ok ? *(const double *)((const char *)s + t[i].offset) : NAN;
-        fprintf(e->journal, "\t%.17g", v);
+        jb_printf(b, "\t%.17g", v);
     }
     char reason[sizeof pt->reason];
     snprintf(reason, sizeof reason, "%s", pt->ok ? "" : pt->reason);
     for (char *c = reason; *c; c++)
         if (*c == '\t' || *c == '\n' || *c == '\r') *c = ' ';
-    fprintf(e->journal, "\t%s\n", reason);
-    fflush(e->journal);
+    jb_printf(b, "\t%s", reason);
+    if (b->oom) return;
+    jb_printf(b, "\t%016llx\n", (unsigned long long)eeh_fnv1a64(b->p + start, b->n - start, 0));
 }
 
-/* Read a journal into the cache. Lines cut short by an interruption are
- * skipped; a journal of another problem or variable set is refused. */
-static eeh_status journal_read(study_engine *e, const char *path, int *ends_nl, eeh_error *err)
+static int write_all(int fd, const char *p, size_t n)
 {
-    FILE *f = fopen(path, "r");
-    *ends_nl = 1;
-    if (!f) return errno == ENOENT ? EEH_OK : eeh_fail(err, EEH_E_IO, "%s: cannot read journal", path);
+    while (n) {
+        ssize_t k = write(fd, p, n);
+        if (k < 0 && errno == EINTR) continue;
+        if (k <= 0) {
+            if (k == 0) errno = EIO;
+            return -1;
+        }
+        p += k, n -= (size_t)k;
+    }
+    return 0;
+}
+
+/* Append one record (under the lock). A failure stops the study. */
+static void journal_line(study_engine *e, const eeh_study_point *pt, const eeh_summary *s)
+{
+    if (e->jfd < 0 || e->jfailed) return;
+    e->jb.n = 0;
+    journal_record(e, pt, s, &e->jb);
+    if (e->jb.oom) {
+        eeh_fail(&e->jerr, EEH_E_NOMEM, "%s: out of memory writing the journal; study stopped", e->jpath);
+    } else if (write_all(e->jfd, e->jb.p, e->jb.n)) {
+        int en = errno;
+        /* drop a partial record, so the journal stays a sequence of whole records */
+        if (ftruncate(e->jfd, e->jsize)) { /* the checksum catches what is left */ }
+        eeh_fail(&e->jerr, EEH_E_IO, "%s: cannot write journal: %s; study stopped (--resume continues from the last record written)",
+                 e->jpath, strerror(en));
+    } else {
+        e->jsize += (off_t)e->jb.n;
+        return;
+    }
+    e->jfailed = 1;
+    e->stop = 1;
+}
+
+/* A complete number: no leading space, no trailing bytes, no overflow;
+ * finite if asked (design values), NaN/inf spelt out allowed otherwise. */
+static int parse_num(const char *c, int finite, double *v)
+{
+    if (!*c || isspace((unsigned char)*c)) return -1;
+    char *end;
+    errno = 0;
+    double x = strtod(c, &end);
+    if (*end || (errno == ERANGE && isinf(x)) || (finite && !isfinite(x))) return -1;
+    *v = x;
+    return 0;
+}
+
+/* Parse one record (n bytes, no newline) into pt and s; 0 = good, else
+ * why says what is wrong. */
+static int record_parse(study_engine *e, const char *rec, size_t n, char **line, size_t *lcap, char **col,
+                        eeh_study_point *pt, eeh_summary *s, char *why, size_t nwhy)
+{
     const eeh_study *st = e->st;
     size_t nf;
     const eeh_summary_info *t = eeh_summary_table(&nf);
-    size_t ncol = 2 + st->n_var + nf + 1;
-    size_t cap = 1 << 16;
-    char *line = malloc(cap);
+    size_t ncol = 2 + st->n_var + nf + 2;
+    if (memchr(rec, '\0', n)) return snprintf(why, nwhy, "a NUL byte"), -1;
+    if (n + 1 > *lcap) {
+        char *q = realloc(*line, n + 1);
+        if (!q) return snprintf(why, nwhy, "out of memory"), -1;
+        *line = q, *lcap = n + 1;
+    }
+    char *p = *line;
+    memcpy(p, rec, n);
+    p[n] = '\0';
+    size_t nc = 0;
+    for (;;) {
+        if (nc == ncol) return snprintf(why, nwhy, "more than %zu columns", ncol), -1;
+        col[nc++] = p;
+        char *tab = strchr(p, '\t');
+        if (!tab) break;
+        *tab = '\0';
+        p = tab + 1;
+    }
+    if (nc != ncol) return snprintf(why, nwhy, "%zu columns, want %zu", nc, ncol), -1;
+    memset(pt, 0, sizeof *pt);
+    char *end;
+    errno = 0;
+    long seq = strtol(col[0], &end, 10);
+    if (!isdigit((unsigned char)col[0][0]) || *end || errno || seq < 1 || seq > LONG_MAX / 2)
+        return snprintf(why, nwhy, "seq '%.20s' is not a positive integer", col[0]), -1;
+    pt->seq = seq;
+    if (!strcmp(col[1], "ok")) pt->ok = 1;
+    else if (strcmp(col[1], "failed")) return snprintf(why, nwhy, "status '%.20s' is not ok|failed", col[1]), -1;
+    for (size_t i = 0; i < st->n_var; i++)
+        if (parse_num(col[2 + i], 1, &pt->x[i]))
+            return snprintf(why, nwhy, "x:%s = '%.24s' is not a finite number", st->var[i].key, col[2 + i]), -1;
+    for (size_t i = 0; i < nf; i++)
+        if (parse_num(col[2 + st->n_var + i], 0, (double *)((char *)s + t[i].offset)))
+            return snprintf(why, nwhy, "%s = '%.24s' is not a number", t[i].name, col[2 + st->n_var + i]), -1;
+    const char *ck = col[ncol - 1];
+    uint64_t want = eeh_fnv1a64(rec, (size_t)(ck - 1 - *line), 0), got = 0;
+    size_t k = 0;
+    for (; k < 16 && ((ck[k] >= '0' && ck[k] <= '9') || (ck[k] >= 'a' && ck[k] <= 'f')); k++)
+        got = got << 4 | (uint64_t)(ck[k] <= '9' ? ck[k] - '0' : ck[k] - 'a' + 10);
+    if (k != 16 || ck[16] || got != want) return snprintf(why, nwhy, "checksum mismatch"), -1;
+    snprintf(pt->reason, sizeof pt->reason, "%s", col[ncol - 2]);
+    return 0;
+}
+
+eeh_status study_journal_parse(study_engine *e, const char *name, const char *buf, size_t len, study_journal_scan *js,
+                               eeh_error *err)
+{
+    const eeh_study *st = e->st;
+    memset(js, 0, sizeof *js);
+    jbuf h = {0};
+    journal_header_text(e, &h);
+    if (h.oom) {
+        free(h.p);
+        return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    }
+    if (len < h.n && !memcmp(buf, h.p, len)) {
+        /* empty, or cut inside the header: start afresh */
+        js->cut = len > 0;
+        js->cut_line = 1;
+        free(h.p);
+        return EEH_OK;
+    }
+    if (len < h.n || memcmp(buf, h.p, h.n)) {
+        size_t l1 = (size_t)(strchr(h.p, '\n') - h.p) + 1;
+        eeh_status s;
+        if (len >= 16 && !memcmp(buf, "# eeh journal v1", 16))
+            s = eeh_fail(err, EEH_E_INPUT,
+                         "%s:1: journal of an older eeh (v1, without per-record checksums) cannot be resumed; remove it "
+                         "or run without --resume",
+                         name);
+        else if (len < l1 || memcmp(buf, h.p, l1))
+            s = eeh_fail(err, EEH_E_INPUT,
+                         "%s:1: journal of another problem, command or version (want 'eeh journal v2 command=%s', "
+                         "hash=%016llx); remove it or run without --resume",
+                         name, e->command, (unsigned long long)st->problem_hash);
+        else
+            s = eeh_fail(err, EEH_E_INPUT,
+                         "%s:2: journal has other columns (design variables, or summary figures of another eeh); "
+                         "remove it or run without --resume",
+                         name);
+        free(h.p);
+        return s;
+    }
+    free(h.p);
+    size_t nf;
+    eeh_summary_table(&nf);
+    char **col = malloc((2 + st->n_var + nf + 2) * sizeof *col);
+    char *line = NULL;
+    size_t lcap = 0;
+    if (!col) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     eeh_status rs = EEH_OK;
-    int lineno = 0;
-    char hash[32];
-    snprintf(hash, sizeof hash, "hash=%016llx", (unsigned long long)st->problem_hash);
-    while (line && fgets(line, (int)cap, f)) {
-        lineno++;
-        size_t len = strlen(line);
-        *ends_nl = len && line[len - 1] == '\n';
-        if (!*ends_nl) continue; /* cut short */
-        line[--len] = '\0';
-        if (lineno == 1) {
-            if (strncmp(line, "# eeh journal v1", 16) || !strstr(line, hash)) {
-                rs = eeh_fail(err, EEH_E_INPUT,
-                              "%s:1: journal of another problem or version (want %s); remove it or run without --resume",
-                              path, hash);
-                break;
-            }
-            continue;
+    size_t pos = js->keep = h.n;
+    for (long lineno = 3; pos < len; lineno++) {
+        const char *nl = memchr(buf + pos, '\n', len - pos);
+        if (!nl) {
+            js->cut = 1; /* the last record, cut short by a crash: dropped */
+            js->cut_line = lineno;
+            break;
         }
-        if (lineno == 2) {
-            /* the column header must name the same variables */
-            char want[4096];
-            size_t off = (size_t)snprintf(want, sizeof want, "seq\tstatus");
-            for (size_t i = 0; i < st->n_var && off < sizeof want; i++)
-                off += (size_t)snprintf(want + off, sizeof want - off, "\tx:%s", st->var[i].key);
-            if (strncmp(line, want, strlen(want))) {
-                rs = eeh_fail(err, EEH_E_INPUT, "%s:2: journal has other design variables; remove it or run without --resume", path);
-                break;
-            }
-            continue;
-        }
-        /* split on tabs */
-        char *col[2 + EEH_STUDY_MAX_VARS + 128];
-        size_t nc = 0;
-        char *p = line;
-        if (ncol > sizeof col / sizeof col[0]) break;
-        while (nc < ncol) {
-            col[nc++] = p;
-            char *tab = strchr(p, '\t');
-            if (!tab) break;
-            *tab = '\0';
-            p = tab + 1;
-        }
-        if (nc != ncol) continue;
         eeh_study_point pt;
-        memset(&pt, 0, sizeof pt);
         eeh_summary s;
-        pt.seq = strtol(col[0], NULL, 10);
-        pt.ok = !strcmp(col[1], "ok");
-        for (size_t i = 0; i < st->n_var; i++) pt.x[i] = strtod(col[2 + i], NULL);
-        for (size_t i = 0; i < nf; i++)
-            *(double *)((char *)&s + t[i].offset) = strtod(col[2 + st->n_var + i], NULL);
-        snprintf(pt.reason, sizeof pt.reason, "%s", col[ncol - 1]);
-        fill_point(e, &s, &pt);
-        if (find(e, pt.x) >= 0) continue;
+        char why[96];
+        int bad = record_parse(e, buf + pos, (size_t)(nl - (buf + pos)), &line, &lcap, col, &pt, &s, why, sizeof why);
+        js->keep = pos = (size_t)(nl - buf) + 1;
+        if (!bad) {
+            fill_point(e, &s, &pt);
+            long r = find(e, pt.x);
+            if (r >= 0) {
+                snprintf(why, sizeof why, "design already journaled (evaluation %ld)", e->pts[r].seq);
+                bad = 1;
+            }
+        }
+        if (bad) {
+            if (!js->bad++) {
+                js->first_bad = lineno;
+                snprintf(js->why, sizeof js->why, "%s", why);
+            }
+            continue;
+        }
         if (insert(e, &pt) < 0) {
             rs = eeh_fail(err, EEH_E_NOMEM, "out of memory");
             break;
@@ -300,10 +459,114 @@ static eeh_status journal_read(study_engine *e, const char *path, int *ends_nl, 
         if (pt.seq > e->seq) e->seq = pt.seq;
         if (e->best < 0 || study_point_better(st, &pt, &e->pts[e->best])) e->best = (long)e->n - 1;
     }
-    if (!line) rs = eeh_fail(err, EEH_E_NOMEM, "out of memory");
     free(line);
-    fclose(f);
+    free(col);
     return rs;
+}
+
+/* Open DIR/journal-COMMAND.tsv: read it into the cache first with --resume
+ * (dropping a cut last record from the file), else start it afresh. */
+static eeh_status journal_open(study_engine *e, eeh_error *err)
+{
+    if ((size_t)snprintf(e->jpath, sizeof e->jpath, "%s/journal-%s.tsv", e->o.out_dir, e->command) >= sizeof e->jpath)
+        return eeh_fail(err, EEH_E_IO, "%.60s...: path too long", e->o.out_dir);
+    int flags = O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC;
+    study_journal_scan js = {0};
+    if (e->o.resume) {
+        char *data = NULL;
+        size_t n = 0;
+        eeh_status s = study_read_file(e->jpath, &data, &n, err);
+        if (s && errno != ENOENT) return eeh_fail(err, s, "%s: cannot read journal: %s", e->jpath, strerror(errno));
+        if (!s) {
+            s = study_journal_parse(e, e->jpath, data, n, &js, err);
+            free(data);
+            if (s) return s;
+        }
+        e->journal_bad = js.bad + (js.cut && js.keep > 0);
+        if (!e->o.quiet && js.bad)
+            fprintf(stderr, "eeh: %s:%ld: %s; %ld bad journal record(s) skipped (re-simulated if the study needs them)\n",
+                    e->jpath, js.first_bad, js.why, js.bad);
+        if (!e->o.quiet && js.cut && js.keep > 0)
+            fprintf(stderr, "eeh: %s:%ld: last journal record cut short (interrupted run); dropped\n", e->jpath, js.cut_line);
+    } else {
+        flags |= O_TRUNC;
+    }
+    e->jfd = open(e->jpath, flags, 0666);
+    if (e->jfd < 0) return eeh_fail(err, EEH_E_IO, "%s: cannot write journal: %s", e->jpath, strerror(errno));
+    struct stat sb;
+    if (fstat(e->jfd, &sb)) return eeh_fail(err, EEH_E_IO, "%s: cannot write journal: %s", e->jpath, strerror(errno));
+    if (S_ISREG(sb.st_mode) && sb.st_size > (off_t)js.keep && ftruncate(e->jfd, (off_t)js.keep))
+        return eeh_fail(err, EEH_E_IO, "%s: cannot drop the cut last record: %s", e->jpath, strerror(errno));
+    e->jsize = (off_t)js.keep;
+    if (js.keep == 0) {
+        jbuf h = {0};
+        journal_header_text(e, &h);
+        int bad = h.oom || write_all(e->jfd, h.p, h.n);
+        int en = h.oom ? ENOMEM : errno;
+        if (!bad) e->jsize = (off_t)h.n;
+        free(h.p);
+        if (bad) return eeh_fail(err, EEH_E_IO, "%s: cannot write journal: %s", e->jpath, strerror(en));
+    }
+    return EEH_OK;
+}
+
+eeh_status study_engine_error(study_engine *e, eeh_error *err)
+{
+    pthread_mutex_lock(&e->mu);
+    eeh_status s = e->jfailed ? e->jerr.status : EEH_OK;
+    if (s && err) *err = e->jerr;
+    pthread_mutex_unlock(&e->mu);
+    return s;
+}
+
+/* ---- the output folder's lock ---- */
+
+eeh_status study_lock_out(study_lock *l, const eeh_study_options *o, eeh_error *err)
+{
+    l->fd = -1;
+    if (!o || !o->out_dir) return EEH_OK;
+    eeh_status s = eeh_mkdir_p(o->out_dir, err);
+    if (s) return s;
+    if ((size_t)snprintf(l->path, sizeof l->path, "%s/.eeh-lock", o->out_dir) >= sizeof l->path)
+        return eeh_fail(err, EEH_E_IO, "%.60s...: path too long", o->out_dir);
+    for (int attempt = 0; attempt < 100; attempt++) {
+        int fd = open(l->path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+        if (fd < 0) return eeh_fail(err, EEH_E_IO, "%s: cannot create the lock file: %s", l->path, strerror(errno));
+        if (flock(fd, LOCK_EX | LOCK_NB)) {
+            int en = errno;
+            char pid[24] = "";
+            ssize_t k = en == EWOULDBLOCK ? read(fd, pid, sizeof pid - 1) : 0;
+            pid[k > 0 ? k : 0] = '\0';
+            pid[strcspn(pid, "\n")] = '\0';
+            close(fd);
+            if (en == EWOULDBLOCK)
+                return eeh_fail(err, EEH_E_IO,
+                                "%s: output folder in use by another eeh study (pid %s, lock %s); wait for it to end or "
+                                "choose another --out",
+                                o->out_dir, pid[0] ? pid : "unknown", l->path);
+            return eeh_fail(err, EEH_E_IO, "%s: cannot lock: %s", l->path, strerror(en));
+        }
+        /* the holder before us may have removed the file after we opened it:
+         * then our lock is on a stale inode; take the new file */
+        struct stat a, b;
+        if (fstat(fd, &a) == 0 && stat(l->path, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino) {
+            char pid[24];
+            int k = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
+            if (ftruncate(fd, 0) == 0 && write_all(fd, pid, (size_t)k) == 0) { /* informative only */ }
+            l->fd = fd;
+            return EEH_OK;
+        }
+        close(fd);
+    }
+    return eeh_fail(err, EEH_E_IO, "%s: cannot lock (the lock file keeps changing)", l->path);
+}
+
+void study_unlock_out(study_lock *l)
+{
+    if (l->fd < 0) return;
+    unlink(l->path); /* while still holding it: a waiter re-checks the inode */
+    close(l->fd);
+    l->fd = -1;
 }
 
 /* ---- life cycle ---- */
@@ -314,6 +577,7 @@ eeh_status study_engine_create(study_engine **out, const eeh_study *st, const ee
     study_engine *e = calloc(1, sizeof *e);
     if (!e) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     e->st = st;
+    e->jfd = -1;
     if (o) e->o = *o;
     snprintf(e->command, sizeof e->command, "%s", command);
     if (figure2) snprintf(e->figure2, sizeof e->figure2, "%s", figure2);
@@ -324,26 +588,16 @@ eeh_status study_engine_create(study_engine **out, const eeh_study *st, const ee
     e->progress = !e->o.quiet && isatty(2);
     pthread_mutex_init(&e->mu, NULL);
     pthread_cond_init(&e->done, NULL);
-    if (e->o.out_dir) {
-        eeh_status s = eeh_mkdir_p(e->o.out_dir, err);
-        if (s) {
-            study_engine_destroy(e);
-            return s;
-        }
-        char path[EEH_PATH_LEN + 64];
-        snprintf(path, sizeof path, "%s/journal-%s.tsv", e->o.out_dir, command);
-        int ends_nl = 1;
-        if (e->o.resume && (s = journal_read(e, path, &ends_nl, err))) {
-            study_engine_destroy(e);
-            return s;
-        }
-        e->journal = fopen(path, e->o.resume ? "a" : "w");
-        if (!e->journal) {
-            study_engine_destroy(e);
-            return eeh_fail(err, EEH_E_IO, "%s: cannot write journal: %s", path, strerror(errno));
-        }
-        if (!ends_nl) fputc('\n', e->journal);
-        if (ftell(e->journal) == 0) journal_header(e);
+    eeh_status s = EEH_OK;
+    /* one dry build of the model first: an input error of the problem (a bad
+     * irregularity CSV, ...) is the problem's error, as `eeh simulate` gives
+     * it, not a failure of every design */
+    if (!e->o.eval) s = eeh_run_check(&st->base, err);
+    if (!s && e->o.out_dir) s = eeh_mkdir_p(e->o.out_dir, err);
+    if (!s && e->o.out_dir) s = journal_open(e, err);
+    if (s) {
+        study_engine_destroy(e);
+        return s;
     }
     *out = e;
     return EEH_OK;
@@ -353,7 +607,8 @@ void study_engine_destroy(study_engine *e)
 {
     if (!e) return;
     if (e->progress_shown) fputc('\n', stderr);
-    if (e->journal) fclose(e->journal);
+    if (e->jfd >= 0) close(e->jfd);
+    free(e->jb.p);
     pthread_mutex_destroy(&e->mu);
     pthread_cond_destroy(&e->done);
     free(e->pts);
@@ -389,7 +644,7 @@ double study_elapsed(study_engine *e) { return study_now() - e->t0; }
 eeh_study_counts study_counts(study_engine *e)
 {
     pthread_mutex_lock(&e->mu);
-    eeh_study_counts c = {e->simulated, e->resumed, e->hits, e->failed};
+    eeh_study_counts c = {e->simulated, e->resumed, e->hits, e->failed, e->journal_bad};
     pthread_mutex_unlock(&e->mu);
     return c;
 }

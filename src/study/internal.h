@@ -48,6 +48,41 @@ void study_worker_free(study_worker *w);
 int study_eval(study_worker *w, const double *x, eeh_study_point *pt);
 int study_stopped(study_engine *e);
 eeh_study_counts study_counts(study_engine *e);
+/* EEH_OK, or the error that stopped the study (a journal write failed):
+ * a study command checks it before writing its report. */
+eeh_status study_engine_error(study_engine *e, eeh_error *err);
+
+/* The journal reader (engine.c), on the bytes of a journal: fills e's cache
+ * with every good record. Errors only for a journal of another problem,
+ * command, version or column set (EEH_E_INPUT); a bad record is counted and
+ * skipped. name is used in messages. */
+typedef struct study_journal_scan {
+    size_t keep;     /* bytes to keep: the header and every complete line (0 = start afresh) */
+    long bad;        /* complete lines skipped (damaged, invalid, design already journaled) */
+    long first_bad;  /* line number of the first of them (0 = none) */
+    char why[96];    /* what was wrong with it */
+    int cut;         /* the last line had no newline (a record cut by a crash): dropped */
+    long cut_line;   /* its line number */
+} study_journal_scan;
+eeh_status study_journal_parse(study_engine *e, const char *name, const char *buf, size_t len, study_journal_scan *js,
+                               eeh_error *err);
+
+/* Exclusive lock on a study's output folder (o->out_dir; nothing without
+ * one): flock on DIR/.eeh-lock, held from before the journal is opened until
+ * the report is written. A second study on the same folder is refused
+ * (EEH_E_IO, one line naming the folder and the holder's pid). The file is
+ * removed on unlock; after a crash it stays, unlocked, and is reused. Every
+ * study command that writes into out_dir holds it around its engines. */
+typedef struct study_lock {
+    int fd; /* -1 = not held */
+    char path[EEH_PATH_LEN + 64];
+} study_lock;
+eeh_status study_lock_out(study_lock *l, const eeh_study_options *o, eeh_error *err);
+void study_unlock_out(study_lock *l);
+
+/* The whole of a file (caller frees *data; errno kept on failure). */
+eeh_status study_read_file(const char *path, char **data, size_t *n, eeh_error *err);
+
 /* Every distinct design evaluated, in seq order (caller frees). */
 eeh_study_point *study_all_points(study_engine *e, size_t *n);
 double study_elapsed(study_engine *e);
@@ -79,6 +114,10 @@ eeh_status study_report_scan(const eeh_study *st, const eeh_study_options *o, co
                              eeh_error *err);
 eeh_status study_report_pareto(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r,
                                eeh_error *err);
+
+/* The error of a study in which no evaluation succeeded (EEH_E_SOLVER, with
+ * the first failure's reason): it writes no report. */
+eeh_status study_no_success(const eeh_study *st, const eeh_study_result *r, eeh_error *err);
 
 /* Build a search for the optimum (shared by optimize and pareto). */
 typedef struct study_search {

@@ -381,6 +381,7 @@ static eeh_status confirm(const eeh_study *st, const eeh_study_options *o, eeh_s
     eeh_study_point best;
     int any = 0;
     rs = study_search_run(e, &s, &best, &any, text, err);
+    if (rs == EEH_OK) rs = study_engine_error(e, err);
     if (rs == EEH_OK && any) {
         r->search_best = r->best;
         r->best = best;
@@ -396,6 +397,7 @@ static eeh_status confirm(const eeh_study *st, const eeh_study_options *o, eeh_s
     r->counts.resumed += r->confirm_counts.resumed;
     r->counts.cache_hits += r->confirm_counts.cache_hits;
     r->counts.failed += r->confirm_counts.failed;
+    r->counts.journal_bad += r->confirm_counts.journal_bad;
     r->wall_time += r->confirm_time;
     if (study_stopped(e)) r->interrupted = 1;
     study_engine_destroy(e);
@@ -403,9 +405,20 @@ static eeh_status confirm(const eeh_study *st, const eeh_study_options *o, eeh_s
     return rs;
 }
 
-eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
+/* A study in which nothing succeeded has no optimum to report: the error
+ * gives the first failure's reason instead of a report of NaNs. */
+eeh_status study_no_success(const eeh_study *st, const eeh_study_result *r, eeh_error *err)
 {
-    memset(r, 0, sizeof *r);
+    const eeh_study_point *f = NULL;
+    for (size_t i = 0; i < r->n_all && !f; i++)
+        if (!r->all[i].ok) f = &r->all[i];
+    return eeh_fail(err, EEH_E_SOLVER, "%s: no successful evaluation (%ld failed%s%.0ld%s%s); no report written",
+                    st->path[0] ? st->path : "(built-in problem)", r->counts.failed, f ? "; the first, evaluation " : "",
+                    f ? f->seq : 0L, f ? ": " : "", f ? f->reason : "");
+}
+
+static eeh_status optimize_run(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
+{
     study_engine *e;
     double budget = (double)st->starts * (st->maxeval + (st->local >= 0 ? st->local_maxeval : 0));
     eeh_status rs = study_engine_create(&e, st, o, "optimize", NULL, budget, err);
@@ -446,13 +459,15 @@ eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, e
             free(xs), free(pts);
         }
     }
+    if (rs == EEH_OK) rs = study_engine_error(e, err);
     r->interrupted = study_stopped(e);
     r->counts = study_counts(e);
     r->wall_time = study_elapsed(e);
     r->all = study_all_points(e, &r->n_all);
     study_engine_destroy(e);
     if (rs == EEH_OK && st->confirm && r->found && !r->interrupted) rs = confirm(st, o, r, err);
-    if (rs == EEH_OK && o && o->out_dir) {
+    if (rs == EEH_OK && !r->found && !r->interrupted) rs = study_no_success(st, r, err);
+    if (rs == EEH_OK && o && o->out_dir && r->found) {
         const char *tp[EEH_STUDY_MAX_VARS + 1];
         (void)tp;
         char **lines = malloc(((size_t)st->starts + 1) * sizeof *lines);
@@ -464,5 +479,16 @@ eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, e
         }
     }
     free(text);
+    return rs;
+}
+
+eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
+{
+    memset(r, 0, sizeof *r);
+    study_lock lk;
+    eeh_status rs = study_lock_out(&lk, o, err);
+    if (rs) return rs;
+    rs = optimize_run(st, o, r, err);
+    study_unlock_out(&lk);
     return rs;
 }

@@ -35,6 +35,8 @@ static int by_f1(const void *pa, const void *pb)
     return (a->f > b->f) - (a->f < b->f);
 }
 
+static eeh_status pareto_run(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err);
+
 eeh_status eeh_study_pareto(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
 {
     memset(r, 0, sizeof *r);
@@ -48,6 +50,17 @@ eeh_status eeh_study_pareto(const eeh_study *st, const eeh_study_options *o, eeh
                         "GN_ISRES | GN_ORIG_DIRECT | GN_ORIG_DIRECT_L | none, local = LN_COBYLA | none",
                         file, study_alg_name(st->algorithm), study_alg_name(st->local));
 
+    study_lock lk;
+    eeh_status rs = study_lock_out(&lk, o, err);
+    if (rs) return rs;
+    rs = pareto_run(st, o, r, err);
+    study_unlock_out(&lk);
+    return rs;
+}
+
+static eeh_status pareto_run(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
+{
+    const char *file = st->path[0] ? st->path : "(built-in problem)";
     study_engine *e;
     int P = st->pareto_points;
     double budget = (double)P * st->starts * (st->maxeval + (st->local >= 0 ? st->local_maxeval : 0));
@@ -83,6 +96,7 @@ eeh_status eeh_study_pareto(const eeh_study *st, const eeh_study_options *o, eeh
             have[k] = any && cand[k].feasible;
         }
     }
+    if (!rs) rs = study_engine_error(e, err);
     r->interrupted = study_stopped(e);
     r->counts = study_counts(e);
     r->all = study_all_points(e, &r->n_all);

@@ -119,9 +119,8 @@ static eeh_status scan_points(const eeh_study *st, double **xs_out, size_t *n_ou
     return EEH_OK;
 }
 
-eeh_status eeh_study_scan(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
+static eeh_status scan_run(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
 {
-    memset(r, 0, sizeof *r);
     double *xs = NULL;
     size_t n = 0;
     eeh_status rs = scan_points(st, &xs, &n, err);
@@ -141,11 +140,24 @@ eeh_status eeh_study_scan(const eeh_study *st, const eeh_study_options *o, eeh_s
             r->best = r->points[i];
             r->found = 1;
         }
+    if (!rs) rs = study_engine_error(e, err);
     r->interrupted = study_stopped(e);
     r->counts = study_counts(e);
     r->wall_time = study_elapsed(e);
     r->all = study_all_points(e, &r->n_all);
     study_engine_destroy(e);
-    if (rs == EEH_OK && o && o->out_dir) rs = study_report_scan(st, o, r, err);
+    if (rs == EEH_OK && !r->found && !r->interrupted) rs = study_no_success(st, r, err);
+    if (rs == EEH_OK && o && o->out_dir && r->found) rs = study_report_scan(st, o, r, err);
+    return rs;
+}
+
+eeh_status eeh_study_scan(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
+{
+    memset(r, 0, sizeof *r);
+    study_lock lk;
+    eeh_status rs = study_lock_out(&lk, o, err);
+    if (rs) return rs;
+    rs = scan_run(st, o, r, err);
+    study_unlock_out(&lk);
     return rs;
 }

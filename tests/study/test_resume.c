@@ -122,14 +122,18 @@ START_TEST(failures_are_counted_and_survived)
 }
 END_TEST
 
-START_TEST(stop_flag_writes_best_so_far)
+START_TEST(stop_flag_before_anything_writes_no_report)
 {
     /* the flag a SIGINT handler sets: the study stops before simulating
-     * anything more, and the report is still written, marked interrupted */
+     * anything, so there is no best-so-far to report: no report is written
+     * (a stop after some evaluations reports them: resume_replays_without_repeating) */
     eeh_study st;
     load_text(&st, "flag.ini", text);
     char dir[512];
     tmp_dir(dir, sizeof dir, "flag");
+    char rep[600];
+    snprintf(rep, sizeof rep, "%s/report.json", dir);
+    remove(rep);
     volatile sig_atomic_t flag = 1;
     eeh_study_options o = {0};
     o.quiet = 1;
@@ -139,10 +143,9 @@ START_TEST(stop_flag_writes_best_so_far)
     eeh_error err = {0};
     ck_assert_msg(eeh_study_optimize(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
     ck_assert(r.interrupted);
+    ck_assert(!r.found);
     ck_assert_int_eq(r.counts.simulated, 0);
-    json_t *j = load_json(dir, "report.json");
-    ck_assert(json_is_true(json_object_get(j, "interrupted")));
-    json_decref(j);
+    ck_assert_int_ne(access(rep, F_OK), 0);
     eeh_study_result_free(&r);
 }
 END_TEST
@@ -153,7 +156,7 @@ int main(void)
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, resume_replays_without_repeating);
     tcase_add_test(tc, failures_are_counted_and_survived);
-    tcase_add_test(tc, stop_flag_writes_best_so_far);
+    tcase_add_test(tc, stop_flag_before_anything_writes_no_report);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);

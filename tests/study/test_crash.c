@@ -1,0 +1,202 @@
+/* test_crash.c: `eeh optimize` killed by SIGKILL 20 times, each time
+ * followed by `--resume`, ends with the same optimum and the same set of
+ * journal records as an uninterrupted run, and no design journaled twice
+ * (issue #7, "Keep them out").
+ *
+ * The study is the analytic one (run.kind = analytic, eight starts on two
+ * threads, ~6300 evaluations, ~0.4 s uninterrupted) run through the real
+ * binary. The kill moments are seeded (eeh_rng, seed 7): kill k comes once
+ * the journal has grown past byte header + (k + u_k) / 21 of the full
+ * journal's records, u_k uniform in [0, 1), so the 20 kills are spread over
+ * the whole study whatever the machine's load; the parent polls the
+ * journal's size every 50 us and sends SIGKILL (it lands a few records
+ * later: the exact byte is the scheduler's, which is the point). The
+ * records are compared without their seq (and so checksum) columns: with
+ * two threads, the order in which the two starts' designs are numbered is
+ * the scheduler's too; the set of designs and their values is not. */
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "eeh/irregularity.h"
+#include "study_test.h"
+
+static const char *text = "[run]\nkind = analytic\n"
+                          "[variable analytic.x]\nlower = -3\nupper = 3\n"
+                          "[variable analytic.y]\nlower = -3\nupper = 3\n"
+                          "[objective]\nminimize = analytic_f\n"
+                          "[study]\nalgorithm = GN_CRS2_LM\nlocal = LN_SBPLX\nmaxeval = 4000\nlocal_maxeval = 1000\n"
+                          "starts = 8\nthreads = 2\nseed = 11\nslice_points = 0\n";
+
+static pid_t start(const char *prob, const char *dir, int resume)
+{
+    pid_t pid = fork();
+    ck_assert_int_ge(pid, 0);
+    if (pid == 0) {
+        if (!freopen("/dev/null", "w", stdout)) _exit(98);
+        if (resume) execl(EEH_BIN, EEH_BIN, "optimize", prob, "--out", dir, "--quiet", "--resume", (char *)NULL);
+        else execl(EEH_BIN, EEH_BIN, "optimize", prob, "--out", dir, "--quiet", (char *)NULL);
+        _exit(99);
+    }
+    return pid;
+}
+
+static int finish(pid_t pid)
+{
+    int ws;
+    ck_assert_int_eq(waitpid(pid, &ws, 0), pid);
+    return ws;
+}
+
+static long fsize(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) ? 0 : (long)sb.st_size;
+}
+
+static char *slurp(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    ck_assert_ptr_nonnull(f);
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *d = malloc((size_t)n + 1);
+    ck_assert_uint_eq(fread(d, 1, (size_t)n, f), (size_t)n);
+    d[n] = '\0';
+    fclose(f);
+    return d;
+}
+
+static int cmp_long(const void *a, const void *b)
+{
+    long x = *(const long *)a, y = *(const long *)b;
+    return (x > y) - (x < y);
+}
+
+static int cmp_str(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
+
+/* The records of a journal without seq and checksum, sorted; *n of them.
+ * Checks that every line is whole and that no seq repeats. */
+static char **records(const char *path, size_t *n)
+{
+    char *j = slurp(path);
+    size_t cap = 4096, m = 0;
+    char **r = malloc(cap * sizeof *r);
+    long *seqs = malloc(cap * sizeof *seqs);
+    char *p = strchr(strchr(j, '\n') + 1, '\n') + 1;
+    while (*p) {
+        char *nl = strchr(p, '\n');
+        if (!nl) ck_abort_msg("journal ends inside a record");
+        *nl = '\0';
+        char *tab = strchr(p, '\t'), *last = strrchr(p, '\t');
+        if (!tab || last <= tab) ck_abort_msg("not a record: %s", p);
+        *last = '\0';
+        if (m == cap) {
+            cap *= 2;
+            r = realloc(r, cap * sizeof *r);
+            seqs = realloc(seqs, cap * sizeof *seqs);
+        }
+        seqs[m] = strtol(p, NULL, 10);
+        r[m++] = strdup(tab + 1);
+        p = nl + 1;
+    }
+    qsort(r, m, sizeof *r, cmp_str);
+    /* seq unique (plain comparisons: a Check assertion per pair is slow) */
+    qsort(seqs, m, sizeof *seqs, cmp_long);
+    for (size_t i = 1; i < m; i++)
+        if (seqs[i] == seqs[i - 1]) ck_abort_msg("seq %ld journaled twice", seqs[i]);
+    free(seqs);
+    free(j);
+    *n = m;
+    return r;
+}
+
+static void optimum(const char *dir, double *x, double *y, double *f)
+{
+    json_t *j = load_json(dir, "report.json");
+    json_t *o = json_object_get(j, "optimum");
+    *x = json_number_value(json_object_get(json_object_get(o, "x"), "analytic.x"));
+    *y = json_number_value(json_object_get(json_object_get(o, "x"), "analytic.y"));
+    *f = json_number_value(json_object_get(json_object_get(o, "objective"), "value"));
+    ck_assert(!json_is_true(json_object_get(j, "interrupted")));
+    json_decref(j);
+}
+
+START_TEST(killed_twenty_times_then_resumed)
+{
+    char prob[512], full[512], part[512], jfull[600], jpart[600], cmd[1200];
+    tmp_file(prob, sizeof prob, "crash.ini", text);
+    tmp_dir(full, sizeof full, "crash_full");
+    tmp_dir(part, sizeof part, "crash_part");
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' '%s'", full, part);
+    ck_assert_int_eq(system(cmd), 0);
+    snprintf(jfull, sizeof jfull, "%s/journal-optimize.tsv", full);
+    snprintf(jpart, sizeof jpart, "%s/journal-optimize.tsv", part);
+
+    int ws = finish(start(prob, full, 0));
+    ck_assert_msg(WIFEXITED(ws) && WEXITSTATUS(ws) == 0, "uninterrupted run: status %d", ws);
+    long total = fsize(jfull);
+    char *jf = slurp(jfull);
+    long header = (long)(strchr(strchr(jf, '\n') + 1, '\n') - jf) + 1;
+    free(jf);
+
+    eeh_rng rng;
+    eeh_rng_seed(&rng, 7);
+    int kills = 0, resumes = 0;
+    for (int k = 0; k < 20; k++) {
+        long target = header + (long)((double)(total - header) * (k + eeh_rng_uniform(&rng)) / 21.0);
+        if (fsize(jpart) >= target) continue; /* an earlier kill landed past it */
+        pid_t pid = start(prob, part, resumes++ > 0 || fsize(jpart) > 0);
+        int exited = 0;
+        while (fsize(jpart) < target) {
+            if (waitpid(pid, &ws, WNOHANG) == pid) {
+                exited = 1;
+                break;
+            }
+            struct timespec ts = {0, 50000};
+            nanosleep(&ts, NULL);
+        }
+        ck_assert_msg(!exited, "run %d ended (status %d) before the journal reached byte %ld", k, ws, target);
+        kill(pid, SIGKILL);
+        ws = finish(pid);
+        if (WIFSIGNALED(ws) && WTERMSIG(ws) == SIGKILL) kills++;
+    }
+    ck_assert_int_ge(kills, 15); /* a run may rarely end between the target and the signal */
+    ws = finish(start(prob, part, 1));
+    ck_assert_msg(WIFEXITED(ws) && WEXITSTATUS(ws) == 0, "final resume: status %d", ws);
+
+    double x1, y1, f1, x2, y2, f2;
+    optimum(full, &x1, &y1, &f1);
+    optimum(part, &x2, &y2, &f2);
+    ck_assert(x1 == x2 && y1 == y2 && f1 == f2); /* bit for bit */
+
+    size_t n1, n2;
+    char **r1 = records(jfull, &n1), **r2 = records(jpart, &n2);
+    ck_assert_uint_eq(n1, n2);
+    for (size_t i = 0; i < n1; i++) {
+        if (strcmp(r1[i], r2[i])) ck_abort_msg("record %zu differs:\n%s\n%s", i, r1[i], r2[i]);
+        if (i && !strcmp(r2[i - 1], r2[i])) ck_abort_msg("design journaled twice: %s", r2[i]);
+    }
+    for (size_t i = 0; i < n1; i++) free(r1[i]), free(r2[i]);
+    free(r1), free(r2);
+    char lock[600];
+    snprintf(lock, sizeof lock, "%s/.eeh-lock", part);
+    ck_assert_int_ne(access(lock, F_OK), 0); /* the final run removed the stale lock file */
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("study_crash");
+    TCase *tc = tcase_create("core");
+    tcase_add_test(tc, killed_twenty_times_then_resumed);
+    suite_add_tcase(s, tc);
+    SRunner *sr = srunner_create(s);
+    srunner_run_all(sr, CK_NORMAL);
+    int failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? 1 : 0;
+}
