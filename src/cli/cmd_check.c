@@ -3,6 +3,7 @@
  * every figure of every report holds. */
 #include <stdio.h>
 
+#include "cli/cli.h"
 #include "cli/cmd_study.h"
 #include "eeh/study.h"
 
@@ -12,15 +13,16 @@ int eeh_cmd_check(int argc, char **argv)
         fprintf(stderr, "usage: eeh check REPORT.json...\n");
         return 2;
     }
-    int all = 1;
+    int rc = 0; /* 2 if any report is bad input, else 1 if any check failed or could not run */
     for (int i = 1; i < argc; i++) {
         int pass = 0;
         eeh_error err = {0};
         if (eeh_study_check(argv[i], stdout, &pass, &err)) {
-            fprintf(stderr, "eeh: %s\n", err.msg);
-            pass = 0;
+            int r = eeh_cli_error(&err);
+            if (r > rc) rc = r;
+        } else if (!pass && rc < 1) {
+            rc = 1;
         }
-        all &= pass;
     }
-    return all ? 0 : 1;
+    return rc;
 }

@@ -1,5 +1,6 @@
 /* check.c: loading a study (problem file or the built-in default) and
  * `eeh check`: re-run the problem a report came from and compare. */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include <errno.h>
 #include <jansson.h>
 #include <math.h>
@@ -73,7 +74,157 @@ eeh_status eeh_study_load(eeh_study *st, const char *path, eeh_error *err)
 
 /* ---- eeh check ---- */
 
-static double jnum(json_t *v) { return json_is_number(v) ? json_number_value(v) : NAN; }
+/* optimum.x.KEY as text for a message: "missing", "a string", ... */
+static const char *jkind(const json_t *v)
+{
+    if (!v) return "missing";
+    switch (json_typeof(v)) {
+    case JSON_OBJECT: return "an object";
+    case JSON_ARRAY: return "an array";
+    case JSON_STRING: return "a string";
+    case JSON_TRUE:
+    case JSON_FALSE: return "a boolean";
+    case JSON_NULL: return "null";
+    default: return "a number";
+    }
+}
+
+static eeh_status copy_str(char *dst, size_t n, const char *src, const char *name, const char *what, eeh_error *err)
+{
+    if (strlen(src) >= n) return eeh_fail(err, EEH_E_INPUT, "%s: %s is longer than %zu bytes", name, what, n - 1);
+    memcpy(dst, src, strlen(src) + 1);
+    return EEH_OK;
+}
+
+eeh_status study_report_read(const char *name, const char *buf, size_t len, study_report_ref *ref, eeh_error *err)
+{
+    memset(ref, 0, sizeof *ref);
+    json_error_t je;
+    json_t *root = json_loadb(buf, len, 0, &je);
+    if (!root) return eeh_fail(err, EEH_E_INPUT, "%s:%d:%d: not a JSON report: %s", name, je.line, je.column, je.text);
+    eeh_status s = EEH_OK;
+    const char *cmd = json_string_value(json_object_get(root, "command"));
+    json_t *pb = json_object_get(root, "problem");
+    const char *path = json_string_value(json_object_get(pb, "path"));
+    const char *hash = json_string_value(json_object_get(pb, "hash"));
+    const char *rel = json_string_value(json_object_get(pb, "from_report"));
+    const char *abs = json_string_value(json_object_get(pb, "absolute"));
+    json_t *found = json_object_get(root, "found");
+    json_t *opt = json_object_get(root, "optimum");
+    json_t *x = json_object_get(opt, "x");
+    json_t *fo = json_object_get(opt, "objective");
+    json_t *fig = json_object_get(fo, "figure"), *val = json_object_get(fo, "value");
+    if (!json_is_object(root) || !cmd || strcmp(cmd, "optimize"))
+        s = eeh_fail(err, EEH_E_INPUT, "%s: not an `eeh optimize` report (its \"command\" is %s%s%s)", name,
+                     cmd ? "'" : "", cmd ? cmd : jkind(json_object_get(root, "command")), cmd ? "'" : "");
+    else if (!path || !hash)
+        s = eeh_fail(err, EEH_E_INPUT, "%s: problem.%s is %s: expected a string", name, !path ? "path" : "hash",
+                     jkind(json_object_get(pb, !path ? "path" : "hash")));
+    else if (strncmp(hash, "fnv1a64:", 8) || strlen(hash) != 24 || strspn(hash + 8, "0123456789abcdef") != 16)
+        s = eeh_fail(err, EEH_E_INPUT, "%s: problem.hash = '%.40s': expected fnv1a64:<16 hex digits>", name, hash);
+    else if (found && !json_is_true(found))
+        s = eeh_fail(err, EEH_E_INPUT, "%s: the report has no optimum (found = %s): nothing to check", name, jkind(found));
+    else if (!json_is_object(x))
+        s = eeh_fail(err, EEH_E_INPUT, "%s: optimum.x is %s: expected an object of the design variables' values", name,
+                     jkind(x));
+    else if (json_object_size(x) > EEH_STUDY_MAX_VARS)
+        s = eeh_fail(err, EEH_E_INPUT, "%s: optimum.x has %zu variables; at most %d", name, json_object_size(x),
+                     EEH_STUDY_MAX_VARS);
+    else if (!json_is_string(fig))
+        s = eeh_fail(err, EEH_E_INPUT, "%s: optimum.objective.figure is %s: expected the objective figure's name", name,
+                     jkind(fig));
+    else if (val && !json_is_number(val) && !json_is_null(val))
+        s = eeh_fail(err, EEH_E_INPUT, "%s: optimum.objective.value is %s: expected a number", name, jkind(val));
+    if (!s) s = copy_str(ref->path, sizeof ref->path, path, name, "problem.path", err);
+    if (!s) s = copy_str(ref->hash, sizeof ref->hash, hash, name, "problem.hash", err);
+    if (!s && rel) s = copy_str(ref->from_report, sizeof ref->from_report, rel, name, "problem.from_report", err);
+    if (!s && abs) s = copy_str(ref->absolute, sizeof ref->absolute, abs, name, "problem.absolute", err);
+    if (!s) s = copy_str(ref->figure, sizeof ref->figure, json_string_value(fig), name, "optimum.objective.figure", err);
+    if (!s) {
+        ref->has_value = json_is_number(val);
+        ref->value = ref->has_value ? json_number_value(val) : NAN;
+        const char *key;
+        json_t *v;
+        json_object_foreach(x, key, v)
+        {
+            if (!json_is_number(v) || !isfinite(json_number_value(v))) {
+                s = eeh_fail(err, EEH_E_INPUT, "%s: optimum.x.%.64s is %s: expected a number", name, key, jkind(v));
+                break;
+            }
+            if ((s = copy_str(ref->x_key[ref->n_x], sizeof ref->x_key[0], key, name, "a key of optimum.x", err))) break;
+            ref->x[ref->n_x++] = json_number_value(v);
+        }
+    }
+    json_decref(root);
+    return s;
+}
+
+/* dirname of a path into out ("." if none) */
+static void dir_of(const char *path, char *out, size_t n)
+{
+    const char *sl = strrchr(path, '/');
+    if (!sl) snprintf(out, n, ".");
+    else if (sl == path) snprintf(out, n, "/");
+    else snprintf(out, n, "%.*s", (int)(sl - path), path);
+}
+
+/* The problem a report came from, found from any directory: relative to
+ * the report (from_report), its absolute path, the path as recorded
+ * (relative to where the study ran), and, for reports without the first
+ * two (older ones), that path relative to each folder above the report.
+ * The first candidate whose bytes have the report's hash wins; one that
+ * exists with another hash is "changed"; none is "not found". */
+static eeh_status find_problem(const char *report, const study_report_ref *ref, char *found, size_t n, eeh_error *err)
+{
+    if (!ref->path[0]) {
+        found[0] = '\0'; /* the built-in problem */
+        return EEH_OK;
+    }
+    char dir[EEH_PATH_LEN], cand[8 + 64][EEH_PATH_LEN * 2];
+    size_t nc = 0;
+    dir_of(report, dir, sizeof dir);
+    if (ref->from_report[0]) {
+        if (ref->from_report[0] == '/') snprintf(cand[nc++], sizeof cand[0], "%s", ref->from_report);
+        else snprintf(cand[nc++], sizeof cand[0], "%s/%s", dir, ref->from_report);
+    }
+    if (ref->absolute[0]) snprintf(cand[nc++], sizeof cand[0], "%s", ref->absolute);
+    snprintf(cand[nc++], sizeof cand[0], "%s", ref->path);
+    if (ref->path[0] != '/') {
+        char *up = realpath(dir, NULL);
+        for (char *e = up; e && nc < sizeof cand / sizeof cand[0];) {
+            snprintf(cand[nc++], sizeof cand[0], "%s/%s", e[1] ? e : "", ref->path);
+            char *sl = strrchr(e, '/');
+            if (!sl || sl == e) {
+                if (e[1]) snprintf(cand[nc++], sizeof cand[0], "/%s", ref->path);
+                break;
+            }
+            *sl = '\0';
+        }
+        free(up);
+    }
+    const char *changed = NULL;
+    char now[40] = "";
+    for (size_t i = 0; i < nc; i++) {
+        char *data = NULL;
+        size_t len = 0;
+        eeh_error e2 = {0};
+        if (study_read_file(cand[i], &data, &len, &e2)) continue;
+        char h[40];
+        snprintf(h, sizeof h, "fnv1a64:%016llx", (unsigned long long)eeh_fnv1a64(data, len, 0));
+        free(data);
+        if (!strcmp(h, ref->hash)) {
+            if (strlen(cand[i]) >= n) return eeh_fail(err, EEH_E_INPUT, "%s: problem path too long", report);
+            memcpy(found, cand[i], strlen(cand[i]) + 1);
+            return EEH_OK;
+        }
+        if (!changed) changed = cand[i], snprintf(now, sizeof now, "%s", h);
+    }
+    if (changed)
+        return eeh_fail(err, EEH_E_INPUT, "%s: problem %s changed since the report (hash %s, report %s); re-run `eeh optimize`",
+                        report, changed, now, ref->hash);
+    return eeh_fail(err, EEH_E_INPUT, "%s: problem file '%s' not found (looked relative to the report, at its absolute path, "
+                    "and from here)", report, ref->from_report[0] ? ref->from_report : ref->path);
+}
 
 static int row(FILE *out, const char *what, double expected, double got, double tol)
 {
@@ -85,39 +236,44 @@ static int row(FILE *out, const char *what, double expected, double got, double 
 eeh_status eeh_study_check(const char *report_json, FILE *out, int *pass, eeh_error *err)
 {
     *pass = 0;
-    json_error_t je;
-    json_t *root = json_load_file(report_json, 0, &je);
-    if (!root) return eeh_fail(err, EEH_E_IO, "%s:%d: cannot read report: %s", report_json, je.line, je.text);
-    eeh_status s = EEH_OK;
-    const char *cmd = json_string_value(json_object_get(root, "command"));
-    json_t *pb = json_object_get(root, "problem");
-    const char *path = json_string_value(json_object_get(pb, "path"));
-    const char *hash = json_string_value(json_object_get(pb, "hash"));
-    json_t *opt = json_object_get(root, "optimum");
-    if (!cmd || strcmp(cmd, "optimize") || !path || !hash || !json_is_object(opt)) {
-        json_decref(root);
-        return eeh_fail(err, EEH_E_INPUT, "%s: not an `eeh optimize` report (needs command, problem.path, problem.hash, optimum)",
-                        report_json);
-    }
+    char *data = NULL;
+    size_t len = 0;
+    eeh_status s = study_read_file(report_json, &data, &len, err);
+    if (s) return eeh_fail(err, EEH_E_INPUT, "%s: cannot read report: %s", report_json, strerror(errno));
+    study_report_ref ref;
+    s = study_report_read(report_json, data, len, &ref, err);
+    free(data);
+    if (s) return s;
+    char path[EEH_PATH_LEN * 2];
+    if ((s = find_problem(report_json, &ref, path, sizeof path, err))) return s;
     eeh_study st;
     if ((s = eeh_study_load(&st, path[0] ? path : NULL, err))) {
         eeh_error_prefix(err, "%s: problem of the report: ", report_json);
-        json_decref(root);
         return s;
     }
-    char now[40];
-    snprintf(now, sizeof now, "fnv1a64:%016llx", (unsigned long long)st.problem_hash);
-    if (strcmp(now, hash)) {
-        s = eeh_fail(err, EEH_E_INPUT, "%s: problem %s changed since the report (hash %s, report %s); re-run `eeh optimize`",
-                     report_json, path[0] ? path : "(built-in)", now, hash);
-        json_decref(root);
-        return s;
+    /* the report must hold what is compared: every variable, the objective */
+    double want_x[EEH_STUDY_MAX_VARS];
+    for (size_t i = 0; i < st.n_var; i++) {
+        size_t k = 0;
+        while (k < ref.n_x && strcmp(ref.x_key[k], st.var[i].key)) k++;
+        if (st.has_expected_x[i]) want_x[i] = st.expected_x[i];
+        else if (k < ref.n_x) want_x[i] = ref.x[k];
+        else
+            return eeh_fail(err, EEH_E_INPUT, "%s: optimum.x has no '%s' (a design variable of %s)", report_json,
+                            st.var[i].key, path[0] ? path : "the built-in problem");
     }
+    if (strcmp(ref.figure, st.objective))
+        return eeh_fail(err, EEH_E_INPUT, "%s: optimum.objective.figure = '%s', but the objective of %s is '%s'", report_json,
+                        ref.figure, path[0] ? path : "the built-in problem", st.objective);
+    double want_f = st.has_expected_f ? st.expected_f : ref.value;
+    if (!isfinite(want_f))
+        return eeh_fail(err, EEH_E_INPUT, "%s: optimum.objective.value is %s: expected a finite number (or [check] expected_f)",
+                        report_json, ref.has_value ? "not finite" : "missing");
     eeh_study_options o = {0};
     o.quiet = 1;
     eeh_study_result r;
     if ((s = eeh_study_optimize(&st, &o, &r, err))) {
-        json_decref(root);
+        eeh_study_result_free(&r);
         return s;
     }
     if (out) {
@@ -126,16 +282,9 @@ eeh_status eeh_study_check(const char *report_json, FILE *out, int *pass, eeh_er
         fprintf(out, "  %-28s %-20s %-20s %-12s %s\n", "figure", "expected", "got", "tolerance", "");
     }
     int all = r.found;
-    json_t *x = json_object_get(opt, "x");
-    for (size_t i = 0; i < st.n_var; i++) {
-        double e = st.has_expected_x[i] ? st.expected_x[i] : jnum(json_object_get(x, st.var[i].key));
-        all &= row(out, st.var[i].key, e, r.best.x[i], fmax(st.x_tol_rel * fabs(e), st.x_tol_abs));
-    }
-    json_t *fo = json_object_get(opt, "objective");
-    const char *fig = json_string_value(json_object_get(fo, "figure"));
-    double e = st.has_expected_f ? st.expected_f : jnum(json_object_get(fo, "value"));
-    if (fig && strcmp(fig, st.objective)) e = NAN; /* objective changed: cannot hold */
-    all &= row(out, st.objective, e, r.best.f, fmax(st.f_tol_rel * fabs(e), st.f_tol_abs));
+    for (size_t i = 0; i < st.n_var; i++)
+        all &= row(out, st.var[i].key, want_x[i], r.best.x[i], fmax(st.x_tol_rel * fabs(want_x[i]), st.x_tol_abs));
+    all &= row(out, st.objective, want_f, r.best.f, fmax(st.f_tol_rel * fabs(want_f), st.f_tol_abs));
     if (!r.best.feasible) {
         if (out) fprintf(out, "  optimum violates a constraint: FAIL\n");
         all = 0;
@@ -143,6 +292,5 @@ eeh_status eeh_study_check(const char *report_json, FILE *out, int *pass, eeh_er
     if (out) fprintf(out, "%s: %s\n", report_json, all ? "pass" : "FAIL");
     *pass = all;
     eeh_study_result_free(&r);
-    json_decref(root);
     return EEH_OK;
 }

@@ -83,6 +83,23 @@ void study_unlock_out(study_lock *l);
 /* The whole of a file (caller frees *data; errno kept on failure). */
 eeh_status study_read_file(const char *path, char **data, size_t *n, eeh_error *err);
 
+/* The report reader of `eeh check` (check.c), on the bytes of a
+ * report.json: what the check needs, validated (EEH_E_INPUT with a one-line
+ * message naming the member otherwise). name is used in messages. */
+typedef struct study_report_ref {
+    char path[EEH_PATH_LEN];        /* problem.path, as the study was given it ("" = built in) */
+    char from_report[EEH_PATH_LEN]; /* problem.from_report: relative to the report's folder ("" = absent) */
+    char absolute[EEH_PATH_LEN];    /* problem.absolute ("" = absent) */
+    char hash[40];                  /* problem.hash, "fnv1a64:" and 16 hex digits */
+    size_t n_x;                     /* optimum.x: every member, a finite number */
+    char x_key[EEH_STUDY_MAX_VARS][EEH_STUDY_NAME_LEN];
+    double x[EEH_STUDY_MAX_VARS];
+    char figure[EEH_STUDY_NAME_LEN]; /* optimum.objective.figure */
+    int has_value;                   /* optimum.objective.value is a number */
+    double value;
+} study_report_ref;
+eeh_status study_report_read(const char *name, const char *buf, size_t len, study_report_ref *ref, eeh_error *err);
+
 /* Every distinct design evaluated, in seq order (caller frees). */
 eeh_study_point *study_all_points(study_engine *e, size_t *n);
 double study_elapsed(study_engine *e);

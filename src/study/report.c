@@ -7,6 +7,7 @@
  * be drawn (gnuplot missing or failing) is rolled back out of the group and
  * the Markdown says why. The journal is not part of the group: engine.c
  * appends it live, so that an interrupted study can be resumed. */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include <jansson.h>
 #include <math.h>
 #include <stdarg.h>
@@ -40,10 +41,49 @@ static eeh_status rep_open(report *r, const char *name, FILE **fp)
     return s ? s : eeh_commit_open(&r->g, path, fp, r->err);
 }
 
+/* The path of file `to` relative to directory `from` (both absolute,
+ * canonical); 0 if it fits in out. */
+static int relpath(const char *from, const char *to, char *out, size_t n)
+{
+    size_t i = 0, common = 0;
+    while (from[i] && from[i] == to[i]) {
+        if (from[i] == '/') common = i + 1;
+        i++;
+    }
+    if (!from[i] && to[i] == '/') common = i + 1; /* from is an ancestor of to */
+    size_t off = 0;
+    for (const char *p = from + common; *p;) {
+        /* one "../" per remaining component of from */
+        off += (size_t)snprintf(out + off, off < n ? n - off : 0, "../");
+        p = strchr(p, '/');
+        if (!p) break;
+        p++;
+    }
+    off += (size_t)snprintf(out + off, off < n ? n - off : 0, "%s", to + common);
+    return off < n ? 0 : -1;
+}
+
+/* Where the problem is, for `eeh check` from any directory: besides "path"
+ * (as given, relative to where the study ran), "from_report" (relative to
+ * the report's directory) and "absolute". Only for a problem file that
+ * still resolves. */
+static void problem_where(json_t *pb, const char *dir)
+{
+    const char *path = json_string_value(json_object_get(pb, "path"));
+    if (!path || !path[0]) return;
+    char *ap = realpath(path, NULL), *ad = realpath(dir, NULL);
+    char rel[EEH_IO_PATH_MAX];
+    if (ap && ad && !relpath(ad, ap, rel, sizeof rel)) json_object_set_new(pb, "from_report", json_string(rel));
+    if (ap) json_object_set_new(pb, "absolute", json_string(ap));
+    free(ap);
+    free(ad);
+}
+
 /* DIR/NAME as JSON; takes the reference to root. */
 static eeh_status rep_json(report *r, const char *name, json_t *root)
 {
     FILE *fp;
+    if (root) problem_where(json_object_get(root, "problem"), r->dir);
     eeh_status s = root ? rep_open(r, name, &fp) : eeh_fail(r->err, EEH_E_NOMEM, "out of memory");
     if (!s) s = eeh_json_write(fp, root, r->err);
     json_decref(root);

@@ -3,6 +3,9 @@
  * Tolerances are the problem's [check] section: x_tol_abs = 1e-5 and
  * f_tol_abs = 1e-8 around the analytic optimum (f* = 0, so relative
  * tolerances alone would demand an exact zero). */
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "study_test.h"
 
 static const char *text = "[run]\nkind = analytic\n"
@@ -91,11 +94,186 @@ START_TEST(check_fresh_and_doctored)
 }
 END_TEST
 
+/* Edit report src into dst: set (or with v NULL delete) the member at the
+ * dotted path (object members only). */
+static void edit(const char *src, const char *dst, const char *dotted, json_t *v)
+{
+    json_error_t je;
+    json_t *j = json_load_file(src, 0, &je);
+    ck_assert_ptr_nonnull(j);
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s", dotted);
+    json_t *o = j;
+    char *key = buf, *dot;
+    while ((dot = strchr(key, '.')) && strncmp(key, "analytic", 8)) {
+        *dot = '\0';
+        o = json_object_get(o, key);
+        ck_assert_ptr_nonnull(o);
+        key = dot + 1;
+    }
+    if (v) json_object_set_new(o, key, v);
+    else json_object_del(o, key);
+    ck_assert_int_eq(json_dump_file(j, dst, JSON_INDENT(2) | JSON_REAL_PRECISION(17)), 0);
+    json_decref(j);
+}
+
+static void sh(const char *fmt, const char *a, const char *b)
+{
+    char cmd[2048];
+    snprintf(cmd, sizeof cmd, fmt, a, b);
+    ck_assert_msg(system(cmd) == 0, "%s", cmd);
+}
+
+/* A fresh report of the analytic problem in T/NAME/out, the problem at T/NAME/p.ini. */
+static void fresh(const char *name, char *top, size_t n, char *rep, size_t nr)
+{
+    tmp_dir(top, n, name);
+    sh("rm -rf '%s' && mkdir -p '%s/out'", top, top);
+    char prob[600], out[600];
+    snprintf(prob, sizeof prob, "%s/p.ini", top);
+    snprintf(out, sizeof out, "%s/out", top);
+    FILE *f = fopen(prob, "w");
+    fputs(text, f);
+    fclose(f);
+    eeh_study st;
+    eeh_error err = {0};
+    ck_assert_msg(eeh_study_load(&st, prob, &err) == EEH_OK, "%s", err.msg);
+    eeh_study_options o = {0};
+    o.quiet = 1;
+    o.out_dir = out;
+    eeh_study_result r;
+    ck_assert_msg(eeh_study_optimize(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    eeh_study_result_free(&r);
+    snprintf(rep, nr, "%s/out/report.json", top);
+}
+
+START_TEST(check_from_anywhere)
+{
+    /* the report stores the problem relative to itself and absolute: check
+     * passes from another directory, and after the tree is moved */
+    char top[512], rep[600], moved[600], mrep[700];
+    fresh("anywhere", top, sizeof top, rep, sizeof rep);
+    json_t *j = load_json(top, "out/report.json");
+    ck_assert_str_eq(json_string_value(json_object_get(json_object_get(j, "problem"), "from_report")), "../p.ini");
+    json_decref(j);
+    char *out;
+    eeh_status s;
+    char cwd[1024];
+    ck_assert_ptr_nonnull(getcwd(cwd, sizeof cwd));
+    ck_assert_int_eq(chdir("/"), 0);
+    int pass = run_check(rep, &out, &s);
+    ck_assert_msg(pass == 1 && s == EEH_OK, "%s", out);
+    free(out);
+    /* moved: the absolute path is gone, the relative one holds */
+    snprintf(moved, sizeof moved, "%s_moved", top);
+    sh("rm -rf '%s'%s", moved, "");
+    sh("mv '%s' '%s'", top, moved);
+    snprintf(mrep, sizeof mrep, "%s/out/report.json", moved);
+    ck_assert_int_ne(access(top, F_OK), 0);
+    pass = run_check(mrep, &out, &s);
+    ck_assert_msg(pass == 1 && s == EEH_OK, "%s", out);
+    free(out);
+    ck_assert_int_eq(chdir(cwd), 0);
+}
+END_TEST
+
+START_TEST(check_older_report_layout)
+{
+    /* a report without from_report/absolute (the committed results/ before
+     * this change): its path is relative to where the study ran, found from
+     * any directory by looking relative to each folder above the report */
+    char top[512], rep[600], old[700], prob[700];
+    fresh("legacy", top, sizeof top, rep, sizeof rep);
+    sh("mkdir -p '%s/problems' '%s/results/p'", top, top);
+    snprintf(prob, sizeof prob, "%s/problems/p.ini", top);
+    sh("cp '%s/p.ini' '%s'", top, prob);
+    snprintf(old, sizeof old, "%s/results/p/report.json", top);
+    edit(rep, old, "problem.from_report", NULL);
+    edit(old, old, "problem.absolute", NULL);
+    edit(old, old, "problem.path", json_string("problems/p.ini"));
+    char cwd[1024];
+    ck_assert_ptr_nonnull(getcwd(cwd, sizeof cwd));
+    ck_assert_int_eq(chdir("/tmp"), 0);
+    char *out;
+    eeh_status s;
+    int pass = run_check(old, &out, &s);
+    ck_assert_msg(pass == 1 && s == EEH_OK, "%s", out);
+    free(out);
+    ck_assert_int_eq(chdir(cwd), 0);
+}
+END_TEST
+
+START_TEST(check_damaged_reports_are_input_errors)
+{
+    /* each damage: EEH_E_INPUT and a one-line message naming the member,
+     * never a FAIL row or a pass; the CLI exits 2 (a FAIL exits 1) */
+    char top[512], rep[600], bad[700];
+    fresh("damaged", top, sizeof top, rep, sizeof rep);
+    snprintf(bad, sizeof bad, "%s/bad.json", top);
+    struct {
+        const char *member;
+        json_t *v;
+        const char *msg;
+    } cases[] = {
+        {"optimum.x", NULL, "optimum.x is missing"},
+        {"optimum.x", json_string("0.3"), "optimum.x is a string"},
+        {"optimum.x.analytic.y", NULL, "optimum.x has no 'analytic.y'"},
+        {"optimum.x.analytic.x", json_string("0.3"), "optimum.x.analytic.x is a string"},
+        {"optimum.objective.figure", json_integer(3), "optimum.objective.figure is a number"},
+        {"optimum.objective.figure", json_string("paf"), "optimum.objective.figure = 'paf', but the objective"},
+        {"optimum.objective.value", json_string("0"), "optimum.objective.value is a string"},
+        {"optimum.objective.value", NULL, "optimum.objective.value is missing"},
+        {"problem.hash", json_string("xyz"), "problem.hash = 'xyz'"},
+        {"problem.path", NULL, "problem.path is missing"},
+        {"command", json_string("scan"), "not an `eeh optimize` report"},
+        {"found", json_false(), "has no optimum"},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        edit(rep, bad, cases[c].member, cases[c].v);
+        char *out;
+        eeh_status s;
+        int pass = run_check(bad, &out, &s);
+        ck_assert_msg(pass == 0 && s == EEH_E_INPUT && strstr(out, cases[c].msg), "%s: %s", cases[c].member, out);
+        ck_assert_msg(!strstr(out, "FAIL"), "%s", out);
+        free(out);
+    }
+    /* not JSON, and no file: input errors too */
+    FILE *f = fopen(bad, "w");
+    fputs("{\"command\": \"optimize\",\n", f);
+    fclose(f);
+    char *out;
+    eeh_status s;
+    run_check(bad, &out, &s);
+    ck_assert_msg(s == EEH_E_INPUT && strstr(out, "bad.json:2:") && strstr(out, "not a JSON report"), "%s", out);
+    free(out);
+    char none[700];
+    snprintf(none, sizeof none, "%s/none.json", top);
+    run_check(none, &out, &s);
+    ck_assert_msg(s == EEH_E_INPUT && strstr(out, "none.json: cannot read report: No such file"), "%s", out);
+    free(out);
+
+    char cmd[2000];
+    snprintf(cmd, sizeof cmd, "'%s' check '%s' >/dev/null 2>&1", EEH_BIN, none);
+    ck_assert_int_eq(WEXITSTATUS(system(cmd)), 2);
+    edit(rep, bad, "optimum.objective.figure", json_integer(3));
+    snprintf(cmd, sizeof cmd, "'%s' check '%s' >/dev/null 2>&1", EEH_BIN, bad);
+    ck_assert_int_eq(WEXITSTATUS(system(cmd)), 2);
+    edit(rep, bad, "optimum.objective.value", json_real(0.25));
+    snprintf(cmd, sizeof cmd, "'%s' check '%s' >/dev/null 2>&1", EEH_BIN, bad);
+    ck_assert_int_eq(WEXITSTATUS(system(cmd)), 1); /* a comparison that fails */
+    snprintf(cmd, sizeof cmd, "'%s' check '%s' >/dev/null 2>&1", EEH_BIN, rep);
+    ck_assert_int_eq(WEXITSTATUS(system(cmd)), 0);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("study_check");
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, check_fresh_and_doctored);
+    tcase_add_test(tc, check_from_anywhere);
+    tcase_add_test(tc, check_older_report_layout);
+    tcase_add_test(tc, check_damaged_reports_are_input_errors);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
