@@ -1,6 +1,12 @@
-# libFuzzer target for the problem-file parser (EEH_FUZZ=ON, clang only).
-# The whole tree is compiled with -fsanitize=fuzzer-no-link,address,undefined
-# (top-level CMakeLists.txt); only this target links the fuzzer runtime.
-add_executable(fuzz_problem fuzz_problem.c)
-target_link_libraries(fuzz_problem PRIVATE libeeh)
-target_link_options(fuzz_problem PRIVATE -fsanitize=fuzzer,address,undefined)
+# libFuzzer targets (EEH_FUZZ=ON, clang only). The whole tree is compiled
+# with -fsanitize=fuzzer-no-link,address,undefined (top-level
+# CMakeLists.txt); only these targets link the fuzzer runtime.
+#   fuzz_problem  the problem-file parser          (corpus: fuzz/corpus)
+#   fuzz_journal  the study journal reader (resume) (corpus: fuzz/corpus-journal)
+#   fuzz_report   the report reader of `eeh check`  (corpus: fuzz/corpus-report)
+foreach(t fuzz_problem fuzz_journal fuzz_report)
+  add_executable(${t} ${t}.c)
+  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${t} PRIVATE libeeh)
+  target_link_options(${t} PRIVATE -fsanitize=fuzzer,address,undefined)
+endforeach()

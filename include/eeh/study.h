@@ -156,6 +156,8 @@ typedef struct eeh_study_result {
     eeh_study_point *all;
 } eeh_study_result;
 
+/* Frees points and all (r stays valid, empty). The runners below free them
+ * themselves when they return an error (the counts are kept). */
 void eeh_study_result_free(eeh_study_result *r);
 
 eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err);

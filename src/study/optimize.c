@@ -490,5 +490,6 @@ eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, e
     if (rs) return rs;
     rs = optimize_run(st, o, r, err);
     study_unlock_out(&lk);
+    if (rs) eeh_study_result_free(r); /* on error nothing is left to free */
     return rs;
 }
