@@ -127,11 +127,12 @@ def load_history(path):
 
 
 def load_journal(path):
-    """journal-COMMAND.tsv of a study: the first line '# eeh journal v1
+    """journal-COMMAND.tsv of a study: the first line '# eeh journal v2
     command=... problem=... hash=...' (in .meta), then one row per
     simulation: seq, status, 'x:KEY' per design variable (renamed KEY),
-    every summary figure, reason. Lines cut short by an interruption are
-    skipped, as ``--resume`` does."""
+    every summary figure, reason, fnv1a64 (the record's checksum,
+    docs/study-format.md). Lines cut short by an interruption are skipped
+    (``--resume`` also checks each record's checksum)."""
     meta = {"path": os.fspath(path)}
     with open(os.fspath(path), newline="") as f:
         lines = f.read().split("\n")

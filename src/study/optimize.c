@@ -413,6 +413,7 @@ static eeh_status confirm(const eeh_study *st, const eeh_study_options *o, eeh_s
     eeh_study_point best;
     int any = 0;
     rs = study_search_run(e, &s, &best, &any, text, err);
+    if (rs == EEH_OK) rs = study_engine_error(e, err);
     if (rs == EEH_OK && any) {
         r->search_best = r->best;
         r->best = best;
@@ -429,11 +430,24 @@ static eeh_status confirm(const eeh_study *st, const eeh_study_options *o, eeh_s
     r->counts.resumed += r->confirm_counts.resumed;
     r->counts.cache_hits += r->confirm_counts.cache_hits;
     r->counts.failed += r->confirm_counts.failed;
+    r->counts.journal_bad += r->confirm_counts.journal_bad;
     r->wall_time += r->confirm_time;
     if (study_stopped(e)) r->interrupted = 1;
     study_engine_destroy(e);
     free(two);
     return rs;
+}
+
+/* A study in which nothing succeeded has no optimum to report: the error
+ * gives the first failure's reason instead of a report of NaNs. */
+eeh_status study_no_success(const eeh_study *st, const eeh_study_result *r, eeh_error *err)
+{
+    const eeh_study_point *f = NULL;
+    for (size_t i = 0; i < r->n_all && !f; i++)
+        if (!r->all[i].ok) f = &r->all[i];
+    return eeh_fail(err, EEH_E_SOLVER, "%s: no successful evaluation (%ld failed%s%.0ld%s%s); no report written",
+                    st->path[0] ? st->path : "(built-in problem)", r->counts.failed, f ? "; the first, evaluation " : "",
+                    f ? f->seq : 0L, f ? ": " : "", f ? f->reason : "");
 }
 
 static eeh_status nominal(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err);
@@ -481,6 +495,7 @@ static eeh_status optimize_one(const eeh_study *st, const eeh_study_options *o, 
             free(xs), free(pts);
         }
     }
+    if (rs == EEH_OK) rs = study_engine_error(e, err);
     r->interrupted = study_stopped(e);
     r->counts = study_counts(e);
     r->wall_time = study_elapsed(e);
@@ -489,9 +504,10 @@ static eeh_status optimize_one(const eeh_study *st, const eeh_study_options *o, 
     if (rs == EEH_OK && st->n_scen && r->found && !do_confirm) rs = study_scenarios_new(e, st, r->best.x, &r->scen_best, err);
     study_engine_destroy(e);
     if (do_confirm) rs = confirm(st, o, r, err);
+    if (rs == EEH_OK && !r->found && !r->interrupted) rs = study_no_success(st, r, err);
     if (rs == EEH_OK && st->n_scen && st->nominal && r->found && !r->interrupted) rs = nominal(st, o, r, err);
     if (o && o->companions) eeh_companions_counts(o->companions, &r->counts.companion_runs, NULL);
-    if (rs == EEH_OK && o && o->out_dir) {
+    if (rs == EEH_OK && o && o->out_dir && r->found) {
         const char *tp[EEH_STUDY_MAX_VARS + 1];
         (void)tp;
         char **lines = malloc(((size_t)st->starts + 1) * sizeof *lines);
@@ -598,16 +614,20 @@ static eeh_status nominal(const eeh_study *st, const eeh_study_options *o, eeh_s
 eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
 {
     memset(r, 0, sizeof *r);
+    study_lock lk;
+    eeh_status rs = study_lock_out(&lk, o, err);
+    if (rs) return rs;
     eeh_study_options oo = {0};
     if (o) oo = *o;
     eeh_companions *cc = NULL;
-    if (!oo.companions) {
-        eeh_status rs = eeh_companions_create(&cc, study_companions_bound(st), err);
-        if (rs) return rs;
-        oo.companions = cc;
+    if (!oo.companions) rs = eeh_companions_create(&cc, study_companions_bound(st), err);
+    if (!rs) {
+        if (cc) oo.companions = cc;
+        rs = optimize_one(st, &oo, r, err);
+        eeh_companions_counts(oo.companions, &r->counts.companion_runs, NULL);
     }
-    eeh_status rs = optimize_one(st, &oo, r, err);
-    eeh_companions_counts(oo.companions, &r->counts.companion_runs, NULL);
     eeh_companions_destroy(cc);
+    study_unlock_out(&lk);
+    if (rs) eeh_study_result_free(r); /* on error nothing is left to free */
     return rs;
 }
