@@ -76,7 +76,8 @@ eeh_status eeh_case_simulate(eeh_case *c, const char *out_dir, char **json, eeh_
  * the study sections the command reads (docs/study-format.md).
  * eeh_case_interrupt stops it early, as Ctrl-C stops the command: the
  * result is still EEH_OK with the best-so-far report, whose "interrupted"
- * is true; the journal in out_dir lets resume = 1 continue it. */
+ * is true (EEH_E_INTERRUPTED if no design had been evaluated yet, so there
+ * is no report); the journal in out_dir lets resume = 1 continue it. */
 eeh_status eeh_case_study(eeh_case *c, const char *command, const char *out_dir, int resume, char **json,
                           eeh_error *err);
 /* Ask the eeh_case_study running on c (in another thread; or from a signal

@@ -202,6 +202,8 @@ class Case:
         t.join()
         if "st" not in box:
             raise EehError(1, "the study did not run")
+        if interrupted and box["st"] == 6:  # EEH_E_INTERRUPTED: stopped before any evaluation, no report
+            raise KeyboardInterrupt("eeh %s interrupted before any design was evaluated" % command)
         _native.raise_for(box["st"], box["err"])
         doc = _json.loads(_native.take_string(box["res"].value))
         if interrupted:

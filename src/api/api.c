@@ -305,9 +305,14 @@ eeh_status eeh_case_study(eeh_case *c, const char *command, const char *out_dir,
                                 : eeh_study_pareto(st, &o, &r, err);
         eeh_study_result_free(&r);
     }
-    c->stop = 0; /* cleared when the study returns (an interrupt just before it began still counts) */
     char path[EEH_IO_PATH_MAX];
-    if (s == EEH_OK && (s = join(path, sizeof path, out_dir, doc, err)) == EEH_OK) s = read_text(path, json, err);
+    if (s == EEH_OK && (s = join(path, sizeof path, out_dir, doc, err)) == EEH_OK) {
+        if (c->stop && access(path, F_OK) != 0) /* stopped before any design was evaluated: no report */
+            s = eeh_fail(err, EEH_E_INTERRUPTED, "%s interrupted before any design was evaluated: no report", command);
+        else
+            s = read_text(path, json, err);
+    }
+    c->stop = 0; /* cleared when the study returns (an interrupt just before it began still counts) */
     if (tmp[0]) nftw(tmp, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
     free(st);
     return s;

@@ -236,11 +236,21 @@ START_TEST(interrupt_from_another_thread)
     /* the request was cleared: the next study is not stopped (a quick one) */
     eeh_case_close(c);
     ck_assert_int_eq(eeh_case_open(&c, RASTRIGIN, &err), EEH_OK);
-    eeh_case_interrupt(c); /* made before a study begins: that study stops at once */
-    ck_assert_int_eq(eeh_case_study(c, "optimize", NULL, 0, &text, &err), EEH_OK);
-    r = parse(text);
-    ck_assert(json_is_true(json_object_get(r, "interrupted")));
-    json_decref(r);
+    /* made before a study begins: that study stops at once, with no report
+     * (EEH_E_INTERRUPTED) or, if the engine evaluated a design first, with
+     * an interrupted one */
+    eeh_case_interrupt(c);
+    text = NULL;
+    eeh_status st = eeh_case_study(c, "optimize", NULL, 0, &text, &err);
+    ck_assert_msg(st == EEH_OK || st == EEH_E_INTERRUPTED, "%s", err.msg);
+    if (st == EEH_OK) {
+        r = parse(text);
+        ck_assert(json_is_true(json_object_get(r, "interrupted")));
+        json_decref(r);
+    } else {
+        ck_assert_ptr_null(text);
+        ck_assert_ptr_nonnull(strstr(err.msg, "interrupted"));
+    }
     ck_assert_int_eq(eeh_case_study(c, "optimize", NULL, 0, &text, &err), EEH_OK);
     r = parse(text);
     ck_assert(json_is_false(json_object_get(r, "interrupted")));
