@@ -1,12 +1,15 @@
-# libFuzzer targets (EEH_FUZZ=ON, clang only), each with a seed corpus:
-#   fuzz_problem  the problem-file parser            fuzz/corpus/
-#   fuzz_study    the study-section parser           fuzz/corpus-study/
-#   fuzz_csv      the irregularity CSV reader        fuzz/corpus-csv/
-# The whole tree is compiled with -fsanitize=fuzzer-no-link,address,undefined
-# (top-level CMakeLists.txt); only these targets link the fuzzer runtime.
-# .ci/run runs each for a bounded time.
-foreach(target fuzz_problem fuzz_study fuzz_csv)
-  add_executable(${target} ${target}.c)
-  target_link_libraries(${target} PRIVATE libeeh)
-  target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+# libFuzzer targets (EEH_FUZZ=ON, clang only). The whole tree is compiled
+# with -fsanitize=fuzzer-no-link,address,undefined (top-level
+# CMakeLists.txt); only these targets link the fuzzer runtime. .ci/run runs
+# each for a bounded time.
+#   fuzz_problem  the problem-file parser           (corpus: fuzz/corpus)
+#   fuzz_study    the study-section parser          (corpus: fuzz/corpus-study)
+#   fuzz_csv      the irregularity CSV reader       (corpus: fuzz/corpus-csv)
+#   fuzz_journal  the study journal reader (resume) (corpus: fuzz/corpus-journal)
+#   fuzz_report   the report reader of `eeh check`  (corpus: fuzz/corpus-report)
+foreach(t fuzz_problem fuzz_study fuzz_csv fuzz_journal fuzz_report)
+  add_executable(${t} ${t}.c)
+  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${t} PRIVATE libeeh)
+  target_link_options(${t} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()

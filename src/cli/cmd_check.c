@@ -5,7 +5,6 @@
 #include <string.h>
 
 #include "cli/cli.h"
-
 #include "cli/cmd_study.h"
 #include "eeh/study.h"
 
@@ -15,16 +14,17 @@ int eeh_cmd_check(int argc, char **argv)
     for (int i = 1; i < argc; i++)
         if (argv[i][0] == '-' && argv[i][1] != '\0' && strcmp(argv[i], "--") != 0)
             return eeh_cli_usage_error("check", "unknown option '%s'", argv[i]);
-    int all = 1;
+    int rc = 0; /* 2 if any report is bad input, else 1 if any check failed or could not run */
     for (int i = 1; i < argc; i++) {
         int pass = 0;
         eeh_error err = {0};
         if (strcmp(argv[i], "--") == 0) continue;
         if (eeh_study_check(argv[i], stdout, &pass, &err)) {
-            eeh_cli_error(&err);
-            pass = 0;
+            int r = eeh_cli_error(&err);
+            if (r > rc) rc = r;
+        } else if (!pass && rc < 1) {
+            rc = 1;
         }
-        all &= pass;
     }
-    return all ? 0 : 1;
+    return rc;
 }

@@ -1,8 +1,8 @@
 /* cmd_optimize.c: `eeh optimize [PROBLEM]`, and the argument handling the
  * study runners share (`eeh scan`, `eeh pareto`).
  *
- *   eeh optimize|scan|pareto [PROBLEM] [--out DIR] [--resume] [--quiet] [--set K=V]...
- *                            [-j N] [--progress] [--format png|svg|pdf]
+ *   eeh optimize|scan|pareto|calibrate [PROBLEM] [--out DIR] [--resume] [--quiet] [--set K=V]...
+ *                                      [-j N] [--progress] [--format png|svg|pdf]
  * (the options are parsed by eeh_cli_study_args, study_args.c)
  *
  * Reports go to results/<problem name>/ unless --out says otherwise.
@@ -11,6 +11,7 @@
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli/cli.h"
@@ -26,13 +27,15 @@ static void on_sigint(int sig)
     interrupted = 1;
 }
 
-static const char *const names[] = {"optimize", "scan", "pareto"};
+static const char *const names[] = {"optimize", "scan", "pareto", "calibrate"};
 
 static const char *unit_of(const char *key)
 {
     const eeh_param_info *in = eeh_param_find(key);
     return in && strcmp(in->unit, "1") ? in->unit : "";
 }
+
+static int calibrate(const char *problem, const char *out, eeh_study_options *o);
 
 int eeh_cmd_study_run(int which, int argc, char **argv)
 {
@@ -42,6 +45,13 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
 
     eeh_study st;
     eeh_error err = {0};
+    if (which == EEH_CMD_CALIBRATE) {
+        int rc = a.o.n_sets || a.o.jobs
+                     ? eeh_cli_usage_error("calibrate", "--set and -j are not supported by calibrate yet")
+                     : calibrate(a.po.file, a.out, &o);
+        eeh_cli_study_free(&a);
+        return rc;
+    }
     if (eeh_cli_study_load(&a, &st, &err)) {
         eeh_cli_study_free(&a);
         return eeh_cli_error(&err);
@@ -81,10 +91,12 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
         printf("; %s = %.8g (%s)\n", st.objective, r.best.f, st.maximize ? "maximised" : "minimised");
         for (size_t k = 0; k < st.n_con; k++) printf("  %s = %.6g\n", st.con[k].figure, r.best.g[k]);
     } else {
-        printf("no successful evaluation\n");
+        printf("no successful evaluation before the interruption\n");
     }
-    printf("%ld evaluations simulated (%ld from the journal, %ld cache hits, %ld failed), %.2f s; report in %s/\n",
-           r.counts.simulated, r.counts.resumed, r.counts.cache_hits, r.counts.failed, r.wall_time, dir);
+    printf("%ld evaluations simulated (%ld from the journal, %ld cache hits, %ld failed), %.2f s; %s%s%s\n",
+           r.counts.simulated, r.counts.resumed, r.counts.cache_hits, r.counts.failed, r.wall_time,
+           r.found || which == EEH_CMD_PARETO ? "report in " : "no report written", r.found || which == EEH_CMD_PARETO ? dir : "",
+           r.found || which == EEH_CMD_PARETO ? "/" : "");
     int rc = r.interrupted ? 130 : (r.found ? 0 : 1);
     if (r.interrupted) fprintf(stderr, "eeh %s: interrupted; best so far reported; continue with --resume\n", names[which]);
     eeh_study_result_free(&r);
@@ -93,3 +105,53 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
 }
 
 int eeh_cmd_optimize(int argc, char **argv) { return eeh_cmd_study_run(EEH_CMD_OPTIMIZE, argc, argv); }
+
+int eeh_cmd_calibrate(int argc, char **argv) { return eeh_cmd_study_run(EEH_CMD_CALIBRATE, argc, argv); }
+
+/* `eeh calibrate`: load, fit, print the parameters and the target table. */
+static int calibrate(const char *problem, const char *out, eeh_study_options *o)
+{
+    eeh_error err = {0};
+    eeh_calibration *c;
+    if (eeh_calibration_load(&c, problem, &err)) return eeh_cli_error(&err);
+    const eeh_study *st = eeh_calibration_study(c);
+    char dir[EEH_PATH_LEN + 16];
+    snprintf(dir, sizeof dir, "%s", out ? out : "results/");
+    if (!out) strncat(dir, st->name, sizeof dir - strlen(dir) - 1);
+    o->out_dir = dir;
+    o->stop = &interrupted;
+    struct sigaction sa, old;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_sigint;
+    sa.sa_flags = (int)SA_RESETHAND;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old);
+    eeh_calibration_result *r = malloc(sizeof *r);
+    eeh_status s = r ? eeh_study_calibrate(c, o, r, &err) : eeh_fail(&err, EEH_E_NOMEM, "out of memory");
+    sigaction(SIGINT, &old, NULL);
+    if (s) {
+        free(r);
+        eeh_calibration_free(c);
+        return eeh_cli_error(&err);
+    }
+    if (r->found) {
+        printf("calibrated%s:", r->confirmed ? " (two-way confirmed)" : "");
+        for (size_t i = 0; i < st->n_var; i++)
+            printf("%s %s = %.8g%s%s", i ? "," : "", st->var[i].key, r->best.x[i], unit_of(st->var[i].key)[0] ? " " : "",
+                   unit_of(st->var[i].key));
+        printf("; cost = %.6g\n", r->best.cost);
+        printf("  %-24s %-14s %-14s %s\n", "target", "value", "fitted", "residual");
+        for (size_t k = 0; k < eeh_calibration_n_targets(c); k++)
+            printf("  %-24s %-14.6g %-14.6g %+.4f\n", eeh_calibration_target_name(c, k), eeh_calibration_target_value(c, k), r->best.fitted[k], r->best.residual[k]);
+    } else {
+        printf("no successful evaluation\n");
+    }
+    printf("%ld designs evaluated (%ld from the journal, %ld cache hits, %ld failed), %ld model runs, %.2f s; report in %s/\n",
+           r->counts.simulated, r->counts.resumed, r->counts.cache_hits, r->counts.failed, r->runs, r->wall_time, dir);
+    int rc = r->interrupted ? 130 : (r->found ? 0 : 1);
+    if (r->interrupted) fprintf(stderr, "eeh calibrate: interrupted; best so far reported; continue with --resume\n");
+    eeh_calibration_result_free(r);
+    free(r);
+    eeh_calibration_free(c);
+    return rc;
+}

@@ -28,6 +28,11 @@ static const char usage_scan[] =
 static const char usage_pareto[] =
     "eeh pareto PROBLEM " STUDY_SYNOPSIS "\n"
     "  Epsilon-constraint front between two objectives (non-dominated set and plot).\n\n" STUDY_OPTIONS;
+static const char usage_calibrate[] =
+    "eeh calibrate PROBLEM [--out DIR] [--resume] [--quiet] [--progress] [--format F]\n"
+    "  Least-squares fit of the problem's variables to its [target NAME] sections (NLopt global search then\n"
+    "  local polish); writes calibration.json, calibration.md (targets, residuals, sensitivity) and fit.png.\n"
+    "  The study options as for optimize; --set and -j are not supported by calibrate yet.\n\n" STUDY_OPTIONS;
 static const char usage_check[] =
     "eeh check REPORT...\n  Re-run the problem of each committed report and compare the optimum with the problem's\n"
     "  [check] tolerances; exit 0 only if all hold.\n";
@@ -43,6 +48,7 @@ const eeh_cli_command eeh_cli_commands[] = {
     {"optimize", eeh_cmd_optimize, "maximise/minimise a figure over design variables (NLopt)", usage_optimize},
     {"scan", eeh_cmd_scan, "grid or Latin-hypercube parameter study", usage_scan},
     {"pareto", eeh_cmd_pareto, "Pareto front between two objectives (epsilon-constraint)", usage_pareto},
+    {"calibrate", eeh_cmd_calibrate, "fit parameters to published or measured targets (least squares)", usage_calibrate},
     {"check", eeh_cmd_check, "re-run committed reports and compare with their tolerances", usage_check},
     {NULL, NULL, NULL, NULL},
 };

@@ -151,7 +151,7 @@ static void con_cb(unsigned m, double *res, unsigned n, const double *u, double 
     search_cons(c->s, pt, res);
 }
 
-static void set_common(nlopt_opt opt, const eeh_study *st, int maxeval, double ftol_rel, study_engine *e)
+void study_nlopt_set(nlopt_opt opt, const eeh_study *st, int maxeval, double ftol_rel, double elapsed)
 {
     size_t n = st->n_var;
     double tol[EEH_STUDY_MAX_VARS];
@@ -167,7 +167,12 @@ static void set_common(nlopt_opt opt, const eeh_study *st, int maxeval, double f
     nlopt_set_xtol_abs(opt, tol); /* also avoids the MLSL/AUGLAG crash of NLopt 2.7.1 */
     nlopt_set_ftol_rel(opt, ftol_rel);
     nlopt_set_maxeval(opt, maxeval);
-    if (st->maxtime > 0) nlopt_set_maxtime(opt, fmax(1e-3, st->maxtime - study_elapsed(e)));
+    if (st->maxtime > 0) nlopt_set_maxtime(opt, fmax(1e-3, st->maxtime - elapsed));
+}
+
+static void set_common(nlopt_opt opt, const eeh_study *st, int maxeval, double ftol_rel, study_engine *e)
+{
+    study_nlopt_set(opt, st, maxeval, ftol_rel, study_elapsed(e));
 }
 
 static void add_constraints(nlopt_opt opt, start_ctx *c, int alg)
@@ -408,6 +413,7 @@ static eeh_status confirm(const eeh_study *st, const eeh_study_options *o, eeh_s
     eeh_study_point best;
     int any = 0;
     rs = study_search_run(e, &s, &best, &any, text, err);
+    if (rs == EEH_OK) rs = study_engine_error(e, err);
     if (rs == EEH_OK && any) {
         r->search_best = r->best;
         r->best = best;
@@ -424,11 +430,24 @@ static eeh_status confirm(const eeh_study *st, const eeh_study_options *o, eeh_s
     r->counts.resumed += r->confirm_counts.resumed;
     r->counts.cache_hits += r->confirm_counts.cache_hits;
     r->counts.failed += r->confirm_counts.failed;
+    r->counts.journal_bad += r->confirm_counts.journal_bad;
     r->wall_time += r->confirm_time;
     if (study_stopped(e)) r->interrupted = 1;
     study_engine_destroy(e);
     free(two);
     return rs;
+}
+
+/* A study in which nothing succeeded has no optimum to report: the error
+ * gives the first failure's reason instead of a report of NaNs. */
+eeh_status study_no_success(const eeh_study *st, const eeh_study_result *r, eeh_error *err)
+{
+    const eeh_study_point *f = NULL;
+    for (size_t i = 0; i < r->n_all && !f; i++)
+        if (!r->all[i].ok) f = &r->all[i];
+    return eeh_fail(err, EEH_E_SOLVER, "%s: no successful evaluation (%ld failed%s%.0ld%s%s); no report written",
+                    st->path[0] ? st->path : "(built-in problem)", r->counts.failed, f ? "; the first, evaluation " : "",
+                    f ? f->seq : 0L, f ? ": " : "", f ? f->reason : "");
 }
 
 static eeh_status nominal(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err);
@@ -476,6 +495,7 @@ static eeh_status optimize_one(const eeh_study *st, const eeh_study_options *o, 
             free(xs), free(pts);
         }
     }
+    if (rs == EEH_OK) rs = study_engine_error(e, err);
     r->interrupted = study_stopped(e);
     r->counts = study_counts(e);
     r->wall_time = study_elapsed(e);
@@ -484,9 +504,10 @@ static eeh_status optimize_one(const eeh_study *st, const eeh_study_options *o, 
     if (rs == EEH_OK && st->n_scen && r->found && !do_confirm) rs = study_scenarios_new(e, st, r->best.x, &r->scen_best, err);
     study_engine_destroy(e);
     if (do_confirm) rs = confirm(st, o, r, err);
+    if (rs == EEH_OK && !r->found && !r->interrupted) rs = study_no_success(st, r, err);
     if (rs == EEH_OK && st->n_scen && st->nominal && r->found && !r->interrupted) rs = nominal(st, o, r, err);
     if (o && o->companions) eeh_companions_counts(o->companions, &r->counts.companion_runs, NULL);
-    if (rs == EEH_OK && o && o->out_dir) {
+    if (rs == EEH_OK && o && o->out_dir && r->found) {
         const char *tp[EEH_STUDY_MAX_VARS + 1];
         (void)tp;
         char **lines = malloc(((size_t)st->starts + 1) * sizeof *lines);
@@ -593,16 +614,20 @@ static eeh_status nominal(const eeh_study *st, const eeh_study_options *o, eeh_s
 eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
 {
     memset(r, 0, sizeof *r);
+    study_lock lk;
+    eeh_status rs = study_lock_out(&lk, o, err);
+    if (rs) return rs;
     eeh_study_options oo = {0};
     if (o) oo = *o;
     eeh_companions *cc = NULL;
-    if (!oo.companions) {
-        eeh_status rs = eeh_companions_create(&cc, study_companions_bound(st), err);
-        if (rs) return rs;
-        oo.companions = cc;
+    if (!oo.companions) rs = eeh_companions_create(&cc, study_companions_bound(st), err);
+    if (!rs) {
+        if (cc) oo.companions = cc;
+        rs = optimize_one(st, &oo, r, err);
+        eeh_companions_counts(oo.companions, &r->counts.companion_runs, NULL);
     }
-    eeh_status rs = optimize_one(st, &oo, r, err);
-    eeh_companions_counts(oo.companions, &r->counts.companion_runs, NULL);
     eeh_companions_destroy(cc);
+    study_unlock_out(&lk);
+    if (rs) eeh_study_result_free(r); /* on error nothing is left to free */
     return rs;
 }
