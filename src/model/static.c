@@ -5,12 +5,50 @@
  * wheel DOF to the rail under it. The vehicle DOFs are numbered last, so
  * extending the wheel columns' profile up to the rail DOFs they touch keeps
  * the skyline factorisation cheap (a few tall columns). Newton on q handles
- * the nonlinear Hertz law and loss of contact. */
+ * the nonlinear Hertz law and loss of contact.
+ *
+ * Convergence is judged on the residual, scaled to the problem: the
+ * componentwise relative residual (backward error)
+ *     omega = max_i |r_i| / (|f0| + |K| |q| + sum_w |u_w| (|P_w| + k_w |u_w|^T |q|))_i
+ * says to what relative precision every equation balances the forces that
+ * meet in it, whatever the units of the DOF or the stiffness of its
+ * element. Its rounding floor is a few machine epsilons for any mesh (LDL^T
+ * is backward stable), so the tolerance STATIC_OMEGA = 1e-11 leaves a
+ * factor of ~1e4 above it. The former test, an absolute Newton increment
+ * of 1e-13 x max|q|, sat below the rounding floor of the increment once
+ * the rail elements got short (element stiffness ~ EI/h^3): at
+ * track.elements_per_bay >= 31 the increment stalled at ~3e-13 x max|q|
+ * and every run failed (tests/model/test_static.c runs every allowed
+ * value). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "model/model.h"
+
+#define STATIC_OMEGA 1e-11 /* componentwise relative residual accepted (see above) */
+#define STATIC_MAXIT 60    /* Newton iterations; quadratic convergence needs < 10 */
+
+/* y = |A| |x| for a symmetric skyline matrix (both triangles). */
+static void abs_mul(const eeh_profile *pr, const double *a, const double *x, double *y)
+{
+    memset(y, 0, pr->n * sizeof *y);
+    for (size_t j = 0; j < pr->n; j++) {
+        const double *col = a + pr->ptr[j] - pr->first[j];
+        for (size_t i = pr->first[j]; i < j; i++) {
+            y[i] += fabs(col[i]) * fabs(x[j]);
+            y[j] += fabs(col[i]) * fabs(x[i]);
+        }
+        y[j] += fabs(col[j]) * fabs(x[j]);
+    }
+}
+
+/* y += |s| |u| */
+static void abs_axpy(const eeh_cgeom *g, size_t wheel_dof, double s, double *y)
+{
+    for (int k = 0; k < 4; k++) y[g->rdof[k]] += fabs(s * g->N[k]);
+    if (wheel_dof != EEH_NONE) y[wheel_dof] += fabs(s);
+}
 
 eeh_status eeh_model_static_at(const eeh_model *m, double t, double *q, double *P, eeh_error *err)
 {
@@ -35,8 +73,9 @@ eeh_status eeh_model_static_at(const eeh_model *m, double t, double *q, double *
     }
     free(first);
     double *A = malloc(pr.nnz * sizeof *A), *r = malloc(n * sizeof *r), *Kq = malloc(n * sizeof *Kq);
+    double *sc = malloc(n * sizeof *sc);
     eeh_status st = EEH_OK;
-    if (!A || !r || !Kq) {
+    if (!A || !r || !Kq || !sc) {
         st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
         goto done;
     }
@@ -46,10 +85,15 @@ eeh_status eeh_model_static_at(const eeh_model *m, double t, double *q, double *
         P[i] = m->wheel[i].dof == EEH_NONE ? m->wheel[i].load : m->P0;
         kt[i] = m->law == EEH_CONTACT_LINEAR ? m->kh : 1.5 * cbrt(m->P0) / m->G;
     }
-    for (int it = 0; it < 60; it++) {
-        /* residual r = f0 + sum u_i P_i(q) - K q, tangent A = K + sum k_i u u^T */
+    double omega = INFINITY;
+    for (int it = 0;; it++) {
+        /* residual r = f0 + sum u_i P_i(q) - K q, tangent A = K + sum k_i u u^T;
+         * sc = |f0| + |K| |q| + sum |u_i| (|P_i| + k_i (|u_i|^T |q| + |r_i|)), the
+         * scale of each equation: the sum of the magnitudes that meet in it */
         eeh_sky_mul(&m->prof, m->K, q, Kq);
         for (size_t j = 0; j < n; j++) r[j] = m->f0[j] - Kq[j];
+        abs_mul(&m->prof, m->K, q, sc);
+        for (size_t j = 0; j < n; j++) sc[j] += fabs(m->f0[j]);
         memset(A, 0, pr.nnz * sizeof *A);
         for (size_t j = 0; j < n; j++)
             for (size_t i = m->prof.first[j]; i <= j; i++)
@@ -61,7 +105,14 @@ eeh_status eeh_model_static_at(const eeh_model *m, double t, double *q, double *
                 if (kt[w] == 0) kt[w] = m->kh * 1e-6; /* keep the wheel attached while iterating */
             }
             eeh_cgeom_axpy(&g[w], wd, P[w], r);
-            if (wd == EEH_NONE) continue;
+            if (wd == EEH_NONE) {
+                abs_axpy(&g[w], wd, P[w], sc);
+                continue;
+            }
+            /* P = law(-u^T q - r): its rounding scale is kt (|u|^T |q| + |r|) */
+            double uq = fabs(q[wd]) + fabs(g[w].r);
+            for (int k = 0; k < 4; k++) uq += fabs(g[w].N[k] * q[g[w].rdof[k]]);
+            abs_axpy(&g[w], wd, fabs(P[w]) + kt[w] * uq, sc);
             /* it == 0: linearised start, P = kt d with d measured from q = 0 */
             if (it == 0) eeh_cgeom_axpy(&g[w], wd, -P[w], r);
             size_t d[5] = {g[w].rdof[0], g[w].rdof[1], g[w].rdof[2], g[w].rdof[3], wd};
@@ -69,6 +120,21 @@ eeh_status eeh_model_static_at(const eeh_model *m, double t, double *q, double *
             for (int a = 0; a < 5; a++)
                 for (int b = 0; b < 5; b++)
                     if (d[a] <= d[b]) *eeh_sky_at(&pr, A, d[a], d[b]) += kt[w] * c[a] * c[b];
+        }
+        if (it > 0) {
+            omega = 0;
+            for (size_t j = 0; j < n; j++) {
+                double w = r[j] == 0.0 ? 0.0 : fabs(r[j]) / sc[j]; /* sc >= |r|: terms of r */
+                if (!(w <= omega)) omega = w;
+            }
+            if (omega <= STATIC_OMEGA) break;
+            if (it == STATIC_MAXIT) {
+                st = eeh_fail(err, EEH_E_SOLVER,
+                              "static solve did not converge: relative residual %.3g after %d Newton iterations "
+                              "(tolerance %g)",
+                              omega, STATIC_MAXIT, STATIC_OMEGA);
+                goto done;
+            }
         }
         /* DOFs without stiffness (the circuit charge) stay at zero */
         for (size_t j = 0; j < n; j++) {
@@ -92,21 +158,18 @@ eeh_status eeh_model_static_at(const eeh_model *m, double t, double *q, double *
             goto done;
         }
         eeh_sky_solve(&pr, A, r);
-        double dmax = 0, qmax = 0;
+        double qmax = 0;
         for (size_t j = 0; j < n; j++) {
             if (it == 0)
                 q[j] = r[j];
             else
                 q[j] += r[j];
-            if (fabs(r[j]) > dmax) dmax = fabs(r[j]);
             if (fabs(q[j]) > qmax) qmax = fabs(q[j]);
         }
         if (!isfinite(qmax)) {
             st = eeh_fail(err, EEH_E_DIVERGED, "static solve diverged");
             goto done;
         }
-        if (it > 0 && dmax <= 1e-13 * (qmax > 1e-6 ? qmax : 1e-6)) break;
-        if (it == 59) st = eeh_fail(err, EEH_E_SOLVER, "static solve did not converge");
     }
     for (int w = 0; w < m->n_wheels; w++) {
         if (m->wheel[w].dof != EEH_NONE) P[w] = eeh_wheel_force(m, w, &g[w], q, &kt[w]);
@@ -115,6 +178,7 @@ done:
     free(A);
     free(r);
     free(Kq);
+    free(sc);
     eeh_profile_free(&pr);
     return st;
 }
