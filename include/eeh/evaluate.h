@@ -22,6 +22,9 @@ typedef struct eeh_evaluator eeh_evaluator;
 eeh_status eeh_evaluator_create(eeh_evaluator **out, eeh_error *err);
 void eeh_evaluator_destroy(eeh_evaluator *ev);
 
+/* Report the progress of every run's time loop to fn (NULL = none). */
+void eeh_evaluator_set_progress(eeh_evaluator *ev, eeh_progress_fn fn, void *ctx);
+
 /* Evaluate; tr (may be NULL) receives the main run's trace (one-way: the
  * lever run's channels; shaker: the magnet's). ev may be NULL for run kinds
  * shaker and analytic, which have no companion runs. On failure

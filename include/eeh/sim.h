@@ -95,6 +95,48 @@ void eeh_summary_clear(eeh_summary *s);
 /* Value of a figure by name; EEH_E_INPUT for an unknown name. */
 eeh_status eeh_summary_get(const eeh_summary *s, const char *name, double *v, eeh_error *err);
 
+/* Limit on the length of a track run: at most EEH_MAX_STEPS output steps
+ * ceil(t_end / solver.dt) per run (ten million: ~2 GB of recorded trace for
+ * a lever run, ~10 min of wall time at the ~2e4 steps/s measured on the
+ * default track). The simulated time t_end itself is limited like
+ * solver.duration (its registry maximum, 1000 s), also when it is derived
+ * from the travel and vehicle.speed. */
+#define EEH_MAX_STEPS 1e7
+
+/* The time plan of one track evaluation, before anything is built. */
+typedef struct eeh_run_plan {
+    double t_end;          /* s, simulated time of each run */
+    double t_win0, t_win1; /* s, evaluation window */
+    double travel;         /* m, front-wheel travel of the run-in, window and car length */
+    double x_front0;       /* m, front wheel at t = 0 (track coordinate) */
+    double rail_x0, rail_x1; /* m, rail span before rounding out to supports */
+    double steps;          /* 1, output steps of one run, ceil(t_end / solver.dt) */
+    int runs;              /* 1, runs of one evaluation: the run and its companion runs */
+    double dofs;           /* 1, DOFs of the coupled model (estimate, for cost estimates) */
+    double seconds;        /* s, wall-time estimate of the evaluation: steps x DOFs x runs x
+                            * EEH_SECONDS_PER_DOF_STEP (the lever-only one-way run neglected) */
+} eeh_run_plan;
+
+/* The plan of a run.kind = track evaluation, with the limits checked:
+ * EEH_E_INPUT naming vehicle.speed (derived run time), solver.duration or
+ * solver.dt, the derived time or steps and the limit, when the run would be
+ * longer than allowed. Other run kinds: steps = 0, runs = 0. */
+eeh_status eeh_run_plan_get(const eeh_params *p, eeh_run_plan *plan, eeh_error *err);
+
+/* Progress of a run's time loop, called about every EEH_PROGRESS_STEPS
+ * output steps: run names the run ("lever run", "no-EEH companion run",
+ * "PAF reference run", "run"), t and t_end its simulated time so far and in
+ * all (s). Called from the thread that runs the simulation. */
+typedef void (*eeh_progress_fn)(void *ctx, const char *run, double t, double t_end);
+#define EEH_PROGRESS_STEPS 1000
+
+/* Assumed CPU cost of the Newmark time loop per DOF and output step (s),
+ * for the estimate a long run prints before it starts: measured 4.4e-8 s on
+ * the default problem (3 runs x 3888 steps, ~1240 DOFs, 0.64 s user time)
+ * and 3.6e-8 s at vehicle.speed = 1 m/s (3 x 324000 steps, 44 s). A loaded
+ * machine takes longer in wall time; CVODE costs more per output step. */
+#define EEH_SECONDS_PER_DOF_STEP 5e-8
+
 /* One run of the model the parameters describe (no companion runs):
  * integrates, records the trace (if tr != NULL) and fills the vehicle-track
  * part of the summary. Most callers want eeh_evaluate below. */

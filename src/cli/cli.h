@@ -7,6 +7,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "eeh/params.h"
 #include "eeh/problem.h"
 #include "eeh/status.h"
 
@@ -50,6 +51,30 @@ int eeh_cli_flag(const char *arg, const char *name);
 int eeh_cli_is_help(const char *arg);
 /* Print the usage of a command to fp. */
 void eeh_cli_print_usage(FILE *fp, const char *cmd);
+
+/* Long runs. A track run is "long" when its plan (eeh_run_plan_get) has
+ * at least EEH_CLI_LONG_STEPS output steps over all its runs or an
+ * estimated wall time of EEH_CLI_LONG_SECONDS: it then says so on stderr
+ * before it starts (steps, runs, DOFs, estimated seconds) unless quiet,
+ * and shows its progress on stderr when that is a terminal. */
+#define EEH_CLI_LONG_STEPS 1e6
+#define EEH_CLI_LONG_SECONDS 10.0
+typedef struct eeh_cli_progress {
+    double t_start;  /* s, monotonic clock at the start */
+    double t_shown;  /* s, when the line was last redrawn */
+    int shown;       /* a progress line is on the terminal */
+    const char *run; /* the run shown, and when it started (s) */
+    double t_run;
+} eeh_cli_progress;
+/* Check the plan's limits (EEH_E_INPUT on a run that is too long) and
+ * announce a long run; *show_progress = 1 when progress should be drawn
+ * (long, not quiet, stderr a terminal). */
+eeh_status eeh_cli_plan(const char *cmd, const eeh_params *p, int quiet, int *show_progress, eeh_error *err);
+/* eeh_progress_fn drawing "eeh: RUN: 45 % (t = ... of ... s), ... ~N s left"
+ * on stderr at most twice a second (ctx = eeh_cli_progress). */
+void eeh_cli_progress_draw(void *ctx, const char *run, double t, double t_end);
+/* Clear the progress line, if one is shown. */
+void eeh_cli_progress_end(eeh_cli_progress *pr);
 
 /* The problem options shared by the model commands: [PROBLEM] [--set k=v]... */
 typedef struct eeh_cli_problem {

@@ -221,8 +221,13 @@ int eeh_cmd_simulate(int argc, char **argv)
     eeh_summary s;
     eeh_summary_clear(&s);
     eeh_evaluator *ev = NULL;
-    st = eeh_evaluator_create(&ev, &err);
+    int show_progress = 0;
+    eeh_cli_progress prog = {0};
+    st = eeh_cli_plan("simulate", &pb.params, o.quiet, &show_progress, &err);
+    if (st == EEH_OK) st = eeh_evaluator_create(&ev, &err);
+    if (st == EEH_OK && show_progress) eeh_evaluator_set_progress(ev, eeh_cli_progress_draw, &prog);
     if (st == EEH_OK) st = eeh_evaluate_traces(ev, &pb.params, &tr, o.plot ? &tr0 : NULL, &s, &err);
+    eeh_cli_progress_end(&prog);
     eeh_evaluator_destroy(ev);
     json_t *doc = NULL;
     if (st == EEH_OK) {

@@ -2,8 +2,11 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+#include <unistd.h>
 
 #include "cli/cli.h"
+#include "eeh/sim.h"
 
 int eeh_cli_error(const eeh_error *err)
 {
@@ -92,4 +95,53 @@ eeh_status eeh_cli_problem_load(const eeh_cli_problem *po, eeh_problem *pb, eeh_
         return st;
     }
     return EEH_OK;
+}
+
+static double mono_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+eeh_status eeh_cli_plan(const char *cmd, const eeh_params *p, int quiet, int *show_progress, eeh_error *err)
+{
+    *show_progress = 0;
+    eeh_run_plan pl;
+    eeh_status st = eeh_run_plan_get(p, &pl, err);
+    if (st != EEH_OK || pl.runs == 0) return st;
+    double steps = pl.steps * pl.runs;
+    if (steps < EEH_CLI_LONG_STEPS && pl.seconds < EEH_CLI_LONG_SECONDS) return EEH_OK;
+    if (quiet) return EEH_OK;
+    fprintf(stderr,
+            "eeh: %s: a long run: %.3g steps x %d run%s (%.3g s simulated each, ~%.0f DOFs), estimated %.0f s "
+            "at %.2g s per DOF and step\n",
+            cmd, pl.steps, pl.runs, pl.runs > 1 ? "s" : "", pl.t_end, pl.dofs, pl.seconds, EEH_SECONDS_PER_DOF_STEP);
+    *show_progress = isatty(STDERR_FILENO);
+    return EEH_OK;
+}
+
+void eeh_cli_progress_draw(void *ctx, const char *run, double t, double t_end)
+{
+    eeh_cli_progress *pr = ctx;
+    double now = mono_now();
+    if (pr->t_start == 0) pr->t_start = pr->t_shown = now;
+    if (now - pr->t_shown < 0.5) return;
+    pr->t_shown = now;
+    double f = t_end > 0 ? t / t_end : 0;
+    if (pr->run != run) { /* a new run: its own clock */
+        pr->run = run;
+        pr->t_run = now;
+    }
+    double el = now - pr->t_run;
+    fprintf(stderr, "\reeh: %s: %3.0f %% (t = %.4g of %.4g s), %.0f s elapsed, ~%.0f s left in this run\033[K", run,
+            100 * f, t, t_end, el, f > 0 ? el * (1 - f) / f : 0.0);
+    fflush(stderr);
+    pr->shown = 1;
+}
+
+void eeh_cli_progress_end(eeh_cli_progress *pr)
+{
+    if (pr->shown) fprintf(stderr, "\r\033[K");
+    pr->shown = 0;
 }

@@ -16,6 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "eeh/sim.h"
 #include "model/lever.h"
 #include "model/model.h"
 
@@ -158,6 +159,86 @@ static double car_wheel_load(const eeh_params *p)
     return mass * p->gravity / 4.0;
 }
 
+int eeh_step_count(double t_end, double dt, size_t *n)
+{
+    double k = ceil(t_end / dt - 1e-9);
+    if (!(k >= 0 && k <= EEH_MAX_STEPS)) return -1;
+    *n = (size_t)k;
+    return 0;
+}
+
+/* One run's time plan: motion, window, rail span and step count, with the
+ * limits of eeh/sim.h (EEH_MAX_STEPS, the solver.duration maximum). Derived
+ * times are checked before any conversion to a count: a tiny speed gives an
+ * enormous (or infinite) travel time, whose step count does not fit a
+ * size_t. */
+eeh_status eeh_run_plan_get(const eeh_params *p, eeh_run_plan *pl, eeh_error *err)
+{
+    memset(pl, 0, sizeof *pl);
+    if (p->run_kind != EEH_RUN_TRACK) return EEH_OK;
+    int nw;
+    double off[4];
+    vehicle_layout(p, off, &nw);
+    double d_last = off[nw - 1];
+    double wm = p->window_margin;
+    pl->x_front0 = p->obs_offset - wm - p->run_in;
+    pl->travel = p->run_in + 2 * wm + d_last;
+    const eeh_param_info *dur = eeh_param_find("solver.duration");
+    const double t_max = dur ? dur->hi : 1000.0;
+    const int derived = p->speed > 0 && !(p->duration > 0);
+    if (p->speed > 0) {
+        pl->t_end = derived ? pl->travel / p->speed : p->duration;
+        pl->t_win0 = p->run_in / p->speed;
+        pl->t_win1 = pl->travel / p->speed;
+        if (pl->t_win1 > pl->t_end) pl->t_win1 = pl->t_end;
+        if (pl->t_win0 > pl->t_end) pl->t_win0 = 0;
+    } else {
+        if (!(p->duration > 0))
+            return eeh_fail(err, EEH_E_INPUT, "key 'solver.duration': must be > 0 s when vehicle.speed = 0");
+        pl->t_end = p->duration;
+        pl->t_win0 = 0;
+        pl->t_win1 = pl->t_end;
+        pl->x_front0 = p->obs_offset; /* standing on the observation point */
+    }
+    /* the fastest speed that fits both limits, for the message */
+    double t_ok = fmin(t_max, EEH_MAX_STEPS * p->dt);
+    if (derived && !(pl->t_end <= t_max))
+        return eeh_fail(err, EEH_E_INPUT,
+                        "key 'vehicle.speed' = %g m/s: the run would simulate %.3g s (travel %g m / speed), more than "
+                        "the %g s allowed (the solver.duration limit); allowed >= %.3g m/s here, or set "
+                        "solver.duration",
+                        p->speed, pl->t_end, pl->travel, t_max, pl->travel / t_ok);
+    pl->steps = ceil(pl->t_end / p->dt - 1e-9);
+    size_t n_steps;
+    if (eeh_step_count(pl->t_end, p->dt, &n_steps) != 0) {
+        if (derived)
+            return eeh_fail(err, EEH_E_INPUT,
+                            "key 'vehicle.speed' = %g m/s: the run would take %.3g steps (%.3g s simulated, "
+                            "solver.dt = %g s), more than the %g allowed; allowed >= %.3g m/s here, or raise "
+                            "solver.dt",
+                            p->speed, pl->steps, pl->t_end, p->dt, EEH_MAX_STEPS, pl->travel / t_ok);
+        return eeh_fail(err, EEH_E_INPUT,
+                        "key 'solver.dt' = %g s: the run would take %.3g steps (solver.duration = %g s), more than "
+                        "the %g allowed; allowed >= %.3g s here",
+                        p->dt, pl->steps, pl->t_end, EEH_MAX_STEPS, pl->t_end / EEH_MAX_STEPS);
+    }
+    /* the rail spans every wheel position of the run AND the observation
+     * point (a solver.duration shorter than the travel must not leave the
+     * point off the mesh), with end_margin beyond both */
+    double x_front_end = pl->x_front0 + p->speed * pl->t_end;
+    pl->rail_x0 = fmin(pl->x_front0 - d_last, p->obs_offset) - p->end_margin;
+    pl->rail_x1 = fmax(fmax(x_front_end, pl->x_front0), p->obs_offset) + p->end_margin;
+    double kmin = floor(pl->rail_x0 / p->spacing), kmax = ceil(pl->rail_x1 / p->spacing), fr[48];
+    double bays = fmax(kmax - kmin, 2), nf = bay_fractions(p->elements_per_bay, p->obs_offset / p->spacing, fr);
+    pl->dofs = 2 * (bays * nf + 1) + (bays + 1) * (p->layers - 1) + (double)eeh_lever_ndof(p) +
+               (p->vehicle_kind == EEH_VEH_CAR ? 10 : p->vehicle_kind == EEH_VEH_WHEELSET ? 1 : 0);
+    pl->runs = p->mount == EEH_MOUNT_NONE ? 1 : p->mount == EEH_MOUNT_RAIL ? 2
+             : p->coupling == EEH_COUPLING_ONE_WAY ? 2 : 3;
+    int full_runs = p->mount == EEH_MOUNT_LEVER && p->coupling == EEH_COUPLING_ONE_WAY ? 1 : pl->runs;
+    pl->seconds = pl->steps * pl->dofs * full_runs * EEH_SECONDS_PER_DOF_STEP;
+    return EEH_OK;
+}
+
 static eeh_status build(eeh_model *m, eeh_error *err)
 {
     const eeh_params *p = &m->p;
@@ -165,34 +246,18 @@ static eeh_status build(eeh_model *m, eeh_error *err)
     double off[4];
     vehicle_layout(p, off, &nw);
     m->n_wheels = nw;
-    double d_last = off[nw - 1];
 
     /* motion and window */
-    double wm = p->window_margin;
+    eeh_run_plan pl;
+    eeh_status st = eeh_run_plan_get(p, &pl, err);
+    if (st != EEH_OK) return st;
     m->obs_x = p->obs_offset;
     m->speed = p->speed;
-    m->x_front0 = m->obs_x - wm - p->run_in;
-    double travel = p->run_in + 2 * wm + d_last;
-    if (p->speed > 0) {
-        m->t_end = p->duration > 0 ? p->duration : travel / p->speed;
-        m->t_win0 = p->run_in / p->speed;
-        m->t_win1 = travel / p->speed;
-        if (m->t_win1 > m->t_end) m->t_win1 = m->t_end;
-        if (m->t_win0 > m->t_end) m->t_win0 = 0;
-    } else {
-        if (!(p->duration > 0))
-            return eeh_fail(err, EEH_E_INPUT, "key 'solver.duration': must be > 0 s when vehicle.speed = 0");
-        m->t_end = p->duration;
-        m->t_win0 = 0;
-        m->t_win1 = m->t_end;
-        m->x_front0 = m->obs_x; /* standing on the observation point */
-    }
-    /* the rail spans every wheel position of the run AND the observation
-     * point (a solver.duration shorter than the travel must not leave the
-     * point off the mesh), with end_margin beyond both */
-    double x_front_end = m->x_front0 + p->speed * m->t_end;
-    double xmin = fmin(m->x_front0 - d_last, m->obs_x) - p->end_margin;
-    double xmax = fmax(fmax(x_front_end, m->x_front0), m->obs_x) + p->end_margin;
+    m->x_front0 = pl.x_front0;
+    m->t_end = pl.t_end;
+    m->t_win0 = pl.t_win0;
+    m->t_win1 = pl.t_win1;
+    double travel = pl.travel, xmin = pl.rail_x0, xmax = pl.rail_x1;
     double s = p->spacing;
     long kmin = (long)floor(xmin / s), kmax = (long)ceil(xmax / s);
     if (kmax - kmin < 2) kmax = kmin + 2;
@@ -321,7 +386,7 @@ static eeh_status build(eeh_model *m, eeh_error *err)
             k++;
         }
         /* EEH */
-        eeh_status st = eeh_lever_assemble(m, err);
+        st = eeh_lever_assemble(m, err);
         if (st != EEH_OK) {
             if (pass == 0) m->f0 = f0_keep;
             free(first);

@@ -15,6 +15,7 @@
 
 #include "eeh/irregularity.h"
 #include "eeh/params.h"
+#include "eeh/sim.h"
 #include "eeh/status.h"
 #include "solve/skyline.h"
 
@@ -87,6 +88,11 @@ typedef struct eeh_model {
 } eeh_model;
 
 eeh_status eeh_model_create(const eeh_params *p, eeh_model **out, eeh_error *err);
+
+/* n = ceil(t_end / dt) output steps; -1 (n untouched) when that is not a
+ * finite count within EEH_MAX_STEPS (eeh/sim.h), so no caller converts an
+ * out-of-range double to size_t. */
+int eeh_step_count(double t_end, double dt, size_t *n);
 void eeh_model_destroy(eeh_model *m);
 
 /* Contact geometry of every wheel at time t. */

@@ -64,6 +64,8 @@ int eeh_recorder_sample(void *ctx, double t, const double *q, const double *v, c
     eeh_recorder *rec = ctx;
     const eeh_model *m = rec->m;
     eeh_trace *tr = rec->tr;
+    if (rec->progress && ++rec->n_sampled % EEH_PROGRESS_STEPS == 0)
+        rec->progress(rec->progress_ctx, rec->progress_run, t, m->t_end);
     double *row = eeh_trace_append(tr);
     if (!row) {
         rec->failed = 1;

@@ -15,6 +15,10 @@ typedef struct eeh_recorder {
     int c_zs, c_vs, c_as;      /* slab (coil, hinge) motion; -1 over rigid ground */
     int c_I, c_Uoc, c_Ul, c_M; /* coil current, voltages, lever max moment; -1 without */
     int failed; /* out of memory */
+    eeh_progress_fn progress; /* optional, called every EEH_PROGRESS_STEPS samples */
+    void *progress_ctx;
+    const char *progress_run;
+    size_t n_sampled;
 } eeh_recorder;
 
 /* Define the channels of the model's run; tr is emptied. */

@@ -34,7 +34,8 @@ static const eeh_param_info table[] = {
     /* vehicle */
     E("vehicle.kind", vehicle_kind, vehicle_names, 3, 0,
       "car: 10-DOF half car on one rail (paper Eq. 1); loads: constant moving loads; wheelset: one wheelset under a static load"),
-    R("vehicle.speed", speed, "m/s", 300.0 / 3.6, 0.0, 150.0, "train speed (default 300 km/h; TP: the car runs 250-350 km/h)"),
+    R("vehicle.speed", speed, "m/s", 300.0 / 3.6, 0.0, 150.0, "train speed (default 300 km/h; TP: the car runs 250-350 km/h); with solver.duration = 0 the run "
+      "lasts travel / speed, limited like solver.duration (1000 s) and to 1e7 steps of solver.dt"),
     RP("vehicle.car_mass", car_mass, "kg", 34000.0, 1e6, "car body mass M_c, full car (Table 2)"),
     RP("vehicle.car_inertia", car_inertia, "kg m^2", 2.278e6, 1e9, "car body pitch inertia J_c, full car (Table 2)"),
     RP("vehicle.bogie_mass", bogie_mass, "kg", 3000.0, 1e5, "bogie mass M_t (Table 2)"),
@@ -100,7 +101,8 @@ static const eeh_param_info table[] = {
     RP("solver.rtol", rtol, "1", 1e-4, 0.1, "CVODE relative tolerance"),
     RP("solver.atol", atol, "m", 1e-8, 1.0, "CVODE absolute tolerance on displacements (velocities: atol x 1000 1/s)"),
     R("solver.duration", duration, "s", 0.0, 0.0, 1000.0,
-      "simulated time; 0 = from the start position until the last wheel leaves the window (required when speed = 0)"),
+      "simulated time; 0 = from the start position until the last wheel leaves the window (required when speed = 0); "
+      "at most 1e7 steps of solver.dt"),
 
     /* observation */
     R("observe.offset", obs_offset, "m", 0.3, 0.0, 5.0,

@@ -20,6 +20,17 @@
 eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, double t_win0, double t_win1, eeh_trace *tr,
                           eeh_summary *s, double *F_rms, double *F_freq, eeh_error *err);
 
+/* Progress reporting of one run (see eeh_progress_fn). */
+typedef struct eeh_progress {
+    eeh_progress_fn fn; /* NULL = none */
+    void *ctx;
+    const char *run;    /* the run's name */
+} eeh_progress;
+
+/* eeh_run with progress reports (pg may be NULL). */
+eeh_status eeh_run_progress(const eeh_params *p, eeh_trace *tr, eeh_summary *s, const eeh_progress *pg,
+                            eeh_error *err);
+
 /* Estimated relative error of a one-way PAF / power (see oneway.c). */
 double eeh_oneway_error(const eeh_params *p, double F_rms, double F_freq, double rail_vel_rms);
 

@@ -33,7 +33,23 @@ typedef struct cached_run {
 
 struct eeh_evaluator {
     cached_run noeeh, ref;
+    eeh_progress_fn progress; /* optional */
+    void *progress_ctx;
 };
+
+void eeh_evaluator_set_progress(eeh_evaluator *ev, eeh_progress_fn fn, void *ctx)
+{
+    ev->progress = fn;
+    ev->progress_ctx = ctx;
+}
+
+/* eeh_run, reporting progress under the run's name */
+static eeh_status run_named(const eeh_evaluator *ev, const char *name, const eeh_params *p, eeh_trace *tr,
+                            eeh_summary *s, eeh_error *err)
+{
+    eeh_progress pg = {ev->progress, ev->progress_ctx, name};
+    return eeh_run_progress(p, tr, s, &pg, err);
+}
 
 eeh_status eeh_evaluator_create(eeh_evaluator **out, eeh_error *err)
 {
@@ -92,7 +108,8 @@ static int same_params(const eeh_params *a, const eeh_params *b, int skip_harves
 }
 
 /* The cached companion run with mount (none or rail), run if needed. */
-static eeh_status companion(cached_run *c, const eeh_params *p, int mount, int keep_trace, eeh_error *err)
+static eeh_status companion(const eeh_evaluator *ev, cached_run *c, const eeh_params *p, int mount, int keep_trace,
+                            eeh_error *err)
 {
     int skip_h = mount == EEH_MOUNT_NONE;
     if (c->valid && same_params(&c->p, p, skip_h)) return EEH_OK;
@@ -101,7 +118,8 @@ static eeh_status companion(cached_run *c, const eeh_params *p, int mount, int k
     c->p.mount = mount;
     c->p.coupling = EEH_COUPLING_TWO_WAY;
     eeh_summary_clear(&c->s);
-    eeh_status st = eeh_run(&c->p, keep_trace ? &c->tr : NULL, &c->s, err);
+    eeh_status st = run_named(ev, mount == EEH_MOUNT_NONE ? "no-EEH companion run" : "PAF reference run", &c->p,
+                              keep_trace ? &c->tr : NULL, &c->s, err);
     if (st != EEH_OK) {
         eeh_error_prefix(err, "%s run: ", mount == EEH_MOUNT_NONE ? "no-EEH companion" : "PAF reference");
         return st;
@@ -128,12 +146,12 @@ static void copy_track_part(eeh_summary *dst, const eeh_summary *src)
 
 static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_trace *tr, eeh_summary *s, eeh_error *err)
 {
-    if (p->mount == EEH_MOUNT_NONE) return eeh_run(p, tr, s, err);
-    eeh_status st = companion(&ev->noeeh, p, EEH_MOUNT_NONE, 1, err);
+    if (p->mount == EEH_MOUNT_NONE) return run_named(ev, "run", p, tr, s, err);
+    eeh_status st = companion(ev, &ev->noeeh, p, EEH_MOUNT_NONE, 1, err);
     if (st != EEH_OK) return st;
     const eeh_summary *ns = &ev->noeeh.s;
     if (p->mount == EEH_MOUNT_RAIL) {
-        st = eeh_run(p, tr, s, err);
+        st = run_named(ev, "rail harvester run", p, tr, s, err);
         if (st != EEH_OK) return st;
         s->paf = s->paf_rigid = 1.0;
         s->ref_vel_rms = s->tip_vel_rms;
@@ -152,9 +170,9 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
         s->ref_power_mean = eeh_harvester_Cl(p) * s->ref_vel_rms * s->ref_vel_rms;
         s->oneway_error = eeh_oneway_error(p, F_rms, F_freq, ns->rail_vel_rms);
     } else {
-        st = companion(&ev->ref, p, EEH_MOUNT_RAIL, 0, err);
+        st = companion(ev, &ev->ref, p, EEH_MOUNT_RAIL, 0, err);
         if (st != EEH_OK) return st;
-        st = eeh_run(p, tr, s, err);
+        st = run_named(ev, "lever run", p, tr, s, err);
         if (st != EEH_OK) return st;
         s->ref_vel_rms = ev->ref.s.tip_vel_rms;
         s->ref_power_mean = ev->ref.s.power_mean;

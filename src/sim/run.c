@@ -5,6 +5,7 @@
 #include <time.h>
 
 #include "eeh/sim.h"
+#include "sim/companion.h"
 #include "model/model.h"
 #include "observe/record.h"
 #include "solve/integrator.h"
@@ -17,6 +18,12 @@ static double now(void)
 }
 
 eeh_status eeh_run(const eeh_params *p, eeh_trace *tr_out, eeh_summary *s, eeh_error *err)
+{
+    return eeh_run_progress(p, tr_out, s, NULL, err);
+}
+
+eeh_status eeh_run_progress(const eeh_params *p, eeh_trace *tr_out, eeh_summary *s, const eeh_progress *pg,
+                            eeh_error *err)
 {
     double t0 = now();
     eeh_summary_clear(s);
@@ -34,6 +41,11 @@ eeh_status eeh_run(const eeh_params *p, eeh_trace *tr_out, eeh_summary *s, eeh_e
     st = eeh_model_start(m, q0, v0, P0, err);
     eeh_recorder rec;
     eeh_recorder_init(&rec, m, tr);
+    if (pg && pg->fn) {
+        rec.progress = pg->fn;
+        rec.progress_ctx = pg->ctx;
+        rec.progress_run = pg->run;
+    }
     size_t steps = 0;
     if (st == EEH_OK) {
         eeh_observer obs = {&rec, eeh_recorder_sample};

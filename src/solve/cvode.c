@@ -218,7 +218,12 @@ eeh_status eeh_cvode_run(const eeh_model *m, const double *q0, const double *v0,
     eeh_cgeom g0[4];
     eeh_model_contacts(m, 0.0, g0);
     if (obs->sample(obs->ctx, 0.0, yv, yv + n, a, P0, g0)) goto done;
-    size_t nout = (size_t)ceil(m->t_end / p->dt - 1e-9);
+    size_t nout;
+    if (eeh_step_count(m->t_end, p->dt, &nout) != 0) {
+        st = eeh_fail(err, EEH_E_INPUT, "run of %g s at solver.dt = %g s: more than %g steps", m->t_end, p->dt,
+                      EEH_MAX_STEPS);
+        goto done;
+    }
     for (size_t s = 1; s <= nout; s++) {
         double tout = (double)s * p->dt, tret = 0;
         int flag = CVode(mem, tout, y, &tret, CV_NORMAL);

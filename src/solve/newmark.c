@@ -152,7 +152,12 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
     /* start: static equilibrium, carried along (v0) or at rest; a = 0 */
     if (obs->sample(obs->ctx, 0.0, q, v, a, P, g)) goto done;
 
-    size_t nsteps = (size_t)ceil(m->t_end / dt - 1e-9);
+    size_t nsteps;
+    if (eeh_step_count(m->t_end, dt, &nsteps) != 0) {
+        st = eeh_fail(err, EEH_E_INPUT, "run of %g s at solver.dt = %g s: more than %g steps", m->t_end, dt,
+                      EEH_MAX_STEPS);
+        goto done;
+    }
     for (size_t s = 1; s <= nsteps; s++) {
         double t = (double)s * dt;
         for (size_t i = 0; i < n; i++) {

@@ -1,0 +1,138 @@
+/* test_run_length.c: the length of a run is limited (issue 7, item 1).
+ *
+ * Before: `--set vehicle.speed=1e-6` ran forever (3.2e7 s of simulated
+ * time, 3.2e11 steps), 1e-300 exited 0 with every figure null (the step
+ * count (size_t)ceil(t_end / dt) overflowed: undefined behaviour), 1e-320
+ * failed with "internal: no rail node at the observation point". Now the
+ * derived run time travel / speed is limited like solver.duration (its
+ * registry maximum, 1000 s) and every run to EEH_MAX_STEPS steps; a run past
+ * either is refused with EEH_E_INPUT naming the key, the derived time or
+ * steps and the limit, before anything is built. A long run that is allowed
+ * announces itself with an estimate. */
+#include "cli/cli_testutil.h"
+#include "testutil.h"
+
+static void refused(const char *speed, const char *duration, const char *dt, const char *key, const char *limit)
+{
+    eeh_params p;
+    eeh_params_default(&p);
+    SET(&p, "vehicle.speed", speed);
+    SET(&p, "solver.duration", duration);
+    SET(&p, "solver.dt", dt);
+    eeh_error err = {0};
+    eeh_run_plan pl;
+    ck_assert_int_eq(eeh_run_plan_get(&p, &pl, &err), EEH_E_INPUT);
+    printf("speed %s, duration %s, dt %s: %s\n", speed, duration, dt, err.msg);
+    ck_assert_ptr_null(strchr(err.msg, '\n'));
+    ck_assert_msg(strstr(err.msg, key), "'%s' lacks '%s'", err.msg, key);
+    ck_assert_msg(strstr(err.msg, limit), "'%s' lacks the limit '%s'", err.msg, limit);
+    /* the run itself is refused the same way, at once */
+    eeh_summary s;
+    eeh_error e2 = {0};
+    eeh_trace tr = {0};
+    ck_assert_int_eq(eeh_run(&p, &tr, &s, &e2), EEH_E_INPUT);
+    ck_assert_str_eq(e2.msg, err.msg);
+    ck_assert_uint_eq(tr.n_samples, 0);
+    eeh_trace_free(&tr);
+}
+
+START_TEST(tiny_speeds_refused)
+{
+    /* travel 32.4 m (run-in 6 + 2 x 3 margins + 20.4 m of car) */
+    refused("1e-6", "0", "1e-4", "key 'vehicle.speed' = 1e-06 m/s", "1000 s allowed");
+    refused("1e-300", "0", "1e-4", "key 'vehicle.speed'", "1000 s allowed");
+    refused("1e-320", "0", "1e-4", "key 'vehicle.speed'", "1000 s allowed"); /* subnormal: t_end = inf */
+    refused("0.01", "0", "1e-4", "key 'vehicle.speed'", "1000 s allowed");   /* 3240 s */
+    /* within 1000 s but more than 1e7 steps: 810 s at dt = 5e-5 s */
+    refused("0.04", "0", "5e-5", "key 'vehicle.speed'", "1e+07 allowed");
+    /* a given duration with a tiny step */
+    refused("0", "1000", "1e-5", "key 'solver.dt' = 1e-05 s", "1e+07 allowed");
+}
+END_TEST
+
+START_TEST(limits_are_not_overstated)
+{
+    /* the speed the message allows is accepted: 32.4 m / 1000 s */
+    eeh_params p;
+    eeh_params_default(&p);
+    SET(&p, "vehicle.speed", "0.0324");
+    eeh_run_plan pl;
+    eeh_error err = {0};
+    ck_assert_msg(eeh_run_plan_get(&p, &pl, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_double_eq_tol(pl.t_end, 1000.0, 1e-9);
+    ck_assert_double_eq(pl.steps, 1e7);
+    ck_assert_int_eq(pl.runs, 3); /* lever, PAF reference, no-EEH */
+    /* the default plan: 3888 steps, and its DOF estimate within 5 % of the model */
+    eeh_params_default(&p);
+    ck_assert(eeh_run_plan_get(&p, &pl, &err) == EEH_OK);
+    ck_assert_double_eq(pl.steps, 3888);
+    eeh_model *m = NULL;
+    ck_assert(eeh_model_create(&p, &m, &err) == EEH_OK);
+    ck_assert_msg(fabs(pl.dofs / (double)m->n - 1) < 0.05, "estimate %g DOFs, model %zu", pl.dofs, m->n);
+    ck_assert_double_eq(pl.t_end, m->t_end);
+    eeh_model_destroy(m);
+}
+END_TEST
+
+START_TEST(step_count_guard)
+{
+    size_t n = 7;
+    ck_assert_int_eq(eeh_step_count(INFINITY, 1e-4, &n), -1);
+    ck_assert_int_eq(eeh_step_count(NAN, 1e-4, &n), -1);
+    ck_assert_int_eq(eeh_step_count(1e300, 1e-4, &n), -1);
+    ck_assert_int_eq(eeh_step_count(1.0, 0.0, &n), -1);
+    ck_assert_uint_eq(n, 7);
+    ck_assert_int_eq(eeh_step_count(0.3888, 1e-4, &n), 0);
+    ck_assert_uint_eq(n, 3888);
+    ck_assert_int_eq(eeh_step_count(1000.0, 1e-4, &n), 0);
+    ck_assert_uint_eq(n, 10000000);
+}
+END_TEST
+
+START_TEST(cli_refuses_and_writes_nothing)
+{
+    const char *cwd = tmp_path("speed");
+    remove_tree(cwd);
+    run_result r = run_eeh(cwd, NULL, "simulate", "--set", "vehicle.speed=1e-6", "--out", "out", NULL);
+    ck_assert_int_eq(r.code, 2);
+    one_line_error(&r, "vehicle.speed");
+    ck_assert_msg(strstr(r.err, "1000 s"), "%s", r.err);
+    ck_assert_int_eq(dir_entries(cwd), 0);
+    run_free(&r);
+}
+END_TEST
+
+START_TEST(cli_announces_a_long_run)
+{
+    /* 0.05 m/s: 648 s simulated, 6.48e6 steps x 3 runs: announced on stderr
+     * before it starts; the missing CSV then stops it (found when the
+     * model is built), so the test does not pay for the run */
+    const char *cwd = tmp_path("long");
+    remove_tree(cwd);
+    run_result r = run_eeh(cwd, NULL, "simulate", "--set", "vehicle.speed=0.05", "--set", "irregularity.kind=csv",
+                           "--set", "irregularity.file=/nonexistent.csv", "--out", "out", NULL);
+    ck_assert_int_ne(r.code, 0);
+    ck_assert_msg(strncmp(r.err, "eeh: simulate: a long run: 6.48e+06 steps x 3 runs", 50) == 0, "%s", r.err);
+    ck_assert_msg(strstr(r.err, "estimated "), "%s", r.err);
+    run_free(&r);
+    /* --quiet: no announcement, only the error */
+    r = run_eeh(cwd, NULL, "simulate", "--quiet", "--set", "vehicle.speed=0.05", "--set", "irregularity.kind=csv",
+                "--set", "irregularity.file=/nonexistent.csv", "--out", "out", NULL);
+    ck_assert_msg(!strstr(r.err, "long run"), "%s", r.err);
+    run_free(&r);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("run_length");
+    TCase *tc = tcase_create("core");
+    tcase_set_timeout(tc, 120); /* before the fix, tiny speeds ran (near) forever */
+    tcase_add_test(tc, tiny_speeds_refused);
+    tcase_add_test(tc, limits_are_not_overstated);
+    tcase_add_test(tc, step_count_guard);
+    tcase_add_test(tc, cli_refuses_and_writes_nothing);
+    tcase_add_test(tc, cli_announces_a_long_run);
+    suite_add_tcase(s, tc);
+    return eeht_run_suite(s);
+}
