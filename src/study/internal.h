@@ -7,7 +7,9 @@
  * scan.c      grid / Latin hypercube scans
  * pareto.c    epsilon-constraint fronts
  * check.c     `eeh check`
- * report.c    report files (JSON, Markdown, CSV, plots), one commit group each */
+ * report.c    report files (JSON, Markdown, CSV, plots), one commit group each
+ * overrides.c `set = KEY=VALUE, ...` lists of [target] and [scenario] sections
+ *             (overrides.h) */
 #ifndef EEH_STUDY_INTERNAL_H
 #define EEH_STUDY_INTERNAL_H
 
@@ -53,6 +55,17 @@ eeh_study_point *study_all_points(study_engine *e, size_t *n);
 double study_elapsed(study_engine *e);
 const eeh_study *study_engine_study(study_engine *e);
 size_t study_engine_ncon(study_engine *e); /* n_con (+1 for a Pareto figure) */
+
+/* Scenarios: how many design evaluations run their scenarios concurrently
+ * (default 1: the runner's own threads are busy); the scenario summaries at
+ * x (those of the best point if x is it, else evaluated now, not counted);
+ * the bound of a study's companion store. */
+void study_engine_set_fan(study_engine *e, int threads);
+eeh_status study_engine_scenarios_at(study_engine *e, const double *x, eeh_summary *per, eeh_error *err);
+size_t study_companions_bound(const eeh_study *st);
+/* *out = a new array of the n_scen summaries at x (study_engine_scenarios_at) */
+eeh_status study_scenarios_new(study_engine *e, const eeh_study *st, const double *x, eeh_summary **out,
+                               eeh_error *err);
 
 /* Objective in minimisation form (maximised figures negated). */
 static inline double study_F(const eeh_study *st, double f) { return st->maximize ? -f : f; }
