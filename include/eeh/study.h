@@ -181,6 +181,7 @@ typedef struct eeh_study_counts {
     long cache_hits;  /* evaluations answered by the cache */
     long failed;      /* failed evaluations (new or resumed) */
     long companion_runs; /* no-EEH and PAF-reference runs computed (shared cache; once per scenario per study) */
+    long journal_bad; /* journal records skipped on resume (damaged, invalid, repeated, cut short) */
 } eeh_study_counts;
 
 typedef struct eeh_study_result {
@@ -209,6 +210,8 @@ typedef struct eeh_study_result {
     eeh_study_point best_at_base; /* best.x on the base problem alone (the design point) */
 } eeh_study_result;
 
+/* Frees points and all (r stays valid, empty). The runners below free them
+ * themselves when they return an error (the counts are kept). */
 void eeh_study_result_free(eeh_study_result *r);
 
 eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err);
