@@ -240,6 +240,16 @@ eeh_status eeh_study_check(const char *report_json, FILE *out, int *pass, eeh_er
     size_t len = 0;
     eeh_status s = study_read_file(report_json, &data, &len, err);
     if (s) return eeh_fail(err, EEH_E_INPUT, "%s: cannot read report: %s", report_json, strerror(errno));
+    /* a calibration report has its own check (calibrate.c) */
+    json_t *root = json_loadb(data, len, 0, NULL);
+    const char *cmd = root ? json_string_value(json_object_get(root, "command")) : NULL;
+    if (cmd && !strcmp(cmd, "calibrate")) {
+        free(data);
+        s = study_calibration_check(root, report_json, out, pass, err);
+        json_decref(root);
+        return s;
+    }
+    json_decref(root);
     study_report_ref ref;
     s = study_report_read(report_json, data, len, &ref, err);
     free(data);
