@@ -76,6 +76,7 @@ typedef struct eeh_summary {
     double force_increase;     /* 1, force_max / noeeh_force_max - 1 */
     double acc_rms_change;     /* 1, rail_acc_rms / noeeh_acc_rms - 1 */
     double acc_max_change;     /* 1, rail_acc_max / noeeh_acc_max - 1 */
+    double companion_contact_lost; /* 1 if a companion run (no-EEH, PAF reference) lost contact in the window */
     /* run.kind = shaker */
     double shaker_voltage_peak;/* V, steady-state peak coil voltage */
     double shaker_rel_amp;     /* m, steady-state relative displacement amplitude of the magnet */
@@ -93,6 +94,17 @@ typedef struct eeh_summary_info {
 } eeh_summary_info;
 
 const eeh_summary_info *eeh_summary_table(size_t *count);
+
+/* Validity of a run's figures. A run is invalid when a wheel left the rail
+ * in the evaluation window (contact_lost, or companion_contact_lost: the
+ * PAF and the with/without figures then come from a run that lost
+ * contact): its figures describe a vehicle partly in flight, not a train on
+ * its track. Figures that do not apply (NAN) count as valid. The warnings
+ * say why, one line each (no newline, at most EEH_WARNING_LEN - 1 chars);
+ * eeh_summary_warnings returns how many there are (it fills at most max). */
+#define EEH_WARNING_LEN 240
+int eeh_summary_valid(const eeh_summary *s);
+size_t eeh_summary_warnings(const eeh_summary *s, char (*w)[EEH_WARNING_LEN], size_t max);
 /* Every figure set to NAN ("not computed"). */
 void eeh_summary_clear(eeh_summary *s);
 /* Value of a figure by name; EEH_E_INPUT for an unknown name. */
@@ -118,12 +130,32 @@ typedef struct eeh_run_plan {
     double dofs;           /* 1, DOFs of the coupled model (estimate, for cost estimates) */
     double seconds;        /* s, wall-time estimate of the evaluation: steps x DOFs x runs x
                             * EEH_SECONDS_PER_DOF_STEP (the lever-only one-way run neglected) */
+    /* resolution (docs/model.md, "Resolution"): the frequencies solver.dt must resolve */
+    double f_contact;      /* Hz, wheelset on its contact spring sqrt(k_h / m_w) / (2 pi); NAN without wheel DOFs */
+    double f_excite;       /* Hz, highest excitation: support passing V / s, irregularity V / lambda */
+    double f_lever;        /* Hz, first lever frequency; NAN without a lever */
+    int lever_stiff;       /* 1: f_lever >= EEH_LEVER_STIFF x max(f_contact, f_excite), not checked */
+    double dt_max;         /* s, the largest solver.dt the criteria allow */
 } eeh_run_plan;
+
+/* Resolution criteria of a track run (chosen from the convergence study in
+ * docs/model.md): solver.dt must give at least EEH_STEPS_PER_PERIOD steps
+ * per period of the wheelset-on-contact frequency, of the highest
+ * excitation frequency (support passing, the irregularity's shortest
+ * wavelength) and of the lever's first frequency, unless the lever is
+ * stiff (f_lever >= EEH_LEVER_STIFF x the others: it then follows the rail
+ * quasi-statically). At 12 steps the PAF, power, forces and velocities are
+ * within 0.7 % of the converged values at 300 and 350 km/h (10 steps:
+ * 0.97 %). */
+#define EEH_STEPS_PER_PERIOD 12.0
+#define EEH_LEVER_STIFF 5.0
 
 /* The plan of a run.kind = track evaluation, with the limits checked:
  * EEH_E_INPUT naming vehicle.speed (derived run time), solver.duration or
  * solver.dt, the derived time or steps and the limit, when the run would be
- * longer than allowed. Other run kinds: steps = 0, runs = 0. */
+ * longer than allowed; EEH_E_INPUT naming solver.dt, the criterion and
+ * dt_max when the step does not resolve the model. Other run kinds:
+ * steps = 0, runs = 0. */
 eeh_status eeh_run_plan_get(const eeh_params *p, eeh_run_plan *plan, eeh_error *err);
 
 /* Progress of a run's time loop, called about every EEH_PROGRESS_STEPS

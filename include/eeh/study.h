@@ -81,6 +81,12 @@ typedef struct eeh_study_scenario {
 
 typedef enum { EEH_SCAN_GRID = 0, EEH_SCAN_LHS = 1 } eeh_scan_method;
 
+/* [study] invalid: a design whose run is invalid (eeh_summary_valid: a wheel
+ * left the rail in the window) is infeasible (kept, never the optimum while
+ * a valid design exists, and the optimiser is steered away as from a failed
+ * one), accepted like any other, or a failed evaluation. */
+typedef enum { EEH_INVALID_INFEASIBLE = 0, EEH_INVALID_ACCEPT = 1, EEH_INVALID_FAIL = 2 } eeh_study_invalid;
+
 typedef struct eeh_study {
     eeh_params base;             /* model parameters of the problem */
     char path[EEH_PATH_LEN];     /* problem file ("" = built in) */
@@ -103,6 +109,7 @@ typedef struct eeh_study {
     int confirm;                 /* 1: confirm the optimum two-way (search runs with the problem's eeh.coupling = one_way) */
     int confirm_maxeval;         /* 1, evaluations of the two-way confirmation polish */
     double confirm_step;         /* 1, its first step as a fraction of each variable's search range */
+    int invalid;                 /* eeh_study_invalid: what a design whose run lost contact counts as */
 
     size_t n_var;
     eeh_study_var var[EEH_STUDY_MAX_VARS];
@@ -173,7 +180,8 @@ typedef struct eeh_study_point {
     char reason[160];
     double f;                     /* objective figure (NAN if failed) */
     double g[EEH_STUDY_MAX_CONS]; /* constraint figures (NAN if failed) */
-    int feasible;                 /* ok and every constraint holds */
+    int feasible;                 /* ok and every constraint holds (and valid, unless [study] invalid = accept) */
+    int valid;                    /* 1: the run kept wheel-rail contact (eeh_summary_valid); 0 also if failed */
     long seq;                     /* evaluation number in the study (journal order, from 1) */
 } eeh_study_point;
 

@@ -9,6 +9,7 @@
 
 #include "eeh/params.h"
 #include "eeh/problem.h"
+#include "eeh/sim.h"
 #include "eeh/status.h"
 
 /* Exit codes. */
@@ -61,6 +62,10 @@ int eeh_cli_flag(const char *arg, const char *name);
 int eeh_cli_is_help(const char *arg);
 /* Print the usage of a command to fp. */
 void eeh_cli_print_usage(FILE *fp, const char *cmd);
+
+/* Print every warning of a summary (eeh_summary_warnings) on stderr as
+ * "eeh: warning: ...", one line each. */
+void eeh_cli_warnings(const eeh_summary *s);
 
 /* Long runs. A track run is "long" when its plan (eeh_run_plan_get) has
  * at least EEH_CLI_LONG_STEPS output steps over all its runs or an

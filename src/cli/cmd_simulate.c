@@ -29,7 +29,10 @@ const char eeh_usage_simulate[] =
     "               paper Fig. 8) and, two-way, DIR/fig12_wheel_rail_force.png and\n"
     "               DIR/fig12_rail_acceleration.png (with and without the EEH,\n"
     "               paper Fig. 12). Each PNG comes with its .dat and .gp (needs gnuplot)\n"
-    "  --quiet      print nothing on success\n";
+    "  --quiet      print nothing on success but warnings\n\n"
+    "A run that lost wheel-rail contact in its evaluation window exits 0 with\n"
+    "\"valid\": false and its \"warnings\" in summary.json, and one line\n"
+    "\"eeh: warning: ...\" per warning on stderr.\n";
 
 typedef struct sim_opts {
     eeh_cli_problem po;
@@ -245,6 +248,7 @@ int eeh_cmd_simulate(int argc, char **argv)
     } else if (!o.quiet) {
         print_table(&pb, &s, dir, n_plots);
     }
+    if (!st) eeh_cli_warnings(&s);
     json_decref(doc);
     eeh_trace_free(&tr);
     eeh_trace_free(&tr0);

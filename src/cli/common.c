@@ -145,3 +145,10 @@ void eeh_cli_progress_end(eeh_cli_progress *pr)
     if (pr->shown) fprintf(stderr, "\r\033[K");
     pr->shown = 0;
 }
+
+void eeh_cli_warnings(const eeh_summary *s)
+{
+    char w[8][EEH_WARNING_LEN];
+    size_t n = eeh_summary_warnings(s, w, 8);
+    for (size_t i = 0; i < n && i < 8; i++) fprintf(stderr, "eeh: warning: %s\n", w[i]);
+}

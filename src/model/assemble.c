@@ -13,9 +13,11 @@
  * Track and lever self-weight are left out: in a linear system they only add
  * a constant static offset. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "eeh/modes.h"
 #include "eeh/sim.h"
 #include "model/lever.h"
 #include "model/model.h"
@@ -159,6 +161,74 @@ static double car_wheel_load(const eeh_params *p)
     return mass * p->gravity / 4.0;
 }
 
+static double static_wheel_load(const eeh_params *p)
+{
+    return p->vehicle_kind == EEH_VEH_CAR || p->wheel_load <= 0 ? car_wheel_load(p) : p->wheel_load;
+}
+
+/* Linear contact stiffness k_h (N/m) at the static load P0; *G the Hertz constant. */
+static double contact_stiffness(const eeh_params *p, double P0, double *G)
+{
+    *G = p->hertz_G > 0 ? p->hertz_G : 4.57e-8 * pow(p->wheel_radius, -0.149);
+    return p->contact_k > 0 ? p->contact_k : 1.5 * cbrt(P0) / *G;
+}
+
+/* The frequencies solver.dt must resolve, and the check (see eeh/sim.h). */
+static eeh_status resolution(const eeh_params *p, eeh_run_plan *pl, eeh_error *err)
+{
+    const double two_pi = 6.283185307179586, N = EEH_STEPS_PER_PERIOD;
+    pl->f_contact = pl->f_lever = NAN;
+    if (p->vehicle_kind != EEH_VEH_LOADS) {
+        double G, kh = contact_stiffness(p, static_wheel_load(p), &G);
+        pl->f_contact = sqrt(kh / (0.5 * p->wheelset_mass)) / two_pi;
+    }
+    /* support passing, and the irregularity's shortest wavelength (a csv
+     * profile's content is not known here: support passing only) */
+    double V = p->speed, fe = V / p->spacing;
+    const char *fe_what = "support passing V / track.spacing";
+    double lam = 0;
+    const char *lam_key = NULL;
+    switch (p->irr_kind) {
+    case EEH_IRR_HARMONIC:
+    case EEH_IRR_DIP:
+    case EEH_IRR_BUMP:
+        if (p->irr_amplitude > 0) lam = p->irr_wavelength, lam_key = "irregularity.wavelength";
+        break;
+    case EEH_IRR_GERMAN_LOW:
+    case EEH_IRR_GERMAN_HIGH:
+    case EEH_IRR_CHINESE:
+    case EEH_IRR_FRA6:
+        if (p->irr_scale > 0) lam = p->irr_lambda_min, lam_key = "irregularity.lambda_min";
+        break;
+    default:
+        break;
+    }
+    if (lam_key && V / lam > fe) fe = V / lam, fe_what = lam_key;
+    pl->f_excite = fe;
+    double fmax = fe;
+    const char *what = fe_what;
+    if (pl->f_contact > fmax) fmax = pl->f_contact, what = "the wheelset on its contact spring";
+    if (p->mount == EEH_MOUNT_LEVER) {
+        double f1[1] = {NAN};
+        eeh_status st = eeh_lever_modes(p, f1, 1, err);
+        if (st != EEH_OK) return st;
+        pl->f_lever = f1[0];
+        double fo = fmax > 0 ? fmax : 0;
+        pl->lever_stiff = !(pl->f_lever < EEH_LEVER_STIFF * fo) && fo > 0;
+        if (!pl->lever_stiff && pl->f_lever > fmax) fmax = pl->f_lever, what = "the lever's first mode";
+    }
+    pl->dt_max = fmax > 0 ? 1.0 / (N * fmax) : INFINITY;
+    if (p->dt > pl->dt_max * (1 + 1e-12)) {
+        char where[96] = "";
+        if (what == fe_what && lam_key) snprintf(where, sizeof where, " at %s = %g m", lam_key, lam);
+        return eeh_fail(err, EEH_E_INPUT,
+                        "key 'solver.dt' = %g s: does not resolve %s%s (%.4g Hz: %.3g steps per period, at least "
+                        "%g needed); allowed <= %.4g s",
+                        p->dt, what, where, fmax, 1.0 / (fmax * p->dt), N, pl->dt_max);
+    }
+    return EEH_OK;
+}
+
 int eeh_step_count(double t_end, double dt, size_t *n)
 {
     double k = ceil(t_end / dt - 1e-9);
@@ -172,7 +242,7 @@ int eeh_step_count(double t_end, double dt, size_t *n)
  * times are checked before any conversion to a count: a tiny speed gives an
  * enormous (or infinite) travel time, whose step count does not fit a
  * size_t. */
-eeh_status eeh_run_plan_get(const eeh_params *p, eeh_run_plan *pl, eeh_error *err)
+static eeh_status run_length(const eeh_params *p, eeh_run_plan *pl, eeh_error *err)
 {
     memset(pl, 0, sizeof *pl);
     if (p->run_kind != EEH_RUN_TRACK) return EEH_OK;
@@ -239,6 +309,13 @@ eeh_status eeh_run_plan_get(const eeh_params *p, eeh_run_plan *pl, eeh_error *er
     return EEH_OK;
 }
 
+eeh_status eeh_run_plan_get(const eeh_params *p, eeh_run_plan *pl, eeh_error *err)
+{
+    eeh_status st = run_length(p, pl, err);
+    if (st != EEH_OK || p->run_kind != EEH_RUN_TRACK) return st;
+    return resolution(p, pl, err);
+}
+
 static eeh_status build(eeh_model *m, eeh_error *err)
 {
     const eeh_params *p = &m->p;
@@ -249,7 +326,7 @@ static eeh_status build(eeh_model *m, eeh_error *err)
 
     /* motion and window */
     eeh_run_plan pl;
-    eeh_status st = eeh_run_plan_get(p, &pl, err);
+    eeh_status st = run_length(p, &pl, err); /* resolution: eeh_run, eeh_evaluate */
     if (st != EEH_OK) return st;
     m->obs_x = p->obs_offset;
     m->speed = p->speed;
@@ -315,7 +392,7 @@ static eeh_status build(eeh_model *m, eeh_error *err)
     m->n = vstart + veh_n;
 
     /* wheels */
-    m->P0 = p->vehicle_kind == EEH_VEH_CAR || p->wheel_load <= 0 ? car_wheel_load(p) : p->wheel_load;
+    m->P0 = static_wheel_load(p);
     for (int i = 0; i < nw; i++) {
         m->wheel[i].offset = off[i];
         m->wheel[i].dof = veh_n ? vstart + (size_t)i : EEH_NONE;
@@ -325,8 +402,7 @@ static eeh_status build(eeh_model *m, eeh_error *err)
 
     /* contact law */
     m->law = p->contact_law;
-    m->G = p->hertz_G > 0 ? p->hertz_G : 4.57e-8 * pow(p->wheel_radius, -0.149);
-    m->kh = p->contact_k > 0 ? p->contact_k : 1.5 * cbrt(m->P0) / m->G;
+    m->kh = contact_stiffness(p, m->P0, &m->G);
 
     /* pad nearest to the observation point */
     {

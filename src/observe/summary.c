@@ -2,6 +2,7 @@
  * or a report can refer to any figure by name. */
 #include <math.h>
 #include <stddef.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "eeh/sim.h"
@@ -46,6 +47,7 @@ static const eeh_summary_info table[] = {
     S(force_increase, "1", "relative increase of the max wheel-rail force caused by the EEH"),
     S(acc_rms_change, "1", "relative change of the rail acceleration rms caused by the EEH"),
     S(acc_max_change, "1", "relative change of the max rail acceleration caused by the EEH"),
+    S(companion_contact_lost, "1", "1 if a companion run (no-EEH, PAF reference) lost contact in the window"),
     S(shaker_voltage_peak, "V", "shaker test: steady-state peak coil voltage"),
     S(shaker_rel_amp, "m", "shaker test: steady-state relative displacement amplitude of the magnet"),
     S(shaker_power, "W", "shaker test: mean electrical power in steady state"),
@@ -73,4 +75,27 @@ eeh_status eeh_summary_get(const eeh_summary *s, const char *name, double *v, ee
             return EEH_OK;
         }
     return eeh_fail(err, EEH_E_INPUT, "unknown summary figure '%s'", name);
+}
+
+int eeh_summary_valid(const eeh_summary *s) { return !(s->contact_lost > 0) && !(s->companion_contact_lost > 0); }
+
+size_t eeh_summary_warnings(const eeh_summary *s, char (*w)[EEH_WARNING_LEN], size_t max)
+{
+    size_t n = 0;
+    if (s->contact_lost > 0) {
+        if (n < max)
+            snprintf(w[n], EEH_WARNING_LEN,
+                     "contact lost: a wheel left the rail in %.0f samples of the evaluation window [%.4g, %.4g] s "
+                     "(min wheel-rail force %.4g N); the figures do not describe a train running on its track",
+                     s->loss_samples, s->window_start, s->window_end, s->force_min);
+        n++;
+    }
+    if (s->companion_contact_lost > 0 && !(s->contact_lost > 0)) {
+        if (n < max)
+            snprintf(w[n], EEH_WARNING_LEN,
+                     "contact lost in a companion run (no-EEH or PAF reference) in the evaluation window; the PAF "
+                     "and the with/without figures do not describe a train running on its track");
+        n++;
+    }
+    return n;
 }

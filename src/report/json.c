@@ -68,6 +68,13 @@ json_t *eeh_summary_json(const eeh_params *p, const eeh_summary *s, const eeh_re
         bad |= json_object_set_new(doc, "integrator", json_string(integrator)) != 0;
         bad |= json_object_set_new(doc, "window",
                                    json_pack("[oo]", eeh_json_number(s->window_start), eeh_json_number(s->window_end))) != 0;
+        char w[8][EEH_WARNING_LEN];
+        size_t nw = eeh_summary_warnings(s, w, 8);
+        json_t *wa = json_array();
+        bad |= !wa;
+        for (size_t i = 0; i < nw && i < 8 && !bad; i++) bad |= json_array_append_new(wa, json_string(w[i])) != 0;
+        bad |= json_object_set_new(doc, "valid", json_boolean(eeh_summary_valid(s))) != 0;
+        bad |= json_object_set_new(doc, "warnings", wa) != 0;
         bad |= json_object_set(doc, "summary", summary) != 0;
         bad |= json_object_set(doc, "units", units) != 0;
         bad |= json_object_set_new(doc, "params", eeh_params_json(p)) != 0;

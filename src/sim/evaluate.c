@@ -310,6 +310,7 @@ static void with_without(eeh_summary *s, const eeh_summary *ns)
     s->force_increase = s->force_max / ns->force_max - 1.0;
     s->acc_rms_change = s->rail_acc_rms / ns->rail_acc_rms - 1.0;
     s->acc_max_change = s->rail_acc_max / ns->rail_acc_max - 1.0;
+    s->companion_contact_lost = ns->contact_lost;
 }
 
 /* the vehicle-track part of a summary (everything before the harvester block) */
@@ -324,6 +325,9 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
                                  comp_entry **held, eeh_error *err)
 {
     if (held) *held = NULL;
+    eeh_run_plan pl; /* the whole evaluation's limits and resolution (incl. the one-way lever), up front */
+    eeh_status pst = eeh_run_plan_get(p, &pl, err);
+    if (pst != EEH_OK) return pst;
     if (p->mount == EEH_MOUNT_NONE) return run_named(ev, "run", p, tr, s, err);
     comp_entry *ne = NULL, *re = NULL;
     eeh_status st = companion(ev, ev->cc, p, EEH_MOUNT_NONE, 1, &ne, err);
@@ -349,6 +353,7 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
         if (st != EEH_OK) goto out;
         s->ref_power_mean = eeh_harvester_Cl(p) * s->ref_vel_rms * s->ref_vel_rms;
         s->oneway_error = eeh_oneway_error(p, F_rms, F_freq, ns->rail_vel_rms);
+        s->companion_contact_lost = ns->contact_lost; /* the drive, and the track part of s */
     } else {
         st = companion(ev, ev->cc, p, EEH_MOUNT_RAIL, 0, &re, err);
         if (st != EEH_OK) goto out;
@@ -357,6 +362,7 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
         s->ref_vel_rms = re->s.tip_vel_rms;
         s->ref_power_mean = re->s.power_mean;
         with_without(s, ns);
+        if (re->s.contact_lost > 0) s->companion_contact_lost = re->s.contact_lost;
     }
     s->lever_f1 = f1;
     s->paf_rigid = p->lever_ratio * p->lever_ratio;

@@ -28,7 +28,10 @@ eeh_status eeh_run_progress(const eeh_params *p, eeh_trace *tr_out, eeh_summary 
     double t0 = now();
     eeh_summary_clear(s);
     eeh_model *m = NULL;
-    eeh_status st = eeh_model_create(p, &m, err);
+    eeh_run_plan pl;
+    eeh_status st = eeh_run_plan_get(p, &pl, err); /* length and resolution, before anything is built */
+    if (st != EEH_OK) return st;
+    st = eeh_model_create(p, &m, err);
     if (st != EEH_OK) return st;
     eeh_trace local = {0}, *tr = tr_out ? tr_out : &local;
     double *q0 = malloc(m->n * sizeof *q0), *v0 = malloc(m->n * sizeof *v0), P0[4];

@@ -188,6 +188,11 @@ static void fill_point(study_engine *e, const eeh_summary *s, eeh_study_point *p
     const eeh_study *st = e->st;
     pt->f = NAN;
     for (size_t k = 0; k < EEH_STUDY_MAX_CONS; k++) pt->g[k] = NAN;
+    pt->valid = pt->ok && eeh_summary_valid(s);
+    if (pt->ok && !pt->valid && st->invalid == EEH_INVALID_FAIL) {
+        pt->ok = 0;
+        snprintf(pt->reason, sizeof pt->reason, "invalid run ([study] invalid = fail): contact lost in the window");
+    }
     if (!pt->ok) {
         pt->feasible = 0;
         return;
@@ -202,7 +207,7 @@ static void fill_point(study_engine *e, const eeh_summary *s, eeh_study_point *p
         pt->ok = 0;
         snprintf(pt->reason, sizeof pt->reason, "figure %s is not finite", e->figure2);
     }
-    pt->feasible = pt->ok && study_violation(st, pt) == 0;
+    pt->feasible = pt->ok && study_violation(st, pt) == 0 && (pt->valid || st->invalid == EEH_INVALID_ACCEPT);
     for (size_t k = 0; pt->ok && k < st->n_con; k++)
         if (!isfinite(pt->g[k])) pt->feasible = 0;
 }

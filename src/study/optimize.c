@@ -132,7 +132,7 @@ static double obj_cb(unsigned n, const double *u, double *grad, void *data)
     (void)n, (void)grad;
     start_ctx *c = data;
     const eeh_study_point *pt = point_at(c, u);
-    if (!pt->ok) return fallback(c);
+    if (!pt->ok || (!pt->valid && c->s->st->invalid == EEH_INVALID_INFEASIBLE)) return fallback(c);
     double F = search_f(c->s, pt);
     if (c->penalised) F += c->s->st->penalty * search_viol(c->s, pt);
     if (!c->have_worst || F > c->worst) c->worst = F, c->have_worst = 1;

@@ -141,7 +141,7 @@ static int parse_bool_sense(const char *v, int *maximize)
 
 static const char *const study_keys =
     "algorithm, local, maxeval, maxtime, xtol_rel, ftol_rel, seed, starts, local_maxeval, local_step, threads, "
-    "penalty, slice_points, confirm, confirm_maxeval, confirm_step";
+    "penalty, slice_points, confirm, confirm_maxeval, confirm_step, invalid";
 
 static eeh_status study_entry(ctx *c, eeh_study *st, const eeh_problem_entry *en)
 {
@@ -165,6 +165,12 @@ static eeh_status study_entry(ctx *c, eeh_study *st, const eeh_problem_entry *en
     }
     if (!strcmp(k, "confirm_maxeval")) return integer(c, en, 1, 1e8, &st->confirm_maxeval);
     if (!strcmp(k, "confirm_step")) return num_range(c, en, 0, 1, 1, &st->confirm_step);
+    if (!strcmp(k, "invalid")) {
+        static const char *const rule[] = {"infeasible", "accept", "fail"};
+        for (int i = 0; i < 3; i++)
+            if (!strcmp(en->value, rule[i])) return st->invalid = i, EEH_OK;
+        return bad(c, en, "allowed infeasible, accept or fail");
+    }
     if (!strcmp(k, "seed")) {
         int s = 0;
         eeh_status r = integer(c, en, 0, 2147483647.0, &s);
@@ -270,6 +276,7 @@ static void defaults(eeh_study *st)
     st->confirm = 0;
     st->confirm_maxeval = 12;
     st->confirm_step = 0.1;
+    st->invalid = EEH_INVALID_INFEASIBLE;
     st->scan_method = EEH_SCAN_GRID;
     st->scan_points = 21;
     st->scan_samples = 100;
