@@ -97,7 +97,8 @@ static const eeh_param_info table[] = {
     /* solver */
     E("solver.integrator", integrator, int_names, 2, 0,
       "newmark: Newmark-beta (paper Sec. 2.3); cvode: SUNDIALS CVODE BDF, Newton-GMRES with the exact linear-part preconditioner"),
-    RP("solver.dt", dt, "s", 1e-4, 1e-2, "Newmark time step; output interval of CVODE"),
+    RP("solver.dt", dt, "s", 1e-4, 1e-2, "Newmark time step; output interval of CVODE; at most 1/12 of the period of the wheel-on-contact "
+      "frequency, the support passing / shortest irregularity wavelength and the lever's first mode (docs/model.md)"),
     RP("solver.beta", newmark_beta, "1", 0.25, 0.5, "Newmark beta (0.25 = average acceleration, unconditionally stable)"),
     R("solver.gamma", newmark_gamma, "1", 0.5, 0.5, 1.0, "Newmark gamma (0.5 = no numerical damping)"),
     RP("solver.rtol", rtol, "1", 1e-4, 0.1, "CVODE relative tolerance"),
