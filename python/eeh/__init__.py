@@ -17,6 +17,8 @@ numpy is optional: with it the loaders return numpy arrays, without it lists.
 """
 
 import json as _json
+import os as _os
+import tempfile as _tempfile
 import threading as _threading
 
 from . import _native
@@ -37,6 +39,7 @@ __all__ = [
     "load_trace",
     "optimize",
     "pareto",
+    "run",
     "scan",
     "simulate",
     "version",
@@ -221,6 +224,15 @@ def simulate(problem=None, set=None, out=None):
     first)."""
     with Case(problem, set) as c:
         return c.simulate(out)
+
+
+def run(problem=None, set=None):
+    """simulate() and its recorded channels in one call: (summary document,
+    trace Table), the trace as load_trace reads trace.csv (written to a
+    temporary directory that is removed)."""
+    with _tempfile.TemporaryDirectory(prefix="eeh-run-") as d:
+        s = simulate(problem, set, out=d)
+        return s, load_trace(_os.path.join(d, "trace.csv"))
 
 
 def optimize(problem=None, set=None, out=None, resume=False):

@@ -111,6 +111,20 @@ class Simulate(unittest.TestCase):
         finally:
             shutil.rmtree(d)
 
+    def test_run_gives_summary_and_trace(self):
+        s, tr = eeh.run(TINY, set={"vehicle.speed": 40.0})
+        d = tempfile.mkdtemp(prefix="eeh-py-run-")
+        try:
+            s2 = eeh.simulate(TINY, set={"vehicle.speed": 40.0}, out=d)
+            tr2 = eeh.load_trace(os.path.join(d, "trace.csv"))
+        finally:
+            shutil.rmtree(d)
+        self.assertEqual(without_wall_time(s["summary"]), without_wall_time(s2["summary"]))
+        self.assertEqual(tr.columns, tr2.columns)
+        self.assertEqual(tr.units, tr2.units)
+        for c in tr:
+            self.assertEqual(list(tr[c]), list(tr2[c]))
+
     def test_bad_input(self):
         with self.assertRaises(eeh.InputError) as e:
             eeh.simulate(set={"vehicle.no_such_key": 1})
