@@ -1,0 +1,11 @@
+# Written by eeh 0.1.0. Redraw with `gnuplot scan.gp` in this directory.
+if (!exists("outfile")) outfile = 'scan.png'
+if (!exists("datafile")) datafile = 'scan.dat'
+set terminal pngcairo size 1000,600 noenhanced font 'sans,10'
+set output outfile
+set grid
+set key outside right top
+set title "shaker_voltage_peak along shaker.amplitude"
+set xlabel "shaker.amplitude [m]"
+set ylabel "shaker_voltage_peak [V]"
+plot datafile index 0 using 1:2 with linespoints pt 7 ps 0.6 lw 1.5 title ""
