@@ -26,7 +26,9 @@ static int check_report(const char *problem)
 }
 
 static const char *const fast[] = {"fig10b_ei_peak", "fig9a_ratio_opt_cl100", "fig10a_ratio_ei100", "fig9b_power_cl",
-                                   "speed_250kmh_ei_peak", "speed_350kmh_ei_peak"};
+                                   "speed_250kmh_ei_peak", "speed_350kmh_ei_peak",
+                                   /* calibrated twins (parameter_set = paper) */
+                                   "paper/fig10b_ei_peak", "paper/fig9a_ratio_opt_cl100"};
 
 START_TEST(paper_optimum_holds)
 {
