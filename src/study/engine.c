@@ -614,6 +614,13 @@ eeh_status study_engine_create(study_engine **out, const eeh_study *st, const ee
      * irregularity CSV, ...) is the problem's error, as `eeh simulate` gives
      * it, not a failure of every design */
     eeh_status s = e->o.eval ? EEH_OK : eeh_run_check(&st->base, err);
+    for (size_t j = 0; !s && !e->o.eval && j < st->n_scen; j++) {
+        eeh_params q; /* and each scenario's model, with the base values of the design variables */
+        s = study_scen_params(e->sc, j, &st->base, &q, err);
+        if (!s) s = eeh_run_check(&q, err);
+        if (s) eeh_error_prefix(err, "%s:%d: [scenario %s]: ", st->path[0] ? st->path : "(built-in problem)",
+                                st->scen[j].line, st->scen[j].name);
+    }
     if (!s && e->o.out_dir) s = eeh_mkdir_p(e->o.out_dir, err);
     if (!s && e->o.out_dir) s = journal_open(e, err);
     if (s) {

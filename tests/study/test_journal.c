@@ -454,6 +454,34 @@ START_TEST(bad_csv_is_an_input_error_up_front)
 }
 END_TEST
 
+START_TEST(bad_csv_in_a_scenario_is_caught_up_front)
+{
+    /* the same for a scenario's own irregularity file: the error names the
+     * problem line of the scenario and the CSV's line */
+    char csv[512], text2[2048], prob[512];
+    tmp_file(csv, sizeof csv, "bad_scen.csv", "s,z\n0,0\n1,0\n2,x\n");
+    snprintf(text2, sizeof text2,
+             "[eeh]\ncoupling = one_way\n[lever]\nratio = 10\nEI = 1.29e4\n"
+             "[variable lever.EI]\nlower = 1.2e4\nupper = 1.31e4\n"
+             "[objective]\nmaximize = paf\naggregate = mean\n"
+             "[scenario rough]\nset = irregularity.kind=csv, irregularity.file=%s\n"
+             "[scenario plain]\nset = irregularity.seed=2\n"
+             "[study]\nalgorithm = GN_DIRECT_L\nmaxeval = 5\nlocal = none\nslice_points = 0\n",
+             csv);
+    tmp_file(prob, sizeof prob, "badscen.ini", text2);
+    eeh_study st;
+    eeh_error err = {0};
+    ck_assert_msg(eeh_study_load(&st, prob, &err) == EEH_OK, "%s", err.msg);
+    eeh_study_options o = {0};
+    o.quiet = 1;
+    eeh_study_result r;
+    ck_assert_int_eq(eeh_study_optimize(&st, &o, &r, &err), EEH_E_INPUT);
+    ck_assert_msg(strstr(err.msg, "badscen.ini:13: [scenario rough]: ") && strstr(err.msg, "bad_scen.csv:4: "), "%s", err.msg);
+    ck_assert_int_eq(r.counts.simulated, 0);
+    eeh_study_result_free(&r);
+}
+END_TEST
+
 static eeh_status always_fails(void *user, const eeh_params *p, eeh_summary *s, eeh_error *err)
 {
     (void)user, (void)p;
@@ -509,6 +537,7 @@ int main(void)
     tcase_add_test(tc, full_disk_names_the_journal);
     tcase_add_test(tc, second_study_on_the_same_out_is_refused);
     tcase_add_test(tc, bad_csv_is_an_input_error_up_front);
+    tcase_add_test(tc, bad_csv_in_a_scenario_is_caught_up_front);
     tcase_add_test(tc, no_success_writes_no_report);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
