@@ -531,11 +531,27 @@ eeh_status study_engine_error(study_engine *e, eeh_error *err)
 eeh_status study_lock_out(study_lock *l, const eeh_study_options *o, eeh_error *err)
 {
     l->fd = -1;
+    l->created[0] = '\0';
     if (!o || !o->out_dir) return EEH_OK;
+    if ((size_t)snprintf(l->path, sizeof l->path, "%s/.eeh-lock", o->out_dir) >= sizeof l->path ||
+        strlen(o->out_dir) >= sizeof l->dir)
+        return eeh_fail(err, EEH_E_IO, "%.60s...: path too long", o->out_dir);
+    snprintf(l->dir, sizeof l->dir, "%s", o->out_dir);
+    /* the outermost folder of out_dir that does not exist yet: a study that
+     * fails leaves no folder it created (if it is still empty) */
+    struct stat sb;
+    if (stat(l->dir, &sb)) {
+        char p[sizeof l->dir];
+        snprintf(p, sizeof p, "%s", l->dir);
+        snprintf(l->created, sizeof l->created, "%s", p);
+        for (char *sl; (sl = strrchr(p, '/')) && sl != p;) {
+            *sl = '\0';
+            if (!stat(p, &sb)) break;
+            snprintf(l->created, sizeof l->created, "%s", p);
+        }
+    }
     eeh_status s = eeh_mkdir_p(o->out_dir, err);
     if (s) return s;
-    if ((size_t)snprintf(l->path, sizeof l->path, "%s/.eeh-lock", o->out_dir) >= sizeof l->path)
-        return eeh_fail(err, EEH_E_IO, "%.60s...: path too long", o->out_dir);
     for (int attempt = 0; attempt < 100; attempt++) {
         int fd = open(l->path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
         if (fd < 0) return eeh_fail(err, EEH_E_IO, "%s: cannot create the lock file: %s", l->path, strerror(errno));
@@ -568,12 +584,16 @@ eeh_status study_lock_out(study_lock *l, const eeh_study_options *o, eeh_error *
     return eeh_fail(err, EEH_E_IO, "%s: cannot lock (the lock file keeps changing)", l->path);
 }
 
-void study_unlock_out(study_lock *l)
+void study_unlock_out(study_lock *l, eeh_status outcome)
 {
     if (l->fd < 0) return;
     unlink(l->path); /* while still holding it: a waiter re-checks the inode */
     close(l->fd);
     l->fd = -1;
+    if (outcome == EEH_OK || !l->created[0]) return;
+    /* failed: remove the folders this study created, innermost first, while empty */
+    size_t top = strlen(l->created);
+    for (char *sl; rmdir(l->dir) == 0 && strlen(l->dir) > top && (sl = strrchr(l->dir, '/'));) *sl = '\0';
 }
 
 /* ---- life cycle ---- */

@@ -78,9 +78,13 @@ eeh_status study_journal_parse(study_engine *e, const char *name, const char *bu
 typedef struct study_lock {
     int fd; /* -1 = not held */
     char path[EEH_PATH_LEN + 64];
+    char dir[EEH_PATH_LEN + 64];     /* out_dir */
+    char created[EEH_PATH_LEN + 64]; /* outermost folder of it that study_lock_out created ("" = none) */
 } study_lock;
 eeh_status study_lock_out(study_lock *l, const eeh_study_options *o, eeh_error *err);
-void study_unlock_out(study_lock *l);
+/* outcome: the study's status; on an error the folders study_lock_out
+ * created are removed again if empty (a failing study leaves nothing). */
+void study_unlock_out(study_lock *l, eeh_status outcome);
 
 /* The whole of a file (caller frees *data; errno kept on failure). */
 eeh_status study_read_file(const char *path, char **data, size_t *n, eeh_error *err);

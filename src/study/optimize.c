@@ -622,7 +622,7 @@ eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, e
         eeh_companions_counts(oo.companions, &r->counts.companion_runs, NULL);
     }
     eeh_companions_destroy(cc);
-    study_unlock_out(&lk);
+    study_unlock_out(&lk, rs);
     if (rs) eeh_study_result_free(r); /* on error nothing is left to free */
     return rs;
 }

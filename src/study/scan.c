@@ -159,7 +159,7 @@ eeh_status eeh_study_scan(const eeh_study *st, const eeh_study_options *o, eeh_s
     eeh_status rs = study_lock_out(&lk, o, err);
     if (rs) return rs;
     rs = scan_run(st, o, r, err);
-    study_unlock_out(&lk);
+    study_unlock_out(&lk, rs);
     if (rs) eeh_study_result_free(r); /* on error nothing is left to free */
     return rs;
 }

@@ -410,7 +410,7 @@ START_TEST(bad_csv_is_an_input_error_up_front)
 {
     /* a non-numeric CSV row: the study fails before its first evaluation
      * with the reader's FILE:LINE error, exit 2, and writes nothing (not
-     * even a journal) */
+     * even its output folder) */
     char csv[512], prob[512], dir[512];
     tmp_file(csv, sizeof csv, "bad_profile.csv", "s,z\n0,0\n1,abc\n2,0\n");
     tmp_file(prob, sizeof prob, "badcsv.ini",
@@ -434,9 +434,7 @@ START_TEST(bad_csv_is_an_input_error_up_front)
     ck_assert_msg(!strncmp(err.msg, "bad_profile.csv:3: ", 19) || strstr(err.msg, "bad_profile.csv:3: "), "%s", err.msg);
     ck_assert_int_eq(r.counts.simulated, 0);
     eeh_study_result_free(&r);
-    char jp[600];
-    path_in(jp, sizeof jp, dir, "journal-optimize.tsv");
-    ck_assert_int_ne(access(jp, F_OK), 0);
+    ck_assert_msg(access(dir, F_OK) != 0, "%s was left behind", dir); /* not even the folder */
 
     snprintf(cmd, sizeof cmd, "cd '%s' && '%s' optimize badcsv.ini --out '%s' --quiet 2>opt.stderr; echo $? >opt.rc",
              EEH_TEST_TMP, EEH_BIN, dir);
@@ -449,8 +447,7 @@ START_TEST(bad_csv_is_an_input_error_up_front)
     char *e = slurp(p, NULL);
     ck_assert_msg(!strncmp(e, "eeh: ", 5) && strstr(e, "bad_profile.csv:3: ") && count_char(e, strlen(e), '\n') == 1, "%s", e);
     free(rc), free(e);
-    path_in(p, sizeof p, dir, "report.json");
-    ck_assert_int_ne(access(p, F_OK), 0);
+    ck_assert_msg(access(dir, F_OK) != 0, "%s was left behind", dir);
 }
 END_TEST
 
