@@ -101,7 +101,9 @@ eeh_status study_report_read(const char *name, const char *buf, size_t len, stud
     memset(ref, 0, sizeof *ref);
     json_error_t je;
     json_t *root = json_loadb(buf, len, 0, &je);
-    if (!root) return eeh_fail(err, EEH_E_INPUT, "%s:%d:%d: not a JSON report: %s", name, je.line, je.column, je.text);
+    if (!root)
+        return eeh_fail(err, EEH_E_INPUT, "%s:%d: cannot read report: not JSON: %s (column %d)", name, je.line, je.text,
+                        je.column);
     eeh_status s = EEH_OK;
     const char *cmd = json_string_value(json_object_get(root, "command"));
     json_t *pb = json_object_get(root, "problem");

@@ -244,7 +244,7 @@ START_TEST(check_damaged_reports_are_input_errors)
     char *out;
     eeh_status s;
     run_check(bad, &out, &s);
-    ck_assert_msg(s == EEH_E_INPUT && strstr(out, "bad.json:2:") && strstr(out, "not a JSON report"), "%s", out);
+    ck_assert_msg(s == EEH_E_INPUT && strstr(out, "bad.json:2: cannot read report: not JSON"), "%s", out);
     free(out);
     char none[700];
     snprintf(none, sizeof none, "%s/none.json", top);
