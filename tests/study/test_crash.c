@@ -13,7 +13,8 @@
  * later: the exact byte is the scheduler's, which is the point). The
  * records are compared without their seq (and so checksum) columns: with
  * two threads, the order in which the two starts' designs are numbered is
- * the scheduler's too; the set of designs and their values is not. */
+ * the scheduler's too; the set of designs and their values is not.
+ * Also: a second study on the same --out while the first runs is refused. */
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -188,11 +189,54 @@ START_TEST(killed_twenty_times_then_resumed)
 }
 END_TEST
 
+START_TEST(two_studies_on_one_out)
+{
+    /* the second `eeh optimize --out SAME`, started while the first runs, is
+     * refused (exit 1, one line); the first ends normally with a journal of
+     * whole, distinct records, the same as an uninterrupted run's */
+    char prob[512], full[512], dir[512], jdir[600], jfull[600], errp[600], cmd[2400];
+    tmp_file(prob, sizeof prob, "crash.ini", text);
+    tmp_dir(full, sizeof full, "crash_full");
+    tmp_dir(dir, sizeof dir, "twice");
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    ck_assert_int_eq(system(cmd), 0);
+    snprintf(jdir, sizeof jdir, "%s/journal-optimize.tsv", dir);
+    snprintf(jfull, sizeof jfull, "%s/journal-optimize.tsv", full);
+    if (access(jfull, F_OK)) ck_assert_int_eq(WEXITSTATUS(finish(start(prob, full, 0))), 0);
+    pid_t first = start(prob, dir, 0);
+    while (fsize(jdir) < 20000) { /* running: past its header and some records */
+        int ws;
+        ck_assert_msg(waitpid(first, &ws, WNOHANG) == 0, "the first study ended early");
+        struct timespec ts = {0, 50000};
+        nanosleep(&ts, NULL);
+    }
+    snprintf(errp, sizeof errp, "%s.stderr", dir);
+    snprintf(cmd, sizeof cmd, "'%s' optimize '%s' --out '%s' --quiet >/dev/null 2>'%s'", EEH_BIN, prob, dir, errp);
+    int rc = system(cmd);
+    int ws = finish(first);
+    ck_assert_msg(WIFEXITED(ws) && WEXITSTATUS(ws) == 0, "first: status %d", ws);
+    ck_assert_int_eq(WEXITSTATUS(rc), 1);
+    char *e = slurp(errp);
+    ck_assert_msg(!strncmp(e, "eeh: ", 5) && strstr(e, "output folder in use by another eeh study (pid ") &&
+                      strchr(e, '\n') == e + strlen(e) - 1,
+                  "%s", e);
+    free(e);
+    size_t n1, n2;
+    char **r1 = records(jfull, &n1), **r2 = records(jdir, &n2);
+    ck_assert_uint_eq(n1, n2);
+    for (size_t i = 0; i < n1; i++)
+        if (strcmp(r1[i], r2[i])) ck_abort_msg("record %zu differs:\n%s\n%s", i, r1[i], r2[i]);
+    for (size_t i = 0; i < n1; i++) free(r1[i]), free(r2[i]);
+    free(r1), free(r2);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("study_crash");
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, killed_twenty_times_then_resumed);
+    tcase_add_test(tc, two_studies_on_one_out);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
