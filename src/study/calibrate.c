@@ -1079,10 +1079,24 @@ static void fit_of(const cal_engine *e, eeh_calibration_fit *f, int *found)
     if (*found) *f = e->rbest;
 }
 
+static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_options *o, eeh_calibration_result *r,
+                                eeh_error *err);
+
 eeh_status eeh_study_calibrate(const eeh_calibration *c, const eeh_study_options *o, eeh_calibration_result *r,
                                eeh_error *err)
 {
     memset(r, 0, sizeof *r);
+    study_lock lk; /* one study per output folder (engine.c) */
+    eeh_status rs = study_lock_out(&lk, o, err);
+    if (rs) return rs;
+    rs = calibrate_run(c, o, r, err);
+    study_unlock_out(&lk, rs);
+    return rs;
+}
+
+static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_options *o, eeh_calibration_result *r,
+                                eeh_error *err)
+{
     const eeh_study *st = &c->st;
     cal_engine *e;
     eeh_status rs = engine_create(&e, c, st, o, "calibrate", err);

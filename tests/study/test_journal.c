@@ -406,6 +406,39 @@ START_TEST(second_study_on_the_same_out_is_refused)
 }
 END_TEST
 
+START_TEST(calibrate_takes_the_lock_too)
+{
+    /* `eeh calibrate` on a folder a running study holds: refused alike */
+    char prob[512], dir[512], lp[600];
+    tmp_file(prob, sizeof prob, "cal_lock.ini",
+             "[run]\nkind = analytic\n[variable analytic.x]\nlower = 0\nupper = 1\n"
+             "[target t]\nfigure = analytic_f\nvalue = 1\n");
+    tmp_dir(dir, sizeof dir, "cal_lock");
+    char cmd[1200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", dir, dir);
+    ck_assert_int_eq(system(cmd), 0);
+    path_in(lp, sizeof lp, dir, ".eeh-lock");
+    int fd = open(lp, O_RDWR | O_CREAT, 0666);
+    ck_assert_int_eq(flock(fd, LOCK_EX | LOCK_NB), 0);
+    eeh_calibration *c;
+    eeh_error err = {0};
+    ck_assert_msg(eeh_calibration_load(&c, prob, &err) == EEH_OK, "%s", err.msg);
+    eeh_study_options o = {0};
+    o.quiet = 1;
+    o.out_dir = dir;
+    eeh_calibration_result r;
+    ck_assert_int_eq(eeh_study_calibrate(c, &o, &r, &err), EEH_E_IO);
+    ck_assert_msg(strstr(err.msg, "output folder in use by another eeh study"), "%s", err.msg);
+    char jp[600];
+    path_in(jp, sizeof jp, dir, "journal-calibrate.tsv");
+    ck_assert_int_ne(access(jp, F_OK), 0);
+    close(fd);
+    ck_assert_msg(eeh_study_calibrate(c, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    eeh_calibration_result_free(&r);
+    eeh_calibration_free(c);
+}
+END_TEST
+
 START_TEST(bad_csv_is_an_input_error_up_front)
 {
     /* a non-numeric CSV row: the study fails before its first evaluation
@@ -533,6 +566,7 @@ int main(void)
     tcase_add_test(tc, write_error_stops_the_study);
     tcase_add_test(tc, full_disk_names_the_journal);
     tcase_add_test(tc, second_study_on_the_same_out_is_refused);
+    tcase_add_test(tc, calibrate_takes_the_lock_too);
     tcase_add_test(tc, bad_csv_is_an_input_error_up_front);
     tcase_add_test(tc, bad_csv_in_a_scenario_is_caught_up_front);
     tcase_add_test(tc, no_success_writes_no_report);
