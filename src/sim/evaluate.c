@@ -58,7 +58,23 @@ struct eeh_companions {
 struct eeh_evaluator {
     eeh_companions *cc;
     int own;               /* cc is private (eeh_evaluator_create) */
+    eeh_progress_fn progress; /* optional */
+    void *progress_ctx;
 };
+
+void eeh_evaluator_set_progress(eeh_evaluator *ev, eeh_progress_fn fn, void *ctx)
+{
+    ev->progress = fn;
+    ev->progress_ctx = ctx;
+}
+
+/* eeh_run, reporting progress under the run's name */
+static eeh_status run_named(const eeh_evaluator *ev, const char *name, const eeh_params *p, eeh_trace *tr,
+                            eeh_summary *s, eeh_error *err)
+{
+    eeh_progress pg = {ev->progress, ev->progress_ctx, name};
+    return eeh_run_progress(p, tr, s, &pg, err);
+}
 
 eeh_status eeh_companions_create(eeh_companions **out, size_t max_runs, eeh_error *err)
 {
@@ -221,8 +237,8 @@ static void release(eeh_companions *c, comp_entry *en)
 /* The companion run with mount (none or rail) for p, from the store or run
  * now (once: a second thread asking for the same run waits for the first).
  * The caller holds *out until release(). */
-static eeh_status companion(eeh_companions *c, const eeh_params *p, int mount, int keep_trace, comp_entry **out,
-                            eeh_error *err)
+static eeh_status companion(const eeh_evaluator *ev, eeh_companions *c, const eeh_params *p, int mount,
+                            int keep_trace, comp_entry **out, eeh_error *err)
 {
     int skip_h = mount == EEH_MOUNT_NONE;
     uint64_t key = params_key(p, skip_h);
@@ -262,7 +278,8 @@ static eeh_status companion(eeh_companions *c, const eeh_params *p, int mount, i
     pthread_mutex_unlock(&c->mu);
 
     eeh_summary_clear(&en->s);
-    eeh_status st = eeh_run(&en->p, keep_trace ? &en->tr : NULL, &en->s, err);
+    eeh_status st = run_named(ev, mount == EEH_MOUNT_NONE ? "no-EEH companion run" : "PAF reference run", &en->p,
+                              keep_trace ? &en->tr : NULL, &en->s, err);
 
     pthread_mutex_lock(&c->mu);
     if (st != EEH_OK) {
@@ -307,14 +324,14 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
                                  comp_entry **held, eeh_error *err)
 {
     if (held) *held = NULL;
-    if (p->mount == EEH_MOUNT_NONE) return eeh_run(p, tr, s, err);
+    if (p->mount == EEH_MOUNT_NONE) return run_named(ev, "run", p, tr, s, err);
     comp_entry *ne = NULL, *re = NULL;
-    eeh_status st = companion(ev->cc, p, EEH_MOUNT_NONE, 1, &ne, err);
+    eeh_status st = companion(ev, ev->cc, p, EEH_MOUNT_NONE, 1, &ne, err);
     if (st != EEH_OK) return st;
     const eeh_summary *ns = &ne->s;
     double f1;
     if (p->mount == EEH_MOUNT_RAIL) {
-        st = eeh_run(p, tr, s, err);
+        st = run_named(ev, "rail harvester run", p, tr, s, err);
         if (st == EEH_OK) {
             s->paf = s->paf_rigid = 1.0;
             s->ref_vel_rms = s->tip_vel_rms;
@@ -333,9 +350,9 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
         s->ref_power_mean = eeh_harvester_Cl(p) * s->ref_vel_rms * s->ref_vel_rms;
         s->oneway_error = eeh_oneway_error(p, F_rms, F_freq, ns->rail_vel_rms);
     } else {
-        st = companion(ev->cc, p, EEH_MOUNT_RAIL, 0, &re, err);
+        st = companion(ev, ev->cc, p, EEH_MOUNT_RAIL, 0, &re, err);
         if (st != EEH_OK) goto out;
-        st = eeh_run(p, tr, s, err);
+        st = run_named(ev, "lever run", p, tr, s, err);
         if (st != EEH_OK) goto out;
         s->ref_vel_rms = re->s.tip_vel_rms;
         s->ref_power_mean = re->s.power_mean;

@@ -406,11 +406,44 @@ START_TEST(second_study_on_the_same_out_is_refused)
 }
 END_TEST
 
+START_TEST(calibrate_takes_the_lock_too)
+{
+    /* `eeh calibrate` on a folder a running study holds: refused alike */
+    char prob[512], dir[512], lp[600];
+    tmp_file(prob, sizeof prob, "cal_lock.ini",
+             "[run]\nkind = analytic\n[variable analytic.x]\nlower = 0\nupper = 1\n"
+             "[target t]\nfigure = analytic_f\nvalue = 1\n");
+    tmp_dir(dir, sizeof dir, "cal_lock");
+    char cmd[1200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", dir, dir);
+    ck_assert_int_eq(system(cmd), 0);
+    path_in(lp, sizeof lp, dir, ".eeh-lock");
+    int fd = open(lp, O_RDWR | O_CREAT, 0666);
+    ck_assert_int_eq(flock(fd, LOCK_EX | LOCK_NB), 0);
+    eeh_calibration *c;
+    eeh_error err = {0};
+    ck_assert_msg(eeh_calibration_load(&c, prob, &err) == EEH_OK, "%s", err.msg);
+    eeh_study_options o = {0};
+    o.quiet = 1;
+    o.out_dir = dir;
+    eeh_calibration_result r;
+    ck_assert_int_eq(eeh_study_calibrate(c, &o, &r, &err), EEH_E_IO);
+    ck_assert_msg(strstr(err.msg, "output folder in use by another eeh study"), "%s", err.msg);
+    char jp[600];
+    path_in(jp, sizeof jp, dir, "journal-calibrate.tsv");
+    ck_assert_int_ne(access(jp, F_OK), 0);
+    close(fd);
+    ck_assert_msg(eeh_study_calibrate(c, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    eeh_calibration_result_free(&r);
+    eeh_calibration_free(c);
+}
+END_TEST
+
 START_TEST(bad_csv_is_an_input_error_up_front)
 {
     /* a non-numeric CSV row: the study fails before its first evaluation
      * with the reader's FILE:LINE error, exit 2, and writes nothing (not
-     * even a journal) */
+     * even its output folder) */
     char csv[512], prob[512], dir[512];
     tmp_file(csv, sizeof csv, "bad_profile.csv", "s,z\n0,0\n1,abc\n2,0\n");
     tmp_file(prob, sizeof prob, "badcsv.ini",
@@ -434,9 +467,7 @@ START_TEST(bad_csv_is_an_input_error_up_front)
     ck_assert_msg(!strncmp(err.msg, "bad_profile.csv:3: ", 19) || strstr(err.msg, "bad_profile.csv:3: "), "%s", err.msg);
     ck_assert_int_eq(r.counts.simulated, 0);
     eeh_study_result_free(&r);
-    char jp[600];
-    path_in(jp, sizeof jp, dir, "journal-optimize.tsv");
-    ck_assert_int_ne(access(jp, F_OK), 0);
+    ck_assert_msg(access(dir, F_OK) != 0, "%s was left behind", dir); /* not even the folder */
 
     snprintf(cmd, sizeof cmd, "cd '%s' && '%s' optimize badcsv.ini --out '%s' --quiet 2>opt.stderr; echo $? >opt.rc",
              EEH_TEST_TMP, EEH_BIN, dir);
@@ -449,8 +480,35 @@ START_TEST(bad_csv_is_an_input_error_up_front)
     char *e = slurp(p, NULL);
     ck_assert_msg(!strncmp(e, "eeh: ", 5) && strstr(e, "bad_profile.csv:3: ") && count_char(e, strlen(e), '\n') == 1, "%s", e);
     free(rc), free(e);
-    path_in(p, sizeof p, dir, "report.json");
-    ck_assert_int_ne(access(p, F_OK), 0);
+    ck_assert_msg(access(dir, F_OK) != 0, "%s was left behind", dir);
+}
+END_TEST
+
+START_TEST(bad_csv_in_a_scenario_is_caught_up_front)
+{
+    /* the same for a scenario's own irregularity file: the error names the
+     * problem line of the scenario and the CSV's line */
+    char csv[512], text2[2048], prob[512];
+    tmp_file(csv, sizeof csv, "bad_scen.csv", "s,z\n0,0\n1,0\n2,x\n");
+    snprintf(text2, sizeof text2,
+             "[eeh]\ncoupling = one_way\n[lever]\nratio = 10\nEI = 1.29e4\n"
+             "[variable lever.EI]\nlower = 1.2e4\nupper = 1.31e4\n"
+             "[objective]\nmaximize = paf\naggregate = mean\n"
+             "[scenario rough]\nset = irregularity.kind=csv, irregularity.file=%s\n"
+             "[scenario plain]\nset = irregularity.seed=2\n"
+             "[study]\nalgorithm = GN_DIRECT_L\nmaxeval = 5\nlocal = none\nslice_points = 0\n",
+             csv);
+    tmp_file(prob, sizeof prob, "badscen.ini", text2);
+    eeh_study st;
+    eeh_error err = {0};
+    ck_assert_msg(eeh_study_load(&st, prob, &err) == EEH_OK, "%s", err.msg);
+    eeh_study_options o = {0};
+    o.quiet = 1;
+    eeh_study_result r;
+    ck_assert_int_eq(eeh_study_optimize(&st, &o, &r, &err), EEH_E_INPUT);
+    ck_assert_msg(strstr(err.msg, "badscen.ini:13: [scenario rough]: ") && strstr(err.msg, "bad_scen.csv:4: "), "%s", err.msg);
+    ck_assert_int_eq(r.counts.simulated, 0);
+    eeh_study_result_free(&r);
 }
 END_TEST
 
@@ -508,7 +566,9 @@ int main(void)
     tcase_add_test(tc, write_error_stops_the_study);
     tcase_add_test(tc, full_disk_names_the_journal);
     tcase_add_test(tc, second_study_on_the_same_out_is_refused);
+    tcase_add_test(tc, calibrate_takes_the_lock_too);
     tcase_add_test(tc, bad_csv_is_an_input_error_up_front);
+    tcase_add_test(tc, bad_csv_in_a_scenario_is_caught_up_front);
     tcase_add_test(tc, no_success_writes_no_report);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
