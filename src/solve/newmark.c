@@ -16,6 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "solve/colcache.h"
 #include "solve/contact.h"
 #include "solve/integrator.h"
 
@@ -61,43 +62,54 @@ out:
     return lam > 0 ? sqrt(lam) : 0;
 }
 
-/* Columns of A0^-1 for the DOFs under the wheels, least recently used out. */
-#define COLS 40
-typedef struct colcache {
-    size_t n;
-    size_t tag[COLS];
-    unsigned long used[COLS];
-    unsigned long clock;
-    double *col; /* COLS x n */
-} colcache;
-
-static const double *column(colcache *cc, const eeh_profile *pr, const double *A, size_t d)
+/* r = f0 - C vs - K qs with the predictors computed on the way,
+ *     qs = q + dt v + cq a,   vs = v + cv a,
+ * in one pass over the columns (column j only reads rows <= j, whose
+ * predictors are done; row j is first written by column j itself). */
+static void predict_restoring(const eeh_profile *pr, const double *C, const double *K, const double *f0,
+                              const double *q, const double *v, const double *a, double dt, double cq, double cv,
+                              double *qs, double *vs, double *r)
 {
-    int lru = 0;
-    for (int k = 0; k < COLS; k++) {
-        if (cc->tag[k] == d) {
-            cc->used[k] = ++cc->clock;
-            return cc->col + (size_t)k * cc->n;
+    const size_t n = pr->n, *first = pr->first, *ptr = pr->ptr;
+    for (size_t j = 0; j < n; j++) {
+        const double *cc = C + ptr[j], *ck = K + ptr[j];
+        size_t f = first[j], h = j - f;
+        double xj = v[j] + cv * a[j], zj = q[j] + dt * v[j] + cq * a[j], acc = 0.0;
+        vs[j] = xj;
+        qs[j] = zj;
+        double *rr = r + f;
+        const double *xv = vs + f, *zv = qs + f;
+        for (size_t i = 0; i < h; i++) {
+            double cij = cc[i], kij = ck[i];
+            rr[i] -= cij * xj + kij * zj;
+            acc += cij * xv[i] + kij * zv[i];
         }
-        if (cc->used[k] < cc->used[lru]) lru = k;
+        r[j] = f0[j] - (cc[h] * xj + ck[h] * zj + acc);
     }
-    double *c = cc->col + (size_t)lru * cc->n;
-    memset(c, 0, cc->n * sizeof *c);
-    c[d] = 1.0;
-    eeh_sky_solve(pr, A, c);
-    cc->tag[lru] = d;
-    cc->used[lru] = ++cc->clock;
-    return c;
 }
 
-/* u_i^T A0^-1 u_j from cached columns. */
-static double flex(colcache *cc, const eeh_model *m, const double *A, const eeh_cgeom *gi, size_t wi,
-                   const eeh_cgeom *gj, size_t wj)
+/* y_i . x = sum_l N_il (A0^-1 e_rdof) . x - (A0^-1 e_wheel) . x  (u_i as in
+ * eeh_cgeom_axpy), from the wheel's cached columns. */
+typedef struct wheel_cols {
+    const eeh_column *c[5]; /* rail DOFs of the element (NULL where N = 0), then the wheel (NULL: none) */
+} wheel_cols;
+
+static double ydot(const eeh_cgeom *g, const wheel_cols *wc, const double *x)
 {
     double s = 0;
     for (int l = 0; l < 4; l++)
-        if (gj->N[l] != 0.0) s += gj->N[l] * eeh_cgeom_dot(m, gi, wi, column(cc, &m->prof, A, gj->rdof[l]));
-    if (wj != EEH_NONE) s -= eeh_cgeom_dot(m, gi, wi, column(cc, &m->prof, A, wj));
+        if (wc->c[l]) s += g->N[l] * eeh_column_dot(wc->c[l], x);
+    if (wc->c[4]) s -= eeh_column_dot(wc->c[4], x);
+    return s;
+}
+
+/* u_i^T A0^-1 u_j from the cached columns of wheel j. */
+static double flex(const eeh_model *m, const eeh_cgeom *gi, size_t wi, const eeh_cgeom *gj, const wheel_cols *wc)
+{
+    double s = 0;
+    for (int l = 0; l < 4; l++)
+        if (wc->c[l]) s += gj->N[l] * eeh_cgeom_dot(m, gi, wi, wc->c[l]->v);
+    if (wc->c[4]) s -= eeh_cgeom_dot(m, gi, wi, wc->c[4]->v);
     return s;
 }
 
@@ -108,7 +120,8 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
     const size_t n = m->n, nnz = m->prof.nnz;
     const int nw = m->n_wheels;
     const double dt = p->dt, beta = p->newmark_beta, gam = p->newmark_gamma;
-    const double bdt2 = beta * dt * dt;
+    const double bdt2 = beta * dt * dt, gdt = gam * dt;
+    const double cq = dt * dt * (0.5 - beta), cv = dt * (1.0 - gam);
     *steps = 0;
 
     /* conditional stability (beta < gamma / 2): dt <= Omega_crit / w_max */
@@ -122,27 +135,24 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
                             dt, beta, gam, om / wmax, wmax);
     }
 
-    double *A = malloc(nnz * sizeof *A);
+    double *A = malloc(nnz * sizeof *A), *dinv = malloc(n * sizeof *dinv);
     double *q = malloc(n * sizeof *q), *v = calloc(n, sizeof *v), *a = calloc(n, sizeof *a);
     double *qs = malloc(n * sizeof *qs), *vs = malloc(n * sizeof *vs), *r = malloc(n * sizeof *r);
-    colcache cc = {.n = n, .clock = 1};
-    cc.col = malloc(COLS * n * sizeof *cc.col);
-    for (int k = 0; k < COLS; k++) {
-        cc.tag[k] = EEH_NONE;
-        cc.used[k] = 0;
-    }
-    double *z = malloc(n * sizeof *z);
+    /* 40 columns: the 20 of four wheels in use, and the ones they just left */
+    eeh_colcache cc;
+    int cc_ok = eeh_colcache_init(&cc, &m->prof, 40) == 0;
     eeh_status st = EEH_OK;
-    if (!A || !q || !v || !a || !qs || !vs || !r || !cc.col || !z) {
+    if (!A || !dinv || !q || !v || !a || !qs || !vs || !r || !cc_ok) {
         st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
         goto done;
     }
     for (size_t i = 0; i < nnz; i++) A[i] = m->M[i] + gam * dt * m->C[i] + bdt2 * m->K[i];
-    size_t bad = eeh_sky_factor(&m->prof, A);
+    size_t bad = eeh_sky_factor_inv(&m->prof, A, dinv);
     if (bad) {
         st = eeh_fail(err, EEH_E_SOLVER, "Newmark: singular effective matrix at DOF %zu", bad - 1);
         goto done;
     }
+    eeh_colcache_reset(&cc, A, dinv);
     memcpy(q, q0, n * sizeof *q);
     if (v0) memcpy(v, v0, n * sizeof *v);
     double P[4] = {0}, kt[4] = {0};
@@ -155,36 +165,42 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
     size_t nsteps = (size_t)ceil(m->t_end / dt - 1e-9);
     for (size_t s = 1; s <= nsteps; s++) {
         double t = (double)s * dt;
-        for (size_t i = 0; i < n; i++) {
-            qs[i] = q[i] + dt * v[i] + dt * dt * (0.5 - beta) * a[i];
-            vs[i] = v[i] + dt * (1.0 - gam) * a[i];
-        }
-        memcpy(r, m->f0, n * sizeof *r);
-        eeh_sky_sub2(&m->prof, m->C, vs, m->K, qs, r);
+        predict_restoring(&m->prof, m->C, m->K, m->f0, q, v, a, dt, cq, cv, qs, vs, r);
         if (m->force) m->force(m->force_ctx, t, r);
-        memcpy(z, r, n * sizeof *z);
-        eeh_sky_solve(&m->prof, A, z);
         eeh_model_contacts(m, t, g);
+        /* the contact flexibility from cached columns of A0^-1; with A0
+         * symmetric, u_i^T A0^-1 r = (A0^-1 u_i) . r, so the free
+         * acceleration z = A0^-1 r is never formed: one solve per step */
+        wheel_cols wc[4];
+        for (int j = 0; j < nw; j++) {
+            for (int l = 0; l < 4; l++) wc[j].c[l] = g[j].N[l] != 0.0 ? eeh_colcache_get(&cc, g[j].rdof[l]) : NULL;
+            wc[j].c[4] = m->wheel[j].dof != EEH_NONE ? eeh_colcache_get(&cc, m->wheel[j].dof) : NULL;
+        }
         double ub[4], F[16];
         for (int i = 0; i < nw; i++) {
             size_t wd = m->wheel[i].dof;
-            ub[i] = eeh_cgeom_dot(m, &g[i], wd, qs) + bdt2 * eeh_cgeom_dot(m, &g[i], wd, z);
-            for (int j = 0; j < nw; j++) F[i * nw + j] = bdt2 * flex(&cc, m, A, &g[i], wd, &g[j], m->wheel[j].dof);
+            ub[i] = eeh_cgeom_dot(m, &g[i], wd, qs) + bdt2 * ydot(&g[i], &wc[i], r);
+            for (int j = 0; j < nw; j++) F[i * nw + j] = bdt2 * flex(m, &g[i], wd, &g[j], &wc[j]);
         }
         if (eeh_contact_solve(m, g, ub, F, P, kt) != 0) {
             st = eeh_fail(err, EEH_E_DIVERGED, "wheel-rail contact iteration failed at t = %.6g s", t);
             goto done;
         }
-        /* a = A0^-1 (r + sum_j u_j P_j) */
+        /* a = A0^-1 (r + sum_j u_j P_j), then the correctors */
         for (int j = 0; j < nw; j++) eeh_cgeom_axpy(&g[j], m->wheel[j].dof, P[j], r);
-        eeh_sky_solve(&m->prof, A, r);
+        eeh_sky_solve_inv(&m->prof, A, dinv, r);
+        double *tmp = a;
+        a = r;
+        r = tmp;
+        int blown = 0;
         for (size_t i = 0; i < n; i++) {
-            a[i] = r[i];
-            q[i] = qs[i] + bdt2 * a[i];
-            v[i] = vs[i] + gam * dt * a[i];
+            double qi = qs[i] + bdt2 * a[i];
+            q[i] = qi;
+            v[i] = vs[i] + gdt * a[i];
+            blown |= !(fabs(qi) < 10.0); /* as eeh_state_bad */
         }
         *steps = s;
-        if (eeh_state_bad(q, n)) {
+        if (blown) {
             st = eeh_fail(err, EEH_E_DIVERGED, "simulation diverged at t = %.6g s (dt = %g s)", t, dt);
             goto done;
         }
@@ -192,13 +208,13 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
     }
 done:
     free(A);
+    free(dinv);
     free(q);
     free(v);
     free(a);
     free(qs);
     free(vs);
     free(r);
-    free(z);
-    free(cc.col);
+    if (cc_ok) eeh_colcache_free(&cc);
     return st;
 }

@@ -107,21 +107,97 @@ size_t eeh_sky_factor(const eeh_profile *pr, double *a)
     return 0;
 }
 
+/* The triangular solves are bound by the latency of their recurrence (each
+ * solved value feeds the next column), not by flops: the last two solved
+ * values are kept in registers (p1, p2 forward; c0, c1 backward) and the
+ * products with them applied last, so the chain through one column is one
+ * multiply and one subtract, never a store and reload; the pivots are
+ * applied in a separate (vectorisable) pass between the two sweeps, as
+ * multiplications by precomputed reciprocals when given.
+ * Forward: w = L^-1 b for columns j0..n-1 (b[j] = 0 assumed for j < j0). */
+static void forward(const eeh_profile *pr, const double *a, double *b, size_t j0)
+{
+    const size_t n = pr->n, *first = pr->first, *ptr = pr->ptr;
+    double p1 = j0 >= 1 ? b[j0 - 1] : 0.0, p2 = j0 >= 2 ? b[j0 - 2] : 0.0;
+    for (size_t j = j0; j < n; j++) {
+        const double *col = a + ptr[j];
+        size_t f = first[j], h = j - f;
+        double s = 0.0;
+        if (h >= 3) {
+            const double *bb = b + f;
+            for (size_t i = 0; i + 2 < h; i++) s += col[i] * bb[i];
+        }
+        if (h >= 2) s += col[h - 2] * p2;
+        double w = b[j] - s;
+        if (h >= 1) w -= col[h - 1] * p1;
+        b[j] = w;
+        p2 = p1;
+        p1 = w;
+    }
+}
+
+/* Backward: x = L^-T y in place, rows down to lo (rows below lo untouched:
+ * the caller knows they stay zero). */
+static void backward(const eeh_profile *pr, const double *a, double *b, size_t lo)
+{
+    const size_t n = pr->n, *first = pr->first, *ptr = pr->ptr;
+    if (n == 0) return;
+    /* c0: row j, complete; c1: row j - 1 with every update but column j's */
+    double c0 = b[n - 1], c1 = n >= 2 ? b[n - 2] : 0.0;
+    for (size_t j = n - 1;; j--) {
+        const double *col = a + ptr[j];
+        size_t f = first[j], h = j - f;
+        double x = c0;
+        b[j] = x;
+        if (j == lo) break;
+        c0 = h >= 1 ? c1 - col[h - 1] * x : c1;
+        if (j >= 2) c1 = h >= 2 ? b[j - 2] - col[h - 2] * x : b[j - 2];
+        if (h >= 3) {
+            double *bb = b + f;
+            for (size_t i = 0; i + 2 < h; i++) bb[i] -= col[i] * x;
+        }
+    }
+}
+
 void eeh_sky_solve(const eeh_profile *pr, const double *a, double *b)
 {
     size_t n = pr->n;
-    for (size_t j = 0; j < n; j++) {
-        const double *col = a + pr->ptr[j];
-        size_t f = pr->first[j];
-        double s = 0.0;
-        for (size_t i = f; i < j; i++) s += col[i - f] * b[i];
-        b[j] -= s;
-    }
-    for (size_t j = 0; j < n; j++) b[j] /= a[pr->ptr[j] + (j - pr->first[j])];
-    for (size_t j = n; j-- > 0;) {
-        const double *col = a + pr->ptr[j];
-        size_t f = pr->first[j];
-        double bj = b[j];
-        for (size_t i = f; i < j; i++) b[i] -= col[i - f] * bj;
-    }
+    forward(pr, a, b, 0);
+    for (size_t j = 0; j < n; j++) b[j] /= a[pr->ptr[j + 1] - 1];
+    backward(pr, a, b, 0);
+}
+
+size_t eeh_sky_factor_inv(const eeh_profile *pr, double *a, double *dinv)
+{
+    size_t bad = eeh_sky_factor(pr, a);
+    if (bad) return bad;
+    for (size_t j = 0; j < pr->n; j++) dinv[j] = 1.0 / a[pr->ptr[j + 1] - 1];
+    return 0;
+}
+
+void eeh_sky_solve_inv(const eeh_profile *pr, const double *a, const double *dinv, double *b)
+{
+    size_t n = pr->n;
+    forward(pr, a, b, 0);
+    for (size_t j = 0; j < n; j++) b[j] *= dinv[j];
+    backward(pr, a, b, 0);
+}
+
+void eeh_sky_reach(const eeh_profile *pr, size_t *lo)
+{
+    /* mf[j] = min_{k >= j} first[k] (into lo), then lo[j] = j if nothing
+     * at or after j reaches below j, else lo[mf[j]] (mf[j] < j, done) */
+    size_t n = pr->n;
+    for (size_t j = n; j-- > 0;) lo[j] = j + 1 < n && lo[j + 1] < pr->first[j] ? lo[j + 1] : pr->first[j];
+    for (size_t j = 0; j < n; j++) lo[j] = lo[j] >= j ? j : lo[lo[j]];
+}
+
+void eeh_sky_unit_solve(const eeh_profile *pr, const double *a, const double *dinv, size_t d, size_t lo, double *c)
+{
+    size_t n = pr->n;
+    memset(c, 0, n * sizeof *c);
+    c[d] = 1.0;
+    forward(pr, a, c, d);
+    for (size_t j = d; j < n; j++) c[j] *= dinv[j];
+    backward(pr, a, c, lo);
 }

@@ -39,5 +39,17 @@ void eeh_sky_sub2(const eeh_profile *pr, const double *a, const double *x, const
 size_t eeh_sky_factor(const eeh_profile *pr, double *a);
 /* Solve with a factored matrix, in place on b. */
 void eeh_sky_solve(const eeh_profile *pr, const double *a, double *b);
+/* The hot-path pair: eeh_sky_factor that also stores the reciprocal pivots
+ * dinv[j] = 1 / D_j (n values), and the solve that multiplies by them. */
+size_t eeh_sky_factor_inv(const eeh_profile *pr, double *a, double *dinv);
+void eeh_sky_solve_inv(const eeh_profile *pr, const double *a, const double *dinv, double *b);
+/* lo[j] (n values): the lowest row reached by a solve whose right-hand side
+ * is zero below row j (the profile's first rows closed over the columns
+ * >= j); for a DOF of a block that does not couple to lower DOFs (the
+ * vehicle) the start of its block, else 0. */
+void eeh_sky_reach(const eeh_profile *pr, size_t *lo);
+/* c = A^-1 e_d (column d of the inverse) with the factor of eeh_sky_factor_inv;
+ * lo = eeh_sky_reach's lo[d]: rows below lo are zero and not swept. */
+void eeh_sky_unit_solve(const eeh_profile *pr, const double *a, const double *dinv, size_t d, size_t lo, double *c);
 
 #endif
