@@ -62,29 +62,28 @@ out:
     return lam > 0 ? sqrt(lam) : 0;
 }
 
-/* r = f0 - C vs - K qs with the predictors computed on the way,
- *     qs = q + dt v + cq a,   vs = v + cv a,
- * in one pass over the columns (column j only reads rows <= j, whose
- * predictors are done; row j is first written by column j itself). */
-static void predict_restoring(const eeh_profile *pr, const double *C, const double *K, const double *f0,
+/* The predictors qs = q + dt v + cq a, vs = v + cv a, then the restoring
+ * forces r = f0 - C vs - K qs row by row (Cr, Kr: the rows of C and K). */
+static void predict_restoring(const eeh_sky_rows *rw, const double *Cr, const double *Kr, const double *f0,
                               const double *q, const double *v, const double *a, double dt, double cq, double cv,
                               double *qs, double *vs, double *r)
 {
-    const size_t n = pr->n, *first = pr->first, *ptr = pr->ptr;
+    const size_t n = rw->n;
+    for (size_t i = 0; i < n; i++) {
+        qs[i] = q[i] + dt * v[i] + cq * a[i];
+        vs[i] = v[i] + cv * a[i];
+    }
     for (size_t j = 0; j < n; j++) {
-        const double *cc = C + ptr[j], *ck = K + ptr[j];
-        size_t f = first[j], h = j - f;
-        double xj = v[j] + cv * a[j], zj = q[j] + dt * v[j] + cq * a[j], acc = 0.0;
-        vs[j] = xj;
-        qs[j] = zj;
-        double *rr = r + f;
-        const double *xv = vs + f, *zv = qs + f;
-        for (size_t i = 0; i < h; i++) {
-            double cij = cc[i], kij = ck[i];
-            rr[i] -= cij * xj + kij * zj;
-            acc += cij * xv[i] + kij * zv[i];
+        size_t lo = rw->lo[j], len = rw->hi[j] - lo + 1;
+        const double *cr = Cr + rw->ptr[j], *kr = Kr + rw->ptr[j], *x = vs + lo, *z = qs + lo;
+        double s0 = 0, s1 = 0;
+        size_t i = 0;
+        for (; i + 2 <= len; i += 2) {
+            s0 += cr[i] * x[i] + kr[i] * z[i];
+            s1 += cr[i + 1] * x[i + 1] + kr[i + 1] * z[i + 1];
         }
-        r[j] = f0[j] - (cc[h] * xj + ck[h] * zj + acc);
+        if (i < len) s0 += cr[i] * x[i] + kr[i] * z[i];
+        r[j] = f0[j] - (s0 + s1);
     }
 }
 
@@ -141,8 +140,11 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
     /* 40 columns: the 20 of four wheels in use, and the ones they just left */
     eeh_colcache cc;
     int cc_ok = eeh_colcache_init(&cc, &m->prof, 40) == 0;
+    eeh_sky_rows rw = {0};
+    int rw_ok = eeh_sky_rows_init(&rw, &m->prof) == 0;
+    double *Cr = rw_ok ? malloc(rw.nnz * sizeof *Cr) : NULL, *Kr = rw_ok ? malloc(rw.nnz * sizeof *Kr) : NULL;
     eeh_status st = EEH_OK;
-    if (!A || !dinv || !q || !v || !a || !qs || !vs || !r || !cc_ok) {
+    if (!A || !dinv || !q || !v || !a || !qs || !vs || !r || !cc_ok || !Cr || !Kr) {
         st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
         goto done;
     }
@@ -153,6 +155,8 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
         goto done;
     }
     eeh_colcache_reset(&cc, A, dinv);
+    eeh_sky_rows_fill(&rw, &m->prof, m->C, Cr);
+    eeh_sky_rows_fill(&rw, &m->prof, m->K, Kr);
     memcpy(q, q0, n * sizeof *q);
     if (v0) memcpy(v, v0, n * sizeof *v);
     double P[4] = {0}, kt[4] = {0};
@@ -165,7 +169,7 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
     size_t nsteps = (size_t)ceil(m->t_end / dt - 1e-9);
     for (size_t s = 1; s <= nsteps; s++) {
         double t = (double)s * dt;
-        predict_restoring(&m->prof, m->C, m->K, m->f0, q, v, a, dt, cq, cv, qs, vs, r);
+        predict_restoring(&rw, Cr, Kr, m->f0, q, v, a, dt, cq, cv, qs, vs, r);
         if (m->force) m->force(m->force_ctx, t, r);
         eeh_model_contacts(m, t, g);
         /* the contact flexibility from cached columns of A0^-1; with A0
@@ -216,5 +220,8 @@ done:
     free(vs);
     free(r);
     if (cc_ok) eeh_colcache_free(&cc);
+    if (rw_ok) eeh_sky_rows_free(&rw);
+    free(Cr);
+    free(Kr);
     return st;
 }

@@ -80,6 +80,51 @@ void eeh_sky_mul(const eeh_profile *pr, const double *a, const double *x, double
     eeh_sky_muladd(pr, a, 1.0, x, y);
 }
 
+int eeh_sky_rows_init(eeh_sky_rows *rw, const eeh_profile *pr)
+{
+    size_t n = pr->n;
+    rw->n = n;
+    rw->lo = malloc((n ? n : 1) * sizeof *rw->lo);
+    rw->hi = malloc((n ? n : 1) * sizeof *rw->hi);
+    rw->ptr = malloc((n + 1) * sizeof *rw->ptr);
+    if (!rw->lo || !rw->hi || !rw->ptr) {
+        eeh_sky_rows_free(rw);
+        return -1;
+    }
+    for (size_t j = 0; j < n; j++) {
+        rw->lo[j] = pr->first[j];
+        rw->hi[j] = j;
+    }
+    for (size_t i = 0; i < n; i++)
+        for (size_t r = pr->first[i]; r < i; r++)
+            if (rw->hi[r] < i) rw->hi[r] = i;
+    rw->ptr[0] = 0;
+    for (size_t j = 0; j < n; j++) rw->ptr[j + 1] = rw->ptr[j] + (rw->hi[j] - rw->lo[j] + 1);
+    rw->nnz = rw->ptr[n];
+    return 0;
+}
+
+void eeh_sky_rows_free(eeh_sky_rows *rw)
+{
+    free(rw->lo);
+    free(rw->hi);
+    free(rw->ptr);
+    memset(rw, 0, sizeof *rw);
+}
+
+void eeh_sky_rows_fill(const eeh_sky_rows *rw, const eeh_profile *pr, const double *a, double *out)
+{
+    memset(out, 0, rw->nnz * sizeof *out);
+    for (size_t i = 0; i < pr->n; i++) {
+        const double *col = a + pr->ptr[i];
+        for (size_t r = pr->first[i]; r <= i; r++) {
+            double v = col[r - pr->first[i]];
+            out[rw->ptr[r] + (i - rw->lo[r])] = v; /* (r, i) in row r */
+            out[rw->ptr[i] + (r - rw->lo[i])] = v; /* (i, r) in row i */
+        }
+    }
+}
+
 size_t eeh_sky_factor(const eeh_profile *pr, double *a)
 {
     for (size_t j = 0; j < pr->n; j++) {

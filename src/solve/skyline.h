@@ -34,6 +34,21 @@ void eeh_sky_muladd(const eeh_profile *pr, const double *a, double s, const doub
  * restoring forces C v + K q of every time step). */
 void eeh_sky_sub2(const eeh_profile *pr, const double *a, const double *x, const double *b, const double *z,
                   double *y);
+/* Row-wise copies of symmetric profile matrices, for matrix-vector products
+ * that only gather (a column-wise symmetric product scatters into the rows
+ * above the diagonal, and its read-modify-write chains through memory are
+ * what limits it). Row j is dense over columns lo[j] .. hi[j] (zeros where
+ * a column's profile does not reach row j) at values[ptr[j]..ptr[j+1]-1]. */
+typedef struct eeh_sky_rows {
+    size_t n;
+    size_t *lo, *hi, *ptr;
+    size_t nnz;
+} eeh_sky_rows;
+int eeh_sky_rows_init(eeh_sky_rows *rw, const eeh_profile *pr);
+void eeh_sky_rows_free(eeh_sky_rows *rw);
+/* out (rw->nnz values) = the full rows of the profile matrix a. */
+void eeh_sky_rows_fill(const eeh_sky_rows *rw, const eeh_profile *pr, const double *a, double *out);
+
 /* In-place LDL^T (no pivoting). Returns 0, or 1 + the column of a zero or
  * non-finite pivot. */
 size_t eeh_sky_factor(const eeh_profile *pr, double *a);
