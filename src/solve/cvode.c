@@ -10,8 +10,16 @@
  *     (M + g C + g^2 (K + Kc)) z2 = M r2 - g (K + Kc) r1,   z1 = r1 + g z2
  * with the same skyline factorisation the Newmark scheme uses, plus the
  * contact tangents Kc = sum k_i u_i u_i^T through the contact flexibility
- * (Woodbury). Used as GMRES's preconditioner it makes GMRES converge in one
- * or two iterations while CVODE keeps its own error control.
+ * (Woodbury), the tangents taken at the current Newton iterate, the
+ * columns A^-1 u_i from a column cache (solve/colcache.h) kept until the
+ * next factorisation. That solve is CVODE's whole linear solver (a
+ * one-application "iterative" SUNLinearSolver below): Newton on the exact
+ * Newton matrix needs no Krylov iterations, so none are paid for (GMRES
+ * took 1.04 iterations per Newton iteration on the default run, each with
+ * a difference-quotient J v, i.e. one more right-hand side and its mass
+ * solve, plus its orthogonalisation). Between factorisations the matrix
+ * lags gamma; the correction is then scaled by 2 / (1 + gamma / gamma_p),
+ * as CVODE does for its direct solvers.
  * The order is capped at 2: the rail's undamped high-frequency element modes
  * sit near the imaginary axis, where BDF3-5 are not stable at large steps
  * (measured on the default run: order 5 took 25x more steps than order 2).
@@ -23,8 +31,10 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_spgmr.h>
+#include <sundials/sundials_iterative.h>
+#include <sundials/sundials_linearsolver.h>
 
+#include "solve/colcache.h"
 #include "solve/contact.h"
 #include "solve/integrator.h"
 
@@ -32,10 +42,13 @@ typedef struct cv_data {
     const eeh_model *m;
     size_t n;
     int nw;
-    double *Mf;      /* factored M */
-    double *A;       /* factored M + g C + g^2 K (preconditioner) */
-    double gamma_p;  /* g of the current factorisation */
-    double *rhs, *tmp, *Y;
+    double *Mf, *Mdinv; /* factored M, its reciprocal pivots */
+    double *A, *Adinv;  /* factored M + g C + g^2 K (preconditioner) */
+    double gamma_p;     /* g of the current factorisation */
+    eeh_colcache cc;    /* columns of A^-1 under the wheels, for the contact tangents */
+    eeh_sky_rows rw;    /* rows of M, C, K: */
+    double *Mr, *Cr, *Kr;
+    double *rhs, *tmp;
     double P[4];     /* contact forces of the last RHS evaluation */
     eeh_cgeom g[4];
     int failed;
@@ -57,12 +70,10 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
     double *dq = N_VGetArrayPointer(ydot), *dv = dq + n;
     double k[4];
     contact_forces(d, t, q, k);
-    memcpy(dv, m->f0, n * sizeof *dv);
-    eeh_sky_muladd(&m->prof, m->C, -1.0, v, dv);
-    eeh_sky_muladd(&m->prof, m->K, -1.0, q, dv);
+    eeh_sky_rows_lin2(&d->rw, d->Cr, -1.0, v, d->Kr, -1.0, q, m->f0, dv);
     for (int i = 0; i < d->nw; i++) eeh_cgeom_axpy(&d->g[i], m->wheel[i].dof, d->P[i], dv);
     if (m->force) m->force(m->force_ctx, t, dv);
-    eeh_sky_solve(&m->prof, d->Mf, dv);
+    eeh_sky_solve_inv(&m->prof, d->Mf, d->Mdinv, dv);
     memcpy(dq, v, n * sizeof *dq);
     for (size_t i = 0; i < n; i++)
         if (!isfinite(dv[i])) return -1; /* unrecoverable */
@@ -79,7 +90,8 @@ static int psetup(sunrealtype t, N_Vector y, N_Vector fy, sunbooleantype jok, su
     cv_data *d = ud;
     const eeh_model *m = d->m;
     for (size_t i = 0; i < m->prof.nnz; i++) d->A[i] = m->M[i] + gamma * m->C[i] + gamma * gamma * m->K[i];
-    if (eeh_sky_factor(&m->prof, d->A)) return 1; /* recoverable: CVODE retries with a smaller step */
+    if (eeh_sky_factor_inv(&m->prof, d->A, d->Adinv)) return 1; /* recoverable: CVODE retries with a smaller step */
+    eeh_colcache_reset(&d->cc, d->A, d->Adinv);
     d->gamma_p = gamma;
     *jcur = SUNTRUE;
     return 0;
@@ -87,38 +99,59 @@ static int psetup(sunrealtype t, N_Vector y, N_Vector fy, sunbooleantype jok, su
 
 /* Solve (A + g^2 sum k_i u_i u_i^T) x = b in place on b (Woodbury), with
  * the tangents k and the contact geometry d->g of the caller's
- * contact_forces. */
+ * contact_forces; y_i = A^-1 u_i from the cached columns of A^-1 (valid
+ * until the next psetup). */
+typedef struct wcols {
+    const eeh_column *c[5]; /* rail DOFs (NULL where N = 0), the wheel (NULL: none) */
+    double w[5];            /* their weights in u_i: N_l, -1 */
+} wcols;
+
+static double wdot(const eeh_model *m, const eeh_cgeom *g, size_t wd, const wcols *y)
+{
+    double s = 0;
+    for (int l = 0; l < 5; l++)
+        if (y->c[l]) s += y->w[l] * eeh_cgeom_dot(m, g, wd, y->c[l]->v);
+    return s;
+}
+
 static int contact_woodbury(cv_data *d, const double *k, double *b)
 {
     const eeh_model *m = d->m;
-    const size_t n = d->n;
     const int nw = d->nw;
     double g2 = d->gamma_p * d->gamma_p;
-    eeh_sky_solve(&m->prof, d->A, b);
+    eeh_sky_solve_inv(&m->prof, d->A, d->Adinv, b);
     int act[4], na = 0;
     for (int i = 0; i < nw; i++)
         if (k[i] > 0) act[na++] = i;
     if (!na) return 0;
+    wcols y[4];
     for (int a = 0; a < na; a++) {
-        double *y = d->Y + (size_t)a * n;
-        memset(y, 0, n * sizeof *y);
-        eeh_cgeom_axpy(&d->g[act[a]], m->wheel[act[a]].dof, 1.0, y);
-        eeh_sky_solve(&m->prof, d->A, y);
+        const eeh_cgeom *g = &d->g[act[a]];
+        size_t wd = m->wheel[act[a]].dof;
+        for (int l = 0; l < 4; l++) {
+            y[a].c[l] = g->N[l] != 0.0 ? eeh_colcache_get(&d->cc, g->rdof[l]) : NULL;
+            y[a].w[l] = g->N[l];
+        }
+        y[a].c[4] = wd != EEH_NONE ? eeh_colcache_get(&d->cc, wd) : NULL;
+        y[a].w[4] = -1.0;
     }
     /* (I + D U^T Y) lambda = D U^T z, x = z - Y lambda, D = g^2 diag(k) */
     double S[16], lam[4];
     for (int a = 0; a < na; a++) {
         int i = act[a];
+        size_t wd = m->wheel[i].dof;
         double Di = g2 * k[i];
-        lam[a] = Di * eeh_cgeom_dot(m, &d->g[i], m->wheel[i].dof, b);
-        for (int c = 0; c < na; c++)
-            S[a * na + c] = (a == c) + Di * eeh_cgeom_dot(m, &d->g[i], m->wheel[i].dof, d->Y + (size_t)c * n);
+        lam[a] = Di * eeh_cgeom_dot(m, &d->g[i], wd, b);
+        for (int c = 0; c < na; c++) S[a * na + c] = (a == c) + Di * wdot(m, &d->g[i], wd, &y[c]);
     }
     if (eeh_small_solve(na, S, lam)) return 1;
-    for (int a = 0; a < na; a++) {
-        const double *y = d->Y + (size_t)a * n;
-        for (size_t i = 0; i < n; i++) b[i] -= lam[a] * y[i];
-    }
+    for (int a = 0; a < na; a++)
+        for (int l = 0; l < 5; l++) {
+            const eeh_column *c = y[a].c[l];
+            if (!c) continue;
+            double f = lam[a] * y[a].w[l];
+            for (size_t i = c->lo; i < c->hi; i++) b[i] -= f * c->v[i];
+        }
     return 0;
 }
 
@@ -126,7 +159,6 @@ static int psolve(sunrealtype t, N_Vector y, N_Vector fy, N_Vector r, N_Vector z
                   sunrealtype delta, int lr, void *ud)
 {
     (void)fy;
-    (void)gamma;
     (void)delta;
     (void)lr;
     cv_data *d = ud;
@@ -138,8 +170,7 @@ static int psolve(sunrealtype t, N_Vector y, N_Vector fy, N_Vector r, N_Vector z
     double *z1 = N_VGetArrayPointer(z), *z2 = z1 + n;
     double k[4];
     /* b = M r2 - g (K + Kc) r1 */
-    eeh_sky_mul(&m->prof, m->M, r2, d->tmp);
-    eeh_sky_muladd(&m->prof, m->K, -g, r1, d->tmp);
+    eeh_sky_rows_lin2(&d->rw, d->Mr, 1.0, r2, d->Kr, -g, r1, NULL, d->tmp);
     contact_forces(d, t, q, k);
     for (int i = 0; i < d->nw; i++)
         if (k[i] > 0) {
@@ -147,11 +178,263 @@ static int psolve(sunrealtype t, N_Vector y, N_Vector fy, N_Vector r, N_Vector z
             eeh_cgeom_axpy(&d->g[i], wd, -g * k[i] * eeh_cgeom_dot(m, &d->g[i], wd, r1), d->tmp);
         }
     if (contact_woodbury(d, k, d->tmp)) return 1;
+    double sc = gamma == g ? 1.0 : 2.0 / (1.0 + gamma / g);
     for (size_t i = 0; i < n; i++) {
-        z2[i] = d->tmp[i];
-        z1[i] = r1[i] + g * d->tmp[i];
+        z2[i] = sc * d->tmp[i];
+        z1[i] = sc * (r1[i] + g * d->tmp[i]);
     }
     return 0;
+}
+
+/* The linear solver: one application of the preconditioner (exact for the
+ * Newton matrix of the factorised gamma). Typed ITERATIVE (matrix-free) so
+ * CVODE hands it its preconditioner set-up and solve wrappers. */
+typedef struct oneshot {
+    void *P_data;
+    SUNPSetupFn pset;
+    SUNPSolveFn psol;
+    int last;
+} oneshot;
+
+static SUNLinearSolver_Type os_type(SUNLinearSolver S)
+{
+    (void)S;
+    return SUNLINEARSOLVER_ITERATIVE;
+}
+static SUNLinearSolver_ID os_id(SUNLinearSolver S)
+{
+    (void)S;
+    return SUNLINEARSOLVER_CUSTOM;
+}
+static int os_setatimes(SUNLinearSolver S, void *A_data, SUNATimesFn f)
+{
+    (void)S;
+    (void)A_data;
+    (void)f;
+    return SUNLS_SUCCESS;
+}
+static int os_setprec(SUNLinearSolver S, void *P_data, SUNPSetupFn pset, SUNPSolveFn psol)
+{
+    oneshot *o = S->content;
+    o->P_data = P_data;
+    o->pset = pset;
+    o->psol = psol;
+    return SUNLS_SUCCESS;
+}
+static int os_init(SUNLinearSolver S)
+{
+    (void)S;
+    return SUNLS_SUCCESS;
+}
+static int os_setup(SUNLinearSolver S, SUNMatrix A)
+{
+    (void)A;
+    oneshot *o = S->content;
+    int r = o->pset ? o->pset(o->P_data) : 0;
+    o->last = r == 0 ? SUNLS_SUCCESS : r > 0 ? SUNLS_PSET_FAIL_REC : SUNLS_PSET_FAIL_UNREC;
+    return o->last;
+}
+static int os_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunrealtype tol)
+{
+    (void)A;
+    oneshot *o = S->content;
+    int r = o->psol(o->P_data, b, x, tol, SUN_PREC_LEFT);
+    o->last = r == 0 ? SUNLS_SUCCESS : r > 0 ? SUNLS_PSOLVE_FAIL_REC : SUNLS_PSOLVE_FAIL_UNREC;
+    return o->last;
+}
+static int os_numiters(SUNLinearSolver S)
+{
+    (void)S;
+    return 1;
+}
+static sunrealtype os_resnorm(SUNLinearSolver S)
+{
+    (void)S;
+    return 0.0;
+}
+static sunindextype os_lastflag(SUNLinearSolver S) { return ((oneshot *)S->content)->last; }
+static int os_free(SUNLinearSolver S)
+{
+    if (!S) return SUNLS_SUCCESS;
+    free(S->content);
+    S->content = NULL;
+    SUNLinSolFreeEmpty(S);
+    return SUNLS_SUCCESS;
+}
+
+static SUNLinearSolver oneshot_create(SUNContext ctx)
+{
+    SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+    if (!S) return NULL;
+    S->content = calloc(1, sizeof(oneshot));
+    if (!S->content) {
+        SUNLinSolFreeEmpty(S);
+        return NULL;
+    }
+    S->ops->gettype = os_type;
+    S->ops->getid = os_id;
+    S->ops->setatimes = os_setatimes;
+    S->ops->setpreconditioner = os_setprec;
+    S->ops->initialize = os_init;
+    S->ops->setup = os_setup;
+    S->ops->solve = os_solve;
+    S->ops->numiters = os_numiters;
+    S->ops->resnorm = os_resnorm;
+    S->ops->lastflag = os_lastflag;
+    S->ops->free = os_free;
+    return S;
+}
+
+/* CVODE's vector arithmetic (norms, linear sums, the Nordsieck updates)
+ * through N_Vector ops we supply on the state vector, which every vector
+ * CVODE clones from it inherits. The serial N_Vector of the distributed
+ * SUNDIALS is built without optimisation (each sum goes through a stack
+ * slot: 8 ns per element for a weighted norm, 41 % of a default CVODE run
+ * after the linear solver above); these are the same operations as plain
+ * loops, the reductions with four partial sums. */
+#define NV_N(v) ((size_t)N_VGetLength_Serial(v))
+#define NV_D(v) NV_DATA_S(v)
+
+static void nv_linearsum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z)
+{
+    size_t n = NV_N(x);
+    const double *xd = NV_D(x), *yd = NV_D(y);
+    double *zd = NV_D(z);
+    for (size_t i = 0; i < n; i++) zd[i] = a * xd[i] + b * yd[i];
+}
+static void nv_const(sunrealtype c, N_Vector z)
+{
+    size_t n = NV_N(z);
+    double *zd = NV_D(z);
+    for (size_t i = 0; i < n; i++) zd[i] = c;
+}
+static void nv_prod(N_Vector x, N_Vector y, N_Vector z)
+{
+    size_t n = NV_N(x);
+    const double *xd = NV_D(x), *yd = NV_D(y);
+    double *zd = NV_D(z);
+    for (size_t i = 0; i < n; i++) zd[i] = xd[i] * yd[i];
+}
+static void nv_div(N_Vector x, N_Vector y, N_Vector z)
+{
+    size_t n = NV_N(x);
+    const double *xd = NV_D(x), *yd = NV_D(y);
+    double *zd = NV_D(z);
+    for (size_t i = 0; i < n; i++) zd[i] = xd[i] / yd[i];
+}
+static void nv_scale(sunrealtype c, N_Vector x, N_Vector z)
+{
+    size_t n = NV_N(x);
+    const double *xd = NV_D(x);
+    double *zd = NV_D(z);
+    for (size_t i = 0; i < n; i++) zd[i] = c * xd[i];
+}
+static void nv_abs(N_Vector x, N_Vector z)
+{
+    size_t n = NV_N(x);
+    const double *xd = NV_D(x);
+    double *zd = NV_D(z);
+    for (size_t i = 0; i < n; i++) zd[i] = fabs(xd[i]);
+}
+static void nv_inv(N_Vector x, N_Vector z)
+{
+    size_t n = NV_N(x);
+    const double *xd = NV_D(x);
+    double *zd = NV_D(z);
+    for (size_t i = 0; i < n; i++) zd[i] = 1.0 / xd[i];
+}
+static void nv_addconst(N_Vector x, sunrealtype b, N_Vector z)
+{
+    size_t n = NV_N(x);
+    const double *xd = NV_D(x);
+    double *zd = NV_D(z);
+    for (size_t i = 0; i < n; i++) zd[i] = xd[i] + b;
+}
+static sunrealtype nv_dotprod(N_Vector x, N_Vector y)
+{
+    size_t n = NV_N(x), i = 0;
+    const double *xd = NV_D(x), *yd = NV_D(y);
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    for (; i + 4 <= n; i += 4) {
+        s0 += xd[i] * yd[i];
+        s1 += xd[i + 1] * yd[i + 1];
+        s2 += xd[i + 2] * yd[i + 2];
+        s3 += xd[i + 3] * yd[i + 3];
+    }
+    for (; i < n; i++) s0 += xd[i] * yd[i];
+    return (s0 + s1) + (s2 + s3);
+}
+static sunrealtype nv_maxnorm(N_Vector x)
+{
+    size_t n = NV_N(x);
+    const double *xd = NV_D(x);
+    double m = 0;
+    for (size_t i = 0; i < n; i++) m = fabs(xd[i]) > m ? fabs(xd[i]) : m;
+    return m;
+}
+static sunrealtype nv_wsqrsum(N_Vector x, N_Vector w)
+{
+    size_t n = NV_N(x), i = 0;
+    const double *xd = NV_D(x), *wd = NV_D(w);
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    for (; i + 4 <= n; i += 4) {
+        double a = xd[i] * wd[i], b = xd[i + 1] * wd[i + 1], c = xd[i + 2] * wd[i + 2], d = xd[i + 3] * wd[i + 3];
+        s0 += a * a;
+        s1 += b * b;
+        s2 += c * c;
+        s3 += d * d;
+    }
+    for (; i < n; i++) {
+        double a = xd[i] * wd[i];
+        s0 += a * a;
+    }
+    return (s0 + s1) + (s2 + s3);
+}
+static sunrealtype nv_wrmsnorm(N_Vector x, N_Vector w) { return sqrt(nv_wsqrsum(x, w) / (double)NV_N(x)); }
+static int nv_linearcombination(int nv, sunrealtype *c, N_Vector *X, N_Vector z)
+{
+    size_t n = NV_N(z);
+    double *zd = NV_D(z);
+    /* z may be X[0] (z = c0 z + sum_k ck X[k]) */
+    const double *x0 = NV_D(X[0]);
+    for (size_t i = 0; i < n; i++) zd[i] = c[0] * x0[i];
+    for (int k = 1; k < nv; k++) {
+        const double *xk = NV_D(X[k]);
+        double ck = c[k];
+        for (size_t i = 0; i < n; i++) zd[i] += ck * xk[i];
+    }
+    return 0;
+}
+static int nv_scaleaddmulti(int nv, sunrealtype *a, N_Vector x, N_Vector *Y, N_Vector *Z)
+{
+    size_t n = NV_N(x);
+    const double *xd = NV_D(x);
+    for (int k = 0; k < nv; k++) {
+        const double *yd = NV_D(Y[k]);
+        double *zd = NV_D(Z[k]), ak = a[k];
+        for (size_t i = 0; i < n; i++) zd[i] = ak * xd[i] + yd[i];
+    }
+    return 0;
+}
+
+static void fast_ops(N_Vector v)
+{
+    v->ops->nvlinearsum = nv_linearsum;
+    v->ops->nvconst = nv_const;
+    v->ops->nvprod = nv_prod;
+    v->ops->nvdiv = nv_div;
+    v->ops->nvscale = nv_scale;
+    v->ops->nvabs = nv_abs;
+    v->ops->nvinv = nv_inv;
+    v->ops->nvaddconst = nv_addconst;
+    v->ops->nvdotprod = nv_dotprod;
+    v->ops->nvdotprodlocal = nv_dotprod;
+    v->ops->nvmaxnorm = nv_maxnorm;
+    v->ops->nvmaxnormlocal = nv_maxnorm;
+    v->ops->nvwrmsnorm = nv_wrmsnorm;
+    v->ops->nvwsqrsumlocal = nv_wsqrsum;
+    v->ops->nvlinearcombination = nv_linearcombination;
+    v->ops->nvscaleaddmulti = nv_scaleaddmulti;
 }
 
 eeh_status eeh_cvode_run(const eeh_model *m, const double *q0, const double *v0, const double *P0,
@@ -171,15 +454,26 @@ eeh_status eeh_cvode_run(const eeh_model *m, const double *q0, const double *v0,
     d.nw = m->n_wheels;
     d.Mf = malloc(m->prof.nnz * sizeof *d.Mf);
     d.A = malloc(m->prof.nnz * sizeof *d.A);
+    d.Mdinv = malloc(n * sizeof *d.Mdinv);
+    d.Adinv = malloc(n * sizeof *d.Adinv);
     d.rhs = malloc(n * sizeof *d.rhs);
     d.tmp = malloc(n * sizeof *d.tmp);
-    d.Y = malloc((size_t)(d.nw ? d.nw : 1) * n * sizeof *d.Y);
-    if (!d.Mf || !d.A || !d.rhs || !d.tmp || !d.Y) {
+    int cc_ok = eeh_colcache_init(&d.cc, &m->prof, 40) == 0;
+    int rw_ok = eeh_sky_rows_init(&d.rw, &m->prof) == 0;
+    if (rw_ok) {
+        d.Mr = malloc(d.rw.nnz * sizeof *d.Mr);
+        d.Cr = malloc(d.rw.nnz * sizeof *d.Cr);
+        d.Kr = malloc(d.rw.nnz * sizeof *d.Kr);
+    }
+    if (!d.Mf || !d.A || !d.Mdinv || !d.Adinv || !d.rhs || !d.tmp || !cc_ok || !rw_ok || !d.Mr || !d.Cr || !d.Kr) {
         st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
         goto done;
     }
+    eeh_sky_rows_fill(&d.rw, &m->prof, m->M, d.Mr);
+    eeh_sky_rows_fill(&d.rw, &m->prof, m->C, d.Cr);
+    eeh_sky_rows_fill(&d.rw, &m->prof, m->K, d.Kr);
     memcpy(d.Mf, m->M, m->prof.nnz * sizeof *d.Mf);
-    if (eeh_sky_factor(&m->prof, d.Mf)) {
+    if (eeh_sky_factor_inv(&m->prof, d.Mf, d.Mdinv)) {
         st = eeh_fail(err, EEH_E_SOLVER, "cvode: singular mass matrix");
         goto done;
     }
@@ -194,6 +488,9 @@ eeh_status eeh_cvode_run(const eeh_model *m, const double *q0, const double *v0,
         st = eeh_fail(err, EEH_E_NOMEM, "cvode: out of memory");
         goto done;
     }
+    fast_ops(y);
+    fast_ops(atol);
+    fast_ops(yd);
     double *yv = N_VGetArrayPointer(y), *av = N_VGetArrayPointer(atol);
     for (size_t i = 0; i < n; i++) {
         yv[i] = q0[i];
@@ -208,7 +505,7 @@ eeh_status eeh_cvode_run(const eeh_model *m, const double *q0, const double *v0,
         st = eeh_fail(err, EEH_E_SOLVER, "cvode: initialisation failed");
         goto done;
     }
-    LS = SUNLinSol_SPGMR(y, SUN_PREC_LEFT, 10, ctx);
+    LS = oneshot_create(ctx);
     if (!LS || CVodeSetLinearSolver(mem, LS, NULL) || CVodeSetPreconditioner(mem, psetup, psolve)) {
         st = eeh_fail(err, EEH_E_SOLVER, "cvode: linear solver set-up failed");
         goto done;
@@ -250,8 +547,14 @@ done:
     if (ctx) SUNContext_Free(&ctx);
     free(d.Mf);
     free(d.A);
+    free(d.Mdinv);
+    free(d.Adinv);
     free(d.rhs);
     free(d.tmp);
-    free(d.Y);
+    if (cc_ok) eeh_colcache_free(&d.cc);
+    if (rw_ok) eeh_sky_rows_free(&d.rw);
+    free(d.Mr);
+    free(d.Cr);
+    free(d.Kr);
     return st;
 }

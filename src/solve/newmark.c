@@ -68,23 +68,11 @@ static void predict_restoring(const eeh_sky_rows *rw, const double *Cr, const do
                               const double *q, const double *v, const double *a, double dt, double cq, double cv,
                               double *qs, double *vs, double *r)
 {
-    const size_t n = rw->n;
-    for (size_t i = 0; i < n; i++) {
+    for (size_t i = 0; i < rw->n; i++) {
         qs[i] = q[i] + dt * v[i] + cq * a[i];
         vs[i] = v[i] + cv * a[i];
     }
-    for (size_t j = 0; j < n; j++) {
-        size_t lo = rw->lo[j], len = rw->hi[j] - lo + 1;
-        const double *cr = Cr + rw->ptr[j], *kr = Kr + rw->ptr[j], *x = vs + lo, *z = qs + lo;
-        double s0 = 0, s1 = 0;
-        size_t i = 0;
-        for (; i + 2 <= len; i += 2) {
-            s0 += cr[i] * x[i] + kr[i] * z[i];
-            s1 += cr[i + 1] * x[i + 1] + kr[i + 1] * z[i + 1];
-        }
-        if (i < len) s0 += cr[i] * x[i] + kr[i] * z[i];
-        r[j] = f0[j] - (s0 + s1);
-    }
+    eeh_sky_rows_lin2(rw, Cr, -1.0, vs, Kr, -1.0, qs, f0, r);
 }
 
 /* y_i . x = sum_l N_il (A0^-1 e_rdof) . x - (A0^-1 e_wheel) . x  (u_i as in

@@ -125,6 +125,28 @@ void eeh_sky_rows_fill(const eeh_sky_rows *rw, const eeh_profile *pr, const doub
     }
 }
 
+void eeh_sky_rows_lin2(const eeh_sky_rows *rw, const double *A, double sa, const double *x, const double *B, double sb,
+                       const double *z, const double *y0, double *y)
+{
+    for (size_t j = 0; j < rw->n; j++) {
+        size_t lo = rw->lo[j], len = rw->hi[j] - lo + 1;
+        const double *ar = A + rw->ptr[j], *br = B + rw->ptr[j], *xx = x + lo, *zz = z + lo;
+        double a0 = 0, a1 = 0, b0 = 0, b1 = 0;
+        size_t i = 0;
+        for (; i + 2 <= len; i += 2) {
+            a0 += ar[i] * xx[i];
+            a1 += ar[i + 1] * xx[i + 1];
+            b0 += br[i] * zz[i];
+            b1 += br[i + 1] * zz[i + 1];
+        }
+        if (i < len) {
+            a0 += ar[i] * xx[i];
+            b0 += br[i] * zz[i];
+        }
+        y[j] = (y0 ? y0[j] : 0.0) + (sa * (a0 + a1) + sb * (b0 + b1));
+    }
+}
+
 size_t eeh_sky_factor(const eeh_profile *pr, double *a)
 {
     for (size_t j = 0; j < pr->n; j++) {

@@ -48,6 +48,10 @@ int eeh_sky_rows_init(eeh_sky_rows *rw, const eeh_profile *pr);
 void eeh_sky_rows_free(eeh_sky_rows *rw);
 /* out (rw->nnz values) = the full rows of the profile matrix a. */
 void eeh_sky_rows_fill(const eeh_sky_rows *rw, const eeh_profile *pr, const double *a, double *out);
+/* y = y0 + sa A x + sb B z (A, B: rows from eeh_sky_rows_fill; y0 NULL =
+ * 0); y may not alias x or z. */
+void eeh_sky_rows_lin2(const eeh_sky_rows *rw, const double *A, double sa, const double *x, const double *B, double sb,
+                       const double *z, const double *y0, double *y);
 
 /* In-place LDL^T (no pivoting). Returns 0, or 1 + the column of a zero or
  * non-finite pivot. */
