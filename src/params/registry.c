@@ -93,7 +93,7 @@ static const eeh_param_info table[] = {
 
     /* solver */
     E("solver.integrator", integrator, int_names, 2, 0,
-      "newmark: Newmark-beta (paper Sec. 2.3); cvode: SUNDIALS CVODE BDF, Newton-GMRES with the exact linear-part preconditioner"),
+      "newmark: Newmark-beta (paper Sec. 2.3); cvode: SUNDIALS CVODE BDF, Newton with the exact Newton-matrix solve"),
     RP("solver.dt", dt, "s", 1e-4, 1e-2, "Newmark time step; output interval of CVODE"),
     RP("solver.beta", newmark_beta, "1", 0.25, 0.5, "Newmark beta (0.25 = average acceleration, unconditionally stable)"),
     R("solver.gamma", newmark_gamma, "1", 0.5, 0.5, 1.0, "Newmark gamma (0.5 = no numerical damping)"),

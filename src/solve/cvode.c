@@ -1,6 +1,6 @@
-/* cvode.c: the SUNDIALS integrator: CVODE, BDF, Newton-GMRES.
+/* cvode.c: the SUNDIALS integrator: CVODE, BDF, Newton with an exact linear solve.
  *
- * Why CVODE BDF with a Krylov solver: the FE rail is stiff (element modes
+ * Why CVODE BDF with this linear solver: the FE rail is stiff (element modes
  * near 1e5 rad/s, Hertz contact ~ 1e9 N/m), so an explicit or Adams method
  * would be limited by stability, not accuracy; and the first-order form
  *     q' = v,   v' = M^-1 (f0 + sum u_i P_i(q) - C v - K q)

@@ -21,8 +21,8 @@ typedef struct eeh_observer {
  * V^2 q_s'' is negligible; P0: contact forces at q0. */
 eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v0, const double *P0,
                            const eeh_observer *obs, size_t *steps, eeh_error *err);
-/* SUNDIALS CVODE (BDF, Newton-GMRES preconditioned by the exact linear part
- * plus the contact tangents), output every dt. */
+/* SUNDIALS CVODE (BDF, Newton with the exact solve of its Newton matrix:
+ * the linear part plus the contact tangents), output every dt. */
 eeh_status eeh_cvode_run(const eeh_model *m, const double *q0, const double *v0, const double *P0,
                          const eeh_observer *obs, size_t *steps, eeh_error *err);
 

@@ -6,12 +6,13 @@
  * forces P_i enter through the contact flexibility (solve/contact.h):
  * a = z + sum_j y_j P_j with z = A0^-1 r and y_j = A0^-1 u_j.
  *
- * Only the few entries u_i^T y_j are needed to find P, and u_j touches five
- * DOFs (the rail element under wheel j and the wheel), so the columns of
- * A0^-1 for those DOFs are cached: a wheel stays on one rail element for
- * ~10 steps, and the next element shares two DOFs with it. A step then
- * costs two solves (z, and the final a = A0^-1 (r + sum u_j P_j)) plus one
- * solve per newly entered DOF. */
+ * Only u_i^T z and the few entries u_i^T y_j are needed to find P, and u_j
+ * touches five DOFs (the rail element under wheel j and the wheel), so the
+ * columns of A0^-1 for those DOFs are cached (solve/colcache.h): a wheel
+ * stays on one rail element for ~10 steps, and the next element shares two
+ * DOFs with it. A0 is symmetric, so u_i^T z = y_i . r: z is never formed,
+ * and a step costs one solve (the final a = A0^-1 (r + sum u_j P_j)) plus
+ * one per newly entered DOF (~0.45 per step on the default run). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
