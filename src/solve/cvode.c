@@ -46,8 +46,7 @@ typedef struct cv_data {
     double *A, *Adinv;  /* factored M + g C + g^2 K (preconditioner) */
     double gamma_p;     /* g of the current factorisation */
     eeh_colcache cc;    /* columns of A^-1 under the wheels, for the contact tangents */
-    eeh_sky_rows rw;    /* rows of M, C, K: */
-    double *Mr, *Cr, *Kr;
+    eeh_csr Mr, Cr, Kr; /* M, C, K as rows */
     double *rhs, *tmp;
     double P[4];     /* contact forces of the last RHS evaluation */
     eeh_cgeom g[4];
@@ -70,7 +69,7 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
     double *dq = N_VGetArrayPointer(ydot), *dv = dq + n;
     double k[4];
     contact_forces(d, t, q, k);
-    eeh_sky_rows_lin2(&d->rw, d->Cr, -1.0, v, d->Kr, -1.0, q, m->f0, dv);
+    eeh_csr_lin2(&d->Cr, -1.0, v, &d->Kr, -1.0, q, m->f0, dv);
     for (int i = 0; i < d->nw; i++) eeh_cgeom_axpy(&d->g[i], m->wheel[i].dof, d->P[i], dv);
     if (m->force) m->force(m->force_ctx, t, dv);
     eeh_sky_solve_inv(&m->prof, d->Mf, d->Mdinv, dv);
@@ -170,7 +169,7 @@ static int psolve(sunrealtype t, N_Vector y, N_Vector fy, N_Vector r, N_Vector z
     double *z1 = N_VGetArrayPointer(z), *z2 = z1 + n;
     double k[4];
     /* b = M r2 - g (K + Kc) r1 */
-    eeh_sky_rows_lin2(&d->rw, d->Mr, 1.0, r2, d->Kr, -g, r1, NULL, d->tmp);
+    eeh_csr_lin2(&d->Mr, 1.0, r2, &d->Kr, -g, r1, NULL, d->tmp);
     contact_forces(d, t, q, k);
     for (int i = 0; i < d->nw; i++)
         if (k[i] > 0) {
@@ -459,19 +458,12 @@ eeh_status eeh_cvode_run(const eeh_model *m, const double *q0, const double *v0,
     d.rhs = malloc(n * sizeof *d.rhs);
     d.tmp = malloc(n * sizeof *d.tmp);
     int cc_ok = eeh_colcache_init(&d.cc, &m->prof, 40) == 0;
-    int rw_ok = eeh_sky_rows_init(&d.rw, &m->prof) == 0;
-    if (rw_ok) {
-        d.Mr = malloc(d.rw.nnz * sizeof *d.Mr);
-        d.Cr = malloc(d.rw.nnz * sizeof *d.Cr);
-        d.Kr = malloc(d.rw.nnz * sizeof *d.Kr);
-    }
-    if (!d.Mf || !d.A || !d.Mdinv || !d.Adinv || !d.rhs || !d.tmp || !cc_ok || !rw_ok || !d.Mr || !d.Cr || !d.Kr) {
+    int mr_ok = eeh_csr_from_sky(&d.Mr, &m->prof, m->M) == 0, cr_ok = eeh_csr_from_sky(&d.Cr, &m->prof, m->C) == 0,
+        kr_ok = eeh_csr_from_sky(&d.Kr, &m->prof, m->K) == 0;
+    if (!d.Mf || !d.A || !d.Mdinv || !d.Adinv || !d.rhs || !d.tmp || !cc_ok || !mr_ok || !cr_ok || !kr_ok) {
         st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
         goto done;
     }
-    eeh_sky_rows_fill(&d.rw, &m->prof, m->M, d.Mr);
-    eeh_sky_rows_fill(&d.rw, &m->prof, m->C, d.Cr);
-    eeh_sky_rows_fill(&d.rw, &m->prof, m->K, d.Kr);
     memcpy(d.Mf, m->M, m->prof.nnz * sizeof *d.Mf);
     if (eeh_sky_factor_inv(&m->prof, d.Mf, d.Mdinv)) {
         st = eeh_fail(err, EEH_E_SOLVER, "cvode: singular mass matrix");
@@ -552,9 +544,8 @@ done:
     free(d.rhs);
     free(d.tmp);
     if (cc_ok) eeh_colcache_free(&d.cc);
-    if (rw_ok) eeh_sky_rows_free(&d.rw);
-    free(d.Mr);
-    free(d.Cr);
-    free(d.Kr);
+    if (mr_ok) eeh_csr_free(&d.Mr);
+    if (cr_ok) eeh_csr_free(&d.Cr);
+    if (kr_ok) eeh_csr_free(&d.Kr);
     return st;
 }

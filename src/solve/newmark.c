@@ -64,16 +64,16 @@ out:
 }
 
 /* The predictors qs = q + dt v + cq a, vs = v + cv a, then the restoring
- * forces r = f0 - C vs - K qs row by row (Cr, Kr: the rows of C and K). */
-static void predict_restoring(const eeh_sky_rows *rw, const double *Cr, const double *Kr, const double *f0,
+ * forces r = f0 - C vs - K qs row by row (Cr, Kr: C and K as rows). */
+static void predict_restoring(const eeh_csr *Cr, const eeh_csr *Kr, const double *f0,
                               const double *q, const double *v, const double *a, double dt, double cq, double cv,
                               double *qs, double *vs, double *r)
 {
-    for (size_t i = 0; i < rw->n; i++) {
+    for (size_t i = 0; i < Kr->n; i++) {
         qs[i] = q[i] + dt * v[i] + cq * a[i];
         vs[i] = v[i] + cv * a[i];
     }
-    eeh_sky_rows_lin2(rw, Cr, -1.0, vs, Kr, -1.0, qs, f0, r);
+    eeh_csr_lin2(Cr, -1.0, vs, Kr, -1.0, qs, f0, r);
 }
 
 /* y_i . x = sum_l N_il (A0^-1 e_rdof) . x - (A0^-1 e_wheel) . x  (u_i as in
@@ -129,11 +129,10 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
     /* 40 columns: the 20 of four wheels in use, and the ones they just left */
     eeh_colcache cc;
     int cc_ok = eeh_colcache_init(&cc, &m->prof, 40) == 0;
-    eeh_sky_rows rw = {0};
-    int rw_ok = eeh_sky_rows_init(&rw, &m->prof) == 0;
-    double *Cr = rw_ok ? malloc(rw.nnz * sizeof *Cr) : NULL, *Kr = rw_ok ? malloc(rw.nnz * sizeof *Kr) : NULL;
+    eeh_csr Cr, Kr;
+    int cr_ok = eeh_csr_from_sky(&Cr, &m->prof, m->C) == 0, kr_ok = eeh_csr_from_sky(&Kr, &m->prof, m->K) == 0;
     eeh_status st = EEH_OK;
-    if (!A || !dinv || !q || !v || !a || !qs || !vs || !r || !cc_ok || !Cr || !Kr) {
+    if (!A || !dinv || !q || !v || !a || !qs || !vs || !r || !cc_ok || !cr_ok || !kr_ok) {
         st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
         goto done;
     }
@@ -144,8 +143,6 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
         goto done;
     }
     eeh_colcache_reset(&cc, A, dinv);
-    eeh_sky_rows_fill(&rw, &m->prof, m->C, Cr);
-    eeh_sky_rows_fill(&rw, &m->prof, m->K, Kr);
     memcpy(q, q0, n * sizeof *q);
     if (v0) memcpy(v, v0, n * sizeof *v);
     double P[4] = {0}, kt[4] = {0};
@@ -158,7 +155,7 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
     size_t nsteps = (size_t)ceil(m->t_end / dt - 1e-9);
     for (size_t s = 1; s <= nsteps; s++) {
         double t = (double)s * dt;
-        predict_restoring(&rw, Cr, Kr, m->f0, q, v, a, dt, cq, cv, qs, vs, r);
+        predict_restoring(&Cr, &Kr, m->f0, q, v, a, dt, cq, cv, qs, vs, r);
         if (m->force) m->force(m->force_ctx, t, r);
         eeh_model_contacts(m, t, g);
         /* the contact flexibility from cached columns of A0^-1; with A0
@@ -209,8 +206,7 @@ done:
     free(vs);
     free(r);
     if (cc_ok) eeh_colcache_free(&cc);
-    if (rw_ok) eeh_sky_rows_free(&rw);
-    free(Cr);
-    free(Kr);
+    if (cr_ok) eeh_csr_free(&Cr);
+    if (kr_ok) eeh_csr_free(&Kr);
     return st;
 }

@@ -80,71 +80,80 @@ void eeh_sky_mul(const eeh_profile *pr, const double *a, const double *x, double
     eeh_sky_muladd(pr, a, 1.0, x, y);
 }
 
-int eeh_sky_rows_init(eeh_sky_rows *rw, const eeh_profile *pr)
+int eeh_csr_from_sky(eeh_csr *c, const eeh_profile *pr, const double *a)
 {
     size_t n = pr->n;
-    rw->n = n;
-    rw->lo = malloc((n ? n : 1) * sizeof *rw->lo);
-    rw->hi = malloc((n ? n : 1) * sizeof *rw->hi);
-    rw->ptr = malloc((n + 1) * sizeof *rw->ptr);
-    if (!rw->lo || !rw->hi || !rw->ptr) {
-        eeh_sky_rows_free(rw);
+    memset(c, 0, sizeof *c);
+    c->n = n;
+    size_t *cnt = calloc(n + 1, sizeof *cnt);
+    c->ptr = malloc((n + 1) * sizeof *c->ptr);
+    if (!cnt || !c->ptr) {
+        free(cnt);
+        eeh_csr_free(c);
         return -1;
     }
-    for (size_t j = 0; j < n; j++) {
-        rw->lo[j] = pr->first[j];
-        rw->hi[j] = j;
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = pr->first[j]; i <= j; i++)
+            if (a[pr->ptr[j] + (i - pr->first[j])] != 0.0) {
+                cnt[j]++;
+                if (i != j) cnt[i]++;
+            }
+    c->ptr[0] = 0;
+    for (size_t j = 0; j < n; j++) c->ptr[j + 1] = c->ptr[j] + cnt[j];
+    c->nnz = c->ptr[n];
+    c->idx = malloc((c->nnz ? c->nnz : 1) * sizeof *c->idx);
+    c->val = malloc((c->nnz ? c->nnz : 1) * sizeof *c->val);
+    if (!c->idx || !c->val) {
+        free(cnt);
+        eeh_csr_free(c);
+        return -1;
     }
-    for (size_t i = 0; i < n; i++)
-        for (size_t r = pr->first[i]; r < i; r++)
-            if (rw->hi[r] < i) rw->hi[r] = i;
-    rw->ptr[0] = 0;
-    for (size_t j = 0; j < n; j++) rw->ptr[j + 1] = rw->ptr[j] + (rw->hi[j] - rw->lo[j] + 1);
-    rw->nnz = rw->ptr[n];
+    /* fill row by row in column order: row r holds (r, i) for i < r from
+     * column r's profile, the diagonal, then (r, i) for i > r from the
+     * columns whose profile reaches row r */
+    for (size_t j = 0; j < n; j++) cnt[j] = c->ptr[j];
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = pr->first[j]; i <= j; i++) {
+            double v = a[pr->ptr[j] + (i - pr->first[j])];
+            if (v == 0.0) continue;
+            /* (i, j) in row i: columns j arrive in increasing order */
+            c->idx[cnt[i]] = j;
+            c->val[cnt[i]++] = v;
+            if (i != j) {
+                c->idx[cnt[j]] = i;
+                c->val[cnt[j]++] = v;
+            }
+        }
+    free(cnt);
     return 0;
 }
 
-void eeh_sky_rows_free(eeh_sky_rows *rw)
+void eeh_csr_free(eeh_csr *c)
 {
-    free(rw->lo);
-    free(rw->hi);
-    free(rw->ptr);
-    memset(rw, 0, sizeof *rw);
+    free(c->ptr);
+    free(c->idx);
+    free(c->val);
+    memset(c, 0, sizeof *c);
 }
 
-void eeh_sky_rows_fill(const eeh_sky_rows *rw, const eeh_profile *pr, const double *a, double *out)
+static double csr_row(const eeh_csr *A, size_t j, const double *x)
 {
-    memset(out, 0, rw->nnz * sizeof *out);
-    for (size_t i = 0; i < pr->n; i++) {
-        const double *col = a + pr->ptr[i];
-        for (size_t r = pr->first[i]; r <= i; r++) {
-            double v = col[r - pr->first[i]];
-            out[rw->ptr[r] + (i - rw->lo[r])] = v; /* (r, i) in row r */
-            out[rw->ptr[i] + (r - rw->lo[i])] = v; /* (i, r) in row i */
-        }
+    const size_t *ix = A->idx;
+    const double *v = A->val;
+    size_t k = A->ptr[j], e = A->ptr[j + 1];
+    double s0 = 0, s1 = 0;
+    for (; k + 2 <= e; k += 2) {
+        s0 += v[k] * x[ix[k]];
+        s1 += v[k + 1] * x[ix[k + 1]];
     }
+    if (k < e) s0 += v[k] * x[ix[k]];
+    return s0 + s1;
 }
 
-void eeh_sky_rows_lin2(const eeh_sky_rows *rw, const double *A, double sa, const double *x, const double *B, double sb,
-                       const double *z, const double *y0, double *y)
+void eeh_csr_lin2(const eeh_csr *A, double sa, const double *x, const eeh_csr *B, double sb, const double *z,
+                  const double *y0, double *y)
 {
-    for (size_t j = 0; j < rw->n; j++) {
-        size_t lo = rw->lo[j], len = rw->hi[j] - lo + 1;
-        const double *ar = A + rw->ptr[j], *br = B + rw->ptr[j], *xx = x + lo, *zz = z + lo;
-        double a0 = 0, a1 = 0, b0 = 0, b1 = 0;
-        size_t i = 0;
-        for (; i + 2 <= len; i += 2) {
-            a0 += ar[i] * xx[i];
-            a1 += ar[i + 1] * xx[i + 1];
-            b0 += br[i] * zz[i];
-            b1 += br[i + 1] * zz[i + 1];
-        }
-        if (i < len) {
-            a0 += ar[i] * xx[i];
-            b0 += br[i] * zz[i];
-        }
-        y[j] = (y0 ? y0[j] : 0.0) + (sa * (a0 + a1) + sb * (b0 + b1));
-    }
+    for (size_t j = 0; j < A->n; j++) y[j] = (y0 ? y0[j] : 0.0) + (sa * csr_row(A, j, x) + sb * csr_row(B, j, z));
 }
 
 size_t eeh_sky_factor(const eeh_profile *pr, double *a)

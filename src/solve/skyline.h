@@ -34,24 +34,22 @@ void eeh_sky_muladd(const eeh_profile *pr, const double *a, double s, const doub
  * restoring forces C v + K q of every time step). */
 void eeh_sky_sub2(const eeh_profile *pr, const double *a, const double *x, const double *b, const double *z,
                   double *y);
-/* Row-wise copies of symmetric profile matrices, for matrix-vector products
- * that only gather (a column-wise symmetric product scatters into the rows
- * above the diagonal, and its read-modify-write chains through memory are
- * what limits it). Row j is dense over columns lo[j] .. hi[j] (zeros where
- * a column's profile does not reach row j) at values[ptr[j]..ptr[j+1]-1]. */
-typedef struct eeh_sky_rows {
-    size_t n;
-    size_t *lo, *hi, *ptr;
-    size_t nnz;
-} eeh_sky_rows;
-int eeh_sky_rows_init(eeh_sky_rows *rw, const eeh_profile *pr);
-void eeh_sky_rows_free(eeh_sky_rows *rw);
-/* out (rw->nnz values) = the full rows of the profile matrix a. */
-void eeh_sky_rows_fill(const eeh_sky_rows *rw, const eeh_profile *pr, const double *a, double *out);
-/* y = y0 + sa A x + sb B z (A, B: rows from eeh_sky_rows_fill; y0 NULL =
- * 0); y may not alias x or z. */
-void eeh_sky_rows_lin2(const eeh_sky_rows *rw, const double *A, double sa, const double *x, const double *B, double sb,
-                       const double *z, const double *y0, double *y);
+/* A symmetric profile matrix as full rows of its nonzeros (CSR), for the
+ * matrix-vector products of every step: they only gather (a column-wise
+ * symmetric product scatters into the rows above the diagonal, and its
+ * read-modify-write chains through memory are what limits it), and skip
+ * the profile's zeros (C has none on the rail beams). */
+typedef struct eeh_csr {
+    size_t n, nnz;
+    size_t *ptr;  /* row j: idx/val[ptr[j] .. ptr[j+1]-1] */
+    size_t *idx;  /* column of each value */
+    double *val;
+} eeh_csr;
+int eeh_csr_from_sky(eeh_csr *c, const eeh_profile *pr, const double *a);
+void eeh_csr_free(eeh_csr *c);
+/* y = y0 + sa A x + sb B z (y0 NULL = 0); y may not alias x or z. */
+void eeh_csr_lin2(const eeh_csr *A, double sa, const double *x, const eeh_csr *B, double sb, const double *z,
+                  const double *y0, double *y);
 
 /* In-place LDL^T (no pivoting). Returns 0, or 1 + the column of a zero or
  * non-finite pivot. */

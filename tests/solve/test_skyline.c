@@ -11,7 +11,7 @@
  *   is the vehicle block), each column's support [lo, hi) holding all but
  *   entries <= 2^-60 of its largest, least-recently-used eviction re-solving
  *   a dropped column;
- * - eeh_sky_rows_lin2 against the column-wise eeh_sky_muladd: <= 1e-13 of
+ * - eeh_csr_lin2 (rows of the nonzeros) against the column-wise eeh_sky_muladd: <= 1e-13 of
  *   the largest term (the two sum in different orders). */
 #include "solve/colcache.h"
 #include "solve/skyline.h"
@@ -164,20 +164,19 @@ START_TEST(rows_match_columns)
     setup_fixture(&f);
     const eeh_model *m = f.m;
     size_t n = m->n;
-    eeh_sky_rows rw;
-    ck_assert_int_eq(eeh_sky_rows_init(&rw, &m->prof), 0);
-    double *Cr = malloc(rw.nnz * sizeof *Cr), *Kr = malloc(rw.nnz * sizeof *Kr);
+    eeh_csr Cr, Kr;
+    ck_assert_int_eq(eeh_csr_from_sky(&Cr, &m->prof, m->C), 0);
+    ck_assert_int_eq(eeh_csr_from_sky(&Kr, &m->prof, m->K), 0);
+    ck_assert_uint_lt(Cr.nnz, Kr.nnz); /* no damping on the rail beams: C's rows skip them */
     double *x = malloc(n * sizeof *x), *z = malloc(n * sizeof *z), *y0 = malloc(n * sizeof *y0);
     double *y1 = malloc(n * sizeof *y1), *y2 = malloc(n * sizeof *y2);
-    ck_assert(Cr && Kr && x && z && y0 && y1 && y2);
-    eeh_sky_rows_fill(&rw, &m->prof, m->C, Cr);
-    eeh_sky_rows_fill(&rw, &m->prof, m->K, Kr);
+    ck_assert(x && z && y0 && y1 && y2);
     for (size_t i = 0; i < n; i++) {
         x[i] = cos(0.11 * (double)i);
         z[i] = 1e-4 * sin(0.7 * (double)i);
         y0[i] = m->f0[i];
     }
-    eeh_sky_rows_lin2(&rw, Cr, -1.0, x, Kr, -1.0, z, y0, y1);
+    eeh_csr_lin2(&Cr, -1.0, x, &Kr, -1.0, z, y0, y1);
     memcpy(y2, y0, n * sizeof *y2);
     eeh_sky_muladd(&m->prof, m->C, -1.0, x, y2);
     eeh_sky_muladd(&m->prof, m->K, -1.0, z, y2);
@@ -192,9 +191,8 @@ START_TEST(rows_match_columns)
     for (size_t i = 0; i < n; i++) d = fmax(d, fabs(y1[i] - y2[i]));
     printf("rows: max |row-wise - column-wise| = %.2e of the largest term\n", d / big);
     ck_assert_msg(d <= 1e-13 * big, "row-wise product off by %g of the largest term", d / big);
-    eeh_sky_rows_free(&rw);
-    free(Cr);
-    free(Kr);
+    eeh_csr_free(&Cr);
+    eeh_csr_free(&Kr);
     free(x);
     free(z);
     free(y0);
