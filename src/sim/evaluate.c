@@ -303,43 +303,103 @@ static void copy_track_part(eeh_summary *dst, const eeh_summary *src)
 
 /* held: the no-EEH entry is left held in *held for the caller (release),
  * or released here if held is NULL. */
+/* A companion run on a thread of its own, while the caller runs the design
+ * itself (two-way: the three runs are independent). Each run is
+ * deterministic, so the results are those of running them one after the
+ * other; the companion store is thread-safe. Inline if no thread can be
+ * started. */
+typedef struct comp_job {
+    eeh_companions *cc;
+    const eeh_params *p;
+    int mount, keep_trace;
+    comp_entry *en;
+    eeh_status st;
+    eeh_error err;
+    pthread_t th;
+    int started;
+} comp_job;
+
+static void *comp_main(void *arg)
+{
+    comp_job *j = arg;
+    j->st = companion(j->cc, j->p, j->mount, j->keep_trace, &j->en, &j->err);
+    return NULL;
+}
+
+static void comp_start(comp_job *j, eeh_companions *cc, const eeh_params *p, int mount, int keep_trace)
+{
+    memset(j, 0, sizeof *j);
+    j->cc = cc;
+    j->p = p;
+    j->mount = mount;
+    j->keep_trace = keep_trace;
+    j->started = pthread_create(&j->th, NULL, comp_main, j) == 0;
+    if (!j->started) comp_main(j);
+}
+
+static eeh_status comp_join(comp_job *j, eeh_error *err)
+{
+    if (j->started) pthread_join(j->th, NULL);
+    j->started = 0;
+    if (j->st != EEH_OK && err) *err = j->err;
+    return j->st;
+}
+
 static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_trace *tr, eeh_summary *s,
                                  comp_entry **held, eeh_error *err)
 {
     if (held) *held = NULL;
     if (p->mount == EEH_MOUNT_NONE) return eeh_run(p, tr, s, err);
     comp_entry *ne = NULL, *re = NULL;
-    eeh_status st = companion(ev->cc, p, EEH_MOUNT_NONE, 1, &ne, err);
-    if (st != EEH_OK) return st;
-    const eeh_summary *ns = &ne->s;
-    double f1;
-    if (p->mount == EEH_MOUNT_RAIL) {
-        st = eeh_run(p, tr, s, err);
-        if (st == EEH_OK) {
+    eeh_status st;
+    double f1 = NAN;
+    if (p->mount == EEH_MOUNT_RAIL || p->coupling != EEH_COUPLING_ONE_WAY) {
+        /* two-way: the no-EEH run, the PAF reference (lever) and the design's
+         * own run at once; errors reported in the order of a sequential
+         * evaluation (no-EEH, lever modes, reference, the run) */
+        comp_job jn, jr;
+        int lever = p->mount == EEH_MOUNT_LEVER;
+        comp_start(&jn, ev->cc, p, EEH_MOUNT_NONE, 1);
+        if (lever) comp_start(&jr, ev->cc, p, EEH_MOUNT_RAIL, 0);
+        eeh_error err_run = {0};
+        eeh_status st_run = eeh_run(p, tr, s, &err_run);
+        eeh_status st_n = comp_join(&jn, err), st_r = EEH_OK;
+        ne = jn.en;
+        if (lever) {
+            st_r = comp_join(&jr, st_n == EEH_OK ? err : NULL);
+            re = jr.en;
+        }
+        st = st_n;
+        if (st == EEH_OK && lever) st = eeh_lever_modes(p, &f1, 1, err);
+        if (st == EEH_OK) st = st_r;
+        if (st == EEH_OK && st_run != EEH_OK) {
+            st = st_run;
+            *err = err_run;
+        }
+        if (st != EEH_OK) goto out;
+        const eeh_summary *ns = &ne->s;
+        if (!lever) {
             s->paf = s->paf_rigid = 1.0;
             s->ref_vel_rms = s->tip_vel_rms;
             s->ref_power_mean = s->power_mean;
             with_without(s, ns);
+            goto out;
         }
-        goto out;
-    }
-    st = eeh_lever_modes(p, &f1, 1, err);
-    if (st != EEH_OK) goto out;
-    if (p->coupling == EEH_COUPLING_ONE_WAY) {
+        s->ref_vel_rms = re->s.tip_vel_rms;
+        s->ref_power_mean = re->s.power_mean;
+        with_without(s, ns);
+    } else {
+        st = companion(ev->cc, p, EEH_MOUNT_NONE, 1, &ne, err);
+        if (st != EEH_OK) return st;
+        const eeh_summary *ns = &ne->s;
+        st = eeh_lever_modes(p, &f1, 1, err);
+        if (st != EEH_OK) goto out;
         double F_rms = NAN, F_freq = NAN;
         copy_track_part(s, ns);
         st = eeh_oneway_run(p, &ne->tr, ns->window_start, ns->window_end, tr, s, &F_rms, &F_freq, err);
         if (st != EEH_OK) goto out;
         s->ref_power_mean = eeh_harvester_Cl(p) * s->ref_vel_rms * s->ref_vel_rms;
         s->oneway_error = eeh_oneway_error(p, F_rms, F_freq, ns->rail_vel_rms);
-    } else {
-        st = companion(ev->cc, p, EEH_MOUNT_RAIL, 0, &re, err);
-        if (st != EEH_OK) goto out;
-        st = eeh_run(p, tr, s, err);
-        if (st != EEH_OK) goto out;
-        s->ref_vel_rms = re->s.tip_vel_rms;
-        s->ref_power_mean = re->s.power_mean;
-        with_without(s, ns);
     }
     s->lever_f1 = f1;
     s->paf_rigid = p->lever_ratio * p->lever_ratio;
