@@ -6,6 +6,7 @@
 
 #include "cli/cli.h"
 #include "eeh/report.h"
+#include "report/json.h"
 #include "eeh/sim.h"
 
 const char eeh_usage_figures[] =
@@ -28,15 +29,8 @@ int eeh_cmd_figures(int argc, char **argv)
     eeh_error err = {0};
     eeh_status st = EEH_OK;
     if (json) {
-        json_t *arr = json_array();
-        for (size_t i = 0; i < n; i++) {
-            json_t *o = json_object();
-            json_object_set_new(o, "name", json_string(t[i].name));
-            json_object_set_new(o, "unit", json_string(t[i].unit));
-            json_object_set_new(o, "doc", json_string(t[i].doc));
-            json_array_append_new(arr, o);
-        }
-        st = eeh_json_write(stdout, arr, &err);
+        json_t *arr = eeh_figures_doc();
+        st = arr ? eeh_json_write(stdout, arr, &err) : eeh_fail(&err, EEH_E_NOMEM, "out of memory");
         json_decref(arr);
     } else {
         size_t w = 0;

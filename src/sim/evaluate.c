@@ -58,7 +58,23 @@ struct eeh_companions {
 struct eeh_evaluator {
     eeh_companions *cc;
     int own;               /* cc is private (eeh_evaluator_create) */
+    eeh_progress_fn progress; /* optional */
+    void *progress_ctx;
 };
+
+void eeh_evaluator_set_progress(eeh_evaluator *ev, eeh_progress_fn fn, void *ctx)
+{
+    ev->progress = fn;
+    ev->progress_ctx = ctx;
+}
+
+/* eeh_run, reporting progress under the run's name */
+static eeh_status run_named(const eeh_evaluator *ev, const char *name, const eeh_params *p, eeh_trace *tr,
+                            eeh_summary *s, eeh_error *err)
+{
+    eeh_progress pg = {ev->progress, ev->progress_ctx, name};
+    return eeh_run_progress(p, tr, s, &pg, err);
+}
 
 eeh_status eeh_companions_create(eeh_companions **out, size_t max_runs, eeh_error *err)
 {
@@ -221,8 +237,8 @@ static void release(eeh_companions *c, comp_entry *en)
 /* The companion run with mount (none or rail) for p, from the store or run
  * now (once: a second thread asking for the same run waits for the first).
  * The caller holds *out until release(). */
-static eeh_status companion(eeh_companions *c, const eeh_params *p, int mount, int keep_trace, comp_entry **out,
-                            eeh_error *err)
+static eeh_status companion(const eeh_evaluator *ev, eeh_companions *c, const eeh_params *p, int mount,
+                            int keep_trace, comp_entry **out, eeh_error *err)
 {
     int skip_h = mount == EEH_MOUNT_NONE;
     uint64_t key = params_key(p, skip_h);
@@ -262,7 +278,8 @@ static eeh_status companion(eeh_companions *c, const eeh_params *p, int mount, i
     pthread_mutex_unlock(&c->mu);
 
     eeh_summary_clear(&en->s);
-    eeh_status st = eeh_run(&en->p, keep_trace ? &en->tr : NULL, &en->s, err);
+    eeh_status st = run_named(ev, mount == EEH_MOUNT_NONE ? "no-EEH companion run" : "PAF reference run", &en->p,
+                              keep_trace ? &en->tr : NULL, &en->s, err);
 
     pthread_mutex_lock(&c->mu);
     if (st != EEH_OK) {
@@ -306,9 +323,10 @@ static void copy_track_part(eeh_summary *dst, const eeh_summary *src)
 /* A companion run on a thread of its own, while the caller runs the design
  * itself (two-way: the three runs are independent). Each run is
  * deterministic, so the results are those of running them one after the
- * other; the companion store is thread-safe. Inline if no thread can be
- * started. */
+ * other; the companion store is thread-safe. Inline (before the design's
+ * run) with a progress callback, or if no thread can be started. */
 typedef struct comp_job {
+    const eeh_evaluator *ev;
     eeh_companions *cc;
     const eeh_params *p;
     int mount, keep_trace;
@@ -322,18 +340,20 @@ typedef struct comp_job {
 static void *comp_main(void *arg)
 {
     comp_job *j = arg;
-    j->st = companion(j->cc, j->p, j->mount, j->keep_trace, &j->en, &j->err);
+    j->st = companion(j->ev, j->cc, j->p, j->mount, j->keep_trace, &j->en, &j->err);
     return NULL;
 }
 
-static void comp_start(comp_job *j, eeh_companions *cc, const eeh_params *p, int mount, int keep_trace)
+static void comp_start(comp_job *j, const eeh_evaluator *ev, const eeh_params *p, int mount, int keep_trace)
 {
     memset(j, 0, sizeof *j);
-    j->cc = cc;
+    j->ev = ev;
+    j->cc = ev->cc;
     j->p = p;
     j->mount = mount;
     j->keep_trace = keep_trace;
-    j->started = pthread_create(&j->th, NULL, comp_main, j) == 0;
+    /* a progress callback is not asked to be thread-safe: then one after the other */
+    j->started = !ev->progress && pthread_create(&j->th, NULL, comp_main, j) == 0;
     if (!j->started) comp_main(j);
 }
 
@@ -349,7 +369,7 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
                                  comp_entry **held, eeh_error *err)
 {
     if (held) *held = NULL;
-    if (p->mount == EEH_MOUNT_NONE) return eeh_run(p, tr, s, err);
+    if (p->mount == EEH_MOUNT_NONE) return run_named(ev, "run", p, tr, s, err);
     comp_entry *ne = NULL, *re = NULL;
     eeh_status st;
     double f1 = NAN;
@@ -359,10 +379,10 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
          * evaluation (no-EEH, lever modes, reference, the run) */
         comp_job jn, jr;
         int lever = p->mount == EEH_MOUNT_LEVER;
-        comp_start(&jn, ev->cc, p, EEH_MOUNT_NONE, 1);
-        if (lever) comp_start(&jr, ev->cc, p, EEH_MOUNT_RAIL, 0);
+        comp_start(&jn, ev, p, EEH_MOUNT_NONE, 1);
+        if (lever) comp_start(&jr, ev, p, EEH_MOUNT_RAIL, 0);
         eeh_error err_run = {0};
-        eeh_status st_run = eeh_run(p, tr, s, &err_run);
+        eeh_status st_run = run_named(ev, lever ? "lever run" : "rail harvester run", p, tr, s, &err_run);
         eeh_status st_n = comp_join(&jn, err), st_r = EEH_OK;
         ne = jn.en;
         if (lever) {
@@ -389,7 +409,7 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
         s->ref_power_mean = re->s.power_mean;
         with_without(s, ns);
     } else {
-        st = companion(ev->cc, p, EEH_MOUNT_NONE, 1, &ne, err);
+        st = companion(ev, ev->cc, p, EEH_MOUNT_NONE, 1, &ne, err);
         if (st != EEH_OK) return st;
         const eeh_summary *ns = &ne->s;
         st = eeh_lever_modes(p, &f1, 1, err);

@@ -8,12 +8,15 @@
  * pareto.c    epsilon-constraint fronts
  * check.c     `eeh check`
  * report.c    report files (JSON, Markdown, CSV, plots), one commit group each
+ * calibrate.c `eeh calibrate`: [target NAME] sections, the fit, its report
  * overrides.c `set = KEY=VALUE, ...` lists of [target] and [scenario] sections
  *             (overrides.h) */
 #ifndef EEH_STUDY_INTERNAL_H
 #define EEH_STUDY_INTERNAL_H
 
+#include <nlopt.h>
 #include <pthread.h>
+#include <jansson.h>
 #include <stdio.h>
 
 #include "eeh/evaluate.h"
@@ -50,6 +53,62 @@ void study_worker_free(study_worker *w);
 int study_eval(study_worker *w, const double *x, eeh_study_point *pt);
 int study_stopped(study_engine *e);
 eeh_study_counts study_counts(study_engine *e);
+/* EEH_OK, or the error that stopped the study (a journal write failed):
+ * a study command checks it before writing its report. */
+eeh_status study_engine_error(study_engine *e, eeh_error *err);
+
+/* The journal reader (engine.c), on the bytes of a journal: fills e's cache
+ * with every good record. Errors only for a journal of another problem,
+ * command, version or column set (EEH_E_INPUT); a bad record is counted and
+ * skipped. name is used in messages. */
+typedef struct study_journal_scan {
+    size_t keep;     /* bytes to keep: the header and every complete line (0 = start afresh) */
+    long bad;        /* complete lines skipped (damaged, invalid, design already journaled) */
+    long first_bad;  /* line number of the first of them (0 = none) */
+    char why[96];    /* what was wrong with it */
+    int cut;         /* the last line had no newline (a record cut by a crash): dropped */
+    long cut_line;   /* its line number */
+} study_journal_scan;
+eeh_status study_journal_parse(study_engine *e, const char *name, const char *buf, size_t len, study_journal_scan *js,
+                               eeh_error *err);
+
+/* Exclusive lock on a study's output folder (o->out_dir; nothing without
+ * one): flock on DIR/.eeh-lock, held from before the journal is opened until
+ * the report is written. A second study on the same folder is refused
+ * (EEH_E_IO, one line naming the folder and the holder's pid). The file is
+ * removed on unlock; after a crash it stays, unlocked, and is reused. Every
+ * study command that writes into out_dir holds it around its engines. */
+typedef struct study_lock {
+    int fd; /* -1 = not held */
+    char path[EEH_PATH_LEN + 64];
+    char dir[EEH_PATH_LEN + 64];     /* out_dir */
+    char created[EEH_PATH_LEN + 64]; /* outermost folder of it that study_lock_out created ("" = none) */
+} study_lock;
+eeh_status study_lock_out(study_lock *l, const eeh_study_options *o, eeh_error *err);
+/* outcome: the study's status; on an error the folders study_lock_out
+ * created are removed again if empty (a failing study leaves nothing). */
+void study_unlock_out(study_lock *l, eeh_status outcome);
+
+/* The whole of a file (caller frees *data; errno kept on failure). */
+eeh_status study_read_file(const char *path, char **data, size_t *n, eeh_error *err);
+
+/* The report reader of `eeh check` (check.c), on the bytes of a
+ * report.json: what the check needs, validated (EEH_E_INPUT with a one-line
+ * message naming the member otherwise). name is used in messages. */
+typedef struct study_report_ref {
+    char path[EEH_PATH_LEN];        /* problem.path, as the study was given it ("" = built in) */
+    char from_report[EEH_PATH_LEN]; /* problem.from_report: relative to the report's folder ("" = absent) */
+    char absolute[EEH_PATH_LEN];    /* problem.absolute ("" = absent) */
+    char hash[40];                  /* problem.hash, "fnv1a64:" and 16 hex digits */
+    size_t n_x;                     /* optimum.x: every member, a finite number */
+    char x_key[EEH_STUDY_MAX_VARS][EEH_STUDY_NAME_LEN];
+    double x[EEH_STUDY_MAX_VARS];
+    char figure[EEH_STUDY_NAME_LEN]; /* optimum.objective.figure */
+    int has_value;                   /* optimum.objective.value is a number */
+    double value;
+} study_report_ref;
+eeh_status study_report_read(const char *name, const char *buf, size_t len, study_report_ref *ref, eeh_error *err);
+
 /* Every distinct design evaluated, in seq order (caller frees). */
 eeh_study_point *study_all_points(study_engine *e, size_t *n);
 double study_elapsed(study_engine *e);
@@ -75,6 +134,12 @@ double study_violation(const eeh_study *st, const eeh_study_point *pt);
 /* a better than b for the optimum: feasible first, then lower F, then less violation. */
 int study_point_better(const eeh_study *st, const eeh_study_point *a, const eeh_study_point *b);
 
+/* NLopt bounds [0, 1]^n, per-variable xtol from xtol_rel, ftol_rel,
+ * maxeval and the rest of maxtime after `elapsed` s (optimize and calibrate). */
+void study_nlopt_set(nlopt_opt opt, const eeh_study *st, int maxeval, double ftol_rel, double elapsed);
+/* `eeh check` of a calibration report (root: the parsed calibration.json). */
+eeh_status study_calibration_check(json_t *root, const char *report_json, FILE *out, int *pass, eeh_error *err);
+
 /* ---- monotonic clock ---- */
 double study_now(void);
 
@@ -92,6 +157,10 @@ eeh_status study_report_scan(const eeh_study *st, const eeh_study_options *o, co
                              eeh_error *err);
 eeh_status study_report_pareto(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r,
                                eeh_error *err);
+
+/* The error of a study in which no evaluation succeeded (EEH_E_SOLVER, with
+ * the first failure's reason): it writes no report. */
+eeh_status study_no_success(const eeh_study *st, const eeh_study_result *r, eeh_error *err);
 
 /* Build a search for the optimum (shared by optimize and pareto). */
 typedef struct study_search {
