@@ -161,7 +161,9 @@ eeh_status eeh_run_plan_get(const eeh_params *p, eeh_run_plan *plan, eeh_error *
 /* Progress of a run's time loop, called about every EEH_PROGRESS_STEPS
  * output steps: run names the run ("lever run", "no-EEH companion run",
  * "PAF reference run", "run"), t and t_end its simulated time so far and in
- * all (s). Called from the thread that runs the simulation. */
+ * all (s). Called from the thread that runs the simulation; an evaluator
+ * with a progress callback runs its companion runs one after the other, so
+ * the callback need not be thread-safe. */
 typedef void (*eeh_progress_fn)(void *ctx, const char *run, double t, double t_end);
 #define EEH_PROGRESS_STEPS 1000
 
