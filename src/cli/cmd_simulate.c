@@ -30,7 +30,10 @@ const char eeh_usage_simulate[] =
     "               paper Fig. 8) and, two-way, DIR/fig12_wheel_rail_force.png and\n"
     "               DIR/fig12_rail_acceleration.png (with and without the EEH,\n"
     "               paper Fig. 12). Each PNG comes with its .dat and .gp (needs gnuplot)\n"
-    "  --quiet, -q  print nothing on success\n";
+    "  --quiet, -q  print nothing on success but warnings\n\n"
+    "A run that lost wheel-rail contact in its evaluation window exits 0 with\n"
+    "\"valid\": false and its \"warnings\" in summary.json, and one line\n"
+    "\"eeh: warning: ...\" per warning on stderr.\n";
 
 typedef struct sim_opts {
     eeh_cli_problem po;
@@ -230,8 +233,13 @@ int eeh_cmd_simulate(int argc, char **argv)
     eeh_summary s;
     eeh_summary_clear(&s);
     eeh_evaluator *ev = NULL;
-    st = eeh_evaluator_create(&ev, &err);
+    int show_progress = 0;
+    eeh_cli_progress prog = {0};
+    st = eeh_cli_plan("simulate", &pb.params, o.quiet, &show_progress, &err);
+    if (st == EEH_OK) st = eeh_evaluator_create(&ev, &err);
+    if (st == EEH_OK && show_progress) eeh_evaluator_set_progress(ev, eeh_cli_progress_draw, &prog);
     if (st == EEH_OK) st = eeh_evaluate_traces(ev, &pb.params, &tr, o.plot ? &tr0 : NULL, &s, &err);
+    eeh_cli_progress_end(&prog);
     eeh_evaluator_destroy(ev);
     if (st) eeh_problem_locate(&pb, &err);
     json_t *doc = NULL;
@@ -247,6 +255,7 @@ int eeh_cmd_simulate(int argc, char **argv)
     else if (!(o.json && strcmp(o.json, "-") == 0) && !o.quiet) {
         print_table(&pb, &s, dir, n_plots);
     }
+    if (!st) eeh_cli_warnings(&s);
     json_decref(doc);
     eeh_trace_free(&tr);
     eeh_trace_free(&tr0);
