@@ -16,3 +16,13 @@ foreach(src ${EEH_TESTS})
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "CK_DEFAULT_TIMEOUT=600" TIMEOUT 900)
 endforeach()
+
+# Script tests (tests/scripts/NAME.sh EEH SOURCE_DIR TMP): exit 0 pass,
+# 77 skip, else fail.
+file(GLOB EEH_SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/*.sh)
+foreach(sh ${EEH_SCRIPT_TESTS})
+  get_filename_component(name ${sh} NAME_WE)
+  add_test(NAME test_${name} COMMAND bash ${sh} $<TARGET_FILE:eeh> ${PROJECT_SOURCE_DIR}
+    ${CMAKE_CURRENT_BINARY_DIR}/tmp_${name})
+  set_tests_properties(test_${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+endforeach()

@@ -48,6 +48,13 @@ int eeh_cli_value(int argc, char **argv, int *i, const char *name, const char **
 int eeh_cli_flag(const char *arg, const char *name);
 /* 1 if arg is -h or --help. */
 int eeh_cli_is_help(const char *arg);
+/* The working output folder of a command when --out is not given:
+ * EEH_CLI_OUT_ROOT/<problem name>[/sub] relative to the current directory
+ * (git-ignored; the committed references in results/ are written only by
+ * .ci/regenerate-results, which passes --out results/<name>). sub may be
+ * NULL. Returns 0, or -1 if it does not fit in n bytes. */
+#define EEH_CLI_OUT_ROOT "out"
+int eeh_cli_default_out(char *dir, size_t n, const char *problem, const char *sub);
 /* Print the usage of a command to fp. */
 void eeh_cli_print_usage(FILE *fp, const char *cmd);
 

@@ -29,7 +29,7 @@ const char eeh_usage_irregularity[] =
     "  --set K=V    override a parameter (repeatable, applied in order)\n"
     "  --length M   sample length in m, (0, 1e5] (default: 128 irregularity.lambda_max\n"
     "               for random kinds, at least 200; else 200)\n"
-    "  --out DIR    output directory (default: results/<problem>/irregularity)\n";
+    "  --out DIR    output directory (default: out/<problem>/irregularity)\n";
 
 static eeh_status join(char *path, size_t n, const char *dir, const char *name, eeh_error *err)
 {
@@ -195,7 +195,7 @@ int eeh_cmd_irregularity(int argc, char **argv)
     if (!length) L = random ? fmax(200.0, RANDOM_LENGTH_LAMBDA * p->irr_lambda_max) : 200.0;
     char dir[EEH_IO_PATH_MAX];
     if (out) snprintf(dir, sizeof dir, "%s", out);
-    else snprintf(dir, sizeof dir, "results/%s/irregularity", pb.name);
+    else eeh_cli_default_out(dir, sizeof dir, pb.name, "irregularity");
 
     eeh_irreg_psd_table t;
     st = random ? eeh_irreg_sample_psd(p, L, 0, &t, &err) : sample_plain(p, L, &t, &err);

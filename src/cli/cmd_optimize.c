@@ -3,7 +3,9 @@
  *
  *   eeh optimize|scan|pareto [PROBLEM] [--out DIR] [--resume] [--quiet]
  *
- * Reports go to results/<problem name>/ unless --out says otherwise.
+ * Reports go to the working folder out/<problem name>/ (git-ignored)
+ * unless --out says otherwise; results/ is written only by
+ * .ci/regenerate-results (--out results/<name>).
  * Ctrl-C stops the study cleanly: the search is force-stopped, the
  * best-so-far report is written, the journal allows --resume. */
 #include <math.h>
@@ -60,8 +62,8 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
     eeh_error err = {0};
     if (eeh_study_load(&st, problem, &err)) return eeh_cli_error(&err);
     char dir[EEH_PATH_LEN + 16];
-    snprintf(dir, sizeof dir, "%s", out ? out : "results/");
-    if (!out) strncat(dir, st.name, sizeof dir - strlen(dir) - 1);
+    if (out) snprintf(dir, sizeof dir, "%s", out);
+    else eeh_cli_default_out(dir, sizeof dir, st.name, NULL);
     o.out_dir = dir;
     o.stop = &interrupted;
 
@@ -78,7 +80,10 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
                                              : eeh_study_pareto(&st, &o, &r, &err);
     sigaction(SIGINT, &old, NULL);
     if (s) return eeh_cli_error(&err);
-    if (which == EEH_CMD_PARETO) {
+    if (o.quiet) {
+        /* --quiet: nothing on success; an interruption or a study without a
+         * successful evaluation is still said on stderr */
+    } else if (which == EEH_CMD_PARETO) {
         printf("front: %zu non-dominated points (%ld dominated removed) between %s and %s\n", r.n_points,
                r.pareto_dominated, st.objective, st.objective2);
     } else if (r.found) {
@@ -92,8 +97,11 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
     } else {
         printf("no successful evaluation\n");
     }
-    printf("%ld evaluations simulated (%ld from the journal, %ld cache hits, %ld failed), %.2f s; report in %s/\n",
-           r.counts.simulated, r.counts.resumed, r.counts.cache_hits, r.counts.failed, r.wall_time, dir);
+    if (!o.quiet)
+        printf("%ld evaluations simulated (%ld from the journal, %ld cache hits, %ld failed), %.2f s; report in %s/\n",
+               r.counts.simulated, r.counts.resumed, r.counts.cache_hits, r.counts.failed, r.wall_time, dir);
+    else if (!r.found)
+        fprintf(stderr, "eeh %s: no successful evaluation; report in %s/\n", names[which], dir);
     int rc = r.interrupted ? 130 : (r.found ? 0 : 1);
     if (r.interrupted) fprintf(stderr, "eeh %s: interrupted; best so far reported; continue with --resume\n", names[which]);
     eeh_study_result_free(&r);

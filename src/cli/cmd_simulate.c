@@ -20,7 +20,7 @@ const char eeh_usage_simulate[] =
     "and prints the summary figures. Nothing is written if anything fails.\n\n"
     "  PROBLEM      problem file (default: the built-in default problem)\n"
     "  --set K=V    override a parameter (repeatable, applied in order; see `eeh keys`)\n"
-    "  --out DIR    output directory (default: results/<problem name>/simulate)\n"
+    "  --out DIR    output directory (default: out/<problem name>/simulate)\n"
     "  --json F     also write the summary JSON to F; '-' = print it on stdout\n"
     "               instead of the table\n"
     "  --plot       also write DIR/rail_velocity.png and DIR/wheel_rail_forces.png;\n"
@@ -213,7 +213,7 @@ int eeh_cmd_simulate(int argc, char **argv)
     }
     char dir[EEH_IO_PATH_MAX];
     if (o.out) snprintf(dir, sizeof dir, "%s", o.out);
-    else snprintf(dir, sizeof dir, "results/%s/simulate", pb.name);
+    else eeh_cli_default_out(dir, sizeof dir, pb.name, "simulate");
 
     /* eeh_evaluate = eeh_run plus the companion runs (PAF reference,
      * no-EEH run) that fill the harvester part of the summary. */

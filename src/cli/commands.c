@@ -9,7 +9,7 @@
 static const char usage_optimize[] =
     "eeh optimize [PROBLEM] [--out DIR] [--resume] [--quiet]\n"
     "  Global search then local polish of the problem's design variables; without PROBLEM the built-in\n"
-    "  paper problem (Fig. 10b). Writes results/<problem>/report.json, report.md, history.csv, plots.\n";
+    "  paper problem (Fig. 10b). Writes out/<problem>/report.json, report.md, history.csv, plots.\n";
 static const char usage_scan[] =
     "eeh scan PROBLEM [--out DIR] [--resume] [--quiet]\n  Grid or Latin-hypercube parameter study over the variables (table and plot).\n";
 static const char usage_pareto[] =

@@ -43,6 +43,13 @@ int eeh_cli_value(int argc, char **argv, int *i, const char *name, const char **
     return 1;
 }
 
+int eeh_cli_default_out(char *dir, size_t n, const char *problem, const char *sub)
+{
+    int k = sub ? snprintf(dir, n, "%s/%s/%s", EEH_CLI_OUT_ROOT, problem, sub)
+                : snprintf(dir, n, "%s/%s", EEH_CLI_OUT_ROOT, problem);
+    return k < 0 || (size_t)k >= n ? -1 : 0;
+}
+
 void eeh_cli_print_usage(FILE *fp, const char *cmd)
 {
     const eeh_cli_command *c = eeh_cli_find(cmd);

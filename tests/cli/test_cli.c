@@ -130,18 +130,18 @@ START_TEST(simulate_writes_trace_and_summary)
     ck_assert_msg(json_is_real(fmax) && json_real_value(fmax) > 0, "force_max missing");
     json_decref(doc);
     run_free(&r);
-    /* default output directory: results/<problem name>/simulate */
+    /* default output directory: the working folder out/<problem name>/simulate, never results/ */
     char p[4200];
-    snprintf(p, sizeof p, "%s/results/tiny/simulate/summary.json", cwd);
+    snprintf(p, sizeof p, "%s/out/tiny/simulate/summary.json", cwd);
     doc = json_load_file(p, 0, &je);
     ck_assert_msg(doc, "%s: %s", p, je.text);
     json_decref(doc);
-    snprintf(p, sizeof p, "%s/results/tiny/simulate/trace.csv", cwd);
+    snprintf(p, sizeof p, "%s/out/tiny/simulate/trace.csv", cwd);
     char *csv = read_text(p);
     ck_assert_ptr_nonnull(csv);
     ck_assert_msg(strncmp(csv, "t [s],", 6) == 0, "header: %.80s", csv);
     free(csv);
-    snprintf(p, sizeof p, "%s/results/tiny/simulate", cwd);
+    snprintf(p, sizeof p, "%s/out/tiny/simulate", cwd);
     ck_assert_int_eq(dir_entries(p), 2);
 
     /* the table form, with --set and --out */

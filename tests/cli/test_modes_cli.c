@@ -71,7 +71,7 @@ START_TEST(irregularity_writes_its_files)
     ck_assert(strstr(r.out, "variance of the sample") && strstr(r.out, "target"));
     run_free(&r);
     char dir[4200];
-    snprintf(dir, sizeof dir, "%s/results/default/irregularity", cwd);
+    snprintf(dir, sizeof dir, "%s/out/default/irregularity", cwd);
     const char *files[] = {"irregularity_sample.csv", "irregularity_psd.csv", "irregularity_psd.png",
                            "irregularity_sample.png"};
     for (int k = 0; k < 4; k++) ck_assert_msg(path_exists(in_dir(dir, files[k])), "%s missing", files[k]);
