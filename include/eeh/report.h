@@ -68,8 +68,19 @@ eeh_status eeh_trace_write_csv(FILE *fp, const eeh_trace *tr, eeh_error *err);
 eeh_status eeh_md_table(FILE *fp, size_t ncols, const char *const *header, size_t nrows, const char *const *cells,
                         eeh_error *err);
 
+/* --- labels: words and units from the registry and the summary table --- */
+
+/* A unit as a reader writes it: "N m^2" -> "N·m²", "m/s^2" -> "m/s²" (UTF-8). */
+void eeh_unit_pretty(const char *unit, char *buf, size_t n);
+/* "words [unit]" of a registry key ("lever bending stiffness E_l I_l
+ * [N·m²]") or a summary figure ("power amplification factor"): the first
+ * clause of its doc, the unit pretty (none when dimensionless). An unknown
+ * name gives the name itself. */
+void eeh_label_key(const char *key, char *buf, size_t n);
+void eeh_label_figure(const char *figure, char *buf, size_t n);
+
 /* --- plots (gnuplot) ---
- * A plot PATH.png (or PATH.svg when the name ends with .svg) is made from
+ * A plot PATH.png (PATH.svg, PATH.pdf when the name ends so) is made from
  * two files written next to it, PATH.dat (data) and PATH.gp (the gnuplot
  * script; `gnuplot PATH.gp` in that directory redraws the plot). If g is
  * not NULL the three files join that commit group, else they are committed
@@ -104,9 +115,19 @@ typedef struct eeh_plot_style {
     int has_ref;         /* 1 = draw the horizontal line y = yref */
     double yref;
     const char *ref_label;
+    size_t lower_panel;  /* line plots: > 0 = the last lower_panel series go to a second panel below,
+                            on the same x axis (e.g. a difference), with y label ylabel2 */
+    const char *ylabel2;
+    int has_xband;       /* 1 = shade xband0 <= x <= xband1 (e.g. the evaluation window), labelled xband_label */
+    double xband0, xband1;
+    const char *xband_label;
 } eeh_plot_style;
 
-/* Several series y(x) as lines. */
+/* 1 if fmt is a plot format eeh writes: "png", "svg" or "pdf". */
+int eeh_plot_format_ok(const char *fmt);
+
+/* Several series y(x) as lines. The legend sits below the plot; a log axis
+ * is fitted to the data (not widened to whole decades). */
 eeh_status eeh_plot_lines(eeh_commit *g, const char *path, const eeh_plot_style *style,
                           const eeh_plot_series *series, size_t n_series, eeh_error *err);
 /* A 2-D map z(x_i, y_j) as a heatmap (scan results): z[j * nx + i];

@@ -116,6 +116,7 @@ typedef struct eeh_study_options {
     long stop_after;             /* > 0: stop once this many new simulations have begun (exact across threads; tests) */
     eeh_study_eval_fn eval;      /* NULL = eeh_evaluate */
     void *eval_user;
+    const char *plot_format;     /* plots: "png" (NULL or "" = png), "svg" or "pdf" */
 } eeh_study_options;
 
 /* One evaluated design. */
@@ -127,6 +128,7 @@ typedef struct eeh_study_point {
     double g[EEH_STUDY_MAX_CONS]; /* constraint figures (NAN if failed) */
     int feasible;                 /* ok and every constraint holds */
     long seq;                     /* evaluation number in the study (journal order, from 1) */
+    eeh_summary summary;          /* every summary figure of the evaluation (all NAN if it failed) */
 } eeh_study_point;
 
 typedef struct eeh_study_counts {
@@ -153,7 +155,17 @@ typedef struct eeh_study_result {
     double confirm_time;         /* s, wall time of the confirmation (also in wall_time) */
     size_t n_all;                /* every distinct design evaluated (cache contents) */
     eeh_study_point *all;
+    long search_evals;           /* optimize: evaluations of the search itself (seq 1..search_evals); later
+                                    seqs in `all` are the report's slices */
+    long planned;                /* scan: designs planned (n_points when complete) */
+    int status_code;             /* why the study stopped, NLopt's nlopt_result convention (> 0 success,
+                                    < 0 failure): optimize: the result of the stage that gave the optimum
+                                    (the polish, else the global phase; the confirmation if confirmed);
+                                    scan and pareto: 1 = every design done, -5 = stopped (FORCED_STOP) */
 } eeh_study_result;
+
+/* NLopt's name of a status code ("XTOL_REACHED", "FORCED_STOP", ...). */
+const char *eeh_study_status_name(int code);
 
 void eeh_study_result_free(eeh_study_result *r);
 

@@ -13,7 +13,7 @@
 
 const char eeh_usage_simulate[] =
     "usage: eeh simulate [PROBLEM] [--set SECTION.KEY=VALUE]... [--out DIR]\n"
-    "                    [--json FILE|-] [--plot] [--quiet]\n\n"
+    "                    [--json FILE|-] [--plot] [--format png|svg|pdf] [--quiet]\n\n"
     "Runs the simulation the problem describes and writes\n"
     "  DIR/trace.csv     recorded channels, header \"name [unit]\"\n"
     "  DIR/summary.json  summary figures, their units, and every parameter\n"
@@ -23,18 +23,38 @@ const char eeh_usage_simulate[] =
     "  --out DIR    output directory (default: out/<problem name>/simulate)\n"
     "  --json F     also write the summary JSON to F; '-' = print it on stdout\n"
     "               instead of the table\n"
-    "  --plot       also write DIR/rail_velocity.png and DIR/wheel_rail_forces.png;\n"
-    "               with a lever: DIR/fig8_velocities.png (rail vs far-end velocity,\n"
-    "               paper Fig. 8) and, two-way, DIR/fig12_wheel_rail_force.png and\n"
-    "               DIR/fig12_rail_acceleration.png (with and without the EEH,\n"
-    "               paper Fig. 12). Each PNG comes with its .dat and .gp (needs gnuplot)\n"
+    "  --plot       also write DIR/rail_velocity.png and DIR/wheel_rail_forces.png\n"
+    "               (the evaluation window shaded); with a lever: DIR/fig8_velocities.png\n"
+    "               (rail vs far-end velocity, paper Fig. 8) and, two-way,\n"
+    "               DIR/fig12_wheel_rail_force.png and DIR/fig12_rail_acceleration.png\n"
+    "               (with and without the EEH, and their difference below; paper\n"
+    "               Fig. 12). Each plot comes with its .dat and .gp (needs gnuplot)\n"
+    "  --format F   plot format: png (default), svg or pdf\n"
     "  --quiet      print nothing on success\n";
 
 typedef struct sim_opts {
     eeh_cli_problem po;
     const char *out, *json;
+    const char *format; /* plot format: png (default), svg, pdf */
     int plot, quiet;
 } sim_opts;
+
+/* What every plot of the run shares: the commit group, the directory, the
+ * file format and the evaluation window (shaded on every time plot). */
+typedef struct plot_ctx {
+    eeh_commit *g;
+    const char *dir, *ext;
+    double w0, w1; /* s, evaluation window (NAN = none) */
+    int n_plots;
+} plot_ctx;
+
+static void window_band(const plot_ctx *pc, eeh_plot_style *st)
+{
+    if (!isfinite(pc->w0) || !isfinite(pc->w1)) return;
+    st->has_xband = 1;
+    st->xband0 = pc->w0, st->xband1 = pc->w1;
+    st->xband_label = "evaluation window";
+}
 
 /* Channels for a time-history plot: unit u and a name starting with prefix
  * (or, if none has that prefix, every channel of unit u). */
@@ -49,7 +69,22 @@ static size_t pick_channels(const eeh_trace *tr, const char *unit, const char *p
     return n;
 }
 
-static eeh_status time_plot(eeh_commit *g, const char *path, const eeh_trace *tr, const char *title,
+/* path = dir/stem.ext; EEH_E_INPUT if it does not fit. */
+static eeh_status plot_path(char *path, size_t n, const plot_ctx *pc, const char *stem, eeh_error *err)
+{
+    if ((size_t)snprintf(path, n, "%s/%s.%s", pc->dir, stem, pc->ext) >= n)
+        return eeh_fail(err, EEH_E_INPUT, "--out %.60s...: path too long", pc->dir);
+    return EEH_OK;
+}
+
+/* A legend entry for a recorded channel: "wheel 1" for F_w1, else the name. */
+static void channel_label(char *buf, size_t n, const char *name)
+{
+    if (name && !strncmp(name, "F_w", 3) && name[3]) snprintf(buf, n, "wheel %s", name + 3);
+    else snprintf(buf, n, "%s", name ? name : "");
+}
+
+static eeh_status time_plot(const plot_ctx *pc, const char *stem, const eeh_trace *tr, const char *title,
                             const char *ylabel, const char *unit, const char *prefix, int *n_plots, eeh_error *err)
 {
     int cols[48];
@@ -60,14 +95,18 @@ static eeh_status time_plot(eeh_commit *g, const char *path, const eeh_trace *tr
     eeh_plot_series s[48];
     char labels[48][80];
     for (size_t k = 0; k < n; k++) {
-        snprintf(labels[k], sizeof labels[k], "%s", tr->names[cols[k]]);
-        s[k] = (eeh_plot_series){labels[k], tr->data + t, tr->data + cols[k], tr->n_samples, tr->n_channels};
+        channel_label(labels[k], sizeof labels[k], tr->names[cols[k]]);
+        s[k] = (eeh_plot_series){n > 1 ? labels[k] : "", tr->data + t, tr->data + cols[k], tr->n_samples,
+                                 tr->n_channels};
     }
-    char xl[64], yl[128];
+    char xl[64], yl[128], u[32], path[EEH_IO_PATH_MAX];
+    eeh_unit_pretty(unit, u, sizeof u);
     snprintf(xl, sizeof xl, "time [%s]", tr->units[t] ? tr->units[t] : "s");
-    snprintf(yl, sizeof yl, "%s [%s]", ylabel, unit);
+    snprintf(yl, sizeof yl, "%s [%s]", ylabel, u);
     eeh_plot_style st = {.title = title, .xlabel = xl, .ylabel = yl};
-    eeh_status rc = eeh_plot_lines(g, path, &st, s, n, err);
+    window_band(pc, &st);
+    eeh_status rc = plot_path(path, sizeof path, pc, stem, err);
+    if (rc == EEH_OK) rc = eeh_plot_lines(pc->g, path, &st, s, n, err);
     if (rc == EEH_OK) ++*n_plots;
     return rc;
 }
@@ -80,20 +119,54 @@ typedef struct curve {
     const char *label;
 } curve;
 
-static eeh_status compare_plot(eeh_commit *g, const char *path, const char *title, const char *ylabel, curve a,
-                               curve b, int *n_plots, eeh_error *err)
+/* b's channel at a's sample times (linear interpolation in b's time; NAN
+ * outside b's span), so that a - b is defined when the runs' samples differ. */
+static double at_time(const eeh_trace *b, int tb, int cb, double t, size_t *hint)
+{
+    size_t n = b->n_samples, i = *hint;
+    if (n == 0 || t < eeh_trace_at(b, 0, tb) || t > eeh_trace_at(b, n - 1, tb)) return NAN;
+    while (i + 1 < n && eeh_trace_at(b, i + 1, tb) < t) i++;
+    while (i > 0 && eeh_trace_at(b, i, tb) > t) i--;
+    *hint = i;
+    if (i + 1 >= n) return eeh_trace_at(b, n - 1, cb);
+    double t0 = eeh_trace_at(b, i, tb), t1 = eeh_trace_at(b, i + 1, tb);
+    double y0 = eeh_trace_at(b, i, cb), y1 = eeh_trace_at(b, i + 1, cb);
+    return t1 > t0 ? y0 + (y1 - y0) * (t - t0) / (t1 - t0) : y0;
+}
+
+/* a against b over time; diff_label != NULL adds a lower panel with a - b
+ * (the with/without figures: the difference is too small to see above). */
+static eeh_status compare_plot(plot_ctx *pc, const char *stem, const char *title, const char *ylabel, curve a, curve b,
+                               const char *diff_label, eeh_error *err)
 {
     const curve cv[2] = {a, b};
-    eeh_plot_series s[2];
+    eeh_plot_series s[3];
+    int tc[2], cc[2];
     for (int k = 0; k < 2; k++) {
         const eeh_trace *tr = cv[k].tr;
-        int t = tr ? eeh_trace_channel(tr, "t") : -1, c = tr ? eeh_trace_channel(tr, cv[k].channel) : -1;
-        if (t < 0 || c < 0 || tr->n_samples == 0) return EEH_OK;
-        s[k] = (eeh_plot_series){cv[k].label, tr->data + t, tr->data + c, tr->n_samples, tr->n_channels};
+        tc[k] = tr ? eeh_trace_channel(tr, "t") : -1, cc[k] = tr ? eeh_trace_channel(tr, cv[k].channel) : -1;
+        if (tc[k] < 0 || cc[k] < 0 || tr->n_samples == 0) return EEH_OK;
+        s[k] = (eeh_plot_series){cv[k].label, tr->data + tc[k], tr->data + cc[k], tr->n_samples, tr->n_channels};
     }
-    eeh_plot_style st = {.title = title, .xlabel = "time [s]", .ylabel = ylabel};
-    eeh_status rc = eeh_plot_lines(g, path, &st, s, 2, err);
-    if (rc == EEH_OK) ++*n_plots;
+    double *d = NULL; /* rows (t, a - b) */
+    if (diff_label) {
+        size_t n = a.tr->n_samples, hint = 0;
+        if (!(d = malloc(2 * n * sizeof *d))) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+        for (size_t i = 0; i < n; i++) {
+            double t = eeh_trace_at(a.tr, i, tc[0]);
+            d[2 * i] = t;
+            d[2 * i + 1] = eeh_trace_at(a.tr, i, cc[0]) - at_time(b.tr, tc[1], cc[1], t, &hint);
+        }
+        s[2] = (eeh_plot_series){"", d, d + 1, n, 2};
+    }
+    eeh_plot_style st = {.title = title, .xlabel = "time [s]", .ylabel = ylabel, .lower_panel = d ? 1 : 0,
+                         .ylabel2 = diff_label};
+    window_band(pc, &st);
+    char path[EEH_IO_PATH_MAX];
+    eeh_status rc = plot_path(path, sizeof path, pc, stem, err);
+    if (rc == EEH_OK) rc = eeh_plot_lines(pc->g, path, &st, s, d ? 3 : 2, err);
+    if (rc == EEH_OK) pc->n_plots++;
+    free(d);
     return rc;
 }
 
@@ -109,31 +182,28 @@ static eeh_status join(char *path, size_t n, const char *dir, const char *name, 
  * rail acceleration with and without the EEH); each only when its channels
  * were recorded (Fig. 12 needs the no-EEH trace and the two-way run's
  * vehicle channels). */
-static eeh_status eeh_figures(eeh_commit *g, const char *dir, const eeh_trace *tr, const eeh_trace *tr0, int *n_plots,
-                              eeh_error *err)
+static eeh_status eeh_figures(plot_ctx *pc, const eeh_trace *tr, const eeh_trace *tr0, eeh_error *err)
 {
-    char path[EEH_IO_PATH_MAX];
     eeh_status st;
-    if ((st = join(path, sizeof path, dir, "fig8_velocities.png", err)) ||
-        (st = compare_plot(g, path, "rail velocity at the harvester vs lever far-end velocity (paper Fig. 8)",
-                           "velocity [m/s]", (curve){tr, "v_rail", "rail v_rail"},
-                           (curve){tr, "v_tip", "far end v_tip (rel. to coil)"}, n_plots, err)))
+    if ((st = compare_plot(pc, "fig8_velocities", "rail velocity at the harvester vs lever far-end velocity (paper Fig. 8)",
+                           "velocity [m/s]", (curve){tr, "v_rail", "rail"},
+                           (curve){tr, "v_tip", "lever far end, relative to the coil"}, NULL, err)))
         return st;
-    if ((st = join(path, sizeof path, dir, "fig12_wheel_rail_force.png", err)) ||
-        (st = compare_plot(g, path, "wheel-rail force of the leading wheel, with and without the EEH (paper Fig. 12)",
-                           "wheel-rail force F_w1 [N]", (curve){tr, "F_w1", "with EEH"},
-                           (curve){tr0, "F_w1", "without EEH"}, n_plots, err)))
+    if ((st = compare_plot(pc, "fig12_wheel_rail_force",
+                           "wheel-rail force of the leading wheel, with and without the EEH (paper Fig. 12)",
+                           "wheel-rail force, leading wheel [N]", (curve){tr, "F_w1", "with EEH"},
+                           (curve){tr0, "F_w1", "without EEH"}, "with - without [N]", err)))
         return st;
-    if ((st = join(path, sizeof path, dir, "fig12_rail_acceleration.png", err)) ||
-        (st = compare_plot(g, path, "rail acceleration at the harvester, with and without the EEH (paper Fig. 12)",
-                           "rail acceleration a_rail [m/s^2]", (curve){tr, "a_rail", "with EEH"},
-                           (curve){tr0, "a_rail", "without EEH"}, n_plots, err)))
+    if ((st = compare_plot(pc, "fig12_rail_acceleration",
+                           "rail acceleration at the harvester, with and without the EEH (paper Fig. 12)",
+                           "rail acceleration [m/s\xc2\xb2]", (curve){tr, "a_rail", "with EEH"},
+                           (curve){tr0, "a_rail", "without EEH"}, "with - without [m/s\xc2\xb2]", err)))
         return st;
     return EEH_OK;
 }
 
 static eeh_status write_outputs(const sim_opts *o, const char *dir, const eeh_trace *tr, const eeh_trace *tr0,
-                                const json_t *doc, int *n_plots, eeh_error *err)
+                                const eeh_summary *s, const json_t *doc, int *n_plots, eeh_error *err)
 {
     char path[EEH_IO_PATH_MAX];
     eeh_commit g;
@@ -149,14 +219,15 @@ static eeh_status write_outputs(const sim_opts *o, const char *dir, const eeh_tr
     if (o->json && strcmp(o->json, "-") != 0)
         if ((st = eeh_commit_open(&g, o->json, &fp, err)) || (st = eeh_json_write(fp, doc, err))) goto fail;
     if (o->plot) {
-        if ((st = join(path, sizeof path, dir, "rail_velocity.png", err)) ||
-            (st = time_plot(&g, path, tr, "rail velocity at the observation point", "rail velocity", "m/s",
-                            "v_rail", n_plots, err)))
+        plot_ctx pc = {&g, dir, o->format ? o->format : "png", s->window_start, s->window_end, 0};
+        if ((st = time_plot(&pc, "rail_velocity", tr, "rail velocity at the observation point", "rail velocity", "m/s",
+                            "v_rail", &pc.n_plots, err)))
             goto fail;
-        if ((st = join(path, sizeof path, dir, "wheel_rail_forces.png", err)) ||
-            (st = time_plot(&g, path, tr, "wheel-rail contact forces", "wheel-rail force", "N", "F_w", n_plots, err)))
+        if ((st = time_plot(&pc, "wheel_rail_forces", tr, "wheel-rail contact forces", "wheel-rail force", "N", "F_w",
+                            &pc.n_plots, err)))
             goto fail;
-        if ((st = eeh_figures(&g, dir, tr, tr0, n_plots, err))) goto fail;
+        if ((st = eeh_figures(&pc, tr, tr0, err))) goto fail;
+        *n_plots = pc.n_plots;
     }
     return eeh_commit_finish(&g, err);
 fail:
@@ -191,6 +262,7 @@ int eeh_cmd_simulate(int argc, char **argv)
         int r = eeh_cli_problem_arg(&o.po, "simulate", argc, argv, &i);
         if (r == 0) r = eeh_cli_value(argc, argv, &i, "--out", &o.out);
         if (r == 0) r = eeh_cli_value(argc, argv, &i, "--json", &o.json);
+        if (r == 0) r = eeh_cli_value(argc, argv, &i, "--format", &o.format);
         if (r == 0 && eeh_cli_flag(argv[i], "--plot")) r = o.plot = 1;
         if (r == 0 && eeh_cli_flag(argv[i], "--quiet")) r = o.quiet = 1;
         if (r == 0) r = -eeh_cli_usage_error("simulate", "unknown option '%s'", argv[i]);
@@ -202,6 +274,10 @@ int eeh_cmd_simulate(int argc, char **argv)
     if ((o.out && !o.out[0]) || (o.json && !o.json[0])) {
         eeh_cli_problem_free(&o.po);
         return eeh_cli_usage_error("simulate", "empty file name");
+    }
+    if (o.format && !eeh_plot_format_ok(o.format)) {
+        eeh_cli_problem_free(&o.po);
+        return eeh_cli_usage_error("simulate", "--format %s: allowed png, svg, pdf", o.format);
     }
     eeh_problem pb;
     eeh_error err = {0};
@@ -231,7 +307,7 @@ int eeh_cmd_simulate(int argc, char **argv)
         if (!doc) st = eeh_fail(&err, EEH_E_NOMEM, "out of memory building the summary");
     }
     int n_plots = 0;
-    if (st == EEH_OK) st = write_outputs(&o, dir, &tr, &tr0, doc, &n_plots, &err);
+    if (st == EEH_OK) st = write_outputs(&o, dir, &tr, &tr0, &s, doc, &n_plots, &err);
     int code = EEH_EXIT_OK;
     if (st) code = eeh_cli_error(&err);
     else if (o.json && strcmp(o.json, "-") == 0) {

@@ -24,8 +24,8 @@ static const eeh_summary_info table[] = {
     S(steps, "1", "time steps taken"),
     S(wall_time, "s", "wall-clock time of the evaluation"),
     S(paf, "1", "power amplification factor (rms v_tip / rms v_ref)^2, paper Eq. 18"),
-    S(paf_rigid, "1", "rigid-lever PAF r_l^2"),
-    S(power_mean, "W", "mean electrical power C_l mean(v^2) over the window, paper Eq. 16"),
+    S(paf_rigid, "1", "rigid-lever PAF, r_l^2"),
+    S(power_mean, "W", "mean electrical power over the window, C_l mean(v^2) (paper Eq. 16)"),
     S(power_load, "W", "mean power delivered to the load resistance"),
     S(power_peak, "W", "peak instantaneous electrical power"),
     S(energy, "J", "electrical energy over the window (one passage)"),
@@ -44,10 +44,10 @@ static const eeh_summary_info table[] = {
     S(force_increase, "1", "relative increase of the max wheel-rail force caused by the EEH"),
     S(acc_rms_change, "1", "relative change of the rail acceleration rms caused by the EEH"),
     S(acc_max_change, "1", "relative change of the max rail acceleration caused by the EEH"),
-    S(shaker_voltage_peak, "V", "shaker test: steady-state peak coil voltage"),
-    S(shaker_rel_amp, "m", "shaker test: steady-state relative displacement amplitude of the magnet"),
-    S(shaker_power, "W", "shaker test: mean electrical power in steady state"),
-    S(analytic_f, "1", "analytic test objective: shifted Rastrigin, global minimum 0 at (0.3, -0.7)"),
+    S(shaker_voltage_peak, "V", "steady-state peak coil voltage (shaker test)"),
+    S(shaker_rel_amp, "m", "steady-state relative displacement amplitude of the magnet (shaker test)"),
+    S(shaker_power, "W", "mean electrical power in steady state (shaker test)"),
+    S(analytic_f, "1", "analytic test objective (shifted Rastrigin, global minimum 0 at (0.3, -0.7))"),
 };
 
 const eeh_summary_info *eeh_summary_table(size_t *count)

@@ -23,7 +23,7 @@ typedef struct plot_files {
     char stem[EEH_IO_PATH_MAX];  /* path without the .png/.svg extension */
     const char *out_base;        /* final names, without directory */
     char dat_base[512], gp_base[512];
-    int svg;
+    int svg, pdf;
 } plot_files;
 
 static eeh_status split_path(const char *path, plot_files *pf, eeh_error *err)
@@ -39,6 +39,7 @@ static eeh_status split_path(const char *path, plot_files *pf, eeh_error *err)
     pf->out_base = base;
     const char *dot = strrchr(base, '.');
     pf->svg = dot && strcmp(dot, ".svg") == 0;
+    pf->pdf = dot && strcmp(dot, ".pdf") == 0;
     size_t stem_len = dot && dot != base ? (size_t)(dot - path) : len;
     snprintf(pf->stem, sizeof pf->stem, "%.*s", (int)stem_len, path);
     size_t bl = dot && dot != base ? (size_t)(dot - base) : strlen(base);
@@ -63,9 +64,12 @@ static void script_head(FILE *fp, const plot_files *pf, const eeh_plot_style *st
     fprintf(fp, "# Written by eeh %s. Redraw with `gnuplot %s` in this directory.\n", eeh_version(), pf->gp_base);
     fprintf(fp, "if (!exists(\"outfile\")) outfile = '%s'\n", pf->out_base);
     fprintf(fp, "if (!exists(\"datafile\")) datafile = '%s'\n", pf->dat_base);
-    if (pf->svg) fputs("set terminal svg size 1000,600 dynamic noenhanced font 'sans,12'\n", fp);
-    else fputs("set terminal pngcairo size 1000,600 noenhanced font 'sans,10'\n", fp);
-    fputs("set output outfile\nset grid\nset key outside right top\n", fp);
+    int tall = st && st->lower_panel;
+    if (pf->svg) fprintf(fp, "set terminal svg size 1000,%d dynamic noenhanced font 'sans,12'\n", tall ? 800 : 600);
+    else if (pf->pdf) fprintf(fp, "set terminal pdfcairo size 10in,%din noenhanced font 'sans,10'\n", tall ? 8 : 6);
+    else fprintf(fp, "set terminal pngcairo size 1000,%d noenhanced font 'sans,10'\n", tall ? 800 : 600);
+    /* a compact legend below the plot: it takes no width from the data */
+    fputs("set output outfile\nset grid\nset key below horizontal samplen 2 spacing 1 font ',9'\n", fp);
     if (st && st->title) fputs("set title ", fp), put_str(fp, st->title), fputc('\n', fp);
     if (st && st->xlabel) fputs("set xlabel ", fp), put_str(fp, st->xlabel), fputc('\n', fp);
     if (st && st->ylabel) fputs("set ylabel ", fp), put_str(fp, st->ylabel), fputc('\n', fp);
@@ -183,11 +187,72 @@ static eeh_status make_plot(eeh_commit *g, const char *path, const eeh_plot_styl
     return g ? EEH_OK : eeh_commit_finish(&own, err);
 }
 
+int eeh_plot_format_ok(const char *fmt)
+{
+    return fmt && (!strcmp(fmt, "png") || !strcmp(fmt, "svg") || !strcmp(fmt, "pdf"));
+}
+
 typedef struct lines_ctx {
     const eeh_plot_style *style;
     const eeh_plot_series *s;
     size_t n;
 } lines_ctx;
+
+/* Range of the positive values of one coordinate (0 = x, 1 = y) of the
+ * series [k0, k1); 0 if there is none. */
+static int pos_range(const eeh_plot_series *s, size_t k0, size_t k1, int coord, double *lo, double *hi)
+{
+    int any = 0;
+    for (size_t k = k0; k < k1; k++) {
+        size_t stride = s[k].stride ? s[k].stride : 1;
+        const double *v = coord ? s[k].y : s[k].x;
+        for (size_t i = 0; i < s[k].n; i++) {
+            double a = v[i * stride];
+            if (!(isfinite(a) && a > 0)) continue;
+            if (!any || a < *lo) *lo = a;
+            if (!any || a > *hi) *hi = a;
+            any = 1;
+        }
+    }
+    return any;
+}
+
+/* set [xy]range fitted to the data on a log axis: 3 % of the span (in
+ * log) on each side, instead of gnuplot's whole decades. */
+static void fit_log(FILE *gp, const eeh_plot_series *s, size_t k0, size_t k1, int coord)
+{
+    double lo = 0, hi = 0;
+    if (!pos_range(s, k0, k1, coord, &lo, &hi)) return;
+    double f = hi > lo ? pow(hi / lo, 0.03) : 1.2;
+    fprintf(gp, "set %srange [%.9g:%.9g]\n", coord ? "y" : "x", lo / f, hi * f);
+}
+
+static void plot_cmd(FILE *gp, const eeh_plot_style *st, const eeh_plot_series *s, size_t k0, size_t k1, int ref)
+{
+    const char *dflt = st && st->points ? "linespoints pt 7 ps 0.6 lw 1.5" : "lines lw 1.5";
+    int labelled = ref && st && st->has_ref && st->ref_label && st->ref_label[0];
+    for (size_t k = k0; k < k1; k++) labelled |= s[k].label && s[k].label[0];
+    fputs(labelled ? "set key on\n" : "set key off\n", gp);
+    fputs("plot ", gp);
+    for (size_t k = k0; k < k1; k++) {
+        const char *with = dflt;
+        switch (st && st->draw ? st->draw[k] : EEH_DRAW_DEFAULT) {
+        case EEH_DRAW_LINES: with = "lines lw 1.5"; break;
+        case EEH_DRAW_POINTS: with = "points pt 7 ps 0.5"; break;
+        case EEH_DRAW_LINESPOINTS: with = "linespoints pt 7 ps 0.6 lw 1.5"; break;
+        case EEH_DRAW_STEPS: with = "steps lw 2"; break;
+        case EEH_DRAW_MARKER: with = "points pt 7 ps 2"; break;
+        default: break;
+        }
+        fprintf(gp, "%sdatafile index %zu using 1:2 with %s title ", k > k0 ? ", \\\n     " : "", k, with);
+        put_str(gp, s[k].label ? s[k].label : "");
+    }
+    if (ref && st && st->has_ref) {
+        fprintf(gp, "%s%.17g with lines dt 2 lw 1.5 lc rgb 'black' title ", k1 > k0 ? ", \\\n     " : "", st->yref);
+        put_str(gp, st->ref_label ? st->ref_label : "");
+    }
+    fputc('\n', gp);
+}
 
 static eeh_status write_lines(FILE *dat, FILE *gp, const void *vctx, eeh_error *err)
 {
@@ -205,27 +270,35 @@ static eeh_status write_lines(FILE *dat, FILE *gp, const void *vctx, eeh_error *
         }
         fputs("\n\n", dat);
     }
-    const char *dflt = c->style && c->style->points ? "linespoints pt 7 ps 0.6 lw 1.5" : "lines lw 1.5";
-    fputs("plot ", gp);
-    for (size_t k = 0; k < c->n; k++) {
-        const char *with = dflt;
-        switch (c->style && c->style->draw ? c->style->draw[k] : EEH_DRAW_DEFAULT) {
-        case EEH_DRAW_LINES: with = "lines lw 1.5"; break;
-        case EEH_DRAW_POINTS: with = "points pt 7 ps 0.5"; break;
-        case EEH_DRAW_LINESPOINTS: with = "linespoints pt 7 ps 0.6 lw 1.5"; break;
-        case EEH_DRAW_STEPS: with = "steps lw 2"; break;
-        case EEH_DRAW_MARKER: with = "points pt 7 ps 2"; break;
-        default: break;
+    const eeh_plot_style *st = c->style;
+    size_t lower = st && st->lower_panel < c->n ? st->lower_panel : 0, top = c->n - lower;
+    if (st && st->logx) fit_log(gp, c->s, 0, c->n, 0);
+    if (st && st->has_xband) {
+        fprintf(gp, "set object 1 rect from %.17g, graph 0 to %.17g, graph 1 behind fc rgb '#e6e6e6' fs solid 1.0 noborder\n",
+                st->xband0, st->xband1);
+        if (st->xband_label) {
+            fprintf(gp, "set label 1 ");
+            put_str(gp, st->xband_label);
+            fprintf(gp, " at %.17g, graph 0.96 offset 0.5,0 front font ',9'\n", st->xband0);
         }
-        fprintf(gp, "%sdatafile index %zu using 1:2 with %s title ", k ? ", \\\n     " : "", k, with);
-        put_str(gp, c->s[k].label ? c->s[k].label : "");
     }
-    if (c->style && c->style->has_ref) {
-        fprintf(gp, "%s%.17g with lines dt 2 lw 1.5 lc rgb 'black' title ", c->n ? ", \\\n     " : "",
-                c->style->yref);
-        put_str(gp, c->style->ref_label ? c->style->ref_label : "");
+    if (!lower) {
+        if (st && st->logy) fit_log(gp, c->s, 0, c->n, 1);
+        plot_cmd(gp, st, c->s, 0, c->n, 1);
+        return EEH_OK;
     }
-    fputc('\n', gp);
+    /* two panels on one x axis: the series above, the last `lower` below */
+    fputs("set multiplot\nset lmargin 12\nset rmargin 4\n"
+          "set size 1,0.64\nset origin 0,0.36\nset bmargin 1\nset format x ''\nset xlabel ''\n"
+          "set key above horizontal\n", gp);
+    if (st->logy) fit_log(gp, c->s, 0, top, 1);
+    plot_cmd(gp, st, c->s, 0, top, 1);
+    fputs("set size 1,0.36\nset origin 0,0\nset tmargin 0.5\nset bmargin\nset format x '% h'\nunset title\n"
+          "unset label 1\nunset logscale y\nset autoscale y\n", gp);
+    if (st->xlabel) fputs("set xlabel ", gp), put_str(gp, st->xlabel), fputc('\n', gp);
+    fputs("set ylabel ", gp), put_str(gp, st->ylabel2 ? st->ylabel2 : ""), fputc('\n', gp);
+    plot_cmd(gp, st, c->s, top, c->n, 0);
+    fputs("unset multiplot\n", gp);
     return EEH_OK;
 }
 

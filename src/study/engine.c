@@ -170,9 +170,11 @@ static void fill_point(study_engine *e, const eeh_summary *s, eeh_study_point *p
     pt->f = NAN;
     for (size_t k = 0; k < EEH_STUDY_MAX_CONS; k++) pt->g[k] = NAN;
     if (!pt->ok) {
+        eeh_summary_clear(&pt->summary);
         pt->feasible = 0;
         return;
     }
+    pt->summary = *s;
     eeh_summary_get(s, st->objective, &pt->f, NULL);
     for (size_t k = 0; k < st->n_con; k++) eeh_summary_get(s, st->con[k].figure, &pt->g[k], NULL);
     if (e->figure2[0]) eeh_summary_get(s, e->figure2, &pt->g[st->n_con], NULL);
@@ -283,6 +285,7 @@ static eeh_status journal_read(study_engine *e, const char *path, int *ends_nl, 
         eeh_study_point pt;
         memset(&pt, 0, sizeof pt);
         eeh_summary s;
+        eeh_summary_clear(&s);
         pt.seq = strtol(col[0], NULL, 10);
         pt.ok = !strcmp(col[1], "ok");
         for (size_t i = 0; i < st->n_var; i++) pt.x[i] = strtod(col[2 + i], NULL);
@@ -386,6 +389,14 @@ int study_stopped(study_engine *e)
 
 double study_elapsed(study_engine *e) { return study_now() - e->t0; }
 
+long study_engine_seq(study_engine *e)
+{
+    pthread_mutex_lock(&e->mu);
+    long s = e->seq;
+    pthread_mutex_unlock(&e->mu);
+    return s;
+}
+
 eeh_study_counts study_counts(study_engine *e)
 {
     pthread_mutex_lock(&e->mu);
@@ -460,6 +471,7 @@ int study_eval(study_worker *w, const double *x, eeh_study_point *pt)
         pthread_mutex_unlock(&e->mu);
         pt->ok = 0;
         pt->f = NAN;
+        eeh_summary_clear(&pt->summary);
         snprintf(pt->reason, sizeof pt->reason, "stopped");
         return 1;
     }
@@ -470,7 +482,7 @@ int study_eval(study_worker *w, const double *x, eeh_study_point *pt)
     pthread_mutex_unlock(&e->mu);
 
     eeh_summary s;
-    memset(&s, 0, sizeof s);
+    eeh_summary_clear(&s);
     eeh_params p = st->base;
     eeh_error err = {0};
     eeh_status rs = EEH_OK;

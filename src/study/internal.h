@@ -51,6 +51,7 @@ eeh_study_counts study_counts(study_engine *e);
 /* Every distinct design evaluated, in seq order (caller frees). */
 eeh_study_point *study_all_points(study_engine *e, size_t *n);
 double study_elapsed(study_engine *e);
+long study_engine_seq(study_engine *e); /* evaluations numbered so far (the last seq) */
 const eeh_study *study_engine_study(study_engine *e);
 size_t study_engine_ncon(study_engine *e); /* n_con (+1 for a Pareto figure) */
 
@@ -68,7 +69,7 @@ double study_now(void);
 /* ---- reports ---- */
 typedef struct study_slice {
     size_t n;
-    double x[64], f[64]; /* variable value, objective (NAN if failed) */
+    double x[65], f[65]; /* variable value, objective (NAN if failed): slice_points (<= 64) and the optimum */
 } study_slice;
 
 /* The report files of each command, as one commit group (eeh/io.h); the
@@ -91,9 +92,10 @@ typedef struct study_search {
 } study_search;
 
 /* Run every start of a search over `threads` workers; best is the best
- * point found (by the search's own objective). Returns EEH_OK even when
- * stopped; *any is 0 if nothing succeeded. */
+ * point found (by the search's own objective); *best_code (may be NULL)
+ * the nlopt_result of the start that found it (FORCED_STOP if stopped).
+ * Returns EEH_OK even when stopped; *any is 0 if nothing succeeded. */
 eeh_status study_search_run(study_engine *e, const study_search *s, eeh_study_point *best, int *any,
-                            char (*start_results)[96], eeh_error *err);
+                            char (*start_results)[96], int *best_code, eeh_error *err);
 
 #endif

@@ -88,6 +88,7 @@ typedef struct start_ctx {
     int failed_stop;        /* a failed evaluation stopped an intolerant algorithm */
     eeh_study_point last;   /* last point (constraints are asked at the objective's x) */
     int have_last;
+    int code;               /* nlopt_result of the last stage run (polish, else global); 0 = none ran */
 } start_ctx;
 
 static void u_to_x(const eeh_study *st, const double *u, double *x)
@@ -204,6 +205,7 @@ static void run_start(start_ctx *c, int k, char *text)
 
     if (st->maxtime > 0 && study_elapsed(e) >= st->maxtime) {
         snprintf(text, 96, "start %d: skipped (maxtime)", k);
+        c->code = NLOPT_MAXTIME_REACHED;
         return;
     }
     if (s->algorithm >= 0 && !study_stopped(e)) {
@@ -223,6 +225,7 @@ static void run_start(start_ctx *c, int k, char *text)
         c->opt = opt;
         nlopt_result res = nlopt_optimize(opt, u, &f);
         r1 = nlopt_result_to_string(res);
+        c->code = c->stopped ? NLOPT_FORCED_STOP : (int)res;
         nlopt_destroy(opt);
         c->opt = NULL;
         if (c->have_best)
@@ -245,6 +248,7 @@ static void run_start(start_ctx *c, int k, char *text)
         c->opt = opt;
         nlopt_result res = nlopt_optimize(opt, u, &f);
         r2 = nlopt_result_to_string(res);
+        c->code = c->stopped ? NLOPT_FORCED_STOP : (int)res;
         nlopt_destroy(opt);
         c->opt = NULL;
     }
@@ -264,6 +268,7 @@ typedef struct pool {
     int next, starts;
     eeh_study_point *best; /* per start */
     int *have;
+    int *code;             /* per start: nlopt_result of its last stage */
     char (*text)[96];
     eeh_status status;
     eeh_error err;
@@ -292,13 +297,14 @@ static void *worker_main(void *arg)
         run_start(&c, k, p->text[k]);
         p->best[k] = c.best;
         p->have[k] = c.have_best;
+        p->code[k] = c.code ? c.code : (study_stopped(p->e) ? NLOPT_FORCED_STOP : NLOPT_SUCCESS);
     }
     study_worker_free(&w);
     return NULL;
 }
 
 eeh_status study_search_run(study_engine *e, const study_search *s, eeh_study_point *best, int *any,
-                            char (*start_results)[96], eeh_error *err)
+                            char (*start_results)[96], int *best_code, eeh_error *err)
 {
     const eeh_study *st = s->st;
     pool p;
@@ -306,9 +312,10 @@ eeh_status study_search_run(study_engine *e, const study_search *s, eeh_study_po
     p.e = e, p.s = s, p.starts = st->starts;
     p.best = calloc((size_t)st->starts, sizeof *p.best);
     p.have = calloc((size_t)st->starts, sizeof *p.have);
+    p.code = calloc((size_t)st->starts, sizeof *p.code);
     p.text = start_results ? start_results : calloc((size_t)st->starts, sizeof *p.text);
-    if (!p.best || !p.have || !p.text) {
-        free(p.best), free(p.have);
+    if (!p.best || !p.have || !p.code || !p.text) {
+        free(p.best), free(p.have), free(p.code);
         if (!start_results) free(p.text);
         return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     }
@@ -327,19 +334,29 @@ eeh_status study_search_run(study_engine *e, const study_search *s, eeh_study_po
     }
     pthread_mutex_destroy(&p.mu);
     *any = 0;
+    int kbest = 0;
     for (int k = 0; k < st->starts; k++)
         if (p.have[k] && (!*any || search_better(s, &p.best[k], best))) {
             *best = p.best[k];
             *any = 1;
+            kbest = k;
         }
+    if (best_code) *best_code = study_stopped(e) ? NLOPT_FORCED_STOP : p.code[kbest];
     eeh_status rs = p.status;
     if (rs && err) *err = p.err;
-    free(p.best), free(p.have);
+    free(p.best), free(p.have), free(p.code);
     if (!start_results) free(p.text);
     return rs;
 }
 
 /* ---- eeh_study_optimize ---- */
+
+const char *eeh_study_status_name(int code)
+{
+    if (code == 0) return "NONE";
+    const char *n = nlopt_result_to_string((nlopt_result)code);
+    return n ? n : "UNKNOWN";
+}
 
 void eeh_study_result_free(eeh_study_result *r)
 {
@@ -380,8 +397,10 @@ static eeh_status confirm(const eeh_study *st, const eeh_study_options *o, eeh_s
     char text[1][96];
     eeh_study_point best;
     int any = 0;
-    rs = study_search_run(e, &s, &best, &any, text, err);
+    int code = 0;
+    rs = study_search_run(e, &s, &best, &any, text, &code, err);
     if (rs == EEH_OK && any) {
+        r->status_code = code;
         r->search_best = r->best;
         r->best = best;
         r->confirmed = 1;
@@ -416,30 +435,41 @@ eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, e
         study_engine_destroy(e);
         return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     }
-    rs = study_search_run(e, &s, &r->best, &r->found, text, err);
+    rs = study_search_run(e, &s, &r->best, &r->found, text, &r->status_code, err);
+    r->search_evals = study_engine_seq(e);
 
-    /* objective along each variable through the optimum (report plots) */
+    /* objective along each variable through the optimum over the whole
+     * search range (report plots): slice_points evenly in the search space
+     * (log10 for log variables) plus the optimum itself; evaluations after
+     * search_evals, so the convergence plot leaves them out */
     study_slice slices[EEH_STUDY_MAX_VARS];
     memset(slices, 0, sizeof slices);
     if (rs == EEH_OK && r->found && st->slice_points > 1 && !study_stopped(e)) {
         size_t np = (size_t)st->slice_points;
         for (size_t i = 0; i < st->n_var && rs == EEH_OK; i++) {
-            double *xs = malloc(np * st->n_var * sizeof *xs);
-            eeh_study_point *pts = malloc(np * sizeof *pts);
+            double *xs = malloc((np + 1) * st->n_var * sizeof *xs);
+            eeh_study_point *pts = malloc((np + 1) * sizeof *pts);
             if (!xs || !pts) {
                 free(xs), free(pts);
                 rs = eeh_fail(err, EEH_E_NOMEM, "out of memory");
                 break;
             }
             double uc = study_x_to_u(&st->var[i], r->best.x[i]);
-            double ua = fmax(0, uc - 0.05), ub = fmin(1, uc + 0.05);
+            size_t m = 0;
             for (size_t j = 0; j < np; j++) {
-                memcpy(xs + j * st->n_var, r->best.x, st->n_var * sizeof *xs);
-                xs[j * st->n_var + i] = study_u_to_x(&st->var[i], ua + (ub - ua) * (double)j / (double)(np - 1));
+                double u = (double)j / (double)(np - 1);
+                if (m == j && uc < u) { /* the optimum, in order */
+                    memcpy(xs + m * st->n_var, r->best.x, st->n_var * sizeof *xs);
+                    m++;
+                }
+                memcpy(xs + m * st->n_var, r->best.x, st->n_var * sizeof *xs);
+                xs[m * st->n_var + i] = study_u_to_x(&st->var[i], u);
+                m++;
             }
-            rs = study_eval_list(e, xs, np, pts, err);
-            slices[i].n = np;
-            for (size_t j = 0; j < np; j++) {
+            if (m == np) memcpy(xs + m++ * st->n_var, r->best.x, st->n_var * sizeof *xs);
+            rs = study_eval_list(e, xs, m, pts, err);
+            slices[i].n = m;
+            for (size_t j = 0; j < m; j++) {
                 slices[i].x[j] = xs[j * st->n_var + i];
                 slices[i].f[j] = pts[j].ok ? pts[j].f : NAN;
             }
@@ -452,6 +482,7 @@ eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, e
     r->all = study_all_points(e, &r->n_all);
     study_engine_destroy(e);
     if (rs == EEH_OK && st->confirm && r->found && !r->interrupted) rs = confirm(st, o, r, err);
+    if (r->interrupted) r->status_code = NLOPT_FORCED_STOP;
     if (rs == EEH_OK && o && o->out_dir) {
         const char *tp[EEH_STUDY_MAX_VARS + 1];
         (void)tp;

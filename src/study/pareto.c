@@ -64,8 +64,8 @@ eeh_status eeh_study_pareto(const eeh_study *st, const eeh_study_options *o, eeh
     study_search s1 = {st, st->algorithm, st->local, 0, 0, 0, st->maximize2};
     study_search s2 = {st, st->algorithm, st->local, 1, 0, 0, st->maximize2};
     int any1 = 0, any2 = 0;
-    rs = study_search_run(e, &s1, &r->end1, &any1, NULL, err);
-    if (!rs) rs = study_search_run(e, &s2, &r->end2, &any2, NULL, err);
+    rs = study_search_run(e, &s1, &r->end1, &any1, NULL, NULL, err);
+    if (!rs) rs = study_search_run(e, &s2, &r->end2, &any2, NULL, NULL, err);
     if (!rs && (!any1 || !any2 || !r->end1.feasible || !r->end2.feasible) && !study_stopped(e))
         rs = eeh_fail(err, EEH_E_SOLVER, "%s: pareto: no feasible optimum of %s", file,
                       !any1 || !r->end1.feasible ? st->objective : st->objective2);
@@ -78,7 +78,7 @@ eeh_status eeh_study_pareto(const eeh_study *st, const eeh_study_options *o, eeh
         for (int k = 1; k < P - 1 && !rs && !study_stopped(e); k++) {
             study_search sk = {st, st->algorithm, st->local, 0, 1, a + (b - a) * k / (P - 1), st->maximize2};
             int any = 0;
-            rs = study_search_run(e, &sk, &cand[k], &any, NULL, err);
+            rs = study_search_run(e, &sk, &cand[k], &any, NULL, NULL, err);
             /* keep only candidates that satisfy their own eps level (the filter below does the rest) */
             have[k] = any && cand[k].feasible;
         }
@@ -103,6 +103,7 @@ eeh_status eeh_study_pareto(const eeh_study *st, const eeh_study_options *o, eeh
     }
     if (r->points) qsort(r->points, r->n_points, sizeof *r->points, by_f1);
     r->found = r->n_points > 0;
+    r->status_code = r->interrupted ? NLOPT_FORCED_STOP : NLOPT_SUCCESS;
     if (r->found) r->best = r->end1;
     free(cand), free(have);
     if (rs == EEH_OK && o && o->out_dir) rs = study_report_pareto(st, o, r, err);

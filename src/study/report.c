@@ -22,8 +22,20 @@
 typedef struct report {
     eeh_commit g;
     const char *dir; /* results directory */
+    const char *ext; /* plot file extension: "png", "svg" or "pdf" */
     eeh_error *err;
 } report;
+
+static const char *plot_ext(const eeh_study_options *o)
+{
+    return o && o->plot_format && o->plot_format[0] ? o->plot_format : "png";
+}
+
+/* "STEM.EXT" of a plot of this report. */
+static void plot_name(const report *r, char *name, size_t n, const char *stem)
+{
+    snprintf(name, n, "%s.%s", stem, r->ext);
+}
 
 static eeh_status rep_path(const report *r, const char *name, char *path, size_t n, eeh_error *err)
 {
@@ -97,7 +109,7 @@ static void rep_surface(report *r, FILE *md, const char *name, const char *title
 
 /* ---- Markdown tables (eeh_md_table): header row first, then the rows ---- */
 
-#define MD_MAX_CELLS 128
+#define MD_MAX_CELLS 256
 
 typedef struct md_tab {
     size_t ncols, n;                /* columns, cells filled (header included) */
@@ -144,6 +156,145 @@ static const char *fig_unit(const char *fig)
     return "";
 }
 
+/* ---- variables on a bound ---- */
+
+/* -1: x sits on the variable's lower bound, +1: on its upper bound, 0: inside.
+ * "On" = within the search's resolution: half a step for stepped variables,
+ * else the optimiser's tolerance on that coordinate (xtol_rel relative to
+ * the variable's magnitude, as in optimize.c), at least 1e-9 of the range. */
+static int at_bound(const eeh_study *st, size_t i, double x)
+{
+    const eeh_study_var *v = &st->var[i];
+    double u = study_x_to_u(v, x), tol;
+    if (v->step > 0) tol = 0.5 * v->step / (v->upper - v->lower);
+    else if (v->log_scale) tol = st->xtol_rel / log(10.0) / (log10(v->upper) - log10(v->lower));
+    else tol = st->xtol_rel * fmax(fabs(v->lower), fabs(v->upper)) / (v->upper - v->lower);
+    tol = fmin(fmax(tol, 1e-9), 0.01);
+    if (u <= tol) return -1;
+    if (u >= 1.0 - tol) return 1;
+    return 0;
+}
+
+static void bound_text(const eeh_study *st, size_t i, double x, int side, char *buf, size_t n)
+{
+    const eeh_study_var *v = &st->var[i];
+    snprintf(buf, n, "%s = %.6g = %s bound: widen it ([variable %s] %s)", v->key, x, side < 0 ? "lower" : "upper",
+             v->key, side < 0 ? "lower" : "upper");
+}
+
+static json_t *bounds_json(const eeh_study *st, const eeh_study_point *p)
+{
+    json_t *a = json_array();
+    for (size_t i = 0; p->ok > 0 && i < st->n_var; i++) {
+        int side = at_bound(st, i, p->x[i]);
+        if (!side) continue;
+        char text[256];
+        bound_text(st, i, p->x[i], side, text, sizeof text);
+        json_t *j = json_object();
+        json_object_set_new(j, "key", json_string(st->var[i].key));
+        json_object_set_new(j, "bound", json_string(side < 0 ? "lower" : "upper"));
+        json_object_set_new(j, "value", json_real(p->x[i]));
+        json_object_set_new(j, "message", json_string(text));
+        json_array_append_new(a, j);
+    }
+    return a;
+}
+
+/* ---- why the study stopped ---- */
+
+static long nfev(const eeh_study_result *r) { return r->counts.simulated + r->counts.resumed; }
+
+/* Designs of a scan that were evaluated (a stop leaves the rest with seq 0). */
+static long scan_done(const eeh_study_result *r)
+{
+    long d = 0;
+    for (size_t j = 0; j < r->n_points; j++) d += r->points[j].seq > 0;
+    return d;
+}
+
+static int study_success(const eeh_study_result *r)
+{
+    return r->found && r->best.feasible && !r->interrupted && r->status_code > 0;
+}
+
+static void status_message(const eeh_study *st, const eeh_study_result *r, const char *command, char *buf, size_t n)
+{
+    size_t o = 0;
+#define PUT(...) (o += (size_t)snprintf(buf + (o < n ? o : n), o < n ? n - o : 0, __VA_ARGS__))
+    buf[0] = '\0';
+    int code = r->status_code;
+    if (!strcmp(command, "scan")) {
+        if (r->interrupted)
+            PUT("interrupted: %ld of %ld designs evaluated; the best is of those; continue with --resume",
+                scan_done(r), r->planned);
+        else PUT("%ld of %ld designs evaluated", scan_done(r), r->planned);
+    } else if (!strcmp(command, "pareto")) {
+        if (r->interrupted) PUT("interrupted after %ld evaluations: front so far; continue with --resume", nfev(r));
+        else PUT("front of %zu points after %ld evaluations", r->n_points, nfev(r));
+    } else if (r->interrupted || code == -5) {
+        PUT("interrupted after %ld evaluations: best so far; continue with --resume", nfev(r));
+    } else {
+        const char *stage = r->confirmed ? "the two-way confirmation polish" : st->local >= 0 ? "the polish" : "the search";
+        switch (code) {
+        case 4: PUT("converged: %s changed every variable by less than xtol_rel = %g", stage, st->xtol_rel); break;
+        case 3: PUT("converged: %s changed the objective by less than ftol_rel = %g", stage, st->ftol_rel); break;
+        case 5:
+            PUT("%s used its evaluation budget (%s = %d) before the tolerances held: raise it for a tighter optimum",
+                stage, r->confirmed ? "confirm_maxeval" : st->local >= 0 ? "local_maxeval" : "maxeval",
+                r->confirmed ? st->confirm_maxeval : st->local >= 0 ? st->local_maxeval : st->maxeval);
+            break;
+        case 6: PUT("%s stopped at maxtime = %g s", stage, st->maxtime); break;
+        case 1: case 2: PUT("%s finished (NLopt %s)", stage, eeh_study_status_name(code)); break;
+        default: PUT("%s failed: NLopt %s", stage, eeh_study_status_name(code)); break;
+        }
+        PUT(" (%ld evaluations)", nfev(r));
+    }
+    if (!r->found) PUT("; no evaluation succeeded");
+    else if (!r->best.feasible) PUT("; the best point violates a constraint");
+    for (size_t i = 0; r->found && strcmp(command, "pareto") && i < st->n_var; i++) {
+        int side = at_bound(st, i, r->best.x[i]);
+        if (!side) continue;
+        char t[256];
+        bound_text(st, i, r->best.x[i], side, t, sizeof t);
+        PUT("; %s", t);
+    }
+#undef PUT
+}
+
+/* "status": {success, code, name, nfev, message} (like scipy's
+ * OptimizeResult: success/status/nfev/message; code and name follow NLopt's
+ * nlopt_result). */
+static json_t *status_json(const eeh_study *st, const eeh_study_result *r, const char *command)
+{
+    char msg[1024];
+    status_message(st, r, command, msg, sizeof msg);
+    json_t *o = json_object();
+    json_object_set_new(o, "success", json_boolean(study_success(r)));
+    json_object_set_new(o, "code", json_integer(r->status_code));
+    json_object_set_new(o, "name", json_string(eeh_study_status_name(r->status_code)));
+    json_object_set_new(o, "nfev", json_integer(nfev(r)));
+    if (!strcmp(command, "scan")) {
+        json_object_set_new(o, "done", json_integer(scan_done(r)));
+        json_object_set_new(o, "planned", json_integer(r->planned));
+    }
+    json_object_set_new(o, "message", json_string(msg));
+    return o;
+}
+
+/* {name: value} and {name: unit} of every summary figure of a point. */
+static void summary_json(json_t *o, const eeh_summary *s)
+{
+    size_t nf;
+    const eeh_summary_info *t = eeh_summary_table(&nf);
+    json_t *v = json_object(), *u = json_object();
+    for (size_t i = 0; i < nf; i++) {
+        json_object_set_new(v, t[i].name, eeh_json_number(*(const double *)((const char *)s + t[i].offset)));
+        json_object_set_new(u, t[i].name, json_string(t[i].unit));
+    }
+    json_object_set_new(o, "summary", v);
+    json_object_set_new(o, "units", u);
+}
+
 static json_t *common(const eeh_study *st, const eeh_study_result *r, const char *command)
 {
     json_t *o = json_object();
@@ -157,10 +308,13 @@ static json_t *common(const eeh_study *st, const eeh_study_result *r, const char
     json_object_set_new(pb, "name", json_string(st->name));
     json_object_set_new(pb, "hash", json_string(hash));
     json_object_set_new(o, "problem", pb);
-    json_object_set_new(o, "algorithm", json_string(study_alg_name(st->algorithm)));
-    json_object_set_new(o, "local", json_string(study_alg_name(st->local)));
-    json_object_set_new(o, "seed", json_integer((json_int_t)st->seed));
-    json_object_set_new(o, "starts", json_integer(st->starts));
+    if (strcmp(command, "scan")) { /* a scan uses no optimiser: it names none */
+        json_object_set_new(o, "algorithm", json_string(study_alg_name(st->algorithm)));
+        json_object_set_new(o, "local", json_string(study_alg_name(st->local)));
+        json_object_set_new(o, "starts", json_integer(st->starts));
+    }
+    if (strcmp(command, "scan") || st->scan_method == EEH_SCAN_LHS)
+        json_object_set_new(o, "seed", json_integer((json_int_t)st->seed));
     json_object_set_new(o, "threads", json_integer(st->threads));
     json_t *vars = json_array();
     for (size_t i = 0; i < st->n_var; i++) {
@@ -183,11 +337,14 @@ static json_t *common(const eeh_study *st, const eeh_study_result *r, const char
     json_object_set_new(ev, "distinct", json_integer((json_int_t)r->n_all));
     json_object_set_new(o, "evaluations", ev);
     json_object_set_new(o, "interrupted", json_boolean(r->interrupted));
+    json_object_set_new(o, "status", status_json(st, r, command));
     json_object_set_new(o, "wall_time", json_real(r->wall_time));
     return o;
 }
 
-static json_t *point_json(const eeh_study *st, const eeh_study_point *p)
+/* A design; full = 1 adds every summary figure ("summary", "units") and
+ * the variables on a bound ("on_bound"). */
+static json_t *point_json(const eeh_study *st, const eeh_study_point *p, int full)
 {
     json_t *o = json_object();
     json_t *x = json_object();
@@ -214,25 +371,39 @@ static json_t *point_json(const eeh_study *st, const eeh_study_point *p)
     }
     json_object_set_new(o, "constraints", cs);
     json_object_set_new(o, "evaluation", json_integer(p->seq));
+    if (full) {
+        json_object_set_new(o, "on_bound", bounds_json(st, p));
+        summary_json(o, &p->summary);
+    }
     return o;
 }
 
-/* history.csv, and the convergence data (evaluation, objective, best
- * feasible objective so far) from the first feasible point on: *n_conv rows
- * of conv (3 per row, caller frees; NULL if out of memory). */
+/* 1 if evaluation p belongs to the search, 0 if it is one of the report's
+ * slices (evaluated after the search). */
+static int in_search(const eeh_study_result *r, const eeh_study_point *p)
+{
+    return r->search_evals <= 0 || p->seq <= r->search_evals;
+}
+
+/* history.csv, and the convergence data of the search (evaluation,
+ * objective, best feasible objective so far) from the first feasible point
+ * on: *n_conv rows of conv (3 per row, caller frees; NULL if out of memory).
+ * The slices' evaluations are in history.csv (phase "slice", best_so_far
+ * not advanced) but not in the convergence data. */
 static void history(FILE *csv, const eeh_study *st, const eeh_study_result *r, double **conv, size_t *n_conv)
 {
     fprintf(csv, "eval,status");
     for (size_t i = 0; i < st->n_var; i++) fprintf(csv, ",%s", st->var[i].key);
     fprintf(csv, ",%s,best_so_far", st->objective);
     for (size_t k = 0; k < st->n_con; k++) fprintf(csv, ",%s", st->con[k].figure);
-    fprintf(csv, ",reason\n");
+    fprintf(csv, ",reason,phase\n");
     double *c = malloc((r->n_all ? r->n_all : 1) * 3 * sizeof *c);
     size_t n = 0;
     double best = NAN;
     for (size_t j = 0; j < r->n_all; j++) {
         const eeh_study_point *p = &r->all[j];
-        if (p->feasible && (isnan(best) || study_F(st, p->f) < study_F(st, best))) best = p->f;
+        int search = in_search(r, p);
+        if (search && p->feasible && (isnan(best) || study_F(st, p->f) < study_F(st, best))) best = p->f;
         fprintf(csv, "%ld,%s", p->seq, p->ok ? (p->feasible ? "ok" : "infeasible") : "failed");
         for (size_t i = 0; i < st->n_var; i++) fprintf(csv, ",%.17g", p->x[i]);
         fprintf(csv, ",%.17g,%.17g", p->f, best);
@@ -241,8 +412,8 @@ static void history(FILE *csv, const eeh_study *st, const eeh_study_result *r, d
         snprintf(reason, sizeof reason, "%s", p->ok ? "" : p->reason);
         for (char *ch = reason; *ch; ch++)
             if (*ch == ',' || *ch == '"' || *ch == '\n') *ch = ' ';
-        fprintf(csv, ",%s\n", reason);
-        if (c && isfinite(best)) {
+        fprintf(csv, ",%s,%s\n", reason, search ? "search" : "slice");
+        if (c && search && isfinite(best)) {
             c[3 * n] = (double)p->seq, c[3 * n + 1] = p->ok ? p->f : NAN, c[3 * n + 2] = best;
             n++;
         }
@@ -251,7 +422,8 @@ static void history(FILE *csv, const eeh_study *st, const eeh_study_result *r, d
     *n_conv = n;
 }
 
-static void md_header(FILE *md, const eeh_study *st, const eeh_study_result *r, const char *what)
+static void md_header(FILE *md, const eeh_study *st, const eeh_study_result *r, const char *what,
+                      const char *command)
 {
     fprintf(md, "# %s: %s\n\n", what, st->name);
     md_tab t = {.ncols = 2};
@@ -261,27 +433,66 @@ static void md_header(FILE *md, const eeh_study *st, const eeh_study_result *r, 
     md_str(&t, "item"), md_str(&t, "value");
     md_str(&t, "problem"), md_str(&t, problem);
     md_str(&t, "tool"), md_cell(&t, "eeh %s", eeh_version());
-    md_str(&t, "algorithm");
-    md_cell(&t, "%s + %s, %d start(s), seed %llu", study_alg_name(st->algorithm), study_alg_name(st->local),
-            st->starts, (unsigned long long)st->seed);
+    if (strcmp(command, "scan")) {
+        md_str(&t, "algorithm");
+        md_cell(&t, "%s + %s, %d start(s), seed %llu", study_alg_name(st->algorithm), study_alg_name(st->local),
+                st->starts, (unsigned long long)st->seed);
+    } else {
+        md_str(&t, "design");
+        if (st->scan_method == EEH_SCAN_GRID) md_cell(&t, "full grid, %d points per variable", st->scan_points);
+        else md_cell(&t, "Latin hypercube, %d samples, seed %llu", st->scan_samples, (unsigned long long)st->seed);
+    }
     md_str(&t, "evaluations");
     md_cell(&t, "%ld simulated, %ld from the journal, %ld cache hits, %ld failed", r->counts.simulated,
             r->counts.resumed, r->counts.cache_hits, r->counts.failed);
     md_str(&t, "wall time"), md_cell(&t, "%.3f s", r->wall_time);
-    if (r->interrupted) md_str(&t, "status"), md_str(&t, "**interrupted**: best so far");
     md_put(md, &t);
+    char msg[1024];
+    status_message(st, r, command, msg, sizeof msg);
+    fprintf(md, "\n**Status: %s**%s (%s, code %d): %s.\n\n", study_success(r) ? "success" : "no success",
+            r->interrupted ? ", **interrupted**" : "", eeh_study_status_name(r->status_code), r->status_code, msg);
+}
+
+/* Every summary figure of a point that applies (NAN = not applicable is left out). */
+static void md_figures(FILE *md, const eeh_study_point *p)
+{
+    size_t nf;
+    const eeh_summary_info *t = eeh_summary_table(&nf);
+    md_tab f = {.ncols = 4};
+    md_str(&f, "figure"), md_str(&f, "value"), md_str(&f, "unit"), md_str(&f, "meaning");
+    size_t rows = 0;
+    for (size_t i = 0; i < nf && f.n + 4 <= MD_MAX_CELLS; i++) {
+        double v = *(const double *)((const char *)&p->summary + t[i].offset);
+        if (!isfinite(v)) continue;
+        md_str(&f, t[i].name);
+        md_cell(&f, "%.8g", v);
+        md_str(&f, strcmp(t[i].unit, "1") ? t[i].unit : NULL);
+        md_str(&f, t[i].doc);
+        rows++;
+    }
+    if (!rows) return;
+    md_put(md, &f);
     fprintf(md, "\n");
 }
 
 static void md_point(FILE *md, const eeh_study *st, const eeh_study_point *p)
 {
-    md_tab t = {.ncols = 4};
-    md_str(&t, "variable"), md_str(&t, "value"), md_str(&t, "unit"), md_str(&t, "bounds");
+    for (size_t i = 0; p->ok > 0 && i < st->n_var; i++) {
+        int side = at_bound(st, i, p->x[i]);
+        char text[256];
+        if (!side) continue;
+        bound_text(st, i, p->x[i], side, text, sizeof text);
+        fprintf(md, "**%s**\n\n", text);
+    }
+    md_tab t = {.ncols = 5};
+    md_str(&t, "variable"), md_str(&t, "value"), md_str(&t, "unit"), md_str(&t, "bounds"), md_str(&t, "on a bound");
     for (size_t i = 0; i < st->n_var; i++) {
+        int side = p->ok > 0 ? at_bound(st, i, p->x[i]) : 0;
         md_str(&t, st->var[i].key);
         md_cell(&t, "%.10g", p->x[i]);
         md_str(&t, unit_of(st->var[i].key));
         md_cell(&t, "[%g, %g]%s", st->var[i].lower, st->var[i].upper, st->var[i].log_scale ? " log" : "");
+        md_str(&t, side < 0 ? "**lower**" : side > 0 ? "**upper**" : "no");
     }
     md_put(md, &t);
     fprintf(md, "\n");
@@ -306,11 +517,6 @@ static void md_point(FILE *md, const eeh_study *st, const eeh_study_point *p)
     fprintf(md, "\n");
 }
 
-/* "KEY [unit]" of a variable or a figure. */
-static void axis_label(char *out, size_t n, const char *name, const char *unit)
-{
-    snprintf(out, n, "%s [%s]", name, unit);
-}
 
 /* ---- optimize ---- */
 
@@ -318,7 +524,7 @@ static json_t *optimize_json(const eeh_study *st, const eeh_study_result *r, con
 {
     json_t *root = common(st, r, "optimize");
     json_object_set_new(root, "found", json_boolean(r->found));
-    json_object_set_new(root, "optimum", point_json(st, &r->best));
+    json_object_set_new(root, "optimum", point_json(st, &r->best, 1));
     json_t *sr = json_array();
     for (size_t k = 0; start_results && start_results[k]; k++) json_array_append_new(sr, json_string(start_results[k]));
     json_object_set_new(root, "starts_detail", sr);
@@ -326,6 +532,7 @@ static json_t *optimize_json(const eeh_study *st, const eeh_study_result *r, con
     double best = NAN;
     for (size_t j = 0; j < r->n_all; j++) {
         const eeh_study_point *p = &r->all[j];
+        if (!in_search(r, p)) continue; /* the slices are in history.csv */
         if (p->feasible && (isnan(best) || study_F(st, p->f) < study_F(st, best))) best = p->f;
         json_t *row = json_array();
         json_array_append_new(row, json_integer(p->seq));
@@ -338,8 +545,8 @@ static json_t *optimize_json(const eeh_study *st, const eeh_study_result *r, con
         json_t *c = json_object();
         json_object_set_new(c, "coupling", json_string("two_way"));
         json_object_set_new(c, "search_coupling", json_string("one_way"));
-        json_object_set_new(c, "search_optimum", point_json(st, &r->search_best));
-        json_object_set_new(c, "two_way_at_search_optimum", point_json(st, &r->confirm_start));
+        json_object_set_new(c, "search_optimum", point_json(st, &r->search_best, 1));
+        json_object_set_new(c, "two_way_at_search_optimum", point_json(st, &r->confirm_start, 0));
         json_t *mv = json_object();
         for (size_t i = 0; i < st->n_var; i++) {
             double a = r->search_best.x[i];
@@ -357,10 +564,14 @@ static json_t *optimize_json(const eeh_study *st, const eeh_study_result *r, con
 
 static void optimize_md(FILE *md, const eeh_study *st, const eeh_study_result *r, const char *const *start_results)
 {
-    md_header(md, st, r, "Optimum");
+    md_header(md, st, r, "Optimum", "optimize");
     if (!r->found) fprintf(md, "No evaluation succeeded.\n\n");
     if (r->found && !r->best.feasible) fprintf(md, "**The best point found violates a constraint.**\n\n");
     md_point(md, st, &r->best);
+    if (r->found) {
+        fprintf(md, "## Every figure at the optimum\n\n");
+        md_figures(md, &r->best);
+    }
     if (r->confirmed) {
         fprintf(md, "## Two-way confirmation\n\n");
         fprintf(md, "The search ran one-way (the fast path); the optimum above is a two-way polish from its optimum "
@@ -386,7 +597,7 @@ static void optimize_md(FILE *md, const eeh_study *st, const eeh_study_result *r
 eeh_status study_report_optimize(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r,
                                  const study_slice *slices, const char *const *start_results, eeh_error *err)
 {
-    report rp = {.dir = o->out_dir, .err = err};
+    report rp = {.dir = o->out_dir, .ext = plot_ext(o), .err = err};
     FILE *csv, *md;
     double *conv = NULL;
     size_t n_conv = 0;
@@ -404,29 +615,45 @@ eeh_status study_report_optimize(const eeh_study *st, const eeh_study_options *o
     }
     optimize_md(md, st, r, start_results);
 
-    char title[256], xl[160], yl[160];
-    axis_label(yl, sizeof yl, st->objective, fig_unit(st->objective));
+    char title[256], xl[160], yl[160], name[64], words[160];
+    eeh_label_figure(st->objective, yl, sizeof yl);
+    eeh_label_figure(st->objective, words, sizeof words);
+    words[strcspn(words, "[")] = '\0'; /* the figure's words without the unit, for titles */
+    if (words[0] && words[strlen(words) - 1] == ' ') words[strlen(words) - 1] = '\0';
     if (r->n_all) {
-        snprintf(title, sizeof title, "convergence: %s", st->name);
-        const eeh_plot_draw draw[2] = {EEH_DRAW_POINTS, EEH_DRAW_STEPS};
+        /* the search's evaluations and the best so far; the reported
+         * optimum marked (two-way: after the confirmation's evaluations) */
+        double ox = (double)(r->search_evals > 0 ? r->search_evals : (long)r->n_all), oy = r->best.f;
+        if (r->confirmed) ox += (double)(r->confirm_counts.simulated + r->confirm_counts.resumed);
+        else if (r->best.seq > 0) ox = (double)r->best.seq;
+        snprintf(title, sizeof title, "convergence of the search: %s", st->name);
+        const eeh_plot_draw draw[3] = {EEH_DRAW_POINTS, EEH_DRAW_STEPS, EEH_DRAW_MARKER};
         eeh_plot_style sty = {.title = title, .xlabel = "evaluation", .ylabel = yl, .draw = draw};
-        eeh_plot_series sr[2] = {{"evaluated", conv, conv + 1, n_conv, 3}, {"best so far", conv, conv + 2, n_conv, 3}};
-        rep_lines(&rp, md, "convergence.png", "convergence", &sty, sr, 2);
+        eeh_plot_series sr[3] = {{"evaluated", conv, conv + 1, n_conv, 3},
+                                 {"best so far", conv, conv + 2, n_conv, 3},
+                                 {r->confirmed ? "two-way optimum (after the confirmation)" : "optimum", &ox, &oy, 1, 1}};
+        plot_name(&rp, name, sizeof name, "convergence");
+        rep_lines(&rp, md, name, "convergence", &sty, sr, r->found && n_conv ? 3 : 2);
     }
     free(conv);
     const eeh_study_point *opt = r->confirmed ? &r->search_best : &r->best;
     for (size_t i = 0; slices && i < st->n_var; i++) {
         if (!slices[i].n) continue;
-        char name[64];
-        snprintf(name, sizeof name, "slice-%zu.png", i + 1);
-        snprintf(title, sizeof title, "%s along %s through the %soptimum", st->objective, st->var[i].key,
-                 r->confirmed ? "search (one-way) " : "");
-        axis_label(xl, sizeof xl, st->var[i].key, unit_of(st->var[i].key));
-        const eeh_plot_draw draw[2] = {EEH_DRAW_LINESPOINTS, EEH_DRAW_MARKER};
+        char stem[32], vw[160];
+        snprintf(stem, sizeof stem, "slice-%zu", i + 1);
+        plot_name(&rp, name, sizeof name, stem);
+        eeh_label_key(st->var[i].key, xl, sizeof xl);
+        eeh_label_key(st->var[i].key, vw, sizeof vw);
+        vw[strcspn(vw, "[")] = '\0';
+        for (size_t k = strlen(vw); k > 0 && vw[k - 1] == ' ';) vw[--k] = '\0';
+        snprintf(title, sizeof title, "%s along %s (%s) over its search range, through the %soptimum", words,
+                 st->var[i].key, vw[0] ? vw : st->var[i].key, r->confirmed ? "one-way " : "");
+        const eeh_plot_draw draw[3] = {EEH_DRAW_LINESPOINTS, EEH_DRAW_MARKER, EEH_DRAW_MARKER};
         eeh_plot_style sty = {.title = title, .xlabel = xl, .ylabel = yl, .logx = st->var[i].log_scale, .draw = draw};
-        eeh_plot_series sr[2] = {{st->objective, slices[i].x, slices[i].f, slices[i].n, 1},
-                                 {"optimum", &opt->x[i], &opt->f, 1, 1}};
-        rep_lines(&rp, md, name, name, &sty, sr, 2);
+        eeh_plot_series sr[3] = {{r->confirmed ? "one-way" : "", slices[i].x, slices[i].f, slices[i].n, 1},
+                                 {r->confirmed ? "one-way optimum" : "optimum", &opt->x[i], &opt->f, 1, 1},
+                                 {"two-way optimum", &r->best.x[i], &r->best.f, 1, 1}};
+        rep_lines(&rp, md, name, name, &sty, sr, r->confirmed ? 3 : 2);
     }
     return rep_end(&rp, EEH_OK);
 }
@@ -439,7 +666,7 @@ static json_t *scan_json(const eeh_study *st, const eeh_study_result *r)
     json_object_set_new(root, "method", json_string(st->scan_method == EEH_SCAN_GRID ? "grid" : "lhs"));
     json_object_set_new(root, "points", json_integer((json_int_t)r->n_points));
     json_object_set_new(root, "found", json_boolean(r->found));
-    json_object_set_new(root, "best", point_json(st, &r->best));
+    json_object_set_new(root, "best", point_json(st, &r->best, 1));
     return root;
 }
 
@@ -467,7 +694,7 @@ static void scan_map(report *rp, FILE *md, const eeh_study *st, const eeh_study_
     size_t P = (size_t)st->scan_points;
     double *x = malloc(P * sizeof *x), *y = malloc(P * sizeof *y), *z = malloc(P * P * sizeof *z);
     if (!x || !y || !z || r->n_points != P * P) {
-        fprintf(md, "(scan.png: %s)\n\n", !x || !y || !z ? "out of memory" : "incomplete grid");
+        fprintf(md, "(scan.%s: %s)\n\n", rp->ext, !x || !y || !z ? "out of memory" : "incomplete grid");
     } else {
         for (size_t i = 0; i < P; i++) x[i] = r->points[i * P].x[0], y[i] = r->points[i].x[1];
         for (size_t i = 0; i < P; i++)
@@ -476,12 +703,16 @@ static void scan_map(report *rp, FILE *md, const eeh_study *st, const eeh_study_
                 z[j * P + i] = p->ok ? p->f : NAN;
             }
         char xl[160], yl[160], zl[160];
-        axis_label(xl, sizeof xl, st->var[0].key, unit_of(st->var[0].key));
-        axis_label(yl, sizeof yl, st->var[1].key, unit_of(st->var[1].key));
-        axis_label(zl, sizeof zl, st->objective, fig_unit(st->objective));
-        eeh_plot_style sty = {.title = st->objective, .xlabel = xl, .ylabel = yl, .zlabel = zl,
+        eeh_label_key(st->var[0].key, xl, sizeof xl);
+        eeh_label_key(st->var[1].key, yl, sizeof yl);
+        eeh_label_figure(st->objective, zl, sizeof zl);
+        char title[256], name[64];
+        snprintf(title, sizeof title, "scan of %s over the grid of %s and %s", st->objective, st->var[0].key,
+                 st->var[1].key);
+        plot_name(rp, name, sizeof name, "scan");
+        eeh_plot_style sty = {.title = title, .xlabel = xl, .ylabel = yl, .zlabel = zl,
                               .logx = st->var[0].log_scale, .logy = st->var[1].log_scale};
-        rep_surface(rp, md, "scan.png", "scan.png", &sty, x, P, y, P, z);
+        rep_surface(rp, md, name, name, &sty, x, P, y, P, z);
     }
     free(x), free(y), free(z);
 }
@@ -490,8 +721,9 @@ static void scan_map(report *rp, FILE *md, const eeh_study *st, const eeh_study_
  * [scan] reference line if given. */
 static void scan_line(report *rp, FILE *md, const eeh_study *st, const eeh_study_result *r, size_t i, int only)
 {
-    char name[64], title[256], xl[160], yl[160];
-    snprintf(name, sizeof name, only ? "scan.png" : "scan-%zu.png", i + 1);
+    char name[64], stem[32], title[256], xl[160], yl[160];
+    snprintf(stem, sizeof stem, only ? "scan" : "scan-%zu", i + 1);
+    plot_name(rp, name, sizeof name, stem);
     double *xy = malloc((r->n_points ? r->n_points : 1) * 2 * sizeof *xy);
     if (!xy) {
         fprintf(md, "(%s: out of memory)\n\n", name);
@@ -499,9 +731,9 @@ static void scan_line(report *rp, FILE *md, const eeh_study *st, const eeh_study
     }
     for (size_t j = 0; j < r->n_points; j++)
         xy[2 * j] = r->points[j].x[i], xy[2 * j + 1] = r->points[j].ok ? r->points[j].f : NAN;
-    snprintf(title, sizeof title, "%s along %s", st->objective, st->var[i].key);
-    axis_label(xl, sizeof xl, st->var[i].key, unit_of(st->var[i].key));
-    axis_label(yl, sizeof yl, st->objective, fig_unit(st->objective));
+    snprintf(title, sizeof title, "scan: %s along %s", st->objective, st->var[i].key);
+    eeh_label_key(st->var[i].key, xl, sizeof xl);
+    eeh_label_figure(st->objective, yl, sizeof yl);
     const eeh_plot_draw draw = only ? EEH_DRAW_LINESPOINTS : EEH_DRAW_POINTS;
     eeh_plot_style sty = {.title = title, .xlabel = xl, .ylabel = yl, .logx = st->var[i].log_scale,
                           .has_ref = st->has_scan_ref, .yref = st->scan_ref,
@@ -513,17 +745,22 @@ static void scan_line(report *rp, FILE *md, const eeh_study *st, const eeh_study
 
 eeh_status study_report_scan(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r, eeh_error *err)
 {
-    report rp = {.dir = o->out_dir, .err = err};
+    report rp = {.dir = o->out_dir, .ext = plot_ext(o), .err = err};
     FILE *csv, *md;
     eeh_commit_begin(&rp.g);
     eeh_status s = rep_json(&rp, "scan.json", scan_json(st, r));
     if (!s && !(s = rep_open(&rp, "scan.csv", &csv))) scan_csv(csv, st, r);
     if (!s) s = rep_open(&rp, "scan.md", &md);
     if (s) return rep_end(&rp, s);
-    md_header(md, st, r, "Scan");
-    fprintf(md, "%s, %zu designs; table: `scan.csv`.\n\nBest design of the scan:\n\n",
-            st->scan_method == EEH_SCAN_GRID ? "Full grid" : "Latin hypercube", r->n_points);
+    md_header(md, st, r, "Scan", "scan");
+    fprintf(md, "%s, %ld of %ld designs evaluated%s; table: `scan.csv`.\n\nBest design of the scan:\n\n",
+            st->scan_method == EEH_SCAN_GRID ? "Full grid" : "Latin hypercube", scan_done(r), r->planned,
+            r->interrupted ? " (**interrupted**; continue with --resume)" : "");
     md_point(md, st, &r->best);
+    if (r->found) {
+        fprintf(md, "Every figure at the best design:\n\n");
+        md_figures(md, &r->best);
+    }
     if (st->n_var == 2 && st->scan_method == EEH_SCAN_GRID) scan_map(&rp, md, st, r);
     else
         for (size_t i = 0; i < st->n_var; i++) scan_line(&rp, md, st, r, i, st->n_var == 1);
@@ -540,7 +777,7 @@ static json_t *pareto_json(const eeh_study *st, const eeh_study_result *r)
     json_object_set_new(root, "dominated_removed", json_integer(r->pareto_dominated));
     json_t *front = json_array();
     for (size_t j = 0; j < r->n_points; j++) {
-        json_t *p = point_json(st, &r->points[j]);
+        json_t *p = point_json(st, &r->points[j], 0);
         json_object_set_new(p, "objective2", eeh_json_number(r->points[j].g[st->n_con]));
         json_array_append_new(front, p);
     }
@@ -563,22 +800,24 @@ static void pareto_plot(report *rp, FILE *md, const eeh_study *st, const eeh_stu
     double *f = a + 2 * na;
     for (size_t j = 0; j < r->n_points; j++) f[2 * j] = r->points[j].f, f[2 * j + 1] = r->points[j].g[st->n_con];
     char xl[160], yl[160];
-    axis_label(xl, sizeof xl, st->objective, fig_unit(st->objective));
-    axis_label(yl, sizeof yl, st->objective2, fig_unit(st->objective2));
+    eeh_label_figure(st->objective, xl, sizeof xl);
+    eeh_label_figure(st->objective2, yl, sizeof yl);
     eeh_plot_draw draw[2];
     eeh_plot_series sr[2];
     size_t n = 0;
     if (na) draw[n] = EEH_DRAW_POINTS, sr[n++] = (eeh_plot_series){"evaluated", a, a + 1, na, 2};
     if (r->n_points) draw[n] = EEH_DRAW_LINESPOINTS, sr[n++] = (eeh_plot_series){"front", f, f + 1, r->n_points, 2};
     eeh_plot_style sty = {.title = "Pareto front", .xlabel = xl, .ylabel = yl, .draw = draw};
-    rep_lines(rp, md, "pareto.png", "Pareto front", &sty, sr, n);
+    char name[64];
+    plot_name(rp, name, sizeof name, "pareto");
+    rep_lines(rp, md, name, "Pareto front", &sty, sr, n);
     free(a);
 }
 
 eeh_status study_report_pareto(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r,
                                eeh_error *err)
 {
-    report rp = {.dir = o->out_dir, .err = err};
+    report rp = {.dir = o->out_dir, .ext = plot_ext(o), .err = err};
     FILE *csv, *md;
     eeh_commit_begin(&rp.g);
     eeh_status s = rep_json(&rp, "pareto.json", pareto_json(st, r));
@@ -592,7 +831,7 @@ eeh_status study_report_pareto(const eeh_study *st, const eeh_study_options *o, 
     }
     if (!s) s = rep_open(&rp, "pareto.md", &md);
     if (s) return rep_end(&rp, s);
-    md_header(md, st, r, "Pareto front");
+    md_header(md, st, r, "Pareto front", "pareto");
     fprintf(md, "%s (%s) against %s (%s): %zu non-dominated points, %ld candidates removed as dominated; table: "
                 "`pareto.csv`.\n\n",
             st->objective, st->maximize ? "max" : "min", st->objective2, st->maximize2 ? "max" : "min", r->n_points,

@@ -142,6 +142,8 @@ eeh_status eeh_study_scan(const eeh_study *st, const eeh_study_options *o, eeh_s
             r->found = 1;
         }
     r->interrupted = study_stopped(e);
+    r->planned = (long)n;
+    r->status_code = r->interrupted ? -5 : 1; /* NLopt's FORCED_STOP / SUCCESS */
     r->counts = study_counts(e);
     r->wall_time = study_elapsed(e);
     r->all = study_all_points(e, &r->n_all);

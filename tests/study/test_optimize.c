@@ -61,7 +61,20 @@ START_TEST(algorithm_finds_optimum)
     ck_assert_str_eq(json_string_value(json_object_get(j, "algorithm")), c->algorithm);
     ck_assert_int_eq(json_integer_value(json_object_get(json_object_get(j, "evaluations"), "simulated")),
                      r.counts.simulated);
-    ck_assert(json_array_size(json_object_get(j, "history")) == r.n_all);
+    /* the history is the search's; the slices (whole range, after the
+     * search) are evaluations of their own, left out of it */
+    ck_assert_int_gt(r.search_evals, 0);
+    ck_assert_int_lt(r.search_evals, (long)r.n_all);
+    ck_assert_int_eq((long)json_array_size(json_object_get(j, "history")), r.search_evals);
+    /* machine-readable status and every figure at the optimum */
+    json_t *stj = json_object_get(j, "status");
+    ck_assert(json_is_true(json_object_get(stj, "success")));
+    ck_assert_int_gt(json_integer_value(json_object_get(stj, "code")), 0);
+    ck_assert_int_eq(json_integer_value(json_object_get(stj, "nfev")), r.counts.simulated);
+    ck_assert_ptr_nonnull(json_string_value(json_object_get(stj, "message")));
+    ck_assert_double_eq(json_real_value(json_object_get(json_object_get(opt, "summary"), "analytic_f")), r.best.f);
+    ck_assert_str_eq(json_string_value(json_object_get(json_object_get(opt, "units"), "force_max")), "N");
+    ck_assert_int_eq((int)json_array_size(json_object_get(opt, "on_bound")), 0);
     json_decref(j);
     char p[600];
     struct stat sb;
@@ -127,6 +140,80 @@ START_TEST(constraint_is_respected)
 }
 END_TEST
 
+START_TEST(report_answers)
+{
+    /* The shifted Rastrigin restricted to x in [0.35, 0.6] increases with x
+     * (df/dx = 2 dx + 20 pi sin(2 pi dx) > 0 for dx in (0, 0.3]), so the
+     * optimum sits on the lower bound x = 0.35, at y = -0.7: f = 0.05^2 +
+     * 10 (1 - cos 0.1 pi) = 0.4918 (closed form). The report must say that
+     * x is on its lower bound, give the machine-readable status, every
+     * summary figure at the optimum, and slices over the whole range. */
+    const char *text = "[run]\nkind = analytic\n"
+                       "[variable analytic.x]\nlower = 0.35\nupper = 0.6\n"
+                       "[variable analytic.y]\nlower = -3\nupper = 3\n"
+                       "[objective]\nminimize = analytic_f\n"
+                       "[study]\nalgorithm = GN_DIRECT_L\nlocal = LN_BOBYQA\nmaxeval = 300\nxtol_rel = 1e-8\n"
+                       "slice_points = 6\n";
+    eeh_study st;
+    load_text(&st, "bound.ini", text);
+    char dir[512];
+    tmp_dir(dir, sizeof dir, "bound");
+    eeh_study_options o = {0};
+    o.out_dir = dir;
+    o.quiet = 1;
+    eeh_study_result r;
+    eeh_error err = {0};
+    ck_assert_msg(eeh_study_optimize(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    double f = 0.0025 + 10 * (1 - cos(0.1 * M_PI));
+    ck_assert_double_eq_tol(r.best.x[0], 0.35, 1e-6);
+    ck_assert_double_eq_tol(r.best.f, f, 1e-6);
+    json_t *j = load_json(dir, "report.json");
+    json_t *opt = json_object_get(j, "optimum");
+    json_t *ob = json_object_get(opt, "on_bound");
+    ck_assert_int_eq((int)json_array_size(ob), 1);
+    json_t *b0 = json_array_get(ob, 0);
+    ck_assert_str_eq(json_string_value(json_object_get(b0, "key")), "analytic.x");
+    ck_assert_str_eq(json_string_value(json_object_get(b0, "bound")), "lower");
+    ck_assert(strstr(json_string_value(json_object_get(b0, "message")), "analytic.x = 0.35 = lower bound: widen it"));
+    json_t *stj = json_object_get(j, "status");
+    ck_assert_str_eq(json_string_value(json_object_get(stj, "name")), eeh_study_status_name(r.status_code));
+    ck_assert(strstr(json_string_value(json_object_get(stj, "message")), "lower bound: widen it"));
+    json_decref(j);
+    char p[600];
+    snprintf(p, sizeof p, "%s/report.md", dir);
+    FILE *fp = fopen(p, "r");
+    ck_assert_ptr_nonnull(fp);
+    static char md[1 << 16];
+    size_t n = fread(md, 1, sizeof md - 1, fp);
+    md[n] = '\0';
+    fclose(fp);
+    ck_assert(strstr(md, "**analytic.x = 0.35 = lower bound: widen it"));
+    ck_assert(strstr(md, "## Every figure at the optimum"));
+    ck_assert(strstr(md, "| analytic_f | "));
+    ck_assert(strstr(md, "**Status: success**"));
+    /* slice of x over its whole range [0.35, 0.6]: history.csv has the
+     * slice evaluations at both ends, marked as such */
+    snprintf(p, sizeof p, "%s/history.csv", dir);
+    fp = fopen(p, "r");
+    ck_assert_ptr_nonnull(fp);
+    n = fread(md, 1, sizeof md - 1, fp);
+    md[n] = '\0';
+    fclose(fp);
+    ck_assert(strstr(md, ",reason,phase\n"));
+    ck_assert(strstr(md, ",slice\n"));
+    /* (the old slices covered only +-5 % of the range around the optimum:
+     * x <= 0.3625 here) */
+    int mid = 0, hi = 0;
+    for (size_t a = 0; a < r.n_all; a++)
+        if (r.all[a].x[1] == r.best.x[1]) {
+            mid |= fabs(r.all[a].x[0] - 0.4) < 1e-12; /* u = 0.2 */
+            hi |= fabs(r.all[a].x[0] - 0.6) < 1e-12;  /* u = 1 */
+        }
+    ck_assert_msg(mid && hi, "the slice of analytic.x does not span [0.35, 0.6]");
+    eeh_study_result_free(&r);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("study_optimize");
@@ -135,6 +222,7 @@ int main(void)
     tcase_add_loop_test(tc, algorithm_finds_optimum, 0, (int)(sizeof cfgs / sizeof cfgs[0]));
     tcase_add_test(tc, same_seed_repeats);
     tcase_add_test(tc, constraint_is_respected);
+    tcase_add_test(tc, report_answers);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
