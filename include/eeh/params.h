@@ -160,9 +160,36 @@ typedef struct eeh_param_info {
     const char *doc;          /* meaning and source */
 } eeh_param_info;
 
-/* The registry. */
+/* The registry. eeh_param_find also takes an alias key and then gives the
+ * entry of the parameter the alias sets (one concept, one place). */
 const eeh_param_info *eeh_param_table(size_t *count);
 const eeh_param_info *eeh_param_find(const char *key);
+
+/* An alias: another name and unit for one registry parameter, e.g.
+ * vehicle.speed_kmh for vehicle.speed in km/h. It is accepted wherever a
+ * key is (problem files, --set, design variables, eeh_params_set/get);
+ * it has no storage of its own: the value is converted and stored in the
+ * parameter, value_si = value / per_si. */
+typedef struct eeh_param_alias {
+    const char *key;     /* "vehicle.speed_kmh" */
+    const char *target;  /* "vehicle.speed" */
+    const char *unit;    /* "km/h" */
+    double per_si;       /* alias units per SI unit of the target: 3.6 (km/h per m/s) */
+    const char *doc;
+} eeh_param_alias;
+const eeh_param_alias *eeh_param_aliases(size_t *count);
+const eeh_param_alias *eeh_param_alias_find(const char *key);
+/* Unit of a key as the user gives it: the alias's own unit, else the
+ * registry's; "" for an unknown key. */
+const char *eeh_param_unit(const char *key);
+
+/* The abbreviations the registry's docs use for their sources ("TP", "MN",
+ * "Table 2", ...), each with what it stands for. */
+typedef struct eeh_param_source {
+    const char *abbrev;
+    const char *meaning;
+} eeh_param_source;
+const eeh_param_source *eeh_param_sources(size_t *count);
 
 /* Defaults from the registry. */
 void eeh_params_default(eeh_params *p);

@@ -37,8 +37,8 @@ static int usage(int which)
 
 static const char *unit_of(const char *key)
 {
-    const eeh_param_info *in = eeh_param_find(key);
-    return in && strcmp(in->unit, "1") ? in->unit : "";
+    const char *u = eeh_param_unit(key);
+    return strcmp(u, "1") ? u : "";
 }
 
 int eeh_cmd_study_run(int which, int argc, char **argv)

@@ -60,8 +60,38 @@ static eeh_status unknown_key(const char *key, eeh_error *err)
     return eeh_fail(err, EEH_E_INPUT, "unknown key '%s' (run `eeh keys` for the list)", key);
 }
 
+/* The target's range in the alias's unit ("(0, 540] km/h"). */
+static eeh_status alias_range_error(const eeh_param_alias *a, const eeh_param_info *in, const char *value,
+                                    eeh_error *err)
+{
+    return eeh_fail(err, EEH_E_INPUT, "key '%s' = '%s': allowed %c%.6g, %.6g] %s (%s %c%.6g, %.6g] %s)", a->key, value,
+                    in->lo_open ? '(' : '[', in->lo * a->per_si, in->hi * a->per_si, a->unit, in->key,
+                    in->lo_open ? '(' : '[', in->lo, in->hi, in->unit);
+}
+
+/* Set an alias from its value v in its own unit. */
+static eeh_status alias_set(eeh_params *p, const eeh_param_alias *a, double v, const char *text, eeh_error *err)
+{
+    const eeh_param_info *in = eeh_param_find(a->target);
+    double si = v / a->per_si;
+    if (!in || in->type != EEH_PT_REAL) return unknown_key(a->target, err); /* aliases are of real keys */
+    if (!in_range(in, si)) return alias_range_error(a, in, text, err);
+    *(double *)field(p, in) = si;
+    return EEH_OK;
+}
+
 eeh_status eeh_params_set(eeh_params *p, const char *key, const char *value, eeh_error *err)
 {
+    const eeh_param_alias *al = eeh_param_alias_find(key);
+    if (al) {
+        while (*value == ' ' || *value == '\t') value++;
+        char *end = NULL;
+        double v = strtod(value, &end);
+        if (end == value) return eeh_fail(err, EEH_E_INPUT, "key '%s' = '%s': not a number", key, value);
+        while (*end == ' ' || *end == '\t') end++;
+        if (*end != '\0') return eeh_fail(err, EEH_E_INPUT, "key '%s' = '%s': not a number", key, value);
+        return alias_set(p, al, v, value, err);
+    }
     const eeh_param_info *in = eeh_param_find(key);
     if (!in) return unknown_key(key, err);
     while (*value == ' ' || *value == '\t') value++;
@@ -96,10 +126,12 @@ eeh_status eeh_params_set(eeh_params *p, const char *key, const char *value, eeh
 
 eeh_status eeh_params_set_number(eeh_params *p, const char *key, double v, eeh_error *err)
 {
-    const eeh_param_info *in = eeh_param_find(key);
-    if (!in) return unknown_key(key, err);
     char txt[64];
     snprintf(txt, sizeof txt, "%.17g", v);
+    const eeh_param_alias *al = eeh_param_alias_find(key);
+    if (al) return alias_set(p, al, v, txt, err);
+    const eeh_param_info *in = eeh_param_find(key);
+    if (!in) return unknown_key(key, err);
     if (in->type == EEH_PT_PATH)
         return eeh_fail(err, EEH_E_INPUT, "key '%s' is a path, not a number", key);
     if (in->type != EEH_PT_REAL) v = nearbyint(v);
@@ -118,6 +150,8 @@ eeh_status eeh_params_get_number(const eeh_params *p, const char *key, double *v
     if (in->type == EEH_PT_PATH)
         return eeh_fail(err, EEH_E_INPUT, "key '%s' is a path, not a number", key);
     *v = in->type == EEH_PT_REAL ? *(const double *)cfield(p, in) : (double)*(const int *)cfield(p, in);
+    const eeh_param_alias *al = eeh_param_alias_find(key);
+    if (al) *v *= al->per_si;
     return EEH_OK;
 }
 

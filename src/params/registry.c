@@ -1,8 +1,6 @@
-/* registry.c: the ONE table of parameters (key, unit, default, range, doc).
- *
- * Sources cited in the docs: "Table 2" = paper Table 2 (full car, Zhai's
- * CRH2-class set); "TP" = shared/reference/track-parameters.md; "MN" =
- * shared/reference/model-notes.md. */
+/* registry.c: the ONE table of parameters (key, unit, default, range, doc),
+ * its aliases (other names and units of a parameter) and the sources its
+ * docs cite (sources[] below: "Table 2", "TP", "MN", ...). */
 #include <float.h>
 #include <stddef.h>
 #include <string.h>
@@ -144,15 +142,60 @@ static const eeh_param_info table[] = {
     RP("shaker.cycles", shaker_cycles, "1", 60.0, 1e5, "excitation cycles simulated (the last 10 give the steady state)"),
 };
 
+/* Aliases: a second name and unit for a parameter of the table (railway
+ * users think in km/h). */
+static const eeh_param_alias aliases[] = {
+    {"vehicle.speed_kmh", "vehicle.speed", "km/h", 3.6,
+     "train speed, in km/h; sets vehicle.speed = value / 3.6 m/s (an alias: no value of its own)"},
+};
+
+/* What the docs above cite. */
+static const eeh_param_source sources[] = {
+    {"Table 2", "paper Table 2: Zhai's standard high-speed car (CRH2 class), full-car values (docs/track-parameters.md)"},
+    {"TP", "docs/track-parameters.md: the default track, rail and lever parameters and their published sources"},
+    {"MN", "docs/model-notes.md: how the paper's equations are read (lever arms, boundary conditions)"},
+    {"Zhai 2004", "Zhai, Wang & Lin, J. Sound Vib. 270 (2004): ballasted track parameters"},
+    {"Sec., Eq., Fig.", "section, equation, figure of the paper (Wang et al. 2019, J. Vibroengineering; docs/paper-targets.md)"},
+};
+
 const eeh_param_info *eeh_param_table(size_t *count)
 {
     if (count) *count = sizeof table / sizeof table[0];
     return table;
 }
 
+const eeh_param_alias *eeh_param_aliases(size_t *count)
+{
+    if (count) *count = sizeof aliases / sizeof aliases[0];
+    return aliases;
+}
+
+const eeh_param_alias *eeh_param_alias_find(const char *key)
+{
+    for (size_t i = 0; key && i < sizeof aliases / sizeof aliases[0]; i++)
+        if (strcmp(aliases[i].key, key) == 0) return &aliases[i];
+    return NULL;
+}
+
+const eeh_param_source *eeh_param_sources(size_t *count)
+{
+    if (count) *count = sizeof sources / sizeof sources[0];
+    return sources;
+}
+
 const eeh_param_info *eeh_param_find(const char *key)
 {
+    if (!key) return NULL;
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
         if (strcmp(table[i].key, key) == 0) return &table[i];
-    return NULL;
+    const eeh_param_alias *a = eeh_param_alias_find(key);
+    return a ? eeh_param_find(a->target) : NULL;
+}
+
+const char *eeh_param_unit(const char *key)
+{
+    const eeh_param_alias *a = eeh_param_alias_find(key);
+    if (a) return a->unit;
+    const eeh_param_info *in = eeh_param_find(key);
+    return in ? in->unit : "";
 }

@@ -59,6 +59,11 @@ static void label(const char *doc, const char *unit, const char *fallback, char 
 
 void eeh_label_key(const char *key, char *buf, size_t n)
 {
+    const eeh_param_alias *al = eeh_param_alias_find(key);
+    if (al) {
+        label(al->doc, al->unit, key, buf, n);
+        return;
+    }
     const eeh_param_info *in = eeh_param_find(key);
     label(in ? in->doc : key, in ? in->unit : NULL, key, buf, n);
 }

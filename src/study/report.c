@@ -141,11 +141,7 @@ static void md_put(FILE *md, const md_tab *t)
     eeh_md_table(md, t->ncols, t->cell, t->n / t->ncols - 1, t->cell + t->ncols, &e);
 }
 
-static const char *unit_of(const char *key)
-{
-    const eeh_param_info *in = eeh_param_find(key);
-    return in ? in->unit : "";
-}
+static const char *unit_of(const char *key) { return eeh_param_unit(key); }
 
 static const char *fig_unit(const char *fig)
 {

@@ -24,7 +24,14 @@ START_TEST(keys_lists_every_registry_key)
     ck_assert_msg(arr && json_is_array(arr), "%s", je.text);
     size_t n;
     const eeh_param_info *t = eeh_param_table(&n);
-    ck_assert_uint_eq(json_array_size(arr), n);
+    size_t na;
+    const eeh_param_alias *al = eeh_param_aliases(&na);
+    ck_assert_uint_eq(json_array_size(arr), n + na); /* the keys, then the aliases */
+    for (size_t a = 0; a < na; a++) {
+        json_t *o = json_array_get(arr, n + a);
+        ck_assert_str_eq(json_string_value(json_object_get(o, "key")), al[a].key);
+        ck_assert_str_eq(json_string_value(json_object_get(o, "alias_of")), al[a].target);
+    }
     for (size_t i = 0; i < n; i++) {
         json_t *o = json_array_get(arr, i);
         ck_assert_str_eq(json_string_value(json_object_get(o, "key")), t[i].key);
@@ -47,6 +54,10 @@ START_TEST(keys_lists_every_registry_key)
         const char *at = strstr(r.out, sec);
         ck_assert_msg(at && strstr(at, line), "%s not listed", t[i].key);
     }
+    /* the alias under its section, and what the abbreviated sources mean */
+    ck_assert(strstr(r.out, "\n  speed_kmh ") && strstr(r.out, "alias of speed"));
+    const char *abbrev[] = {"\n  TP ", "\n  MN ", "\n  Table 2 "};
+    for (int k = 0; k < 3; k++) ck_assert_msg(strstr(r.out, abbrev[k]), "'%s' not explained", abbrev[k] + 3);
     run_free(&r);
 }
 END_TEST
