@@ -88,6 +88,8 @@ typedef struct eeh_study {
     int has_scan_ref;            /* 1: [scan] reference given */
     double scan_ref;             /* objective's unit: horizontal reference line on the scan's line plots */
     char scan_ref_label[128];    /* its legend entry ([scan] reference_label; "" = "reference") */
+    int has_scan;                /* 1: the problem has a [scan] section; else `eeh scan` runs the default
+                                    design and says so (count, estimated time) before running it */
 
     char objective2[EEH_STUDY_NAME_LEN]; /* second Pareto objective ("" = none) */
     int maximize2;
@@ -116,6 +118,8 @@ typedef struct eeh_study_options {
     long stop_after;             /* > 0: stop once this many new simulations have begun (exact across threads; tests) */
     eeh_study_eval_fn eval;      /* NULL = eeh_evaluate */
     void *eval_user;
+    int progress;                /* 1: progress as periodic log lines on stderr (every 5 s and at the end),
+                                    also when stderr is not a terminal (batch jobs); quiet wins */
     const char *plot_format;     /* plots: "png" (NULL or "" = png), "svg" or "pdf" */
 } eeh_study_options;
 
@@ -163,6 +167,16 @@ typedef struct eeh_study_result {
                                     (the polish, else the global phase; the confirmation if confirmed);
                                     scan and pareto: 1 = every design done, -5 = stopped (FORCED_STOP) */
 } eeh_study_result;
+
+/* -1 if x (variable i's unit) sits on variable i's lower bound, +1 on its
+ * upper bound, 0 inside: within half a step (stepped variables), else
+ * within the search's tolerance on that coordinate (xtol_rel, at least
+ * 1e-9 and at most 1 % of the range). An optimum on a bound usually means
+ * the bound is too tight: the reports say "widen it". */
+int eeh_study_at_bound(const eeh_study *st, size_t i, double x);
+/* "lever.ratio = 12 = upper bound: widen it ([variable lever.ratio] upper)"
+ * for side = eeh_study_at_bound(...) != 0. */
+void eeh_study_bound_text(const eeh_study *st, size_t i, double x, int side, char *buf, size_t n);
 
 /* NLopt's name of a status code ("XTOL_REACHED", "FORCED_STOP", ...). */
 const char *eeh_study_status_name(int code);

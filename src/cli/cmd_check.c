@@ -2,24 +2,31 @@
  * from and compare with the problem's [check] tolerances. Exit 0 only if
  * every figure of every report holds. */
 #include <stdio.h>
+#include <string.h>
 
 #include "cli/cmd_study.h"
 #include "eeh/study.h"
 
 int eeh_cmd_check(int argc, char **argv)
 {
-    if (argc < 2) {
-        fprintf(stderr, "usage: eeh check REPORT.json...\n");
+    int quiet = 0, n = 0;
+    for (int i = 1; i < argc; i++)
+        if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q")) quiet = 1;
+        else n++;
+    if (n == 0) {
+        fprintf(stderr, "usage: eeh check REPORT.json... [--quiet]\n");
         return 2;
     }
     int all = 1;
     for (int i = 1; i < argc; i++) {
         int pass = 0;
         eeh_error err = {0};
-        if (eeh_study_check(argv[i], stdout, &pass, &err)) {
+        if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q")) continue;
+        if (eeh_study_check(argv[i], quiet ? NULL : stdout, &pass, &err)) {
             fprintf(stderr, "eeh: %s\n", err.msg);
             pass = 0;
         }
+        if (!pass && quiet) fprintf(stderr, "eeh: check %s: FAIL (run without --quiet for the table)\n", argv[i]);
         all &= pass;
     }
     return all ? 0 : 1;

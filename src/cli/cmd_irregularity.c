@@ -15,7 +15,8 @@
 #define RANDOM_LENGTH_LAMBDA 128.0 /* default random sample: 128 lambda_max (about 15 Welch segments) */
 
 const char eeh_usage_irregularity[] =
-    "usage: eeh irregularity [PROBLEM] [--set SECTION.KEY=VALUE]... [--length M] [--out DIR]\n\n"
+    "usage: eeh irregularity [PROBLEM] [--set SECTION.KEY=VALUE]... [--length M] [--out DIR]\n"
+    "                        [--format png|svg|pdf] [--quiet]\n\n"
     "Draws the track irregularity the problem describes over a length of track\n"
     "(same seed, same sample as in the simulation) and writes\n"
     "  DIR/irregularity_sample.csv   x [m] (from the observation point), r [m]\n"
@@ -29,7 +30,9 @@ const char eeh_usage_irregularity[] =
     "  --set K=V    override a parameter (repeatable, applied in order)\n"
     "  --length M   sample length in m, (0, 1e5] (default: 128 irregularity.lambda_max\n"
     "               for random kinds, at least 200; else 200)\n"
-    "  --out DIR    output directory (default: out/<problem>/irregularity)\n";
+    "  --out DIR    output directory (default: out/<problem>/irregularity)\n"
+    "  --format F   plot format: png (default), svg or pdf\n"
+    "  --quiet, -q  print nothing on success\n";
 
 static eeh_status join(char *path, size_t n, const char *dir, const char *name, eeh_error *err)
 {
@@ -54,7 +57,8 @@ static eeh_status table_trace(eeh_trace *tr, size_t nrows, size_t ncol, const ch
     return EEH_OK;
 }
 
-static eeh_status write_sample(eeh_commit *g, const char *dir, const eeh_irreg_psd_table *t, eeh_error *err)
+static eeh_status write_sample(eeh_commit *g, const char *dir, const char *ext, const eeh_irreg_psd_table *t,
+                               eeh_error *err)
 {
     char path[EEH_IO_PATH_MAX];
     static const char *const names[2] = {"x", "r"}, *const units[2] = {"m", "m"};
@@ -77,12 +81,16 @@ static eeh_status write_sample(eeh_commit *g, const char *dir, const eeh_irreg_p
     snprintf(title, sizeof title, "track irregularity (r > 0: rail lower), %s%.6g m of %.6g m",
              np < t->n_samples ? "first " : "", t->x[np - 1] - t->x[0], t->x[t->n_samples - 1] - t->x[0]);
     eeh_plot_series s = {"r(x)", t->x, t->r, np, 1};
-    eeh_plot_style sty = {.title = title, .xlabel = "s = x - x_obs [m]", .ylabel = "irregularity r [m]"};
-    if ((st = join(path, sizeof path, dir, "irregularity_sample.png", err))) return st;
+    eeh_plot_style sty = {.title = title, .xlabel = "distance from the observation point [m]",
+                          .ylabel = "irregularity, positive = rail lower [m]"};
+    char name[64];
+    snprintf(name, sizeof name, "irregularity_sample.%s", ext);
+    if ((st = join(path, sizeof path, dir, name, err))) return st;
     return eeh_plot_lines(g, path, &sty, &s, 1, err);
 }
 
-static eeh_status write_psd(eeh_commit *g, const char *dir, const eeh_irreg_psd_table *t, eeh_error *err)
+static eeh_status write_psd(eeh_commit *g, const char *dir, const char *ext, const eeh_irreg_psd_table *t,
+                            eeh_error *err)
 {
     char path[EEH_IO_PATH_MAX];
     static const char *const names[7] = {"n", "wavelength", "G_est", "G_target", "n_lo", "n_hi", "bins"};
@@ -111,12 +119,14 @@ static eeh_status write_psd(eeh_commit *g, const char *dir, const eeh_irreg_psd_
         eeh_plot_series s[2] = {{"estimate (band average)", tr.data, tr.data + 2, t->n_rows, 7},
                                 {"target", tr.data, tr.data + 3, t->n_rows, 7}};
         eeh_plot_style sty = {.title = title,
-                              .xlabel = "spatial frequency n [1/m]",
-                              .ylabel = "one-sided PSD G(n) [m^2/(1/m)]",
+                              .xlabel = "spatial frequency [1/m]",
+                              .ylabel = "one-sided PSD [m\xc2\xb2/(1/m)]",
                               .logx = 1,
                               .logy = 1,
                               .points = 1};
-        if (!(st = join(path, sizeof path, dir, "irregularity_psd.png", err))) st = eeh_plot_lines(g, path, &sty, s, 2, err);
+        char name[64];
+        snprintf(name, sizeof name, "irregularity_psd.%s", ext);
+        if (!(st = join(path, sizeof path, dir, name, err))) st = eeh_plot_lines(g, path, &sty, s, 2, err);
     }
     eeh_trace_free(&tr);
     return st;
@@ -158,11 +168,14 @@ static eeh_status sample_plain(const eeh_params *p, double L, eeh_irreg_psd_tabl
 int eeh_cmd_irregularity(int argc, char **argv)
 {
     eeh_cli_problem po = {0};
-    const char *length = NULL, *out = NULL;
+    const char *length = NULL, *out = NULL, *format = NULL;
+    int quiet = 0;
     for (int i = 1; i < argc; i++) {
         int r = eeh_cli_problem_arg(&po, "irregularity", argc, argv, &i);
         if (r == 0) r = eeh_cli_value(argc, argv, &i, "--length", &length);
         if (r == 0) r = eeh_cli_value(argc, argv, &i, "--out", &out);
+        if (r == 0) r = eeh_cli_value(argc, argv, &i, "--format", &format);
+        if (r == 0 && (eeh_cli_flag(argv[i], "--quiet") || eeh_cli_flag(argv[i], "-q"))) r = quiet = 1;
         if (r == 0) r = -eeh_cli_usage_error("irregularity", "unknown option '%s'", argv[i]);
         if (r < 0) {
             eeh_cli_problem_free(&po);
@@ -181,6 +194,10 @@ int eeh_cmd_irregularity(int argc, char **argv)
     if (out && !out[0]) {
         eeh_cli_problem_free(&po);
         return eeh_cli_usage_error("irregularity", "empty --out directory");
+    }
+    if (format && !eeh_plot_format_ok(format)) {
+        eeh_cli_problem_free(&po);
+        return eeh_cli_usage_error("irregularity", "--format %s: allowed png, svg, pdf", format);
     }
     eeh_problem pb;
     eeh_error err = {0};
@@ -202,14 +219,14 @@ int eeh_cmd_irregularity(int argc, char **argv)
     if (st == EEH_OK) {
         eeh_commit g;
         eeh_commit_begin(&g);
-        st = write_sample(&g, dir, &t, &err);
-        if (st == EEH_OK && random) st = write_psd(&g, dir, &t, &err);
+        st = write_sample(&g, dir, format ? format : "png", &t, &err);
+        if (st == EEH_OK && random) st = write_psd(&g, dir, format ? format : "png", &t, &err);
         if (st == EEH_OK) st = eeh_commit_finish(&g, &err);
         else eeh_commit_abort(&g);
     }
     int code = EEH_EXIT_OK;
     if (st) code = eeh_cli_error(&err);
-    else {
+    else if (!quiet) {
         const eeh_param_info *ki = eeh_param_find("irregularity.kind");
         char kind[64] = "";
         if (ki) eeh_params_format(p, ki, kind, sizeof kind);

@@ -10,8 +10,9 @@
 #include "eeh/report.h"
 
 const char eeh_usage_modes[] =
-    "usage: eeh modes [PROBLEM] [--set SECTION.KEY=VALUE]... [--json FILE|-]\n\n"
-    "Natural and excitation frequencies of the problem, as a table:\n"
+    "usage: eeh modes [PROBLEM] [--set SECTION.KEY=VALUE]... [--json FILE|-] [--quiet]\n\n"
+    "Natural and excitation frequencies of the problem (frequencies only, no\n"
+    "mode shapes), as a table of group, label and frequency in Hz:\n"
     "  vehicle     the vehicle on rigid track (wheels on their contact springs):\n"
     "              eigenvalues of the model's M, K, labelled by the dominant DOF\n"
     "  track       rail seat chain (rail on pad, slab share on its layer),\n"
@@ -20,11 +21,14 @@ const char eeh_usage_modes[] =
     "  excitation  axle, bogie, car and support passing at vehicle.speed, and the\n"
     "              irregularity's wavelength band\n"
     "  lever       first 3 lever frequencies (eeh.mount = lever; near end held by\n"
-    "              the rail, far end free)\n\n"
+    "              the rail, far end free)\n"
+    "and the track's static point stiffness at the observation point (with\n"
+    "Zimmermann's continuous-support value for comparison).\n\n"
     "  PROBLEM      problem file (default: the built-in default problem)\n"
     "  --set K=V    override a parameter (repeatable, applied in order)\n"
     "  --json F     write the result as JSON to F ('-' = print it on stdout\n"
-    "               instead of the table)\n";
+    "               instead of the table)\n"
+    "  --quiet, -q  no table (with --json FILE: write only the file)\n";
 
 static void print_table(const eeh_problem *pb, const eeh_modes_report *r)
 {
@@ -44,9 +48,11 @@ int eeh_cmd_modes(int argc, char **argv)
 {
     eeh_cli_problem po = {0};
     const char *json = NULL;
+    int quiet = 0;
     for (int i = 1; i < argc; i++) {
         int r = eeh_cli_problem_arg(&po, "modes", argc, argv, &i);
         if (r == 0) r = eeh_cli_value(argc, argv, &i, "--json", &json);
+        if (r == 0 && (eeh_cli_flag(argv[i], "--quiet") || eeh_cli_flag(argv[i], "-q"))) r = quiet = 1;
         if (r == 0) r = -eeh_cli_usage_error("modes", "unknown option '%s'", argv[i]);
         if (r < 0) {
             eeh_cli_problem_free(&po);
@@ -83,7 +89,7 @@ int eeh_cmd_modes(int argc, char **argv)
     if (st != EEH_OK) code = eeh_cli_error(&err);
     else if (to_stdout) {
         if (eeh_json_write(stdout, doc, &err) || fflush(stdout)) code = EEH_EXIT_RUNTIME;
-    } else {
+    } else if (!quiet) {
         print_table(&pb, &rep);
         if (json) printf("wrote %s\n", json);
     }

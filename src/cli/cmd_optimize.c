@@ -15,6 +15,7 @@
 
 #include "cli/cli.h"
 #include "cli/cmd_study.h"
+#include "eeh/report.h"
 #include "eeh/study.h"
 
 /* The one piece of global state: a signal handler can only reach a global. */
@@ -30,7 +31,7 @@ static const char *const names[] = {"optimize", "scan", "pareto"};
 
 static int usage(int which)
 {
-    fprintf(stderr, "usage: eeh %s %s [--out DIR] [--resume] [--quiet]\n", names[which],
+    fprintf(stderr, "usage: eeh %s %s [--out DIR] [--resume] [--quiet] [--progress] [--format png|svg|pdf]\n", names[which],
             which == EEH_CMD_OPTIMIZE ? "[PROBLEM]" : "PROBLEM");
     return 2;
 }
@@ -48,6 +49,8 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--resume")) o.resume = 1;
         else if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q")) o.quiet = 1;
+        else if (!strcmp(argv[i], "--progress")) o.progress = 1;
+        else if (!strcmp(argv[i], "--format") && i + 1 < argc) o.plot_format = argv[++i];
         else if (!strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
         else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) return usage(which), 0;
         else if (argv[i][0] == '-') {
@@ -57,6 +60,8 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
         else return usage(which);
     }
     if (!problem && which != EEH_CMD_OPTIMIZE) return usage(which);
+    if (o.plot_format && !eeh_plot_format_ok(o.plot_format))
+        return eeh_cli_usage_error(names[which], "--format %s: allowed png, svg, pdf", o.plot_format);
 
     eeh_study st;
     eeh_error err = {0};
@@ -94,8 +99,20 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
                    unit_of(st.var[i].key));
         printf("; %s = %.8g (%s)\n", st.objective, r.best.f, st.maximize ? "maximised" : "minimised");
         for (size_t k = 0; k < st.n_con; k++) printf("  %s = %.6g\n", st.con[k].figure, r.best.g[k]);
+        for (size_t i = 0; i < st.n_var; i++) {
+            int side = eeh_study_at_bound(&st, i, r.best.x[i]);
+            char t[256];
+            if (!side) continue;
+            eeh_study_bound_text(&st, i, r.best.x[i], side, t, sizeof t);
+            printf("  %s\n", t);
+        }
     } else {
         printf("no successful evaluation\n");
+    }
+    if (which == EEH_CMD_SCAN && !o.quiet) {
+        long done = 0;
+        for (size_t j = 0; j < r.n_points; j++) done += r.points[j].seq > 0;
+        printf("%ld of %ld designs evaluated%s\n", done, r.planned, r.interrupted ? " (interrupted)" : "");
     }
     if (!o.quiet)
         printf("%ld evaluations simulated (%ld from the journal, %ld cache hits, %ld failed), %.2f s; report in %s/\n",

@@ -6,22 +6,39 @@
 #include "cli/cli.h"
 #include "cli/cmd_study.h"
 
+/* The options every study command shares. */
+#define STUDY_OPTIONS                                                                                       \
+    "  --out DIR             output directory (default: the working folder out/<problem name>/)\n"        \
+    "  --resume              continue from DIR's journal without redoing evaluations\n"                    \
+    "  --quiet, -q           nothing on stdout on success, no progress\n"                                  \
+    "  --progress            progress as log lines on stderr every 5 s (also when it is not a terminal)\n" \
+    "  --format png|svg|pdf  format of the plots (default png)\n"
+#define STUDY_SYNOPSIS "[--out DIR] [--resume] [--quiet] [--progress] [--format F]"
+
 static const char usage_optimize[] =
-    "eeh optimize [PROBLEM] [--out DIR] [--resume] [--quiet]\n"
+    "eeh optimize [PROBLEM] " STUDY_SYNOPSIS "\n"
     "  Global search then local polish of the problem's design variables; without PROBLEM the built-in\n"
-    "  paper problem (Fig. 10b). Writes out/<problem>/report.json, report.md, history.csv, plots.\n";
+    "  paper problem (Fig. 10b). Writes DIR/report.json (status, optimum with every summary figure,\n"
+    "  variables on a bound), report.md, history.csv and plots (convergence, slices).\n\n" STUDY_OPTIONS;
 static const char usage_scan[] =
-    "eeh scan PROBLEM [--out DIR] [--resume] [--quiet]\n  Grid or Latin-hypercube parameter study over the variables (table and plot).\n";
+    "eeh scan PROBLEM " STUDY_SYNOPSIS "\n"
+    "  Grid or Latin-hypercube parameter study over the variables ([scan]; without it the default grid,\n"
+    "  announced with its design count and estimated time first). Writes DIR/scan.json, scan.csv,\n"
+    "  scan.md and plots.\n\n" STUDY_OPTIONS;
 static const char usage_pareto[] =
-    "eeh pareto PROBLEM [--out DIR] [--resume] [--quiet]\n  Epsilon-constraint front between two objectives (non-dominated set and plot).\n";
+    "eeh pareto PROBLEM " STUDY_SYNOPSIS "\n"
+    "  Epsilon-constraint front between two objectives ([pareto]). Writes DIR/pareto.json, pareto.csv,\n"
+    "  pareto.md and the plot.\n\n" STUDY_OPTIONS;
 static const char usage_check[] =
-    "eeh check REPORT...\n  Re-run the problem of each committed report and compare the optimum with the problem's\n"
-    "  [check] tolerances; exit 0 only if all hold.\n";
+    "eeh check REPORT... [--quiet]\n  Re-run the problem of each committed report (writing nothing) and compare the optimum with\n"
+    "  the report within the problem's [check] tolerances; exit 0 only if all hold.\n\n"
+    "  --quiet, -q  no table; a report that does not hold is still named on stderr\n";
 
 const eeh_cli_command eeh_cli_commands[] = {
     {"simulate", eeh_cmd_simulate, "run one simulation; write the trace, the summary and plots", eeh_usage_simulate},
     {"keys", eeh_cmd_keys, "list every parameter key: unit, default, allowed range, meaning", eeh_usage_keys},
-    {"modes", eeh_cmd_modes, "natural frequencies and mode shapes of the track and the lever", eeh_usage_modes},
+    {"modes", eeh_cmd_modes, "natural frequencies of vehicle, track and lever, and the excitation frequencies",
+     eeh_usage_modes},
     {"irregularity", eeh_cmd_irregularity, "generate and inspect the track irregularity of a problem",
      eeh_usage_irregularity},
     {"optimize", eeh_cmd_optimize, "maximise/minimise a figure over design variables (NLopt)", usage_optimize},

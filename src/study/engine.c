@@ -37,8 +37,9 @@ struct study_engine {
     int stop;
     long best; /* index of the best point so far, -1 */
     double t0, budget;
-    int progress, progress_shown;
+    int progress, progress_shown; /* progress: 0 none, 1 a line redrawn in place (terminal), 2 log lines */
     double last_progress; /* s, study_now() of the last progress line */
+    long lines;           /* log lines written (progress 2) */
 };
 
 double study_now(void)
@@ -324,7 +325,7 @@ eeh_status study_engine_create(study_engine **out, const eeh_study *st, const ee
     e->best = -1;
     e->budget = budget;
     e->t0 = study_now();
-    e->progress = !e->o.quiet && isatty(2);
+    e->progress = e->o.quiet ? 0 : e->o.progress ? 2 : isatty(2) ? 1 : 0;
     pthread_mutex_init(&e->mu, NULL);
     pthread_cond_init(&e->done, NULL);
     if (e->o.out_dir) {
@@ -352,9 +353,18 @@ eeh_status study_engine_create(study_engine **out, const eeh_study *st, const ee
     return EEH_OK;
 }
 
+static void progress_text(study_engine *e, char *buf, size_t n);
+
 void study_engine_destroy(study_engine *e)
 {
     if (!e) return;
+    if (e->progress == 2 && e->lines) { /* the last word of a batch log */
+        char t[256];
+        pthread_mutex_lock(&e->mu);
+        progress_text(e, t, sizeof t);
+        pthread_mutex_unlock(&e->mu);
+        fprintf(stderr, "%s: %s%s\n", e->command, e->stop ? "stopped: " : "done: ", t);
+    }
     if (e->progress_shown) fputc('\n', stderr);
     if (e->journal) fclose(e->journal);
     pthread_mutex_destroy(&e->mu);
@@ -424,24 +434,45 @@ eeh_study_point *study_all_points(study_engine *e, size_t *n)
     return p;
 }
 
-static void progress(study_engine *e)
+/* "74 of 81 designs (3 cached, 0 failed), best paf = 286.4, 12.3 s, ~1 s
+ * left" (scan), "53 evaluations (...)" (the searches). Under the lock. */
+static void progress_text(study_engine *e, char *buf, size_t n)
 {
-    if (!e->progress) return;
-    double now = study_now();
-    if (now - e->last_progress < 0.1) return; /* at most 10 lines a second */
-    e->last_progress = now;
-    double el = now - e->t0;
+    double el = study_now() - e->t0;
     long done = e->simulated + e->hits;
     char best[96] = "none yet";
     if (e->best >= 0 && e->pts[e->best].ok)
         snprintf(best, sizeof best, "%s = %.6g%s", e->st->objective, e->pts[e->best].f,
                  e->pts[e->best].feasible ? "" : " (infeasible)");
     char left[48] = "";
-    if (e->budget > done && done > 0)
+    if (e->budget > done && done > 0 && !e->stop)
         snprintf(left, sizeof left, ", ~%.0f s left", el / (double)done * (e->budget - (double)done));
-    fprintf(stderr, "\r%s: %ld evaluations (%ld cached, %ld failed), best %s, %.1f s%s   ", e->command,
-            e->simulated + e->resumed, e->hits, e->failed, best, el, left);
-    e->progress_shown = 1;
+    if (!strcmp(e->command, "scan"))
+        snprintf(buf, n, "%ld of %.0f designs (%ld from the journal or cache, %ld failed), best %s, %.1f s%s", done,
+                 e->budget, e->hits, e->failed, best, el, left);
+    else
+        snprintf(buf, n, "%ld evaluations (%ld cached, %ld failed), best %s, %.1f s%s", e->simulated + e->resumed,
+                 e->hits, e->failed, best, el, left);
+}
+
+/* On a terminal one line redrawn in place, at most 10 times a second; with
+ * --progress (batch jobs, logs) a line every 5 s, the first after the first
+ * evaluation, and a last one when the engine ends. */
+static void progress(study_engine *e)
+{
+    if (!e->progress) return;
+    double now = study_now();
+    if (now - e->last_progress < (e->progress == 2 ? 5.0 : 0.1) && (e->progress == 1 || e->lines)) return;
+    e->last_progress = now;
+    char t[256];
+    progress_text(e, t, sizeof t);
+    if (e->progress == 2) {
+        fprintf(stderr, "%s: %s\n", e->command, t);
+        e->lines++;
+    } else {
+        fprintf(stderr, "\r%s: %s   ", e->command, t);
+        e->progress_shown = 1;
+    }
 }
 
 int study_eval(study_worker *w, const double *x, eeh_study_point *pt)

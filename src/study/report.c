@@ -158,7 +158,7 @@ static const char *fig_unit(const char *fig)
  * "On" = within the search's resolution: half a step for stepped variables,
  * else the optimiser's tolerance on that coordinate (xtol_rel relative to
  * the variable's magnitude, as in optimize.c), at least 1e-9 of the range. */
-static int at_bound(const eeh_study *st, size_t i, double x)
+int eeh_study_at_bound(const eeh_study *st, size_t i, double x)
 {
     const eeh_study_var *v = &st->var[i];
     double u = study_x_to_u(v, x), tol;
@@ -171,7 +171,7 @@ static int at_bound(const eeh_study *st, size_t i, double x)
     return 0;
 }
 
-static void bound_text(const eeh_study *st, size_t i, double x, int side, char *buf, size_t n)
+void eeh_study_bound_text(const eeh_study *st, size_t i, double x, int side, char *buf, size_t n)
 {
     const eeh_study_var *v = &st->var[i];
     snprintf(buf, n, "%s = %.6g = %s bound: widen it ([variable %s] %s)", v->key, x, side < 0 ? "lower" : "upper",
@@ -182,10 +182,10 @@ static json_t *bounds_json(const eeh_study *st, const eeh_study_point *p)
 {
     json_t *a = json_array();
     for (size_t i = 0; p->ok > 0 && i < st->n_var; i++) {
-        int side = at_bound(st, i, p->x[i]);
+        int side = eeh_study_at_bound(st, i, p->x[i]);
         if (!side) continue;
         char text[256];
-        bound_text(st, i, p->x[i], side, text, sizeof text);
+        eeh_study_bound_text(st, i, p->x[i], side, text, sizeof text);
         json_t *j = json_object();
         json_object_set_new(j, "key", json_string(st->var[i].key));
         json_object_set_new(j, "bound", json_string(side < 0 ? "lower" : "upper"));
@@ -248,10 +248,10 @@ static void status_message(const eeh_study *st, const eeh_study_result *r, const
     if (!r->found) PUT("; no evaluation succeeded");
     else if (!r->best.feasible) PUT("; the best point violates a constraint");
     for (size_t i = 0; r->found && strcmp(command, "pareto") && i < st->n_var; i++) {
-        int side = at_bound(st, i, r->best.x[i]);
+        int side = eeh_study_at_bound(st, i, r->best.x[i]);
         if (!side) continue;
         char t[256];
-        bound_text(st, i, r->best.x[i], side, t, sizeof t);
+        eeh_study_bound_text(st, i, r->best.x[i], side, t, sizeof t);
         PUT("; %s", t);
     }
 #undef PUT
@@ -474,16 +474,16 @@ static void md_figures(FILE *md, const eeh_study_point *p)
 static void md_point(FILE *md, const eeh_study *st, const eeh_study_point *p)
 {
     for (size_t i = 0; p->ok > 0 && i < st->n_var; i++) {
-        int side = at_bound(st, i, p->x[i]);
+        int side = eeh_study_at_bound(st, i, p->x[i]);
         char text[256];
         if (!side) continue;
-        bound_text(st, i, p->x[i], side, text, sizeof text);
+        eeh_study_bound_text(st, i, p->x[i], side, text, sizeof text);
         fprintf(md, "**%s**\n\n", text);
     }
     md_tab t = {.ncols = 5};
     md_str(&t, "variable"), md_str(&t, "value"), md_str(&t, "unit"), md_str(&t, "bounds"), md_str(&t, "on a bound");
     for (size_t i = 0; i < st->n_var; i++) {
-        int side = p->ok > 0 ? at_bound(st, i, p->x[i]) : 0;
+        int side = p->ok > 0 ? eeh_study_at_bound(st, i, p->x[i]) : 0;
         md_str(&t, st->var[i].key);
         md_cell(&t, "%.10g", p->x[i]);
         md_str(&t, unit_of(st->var[i].key));

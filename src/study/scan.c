@@ -133,7 +133,35 @@ eeh_status eeh_study_scan(const eeh_study *st, const eeh_study_options *o, eeh_s
     }
     r->points = calloc(n, sizeof *r->points);
     if (!r->points) rs = eeh_fail(err, EEH_E_NOMEM, "out of memory");
-    if (!rs) rs = study_eval_list(e, xs, n, r->points, err);
+    size_t first = 0;
+    if (!rs && !st->has_scan && !(o && o->quiet)) {
+        /* No [scan] section: the defaults decide the design, so say what is
+         * about to run, time the first design and estimate the rest. */
+        const char *file = st->path[0] ? st->path : "the built-in problem";
+        if (st->scan_method == EEH_SCAN_GRID)
+            fprintf(stderr, "eeh scan: %s has no [scan] section: the default full grid of %d points per variable over "
+                            "%zu variable%s = %zu designs (%s%d thread%s)\n",
+                    file, st->scan_points, st->n_var, st->n_var > 1 ? "s" : "", n,
+                    st->base.run_kind != EEH_RUN_TRACK || st->base.mount == EEH_MOUNT_NONE ? ""
+                    : st->base.coupling == EEH_COUPLING_ONE_WAY                          ? "one-way coupling, "
+                                                                                         : "two-way coupling, ",
+                    st->threads, st->threads > 1 ? "s" : "");
+        else
+            fprintf(stderr, "eeh scan: %s has no [scan] section: %zu Latin hypercube designs (%d thread%s)\n", file, n,
+                    st->threads, st->threads > 1 ? "s" : "");
+        double t0 = study_now();
+        rs = study_eval_list(e, xs, 1, r->points, err);
+        first = 1;
+        double t1 = study_now() - t0;
+        eeh_study_counts c = study_counts(e);
+        double left = (double)(n - 1) - (double)c.resumed;
+        if (left < 0) left = 0;
+        if (!rs && !study_stopped(e))
+            fprintf(stderr, "eeh scan: the first design took %.2f s: about %.0f s for the other %zu (set [scan] points "
+                            "or samples to change the design; Ctrl-C stops, --resume continues)\n",
+                    t1, t1 * left / (st->threads > 0 ? st->threads : 1), n - 1);
+    }
+    if (!rs && n > first) rs = study_eval_list(e, xs + first * st->n_var, n - first, r->points + first, err);
     free(xs);
     r->n_points = r->points ? n : 0;
     for (size_t i = 0; i < r->n_points; i++)

@@ -356,6 +356,7 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
                 return bad(&c, en, "unknown key; allowed min, max");
             }
         } else if (!strcmp(sec, "scan")) {
+            st->has_scan = 1;
             if (!strcmp(en->key, "method")) {
                 if (!strcmp(en->value, "grid")) st->scan_method = EEH_SCAN_GRID;
                 else if (!strcmp(en->value, "lhs")) st->scan_method = EEH_SCAN_LHS;

@@ -168,6 +168,46 @@ START_TEST(simulate_writes_trace_and_summary)
 }
 END_TEST
 
+START_TEST(scan_says_what_it_does)
+{
+    /* A problem without [scan]: `eeh scan` announces the default design
+     * (21 x 21 = 441 designs) and an estimate before running; --progress
+     * gives log lines on a non-terminal (stderr is a file here) ending with
+     * "done: 441 of 441 designs"; --quiet prints nothing at all. */
+    const char *cwd = tmp_path("scanmsg");
+    remove_tree(cwd);
+    eeh_mkdir_p(cwd, NULL);
+    char p[4200];
+    snprintf(p, sizeof p, "%s/noscan.ini", cwd);
+    FILE *f = fopen(p, "w");
+    ck_assert_ptr_nonnull(f);
+    fputs("[run]\nkind = analytic\n[variable analytic.x]\nlower = -1\nupper = 1\n"
+          "[variable analytic.y]\nlower = -1\nupper = 1\n[objective]\nminimize = analytic_f\n",
+          f);
+    fclose(f);
+    run_result r = run_eeh(cwd, NULL, "scan", "noscan.ini", "--progress", NULL);
+    ck_assert_msg(r.code == 0, "exit %d: %s", r.code, r.err);
+    ck_assert_msg(strstr(r.err, "noscan.ini has no [scan] section") && strstr(r.err, "= 441 designs") &&
+                      strstr(r.err, "the first design took"),
+                  "stderr: %s", r.err);
+    ck_assert_msg(strstr(r.err, "scan: done: 441 of 441 designs"), "stderr: %s", r.err);
+    ck_assert_msg(!strchr(r.err, '\r'), "a redrawn line on a non-terminal: %s", r.err);
+    ck_assert_msg(strstr(r.out, "441 of 441 designs evaluated"), "stdout: %s", r.out);
+    run_free(&r);
+    r = run_eeh(cwd, NULL, "scan", "noscan.ini", "--quiet", "--progress", "--out", "q", NULL);
+    ck_assert_msg(r.code == 0 && !r.out[0] && !r.err[0], "--quiet: exit %d, stdout '%s', stderr '%s'", r.code, r.out,
+                  r.err);
+    run_free(&r);
+    r = run_eeh(cwd, NULL, "optimize", "noscan.ini", "--quiet", "--out", "o", NULL);
+    ck_assert_msg(r.code == 0 && !r.out[0] && !r.err[0], "optimize --quiet: exit %d, stdout '%s', stderr '%s'", r.code,
+                  r.out, r.err);
+    run_free(&r);
+    r = run_eeh(cwd, NULL, "simulate", "--quiet", "--out", "s", NULL);
+    ck_assert_msg(r.code == 0 && !r.out[0] && !r.err[0], "simulate --quiet: stdout '%s', stderr '%s'", r.out, r.err);
+    run_free(&r);
+}
+END_TEST
+
 START_TEST(runtime_failure_leaves_nothing)
 {
     /* --plot without gnuplot on PATH fails after the run: exit 1, one line,
@@ -192,6 +232,7 @@ int main(void)
     tcase_add_test(tc, bad_input_exit_2_nothing_written);
     tcase_add_test(tc, simulate_writes_trace_and_summary);
     tcase_add_test(tc, runtime_failure_leaves_nothing);
+    tcase_add_test(tc, scan_says_what_it_does);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }

@@ -144,6 +144,49 @@ static char *read_all(const char *dir, const char *name)
     return buf;
 }
 
+START_TEST(interrupted_scan_says_how_far)
+{
+    /* A 9 x 9 grid stopped after 74 simulations (stop_after counts
+     * simulations begun, exact across threads): the report says "74 of 81"
+     * in its status (done, planned, message) and in the Markdown, is
+     * marked interrupted with NLopt's FORCED_STOP, and names no optimiser
+     * (a scan uses none). */
+    const char *text = "[run]\nkind = analytic\n"
+                       "[variable analytic.x]\nlower = -1\nupper = 1\n"
+                       "[variable analytic.y]\nlower = -1\nupper = 1\n"
+                       "[objective]\nminimize = analytic_f\n"
+                       "[scan]\npoints = 9\n[study]\nthreads = 2\n";
+    eeh_study st;
+    load_text(&st, "stop81.ini", text);
+    char dir[512];
+    tmp_dir(dir, sizeof dir, "stop81");
+    eeh_study_options o = {0};
+    o.out_dir = dir;
+    o.quiet = 1;
+    o.stop_after = 74;
+    eeh_study_result r;
+    eeh_error err = {0};
+    ck_assert_msg(eeh_study_scan(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    ck_assert(r.interrupted);
+    ck_assert_int_eq(r.planned, 81);
+    ck_assert_int_eq(r.status_code, -5);
+    eeh_study_result_free(&r);
+    json_t *j = load_json(dir, "scan.json");
+    json_t *stj = json_object_get(j, "status");
+    ck_assert_int_eq(json_integer_value(json_object_get(stj, "done")), 74);
+    ck_assert_int_eq(json_integer_value(json_object_get(stj, "planned")), 81);
+    ck_assert(json_is_false(json_object_get(stj, "success")));
+    ck_assert_str_eq(json_string_value(json_object_get(stj, "name")), "FORCED_STOP");
+    ck_assert(strstr(json_string_value(json_object_get(stj, "message")), "74 of 81 designs"));
+    ck_assert_ptr_null(json_object_get(j, "algorithm"));
+    ck_assert_ptr_null(json_object_get(j, "local"));
+    json_decref(j);
+    const char *md = read_all(dir, "scan.md");
+    ck_assert_msg(strstr(md, "74 of 81 designs evaluated"), "%s", md);
+    ck_assert_msg(!strstr(md, "GN_") && !strstr(md, "LN_") && !strstr(md, "algorithm"), "%s", md);
+}
+END_TEST
+
 START_TEST(report_files_and_reference_line)
 {
     const char *text = "[run]\nkind = analytic\n[analytic]\ny = -0.7\n"
@@ -215,6 +258,7 @@ int main(void)
     tcase_add_test(tc, lhs_fills_every_stratum);
     tcase_add_test(tc, grid_2d);
     tcase_add_test(tc, report_files_and_reference_line);
+    tcase_add_test(tc, interrupted_scan_says_how_far);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
