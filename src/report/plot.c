@@ -68,8 +68,8 @@ static void script_head(FILE *fp, const plot_files *pf, const eeh_plot_style *st
     if (pf->svg) fprintf(fp, "set terminal svg size 1000,%d dynamic noenhanced font 'sans,12'\n", tall ? 800 : 600);
     else if (pf->pdf) fprintf(fp, "set terminal pdfcairo size 10in,%din noenhanced font 'sans,10'\n", tall ? 8 : 6);
     else fprintf(fp, "set terminal pngcairo size 1000,%d noenhanced font 'sans,10'\n", tall ? 800 : 600);
-    /* a compact legend below the plot: it takes no width from the data */
-    fputs("set output outfile\nset grid\nset key below horizontal samplen 2 spacing 1 font ',9'\n", fp);
+    /* a compact legend in one row above the plot: it takes no width from the data */
+    fputs("set output outfile\nset grid\nset key above horizontal samplen 2 spacing 1 font ',9'\n", fp);
     if (st && st->title) fputs("set title ", fp), put_str(fp, st->title), fputc('\n', fp);
     if (st && st->xlabel) fputs("set xlabel ", fp), put_str(fp, st->xlabel), fputc('\n', fp);
     if (st && st->ylabel) fputs("set ylabel ", fp), put_str(fp, st->ylabel), fputc('\n', fp);
