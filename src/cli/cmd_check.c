@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cli/cli.h"
 #include "cli/cmd_study.h"
 #include "eeh/study.h"
 
@@ -17,17 +18,18 @@ int eeh_cmd_check(int argc, char **argv)
         fprintf(stderr, "usage: eeh check REPORT.json... [--quiet]\n");
         return 2;
     }
-    int all = 1;
+    int rc = 0; /* 2 if any report is bad input, else 1 if any check failed or could not run */
     for (int i = 1; i < argc; i++) {
         int pass = 0;
         eeh_error err = {0};
         if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q")) continue;
         if (eeh_study_check(argv[i], quiet ? NULL : stdout, &pass, &err)) {
-            fprintf(stderr, "eeh: %s\n", err.msg);
-            pass = 0;
+            int r = eeh_cli_error(&err);
+            if (r > rc) rc = r;
+        } else if (!pass) {
+            if (quiet) fprintf(stderr, "eeh: check %s: FAIL (run without --quiet for the table)\n", argv[i]);
+            if (rc < 1) rc = 1;
         }
-        if (!pass && quiet) fprintf(stderr, "eeh: check %s: FAIL (run without --quiet for the table)\n", argv[i]);
-        all &= pass;
     }
-    return all ? 0 : 1;
+    return rc;
 }

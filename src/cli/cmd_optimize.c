@@ -107,18 +107,21 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
             printf("  %s\n", t);
         }
     } else {
-        printf("no successful evaluation\n");
+        printf("no successful evaluation before the interruption\n");
     }
     if (which == EEH_CMD_SCAN && !o.quiet) {
         long done = 0;
         for (size_t j = 0; j < r.n_points; j++) done += r.points[j].seq > 0;
         printf("%ld of %ld designs evaluated%s\n", done, r.planned, r.interrupted ? " (interrupted)" : "");
     }
+    int wrote = r.found || which == EEH_CMD_PARETO;
     if (!o.quiet)
-        printf("%ld evaluations simulated (%ld from the journal, %ld cache hits, %ld failed), %.2f s; report in %s/\n",
-               r.counts.simulated, r.counts.resumed, r.counts.cache_hits, r.counts.failed, r.wall_time, dir);
+        printf("%ld evaluations simulated (%ld from the journal, %ld cache hits, %ld failed), %.2f s; %s%s%s\n",
+               r.counts.simulated, r.counts.resumed, r.counts.cache_hits, r.counts.failed, r.wall_time,
+               wrote ? "report in " : "no report written", wrote ? dir : "", wrote ? "/" : "");
     else if (!r.found)
-        fprintf(stderr, "eeh %s: no successful evaluation; report in %s/\n", names[which], dir);
+        fprintf(stderr, "eeh %s: no successful evaluation; %s%s%s\n", names[which], wrote ? "report in " : "no report written",
+                wrote ? dir : "", wrote ? "/" : "");
     int rc = r.interrupted ? 130 : (r.found ? 0 : 1);
     if (r.interrupted) fprintf(stderr, "eeh %s: interrupted; best so far reported; continue with --resume\n", names[which]);
     eeh_study_result_free(&r);

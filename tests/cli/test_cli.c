@@ -26,11 +26,14 @@ START_TEST(keys_lists_every_registry_key)
     const eeh_param_info *t = eeh_param_table(&n);
     size_t na;
     const eeh_param_alias *al = eeh_param_aliases(&na);
-    ck_assert_uint_eq(json_array_size(arr), n + na); /* the keys, then the aliases */
+    ck_assert_uint_eq(json_array_size(arr), n); /* one entry per key; aliases inside their key's entry */
     for (size_t a = 0; a < na; a++) {
-        json_t *o = json_array_get(arr, n + a);
-        ck_assert_str_eq(json_string_value(json_object_get(o, "key")), al[a].key);
-        ck_assert_str_eq(json_string_value(json_object_get(o, "alias_of")), al[a].target);
+        const eeh_param_info *in = eeh_param_find(al[a].target);
+        json_t *o = json_array_get(arr, (size_t)(in - t));
+        json_t *aa = json_array_get(json_object_get(o, "aliases"), 0);
+        ck_assert_msg(aa, "%s: no aliases", al[a].target);
+        ck_assert_str_eq(json_string_value(json_object_get(aa, "key")), al[a].key);
+        ck_assert_str_eq(json_string_value(json_object_get(aa, "unit")), al[a].unit);
     }
     for (size_t i = 0; i < n; i++) {
         json_t *o = json_array_get(arr, i);
