@@ -154,6 +154,9 @@ static void check_command(const char *md, int line, const char *cmd)
         p += k;
     }
     if (n < 2) return;
+    static const char *const valued[] = {"--set", "--out", "--json", "--length", "--format", "-j", "--jobs", NULL};
+    for (int k = 0; valued[k]; k++)
+        if (!strcmp(w[n - 1], valued[k])) return; /* an option named in prose ("`eeh simulate --set` runs") */
     for (int i = 1; i < n; i++) {
         int caps = 1;
         for (const char *c = w[i]; *c; c++)
