@@ -27,6 +27,10 @@ typedef struct eeh_companions eeh_companions;
 eeh_status eeh_evaluator_create(eeh_evaluator **out, eeh_error *err);
 void eeh_evaluator_destroy(eeh_evaluator *ev);
 
+/* Report the progress of every run's time loop to fn (NULL = none); a
+ * companion run reports to the evaluator that computes it. */
+void eeh_evaluator_set_progress(eeh_evaluator *ev, eeh_progress_fn fn, void *ctx);
+
 /* A store of companion runs for evaluators of several threads. max_runs
  * bounds the runs kept (0 = no bound; a run held by an evaluation is never
  * dropped, the least recently used others are); a no-EEH run keeps its

@@ -5,6 +5,7 @@
 #include <time.h>
 
 #include "eeh/sim.h"
+#include "sim/companion.h"
 #include "model/model.h"
 #include "observe/record.h"
 #include "solve/integrator.h"
@@ -18,10 +19,19 @@ static double now(void)
 
 eeh_status eeh_run(const eeh_params *p, eeh_trace *tr_out, eeh_summary *s, eeh_error *err)
 {
+    return eeh_run_progress(p, tr_out, s, NULL, err);
+}
+
+eeh_status eeh_run_progress(const eeh_params *p, eeh_trace *tr_out, eeh_summary *s, const eeh_progress *pg,
+                            eeh_error *err)
+{
     double t0 = now();
     eeh_summary_clear(s);
     eeh_model *m = NULL;
-    eeh_status st = eeh_model_create(p, &m, err);
+    eeh_run_plan pl;
+    eeh_status st = eeh_run_plan_get(p, &pl, err); /* length and resolution, before anything is built */
+    if (st != EEH_OK) return st;
+    st = eeh_model_create(p, &m, err);
     if (st != EEH_OK) return st;
     eeh_trace local = {0}, *tr = tr_out ? tr_out : &local;
     double *q0 = malloc(m->n * sizeof *q0), *v0 = malloc(m->n * sizeof *v0), P0[4];
@@ -34,6 +44,11 @@ eeh_status eeh_run(const eeh_params *p, eeh_trace *tr_out, eeh_summary *s, eeh_e
     st = eeh_model_start(m, q0, v0, P0, err);
     eeh_recorder rec;
     eeh_recorder_init(&rec, m, tr);
+    if (pg && pg->fn) {
+        rec.progress = pg->fn;
+        rec.progress_ctx = pg->ctx;
+        rec.progress_run = pg->run;
+    }
     size_t steps = 0;
     if (st == EEH_OK) {
         eeh_observer obs = {&rec, eeh_recorder_sample};

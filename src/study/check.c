@@ -101,7 +101,9 @@ eeh_status study_report_read(const char *name, const char *buf, size_t len, stud
     memset(ref, 0, sizeof *ref);
     json_error_t je;
     json_t *root = json_loadb(buf, len, 0, &je);
-    if (!root) return eeh_fail(err, EEH_E_INPUT, "%s:%d:%d: not a JSON report: %s", name, je.line, je.column, je.text);
+    if (!root)
+        return eeh_fail(err, EEH_E_INPUT, "%s:%d: cannot read report: not JSON: %s (column %d)", name, je.line, je.text,
+                        je.column);
     eeh_status s = EEH_OK;
     const char *cmd = json_string_value(json_object_get(root, "command"));
     json_t *pb = json_object_get(root, "problem");
@@ -240,6 +242,16 @@ eeh_status eeh_study_check(const char *report_json, FILE *out, int *pass, eeh_er
     size_t len = 0;
     eeh_status s = study_read_file(report_json, &data, &len, err);
     if (s) return eeh_fail(err, EEH_E_INPUT, "%s: cannot read report: %s", report_json, strerror(errno));
+    /* a calibration report has its own check (calibrate.c) */
+    json_t *root = json_loadb(data, len, 0, NULL);
+    const char *cmd = root ? json_string_value(json_object_get(root, "command")) : NULL;
+    if (cmd && !strcmp(cmd, "calibrate")) {
+        free(data);
+        s = study_calibration_check(root, report_json, out, pass, err);
+        json_decref(root);
+        return s;
+    }
+    json_decref(root);
     study_report_ref ref;
     s = study_report_read(report_json, data, len, &ref, err);
     free(data);

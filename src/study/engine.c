@@ -189,6 +189,11 @@ static void fill_point(study_engine *e, const eeh_summary *s, eeh_study_point *p
     const eeh_study *st = e->st;
     pt->f = NAN;
     for (size_t k = 0; k < EEH_STUDY_MAX_CONS; k++) pt->g[k] = NAN;
+    pt->valid = pt->ok && eeh_summary_valid(s);
+    if (pt->ok && !pt->valid && st->invalid == EEH_INVALID_FAIL) {
+        pt->ok = 0;
+        snprintf(pt->reason, sizeof pt->reason, "invalid run ([study] invalid = fail): contact lost in the window");
+    }
     if (!pt->ok) {
         eeh_summary_clear(&pt->summary);
         pt->feasible = 0;
@@ -205,7 +210,7 @@ static void fill_point(study_engine *e, const eeh_summary *s, eeh_study_point *p
         pt->ok = 0;
         snprintf(pt->reason, sizeof pt->reason, "figure %s is not finite", e->figure2);
     }
-    pt->feasible = pt->ok && study_violation(st, pt) == 0;
+    pt->feasible = pt->ok && study_violation(st, pt) == 0 && (pt->valid || st->invalid == EEH_INVALID_ACCEPT);
     for (size_t k = 0; pt->ok && k < st->n_con; k++)
         if (!isfinite(pt->g[k])) pt->feasible = 0;
 }
@@ -534,11 +539,27 @@ eeh_status study_engine_error(study_engine *e, eeh_error *err)
 eeh_status study_lock_out(study_lock *l, const eeh_study_options *o, eeh_error *err)
 {
     l->fd = -1;
+    l->created[0] = '\0';
     if (!o || !o->out_dir) return EEH_OK;
+    if ((size_t)snprintf(l->path, sizeof l->path, "%s/.eeh-lock", o->out_dir) >= sizeof l->path ||
+        strlen(o->out_dir) >= sizeof l->dir)
+        return eeh_fail(err, EEH_E_IO, "%.60s...: path too long", o->out_dir);
+    snprintf(l->dir, sizeof l->dir, "%s", o->out_dir);
+    /* the outermost folder of out_dir that does not exist yet: a study that
+     * fails leaves no folder it created (if it is still empty) */
+    struct stat sb;
+    if (stat(l->dir, &sb)) {
+        char p[sizeof l->dir];
+        snprintf(p, sizeof p, "%s", l->dir);
+        snprintf(l->created, sizeof l->created, "%s", p);
+        for (char *sl; (sl = strrchr(p, '/')) && sl != p;) {
+            *sl = '\0';
+            if (!stat(p, &sb)) break;
+            snprintf(l->created, sizeof l->created, "%s", p);
+        }
+    }
     eeh_status s = eeh_mkdir_p(o->out_dir, err);
     if (s) return s;
-    if ((size_t)snprintf(l->path, sizeof l->path, "%s/.eeh-lock", o->out_dir) >= sizeof l->path)
-        return eeh_fail(err, EEH_E_IO, "%.60s...: path too long", o->out_dir);
     for (int attempt = 0; attempt < 100; attempt++) {
         int fd = open(l->path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
         if (fd < 0) return eeh_fail(err, EEH_E_IO, "%s: cannot create the lock file: %s", l->path, strerror(errno));
@@ -571,12 +592,16 @@ eeh_status study_lock_out(study_lock *l, const eeh_study_options *o, eeh_error *
     return eeh_fail(err, EEH_E_IO, "%s: cannot lock (the lock file keeps changing)", l->path);
 }
 
-void study_unlock_out(study_lock *l)
+void study_unlock_out(study_lock *l, eeh_status outcome)
 {
     if (l->fd < 0) return;
     unlink(l->path); /* while still holding it: a waiter re-checks the inode */
     close(l->fd);
     l->fd = -1;
+    if (outcome == EEH_OK || !l->created[0]) return;
+    /* failed: remove the folders this study created, innermost first, while empty */
+    size_t top = strlen(l->created);
+    for (char *sl; rmdir(l->dir) == 0 && strlen(l->dir) > top && (sl = strrchr(l->dir, '/'));) *sl = '\0';
 }
 
 /* ---- life cycle ---- */
@@ -584,6 +609,9 @@ void study_unlock_out(study_lock *l)
 eeh_status study_engine_create(study_engine **out, const eeh_study *st, const eeh_study_options *o,
                                const char *command, const char *figure2, double budget, eeh_error *err)
 {
+    if (st->n_targets)
+        return eeh_fail(err, EEH_E_INPUT, "%s: a calibration problem ([target NAME] sections): run `eeh calibrate %s`",
+                        st->path[0] ? st->path : st->name, st->path[0] ? st->path : st->name);
     study_engine *e = calloc(1, sizeof *e);
     if (!e) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     e->st = st;
@@ -617,6 +645,13 @@ eeh_status study_engine_create(study_engine **out, const eeh_study *st, const ee
      * irregularity CSV, ...) is the problem's error, as `eeh simulate` gives
      * it, not a failure of every design */
     eeh_status s = e->o.eval ? EEH_OK : eeh_run_check(&st->base, err);
+    for (size_t j = 0; !s && !e->o.eval && j < st->n_scen; j++) {
+        eeh_params q; /* and each scenario's model, with the base values of the design variables */
+        s = study_scen_params(e->sc, j, &st->base, &q, err);
+        if (!s) s = eeh_run_check(&q, err);
+        if (s) eeh_error_prefix(err, "%s:%d: [scenario %s]: ", st->path[0] ? st->path : "(built-in problem)",
+                                st->scen[j].line, st->scen[j].name);
+    }
     if (!s && e->o.out_dir) s = eeh_mkdir_p(e->o.out_dir, err);
     if (!s && e->o.out_dir) s = journal_open(e, err);
     if (s) {

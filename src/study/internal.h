@@ -8,12 +8,15 @@
  * pareto.c    epsilon-constraint fronts
  * check.c     `eeh check`
  * report.c    report files (JSON, Markdown, CSV, plots), one commit group each
+ * calibrate.c `eeh calibrate`: [target NAME] sections, the fit, its report
  * overrides.c `set = KEY=VALUE, ...` lists of [target] and [scenario] sections
  *             (overrides.h) */
 #ifndef EEH_STUDY_INTERNAL_H
 #define EEH_STUDY_INTERNAL_H
 
+#include <nlopt.h>
 #include <pthread.h>
+#include <jansson.h>
 #include <stdio.h>
 
 #include "eeh/evaluate.h"
@@ -78,9 +81,13 @@ eeh_status study_journal_parse(study_engine *e, const char *name, const char *bu
 typedef struct study_lock {
     int fd; /* -1 = not held */
     char path[EEH_PATH_LEN + 64];
+    char dir[EEH_PATH_LEN + 64];     /* out_dir */
+    char created[EEH_PATH_LEN + 64]; /* outermost folder of it that study_lock_out created ("" = none) */
 } study_lock;
 eeh_status study_lock_out(study_lock *l, const eeh_study_options *o, eeh_error *err);
-void study_unlock_out(study_lock *l);
+/* outcome: the study's status; on an error the folders study_lock_out
+ * created are removed again if empty (a failing study leaves nothing). */
+void study_unlock_out(study_lock *l, eeh_status outcome);
 
 /* The whole of a file (caller frees *data; errno kept on failure). */
 eeh_status study_read_file(const char *path, char **data, size_t *n, eeh_error *err);
@@ -127,6 +134,12 @@ void study_con_values(const eeh_study *st, const eeh_study_point *pt, double *g)
 double study_violation(const eeh_study *st, const eeh_study_point *pt);
 /* a better than b for the optimum: feasible first, then lower F, then less violation. */
 int study_point_better(const eeh_study *st, const eeh_study_point *a, const eeh_study_point *b);
+
+/* NLopt bounds [0, 1]^n, per-variable xtol from xtol_rel, ftol_rel,
+ * maxeval and the rest of maxtime after `elapsed` s (optimize and calibrate). */
+void study_nlopt_set(nlopt_opt opt, const eeh_study *st, int maxeval, double ftol_rel, double elapsed);
+/* `eeh check` of a calibration report (root: the parsed calibration.json). */
+eeh_status study_calibration_check(json_t *root, const char *report_json, FILE *out, int *pass, eeh_error *err);
 
 /* ---- monotonic clock ---- */
 double study_now(void);

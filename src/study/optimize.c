@@ -133,7 +133,7 @@ static double obj_cb(unsigned n, const double *u, double *grad, void *data)
     (void)n, (void)grad;
     start_ctx *c = data;
     const eeh_study_point *pt = point_at(c, u);
-    if (!pt->ok) return fallback(c);
+    if (!pt->ok || (!pt->valid && c->s->st->invalid == EEH_INVALID_INFEASIBLE)) return fallback(c);
     double F = search_f(c->s, pt);
     if (c->penalised) F += c->s->st->penalty * search_viol(c->s, pt);
     if (!c->have_worst || F > c->worst) c->worst = F, c->have_worst = 1;
@@ -152,7 +152,7 @@ static void con_cb(unsigned m, double *res, unsigned n, const double *u, double 
     search_cons(c->s, pt, res);
 }
 
-static void set_common(nlopt_opt opt, const eeh_study *st, int maxeval, double ftol_rel, study_engine *e)
+void study_nlopt_set(nlopt_opt opt, const eeh_study *st, int maxeval, double ftol_rel, double elapsed)
 {
     size_t n = st->n_var;
     double tol[EEH_STUDY_MAX_VARS];
@@ -168,7 +168,12 @@ static void set_common(nlopt_opt opt, const eeh_study *st, int maxeval, double f
     nlopt_set_xtol_abs(opt, tol); /* also avoids the MLSL/AUGLAG crash of NLopt 2.7.1 */
     nlopt_set_ftol_rel(opt, ftol_rel);
     nlopt_set_maxeval(opt, maxeval);
-    if (st->maxtime > 0) nlopt_set_maxtime(opt, fmax(1e-3, st->maxtime - study_elapsed(e)));
+    if (st->maxtime > 0) nlopt_set_maxtime(opt, fmax(1e-3, st->maxtime - elapsed));
+}
+
+static void set_common(nlopt_opt opt, const eeh_study *st, int maxeval, double ftol_rel, study_engine *e)
+{
+    study_nlopt_set(opt, st, maxeval, ftol_rel, study_elapsed(e));
 }
 
 static void add_constraints(nlopt_opt opt, start_ctx *c, int alg)
@@ -653,7 +658,7 @@ eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, e
         eeh_companions_counts(oo.companions, &r->counts.companion_runs, NULL);
     }
     eeh_companions_destroy(cc);
-    study_unlock_out(&lk);
+    study_unlock_out(&lk, rs);
     if (rs) eeh_study_result_free(r); /* on error nothing is left to free */
     return rs;
 }

@@ -141,7 +141,7 @@ static int parse_bool_sense(const char *v, int *maximize)
 
 static const char *const study_keys =
     "algorithm, local, maxeval, maxtime, xtol_rel, ftol_rel, seed, starts, local_maxeval, local_step, threads, "
-    "penalty, slice_points, confirm, confirm_maxeval, confirm_step";
+    "penalty, slice_points, confirm, confirm_maxeval, confirm_step, invalid";
 
 static eeh_status study_entry(ctx *c, eeh_study *st, const eeh_problem_entry *en)
 {
@@ -165,6 +165,12 @@ static eeh_status study_entry(ctx *c, eeh_study *st, const eeh_problem_entry *en
     }
     if (!strcmp(k, "confirm_maxeval")) return integer(c, en, 1, 1e8, &st->confirm_maxeval);
     if (!strcmp(k, "confirm_step")) return num_range(c, en, 0, 1, 1, &st->confirm_step);
+    if (!strcmp(k, "invalid")) {
+        static const char *const rule[] = {"infeasible", "accept", "fail"};
+        for (int i = 0; i < 3; i++)
+            if (!strcmp(en->value, rule[i])) return st->invalid = i, EEH_OK;
+        return bad(c, en, "allowed infeasible, accept or fail");
+    }
     if (!strcmp(k, "seed")) {
         int s = 0;
         eeh_status r = integer(c, en, 0, 2147483647.0, &s);
@@ -270,6 +276,7 @@ static void defaults(eeh_study *st)
     st->confirm = 0;
     st->confirm_maxeval = 12;
     st->confirm_step = 0.1;
+    st->invalid = EEH_INVALID_INFEASIBLE;
     st->scan_method = EEH_SCAN_GRID;
     st->scan_points = 21;
     st->scan_samples = 100;
@@ -412,12 +419,15 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
                 return bad(&c, en, "unknown key; allowed x_tol_rel, x_tol_abs, f_tol_rel, f_tol_abs, expected_f, "
                                    "expected.KEY (KEY a variable)");
             if (s) return s;
+        } else if (!strncmp(sec, "target ", 7) || !strcmp(sec, "calibrate")) {
+            /* read by the calibration (calibrate.c) */
+            if (!strncmp(sec, "target ", 7) && (i == 0 || strcmp(pb->extra[i - 1].section, sec))) st->n_targets++;
         } else if (study_scen_section(sec)) {
             continue; /* study_scen_build, below */
         } else {
             return eeh_fail(err, EEH_E_INPUT,
                             "%s:%d: [%s]: unknown section; allowed study, variable KEY, objective, constraint FIGURE, "
-                            "scan, pareto, check, scenario NAME, scenarios, traffic",
+                            "scan, pareto, check, scenario NAME, scenarios, traffic, target NAME, calibrate",
                             c.file, en->line, sec);
         }
     }
@@ -447,7 +457,10 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
     if (st->n_var == 0)
         return eeh_fail(err, EEH_E_INPUT, "%s: no design variable; add a [variable KEY] section with lower and upper",
                         c.file);
-    if (!st->has_objective)
+    if (st->n_targets && st->has_objective && obj_entry)
+        return bad(&c, obj_entry, "a calibration ([target NAME] sections) has no objective: its objective is the "
+                                  "sum of squared target residuals; remove [objective] or the targets");
+    if (!st->has_objective && !st->n_targets)
         return eeh_fail(err, EEH_E_INPUT,
                         "%s: missing objective; add [objective] with maximize = FIGURE or minimize = FIGURE", c.file);
     if (st->algorithm < 0 && st->local < 0) {
