@@ -65,7 +65,7 @@ static const char *base(const char *path)
     return s ? path + strlen(SRC) + 1 : path;
 }
 
-static int n_ini, n_study, n_sim, n_cmd_run, n_cmd_checked, n_links;
+static int n_ini, n_study, n_sim, n_calib, n_cmd_run, n_cmd_checked, n_links;
 
 /* Every relative link [text](path) of a line resolves to a file of the
  * repository (README's link to the paper targets pointed outside it). */
@@ -128,7 +128,14 @@ static void check_block(const char *md, int line, const char *text, size_t len)
     ck_assert_msg(eeh_params_check(&pb.params, &err) == EEH_OK, "%s: ```ini block: %s", source, err.msg);
     size_t extra = pb.n_extra;
     eeh_problem_free(&pb);
-    if (extra) {
+    int calibration = 0; /* a [target NAME] section inside this block (text is not NUL-terminated) */
+    for (size_t k = 0; k + 8 <= len && !calibration; k++) calibration = !memcmp(text + k, "[target ", 8);
+    if (extra && calibration) {
+        /* a calibration fragment (docs/study-format.md): its targets name
+         * files (trace = field.csv) that a copy does not have, so it is
+         * parsed only */
+        n_calib++;
+    } else if (extra) {
         eeh_study st;
         ck_assert_msg(eeh_study_load(&st, file, &err) == EEH_OK, "%s: ```ini block as a study: %s", source, err.msg);
         n_study++;
@@ -178,8 +185,14 @@ static void check_command(const char *md, int line, const char *cmd)
         for (int i = 2; i < n; i++) {
             if (w[i][0] == '-') continue;
             char path[700];
-            snprintf(path, sizeof path, "%s/%s", SRC, w[i]);
             struct stat sb;
+            if (!strchr(w[i], '/')) {
+                /* a bare file name: one of the named blocks, else a placeholder in prose */
+                snprintf(path, sizeof path, "%s/%s", WORK, w[i]);
+                if (stat(path, &sb) != 0) continue;
+            } else {
+                snprintf(path, sizeof path, "%s/%s", SRC, w[i]);
+            }
             ck_assert_msg(stat(path, &sb) == 0, "%s:%d: `%s`: %s does not exist", base(md), line, cmd, w[i]);
             if (strcmp(c, "check")) {
                 eeh_study st;
@@ -256,13 +269,14 @@ START_TEST(docs_examples_work)
     /* README: my_problem.ini and its command; problem-format: a model and a
      * study; study-format: every study section */
     ck_assert_msg(n_ini >= 4, "only %d ```ini blocks found", n_ini);
-    ck_assert_msg(n_study >= 2 && n_sim >= 2, "%d study blocks, %d model blocks", n_study, n_sim);
+    ck_assert_msg(n_study >= 3 && n_calib >= 1 && n_sim >= 2, "%d study blocks, %d calibrations, %d model blocks",
+                  n_study, n_calib, n_sim);
     ck_assert_msg(n_cmd_run >= 4, "only %d example commands run", n_cmd_run);
     ck_assert_msg(n_cmd_checked >= 1, "no study command checked");
     ck_assert_msg(n_links >= 10, "only %d links checked", n_links);
-    printf("docs examples: %d ini blocks (%d studies validated, %d simulated), %d commands run, %d study commands "
-           "checked, %d links resolved\n",
-           n_ini, n_study, n_sim, n_cmd_run, n_cmd_checked, n_links);
+    printf("docs examples: %d ini blocks (%d studies validated, %d simulated, %d calibrations parsed), %d commands run, "
+           "%d study commands checked, %d links resolved\n",
+           n_ini, n_study, n_sim, n_calib, n_cmd_run, n_cmd_checked, n_links);
 }
 END_TEST
 
