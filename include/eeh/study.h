@@ -139,6 +139,8 @@ typedef struct eeh_study {
     int has_scan_ref;            /* 1: [scan] reference given */
     double scan_ref;             /* objective's unit: horizontal reference line on the scan's line plots */
     char scan_ref_label[128];    /* its legend entry ([scan] reference_label; "" = "reference") */
+    int has_scan;                /* 1: the problem has a [scan] section; else `eeh scan` runs the default
+                                    design and says so (count, estimated time) before running it */
 
     char objective2[EEH_STUDY_NAME_LEN]; /* second Pareto objective ("" = none) */
     int maximize2;
@@ -192,8 +194,9 @@ typedef struct eeh_study_options {
     const char *const *sets;     /* --set KEY=VALUE in order, already applied to the study's base (eeh_study_set); for reports */
     size_t n_sets;
     int jobs;                    /* -j N: worker threads, > 0 overrides [study] threads (already in eeh_study.threads); 0 = the problem's */
-    int progress;                /* --progress: periodic progress lines on stderr even when it is not a terminal */
-    const char *plot_format;     /* --format: "png", "svg" or "pdf"; NULL = png */
+    int progress;                /* 1: progress as periodic log lines on stderr (every 5 s and at the end),
+                                    also when stderr is not a terminal (batch jobs); quiet wins */
+    const char *plot_format;     /* plots: "png" (NULL or "" = png), "svg" or "pdf" */
 } eeh_study_options;
 
 /* One evaluated design. */
@@ -206,6 +209,7 @@ typedef struct eeh_study_point {
     int feasible;                 /* ok and every constraint holds (and valid, unless [study] invalid = accept) */
     int valid;                    /* 1: the run kept wheel-rail contact (eeh_summary_valid); 0 also if failed */
     long seq;                     /* evaluation number in the study (journal order, from 1) */
+    eeh_summary summary;          /* every summary figure of the evaluation (all NAN if it failed) */
 } eeh_study_point;
 
 typedef struct eeh_study_counts {
@@ -234,6 +238,13 @@ typedef struct eeh_study_result {
     double confirm_time;         /* s, wall time of the confirmation (also in wall_time) */
     size_t n_all;                /* every distinct design evaluated (cache contents) */
     eeh_study_point *all;
+    long search_evals;           /* optimize: evaluations of the search itself (seq 1..search_evals); later
+                                    seqs in `all` are the report's slices */
+    long planned;                /* scan: designs planned (n_points when complete) */
+    int status_code;             /* why the study stopped, NLopt's nlopt_result convention (> 0 success,
+                                    < 0 failure): optimize: the result of the stage that gave the optimum
+                                    (the polish, else the global phase; the confirmation if confirmed);
+                                    scan and pareto: 1 = every design done, -5 = stopped (FORCED_STOP) */
     /* scenarios (st->n_scen > 0) */
     eeh_summary *scen_best;      /* n_scen: every figure of each scenario at best.x (NULL if not evaluated) */
     int has_nominal;             /* optimize with [scenarios] nominal = yes: the base problem was optimised alone */
@@ -242,6 +253,19 @@ typedef struct eeh_study_result {
     eeh_study_point nominal_agg; /* nominal.x over the scenarios: the aggregated objective and constraints */
     eeh_study_point best_at_base; /* best.x on the base problem alone (the design point) */
 } eeh_study_result;
+
+/* -1 if x (variable i's unit) sits on variable i's lower bound, +1 on its
+ * upper bound, 0 inside: within half a step (stepped variables), else
+ * within the search's tolerance on that coordinate (xtol_rel, at least
+ * 1e-9 and at most 1 % of the range). An optimum on a bound usually means
+ * the bound is too tight: the reports say "widen it". */
+int eeh_study_at_bound(const eeh_study *st, size_t i, double x);
+/* "lever.ratio = 12 = upper bound: widen it ([variable lever.ratio] upper)"
+ * for side = eeh_study_at_bound(...) != 0. */
+void eeh_study_bound_text(const eeh_study *st, size_t i, double x, int side, char *buf, size_t n);
+
+/* NLopt's name of a status code ("XTOL_REACHED", "FORCED_STOP", ...). */
+const char *eeh_study_status_name(int code);
 
 /* Frees points and all (r stays valid, empty). The runners below free them
  * themselves when they return an error (the counts are kept). */

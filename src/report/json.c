@@ -149,6 +149,20 @@ json_t *eeh_keys_doc(void)
             json_object_set_new(o, "values", v);
         }
         json_object_set_new(o, "doc", json_string(t[i].doc));
+        /* its aliases (another name and unit; accepted wherever the key is) */
+        size_t na;
+        const eeh_param_alias *al = eeh_param_aliases(&na);
+        json_t *aa = NULL;
+        for (size_t k = 0; k < na; k++) {
+            if (strcmp(al[k].target, t[i].key)) continue;
+            if (!aa) json_object_set_new(o, "aliases", aa = json_array());
+            json_t *a = json_object();
+            json_object_set_new(a, "key", json_string(al[k].key));
+            json_object_set_new(a, "unit", json_string(al[k].unit));
+            json_object_set_new(a, "per_si", json_real(al[k].per_si));
+            json_object_set_new(a, "doc", json_string(al[k].doc));
+            json_array_append_new(aa, a);
+        }
     }
     return arr;
 }

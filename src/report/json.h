@@ -53,8 +53,9 @@ json_t *eeh_summary_json(const eeh_params *p, const eeh_summary *s, const eeh_re
 json_t *eeh_modes_json(const eeh_modes_report *r, const eeh_report_info *info);
 /* The registry as the `eeh keys --json` array: [{"key", "type" (real,
  * integer, enum, path), "unit", "default", "allowed" (text), "min", "max",
- * "min_excluded" (numbers), "values" (enums), "doc"}]. NULL when out of
- * memory. */
+ * "min_excluded" (numbers), "values" (enums), "doc", and "aliases":
+ * [{"key", "unit", "per_si", "doc"}] for a key that has aliases, e.g.
+ * vehicle.speed_kmh under vehicle.speed}]. NULL when out of memory. */
 json_t *eeh_keys_doc(void);
 /* The summary figures as the `eeh figures --json` array: [{"name", "unit",
  * "doc"}]. NULL when out of memory. */

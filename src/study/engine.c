@@ -50,8 +50,9 @@ struct study_engine {
     int stop;
     long best; /* index of the best point so far, -1 */
     double t0, budget;
-    int progress, progress_shown;
+    int progress, progress_shown; /* progress: 0 none, 1 a line redrawn in place (terminal), 2 log lines */
     double last_progress; /* s, study_now() of the last progress line */
+    long lines;           /* log lines written (progress 2) */
 
     eeh_companions *cc;   /* companion runs of every worker and scenario */
     int own_cc;
@@ -194,9 +195,11 @@ static void fill_point(study_engine *e, const eeh_summary *s, eeh_study_point *p
         snprintf(pt->reason, sizeof pt->reason, "invalid run ([study] invalid = fail): contact lost in the window");
     }
     if (!pt->ok) {
+        eeh_summary_clear(&pt->summary);
         pt->feasible = 0;
         return;
     }
+    pt->summary = *s;
     eeh_summary_get(s, st->objective, &pt->f, NULL);
     for (size_t k = 0; k < st->n_con; k++) eeh_summary_get(s, st->con[k].figure, &pt->g[k], NULL);
     if (e->figure2[0]) eeh_summary_get(s, e->figure2, &pt->g[st->n_con], NULL);
@@ -620,7 +623,7 @@ eeh_status study_engine_create(study_engine **out, const eeh_study *st, const ee
     e->best = -1;
     e->budget = budget;
     e->t0 = study_now();
-    e->progress = !e->o.quiet && isatty(2);
+    e->progress = e->o.quiet ? 0 : e->o.progress ? 2 : isatty(2) ? 1 : 0;
     pthread_mutex_init(&e->mu, NULL);
     pthread_cond_init(&e->done, NULL);
     e->best_per_r = -1;
@@ -659,9 +662,18 @@ eeh_status study_engine_create(study_engine **out, const eeh_study *st, const ee
     return EEH_OK;
 }
 
+static void progress_text(study_engine *e, char *buf, size_t n);
+
 void study_engine_destroy(study_engine *e)
 {
     if (!e) return;
+    if (e->progress == 2 && e->lines) { /* the last word of a batch log */
+        char t[256];
+        pthread_mutex_lock(&e->mu);
+        progress_text(e, t, sizeof t);
+        pthread_mutex_unlock(&e->mu);
+        fprintf(stderr, "%s: %s%s\n", e->command, e->stop ? "stopped: " : "done: ", t);
+    }
     if (e->progress_shown) fputc('\n', stderr);
     if (e->jfd >= 0) close(e->jfd);
     free(e->jb.p);
@@ -700,6 +712,14 @@ int study_stopped(study_engine *e)
 
 double study_elapsed(study_engine *e) { return study_now() - e->t0; }
 
+long study_engine_seq(study_engine *e)
+{
+    pthread_mutex_lock(&e->mu);
+    long s = e->seq;
+    pthread_mutex_unlock(&e->mu);
+    return s;
+}
+
 eeh_study_counts study_counts(study_engine *e)
 {
     pthread_mutex_lock(&e->mu);
@@ -728,24 +748,45 @@ eeh_study_point *study_all_points(study_engine *e, size_t *n)
     return p;
 }
 
-static void progress(study_engine *e)
+/* "74 of 81 designs (3 cached, 0 failed), best paf = 286.4, 12.3 s, ~1 s
+ * left" (scan), "53 evaluations (...)" (the searches). Under the lock. */
+static void progress_text(study_engine *e, char *buf, size_t n)
 {
-    if (!e->progress) return;
-    double now = study_now();
-    if (now - e->last_progress < 0.1) return; /* at most 10 lines a second */
-    e->last_progress = now;
-    double el = now - e->t0;
+    double el = study_now() - e->t0;
     long done = e->simulated + e->hits;
     char best[96] = "none yet";
     if (e->best >= 0 && e->pts[e->best].ok)
         snprintf(best, sizeof best, "%s = %.6g%s", e->st->objective, e->pts[e->best].f,
                  e->pts[e->best].feasible ? "" : " (infeasible)");
     char left[48] = "";
-    if (e->budget > done && done > 0)
+    if (e->budget > done && done > 0 && !e->stop)
         snprintf(left, sizeof left, ", ~%.0f s left", el / (double)done * (e->budget - (double)done));
-    fprintf(stderr, "\r%s: %ld evaluations (%ld cached, %ld failed), best %s, %.1f s%s   ", e->command,
-            e->simulated + e->resumed, e->hits, e->failed, best, el, left);
-    e->progress_shown = 1;
+    if (!strcmp(e->command, "scan"))
+        snprintf(buf, n, "%ld of %.0f designs (%ld from the journal or cache, %ld failed), best %s, %.1f s%s", done,
+                 e->budget, e->hits, e->failed, best, el, left);
+    else
+        snprintf(buf, n, "%ld evaluations (%ld cached, %ld failed), best %s, %.1f s%s", e->simulated + e->resumed,
+                 e->hits, e->failed, best, el, left);
+}
+
+/* On a terminal one line redrawn in place, at most 10 times a second; with
+ * --progress (batch jobs, logs) a line every 5 s, the first after the first
+ * evaluation, and a last one when the engine ends. */
+static void progress(study_engine *e)
+{
+    if (!e->progress) return;
+    double now = study_now();
+    if (now - e->last_progress < (e->progress == 2 ? 5.0 : 0.1) && (e->progress == 1 || e->lines)) return;
+    e->last_progress = now;
+    char t[256];
+    progress_text(e, t, sizeof t);
+    if (e->progress == 2) {
+        fprintf(stderr, "%s: %s\n", e->command, t);
+        e->lines++;
+    } else {
+        fprintf(stderr, "\r%s: %s   ", e->command, t);
+        e->progress_shown = 1;
+    }
 }
 
 int study_eval(study_worker *w, const double *x, eeh_study_point *pt)
@@ -775,6 +816,7 @@ int study_eval(study_worker *w, const double *x, eeh_study_point *pt)
         pthread_mutex_unlock(&e->mu);
         pt->ok = 0;
         pt->f = NAN;
+        eeh_summary_clear(&pt->summary);
         snprintf(pt->reason, sizeof pt->reason, "stopped");
         return 1;
     }
@@ -785,7 +827,7 @@ int study_eval(study_worker *w, const double *x, eeh_study_point *pt)
     pthread_mutex_unlock(&e->mu);
 
     eeh_summary s;
-    memset(&s, 0, sizeof s);
+    eeh_summary_clear(&s);
     eeh_summary *per = st->n_scen ? malloc(st->n_scen * sizeof *per) : NULL;
     eeh_params p = st->base;
     eeh_error err = {0};

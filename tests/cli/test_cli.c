@@ -24,7 +24,17 @@ START_TEST(keys_lists_every_registry_key)
     ck_assert_msg(arr && json_is_array(arr), "%s", je.text);
     size_t n;
     const eeh_param_info *t = eeh_param_table(&n);
-    ck_assert_uint_eq(json_array_size(arr), n);
+    size_t na;
+    const eeh_param_alias *al = eeh_param_aliases(&na);
+    ck_assert_uint_eq(json_array_size(arr), n); /* one entry per key; aliases inside their key's entry */
+    for (size_t a = 0; a < na; a++) {
+        const eeh_param_info *in = eeh_param_find(al[a].target);
+        json_t *o = json_array_get(arr, (size_t)(in - t));
+        json_t *aa = json_array_get(json_object_get(o, "aliases"), 0);
+        ck_assert_msg(aa, "%s: no aliases", al[a].target);
+        ck_assert_str_eq(json_string_value(json_object_get(aa, "key")), al[a].key);
+        ck_assert_str_eq(json_string_value(json_object_get(aa, "unit")), al[a].unit);
+    }
     for (size_t i = 0; i < n; i++) {
         json_t *o = json_array_get(arr, i);
         ck_assert_str_eq(json_string_value(json_object_get(o, "key")), t[i].key);
@@ -47,6 +57,10 @@ START_TEST(keys_lists_every_registry_key)
         const char *at = strstr(r.out, sec);
         ck_assert_msg(at && strstr(at, line), "%s not listed", t[i].key);
     }
+    /* the alias under its section, and what the abbreviated sources mean */
+    ck_assert(strstr(r.out, "\n  speed_kmh ") && strstr(r.out, "alias of speed"));
+    const char *abbrev[] = {"\n  TP ", "\n  MN ", "\n  Table 2 "};
+    for (int k = 0; k < 3; k++) ck_assert_msg(strstr(r.out, abbrev[k]), "'%s' not explained", abbrev[k] + 3);
     run_free(&r);
 }
 END_TEST
@@ -130,18 +144,18 @@ START_TEST(simulate_writes_trace_and_summary)
     ck_assert_msg(json_is_real(fmax) && json_real_value(fmax) > 0, "force_max missing");
     json_decref(doc);
     run_free(&r);
-    /* default output directory: results/<problem name>/simulate */
+    /* default output directory: the working folder out/<problem name>/simulate, never results/ */
     char p[4200];
-    snprintf(p, sizeof p, "%s/results/tiny/simulate/summary.json", cwd);
+    snprintf(p, sizeof p, "%s/out/tiny/simulate/summary.json", cwd);
     doc = json_load_file(p, 0, &je);
     ck_assert_msg(doc, "%s: %s", p, je.text);
     json_decref(doc);
-    snprintf(p, sizeof p, "%s/results/tiny/simulate/trace.csv", cwd);
+    snprintf(p, sizeof p, "%s/out/tiny/simulate/trace.csv", cwd);
     char *csv = read_text(p);
     ck_assert_ptr_nonnull(csv);
     ck_assert_msg(strncmp(csv, "t [s],", 6) == 0, "header: %.80s", csv);
     free(csv);
-    snprintf(p, sizeof p, "%s/results/tiny/simulate", cwd);
+    snprintf(p, sizeof p, "%s/out/tiny/simulate", cwd);
     ck_assert_int_eq(dir_entries(p), 2);
 
     /* the table form, with --set and --out */
@@ -154,6 +168,46 @@ START_TEST(simulate_writes_trace_and_summary)
     ck_assert_msg(doc, "%s", je.text);
     ck_assert(json_real_value(json_object_get(json_object_get(doc, "params"), "vehicle.speed")) == 50.0);
     json_decref(doc);
+}
+END_TEST
+
+START_TEST(scan_says_what_it_does)
+{
+    /* A problem without [scan]: `eeh scan` announces the default design
+     * (21 x 21 = 441 designs) and an estimate before running; --progress
+     * gives log lines on a non-terminal (stderr is a file here) ending with
+     * "done: 441 of 441 designs"; --quiet prints nothing at all. */
+    const char *cwd = tmp_path("scanmsg");
+    remove_tree(cwd);
+    eeh_mkdir_p(cwd, NULL);
+    char p[4200];
+    snprintf(p, sizeof p, "%s/noscan.ini", cwd);
+    FILE *f = fopen(p, "w");
+    ck_assert_ptr_nonnull(f);
+    fputs("[run]\nkind = analytic\n[variable analytic.x]\nlower = -1\nupper = 1\n"
+          "[variable analytic.y]\nlower = -1\nupper = 1\n[objective]\nminimize = analytic_f\n",
+          f);
+    fclose(f);
+    run_result r = run_eeh(cwd, NULL, "scan", "noscan.ini", "--progress", NULL);
+    ck_assert_msg(r.code == 0, "exit %d: %s", r.code, r.err);
+    ck_assert_msg(strstr(r.err, "noscan.ini has no [scan] section") && strstr(r.err, "= 441 designs") &&
+                      strstr(r.err, "the first design took"),
+                  "stderr: %s", r.err);
+    ck_assert_msg(strstr(r.err, "scan: done: 441 of 441 designs"), "stderr: %s", r.err);
+    ck_assert_msg(!strchr(r.err, '\r'), "a redrawn line on a non-terminal: %s", r.err);
+    ck_assert_msg(strstr(r.out, "441 of 441 designs evaluated"), "stdout: %s", r.out);
+    run_free(&r);
+    r = run_eeh(cwd, NULL, "scan", "noscan.ini", "--quiet", "--progress", "--out", "q", NULL);
+    ck_assert_msg(r.code == 0 && !r.out[0] && !r.err[0], "--quiet: exit %d, stdout '%s', stderr '%s'", r.code, r.out,
+                  r.err);
+    run_free(&r);
+    r = run_eeh(cwd, NULL, "optimize", "noscan.ini", "--quiet", "--out", "o", NULL);
+    ck_assert_msg(r.code == 0 && !r.out[0] && !r.err[0], "optimize --quiet: exit %d, stdout '%s', stderr '%s'", r.code,
+                  r.out, r.err);
+    run_free(&r);
+    r = run_eeh(cwd, NULL, "simulate", "--quiet", "--out", "s", NULL);
+    ck_assert_msg(r.code == 0 && !r.out[0] && !r.err[0], "simulate --quiet: stdout '%s', stderr '%s'", r.out, r.err);
+    run_free(&r);
 }
 END_TEST
 
@@ -278,6 +332,7 @@ int main(void)
     tcase_add_test(tc, runtime_failure_leaves_nothing);
     tcase_add_test(tc, study_jobs_and_set);
     tcase_add_test(tc, write_errors_name_path_and_reason);
+    tcase_add_test(tc, scan_says_what_it_does);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }
