@@ -278,9 +278,9 @@ START_TEST(study_jobs_and_set)
                      "[objective]\nminimize = analytic_f\n"
                      "[study]\nalgorithm = GN_CRS2_LM\nlocal = LN_BOBYQA\nmaxeval = 120\nstarts = 4\nthreads = 2\n"
                      "seed = 5\nslice_points = 0\nxtol_rel = 1e-10\n");
-    run_result a = run_eeh(cwd, NULL, "optimize", prob, "--out=one", "-j", "1", "-q", NULL);
+    run_result a = run_eeh(cwd, NULL, "optimize", prob, "--out=one", "-j", "1", NULL);
     ck_assert_msg(a.code == 0, "%s", a.err);
-    run_result b = run_eeh(cwd, NULL, "optimize", prob, "--out", "three", "--jobs=3", "--quiet", NULL);
+    run_result b = run_eeh(cwd, NULL, "optimize", prob, "--out", "three", "--jobs=3", NULL);
     ck_assert_msg(b.code == 0, "%s", b.err);
     /* the optimum line (%.8g of x and f) is the same */
     char *la = strstr(a.out, "optimum:"), *lb = strstr(b.out, "optimum:");
