@@ -156,6 +156,36 @@ START_TEST(threads_do_not_change_numbers)
 }
 END_TEST
 
+/* --resume: the journal keeps each design's reduced summary, so a resumed
+ * robust study replays from it without a new simulation and lands on the
+ * same optimum, bit for bit. */
+START_TEST(resume_replays_aggregates)
+{
+    char text[2048], dir[512];
+    robust_text(text, sizeof text, &cases[2], 2);
+    eeh_study st;
+    load_text(&st, "resume_scen.ini", text);
+    st.nominal = 0;
+    tmp_dir(dir, sizeof dir, "resume_scen");
+    eeh_study_options o = {0};
+    o.out_dir = dir;
+    o.quiet = 1;
+    eeh_study_result a, b;
+    eeh_error err = {0};
+    ck_assert_msg(eeh_study_optimize(&st, &o, &a, &err) == EEH_OK, "%s", err.msg);
+    o.resume = 1;
+    ck_assert_msg(eeh_study_optimize(&st, &o, &b, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_int_eq(b.counts.simulated, 0);
+    ck_assert_int_eq(b.counts.resumed, a.counts.simulated);
+    ck_assert(a.best.x[0] == b.best.x[0] && a.best.f == b.best.f);
+    /* the scenario figures at the resumed optimum are recomputed, the same */
+    ck_assert_ptr_nonnull(b.scen_best);
+    for (size_t j = 0; j < st.n_scen; j++) ck_assert(a.scen_best[j].analytic_q == b.scen_best[j].analytic_q);
+    eeh_study_result_free(&a);
+    eeh_study_result_free(&b);
+}
+END_TEST
+
 /* A scan over scenarios: each point is the aggregate; the report lists the
  * scenarios at the best point. */
 START_TEST(scan_aggregates)
@@ -432,6 +462,7 @@ int main(void)
     tcase_add_loop_test(tc, robust_optimum, 0, (int)(sizeof cases / sizeof cases[0]));
     tcase_add_test(tc, threads_do_not_change_numbers);
     tcase_add_test(tc, scan_aggregates);
+    tcase_add_test(tc, resume_replays_aggregates);
     tcase_add_test(tc, named_and_grid);
     tcase_add_loop_test(tc, bad_scenario_input, 0, (int)(sizeof bads / sizeof bads[0]));
     tcase_add_test(tc, store_shared_by_threads);
