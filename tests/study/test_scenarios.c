@@ -428,6 +428,25 @@ START_TEST(bad_scenario_input)
 }
 END_TEST
 
+/* the same through the command line: exit 2, one line, nothing written */
+START_TEST(bad_scenario_cli)
+{
+    char path[512], cwd[512];
+    tmp_file(path, sizeof path, "bad_cli.ini", VX "[scenarios]\nvary = vehicle.speed: 60 70\nweights = vehicle.speed: 1\n");
+    tmp_dir(cwd, sizeof cwd, "bad_cli");
+    const char *cmds[3] = {"optimize", "scan", "pareto"};
+    for (int k = 0; k < 3; k++) {
+        run_result rr = run_eeh(cwd, NULL, cmds[k], path, "--out", "out", "--quiet", (const char *)NULL);
+        ck_assert_int_eq(rr.code, 2);
+        one_line_error(&rr, "bad_cli.ini:10: [scenarios] weights = 'vehicle.speed: 1': 1 weights for 'vehicle.speed'");
+        run_free(&rr);
+        char out[600];
+        snprintf(out, sizeof out, "%s/out/report.json", cwd);
+        ck_assert(access(out, F_OK) != 0);
+    }
+}
+END_TEST
+
 /* named scenarios, per-scenario trains and the grid's product weights */
 START_TEST(named_and_grid)
 {
@@ -465,6 +484,7 @@ int main(void)
     tcase_add_test(tc, resume_replays_aggregates);
     tcase_add_test(tc, named_and_grid);
     tcase_add_loop_test(tc, bad_scenario_input, 0, (int)(sizeof bads / sizeof bads[0]));
+    tcase_add_test(tc, bad_scenario_cli);
     tcase_add_test(tc, store_shared_by_threads);
     tcase_add_test(tc, companions_once_and_aggregate_equals_simulate);
     suite_add_tcase(s, tc);
