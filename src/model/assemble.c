@@ -13,9 +13,12 @@
  * Track and lever self-weight are left out: in a linear system they only add
  * a constant static offset. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "eeh/modes.h"
+#include "eeh/sim.h"
 #include "model/lever.h"
 #include "model/model.h"
 
@@ -158,6 +161,161 @@ static double car_wheel_load(const eeh_params *p)
     return mass * p->gravity / 4.0;
 }
 
+static double static_wheel_load(const eeh_params *p)
+{
+    return p->vehicle_kind == EEH_VEH_CAR || p->wheel_load <= 0 ? car_wheel_load(p) : p->wheel_load;
+}
+
+/* Linear contact stiffness k_h (N/m) at the static load P0; *G the Hertz constant. */
+static double contact_stiffness(const eeh_params *p, double P0, double *G)
+{
+    *G = p->hertz_G > 0 ? p->hertz_G : 4.57e-8 * pow(p->wheel_radius, -0.149);
+    return p->contact_k > 0 ? p->contact_k : 1.5 * cbrt(P0) / *G;
+}
+
+/* The frequencies solver.dt must resolve, and the check (see eeh/sim.h). */
+static eeh_status resolution(const eeh_params *p, eeh_run_plan *pl, eeh_error *err)
+{
+    const double two_pi = 6.283185307179586, N = EEH_STEPS_PER_PERIOD;
+    pl->f_contact = pl->f_lever = NAN;
+    if (p->vehicle_kind != EEH_VEH_LOADS) {
+        double G, kh = contact_stiffness(p, static_wheel_load(p), &G);
+        pl->f_contact = sqrt(kh / (0.5 * p->wheelset_mass)) / two_pi;
+    }
+    /* support passing, and the irregularity's shortest wavelength (a csv
+     * profile's content is not known here: support passing only) */
+    double V = p->speed, fe = V / p->spacing;
+    const char *fe_what = "support passing V / track.spacing";
+    double lam = 0;
+    const char *lam_key = NULL;
+    switch (p->irr_kind) {
+    case EEH_IRR_HARMONIC:
+    case EEH_IRR_DIP:
+    case EEH_IRR_BUMP:
+        if (p->irr_amplitude > 0) lam = p->irr_wavelength, lam_key = "irregularity.wavelength";
+        break;
+    case EEH_IRR_GERMAN_LOW:
+    case EEH_IRR_GERMAN_HIGH:
+    case EEH_IRR_CHINESE:
+    case EEH_IRR_FRA6:
+        if (p->irr_scale > 0) lam = p->irr_lambda_min, lam_key = "irregularity.lambda_min";
+        break;
+    default:
+        break;
+    }
+    if (lam_key && V / lam > fe) fe = V / lam, fe_what = lam_key;
+    pl->f_excite = fe;
+    double fmax = fe;
+    const char *what = fe_what;
+    if (pl->f_contact > fmax) fmax = pl->f_contact, what = "the wheelset on its contact spring";
+    if (p->mount == EEH_MOUNT_LEVER) {
+        double f1[1] = {NAN};
+        eeh_status st = eeh_lever_modes(p, f1, 1, err);
+        if (st != EEH_OK) return st;
+        pl->f_lever = f1[0];
+        double fo = fmax > 0 ? fmax : 0;
+        pl->lever_stiff = !(pl->f_lever < EEH_LEVER_STIFF * fo) && fo > 0;
+        if (!pl->lever_stiff && pl->f_lever > fmax) fmax = pl->f_lever, what = "the lever's first mode";
+    }
+    pl->dt_max = fmax > 0 ? 1.0 / (N * fmax) : INFINITY;
+    if (p->dt > pl->dt_max * (1 + 1e-12)) {
+        char where[96] = "";
+        if (what == fe_what && lam_key) snprintf(where, sizeof where, " at %s = %g m", lam_key, lam);
+        return eeh_fail(err, EEH_E_INPUT,
+                        "key 'solver.dt' = %g s: does not resolve %s%s (%.4g Hz: %.3g steps per period, at least "
+                        "%g needed); allowed <= %.4g s",
+                        p->dt, what, where, fmax, 1.0 / (fmax * p->dt), N, pl->dt_max);
+    }
+    return EEH_OK;
+}
+
+int eeh_step_count(double t_end, double dt, size_t *n)
+{
+    double k = ceil(t_end / dt - 1e-9);
+    if (!(k >= 0 && k <= EEH_MAX_STEPS)) return -1;
+    *n = (size_t)k;
+    return 0;
+}
+
+/* One run's time plan: motion, window, rail span and step count, with the
+ * limits of eeh/sim.h (EEH_MAX_STEPS, the solver.duration maximum). Derived
+ * times are checked before any conversion to a count: a tiny speed gives an
+ * enormous (or infinite) travel time, whose step count does not fit a
+ * size_t. */
+static eeh_status run_length(const eeh_params *p, eeh_run_plan *pl, eeh_error *err)
+{
+    memset(pl, 0, sizeof *pl);
+    if (p->run_kind != EEH_RUN_TRACK) return EEH_OK;
+    int nw;
+    double off[4];
+    vehicle_layout(p, off, &nw);
+    double d_last = off[nw - 1];
+    double wm = p->window_margin;
+    pl->x_front0 = p->obs_offset - wm - p->run_in;
+    pl->travel = p->run_in + 2 * wm + d_last;
+    const eeh_param_info *dur = eeh_param_find("solver.duration");
+    const double t_max = dur ? dur->hi : 1000.0;
+    const int derived = p->speed > 0 && !(p->duration > 0);
+    if (p->speed > 0) {
+        pl->t_end = derived ? pl->travel / p->speed : p->duration;
+        pl->t_win0 = p->run_in / p->speed;
+        pl->t_win1 = pl->travel / p->speed;
+        if (pl->t_win1 > pl->t_end) pl->t_win1 = pl->t_end;
+        if (pl->t_win0 > pl->t_end) pl->t_win0 = 0;
+    } else {
+        if (!(p->duration > 0))
+            return eeh_fail(err, EEH_E_INPUT, "key 'solver.duration': must be > 0 s when vehicle.speed = 0");
+        pl->t_end = p->duration;
+        pl->t_win0 = 0;
+        pl->t_win1 = pl->t_end;
+        pl->x_front0 = p->obs_offset; /* standing on the observation point */
+    }
+    /* the fastest speed that fits both limits, for the message */
+    double t_ok = fmin(t_max, EEH_MAX_STEPS * p->dt);
+    if (derived && !(pl->t_end <= t_max))
+        return eeh_fail(err, EEH_E_INPUT,
+                        "key 'vehicle.speed' = %g m/s: the run would simulate %.3g s (travel %g m / speed), more than "
+                        "the %g s allowed (the solver.duration limit); allowed >= %.3g m/s here, or set "
+                        "solver.duration",
+                        p->speed, pl->t_end, pl->travel, t_max, pl->travel / t_ok);
+    pl->steps = ceil(pl->t_end / p->dt - 1e-9);
+    size_t n_steps;
+    if (eeh_step_count(pl->t_end, p->dt, &n_steps) != 0) {
+        if (derived)
+            return eeh_fail(err, EEH_E_INPUT,
+                            "key 'vehicle.speed' = %g m/s: the run would take %.3g steps (%.3g s simulated, "
+                            "solver.dt = %g s), more than the %g allowed; allowed >= %.3g m/s here, or raise "
+                            "solver.dt",
+                            p->speed, pl->steps, pl->t_end, p->dt, EEH_MAX_STEPS, pl->travel / t_ok);
+        return eeh_fail(err, EEH_E_INPUT,
+                        "key 'solver.dt' = %g s: the run would take %.3g steps (solver.duration = %g s), more than "
+                        "the %g allowed; allowed >= %.3g s here",
+                        p->dt, pl->steps, pl->t_end, EEH_MAX_STEPS, pl->t_end / EEH_MAX_STEPS);
+    }
+    /* the rail spans every wheel position of the run AND the observation
+     * point (a solver.duration shorter than the travel must not leave the
+     * point off the mesh), with end_margin beyond both */
+    double x_front_end = pl->x_front0 + p->speed * pl->t_end;
+    pl->rail_x0 = fmin(pl->x_front0 - d_last, p->obs_offset) - p->end_margin;
+    pl->rail_x1 = fmax(fmax(x_front_end, pl->x_front0), p->obs_offset) + p->end_margin;
+    double kmin = floor(pl->rail_x0 / p->spacing), kmax = ceil(pl->rail_x1 / p->spacing), fr[48];
+    double bays = fmax(kmax - kmin, 2), nf = bay_fractions(p->elements_per_bay, p->obs_offset / p->spacing, fr);
+    pl->dofs = 2 * (bays * nf + 1) + (bays + 1) * (p->layers - 1) + (double)eeh_lever_ndof(p) +
+               (p->vehicle_kind == EEH_VEH_CAR ? 10 : p->vehicle_kind == EEH_VEH_WHEELSET ? 1 : 0);
+    pl->runs = p->mount == EEH_MOUNT_NONE ? 1 : p->mount == EEH_MOUNT_RAIL ? 2
+             : p->coupling == EEH_COUPLING_ONE_WAY ? 2 : 3;
+    int full_runs = p->mount == EEH_MOUNT_LEVER && p->coupling == EEH_COUPLING_ONE_WAY ? 1 : pl->runs;
+    pl->seconds = pl->steps * pl->dofs * full_runs * EEH_SECONDS_PER_DOF_STEP;
+    return EEH_OK;
+}
+
+eeh_status eeh_run_plan_get(const eeh_params *p, eeh_run_plan *pl, eeh_error *err)
+{
+    eeh_status st = run_length(p, pl, err);
+    if (st != EEH_OK || p->run_kind != EEH_RUN_TRACK) return st;
+    return resolution(p, pl, err);
+}
+
 static eeh_status build(eeh_model *m, eeh_error *err)
 {
     const eeh_params *p = &m->p;
@@ -165,34 +323,18 @@ static eeh_status build(eeh_model *m, eeh_error *err)
     double off[4];
     vehicle_layout(p, off, &nw);
     m->n_wheels = nw;
-    double d_last = off[nw - 1];
 
     /* motion and window */
-    double wm = p->window_margin;
+    eeh_run_plan pl;
+    eeh_status st = run_length(p, &pl, err); /* resolution: eeh_run, eeh_evaluate */
+    if (st != EEH_OK) return st;
     m->obs_x = p->obs_offset;
     m->speed = p->speed;
-    m->x_front0 = m->obs_x - wm - p->run_in;
-    double travel = p->run_in + 2 * wm + d_last;
-    if (p->speed > 0) {
-        m->t_end = p->duration > 0 ? p->duration : travel / p->speed;
-        m->t_win0 = p->run_in / p->speed;
-        m->t_win1 = travel / p->speed;
-        if (m->t_win1 > m->t_end) m->t_win1 = m->t_end;
-        if (m->t_win0 > m->t_end) m->t_win0 = 0;
-    } else {
-        if (!(p->duration > 0))
-            return eeh_fail(err, EEH_E_INPUT, "key 'solver.duration': must be > 0 s when vehicle.speed = 0");
-        m->t_end = p->duration;
-        m->t_win0 = 0;
-        m->t_win1 = m->t_end;
-        m->x_front0 = m->obs_x; /* standing on the observation point */
-    }
-    /* the rail spans every wheel position of the run AND the observation
-     * point (a solver.duration shorter than the travel must not leave the
-     * point off the mesh), with end_margin beyond both */
-    double x_front_end = m->x_front0 + p->speed * m->t_end;
-    double xmin = fmin(m->x_front0 - d_last, m->obs_x) - p->end_margin;
-    double xmax = fmax(fmax(x_front_end, m->x_front0), m->obs_x) + p->end_margin;
+    m->x_front0 = pl.x_front0;
+    m->t_end = pl.t_end;
+    m->t_win0 = pl.t_win0;
+    m->t_win1 = pl.t_win1;
+    double travel = pl.travel, xmin = pl.rail_x0, xmax = pl.rail_x1;
     double s = p->spacing;
     long kmin = (long)floor(xmin / s), kmax = (long)ceil(xmax / s);
     if (kmax - kmin < 2) kmax = kmin + 2;
@@ -250,7 +392,7 @@ static eeh_status build(eeh_model *m, eeh_error *err)
     m->n = vstart + veh_n;
 
     /* wheels */
-    m->P0 = p->vehicle_kind == EEH_VEH_CAR || p->wheel_load <= 0 ? car_wheel_load(p) : p->wheel_load;
+    m->P0 = static_wheel_load(p);
     for (int i = 0; i < nw; i++) {
         m->wheel[i].offset = off[i];
         m->wheel[i].dof = veh_n ? vstart + (size_t)i : EEH_NONE;
@@ -260,8 +402,7 @@ static eeh_status build(eeh_model *m, eeh_error *err)
 
     /* contact law */
     m->law = p->contact_law;
-    m->G = p->hertz_G > 0 ? p->hertz_G : 4.57e-8 * pow(p->wheel_radius, -0.149);
-    m->kh = p->contact_k > 0 ? p->contact_k : 1.5 * cbrt(m->P0) / m->G;
+    m->kh = contact_stiffness(p, m->P0, &m->G);
 
     /* pad nearest to the observation point */
     {
@@ -321,7 +462,7 @@ static eeh_status build(eeh_model *m, eeh_error *err)
             k++;
         }
         /* EEH */
-        eeh_status st = eeh_lever_assemble(m, err);
+        st = eeh_lever_assemble(m, err);
         if (st != EEH_OK) {
             if (pass == 0) m->f0 = f0_keep;
             free(first);
