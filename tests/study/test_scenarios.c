@@ -156,6 +156,36 @@ START_TEST(threads_do_not_change_numbers)
 }
 END_TEST
 
+/* --resume: the journal keeps each design's reduced summary, so a resumed
+ * robust study replays from it without a new simulation and lands on the
+ * same optimum, bit for bit. */
+START_TEST(resume_replays_aggregates)
+{
+    char text[2048], dir[512];
+    robust_text(text, sizeof text, &cases[2], 2);
+    eeh_study st;
+    load_text(&st, "resume_scen.ini", text);
+    st.nominal = 0;
+    tmp_dir(dir, sizeof dir, "resume_scen");
+    eeh_study_options o = {0};
+    o.out_dir = dir;
+    o.quiet = 1;
+    eeh_study_result a, b;
+    eeh_error err = {0};
+    ck_assert_msg(eeh_study_optimize(&st, &o, &a, &err) == EEH_OK, "%s", err.msg);
+    o.resume = 1;
+    ck_assert_msg(eeh_study_optimize(&st, &o, &b, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_int_eq(b.counts.simulated, 0);
+    ck_assert_int_eq(b.counts.resumed, a.counts.simulated);
+    ck_assert(a.best.x[0] == b.best.x[0] && a.best.f == b.best.f);
+    /* the scenario figures at the resumed optimum are recomputed, the same */
+    ck_assert_ptr_nonnull(b.scen_best);
+    for (size_t j = 0; j < st.n_scen; j++) ck_assert(a.scen_best[j].analytic_q == b.scen_best[j].analytic_q);
+    eeh_study_result_free(&a);
+    eeh_study_result_free(&b);
+}
+END_TEST
+
 /* A scan over scenarios: each point is the aggregate; the report lists the
  * scenarios at the best point. */
 START_TEST(scan_aggregates)
@@ -398,6 +428,25 @@ START_TEST(bad_scenario_input)
 }
 END_TEST
 
+/* the same through the command line: exit 2, one line, nothing written */
+START_TEST(bad_scenario_cli)
+{
+    char path[512], cwd[512];
+    tmp_file(path, sizeof path, "bad_cli.ini", VX "[scenarios]\nvary = vehicle.speed: 60 70\nweights = vehicle.speed: 1\n");
+    tmp_dir(cwd, sizeof cwd, "bad_cli");
+    const char *cmds[3] = {"optimize", "scan", "pareto"};
+    for (int k = 0; k < 3; k++) {
+        run_result rr = run_eeh(cwd, NULL, cmds[k], path, "--out", "out", "--quiet", (const char *)NULL);
+        ck_assert_int_eq(rr.code, 2);
+        one_line_error(&rr, "bad_cli.ini:10: [scenarios] weights = 'vehicle.speed: 1': 1 weights for 'vehicle.speed'");
+        run_free(&rr);
+        char out[600];
+        snprintf(out, sizeof out, "%s/out/report.json", cwd);
+        ck_assert(access(out, F_OK) != 0);
+    }
+}
+END_TEST
+
 /* named scenarios, per-scenario trains and the grid's product weights */
 START_TEST(named_and_grid)
 {
@@ -432,8 +481,10 @@ int main(void)
     tcase_add_loop_test(tc, robust_optimum, 0, (int)(sizeof cases / sizeof cases[0]));
     tcase_add_test(tc, threads_do_not_change_numbers);
     tcase_add_test(tc, scan_aggregates);
+    tcase_add_test(tc, resume_replays_aggregates);
     tcase_add_test(tc, named_and_grid);
     tcase_add_loop_test(tc, bad_scenario_input, 0, (int)(sizeof bads / sizeof bads[0]));
+    tcase_add_test(tc, bad_scenario_cli);
     tcase_add_test(tc, store_shared_by_threads);
     tcase_add_test(tc, companions_once_and_aggregate_equals_simulate);
     suite_add_tcase(s, tc);
