@@ -20,6 +20,7 @@
 #include "solve/colcache.h"
 #include "solve/contact.h"
 #include "solve/integrator.h"
+#include "solve/window.h"
 
 int eeh_state_bad(const double *q, size_t n)
 {
@@ -101,11 +102,57 @@ static double flex(const eeh_model *m, const eeh_cgeom *gi, size_t wi, const eeh
     return s;
 }
 
+/* The system a step solves: the whole model, or the sliding window's
+ * (solve/window.h), with its factor, rows and column cache. */
+typedef struct nm_sys {
+    size_t n;
+    const eeh_profile *pr;
+    const double *f0;
+    double *A, *dinv;
+    eeh_csr Cr, Kr;
+    eeh_colcache cc;
+    int cr_ok, kr_ok, cc_ok;
+} nm_sys;
+
+static void sys_free(nm_sys *y)
+{
+    free(y->A);
+    free(y->dinv);
+    if (y->cr_ok) eeh_csr_free(&y->Cr);
+    if (y->kr_ok) eeh_csr_free(&y->Kr);
+    if (y->cc_ok) eeh_colcache_free(&y->cc);
+    memset(y, 0, sizeof *y);
+}
+
+/* A = M + gamma dt C + beta dt^2 K factored, the rows of C and K, an empty
+ * column cache: EEH_OK, or an error (out of memory, singular A). */
+static eeh_status sys_build(nm_sys *y, const eeh_profile *pr, const double *M, const double *C, const double *K,
+                            const double *f0, double gdt, double bdt2, const size_t *dof, eeh_error *err)
+{
+    sys_free(y);
+    y->n = pr->n;
+    y->pr = pr;
+    y->f0 = f0;
+    y->A = malloc((pr->nnz ? pr->nnz : 1) * sizeof *y->A);
+    y->dinv = malloc((pr->n ? pr->n : 1) * sizeof *y->dinv);
+    y->cr_ok = eeh_csr_from_sky(&y->Cr, pr, C) == 0;
+    y->kr_ok = eeh_csr_from_sky(&y->Kr, pr, K) == 0;
+    /* 40 columns: the 20 of four wheels in use, and the ones they just left */
+    y->cc_ok = eeh_colcache_init(&y->cc, pr, 40) == 0;
+    if (!y->A || !y->dinv || !y->cr_ok || !y->kr_ok || !y->cc_ok) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    for (size_t i = 0; i < pr->nnz; i++) y->A[i] = M[i] + gdt * C[i] + bdt2 * K[i];
+    size_t bad = eeh_sky_factor_inv(pr, y->A, y->dinv);
+    if (bad)
+        return eeh_fail(err, EEH_E_SOLVER, "Newmark: singular effective matrix at DOF %zu", dof ? dof[bad - 1] : bad - 1);
+    eeh_colcache_reset(&y->cc, y->A, y->dinv);
+    return EEH_OK;
+}
+
 eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v0, const double *P0,
                            const eeh_observer *obs, size_t *steps, eeh_error *err)
 {
     const eeh_params *p = &m->p;
-    const size_t n = m->n, nnz = m->prof.nnz;
+    const size_t n = m->n;
     const int nw = m->n_wheels;
     const double dt = p->dt, beta = p->newmark_beta, gam = p->newmark_gamma;
     const double bdt2 = beta * dt * dt, gdt = gam * dt;
@@ -123,34 +170,32 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
                             dt, beta, gam, om / wmax, wmax);
     }
 
-    double *A = malloc(nnz * sizeof *A), *dinv = malloc(n * sizeof *dinv);
-    double *q = malloc(n * sizeof *q), *v = calloc(n, sizeof *v), *a = calloc(n, sizeof *a);
+    /* full state (what the observer sees) and the stepped one: the same
+     * arrays without a window, the window's DOFs (gathered) with one */
+    const int slide = eeh_window_applies(m);
+    eeh_window win;
+    int win_ok = slide ? eeh_window_init(&win, m) == 0 : 0;
+    nm_sys sy = {0};
+    double *qf = malloc(n * sizeof *qf), *vf = calloc(n, sizeof *vf), *af = calloc(n, sizeof *af);
+    double *q = slide ? malloc(n * sizeof *q) : qf, *v = slide ? calloc(n, sizeof *v) : vf;
+    double *a = slide ? calloc(n, sizeof *a) : af;
     double *qs = malloc(n * sizeof *qs), *vs = malloc(n * sizeof *vs), *r = malloc(n * sizeof *r);
-    /* 40 columns: the 20 of four wheels in use, and the ones they just left */
-    eeh_colcache cc;
-    int cc_ok = eeh_colcache_init(&cc, &m->prof, 40) == 0;
-    eeh_csr Cr, Kr;
-    int cr_ok = eeh_csr_from_sky(&Cr, &m->prof, m->C) == 0, kr_ok = eeh_csr_from_sky(&Kr, &m->prof, m->K) == 0;
     eeh_status st = EEH_OK;
-    if (!A || !dinv || !q || !v || !a || !qs || !vs || !r || !cc_ok || !cr_ok || !kr_ok) {
+    if (!qf || !vf || !af || !q || !v || !a || !qs || !vs || !r || (slide && !win_ok)) {
         st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
         goto done;
     }
-    for (size_t i = 0; i < nnz; i++) A[i] = m->M[i] + gam * dt * m->C[i] + bdt2 * m->K[i];
-    size_t bad = eeh_sky_factor_inv(&m->prof, A, dinv);
-    if (bad) {
-        st = eeh_fail(err, EEH_E_SOLVER, "Newmark: singular effective matrix at DOF %zu", bad - 1);
-        goto done;
+    memcpy(qf, q0, n * sizeof *qf);
+    if (v0) memcpy(vf, v0, n * sizeof *vf);
+    if (!slide) {
+        st = sys_build(&sy, &m->prof, m->M, m->C, m->K, m->f0, gdt, bdt2, NULL, err);
+        if (st != EEH_OK) goto done;
     }
-    eeh_colcache_reset(&cc, A, dinv);
-    memcpy(q, q0, n * sizeof *q);
-    if (v0) memcpy(v, v0, n * sizeof *v);
     double P[4] = {0}, kt[4] = {0};
     for (int i = 0; i < nw; i++) P[i] = P0[i];
-    eeh_cgeom g[4];
+    eeh_cgeom g[4], gc[4];
+    size_t wd[4];
     eeh_model_contacts(m, 0.0, g);
-    /* start: static equilibrium, carried along (v0) or at rest; a = 0 */
-    if (obs->sample(obs->ctx, 0.0, q, v, a, P, g)) goto done;
 
     size_t nsteps;
     if (eeh_step_count(m->t_end, dt, &nsteps) != 0) {
@@ -158,60 +203,100 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
                       EEH_MAX_STEPS);
         goto done;
     }
-    for (size_t s = 1; s <= nsteps; s++) {
+    for (size_t s = 0; s <= nsteps; s++) {
         double t = (double)s * dt;
-        predict_restoring(&Cr, &Kr, m->f0, q, v, a, dt, cq, cv, qs, vs, r);
+        if (slide) {
+            int changed = 0;
+            if (eeh_window_update(&win, t, &changed)) {
+                st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
+                goto done;
+            }
+            if (changed) {
+                /* DOFs outside the window are clamped at rest; those inside
+                 * continue from the full state */
+                for (size_t i = 0; i < n; i++)
+                    if (win.map[i] < 0) qf[i] = vf[i] = af[i] = 0.0;
+                for (size_t k = 0; k < win.na; k++) {
+                    q[k] = qf[win.dof[k]];
+                    v[k] = vf[win.dof[k]];
+                    a[k] = af[win.dof[k]];
+                }
+                st = sys_build(&sy, &win.prof, win.M, win.C, win.K, win.f0, gdt, bdt2, win.dof, err);
+                if (st != EEH_OK) goto done;
+            }
+        }
+        if (s == 0) {
+            /* start: static equilibrium, carried along (v0) or at rest; a = 0 */
+            if (obs->sample(obs->ctx, 0.0, qf, vf, af, P, g)) goto done;
+            continue;
+        }
+        predict_restoring(&sy.Cr, &sy.Kr, sy.f0, q, v, a, dt, cq, cv, qs, vs, r);
         if (m->force) m->force(m->force_ctx, t, r);
         eeh_model_contacts(m, t, g);
+        for (int j = 0; j < nw; j++) {
+            gc[j] = g[j];
+            wd[j] = m->wheel[j].dof;
+            if (slide) {
+                for (int l = 0; l < 4; l++) gc[j].rdof[l] = (size_t)win.map[g[j].rdof[l]];
+                if (wd[j] != EEH_NONE) wd[j] = (size_t)win.map[wd[j]];
+            }
+        }
         /* the contact flexibility from cached columns of A0^-1; with A0
          * symmetric, u_i^T A0^-1 r = (A0^-1 u_i) . r, so the free
          * acceleration z = A0^-1 r is never formed: one solve per step */
         wheel_cols wc[4];
         for (int j = 0; j < nw; j++) {
-            for (int l = 0; l < 4; l++) wc[j].c[l] = g[j].N[l] != 0.0 ? eeh_colcache_get(&cc, g[j].rdof[l]) : NULL;
-            wc[j].c[4] = m->wheel[j].dof != EEH_NONE ? eeh_colcache_get(&cc, m->wheel[j].dof) : NULL;
+            for (int l = 0; l < 4; l++) wc[j].c[l] = gc[j].N[l] != 0.0 ? eeh_colcache_get(&sy.cc, gc[j].rdof[l]) : NULL;
+            wc[j].c[4] = wd[j] != EEH_NONE ? eeh_colcache_get(&sy.cc, wd[j]) : NULL;
         }
         double ub[4], F[16];
         for (int i = 0; i < nw; i++) {
-            size_t wd = m->wheel[i].dof;
-            ub[i] = eeh_cgeom_dot(m, &g[i], wd, qs) + bdt2 * ydot(&g[i], &wc[i], r);
-            for (int j = 0; j < nw; j++) F[i * nw + j] = bdt2 * flex(m, &g[i], wd, &g[j], &wc[j]);
+            ub[i] = eeh_cgeom_dot(m, &gc[i], wd[i], qs) + bdt2 * ydot(&gc[i], &wc[i], r);
+            for (int j = 0; j < nw; j++) F[i * nw + j] = bdt2 * flex(m, &gc[i], wd[i], &gc[j], &wc[j]);
         }
-        if (eeh_contact_solve(m, g, ub, F, P, kt) != 0) {
+        if (eeh_contact_solve(m, gc, ub, F, P, kt) != 0) {
             st = eeh_fail(err, EEH_E_DIVERGED, "wheel-rail contact iteration failed at t = %.6g s", t);
             goto done;
         }
         /* a = A0^-1 (r + sum_j u_j P_j), then the correctors */
-        for (int j = 0; j < nw; j++) eeh_cgeom_axpy(&g[j], m->wheel[j].dof, P[j], r);
-        eeh_sky_solve_inv(&m->prof, A, dinv, r);
-        double *tmp = a;
-        a = r;
-        r = tmp;
+        for (int j = 0; j < nw; j++) eeh_cgeom_axpy(&gc[j], wd[j], P[j], r);
+        eeh_sky_solve_inv(sy.pr, sy.A, sy.dinv, r);
+        const size_t ns = sy.n;
         int blown = 0;
-        for (size_t i = 0; i < n; i++) {
-            double qi = qs[i] + bdt2 * a[i];
+        for (size_t i = 0; i < ns; i++) {
+            double ai = r[i], qi = qs[i] + bdt2 * ai;
+            a[i] = ai;
             q[i] = qi;
-            v[i] = vs[i] + gdt * a[i];
+            v[i] = vs[i] + gdt * ai;
             blown |= !(fabs(qi) < 10.0); /* as eeh_state_bad */
         }
+        if (slide)
+            for (size_t k = 0; k < ns; k++) {
+                size_t d = win.dof[k];
+                qf[d] = q[k];
+                vf[d] = v[k];
+                af[d] = a[k];
+            }
         *steps = s;
         if (blown) {
             st = eeh_fail(err, EEH_E_DIVERGED, "simulation diverged at t = %.6g s (dt = %g s)", t, dt);
             goto done;
         }
-        if (obs->sample(obs->ctx, t, q, v, a, P, g)) goto done;
+        if (obs->sample(obs->ctx, t, qf, vf, af, P, g)) goto done;
     }
 done:
-    free(A);
-    free(dinv);
-    free(q);
-    free(v);
-    free(a);
+    sys_free(&sy);
+    if (win_ok) eeh_window_free(&win);
+    if (slide) {
+        free(q);
+        free(v);
+        free(a);
+    }
+    free(qf);
+    free(vf);
+    free(af);
     free(qs);
     free(vs);
     free(r);
-    if (cc_ok) eeh_colcache_free(&cc);
-    if (cr_ok) eeh_csr_free(&Cr);
-    if (kr_ok) eeh_csr_free(&Kr);
     return st;
 }
