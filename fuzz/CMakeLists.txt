@@ -1,10 +1,13 @@
 # libFuzzer targets (EEH_FUZZ=ON, clang only). The whole tree is compiled
 # with -fsanitize=fuzzer-no-link,address,undefined (top-level
-# CMakeLists.txt); only these targets link the fuzzer runtime.
-#   fuzz_problem  the problem-file parser          (corpus: fuzz/corpus)
+# CMakeLists.txt); only these targets link the fuzzer runtime. .ci/run runs
+# each for a bounded time.
+#   fuzz_problem  the problem-file parser           (corpus: fuzz/corpus)
+#   fuzz_study    the study-section parser          (corpus: fuzz/corpus-study)
+#   fuzz_csv      the irregularity CSV reader       (corpus: fuzz/corpus-csv)
 #   fuzz_journal  the study journal reader (resume) (corpus: fuzz/corpus-journal)
 #   fuzz_report   the report reader of `eeh check`  (corpus: fuzz/corpus-report)
-foreach(t fuzz_problem fuzz_journal fuzz_report)
+foreach(t fuzz_problem fuzz_study fuzz_csv fuzz_journal fuzz_report)
   add_executable(${t} ${t}.c)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${t} PRIVATE libeeh)

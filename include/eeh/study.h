@@ -81,6 +81,12 @@ typedef struct eeh_study_scenario {
 
 typedef enum { EEH_SCAN_GRID = 0, EEH_SCAN_LHS = 1 } eeh_scan_method;
 
+/* [study] invalid: a design whose run is invalid (eeh_summary_valid: a wheel
+ * left the rail in the window) is infeasible (kept, never the optimum while
+ * a valid design exists, and the optimiser is steered away as from a failed
+ * one), accepted like any other, or a failed evaluation. */
+typedef enum { EEH_INVALID_INFEASIBLE = 0, EEH_INVALID_ACCEPT = 1, EEH_INVALID_FAIL = 2 } eeh_study_invalid;
+
 typedef struct eeh_study {
     eeh_params base;             /* model parameters of the problem */
     char path[EEH_PATH_LEN];     /* problem file ("" = built in) */
@@ -103,6 +109,7 @@ typedef struct eeh_study {
     int confirm;                 /* 1: confirm the optimum two-way (search runs with the problem's eeh.coupling = one_way) */
     int confirm_maxeval;         /* 1, evaluations of the two-way confirmation polish */
     double confirm_step;         /* 1, its first step as a fraction of each variable's search range */
+    int invalid;                 /* eeh_study_invalid: what a design whose run lost contact counts as */
 
     size_t n_var;
     eeh_study_var var[EEH_STUDY_MAX_VARS];
@@ -132,6 +139,8 @@ typedef struct eeh_study {
     int has_scan_ref;            /* 1: [scan] reference given */
     double scan_ref;             /* objective's unit: horizontal reference line on the scan's line plots */
     char scan_ref_label[128];    /* its legend entry ([scan] reference_label; "" = "reference") */
+    int has_scan;                /* 1: the problem has a [scan] section; else `eeh scan` runs the default
+                                    design and says so (count, estimated time) before running it */
 
     char objective2[EEH_STUDY_NAME_LEN]; /* second Pareto objective ("" = none) */
     int maximize2;
@@ -145,11 +154,28 @@ typedef struct eeh_study {
     double expected_f;           /* [check] expected objective, overrides the report's */
     int has_expected_x[EEH_STUDY_MAX_VARS];
     double expected_x[EEH_STUDY_MAX_VARS];
+
+    int key_line[EEH_PROBLEM_MAX_KEYS]; /* where each base key came from (eeh_problem.key_line; --set = EEH_KEY_FROM_SET) */
 } eeh_study;
 
 /* Validate the study sections of a problem into st. Errors are one line:
  * "FILE:LINE: [section] key = value: what is allowed". */
 eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_error *err);
+
+/* Apply "key=value" (as `--set`, after the problem file) to the study's
+ * base parameters: validated like eeh_problem_set (errors "--set K=V: ...";
+ * study-section keys and the study's design variables are refused). The
+ * assignment is folded into problem_hash, so a journal or report made
+ * without it (or with another value) is not taken for this study's. Run
+ * eeh_study_check_base after the last one. On failure st is unchanged. */
+eeh_status eeh_study_set(eeh_study *st, const char *assignment, eeh_error *err);
+/* The cross-key checks of the base parameters (eeh_params_check), the
+ * message located like eeh_study_locate. */
+eeh_status eeh_study_check_base(const eeh_study *st, eeh_error *err);
+/* Give an error raised from the study's base parameters (building or
+ * running the model) its source, "FILE:LINE: " or "--set K=V: "; see
+ * eeh_problem_locate. */
+void eeh_study_locate(const eeh_study *st, eeh_error *err);
 
 /* Optional replacement of eeh_evaluate (tests and benchmarks). */
 typedef eeh_status (*eeh_study_eval_fn)(void *user, const eeh_params *p, eeh_summary *s, eeh_error *err);
@@ -164,6 +190,13 @@ typedef struct eeh_study_options {
     void *eval_user;
     eeh_companions *companions;  /* companion-run store shared by the study's evaluators; NULL = the study
                                     makes one for its own runs (eeh/evaluate.h) */
+    /* The uniform study command options (parsed by the CLI, src/cli/study_args.c). */
+    const char *const *sets;     /* --set KEY=VALUE in order, already applied to the study's base (eeh_study_set); for reports */
+    size_t n_sets;
+    int jobs;                    /* -j N: worker threads, > 0 overrides [study] threads (already in eeh_study.threads); 0 = the problem's */
+    int progress;                /* 1: progress as periodic log lines on stderr (every 5 s and at the end),
+                                    also when stderr is not a terminal (batch jobs); quiet wins */
+    const char *plot_format;     /* plots: "png" (NULL or "" = png), "svg" or "pdf" */
 } eeh_study_options;
 
 /* One evaluated design. */
@@ -173,8 +206,10 @@ typedef struct eeh_study_point {
     char reason[160];
     double f;                     /* objective figure (NAN if failed) */
     double g[EEH_STUDY_MAX_CONS]; /* constraint figures (NAN if failed) */
-    int feasible;                 /* ok and every constraint holds */
+    int feasible;                 /* ok and every constraint holds (and valid, unless [study] invalid = accept) */
+    int valid;                    /* 1: the run kept wheel-rail contact (eeh_summary_valid); 0 also if failed */
     long seq;                     /* evaluation number in the study (journal order, from 1) */
+    eeh_summary summary;          /* every summary figure of the evaluation (all NAN if it failed) */
 } eeh_study_point;
 
 typedef struct eeh_study_counts {
@@ -203,6 +238,13 @@ typedef struct eeh_study_result {
     double confirm_time;         /* s, wall time of the confirmation (also in wall_time) */
     size_t n_all;                /* every distinct design evaluated (cache contents) */
     eeh_study_point *all;
+    long search_evals;           /* optimize: evaluations of the search itself (seq 1..search_evals); later
+                                    seqs in `all` are the report's slices */
+    long planned;                /* scan: designs planned (n_points when complete) */
+    int status_code;             /* why the study stopped, NLopt's nlopt_result convention (> 0 success,
+                                    < 0 failure): optimize: the result of the stage that gave the optimum
+                                    (the polish, else the global phase; the confirmation if confirmed);
+                                    scan and pareto: 1 = every design done, -5 = stopped (FORCED_STOP) */
     /* scenarios (st->n_scen > 0) */
     eeh_summary *scen_best;      /* n_scen: every figure of each scenario at best.x (NULL if not evaluated) */
     int has_nominal;             /* optimize with [scenarios] nominal = yes: the base problem was optimised alone */
@@ -211,6 +253,19 @@ typedef struct eeh_study_result {
     eeh_study_point nominal_agg; /* nominal.x over the scenarios: the aggregated objective and constraints */
     eeh_study_point best_at_base; /* best.x on the base problem alone (the design point) */
 } eeh_study_result;
+
+/* -1 if x (variable i's unit) sits on variable i's lower bound, +1 on its
+ * upper bound, 0 inside: within half a step (stepped variables), else
+ * within the search's tolerance on that coordinate (xtol_rel, at least
+ * 1e-9 and at most 1 % of the range). An optimum on a bound usually means
+ * the bound is too tight: the reports say "widen it". */
+int eeh_study_at_bound(const eeh_study *st, size_t i, double x);
+/* "lever.ratio = 12 = upper bound: widen it ([variable lever.ratio] upper)"
+ * for side = eeh_study_at_bound(...) != 0. */
+void eeh_study_bound_text(const eeh_study *st, size_t i, double x, int side, char *buf, size_t n);
+
+/* NLopt's name of a status code ("XTOL_REACHED", "FORCED_STOP", ...). */
+const char *eeh_study_status_name(int code);
 
 /* Frees points and all (r stays valid, empty). The runners below free them
  * themselves when they return an error (the counts are kept). */

@@ -250,21 +250,8 @@ static eeh_status read_text(const char *path, char **text, eeh_error *err)
 static eeh_status case_study_load(const eeh_case *c, eeh_study *st, eeh_error *err)
 {
     eeh_status s = eeh_study_load(st, c->path, err);
-    if (s || c->n_sets == 0) return s;
-    eeh_problem work;
-    eeh_problem_init(&work);
-    work.params = st->base;
-    uint64_t h = st->problem_hash;
-    for (size_t i = 0; i < c->n_sets && s == EEH_OK; i++) {
-        s = eeh_problem_set(&work, c->sets[i], err);
-        h = eeh_fnv1a64(c->sets[i], strlen(c->sets[i]) + 1, h);
-    }
-    if (s == EEH_OK && (s = eeh_params_check(&work.params, err))) eeh_error_prefix(err, "after the assignments: ");
-    if (s == EEH_OK) {
-        st->base = work.params;
-        st->problem_hash = h;
-    }
-    eeh_problem_free(&work);
+    for (size_t i = 0; s == EEH_OK && i < c->n_sets; i++) s = eeh_study_set(st, c->sets[i], err);
+    if (s == EEH_OK && c->n_sets) s = eeh_study_check_base(st, err);
     return s;
 }
 

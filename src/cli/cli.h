@@ -9,7 +9,10 @@
 
 #include "eeh/params.h"
 #include "eeh/problem.h"
+#include "eeh/sim.h"
 #include "eeh/status.h"
+#include "eeh/study.h"
+#include <jansson.h>
 
 /* Exit codes. */
 enum { EEH_EXIT_OK = 0, EEH_EXIT_RUNTIME = 1, EEH_EXIT_INPUT = 2 };
@@ -44,6 +47,11 @@ extern const char eeh_usage_simulate[], eeh_usage_keys[], eeh_usage_modes[], eeh
 
 /* --- helpers (common.c) --- */
 
+/* Print "eeh: MSG" as one line on stderr, control characters escaped
+ * (\xNN). Every error of the command goes through here. */
+void eeh_cli_print_error(const char *msg);
+/* `--json -`: doc on stdout, flushed; errors "cannot write ... to stdout: strerror". */
+eeh_status eeh_cli_stdout_json(const json_t *doc, eeh_error *err);
 /* Print "eeh: MESSAGE" on stderr and return the exit code for st
  * (EEH_EXIT_INPUT for EEH_E_INPUT, else EEH_EXIT_RUNTIME). */
 int eeh_cli_error(const eeh_error *err);
@@ -59,8 +67,19 @@ int eeh_cli_value(int argc, char **argv, int *i, const char *name, const char **
 int eeh_cli_flag(const char *arg, const char *name);
 /* 1 if arg is -h or --help. */
 int eeh_cli_is_help(const char *arg);
+/* The working output folder of a command when --out is not given:
+ * EEH_CLI_OUT_ROOT/<problem name>[/sub] relative to the current directory
+ * (git-ignored; the committed references in results/ are written only by
+ * .ci/regenerate-results, which passes --out results/<name>). sub may be
+ * NULL. Returns 0, or -1 if it does not fit in n bytes. */
+#define EEH_CLI_OUT_ROOT "out"
+int eeh_cli_default_out(char *dir, size_t n, const char *problem, const char *sub);
 /* Print the usage of a command to fp. */
 void eeh_cli_print_usage(FILE *fp, const char *cmd);
+
+/* Print every warning of a summary (eeh_summary_warnings) on stderr as
+ * "eeh: warning: ...", one line each. */
+void eeh_cli_warnings(const eeh_summary *s);
 
 /* Long runs. A track run is "long" when its plan (eeh_run_plan_get) has
  * at least EEH_CLI_LONG_STEPS output steps over all its runs or an
@@ -100,5 +119,27 @@ void eeh_cli_problem_free(eeh_cli_problem *po);
 /* Read the problem, apply the --set values in order, run the cross-key
  * checks. */
 eeh_status eeh_cli_problem_load(const eeh_cli_problem *po, eeh_problem *pb, eeh_error *err);
+
+/* The options every study command shares (study_args.c):
+ *   [PROBLEM] --out DIR|--out=DIR --resume --quiet|-q --set KEY=VALUE...
+ *   -j N|--jobs N --progress --format png|svg|pdf
+ * o carries resume, quiet, sets, jobs, progress and plot_format for the
+ * library (the caller sets out_dir, stop, ...). */
+typedef struct eeh_cli_study {
+    eeh_cli_problem po;   /* PROBLEM and the --set values */
+    const char *out;      /* --out DIR; NULL = the command's default */
+    eeh_study_options o;
+} eeh_cli_study;
+/* A command's own options: handle argv[*i] like eeh_cli_problem_arg
+ * (1 consumed, 0 not ours, -1 error printed). */
+typedef int (*eeh_cli_extra_fn)(void *user, int argc, char **argv, int *i);
+/* Parse argv[1..]; need_problem: PROBLEM is required. 0 = ok, -1 = error
+ * printed (exit EEH_EXIT_INPUT; nothing to free). */
+int eeh_cli_study_args(eeh_cli_study *s, const char *cmd, int need_problem, int argc, char **argv,
+                       eeh_cli_extra_fn extra, void *user);
+/* Load the study (eeh_study_load), apply the --set values, their cross-key
+ * checks, and -j (st->threads). */
+eeh_status eeh_cli_study_load(const eeh_cli_study *s, eeh_study *st, eeh_error *err);
+void eeh_cli_study_free(eeh_cli_study *s);
 
 #endif

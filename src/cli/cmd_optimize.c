@@ -1,9 +1,13 @@
 /* cmd_optimize.c: `eeh optimize [PROBLEM]`, and the argument handling the
  * study runners share (`eeh scan`, `eeh pareto`).
  *
- *   eeh optimize|scan|pareto|calibrate [PROBLEM] [--out DIR] [--resume] [--quiet]
+ *   eeh optimize|scan|pareto|calibrate [PROBLEM] [--out DIR] [--resume] [--quiet] [--set K=V]...
+ *                                      [-j N] [--progress] [--format png|svg|pdf]
+ * (the options are parsed by eeh_cli_study_args, study_args.c)
  *
- * Reports go to results/<problem name>/ unless --out says otherwise.
+ * Reports go to the working folder out/<problem name>/ (git-ignored)
+ * unless --out says otherwise; results/ is written only by
+ * .ci/regenerate-results (--out results/<name>).
  * Ctrl-C stops the study cleanly: the search is force-stopped, the
  * best-so-far report is written, the journal allows --resume. */
 #include <math.h>
@@ -14,6 +18,7 @@
 
 #include "cli/cli.h"
 #include "cli/cmd_study.h"
+#include "eeh/report.h"
 #include "eeh/study.h"
 
 /* The one piece of global state: a signal handler can only reach a global. */
@@ -27,45 +32,36 @@ static void on_sigint(int sig)
 
 static const char *const names[] = {"optimize", "scan", "pareto", "calibrate"};
 
-static int usage(int which)
-{
-    fprintf(stderr, "usage: eeh %s %s [--out DIR] [--resume] [--quiet]\n", names[which],
-            which == EEH_CMD_OPTIMIZE ? "[PROBLEM]" : "PROBLEM");
-    return 2;
-}
-
 static const char *unit_of(const char *key)
 {
-    const eeh_param_info *in = eeh_param_find(key);
-    return in && strcmp(in->unit, "1") ? in->unit : "";
+    const char *u = eeh_param_unit(key);
+    return strcmp(u, "1") ? u : "";
 }
 
 static int calibrate(const char *problem, const char *out, eeh_study_options *o);
 
 int eeh_cmd_study_run(int which, int argc, char **argv)
 {
-    const char *problem = NULL, *out = NULL;
-    eeh_study_options o = {0};
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--resume")) o.resume = 1;
-        else if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q")) o.quiet = 1;
-        else if (!strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
-        else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) return usage(which), 0;
-        else if (argv[i][0] == '-') {
-            fprintf(stderr, "eeh %s: unknown option '%s'\n", names[which], argv[i]);
-            return usage(which);
-        } else if (!problem) problem = argv[i];
-        else return usage(which);
-    }
-    if (!problem && which != EEH_CMD_OPTIMIZE) return usage(which);
+    eeh_cli_study a;
+    if (eeh_cli_study_args(&a, names[which], which != EEH_CMD_OPTIMIZE, argc, argv, NULL, NULL)) return EEH_EXIT_INPUT;
+    eeh_study_options o = a.o;
 
     eeh_study st;
     eeh_error err = {0};
-    if (which == EEH_CMD_CALIBRATE) return calibrate(problem, out, &o);
-    if (eeh_study_load(&st, problem, &err)) return eeh_cli_error(&err);
+    if (which == EEH_CMD_CALIBRATE) {
+        int rc = a.o.n_sets || a.o.jobs
+                     ? eeh_cli_usage_error("calibrate", "--set and -j are not supported by calibrate yet")
+                     : calibrate(a.po.file, a.out, &o);
+        eeh_cli_study_free(&a);
+        return rc;
+    }
+    if (eeh_cli_study_load(&a, &st, &err)) {
+        eeh_cli_study_free(&a);
+        return eeh_cli_error(&err);
+    }
     char dir[EEH_PATH_LEN + 16];
-    snprintf(dir, sizeof dir, "%s", out ? out : "results/");
-    if (!out) strncat(dir, st.name, sizeof dir - strlen(dir) - 1);
+    if (a.out) snprintf(dir, sizeof dir, "%s", a.out);
+    else eeh_cli_default_out(dir, sizeof dir, st.name, NULL);
     o.out_dir = dir;
     o.stop = &interrupted;
 
@@ -81,8 +77,15 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
                    : which == EEH_CMD_SCAN   ? eeh_study_scan(&st, &o, &r, &err)
                                              : eeh_study_pareto(&st, &o, &r, &err);
     sigaction(SIGINT, &old, NULL);
-    if (s) return eeh_cli_error(&err);
-    if (which == EEH_CMD_PARETO) {
+    if (s) {
+        eeh_study_locate(&st, &err);
+        eeh_cli_study_free(&a);
+        return eeh_cli_error(&err);
+    }
+    if (o.quiet) {
+        /* --quiet: nothing on success; an interruption or a study without a
+         * successful evaluation is still said on stderr */
+    } else if (which == EEH_CMD_PARETO) {
         printf("front: %zu non-dominated points (%ld dominated removed) between %s and %s\n", r.n_points,
                r.pareto_dominated, st.objective, st.objective2);
     } else if (r.found) {
@@ -93,16 +96,33 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
                    unit_of(st.var[i].key));
         printf("; %s = %.8g (%s)\n", st.objective, r.best.f, st.maximize ? "maximised" : "minimised");
         for (size_t k = 0; k < st.n_con; k++) printf("  %s = %.6g\n", st.con[k].figure, r.best.g[k]);
+        for (size_t i = 0; i < st.n_var; i++) {
+            int side = eeh_study_at_bound(&st, i, r.best.x[i]);
+            char t[256];
+            if (!side) continue;
+            eeh_study_bound_text(&st, i, r.best.x[i], side, t, sizeof t);
+            printf("  %s\n", t);
+        }
     } else {
         printf("no successful evaluation before the interruption\n");
     }
-    printf("%ld evaluations simulated (%ld from the journal, %ld cache hits, %ld failed), %.2f s; %s%s%s\n",
-           r.counts.simulated, r.counts.resumed, r.counts.cache_hits, r.counts.failed, r.wall_time,
-           r.found || which == EEH_CMD_PARETO ? "report in " : "no report written", r.found || which == EEH_CMD_PARETO ? dir : "",
-           r.found || which == EEH_CMD_PARETO ? "/" : "");
+    if (which == EEH_CMD_SCAN && !o.quiet) {
+        long done = 0;
+        for (size_t j = 0; j < r.n_points; j++) done += r.points[j].seq > 0;
+        printf("%ld of %ld designs evaluated%s\n", done, r.planned, r.interrupted ? " (interrupted)" : "");
+    }
+    int wrote = r.found || which == EEH_CMD_PARETO;
+    if (!o.quiet)
+        printf("%ld evaluations simulated (%ld from the journal, %ld cache hits, %ld failed), %.2f s; %s%s%s\n",
+               r.counts.simulated, r.counts.resumed, r.counts.cache_hits, r.counts.failed, r.wall_time,
+               wrote ? "report in " : "no report written", wrote ? dir : "", wrote ? "/" : "");
+    else if (!r.found)
+        fprintf(stderr, "eeh %s: no successful evaluation; %s%s%s\n", names[which], wrote ? "report in " : "no report written",
+                wrote ? dir : "", wrote ? "/" : "");
     int rc = r.interrupted ? 130 : (r.found ? 0 : 1);
     if (r.interrupted) fprintf(stderr, "eeh %s: interrupted; best so far reported; continue with --resume\n", names[which]);
     eeh_study_result_free(&r);
+    eeh_cli_study_free(&a);
     return rc;
 }
 
@@ -118,8 +138,8 @@ static int calibrate(const char *problem, const char *out, eeh_study_options *o)
     if (eeh_calibration_load(&c, problem, &err)) return eeh_cli_error(&err);
     const eeh_study *st = eeh_calibration_study(c);
     char dir[EEH_PATH_LEN + 16];
-    snprintf(dir, sizeof dir, "%s", out ? out : "results/");
-    if (!out) strncat(dir, st->name, sizeof dir - strlen(dir) - 1);
+    if (out) snprintf(dir, sizeof dir, "%s", out);
+    else eeh_cli_default_out(dir, sizeof dir, st->name, NULL);
     o->out_dir = dir;
     o->stop = &interrupted;
     struct sigaction sa, old;

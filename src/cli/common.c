@@ -1,4 +1,5 @@
 /* common.c: helpers shared by the subcommands (errors, options, problem). */
+#include <errno.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -6,11 +7,36 @@
 #include <unistd.h>
 
 #include "cli/cli.h"
+#include "eeh/report.h"
+#include "report/json.h"
+
+void eeh_cli_print_error(const char *msg)
+{
+    const unsigned char *m = (const unsigned char *)msg;
+    fputs("eeh: ", stderr);
+    for (size_t i = 0; m[i]; i++) {
+        /* C0 controls, DEL and the C1 controls (UTF-8 C2 80..C2 9F) are
+         * shown as \xNN: an echoed value must not drive the terminal. */
+        if (m[i] < 0x20 || m[i] == 0x7f) fprintf(stderr, "\\x%02x", m[i]);
+        else if (m[i] == 0xc2 && m[i + 1] >= 0x80 && m[i + 1] <= 0x9f) fprintf(stderr, "\\xc2\\x%02x", m[++i]);
+        else if (m[i] == '\\' && m[i + 1] == 'x') fputs("\\\\", stderr); /* keep \xNN unambiguous */
+        else fputc(m[i], stderr);
+    }
+    fputc('\n', stderr);
+}
+
+eeh_status eeh_cli_stdout_json(const json_t *doc, eeh_error *err)
+{
+    errno = 0;
+    if (eeh_json_write(stdout, doc, err) || fflush(stdout) != 0)
+        return eeh_fail(err, EEH_E_IO, "cannot write the JSON to stdout: %s", strerror(errno ? errno : EIO));
+    return EEH_OK;
+}
 #include "eeh/sim.h"
 
 int eeh_cli_error(const eeh_error *err)
 {
-    fprintf(stderr, "eeh: %s\n", err->msg[0] ? err->msg : eeh_status_name(err->status));
+    eeh_cli_print_error(err->msg[0] ? err->msg : eeh_status_name(err->status));
     return err->status == EEH_E_INPUT ? EEH_EXIT_INPUT : EEH_EXIT_RUNTIME;
 }
 
@@ -21,7 +47,9 @@ int eeh_cli_usage_error(const char *cmd, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    fprintf(stderr, "eeh: %s: %s (see `eeh help %s`)\n", cmd, msg, cmd);
+    char line[700];
+    snprintf(line, sizeof line, "%s: %s (see `eeh help %s`)", cmd, msg, cmd);
+    eeh_cli_print_error(line);
     return EEH_EXIT_INPUT;
 }
 
@@ -38,12 +66,21 @@ int eeh_cli_value(int argc, char **argv, int *i, const char *name, const char **
         return 1;
     }
     if (a[n] != '\0') return 0;
-    if (*i + 1 >= argc) {
+    /* "--out --resume" is a missing value, not a directory named --resume
+     * (such a value can still be given as --out=--resume) */
+    if (*i + 1 >= argc || strncmp(argv[*i + 1], "--", 2) == 0) {
         eeh_cli_usage_error(argv[0], "option %s needs a value", name);
         return -1;
     }
     *value = argv[++*i];
     return 1;
+}
+
+int eeh_cli_default_out(char *dir, size_t n, const char *problem, const char *sub)
+{
+    int k = sub ? snprintf(dir, n, "%s/%s/%s", EEH_CLI_OUT_ROOT, problem, sub)
+                : snprintf(dir, n, "%s/%s", EEH_CLI_OUT_ROOT, problem);
+    return k < 0 || (size_t)k >= n ? -1 : 0;
 }
 
 void eeh_cli_print_usage(FILE *fp, const char *cmd)
@@ -91,7 +128,10 @@ eeh_status eeh_cli_problem_load(const eeh_cli_problem *po, eeh_problem *pb, eeh_
     for (size_t k = 0; k < po->n_sets; k++)
         if ((st = eeh_problem_set(pb, po->sets[k], err)) != EEH_OK) return st;
     if (po->n_sets && (st = eeh_params_check(&pb->params, err)) != EEH_OK) {
-        eeh_error_prefix(err, "after --set: ");
+        char before[sizeof err->msg];
+        memcpy(before, err->msg, sizeof before);
+        eeh_problem_locate(pb, err);
+        if (strcmp(before, err->msg) == 0) eeh_error_prefix(err, "after --set: ");
         return st;
     }
     return EEH_OK;
@@ -144,4 +184,11 @@ void eeh_cli_progress_end(eeh_cli_progress *pr)
 {
     if (pr->shown) fprintf(stderr, "\r\033[K");
     pr->shown = 0;
+}
+
+void eeh_cli_warnings(const eeh_summary *s)
+{
+    char w[8][EEH_WARNING_LEN];
+    size_t n = eeh_summary_warnings(s, w, 8);
+    for (size_t i = 0; i < n && i < 8; i++) fprintf(stderr, "eeh: warning: %s\n", w[i]);
 }

@@ -45,7 +45,9 @@ int main(int argc, char **argv)
         if (argc == 3 && strcmp(argv[2], "--man") == 0) return eeh_cli_man(stdout);
         if (argc == 3 && strcmp(argv[2], "--bash-completion") == 0) return eeh_cli_bash_completion(stdout);
         if (!eeh_cli_find(argv[2])) {
-            fprintf(stderr, "eeh: help: unknown command '%s' (see `eeh --help`)\n", argv[2]);
+            char msg[400];
+            snprintf(msg, sizeof msg, "help: unknown command '%.300s' (see `eeh --help`)", argv[2]);
+            eeh_cli_print_error(msg);
             return EEH_EXIT_INPUT;
         }
         eeh_cli_print_usage(stdout, argv[2]);
@@ -53,7 +55,9 @@ int main(int argc, char **argv)
     }
     const eeh_cli_command *c = eeh_cli_find(cmd);
     if (!c) {
-        fprintf(stderr, "eeh: unknown command '%s' (see `eeh --help`)\n", cmd);
+        char msg[400];
+        snprintf(msg, sizeof msg, "unknown command '%.300s' (see `eeh --help`)", cmd);
+        eeh_cli_print_error(msg);
         return EEH_EXIT_INPUT;
     }
     for (int i = 2; i < argc; i++) {

@@ -1,5 +1,6 @@
 /* json.c: the summary document of a run, as a jansson value. Pure: no file
  * system; the caller writes it (atomically). */
+#include <errno.h>
 #include <math.h>
 #include <string.h>
 
@@ -68,6 +69,13 @@ json_t *eeh_summary_json(const eeh_params *p, const eeh_summary *s, const eeh_re
         bad |= json_object_set_new(doc, "integrator", json_string(integrator)) != 0;
         bad |= json_object_set_new(doc, "window",
                                    json_pack("[oo]", eeh_json_number(s->window_start), eeh_json_number(s->window_end))) != 0;
+        char w[8][EEH_WARNING_LEN];
+        size_t nw = eeh_summary_warnings(s, w, 8);
+        json_t *wa = json_array();
+        bad |= !wa;
+        for (size_t i = 0; i < nw && i < 8 && !bad; i++) bad |= json_array_append_new(wa, json_string(w[i])) != 0;
+        bad |= json_object_set_new(doc, "valid", json_boolean(eeh_summary_valid(s))) != 0;
+        bad |= json_object_set_new(doc, "warnings", wa) != 0;
         bad |= json_object_set(doc, "summary", summary) != 0;
         bad |= json_object_set(doc, "units", units) != 0;
         bad |= json_object_set_new(doc, "params", eeh_params_json(p)) != 0;
@@ -88,8 +96,9 @@ static int dump_cb(const char *buf, size_t size, void *data)
 
 eeh_status eeh_json_write(FILE *fp, const json_t *j, eeh_error *err)
 {
+    errno = 0;
     if (json_dump_callback(j, dump_cb, fp, EEH_JSON_FLAGS) != 0 || fputc('\n', fp) == EOF)
-        return eeh_fail(err, EEH_E_IO, "cannot write JSON");
+        return eeh_fail(err, EEH_E_IO, "cannot write JSON: %s", strerror(errno ? errno : EIO));
     return EEH_OK;
 }
 
@@ -140,6 +149,20 @@ json_t *eeh_keys_doc(void)
             json_object_set_new(o, "values", v);
         }
         json_object_set_new(o, "doc", json_string(t[i].doc));
+        /* its aliases (another name and unit; accepted wherever the key is) */
+        size_t na;
+        const eeh_param_alias *al = eeh_param_aliases(&na);
+        json_t *aa = NULL;
+        for (size_t k = 0; k < na; k++) {
+            if (strcmp(al[k].target, t[i].key)) continue;
+            if (!aa) json_object_set_new(o, "aliases", aa = json_array());
+            json_t *a = json_object();
+            json_object_set_new(a, "key", json_string(al[k].key));
+            json_object_set_new(a, "unit", json_string(al[k].unit));
+            json_object_set_new(a, "per_si", json_real(al[k].per_si));
+            json_object_set_new(a, "doc", json_string(al[k].doc));
+            json_array_append_new(aa, a);
+        }
     }
     return arr;
 }

@@ -193,7 +193,7 @@ static eeh_status target_done(eeh_calibration *c, cal_target *t, const tseen *s,
     if (s->trace) {
         if (!s->column) return bad(file, s->trace, err, "a trace target needs column = NAME (a column of the CSV header)");
         if (t->kind != T_VALUE) return bad(file, s->trace, err, "a trace target is a value target (no argmax/argmin/max/min)");
-        char path[EEH_PATH_LEN + 300], why[300];
+        char path[EEH_PATH_LEN + 300], why[1024];
         const char *slash = strrchr(file, '/');
         if (s->trace->value[0] == '/' || !slash)
             snprintf(path, sizeof path, "%s", s->trace->value);
@@ -1559,7 +1559,7 @@ static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, c
         eeh_plot_draw dr[2] = {EEH_DRAW_LINES, EEH_DRAW_MARKER};
         char title[160];
         snprintf(title, sizeof title, "fitted / target value (targets 1..%zu as in the table)", c->n);
-        eeh_plot_style sty = {title, "target number", "fitted / target", NULL, 0, 0, 0, dr, 0, 0, NULL};
+        eeh_plot_style sty = {.title = title, .xlabel = "target number", .ylabel = "fitted / target", .draw = dr};
         eeh_error pe = {0};
         eeh_commit_mark m = eeh_commit_save(&g);
         snprintf(path, sizeof path, "%s/fit.png", o->out_dir);

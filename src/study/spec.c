@@ -141,7 +141,7 @@ static int parse_bool_sense(const char *v, int *maximize)
 
 static const char *const study_keys =
     "algorithm, local, maxeval, maxtime, xtol_rel, ftol_rel, seed, starts, local_maxeval, local_step, threads, "
-    "penalty, slice_points, confirm, confirm_maxeval, confirm_step";
+    "penalty, slice_points, confirm, confirm_maxeval, confirm_step, invalid";
 
 static eeh_status study_entry(ctx *c, eeh_study *st, const eeh_problem_entry *en)
 {
@@ -165,6 +165,12 @@ static eeh_status study_entry(ctx *c, eeh_study *st, const eeh_problem_entry *en
     }
     if (!strcmp(k, "confirm_maxeval")) return integer(c, en, 1, 1e8, &st->confirm_maxeval);
     if (!strcmp(k, "confirm_step")) return num_range(c, en, 0, 1, 1, &st->confirm_step);
+    if (!strcmp(k, "invalid")) {
+        static const char *const rule[] = {"infeasible", "accept", "fail"};
+        for (int i = 0; i < 3; i++)
+            if (!strcmp(en->value, rule[i])) return st->invalid = i, EEH_OK;
+        return bad(c, en, "allowed infeasible, accept or fail");
+    }
     if (!strcmp(k, "seed")) {
         int s = 0;
         eeh_status r = integer(c, en, 0, 2147483647.0, &s);
@@ -270,6 +276,7 @@ static void defaults(eeh_study *st)
     st->confirm = 0;
     st->confirm_maxeval = 12;
     st->confirm_step = 0.1;
+    st->invalid = EEH_INVALID_INFEASIBLE;
     st->scan_method = EEH_SCAN_GRID;
     st->scan_points = 21;
     st->scan_samples = 100;
@@ -283,6 +290,7 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
     ctx c = {pb, pb->path[0] ? pb->path : "(built-in problem)", err};
     defaults(st);
     st->base = pb->params;
+    memcpy(st->key_line, pb->key_line, sizeof st->key_line);
     snprintf(st->path, sizeof st->path, "%s", pb->path);
     snprintf(st->name, sizeof st->name, "%s", pb->name[0] ? pb->name : "default");
 
@@ -365,6 +373,7 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
                 return bad(&c, en, "unknown key; allowed min, max, aggregate");
             }
         } else if (!strcmp(sec, "scan")) {
+            st->has_scan = 1;
             if (!strcmp(en->key, "method")) {
                 if (!strcmp(en->value, "grid")) st->scan_method = EEH_SCAN_GRID;
                 else if (!strcmp(en->value, "lhs")) st->scan_method = EEH_SCAN_LHS;
@@ -479,6 +488,52 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
         return bad(&c, scan_ref_label, "a label needs its line: add reference = VALUE (objective's unit) to [scan]");
     (void)scan_method;
     return EEH_OK;
+}
+
+eeh_status eeh_study_set(eeh_study *st, const char *assignment, eeh_error *err)
+{
+    eeh_problem *pb = malloc(sizeof *pb);
+    if (!pb) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    eeh_problem_init(pb);
+    pb->params = st->base;
+    memcpy(pb->key_line, st->key_line, sizeof pb->key_line);
+    eeh_status s = eeh_problem_set(pb, assignment, err);
+    if (s == EEH_OK) {
+        size_t n;
+        const eeh_param_info *t = eeh_param_table(&n);
+        for (size_t k = 0; k < st->n_var; k++) {
+            const eeh_param_info *info = eeh_param_find(st->var[k].key);
+            if (info && pb->key_line[info - t] == EEH_KEY_FROM_SET && st->key_line[info - t] != EEH_KEY_FROM_SET) {
+                s = eeh_fail(err, EEH_E_INPUT,
+                             "--set %s: %s is a design variable of this study ([variable %s], line %d); allowed "
+                             "only other keys (change the variable's bounds in the problem file)",
+                             assignment, st->var[k].key, st->var[k].key, st->var[k].line);
+                break;
+            }
+        }
+    }
+    if (s == EEH_OK) {
+        st->base = pb->params;
+        memcpy(st->key_line, pb->key_line, sizeof st->key_line);
+        /* the problem is the file plus its overrides (the same hash as
+         * the library's eeh_case_set assignments, src/api/api.c) */
+        st->problem_hash = eeh_fnv1a64(assignment, strlen(assignment) + 1, st->problem_hash);
+    }
+    eeh_problem_free(pb);
+    free(pb);
+    return s;
+}
+
+eeh_status eeh_study_check_base(const eeh_study *st, eeh_error *err)
+{
+    eeh_status s = eeh_params_check(&st->base, err);
+    if (s) eeh_study_locate(st, err);
+    return s;
+}
+
+void eeh_study_locate(const eeh_study *st, eeh_error *err)
+{
+    eeh_locate_error(st->path, st->key_line, &st->base, err);
 }
 
 /* ---- transforms ---- */
