@@ -4,12 +4,12 @@ if (!exists("datafile")) datafile = 'scan.dat'
 set terminal pngcairo size 1000,600 noenhanced font 'sans,10'
 set output outfile
 set grid
-set key outside right top
-set title "paf"
-set xlabel "lever.ratio [1]"
-set ylabel "lever.EI [N m^2]"
+set key above horizontal samplen 2 spacing 1 font ',9'
+set title "scan of paf over the grid of lever.ratio and lever.EI"
+set xlabel "leverage ratio r_l = l_a / l_b"
+set ylabel "lever bending stiffness E_l I_l [N·m²]"
 set logscale y
-set cblabel "paf [1]"
+set cblabel "power amplification factor"
 set view map
 set pm3d map corners2color c1
 set key off

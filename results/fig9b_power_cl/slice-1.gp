@@ -4,10 +4,13 @@ if (!exists("datafile")) datafile = 'slice-1.dat'
 set terminal pngcairo size 1000,600 noenhanced font 'sans,10'
 set output outfile
 set grid
-set key outside right top
-set title "power_mean along harvester.Cl through the search (one-way) optimum"
-set xlabel "harvester.Cl [N s/m]"
-set ylabel "power_mean [W]"
+set key above horizontal samplen 2 spacing 1 font ',9'
+set title "mean electrical power over the window along harvester.Cl (equivalent electromagnetic damping C_l) over its search range, through the one-way optimum"
+set xlabel "equivalent electromagnetic damping C_l [N·s/m]"
+set ylabel "mean electrical power over the window [W]"
 set logscale x
-plot datafile index 0 using 1:2 with linespoints pt 7 ps 0.6 lw 1.5 title "power_mean", \
-     datafile index 1 using 1:2 with points pt 7 ps 2 title "optimum"
+set xrange [0.758577575:13182.5674]
+set key on
+plot datafile index 0 using 1:2 with linespoints pt 7 ps 0.6 lw 1.5 title "one-way", \
+     datafile index 1 using 1:2 with points pt 7 ps 2 title "one-way optimum", \
+     datafile index 2 using 1:2 with points pt 7 ps 2 title "two-way optimum"

@@ -4,10 +4,11 @@ if (!exists("datafile")) datafile = 'scenarios.dat'
 set terminal pngcairo size 1000,600 noenhanced font 'sans,10'
 set output outfile
 set grid
-set key outside right top
+set key above horizontal samplen 2 spacing 1 font ',9'
 set title "energy_per_day per scenario: robust and nominal designs"
-set xlabel "vehicle.speed [m/s]"
-set ylabel "energy_per_day [J/day]"
+set xlabel "train speed [m/s]"
+set ylabel "[traffic] trains_per_day x energy [J/day]"
+set key on
 plot datafile index 0 using 1:2 with points pt 7 ps 0.5 title "robust optimum", \
      datafile index 1 using 1:2 with points pt 7 ps 0.5 title "nominal optimum", \
      datafile index 2 using 1:2 with linespoints pt 7 ps 0.6 lw 1.5 title "robust, weighted mean", \

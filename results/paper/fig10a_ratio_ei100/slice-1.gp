@@ -4,9 +4,11 @@ if (!exists("datafile")) datafile = 'slice-1.dat'
 set terminal pngcairo size 1000,600 noenhanced font 'sans,10'
 set output outfile
 set grid
-set key outside right top
-set title "paf along lever.ratio through the search (one-way) optimum"
-set xlabel "lever.ratio [1]"
-set ylabel "paf [1]"
-plot datafile index 0 using 1:2 with linespoints pt 7 ps 0.6 lw 1.5 title "paf", \
-     datafile index 1 using 1:2 with points pt 7 ps 2 title "optimum"
+set key above horizontal samplen 2 spacing 1 font ',9'
+set title "power amplification factor along lever.ratio (leverage ratio r_l = l_a / l_b) over its search range, through the one-way optimum"
+set xlabel "leverage ratio r_l = l_a / l_b"
+set ylabel "power amplification factor"
+set key on
+plot datafile index 0 using 1:2 with linespoints pt 7 ps 0.6 lw 1.5 title "one-way", \
+     datafile index 1 using 1:2 with points pt 7 ps 2 title "one-way optimum", \
+     datafile index 2 using 1:2 with points pt 7 ps 2 title "two-way optimum"

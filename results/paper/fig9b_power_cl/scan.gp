@@ -4,9 +4,11 @@ if (!exists("datafile")) datafile = 'scan.dat'
 set terminal pngcairo size 1000,600 noenhanced font 'sans,10'
 set output outfile
 set grid
-set key outside right top
-set title "power_mean along harvester.Cl"
-set xlabel "harvester.Cl [N s/m]"
-set ylabel "power_mean [W]"
+set key above horizontal samplen 2 spacing 1 font ',9'
+set title "scan: power_mean along harvester.Cl"
+set xlabel "equivalent electromagnetic damping C_l [N·s/m]"
+set ylabel "mean electrical power over the window [W]"
 set logscale x
+set xrange [0.758577575:13182.5674]
+set key off
 plot datafile index 0 using 1:2 with linespoints pt 7 ps 0.6 lw 1.5 title ""
