@@ -76,19 +76,6 @@ void eeh_calibration_free(eeh_calibration *c) { free(c); }
 
 /* ---- parsing ---- */
 
-static eeh_status bad(const char *file, const eeh_problem_entry *en, eeh_error *err, const char *fmt, ...)
-    __attribute__((format(printf, 4, 5)));
-static eeh_status bad(const char *file, const eeh_problem_entry *en, eeh_error *err, const char *fmt, ...)
-{
-    char what[400];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(what, sizeof what, fmt, ap);
-    va_end(ap);
-    return eeh_fail(err, EEH_E_INPUT, "%s:%d: [%s] %s = '%s': %s", file, en->line, en->section, en->key, en->value,
-                    what);
-}
-
 static int parse_num(const char *s, double *v)
 {
     char *end = NULL;
@@ -187,12 +174,12 @@ static eeh_status target_done(eeh_calibration *c, cal_target *t, const tseen *s,
         return eeh_fail(err, EEH_E_INPUT, "%s:%d: [%s]: needs value = NUMBER or trace = CSV (with column, statistic)",
                         file, s->first->line, s->first->section);
     if (s->value && s->trace)
-        return bad(file, s->trace, err, "give value or trace, not both (value at line %d)", s->value->line);
+        return study_entry_fail(file, s->trace, err, "give value or trace, not both (value at line %d)", s->value->line);
     if ((s->column || s->statistic) && !s->trace)
-        return bad(file, s->column ? s->column : s->statistic, err, "needs trace = CSV in this section");
+        return study_entry_fail(file, s->column ? s->column : s->statistic, err, "needs trace = CSV in this section");
     if (s->trace) {
-        if (!s->column) return bad(file, s->trace, err, "a trace target needs column = NAME (a column of the CSV header)");
-        if (t->kind != T_VALUE) return bad(file, s->trace, err, "a trace target is a value target (no argmax/argmin/max/min)");
+        if (!s->column) return study_entry_fail(file, s->trace, err, "a trace target needs column = NAME (a column of the CSV header)");
+        if (t->kind != T_VALUE) return study_entry_fail(file, s->trace, err, "a trace target is a value target (no argmax/argmin/max/min)");
         char path[EEH_PATH_LEN + 300], why[1024];
         const char *slash = strrchr(file, '/');
         if (s->trace->value[0] == '/' || !slash)
@@ -201,31 +188,31 @@ static eeh_status target_done(eeh_calibration *c, cal_target *t, const tseen *s,
             snprintf(path, sizeof path, "%.*s/%s", (int)(slash - file), file, s->trace->value);
         const char *stat = s->statistic ? s->statistic->value : "rms";
         if (trace_stat(path, s->column->value, stat, &t->value, why, sizeof why))
-            return bad(file, s->trace, err, "%s", why);
+            return study_entry_fail(file, s->trace, err, "%s", why);
         snprintf(t->source, sizeof t->source, "%.8s of column %.60s of %.300s", stat, s->column->value, s->trace->value);
     } else {
         snprintf(t->source, sizeof t->source, "given");
     }
     const eeh_problem_entry *ve = s->value ? s->value : s->trace;
     if (t->log_res && !(t->value > 0))
-        return bad(file, ve, err, "scale = log needs a target value > 0 (got %g)", t->value);
+        return study_entry_fail(file, ve, err, "scale = log needs a target value > 0 (got %g)", t->value);
     if (!t->log_res && t->value == 0)
-        return bad(file, ve, err, "a relative residual needs a target value != 0; use a nonzero value");
+        return study_entry_fail(file, ve, err, "a relative residual needs a target value != 0; use a nonzero value");
     if (t->kind == T_VALUE) {
         const eeh_problem_entry *x = s->lower ? s->lower : s->upper ? s->upper : s->sscale ? s->sscale : s->points ? s->points : s->xtol;
-        if (x) return bad(file, x, err, "only for an argmax, argmin, max or min target");
+        if (x) return study_entry_fail(file, x, err, "only for an argmax, argmin, max or min target");
     } else {
         const eeh_param_info *info = eeh_param_find(t->inner.key);
-        if (!info) return bad(file, s->search, err, "unknown key '%s' (run `eeh keys` for the list)", t->inner.key);
+        if (!info) return study_entry_fail(file, s->search, err, "unknown key '%s' (run `eeh keys` for the list)", t->inner.key);
         if (info->type != EEH_PT_REAL && info->type != EEH_PT_INT)
-            return bad(file, s->search, err, "'%s' is not a number key; allowed a real or integer key", t->inner.key);
+            return study_entry_fail(file, s->search, err, "'%s' is not a number key; allowed a real or integer key", t->inner.key);
         for (size_t i = 0; i < st->n_var; i++)
             if (!strcmp(st->var[i].key, t->inner.key))
-                return bad(file, s->search, err,
+                return study_entry_fail(file, s->search, err,
                            "'%s' is a calibration variable ([variable %s] at line %d); the inner search would override it",
                            t->inner.key, t->inner.key, st->var[i].line);
         if (study_overrides_has(&t->ov, t->inner.key))
-            return bad(file, s->search, err, "'%s' is also in this target's set = list", t->inner.key);
+            return study_entry_fail(file, s->search, err, "'%s' is also in this target's set = list", t->inner.key);
         if (!s->lower || !s->upper)
             return eeh_fail(err, EEH_E_INPUT, "%s:%d: [%s]: %s = %s needs lower and upper (the search range)", file,
                             s->search->line, s->first->section, kind_names[t->kind], t->inner.key);
@@ -242,13 +229,13 @@ static eeh_status target_done(eeh_calibration *c, cal_target *t, const tseen *s,
                             s->lower->line, s->first->section, t->inner.lower, t->inner.upper, r, info->unit);
         }
         if (t->inner.log_scale && !(t->inner.lower > 0))
-            return bad(file, s->sscale, err, "allowed only with lower > 0");
+            return study_entry_fail(file, s->sscale, err, "allowed only with lower > 0");
         if (info->type == EEH_PT_INT) t->inner.step = 1;
     }
     for (size_t i = 0; i < t->ov.n; i++)
         for (size_t j = 0; j < st->n_var; j++)
             if (!strcmp(t->ov.key[i], st->var[j].key))
-                return bad(file, s->set, err, "'%s' is a calibration variable ([variable %s] at line %d); a target cannot fix it",
+                return study_entry_fail(file, s->set, err, "'%s' is a calibration variable ([variable %s] at line %d); a target cannot fix it",
                            t->ov.key[i], t->ov.key[i], st->var[j].line);
     t->line = s->first->line;
     return EEH_OK;
@@ -266,50 +253,50 @@ static eeh_status target_entry(eeh_calibration *c, cal_target *t, tseen *s, cons
     }
     if (!strcmp(k, "figure")) {
         if (!known_figure(v))
-            return bad(file, en, err, "unknown summary figure '%s' (the figures are listed in docs/study-format.md)", v);
+            return study_entry_fail(file, en, err, "unknown summary figure '%s' (the figures are listed in docs/study-format.md)", v);
         snprintf(t->figure, sizeof t->figure, "%.*s", (int)sizeof t->figure - 1, v);
         s->figure = en;
         return EEH_OK;
     }
     if (!strcmp(k, "value") || !strcmp(k, "weight") || !strcmp(k, "lower") || !strcmp(k, "upper") ||
         !strcmp(k, "xtol")) {
-        if (!parse_num(v, &d)) return bad(file, en, err, "not a finite number");
+        if (!parse_num(v, &d)) return study_entry_fail(file, en, err, "not a finite number");
         if (!strcmp(k, "value")) t->value = d, s->value = en;
         else if (!strcmp(k, "weight")) {
-            if (!(d >= 0)) return bad(file, en, err, "allowed a weight >= 0 (0 = reported, not fitted)");
+            if (!(d >= 0)) return study_entry_fail(file, en, err, "allowed a weight >= 0 (0 = reported, not fitted)");
             t->weight = d, s->weight = en;
         } else if (!strcmp(k, "lower")) t->inner.lower = d, s->lower = en;
         else if (!strcmp(k, "upper")) t->inner.upper = d, s->upper = en;
         else {
-            if (!(d > 0 && d <= 0.1)) return bad(file, en, err, "allowed (0, 0.1] (a fraction of the range)");
+            if (!(d > 0 && d <= 0.1)) return study_entry_fail(file, en, err, "allowed (0, 0.1] (a fraction of the range)");
             t->xtol = d, s->xtol = en;
         }
         return EEH_OK;
     }
     if (!strcmp(k, "points")) {
-        if (!parse_num(v, &d) || d != floor(d) || d < 3 || d > 1000) return bad(file, en, err, "allowed an integer in [3, 1000]");
+        if (!parse_num(v, &d) || d != floor(d) || d < 3 || d > 1000) return study_entry_fail(file, en, err, "allowed an integer in [3, 1000]");
         t->points = (int)d, s->points = en;
         return EEH_OK;
     }
     if (!strcmp(k, "scale")) {
         if (!strcmp(v, "relative")) t->log_res = 0;
         else if (!strcmp(v, "log")) t->log_res = 1;
-        else return bad(file, en, err, "allowed relative or log");
+        else return study_entry_fail(file, en, err, "allowed relative or log");
         s->scale = en;
         return EEH_OK;
     }
     if (!strcmp(k, "search_scale")) {
         if (!strcmp(v, "linear")) t->inner.log_scale = 0;
         else if (!strcmp(v, "log")) t->inner.log_scale = 1;
-        else return bad(file, en, err, "allowed linear or log");
+        else return study_entry_fail(file, en, err, "allowed linear or log");
         s->sscale = en;
         return EEH_OK;
     }
     for (int kind = T_ARGMAX; kind <= T_MIN; kind++)
         if (!strcmp(k, kind_names[kind])) {
-            if (s->search) return bad(file, en, err, "one of argmax, argmin, max, min only (already %s at line %d)", s->search->key, s->search->line);
+            if (s->search) return study_entry_fail(file, en, err, "one of argmax, argmin, max, min only (already %s at line %d)", s->search->key, s->search->line);
             t->kind = kind;
-            if (strlen(v) >= sizeof t->inner.key) return bad(file, en, err, "key too long");
+            if (strlen(v) >= sizeof t->inner.key) return study_entry_fail(file, en, err, "key too long");
             snprintf(t->inner.key, sizeof t->inner.key, "%.*s", (int)sizeof t->inner.key - 1, v);
             s->search = en;
             return EEH_OK;
@@ -320,9 +307,9 @@ static eeh_status target_entry(eeh_calibration *c, cal_target *t, tseen *s, cons
         static const char *const ok[] = {"rms", "mean", "std", "max", "min", "absmax", NULL};
         for (int i = 0; ok[i]; i++)
             if (!strcmp(v, ok[i])) return s->statistic = en, EEH_OK;
-        return bad(file, en, err, "allowed rms, mean, std, max, min, absmax");
+        return study_entry_fail(file, en, err, "allowed rms, mean, std, max, min, absmax");
     }
-    return bad(file, en, err, "unknown key; allowed set, figure, value, weight, scale, argmax, argmin, max, min, lower, "
+    return study_entry_fail(file, en, err, "unknown key; allowed set, figure, value, weight, scale, argmax, argmin, max, min, lower, "
                               "upper, search_scale, points, xtol, trace, column, statistic");
 }
 
@@ -330,17 +317,17 @@ static eeh_status calibrate_entry(eeh_calibration *c, const eeh_problem_entry *e
 {
     double d;
     if (!strcmp(en->key, "fd_step")) {
-        if (!parse_num(en->value, &d) || !(d > 0 && d <= 0.25)) return bad(file, en, err, "allowed (0, 0.25] (a fraction of each range)");
+        if (!parse_num(en->value, &d) || !(d > 0 && d <= 0.25)) return study_entry_fail(file, en, err, "allowed (0, 0.25] (a fraction of each range)");
         c->fd_step = d;
     } else if (!strcmp(en->key, "singular_ratio")) {
-        if (!parse_num(en->value, &d) || !(d > 0 && d < 1)) return bad(file, en, err, "allowed (0, 1)");
+        if (!parse_num(en->value, &d) || !(d > 0 && d < 1)) return study_entry_fail(file, en, err, "allowed (0, 1)");
         c->singular_ratio = d;
     } else if (!strcmp(en->key, "sensitivity")) {
         if (!strcmp(en->value, "yes")) c->sensitivity = 1;
         else if (!strcmp(en->value, "no")) c->sensitivity = 0;
-        else return bad(file, en, err, "allowed yes or no");
+        else return study_entry_fail(file, en, err, "allowed yes or no");
     } else {
-        return bad(file, en, err, "unknown key; allowed fd_step, singular_ratio, sensitivity");
+        return study_entry_fail(file, en, err, "unknown key; allowed fd_step, singular_ratio, sensitivity");
     }
     return EEH_OK;
 }

@@ -16,12 +16,22 @@
 
 #include <nlopt.h>
 #include <pthread.h>
+#include <stdarg.h>
 #include <jansson.h>
 #include <stdio.h>
 
 #include "eeh/evaluate.h"
 #include "eeh/study.h"
 
+
+/* ---- errors of study-section entries (spec.c) ---- */
+/* The one-line input error of an entry: "FILE:LINE: [section] key = 'value':
+ * <what>" (en NULL: "FILE: <what>"); returns EEH_E_INPUT. Used by every
+ * study-section reader (spec.c, scenario.c, calibrate.c). */
+eeh_status study_entry_fail(const char *file, const eeh_problem_entry *en, eeh_error *err, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+eeh_status study_entry_vfail(const char *file, const eeh_problem_entry *en, eeh_error *err, const char *fmt,
+                             va_list ap);
 
 /* ---- algorithms ---- */
 int study_alg_constrained(int alg);  /* supports NLopt inequality constraints */

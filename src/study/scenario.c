@@ -29,19 +29,6 @@ int study_scen_section(const char *section)
     return !strncmp(section, "scenario ", 9) || !strcmp(section, "scenarios") || !strcmp(section, "traffic");
 }
 
-static eeh_status bad(const char *file, const eeh_problem_entry *en, eeh_error *err, const char *fmt, ...)
-    __attribute__((format(printf, 4, 5)));
-static eeh_status bad(const char *file, const eeh_problem_entry *en, eeh_error *err, const char *fmt, ...)
-{
-    char what[400];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(what, sizeof what, fmt, ap);
-    va_end(ap);
-    return eeh_fail(err, EEH_E_INPUT, "%s:%d: [%s] %s = '%s': %s", file, en->line, en->section, en->key, en->value,
-                    what);
-}
-
 static int number(const char *s, double *v)
 {
     char *end;
@@ -64,14 +51,14 @@ eeh_status study_aggregate_parse(const char *file, const eeh_problem_entry *en, 
     if (!strcmp(v, "max")) return *agg = EEH_AGG_MAX, EEH_OK;
     if (constraint && !strcmp(v, "worst")) return *agg = EEH_AGG_WORST, EEH_OK;
     if (!strncmp(v, "quantile:", 9)) {
-        if (!number(v + 9, p) || *p < 0 || *p > 1) return bad(file, en, err, "%s", allowed);
+        if (!number(v + 9, p) || *p < 0 || *p > 1) return study_entry_fail(file, en, err, "%s", allowed);
         return *agg = EEH_AGG_QUANTILE, EEH_OK;
     }
     if (!strncmp(v, "cvar:", 5)) {
-        if (!number(v + 5, p) || !(*p > 0) || *p > 1) return bad(file, en, err, "%s", allowed);
+        if (!number(v + 5, p) || !(*p > 0) || *p > 1) return study_entry_fail(file, en, err, "%s", allowed);
         return *agg = EEH_AGG_CVAR, EEH_OK;
     }
-    return bad(file, en, err, "%s", allowed);
+    return study_entry_fail(file, en, err, "%s", allowed);
 }
 
 void study_aggregate_text(int agg, double p, char *buf, size_t n)
@@ -159,30 +146,30 @@ static eeh_status parse_lists(const char *file, const eeh_problem_entry *en, lis
     char *save = NULL;
     for (char *part = strtok_r(buf, ";", &save); part; part = strtok_r(NULL, ";", &save)) {
         char *colon = strchr(part, ':');
-        if (!colon) return bad(file, en, err, "'%s' is not KEY: v1 v2 ... (lists separated by ';')", part);
+        if (!colon) return study_entry_fail(file, en, err, "'%s' is not KEY: v1 v2 ... (lists separated by ';')", part);
         *colon = '\0';
         char *k = part;
         while (*k == ' ' || *k == '\t') k++;
         char *ke = k + strlen(k);
         while (ke > k && (ke[-1] == ' ' || ke[-1] == '\t')) *--ke = '\0';
-        if (*nls == max) return bad(file, en, err, "at most %zu lists", max);
+        if (*nls == max) return study_entry_fail(file, en, err, "at most %zu lists", max);
         list *l = &ls[*nls];
         memset(l, 0, sizeof *l);
-        if (!k[0] || strlen(k) >= sizeof l->key) return bad(file, en, err, "a list without its KEY");
+        if (!k[0] || strlen(k) >= sizeof l->key) return study_entry_fail(file, en, err, "a list without its KEY");
         for (size_t i = 0; i < *nls; i++)
-            if (!strcmp(ls[i].key, k)) return bad(file, en, err, "key '%s' listed twice", k);
+            if (!strcmp(ls[i].key, k)) return study_entry_fail(file, en, err, "key '%s' listed twice", k);
         snprintf(l->key, sizeof l->key, "%s", k);
         char *s2 = NULL;
         for (char *t = strtok_r(colon + 1, " \t,", &s2); t; t = strtok_r(NULL, " \t,", &s2)) {
             if (l->n == sizeof l->val / sizeof l->val[0])
-                return bad(file, en, err, "at most %zu values for '%s'", sizeof l->val / sizeof l->val[0], k);
-            if (strlen(t) >= sizeof l->val[0]) return bad(file, en, err, "value '%.20s...' too long", t);
+                return study_entry_fail(file, en, err, "at most %zu values for '%s'", sizeof l->val / sizeof l->val[0], k);
+            if (strlen(t) >= sizeof l->val[0]) return study_entry_fail(file, en, err, "value '%.20s...' too long", t);
             snprintf(l->val[l->n++], sizeof l->val[0], "%s", t);
         }
-        if (l->n == 0) return bad(file, en, err, "empty list for '%s'; allowed one or more values", k);
+        if (l->n == 0) return study_entry_fail(file, en, err, "empty list for '%s'; allowed one or more values", k);
         (*nls)++;
     }
-    if (*nls == 0) return bad(file, en, err, "empty; allowed KEY: v1 v2 ...; KEY: v1 v2 ...");
+    if (*nls == 0) return study_entry_fail(file, en, err, "empty; allowed KEY: v1 v2 ...; KEY: v1 v2 ...");
     return EEH_OK;
 }
 
@@ -209,14 +196,14 @@ static eeh_status check_set(const eeh_study *st, const char *file, const eeh_pro
     if (s) return s;
     for (size_t i = 0; i < ov.n; i++)
         if (is_var(st, ov.key[i]))
-            return bad(file, en, err, "'%s' is a design variable of this study; a scenario may not set it", ov.key[i]);
+            return study_entry_fail(file, en, err, "'%s' is a design variable of this study; a scenario may not set it", ov.key[i]);
     return EEH_OK;
 }
 
 static eeh_status positive(const char *file, const eeh_problem_entry *en, double *v, eeh_error *err)
 {
-    if (!number(en->value, v)) return bad(file, en, err, "not a number");
-    if (!(*v > 0)) return bad(file, en, err, "allowed a number > 0");
+    if (!number(en->value, v)) return study_entry_fail(file, en, err, "not a number");
+    if (!(*v > 0)) return study_entry_fail(file, en, err, "allowed a number > 0");
     return EEH_OK;
 }
 
@@ -233,9 +220,9 @@ static eeh_status named(eeh_study *st, const eeh_problem *pb, const char *file, 
             if (!strcmp(st->scen[j].name, name)) break;
         if (j == st->n_scen) {
             if (st->n_scen == EEH_STUDY_MAX_SCENARIOS)
-                return bad(file, en, err, "at most %d scenarios", EEH_STUDY_MAX_SCENARIOS);
+                return study_entry_fail(file, en, err, "at most %d scenarios", EEH_STUDY_MAX_SCENARIOS);
             if (!name[0] || strlen(name) >= EEH_STUDY_NAME_LEN)
-                return bad(file, en, err, "a scenario needs a name of 1 to %d characters", EEH_STUDY_NAME_LEN - 1);
+                return study_entry_fail(file, en, err, "a scenario needs a name of 1 to %d characters", EEH_STUDY_NAME_LEN - 1);
             eeh_study_scenario *sc = &st->scen[st->n_scen++];
             memset(sc, 0, sizeof *sc);
             snprintf(sc->name, sizeof sc->name, "%s", name);
@@ -246,7 +233,7 @@ static eeh_status named(eeh_study *st, const eeh_problem *pb, const char *file, 
         }
         eeh_study_scenario *sc = &st->scen[j];
         if (!strcmp(en->key, "set")) {
-            if (strlen(en->value) >= sizeof sc->set) return bad(file, en, err, "longer than %zu characters", sizeof sc->set - 1);
+            if (strlen(en->value) >= sizeof sc->set) return study_entry_fail(file, en, err, "longer than %zu characters", sizeof sc->set - 1);
             if ((s = check_set(st, file, en, en->value, err))) return s;
             snprintf(sc->set, sizeof sc->set, "%s", en->value);
             sc->line = en->line;
@@ -255,10 +242,10 @@ static eeh_status named(eeh_study *st, const eeh_problem *pb, const char *file, 
         } else if (!strcmp(en->key, "trains_per_day")) {
             if ((s = positive(file, en, &sc->trains_per_day, err))) return s;
             const eeh_problem_entry *w = find_entry(pb, en->section, "weight");
-            if (w) return bad(file, w, err, "give weight or trains_per_day, not both (the trains are the weight)");
+            if (w) return study_entry_fail(file, w, err, "give weight or trains_per_day, not both (the trains are the weight)");
             sc->weight = sc->trains_per_day;
         } else {
-            return bad(file, en, err, "unknown key; allowed set, weight, trains_per_day");
+            return study_entry_fail(file, en, err, "unknown key; allowed set, weight, trains_per_day");
         }
     }
     *any_trains = 0, *all_trains = 1;
@@ -277,15 +264,15 @@ static eeh_status grid(eeh_study *st, const eeh_problem *pb, const char *file, e
         const eeh_problem_entry *en = &pb->extra[i];
         if (strcmp(en->section, "scenarios")) continue;
         if (strcmp(en->key, "vary") && strcmp(en->key, "weights") && strcmp(en->key, "nominal"))
-            return bad(file, en, err, "unknown key; allowed vary, weights, nominal");
+            return study_entry_fail(file, en, err, "unknown key; allowed vary, weights, nominal");
         if (!strcmp(en->key, "nominal")) {
             if (!strcmp(en->value, "yes")) st->nominal = 1;
             else if (!strcmp(en->value, "no")) st->nominal = 0;
-            else return bad(file, en, err, "allowed yes or no");
+            else return study_entry_fail(file, en, err, "allowed yes or no");
         }
     }
     if (!vary) {
-        if (wts) return bad(file, wts, err, "weights need a grid: add vary = KEY: v1 v2 ... to [scenarios]");
+        if (wts) return study_entry_fail(file, wts, err, "weights need a grid: add vary = KEY: v1 v2 ... to [scenarios]");
         return EEH_OK;
     }
     list *ls = calloc(4, sizeof *ls), *wl = calloc(4, sizeof *wl);
@@ -307,7 +294,7 @@ static eeh_status grid(eeh_study *st, const eeh_problem *pb, const char *file, e
         }
         total *= ls[k].n;
         if (total + st->n_scen > EEH_STUDY_MAX_SCENARIOS) {
-            s = bad(file, vary, err, "more than %d scenarios in all", EEH_STUDY_MAX_SCENARIOS);
+            s = study_entry_fail(file, vary, err, "more than %d scenarios in all", EEH_STUDY_MAX_SCENARIOS);
             goto done;
         }
         snprintf(st->vary_key[k], sizeof st->vary_key[k], "%s", ls[k].key);
@@ -320,17 +307,17 @@ static eeh_status grid(eeh_study *st, const eeh_problem *pb, const char *file, e
             for (k = 0; k < nl; k++)
                 if (!strcmp(ls[k].key, wl[q].key)) break;
             if (k == nl) {
-                s = bad(file, wts, err, "'%s' is not a key of vary", wl[q].key);
+                s = study_entry_fail(file, wts, err, "'%s' is not a key of vary", wl[q].key);
                 goto done;
             }
             if (wl[q].n != ls[k].n) {
-                s = bad(file, wts, err, "%zu weights for '%s', which varies over %zu values", wl[q].n, wl[q].key,
+                s = study_entry_fail(file, wts, err, "%zu weights for '%s', which varies over %zu values", wl[q].n, wl[q].key,
                         ls[k].n);
                 goto done;
             }
             for (size_t v = 0; v < wl[q].n; v++)
                 if (!number(wl[q].val[v], &w[k][v]) || !(w[k][v] > 0)) {
-                    s = bad(file, wts, err, "weight '%s' of '%s': allowed a number > 0", wl[q].val[v], wl[q].key);
+                    s = study_entry_fail(file, wts, err, "weight '%s' of '%s': allowed a number > 0", wl[q].val[v], wl[q].key);
                     goto done;
                 }
         }
@@ -354,7 +341,7 @@ static eeh_status grid(eeh_study *st, const eeh_problem *pb, const char *file, e
             int wr = snprintf(sc->set + used, sizeof sc->set - used, "%s%s=%s", k ? ", " : "", ls[k].key,
                               ls[k].val[idx[k]]);
             if (wr < 0 || (size_t)wr >= sizeof sc->set - used) {
-                s = bad(file, vary, err, "a grid point's list is longer than %zu characters", sizeof sc->set - 1);
+                s = study_entry_fail(file, vary, err, "a grid point's list is longer than %zu characters", sizeof sc->set - 1);
                 goto done;
             }
             used += (size_t)wr;
@@ -384,7 +371,7 @@ eeh_status study_scen_build(eeh_study *st, const eeh_problem *pb, const char *fi
     for (size_t i = 0; i < pb->n_extra; i++) {
         const eeh_problem_entry *en = &pb->extra[i];
         if (strcmp(en->section, "traffic")) continue;
-        if (strcmp(en->key, "trains_per_day")) return bad(file, en, err, "unknown key; allowed trains_per_day");
+        if (strcmp(en->key, "trains_per_day")) return study_entry_fail(file, en, err, "unknown key; allowed trains_per_day");
         if ((s = positive(file, en, &st->trains_per_day, err))) return s;
         tr = en;
     }
@@ -393,9 +380,9 @@ eeh_status study_scen_build(eeh_study *st, const eeh_problem *pb, const char *fi
         for (size_t i = 0; i < pb->n_extra && !first; i++)
             if (!strncmp(pb->extra[i].section, "scenario ", 9) && !strcmp(pb->extra[i].key, "trains_per_day"))
                 first = &pb->extra[i];
-        if (tr) return bad(file, tr, err, "the scenarios give their trains_per_day; remove this total or theirs");
+        if (tr) return study_entry_fail(file, tr, err, "the scenarios give their trains_per_day; remove this total or theirs");
         if (!all_trains || st->n_scen != n_named)
-            return bad(file, first, err, "every scenario needs trains_per_day once one has it (grid points cannot: "
+            return study_entry_fail(file, first, err, "every scenario needs trains_per_day once one has it (grid points cannot: "
                                          "use [traffic] trains_per_day and weights)");
         st->trains_per_day = 0;
         for (size_t j = 0; j < st->n_scen; j++) st->trains_per_day += st->scen[j].trains_per_day;

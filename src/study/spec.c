@@ -57,15 +57,31 @@ static eeh_status bad(ctx *c, const eeh_problem_entry *en, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 static eeh_status bad(ctx *c, const eeh_problem_entry *en, const char *fmt, ...)
 {
-    char what[320];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(what, sizeof what, fmt, ap);
+    eeh_status s = study_entry_vfail(c->file, en, c->err, fmt, ap);
     va_end(ap);
+    return s;
+}
+
+eeh_status study_entry_vfail(const char *file, const eeh_problem_entry *en, eeh_error *err, const char *fmt,
+                             va_list ap)
+{
+    char what[400];
+    vsnprintf(what, sizeof what, fmt, ap);
     if (en)
-        return eeh_fail(c->err, EEH_E_INPUT, "%s:%d: [%s] %s = '%s': %s", c->file, en->line, en->section, en->key,
+        return eeh_fail(err, EEH_E_INPUT, "%s:%d: [%s] %s = '%s': %s", file, en->line, en->section, en->key,
                         en->value, what);
-    return eeh_fail(c->err, EEH_E_INPUT, "%s: %s", c->file, what);
+    return eeh_fail(err, EEH_E_INPUT, "%s: %s", file, what);
+}
+
+eeh_status study_entry_fail(const char *file, const eeh_problem_entry *en, eeh_error *err, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    eeh_status s = study_entry_vfail(file, en, err, fmt, ap);
+    va_end(ap);
+    return s;
 }
 
 static eeh_status num(ctx *c, const eeh_problem_entry *en, double *v)
