@@ -1380,52 +1380,33 @@ static json_t *report_json(const eeh_calibration *c, const eeh_calibration_resul
     return o;
 }
 
-#define MD_CELLS 1024
-typedef struct mdt {
-    size_t ncols, n;
-    const char *cell[MD_CELLS];
-    char text[MD_CELLS][200];
-} mdt;
-
-static void mdc(mdt *t, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void mdc(mdt *t, const char *fmt, ...)
+/* A table through the shared study_md, then a blank line; t is reused. */
+static void mdput(FILE *md, study_md *t)
 {
-    if (t->n == MD_CELLS) return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(t->text[t->n], sizeof t->text[t->n], fmt, ap);
-    va_end(ap);
-    t->cell[t->n] = t->text[t->n];
-    t->n++;
-}
-
-static void mdput(FILE *md, mdt *t)
-{
-    eeh_error e = {0};
-    eeh_md_table(md, t->ncols, t->cell, t->n / t->ncols - 1, t->cell + t->ncols, &e);
+    study_md_put(md, t);
     fputc('\n', md);
     t->n = 0;
 }
 
-static void md_targets(FILE *md, mdt *t, const eeh_calibration *c, const eeh_calibration_fit *f)
+static void md_targets(FILE *md, study_md *t, const eeh_calibration *c, const eeh_calibration_fit *f)
 {
     t->ncols = 7;
     const char *h[] = {"target", "what", "value", "fitted", "error", "weight", "residual"};
-    for (int i = 0; i < 7; i++) mdc(t, "%s", h[i]);
+    for (int i = 0; i < 7; i++) study_md_cell(t, "%s", h[i]);
     for (size_t k = 0; k < c->n; k++) {
         const cal_target *tg = &c->t[k];
         char what[800];
         target_what(tg, what, sizeof what);
         const char *u = unit_of_target(tg);
         int unit = u[0] && strcmp(u, "1");
-        mdc(t, "%s", tg->name);
-        mdc(t, "%s", what);
-        mdc(t, "%.6g%s%s", tg->value, unit ? " " : "", unit ? u : "");
-        mdc(t, "%.6g", f->fitted[k]);
-        mdc(t, "%+.1f %%", 100 * (f->fitted[k] / tg->value - 1));
-        if (tg->weight > 0) mdc(t, "%g%s", tg->weight, tg->log_res ? " (log)" : "");
-        else mdc(t, "0 (reported, not fitted)");
-        mdc(t, "%+.4f", f->residual[k]);
+        study_md_cell(t, "%s", tg->name);
+        study_md_cell(t, "%s", what);
+        study_md_cell(t, "%.6g%s%s", tg->value, unit ? " " : "", unit ? u : "");
+        study_md_cell(t, "%.6g", f->fitted[k]);
+        study_md_cell(t, "%+.1f %%", 100 * (f->fitted[k] / tg->value - 1));
+        if (tg->weight > 0) study_md_cell(t, "%g%s", tg->weight, tg->log_res ? " (log)" : "");
+        else study_md_cell(t, "0 (reported, not fitted)");
+        study_md_cell(t, "%+.4f", f->residual[k]);
     }
     mdput(md, t);
 }
@@ -1449,7 +1430,7 @@ static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, c
         eeh_commit_abort(&g);
         return s;
     }
-    mdt *t = calloc(1, sizeof *t);
+    study_md *t = calloc(1, sizeof *t);
     if (!t) {
         eeh_commit_abort(&g);
         return eeh_fail(err, EEH_E_NOMEM, "out of memory");
@@ -1465,17 +1446,17 @@ static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, c
     fprintf(md, "## Parameters\n\n");
     t->ncols = 6;
     const char *hp[] = {"parameter", "fitted", "unit", "search range", "at bound", "std. error"};
-    for (int i = 0; i < 6; i++) mdc(t, "%s", hp[i]);
+    for (int i = 0; i < 6; i++) study_md_cell(t, "%s", hp[i]);
     for (size_t i = 0; i < st->n_var; i++) {
         const eeh_study_var *v = &st->var[i];
         int b = at_bound(v, r->best.x[i]);
-        mdc(t, "%s", v->key);
-        mdc(t, "%.6g", r->best.x[i]);
-        mdc(t, "%s", unit_of_key(v->key));
-        mdc(t, "[%g, %g]%s", v->lower, v->upper, v->log_scale ? " log" : "");
-        mdc(t, "%s", b < 0 ? "lower" : b > 0 ? "upper" : "no");
-        if (r->has_cov && isfinite(r->cov[i][i])) mdc(t, "%.3g", sqrt(r->cov[i][i]));
-        else mdc(t, "%s", r->has_cov ? "undetermined" : "n/a (targets <= variables)");
+        study_md_cell(t, "%s", v->key);
+        study_md_cell(t, "%.6g", r->best.x[i]);
+        study_md_cell(t, "%s", unit_of_key(v->key));
+        study_md_cell(t, "[%g, %g]%s", v->lower, v->upper, v->log_scale ? " log" : "");
+        study_md_cell(t, "%s", b < 0 ? "lower" : b > 0 ? "upper" : "no");
+        if (r->has_cov && isfinite(r->cov[i][i])) study_md_cell(t, "%.3g", sqrt(r->cov[i][i]));
+        else study_md_cell(t, "%s", r->has_cov ? "undetermined" : "n/a (targets <= variables)");
     }
     mdput(md, t);
     fprintf(md, "## Targets%s\n\n", r->confirmed ? " (two-way, reported fit)" : "");
@@ -1495,22 +1476,22 @@ static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, c
                     "(of its log10 range for log scale); central differences, step %g.\n\n",
                 r->confirmed ? "search optimum (search coupling)" : "optimum", r->fd_step);
         t->ncols = n + 1;
-        mdc(t, "d residual / d u");
-        for (size_t j = 0; j < n; j++) mdc(t, "%s", st->var[j].key);
+        study_md_cell(t, "d residual / d u");
+        for (size_t j = 0; j < n; j++) study_md_cell(t, "%s", st->var[j].key);
         for (size_t i = 0; i < c->n; i++) {
-            mdc(t, "%s", c->t[i].name);
-            for (size_t j = 0; j < n; j++) mdc(t, "%+.3g", r->jac[i][j]);
+            study_md_cell(t, "%s", c->t[i].name);
+            for (size_t j = 0; j < n; j++) study_md_cell(t, "%+.3g", r->jac[i][j]);
         }
         mdput(md, t);
         t->ncols = 3;
-        mdc(t, "singular value"), mdc(t, "ratio to largest"), mdc(t, "direction (unit vector in u; components >= 0.2)");
+        study_md_cell(t, "singular value"), study_md_cell(t, "ratio to largest"), study_md_cell(t, "direction (unit vector in u; components >= 0.2)");
         for (size_t k = 0; k < n; k++) {
             char txt[600];
             combination(st, r->vt[k], txt, sizeof txt);
-            mdc(t, "%.4g", r->sv[k]);
-            mdc(t, "%.3g%s", r->sv[0] > 0 ? r->sv[k] / r->sv[0] : 0,
+            study_md_cell(t, "%.4g", r->sv[k]);
+            study_md_cell(t, "%.3g%s", r->sv[0] > 0 ? r->sv[k] / r->sv[0] : 0,
                 r->sv[0] > 0 && r->sv[k] / r->sv[0] < c->singular_ratio ? " (near-singular)" : "");
-            mdc(t, "%s", txt);
+            study_md_cell(t, "%s", txt);
         }
         mdput(md, t);
         int any = 0;
@@ -1526,11 +1507,11 @@ static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, c
         if (r->has_cov) {
             fprintf(md, "Correlation of the parameters (covariance = s^2 (J^T J)^-1, s^2 = cost / (targets - variables) = %.4g):\n\n", r->sigma2);
             t->ncols = n + 1;
-            mdc(t, " ");
-            for (size_t j = 0; j < n; j++) mdc(t, "%s", st->var[j].key);
+            study_md_cell(t, " ");
+            for (size_t j = 0; j < n; j++) study_md_cell(t, "%s", st->var[j].key);
             for (size_t p = 0; p < n; p++) {
-                mdc(t, "%s", st->var[p].key);
-                for (size_t q = 0; q < n; q++) mdc(t, "%+.2f", r->corr[p][q]);
+                study_md_cell(t, "%s", st->var[p].key);
+                for (size_t q = 0; q < n; q++) study_md_cell(t, "%+.2f", r->corr[p][q]);
             }
             mdput(md, t);
         } else {

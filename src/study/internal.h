@@ -155,6 +155,20 @@ eeh_status study_calibration_check(json_t *root, const char *report_json, FILE *
 double study_now(void);
 
 /* ---- reports ---- */
+/* A Markdown table being filled cell by cell (header row first, then the
+ * rows, ncols cells each), written through eeh_md_table. Large: allocate
+ * it on the heap or once per report function. Cells past the capacity are
+ * dropped; a formatted cell is cut at 199 characters. */
+#define STUDY_MD_CELLS 1024
+typedef struct study_md {
+    size_t ncols, n;                  /* columns, cells filled (header included) */
+    const char *cell[STUDY_MD_CELLS];
+    char text[STUDY_MD_CELLS][200];   /* formatted cells */
+} study_md;
+void study_md_cell(study_md *t, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+void study_md_str(study_md *t, const char *s); /* a string the caller keeps alive (NULL = empty) */
+void study_md_put(FILE *md, const study_md *t);
+
 typedef struct study_slice {
     size_t n;
     double x[65], f[65]; /* variable value, objective (NAN if failed): slice_points (<= 64) and the optimum */

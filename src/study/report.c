@@ -149,20 +149,11 @@ static void rep_surface(report *r, FILE *md, const char *name, const char *title
     plot_done(r, md, m, name, title, s, &pe);
 }
 
-/* ---- Markdown tables (eeh_md_table): header row first, then the rows ---- */
+/* ---- Markdown tables (internal.h: study_md_*) ---- */
 
-#define MD_MAX_CELLS 256
-
-typedef struct md_tab {
-    size_t ncols, n;                /* columns, cells filled (header included) */
-    const char *cell[MD_MAX_CELLS];
-    char text[MD_MAX_CELLS][160];   /* formatted cells */
-} md_tab;
-
-static void md_cell(md_tab *t, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void md_cell(md_tab *t, const char *fmt, ...)
+void study_md_cell(study_md *t, const char *fmt, ...)
 {
-    if (t->n == MD_MAX_CELLS) return;
+    if (t->n == STUDY_MD_CELLS) return;
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(t->text[t->n], sizeof t->text[t->n], fmt, ap);
@@ -171,13 +162,12 @@ static void md_cell(md_tab *t, const char *fmt, ...)
     t->n++;
 }
 
-/* A cell that is a string kept alive by the caller (NULL = empty). */
-static void md_str(md_tab *t, const char *s)
+void study_md_str(study_md *t, const char *s)
 {
-    if (t->n < MD_MAX_CELLS) t->cell[t->n++] = s;
+    if (t->n < STUDY_MD_CELLS) t->cell[t->n++] = s;
 }
 
-static void md_put(FILE *md, const md_tab *t)
+void study_md_put(FILE *md, const study_md *t)
 {
     eeh_error e = {0}; /* write errors show up when the group is finished */
     eeh_md_table(md, t->ncols, t->cell, t->n / t->ncols - 1, t->cell + t->ncols, &e);
@@ -465,27 +455,27 @@ static void md_header(FILE *md, const eeh_study *st, const eeh_study_result *r, 
                       const char *command)
 {
     fprintf(md, "# %s: %s\n\n", what, st->name);
-    md_tab t = {.ncols = 2};
+    study_md t = {.ncols = 2};
     char problem[EEH_PATH_LEN + 64];
     snprintf(problem, sizeof problem, "`%s` (fnv1a64 %016llx)", st->path[0] ? st->path : "built-in default",
              (unsigned long long)st->problem_hash);
-    md_str(&t, "item"), md_str(&t, "value");
-    md_str(&t, "problem"), md_str(&t, problem);
-    md_str(&t, "tool"), md_cell(&t, "eeh %s", eeh_version());
+    study_md_str(&t, "item"), study_md_str(&t, "value");
+    study_md_str(&t, "problem"), study_md_str(&t, problem);
+    study_md_str(&t, "tool"), study_md_cell(&t, "eeh %s", eeh_version());
     if (strcmp(command, "scan")) {
-        md_str(&t, "algorithm");
-        md_cell(&t, "%s + %s, %d start(s), seed %llu", study_alg_name(st->algorithm), study_alg_name(st->local),
+        study_md_str(&t, "algorithm");
+        study_md_cell(&t, "%s + %s, %d start(s), seed %llu", study_alg_name(st->algorithm), study_alg_name(st->local),
                 st->starts, (unsigned long long)st->seed);
     } else {
-        md_str(&t, "design");
-        if (st->scan_method == EEH_SCAN_GRID) md_cell(&t, "full grid, %d points per variable", st->scan_points);
-        else md_cell(&t, "Latin hypercube, %d samples, seed %llu", st->scan_samples, (unsigned long long)st->seed);
+        study_md_str(&t, "design");
+        if (st->scan_method == EEH_SCAN_GRID) study_md_cell(&t, "full grid, %d points per variable", st->scan_points);
+        else study_md_cell(&t, "Latin hypercube, %d samples, seed %llu", st->scan_samples, (unsigned long long)st->seed);
     }
-    md_str(&t, "evaluations");
-    md_cell(&t, "%ld simulated, %ld from the journal, %ld cache hits, %ld failed", r->counts.simulated,
+    study_md_str(&t, "evaluations");
+    study_md_cell(&t, "%ld simulated, %ld from the journal, %ld cache hits, %ld failed", r->counts.simulated,
             r->counts.resumed, r->counts.cache_hits, r->counts.failed);
-    md_str(&t, "wall time"), md_cell(&t, "%.3f s", r->wall_time);
-    md_put(md, &t);
+    study_md_str(&t, "wall time"), study_md_cell(&t, "%.3f s", r->wall_time);
+    study_md_put(md, &t);
     char msg[1024];
     status_message(st, r, command, msg, sizeof msg);
     fprintf(md, "\n**Status: %s**%s (%s, code %d): %s.\n\n", study_success(r) ? "success" : "no success",
@@ -497,20 +487,20 @@ static void md_figures(FILE *md, const eeh_study_point *p)
 {
     size_t nf;
     const eeh_summary_info *t = eeh_summary_table(&nf);
-    md_tab f = {.ncols = 4};
-    md_str(&f, "figure"), md_str(&f, "value"), md_str(&f, "unit"), md_str(&f, "meaning");
+    study_md f = {.ncols = 4};
+    study_md_str(&f, "figure"), study_md_str(&f, "value"), study_md_str(&f, "unit"), study_md_str(&f, "meaning");
     size_t rows = 0;
-    for (size_t i = 0; i < nf && f.n + 4 <= MD_MAX_CELLS; i++) {
+    for (size_t i = 0; i < nf && f.n + 4 <= STUDY_MD_CELLS; i++) {
         double v = *(const double *)((const char *)&p->summary + t[i].offset);
         if (!isfinite(v)) continue;
-        md_str(&f, t[i].name);
-        md_cell(&f, "%.8g", v);
-        md_str(&f, strcmp(t[i].unit, "1") ? t[i].unit : NULL);
-        md_str(&f, t[i].doc);
+        study_md_str(&f, t[i].name);
+        study_md_cell(&f, "%.8g", v);
+        study_md_str(&f, strcmp(t[i].unit, "1") ? t[i].unit : NULL);
+        study_md_str(&f, t[i].doc);
         rows++;
     }
     if (!rows) return;
-    md_put(md, &f);
+    study_md_put(md, &f);
     fprintf(md, "\n");
 }
 
@@ -523,36 +513,36 @@ static void md_point(FILE *md, const eeh_study *st, const eeh_study_point *p)
         eeh_study_bound_text(st, i, p->x[i], side, text, sizeof text);
         fprintf(md, "**%s**\n\n", text);
     }
-    md_tab t = {.ncols = 5};
-    md_str(&t, "variable"), md_str(&t, "value"), md_str(&t, "unit"), md_str(&t, "bounds"), md_str(&t, "on a bound");
+    study_md t = {.ncols = 5};
+    study_md_str(&t, "variable"), study_md_str(&t, "value"), study_md_str(&t, "unit"), study_md_str(&t, "bounds"), study_md_str(&t, "on a bound");
     for (size_t i = 0; i < st->n_var; i++) {
         int side = p->ok > 0 ? eeh_study_at_bound(st, i, p->x[i]) : 0;
-        md_str(&t, st->var[i].key);
-        md_cell(&t, "%.10g", p->x[i]);
-        md_str(&t, unit_of(st->var[i].key));
-        md_cell(&t, "[%g, %g]%s", st->var[i].lower, st->var[i].upper, st->var[i].log_scale ? " log" : "");
-        md_str(&t, side < 0 ? "**lower**" : side > 0 ? "**upper**" : "no");
+        study_md_str(&t, st->var[i].key);
+        study_md_cell(&t, "%.10g", p->x[i]);
+        study_md_str(&t, unit_of(st->var[i].key));
+        study_md_cell(&t, "[%g, %g]%s", st->var[i].lower, st->var[i].upper, st->var[i].log_scale ? " log" : "");
+        study_md_str(&t, side < 0 ? "**lower**" : side > 0 ? "**upper**" : "no");
     }
-    md_put(md, &t);
+    study_md_put(md, &t);
     fprintf(md, "\n");
-    md_tab f = {.ncols = 5};
-    md_str(&f, "figure"), md_str(&f, "value"), md_str(&f, "unit"), md_str(&f, "limit"), md_str(&f, "holds");
-    md_cell(&f, "%s (%s)", st->objective, st->maximize ? "maximised" : "minimised");
-    md_cell(&f, "%.10g", p->f);
-    md_str(&f, fig_unit(st->objective));
-    md_str(&f, NULL), md_str(&f, NULL);
+    study_md f = {.ncols = 5};
+    study_md_str(&f, "figure"), study_md_str(&f, "value"), study_md_str(&f, "unit"), study_md_str(&f, "limit"), study_md_str(&f, "holds");
+    study_md_cell(&f, "%s (%s)", st->objective, st->maximize ? "maximised" : "minimised");
+    study_md_cell(&f, "%.10g", p->f);
+    study_md_str(&f, fig_unit(st->objective));
+    study_md_str(&f, NULL), study_md_str(&f, NULL);
     for (size_t k = 0; k < st->n_con; k++) {
         const eeh_study_con *c = &st->con[k];
-        md_str(&f, c->figure);
-        md_cell(&f, "%.10g", p->g[k]);
-        md_str(&f, fig_unit(c->figure));
-        if (c->has_min && c->has_max) md_cell(&f, "[%g, %g]", c->min, c->max);
-        else if (c->has_min) md_cell(&f, ">= %g", c->min);
-        else md_cell(&f, "<= %g", c->max);
+        study_md_str(&f, c->figure);
+        study_md_cell(&f, "%.10g", p->g[k]);
+        study_md_str(&f, fig_unit(c->figure));
+        if (c->has_min && c->has_max) study_md_cell(&f, "[%g, %g]", c->min, c->max);
+        else if (c->has_min) study_md_cell(&f, ">= %g", c->min);
+        else study_md_cell(&f, "<= %g", c->max);
         int ok = p->ok && isfinite(p->g[k]) && (!c->has_min || p->g[k] >= c->min) && (!c->has_max || p->g[k] <= c->max);
-        md_str(&f, ok ? "yes" : "**no**");
+        study_md_str(&f, ok ? "yes" : "**no**");
     }
-    md_put(md, &f);
+    study_md_put(md, &f);
     fprintf(md, "\n");
 }
 
@@ -650,7 +640,7 @@ static double gain(const eeh_study *st, double a, double b)
     return (st->maximize ? a - b : b - a) / fabs(b);
 }
 
-/* A table of any size through eeh_md_table (md_tab holds 128 cells). */
+/* A table of any size through eeh_md_table (study_md holds STUDY_MD_CELLS cells, of at most 199 characters). */
 static void md_big(FILE *md, size_t ncols, const char *const *hdr, size_t nrows, char (*cells)[96])
 {
     const char **c = malloc((nrows * ncols + 1) * sizeof *c);
@@ -733,21 +723,21 @@ static void scen_md(report *rp, FILE *md, const eeh_study *st, const eeh_study_r
     }
     fprintf(md, "%s.\n\n", st->n_con ? "" : " none");
     if (r->has_nominal) {
-        md_tab t = {.ncols = 3 + st->n_var};
-        md_str(&t, "design");
-        for (size_t i = 0; i < st->n_var; i++) md_str(&t, st->var[i].key);
-        md_cell(&t, "over the scenarios [%s]", fu);
-        md_cell(&t, "at the design point (base problem) [%s]", fu);
-        md_str(&t, "robust optimum");
-        for (size_t i = 0; i < st->n_var; i++) md_cell(&t, "%.8g", r->best.x[i]);
-        md_cell(&t, "%.6g", r->best.f);
-        md_cell(&t, "%.6g", r->best_at_base.ok > 0 ? r->best_at_base.f : NAN);
-        md_str(&t, "nominal optimum (base problem alone)");
-        for (size_t i = 0; i < st->n_var; i++) md_cell(&t, "%.8g", r->nominal.x[i]);
-        md_cell(&t, "%.6g%s", r->nominal_agg.ok > 0 ? r->nominal_agg.f : NAN,
+        study_md t = {.ncols = 3 + st->n_var};
+        study_md_str(&t, "design");
+        for (size_t i = 0; i < st->n_var; i++) study_md_str(&t, st->var[i].key);
+        study_md_cell(&t, "over the scenarios [%s]", fu);
+        study_md_cell(&t, "at the design point (base problem) [%s]", fu);
+        study_md_str(&t, "robust optimum");
+        for (size_t i = 0; i < st->n_var; i++) study_md_cell(&t, "%.8g", r->best.x[i]);
+        study_md_cell(&t, "%.6g", r->best.f);
+        study_md_cell(&t, "%.6g", r->best_at_base.ok > 0 ? r->best_at_base.f : NAN);
+        study_md_str(&t, "nominal optimum (base problem alone)");
+        for (size_t i = 0; i < st->n_var; i++) study_md_cell(&t, "%.8g", r->nominal.x[i]);
+        study_md_cell(&t, "%.6g%s", r->nominal_agg.ok > 0 ? r->nominal_agg.f : NAN,
                 r->nominal_agg.feasible ? "" : " (violates a constraint)");
-        md_cell(&t, "%.6g", r->nominal.f);
-        md_put(md, &t);
+        study_md_cell(&t, "%.6g", r->nominal.f);
+        study_md_put(md, &t);
         /* both relative to the nominal design's value */
         double g1 = gain(st, r->best.f, r->nominal_agg.f);
         double g2 = -gain(st, r->best_at_base.f, r->nominal.f);
@@ -887,17 +877,17 @@ static void optimize_md(report *rp, FILE *md, const eeh_study *st, const eeh_stu
         fprintf(md, "## Two-way confirmation\n\n");
         fprintf(md, "The search ran one-way (the fast path); the optimum above is a two-way polish from its optimum "
                     "(%ld simulations, %.3f s).\n\n", r->confirm_counts.simulated, r->confirm_time);
-        md_tab t = {.ncols = 2 + st->n_var};
-        md_str(&t, "design"), md_str(&t, st->objective);
-        for (size_t i = 0; i < st->n_var; i++) md_str(&t, st->var[i].key);
+        study_md t = {.ncols = 2 + st->n_var};
+        study_md_str(&t, "design"), study_md_str(&t, st->objective);
+        for (size_t i = 0; i < st->n_var; i++) study_md_str(&t, st->var[i].key);
         const eeh_study_point *rows[3] = {&r->search_best, &r->confirm_start, &r->best};
         const char *names[3] = {"one-way optimum, one-way value", "one-way optimum, two-way value", "two-way optimum"};
         for (int k = 0; k < 3; k++) {
-            md_str(&t, names[k]);
-            md_cell(&t, "%.8g", rows[k]->f);
-            for (size_t i = 0; i < st->n_var; i++) md_cell(&t, "%.8g", rows[k]->x[i]);
+            study_md_str(&t, names[k]);
+            study_md_cell(&t, "%.8g", rows[k]->f);
+            for (size_t i = 0; i < st->n_var; i++) study_md_cell(&t, "%.8g", rows[k]->x[i]);
         }
-        md_put(md, &t);
+        study_md_put(md, &t);
         fprintf(md, "\n");
     }
     fprintf(md, "## Starts\n\n");
