@@ -60,10 +60,10 @@ endif()
 # the threaded run (tests/mpi/*.sh EEH MPIEXEC TMP). Only in that build: the
 # default one has no MPI.
 if(EEH_MPI)
-  foreach(name mpi_same mpi_resume)
+  foreach(name mpi_same mpi_resume mpi_fault mpi_differs)
     add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/${name}.sh $<TARGET_FILE:eeh>
       ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/tmp_${name})
-    set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+    set_tests_properties(${name} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
   endforeach()
   # the backend itself against the serial one (tests/mpi/mpi_backend.c, no Check: MPI ranks must not fork)
   add_executable(mpi_backend ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_backend.c)

@@ -82,7 +82,7 @@ static void die(const char *what, const eeh_error *err)
 int main(int argc, char **argv)
 {
     int provided, rank, size;
-    MPI_Init_thread(&argc, &argv, MPI_THREAD_SERIALIZED, &provided);
+    MPI_Init_thread(&argc, &argv, MPI_THREAD_MULTIPLE, &provided);
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     if (size != 2) {
@@ -90,6 +90,8 @@ int main(int argc, char **argv)
         MPI_Finalize();
         return 2;
     }
+    eeh_error err0 = {0};
+    if (study_mpi_begin(MPI_COMM_WORLD, -1, &err0)) die("ranks", &err0);
     int n = argc > 1 ? atoi(argv[1]) : 40;
     if (n < 5) n = 5;
     if (n > 1000) n = 1000;
@@ -102,6 +104,7 @@ int main(int argc, char **argv)
         int rc = study_mpi_serve(r, MPI_COMM_WORLD);
         study_runner_destroy(r);
         free(st);
+        study_mpi_end(MPI_COMM_WORLD);
         MPI_Finalize();
         return rc;
     }
@@ -211,6 +214,7 @@ int main(int argc, char **argv)
     study_runner_destroy(r);
     free(st);
     study_mpi_stop_workers(MPI_COMM_WORLD);
+    study_mpi_end(MPI_COMM_WORLD);
     MPI_Finalize();
     return 0;
 }

@@ -50,7 +50,7 @@ static const eeh_cli_command *mpi_study_command(int argc, char **argv)
 static int mpi_main(int argc, char **argv)
 {
     int provided = 0, rank = 0, size = 1;
-    MPI_Init_thread(&argc, &argv, MPI_THREAD_SERIALIZED, &provided);
+    MPI_Init_thread(&argc, &argv, MPI_THREAD_MULTIPLE, &provided);
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     eeh_error err = {0};
@@ -66,7 +66,7 @@ static int mpi_main(int argc, char **argv)
         if (rank == 0) eeh_cli_print_error("mpirun: this MPI library cannot be called from several threads "
                                            "(MPI_THREAD_SERIALIZED); eeh needs it");
         rc = EEH_EXIT_RUNTIME;
-    } else if (study_mpi_check_ranks(MPI_COMM_WORLD, &err)) {
+    } else if (study_mpi_begin(MPI_COMM_WORLD, tty, &err)) {
         rc = rank == 0 ? eeh_cli_error(&err) : EEH_EXIT_INPUT;
     } else if (rank > 0) {
         const eeh_cli_command *c = mpi_study_command(argc, argv);
@@ -81,8 +81,9 @@ static int mpi_main(int argc, char **argv)
         rc = run(argc, argv);
         study_mpi_stop_workers(MPI_COMM_WORLD);
     }
+    int lost = study_mpi_end(MPI_COMM_WORLD);
     if (tty >= 0) close(tty);
-    MPI_Finalize();
+    if (!lost) MPI_Finalize(); /* else it would wait for the lost rank */
     return rc;
 }
 #endif

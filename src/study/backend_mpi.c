@@ -8,13 +8,15 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/prctl.h>
+#include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "eeh/api.h"
 #include "study/backend_mpi.h"
 #include "study/internal.h"
 
-enum { TAG_JOB = 1, TAG_RESULT = 2, TAG_STOP = 3, TAG_CANCEL = 4 };
+enum { TAG_JOB = 1, TAG_RESULT = 2, TAG_STOP = 3, TAG_CANCEL = 4, TAG_ALIVE = 5 };
 
 /* The messages, sent as MPI_BYTE (one binary on every rank). */
 typedef struct wire_job {
@@ -66,7 +68,7 @@ static void wait_some(waiter *w)
 
 /* ---- the ranks agree ---- */
 
-eeh_status study_mpi_check_ranks(MPI_Comm comm, eeh_error *err)
+static eeh_status check_ranks(MPI_Comm comm, eeh_error *err)
 {
     const char *v = eeh_version();
     uint64_t h = eeh_fnv1a64(v, strlen(v), 0);
@@ -86,10 +88,291 @@ eeh_status study_mpi_check_ranks(MPI_Comm comm, eeh_error *err)
     return EEH_OK;
 }
 
+
+/* ---- the session: which ranks are alive (study/backend_mpi.h) ---- */
+
+/* Who a rank is: enough for another rank on the same machine to tell from
+ * /proc whether that process still lives (not a later one with its pid). */
+typedef struct rank_id {
+    char host[64];     /* MPI_Get_processor_name, for messages */
+    char boot[40];     /* /proc/sys/kernel/random/boot_id: the machine (and its boot) */
+    uint64_t pidns;    /* inode of /proc/self/ns/pid: the pid namespace */
+    int64_t pid;
+    uint64_t start;    /* start time of the process, clock ticks since boot (/proc/PID/stat field 22) */
+} rank_id;
+
+struct study_mpi_session {
+    MPI_Comm comm;
+    int rank, size;
+    int tty;         /* a worker's stderr for its last word (-1: none) */
+    double period;   /* s between heartbeats */
+    double timeout;  /* s of silence after which a rank is given up */
+    rank_id *id;     /* [size] */
+    int *local;      /* [size] the rank runs on this machine: /proc says whether it lives */
+    MPI_Request *alive_rq; /* [size] this rank's last heartbeat to it */
+    pthread_t th;
+    int th_ok;
+
+    pthread_mutex_t mu; /* what follows */
+    pthread_cond_t cv;
+    int quit;
+    int no_finalize; /* a rank was lost: MPI_Finalize would wait for it (Open MPI 4.1.4 does, forever) */
+    int tolerate;    /* rank 0: a lost worker's jobs go to the others (a backend runs); before, the job ends */
+    double *heard;   /* [size] study_now() of the last message from it */
+    int *lost;       /* [size] given up */
+    char (*why)[96]; /* [size] why */
+};
+
+/* The attribute of the communicator that holds its session: MPI's own
+ * per-communicator storage; the key is made once per process by the first
+ * session (before any thread of ours runs). */
+static int session_key = MPI_KEYVAL_INVALID;
+
+static study_mpi_session *session_of(MPI_Comm comm)
+{
+    if (session_key == MPI_KEYVAL_INVALID) return NULL;
+    void *v = NULL;
+    int flag = 0;
+    MPI_Comm_get_attr(comm, session_key, &v, &flag);
+    return flag ? v : NULL;
+}
+
+/* Start time of process pid (field 22 of /proc/PID/stat) and its state
+ * letter; 0 if there is no such process. */
+static int proc_stat(int64_t pid, char *state, uint64_t *start)
+{
+    char path[64], buf[1024];
+    snprintf(path, sizeof path, "/proc/%lld/stat", (long long)pid);
+    FILE *f = fopen(path, "r");
+    if (!f) return 0;
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[n] = '\0';
+    char *p = strrchr(buf, ')'); /* the command name may hold spaces and parentheses */
+    if (!p || p[1] != ' ') return 0;
+    *state = p[2];
+    p += 2;
+    for (int field = 3; field < 22; field++) { /* p at field 3 (state): skip to field 22 */
+        p = strchr(p, ' ');
+        if (!p) return 0;
+        p++;
+    }
+    *start = strtoull(p, NULL, 10);
+    return 1;
+}
+
+static void read_line(const char *path, char *out, size_t n)
+{
+    out[0] = '\0';
+    FILE *f = fopen(path, "r");
+    if (!f) return;
+    if (!fgets(out, (int)n, f)) out[0] = '\0';
+    fclose(f);
+    out[strcspn(out, "\n")] = '\0';
+}
+
+static void self_id(rank_id *me)
+{
+    memset(me, 0, sizeof *me);
+    int len = 0;
+    char name[MPI_MAX_PROCESSOR_NAME];
+    MPI_Get_processor_name(name, &len);
+    snprintf(me->host, sizeof me->host, "%.63s", name);
+    read_line("/proc/sys/kernel/random/boot_id", me->boot, sizeof me->boot);
+    struct stat sb;
+    if (!stat("/proc/self/ns/pid", &sb)) me->pidns = (uint64_t)sb.st_ino;
+    me->pid = (int64_t)getpid();
+    char state;
+    if (!proc_stat(me->pid, &state, &me->start)) me->boot[0] = '\0'; /* no /proc: never judged by it */
+}
+
+/* Rank k is known to have ended: on this machine and its process is gone
+ * (or a zombie, or another process now has its pid). */
+static int proc_gone(const study_mpi_session *s, int k)
+{
+    if (!s->local[k]) return 0;
+    char state = 0;
+    uint64_t start = 0;
+    if (!proc_stat(s->id[k].pid, &state, &start)) return 1;
+    return state == 'Z' || state == 'X' || start != s->id[k].start;
+}
+
+static void heard(study_mpi_session *s, int k)
+{
+    if (!s || k < 0 || k >= s->size) return;
+    pthread_mutex_lock(&s->mu);
+    s->heard[k] = study_now();
+    pthread_mutex_unlock(&s->mu);
+}
+
+static int is_lost(study_mpi_session *s, int k)
+{
+    if (!s) return 0;
+    pthread_mutex_lock(&s->mu);
+    int l = s->lost[k];
+    pthread_mutex_unlock(&s->mu);
+    return l;
+}
+
+/* The watch thread: every period, a heartbeat to the ranks it talks to
+ * (rank 0: every worker; a worker: rank 0), the heartbeats that came, and
+ * a judgement: a rank on this machine whose process has ended, or any rank
+ * silent for timeout, is lost. A lost worker is left to rank 0's backend
+ * (its jobs run elsewhere) once a study has begun; a lost rank 0, or any
+ * loss before, ends the job: nobody would be left to finish it. */
+static void *watch_main(void *arg)
+{
+    study_mpi_session *s = arg;
+    pthread_mutex_lock(&s->mu);
+    for (;;) {
+        struct timespec until;
+        clock_gettime(CLOCK_REALTIME, &until);
+        double t = until.tv_sec + until.tv_nsec * 1e-9 + s->period;
+        until.tv_sec = (time_t)t;
+        until.tv_nsec = (long)((t - (double)until.tv_sec) * 1e9);
+        while (!s->quit && pthread_cond_timedwait(&s->cv, &s->mu, &until) != ETIMEDOUT) {}
+        if (s->quit) break;
+        pthread_mutex_unlock(&s->mu);
+
+        for (int k = 0; k < s->size; k++) {
+            if (k == s->rank || (s->rank != 0 && k != 0) || is_lost(s, k)) continue;
+            if (s->alive_rq[k] != MPI_REQUEST_NULL) {
+                int done = 0;
+                MPI_Test(&s->alive_rq[k], &done, MPI_STATUS_IGNORE);
+                if (!done) continue; /* the last one has not left: no pile-up */
+            }
+            MPI_Isend(NULL, 0, MPI_BYTE, k, TAG_ALIVE, s->comm, &s->alive_rq[k]);
+        }
+        for (;;) {
+            int flag = 0;
+            MPI_Message m;
+            MPI_Status ms;
+            MPI_Improbe(MPI_ANY_SOURCE, TAG_ALIVE, s->comm, &flag, &m, &ms);
+            if (!flag) break;
+            MPI_Mrecv(NULL, 0, MPI_BYTE, &m, MPI_STATUS_IGNORE);
+            heard(s, ms.MPI_SOURCE);
+        }
+
+        pthread_mutex_lock(&s->mu);
+        double now = study_now();
+        for (int k = 0; k < s->size; k++) {
+            if (k == s->rank || (s->rank != 0 && k != 0) || s->lost[k]) continue;
+            int gone = proc_gone(s, k);
+            if (!gone && now - s->heard[k] <= s->timeout) continue;
+            s->lost[k] = 1;
+            if (gone)
+                snprintf(s->why[k], sizeof s->why[k], "its process ended");
+            else
+                snprintf(s->why[k], sizeof s->why[k], "silent for %.0f s", now - s->heard[k]);
+            if (s->rank == 0 && s->tolerate) continue; /* the backend takes it from here */
+            const rank_id *p = &s->id[k];
+            if (s->rank == 0)
+                fprintf(stderr, "eeh: MPI rank %d (pid %lld on %s) lost before the study began (%s); ending the job\n",
+                        k, (long long)p->pid, p->host, s->why[k]);
+            else if (s->tty >= 0)
+                dprintf(s->tty, "eeh: MPI rank %d: rank 0 (pid %lld on %s) lost (%s); ending the job\n", s->rank,
+                        (long long)p->pid, p->host, s->why[k]);
+            MPI_Abort(s->comm, 1); /* the exit status of a runtime failure */
+        }
+    }
+    pthread_mutex_unlock(&s->mu);
+    return NULL;
+}
+
+static void session_free(study_mpi_session *s)
+{
+    if (!s) return;
+    if (s->th_ok) {
+        pthread_mutex_lock(&s->mu);
+        s->quit = 1;
+        pthread_cond_broadcast(&s->cv);
+        pthread_mutex_unlock(&s->mu);
+        pthread_join(s->th, NULL);
+    }
+    if (s->alive_rq)
+        for (int k = 0; k < s->size; k++)
+            if (s->alive_rq[k] != MPI_REQUEST_NULL) MPI_Request_free(&s->alive_rq[k]); /* a lost rank's */
+    pthread_mutex_destroy(&s->mu);
+    pthread_cond_destroy(&s->cv);
+    free(s->id), free(s->local), free(s->alive_rq), free(s->heard), free(s->lost), free(s->why);
+    free(s);
+}
+
+static double env_seconds(const char *name, double def, double lo, double hi)
+{
+    const char *v = getenv(name);
+    if (!v || !*v) return def;
+    char *end = NULL;
+    double x = strtod(v, &end);
+    return end && !*end && x >= lo && x <= hi ? x : def;
+}
+
+eeh_status study_mpi_begin(MPI_Comm comm, int tty, eeh_error *err)
+{
+    eeh_status st = check_ranks(comm, err);
+    if (st) return st;
+    int provided = MPI_THREAD_SINGLE;
+    MPI_Query_thread(&provided);
+    study_mpi_session *s = calloc(1, sizeof *s);
+    if (!s) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    s->comm = comm;
+    s->tty = tty;
+    MPI_Comm_rank(comm, &s->rank);
+    MPI_Comm_size(comm, &s->size);
+    pthread_mutex_init(&s->mu, NULL);
+    pthread_cond_init(&s->cv, NULL);
+    s->timeout = env_seconds("EEH_MPI_TIMEOUT", 60, 1, 1e7);
+    s->period = s->timeout / 10 < 1 ? s->timeout / 10 : 1;
+    size_t n = (size_t)s->size;
+    s->id = calloc(n, sizeof *s->id);
+    s->local = calloc(n, sizeof *s->local);
+    s->alive_rq = malloc(n * sizeof *s->alive_rq);
+    s->heard = calloc(n, sizeof *s->heard);
+    s->lost = calloc(n, sizeof *s->lost);
+    s->why = calloc(n, sizeof *s->why);
+    int ok = s->id && s->local && s->alive_rq && s->heard && s->lost && s->why, all = 0;
+    MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_LAND, comm);
+    if (!all) {
+        session_free(s);
+        return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    }
+    rank_id me;
+    self_id(&me);
+    MPI_Allgather(&me, (int)sizeof me, MPI_BYTE, s->id, (int)sizeof me, MPI_BYTE, comm);
+    double now = study_now();
+    for (int k = 0; k < s->size; k++) {
+        s->alive_rq[k] = MPI_REQUEST_NULL;
+        s->heard[k] = now;
+        s->local[k] = k != s->rank && me.boot[0] && !strcmp(me.boot, s->id[k].boot) && s->id[k].boot[0] &&
+                      me.pidns == s->id[k].pidns;
+    }
+    if (session_key == MPI_KEYVAL_INVALID) MPI_Comm_create_keyval(MPI_COMM_NULL_COPY_FN, MPI_COMM_NULL_DELETE_FN,
+                                                                   &session_key, NULL);
+    MPI_Comm_set_attr(comm, session_key, s);
+    /* the watch thread makes MPI calls of its own: only with an MPI that
+     * allows calls from several threads at once (else no fault handling) */
+    if (provided >= MPI_THREAD_MULTIPLE && s->size > 1 && pthread_create(&s->th, NULL, watch_main, s) == 0)
+        s->th_ok = 1;
+    return EEH_OK;
+}
+
+int study_mpi_end(MPI_Comm comm)
+{
+    study_mpi_session *s = session_of(comm);
+    if (!s) return 0;
+    MPI_Comm_delete_attr(comm, session_key);
+    pthread_mutex_lock(&s->mu);
+    int skip = s->no_finalize;
+    pthread_mutex_unlock(&s->mu);
+    session_free(s);
+    return skip;
+}
+
 /* ---- workers ---- */
 
 int study_mpi_serve(const study_runner *r, MPI_Comm comm)
 {
+    study_mpi_session *ss = session_of(comm);
     int rank = 0;
     MPI_Comm_rank(comm, &rank);
     eeh_evaluator *ev = NULL;
@@ -100,22 +383,35 @@ int study_mpi_serve(const study_runner *r, MPI_Comm comm)
     int64_t skip = 0; /* the last job rank 0 said to skip */
     while (!rc) {
         MPI_Status ms;
+        MPI_Message m;
         int flag = 0, n = 0;
         waiter w;
         wait_init(&w);
         for (;;) {
-            MPI_Iprobe(0, MPI_ANY_TAG, comm, &flag, &ms);
+            /* a matched probe: the watch thread takes the heartbeats meanwhile */
+            MPI_Improbe(0, MPI_ANY_TAG, comm, &flag, &m, &ms);
             if (flag) break;
             wait_some(&w);
         }
+        heard(ss, 0);
         MPI_Get_count(&ms, MPI_BYTE, &n);
+        if (ms.MPI_TAG == TAG_ALIVE) {
+            MPI_Mrecv(NULL, 0, MPI_BYTE, &m, MPI_STATUS_IGNORE);
+            continue;
+        }
         if (ms.MPI_TAG == TAG_STOP) {
-            MPI_Recv(NULL, 0, MPI_BYTE, 0, TAG_STOP, comm, MPI_STATUS_IGNORE);
+            int lost = 0; /* whether rank 0 lost a rank */
+            MPI_Mrecv(&lost, n == (int)sizeof lost ? 1 : 0, MPI_INT, &m, MPI_STATUS_IGNORE);
+            if (lost && ss) {
+                pthread_mutex_lock(&ss->mu);
+                ss->no_finalize = 1;
+                pthread_mutex_unlock(&ss->mu);
+            }
             break;
         }
         if (ms.MPI_TAG == TAG_CANCEL && n == (int)sizeof(int64_t)) {
             /* late: the job it names has run already */
-            MPI_Recv(&skip, 1, MPI_INT64_T, 0, TAG_CANCEL, comm, MPI_STATUS_IGNORE);
+            MPI_Mrecv(&skip, 1, MPI_INT64_T, &m, MPI_STATUS_IGNORE);
             continue;
         }
         if (ms.MPI_TAG != TAG_JOB || n != (int)sizeof(wire_job)) {
@@ -123,13 +419,13 @@ int study_mpi_serve(const study_runner *r, MPI_Comm comm)
             break;
         }
         wire_job in;
-        MPI_Recv(&in, n, MPI_BYTE, 0, TAG_JOB, comm, MPI_STATUS_IGNORE);
+        MPI_Mrecv(&in, n, MPI_BYTE, &m, MPI_STATUS_IGNORE);
         memset(out, 0, sizeof *out);
         out->seq = in.seq;
         /* a job queued behind the last one may have been cancelled meanwhile */
         for (int f = 1; f;) {
-            MPI_Iprobe(0, TAG_CANCEL, comm, &f, MPI_STATUS_IGNORE);
-            if (f) MPI_Recv(&skip, 1, MPI_INT64_T, 0, TAG_CANCEL, comm, MPI_STATUS_IGNORE);
+            MPI_Improbe(0, TAG_CANCEL, comm, &f, &m, MPI_STATUS_IGNORE);
+            if (f) MPI_Mrecv(&skip, 1, MPI_INT64_T, &m, MPI_STATUS_IGNORE);
         }
         if (skip == in.seq) {
             out->res.ran = 0; /* not started: rank 0 drops the answer */
@@ -152,9 +448,28 @@ int study_mpi_serve(const study_runner *r, MPI_Comm comm)
 
 void study_mpi_stop_workers(MPI_Comm comm)
 {
+    study_mpi_session *ss = session_of(comm);
     int size = 1;
     MPI_Comm_size(comm, &size);
-    for (int r = 1; r < size; r++) MPI_Send(NULL, 0, MPI_BYTE, r, TAG_STOP, comm);
+    static const int lost_none = 0, lost_some = 1; /* the STOP says whether MPI_Finalize is safe */
+    const int *lost = &lost_none;
+    for (int r = 1; r < size; r++)
+        if (is_lost(ss, r)) lost = &lost_some;
+    if (ss && *lost) {
+        pthread_mutex_lock(&ss->mu);
+        ss->no_finalize = 1;
+        pthread_mutex_unlock(&ss->mu);
+    }
+    for (int r = 1; r < size; r++) {
+        if (!is_lost(ss, r)) {
+            MPI_Send(lost, 1, MPI_INT, r, TAG_STOP, comm);
+            continue;
+        }
+        /* given up, maybe alive (silent): told too, not waited for */
+        MPI_Request rq;
+        MPI_Isend(lost, 1, MPI_INT, r, TAG_STOP, comm, &rq);
+        MPI_Request_free(&rq);
+    }
 }
 
 /* ---- rank 0 ---- */
@@ -180,6 +495,7 @@ typedef struct wslot {
     int64_t cancel_seq; /* the queued job it was told to skip */
     MPI_Request cancel_rq;
     int cancel_sent;
+    int lost; /* given up (the session's watch): nothing more goes to it; what it held ran again elsewhere */
 } wslot;
 
 typedef struct mpi_backend {
@@ -210,6 +526,12 @@ typedef struct mpi_backend {
 
     wslot *w;          /* per rank 1..size-1 (index 0 unused) */
     wire_result *recvbuf;
+
+    study_mpi_session *ss; /* NULL: no watch, a lost rank is never noticed */
+    size_t *redo;          /* (under mu) jobs of this batch a lost rank held, to be run again first */
+    size_t n_redo;
+    int ranks_lost;
+    long rerun;            /* jobs handed out again because their rank was lost */
 } mpi_backend;
 
 /* A result has arrived (under mu): place it, count it, tell the study. */
@@ -224,9 +546,21 @@ static void finish(mpi_backend *b, size_t i, const study_result *res)
 /* The next job to start (under mu), or (size_t)-1. */
 static size_t take(mpi_backend *b)
 {
-    if (!b->have_batch || b->cancel || b->next >= b->n) return (size_t)-1;
+    if (!b->have_batch || b->cancel) return (size_t)-1;
+    if (b->n_redo) {
+        b->running++;
+        return b->redo[--b->n_redo];
+    }
+    if (b->next >= b->n) return (size_t)-1;
     b->running++;
     return b->next++;
+}
+
+static int live_workers(const mpi_backend *b)
+{
+    int n = 0;
+    for (int k = 1; k < b->size; k++) n += !b->w[k].lost;
+    return n;
 }
 
 static void *local_main(void *arg)
@@ -254,7 +588,7 @@ static void *local_main(void *arg)
 static int mpi_workers(const study_backend *base)
 {
     const mpi_backend *b = (const mpi_backend *)base;
-    return b->size - 1 + b->th_ok;
+    return live_workers(b) + b->th_ok;
 }
 
 /* Hand worker k the next job if there is one for it (rank 0's own thread
@@ -263,10 +597,11 @@ static int mpi_workers(const study_backend *base)
 static int hand_out(mpi_backend *b, int k)
 {
     wslot *ws = &b->w[k];
+    if (ws->lost) return 0;
     pthread_mutex_lock(&b->mu);
     size_t i = (size_t)-1;
     if (!(b->th_ok && !b->local_started) &&
-        (ws->n == 0 || (ws->n < DEPTH && b->n - b->next >= (size_t)mpi_workers(&b->base))))
+        (ws->n == 0 || (ws->n < DEPTH && b->n - b->next + b->n_redo >= (size_t)mpi_workers(&b->base))))
         i = take(b);
     pthread_mutex_unlock(&b->mu);
     if (i == (size_t)-1) return 0;
@@ -284,6 +619,7 @@ static void drop_queued(mpi_backend *b)
 {
     for (int k = 1; k < b->size; k++) {
         wslot *ws = &b->w[k];
+        if (ws->lost) continue;
         for (int j = 1; j < ws->n; j++) {
             inflight *f = &ws->q[(ws->head + j) % DEPTH];
             if (f->discard) continue;
@@ -331,6 +667,41 @@ static eeh_status answer(mpi_backend *b, int k, int cnt, eeh_error *err)
     return rs;
 }
 
+/* The ranks the watch has given up since the last look: what each held
+ * (the job it ran and the one queued behind) is handed out again, first,
+ * to the ranks left (rank 0's thread included); one line says so. */
+static void absorb_losses(mpi_backend *b)
+{
+    if (!b->ss) return;
+    for (int k = 1; k < b->size; k++) {
+        wslot *ws = &b->w[k];
+        if (ws->lost || !is_lost(b->ss, k)) continue;
+        ws->lost = 1;
+        int again = 0;
+        pthread_mutex_lock(&b->mu);
+        for (int j = 0; j < ws->n; j++) {
+            inflight *f = &ws->q[(ws->head + j) % DEPTH];
+            if (f->rq != MPI_REQUEST_NULL) MPI_Request_free(&f->rq); /* never waited for */
+            b->running--;
+            if (f->discard) continue; /* cancelled already: stays not run */
+            b->redo[b->n_redo++] = f->idx;
+            again++;
+        }
+        pthread_cond_broadcast(&b->cv); /* rank 0's thread may take them */
+        pthread_mutex_unlock(&b->mu);
+        ws->n = 0;
+        if (ws->cancel_sent) MPI_Request_free(&ws->cancel_rq);
+        ws->cancel_sent = 0;
+        b->ranks_lost++;
+        b->rerun += again;
+        const rank_id *p = &b->ss->id[k];
+        pthread_mutex_lock(&b->ss->mu);
+        fprintf(stderr, "eeh: MPI rank %d (pid %lld on %s) lost: %s; %d job%s it held run%s again on the other ranks\n",
+                k, (long long)p->pid, p->host, b->ss->why[k], again, again == 1 ? "" : "s", again == 1 ? "s" : "");
+        pthread_mutex_unlock(&b->ss->mu);
+    }
+}
+
 static eeh_status mpi_run(study_backend *base, const study_job *jobs, size_t n, study_result *results,
                           study_done_fn done, void *user, eeh_error *err)
 {
@@ -338,7 +709,7 @@ static eeh_status mpi_run(study_backend *base, const study_job *jobs, size_t n, 
     for (size_t i = 0; i < n; i++) results[i].ran = 0;
     pthread_mutex_lock(&b->mu);
     b->jobs = jobs, b->results = results, b->n = n, b->next = 0, b->running = 0;
-    b->done = done, b->user = user, b->cancel = 0, b->have_batch = 1, b->local_started = 0;
+    b->done = done, b->user = user, b->cancel = 0, b->have_batch = 1, b->local_started = 0, b->n_redo = 0;
     pthread_cond_broadcast(&b->cv);
     pthread_mutex_unlock(&b->mu);
 
@@ -348,6 +719,9 @@ static eeh_status mpi_run(study_backend *base, const study_job *jobs, size_t n, 
     wait_init(&w);
     for (;;) {
         int busy = 0, active = 0;
+        absorb_losses(b);
+        if (!b->th_ok && !live_workers(b) && !rs)
+            rs = eeh_fail(err, EEH_E_IO, "MPI: every worker rank was lost and rank 0 runs no job itself");
         /* every idle rank one job, then the second ones */
         for (int pass = 0; pass < DEPTH; pass++)
             for (int k = 1; k < b->size; k++)
@@ -363,7 +737,9 @@ static eeh_status mpi_run(study_backend *base, const study_job *jobs, size_t n, 
                 MPI_Get_count(&ms, MPI_BYTE, &cnt);
                 MPI_Recv(b->recvbuf, (int)sizeof *b->recvbuf, MPI_BYTE, k, TAG_RESULT, b->comm, MPI_STATUS_IGNORE);
                 busy = 1;
-                eeh_status as = k >= 1 && k < b->size && b->w[k].n > 0
+                heard(b->ss, k);
+                eeh_status as = k >= 1 && k < b->size && b->w[k].lost ? EEH_OK /* given up, then late: its jobs ran again */
+                                : k >= 1 && k < b->size && b->w[k].n > 0
                                     ? answer(b, k, cnt, err)
                                     : eeh_fail(err, EEH_E_IO, "MPI rank %d: an answer to no job", k);
                 if (as && !rs) rs = as;
@@ -372,7 +748,7 @@ static eeh_status mpi_run(study_backend *base, const study_job *jobs, size_t n, 
         pthread_mutex_lock(&b->mu);
         int cancel = b->cancel || rs;
         if (rs) b->cancel = 1;
-        int over = b->running == 0 && (b->next == b->n || b->cancel);
+        int over = b->running == 0 && ((b->next == b->n && b->n_redo == 0) || b->cancel);
         if (over) b->have_batch = 0; /* the local thread takes no job of a closed batch */
         pthread_mutex_unlock(&b->mu);
         if (cancel && !dropped) {
@@ -404,7 +780,7 @@ static void mpi_destroy(study_backend *base)
     eeh_evaluator_destroy(b->ev);
     pthread_mutex_destroy(&b->mu);
     pthread_cond_destroy(&b->cv);
-    free(b->w), free(b->recvbuf);
+    free(b->w), free(b->recvbuf), free(b->redo);
     free(b);
 }
 
@@ -422,7 +798,14 @@ eeh_status study_backend_mpi(study_backend **out, const study_runner *r, MPI_Com
     pthread_cond_init(&b->cv, NULL);
     b->w = calloc((size_t)b->size, sizeof *b->w);
     b->recvbuf = calloc(1, sizeof *b->recvbuf);
-    eeh_status s = !b->w || !b->recvbuf ? eeh_fail(err, EEH_E_NOMEM, "out of memory")
+    b->redo = calloc((size_t)b->size * DEPTH, sizeof *b->redo);
+    b->ss = session_of(comm);
+    if (b->ss) {
+        pthread_mutex_lock(&b->ss->mu);
+        b->ss->tolerate = 1; /* from now on a lost worker's jobs run elsewhere */
+        pthread_mutex_unlock(&b->ss->mu);
+    }
+    eeh_status s = !b->w || !b->recvbuf || !b->redo ? eeh_fail(err, EEH_E_NOMEM, "out of memory")
                        : study_runner_evaluator(r, &b->ev, err);
     if (!s && (local || b->size < 2)) {
         if (pthread_create(&b->th, NULL, local_main, b) == 0) b->th_ok = 1;

@@ -283,7 +283,7 @@ static void model_jobs(const char *tmp, int rank, int size)
 int main(int argc, char **argv)
 {
     int provided, rank, size;
-    MPI_Init_thread(&argc, &argv, MPI_THREAD_SERIALIZED, &provided);
+    MPI_Init_thread(&argc, &argv, MPI_THREAD_MULTIPLE, &provided);
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     if (argc < 2 || size < 2 || provided < MPI_THREAD_SERIALIZED) {
@@ -294,12 +294,13 @@ int main(int argc, char **argv)
     const char *tmp = argv[1];
     if (rank == 0) mkdir(tmp, 0777);
     eeh_error err = {0};
-    CHECK(study_mpi_check_ranks(MPI_COMM_WORLD, &err) == EEH_OK, "ranks: %s", err.msg);
+    CHECK(study_mpi_begin(MPI_COMM_WORLD, -1, &err) == EEH_OK, "ranks: %s", err.msg);
     analytic_jobs(tmp, rank, size);
     target_jobs(tmp, rank, size);
     model_jobs(tmp, rank, size);
     int all = 0;
     MPI_Reduce(&failures, &all, 1, MPI_INT, MPI_SUM, 0, MPI_COMM_WORLD);
+    study_mpi_end(MPI_COMM_WORLD);
     MPI_Finalize();
     if (rank == 0) printf("mpi_backend: %s\n", all ? "FAILED" : "passed");
     return rank == 0 && all ? 1 : 0;
