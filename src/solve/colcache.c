@@ -8,25 +8,20 @@
 int eeh_colcache_init(eeh_colcache *cc, const eeh_profile *pr, size_t cap)
 {
     memset(cc, 0, sizeof *cc);
-    cc->pr = pr;
-    cc->n = pr->n;
-    cc->cap = cap;
-    cc->slot = malloc((pr->n ? pr->n : 1) * sizeof *cc->slot);
-    cc->reach = malloc((pr->n ? pr->n : 1) * sizeof *cc->reach);
+    cc->cap = cap ? cap : 1;
+    cap = cc->cap;
     cc->tag = malloc(cap * sizeof *cc->tag);
-    cc->wlo = malloc(cap * sizeof *cc->wlo);
-    cc->whi = malloc(cap * sizeof *cc->whi);
-    cc->used = malloc(cap * sizeof *cc->used);
+    cc->wlo = calloc(cap, sizeof *cc->wlo);
+    cc->whi = calloc(cap, sizeof *cc->whi);
+    cc->prev = malloc(cap * sizeof *cc->prev);
+    cc->next = malloc(cap * sizeof *cc->next);
     cc->cols = malloc(cap * sizeof *cc->cols);
-    cc->val = calloc(cap * (pr->n ? pr->n : 1), sizeof *cc->val);
-    if (!cc->slot || !cc->reach || !cc->tag || !cc->wlo || !cc->whi || !cc->used || !cc->cols || !cc->val) {
+    if (!cc->tag || !cc->wlo || !cc->whi || !cc->prev || !cc->next || !cc->cols) {
         eeh_colcache_free(cc);
         return -1;
     }
-    eeh_sky_reach(pr, cc->reach);
-    for (size_t k = 0; k < cap; k++) cc->wlo[k] = cc->whi[k] = 0; /* calloc'ed: all zero */
-    eeh_colcache_reset(cc, NULL, NULL);
-    return 0;
+    for (size_t k = 0; k < cap; k++) cc->tag[k] = (size_t)-1;
+    return eeh_colcache_rebind(cc, pr);
 }
 
 void eeh_colcache_free(eeh_colcache *cc)
@@ -36,22 +31,73 @@ void eeh_colcache_free(eeh_colcache *cc)
     free(cc->tag);
     free(cc->wlo);
     free(cc->whi);
-    free(cc->used);
+    free(cc->prev);
+    free(cc->next);
     free(cc->cols);
     free(cc->val);
     memset(cc, 0, sizeof *cc);
+}
+
+/* every slot free, in index order from the least recently used end (the
+ * order a scan for the oldest slot would pick them in) */
+static void drop_all(eeh_colcache *cc)
+{
+    const int cap = (int)cc->cap;
+    for (int k = 0; k < cap; k++) {
+        if (cc->tag[k] != (size_t)-1) cc->slot[cc->tag[k]] = -1;
+        cc->tag[k] = (size_t)-1;
+        cc->prev[k] = k - 1;
+        cc->next[k] = k + 1 < cap ? k + 1 : -1;
+    }
+    cc->lru = 0;
+    cc->mru = cap - 1;
 }
 
 void eeh_colcache_reset(eeh_colcache *cc, const double *a, const double *dinv)
 {
     cc->a = a;
     cc->dinv = dinv;
-    for (size_t i = 0; i < cc->n; i++) cc->slot[i] = -1;
-    for (size_t k = 0; k < cc->cap; k++) {
-        cc->tag[k] = (size_t)-1;
-        cc->used[k] = 0;
+    drop_all(cc);
+}
+
+int eeh_colcache_rebind(eeh_colcache *cc, const eeh_profile *pr)
+{
+    const size_t n = pr->n ? pr->n : 1, cap = cc->cap;
+    if (cc->slot) drop_all(cc); /* slot[] all -1 again */
+    /* the values back to zero where the columns wrote them (with the old stride) */
+    for (size_t k = 0; k < cap; k++) {
+        if (cc->val && cc->whi[k] > cc->wlo[k])
+            memset(cc->val + k * cc->n + cc->wlo[k], 0, (cc->whi[k] - cc->wlo[k]) * sizeof *cc->val);
+        cc->wlo[k] = cc->whi[k] = 0;
     }
-    cc->clock = 0;
+    /* room to grow: a window's DOF count varies by a few bays between moves */
+    size_t room = n + n / 8;
+    if (n > cc->n_room) {
+        int *slot = realloc(cc->slot, room * sizeof *slot);
+        if (slot) cc->slot = slot;
+        size_t *reach = realloc(cc->reach, room * sizeof *reach);
+        if (reach) cc->reach = reach;
+        if (!slot || !reach) {
+            eeh_colcache_free(cc);
+            return -1;
+        }
+        for (size_t i = cc->n_room; i < room; i++) cc->slot[i] = -1;
+        cc->n_room = room;
+    }
+    if (cap * n > cc->val_room) {
+        free(cc->val);
+        cc->val = calloc(cap * room, sizeof *cc->val);
+        if (!cc->val) {
+            eeh_colcache_free(cc);
+            return -1;
+        }
+        cc->val_room = cap * room;
+    }
+    cc->pr = pr;
+    cc->n = pr->n;
+    eeh_sky_reach(pr, cc->reach);
+    eeh_colcache_reset(cc, NULL, NULL);
+    return 0;
 }
 
 /* c = A^-1 e_d, c zero on entry: forward L y = e_d from row d, y scaled by
@@ -105,18 +151,32 @@ static void local_solve(const eeh_profile *pr, const double *a, const double *di
     *hi = last + 1;
 }
 
+/* slot k to the most recently used end of the list */
+static void touch(eeh_colcache *cc, int k)
+{
+    if (cc->mru == k) return;
+    int p = cc->prev[k], q = cc->next[k]; /* q >= 0: k is not the last */
+    if (p >= 0)
+        cc->next[p] = q;
+    else
+        cc->lru = q;
+    cc->prev[q] = p;
+    cc->prev[k] = cc->mru;
+    cc->next[k] = -1;
+    cc->next[cc->mru] = k;
+    cc->mru = k;
+}
+
 const eeh_column *eeh_colcache_get(eeh_colcache *cc, size_t d)
 {
     int s = cc->slot[d];
     if (s >= 0) {
-        cc->used[s] = ++cc->clock;
+        touch(cc, s);
         return &cc->cols[s];
     }
-    size_t k = 0;
-    for (size_t i = 1; i < cc->cap; i++)
-        if (cc->used[i] < cc->used[k]) k = i;
+    int k = cc->lru;
     if (cc->tag[k] != (size_t)-1) cc->slot[cc->tag[k]] = -1;
-    double *v = cc->val + k * cc->n;
+    double *v = cc->val + (size_t)k * cc->n;
     memset(v + cc->wlo[k], 0, (cc->whi[k] - cc->wlo[k]) * sizeof *v);
     size_t wlo, whi;
     local_solve(cc->pr, cc->a, cc->dinv, d, v, &wlo, &whi);
@@ -136,8 +196,8 @@ const eeh_column *eeh_colcache_get(eeh_colcache *cc, size_t d)
     while (lo < hi && !(fabs(v[lo]) > tiny)) lo++;
     cc->cols[k] = (eeh_column){v, lo, hi};
     cc->tag[k] = d;
-    cc->used[k] = ++cc->clock;
-    cc->slot[d] = (int)k;
+    touch(cc, k);
+    cc->slot[d] = k;
     return &cc->cols[k];
 }
 

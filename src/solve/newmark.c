@@ -139,19 +139,24 @@ static void sys_free(nm_sys *y)
 }
 
 /* A = M + gamma dt C + beta dt^2 K factored, the rows of C and K, an empty
- * column cache: EEH_OK, or an error (out of memory, singular A). */
+ * column cache: EEH_OK, or an error (out of memory, singular A). Called
+ * again on each move of a sliding window: the column cache keeps its
+ * storage (eeh_colcache_rebind; a fresh 320-column cache of an 8-car
+ * window is 10 MB to allocate and zero). */
 static eeh_status sys_build(nm_sys *y, const eeh_profile *pr, const double *M, const double *C, const double *K,
                             const double *f0, double gdt, double bdt2, const size_t *dof, size_t cols,
                             eeh_error *err)
 {
-    sys_free(y);
+    free(y->A);
+    free(y->dinv);
+    if (y->ck_ok) eeh_rowpair_free(&y->CK);
     y->n = pr->n;
     y->pr = pr;
     y->f0 = f0;
     y->A = malloc((pr->nnz ? pr->nnz : 1) * sizeof *y->A);
     y->dinv = malloc((pr->n ? pr->n : 1) * sizeof *y->dinv);
     y->ck_ok = eeh_rowpair_from_sky(&y->CK, pr, C, K) == 0;
-    y->cc_ok = eeh_colcache_init(&y->cc, pr, cols) == 0;
+    y->cc_ok = y->cc_ok ? eeh_colcache_rebind(&y->cc, pr) == 0 : eeh_colcache_init(&y->cc, pr, cols) == 0;
     if (!y->A || !y->dinv || !y->ck_ok || !y->cc_ok) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     for (size_t i = 0; i < pr->nnz; i++) y->A[i] = M[i] + gdt * C[i] + bdt2 * K[i];
     size_t bad = eeh_sky_factor_inv(pr, y->A, y->dinv);

@@ -14,22 +14,35 @@
  * writes fewer than half the rows (measured ~240, the ~2.3 bays each way
  * its decay to 1e-4 takes and their supports). Reference for the products:
  * eeh_csr_lin2 on C and K separately; the sums run in another order, so the
- * bound is 1e-13 of the largest term |C| |x| + |K| |z| (measured ~1e-16). */
+ * bound is 1e-13 of the largest term |C| |x| + |K| |z| (measured ~1e-16).
+ *
+ * Storage kept across factors (eeh_colcache_rebind, what a sliding window's
+ * move does): after a cache has served one matrix, rebinding it to another
+ * profile (bigger within its room, bigger beyond it, smaller) must give
+ * every column bit for bit as a fresh cache on that matrix does: the same
+ * arithmetic on storage that must be zero where the column does not write,
+ * so a stale value left by the previous matrix shows as a difference.
+ * Eviction: the least recently used slot, checked against an O(cap) scan
+ * of last-use times (the cache's rule before its O(1) list) on a pattern
+ * of hits and misses. */
 #include "solve/colcache.h"
 #include "solve/rowpair.h"
 #include "linalg/skyline.h"
 #include "testutil.h"
 
-static eeh_model *model(const char *mount)
+static eeh_model *model_margin(const char *mount, const char *end_margin)
 {
     eeh_params p;
     eeh_params_default(&p);
     SET(&p, "eeh.mount", mount);
+    SET(&p, "track.end_margin", end_margin);
     eeh_model *m;
     eeh_error err = {0};
     ck_assert_msg(eeh_model_create(&p, &m, &err) == EEH_OK, "%s", err.msg);
     return m;
 }
+
+static eeh_model *model(const char *mount) { return model_margin(mount, "6"); }
 
 /* A0 = M + gamma dt C + beta dt^2 K factored (reciprocal pivots) */
 static double *factor(const eeh_model *m, double **dinv)
@@ -139,6 +152,90 @@ START_TEST(paired_rows_match_separate)
 }
 END_TEST
 
+/* every column of m's A0 from cc (rebound to m) equals a fresh cache's, bit for bit */
+static void check_rebound(eeh_colcache *cc, const eeh_model *m)
+{
+    double *dinv, *A = factor(m, &dinv);
+    eeh_colcache fresh;
+    ck_assert_int_eq(eeh_colcache_init(&fresh, &m->prof, 7), 0);
+    eeh_colcache_reset(&fresh, A, dinv);
+    ck_assert_int_eq(eeh_colcache_rebind(cc, &m->prof), 0);
+    eeh_colcache_reset(cc, A, dinv);
+    for (size_t d = 0; d < m->n; d++) {
+        /* from the far end first, so that slots are reused across the whole
+         * range the previous matrix's columns wrote */
+        size_t e = d % 2 ? m->n - 1 - d / 2 : d / 2;
+        const eeh_column *a = eeh_colcache_get(cc, e), *b = eeh_colcache_get(&fresh, e);
+        ck_assert_uint_eq(a->lo, b->lo);
+        ck_assert_uint_eq(a->hi, b->hi);
+        ck_assert_msg(!memcmp(a->v, b->v, m->n * sizeof *a->v), "column %zu of %zu differs after a rebind", e, m->n);
+    }
+    eeh_colcache_free(&fresh);
+    free(A);
+    free(dinv);
+}
+
+START_TEST(rebound_cache_equals_fresh)
+{
+    /* n: track 994 (6 m margins); the lever's a few more (within the room
+     * of n/8 a rebind keeps); 30 m margins ~80 more (beyond it); back down */
+    eeh_model *ms[4] = {model("none"), model("lever"), model_margin("lever", "30"), model("none")};
+    printf("rebind: n = %zu, %zu, %zu, %zu\n", ms[0]->n, ms[1]->n, ms[2]->n, ms[3]->n);
+    ck_assert(ms[1]->n > ms[0]->n && ms[1]->n <= ms[0]->n + ms[0]->n / 8 && ms[2]->n > ms[1]->n + ms[1]->n / 8);
+    double *dinv, *A = factor(ms[0], &dinv);
+    eeh_colcache cc;
+    ck_assert_int_eq(eeh_colcache_init(&cc, &ms[0]->prof, 7), 0);
+    eeh_colcache_reset(&cc, A, dinv);
+    for (size_t d = 0; d < ms[0]->n; d += 3) eeh_colcache_get(&cc, d);
+    for (int k = 1; k < 4; k++) check_rebound(&cc, ms[k]);
+    eeh_colcache_free(&cc);
+    free(A);
+    free(dinv);
+    for (int k = 0; k < 4; k++) eeh_model_destroy(ms[k]);
+}
+END_TEST
+
+START_TEST(evicts_least_recently_used)
+{
+    eeh_model *m = model("none");
+    double *dinv, *A = factor(m, &dinv);
+    enum { CAP = 5, N = 400 };
+    eeh_colcache cc;
+    ck_assert_int_eq(eeh_colcache_init(&cc, &m->prof, CAP), 0);
+    eeh_colcache_reset(&cc, A, dinv);
+    /* reference: slots with last-use times, the oldest (lowest index among equals) evicted */
+    size_t tag[CAP];
+    unsigned long used[CAP] = {0}, clock = 0, misses = 0;
+    for (int k = 0; k < CAP; k++) tag[k] = (size_t)-1;
+    unsigned long x = 12345;
+    for (int it = 0; it < N; it++) {
+        x = x * 6364136223846793005UL + 1442695040888963407UL; /* fixed LCG: a pattern of hits and misses */
+        size_t d = (size_t)(x >> 33) % 9;
+        int k = -1;
+        for (int i = 0; i < CAP; i++)
+            if (tag[i] == d) k = i;
+        if (k < 0) {
+            k = 0;
+            for (int i = 1; i < CAP; i++)
+                if (used[i] < used[k]) k = i;
+            tag[k] = d;
+            misses++;
+        }
+        used[k] = ++clock;
+        const eeh_column *c = eeh_colcache_get(&cc, d);
+        ck_assert_uint_eq(cc.solves, misses);
+        ck_assert(c == &cc.cols[k]); /* the same slot as the scan's */
+        ck_assert_int_eq(c->v[d] != 0.0, 1);
+    }
+    printf("LRU: %lu misses of %d lookups\n", misses, N);
+    ck_assert(misses > CAP && misses < N); /* both hits and evictions happened */
+    eeh_colcache_free(&cc);
+    free(A);
+    free(dinv);
+    eeh_model_destroy(m);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("colcache");
@@ -146,6 +243,8 @@ int main(void)
     tcase_set_timeout(tc, 600);
     tcase_add_test(tc, local_columns_match_full_solve);
     tcase_add_test(tc, paired_rows_match_separate);
+    tcase_add_test(tc, rebound_cache_equals_fresh);
+    tcase_add_test(tc, evicts_least_recently_used);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }
