@@ -14,10 +14,7 @@ int eeh_window_init(eeh_window *w, const eeh_model *m)
 {
     memset(w, 0, sizeof *w);
     w->m = m;
-    w->vstart = m->n;
-    for (int i = 0; i < m->n_wheels; i++)
-        if (m->wheel[i].dof != EEH_NONE && m->wheel[i].dof < w->vstart) w->vstart = m->wheel[i].dof;
-    if (m->body_dof != EEH_NONE && m->body_dof < w->vstart) w->vstart = m->body_dof;
+    w->vstart = m->vstart; /* the model's own record (was re-derived from the wheel and body DOFs) */
     w->x_lo = w->x_hi = NAN;
     w->obs = -1;
     w->dof = malloc((m->n ? m->n : 1) * sizeof *w->dof);
