@@ -116,8 +116,8 @@ double eeh_wheel_force(const eeh_model *m, int i, const eeh_cgeom *g, const doub
 
 size_t eeh_contact_work_size(int nw) { return (size_t)nw * (size_t)(nw + 1); }
 
-int eeh_contact_solve(const eeh_model *m, const eeh_cgeom *g, const double *ub, const double *F, double *P,
-                      double *k, double *work)
+int eeh_contact_solve(const eeh_model *m, const eeh_cgeom *g, const double *ub, const double *F, const int *band,
+                      double *P, double *k, double *work)
 {
     const int nw = m->n_wheels;
     int any_dof = 0;
@@ -130,24 +130,39 @@ int eeh_contact_solve(const eeh_model *m, const eeh_cgeom *g, const double *ub, 
         }
     }
     if (!any_dof) return 0;
+    /* the band: row i's entries at band[2i] <= j < band[2i+1]; J's lower
+     * and upper bandwidths */
+    int bp = nw - 1, bq = nw - 1;
+    if (band) {
+        bp = bq = 0;
+        for (int i = 0; i < nw; i++) {
+            if (i - band[2 * i] > bp) bp = i - band[2 * i];
+            if (band[2 * i + 1] - 1 - i > bq) bq = band[2 * i + 1] - 1 - i;
+        }
+    }
     const double tol = 1e-10 * (m->P0 > 0 ? m->P0 : 1.0);
     for (int it = 0; it < 50; it++) {
         double *R = work, *J = work + nw, maxr = 0;
         for (int i = 0; i < nw; i++) {
+            int j0 = band ? band[2 * i] : 0, j1 = band ? band[2 * i + 1] : nw;
+            double *Ji = J + (size_t)i * nw;
+            const double *Fi = F + (size_t)i * nw;
+            if (band) /* the band's entries outside the row's: zero */
+                for (int j = i - bp > 0 ? i - bp : 0, je = i + bq < nw ? i + bq + 1 : nw; j < je; j++) Ji[j] = 0.0;
             if (m->wheel[i].dof == EEH_NONE) {
                 R[i] = 0;
-                for (int j = 0; j < nw; j++) J[i * nw + j] = (i == j);
+                for (int j = j0; j < j1; j++) Ji[j] = (i == j);
                 continue;
             }
             double d = -ub[i] - g[i].r;
-            for (int j = 0; j < nw; j++) d -= F[i * nw + j] * P[j];
+            for (int j = j0; j < j1; j++) d -= Fi[j] * P[j];
             double f = eeh_contact_force(m, d, &k[i]);
             R[i] = P[i] - f;
-            for (int j = 0; j < nw; j++) J[i * nw + j] = (i == j) + k[i] * F[i * nw + j];
+            for (int j = j0; j < j1; j++) Ji[j] = (i == j) + k[i] * Fi[j];
             if (fabs(R[i]) > maxr) maxr = fabs(R[i]);
         }
         if (maxr <= tol) return 0;
-        if (eeh_small_solve(nw, J, R) != 0) return -1;
+        if ((band ? eeh_small_band_solve(nw, bp, bq, J, R) : eeh_small_solve(nw, J, R)) != 0) return -1;
         for (int i = 0; i < nw; i++) P[i] -= R[i];
         if (!(fabs(P[0]) < 1e12)) return -1;
     }

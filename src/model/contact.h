@@ -67,8 +67,17 @@ size_t eeh_contact_work_size(int nw);
  * entry (start of the iteration) and the solution on exit; k the tangents.
  * Constant loads (no wheel DOF) keep their prescribed P. work: scratch of
  * eeh_contact_work_size(m->n_wheels) doubles. Returns 0, or -1 if Newton did
- * not converge. */
-int eeh_contact_solve(const struct eeh_model *m, const eeh_cgeom *g, const double *ub, const double *F, double *P,
-                      double *k, double *work);
+ * not converge.
+ * band NULL: F dense, Newton steps by dense elimination (partial pivoting).
+ * Else F is banded (a train: the flexibility between wheels whose columns do
+ * not reach each other is dropped, solve/newmark.c): row i's entries are
+ * F[i n_w + j] for band[2i] <= j < band[2i+1] (a range holding i), the rest
+ * is zero and not read, and Newton steps by banded elimination
+ * (eeh_small_band_solve): O(n_w b^2) per iteration for a bandwidth b
+ * instead of O(n_w^3). Both solve the same equations; the iterates differ
+ * by the eliminations' round-off, and the converged forces meet the same
+ * residual test (tests/model/test_contact.c: band = dense on 3 cars). */
+int eeh_contact_solve(const struct eeh_model *m, const eeh_cgeom *g, const double *ub, const double *F,
+                      const int *band, double *P, double *k, double *work);
 
 #endif

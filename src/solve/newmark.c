@@ -101,20 +101,62 @@ static double flex(const eeh_model *m, const eeh_cgeom *gi, size_t wi, const eeh
     return s;
 }
 
-/* Whether wheel i's DOFs (its rail element gi, its wheel DOF wi) lie in the
- * support of any of wheel j's columns wc. Outside it every entry is below
- * 2^-60 of the column's largest (solve/colcache.h), and so is flex(i, j):
- * between the cars of a train, metres apart, the flexibility is that zero. */
-static int reaches(const eeh_cgeom *gi, size_t wi, const wheel_cols *wc)
+/* Whether wheel i's rail DOFs (its element gi) lie in the support of any
+ * of wheel j's rail columns wc->c[0..3]. Outside it every entry is below
+ * 2^-60 of the column's largest (solve/colcache.h), and so is the
+ * flexibility between the wheels: between the cars of a train, metres
+ * apart, that flexibility is taken as zero. */
+static int reaches(const eeh_cgeom *gi, const wheel_cols *wc)
 {
-    for (int l = 0; l < 5; l++) {
+    for (int l = 0; l < 4; l++) {
         const eeh_column *c = wc->c[l];
         if (!c) continue;
         for (int k = 0; k < 4; k++)
             if (gi->rdof[k] >= c->lo && gi->rdof[k] < c->hi) return 1;
-        if (wi != EEH_NONE && wi >= c->lo && wi < c->hi) return 1;
     }
     return 0;
+}
+
+/* u_i^T A0^-1 u_j for wheels of different cars: flex's rail terms alone, in
+ * flex's order, so the same bits. Its other terms are exact zeros: A0
+ * couples neither the rail to a car (the contact enters through P) nor one
+ * car to another, so a rail column is exactly zero at every wheel DOF
+ * (its local solve never reaches them) and a wheel column at every DOF
+ * outside its car's block (solve/colcache.h). */
+static double flex_rail(const eeh_cgeom *gi, const eeh_cgeom *gj, const wheel_cols *wc)
+{
+    double s = 0;
+    for (int l = 0; l < 4; l++)
+        if (wc->c[l]) {
+            const double *v = wc->c[l]->v;
+            double d = 0;
+            for (int k = 0; k < 4; k++) d += gi->N[k] * v[gi->rdof[k]];
+            s += gj->N[l] * d;
+        }
+    return s;
+}
+
+/* The contact flexibility F (row-major nw x nw) from the cached columns.
+ * One car (per_car = nw): dense, every pair. A train: banded (band[2i] <=
+ * j < band[2i+1], what eeh_contact_solve reads): the wheels of i's own car
+ * always, and outwards from them the wheels of other cars while their
+ * columns reach wheel i (reaches), stopping at the first that does not.
+ * Wheels run front to back and their elements with them, so the ones
+ * beyond lie farther along the rail; the cost is linear in the train. */
+static void flex_matrix(const eeh_model *m, int nw, int per_car, const eeh_cgeom *gc, const size_t *wd,
+                        const wheel_cols *wc, double bdt2, double *F, int *band)
+{
+    for (int i = 0; i < nw; i++) {
+        double *Fi = F + (size_t)i * nw;
+        int lo = i / per_car * per_car, hi = lo + per_car;
+        for (int j = lo; j < hi; j++) Fi[j] = bdt2 * flex(m, &gc[i], wd[i], &gc[j], &wc[j]);
+        if (per_car == nw) continue;
+        for (; hi < nw && reaches(&gc[i], &wc[hi]); hi++) Fi[hi] = bdt2 * flex_rail(&gc[i], &gc[hi], &wc[hi]);
+        for (; lo > 0 && reaches(&gc[i], &wc[lo - 1]); lo--)
+            Fi[lo - 1] = bdt2 * flex_rail(&gc[i], &gc[lo - 1], &wc[lo - 1]);
+        band[2 * i] = lo;
+        band[2 * i + 1] = hi;
+    }
 }
 
 /* The system a step solves: the whole model, or the sliding window's
@@ -209,10 +251,11 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
     double *F = malloc(nw1 * nw1 * sizeof *F), *cw = malloc((eeh_contact_work_size(nw) + 1) * sizeof *cw);
     eeh_cgeom *g = malloc(nw1 * sizeof *g), *gc = malloc(nw1 * sizeof *gc);
     size_t *wd = malloc(nw1 * sizeof *wd);
+    int *band = malloc(2 * nw1 * sizeof *band);
     wheel_cols *wc = malloc(nw1 * sizeof *wc);
     eeh_status st = EEH_OK;
     if (!qf || !vf || !af || !q || !v || !a || !qs || !vs || !r || (slide && !win_ok) || !P || !kt || !ub || !F ||
-        !cw || !g || !gc || !wd || !wc) {
+        !cw || !g || !gc || !wd || !band || !wc) {
         st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
         goto done;
     }
@@ -276,16 +319,9 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
             for (int l = 0; l < 4; l++) wc[j].c[l] = gc[j].N[l] != 0.0 ? eeh_colcache_get(&sy.cc, gc[j].rdof[l]) : NULL;
             wc[j].c[4] = wd[j] != EEH_NONE ? eeh_colcache_get(&sy.cc, wd[j]) : NULL;
         }
-        for (int i = 0; i < nw; i++) {
-            ub[i] = eeh_cgeom_dot(m, &gc[i], wd[i], qs) + bdt2 * ydot(&gc[i], &wc[i], r);
-            /* wheels of one car always (one car: as before trains, bit for
-             * bit); of different cars where their columns reach */
-            for (int j = 0; j < nw; j++)
-                F[i * nw + j] = i / per_car == j / per_car || reaches(&gc[i], wd[i], &wc[j])
-                                    ? bdt2 * flex(m, &gc[i], wd[i], &gc[j], &wc[j])
-                                    : 0.0;
-        }
-        if (eeh_contact_solve(m, gc, ub, F, P, kt, cw) != 0) {
+        for (int i = 0; i < nw; i++) ub[i] = eeh_cgeom_dot(m, &gc[i], wd[i], qs) + bdt2 * ydot(&gc[i], &wc[i], r);
+        flex_matrix(m, nw, per_car, gc, wd, wc, bdt2, F, band);
+        if (eeh_contact_solve(m, gc, ub, F, per_car < nw ? band : NULL, P, kt, cw) != 0) {
             st = eeh_fail(err, EEH_E_DIVERGED, "wheel-rail contact iteration failed at t = %.6g s", t);
             goto done;
         }
@@ -337,6 +373,7 @@ done:
     free(g);
     free(gc);
     free(wd);
+    free(band);
     free(wc);
     return st;
 }
