@@ -168,6 +168,15 @@ static eeh_status lever_place(eeh_attachment *at, const eeh_model *m, eeh_error 
      * damping ratio loss / 2 at the first lever mode */
     at->eta = 0.0;
     if (p->lever_loss > 0) {
+        /* every lever of an array is the same one (m->p): its first mode
+         * solved once, for the first placed, and shared (the eigen-solve
+         * is the dearest part of placing a lever) */
+        if (at > m->att && at < m->att + m->n_att)
+            for (const eeh_attachment *b = m->att; b < at; b++)
+                if (b->ops == &eeh_lever_ops) {
+                    at->eta = b->eta;
+                    return EEH_OK;
+                }
         double f1;
         eeh_status st = eeh_lever_freqs(p, &f1, 1, err);
         if (st != EEH_OK) return st;

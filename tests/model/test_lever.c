@@ -321,6 +321,35 @@ START_TEST(energy_balance_circuit)
 }
 END_TEST
 
+/* An array's levers are one lever: each lever attachment's stiffness-
+ * proportional damping eta = loss / w_1 (lever_place) must equal the one
+ * from the lever's own eigen-solve (eeh_lever_freqs), bit for bit, also for
+ * the harvesters after the first that share the first one's solve. */
+START_TEST(array_levers_share_damping)
+{
+    eeh_params p;
+    eeh_params_default(&p);
+    SET(&p, "eeh.mount", "lever");
+    SET(&p, "eeh.count", "3");
+    SET(&p, "lever.loss_factor", "0.02");
+    double f1;
+    eeh_error err = {0};
+    ck_assert_msg(eeh_lever_freqs(&p, &f1, 1, &err) == EEH_OK, "%s", err.msg);
+    double eta = p.lever_loss / (2 * PI * f1);
+    eeh_model *m;
+    ck_assert_msg(eeh_model_create(&p, &m, &err) == EEH_OK, "%s", err.msg);
+    int levers = 0;
+    for (size_t i = 0; i < m->n_att; i++)
+        if (m->att[i].ops == &eeh_lever_ops) {
+            ck_assert_msg(m->att[i].eta == eta, "lever %zu: eta %.17g, its eigen-solve gives %.17g", i, m->att[i].eta, eta);
+            levers++;
+        }
+    ck_assert_int_eq(levers, 3);
+    ck_assert(eta > 0);
+    eeh_model_destroy(m);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("lever");
@@ -331,6 +360,7 @@ int main(void)
     tcase_add_test(tc, stress_from_moment);
     tcase_add_test(tc, energy_balance_damper);
     tcase_add_test(tc, energy_balance_circuit);
+    tcase_add_test(tc, array_levers_share_damping);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }
