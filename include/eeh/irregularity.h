@@ -60,6 +60,25 @@ typedef struct eeh_irreg eeh_irreg;
 eeh_status eeh_irreg_create(const eeh_params *p, double s_min, double s_max, eeh_irreg **out, eeh_error *err);
 void eeh_irreg_destroy(eeh_irreg *ir);
 
+/* Component count of a random sample for a track of length range (m):
+ * irregularity.components as given (EEH_E_INPUT naming the key and the
+ * minimum if the track needs more), or for auto (0) EEH_IRREG_AUTO_COMPONENTS
+ * (every sample before auto had this count, so their runs are unchanged),
+ * doubled while the track needs more: a one-car run keeps 1024, an 8-car
+ * run's 416 m of track (at least 1820) gets 2048. An auto sample therefore
+ * depends on the track's length when it is longer than 1024 components
+ * cover (about 230 m at the default band 1-80 m). */
+#define EEH_IRREG_AUTO_COMPONENTS 1024
+#define EEH_IRREG_MAX_COMPONENTS 1000000 /* the registry's maximum */
+eeh_status eeh_irreg_components(const eeh_params *p, double range, size_t *count, eeh_error *err);
+/* The input checks eeh_irreg_create makes for [s_min, s_max] (range,
+ * components, table size of a random sample), without drawing the sample
+ * or reading a csv file: for the run plan, so a bad count is reported
+ * before a run starts. */
+eeh_status eeh_irreg_check(const eeh_params *p, double s_min, double s_max, eeh_error *err);
+/* Components of a random sample (0 for the other kinds). */
+size_t eeh_irreg_count(const eeh_irreg *ir);
+
 /* Limits of a CSV profile (kind csv; docs/problem-format.md): bytes in the
  * file, data rows, characters in a line. Larger input is refused with
  * FILE:LINE, never cut. 5e6 rows are 1250 km at 0.25 m spacing. */

@@ -41,6 +41,8 @@ typedef enum { EEH_RAIL_SLIDING = 0, EEH_RAIL_FULL = 1 } eeh_rail;
 #define EEH_PATH_LEN 256
 /* Most harvesters of one array (eeh.count, or the entries of eeh.positions). */
 #define EEH_MAX_EEH 32
+/* Most cars of a train (the vehicle.cars maximum, a CRH380AL set). */
+#define EEH_MAX_CARS 16
 
 typedef struct eeh_params {
     int run_kind;               /* eeh_run_kind: coupled track run, shaker test, analytic test objective */
@@ -103,7 +105,7 @@ typedef struct eeh_params {
     double irr_lambda_max;      /* m, longest wavelength of a random sample */
     double irr_scale;           /* 1, multiplies the irregularity (random and csv) */
     int irr_seed;               /* seed of the random sample */
-    int irr_components;         /* cosine components of a random sample */
+    int irr_components;         /* cosine components of a random sample; 0 = auto (eeh_irreg_components) */
     char irr_file[EEH_PATH_LEN];/* CSV (x m, r m) for kind csv */
 
     /* --- time integration --- */
@@ -175,7 +177,8 @@ typedef struct eeh_param_info {
     double def;               /* default (enum: index; path: unused) */
     double lo, hi;            /* allowed closed range (enum: 0..n-1) */
     int lo_open;              /* 1: the lower bound itself is not allowed */
-    const char *const *names; /* enum value names, NULL-terminated; NULL otherwise */
+    const char *const *names; /* enum value names, NULL-terminated; an INT key's word for its value 0
+                               * outside [lo, hi] (names[0], e.g. "auto"); NULL otherwise */
     const char *doc;          /* meaning and source */
 } eeh_param_info;
 

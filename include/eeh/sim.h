@@ -51,6 +51,15 @@ typedef struct eeh_summary {
     double rail_acc_max;       /* m/s^2, max |rail acceleration| at the observation point */
     double body_acc_rms;       /* m/s^2, car body vertical acceleration rms (centre) */
     double support_force_max;  /* N, max force in the nearest rail pad */
+    /* the wheels as they pass the harvester(s): every wheel of the train
+     * while it is within observe.window_margin of a harvester (of the
+     * observation point without one), so that a train's or an array's
+     * figures see the forces where the EEH acts, not the largest force of
+     * a wheel 100 m away (force_max covers every wheel over the window) */
+    double force_max_at_eeh;   /* N, max wheel-rail force of the wheels as they pass the harvester(s) */
+    double force_min_at_eeh;   /* N, min wheel-rail force of the same */
+    double irregularity_components; /* 1, cosine components of the random irregularity sample
+                                     * (irregularity.components, auto resolved); NAN for other kinds */
     double contact_lost;       /* 1 if any wheel left the rail in the window, else 0 */
     double loss_samples;       /* 1, samples in the window with a wheel off the rail */
     double window_start;       /* s */
@@ -81,6 +90,8 @@ typedef struct eeh_summary {
     double noeeh_acc_rms;      /* m/s^2 */
     double noeeh_acc_max;      /* m/s^2 */
     double force_increase;     /* 1, force_max / noeeh_force_max - 1 */
+    double noeeh_force_max_at_eeh; /* N, force_max_at_eeh of the run without the EEH */
+    double force_increase_at_eeh;  /* 1, force_max_at_eeh / noeeh_force_max_at_eeh - 1 */
     double acc_rms_change;     /* 1, rail_acc_rms / noeeh_acc_rms - 1 */
     double acc_max_change;     /* 1, rail_acc_max / noeeh_acc_max - 1 */
     double companion_contact_lost; /* 1 if a companion run (no-EEH, PAF reference) lost contact in the window */
@@ -113,6 +124,19 @@ typedef struct eeh_summary {
     double eeh_stroke[EEH_MAX_EEH];     /* m */
     double eeh_tip_vel_rms[EEH_MAX_EEH];/* m/s */
     double eeh_ref_vel_rms[EEH_MAX_EEH];/* m/s, the reference harvester on the rail at the same place */
+    /* the wheels as they pass harvester k (within observe.window_margin of
+     * it; with an EEH, k < n_eeh): as force_max_at_eeh, per harvester */
+    double eeh_force_max_at[EEH_MAX_EEH];       /* N */
+    double eeh_noeeh_force_max_at[EEH_MAX_EEH]; /* N, the same wheels without the EEH */
+    double eeh_force_increase_at[EEH_MAX_EEH];  /* 1 */
+    /* per car of the train (c = 0 the lead car; n_cars = vehicle.cars, 0
+     * for runs without a vehicle): its wheels as they pass the harvester(s),
+     * as force_max_at_eeh; summary.json has them as arrays under "cars" */
+    int n_cars;
+    double car_force_max_at_eeh[EEH_MAX_CARS];       /* N */
+    double car_force_min_at_eeh[EEH_MAX_CARS];       /* N */
+    double car_noeeh_force_max_at_eeh[EEH_MAX_CARS]; /* N */
+    double car_force_increase_at_eeh[EEH_MAX_CARS];  /* 1 */
 } eeh_summary;
 
 typedef struct eeh_summary_info {

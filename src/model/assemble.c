@@ -161,7 +161,13 @@ eeh_status eeh_run_plan_get(const eeh_params *p, eeh_run_plan *pl, eeh_error *er
 {
     eeh_status st = run_length(p, pl, err);
     if (st != EEH_OK || p->run_kind != EEH_RUN_TRACK) return st;
-    return resolution(p, pl, err);
+    if ((st = resolution(p, pl, err)) != EEH_OK) return st;
+    /* the irregularity over the meshed rail (rounded out to supports as
+     * eeh_mesh_build does), so that a component count too small for the
+     * track fails here, before a long run announces itself */
+    double s = p->spacing, kmin = floor(pl->rail_x0 / s), kmax = ceil(pl->rail_x1 / s);
+    if (kmax - kmin < 2) kmax = kmin + 2;
+    return eeh_irreg_check(p, kmin * s - p->obs_offset, kmax * s - p->obs_offset, err);
 }
 
 /* The whole system, in both assembly passes: rail, seats, attachments,

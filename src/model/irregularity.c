@@ -250,26 +250,67 @@ static double cosine_sum(const eeh_irreg *ir, double s, double *slope)
     return r;
 }
 
-static eeh_status build_random(eeh_irreg *ir, const eeh_params *p, double s_min, double s_max, eeh_error *err)
+/* The smallest component count for a track of length range: the widest
+ * bin, n_max (1 - exp(-lr/N)) at the short-wave end, must be <= 1/range,
+ * or the sample looks periodic over the track (0 when any count will do). */
+static double components_needed(const eeh_params *p, double range)
 {
+    double n_min = 1.0 / p->irr_lambda_max, n_max = 1.0 / p->irr_lambda_min;
+    if (!(range * n_max > 1.0)) return 0.0;
+    return log(n_max / n_min) / -log1p(-1.0 / (range * n_max));
+}
+
+eeh_status eeh_irreg_components(const eeh_params *p, double range, size_t *count, eeh_error *err)
+{
+    *count = 0;
     if (!(p->irr_lambda_min > 0.0) || !(p->irr_lambda_max > p->irr_lambda_min))
         return eeh_fail(err, EEH_E_INPUT,
                         "key 'irregularity.lambda_min' = %g m: allowed in (0, irregularity.lambda_max = %g m)",
                         p->irr_lambda_min, p->irr_lambda_max);
-    if (p->irr_components < 1)
+    if (p->irr_components < 0)
         return eeh_fail(err, EEH_E_INPUT, "key 'irregularity.components' = %d: allowed >= 1", p->irr_components);
-    double n_min = 1.0 / p->irr_lambda_max, n_max = 1.0 / p->irr_lambda_min, range = s_max - s_min;
+    double need = components_needed(p, range);
     size_t N = (size_t)p->irr_components;
-    double lr = log(n_max / n_min);
-    /* widest bin n_max (1 - exp(-lr/N)) must be <= 1/range */
-    if (range * n_max > 1.0) {
-        double need = lr / -log1p(-1.0 / (range * n_max));
+    if (N == 0) { /* auto: 1024 (the sample of every run before auto), doubled until the track fits */
+        N = EEH_IRREG_AUTO_COMPONENTS;
+        while ((double)N < need - 1e-9 && 2 * N <= EEH_IRREG_MAX_COMPONENTS) N *= 2;
         if ((double)N < need - 1e-9)
             return eeh_fail(err, EEH_E_INPUT,
-                            "key 'irregularity.components' = %zu: allowed >= %.0f for a track of %g m with wavelengths "
-                            "%g-%g m (the widest frequency bin must be below 1/track length, or the sample repeats)",
-                            N, ceil(need - 1e-9), range, p->irr_lambda_min, p->irr_lambda_max);
+                            "key 'irregularity.components' = auto: a track of %g m with wavelengths %g-%g m needs "
+                            "%.0f components, more than the %d allowed",
+                            range, p->irr_lambda_min, p->irr_lambda_max, ceil(need - 1e-9), EEH_IRREG_MAX_COMPONENTS);
+    } else if ((double)N < need - 1e-9) {
+        return eeh_fail(err, EEH_E_INPUT,
+                        "key 'irregularity.components' = %zu: allowed >= %.0f for a track of %g m with wavelengths "
+                        "%g-%g m (the widest frequency bin must be below 1/track length, or the sample repeats; "
+                        "auto chooses enough)",
+                        N, ceil(need - 1e-9), range, p->irr_lambda_min, p->irr_lambda_max);
     }
+    *count = N;
+    return EEH_OK;
+}
+
+/* The random sample's table over the range: TABLE_PER_LAMBDA_MIN points per
+ * lambda_min, at most TABLE_MAX_INTERVALS. */
+static eeh_status table_intervals(const eeh_params *p, double range, double *nint, eeh_error *err)
+{
+    double h0 = p->irr_lambda_min / TABLE_PER_LAMBDA_MIN;
+    *nint = range > 0.0 ? ceil(range / h0) : 1.0;
+    if (*nint > (double)TABLE_MAX_INTERVALS)
+        return eeh_fail(err, EEH_E_INPUT,
+                        "irregularity: track range %g m is too long for the random sample table "
+                        "(at most %zu points of lambda_min/%g = %g m)",
+                        range, TABLE_MAX_INTERVALS, TABLE_PER_LAMBDA_MIN, h0);
+    return EEH_OK;
+}
+
+static eeh_status build_random(eeh_irreg *ir, const eeh_params *p, double s_min, double s_max, eeh_error *err)
+{
+    double n_min = 1.0 / p->irr_lambda_max, n_max = 1.0 / p->irr_lambda_min, range = s_max - s_min;
+    size_t N;
+    eeh_status st = eeh_irreg_components(p, range, &N, err);
+    if (st != EEH_OK) return st;
+    double lr = log(n_max / n_min);
     ir->nc = N;
     ir->a = malloc(N * sizeof *ir->a);
     ir->w = malloc(N * sizeof *ir->w);
@@ -289,15 +330,10 @@ static eeh_status build_random(eeh_irreg *ir, const eeh_params *p, double s_min,
         e0 = e1;
     }
     /* the table */
-    double h0 = p->irr_lambda_min / TABLE_PER_LAMBDA_MIN;
-    double nint = range > 0.0 ? ceil(range / h0) : 1.0;
-    if (nint > (double)TABLE_MAX_INTERVALS)
-        return eeh_fail(err, EEH_E_INPUT,
-                        "irregularity: track range %g m is too long for the random sample table "
-                        "(at most %zu points of lambda_min/%g = %g m)",
-                        range, TABLE_MAX_INTERVALS, TABLE_PER_LAMBDA_MIN, h0);
+    double nint;
+    if ((st = table_intervals(p, range, &nint, err)) != EEH_OK) return st;
     ir->t_nint = (size_t)nint;
-    ir->t_h = range > 0.0 ? range / nint : h0;
+    ir->t_h = range > 0.0 ? range / nint : p->irr_lambda_min / TABLE_PER_LAMBDA_MIN;
     ir->t_inv_h = 1.0 / ir->t_h;
     ir->t_s0 = s_min;
     size_t nodes = ir->t_nint + 1;
@@ -521,6 +557,20 @@ eeh_status eeh_irreg_create(const eeh_params *p, double s_min, double s_max, eeh
     *out = ir;
     return EEH_OK;
 }
+
+eeh_status eeh_irreg_check(const eeh_params *p, double s_min, double s_max, eeh_error *err)
+{
+    if (!isfinite(s_min) || !isfinite(s_max) || s_max < s_min)
+        return eeh_fail(err, EEH_E_INPUT, "irregularity: track range [%g, %g] m: allowed finite with s_min <= s_max",
+                        s_min, s_max);
+    if (!eeh_irreg_kind_is_random(p->irr_kind)) return EEH_OK;
+    size_t N;
+    double nint;
+    eeh_status st = eeh_irreg_components(p, s_max - s_min, &N, err);
+    return st != EEH_OK ? st : table_intervals(p, s_max - s_min, &nint, err);
+}
+
+size_t eeh_irreg_count(const eeh_irreg *ir) { return ir ? ir->nc : 0; }
 
 /* Index i with cx[i] <= s < cx[i+1], for cx[0] <= s < cx[nx-1]. */
 static size_t csv_find(const eeh_irreg *ir, double s)

@@ -24,7 +24,6 @@
 #include "model/assembler.h"
 
 #define EEH_VEHICLE_CAR_DOFS 10 /* per car */
-#define EEH_MAX_CARS 16         /* the vehicle.cars maximum (a CRH380AL set) */
 #define EEH_MAX_WHEELS (4 * EEH_MAX_CARS)
 
 /* Wheels (or constant loads) of the vehicle: of every car of the train. */

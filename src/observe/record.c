@@ -158,6 +158,55 @@ int eeh_recorder_sample(void *ctx, double t, const double *q, const double *v, c
     return 0;
 }
 
+/* Every wheel as it passes the harvester(s): wheel w at sample row i is
+ * within observe.window_margin of harvester k (track position from the
+ * recorded front-wheel position and the wheel's offset). Fills the
+ * force_*_at_eeh figures, per car and per harvester place; NAN where no
+ * wheel came that near. */
+static void forces_at_eeh(const eeh_recorder *rec, eeh_summary *s)
+{
+    const eeh_model *m = rec->m;
+    const eeh_trace *tr = rec->tr;
+    double xk[EEH_MAX_EEH];
+    int nk = eeh_params_eeh_offsets(&m->p, xk);
+    int cars = m->p.cars > 1 ? m->p.cars : 1, per = m->n_wheels / cars;
+    if (per < 1 || cars > EEH_MAX_CARS) return;
+    double h = m->p.window_margin + 1e-9, fmax = -INFINITY, fmin = INFINITY;
+    double cmax[EEH_MAX_CARS], cmin[EEH_MAX_CARS], kmax[EEH_MAX_EEH];
+    for (int c = 0; c < cars; c++) cmax[c] = -INFINITY, cmin[c] = INFINITY;
+    for (int k = 0; k < nk; k++) kmax[k] = -INFINITY;
+    for (size_t i = 0; i < tr->n_samples; i++) {
+        double t = eeh_trace_at(tr, i, rec->c_t);
+        if (t < m->t_win0 - 1e-12 || t > m->t_win1 + 1e-12) continue;
+        double xf = eeh_trace_at(tr, i, rec->c_x); /* front wheel, from the observation point */
+        for (int w = 0; w < m->n_wheels; w++) {
+            double x = xf - m->wheel[w].offset, f = eeh_trace_at(tr, i, rec->c_F + w);
+            int near = 0;
+            for (int k = 0; k < nk; k++)
+                if (fabs(x - xk[k]) <= h) {
+                    near = 1;
+                    if (f > kmax[k]) kmax[k] = f;
+                }
+            if (!near) continue;
+            int c = w / per;
+            if (f > cmax[c]) cmax[c] = f;
+            if (f < cmin[c]) cmin[c] = f;
+            if (f > fmax) fmax = f;
+            if (f < fmin) fmin = f;
+        }
+    }
+#define FIN(v) (isfinite(v) ? (v) : NAN)
+    s->force_max_at_eeh = FIN(fmax);
+    s->force_min_at_eeh = FIN(fmin);
+    s->n_cars = cars;
+    for (int c = 0; c < cars; c++) {
+        s->car_force_max_at_eeh[c] = FIN(cmax[c]);
+        s->car_force_min_at_eeh[c] = FIN(cmin[c]);
+    }
+    for (int k = 0; k < nk; k++) s->eeh_force_max_at[k] = FIN(kmax[k]);
+#undef FIN
+}
+
 void eeh_recorder_metrics(const eeh_recorder *rec, eeh_summary *s)
 {
     const eeh_model *m = rec->m;
@@ -213,6 +262,9 @@ void eeh_recorder_metrics(const eeh_recorder *rec, eeh_summary *s)
     s->loss_samples = (double)lost;
     s->window_start = m->t_win0;
     s->window_end = m->t_win1;
+    size_t nc = eeh_irreg_count(m->irr);
+    s->irregularity_components = nc ? (double)nc : NAN;
+    forces_at_eeh(rec, s);
     if (rec->c_vtip >= 0) {
         eeh_summary per[EEH_MAX_EEH];
         double x[EEH_MAX_EEH];

@@ -18,6 +18,11 @@ static const eeh_summary_info table[] = {
     S(rail_acc_max, "m/s^2", "max |rail acceleration| at the observation point"),
     S(body_acc_rms, "m/s^2", "car body vertical acceleration rms"),
     S(support_force_max, "N", "max force in the rail pad nearest the observation point"),
+    S(force_max_at_eeh, "N", "max wheel-rail force of the wheels as they pass the harvester(s): every wheel while "
+                             "within observe.window_margin of a harvester (the observation point without one)"),
+    S(force_min_at_eeh, "N", "min wheel-rail force of the wheels as they pass the harvester(s)"),
+    S(irregularity_components, "1", "cosine components of the random irregularity sample (irregularity.components, "
+                                    "auto resolved)"),
     S(contact_lost, "1", "1 if a wheel left the rail in the window"),
     S(loss_samples, "1", "samples in the window with a wheel off the rail"),
     S(window_start, "s", "start of the evaluation window"),
@@ -45,7 +50,12 @@ static const eeh_summary_info table[] = {
     S(noeeh_force_max, "N", "max wheel-rail force without the EEH"),
     S(noeeh_acc_rms, "m/s^2", "rail acceleration rms without the EEH"),
     S(noeeh_acc_max, "m/s^2", "max |rail acceleration| without the EEH"),
-    S(force_increase, "1", "relative increase of the max wheel-rail force caused by the EEH"),
+    S(force_increase, "1", "relative increase of the max wheel-rail force caused by the EEH (every wheel over the "
+                           "window: for a train or an array see force_increase_at_eeh)"),
+    S(noeeh_force_max_at_eeh, "N", "force_max_at_eeh without the EEH"),
+    S(force_increase_at_eeh, "1", "relative increase of the max wheel-rail force at the harvester(s) caused by the "
+                                  "EEH: force_max_at_eeh / noeeh_force_max_at_eeh - 1 (for a train or an array the "
+                                  "figure to read; force_increase covers every wheel over the whole window)"),
     S(acc_rms_change, "1", "relative change of the rail acceleration rms caused by the EEH"),
     S(acc_max_change, "1", "relative change of the max rail acceleration caused by the EEH"),
     S(companion_contact_lost, "1", "1 if a companion run (no-EEH, PAF reference) lost contact in the window"),

@@ -36,7 +36,8 @@ void eeh_param_range_text(const eeh_param_info *in, char *buf, size_t n)
         snprintf(buf, n, "a list of up to %d values in [%.6g, %.6g], strictly ascending, separated by commas or "
                  "blanks (empty = none)", EEH_MAX_EEH, in->lo, in->hi);
     } else if (in->type == EEH_PT_INT) {
-        snprintf(buf, n, "integer in [%.0f, %.0f]", in->lo, in->hi);
+        snprintf(buf, n, "%s%sinteger in [%.0f, %.0f]", in->names ? in->names[0] : "", in->names ? " or an " : "",
+                 in->lo, in->hi);
     } else {
         snprintf(buf, n, "%c%.6g, %.6g]", in->lo_open ? '(' : '[', in->lo, in->hi);
     }
@@ -54,6 +55,7 @@ static eeh_status range_error(const eeh_param_info *in, const char *value, eeh_e
 static int in_range(const eeh_param_info *in, double v)
 {
     if (!isfinite(v)) return 0;
+    if (in->type == EEH_PT_INT && in->names && v == 0) return 1; /* its word ("auto") */
     if (in->lo_open ? !(v > in->lo) : !(v >= in->lo)) return 0;
     return v <= in->hi;
 }
@@ -161,6 +163,10 @@ eeh_status eeh_params_set(eeh_params *p, const char *key, const char *value, eeh
             }
         return range_error(in, value, err);
     }
+    if (in->type == EEH_PT_INT && in->names && strcmp(value, in->names[0]) == 0) {
+        *(int *)field(p, in) = 0;
+        return EEH_OK;
+    }
     char *end = NULL;
     errno = 0;
     double v = strtod(value, &end);
@@ -214,7 +220,10 @@ void eeh_params_format(const eeh_params *p, const eeh_param_info *in, char *buf,
 {
     switch (in->type) {
     case EEH_PT_REAL: snprintf(buf, n, "%.10g", *(const double *)cfield(p, in)); break;
-    case EEH_PT_INT: snprintf(buf, n, "%d", *(const int *)cfield(p, in)); break;
+    case EEH_PT_INT:
+        if (in->names && *(const int *)cfield(p, in) == 0) snprintf(buf, n, "%s", in->names[0]);
+        else snprintf(buf, n, "%d", *(const int *)cfield(p, in));
+        break;
     case EEH_PT_ENUM: snprintf(buf, n, "%s", in->names[*(const int *)cfield(p, in)]); break;
     case EEH_PT_PATH:
     case EEH_PT_LIST: snprintf(buf, n, "%s", (const char *)cfield(p, in)); break;

@@ -16,11 +16,14 @@ static const char *const int_names[] = {"newmark", "cvode", NULL};
 static const char *const mount_names[] = {"none", "lever", "rail", NULL};
 static const char *const coupling_names[] = {"two_way", "one_way", NULL};
 static const char *const rail_names[] = {"sliding", "full", NULL};
+/* an integer key whose value 0 is written as a word (EEH_PT_INT with names) */
+static const char *const auto_names[] = {"auto", NULL};
 
 #define OFF(f) offsetof(eeh_params, f)
 #define R(key, f, unit, def, lo, hi, doc) {key, EEH_PT_REAL, OFF(f), unit, def, lo, hi, 0, NULL, doc}
 #define RP(key, f, unit, def, hi, doc) {key, EEH_PT_REAL, OFF(f), unit, def, 0.0, hi, 1, NULL, doc}
 #define I(key, f, def, lo, hi, doc) {key, EEH_PT_INT, OFF(f), "1", def, lo, hi, 0, NULL, doc}
+#define IA(key, f, lo, hi, doc) {key, EEH_PT_INT, OFF(f), "1", 0, lo, hi, 0, auto_names, doc}
 #define E(key, f, names, n, def, doc) {key, EEH_PT_ENUM, OFF(f), "-", def, 0, (n) - 1, 0, names, doc}
 
 static const eeh_param_info table[] = {
@@ -102,7 +105,10 @@ static const eeh_param_info table[] = {
     RP("irregularity.lambda_max", irr_lambda_max, "m", 80.0, 10000.0, "longest wavelength of a random sample"),
     R("irregularity.scale", irr_scale, "1", 1.0, 0.0, 1000.0, "factor applied to random and csv irregularity"),
     I("irregularity.seed", irr_seed, 1, 0, 2147483647, "seed of the random sample (same seed, same sample)"),
-    I("irregularity.components", irr_components, 1024, 8, 1000000, "cosine components of a random sample (log-spaced in wavenumber)"),
+    IA("irregularity.components", irr_components, 8, 1000000,
+       "cosine components of a random sample (log-spaced in wavenumber); auto (= 0, the default): 1024, or for a "
+       "track too long for 1024 the smallest 1024 x 2^k that covers it (8 cars: 2048; the sample then depends on the "
+       "track's length); a number: exactly that many (at least what the track needs)"),
     {"irregularity.file", EEH_PT_PATH, OFF(irr_file), "-", 0, 0, 0, 0, NULL,
      "CSV of x (m, along the track, observation point at x = 0) and r (m) for kind csv"},
 

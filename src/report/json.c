@@ -23,7 +23,10 @@ json_t *eeh_params_json(const eeh_params *p)
         char buf[EEH_PATH_LEN + 16];
         switch (t[i].type) {
         case EEH_PT_REAL: v = eeh_json_number(*(const double *)f); break;
-        case EEH_PT_INT: v = json_integer(*(const int *)f); break;
+        case EEH_PT_INT:
+            if (t[i].names && *(const int *)f == 0) v = json_string(t[i].names[0]); /* "auto" */
+            else v = json_integer(*(const int *)f);
+            break;
         case EEH_PT_ENUM:
         case EEH_PT_PATH:
         case EEH_PT_LIST:
@@ -50,31 +53,24 @@ int eeh_json_header(json_t *doc, const eeh_report_info *info)
     return bad ? -1 : 0;
 }
 
-/* The per-harvester figures of an array: {"x": [...], "power_mean": [...],
- * ...} and their units, or NULL without an EEH (n_eeh = 0). */
-static json_t *eeh_array_json(const eeh_summary *s, json_t **units)
+/* Per-item figures: {"name": [v_0, ... v_{n-1}], ...} and their units
+ * (*units), or NULL for n <= 0. */
+typedef struct item_field {
+    const char *name, *unit;
+    size_t off; /* offsetof(eeh_summary, array) */
+} item_field;
+
+static json_t *items_json(const eeh_summary *s, const item_field *f, size_t nf, int n, json_t **units)
 {
     *units = NULL;
-    if (s->n_eeh <= 0) return NULL;
-    static const struct {
-        const char *name, *unit;
-        size_t off;
-    } f[] = {
-        {"x", "m", offsetof(eeh_summary, eeh_x)},
-        {"power_mean", "W", offsetof(eeh_summary, eeh_power_mean)},
-        {"energy", "J", offsetof(eeh_summary, eeh_energy)},
-        {"paf", "1", offsetof(eeh_summary, eeh_paf)},
-        {"stroke", "m", offsetof(eeh_summary, eeh_stroke)},
-        {"tip_vel_rms", "m/s", offsetof(eeh_summary, eeh_tip_vel_rms)},
-        {"ref_vel_rms", "m/s", offsetof(eeh_summary, eeh_ref_vel_rms)},
-    };
+    if (n <= 0) return NULL;
     json_t *o = json_object(), *u = json_object();
     int bad = !o || !u;
-    for (size_t i = 0; i < sizeof f / sizeof f[0] && !bad; i++) {
+    for (size_t i = 0; i < nf && !bad; i++) {
         const double *v = (const double *)(const void *)((const char *)s + f[i].off);
         json_t *a = json_array();
         bad |= !a;
-        for (int k = 0; k < s->n_eeh && !bad; k++) bad |= json_array_append_new(a, eeh_json_number(v[k])) != 0;
+        for (int k = 0; k < n && !bad; k++) bad |= json_array_append_new(a, eeh_json_number(v[k])) != 0;
         bad |= json_object_set_new(o, f[i].name, a) != 0;
         bad |= json_object_set_new(u, f[i].name, json_string(f[i].unit)) != 0;
     }
@@ -86,6 +82,27 @@ static json_t *eeh_array_json(const eeh_summary *s, json_t **units)
     *units = u;
     return o;
 }
+
+/* per harvester of the array (k = 0 at the observation point), NULL without an EEH */
+static const item_field eeh_fields[] = {
+    {"x", "m", offsetof(eeh_summary, eeh_x)},
+    {"power_mean", "W", offsetof(eeh_summary, eeh_power_mean)},
+    {"energy", "J", offsetof(eeh_summary, eeh_energy)},
+    {"paf", "1", offsetof(eeh_summary, eeh_paf)},
+    {"stroke", "m", offsetof(eeh_summary, eeh_stroke)},
+    {"tip_vel_rms", "m/s", offsetof(eeh_summary, eeh_tip_vel_rms)},
+    {"ref_vel_rms", "m/s", offsetof(eeh_summary, eeh_ref_vel_rms)},
+    {"force_max_at", "N", offsetof(eeh_summary, eeh_force_max_at)},
+    {"noeeh_force_max_at", "N", offsetof(eeh_summary, eeh_noeeh_force_max_at)},
+    {"force_increase_at", "1", offsetof(eeh_summary, eeh_force_increase_at)},
+};
+/* per car of a train (c = 0 the lead car), only for vehicle.cars > 1 */
+static const item_field car_fields[] = {
+    {"force_max_at_eeh", "N", offsetof(eeh_summary, car_force_max_at_eeh)},
+    {"force_min_at_eeh", "N", offsetof(eeh_summary, car_force_min_at_eeh)},
+    {"noeeh_force_max_at_eeh", "N", offsetof(eeh_summary, car_noeeh_force_max_at_eeh)},
+    {"force_increase_at_eeh", "1", offsetof(eeh_summary, car_force_increase_at_eeh)},
+};
 
 json_t *eeh_summary_json(const eeh_params *p, const eeh_summary *s, const eeh_report_info *info)
 {
@@ -118,10 +135,18 @@ json_t *eeh_summary_json(const eeh_params *p, const eeh_summary *s, const eeh_re
         bad |= json_object_set(doc, "summary", summary) != 0;
         bad |= json_object_set(doc, "units", units) != 0;
         /* per harvester of the array (k = 0 at the observation point) */
-        json_t *au = NULL, *arr = eeh_array_json(s, &au);
+        json_t *au = NULL, *arr = items_json(s, eeh_fields, sizeof eeh_fields / sizeof eeh_fields[0], s->n_eeh, &au);
         if (arr) {
             bad |= json_object_set_new(doc, "eeh", arr) != 0;
             bad |= json_object_set_new(doc, "eeh_units", au) != 0;
+        }
+        /* per car of a train (c = 0 the lead car) */
+        json_t *cu = NULL, *cars = s->n_cars > 1 ? items_json(s, car_fields, sizeof car_fields / sizeof car_fields[0],
+                                                               s->n_cars, &cu)
+                                                 : NULL;
+        if (cars) {
+            bad |= json_object_set_new(doc, "cars", cars) != 0;
+            bad |= json_object_set_new(doc, "cars_units", cu) != 0;
         }
         bad |= json_object_set_new(doc, "params", eeh_params_json(p)) != 0;
     }
@@ -181,7 +206,8 @@ json_t *eeh_keys_doc(void)
         json_object_set_new(o, "type", json_string(type_name(t[i].type)));
         json_object_set_new(o, "unit", json_string(t[i].unit));
         if (t[i].type == EEH_PT_REAL) json_object_set_new(o, "default", eeh_json_number(t[i].def));
-        else if (t[i].type == EEH_PT_INT) json_object_set_new(o, "default", json_integer((json_int_t)t[i].def));
+        else if (t[i].type == EEH_PT_INT && !(t[i].names && t[i].def == 0))
+            json_object_set_new(o, "default", json_integer((json_int_t)t[i].def));
         else json_object_set_new(o, "default", json_string(buf));
         json_object_set_new(o, "allowed", json_string(range));
         if (t[i].type == EEH_PT_REAL || t[i].type == EEH_PT_INT) {

@@ -321,12 +321,28 @@ static void with_without(eeh_summary *s, const eeh_summary *ns)
     s->acc_rms_change = s->rail_acc_rms / ns->rail_acc_rms - 1.0;
     s->acc_max_change = s->rail_acc_max / ns->rail_acc_max - 1.0;
     s->companion_contact_lost = ns->contact_lost;
+    /* at the harvester(s): the same wheels at the same places, with and without */
+    s->noeeh_force_max_at_eeh = ns->force_max_at_eeh;
+    s->force_increase_at_eeh = s->force_max_at_eeh / ns->force_max_at_eeh - 1.0;
+    for (int c = 0; c < s->n_cars && c < ns->n_cars; c++) {
+        s->car_noeeh_force_max_at_eeh[c] = ns->car_force_max_at_eeh[c];
+        s->car_force_increase_at_eeh[c] = s->car_force_max_at_eeh[c] / ns->car_force_max_at_eeh[c] - 1.0;
+    }
+    for (int k = 0; k < s->n_eeh && k < EEH_MAX_EEH; k++) {
+        s->eeh_noeeh_force_max_at[k] = ns->eeh_force_max_at[k];
+        s->eeh_force_increase_at[k] = s->eeh_force_max_at[k] / ns->eeh_force_max_at[k] - 1.0;
+    }
 }
 
-/* the vehicle-track part of a summary (everything before the harvester block) */
+/* the vehicle-track part of a summary (everything before the harvester
+ * block, and the per-car and per-place forces at the harvesters) */
 static void copy_track_part(eeh_summary *dst, const eeh_summary *src)
 {
     memcpy(dst, src, offsetof(eeh_summary, paf));
+    memcpy(dst->eeh_force_max_at, src->eeh_force_max_at, sizeof dst->eeh_force_max_at);
+    dst->n_cars = src->n_cars;
+    memcpy(dst->car_force_max_at_eeh, src->car_force_max_at_eeh, sizeof dst->car_force_max_at_eeh);
+    memcpy(dst->car_force_min_at_eeh, src->car_force_min_at_eeh, sizeof dst->car_force_min_at_eeh);
 }
 
 /* held: the no-EEH entry is left held in *held for the caller (release),
