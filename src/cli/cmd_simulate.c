@@ -26,7 +26,8 @@ const char eeh_usage_simulate[] =
     "  --json F     also write the summary JSON to F; '-' = print it on stdout\n"
     "               instead of the table\n"
     "  --plot       also write DIR/rail_velocity.png and DIR/wheel_rail_forces.png\n"
-    "               (the evaluation window shaded); with a lever: DIR/fig8_velocities.png\n"
+    "               (the evaluation window shaded; a train: the lead car's wheels and\n"
+    "               the max and min over all wheels); with a lever: DIR/fig8_velocities.png\n"
     "               (rail vs far-end velocity, paper Fig. 8) and, two-way,\n"
     "               DIR/fig12_wheel_rail_force.png and DIR/fig12_rail_acceleration.png\n"
     "               (with and without the EEH, and their difference below; paper\n"
@@ -114,6 +115,51 @@ static eeh_status time_plot(const plot_ctx *pc, const char *stem, const eeh_trac
     eeh_status rc = plot_path(path, sizeof path, pc, stem, err);
     if (rc == EEH_OK) rc = eeh_plot_lines(pc->g, path, &st, s, n, err);
     if (rc == EEH_OK) ++*n_plots;
+    return rc;
+}
+
+/* The wheel-rail forces: every wheel of one car; for a train (cars > 1) the
+ * lead car's wheels and the envelope of the whole train (the max and the
+ * min over all its wheels at each instant) instead of every wheel, so the
+ * plot has per car + 2 curves whatever the train's length (8 cars drew 32
+ * curves, ~20 MB of .dat). */
+static eeh_status wheel_plot(plot_ctx *pc, const eeh_trace *tr, int cars, eeh_error *err)
+{
+    if (cars <= 1)
+        return time_plot(pc, "wheel_rail_forces", tr, "wheel-rail contact forces", "wheel-rail force", "N", "F_w",
+                         &pc->n_plots, err);
+    int cols[EEH_TRACE_CHANNELS], t = eeh_trace_channel(tr, "t");
+    size_t n = pick_channels(tr, "N", "F_w", cols, EEH_TRACE_CHANNELS), ns = tr->n_samples;
+    size_t per = n / (size_t)cars;
+    if (t < 0 || per < 1 || per > 4 || ns == 0) return EEH_OK;
+    double *env = malloc(3 * ns * sizeof *env); /* rows (t, max, min) */
+    if (!env) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    for (size_t i = 0; i < ns; i++) {
+        double hi = -INFINITY, lo = INFINITY;
+        for (size_t k = 0; k < n; k++) {
+            double f = eeh_trace_at(tr, i, cols[k]);
+            hi = fmax(hi, f), lo = fmin(lo, f);
+        }
+        env[3 * i] = eeh_trace_at(tr, i, t), env[3 * i + 1] = hi, env[3 * i + 2] = lo;
+    }
+    eeh_plot_series s[6];
+    char labels[6][64], title[160];
+    for (size_t k = 0; k < per; k++) {
+        snprintf(labels[k], sizeof labels[k], "lead car, wheel %zu", k + 1);
+        s[k] = (eeh_plot_series){labels[k], tr->data + t, tr->data + cols[k], ns, tr->n_channels};
+    }
+    snprintf(labels[per], sizeof labels[per], "max of all %zu wheels", n);
+    snprintf(labels[per + 1], sizeof labels[per + 1], "min of all %zu wheels", n);
+    s[per] = (eeh_plot_series){labels[per], env, env + 1, ns, 3};
+    s[per + 1] = (eeh_plot_series){labels[per + 1], env, env + 2, ns, 3};
+    snprintf(title, sizeof title, "wheel-rail contact forces: the lead car and the envelope of the %d-car train", cars);
+    eeh_plot_style st = {.title = title, .xlabel = "time [s]", .ylabel = "wheel-rail force [N]"};
+    window_band(pc, &st);
+    char path[EEH_IO_PATH_MAX];
+    eeh_status rc = plot_path(path, sizeof path, pc, "wheel_rail_forces", err);
+    if (rc == EEH_OK) rc = eeh_plot_lines(pc->g, path, &st, s, per + 2, err);
+    if (rc == EEH_OK) pc->n_plots++;
+    free(env);
     return rc;
 }
 
@@ -250,9 +296,7 @@ static eeh_status write_outputs(const sim_opts *o, const char *dir, const eeh_tr
         if ((st = time_plot(&pc, "rail_velocity", tr, "rail velocity at the observation point", "rail velocity", "m/s",
                             "v_rail", &pc.n_plots, err)))
             goto fail;
-        if ((st = time_plot(&pc, "wheel_rail_forces", tr, "wheel-rail contact forces", "wheel-rail force", "N", "F_w",
-                            &pc.n_plots, err)))
-            goto fail;
+        if ((st = wheel_plot(&pc, tr, s->n_cars, err))) goto fail;
         if ((st = eeh_figures(&pc, tr, tr0, err))) goto fail;
         if ((st = harvesters_plot(&pc, s, err))) goto fail;
         *n_plots = pc.n_plots;

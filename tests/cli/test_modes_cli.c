@@ -140,6 +140,47 @@ START_TEST(simulate_plot_with_eeh_writes_fig8_fig12)
 }
 END_TEST
 
+/* count of lines starting with "# " (one per curve) in a plot's .dat, and its size */
+static int dat_curves(const char *path, long *bytes)
+{
+    char *d = read_text(path);
+    ck_assert_msg(d != NULL, "%s missing", path);
+    int n = strncmp(d, "# ", 2) == 0;
+    for (const char *c = d; (c = strstr(c, "\n# ")) != NULL; c++) n++;
+    *bytes = (long)strlen(d);
+    free(d);
+    return n;
+}
+
+START_TEST(train_wheel_plot_stays_bounded)
+{
+    /* eeh simulate --plot of a train draws the lead car's 4 wheels and the
+     * max and min over all wheels: 6 curves whatever the train, so the .dat
+     * grows with the samples only (an 8-car default run drew 32 curves, 28 MB
+     * of .dat; now 6 curves). One car: its 4 wheels, as before. Bound: 6
+     * curves x (samples + 3 lines) x 48 bytes (two %.9g numbers a line). */
+    const char *cwd = tmp_path("trainplot");
+    remove_tree(cwd);
+    const char *cars[] = {"vehicle.cars=1", "vehicle.cars=3", "vehicle.cars=8"};
+    const int curves[] = {4, 6, 6};
+    const long samples = 201; /* tiny.ini: 0.02 s at solver.dt = 1e-4, t = 0 included */
+    for (int k = 0; k < 3; k++) {
+        run_result r = run_eeh(cwd, NULL, "simulate", PROBLEMS "tiny.ini", "--set", cars[k], "--plot", "--out", "o",
+                               "--quiet", NULL);
+        ck_assert_msg(r.code == 0, "%s: exit %d: %s", cars[k], r.code, r.err);
+        run_free(&r);
+        char dir[4200];
+        snprintf(dir, sizeof dir, "%s/o", cwd);
+        long bytes = 0;
+        int n = dat_curves(in_dir(dir, "wheel_rail_forces.dat"), &bytes);
+        printf("%s: wheel_rail_forces.dat %d curves, %ld bytes\n", cars[k], n, bytes);
+        ck_assert_msg(n == curves[k], "%s: %d curves", cars[k], n);
+        ck_assert_msg(bytes <= 6 * (samples + 3) * 48, "%s: %ld bytes", cars[k], bytes);
+        remove_tree(cwd);
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("modes_cli");
@@ -148,6 +189,7 @@ int main(void)
     tcase_add_test(tc, modes_json_has_four_groups);
     tcase_add_test(tc, irregularity_writes_its_files);
     tcase_add_test(tc, simulate_plot_with_eeh_writes_fig8_fig12);
+    tcase_add_test(tc, train_wheel_plot_stays_bounded);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }

@@ -15,6 +15,7 @@
 #include <sys/stat.h>
 
 #include "eeh/irregularity.h"
+#include "eeh/sim.h"
 #include "testutil.h"
 
 static const int random_kinds[4] = {EEH_IRR_GERMAN_LOW, EEH_IRR_GERMAN_HIGH, EEH_IRR_CHINESE, EEH_IRR_FRA6};
@@ -355,6 +356,82 @@ START_TEST(too_few_components_refused)
 }
 END_TEST
 
+START_TEST(auto_components_follow_the_track)
+{
+    /* irregularity.components = auto (the default, stored 0): 1024 while
+     * 1024 components cover the track (every run before auto had 1024, so
+     * its sample is the same bit for bit), else 1024 x 2^k. Minimum N for
+     * a track of length R at 1-80 m: ln 80 / -ln(1 - 1/R) (the widest bin
+     * below 1/R), so 1024 cover R <= 1/(1 - 80^(-1/1024)) = 234.2 m, and the
+     * 8-car train's 415.8 m of rail needs 1820 (message of h11train's run)
+     * -> auto 2048. An explicit count is used exactly as given. */
+    eeh_params p;
+    eeh_params_default(&p);
+    ck_assert_int_eq(p.irr_components, 0);
+    eeh_error err = {0};
+    size_t n = 0;
+    ck_assert_int_eq(eeh_irreg_components(&p, 65.4, &n, &err), EEH_OK);
+    ck_assert_uint_eq(n, 1024);
+    double r_max = 1.0 / -expm1(-log(80.0) / 1024); /* 234.2 m */
+    ck_assert_int_eq(eeh_irreg_components(&p, r_max * (1 - 1e-9), &n, &err), EEH_OK);
+    ck_assert_uint_eq(n, 1024);
+    ck_assert_int_eq(eeh_irreg_components(&p, r_max * (1 + 1e-6), &n, &err), EEH_OK);
+    ck_assert_uint_eq(n, 2048);
+    ck_assert_int_eq(eeh_irreg_components(&p, 415.8, &n, &err), EEH_OK);
+    ck_assert_uint_eq(n, 2048);
+    /* the same sample as an explicit 1024 on the default one-car rail: bit for bit */
+    eeh_irreg *a = NULL, *b = NULL;
+    ck_assert_int_eq(eeh_irreg_create(&p, -35.7, 29.7, &a, &err), EEH_OK);
+    ck_assert_uint_eq(eeh_irreg_count(a), 1024);
+    SET(&p, "irregularity.components", "1024");
+    ck_assert_int_eq(eeh_irreg_create(&p, -35.7, 29.7, &b, &err), EEH_OK);
+    for (int i = 0; i <= 1000; i++) {
+        double s = -35.7 + 65.4 * i / 1000.0;
+        ck_assert(eeh_irreg_at(a, s) == eeh_irreg_at(b, s) && eeh_irreg_slope(a, s) == eeh_irreg_slope(b, s));
+    }
+    eeh_irreg_destroy(a);
+    eeh_irreg_destroy(b);
+    /* explicit: kept exactly, refused below the minimum (naming it) */
+    ck_assert_int_eq(eeh_irreg_components(&p, 415.8, &n, &err), EEH_E_INPUT);
+    ck_assert_msg(strstr(err.msg, "'irregularity.components' = 1024: allowed >= 1820") != NULL, "%s", err.msg);
+    SET(&p, "irregularity.components", "1900");
+    ck_assert_int_eq(eeh_irreg_components(&p, 415.8, &n, &err), EEH_OK);
+    ck_assert_uint_eq(n, 1900);
+    /* the key's word: "auto" and 0 both mean auto, 1..7 stay refused */
+    char buf[32];
+    eeh_params_format(&p, eeh_param_find("irregularity.components"), buf, sizeof buf);
+    ck_assert_str_eq(buf, "1900");
+    SET(&p, "irregularity.components", "auto");
+    ck_assert_int_eq(p.irr_components, 0);
+    eeh_params_format(&p, eeh_param_find("irregularity.components"), buf, sizeof buf);
+    ck_assert_str_eq(buf, "auto");
+    ck_assert_int_eq(eeh_params_set(&p, "irregularity.components", "7", &err), EEH_E_INPUT);
+    ck_assert_msg(strstr(err.msg, "allowed auto or an integer in [8, 1000000]") != NULL, "%s", err.msg);
+    ck_assert_int_eq(eeh_params_set_number(&p, "irregularity.components", 0, &err), EEH_OK);
+    ck_assert_int_eq(p.irr_components, 0);
+}
+END_TEST
+
+START_TEST(long_train_components_checked_in_the_plan)
+{
+    /* An 8-car train (415.8 m of rail): the default auto runs (2048), an
+     * explicit 1024 is refused by the run plan itself, before anything is
+     * built or a long run is announced (eeh simulate prints its notice after
+     * the plan). */
+    eeh_params p;
+    eeh_params_default(&p);
+    SET(&p, "vehicle.cars", "8");
+    eeh_run_plan pl;
+    eeh_error err = {0};
+    ck_assert_msg(eeh_run_plan_get(&p, &pl, &err) == EEH_OK, "%s", err.msg);
+    SET(&p, "irregularity.components", "1024");
+    ck_assert_int_eq(eeh_run_plan_get(&p, &pl, &err), EEH_E_INPUT);
+    ck_assert_msg(strstr(err.msg, "allowed >= 1820 for a track of 415.8 m") != NULL, "%s", err.msg);
+    SET(&p, "irregularity.kind", "none"); /* no sample: no count needed */
+    ck_assert_msg(eeh_run_plan_get(&p, &pl, &err) == EEH_OK, "%s", err.msg);
+}
+END_TEST
+
 /* ------------------------------------------------ (d) deterministic kinds */
 
 START_TEST(harmonic_dip_bump_closed_form)
@@ -595,6 +672,8 @@ int main(void)
     tcase_add_test(tc, same_seed_same_sample);
     tcase_add_test(tc, table_matches_cosine_sum);
     tcase_add_test(tc, too_few_components_refused);
+    tcase_add_test(tc, auto_components_follow_the_track);
+    tcase_add_test(tc, long_train_components_checked_in_the_plan);
     tcase_add_test(tc, harmonic_dip_bump_closed_form);
     tcase_add_test(tc, csv_profile);
     tcase_add_test(tc, csv_errors_name_file_line);

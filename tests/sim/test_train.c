@@ -28,7 +28,24 @@
  * 4. The sliding rail (track.rail = sliding) carries a train: 3 cars, track
  *    only, against the full rail, with test_sliding's tolerances (0.1 % of
  *    P0 in force, 0.5 % in rail velocity rms, 0.1 % in rail acceleration
- *    rms at end_margin 18 m). */
+ *    rms at end_margin 18 m).
+ * 5. Force figures at the harvester (force_*_at_eeh: every wheel while it is
+ *    within observe.window_margin of a harvester). On the smooth track with
+ *    cars 60 m apart (as 3.) each car's force increase at the harvester
+ *    (car_force_increase_at_eeh) is the one-car figure: tolerance 1e-4 in
+ *    the increase (absolute; the one-car increase is +1.87 %; measured
+ *    3.0e-5 for the second car, 3e-7 for the first: the second car's no-EEH
+ *    force at the harvester differs by 1 N of 56 kN).
+ * 6. The whole-train figure's problem, shown: 2 cars on the default random
+ *    track (the registry's defaults: the Fig. 10b lever at its resonance),
+ *    the max force of the whole window (105 kN) sits at a wheel away from
+ *    the harvester, so force_increase (measured -1.9e-4: the EEH seems to
+ *    lower the train's max force) misses the EEH's effect; at the harvester
+ *    the EEH raises the max force by more than 1 % for the train and for
+ *    each car (measured +1.55 %, cars +1.49 % and +1.55 %). Asserted: the
+ *    window's max is elsewhere, > 1 % at the harvester, and |force_increase|
+ *    below a tenth of that. */
+#include "eeh/evaluate.h"
 #include "model/vehicle.h"
 #include "testutil.h"
 
@@ -154,6 +171,58 @@ START_TEST(sliding_rail_carries_a_train)
 }
 END_TEST
 
+static void evaluate(int cars, const char *car_length, const char *irregularity, eeh_summary *s)
+{
+    eeh_params p;
+    eeh_params_default(&p); /* the Fig. 10b lever, two-way */
+    SET(&p, "irregularity.kind", irregularity);
+    char c[8];
+    snprintf(c, sizeof c, "%d", cars);
+    SET(&p, "vehicle.cars", c);
+    SET(&p, "vehicle.car_length", car_length);
+    eeh_evaluator *ev = NULL;
+    eeh_error err = {0};
+    ck_assert(eeh_evaluator_create(&ev, &err) == EEH_OK);
+    ck_assert_msg(eeh_evaluate(ev, &p, NULL, s, &err) == EEH_OK, "%s", err.msg);
+    eeh_evaluator_destroy(ev);
+    ck_assert(eeh_summary_valid(s));
+    ck_assert_int_eq(s->n_cars, cars);
+}
+
+START_TEST(force_increase_at_harvester_per_car_is_one_cars)
+{
+    eeh_summary one, two;
+    evaluate(1, "60", "none", &one);
+    evaluate(2, "60", "none", &two);
+    double f1 = one.force_increase_at_eeh;
+    printf("smooth track: one car's force increase at the EEH %+.6f %% (whole window %+.6f %%)\n", 100 * f1,
+           100 * one.force_increase);
+    ck_assert_msg(f1 > 0.01, "one car: force increase at the EEH %g", f1);
+    ck_assert(one.car_force_increase_at_eeh[0] == f1);
+    for (int c = 0; c < 2; c++) {
+        double fc = two.car_force_increase_at_eeh[c];
+        printf("  2 cars 60 m apart, car %d: %+.6f %% (%.2e from one car)\n", c + 1, 100 * fc, fc - f1);
+        ck_assert_msg(fabs(fc - f1) <= 1e-4, "car %d: force increase at the EEH %g, one car %g", c + 1, fc, f1);
+    }
+}
+END_TEST
+
+START_TEST(whole_train_force_increase_misses_the_harvester)
+{
+    eeh_summary s;
+    evaluate(2, "25", "german_low", &s);
+    printf("2 cars, German low: force_increase (whole train, window) %+.3e; at the EEH %+.4f %% (cars %+.4f, "
+           "%+.4f %%); force_max %.1f N, at the EEH %.1f N\n",
+           s.force_increase, 100 * s.force_increase_at_eeh, 100 * s.car_force_increase_at_eeh[0],
+           100 * s.car_force_increase_at_eeh[1], s.force_max, s.force_max_at_eeh);
+    ck_assert(s.force_max > s.force_max_at_eeh); /* the window's max is not at the harvester */
+    ck_assert_msg(s.force_increase_at_eeh > 0.01, "at the EEH %g", s.force_increase_at_eeh);
+    for (int c = 0; c < 2; c++) ck_assert_msg(s.car_force_increase_at_eeh[c] > 0.01, "car %d", c + 1);
+    ck_assert_msg(fabs(s.force_increase) < 0.1 * s.force_increase_at_eeh, "whole-train force increase %g",
+                  s.force_increase);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("train");
@@ -163,6 +232,8 @@ int main(void)
     tcase_add_test(tc, static_wheel_loads_equal_closed_form);
     tcase_add_test(tc, two_cars_far_apart_harvest_twice_one_car);
     tcase_add_test(tc, sliding_rail_carries_a_train);
+    tcase_add_test(tc, force_increase_at_harvester_per_car_is_one_cars);
+    tcase_add_test(tc, whole_train_force_increase_misses_the_harvester);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }
