@@ -118,6 +118,8 @@ struct study_mpi_session {
     int quit;
     int no_finalize; /* a rank was lost: MPI_Finalize would wait for it (Open MPI 4.1.4 does, forever) */
     int tolerate;    /* rank 0: a lost worker's jobs go to the others (a backend runs); before, the job ends */
+    int keep_alive;  /* the launcher keeps the job alive when a process dies (not Open MPI's mpirun without
+                        --enable-recovery, which ends the job itself) */
     double *heard;   /* [size] study_now() of the last message from it */
     int *lost;       /* [size] given up */
     char (*why)[96]; /* [size] why */
@@ -259,16 +261,18 @@ static void *watch_main(void *arg)
             if (k == s->rank || (s->rank != 0 && k != 0) || s->lost[k]) continue;
             int gone = proc_gone(s, k);
             if (!gone && now - s->heard[k] <= s->timeout) continue;
+            if (gone && !s->keep_alive) continue; /* the launcher is ending the job: not raced */
             s->lost[k] = 1;
             if (gone)
                 snprintf(s->why[k], sizeof s->why[k], "its process ended");
             else
                 snprintf(s->why[k], sizeof s->why[k], "silent for %.0f s", now - s->heard[k]);
-            if (s->rank == 0 && s->tolerate) continue; /* the backend takes it from here */
+            if (s->rank == 0 && s->tolerate && s->keep_alive) continue; /* the backend takes it from here */
             const rank_id *p = &s->id[k];
             if (s->rank == 0)
-                fprintf(stderr, "eeh: MPI rank %d (pid %lld on %s) lost before the study began (%s); ending the job\n",
-                        k, (long long)p->pid, p->host, s->why[k]);
+                fprintf(stderr, "eeh: MPI rank %d (pid %lld on %s) lost %s(%s); ending the job\n", k, (long long)p->pid,
+                        p->host, s->tolerate ? "without mpirun --enable-recovery " : "before the study began ",
+                        s->why[k]);
             else if (s->tty >= 0)
                 dprintf(s->tty, "eeh: MPI rank %d: rank 0 (pid %lld on %s) lost (%s); ending the job\n", s->rank,
                         (long long)p->pid, p->host, s->why[k]);
@@ -322,6 +326,11 @@ eeh_status study_mpi_begin(MPI_Comm comm, int tty, eeh_error *err)
     pthread_mutex_init(&s->mu, NULL);
     pthread_cond_init(&s->cv, NULL);
     s->timeout = env_seconds("EEH_MPI_TIMEOUT", 60, 1, 1e7);
+    /* Open MPI's mpirun passes --enable-recovery on as this variable; other
+     * launchers (srun --no-kill -K0, MPICH's) are taken to keep the job */
+    const char *rec = getenv("OMPI_MCA_orte_enable_recovery");
+    s->keep_alive = !getenv("OMPI_COMM_WORLD_SIZE") ||
+                    (rec && (!strcmp(rec, "1") || !strcmp(rec, "true") || !strcmp(rec, "yes")));
     s->period = s->timeout / 10 < 1 ? s->timeout / 10 : 1;
     size_t n = (size_t)s->size;
     s->id = calloc(n, sizeof *s->id);
