@@ -1,10 +1,12 @@
 /* bench_duration.c: cost against simulated duration, track only (issue 10:
  * a run 8x longer should cost <= 9x). The default run (0.3888 s) and one 8x
- * as long (the train running on past the observation point), on the full
- * rail and on the sliding rail (track.rail = sliding), both at the default
- * track.end_margin (6 m; the sliding window keeps 18 m of wake behind the
- * last wheel, solve/window.h; tests/solve/test_sliding.c checks its window
- * figures against the full rail's). Median process CPU time and wall time of each,
+ * as long (the train running on past the observation point), with the
+ * default track.rail = auto (the headline: the 1x run on the full rail, the
+ * 8x one on the sliding rail), and with the full and the sliding rail
+ * forced, all at the default track.end_margin (6 m; the sliding window's
+ * wake and front come from the track's wave decay, solve/window.h;
+ * tests/solve/test_sliding.c checks its window figures against the full
+ * rail's). Median process CPU time and wall time of each,
  * the 8x / 1x ratio of each rail (median of the per-round ratios, 1x and 8x
  * run alternately), and the run's fixed costs (model assembly with the
  * irregularity, static start), measured in the same process.
@@ -62,8 +64,8 @@ int main(int argc, char **argv)
     int runs = argc > 1 ? atoi(argv[1]) : 3;
     if (runs < 1) runs = 1;
     bt_banner("bench_duration");
-    const char *rails[2] = {"full", "sliding"};
-    for (int r = 0; r < 2; r++) {
+    const char *rails[3] = {"auto", "full", "sliding"};
+    for (int r = 0; r < 3; r++) {
         eeh_params p1, p8;
         params(&p1, rails[r], "0.3888");
         params(&p8, rails[r], "3.1104");

@@ -36,7 +36,7 @@ typedef enum { EEH_INT_NEWMARK = 0, EEH_INT_CVODE = 1 } eeh_integrator;
 typedef enum { EEH_MOUNT_NONE = 0, EEH_MOUNT_LEVER = 1, EEH_MOUNT_RAIL = 2 } eeh_mount;
 typedef enum { EEH_COUPLING_TWO_WAY = 0, EEH_COUPLING_ONE_WAY = 1 } eeh_coupling;
 typedef enum { EEH_RUN_TRACK = 0, EEH_RUN_SHAKER = 1, EEH_RUN_ANALYTIC = 2 } eeh_run_kind;
-typedef enum { EEH_RAIL_SLIDING = 0, EEH_RAIL_FULL = 1 } eeh_rail;
+typedef enum { EEH_RAIL_SLIDING = 0, EEH_RAIL_FULL = 1, EEH_RAIL_AUTO = 2 } eeh_rail;
 
 #define EEH_PATH_LEN 256
 /* Most harvesters of one array (eeh.count, or the entries of eeh.positions). */
@@ -87,7 +87,7 @@ typedef struct eeh_params {
     double c3;                  /* N s/m per rail seat */
     int elements_per_bay;       /* rail finite elements per support bay */
     double end_margin;          /* m, rail beyond the extreme wheel positions at each end */
-    int rail;                   /* eeh_rail: what a Newmark step carries (sliding window or the full rail) */
+    int rail;                   /* eeh_rail: what a Newmark step carries (sliding window, the full rail, or auto: the shorter) */
 
     /* --- wheel-rail contact --- */
     int contact_law;            /* eeh_contact_law */

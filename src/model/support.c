@@ -1,6 +1,8 @@
 /* support.c: see support.h. */
 #include "model/support.h"
 
+#include <complex.h>
+
 #include "model/model.h"
 
 void eeh_support_get(const eeh_params *p, eeh_support *s)
@@ -55,4 +57,15 @@ int eeh_support_chain(const eeh_support *s, double rail_mass, double *mass, doub
         k[l] = s->k[l];
     }
     return s->layers;
+}
+
+double complex eeh_support_dynamic_stiffness(const eeh_support *s, double w)
+{
+    int L = s->layers;
+    double complex K = s->k[L - 1] + I * w * s->c[L - 1]; /* the last spring, to ground */
+    for (int l = L - 2; l >= 0; l--) {
+        double complex below = K - s->mass[l] * w * w, sp = s->k[l] + I * w * s->c[l];
+        K = sp * below / (sp + below); /* spring l in series with mass l on what is below it */
+    }
+    return K;
 }

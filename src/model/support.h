@@ -45,6 +45,12 @@ size_t eeh_support_base_dof(const eeh_support *s, const eeh_seat *seat);
 double eeh_support_pad_force(const eeh_support *s, const eeh_seat *seat, const double *q, const double *v);
 /* Series flexibility of the chain (m/N): 1/k_pad + 1/k_2 + ... */
 double eeh_support_flexibility(const eeh_support *s);
+/* Dynamic stiffness of the chain seen from the rail at angular frequency
+ * w (rad/s), N/m per rail seat: springs k_l + i w c_l, masses -w^2 m_l,
+ * combined from the ground up (the pad in series with the first mass on
+ * the layers below it). w = 0: the series static stiffness. (_Complex:
+ * no <complex.h> here, whose macro I would reach every includer.) */
+double _Complex eeh_support_dynamic_stiffness(const eeh_support *s, double w);
 /* The chain of one seat with the rail's share rail_mass (kg) on top, as
  * masses mass[0..n-1] (rail first) and springs k[0..n-1] (k[i] under
  * mass i, the last to ground): n = layers. */

@@ -15,7 +15,7 @@ static const char *const irr_names[] = {"none",       "harmonic",    "dip",     
 static const char *const int_names[] = {"newmark", "cvode", NULL};
 static const char *const mount_names[] = {"none", "lever", "rail", NULL};
 static const char *const coupling_names[] = {"two_way", "one_way", NULL};
-static const char *const rail_names[] = {"sliding", "full", NULL};
+static const char *const rail_names[] = {"sliding", "full", "auto", NULL};
 
 #define OFF(f) offsetof(eeh_params, f)
 #define R(key, f, unit, def, lo, hi, doc) {key, EEH_PT_REAL, OFF(f), unit, def, lo, hi, 0, NULL, doc}
@@ -81,10 +81,12 @@ static const eeh_param_info table[] = {
     R("track.c3", c3, "N s/m", 3.115e4, 0.0, 1e10, "damping of the layer under mass2 (layers = 3; 31.15 kN s/m, Zhai 2004)"),
     I("track.elements_per_bay", elements_per_bay, 4, 1, 40, "rail beam elements per support bay (convergence: tests/solve)"),
     R("track.end_margin", end_margin, "m", 6.0, 0.0, 500.0, "rail length beyond the extreme wheel positions at each end"),
-    E("track.rail", rail, rail_names, 2, 1,
-      "full: every bay from the start to the end of the travel; sliding: a Newmark step carries only the bays within "
-      "end_margin of the wheels (and >= 18 m behind the last) and, while the window is open, of the observation point "
-      "(clamped beyond; cost linear in the duration; figures against the full rail in docs/model.md)"),
+    E("track.rail", rail, rail_names, 3, 2,
+      "what a Newmark step carries. full: every bay from the start to the end of the travel; sliding: the bays from "
+      "the wake length behind the last wheel to the front length ahead of the first (set by the decay of the "
+      "track's free bending waves in the train's frame to 5e-3, at least end_margin) and, while the window is open, "
+      "within end_margin of the observation point (clamped beyond; cost linear in the duration); auto: sliding where "
+      "its train range is at most 80 % of the full rail (long runs, trains), else full (docs/model.md)"),
 
     /* contact */
     E("contact.law", contact_law, contact_names, 2, 0,

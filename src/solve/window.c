@@ -1,13 +1,69 @@
 /* window.c: see window.h. */
 #include "solve/window.h"
 
+#include <complex.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "model/support.h"
+
+#define PI 3.14159265358979323846
+#define BAND_POINTS 1000 /* frequencies sampled in (0, f_max] */
+
+/* The slowest free wave at w: decay rate (1/m, Im kappa) and wavenumber
+ * (1/m, |Re kappa|) of the root of EI kappa^4 = m w^2 - K(w)/s with the
+ * smallest positive imaginary part. */
+static void free_wave(const eeh_params *p, const eeh_support *sup, double w, double *decay, double *wavenumber)
+{
+    double complex z = (p->rail_mass * w * w - eeh_support_dynamic_stiffness(sup, w) / p->spacing) / p->rail_EI;
+    double complex k = cpow(z, 0.25);
+    *decay = INFINITY;
+    *wavenumber = 0;
+    for (int j = 0; j < 4; j++, k *= I)
+        if (cimag(k) > 0 && cimag(k) < *decay) {
+            *decay = cimag(k);
+            *wavenumber = fabs(creal(k));
+        }
+}
+
+void eeh_window_lengths(const eeh_params *p, double v, double *wake, double *front)
+{
+    eeh_support sup;
+    eeh_support_get(p, &sup);
+    double fpp = (PI / p->spacing) * (PI / p->spacing) * sqrt(p->rail_EI / p->rail_mass) / (2 * PI);
+    double fmax = fmin(1.0 / (12.0 * p->dt), fpp), mw = INFINITY, mf = INFINITY;
+    for (int i = 1; i <= BAND_POINTS; i++) {
+        double w = 2 * PI * fmax * i / BAND_POINTS, w2 = w * (1 + 1e-6), d, r, d2, r2;
+        free_wave(p, &sup, w, &d, &r);
+        free_wave(p, &sup, w2, &d2, &r2);
+        /* group velocity; an evanescent wave (Re kappa not increasing): none */
+        double cg = r2 > r ? (w2 - w) / (r2 - r) : INFINITY;
+        double muw = isinf(cg) ? d : d * cg / (v + cg), muf = cg > v && !isinf(cg) ? d * cg / (cg - v) : d;
+        if (muw < mw) mw = muw;
+        if (muf < mf) mf = muf;
+    }
+    double lt = log(1.0 / EEH_WINDOW_TAIL);
+    *wake = mw > 0 ? lt / mw : INFINITY;
+    *front = mf > 0 ? lt / mf : INFINITY;
+}
+
+/* wake and front with the end_margin minimum */
+static void lengths(const eeh_model *m, double *wake, double *front)
+{
+    eeh_window_lengths(&m->p, m->speed, wake, front);
+    *wake = fmax(*wake, m->p.end_margin);
+    *front = fmax(*front, m->p.end_margin);
+}
+
 int eeh_window_applies(const eeh_model *m)
 {
-    return m->p.rail == EEH_RAIL_SLIDING && m->speed > 0 && !m->force && m->n_wheels > 0 && m->n_nodes > 1;
+    if (m->p.rail == EEH_RAIL_FULL || !(m->speed > 0) || m->force || m->n_wheels <= 0 || m->n_nodes <= 1) return 0;
+    if (m->p.rail == EEH_RAIL_SLIDING) return 1;
+    double wake, front;
+    lengths(m, &wake, &front);
+    double train = m->wheel[m->n_wheels - 1].offset + wake + front + 2 * m->p.spacing; /* snapped outwards */
+    return train <= EEH_WINDOW_AUTO * (m->node_x[m->n_nodes - 1] - m->node_x[0]);
 }
 
 int eeh_window_init(eeh_window *w, const eeh_model *m)
@@ -19,6 +75,7 @@ int eeh_window_init(eeh_window *w, const eeh_model *m)
         if (m->wheel[i].dof != EEH_NONE && m->wheel[i].dof < w->vstart) w->vstart = m->wheel[i].dof;
     if (m->body_dof != EEH_NONE && m->body_dof < w->vstart) w->vstart = m->body_dof;
     w->x_lo = w->x_hi = NAN;
+    lengths(m, &w->wake, &w->front);
     w->obs = -1;
     w->dof = malloc((m->n ? m->n : 1) * sizeof *w->dof);
     w->map = malloc((m->n ? m->n : 1) * sizeof *w->map);
@@ -75,7 +132,7 @@ int eeh_window_update(eeh_window *w, double t, int *changed)
     *changed = 0;
     double s = p->spacing, em = p->end_margin;
     double xf = m->x_front0 + m->speed * t, xr = xf - m->wheel[m->n_wheels - 1].offset;
-    double lo = floor((xr - fmax(em, EEH_WINDOW_WAKE)) / s) * s, hi = ceil((xf + em) / s) * s;
+    double lo = floor((xr - w->wake) / s) * s, hi = ceil((xf + w->front) / s) * s;
     /* the observation range while the evaluation window is open (the
      * step times are s dt; half a step of slack for their rounding) */
     int obs = t <= m->t_win1 + 0.5 * p->dt;

@@ -4,9 +4,9 @@
  * assemble.c), but at any instant only the bays near the wheels and near
  * the observation point move: far ahead of the train the rail is at rest,
  * far behind it the waves the wheels left have decayed in the pads. With
- * track.rail = sliding the step carries only the DOFs of
- *     the bays within track.end_margin of the wheels, and at least
- *     EEH_WINDOW_WAKE behind the last one (the train range, snapped
+ * track.rail = sliding (or auto on a long run) the step carries only the DOFs of
+ *     the bays from the wake length behind the last wheel to the front
+ *     length ahead of the first (below; the train range, snapped
  *     outwards to rail seats, so it moves one bay at a time),
  *     the bays within track.end_margin of the observation point and of
  *     every harvester of an array (with the EEHs' DOFs and supports)
@@ -26,20 +26,37 @@
 
 #include "model/model.h"
 
-/* m: the rail carried behind the last wheel, at least. A DOF leaving the
- * window is set to rest; the wake the wheels leave in the rail must have
- * decayed by then, or setting it to rest radiates waves forward to the
- * wheels and the observation point. Measured on the default track (the
- * default problem, track only, end_margin 6 m, window figures against the
- * full rail): rear 6 m: rail acceleration rms +91 %, max +168 %; 12 m:
- * +0.25 %, +3.6 %; 15 m: +0.09 %, -0.25 %; 18 m: +0.04 %, -0.36 %, the
- * size of the full rail's own end sensitivity (end_margin 6 -> 12 m moves
- * it 0.06 %, 0.1 %); forces and velocities agree to < 1e-5 at every one. */
-#define EEH_WINDOW_WAKE 18.0
+/* The rail carried behind the last wheel (wake) and ahead of the first
+ * (front) follows from how fast the track's free bending waves decay in the
+ * train's frame (docs/model.md, "Sliding rail"). A DOF leaving the window
+ * is set to rest; what still rings there is cut off, and the cut radiates
+ * back to the wheels and the observation point. Per frequency f of the band
+ * (0, f_max], f_max = min(1/(12 dt), pinned-pinned frequency), the damped
+ * Winkler beam on the support chain's dynamic stiffness K(w) per seat s,
+ *     EI kappa^4 = m w^2 - K(w) / s,
+ * gives the slowest free wave's decay rate Delta = Im kappa (1/m, the root
+ * with the smallest positive imaginary part) and its group velocity
+ * c_g = dw / d Re kappa. A wave left behind a train at speed v is L behind
+ * it after L / (v + c_g) s, in which it ran L c_g / (v + c_g) along the rail:
+ * its amplitude has fallen by exp(-mu_wake L), mu_wake = Delta c_g / (v +
+ * c_g); a wave outrunning the train (c_g > v) by exp(-mu_front L), mu_front =
+ * Delta c_g / (c_g - v) (Delta where c_g <= v). The lengths are where the
+ * slowest of the band has fallen to EEH_WINDOW_TAIL:
+ *     L = ln(1 / EEH_WINDOW_TAIL) / min_f mu,
+ * at least track.end_margin. Default slab track: wake 20.9 m, front 19.0 m;
+ * ballasted (bench/ttb2d_case.ini): wake 34.9 m (the track's resonance on
+ * the ballast at 58 Hz, c_g 97 m/s), front 13.3 m. */
+#define EEH_WINDOW_TAIL 5e-3
+/* How much shorter than the full rail the window must be for track.rail =
+ * auto to choose it: each bay the window moves re-factors its system and
+ * refills the column cache (measured ~15 % per metre over the full rail's
+ * step, bench/bench_duration.c). */
+#define EEH_WINDOW_AUTO 0.8
 
 typedef struct eeh_window {
     const eeh_model *m;
     size_t vstart;          /* first vehicle DOF (m->n without one) */
+    double wake, front;     /* m, rail carried behind the last wheel and ahead of the first */
     double x_lo, x_hi;      /* m, the train range in use (rail seat positions) */
     int obs;                /* whether the observation range is in (-1: not yet built) */
     size_t na;              /* DOFs in the window */
@@ -49,8 +66,14 @@ typedef struct eeh_window {
     double *M, *C, *K, *f0; /* kg, N s/m, N/m, N on prof / na */
 } eeh_window;
 
-/* Whether the model steps on a sliding window: track.rail = sliding, a
- * moving vehicle on the rail, no prescribed forcing (the one-way lever run). */
+/* The wake and front lengths (m, before the end_margin minimum) of the
+ * model's track at speed v (m/s) and time step dt (s), by the formula above;
+ * INFINITY on an undamped track. */
+void eeh_window_lengths(const eeh_params *p, double v, double *wake, double *front);
+/* Whether the model steps on a sliding window: a moving vehicle on the
+ * rail, no prescribed forcing (the one-way lever run), and track.rail =
+ * sliding, or auto with the train range (train + wake + front) at most
+ * EEH_WINDOW_AUTO of the full rail's length. */
 int eeh_window_applies(const eeh_model *m);
 /* 0 or -1 (out of memory). The window is empty until the first update. */
 int eeh_window_init(eeh_window *w, const eeh_model *m);
