@@ -63,7 +63,9 @@ typedef struct eeh_window {
     size_t *dof;            /* na: model DOF of window DOF k, increasing */
     long *map;              /* m->n: window index of a model DOF, -1 outside */
     eeh_profile prof;       /* the window's system: */
-    double *M, *C, *K, *f0; /* kg, N s/m, N/m, N on prof / na */
+    double *M, *C, *K, *f0; /* kg, N s/m, N/m, N on prof / na (f0: m->n allocated) */
+    size_t cap;             /* entries allocated in M, C, K */
+    size_t *first;          /* m->n: scratch, the profile's first rows */
 } eeh_window;
 
 /* The wake and front lengths (m, before the end_margin minimum) of the
