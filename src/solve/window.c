@@ -13,16 +13,16 @@
 
 /* The slowest free wave at w: decay rate (1/m, Im kappa) and wavenumber
  * (1/m, |Re kappa|) of the root of EI kappa^4 = m w^2 - K(w)/s with the
- * smallest positive imaginary part. */
+ * smallest |imaginary part| (0 for an undamped propagating wave). */
 static void free_wave(const eeh_params *p, const eeh_support *sup, double w, double *decay, double *wavenumber)
 {
     double complex z = (p->rail_mass * w * w - eeh_support_dynamic_stiffness(sup, w) / p->spacing) / p->rail_EI;
     double complex k = cpow(z, 0.25);
     *decay = INFINITY;
     *wavenumber = 0;
-    for (int j = 0; j < 4; j++, k *= I)
-        if (cimag(k) > 0 && cimag(k) < *decay) {
-            *decay = cimag(k);
+    for (int j = 0; j < 4; j++, k *= I) /* the roots come in pairs +-kappa */
+        if (fabs(cimag(k)) < *decay) {
+            *decay = fabs(cimag(k));
             *wavenumber = fabs(creal(k));
         }
 }
