@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "eeh/sim.h"
 #include "model/support.h"
 
 #define PI 3.14159265358979323846
@@ -32,7 +33,7 @@ void eeh_window_lengths(const eeh_params *p, double v, double *wake, double *fro
     eeh_support sup;
     eeh_support_get(p, &sup);
     double fpp = (PI / p->spacing) * (PI / p->spacing) * sqrt(p->rail_EI / p->rail_mass) / (2 * PI);
-    double fmax = fmin(1.0 / (12.0 * p->dt), fpp), mw = INFINITY, mf = INFINITY;
+    double fmax = fmin(1.0 / (EEH_STEPS_PER_PERIOD * p->dt), fpp), mw = INFINITY, mf = INFINITY;
     for (int i = 1; i <= BAND_POINTS; i++) {
         double w = 2 * PI * fmax * i / BAND_POINTS, w2 = w * (1 + 1e-6), d, r, d2, r2;
         free_wave(p, &sup, w, &d, &r);

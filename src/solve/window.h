@@ -31,11 +31,11 @@
  * train's frame (docs/model.md, "Sliding rail"). A DOF leaving the window
  * is set to rest; what still rings there is cut off, and the cut radiates
  * back to the wheels and the observation point. Per frequency f of the band
- * (0, f_max], f_max = min(1/(12 dt), pinned-pinned frequency), the damped
+ * (0, f_max], f_max = min(1/(EEH_STEPS_PER_PERIOD dt), pinned-pinned frequency), the damped
  * Winkler beam on the support chain's dynamic stiffness K(w) per seat s,
  *     EI kappa^4 = m w^2 - K(w) / s,
- * gives the slowest free wave's decay rate Delta = Im kappa (1/m, the root
- * with the smallest positive imaginary part) and its group velocity
+ * gives the slowest free wave's decay rate Delta = |Im kappa| (1/m, the
+ * root with the smallest |imaginary part|) and its group velocity
  * c_g = dw / d Re kappa. A wave left behind a train at speed v is L behind
  * it after L / (v + c_g) s, in which it ran L c_g / (v + c_g) along the rail:
  * its amplitude has fallen by exp(-mu_wake L), mu_wake = Delta c_g / (v +
@@ -43,14 +43,19 @@
  * Delta c_g / (c_g - v) (Delta where c_g <= v). The lengths are where the
  * slowest of the band has fallen to EEH_WINDOW_TAIL:
  *     L = ln(1 / EEH_WINDOW_TAIL) / min_f mu,
- * at least track.end_margin. Default slab track: wake 20.9 m, front 19.0 m;
- * ballasted (bench/ttb2d_case.ini): wake 34.9 m (the track's resonance on
- * the ballast at 58 Hz, c_g 97 m/s), front 13.3 m. */
+ * at least track.end_margin. Default slab track at 300 km/h: wake 20.9 m,
+ * front 19.0 m; ballasted (bench/ttb2d_case.ini): wake 34.7 m (the
+ * track's resonance on the ballast at ~58 Hz, whose waves run at ~100 m/s),
+ * front 13.2 m. Source: the free waves of a beam on a damped continuous
+ * foundation (Grassie, Gregory, Harrison & Johnson, J. Mech. Eng. Sci. 24
+ * (1982) 77-90; Thompson, Railway Noise and Vibration, Elsevier 2009,
+ * ch. 3), a model of the discretely supported rail below its pinned-pinned
+ * frequency; the train's frame is ours (docs/model.md). */
 #define EEH_WINDOW_TAIL 5e-3
 /* How much shorter than the full rail the window must be for track.rail =
  * auto to choose it: each bay the window moves re-factors its system and
- * refills the column cache (measured ~15 % per metre over the full rail's
- * step, bench/bench_duration.c). */
+ * refills the column cache: a metre of window cost ~15 % more than a metre
+ * of full rail (bench/bench_duration.c, before the storage reuse). */
 #define EEH_WINDOW_AUTO 0.8
 
 typedef struct eeh_window {

@@ -11,12 +11,15 @@
  *   cut, as the waves the cut radiates are high-frequency ones; the 18 m of
  *   wake used before the decay lengths missed it by 1.1 % on the ballasted
  *   case, so this tolerance fails there).
- * Measured (docs/verification.md): slab 8x 4.9e-8 / 2.2e-7 of P0, v 9e-10,
- * a 3.1e-5 (at 18 m end_margin); ballasted case ~1e-7 of P0, v 2e-9, a
- * 6.3e-5, against 1.1e-2 with the 18 m wake.
+ * Measured (docs/verification.md), force max / min of P0, v rms, a rms:
+ * slab 1x 2.7e-8 / 1.2e-7, 3.7e-10, 3.8e-5; slab 8x 4.7e-9 / 1.1e-7,
+ * 2.3e-10, 2.7e-5; ballasted 1x 1.0e-8 / 7.0e-8, 7.9e-9, 3.7e-5; the
+ * TTB-2D case 3.6e-9 / 1.4e-8, 2.5e-8, 1.5e-5 (1.1e-2 in a rms with the
+ * former constant 18 m of wake).
  * The reference's own ends: the full rail with end_margin m and 2m gives the
  * same figures within the same tolerances (its ends' reflections are
- * negligible), on both tracks. */
+ * negligible), on both tracks: slab 6 -> 12 m 1.2e-7 of P0, 6.4e-10,
+ * 1.5e-4; ballasted 24.9 -> 49.8 m 6.3e-7 of P0, 8.6e-10, 1.1e-6. */
 #include <complex.h>
 
 #include "model/support.h"
