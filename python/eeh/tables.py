@@ -127,10 +127,11 @@ def load_history(path):
 
 
 def load_journal(path):
-    """journal-COMMAND.tsv of a study: the first line '# eeh journal v2
-    command=... problem=... hash=...' (in .meta), then one row per
-    simulation: seq, status, 'x:KEY' per design variable (renamed KEY),
-    every summary figure, reason, fnv1a64 (the record's checksum,
+    """journal-COMMAND.tsv of a study: the first line '# eeh journal v3
+    command=... problem=... hash=...' (in .meta; v2 journals of older eeh
+    read alike), then one row per simulation: seq, status, 'x:KEY' per
+    design variable (renamed KEY), every summary figure (v3: all but
+    wall_time), reason, fnv1a64 (the record's checksum,
     docs/study-format.md). Lines cut short by an interruption are skipped
     (``--resume`` also checks each record's checksum)."""
     meta = {"path": os.fspath(path)}

@@ -13,6 +13,7 @@
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/file.h>
@@ -39,6 +40,7 @@ struct study_engine {
     size_t nslot;
 
     int jfd;          /* journal, O_APPEND; -1 = none */
+    int jver;         /* its format: 3 (new journals), or 2 (a v2 journal resumed: continued as v2) */
     char jpath[EEH_PATH_LEN + 64];
     off_t jsize;      /* bytes of whole records in it */
     struct jbuf_s { char *p; size_t n, cap; int oom; } jb; /* record being formatted */
@@ -217,12 +219,17 @@ static void fill_point(study_engine *e, const eeh_summary *s, eeh_study_point *p
 
 /* ---- journal ----
  *
- * Format v2 (docs/study-format.md, "Journal"):
- *   line 1   # eeh journal v2 command=C problem=NAME hash=HHHHHHHHHHHHHHHH
- *   line 2   seq, status, x:KEY..., every summary figure, reason, fnv1a64
+ * Format v3 (docs/study-format.md, "Journal"):
+ *   line 1   # eeh journal v3 command=C problem=NAME hash=HHHHHHHHHHHHHHHH
+ *   line 2   seq, status, x:KEY..., every summary figure but wall_time, reason, fnv1a64
  *   records  SEQ  ok|failed  X...  FIGURES...  REASON  CCCCCCCCCCCCCCCC
  * tab-separated, where C (16 lowercase hex digits) is eeh_fnv1a64 of the
- * record's bytes before its last tab. A record is formatted in memory and
+ * record's bytes before its last tab. Every column is a result of the
+ * design (the wall time of its evaluation is a fact of the run, not of the
+ * design, and is left out), so the journal of a study is the same byte for
+ * byte from run to run, whatever the backend. Format v2 (eeh before this)
+ * had the summary's wall_time column too; a v2 journal is resumed as such
+ * and continued in v2. A record is formatted in memory and
  * appended with one write(2) on an O_APPEND descriptor, so a crash cuts at
  * most the record being written (dropped on resume); a write error removes
  * the partial record again (ftruncate) and stops the study with the error.
@@ -255,16 +262,20 @@ static void jb_printf(jbuf *b, const char *fmt, ...)
     b->oom = 1;
 }
 
-static void journal_header_text(const study_engine *e, jbuf *b)
+/* Is summary figure f a column of a journal of format ver? */
+static int journal_has(int ver, const eeh_summary_info *f) { return ver < 3 || f->offset != offsetof(eeh_summary, wall_time); }
+
+static void journal_header_text(const study_engine *e, int ver, jbuf *b)
 {
     const eeh_study *st = e->st;
     size_t nf;
     const eeh_summary_info *t = eeh_summary_table(&nf);
-    jb_printf(b, "# eeh journal v2 command=%s problem=%s hash=%016llx\n", e->command, st->name,
+    jb_printf(b, "# eeh journal v%d command=%s problem=%s hash=%016llx\n", ver, e->command, st->name,
               (unsigned long long)st->problem_hash);
     jb_printf(b, "seq\tstatus");
     for (size_t i = 0; i < st->n_var; i++) jb_printf(b, "\tx:%s", st->var[i].key);
-    for (size_t i = 0; i < nf; i++) jb_printf(b, "\t%s", t[i].name);
+    for (size_t i = 0; i < nf; i++)
+        if (journal_has(ver, &t[i])) jb_printf(b, "\t%s", t[i].name);
     jb_printf(b, "\treason\tfnv1a64\n");
 }
 
@@ -276,6 +287,7 @@ static void journal_record(const study_engine *e, const eeh_study_point *pt, con
     jb_printf(b, "%ld\t%s", pt->seq, pt->ok ? "ok" : "failed");
     for (size_t i = 0; i < e->st->n_var; i++) jb_printf(b, "\t%.17g", pt->x[i]);
     for (size_t i = 0; i < nf; i++) {
+        if (!journal_has(e->jver, &t[i])) continue;
         double v = pt->ok ? *(const double *)((const char *)s + t[i].offset) : NAN;
         jb_printf(b, "\t%.17g", v);
     }
@@ -345,7 +357,9 @@ static int record_parse(study_engine *e, const char *rec, size_t n, char **line,
     const eeh_study *st = e->st;
     size_t nf;
     const eeh_summary_info *t = eeh_summary_table(&nf);
-    size_t ncol = 2 + st->n_var + nf + 2;
+    size_t nfj = 0; /* the figures in the journal's columns */
+    for (size_t i = 0; i < nf; i++) nfj += journal_has(e->jver, &t[i]);
+    size_t ncol = 2 + st->n_var + nfj + 2;
     if (memchr(rec, '\0', n)) return snprintf(why, nwhy, "a NUL byte"), -1;
     if (n + 1 > *lcap) {
         char *q = realloc(*line, n + 1);
@@ -377,9 +391,13 @@ static int record_parse(study_engine *e, const char *rec, size_t n, char **line,
     for (size_t i = 0; i < st->n_var; i++)
         if (parse_num(col[2 + i], 1, &pt->x[i]))
             return snprintf(why, nwhy, "x:%s = '%.24s' is not a finite number", st->var[i].key, col[2 + i]), -1;
-    for (size_t i = 0; i < nf; i++)
-        if (parse_num(col[2 + st->n_var + i], 0, (double *)((char *)s + t[i].offset)))
-            return snprintf(why, nwhy, "%s = '%.24s' is not a number", t[i].name, col[2 + st->n_var + i]), -1;
+    eeh_summary_clear(s); /* a figure the journal does not hold (v3: wall_time) is NAN */
+    for (size_t i = 0, c = 2 + st->n_var; i < nf; i++) {
+        if (!journal_has(e->jver, &t[i])) continue;
+        if (parse_num(col[c], 0, (double *)((char *)s + t[i].offset)))
+            return snprintf(why, nwhy, "%s = '%.24s' is not a number", t[i].name, col[c]), -1;
+        c++;
+    }
     const char *ck = col[ncol - 1];
     uint64_t want = eeh_fnv1a64(rec, (size_t)(ck - 1 - *line), 0), got = 0;
     size_t k = 0;
@@ -395,30 +413,41 @@ eeh_status study_journal_parse(study_engine *e, const char *name, const char *bu
 {
     const eeh_study *st = e->st;
     memset(js, 0, sizeof *js);
-    jbuf h = {0};
-    journal_header_text(e, &h);
-    if (h.oom) {
-        free(h.p);
+    e->jver = 3;
+    jbuf h = {0}, h2 = {0};
+    journal_header_text(e, 3, &h);
+    journal_header_text(e, 2, &h2); /* a journal of eeh before v3: resumed and continued as v2 */
+    if (h.oom || h2.oom) {
+        free(h.p), free(h2.p);
         return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     }
-    if (len < h.n && !memcmp(buf, h.p, len)) {
-        /* empty, or cut inside the header: start afresh */
+    if ((len < h.n && !memcmp(buf, h.p, len)) || (len < h2.n && !memcmp(buf, h2.p, len))) {
+        /* empty, or cut inside the header: start afresh (v3) */
         js->cut = len > 0;
         js->cut_line = 1;
-        free(h.p);
+        free(h.p), free(h2.p);
         return EEH_OK;
+    }
+    if (len >= h2.n && !memcmp(buf, h2.p, h2.n)) {
+        e->jver = 2;
+        free(h.p);
+        h = h2;
+    } else {
+        free(h2.p);
     }
     if (len < h.n || memcmp(buf, h.p, h.n)) {
         size_t l1 = (size_t)(strchr(h.p, '\n') - h.p) + 1;
+        /* line 1 of a v2 journal: "v2" where v3 has "v3" (byte 15), the rest alike */
+        int l1_v2 = len >= l1 && !memcmp(buf, h.p, 15) && buf[15] == '2' && !memcmp(buf + 16, h.p + 16, l1 - 16);
         eeh_status s;
         if (len >= 16 && !memcmp(buf, "# eeh journal v1", 16))
             s = eeh_fail(err, EEH_E_INPUT,
                          "%s:1: journal of an older eeh (v1, without per-record checksums) cannot be resumed; remove it "
                          "or run without --resume",
                          name);
-        else if (len < l1 || memcmp(buf, h.p, l1))
+        else if ((len < l1 || memcmp(buf, h.p, l1)) && !l1_v2)
             s = eeh_fail(err, EEH_E_INPUT,
-                         "%s:1: journal of another problem, command or version (want 'eeh journal v2 command=%s', "
+                         "%s:1: journal of another problem, command or version (want 'eeh journal v3 command=%s', "
                          "hash=%016llx); remove it or run without --resume",
                          name, e->command, (unsigned long long)st->problem_hash);
         else
@@ -515,7 +544,7 @@ static eeh_status journal_open(study_engine *e, eeh_error *err)
     e->jsize = (off_t)js.keep;
     if (js.keep == 0) {
         jbuf h = {0};
-        journal_header_text(e, &h);
+        journal_header_text(e, e->jver, &h);
         int bad = h.oom || write_all(e->jfd, h.p, h.n);
         int en = h.oom ? ENOMEM : errno;
         if (!bad) e->jsize = (off_t)h.n;
@@ -635,6 +664,7 @@ eeh_status study_engine_create(study_engine **out, const eeh_study *st, const ee
     if (!e) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     e->st = st;
     e->jfd = -1;
+    e->jver = 3;
     if (o) e->o = *o;
     snprintf(e->command, sizeof e->command, "%s", command);
     if (figure2) snprintf(e->figure2, sizeof e->figure2, "%s", figure2);
@@ -924,8 +954,10 @@ static int batch_done(void *user, size_t i, const study_result *res)
     return stop;
 }
 
+/* A design the study asked for but did not evaluate (a stop): no seq. */
 static void stopped_point(eeh_study_point *pt)
 {
+    pt->seq = 0;
     pt->ok = 0;
     pt->f = NAN;
     eeh_summary_clear(&pt->summary);
@@ -967,6 +999,7 @@ static int eval_chunk(study_engine *e, const double *xs, size_t n, eeh_study_poi
         return 1;
     }
     size_t nj = 0;
+    int limit = 0; /* stop_after reached: the designs begun so far run, the study stops after them */
     pthread_mutex_lock(&e->mu);
     for (size_t i = 0; i < n; i++) {
         eeh_study_point *pt = &pts[i];
@@ -991,8 +1024,8 @@ static int eval_chunk(study_engine *e, const double *xs, size_t n, eeh_study_poi
             continue;
         }
         /* stop_after counts simulations begun, so it holds exactly */
-        if (e->o.stop_after > 0 && e->started >= e->o.stop_after) e->stop = 1;
-        if (e->stop) {
+        if (e->o.stop_after > 0 && e->started >= e->o.stop_after) limit = 1;
+        if (e->stop || limit) {
             stopped_point(pt);
             from[i] = -2;
             continue;
@@ -1037,18 +1070,32 @@ static int eval_chunk(study_engine *e, const double *xs, size_t n, eeh_study_poi
     eeh_status rs = nj ? study_backend_run(e->bref.b, b.jobs, nj, b.res, batch_done, &b, berr) : EEH_OK;
 
     pthread_mutex_lock(&e->mu);
+    if (limit) e->stop = 1;
     if (rs != EEH_OK) {
         e->stop = 1;
         if (!e->jfailed) e->jfailed = 1, e->jerr = *berr; /* the backend's failure is the study's error */
     }
-    /* designs cancelled by a stop: not evaluated, not cached; the ones that
-     * finished after them are kept (seq numbers then have a gap) */
+    /* Designs cancelled by a stop are not evaluated, cached nor journaled,
+     * and neither is any design after the first of them, even if it
+     * finished (a backend may finish jobs out of order: MPI): the journal
+     * then holds exactly the first records of the uninterrupted run, and
+     * the seq numbers of the dropped designs are given back, so --resume
+     * asks for the rest under the seq numbers the uninterrupted run gives
+     * them and the resumed journal is the uninterrupted one, record for
+     * record. (A thread pool starts jobs in order and every started job
+     * finishes: nothing that ran is dropped there.) */
+    int cut = 0;
     for (size_t k = 0; k < b.nd; k++) {
         batch_design *d = &b.d[k];
         if (d->flushed) continue;
-        if (!d->complete && d->left == 0) design_finish(&b, d);
-        if (d->complete) design_flush(&b, d);
-        else stopped_point(&d->pt), e->stop = 1;
+        if (!cut && !d->complete && d->left == 0) design_finish(&b, d);
+        if (!cut && d->complete) {
+            design_flush(&b, d);
+            continue;
+        }
+        if (!cut) e->seq = d->pt.seq - 1, cut = 1;
+        stopped_point(&d->pt);
+        e->stop = 1;
     }
     for (size_t i = 0; i < n; i++)
         if (from[i] >= 0) {

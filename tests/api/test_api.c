@@ -170,7 +170,15 @@ START_TEST(study_with_and_without_a_directory)
     /* resume: everything from the journal, same report optimum */
     ck_assert_int_eq(eeh_case_study(c, "optimize", out, 1, &text, &err), EEH_OK);
     json_t *r3 = parse(text);
-    ck_assert(json_equal(json_object_get(r2, "optimum"), json_object_get(r3, "optimum")));
+    /* the same optimum, but for its evaluation's wall time: a design from
+     * the journal has none (the journal holds results only; null) */
+    json_t *o2 = json_deep_copy(json_object_get(r2, "optimum")), *o3 = json_deep_copy(json_object_get(r3, "optimum"));
+    ck_assert(json_is_number(json_object_get(json_object_get(o2, "summary"), "wall_time")));
+    ck_assert(json_is_null(json_object_get(json_object_get(o3, "summary"), "wall_time")));
+    json_object_del(json_object_get(o2, "summary"), "wall_time");
+    json_object_del(json_object_get(o3, "summary"), "wall_time");
+    ck_assert(json_equal(o2, o3));
+    json_decref(o2), json_decref(o3);
     ck_assert_int_eq(json_integer_value(json_object_get(json_object_get(r3, "evaluations"), "simulated")), 0);
 
     /* an assignment changes the problem hash */

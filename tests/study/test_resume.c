@@ -1,10 +1,16 @@
 /* test_resume.c: an interrupted study resumed from its journal ends with
  * the same optimum as an uninterrupted one, simulates no design twice,
  * and hits the cache for every journaled design it asks for again.
- * Exact comparisons: with the same seed the search replays bit for bit. */
+ * Exact comparisons: with the same seed the search replays bit for bit.
+ * A stop in the middle of a batch (the SIGINT flag) counts only what ran,
+ * and the journal resumed after it is the uninterrupted one byte for byte,
+ * also when the backend finished the batch's jobs out of order (as MPI
+ * ranks do). */
 #include <math.h>
+#include <pthread.h>
 #include <unistd.h>
 
+#include "study/backend.h"
 #include "study_test.h"
 
 static const char *text = "[run]\nkind = analytic\n"
@@ -150,6 +156,221 @@ START_TEST(stop_flag_before_anything_writes_no_report)
 }
 END_TEST
 
+
+/* ---- a stop in the middle of a batch ---- */
+
+static char *slurp_file(const char *dir, const char *name)
+{
+    char path[600];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "rb");
+    ck_assert_msg(f != NULL, "%s", path);
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    rewind(f);
+    char *d = malloc((size_t)n + 1);
+    ck_assert_uint_eq(fread(d, 1, (size_t)n, f), (size_t)n);
+    d[n] = '\0';
+    fclose(f);
+    return d;
+}
+
+static long records(const char *journal)
+{
+    long n = -2; /* the two header lines */
+    for (const char *c = journal; *c; c++) n += *c == '\n';
+    return n;
+}
+
+/* A backend that runs the jobs of a batch one at a time in the order 1, 0,
+ * 3, 2, 5, 4, ... (a job finishing before one submitted earlier, as on MPI
+ * ranks), raising *flag (the SIGINT flag) once its stop_at-th job has run. */
+typedef struct swapped {
+    study_backend base;
+    study_runner *r;
+    eeh_evaluator *ev;
+    volatile sig_atomic_t *flag;
+    long stop_at, ran;
+    int gap; /* the stop cancelled a job after a later one had run */
+} swapped;
+
+static eeh_status swapped_run(study_backend *b, const study_job *jobs, size_t n, study_result *res, study_done_fn done,
+                              void *user, eeh_error *err)
+{
+    (void)err;
+    swapped *s = (swapped *)b;
+    for (size_t i = 0; i < n; i++) res[i].ran = 0;
+    for (size_t k = 0; k < n; k++) {
+        size_t i = (k ^ 1) < n ? k ^ 1 : k;
+        study_runner_run(s->r, s->ev, &jobs[i], &res[i]);
+        if (++s->ran == s->stop_at) *s->flag = 1, s->gap = i > k;
+        if (done && done(user, i, &res[i])) break;
+    }
+    return EEH_OK;
+}
+
+static int swapped_workers(const study_backend *b)
+{
+    (void)b;
+    return 2;
+}
+
+static void swapped_destroy(study_backend *b)
+{
+    swapped *s = (swapped *)b;
+    eeh_evaluator_destroy(s->ev);
+    study_runner_destroy(s->r);
+}
+
+static const study_backend_ops swapped_ops = {"swapped", swapped_run, swapped_workers, swapped_destroy};
+
+static void swapped_init(swapped *s, const eeh_study *st, volatile sig_atomic_t *flag, long stop_at)
+{
+    memset(s, 0, sizeof *s);
+    s->base.ops = &swapped_ops;
+    s->flag = flag, s->stop_at = stop_at;
+    eeh_error err = {0};
+    ck_assert_msg(study_runner_create(&s->r, st, NULL, NULL, NULL, NULL, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_msg(study_runner_evaluator(s->r, &s->ev, &err) == EEH_OK, "%s", err.msg);
+}
+
+/* The SIGINT flag raised by the evaluation itself, after `at` evaluations. */
+typedef struct stopper {
+    volatile sig_atomic_t *flag;
+    long at, n;
+    pthread_mutex_t mu;
+} stopper;
+
+static eeh_status stopping_eval(void *user, const eeh_params *p, eeh_summary *s, eeh_error *err)
+{
+    stopper *k = user;
+    pthread_mutex_lock(&k->mu);
+    if (++k->n == k->at) *k->flag = 1;
+    pthread_mutex_unlock(&k->mu);
+    return eeh_evaluate(NULL, p, NULL, s, err);
+}
+
+static eeh_status run_cmd(int scan, const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
+{
+    return scan ? eeh_study_scan(st, o, r, err) : eeh_study_optimize(st, o, r, err);
+}
+
+/* Stop the study (scan or optimize) of text in the middle of a batch,
+ * resume it, and compare with the uninterrupted run: the interrupted run
+ * counts only the designs that ran and journals them as the first records of
+ * the uninterrupted journal; the resumed journal is the uninterrupted one. */
+static void stop_and_resume(int scan, const char *name, const char *text, int swap, long stop_at)
+{
+    const char *cmd = scan ? "scan" : "optimize", *jname = scan ? "journal-scan.tsv" : "journal-optimize.tsv";
+    eeh_study st;
+    char ini[64], full[512], part[512];
+    snprintf(ini, sizeof ini, "%s.ini", name);
+    load_text(&st, ini, text);
+    snprintf(ini, sizeof ini, "%s_full", name);
+    tmp_dir(full, sizeof full, ini);
+    snprintf(ini, sizeof ini, "%s_part", name);
+    tmp_dir(part, sizeof part, ini);
+    char rm[1200];
+    snprintf(rm, sizeof rm, "rm -rf '%s' '%s'", full, part);
+    ck_assert_int_eq(system(rm), 0);
+    eeh_error err = {0};
+    eeh_study_result rf, r1, r2;
+    eeh_study_options o = {0};
+    o.quiet = 1;
+    o.out_dir = full;
+    ck_assert_msg(run_cmd(scan, &st, &o, &rf, &err) == EEH_OK, "%s", err.msg);
+    char *jf = slurp_file(full, jname);
+
+    volatile sig_atomic_t flag = 0;
+    swapped sw;
+    stopper k = {&flag, stop_at, 0, PTHREAD_MUTEX_INITIALIZER};
+    o.out_dir = part;
+    o.stop = &flag;
+    if (swap) {
+        swapped_init(&sw, &st, &flag, stop_at);
+        o.backend = &sw.base;
+    } else {
+        o.eval = stopping_eval, o.eval_user = &k;
+    }
+    ck_assert_msg(run_cmd(scan, &st, &o, &r1, &err) == EEH_OK, "%s", err.msg);
+    if (swap) {
+        ck_assert_msg(sw.gap, "%s %s: stop_at %ld makes no gap", name, cmd, stop_at);
+        study_backend_destroy(&sw.base);
+    }
+    ck_assert_msg(r1.interrupted, "%s %s: not interrupted", name, cmd);
+    char *jp = slurp_file(part, jname);
+    long n1 = records(jp);
+    /* what ran and was journaled is what is counted */
+    ck_assert_int_eq(r1.counts.simulated, n1);
+    ck_assert_int_gt(n1, 0);
+    ck_assert_int_lt(n1, rf.counts.simulated);
+    if (swap && scan) ck_assert_int_eq(n1, stop_at - 1); /* the last job ran after one that was cancelled: dropped */
+    if (scan) {
+        long done = 0;
+        for (size_t i = 0; i < r1.n_points; i++) done += r1.points[i].seq > 0;
+        ck_assert_int_eq(done, n1);
+        json_t *j = load_json(part, "scan.json");
+        ck_assert_int_eq(json_integer_value(json_object_get(json_object_get(j, "status"), "done")), n1);
+        json_decref(j);
+    }
+    /* the interrupted journal is the start of the uninterrupted one */
+    ck_assert_msg(!strncmp(jf, jp, strlen(jp)), "%s %s: interrupted journal is not a prefix:\n%s", name, cmd, jp);
+
+    o.stop = NULL, o.backend = NULL, o.eval = NULL, o.eval_user = NULL;
+    o.resume = 1;
+    ck_assert_msg(run_cmd(scan, &st, &o, &r2, &err) == EEH_OK, "%s", err.msg);
+    ck_assert(!r2.interrupted);
+    ck_assert_int_eq(r2.counts.resumed, n1);
+    ck_assert_int_eq(r2.counts.resumed + r2.counts.simulated, rf.counts.simulated);
+    char *j2 = slurp_file(part, jname);
+    ck_assert_msg(!strcmp(jf, j2), "%s %s: resumed journal differs from the uninterrupted one", name, cmd);
+    ck_assert(r2.best.f == rf.best.f && r2.best.seq == rf.best.seq);
+    free(jf), free(jp), free(j2);
+    eeh_study_result_free(&rf);
+    eeh_study_result_free(&r1);
+    eeh_study_result_free(&r2);
+}
+
+static const char *scan_text = "[run]\nkind = analytic\n"
+                               "[variable analytic.x]\nlower = -3\nupper = 3\n"
+                               "[objective]\nminimize = analytic_f\n"
+                               "[scan]\npoints = 24\n[study]\nthreads = %d\n";
+static const char *gang_text = "[run]\nkind = analytic\n"
+                               "[variable analytic.x]\nlower = -3\nupper = 3\n"
+                               "[variable analytic.y]\nlower = -3\nupper = 3\n"
+                               "[objective]\nminimize = analytic_f\n"
+                               "[study]\nalgorithm = GN_CRS2_LM\nlocal = LN_SBPLX\nmaxeval = 60\nlocal_maxeval = 30\n"
+                               "starts = 3\nthreads = %d\nseed = 5\nslice_points = 5\n";
+
+START_TEST(stop_mid_batch_counts_what_ran)
+{
+    /* A 24-design scan stopped by the flag after its 6th evaluation: every
+     * design had its seq number when the batch began; the 18 cancelled
+     * ones give theirs back ("6 of 24 designs evaluated", not "24 of 24"). */
+    char t[1024];
+    snprintf(t, sizeof t, scan_text, 1);
+    stop_and_resume(1, "midscan1", t, 0, 6);
+    snprintf(t, sizeof t, scan_text, 2); /* 2 threads: the job in flight finishes too */
+    stop_and_resume(1, "midscan2", t, 0, 6);
+    snprintf(t, sizeof t, gang_text, 2); /* three starts in lockstep rounds */
+    stop_and_resume(0, "midgang2", t, 0, 40);
+}
+END_TEST
+
+START_TEST(stop_with_jobs_finished_out_of_order)
+{
+    /* Jobs run 1, 0, 3, 2, ...; the stop comes with the 7th: jobs 0-5 and 7
+     * ran, 6 was cancelled. Job 7's design is dropped with it (not journaled,
+     * not counted), so the journal has no gap and the resumed one is the
+     * uninterrupted one. */
+    char t[1024];
+    snprintf(t, sizeof t, scan_text, 2);
+    stop_and_resume(1, "swapscan", t, 1, 7);
+    snprintf(t, sizeof t, gang_text, 2);
+    stop_and_resume(0, "swapgang", t, 1, 40);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("study_resume");
@@ -157,6 +378,8 @@ int main(void)
     tcase_add_test(tc, resume_replays_without_repeating);
     tcase_add_test(tc, failures_are_counted_and_survived);
     tcase_add_test(tc, stop_flag_before_anything_writes_no_report);
+    tcase_add_test(tc, stop_mid_batch_counts_what_ran);
+    tcase_add_test(tc, stop_with_jobs_finished_out_of_order);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
