@@ -42,6 +42,10 @@ void eeh_companions_destroy(eeh_companions *c);
 void eeh_companions_counts(eeh_companions *c, long *runs, long *hits);
 /* An evaluator on the store cc (cc NULL = eeh_evaluator_create). */
 eeh_status eeh_evaluator_create_shared(eeh_evaluator **out, eeh_companions *cc, eeh_error *err);
+/* Companion runs this evaluator's eeh_evaluate calls computed so far (not
+ * the ones its store already had, nor those of other evaluators); read it
+ * between calls, on the thread that makes them. */
+long eeh_evaluator_companion_runs(const eeh_evaluator *ev);
 
 /* Evaluate; tr (may be NULL) receives the main run's trace (one-way: the
  * lever run's channels; shaker: the magnet's). ev may be NULL for run kinds

@@ -222,8 +222,13 @@ typedef struct eeh_study_counts {
     long resumed;     /* designs taken from the journal */
     long cache_hits;  /* evaluations answered by the cache */
     long failed;      /* failed evaluations (new or resumed) */
-    long companion_runs; /* no-EEH and PAF-reference runs computed (shared cache; once per scenario per study) */
+    long companion_runs; /* no-EEH and PAF-reference runs computed, summed over the workers' stores: once per
+                            scenario per study on threads (one shared store); under MPI once per rank that needed it */
     long journal_bad; /* journal records skipped on resume (damaged, invalid, repeated, cut short) */
+    char backend[16]; /* where the evaluations ran: "serial", "threads" or "mpi" (src/study/backend.h) */
+    int workers;      /* evaluations at once there: threads, or MPI ranks running jobs */
+    double job_time;  /* s, time the workers spent in evaluations, summed over workers (job_time / (wall_time x
+                         workers): how busy they were) */
 } eeh_study_counts;
 
 typedef struct eeh_study_result {
@@ -231,7 +236,7 @@ typedef struct eeh_study_result {
     int found;                   /* 1 if any evaluation succeeded */
     int interrupted;             /* stopped by the stop flag / stop_after */
     eeh_study_counts counts;
-    double wall_time;            /* s */
+    double wall_time;            /* s, the study's (confirmation and nominal comparison included) */
     size_t n_points;             /* scan points or Pareto front points */
     eeh_study_point *points;     /* scan table, or the non-dominated front (f, f2 in g[n_con]) */
     long pareto_dominated;       /* candidates removed as dominated */

@@ -60,6 +60,7 @@ struct eeh_companions {
 struct eeh_evaluator {
     eeh_companions *cc;
     int own;               /* cc is private (eeh_evaluator_create) */
+    long comp_runs;        /* companion runs computed for it (under cc->mu: its companion threads count too) */
     eeh_progress_fn progress; /* optional */
     void *progress_ctx;
 };
@@ -135,6 +136,8 @@ eeh_status eeh_evaluator_create_shared(eeh_evaluator **out, eeh_companions *cc, 
 }
 
 eeh_status eeh_evaluator_create(eeh_evaluator **out, eeh_error *err) { return eeh_evaluator_create_shared(out, NULL, err); }
+
+long eeh_evaluator_companion_runs(const eeh_evaluator *ev) { return ev ? ev->comp_runs : 0; }
 
 void eeh_evaluator_destroy(eeh_evaluator *ev)
 {
@@ -243,7 +246,7 @@ static void release(eeh_companions *c, comp_entry *en)
 /* The companion run with mount (none or rail) for p, from the store or run
  * now (once: a second thread asking for the same run waits for the first).
  * The caller holds *out until release(). */
-static eeh_status companion(const eeh_evaluator *ev, eeh_companions *c, const eeh_params *p, int mount,
+static eeh_status companion(eeh_evaluator *ev, eeh_companions *c, const eeh_params *p, int mount,
                             int keep_trace, comp_entry **out, eeh_error *err)
 {
     int skip_h = mount == EEH_MOUNT_NONE;
@@ -281,6 +284,7 @@ static eeh_status companion(const eeh_evaluator *ev, eeh_companions *c, const ee
     c->head = en;
     c->n++;
     c->runs++;
+    ev->comp_runs++;
     pthread_mutex_unlock(&c->mu);
 
     eeh_summary_clear(&en->s);
@@ -337,7 +341,7 @@ static void copy_track_part(eeh_summary *dst, const eeh_summary *src)
  * other; the companion store is thread-safe. Inline (before the design's
  * run) with a progress callback, or if no thread can be started. */
 typedef struct comp_job {
-    const eeh_evaluator *ev;
+    eeh_evaluator *ev;
     eeh_companions *cc;
     const eeh_params *p;
     int mount, keep_trace;
@@ -355,7 +359,7 @@ static void *comp_main(void *arg)
     return NULL;
 }
 
-static void comp_start(comp_job *j, const eeh_evaluator *ev, const eeh_params *p, int mount, int keep_trace)
+static void comp_start(comp_job *j, eeh_evaluator *ev, const eeh_params *p, int mount, int keep_trace)
 {
     memset(j, 0, sizeof *j);
     j->ev = ev;

@@ -8,6 +8,7 @@
  * hand-over, and `threads` workers means `threads` threads busy. */
 #include <math.h>
 #include <pthread.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -73,6 +74,7 @@ void study_runner_run(const study_runner *r, eeh_evaluator *ev, const study_job 
 {
     const eeh_study *st = r->st;
     double t0 = study_now();
+    long c0 = eeh_evaluator_companion_runs(ev);
     memset(res, 0, sizeof *res);
     res->ran = 1;
     res->value = NAN;
@@ -117,7 +119,16 @@ void study_runner_run(const study_runner *r, eeh_evaluator *ev, const study_job 
         eeh_summary_clear(&res->summary);
         res->value = NAN;
     }
+    res->companion_runs = eeh_evaluator_companion_runs(ev) - c0;
     res->wall_time = study_now() - t0;
+}
+
+void study_backend_count(const study_backend *b, const study_backend_tally *since, eeh_study_counts *c)
+{
+    snprintf(c->backend, sizeof c->backend, "%s", b->ops->name);
+    c->workers = study_backend_workers(b);
+    c->companion_runs = b->tally.companion_runs - since->companion_runs;
+    c->job_time = b->tally.job_time - since->job_time;
 }
 
 /* ---- serial ---- */

@@ -79,6 +79,8 @@ typedef struct study_result {
     char infeasible[200];         /* TARGET: why a run of it makes the design infeasible (contact lost under
                                      [study] invalid = infeasible, a [constraint] broken); "" = none */
     double wall_time;             /* s, the job's own wall time on its worker */
+    long companion_runs;          /* companion runs (no-EEH, PAF reference) the job computed on its worker:
+                                     0 when its worker's store had them (each MPI rank has its own store) */
 } study_result;
 
 /* ---- the runner: what a worker does with a job ---- */
@@ -136,16 +138,32 @@ typedef struct study_backend_ops {
     void (*destroy)(study_backend *b);
 } study_backend_ops;
 
-/* Every implementation's struct begins with this. */
+/* What a backend's jobs did, summed over every result it returned
+ * (study_backend_run keeps it; implementations leave it alone). */
+typedef struct study_backend_tally {
+    long companion_runs; /* the results' companion_runs: every such run done on any worker */
+    double job_time;     /* s, the results' wall_time: the time workers spent in jobs */
+} study_backend_tally;
+
+/* Every implementation's struct begins with this (zeroed: calloc). */
 struct eeh_study_backend {
     const study_backend_ops *ops;
+    study_backend_tally tally;
 };
 
 static inline eeh_status study_backend_run(study_backend *b, const study_job *jobs, size_t n, study_result *results,
                                            study_done_fn done, void *user, eeh_error *err)
 {
-    return b->ops->run(b, jobs, n, results, done, user, err);
+    eeh_status rs = b->ops->run(b, jobs, n, results, done, user, err);
+    for (size_t i = 0; i < n; i++)
+        if (results[i].ran) b->tally.companion_runs += results[i].companion_runs, b->tally.job_time += results[i].wall_time;
+    return rs;
 }
+
+/* c->backend, c->workers (b's name and workers), and c->companion_runs,
+ * c->job_time: what b's jobs did since `since` (a copy of b->tally taken
+ * when the study began). */
+void study_backend_count(const study_backend *b, const study_backend_tally *since, eeh_study_counts *c);
 static inline int study_backend_workers(const study_backend *b) { return b->ops->workers(b); }
 static inline void study_backend_destroy(study_backend *b)
 {

@@ -447,7 +447,7 @@ typedef struct cal_engine {
     eeh_study_options o;
     const char *command;
     study_backend_ref bref; /* where the targets run (the options' backend, or a thread pool of the engine's) */
-    eeh_companions *cc;     /* the pool's companion runs (NULL: they run elsewhere) */
+    study_backend_tally tally0; /* the backend's tally when the engine began (counts: what it did since) */
     int job_flags;          /* STUDY_JOB_TWO_WAY for the two-way confirmation */
     eeh_calibration_fit *pts;
     size_t n, cap;
@@ -638,7 +638,7 @@ static eeh_status engine_create(cal_engine **out, const eeh_calibration *c, cons
         free(e);
         return cs;
     }
-    e->cc = e->bref.runner ? study_runner_companions(e->bref.runner) : NULL;
+    e->tally0 = e->bref.b->tally;
     e->job_flags = st->base.coupling == EEH_COUPLING_TWO_WAY ? STUDY_JOB_TWO_WAY : 0;
     if (e->o.out_dir) {
         eeh_status s = eeh_mkdir_p(e->o.out_dir, err);
@@ -1217,7 +1217,7 @@ static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_option
     r->counts.simulated = e->simulated, r->counts.resumed = e->resumed;
     r->counts.cache_hits = e->hits, r->counts.failed = e->failed;
     r->infeasible = e->infeasible;
-    if (e->cc) eeh_companions_counts(e->cc, &r->counts.companion_runs, NULL);
+    study_backend_count(e->bref.b, &e->tally0, &r->counts);
     r->runs = e->runs;
     r->all = malloc((e->n ? e->n : 1) * sizeof *r->all);
     if (r->all) {
@@ -1263,9 +1263,10 @@ static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_option
         r->counts.cache_hits += e->hits;
         r->counts.failed += e->failed;
         r->infeasible += e->infeasible;
-        long cr = 0;
-        if (e->cc) eeh_companions_counts(e->cc, &cr, NULL);
-        r->counts.companion_runs += cr;
+        eeh_study_counts cc;
+        study_backend_count(e->bref.b, &e->tally0, &cc);
+        r->counts.companion_runs += cc.companion_runs;
+        r->counts.job_time += cc.job_time;
         r->runs += e->runs;
         r->wall_time += r->confirm_time;
         if (e->stop) r->interrupted = 1;
@@ -1364,6 +1365,7 @@ static json_t *report_json(const eeh_calibration *c, const eeh_study_options *op
     json_object_set_new(o, "seed", json_integer((json_int_t)st->seed));
     json_object_set_new(o, "starts", json_integer(st->starts));
     json_object_set_new(o, "threads", json_integer(st->threads));
+    json_object_set_new(o, "backend", study_backend_json(&r->counts, r->wall_time));
     json_object_set_new(o, "search_coupling", json_string(st->base.coupling == EEH_COUPLING_ONE_WAY ? "one_way" : "two_way"));
     json_t *vars = json_array();
     for (size_t i = 0; i < st->n_var; i++) {
@@ -1422,6 +1424,7 @@ static json_t *report_json(const eeh_calibration *c, const eeh_study_options *op
     json_object_set_new(ev, "infeasible", json_integer(r->infeasible));
     json_object_set_new(ev, "runs", json_integer(r->runs));
     json_object_set_new(ev, "companion_runs", json_integer(r->counts.companion_runs));
+    json_object_set_new(ev, "job_time", json_real(r->counts.job_time));
     json_object_set_new(o, "evaluations", ev);
     json_object_set_new(o, "wall_time", json_real(r->wall_time));
     json_object_set_new(o, "interrupted", json_boolean(r->interrupted));
@@ -1589,10 +1592,12 @@ static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, c
     mdput(md, t);
     fprintf(md, "## Targets%s\n\n", r->confirmed ? " (two-way, reported fit)" : "");
     md_targets(md, t, c, &r->best);
-    fprintf(md, "Cost %.6g%s; %ld designs evaluated (%ld from the journal, %ld cache hits, %ld failed, %ld infeasible), %ld model runs, %.1f s.%s\n\n",
+    char where[128];
+    study_backend_text(&r->counts, r->wall_time, where, sizeof where);
+    fprintf(md, "Cost %.6g%s; %ld designs evaluated (%ld from the journal, %ld cache hits, %ld failed, %ld infeasible), %ld model runs, %.1f s on %s.%s\n\n",
             r->best.cost, r->found && !r->best.feasible ? " (**infeasible**: no design kept contact and met the constraints)" : "",
             r->counts.simulated, r->counts.resumed, r->counts.cache_hits, r->counts.failed, r->infeasible, r->runs,
-            r->wall_time, r->interrupted ? " **Interrupted** (best so far)." : "");
+            r->wall_time, where, r->interrupted ? " **Interrupted** (best so far)." : "");
     if (r->confirmed) {
         fprintf(md, "## Search optimum (%s)\n\n", st->base.coupling == EEH_COUPLING_ONE_WAY ? "one-way" : "two-way");
         md_targets(md, t, c, &r->search_best);

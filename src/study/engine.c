@@ -55,8 +55,8 @@ struct study_engine {
     double t0, budget;
     study_progress pg;
 
-    eeh_companions *cc;   /* companion runs of every worker and scenario (NULL: they run elsewhere) */
     study_backend_ref bref; /* the backend: the options' (o->backend) or one of the engine's own */
+    study_backend_tally tally0; /* the backend's tally when the engine began (study_counts: what it did since) */
     int job_flags;        /* STUDY_JOB_TWO_WAY if this engine's study is two-way */
     study_scen *sc;       /* the scenarios (scenario.c) */
     eeh_summary *best_per; /* per-scenario summaries of pts[best_per_r] (n_scen), or NULL */
@@ -677,7 +677,7 @@ eeh_status study_engine_create(study_engine **out, const eeh_study *st, const ee
     e->best_per_r = -1;
     eeh_status cs = study_backend_acquire(&e->bref, st, NULL, &e->o, err);
     if (cs == EEH_OK) {
-        e->cc = e->o.companions ? e->o.companions : e->bref.runner ? study_runner_companions(e->bref.runner) : NULL;
+        e->tally0 = e->bref.b->tally;
         e->job_flags = st->base.coupling == EEH_COUPLING_TWO_WAY ? STUDY_JOB_TWO_WAY : 0;
         cs = study_scen_create(&e->sc, st, e->o.eval, e->o.eval_user, err);
     }
@@ -755,9 +755,11 @@ long study_engine_seq(study_engine *e)
 eeh_study_counts study_counts(study_engine *e)
 {
     pthread_mutex_lock(&e->mu);
-    eeh_study_counts c = {e->simulated, e->resumed, e->hits, e->failed, 0, e->journal_bad};
+    eeh_study_counts c = {0};
+    c.simulated = e->simulated, c.resumed = e->resumed, c.cache_hits = e->hits, c.failed = e->failed;
+    c.journal_bad = e->journal_bad;
     pthread_mutex_unlock(&e->mu);
-    if (e->cc) eeh_companions_counts(e->cc, &c.companion_runs, NULL);
+    study_backend_count(e->bref.b, &e->tally0, &c);
     return c;
 }
 

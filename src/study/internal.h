@@ -122,6 +122,14 @@ uint64_t study_problem_hash(const void *data, size_t n, const char *parameter_se
  * only when there is one; `eeh check` re-applies it. */
 void study_json_sets(json_t *problem, const eeh_study_options *o);
 
+/* Where a study's evaluations ran, from its counts (eeh_study_counts:
+ * backend, workers, job_time): the reports' "backend" object {"name":
+ * "serial"|"threads"|"mpi", "workers": N, "busy": job_time / (wall_time x
+ * workers)}, and the same in words for the Markdown ("2 threads, busy 97 %
+ * of the wall time"). A fact of the run: `eeh check` compares none of it. */
+json_t *study_backend_json(const eeh_study_counts *c, double wall_time);
+void study_backend_text(const eeh_study_counts *c, double wall_time, char *buf, size_t n);
+
 /* Most --set assignments a report's problem.set may hold for `eeh check`. */
 #define STUDY_MAX_SETS 64
 

@@ -555,7 +555,11 @@ eeh_status study_no_success(const eeh_study *st, const eeh_study_result *r, eeh_
 
 static eeh_status nominal(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err);
 
-static eeh_status optimize_one(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err)
+/* t0: the backend's tally when the study command began (its counts: what
+ * every engine of the study did since, the confirmation and nominal
+ * comparison included) */
+static eeh_status optimize_one(const eeh_study *st, const eeh_study_options *o, const study_backend_tally *t0,
+                               eeh_study_result *r, eeh_error *err)
 {
     study_engine *e;
     double budget = (double)st->starts * (st->maxeval + (st->local >= 0 ? st->local_maxeval : 0));
@@ -618,8 +622,12 @@ static eeh_status optimize_one(const eeh_study *st, const eeh_study_options *o, 
     if (do_confirm) rs = confirm(st, o, r, err);
     if (r->interrupted) r->status_code = NLOPT_FORCED_STOP;
     if (rs == EEH_OK && !r->found && !r->interrupted) rs = study_no_success(st, r, err);
-    if (rs == EEH_OK && st->n_scen && st->nominal && r->found && !r->interrupted) rs = nominal(st, o, r, err);
-    if (o && o->companions) eeh_companions_counts(o->companions, &r->counts.companion_runs, NULL);
+    if (rs == EEH_OK && st->n_scen && st->nominal && r->found && !r->interrupted) {
+        double tn = study_now(); /* the comparison is part of the study's time (and its jobs of job_time) */
+        rs = nominal(st, o, r, err);
+        r->wall_time += study_now() - tn;
+    }
+    study_backend_count(o->backend, t0, &r->counts);
     if (rs == EEH_OK && o && o->out_dir && r->found) {
         const char *tp[EEH_STUDY_MAX_VARS + 1];
         (void)tp;
@@ -730,8 +738,8 @@ eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, e
     if (!rs) rs = study_backend_acquire(&bref, st, NULL, &oo, err); /* one pool for every engine of the study */
     if (!rs) {
         oo.backend = bref.b;
-        rs = optimize_one(st, &oo, r, err);
-        if (oo.companions) eeh_companions_counts(oo.companions, &r->counts.companion_runs, NULL);
+        study_backend_tally t0 = bref.b->tally;
+        rs = optimize_one(st, &oo, &t0, r, err);
     }
     study_backend_release(&bref);
     eeh_companions_destroy(cc);

@@ -338,6 +338,31 @@ static json_t *with_sets(json_t *root, const eeh_study_options *o)
     return root;
 }
 
+static double busy(const eeh_study_counts *c, double wall_time)
+{
+    return c->workers > 0 && wall_time > 0 ? c->job_time / (wall_time * c->workers) : NAN;
+}
+
+json_t *study_backend_json(const eeh_study_counts *c, double wall_time)
+{
+    json_t *b = json_object();
+    json_object_set_new(b, "name", json_string(c->backend[0] ? c->backend : "serial"));
+    json_object_set_new(b, "workers", json_integer(c->workers > 0 ? c->workers : 1));
+    json_object_set_new(b, "busy", eeh_json_number(busy(c, wall_time)));
+    return b;
+}
+
+void study_backend_text(const eeh_study_counts *c, double wall_time, char *buf, size_t n)
+{
+    int w = c->workers > 0 ? c->workers : 1;
+    const char *name = c->backend[0] ? c->backend : "serial";
+    int k = !strcmp(name, "mpi")       ? snprintf(buf, n, "MPI, %d rank%s running evaluations", w, w > 1 ? "s" : "")
+            : !strcmp(name, "threads") ? snprintf(buf, n, "%d threads", w)
+                                       : snprintf(buf, n, "serial (1 thread)");
+    double b = busy(c, wall_time);
+    if (k > 0 && (size_t)k < n && isfinite(b)) snprintf(buf + k, n - (size_t)k, ", busy %.0f %% of the wall time", 100 * b);
+}
+
 static json_t *common(const eeh_study *st, const eeh_study_result *r, const char *command)
 {
     json_t *o = json_object();
@@ -359,6 +384,7 @@ static json_t *common(const eeh_study *st, const eeh_study_result *r, const char
     if (strcmp(command, "scan") || st->scan_method == EEH_SCAN_LHS)
         json_object_set_new(o, "seed", json_integer((json_int_t)st->seed));
     json_object_set_new(o, "threads", json_integer(st->threads));
+    json_object_set_new(o, "backend", study_backend_json(&r->counts, r->wall_time));
     json_t *vars = json_array();
     for (size_t i = 0; i < st->n_var; i++) {
         const eeh_study_var *v = &st->var[i];
@@ -379,6 +405,7 @@ static json_t *common(const eeh_study *st, const eeh_study_result *r, const char
     json_object_set_new(ev, "failed", json_integer(r->counts.failed));
     json_object_set_new(ev, "distinct", json_integer((json_int_t)r->n_all));
     json_object_set_new(ev, "companion_runs", json_integer(r->counts.companion_runs));
+    json_object_set_new(ev, "job_time", json_real(r->counts.job_time));
     json_object_set_new(o, "evaluations", ev);
     json_object_set_new(o, "interrupted", json_boolean(r->interrupted));
     json_object_set_new(o, "status", status_json(st, r, command));
@@ -490,6 +517,9 @@ static void md_header(FILE *md, const eeh_study *st, const eeh_study_result *r, 
     study_md_cell(&t, "%ld simulated, %ld from the journal, %ld cache hits, %ld failed", r->counts.simulated,
             r->counts.resumed, r->counts.cache_hits, r->counts.failed);
     study_md_str(&t, "wall time"), study_md_cell(&t, "%.3f s", r->wall_time);
+    char where[128];
+    study_backend_text(&r->counts, r->wall_time, where, sizeof where);
+    study_md_str(&t, "evaluated on"), study_md_str(&t, where);
     study_md_put(md, &t);
     char msg[1024];
     status_message(st, r, command, msg, sizeof msg);

@@ -115,10 +115,10 @@ static eeh_status scan_run(const eeh_study *st, const eeh_study_options *o, eeh_
     r->interrupted = study_stopped(e);
     r->planned = (long)n;
     r->status_code = r->interrupted ? -5 : 1; /* NLopt's FORCED_STOP / SUCCESS */
-    r->counts = study_counts(e);
     r->wall_time = study_elapsed(e);
     r->all = study_all_points(e, &r->n_all);
     if (rs == EEH_OK && st->n_scen && r->found) rs = study_scenarios_new(e, st, r->best.x, &r->scen_best, err);
+    r->counts = study_counts(e); /* after the best design's scenarios: their companion runs count */
     study_engine_destroy(e);
     if (rs == EEH_OK && !r->found && !r->interrupted) rs = study_no_success(st, r, err);
     if (rs == EEH_OK && o && o->out_dir && r->found) rs = study_report_scan(st, o, r, err);

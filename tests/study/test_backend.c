@@ -191,6 +191,113 @@ START_TEST(job_fields)
 }
 END_TEST
 
+
+/* A backend of two workers with a companion store each, job i on worker
+ * i % 2, one after the other: what MPI ranks do (each rank its own store). */
+typedef struct two_stores {
+    study_backend base;
+    study_runner *r[2];
+    eeh_evaluator *ev[2];
+} two_stores;
+
+static eeh_status two_run(study_backend *b, const study_job *jobs, size_t n, study_result *res, study_done_fn done,
+                          void *user, eeh_error *err)
+{
+    (void)err;
+    two_stores *t = (two_stores *)b;
+    for (size_t i = 0; i < n; i++) res[i].ran = 0;
+    for (size_t i = 0; i < n; i++) {
+        study_runner_run(t->r[i % 2], t->ev[i % 2], &jobs[i], &res[i]);
+        if (done && done(user, i, &res[i])) break;
+    }
+    return EEH_OK;
+}
+
+static int two_workers(const study_backend *b)
+{
+    (void)b;
+    return 2;
+}
+
+static void two_destroy(study_backend *b)
+{
+    two_stores *t = (two_stores *)b;
+    for (int k = 0; k < 2; k++) eeh_evaluator_destroy(t->ev[k]), study_runner_destroy(t->r[k]);
+}
+
+static const study_backend_ops two_ops = {"mpi", two_run, two_workers, two_destroy};
+
+START_TEST(companion_runs_counted_where_they_ran)
+{
+    /* A two-way scan of 4 lever ratios: the no-EEH and PAF-reference runs
+     * do not depend on the lever, so one shared store (the thread pool)
+     * computes 2 of them for the whole study; two workers with a store each
+     * (MPI ranks) compute 2 each: 4, counted from the jobs' results (rank 0
+     * keeps no store; the count was 0 there). The report says where the
+     * evaluations ran; the journals are the same. */
+    const char *text = "[eeh]\nmount = lever\ncoupling = two_way\n[irregularity]\nkind = none\n"
+                       "[solver]\nduration = 0.02\n"
+                       "[variable lever.ratio]\nlower = 2\nupper = 8\n"
+                       "[objective]\nmaximize = paf\n[scan]\npoints = 4\n[study]\nthreads = 2\n";
+    eeh_study st;
+    load_text(&st, "companions.ini", text);
+    char d1[512], d2[512];
+    tmp_dir(d1, sizeof d1, "companions_threads");
+    tmp_dir(d2, sizeof d2, "companions_stores");
+    eeh_error err = {0};
+    eeh_study_options o = {0};
+    o.quiet = 1;
+    o.out_dir = d1;
+    eeh_study_result r1, r2;
+    ck_assert_msg(eeh_study_scan(&st, &o, &r1, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_int_eq(r1.counts.simulated, 4);
+    ck_assert_int_eq(r1.counts.companion_runs, 2);
+    ck_assert_str_eq(r1.counts.backend, "threads");
+    ck_assert_int_eq(r1.counts.workers, 2);
+    ck_assert(r1.counts.job_time > 0);
+
+    two_stores t;
+    memset(&t, 0, sizeof t);
+    t.base.ops = &two_ops;
+    for (int k = 0; k < 2; k++) {
+        ck_assert_int_eq(study_runner_create(&t.r[k], &st, NULL, NULL, NULL, NULL, &err), EEH_OK);
+        ck_assert_int_eq(study_runner_evaluator(t.r[k], &t.ev[k], &err), EEH_OK);
+    }
+    o.out_dir = d2;
+    o.backend = &t.base;
+    ck_assert_msg(eeh_study_scan(&st, &o, &r2, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_int_eq(r2.counts.simulated, 4);
+    ck_assert_int_eq(r2.counts.companion_runs, 4);
+    ck_assert_str_eq(r2.counts.backend, "mpi");
+    for (int k = 0; k < 2; k++) ck_assert_int_eq(eeh_evaluator_companion_runs(t.ev[k]), 2);
+    study_backend_destroy(&t.base);
+
+    json_t *j1 = load_json(d1, "scan.json"), *j2 = load_json(d2, "scan.json");
+    ck_assert_int_eq(json_integer_value(json_object_get(json_object_get(j1, "evaluations"), "companion_runs")), 2);
+    ck_assert_int_eq(json_integer_value(json_object_get(json_object_get(j2, "evaluations"), "companion_runs")), 4);
+    json_t *b1 = json_object_get(j1, "backend"), *b2 = json_object_get(j2, "backend");
+    ck_assert_str_eq(json_string_value(json_object_get(b1, "name")), "threads");
+    ck_assert_int_eq(json_integer_value(json_object_get(b1, "workers")), 2);
+    ck_assert_str_eq(json_string_value(json_object_get(b2, "name")), "mpi");
+    double busy = json_number_value(json_object_get(b1, "busy"));
+    ck_assert_msg(busy > 0 && busy <= 1.0 + 1e-9, "busy %g", busy); /* job_time / (wall x workers) */
+    json_decref(j1), json_decref(j2);
+    char p1[600], p2[600], cmd[1400];
+    snprintf(p1, sizeof p1, "%s/scan.md", d1);
+    snprintf(p2, sizeof p2, "%s/journal-scan.tsv", d1);
+    FILE *f = fopen(p1, "r");
+    ck_assert_ptr_nonnull(f);
+    char md[16384];
+    md[fread(md, 1, sizeof md - 1, f)] = '\0';
+    fclose(f);
+    ck_assert_msg(strstr(md, "| evaluated on | 2 threads, busy "), "%s", md);
+    snprintf(cmd, sizeof cmd, "cmp -s '%s' '%s/journal-scan.tsv'", p2, d2);
+    ck_assert_int_eq(system(cmd), 0);
+    eeh_study_result_free(&r1);
+    eeh_study_result_free(&r2);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("backend");
@@ -198,6 +305,7 @@ int main(void)
     tcase_set_timeout(tc, 300);
     tcase_add_test(tc, same_results_any_worker_count);
     tcase_add_test(tc, cancel_leaves_jobs_unrun);
+    tcase_add_test(tc, companion_runs_counted_where_they_ran);
     tcase_add_test(tc, job_fields);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
