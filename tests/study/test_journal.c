@@ -557,106 +557,123 @@ START_TEST(no_success_writes_no_report)
 END_TEST
 
 
-/* Line k (1-based) of text without its checksum column and, if col > 0,
- * without tab-separated column col (0-based) either. */
-static char *record_without(const char *text, int k, int col)
+/* A v3 journal as eeh before v3 (format v2) wrote it: "v2" in line 1, the
+ * summary's wall_time column in its place (value w), each checksum anew. */
+static char *as_v2(const char *v3, const char *w)
+{
+    size_t nf;
+    const eeh_summary_info *t = eeh_summary_table(&nf);
+    size_t before = 0; /* summary figures before wall_time */
+    while (before < nf && strcmp(t[before].name, "wall_time")) before++;
+    ck_assert_uint_lt(before, nf);
+    size_t cap = strlen(v3) * 2 + 4096, n = 0;
+    char *out = malloc(cap);
+    const char *p = v3;
+    int nvar = 0;
+    for (int k = 1; *p; k++) {
+        const char *nl = strchr(p, '\n');
+        size_t len = (size_t)(nl - p);
+        if (k == 1) {
+            ck_assert(!strncmp(p, "# eeh journal v3 ", 17));
+            memcpy(out + n, p, len + 1);
+            out[n + 15] = '2';
+            n += len + 1;
+            p = nl + 1;
+            continue;
+        }
+        if (k == 2) /* the design variables: the x: columns */
+            for (const char *c = strstr(p, "\tx:"); c && c < nl; c = strstr(c + 1, "\tx:")) nvar++;
+        /* up to the tab before the wall_time column: seq, status, x..., the figures before it */
+        size_t col = 2 + (size_t)nvar + before, c = 0, i = 0;
+        for (; i < len && c < col; i++) c += p[i] == '\t';
+        size_t start = n;
+        const char *ins = k == 2 ? "wall_time\t" : w;
+        memcpy(out + n, p, i), n += i;
+        memcpy(out + n, ins, strlen(ins)), n += strlen(ins);
+        if (k > 2) out[n++] = '\t';
+        const char *last = k == 2 ? nl : p + len - 17; /* a record: the checksum is remade */
+        memcpy(out + n, p + i, (size_t)(last - (p + i))), n += (size_t)(last - (p + i));
+        if (k > 2) n += (size_t)snprintf(out + n, cap - n, "\t%016llx", (unsigned long long)eeh_fnv1a64(out + start, n - start, 0));
+        out[n++] = '\n';
+        p = nl + 1;
+    }
+    out[n] = '\0';
+    return out;
+}
+
+static size_t nth_line(const char *text, int k) /* offset of line k (1-based) */
 {
     const char *p = text;
     for (int i = 1; i < k; i++) p = strchr(p, '\n') + 1;
-    size_t n = (size_t)(strchr(p, '\n') - p);
-    char *out = malloc(n + 1), *o = out;
-    int c = 0;
-    for (size_t i = 0; i < n; i++) {
-        if (p[i] == '\t') c++;
-        if (c != col || col <= 0) *o++ = p[i];
-    }
-    *o = '\0';
-    *strrchr(out, '\t') = '\0';
-    return out;
+    return (size_t)(p - text);
 }
 
 START_TEST(v2_journal_resumed_and_continued)
 {
-    /* tests/study/data/v2: a journal of format v2 (with the summary's
-     * wall_time column) as eeh wrote it before v3: the first 41 records of
-     * results/analytic-rastrigin/journal-scan.tsv (commit c9229f3) and its
-     * problem. It is resumed (41 designs from it, none bad), continued in
-     * v2 (same header, v2 records whose checksums hold: a second resume
-     * takes all 1681), and a fresh run writes v3: no wall_time column,
-     * otherwise the same records. */
-    const char *data = EEH_SOURCE_DIR "/tests/study/data/v2";
+    /* A journal of format v2 (eeh before v3: the summary's wall_time column
+     * too), cut after 41 of the 1681 records of a scan: resumed (41 designs
+     * from it, none bad) and continued in v2 (the file is then the whole v2
+     * journal, byte for byte: the analytic run's wall_time is 0); a second
+     * resume takes all 1681. A fresh run writes v3: no wall_time column. */
+    const char *text = "[run]\nkind = analytic\n"
+                       "[variable analytic.x]\nlower = -3\nupper = 3\n"
+                       "[variable analytic.y]\nlower = -3\nupper = 3\n"
+                       "[objective]\nminimize = analytic_f\n[scan]\npoints = 41\n";
     eeh_study st;
-    eeh_error err = {0};
-    ck_assert_msg(eeh_study_load(&st, EEH_SOURCE_DIR "/tests/study/data/v2/analytic-rastrigin.ini", &err) == EEH_OK, "%s",
-                  err.msg);
-    char fx[600], dir[512], d3[512], jp[600], j3p[600], cmd[3000];
-    path_in(fx, sizeof fx, data, "journal-scan.tsv");
-    tmp_dir(dir, sizeof dir, "v2");
+    load_text(&st, "v2.ini", text);
+    char d3[512], d2[512], jp[600], cmd[2000];
     tmp_dir(d3, sizeof d3, "v3");
-    snprintf(cmd, sizeof cmd, "rm -rf '%s' '%s' && mkdir -p '%s' && cp '%s' '%s/'", dir, d3, dir, fx, dir);
+    tmp_dir(d2, sizeof d2, "v2");
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' '%s' && mkdir -p '%s'", d3, d2, d2);
     ck_assert_int_eq(system(cmd), 0);
-    size_t nfx;
-    char *fixture = slurp(fx, &nfx);
-    size_t header = (size_t)(strchr(strchr(fixture, '\n') + 1, '\n') - fixture) + 1;
+    eeh_error err = {0};
+    eeh_study_options o = {0};
+    o.quiet = 1;
+    o.out_dir = d3;
+    eeh_study_result r;
+    ck_assert_msg(eeh_study_scan(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    eeh_study_result_free(&r);
+    path_in(jp, sizeof jp, d3, "journal-scan.tsv");
+    size_t n3;
+    char *j3 = slurp(jp, &n3);
+    ck_assert(!strncmp(j3, "# eeh journal v3 command=scan problem=v2 hash=", 46));
+    const char *h3 = strchr(j3, '\n') + 1;
+    ck_assert(!strstr(h3, "wall_time") || strstr(h3, "wall_time") > strchr(h3, '\n'));
+    ck_assert_int_eq((long)count_char(j3, n3, '\n'), 2 + 1681);
+    char *v2 = as_v2(j3, "0");
+    size_t header = nth_line(v2, 3), cut = nth_line(v2, 3 + 41);
+
     /* cut inside a v2 header: started afresh, as for v3 */
-    for (size_t k = 0; k < header; k += 97) {
+    for (size_t k = 0; k < header; k += 37) {
         study_engine *e;
-        eeh_study_options o = {0};
-        o.quiet = 1;
-        ck_assert_int_eq(study_engine_create(&e, &st, &o, "scan", NULL, 0, &err), EEH_OK);
+        eeh_study_options oe = {0};
+        oe.quiet = 1;
+        ck_assert_int_eq(study_engine_create(&e, &st, &oe, "scan", NULL, 0, &err), EEH_OK);
         study_journal_scan js;
-        ck_assert_msg(study_journal_parse(e, "j", fixture, k, &js, &err) == EEH_OK, "cut at %zu: %s", k, err.msg);
+        ck_assert_msg(study_journal_parse(e, "j", v2, k, &js, &err) == EEH_OK, "cut at %zu: %s", k, err.msg);
         ck_assert_int_eq(js.cut, k > 0);
         ck_assert_int_eq(study_counts(e).resumed, 0);
         study_engine_destroy(e);
     }
 
-    eeh_study_options o = {0};
-    o.quiet = 1;
-    o.out_dir = dir;
+    path_in(jp, sizeof jp, d2, "journal-scan.tsv");
+    spit(jp, v2, cut);
+    o.out_dir = d2;
     o.resume = 1;
-    eeh_study_result r;
     ck_assert_msg(eeh_study_scan(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
     ck_assert_int_eq(r.counts.resumed, 41);
     ck_assert_int_eq(r.counts.journal_bad, 0);
     ck_assert_int_eq(r.counts.simulated, 1681 - 41);
     eeh_study_result_free(&r);
-    path_in(jp, sizeof jp, dir, "journal-scan.tsv");
     size_t n2;
     char *j2 = slurp(jp, &n2);
-    ck_assert(n2 > nfx && !memcmp(j2, fixture, nfx)); /* the v2 records kept as they were */
-    ck_assert_int_eq((long)count_char(j2, n2, '\n'), 2 + 1681);
-    /* every record continued with the v2 columns */
-    size_t tabs = count_char(fixture + (strchr(fixture, '\n') - fixture) + 1,
-                             (size_t)(strchr(strchr(fixture, '\n') + 1, '\n') - strchr(fixture, '\n')), '\t');
-    for (const char *l = j2 + header; *l; l = strchr(l, '\n') + 1)
-        ck_assert_uint_eq(count_char(l, (size_t)(strchr(l, '\n') - l), '\t'), tabs);
+    ck_assert_msg(n2 == strlen(v2) && !memcmp(j2, v2, n2), "the continued v2 journal is not the whole v2 journal");
     ck_assert_msg(eeh_study_scan(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
     ck_assert_int_eq(r.counts.resumed, 1681);
     ck_assert_int_eq(r.counts.journal_bad, 0);
     ck_assert_int_eq(r.counts.simulated, 0);
     eeh_study_result_free(&r);
-
-    /* a fresh run: v3 */
-    o.out_dir = d3;
-    o.resume = 0;
-    ck_assert_msg(eeh_study_scan(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
-    eeh_study_result_free(&r);
-    path_in(j3p, sizeof j3p, d3, "journal-scan.tsv");
-    size_t n3;
-    char *j3 = slurp(j3p, &n3);
-    ck_assert(!strncmp(j3, "# eeh journal v3 command=scan problem=analytic-rastrigin hash=", 61));
-    const char *h2 = strchr(j2, '\n') + 1, *h3 = strchr(j3, '\n') + 1;
-    ck_assert(strstr(h2, "\twall_time\t") && strstr(h2, "\twall_time\t") < strchr(h2, '\n'));
-    ck_assert(!strstr(h3, "\twall_time\t") || strstr(h3, "\twall_time\t") > strchr(h3, '\n'));
-    int wcol = 0; /* the wall_time column of v2 */
-    for (const char *c = h2; c < strstr(h2, "\twall_time\t") + 1; c++) wcol += *c == '\t';
-    for (int k = 3; k <= 2 + 1681; k++) {
-        char *a = record_without(j2, k, wcol), *b = record_without(j3, k, 0);
-        ck_assert_msg(!strcmp(a, b), "record %d: v2 without wall_time\n%s\nv3\n%s", k - 2, a, b);
-        free(a), free(b);
-    }
-    free(fixture), free(j2), free(j3);
+    free(j3), free(v2), free(j2);
 }
 END_TEST
 
