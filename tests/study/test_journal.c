@@ -556,11 +556,133 @@ START_TEST(no_success_writes_no_report)
 }
 END_TEST
 
+
+/* A v3 journal as eeh before v3 (format v2) wrote it: "v2" in line 1, the
+ * summary's wall_time column in its place (value w), each checksum anew. */
+static char *as_v2(const char *v3, const char *w)
+{
+    size_t nf;
+    const eeh_summary_info *t = eeh_summary_table(&nf);
+    size_t before = 0; /* summary figures before wall_time */
+    while (before < nf && strcmp(t[before].name, "wall_time")) before++;
+    ck_assert_uint_lt(before, nf);
+    size_t cap = strlen(v3) * 2 + 4096, n = 0;
+    char *out = malloc(cap);
+    const char *p = v3;
+    int nvar = 0;
+    for (int k = 1; *p; k++) {
+        const char *nl = strchr(p, '\n');
+        size_t len = (size_t)(nl - p);
+        if (k == 1) {
+            ck_assert(!strncmp(p, "# eeh journal v3 ", 17));
+            memcpy(out + n, p, len + 1);
+            out[n + 15] = '2';
+            n += len + 1;
+            p = nl + 1;
+            continue;
+        }
+        if (k == 2) /* the design variables: the x: columns */
+            for (const char *c = strstr(p, "\tx:"); c && c < nl; c = strstr(c + 1, "\tx:")) nvar++;
+        /* up to the tab before the wall_time column: seq, status, x..., the figures before it */
+        size_t col = 2 + (size_t)nvar + before, c = 0, i = 0;
+        for (; i < len && c < col; i++) c += p[i] == '\t';
+        size_t start = n;
+        const char *ins = k == 2 ? "wall_time\t" : w;
+        memcpy(out + n, p, i), n += i;
+        memcpy(out + n, ins, strlen(ins)), n += strlen(ins);
+        if (k > 2) out[n++] = '\t';
+        const char *last = k == 2 ? nl : p + len - 17; /* a record: the checksum is remade */
+        memcpy(out + n, p + i, (size_t)(last - (p + i))), n += (size_t)(last - (p + i));
+        if (k > 2) n += (size_t)snprintf(out + n, cap - n, "\t%016llx", (unsigned long long)eeh_fnv1a64(out + start, n - start, 0));
+        out[n++] = '\n';
+        p = nl + 1;
+    }
+    out[n] = '\0';
+    return out;
+}
+
+static size_t nth_line(const char *text, int k) /* offset of line k (1-based) */
+{
+    const char *p = text;
+    for (int i = 1; i < k; i++) p = strchr(p, '\n') + 1;
+    return (size_t)(p - text);
+}
+
+START_TEST(v2_journal_resumed_and_continued)
+{
+    /* A journal of format v2 (eeh before v3: the summary's wall_time column
+     * too), cut after 41 of the 1681 records of a scan: resumed (41 designs
+     * from it, none bad) and continued in v2 (the file is then the whole v2
+     * journal, byte for byte: the analytic run's wall_time is 0); a second
+     * resume takes all 1681. A fresh run writes v3: no wall_time column. */
+    const char *text = "[run]\nkind = analytic\n"
+                       "[variable analytic.x]\nlower = -3\nupper = 3\n"
+                       "[variable analytic.y]\nlower = -3\nupper = 3\n"
+                       "[objective]\nminimize = analytic_f\n[scan]\npoints = 41\n";
+    eeh_study st;
+    load_text(&st, "v2.ini", text);
+    char d3[512], d2[512], jp[600], cmd[2000];
+    tmp_dir(d3, sizeof d3, "v3");
+    tmp_dir(d2, sizeof d2, "v2");
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' '%s' && mkdir -p '%s'", d3, d2, d2);
+    ck_assert_int_eq(system(cmd), 0);
+    eeh_error err = {0};
+    eeh_study_options o = {0};
+    o.quiet = 1;
+    o.out_dir = d3;
+    eeh_study_result r;
+    ck_assert_msg(eeh_study_scan(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    eeh_study_result_free(&r);
+    path_in(jp, sizeof jp, d3, "journal-scan.tsv");
+    size_t n3;
+    char *j3 = slurp(jp, &n3);
+    ck_assert(!strncmp(j3, "# eeh journal v3 command=scan problem=v2 hash=", 46));
+    const char *h3 = strchr(j3, '\n') + 1;
+    ck_assert(!strstr(h3, "wall_time") || strstr(h3, "wall_time") > strchr(h3, '\n'));
+    ck_assert_int_eq((long)count_char(j3, n3, '\n'), 2 + 1681);
+    char *v2 = as_v2(j3, "0");
+    size_t header = nth_line(v2, 3), cut = nth_line(v2, 3 + 41);
+
+    /* cut inside a v2 header: started afresh, as for v3 */
+    for (size_t k = 0; k < header; k += 37) {
+        study_engine *e;
+        eeh_study_options oe = {0};
+        oe.quiet = 1;
+        ck_assert_int_eq(study_engine_create(&e, &st, &oe, "scan", NULL, 0, &err), EEH_OK);
+        study_journal_scan js;
+        ck_assert_msg(study_journal_parse(e, "j", v2, k, &js, &err) == EEH_OK, "cut at %zu: %s", k, err.msg);
+        ck_assert_int_eq(js.cut, k > 0);
+        ck_assert_int_eq(study_counts(e).resumed, 0);
+        study_engine_destroy(e);
+    }
+
+    path_in(jp, sizeof jp, d2, "journal-scan.tsv");
+    spit(jp, v2, cut);
+    o.out_dir = d2;
+    o.resume = 1;
+    ck_assert_msg(eeh_study_scan(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_int_eq(r.counts.resumed, 41);
+    ck_assert_int_eq(r.counts.journal_bad, 0);
+    ck_assert_int_eq(r.counts.simulated, 1681 - 41);
+    eeh_study_result_free(&r);
+    size_t n2;
+    char *j2 = slurp(jp, &n2);
+    ck_assert_msg(n2 == strlen(v2) && !memcmp(j2, v2, n2), "the continued v2 journal is not the whole v2 journal");
+    ck_assert_msg(eeh_study_scan(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_int_eq(r.counts.resumed, 1681);
+    ck_assert_int_eq(r.counts.journal_bad, 0);
+    ck_assert_int_eq(r.counts.simulated, 0);
+    eeh_study_result_free(&r);
+    free(j3), free(v2), free(j2);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("study_journal");
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, cut_at_every_byte);
+    tcase_add_test(tc, v2_journal_resumed_and_continued);
     tcase_add_test(tc, bad_records_are_skipped);
     tcase_add_test(tc, bad_records_reported_on_stderr);
     tcase_add_test(tc, write_error_stops_the_study);
