@@ -112,6 +112,8 @@ struct study_mpi_session {
     MPI_Request *alive_rq; /* [size] this rank's last heartbeat to it */
     pthread_t th;
     int th_ok;
+    int64_t last_seq; /* rank 0: the last job number a backend on comm used: the next one goes on from it
+                         (a worker remembers which job it was told to skip) */
 
     pthread_mutex_t mu; /* what follows */
     pthread_cond_t cv;
@@ -779,6 +781,7 @@ static eeh_status mpi_run(study_backend *base, const study_job *jobs, size_t n, 
 static void mpi_destroy(study_backend *base)
 {
     mpi_backend *b = (mpi_backend *)base;
+    if (b->ss) b->ss->last_seq = b->seq;
     if (b->th_ok) {
         pthread_mutex_lock(&b->mu);
         b->quit = 1;
@@ -810,6 +813,7 @@ eeh_status study_backend_mpi(study_backend **out, const study_runner *r, MPI_Com
     b->redo = calloc((size_t)b->size * DEPTH, sizeof *b->redo);
     b->ss = session_of(comm);
     if (b->ss) {
+        b->seq = b->ss->last_seq;
         pthread_mutex_lock(&b->ss->mu);
         b->ss->tolerate = 1; /* from now on a lost worker's jobs run elsewhere */
         pthread_mutex_unlock(&b->ss->mu);

@@ -17,6 +17,7 @@
  * Exit 0 = pass; every failure says which job and what differed. */
 #include <math.h>
 #include <mpi.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -74,11 +75,23 @@ static int on_done(void *user, size_t i, const study_result *res)
     return cancel;
 }
 
-/* The same result, apart from the wall times. */
+/* The bytes of eeh_summary between the int n_cars and the next double: the
+ * compiler's padding, never written by anyone, so not part of the result. */
+static void clear_padding(eeh_summary *s)
+{
+    size_t from = offsetof(eeh_summary, n_cars) + sizeof s->n_cars, to = offsetof(eeh_summary, car_force_max_at_eeh);
+    memset((char *)s + from, 0, to - from);
+}
+
+/* The same result, apart from the wall times, the companion runs (per
+ * worker: the first job on each computes them) and padding bytes. */
 static int same(study_result a, study_result b)
 {
     a.wall_time = b.wall_time = 0;
+    a.companion_runs = b.companion_runs = 0;
     a.summary.wall_time = b.summary.wall_time = 0;
+    clear_padding(&a.summary);
+    clear_padding(&b.summary);
     return !memcmp(&a, &b, sizeof a);
 }
 
