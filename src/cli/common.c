@@ -153,6 +153,10 @@ eeh_status eeh_cli_plan(const char *cmd, const eeh_params *p, int quiet, int *sh
     double steps = pl.steps * pl.runs;
     if (steps < EEH_CLI_LONG_STEPS && pl.seconds < EEH_CLI_LONG_SECONDS) return EEH_OK;
     if (quiet) return EEH_OK;
+    /* every input error before the notice: build (and drop) the model, which
+     * reads a csv profile and checks what only the mesh knows (a fraction of
+     * a second against the run announced) */
+    if ((st = eeh_run_check(p, err)) != EEH_OK) return st;
     fprintf(stderr,
             "eeh: %s: a long run: %.3g steps x %d run%s (%.3g s simulated each, ~%.0f DOFs), estimated %.0f s "
             "at %.2g s per DOF and step\n",

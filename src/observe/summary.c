@@ -82,6 +82,12 @@ void eeh_summary_clear(eeh_summary *s)
 {
     memset(s, 0, sizeof *s);
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++) *(double *)((char *)s + table[i].offset) = NAN;
+    /* the per-harvester and per-car forces at the harvester: NAN until measured (one-way: no with/without) */
+    for (int k = 0; k < EEH_MAX_EEH; k++)
+        s->eeh_force_max_at[k] = s->eeh_noeeh_force_max_at[k] = s->eeh_force_increase_at[k] = NAN;
+    for (int c = 0; c < EEH_MAX_CARS; c++)
+        s->car_force_max_at_eeh[c] = s->car_force_min_at_eeh[c] = s->car_noeeh_force_max_at_eeh[c] =
+            s->car_force_increase_at_eeh[c] = NAN;
 }
 
 eeh_status eeh_summary_get(const eeh_summary *s, const char *name, double *v, eeh_error *err)

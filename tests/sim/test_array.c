@@ -2,7 +2,9 @@
  * and the harvester's suspension spring harvester.k.
  *
  * - two EEHs far apart harvest twice the single EEH's energy (two-way and
- *   one-way); adjacent EEHs interact, by the amount measured here;
+ *   one-way), and the wheel-rail force at each rises as at the single EEH
+ *   (force_increase_at per harvester, within 1e-4 of +1.87 %; measured
+ *   1.5e-8 and 2.6e-5); adjacent EEHs interact, by the amount measured here;
  * - eeh.count = 1 is the model of before arrays, bit for bit;
  * - harvester.k on a rigid lever adds r_l^2 k of static stiffness to the
  *   rail at the EEH (closed form);
@@ -73,6 +75,25 @@ START_TEST(far_apart_twice_the_energy)
         ck_assert_double_le(fabs(two.eeh_paf[1] / one.paf - 1), 1e-3);
         /* per metre: the pair equips 2 x 30 m */
         ck_assert_double_eq_tol(two.energy_per_metre, two.energy / 60.0, 1e-12 * two.energy);
+        /* the force at each harvester (the wheels within observe.window_margin
+         * of it) rises as at the single EEH: tolerance 1e-4 absolute in the
+         * increase (the single's is +1.87 %); the array's figure covers both.
+         * One-way has no with/without figures (NAN). */
+        double f1 = one.force_increase_at_eeh;
+        printf("  force increase at the EEH: single %+.6f %%, pair %+.6f %% and %+.6f %% (array %+.6f %%)\n", 100 * f1,
+               100 * two.eeh_force_increase_at[0], 100 * two.eeh_force_increase_at[1], 100 * two.force_increase_at_eeh);
+        if (oneway) {
+            ck_assert(isnan(f1) && isnan(two.eeh_force_increase_at[1]) && isnan(two.force_increase_at_eeh));
+            /* the no-EEH run's force at the first place: the same wheels on a longer rail (1e-5 relative) */
+            ck_assert_double_eq_tol(two.eeh_force_max_at[0], one.force_max_at_eeh, 1e-5 * one.force_max_at_eeh);
+            continue;
+        }
+        ck_assert_msg(f1 > 0.01, "single: %g", f1);
+        ck_assert_double_eq(one.eeh_force_increase_at[0], f1);
+        for (int k = 0; k < 2; k++)
+            ck_assert_msg(fabs(two.eeh_force_increase_at[k] - f1) <= 1e-4, "harvester %d: %g, single %g", k + 1,
+                          two.eeh_force_increase_at[k], f1);
+        ck_assert_double_eq(two.force_max_at_eeh, fmax(two.eeh_force_max_at[0], two.eeh_force_max_at[1]));
     }
 }
 END_TEST
