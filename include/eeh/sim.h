@@ -189,6 +189,10 @@ typedef struct eeh_run_plan {
     double f_lever;        /* Hz, first lever frequency; NAN without a lever */
     int lever_stiff;       /* 1: f_lever >= EEH_LEVER_STIFF x max(f_contact, f_excite), not checked */
     double dt_max;         /* s, the largest solver.dt the criteria allow */
+    /* the irregularity: the meshed rail (rounded out to supports), from the observation point */
+    double irr_s0, irr_s1; /* m, the range the irregularity covers */
+    int irr_components;    /* 1, components of a random sample (irregularity.components, auto resolved for
+                            * this track); 0 for the other kinds */
 } eeh_run_plan;
 
 /* Resolution criteria of a track run (chosen from the convergence study in

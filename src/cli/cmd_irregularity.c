@@ -10,6 +10,7 @@
 #include "eeh/io.h"
 #include "eeh/irregularity.h"
 #include "eeh/report.h"
+#include "eeh/sim.h"
 
 #define SAMPLE_PLOT_LENGTH 200.0 /* m, the sample plot shows the first 200 m (the CSV holds all) */
 #define RANDOM_LENGTH_LAMBDA 128.0 /* default random sample: 128 lambda_max (about 15 Welch segments) */
@@ -208,8 +209,22 @@ int eeh_cmd_irregularity(int argc, char **argv)
         eeh_problem_free(&pb);
         return eeh_cli_error(&err);
     }
-    const eeh_params *p = &pb.params;
+    /* irregularity.components = auto: the count of the problem's track (a
+     * train's longer rail may need more than 1024), so the sample drawn is
+     * the one the simulation uses */
+    eeh_params pa = pb.params;
+    const eeh_params *p = &pa;
     int random = eeh_irreg_kind_is_random(p->irr_kind);
+    if (random && pa.irr_components == 0 && pa.run_kind == EEH_RUN_TRACK) {
+        eeh_run_plan plan;
+        if ((st = eeh_run_plan_get(&pb.params, &plan, &err)) != EEH_OK) {
+            eeh_problem_locate(&pb, &err);
+            int code = eeh_cli_error(&err);
+            eeh_problem_free(&pb);
+            return code;
+        }
+        pa.irr_components = plan.irr_components;
+    }
     if (!length) L = random ? fmax(200.0, RANDOM_LENGTH_LAMBDA * p->irr_lambda_max) : 200.0;
     char dir[EEH_IO_PATH_MAX];
     if (out) snprintf(dir, sizeof dir, "%s", out);
@@ -234,7 +249,9 @@ int eeh_cmd_irregularity(int argc, char **argv)
         if (ki) eeh_params_format(p, ki, kind, sizeof kind);
         printf("problem %s (%s), irregularity %s, sample %.6g m, %zu points every %.4g m\n", pb.name,
                pb.path[0] ? pb.path : "built-in", kind, t.x[t.n_samples - 1] - t.x[0], t.n_samples, t.dx);
-        printf("  variance of the sample %.6g m^2 (rms %.4g mm)\n", t.var_sample, 1e3 * sqrt(t.var_sample));
+        printf("  variance of the sample %.6g m^2 (rms %.4g mm)", t.var_sample, 1e3 * sqrt(t.var_sample));
+        if (random) printf(", %d components", p->irr_components ? p->irr_components : EEH_IRREG_AUTO_COMPONENTS);
+        putchar('\n');
         if (random) {
             printf("  target: scale^2 x integral of G over %.4g..%.4g m  %.6g m^2 (rms %.4g mm), sample %+.2f %%\n",
                    p->irr_lambda_min, p->irr_lambda_max, t.var_target, 1e3 * sqrt(t.var_target),

@@ -167,7 +167,15 @@ eeh_status eeh_run_plan_get(const eeh_params *p, eeh_run_plan *pl, eeh_error *er
      * track fails here, before a long run announces itself */
     double s = p->spacing, kmin = floor(pl->rail_x0 / s), kmax = ceil(pl->rail_x1 / s);
     if (kmax - kmin < 2) kmax = kmin + 2;
-    return eeh_irreg_check(p, kmin * s - p->obs_offset, kmax * s - p->obs_offset, err);
+    pl->irr_s0 = kmin * s - p->obs_offset;
+    pl->irr_s1 = kmax * s - p->obs_offset;
+    if ((st = eeh_irreg_check(p, pl->irr_s0, pl->irr_s1, err)) != EEH_OK) return st;
+    size_t nc = 0;
+    if (eeh_irreg_kind_is_random(p->irr_kind) &&
+        (st = eeh_irreg_components(p, pl->irr_s1 - pl->irr_s0, &nc, err)) != EEH_OK)
+        return st;
+    pl->irr_components = (int)nc;
+    return EEH_OK;
 }
 
 /* The whole system, in both assembly passes: rail, seats, attachments,

@@ -69,6 +69,11 @@ START_TEST(irregularity_writes_its_files)
     run_result r = run_eeh(cwd, NULL, "irregularity", "--length", "3000", NULL);
     ck_assert_msg(r.code == 0, "exit %d: %s", r.code, r.err);
     ck_assert(strstr(r.out, "variance of the sample") && strstr(r.out, "target"));
+    ck_assert_msg(strstr(r.out, ", 1024 components\n"), "%s", r.out); /* auto on the one-car track */
+    run_free(&r);
+    /* auto follows the problem's track: an 8-car train's 415.8 m need 2048, the simulation's sample */
+    r = run_eeh(cwd, NULL, "irregularity", "--length", "300", "--set", "vehicle.cars=8", "--out", "t", NULL);
+    ck_assert_msg(r.code == 0 && strstr(r.out, ", 2048 components\n"), "exit %d: %s%s", r.code, r.out, r.err);
     run_free(&r);
     char dir[4200];
     snprintf(dir, sizeof dir, "%s/out/default/irregularity", cwd);

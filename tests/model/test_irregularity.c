@@ -420,10 +420,15 @@ START_TEST(long_train_components_checked_in_the_plan)
      * the plan). */
     eeh_params p;
     eeh_params_default(&p);
-    SET(&p, "vehicle.cars", "8");
     eeh_run_plan pl;
     eeh_error err = {0};
     ck_assert_msg(eeh_run_plan_get(&p, &pl, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_int_eq(pl.irr_components, 1024); /* one car: 65.4 m */
+    ck_assert_double_eq_tol(pl.irr_s1 - pl.irr_s0, 65.4, 1e-9);
+    SET(&p, "vehicle.cars", "8");
+    ck_assert_msg(eeh_run_plan_get(&p, &pl, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_int_eq(pl.irr_components, 2048);
+    ck_assert_double_eq_tol(pl.irr_s1 - pl.irr_s0, 415.8, 1e-9);
     SET(&p, "irregularity.components", "1024");
     ck_assert_int_eq(eeh_run_plan_get(&p, &pl, &err), EEH_E_INPUT);
     ck_assert_msg(strstr(err.msg, "allowed >= 1820 for a track of 415.8 m") != NULL, "%s", err.msg);
