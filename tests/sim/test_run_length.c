@@ -9,6 +9,10 @@
  * either is refused with EEH_E_INPUT naming the key, the derived time or
  * steps and the limit, before anything is built. A long run that is allowed
  * announces itself with an estimate. */
+#define _DEFAULT_SOURCE /* usleep, kill */
+#include <signal.h>
+#include <stdarg.h>
+
 #include "cli/cli_testutil.h"
 #include "testutil.h"
 
@@ -102,23 +106,68 @@ START_TEST(cli_refuses_and_writes_nothing)
 }
 END_TEST
 
+/* Start EEH_BIN with the NULL-terminated arguments in cwd (created), its
+ * stderr to *errp; the child's pid. */
+static pid_t spawn_eeh(const char *cwd, char *errp, size_t n, ...)
+{
+    const char *argv[32] = {EEH_BIN};
+    int argc = 1;
+    va_list ap;
+    va_start(ap, n);
+    const char *a;
+    while ((a = va_arg(ap, const char *)) && argc < 31) argv[argc++] = a;
+    va_end(ap);
+    argv[argc] = NULL;
+    eeh_mkdir_p(cwd, NULL);
+    snprintf(errp, n, "%s/../%s.stderr", cwd, strrchr(cwd, '/') + 1);
+    unlink(errp);
+    pid_t pid = fork();
+    if (pid == 0) {
+        int fe = open(errp, O_WRONLY | O_CREAT | O_TRUNC, 0644), fo = open("/dev/null", O_WRONLY);
+        dup2(fo, 1);
+        dup2(fe, 2);
+        if (chdir(cwd) != 0) _exit(99);
+        execv(EEH_BIN, (char *const *)argv);
+        _exit(98);
+    }
+    return pid;
+}
+
 START_TEST(cli_announces_a_long_run)
 {
     /* 0.05 m/s: 648 s simulated, 6.48e6 steps x 3 runs: announced on stderr
-     * before it starts; the missing CSV then stops it (found when the
-     * model is built), so the test does not pay for the run */
+     * before it starts; the test reads the announcement from the running
+     * process and stops it (it does not pay for the run) */
     const char *cwd = tmp_path("long");
     remove_tree(cwd);
+    char errp[4200];
+    pid_t pid = spawn_eeh(cwd, errp, sizeof errp, "simulate", "--set", "vehicle.speed=0.05", "--set",
+                          "irregularity.kind=none", "--out", "out", (const char *)NULL);
+    ck_assert(pid > 0);
+    char *err = NULL;
+    for (int i = 0; i < 600; i++) { /* up to 60 s on a loaded machine */
+        free(err);
+        err = read_text(errp);
+        if (err && strchr(err, '\n')) break;
+        usleep(100000);
+    }
+    kill(pid, SIGTERM);
+    waitpid(pid, NULL, 0);
+    ck_assert_msg(err && strncmp(err, "eeh: simulate: a long run: 6.48e+06 steps x 3 runs", 50) == 0, "%s",
+                  err ? err : "(no stderr)");
+    ck_assert_msg(strstr(err, "estimated "), "%s", err);
+    free(err);
+    /* an input error of the model build (the missing CSV) comes first, alone: no announcement */
     run_result r = run_eeh(cwd, NULL, "simulate", "--set", "vehicle.speed=0.05", "--set", "irregularity.kind=csv",
                            "--set", "irregularity.file=/nonexistent.csv", "--out", "out", NULL);
     ck_assert_int_ne(r.code, 0);
-    ck_assert_msg(strncmp(r.err, "eeh: simulate: a long run: 6.48e+06 steps x 3 runs", 50) == 0, "%s", r.err);
-    ck_assert_msg(strstr(r.err, "estimated "), "%s", r.err);
+    one_line_error(&r, "irregularity.file");
     run_free(&r);
     /* --quiet: no announcement, only the error */
     r = run_eeh(cwd, NULL, "simulate", "--quiet", "--set", "vehicle.speed=0.05", "--set", "irregularity.kind=csv",
                 "--set", "irregularity.file=/nonexistent.csv", "--out", "out", NULL);
     ck_assert_msg(!strstr(r.err, "long run"), "%s", r.err);
+    one_line_error(&r, "irregularity.file");
     run_free(&r);
 }
 END_TEST
