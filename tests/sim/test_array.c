@@ -4,7 +4,7 @@
  * - two EEHs far apart harvest twice the single EEH's energy (two-way and
  *   one-way), and the wheel-rail force at each rises as at the single EEH
  *   (force_increase_at per harvester, within 1e-4 of +1.87 %; measured
- *   1.5e-8 and 2.6e-5); adjacent EEHs interact, by the amount measured here;
+ *   1.3e-8 and 2.6e-5); adjacent EEHs interact, by the amount measured here;
  * - eeh.count = 1 is the model of before arrays, bit for bit;
  * - harvester.k on a rigid lever adds r_l^2 k of static stiffness to the
  *   rail at the EEH (closed form);

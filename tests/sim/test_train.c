@@ -34,7 +34,7 @@
  *    cars 60 m apart (as 3.) each car's force increase at the harvester
  *    (car_force_increase_at_eeh) is the one-car figure: tolerance 1e-4 in
  *    the increase (absolute; the one-car increase is +1.87 %; measured
- *    3.0e-5 for the second car, 3e-7 for the first: the second car's no-EEH
+ *    3.0e-5 for the second car, 3e-7 for the first (sliding rail, the train default): the second car's no-EEH
  *    force at the harvester differs by 1 N of 56 kN).
  * 6. The whole-train figure's problem, shown: 2 cars on the default random
  *    track (the registry's defaults: the Fig. 10b lever at its resonance),
