@@ -28,8 +28,9 @@
  * Median wall and process CPU time (all threads) of each, and the median
  * of the per-round ratios 8 cars / 1 car.
  *
- * Usage: bench_train [rounds [full|sliding|both [steps|eval|all]]]
- *        (defaults 3, both, all). */
+ * Usage: bench_train [rounds [full|sliding|both [steps|eval|all [cars]]]]
+ *        (defaults 3, both, all, 8: the train against one car; the ratios
+ *        and "train" in the output is that many cars). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -82,6 +83,8 @@ static int fixed(void *ctx)
     return rc;
 }
 
+static int ncars = 8; /* the train (main's argument) */
+
 static void bench_steps(const eeh_params *p1, const eeh_params *p8, const char *rail, int rounds)
 {
     run_ctx c1, c8;
@@ -94,12 +97,13 @@ static void bench_steps(const eeh_params *p1, const eeh_params *p8, const char *
     if (bt_compare(run, &c1, run, &c8, rounds, &c) || bt_time(fixed, &c1, rounds, &f1) || bt_time(fixed, &c8, rounds, &f8))
         exit(1);
     double n1 = c1.s.steps, n8 = c8.s.steps;
-    printf("  steps (%s rail, solver.duration 0.3888 s: %.0f / %.0f steps): 1 car %.4f s cpu (%.4f wall), 8 cars %.4f "
+    printf("  steps (%s rail, solver.duration 0.3888 s: %.0f / %.0f steps): 1 car %.4f s cpu (%.4f wall), train %.4f "
            "s cpu (%.4f wall)\n"
-           "    8 cars / 1 car %.2fx cpu (%.2fx wall; linear: <= 8.8x); per step per car %.2f us vs %.2f us: %.3fx\n"
-           "    [fixed: model + start 1 car %.4f s, 8 cars %.4f s cpu]\n",
-           rail, n1, n8, c.base.cpu, c.base.wall, c.cand.cpu, c.cand.wall, c.ratio_cpu, c.ratio_wall,
-           1e6 * c.base.cpu / n1, 1e6 * c.cand.cpu / (8.0 * n8), c.ratio_cpu * n1 / (8.0 * n8), f1.cpu, f8.cpu);
+           "    %d cars / 1 car %.2fx cpu (%.2fx wall; linear: <= %.1fx); per step per car %.2f us vs %.2f us: %.3fx\n"
+           "    [fixed: model + start 1 car %.4f s, train %.4f s cpu]\n",
+           rail, n1, n8, c.base.cpu, c.base.wall, c.cand.cpu, c.cand.wall, ncars, c.ratio_cpu, c.ratio_wall,
+           1.1 * ncars, 1e6 * c.base.cpu / n1, 1e6 * c.cand.cpu / (ncars * n8), c.ratio_cpu * n1 / (ncars * n8), f1.cpu,
+           f8.cpu);
 }
 
 /* ---- eval: design evaluations ---- */
@@ -154,12 +158,12 @@ static void bench_eval(const eeh_params *p1, const eeh_params *p8, int rounds)
             rc[r] = t[1][r] / t[0][r];
         }
         if (k == TWO_COLD)
-            printf("  eval: 1 car %.0f steps, 8 cars %.0f steps; energy two-way %.5g J (1 car), %.5g J (8 cars, %.4g J "
+            printf("  eval: 1 car %.0f steps, train %.0f steps; energy two-way %.5g J (1 car), %.5g J (train, %.4g J "
                    "per car)\n",
                    c[0].s.steps, c[1].s.steps, c[0].s.energy, c[1].s.energy, c[1].s.energy_per_car);
         double c1 = bt_median(t[0], rounds), c8 = bt_median(t[1], rounds);
         double w1 = bt_median(w[0], rounds), w8 = bt_median(w[1], rounds);
-        printf("  %-14s 1 car %8.4f s (cpu %8.4f)   8 cars %8.3f s (cpu %8.3f)   ratio %5.2fx (cpu %5.2fx)\n",
+        printf("  %-14s 1 car %8.4f s (cpu %8.4f)   train %8.3f s (cpu %8.3f)   ratio %5.2fx (cpu %5.2fx)\n",
                case_name[k], w1, c1, w8, c8, bt_median(rw, rounds), bt_median(rc, rounds));
     }
 }
@@ -170,8 +174,12 @@ int main(int argc, char **argv)
     const char *which = argc > 2 ? argv[2] : "both", *what = argc > 3 ? argv[3] : "all";
     if (rounds < 1) rounds = 1;
     if (rounds > 25) rounds = 25;
+    if (argc > 4) ncars = atoi(argv[4]);
+    if (ncars < 1 || ncars > 16) ncars = 8;
+    char cars[8];
+    snprintf(cars, sizeof cars, "%d", ncars);
     bt_banner("bench_train");
-    printf("default problem, 1 car vs 8 cars (25 m), median of %d rounds\n", rounds);
+    printf("default problem, 1 car vs %d cars (25 m), median of %d rounds\n", ncars, rounds);
     const char *rails[2] = {"full", "sliding"};
     for (int r = 0; r < 2; r++) {
         if (strcmp(which, "both") && strcmp(which, rails[r])) continue;
@@ -181,7 +189,7 @@ int main(int argc, char **argv)
         set(&p1, "irregularity.components", "2048"); /* the 8-car train's 416 m of rail; the same sample for 1 car */
         set(&p1, "irregularity.seed", "2");          /* every wheel of the 8-car train stays on the rail */
         p8 = p1;
-        set(&p8, "vehicle.cars", "8");
+        set(&p8, "vehicle.cars", cars);
         printf("track.rail = %s:\n", rails[r]);
         if (strcmp(what, "eval")) bench_steps(&p1, &p8, rails[r], rounds);
         if (strcmp(what, "steps")) bench_eval(&p1, &p8, rounds);
