@@ -966,12 +966,18 @@ static void stopped_point(eeh_study_point *pt)
     snprintf(pt->reason, sizeof pt->reason, "stopped");
 }
 
-/* Designs of a chunk: at least 64 (a scan's journal stays in order whatever
- * the chunk; the chunk only bounds the memory of one batch). */
+/* Designs of a chunk. The end of a chunk is a barrier: the workers that
+ * are done wait for the last jobs (about half a job each), so a chunk of J
+ * jobs on w workers loses about w / (2 J) of the time; 128 jobs per worker
+ * (at least 256) keep that near 0.4 %, and bound the memory of one batch
+ * (a job and its result: ~4.5 kB) to ~0.6 MB per worker, at most 16384
+ * jobs. The journal is in seq order whatever the chunk. */
 static size_t chunk_designs(study_engine *e)
 {
-    size_t w = (size_t)study_backend_workers(e->bref.b);
-    return w * 8 > 64 ? w * 8 : 64;
+    size_t w = (size_t)study_backend_workers(e->bref.b), per_design = e->st->n_scen ? e->st->n_scen : 1;
+    size_t jobs = w * 128 > 256 ? w * 128 : 256;
+    if (jobs > 16384) jobs = 16384;
+    return jobs / per_design > 0 ? jobs / per_design : 1;
 }
 
 /* One chunk: xs[0..n) into pts[0..n). Returns the stop flag. */

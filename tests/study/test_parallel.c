@@ -140,7 +140,7 @@ START_TEST(lhs_scan)
                        "[variable analytic.x]\nlower = -3\nupper = 3\n"
                        "[variable analytic.y]\nlower = -3\nupper = 3\nstep = 0.5\n"
                        "[objective]\nminimize = analytic_f\n"
-                       "[scan]\nmethod = lhs\nsamples = 150\n[study]\nseed = 5\n";
+                       "[scan]\nmethod = lhs\nsamples = 700\n[study]\nseed = 5\n"; /* chunks of 256 or 512 designs */
     eeh_study_result r[3];
     char dirs[3][512];
     for (int t = 0; t < 3; t++) {
@@ -156,7 +156,7 @@ START_TEST(lhs_scan)
         eeh_error err = {0};
         ck_assert_msg(eeh_study_scan(&st, &o, &r[t], &err) == EEH_OK, "%s", err.msg);
     }
-    same_journal(dirs, "journal-scan.tsv", 140);
+    same_journal(dirs, "journal-scan.tsv", 690);
     for (int t = 1; t < 3; t++) {
         ck_assert_int_eq(r[0].n_points, r[t].n_points);
         for (size_t i = 0; i < r[0].n_points; i++) same_point(&r[0].points[i], &r[t].points[i], 2);
