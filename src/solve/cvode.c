@@ -35,6 +35,7 @@
 #include <sundials/sundials_linearsolver.h>
 
 #include "solve/colcache.h"
+#include "solve/flex.h"
 #include "linalg/dense.h"
 #include "solve/integrator.h"
 #include "solve/rowpair.h"
@@ -55,8 +56,12 @@ typedef struct cv_data {
     eeh_cgeom *g;    /* nw: their geometry */
     double *k;       /* nw: scratch for the tangents */
     int *act;        /* nw: scratch, the wheels in contact */
-    struct wcols *y; /* nw: scratch, their cached columns */
+    int per_car;     /* wheels of one car (nw: one car) */
+    eeh_cgeom *ga;   /* nw: scratch, the geometry of the wheels in contact */
+    size_t *wda;     /* nw: scratch, their wheel DOFs */
+    eeh_wheel_cols *y; /* nw: scratch, their cached columns */
     double *S, *lam; /* nw x nw, nw: scratch of the Woodbury system */
+    int *band;       /* 2 nw: scratch, S's band (solve/flex.h) */
     int failed;
 } cv_data;
 
@@ -106,20 +111,10 @@ static int psetup(sunrealtype t, N_Vector y, N_Vector fy, sunbooleantype jok, su
 /* Solve (A + g^2 sum k_i u_i u_i^T) x = b in place on b (Woodbury), with
  * the tangents k and the contact geometry d->g of the caller's
  * contact_forces; y_i = A^-1 u_i from the cached columns of A^-1 (valid
- * until the next psetup). */
-typedef struct wcols {
-    const eeh_column *c[5]; /* rail DOFs (NULL where N = 0), the wheel (NULL: none) */
-    double w[5];            /* their weights in u_i: N_l, -1 */
-} wcols;
-
-static double wdot(const eeh_model *m, const eeh_cgeom *g, size_t wd, const wcols *y)
-{
-    double s = 0;
-    for (int l = 0; l < 5; l++)
-        if (y->c[l]) s += y->w[l] * eeh_cgeom_dot(m, g, wd, y->c[l]->v);
-    return s;
-}
-
+ * until the next psetup). The wheels in contact only; for a train U^T Y is
+ * banded (solve/flex.h), so this costs O(wheels), and S = I + D U^T Y,
+ * diagonally similar to an SPD matrix (D > 0, U^T Y SPD), is eliminated
+ * without pivoting (eeh_small_band_solve). */
 static int contact_woodbury(cv_data *d, const double *k, double *b)
 {
     const eeh_model *m = d->m;
@@ -130,32 +125,29 @@ static int contact_woodbury(cv_data *d, const double *k, double *b)
     for (int i = 0; i < nw; i++)
         if (k[i] > 0) act[na++] = i;
     if (!na) return 0;
-    wcols *y = d->y;
+    eeh_wheel_cols *y = d->y;
     for (int a = 0; a < na; a++) {
-        const eeh_cgeom *g = &d->g[act[a]];
-        size_t wd = m->wheel[act[a]].dof;
-        for (int l = 0; l < 4; l++) {
-            y[a].c[l] = g->N[l] != 0.0 ? eeh_colcache_get(&d->cc, g->rdof[l]) : NULL;
-            y[a].w[l] = g->N[l];
-        }
-        y[a].c[4] = wd != EEH_NONE ? eeh_colcache_get(&d->cc, wd) : NULL;
-        y[a].w[4] = -1.0;
+        d->ga[a] = d->g[act[a]];
+        d->wda[a] = m->wheel[act[a]].dof;
+        eeh_wheel_cols_get(&d->cc, &d->ga[a], d->wda[a], &y[a]);
     }
     /* (I + D U^T Y) lambda = D U^T z, x = z - Y lambda, D = g^2 diag(k) */
     double *S = d->S, *lam = d->lam;
+    int bp, bq;
+    eeh_flex_band(m, na, act, d->per_car, d->ga, d->wda, y, S, d->band, &bp, &bq);
     for (int a = 0; a < na; a++) {
-        int i = act[a];
-        size_t wd = m->wheel[i].dof;
-        double Di = g2 * k[i];
-        lam[a] = Di * eeh_cgeom_dot(m, &d->g[i], wd, b);
-        for (int c = 0; c < na; c++) S[a * na + c] = (a == c) + Di * wdot(m, &d->g[i], wd, &y[c]);
+        double Di = g2 * k[act[a]];
+        lam[a] = Di * eeh_cgeom_dot(m, &d->ga[a], d->wda[a], b);
+        double *Sa = S + (size_t)a * na;
+        for (int c = a - bp > 0 ? a - bp : 0, ce = a + bq < na ? a + bq + 1 : na; c < ce; c++)
+            Sa[c] = (a == c) + Di * Sa[c];
     }
-    if (eeh_small_solve(na, S, lam)) return 1;
+    if ((d->per_car < na ? eeh_small_band_solve(na, bp, bq, S, lam) : eeh_small_solve(na, S, lam)) != 0) return 1;
     for (int a = 0; a < na; a++)
         for (int l = 0; l < 5; l++) {
             const eeh_column *c = y[a].c[l];
             if (!c) continue;
-            double f = lam[a] * y[a].w[l];
+            double f = lam[a] * (l < 4 ? d->ga[a].N[l] : -1.0);
             for (size_t i = c->lo; i < c->hi; i++) b[i] -= f * c->v[i];
         }
     return 0;
@@ -490,12 +482,16 @@ eeh_status eeh_cvode_run(const eeh_model *m, const double *q0, const double *v0,
     d.y = malloc(nw1 * sizeof *d.y);
     d.S = malloc(nw1 * nw1 * sizeof *d.S);
     d.lam = malloc(nw1 * sizeof *d.lam);
+    d.ga = malloc(nw1 * sizeof *d.ga);
+    d.wda = malloc(nw1 * sizeof *d.wda);
+    d.band = malloc(2 * nw1 * sizeof *d.band);
+    d.per_car = eeh_flex_per_car(m);
     /* cached columns: as newmark.c, 10 per wheel of a train */
     int cc_ok = eeh_colcache_init(&d.cc, &m->prof, m->n_wheels > 4 ? 10 * (size_t)m->n_wheels : 40) == 0;
     int ck_ok = eeh_rowpair_from_sky(&d.CK, &m->prof, m->C, m->K) == 0,
         mk_ok = eeh_rowpair_from_sky(&d.MK, &m->prof, m->M, m->K) == 0;
     if (!d.Mf || !d.A || !d.Mdinv || !d.Adinv || !d.rhs || !d.tmp || !d.P || !d.g || !d.k || !d.act || !d.y ||
-        !d.S || !d.lam || !cc_ok || !ck_ok || !mk_ok) {
+        !d.S || !d.lam || !d.ga || !d.wda || !d.band || !cc_ok || !ck_ok || !mk_ok) {
         st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
         goto done;
     }
@@ -591,6 +587,9 @@ done:
     free(d.y);
     free(d.S);
     free(d.lam);
+    free(d.ga);
+    free(d.wda);
+    free(d.band);
     if (cc_ok) eeh_colcache_free(&d.cc);
     if (ck_ok) eeh_rowpair_free(&d.CK);
     if (mk_ok) eeh_rowpair_free(&d.MK);

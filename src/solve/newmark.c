@@ -18,6 +18,7 @@
 #include <string.h>
 
 #include "solve/colcache.h"
+#include "solve/flex.h"
 #include "solve/integrator.h"
 #include "solve/rowpair.h"
 #include "solve/window.h"
@@ -74,89 +75,6 @@ static void predict_restoring(const eeh_rowpair *CK, const double *f0, const dou
         vs[i] = v[i] + cv * a[i];
     }
     eeh_rowpair_lin2(CK, -1.0, vs, -1.0, qs, f0, r);
-}
-
-/* y_i . x = sum_l N_il (A0^-1 e_rdof) . x - (A0^-1 e_wheel) . x  (u_i as in
- * eeh_cgeom_axpy), from the wheel's cached columns. */
-typedef struct wheel_cols {
-    const eeh_column *c[5]; /* rail DOFs of the element (NULL where N = 0), then the wheel (NULL: none) */
-} wheel_cols;
-
-static double ydot(const eeh_cgeom *g, const wheel_cols *wc, const double *x)
-{
-    double s = 0;
-    for (int l = 0; l < 4; l++)
-        if (wc->c[l]) s += g->N[l] * eeh_column_dot(wc->c[l], x);
-    if (wc->c[4]) s -= eeh_column_dot(wc->c[4], x);
-    return s;
-}
-
-/* u_i^T A0^-1 u_j from the cached columns of wheel j. */
-static double flex(const eeh_model *m, const eeh_cgeom *gi, size_t wi, const eeh_cgeom *gj, const wheel_cols *wc)
-{
-    double s = 0;
-    for (int l = 0; l < 4; l++)
-        if (wc->c[l]) s += gj->N[l] * eeh_cgeom_dot(m, gi, wi, wc->c[l]->v);
-    if (wc->c[4]) s -= eeh_cgeom_dot(m, gi, wi, wc->c[4]->v);
-    return s;
-}
-
-/* Whether wheel i's rail DOFs (its element gi) lie in the support of any
- * of wheel j's rail columns wc->c[0..3]. Outside it every entry is below
- * 2^-60 of the column's largest (solve/colcache.h), and so is the
- * flexibility between the wheels: between the cars of a train, metres
- * apart, that flexibility is taken as zero. */
-static int reaches(const eeh_cgeom *gi, const wheel_cols *wc)
-{
-    for (int l = 0; l < 4; l++) {
-        const eeh_column *c = wc->c[l];
-        if (!c) continue;
-        for (int k = 0; k < 4; k++)
-            if (gi->rdof[k] >= c->lo && gi->rdof[k] < c->hi) return 1;
-    }
-    return 0;
-}
-
-/* u_i^T A0^-1 u_j for wheels of different cars: flex's rail terms alone, in
- * flex's order, so the same bits. Its other terms are exact zeros: A0
- * couples neither the rail to a car (the contact enters through P) nor one
- * car to another, so a rail column is exactly zero at every wheel DOF
- * (its local solve never reaches them) and a wheel column at every DOF
- * outside its car's block (solve/colcache.h). */
-static double flex_rail(const eeh_cgeom *gi, const eeh_cgeom *gj, const wheel_cols *wc)
-{
-    double s = 0;
-    for (int l = 0; l < 4; l++)
-        if (wc->c[l]) {
-            const double *v = wc->c[l]->v;
-            double d = 0;
-            for (int k = 0; k < 4; k++) d += gi->N[k] * v[gi->rdof[k]];
-            s += gj->N[l] * d;
-        }
-    return s;
-}
-
-/* The contact flexibility F (row-major nw x nw) from the cached columns.
- * One car (per_car = nw): dense, every pair. A train: banded (band[2i] <=
- * j < band[2i+1], what eeh_contact_solve reads): the wheels of i's own car
- * always, and outwards from them the wheels of other cars while their
- * columns reach wheel i (reaches), stopping at the first that does not.
- * Wheels run front to back and their elements with them, so the ones
- * beyond lie farther along the rail; the cost is linear in the train. */
-static void flex_matrix(const eeh_model *m, int nw, int per_car, const eeh_cgeom *gc, const size_t *wd,
-                        const wheel_cols *wc, double bdt2, double *F, int *band)
-{
-    for (int i = 0; i < nw; i++) {
-        double *Fi = F + (size_t)i * nw;
-        int lo = i / per_car * per_car, hi = lo + per_car;
-        for (int j = lo; j < hi; j++) Fi[j] = bdt2 * flex(m, &gc[i], wd[i], &gc[j], &wc[j]);
-        if (per_car == nw) continue;
-        for (; hi < nw && reaches(&gc[i], &wc[hi]); hi++) Fi[hi] = bdt2 * flex_rail(&gc[i], &gc[hi], &wc[hi]);
-        for (; lo > 0 && reaches(&gc[i], &wc[lo - 1]); lo--)
-            Fi[lo - 1] = bdt2 * flex_rail(&gc[i], &gc[lo - 1], &wc[lo - 1]);
-        band[2 * i] = lo;
-        band[2 * i + 1] = hi;
-    }
 }
 
 /* The system a step solves: the whole model, or the sliding window's
@@ -235,7 +153,7 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
     /* cached columns: the 5 of each wheel in use and the 5 it just left (40
      * for one car; a train's wheels need theirs all at once) */
     const size_t cols = nw > 4 ? 10 * (size_t)nw : 40;
-    const int per_car = m->p.cars > 1 && nw % m->p.cars == 0 ? nw / m->p.cars : nw; /* wheels of one car */
+    const int per_car = eeh_flex_per_car(m); /* wheels of one car */
     const int slide = eeh_window_applies(m);
     eeh_window win;
     int win_ok = slide ? eeh_window_init(&win, m) == 0 : 0;
@@ -252,7 +170,7 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
     eeh_cgeom *g = malloc(nw1 * sizeof *g), *gc = malloc(nw1 * sizeof *gc);
     size_t *wd = malloc(nw1 * sizeof *wd);
     int *band = malloc(2 * nw1 * sizeof *band);
-    wheel_cols *wc = malloc(nw1 * sizeof *wc);
+    eeh_wheel_cols *wc = malloc(nw1 * sizeof *wc);
     eeh_status st = EEH_OK;
     if (!qf || !vf || !af || !q || !v || !a || !qs || !vs || !r || (slide && !win_ok) || !P || !kt || !ub || !F ||
         !cw || !g || !gc || !wd || !band || !wc) {
@@ -315,12 +233,14 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
         /* the contact flexibility from cached columns of A0^-1; with A0
          * symmetric, u_i^T A0^-1 r = (A0^-1 u_i) . r, so the free
          * acceleration z = A0^-1 r is never formed: one solve per step */
-        for (int j = 0; j < nw; j++) {
-            for (int l = 0; l < 4; l++) wc[j].c[l] = gc[j].N[l] != 0.0 ? eeh_colcache_get(&sy.cc, gc[j].rdof[l]) : NULL;
-            wc[j].c[4] = wd[j] != EEH_NONE ? eeh_colcache_get(&sy.cc, wd[j]) : NULL;
-        }
-        for (int i = 0; i < nw; i++) ub[i] = eeh_cgeom_dot(m, &gc[i], wd[i], qs) + bdt2 * ydot(&gc[i], &wc[i], r);
-        flex_matrix(m, nw, per_car, gc, wd, wc, bdt2, F, band);
+        for (int j = 0; j < nw; j++) eeh_wheel_cols_get(&sy.cc, &gc[j], wd[j], &wc[j]);
+        for (int i = 0; i < nw; i++)
+            ub[i] = eeh_cgeom_dot(m, &gc[i], wd[i], qs) + bdt2 * eeh_wheel_cols_dot(&gc[i], &wc[i], r);
+        /* F = beta dt^2 U^T A0^-1 U: one car dense, a train banded (solve/flex.h) */
+        int bp, bq;
+        eeh_flex_band(m, nw, NULL, per_car, gc, wd, wc, F, band, &bp, &bq);
+        for (int i = 0; i < nw; i++)
+            for (int j = band[2 * i]; j < band[2 * i + 1]; j++) F[(size_t)i * nw + j] *= bdt2;
         if (eeh_contact_solve(m, gc, ub, F, per_car < nw ? band : NULL, P, kt, cw) != 0) {
             st = eeh_fail(err, EEH_E_DIVERGED, "wheel-rail contact iteration failed at t = %.6g s", t);
             goto done;
