@@ -28,7 +28,15 @@
  * Median wall and process CPU time (all threads) of each, and the median
  * of the per-round ratios 8 cars / 1 car.
  *
- * Usage: bench_train [rounds [full|sliding|both [steps|eval|all [cars]]]]
+ * CVODE (case `cvode`, also in `all`, once): the track alone (eeh.mount =
+ * none), solver.integrator = cvode, solver.duration = 0.1 s, full rail,
+ * the train against one car: median CPU of each, the median per-round
+ * ratio, and the CPU per CVODE step per car (its steps are adaptive, so
+ * the two runs' step counts differ; both are printed). The contact
+ * Woodbury update of a train is banded (solve/flex.h); linear in the
+ * train: a cost per step per car <= 1.1x the one car's.
+ *
+ * Usage: bench_train [rounds [full|sliding|both [steps|eval|cvode|all [cars]]]]
  *        (defaults 3, both, all, 8: the train against one car; the ratios
  *        and "train" in the output is that many cars). */
 #include <stdio.h>
@@ -104,6 +112,29 @@ static void bench_steps(const eeh_params *p1, const eeh_params *p8, const char *
            rail, n1, n8, c.base.cpu, c.base.wall, c.cand.cpu, c.cand.wall, ncars, c.ratio_cpu, c.ratio_wall,
            1.1 * ncars, 1e6 * c.base.cpu / n1, 1e6 * c.cand.cpu / (ncars * n8), c.ratio_cpu * n1 / (ncars * n8), f1.cpu,
            f8.cpu);
+}
+
+/* ---- cvode: one fixed-duration CVODE run of the track alone ---- */
+
+static void bench_cvode(const eeh_params *p1, const eeh_params *p8, int rounds)
+{
+    run_ctx c1, c8;
+    c1.p = *p1;
+    c8.p = *p8;
+    const char *kv[3][2] = {{"eeh.mount", "none"}, {"solver.integrator", "cvode"}, {"solver.duration", "0.1"}};
+    for (int i = 0; i < 3; i++) {
+        set(&c1.p, kv[i][0], kv[i][1]);
+        set(&c8.p, kv[i][0], kv[i][1]);
+    }
+    bt_cmp c;
+    if (bt_compare(run, &c1, run, &c8, rounds, &c)) exit(1);
+    double n1 = c1.s.steps, n8 = c8.s.steps;
+    printf("  cvode (track only, solver.duration 0.1 s: %.0f / %.0f CVODE steps): 1 car %.4f s cpu (%.4f wall), train "
+           "%.4f s cpu (%.4f wall)\n"
+           "    %d cars / 1 car %.2fx cpu (%.2fx wall; linear: <= %.1fx at equal steps); per step per car %.2f us vs "
+           "%.2f us: %.3fx\n",
+           n1, n8, c.base.cpu, c.base.wall, c.cand.cpu, c.cand.wall, ncars, c.ratio_cpu, c.ratio_wall, 1.1 * ncars,
+           1e6 * c.base.cpu / n1, 1e6 * c.cand.cpu / (ncars * n8), c.ratio_cpu * n1 / (ncars * n8));
 }
 
 /* ---- eval: design evaluations ---- */
@@ -191,8 +222,10 @@ int main(int argc, char **argv)
         p8 = p1;
         set(&p8, "vehicle.cars", cars);
         printf("track.rail = %s:\n", rails[r]);
-        if (strcmp(what, "eval")) bench_steps(&p1, &p8, rails[r], rounds);
-        if (strcmp(what, "steps")) bench_eval(&p1, &p8, rounds);
+        const int all = !strcmp(what, "all");
+        if (all || !strcmp(what, "steps")) bench_steps(&p1, &p8, rails[r], rounds);
+        if (all || !strcmp(what, "eval")) bench_eval(&p1, &p8, rounds);
+        if (r == 0 && (all || !strcmp(what, "cvode"))) bench_cvode(&p1, &p8, rounds); /* CVODE: full rail */
     }
     return 0;
 }

@@ -14,22 +14,30 @@
  * start-up transient of the moving car (it starts from the static
  * equilibrium at full speed); that is Newmark's own time-step error at
  * dt = 1e-4 s (Newmark at 1e-4 vs 1e-5 s: 550 N there). Inside the window
- * 39 N = 0.07 %; rail velocity rms +0.018 %. CVODE 11166 steps, 4.4 s. */
+ * 39 N = 0.07 %; rail velocity rms +0.018 %. CVODE 11166 steps, 4.4 s.
+ * A 2-car train, 0.15 s (CVODE's contact Woodbury banded between the cars,
+ * solve/flex.h; h10cvode): 119.7 N = 0.214 % of P0 at t = 1.4 ms (the
+ * start-up transient again), rail velocity rms +0.0047 %; 6491 CVODE steps.
+ * (The one-car run measured 119.9 N = 0.214 % and +0.017 % on the same build.) */
 #include "testutil.h"
 
-static void problem(eeh_params *p, const char *integrator)
+static void problem(eeh_params *p, const char *integrator, const char *cars, const char *duration)
 {
     eeh_params_default(p);
     SET(p, "eeh.mount", "none");
     SET(p, "solver.integrator", integrator);
+    SET(p, "vehicle.cars", cars);
+    SET(p, "solver.duration", duration);
     /* irregularity: the default (German low interference, 1-80 m, fixed seed) */
 }
 
-START_TEST(newmark_and_cvode_agree)
+/* Newmark vs CVODE on the problem: every wheel's force within 1 % of P0 at
+ * every sample, the rail velocity rms within 1 %. */
+static void agree(const char *cars, const char *duration)
 {
     eeh_params pn, pc;
-    problem(&pn, "newmark");
-    problem(&pc, "cvode");
+    problem(&pn, "newmark", cars, duration);
+    problem(&pc, "cvode", cars, duration);
     eeh_trace tn = {0}, tc = {0};
     eeh_summary sn, sc;
     eeh_error err = {0};
@@ -39,12 +47,14 @@ START_TEST(newmark_and_cvode_agree)
     ck_assert_uint_eq(tn.n_channels, tc.n_channels);
     int ct = eeh_trace_channel(&tn, "t");
     double P0 = sn.static_wheel_load, worst = 0, tworst = 0;
-    int wworst = 0;
-    static const char *const names[4] = {"F_w1", "F_w2", "F_w3", "F_w4"};
+    int wworst = 0, nw = 4 * pn.cars;
     for (size_t i = 0; i < tn.n_samples; i++) {
         ck_assert(fabs(eeh_trace_at(&tn, i, ct) - eeh_trace_at(&tc, i, ct)) < 1e-9);
-        for (int w = 0; w < 4; w++) {
-            int c = eeh_trace_channel(&tn, names[w]);
+        for (int w = 0; w < nw; w++) {
+            char name[16];
+            snprintf(name, sizeof name, "F_w%d", w + 1);
+            int c = eeh_trace_channel(&tn, name);
+            ck_assert_int_ge(c, 0);
             double d = fabs(eeh_trace_at(&tn, i, c) - eeh_trace_at(&tc, i, c));
             if (d > worst) {
                 worst = d;
@@ -54,15 +64,22 @@ START_TEST(newmark_and_cvode_agree)
         }
     }
     double dv = sc.rail_vel_rms / sn.rail_vel_rms - 1;
-    printf("force: max |F_newmark - F_cvode| = %.2f N = %.4f %% of P0 (wheel %d, t = %.4f s); v_rms %.6e vs %.6e m/s "
-           "(%+.4f %%); F_max %.1f vs %.1f N; steps %g vs %g; wall %.3f vs %.3f s\n",
-           worst, 100 * worst / P0, wworst, tworst, sn.rail_vel_rms, sc.rail_vel_rms, 100 * dv, sn.force_max,
+    printf("%s car(s): max |F_newmark - F_cvode| = %.2f N = %.4f %% of P0 (wheel %d, t = %.4f s); v_rms %.6e vs "
+           "%.6e m/s (%+.4f %%); F_max %.1f vs %.1f N; steps %g vs %g; wall %.3f vs %.3f s\n",
+           cars, worst, 100 * worst / P0, wworst, tworst, sn.rail_vel_rms, sc.rail_vel_rms, 100 * dv, sn.force_max,
            sc.force_max, sn.steps, sc.steps, sn.wall_time, sc.wall_time);
     ck_assert_msg(worst <= 0.01 * P0, "wheel-rail forces differ by %g N (P0 = %g N)", worst, P0);
     ck_assert_msg(fabs(dv) < 0.01, "rail velocity rms differs by %.3f %%", 100 * dv);
     eeh_trace_free(&tn);
     eeh_trace_free(&tc);
 }
+
+START_TEST(newmark_and_cvode_agree) { agree("1", "0"); }
+END_TEST
+
+/* A 2-car train (8 wheels: CVODE's contact Woodbury update banded between
+ * the cars, solve/flex.h), 0.15 s: the same tolerances. */
+START_TEST(newmark_and_cvode_agree_train) { agree("2", "0.15"); }
 END_TEST
 
 int main(void)
@@ -70,6 +87,7 @@ int main(void)
     Suite *s = suite_create("integrators_agree");
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, newmark_and_cvode_agree);
+    tcase_add_test(tc, newmark_and_cvode_agree_train);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }
