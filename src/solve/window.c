@@ -63,7 +63,8 @@ int eeh_window_applies(const eeh_model *m)
     if (m->p.rail == EEH_RAIL_SLIDING) return 1;
     double wake, front;
     lengths(m, &wake, &front);
-    double train = m->wheel[m->n_wheels - 1].offset + wake + front + 2 * m->p.spacing; /* snapped outwards */
+    double s = m->p.spacing, span = m->wheel[m->n_wheels - 1].offset + wake + front;
+    double train = ceil(span / s) * s + EEH_WINDOW_STRIDE * s; /* as eeh_window_update snaps it */
     return train <= EEH_WINDOW_AUTO * (m->node_x[m->n_nodes - 1] - m->node_x[0]);
 }
 
@@ -134,7 +135,12 @@ int eeh_window_update(eeh_window *w, double t, int *changed)
     *changed = 0;
     double s = p->spacing, em = p->end_margin;
     double xf = m->x_front0 + m->speed * t, xr = xf - m->wheel[m->n_wheels - 1].offset;
-    double lo = floor((xr - w->wake) / s) * s, hi = ceil((xf + w->front) / s) * s;
+    /* the train range: its front snapped outwards to a multiple of
+     * EEH_WINDOW_STRIDE bays, its length fixed (so both ends move at once,
+     * every EEH_WINDOW_STRIDE bays) and enough for the wake behind the
+     * last wheel whatever the front's snapping */
+    double js = s * EEH_WINDOW_STRIDE, span = xf - xr + w->wake + w->front;
+    double hi = ceil((xf + w->front) / js) * js, lo = hi - (ceil(span / s) * s + js);
     /* the observation range while the evaluation window is open (the
      * step times are s dt; half a step of slack for their rounding) */
     int obs = t <= m->t_win1 + 0.5 * p->dt;

@@ -7,7 +7,7 @@
  * track.rail = sliding (or auto on a long run) the step carries only the DOFs of
  *     the bays from the wake length behind the last wheel to the front
  *     length ahead of the first (below; the train range, snapped
- *     outwards to rail seats, so it moves one bay at a time),
+ *     outwards to rail seats, moved EEH_WINDOW_STRIDE bays at a time),
  *     the bays within track.end_margin of the observation point and of
  *     every harvester of an array (with the EEHs' DOFs and supports)
  *     while the evaluation window is open
@@ -18,7 +18,7 @@
  * so the cost of a step is set by the window, not by the travel: linear in
  * the duration. The system of the window is the principal submatrix of the
  * model's M, C, K on its DOFs, in their order (a skyline profile of its
- * own), rebuilt when the train range moves by a bay. */
+ * own), rebuilt when the train range moves. */
 #ifndef EEH_SOLVE_WINDOW_H
 #define EEH_SOLVE_WINDOW_H
 
@@ -52,6 +52,13 @@
  * ch. 3), a model of the discretely supported rail below its pinned-pinned
  * frequency; the train's frame is ours (docs/model.md). */
 #define EEH_WINDOW_TAIL 5e-3
+/* Bays the train range moves at once: each move re-factors the window's
+ * system and re-solves the wheels' cached columns, so moving 4 bays (2.4 m)
+ * at a time for ~2.4 m more rail cut the 8x-duration run's CPU from 8.7x
+ * to 8.0x the 1x run's (bench/bench_duration.c; both ends move together
+ * as the range's length is fixed: before, each end moved on its own, twice
+ * a bay). */
+#define EEH_WINDOW_STRIDE 4
 /* How much shorter than the full rail the window must be for track.rail =
  * auto to choose it: each bay the window moves re-factors its system and
  * refills the column cache: a metre of window cost ~15 % more than a metre

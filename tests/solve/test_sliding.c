@@ -12,9 +12,9 @@
  *   wake used before the decay lengths missed it by 1.1 % on the ballasted
  *   case, so this tolerance fails there).
  * Measured (docs/verification.md), force max / min of P0, v rms, a rms:
- * slab 1x 2.7e-8 / 1.2e-7, 3.7e-10, 3.8e-5; slab 8x 4.7e-9 / 1.1e-7,
- * 2.3e-10, 2.7e-5; ballasted 1x 1.0e-8 / 7.0e-8, 7.9e-9, 3.7e-5; the
- * TTB-2D case 3.6e-9 / 1.4e-8, 2.5e-8, 1.5e-5 (1.1e-2 in a rms with the
+ * slab 1x 4.1e-8 / 1.4e-7, 9.0e-10, 6.3e-6; slab 8x 1.9e-8 / 1.3e-7,
+ * 7.7e-10, 4.2e-6; ballasted 1x 7.2e-8 / 1.1e-7, 1.5e-8, 4.0e-5; the
+ * TTB-2D case 3.3e-9 / 1.5e-8, 3.2e-9, 6.7e-5 (1.1e-2 in a rms with the
  * former constant 18 m of wake).
  * The reference's own ends: the full rail with end_margin m and 2m gives the
  * same figures within the same tolerances (its ends' reflections are
@@ -203,11 +203,12 @@ START_TEST(observation_range_leaves_after_the_window)
     ck_assert_int_eq(eeh_window_update(&w, m->t_end, &changed), 0);
     ck_assert(changed && w.obs == 0 && w.map[od] < 0);
     /* the train range alone: 20.4 m of wheel base + wake + front, snapped
-     * outwards to seats (+ 2 bays; 9 DOFs a bay) + the car's 10 */
-    double bays = (m->wheel[m->n_wheels - 1].offset + w.wake + w.front) / p.spacing + 2;
+     * outwards to seats (+ 1 bay + the stride; 9 DOFs a bay, + 1 node) +
+     * the car's 10 */
+    double bays = (m->wheel[m->n_wheels - 1].offset + w.wake + w.front) / p.spacing + 1 + EEH_WINDOW_STRIDE;
     printf("window: %zu DOFs while the evaluation window is open, %zu after (model %zu; wake %.2f m, front %.2f m)\n",
            na_open, w.na, m->n, w.wake, w.front);
-    ck_assert_uint_le(w.na, (size_t)(bays * 9 + 10 + 0.5));
+    ck_assert_uint_le(w.na, (size_t)(bays * 9 + 9 + 10 + 0.5));
     ck_assert_uint_lt(w.na, na_open);
     eeh_window_free(&w);
     eeh_model_destroy(m);
