@@ -112,12 +112,16 @@ struct study_mpi_session {
     MPI_Request *alive_rq; /* [size] this rank's last heartbeat to it */
     pthread_t th;
     int th_ok;
+    int64_t last_seq; /* rank 0: the last job number a backend on comm used: the next one goes on from it
+                         (a worker remembers which job it was told to skip) */
 
     pthread_mutex_t mu; /* what follows */
     pthread_cond_t cv;
     int quit;
     int no_finalize; /* a rank was lost: MPI_Finalize would wait for it (Open MPI 4.1.4 does, forever) */
     int tolerate;    /* rank 0: a lost worker's jobs go to the others (a backend runs); before, the job ends */
+    int keep_alive;  /* the launcher keeps the job alive when a process dies (not Open MPI's mpirun without
+                        --enable-recovery, which ends the job itself) */
     double *heard;   /* [size] study_now() of the last message from it */
     int *lost;       /* [size] given up */
     char (*why)[96]; /* [size] why */
@@ -259,16 +263,18 @@ static void *watch_main(void *arg)
             if (k == s->rank || (s->rank != 0 && k != 0) || s->lost[k]) continue;
             int gone = proc_gone(s, k);
             if (!gone && now - s->heard[k] <= s->timeout) continue;
+            if (gone && !s->keep_alive) continue; /* the launcher is ending the job: not raced */
             s->lost[k] = 1;
             if (gone)
                 snprintf(s->why[k], sizeof s->why[k], "its process ended");
             else
                 snprintf(s->why[k], sizeof s->why[k], "silent for %.0f s", now - s->heard[k]);
-            if (s->rank == 0 && s->tolerate) continue; /* the backend takes it from here */
+            if (s->rank == 0 && s->tolerate && s->keep_alive) continue; /* the backend takes it from here */
             const rank_id *p = &s->id[k];
             if (s->rank == 0)
-                fprintf(stderr, "eeh: MPI rank %d (pid %lld on %s) lost before the study began (%s); ending the job\n",
-                        k, (long long)p->pid, p->host, s->why[k]);
+                fprintf(stderr, "eeh: MPI rank %d (pid %lld on %s) lost %s(%s); ending the job\n", k, (long long)p->pid,
+                        p->host, s->tolerate ? "without mpirun --enable-recovery " : "before the study began ",
+                        s->why[k]);
             else if (s->tty >= 0)
                 dprintf(s->tty, "eeh: MPI rank %d: rank 0 (pid %lld on %s) lost (%s); ending the job\n", s->rank,
                         (long long)p->pid, p->host, s->why[k]);
@@ -322,6 +328,11 @@ eeh_status study_mpi_begin(MPI_Comm comm, int tty, eeh_error *err)
     pthread_mutex_init(&s->mu, NULL);
     pthread_cond_init(&s->cv, NULL);
     s->timeout = env_seconds("EEH_MPI_TIMEOUT", 60, 1, 1e7);
+    /* Open MPI's mpirun passes --enable-recovery on as this variable; other
+     * launchers (srun --no-kill -K0, MPICH's) are taken to keep the job */
+    const char *rec = getenv("OMPI_MCA_orte_enable_recovery");
+    s->keep_alive = !getenv("OMPI_COMM_WORLD_SIZE") ||
+                    (rec && (!strcmp(rec, "1") || !strcmp(rec, "true") || !strcmp(rec, "yes")));
     s->period = s->timeout / 10 < 1 ? s->timeout / 10 : 1;
     size_t n = (size_t)s->size;
     s->id = calloc(n, sizeof *s->id);
@@ -770,6 +781,7 @@ static eeh_status mpi_run(study_backend *base, const study_job *jobs, size_t n, 
 static void mpi_destroy(study_backend *base)
 {
     mpi_backend *b = (mpi_backend *)base;
+    if (b->ss) b->ss->last_seq = b->seq;
     if (b->th_ok) {
         pthread_mutex_lock(&b->mu);
         b->quit = 1;
@@ -801,6 +813,7 @@ eeh_status study_backend_mpi(study_backend **out, const study_runner *r, MPI_Com
     b->redo = calloc((size_t)b->size * DEPTH, sizeof *b->redo);
     b->ss = session_of(comm);
     if (b->ss) {
+        b->seq = b->ss->last_seq;
         pthread_mutex_lock(&b->ss->mu);
         b->ss->tolerate = 1; /* from now on a lost worker's jobs run elsewhere */
         pthread_mutex_unlock(&b->ss->mu);
