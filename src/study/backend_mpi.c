@@ -29,6 +29,43 @@ typedef struct wire_result {
     study_result res;
 } wire_result;
 
+/* On the wire a result leaves out the unused ends of its two strings:
+ * ~3.6 kB instead of 4.3 kB, under the 4 kB Open MPI sends at once
+ * (eagerly) between ranks of one machine, so the worker's send returns
+ * without waiting for rank 0 to take it. */
+enum { PACK_MAX = sizeof(wire_result) + 8 };
+
+static int pack_result(const wire_result *w, char *buf)
+{
+    const study_result *r = &w->res;
+    uint16_t lm = (uint16_t)strnlen(r->msg, sizeof r->msg - 1), li = (uint16_t)strnlen(r->infeasible, sizeof r->infeasible - 1);
+    char *p = buf;
+#define PUT(x) (memcpy(p, &(x), sizeof(x)), p += sizeof(x))
+    PUT(w->seq), PUT(r->ran), PUT(r->status), PUT(r->summary), PUT(r->value), PUT(r->runs), PUT(r->wall_time),
+        PUT(r->companion_runs), PUT(lm), PUT(li);
+#undef PUT
+    memcpy(p, r->msg, lm), p += lm;
+    memcpy(p, r->infeasible, li), p += li;
+    return (int)(p - buf);
+}
+
+/* 1 if buf[0..n) is a packed result (then *w is it) */
+static int unpack_result(const char *buf, int n, wire_result *w)
+{
+    study_result *r = &w->res;
+    memset(w, 0, sizeof *w);
+    const char *p = buf, *end = buf + n;
+    uint16_t lm = 0, li = 0;
+#define GET(x) (p + sizeof(x) <= end ? (memcpy(&(x), p, sizeof(x)), p += sizeof(x), 1) : 0)
+    int ok = GET(w->seq) && GET(r->ran) && GET(r->status) && GET(r->summary) && GET(r->value) && GET(r->runs) &&
+             GET(r->wall_time) && GET(r->companion_runs) && GET(lm) && GET(li);
+#undef GET
+    if (!ok || lm >= sizeof r->msg || li >= sizeof r->infeasible || p + lm + li != end) return 0;
+    memcpy(r->msg, p, lm);
+    memcpy(r->infeasible, p + lm, li);
+    return 1;
+}
+
 int study_mpi_launched(void)
 {
     static const char *const vars[] = {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE", NULL};
@@ -390,7 +427,8 @@ int study_mpi_serve(const study_runner *r, MPI_Comm comm)
     eeh_error everr = {0};
     eeh_status evs = r ? study_runner_evaluator(r, &ev, &everr) : EEH_OK;
     wire_result *out = malloc(sizeof *out);
-    int rc = out ? 0 : 1;
+    char *pk = malloc(PACK_MAX);
+    int rc = out && pk ? 0 : 1;
     int64_t skip = 0; /* the last job rank 0 said to skip */
     while (!rc) {
         MPI_Status ms;
@@ -450,10 +488,10 @@ int study_mpi_serve(const study_runner *r, MPI_Comm comm)
             snprintf(out->res.msg, sizeof out->res.msg, "MPI rank %d: %.400s", rank,
                      r ? everr.msg : "the problem did not load on this rank");
         }
-        MPI_Send(out, (int)sizeof *out, MPI_BYTE, 0, TAG_RESULT, comm);
+        MPI_Send(pk, pack_result(out, pk), MPI_BYTE, 0, TAG_RESULT, comm);
     }
     eeh_evaluator_destroy(ev);
-    free(out);
+    free(out), free(pk);
     return rc;
 }
 
@@ -537,6 +575,7 @@ typedef struct mpi_backend {
 
     wslot *w;          /* per rank 1..size-1 (index 0 unused) */
     wire_result *recvbuf;
+    char *pk; /* a packed result as received */
 
     study_mpi_session *ss; /* NULL: no watch, a lost rank is never noticed */
     size_t *redo;          /* (under mu) jobs of this batch a lost rank held, to be run again first */
@@ -645,7 +684,7 @@ static void drop_queued(mpi_backend *b)
 
 /* The answer of worker k has arrived in b->recvbuf: it is the answer to
  * its oldest job. */
-static eeh_status answer(mpi_backend *b, int k, int cnt, eeh_error *err)
+static eeh_status answer(mpi_backend *b, int k, int unpacked, eeh_error *err)
 {
     wslot *ws = &b->w[k];
     MPI_Wait(&ws->q[ws->head].rq, MPI_STATUS_IGNORE); /* its job went out: it was answered */
@@ -654,7 +693,7 @@ static eeh_status answer(mpi_backend *b, int k, int cnt, eeh_error *err)
     ws->n--;
     eeh_status rs = EEH_OK;
     study_result *res = &b->recvbuf->res;
-    if (ws->n < 0 || cnt != (int)sizeof *b->recvbuf || b->recvbuf->seq != f.seq || (!res->ran && !f.discard)) {
+    if (ws->n < 0 || !unpacked || b->recvbuf->seq != f.seq || (!res->ran && !f.discard)) {
         /* cannot happen between ranks of one binary: the job fails, and so does the batch */
         rs = eeh_fail(err, EEH_E_IO, "MPI rank %d: unexpected answer to job %lld", k, (long long)f.seq);
         memset(res, 0, sizeof *res);
@@ -746,12 +785,14 @@ static eeh_status mpi_run(study_backend *base, const study_job *jobs, size_t n, 
             if (flag) {
                 int k = ms.MPI_SOURCE, cnt = 0;
                 MPI_Get_count(&ms, MPI_BYTE, &cnt);
-                MPI_Recv(b->recvbuf, (int)sizeof *b->recvbuf, MPI_BYTE, k, TAG_RESULT, b->comm, MPI_STATUS_IGNORE);
+                if (cnt < 0 || cnt > PACK_MAX) cnt = 0; /* not a result of this build: refused below */
+                MPI_Recv(b->pk, cnt, MPI_BYTE, k, TAG_RESULT, b->comm, MPI_STATUS_IGNORE);
+                int unpacked = unpack_result(b->pk, cnt, b->recvbuf);
                 busy = 1;
                 heard(b->ss, k);
                 eeh_status as = k >= 1 && k < b->size && b->w[k].lost ? EEH_OK /* given up, then late: its jobs ran again */
                                 : k >= 1 && k < b->size && b->w[k].n > 0
-                                    ? answer(b, k, cnt, err)
+                                    ? answer(b, k, unpacked, err)
                                     : eeh_fail(err, EEH_E_IO, "MPI rank %d: an answer to no job", k);
                 if (as && !rs) rs = as;
             }
@@ -792,7 +833,7 @@ static void mpi_destroy(study_backend *base)
     eeh_evaluator_destroy(b->ev);
     pthread_mutex_destroy(&b->mu);
     pthread_cond_destroy(&b->cv);
-    free(b->w), free(b->recvbuf), free(b->redo);
+    free(b->w), free(b->recvbuf), free(b->pk), free(b->redo);
     free(b);
 }
 
@@ -810,6 +851,7 @@ eeh_status study_backend_mpi(study_backend **out, const study_runner *r, MPI_Com
     pthread_cond_init(&b->cv, NULL);
     b->w = calloc((size_t)b->size, sizeof *b->w);
     b->recvbuf = calloc(1, sizeof *b->recvbuf);
+    b->pk = malloc(PACK_MAX);
     b->redo = calloc((size_t)b->size * DEPTH, sizeof *b->redo);
     b->ss = session_of(comm);
     if (b->ss) {
@@ -818,7 +860,7 @@ eeh_status study_backend_mpi(study_backend **out, const study_runner *r, MPI_Com
         b->ss->tolerate = 1; /* from now on a lost worker's jobs run elsewhere */
         pthread_mutex_unlock(&b->ss->mu);
     }
-    eeh_status s = !b->w || !b->recvbuf || !b->redo ? eeh_fail(err, EEH_E_NOMEM, "out of memory")
+    eeh_status s = !b->w || !b->recvbuf || !b->pk || !b->redo ? eeh_fail(err, EEH_E_NOMEM, "out of memory")
                        : study_runner_evaluator(r, &b->ev, err);
     if (!s && (local || b->size < 2)) {
         if (pthread_create(&b->th, NULL, local_main, b) == 0) b->th_ok = 1;
