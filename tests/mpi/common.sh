@@ -39,3 +39,23 @@ if ka is None or ka != kb:
     print("FAIL: %s of %s and %s differ:\n  %s\n  %s" % (sys.argv[3], sys.argv[1], sys.argv[2], ka, kb)); sys.exit(1)
 PY
 }
+# The scan the fault and resume tests interrupt: a two-way grid of N designs
+# over the lever ratio (written to ./scan.ini).
+scan_ini() { # N
+  cat > scan.ini <<INI
+[lever]
+EI = 1000
+[variable lever.ratio]
+lower = 1
+upper = 12
+[objective]
+maximize = paf
+[scan]
+method = grid
+points = $1
+INI
+}
+complete() { # FILE: whole records in a journal (lines after the two header lines)
+  [ -f "$1" ] || { echo 0; return; }
+  local l; l=$(wc -l < "$1"); echo $(( l > 2 ? l - 2 : 0 ))
+}

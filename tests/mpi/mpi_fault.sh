@@ -18,23 +18,8 @@ fi
 rm -rf "$tmp" && mkdir -p "$tmp" && cd "$tmp"
 
 n=24
-cat > scan.ini <<INI
-[lever]
-EI = 1000
-[variable lever.ratio]
-lower = 1
-upper = 12
-[objective]
-maximize = paf
-[scan]
-method = grid
-points = $n
-INI
+scan_ini "$n"
 "$eeh" scan scan.ini --out thr -j 2 -q
-complete() { # whole records in a journal (lines after the two header lines)
-  [ -f "$1" ] || { echo 0; return; }
-  local l; l=$(wc -l < "$1"); echo $(( l > 2 ? l - 2 : 0 ))
-}
 rank_pid() { # OUT RANK: the pid of that rank of the job writing to OUT
   for p in $(pgrep -f "scan scan.ini --out $1" || true); do
     if tr '\0' '\n' < /proc/$p/environ 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$2"; then echo "$p"; return; fi

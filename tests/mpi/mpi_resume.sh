@@ -12,22 +12,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$tmp" && mkdir -p "$tmp" && cd "$tmp"
 
 n=24
-cat > scan.ini <<INI
-[lever]
-EI = 1000
-[variable lever.ratio]
-lower = 1
-upper = 12
-[objective]
-maximize = paf
-[scan]
-method = grid
-points = $n
-INI
-complete() { # whole records in a journal (lines after the two header lines)
-  [ -f "$1" ] || { echo 0; return; }
-  local l; l=$(wc -l < "$1"); echo $(( l > 2 ? l - 2 : 0 ))
-}
+scan_ini "$n"
 
 mpi 3 "$eeh" scan scan.ini --out kill -q > run1.out 2>&1 &
 job=$!
