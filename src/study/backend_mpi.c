@@ -75,8 +75,10 @@ int study_mpi_launched(void)
 }
 
 /* ---- waiting: poll, sleeping between polls at most 1/200 of the time
- * waited so far (between 10 us and 1 ms), so the latency a wait adds stays
- * under 0.5 % of the job it waits for while an idle rank hardly runs ---- */
+ * waited so far (between 10 us and 5 ms), so the latency a wait adds stays
+ * under 0.5 % of the job it waits for while an idle rank hardly runs.
+ * Rank 0 sleeps longer while no answer is urgent (mpi_run): each wake-up
+ * costs CPU time the jobs on the same cores would have had ---- */
 
 typedef struct waiter {
     double t0;
@@ -93,14 +95,19 @@ static void wait_init(waiter *w)
     w->polls = 0;
 }
 
+static void sleep_for(double d)
+{
+    struct timespec ts = {(time_t)d, (long)((d - (double)(time_t)d) * 1e9)};
+    while (nanosleep(&ts, &ts) && errno == EINTR) {}
+}
+
 static void wait_some(waiter *w)
 {
     if (++w->polls < 64) return; /* a message due within microseconds: spin a little */
     double d = (study_now() - w->t0) / 200;
     if (d < 10e-6) d = 10e-6;
-    if (d > 1e-3) d = 1e-3;
-    struct timespec ts = {0, (long)(d * 1e9)};
-    while (nanosleep(&ts, &ts) && errno == EINTR) {}
+    if (d > 5e-3) d = 5e-3; /* reached after 1 s of waiting */
+    sleep_for(d);
 }
 
 /* ---- the ranks agree ---- */
@@ -427,7 +434,15 @@ int study_mpi_serve(const study_runner *r, MPI_Comm comm)
     eeh_error everr = {0};
     eeh_status evs = r ? study_runner_evaluator(r, &ev, &everr) : EEH_OK;
     wire_result *out = malloc(sizeof *out);
-    char *pk = malloc(PACK_MAX);
+    /* The answers leave by MPI_Isend from one of two buffers, so the next
+     * job starts at once: a blocking send of an eager ~3.6 kB message still
+     * waits until rank 0 takes it (Open MPI's shared-memory transport
+     * completes it when the receiver hands the fragment back), which is
+     * up to one of rank 0's sleeps between polls. A buffer is used again
+     * only after its send has completed, one job later. */
+    char *pk = malloc(2 * PACK_MAX);
+    MPI_Request send_rq[2] = {MPI_REQUEST_NULL, MPI_REQUEST_NULL};
+    int slot = 0;
     int rc = out && pk ? 0 : 1;
     int64_t skip = 0; /* the last job rank 0 said to skip */
     while (!rc) {
@@ -488,7 +503,25 @@ int study_mpi_serve(const study_runner *r, MPI_Comm comm)
             snprintf(out->res.msg, sizeof out->res.msg, "MPI rank %d: %.400s", rank,
                      r ? everr.msg : "the problem did not load on this rank");
         }
-        MPI_Send(pk, pack_result(out, pk), MPI_BYTE, 0, TAG_RESULT, comm);
+        MPI_Wait(&send_rq[slot], MPI_STATUS_IGNORE);
+        char *buf = pk + (size_t)slot * PACK_MAX;
+        MPI_Isend(buf, pack_result(out, buf), MPI_BYTE, 0, TAG_RESULT, comm, &send_rq[slot]);
+        slot ^= 1;
+    }
+    /* Rank 0 sent the STOP after taking every answer it waits for, so the
+     * last sends complete at once; a rank given up as lost (stopped, then
+     * continued) may have answers rank 0 no longer takes: after 1 s its
+     * requests are let go, and their buffers with them (not freed). */
+    double t_end = study_now() + 1.0;
+    int sent = 0;
+    waiter w;
+    wait_init(&w);
+    while (MPI_Testall(2, send_rq, &sent, MPI_STATUSES_IGNORE) == MPI_SUCCESS && !sent && study_now() < t_end)
+        wait_some(&w);
+    if (!sent) {
+        for (int k = 0; k < 2; k++)
+            if (send_rq[k] != MPI_REQUEST_NULL) MPI_Request_free(&send_rq[k]);
+        pk = NULL;
     }
     eeh_evaluator_destroy(ev);
     free(out), free(pk);
@@ -545,6 +578,7 @@ typedef struct wslot {
     MPI_Request cancel_rq;
     int cancel_sent;
     int lost; /* given up (the session's watch): nothing more goes to it; what it held ran again elsewhere */
+    double started; /* study_now() when (as far as rank 0 knows) its running job began */
 } wslot;
 
 typedef struct mpi_backend {
@@ -582,11 +616,15 @@ typedef struct mpi_backend {
     size_t n_redo;
     int ranks_lost;
     long rerun;            /* jobs handed out again because their rank was lost */
+    double recent[8];      /* (under mu) s, wall times of the last jobs answered (a ring; 0: not yet) */
+    unsigned long finished; /* (under mu) jobs finished so far: rank 0's thread wakes a napping rank 0 */
 } mpi_backend;
 
 /* A result has arrived (under mu): place it, count it, tell the study. */
 static void finish(mpi_backend *b, size_t i, const study_result *res)
 {
+    if (res->ran && res->wall_time > 0) b->recent[b->finished % 8] = res->wall_time;
+    b->finished++;
     b->results[i] = *res;
     b->running--;
     if (b->done && b->done(b->user, i, &b->results[i])) b->cancel = 1;
@@ -655,6 +693,7 @@ static int hand_out(mpi_backend *b, int k)
         i = take(b);
     pthread_mutex_unlock(&b->mu);
     if (i == (size_t)-1) return 0;
+    if (ws->n == 0) ws->started = study_now();
     inflight *f = &ws->q[(ws->head + ws->n++) % DEPTH];
     f->seq = ++b->seq, f->idx = i, f->discard = 0;
     f->msg.seq = f->seq;
@@ -691,6 +730,7 @@ static eeh_status answer(mpi_backend *b, int k, int unpacked, eeh_error *err)
     inflight f = ws->q[ws->head];                     /* the slot is free again */
     ws->head = (ws->head + 1) % DEPTH;
     ws->n--;
+    if (ws->n > 0) ws->started = study_now(); /* the job queued behind began when this one ended */
     eeh_status rs = EEH_OK;
     study_result *res = &b->recvbuf->res;
     if (ws->n < 0 || !unpacked || b->recvbuf->seq != f.seq || (!res->ran && !f.discard)) {
@@ -752,6 +792,61 @@ static void absorb_losses(mpi_backend *b)
     }
 }
 
+/* Rank 0 with nothing to do: wait for the next answer. Each wake-up costs
+ * CPU time that the jobs on the same cores would have had: polling every
+ * millisecond or more often (~900 wake-ups per 70 ms job) slowed the
+ * worker's jobs by ~25 % on the 2-core machine. So rank 0 sleeps as long
+ * as no answer can be due, on its own thread's condition (a job that
+ * thread finishes wakes it at once):
+ * - every live worker holds a job queued behind the one it runs: no rank
+ *   waits for rank 0 before its running job ends, so 1/8 of a job
+ *   (between 0.1 and 20 ms; 1 ms before the first job is timed);
+ * - else until 0.8 of a job after the earliest running job began (at most
+ *   20 ms at a time): rank 0 sees a job begin when it sees the answer
+ *   before it, at most 1/8 of a job late;
+ * a job's time being the shortest of the last 8 (so a nap ends early
+ * rather than late);
+ * and polls finely (wait_some) once an answer may be due, or while no job
+ * has been timed yet. */
+static void nap(mpi_backend *b, waiter *w)
+{
+    int queued = 0, any = 0;
+    double due = INFINITY, now = study_now();
+    pthread_mutex_lock(&b->mu);
+    double jt = 0; /* the shortest of the last jobs: a cold first job (companion runs) is not the rule */
+    for (int k = 0; k < 8; k++)
+        if (b->recent[k] > 0 && (jt == 0 || b->recent[k] < jt)) jt = b->recent[k];
+    unsigned long seen = b->finished;
+    pthread_mutex_unlock(&b->mu);
+    queued = 1;
+    for (int k = 1; k < b->size; k++) {
+        const wslot *ws = &b->w[k];
+        if (ws->lost) continue;
+        if (ws->n > 0) {
+            any = 1;
+            if (ws->started + 0.8 * jt < due) due = ws->started + 0.8 * jt;
+        }
+        if (ws->n < DEPTH) queued = 0;
+    }
+    double d = 0;
+    if (any && queued) d = jt > 0 ? fmax(0.1e-3, fmin(jt / 8, 20e-3)) : 1e-3;
+    else if (jt > 0 && any && due - now > 0.2e-3) d = fmin(due - now, 20e-3);
+    else if (jt > 0 && !any && b->th_ok) d = 20e-3; /* only rank 0's own thread runs: it wakes us */
+    if (d <= 0) {
+        wait_some(w);
+        return;
+    }
+    struct timespec until;
+    clock_gettime(CLOCK_REALTIME, &until);
+    double t = (double)until.tv_sec + until.tv_nsec * 1e-9 + d;
+    until.tv_sec = (time_t)t;
+    until.tv_nsec = (long)((t - (double)until.tv_sec) * 1e9);
+    pthread_mutex_lock(&b->mu);
+    while (b->finished == seen && pthread_cond_timedwait(&b->cv, &b->mu, &until) != ETIMEDOUT) {}
+    pthread_mutex_unlock(&b->mu);
+    wait_init(w); /* the fine polling, if it comes to that, starts again from here */
+}
+
 static eeh_status mpi_run(study_backend *base, const study_job *jobs, size_t n, study_result *results,
                           study_done_fn done, void *user, eeh_error *err)
 {
@@ -809,7 +904,7 @@ static eeh_status mpi_run(study_backend *base, const study_job *jobs, size_t n, 
         }
         if (over) break;
         if (busy) wait_init(&w);
-        else wait_some(&w);
+        else nap(b, &w);
     }
     for (int k = 1; k < b->size; k++)
         if (b->w[k].cancel_sent) {
