@@ -72,6 +72,13 @@ sp=$(for r in $(seq 1 "$runs"); do python3 -c 'import json, sys; print(max(json.
 ceil=$(calc "2 * $sj1 / $sp")
 printf '  ceiling (study times): two 1-thread scans at once %.2f s vs one alone %.2f s: %.2fx; np 2 reaches %.0f %% of it\n' \
   "$sp" "$sj1" "$ceil" "$(calc "100 * ($s1 / $s2) / $ceil")"
+# per round: the ratio of the two runs made one after the other (the host's
+# speed drifts over seconds; a round's two runs share it), median over rounds
+rounds() { for r in $(seq 1 "$runs"); do python3 -c 'import json, sys; a, b = (json.load(open(p))["wall_time"] for p in sys.argv[1:]); print(a / b)' "$tmp/$1-$r/scan.json" "$tmp/$2-$r/scan.json"; done | median; }
+rp=$(for r in $(seq 1 "$runs"); do python3 -c 'import json, sys; a, b, c = (json.load(open(p))["wall_time"] for p in sys.argv[1:]); print(2 * a / max(b, c))' \
+  "$tmp/t1-$r/scan.json" "$tmp/pa-$r/scan.json" "$tmp/pb-$r/scan.json"; done | median)
+printf '  per round (median of the %d rounds'"'"' ratios, study times): np 1 / np 2 %.2fx; -j 1 / -j 2 %.2fx; ceiling %.2fx\n' \
+  "$runs" "$(rounds o1 o2)" "$(rounds t1 t2)" "$rp"
 printf '  all runs (s): np1 %s | np2 %s | j1 %s | j2 %s | pair %s\n' "$(tr '\n' ' ' < "$tmp/np1")" "$(tr '\n' ' ' < "$tmp/np2")" \
   "$(tr '\n' ' ' < "$tmp/j1")" "$(tr '\n' ' ' < "$tmp/j2")" "$(tr '\n' ' ' < "$tmp/pair")"
 # the same results whatever ran them (wall_time column and checksum aside)

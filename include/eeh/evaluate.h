@@ -13,6 +13,8 @@
 #ifndef EEH_EVALUATE_H
 #define EEH_EVALUATE_H
 
+#include <stdint.h>
+
 #include "eeh/params.h"
 #include "eeh/sim.h"
 #include "eeh/status.h"
@@ -46,6 +48,37 @@ eeh_status eeh_evaluator_create_shared(eeh_evaluator **out, eeh_companions *cc, 
  * the ones its store already had, nor those of other evaluators); read it
  * between calls, on the thread that makes them. */
 long eeh_evaluator_companion_runs(const eeh_evaluator *ev);
+
+/* ---- companion runs shared between processes (the MPI backend) ----
+ * A store in another process cannot be shared, but its finished runs can:
+ * the summary of a companion run is all a two-way evaluation takes from it
+ * (one-way takes the no-EEH run's trace, its drive, which stays where it
+ * was computed). So one process computes a run, and the others put its
+ * summary into their stores; an evaluation needing the run then finds it
+ * there, and the numbers are those of computing it (every run is
+ * deterministic). */
+enum { EEH_COMPANION_NOEEH = 0, EEH_COMPANION_REFERENCE = 1 };
+
+/* The companion runs an eeh_evaluate of p takes only the summary of,
+ * into kinds[0..return) (EEH_COMPANION_*): the no-EEH run and, with
+ * eeh.mount = lever, the PAF reference of a two-way evaluation (or of a
+ * rail harvester); none for one-way coupling, eeh.mount = none, run kinds
+ * shaker and analytic. */
+int eeh_companions_shareable(const eeh_params *p, int kinds[2]);
+/* The store's key of companion run `kind` of p: equal for two parameter
+ * sets that have the same run (a hash: confirm with eeh_companions_find). */
+uint64_t eeh_companion_key(const eeh_params *p, int kind);
+/* Companion run `kind` of p, from ev's store or computed now (and kept
+ * there): its summary in *s. */
+eeh_status eeh_companion_run(eeh_evaluator *ev, const eeh_params *p, int kind, eeh_summary *s, eeh_error *err);
+/* 1 if c holds companion run `kind` of p, finished (its summary in *s;
+ * s may be NULL); else 0. */
+int eeh_companions_find(eeh_companions *c, const eeh_params *p, int kind, eeh_summary *s);
+/* Put the summary s of companion run `kind` of p, computed elsewhere, into
+ * c (nothing if c has that run already); an evaluation that needs only its
+ * summary takes it from there. Counted neither as a run nor a hit. */
+eeh_status eeh_companions_put(eeh_companions *c, const eeh_params *p, int kind, const eeh_summary *s,
+                              eeh_error *err);
 
 /* Evaluate; tr (may be NULL) receives the main run's trace (one-way: the
  * lever run's channels; shaker: the magnet's). ev may be NULL for run kinds

@@ -38,6 +38,7 @@
  * number of threads may read it while they hold it (users > 0). */
 typedef struct comp_entry {
     int done;              /* 0 while being computed (others wait on cv) */
+    int has_trace;         /* tr was recorded (an evaluation that needs it takes no entry without) */
     int mount;             /* EEH_MOUNT_NONE or EEH_MOUNT_RAIL */
     uint64_t key;          /* hash of the parameters it depends on */
     eeh_params p;
@@ -255,7 +256,8 @@ static eeh_status companion(eeh_evaluator *ev, eeh_companions *c, const eeh_para
     for (;;) {
         comp_entry *en = c->head;
         for (; en; en = en->next)
-            if (en->mount == mount && en->key == key && same_params(&en->p, p, skip_h)) break;
+            if (en->mount == mount && en->key == key && (en->has_trace || !keep_trace) && same_params(&en->p, p, skip_h))
+                break;
         if (!en) break;
         if (!en->done) {
             pthread_cond_wait(&c->cv, &c->mu); /* it may be gone on failure: search again */
@@ -274,6 +276,7 @@ static eeh_status companion(eeh_evaluator *ev, eeh_companions *c, const eeh_para
         return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     }
     en->mount = mount;
+    en->has_trace = keep_trace;
     en->key = key;
     en->p = *p;
     en->p.mount = mount;
@@ -336,6 +339,83 @@ static void with_without(eeh_summary *s, const eeh_summary *ns)
         s->eeh_noeeh_force_max_at[k] = ns->eeh_force_max_at[k];
         s->eeh_force_increase_at[k] = s->eeh_force_max_at[k] / ns->eeh_force_max_at[k] - 1.0;
     }
+}
+
+/* ---- sharing between processes (eeh/evaluate.h) ---- */
+
+static int kind_mount(int kind) { return kind == EEH_COMPANION_REFERENCE ? EEH_MOUNT_RAIL : EEH_MOUNT_NONE; }
+
+int eeh_companions_shareable(const eeh_params *p, int kinds[2])
+{
+    if (p->run_kind != EEH_RUN_TRACK || p->mount == EEH_MOUNT_NONE) return 0;
+    if (p->mount != EEH_MOUNT_RAIL && p->coupling == EEH_COUPLING_ONE_WAY) return 0;
+    int n = 0;
+    kinds[n++] = EEH_COMPANION_NOEEH;
+    if (p->mount == EEH_MOUNT_LEVER) kinds[n++] = EEH_COMPANION_REFERENCE;
+    return n;
+}
+
+uint64_t eeh_companion_key(const eeh_params *p, int kind)
+{
+    return params_key(p, kind_mount(kind) == EEH_MOUNT_NONE) * 2 + (uint64_t)(kind == EEH_COMPANION_REFERENCE);
+}
+
+eeh_status eeh_companion_run(eeh_evaluator *ev, const eeh_params *p, int kind, eeh_summary *s, eeh_error *err)
+{
+    comp_entry *en = NULL;
+    eeh_status st = companion(ev, ev->cc, p, kind_mount(kind), 0, &en, err);
+    if (st == EEH_OK) *s = en->s;
+    release(ev->cc, en);
+    return st;
+}
+
+/* The finished entry of run mount of p in c, or NULL (under c->mu) */
+static comp_entry *find_done(eeh_companions *c, const eeh_params *p, int mount)
+{
+    int skip_h = mount == EEH_MOUNT_NONE;
+    uint64_t key = params_key(p, skip_h);
+    for (comp_entry *en = c->head; en; en = en->next)
+        if (en->done && en->mount == mount && en->key == key && same_params(&en->p, p, skip_h)) return en;
+    return NULL;
+}
+
+int eeh_companions_find(eeh_companions *c, const eeh_params *p, int kind, eeh_summary *s)
+{
+    pthread_mutex_lock(&c->mu);
+    comp_entry *en = find_done(c, p, kind_mount(kind));
+    if (en && s) *s = en->s;
+    pthread_mutex_unlock(&c->mu);
+    return en != NULL;
+}
+
+eeh_status eeh_companions_put(eeh_companions *c, const eeh_params *p, int kind, const eeh_summary *s, eeh_error *err)
+{
+    int mount = kind_mount(kind);
+    pthread_mutex_lock(&c->mu);
+    if (find_done(c, p, mount)) {
+        pthread_mutex_unlock(&c->mu);
+        return EEH_OK;
+    }
+    comp_entry *en = calloc(1, sizeof *en);
+    if (!en) {
+        pthread_mutex_unlock(&c->mu);
+        return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    }
+    en->done = 1;
+    en->mount = mount;
+    en->key = params_key(p, mount == EEH_MOUNT_NONE);
+    en->p = *p;
+    en->p.mount = mount;
+    en->p.coupling = EEH_COUPLING_TWO_WAY;
+    en->s = *s;
+    en->used = ++c->tick;
+    en->next = c->head;
+    c->head = en;
+    c->n++;
+    evict(c);
+    pthread_cond_broadcast(&c->cv);
+    pthread_mutex_unlock(&c->mu);
+    return EEH_OK;
 }
 
 /* the vehicle-track part of a summary (everything before the harvester
@@ -413,7 +493,7 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
          * evaluation (no-EEH, lever modes, reference, the run) */
         comp_job jn, jr;
         int lever = p->mount == EEH_MOUNT_LEVER;
-        comp_start(&jn, ev, p, EEH_MOUNT_NONE, 1);
+        comp_start(&jn, ev, p, EEH_MOUNT_NONE, held != NULL); /* its trace only for eeh_evaluate_traces */
         if (lever) comp_start(&jr, ev, p, EEH_MOUNT_RAIL, 0);
         eeh_error err_run = {0};
         eeh_status st_run = run_named(ev, lever ? "lever run" : "rail harvester run", p, tr, s, &err_run);

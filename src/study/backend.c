@@ -70,9 +70,28 @@ eeh_status study_runner_evaluator(const study_runner *r, eeh_evaluator **ev, eeh
     return eeh_evaluator_create_shared(ev, r->cc, err);
 }
 
-void study_runner_run(const study_runner *r, eeh_evaluator *ev, const study_job *job, study_result *res)
+eeh_status study_runner_params(const study_runner *r, const study_job *job, eeh_params *p, eeh_error *err)
 {
     const eeh_study *st = r->st;
+    *p = st->base;
+    if (job->n_var != (int)st->n_var)
+        return eeh_fail(err, EEH_E_INPUT, "job of %d variables for a problem of %zu", job->n_var, st->n_var);
+    eeh_status rs = EEH_OK;
+    if (job->flags & STUDY_JOB_TWO_WAY) rs = eeh_params_set(p, "eeh.coupling", "two_way", err);
+    for (size_t i = 0; i < st->n_var && rs == EEH_OK; i++) rs = eeh_params_set_number(p, st->var[i].key, job->x[i], err);
+    if (rs == EEH_OK) rs = eeh_params_check(p, err);
+    int scen = job->kind == STUDY_JOB_SCENARIO || (job->kind == STUDY_JOB_COMPANION && job->index >= 0);
+    if (rs != EEH_OK || !scen) return rs;
+    if (job->index < 0 || (size_t)job->index >= st->n_scen)
+        return eeh_fail(err, EEH_E_INPUT, "scenario %d of %zu", job->index, st->n_scen);
+    eeh_params q;
+    rs = study_scen_params(r->sc, (size_t)job->index, p, &q, err);
+    if (rs == EEH_OK) *p = q;
+    return rs;
+}
+
+void study_runner_run(const study_runner *r, eeh_evaluator *ev, const study_job *job, study_result *res)
+{
     double t0 = study_now();
     long c0 = eeh_evaluator_companion_runs(ev);
     memset(res, 0, sizeof *res);
@@ -80,26 +99,14 @@ void study_runner_run(const study_runner *r, eeh_evaluator *ev, const study_job 
     res->value = NAN;
     eeh_summary_clear(&res->summary);
     eeh_error err = {0};
-    eeh_status rs = EEH_OK;
-    eeh_params p = st->base;
-    if (job->n_var != (int)st->n_var)
-        rs = eeh_fail(&err, EEH_E_INPUT, "job of %d variables for a problem of %zu", job->n_var, st->n_var);
-    if (rs == EEH_OK && (job->flags & STUDY_JOB_TWO_WAY)) rs = eeh_params_set(&p, "eeh.coupling", "two_way", &err);
-    for (size_t i = 0; i < st->n_var && rs == EEH_OK; i++) rs = eeh_params_set_number(&p, st->var[i].key, job->x[i], &err);
-    if (rs == EEH_OK) rs = eeh_params_check(&p, &err);
+    eeh_params p;
+    eeh_status rs = study_runner_params(r, job, &p, &err);
     if (rs == EEH_OK) {
         switch (job->kind) {
         case STUDY_JOB_DESIGN:
+        case STUDY_JOB_SCENARIO: /* p has the scenario's overrides */
             res->runs = 1;
             rs = study_scen_job(r->sc, ev, (size_t)-1, &p, &res->summary, &err);
-            break;
-        case STUDY_JOB_SCENARIO:
-            if (job->index < 0 || (size_t)job->index >= st->n_scen) {
-                rs = eeh_fail(&err, EEH_E_INPUT, "scenario %d of %zu", job->index, st->n_scen);
-                break;
-            }
-            res->runs = 1;
-            rs = study_scen_job(r->sc, ev, (size_t)job->index, &p, &res->summary, &err);
             break;
         case STUDY_JOB_TARGET:
             if (!r->cal || job->index < 0 || (size_t)job->index >= eeh_calibration_n_targets(r->cal)) {
@@ -108,6 +115,12 @@ void study_runner_run(const study_runner *r, eeh_evaluator *ev, const study_job 
             }
             rs = study_cal_target_run(r->cal, (size_t)job->index, ev, r->eval, r->user, &p, &res->value, &res->runs,
                                       res->infeasible, sizeof res->infeasible, &err);
+            break;
+        case STUDY_JOB_COMPANION:
+            rs = ev ? eeh_companion_run(ev, &p,
+                                        job->flags & STUDY_JOB_REFERENCE ? EEH_COMPANION_REFERENCE : EEH_COMPANION_NOEEH,
+                                        &res->summary, &err)
+                    : eeh_fail(&err, EEH_E_INPUT, "a companion run needs an evaluator");
             break;
         default:
             rs = eeh_fail(&err, EEH_E_INPUT, "job kind %d", job->kind);

@@ -30,6 +30,12 @@
  *                       then x, then the target's overrides, then the target's
  *                       evaluation (an inner 1-D search for argmax/max/...);
  *                       value, runs. A calibration design is n_targets jobs.
+ *   STUDY_JOB_COMPANION a companion run of the design (index -1) or of
+ *                       scenario `index` at x (flag STUDY_JOB_REFERENCE: the
+ *                       PAF reference, else the no-EEH run), on the worker's
+ *                       companion store; summary (the run's own). The MPI
+ *                       backend's way of computing a run shared by a batch's
+ *                       jobs once for every rank (eeh_companions_put).
  *   flag STUDY_JOB_TWO_WAY: eeh.coupling = two_way before x (the two-way
  *                       confirmations of a one-way search).
  * The [traffic] figures (energy_per_day, power_day_mean) are filled by the
@@ -58,13 +64,13 @@
 
 /* ---- jobs and results ---- */
 
-enum { STUDY_JOB_DESIGN = 0, STUDY_JOB_SCENARIO = 1, STUDY_JOB_TARGET = 2 };
-enum { STUDY_JOB_TWO_WAY = 1 };
+enum { STUDY_JOB_DESIGN = 0, STUDY_JOB_SCENARIO = 1, STUDY_JOB_TARGET = 2, STUDY_JOB_COMPANION = 3 };
+enum { STUDY_JOB_TWO_WAY = 1, STUDY_JOB_REFERENCE = 2 };
 
 typedef struct study_job {
     int kind;                     /* STUDY_JOB_* */
-    int index;                    /* scenario (SCENARIO) or target (TARGET) index; 0 for DESIGN */
-    int flags;                    /* STUDY_JOB_TWO_WAY */
+    int index;                    /* scenario (SCENARIO, COMPANION: -1 = none) or target (TARGET) index; 0 for DESIGN */
+    int flags;                    /* STUDY_JOB_TWO_WAY, STUDY_JOB_REFERENCE */
     int n_var;                    /* entries of x used (the problem's n_var) */
     double x[EEH_STUDY_MAX_VARS]; /* the design, each variable in its own unit (already rounded to its step) */
 } study_job;
@@ -101,6 +107,10 @@ const eeh_study *study_runner_study(const study_runner *r);
 /* One worker's evaluator on the runner's companion store (*ev = NULL with
  * an eval replacement); each worker thread / rank has its own. */
 eeh_status study_runner_evaluator(const study_runner *r, eeh_evaluator **ev, eeh_error *err);
+/* The parameters job evaluates (checked): the base problem, the two-way
+ * flag, x and (SCENARIO, COMPANION of a scenario) the scenario's
+ * overrides; a TARGET job's before the target's own. */
+eeh_status study_runner_params(const study_runner *r, const study_job *job, eeh_params *p, eeh_error *err);
 /* Run one job on the worker whose evaluator is ev. Thread-safe for
  * distinct ev. Fills every field of *res (ran = 1). */
 void study_runner_run(const study_runner *r, eeh_evaluator *ev, const study_job *job, study_result *res);

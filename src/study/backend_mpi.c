@@ -16,7 +16,7 @@
 #include "study/backend_mpi.h"
 #include "study/internal.h"
 
-enum { TAG_JOB = 1, TAG_RESULT = 2, TAG_STOP = 3, TAG_CANCEL = 4, TAG_ALIVE = 5 };
+enum { TAG_JOB = 1, TAG_RESULT = 2, TAG_STOP = 3, TAG_CANCEL = 4, TAG_ALIVE = 5, TAG_COMPANION = 6 };
 
 /* The messages, sent as MPI_BYTE (one binary on every rank). */
 typedef struct wire_job {
@@ -28,6 +28,14 @@ typedef struct wire_result {
     int64_t seq;
     study_result res;
 } wire_result;
+
+/* A companion run rank 0 has (computed on some rank): the COMPANION job
+ * that names it and its summary, for the workers' stores (~3.7 kB: sent
+ * eagerly). */
+typedef struct wire_companion {
+    study_job job;
+    eeh_summary s;
+} wire_companion;
 
 /* On the wire a result leaves out the unused ends of its two strings:
  * ~3.6 kB instead of 4.3 kB, under the 4 kB Open MPI sends at once
@@ -478,6 +486,17 @@ int study_mpi_serve(const study_runner *r, MPI_Comm comm)
             MPI_Mrecv(&skip, 1, MPI_INT64_T, &m, MPI_STATUS_IGNORE);
             continue;
         }
+        if (ms.MPI_TAG == TAG_COMPANION && n == (int)sizeof(wire_companion)) {
+            /* a run the jobs to come share: into the store, where they find it */
+            wire_companion wc;
+            MPI_Mrecv(&wc, n, MPI_BYTE, &m, MPI_STATUS_IGNORE);
+            eeh_params p;
+            if (r && !evs && ev && !study_runner_params(r, &wc.job, &p, NULL))
+                eeh_companions_put(study_runner_companions(r), &p,
+                                   wc.job.flags & STUDY_JOB_REFERENCE ? EEH_COMPANION_REFERENCE : EEH_COMPANION_NOEEH,
+                                   &wc.s, NULL);
+            continue;
+        }
         if (ms.MPI_TAG != TAG_JOB || n != (int)sizeof(wire_job)) {
             rc = 1; /* not this build's message (the ranks were checked at start) */
             break;
@@ -617,6 +636,13 @@ typedef struct mpi_backend {
     int ranks_lost;
     long rerun;            /* jobs handed out again because their rank was lost */
     double recent[8];      /* (under mu) s, wall times of the last jobs answered (a ring; 0: not yet) */
+
+    /* companion runs shared by the ranks (share_companions) */
+    uint64_t *shared;      /* eeh_companion_key of every run already handed to the workers (or failed) */
+    size_t n_shared, cap_shared;
+    wire_companion *out;   /* the messages of the current batch's runs, [n_out] */
+    MPI_Request *out_rq;   /* [n_out * size]: to worker k of message j at j * size + k */
+    size_t n_out;
     unsigned long finished; /* (under mu) jobs finished so far: rank 0's thread wakes a napping rank 0 */
 } mpi_backend;
 
@@ -847,10 +873,9 @@ static void nap(mpi_backend *b, waiter *w)
     wait_init(w); /* the fine polling, if it comes to that, starts again from here */
 }
 
-static eeh_status mpi_run(study_backend *base, const study_job *jobs, size_t n, study_result *results,
-                          study_done_fn done, void *user, eeh_error *err)
+static eeh_status run_batch(mpi_backend *b, const study_job *jobs, size_t n, study_result *results,
+                            study_done_fn done, void *user, eeh_error *err)
 {
-    mpi_backend *b = (mpi_backend *)base;
     for (size_t i = 0; i < n; i++) results[i].ran = 0;
     pthread_mutex_lock(&b->mu);
     b->jobs = jobs, b->results = results, b->n = n, b->next = 0, b->running = 0;
@@ -914,6 +939,151 @@ static eeh_status mpi_run(study_backend *base, const study_job *jobs, size_t n, 
     return rs;
 }
 
+static int is_shared(const mpi_backend *b, uint64_t key)
+{
+    for (size_t i = 0; i < b->n_shared; i++)
+        if (b->shared[i] == key) return 1;
+    return 0;
+}
+
+static int add_shared(mpi_backend *b, uint64_t key)
+{
+    if (b->n_shared == b->cap_shared) {
+        size_t cap = b->cap_shared ? 2 * b->cap_shared : 16;
+        uint64_t *v = realloc(b->shared, cap * sizeof *v);
+        if (!v) return 0;
+        b->shared = v, b->cap_shared = cap;
+    }
+    b->shared[b->n_shared++] = key;
+    return 1;
+}
+
+/* The companion runs a batch's jobs share (two-way: the no-EEH run and
+ * the PAF reference, the same for every design that varies only lever
+ * keys): each rank's store would compute each of them on its first job,
+ * every rank at once (the cold start: on 2 ranks twice the runs of the
+ * thread pool, whose threads share one store). Instead, of the runs the
+ * batch's jobs need that the workers have not been given yet, those two or
+ * more jobs need run first as COMPANION jobs spread over the ranks (those
+ * rank 0's store has are not run again, only sent), and rank 0 sends each
+ * one's summary to every worker (eeh_companions_put) before the batch's
+ * jobs go out; the jobs then find them in their stores. The numbers are
+ * those of computing them anywhere (each run is deterministic); a run
+ * that fails is left to the jobs (they fail with its message). At most 64
+ * runs per batch (a batch whose designs vary track keys has a run per
+ * design: nothing to share). */
+enum { SHARE_MAX = 64 };
+
+static eeh_status share_companions(mpi_backend *b, const study_job *jobs, size_t n, eeh_error *err)
+{
+    b->n_out = 0;
+    eeh_companions *cc = study_runner_companions(b->r);
+    if (!b->ev || !cc || !live_workers(b) || n < 2) return EEH_OK;
+    study_job cand[SHARE_MAX];
+    uint64_t key[SHARE_MAX];
+    size_t uses[SHARE_MAX], nc = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (jobs[i].kind != STUDY_JOB_DESIGN && jobs[i].kind != STUDY_JOB_SCENARIO) continue;
+        eeh_params p;
+        int kinds[2];
+        if (study_runner_params(b->r, &jobs[i], &p, NULL)) continue; /* the job fails on its own */
+        int m = eeh_companions_shareable(&p, kinds);
+        for (int k = 0; k < m; k++) {
+            uint64_t h = eeh_companion_key(&p, kinds[k]);
+            if (is_shared(b, h)) continue;
+            size_t c = 0;
+            while (c < nc && key[c] != h) c++;
+            if (c < nc) {
+                uses[c]++;
+                continue;
+            }
+            if (nc == SHARE_MAX) continue;
+            cand[nc] = jobs[i];
+            cand[nc].kind = STUDY_JOB_COMPANION;
+            cand[nc].index = jobs[i].kind == STUDY_JOB_SCENARIO ? jobs[i].index : -1;
+            cand[nc].flags = jobs[i].flags | (kinds[k] == EEH_COMPANION_REFERENCE ? STUDY_JOB_REFERENCE : 0);
+            key[nc] = h, uses[nc] = 1;
+            nc++;
+        }
+    }
+    /* kept: the runs rank 0's store has (sent as they are) and the others
+     * two or more jobs need (run first) */
+    study_result *res = malloc((nc ? nc : 1) * sizeof *res);
+    wire_companion *out = realloc(b->out, (nc ? nc : 1) * sizeof *out);
+    if (out) b->out = out;
+    MPI_Request *out_rq = realloc(b->out_rq, (nc ? nc : 1) * (size_t)b->size * sizeof *out_rq);
+    if (out_rq) b->out_rq = out_rq;
+    if (!res || !out || !out_rq) {
+        free(res);
+        return EEH_OK; /* no sharing: each rank computes the runs itself */
+    }
+    study_job todo[SHARE_MAX];
+    size_t keep = 0, nt = 0, at[SHARE_MAX];
+    for (size_t c = 0; c < nc; c++) {
+        eeh_params p;
+        int kind = cand[c].flags & STUDY_JOB_REFERENCE ? EEH_COMPANION_REFERENCE : EEH_COMPANION_NOEEH;
+        res[keep].ran = 0;
+        int have = !study_runner_params(b->r, &cand[c], &p, NULL) && eeh_companions_find(cc, &p, kind, &res[keep].summary);
+        if (!have && uses[c] < 2) continue;
+        cand[keep] = cand[c], key[keep] = key[c];
+        if (have) res[keep].ran = 1, res[keep].status = EEH_OK;
+        else at[nt] = keep, todo[nt++] = cand[c];
+        keep++;
+    }
+    eeh_status rs = EEH_OK;
+    if (nt) {
+        study_result tres[SHARE_MAX];
+        rs = run_batch(b, todo, nt, tres, NULL, NULL, err);
+        for (size_t t = 0; t < nt; t++) {
+            res[at[t]] = tres[t];
+            if (tres[t].ran) b->base.tally.companion_runs += tres[t].companion_runs, b->base.tally.job_time += tres[t].wall_time;
+        }
+    }
+    for (size_t c = 0; c < keep && !rs; c++) {
+        add_shared(b, key[c]); /* failed or not: not tried again */
+        if (!res[c].ran || res[c].status != EEH_OK) continue;
+        eeh_params p;
+        int kind = cand[c].flags & STUDY_JOB_REFERENCE ? EEH_COMPANION_REFERENCE : EEH_COMPANION_NOEEH;
+        if (study_runner_params(b->r, &cand[c], &p, NULL)) continue;
+        eeh_companions_put(cc, &p, kind, &res[c].summary, NULL); /* computed by a worker: rank 0's threads need it too */
+        wire_companion *wc = &b->out[b->n_out];
+        wc->job = cand[c], wc->s = res[c].summary;
+        for (int k = 0; k < b->size; k++) {
+            MPI_Request *rq = &b->out_rq[b->n_out * (size_t)b->size + (size_t)k];
+            *rq = MPI_REQUEST_NULL;
+            if (k > 0 && !b->w[k].lost) MPI_Isend(wc, (int)sizeof *wc, MPI_BYTE, k, TAG_COMPANION, b->comm, rq);
+        }
+        b->n_out++;
+    }
+    free(res);
+    return rs;
+}
+
+/* The companion messages of this batch have left (or their rank was lost). */
+static void share_done(mpi_backend *b)
+{
+    for (size_t j = 0; j < b->n_out; j++)
+        for (int k = 1; k < b->size; k++) {
+            MPI_Request *rq = &b->out_rq[j * (size_t)b->size + (size_t)k];
+            if (*rq == MPI_REQUEST_NULL) continue;
+            if (b->w[k].lost) MPI_Request_free(rq);
+            else MPI_Wait(rq, MPI_STATUS_IGNORE);
+        }
+    b->n_out = 0;
+}
+
+static eeh_status mpi_run(study_backend *base, const study_job *jobs, size_t n, study_result *results,
+                          study_done_fn done, void *user, eeh_error *err)
+{
+    mpi_backend *b = (mpi_backend *)base;
+    eeh_status rs = share_companions(b, jobs, n, err);
+    if (!rs) rs = run_batch(b, jobs, n, results, done, user, err);
+    else
+        for (size_t i = 0; i < n; i++) results[i].ran = 0;
+    share_done(b);
+    return rs;
+}
+
 static void mpi_destroy(study_backend *base)
 {
     mpi_backend *b = (mpi_backend *)base;
@@ -928,7 +1098,7 @@ static void mpi_destroy(study_backend *base)
     eeh_evaluator_destroy(b->ev);
     pthread_mutex_destroy(&b->mu);
     pthread_cond_destroy(&b->cv);
-    free(b->w), free(b->recvbuf), free(b->pk), free(b->redo);
+    free(b->w), free(b->recvbuf), free(b->pk), free(b->redo), free(b->shared), free(b->out), free(b->out_rq);
     free(b);
 }
 
