@@ -32,7 +32,13 @@ INI
 mpi 3 "$eeh" scan scan.ini --out mpi -q
 same_journal thr/journal-scan.tsv mpi/journal-scan.tsv
 same_report thr/scan.json mpi/scan.json best
-echo "scan: $(($(wc -l < mpi/journal-scan.tsv) - 2)) records, same under mpirun -np 3 as with 2 threads"
+# the companion runs are computed once for all ranks (backend_mpi.c,
+# share_companions), as for the threads' one store: 1 no-EEH run + a PAF
+# reference per harvester.Cl = 4 (each rank would compute its own: up to 12)
+runs() { python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["evaluations"]["companion_runs"])' "$1"; }
+[ "$(runs thr/scan.json)" = 4 ] && [ "$(runs mpi/scan.json)" = 4 ] ||
+  { echo "FAIL: companion runs: $(runs thr/scan.json) with threads, $(runs mpi/scan.json) under MPI (expected 4 and 4)"; exit 1; }
+echo "scan: $(($(wc -l < mpi/journal-scan.tsv) - 2)) records, same under mpirun -np 3 as with 2 threads; 4 companion runs on both"
 
 cat > opt.ini <<'INI'
 [eeh]

@@ -367,6 +367,101 @@ START_TEST(store_shared_by_threads)
 }
 END_TEST
 
+/* Every figure but wall_time bit for bit (NAN = NAN). */
+static void same_summary(const eeh_summary *a, const eeh_summary *b)
+{
+    size_t nf;
+    const eeh_summary_info *t = eeh_summary_table(&nf);
+    for (size_t f = 0; f < nf; f++) {
+        if (!strcmp(t[f].name, "wall_time")) continue;
+        double x = *(const double *)((const char *)a + t[f].offset), y = *(const double *)((const char *)b + t[f].offset);
+        ck_assert_msg((isnan(x) && isnan(y)) || x == y, "%s: %.17g vs %.17g", t[f].name, x, y);
+    }
+}
+
+/* The store between processes (the MPI backend's sharing): the summaries
+ * of a two-way design's companion runs, computed on one store and put into
+ * another, give the second store's evaluations the numbers of computing
+ * them (expected: a private evaluator's, bit for bit), without a run; an
+ * evaluation that needs the no-EEH trace (eeh_evaluate_traces) computes
+ * the run, as the summary alone has none. */
+START_TEST(store_shared_between_processes)
+{
+    eeh_problem pb;
+    eeh_problem_init(&pb);
+    eeh_error err = {0};
+    ck_assert_msg(eeh_problem_parse(&pb, "share.ini", TRACK_BASE, strlen(TRACK_BASE), &err) == EEH_OK, "%s", err.msg);
+    eeh_params p = pb.params, q;
+    int kinds[2];
+    ck_assert_int_eq(eeh_companions_shareable(&p, kinds), 0); /* one-way: its drive is the no-EEH run's trace */
+    q = p, q.mount = EEH_MOUNT_NONE;
+    ck_assert_int_eq(eeh_companions_shareable(&q, kinds), 0);
+    q = p, q.mount = EEH_MOUNT_RAIL;
+    ck_assert_int_eq(eeh_companions_shareable(&q, kinds), 1);
+    ck_assert_int_eq(kinds[0], EEH_COMPANION_NOEEH);
+    p.coupling = EEH_COUPLING_TWO_WAY;
+    ck_assert_int_eq(eeh_companions_shareable(&p, kinds), 2);
+    ck_assert_int_eq(kinds[1], EEH_COMPANION_REFERENCE);
+
+    /* the keys: lever keys change neither run, the harvester only the reference, the speed both */
+    q = p, q.lever_EI = 1.5e4;
+    ck_assert(eeh_companion_key(&q, EEH_COMPANION_NOEEH) == eeh_companion_key(&p, EEH_COMPANION_NOEEH));
+    ck_assert(eeh_companion_key(&q, EEH_COMPANION_REFERENCE) == eeh_companion_key(&p, EEH_COMPANION_REFERENCE));
+    ck_assert(eeh_companion_key(&p, EEH_COMPANION_NOEEH) != eeh_companion_key(&p, EEH_COMPANION_REFERENCE));
+    q = p, q.Cl = 200;
+    ck_assert(eeh_companion_key(&q, EEH_COMPANION_NOEEH) == eeh_companion_key(&p, EEH_COMPANION_NOEEH));
+    ck_assert(eeh_companion_key(&q, EEH_COMPANION_REFERENCE) != eeh_companion_key(&p, EEH_COMPANION_REFERENCE));
+    q = p, q.speed = 70;
+    ck_assert(eeh_companion_key(&q, EEH_COMPANION_NOEEH) != eeh_companion_key(&p, EEH_COMPANION_NOEEH));
+
+    /* "rank 1" computes both runs */
+    eeh_companions *c1, *c2;
+    eeh_evaluator *e1, *e2, *priv;
+    ck_assert(eeh_companions_create(&c1, 0, &err) == EEH_OK && eeh_companions_create(&c2, 0, &err) == EEH_OK);
+    ck_assert(eeh_evaluator_create_shared(&e1, c1, &err) == EEH_OK && eeh_evaluator_create_shared(&e2, c2, &err) == EEH_OK);
+    eeh_summary s[2], got;
+    for (int k = 0; k < 2; k++) ck_assert_msg(eeh_companion_run(e1, &p, kinds[k], &s[k], &err) == EEH_OK, "%s", err.msg);
+    ck_assert_int_eq(eeh_evaluator_companion_runs(e1), 2);
+    ck_assert(eeh_companion_run(e1, &p, kinds[0], &got, &err) == EEH_OK); /* from the store */
+    ck_assert_int_eq(eeh_evaluator_companion_runs(e1), 2);
+    same_summary(&got, &s[0]);
+
+    /* "rank 0" puts them into its store, for a design of another lever */
+    q = p, q.lever_EI = 1.5e4;
+    ck_assert(!eeh_companions_find(c2, &q, EEH_COMPANION_NOEEH, NULL));
+    for (int k = 0; k < 2; k++) ck_assert(eeh_companions_put(c2, &q, kinds[k], &s[k], &err) == EEH_OK);
+    ck_assert(eeh_companions_put(c2, &q, kinds[0], &s[0], &err) == EEH_OK); /* a second put: nothing */
+    for (int k = 0; k < 2; k++) {
+        ck_assert(eeh_companions_find(c2, &q, kinds[k], &got));
+        same_summary(&got, &s[k]);
+    }
+    long runs, hits;
+    eeh_companions_counts(c2, &runs, &hits);
+    ck_assert_int_eq(runs, 0);
+    ck_assert_int_eq(hits, 0);
+    eeh_summary a, b;
+    ck_assert_msg(eeh_evaluate(e2, &q, NULL, &a, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_int_eq(eeh_evaluator_companion_runs(e2), 0); /* both from the summaries put */
+    ck_assert(eeh_evaluator_create(&priv, &err) == EEH_OK);
+    ck_assert(eeh_evaluate(priv, &q, NULL, &b, &err) == EEH_OK);
+    ck_assert_int_eq(eeh_evaluator_companion_runs(priv), 2);
+    same_summary(&a, &b);
+    ck_assert(isfinite(a.paf) && isfinite(a.force_increase));
+
+    /* the no-EEH trace: not in a summary, so that run is computed */
+    eeh_trace tr = {0}, tn = {0};
+    ck_assert(eeh_evaluate_traces(e2, &q, &tr, &tn, &a, &err) == EEH_OK);
+    ck_assert_int_eq(eeh_evaluator_companion_runs(e2), 1);
+    ck_assert(tn.n_samples > 0);
+    same_summary(&a, &b);
+    eeh_trace_free(&tr), eeh_trace_free(&tn);
+
+    eeh_evaluator_destroy(e1), eeh_evaluator_destroy(e2), eeh_evaluator_destroy(priv);
+    eeh_companions_destroy(c1), eeh_companions_destroy(c2);
+    eeh_problem_free(&pb);
+}
+END_TEST
+
 /* ---- bad input: one line, FILE:LINE, section, key ---- */
 
 #define VX "[run]\nkind = analytic\n[variable analytic.x]\nlower = 0\nupper = 1\n[objective]\nminimize = analytic_q\n"
@@ -486,6 +581,7 @@ int main(void)
     tcase_add_loop_test(tc, bad_scenario_input, 0, (int)(sizeof bads / sizeof bads[0]));
     tcase_add_test(tc, bad_scenario_cli);
     tcase_add_test(tc, store_shared_by_threads);
+    tcase_add_test(tc, store_shared_between_processes);
     tcase_add_test(tc, companions_once_and_aggregate_equals_simulate);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
