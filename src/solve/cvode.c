@@ -558,8 +558,21 @@ eeh_status eeh_cvode_run(const eeh_model *m, const double *q0, const double *v0,
             st = eeh_fail(err, EEH_E_DIVERGED, "simulation diverged at t = %.6g s", tret);
             goto done;
         }
-        if (rhs(tret, y, yd, &d)) {
+        if (rhs(tret, y, yd, &d)) { /* the forces (d.P) and gaps (d.g) at the output state */
             st = eeh_fail(err, EEH_E_DIVERGED, "simulation diverged at t = %.6g s", tret);
+            goto done;
+        }
+        /* The accelerations: the derivative of CVODE's own interpolant of
+         * the velocities at tout, not the right-hand side at the
+         * interpolated state. That state is an interpolant between steps,
+         * and the stiff terms (rail pads, Hertz contact) turn its small
+         * error into one-sample spikes of the rail acceleration: the
+         * default problem's rail_acc_max read 29.3 m/s^2 at dt = 1e-4 s
+         * against 15.4-15.6 m/s^2 at finer dt (tests/solve/
+         * test_integrators_agree.c). Forces and gaps are smooth in the
+         * state and stay those of the RHS. */
+        if (CVodeGetDky(mem, tret, 1, yd) != CV_SUCCESS) {
+            st = eeh_fail(err, EEH_E_SOLVER, "cvode: no interpolant at t = %.6g s", tret);
             goto done;
         }
         if (obs->sample(obs->ctx, tret, yv, yv + n, a, d.P, d.g)) goto done;

@@ -82,12 +82,51 @@ END_TEST
 START_TEST(newmark_and_cvode_agree_train) { agree("2", "0.15"); }
 END_TEST
 
+/* The rail acceleration at the observation point, converged in solver.dt:
+ * CVODE at the default dt = 1e-4 s against CVODE at 2.5e-5 s (the
+ * reference: a convergence study; 5e-5 s gives the same to 0.2 %),
+ * rail_acc_max and rail_acc_rms within 2 % and 1 %. Measured (main at
+ * 0294316 with this fix): max 15.568 / 15.549 / 15.581 m/s^2 and rms
+ * 4.4685 / 4.4652 / 4.4643 m/s^2 at 1e-4 / 5e-5 / 2.5e-5 s. Before the
+ * fix (accelerations from the right-hand side at CVODE's interpolated
+ * output state, solve/cvode.c) one sample read 28.2 m/s^2 at 1e-4 s.
+ * Newmark (average acceleration) is pinned too, with what it is known to
+ * carry: an odd-even oscillation of its accelerations at the step's
+ * Nyquist frequency, which puts its rms at 1e-4 s 1.3 % and its max 6.6 %
+ * above the converged values (max 16.60 / 16.19 / 16.09 m/s^2 at the
+ * three dt: it converges slowly); tolerances 2 % and 8 %. */
+static void acc_run(const char *integrator, const char *dt, eeh_summary *s)
+{
+    eeh_params p;
+    problem(&p, integrator, "1", "0");
+    SET(&p, "solver.dt", dt);
+    eeh_error err = {0};
+    ck_assert_msg(eeh_run(&p, NULL, s, &err) == EEH_OK, "%s at dt %s: %s", integrator, dt, err.msg);
+}
+
+START_TEST(rail_acceleration_converged)
+{
+    eeh_summary c1, cf, n1;
+    acc_run("cvode", "1e-4", &c1);
+    acc_run("cvode", "2.5e-5", &cf);
+    acc_run("newmark", "1e-4", &n1);
+    printf("rail acceleration: max %.4f (cvode 1e-4), %.4f (cvode 2.5e-5), %.4f (newmark 1e-4) m/s^2; rms %.4f, "
+           "%.4f, %.4f m/s^2\n",
+           c1.rail_acc_max, cf.rail_acc_max, n1.rail_acc_max, c1.rail_acc_rms, cf.rail_acc_rms, n1.rail_acc_rms);
+    ck_assert_double_eq_tol(c1.rail_acc_max / cf.rail_acc_max, 1.0, 0.02);
+    ck_assert_double_eq_tol(c1.rail_acc_rms / cf.rail_acc_rms, 1.0, 0.01);
+    ck_assert_double_eq_tol(n1.rail_acc_rms / cf.rail_acc_rms, 1.0, 0.02);
+    ck_assert_double_eq_tol(n1.rail_acc_max / cf.rail_acc_max, 1.0, 0.08);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("integrators_agree");
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, newmark_and_cvode_agree);
     tcase_add_test(tc, newmark_and_cvode_agree_train);
+    tcase_add_test(tc, rail_acceleration_converged);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }
