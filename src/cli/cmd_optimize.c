@@ -215,8 +215,10 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
     }
     int wrote = r.found || which == EEH_CMD_PARETO;
     if (!o.quiet)
-        printf("%ld evaluations simulated (%ld from the journal, %ld cache hits, %ld failed), %.2f s; %s%s%s\n",
+        printf("%ld evaluations simulated (%ld from the journal, %ld cache hits, %ld failed), %.2f s on %d %s; %s%s%s\n",
                r.counts.simulated, r.counts.resumed, r.counts.cache_hits, r.counts.failed, r.wall_time,
+               r.counts.workers, !strcmp(r.counts.backend, "mpi") ? (r.counts.workers == 1 ? "MPI rank" : "MPI ranks")
+                                 : r.counts.workers == 1 ? "thread" : "threads",
                wrote ? "report in " : "no report written", wrote ? dir : "", wrote ? "/" : "");
     else if (!r.found)
         fprintf(stderr, "eeh %s: no successful evaluation; %s%s%s\n", names[which], wrote ? "report in " : "no report written",
