@@ -279,15 +279,17 @@ static int is_lost(study_mpi_session *s, int k)
 static void *watch_main(void *arg)
 {
     study_mpi_session *s = arg;
+    double stalled = 0; /* s this process stood still longest (SIGSTOP, a frozen node) between two looks */
     pthread_mutex_lock(&s->mu);
     for (;;) {
         struct timespec until;
         clock_gettime(CLOCK_REALTIME, &until);
-        double t = until.tv_sec + until.tv_nsec * 1e-9 + s->period;
+        double t = until.tv_sec + until.tv_nsec * 1e-9 + s->period, t0 = study_now();
         until.tv_sec = (time_t)t;
         until.tv_nsec = (long)((t - (double)until.tv_sec) * 1e9);
         while (!s->quit && pthread_cond_timedwait(&s->cv, &s->mu, &until) != ETIMEDOUT) {}
         if (s->quit) break;
+        if (study_now() - t0 - s->period > stalled) stalled = study_now() - t0 - s->period;
         pthread_mutex_unlock(&s->mu);
 
         for (int k = 0; k < s->size; k++) {
@@ -323,6 +325,15 @@ static void *watch_main(void *arg)
                 snprintf(s->why[k], sizeof s->why[k], "silent for %.0f s", now - s->heard[k]);
             if (s->rank == 0 && s->tolerate && s->keep_alive) continue; /* the backend takes it from here */
             const rank_id *p = &s->id[k];
+            if (s->rank != 0 && gone && s->keep_alive && stalled > s->timeout) {
+                /* this rank stood still longer than rank 0 waits: rank 0 gave it up (its jobs ran on the
+                 * other ranks), and has ended since; nothing of this rank's is wanted */
+                if (s->tty >= 0)
+                    dprintf(s->tty, "eeh: MPI rank %d stood still for %.1f s (EEH_MPI_TIMEOUT: %.0f s): rank 0 (pid %lld on "
+                                    "%s) gave it up and has ended since; exiting\n",
+                            s->rank, stalled, s->timeout, (long long)p->pid, p->host);
+                _exit(1);
+            }
             if (s->rank == 0)
                 fprintf(stderr, "eeh: MPI rank %d (pid %lld on %s) lost %s(%s); ending the job\n", k, (long long)p->pid,
                         p->host, s->tolerate ? "without mpirun --enable-recovery " : "before the study began ",

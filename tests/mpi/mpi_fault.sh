@@ -70,4 +70,8 @@ for _ in $(seq 1 1200); do [ -d /proc/$r0 ] || break; sleep 0.1; done # rank 0 d
 kill -CONT "$victim" # it ends by itself: the stop rank 0 sent it, or rank 0 gone
 wait $job || { echo "FAIL: mpirun --enable-recovery failed after a worker was stopped"; cat stop.out; exit 1; }
 grep -q "lost: silent for [0-9]* s" stop.out || { echo "FAIL: the stopped rank was not seen silent"; cat stop.out; exit 1; }
+# continued after rank 0 ended, it finds rank 0's STOP and says so, instead of "rank 0 lost" and an MPI_Abort
+if grep -q "rank 0 (pid [0-9]* on .*) lost\|MPI_ABORT was invoked" stop.out; then
+  echo "FAIL: the continued rank reported rank 0 lost / aborted after a finished study"; cat stop.out; exit 1
+fi
 check stop "SIGSTOP of rank 2 after $kept records (EEH_MPI_TIMEOUT=3)"
