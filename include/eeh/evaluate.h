@@ -51,22 +51,24 @@ long eeh_evaluator_companion_runs(const eeh_evaluator *ev);
 
 /* ---- companion runs shared between processes (the MPI backend) ----
  * A store in another process cannot be shared, but its finished runs can:
- * the summary of a companion run is all a two-way evaluation takes from it
- * (one-way takes the no-EEH run's trace, its drive, which stays where it
- * was computed). So one process computes a run, and the others put its
- * summary into their stores; an evaluation needing the run then finds it
- * there, and the numbers are those of computing it (every run is
- * deterministic). */
-enum { EEH_COMPANION_NOEEH = 0, EEH_COMPANION_REFERENCE = 1 };
+ * a two-way evaluation takes only the summary of its companion runs, a
+ * one-way evaluation the no-EEH run's summary and trace (its drive). So
+ * one process computes a run, and the others put it into their stores; an
+ * evaluation needing the run then finds it there, and the numbers are
+ * those of computing it (every run is deterministic). */
+enum {
+    EEH_COMPANION_NOEEH = 0,     /* the no-EEH run (eeh.mount = none), its summary */
+    EEH_COMPANION_REFERENCE = 1, /* the PAF reference (eeh.mount = rail), its summary */
+    EEH_COMPANION_DRIVE = 2      /* the no-EEH run with its trace: one-way coupling's drive */
+};
 
-/* The companion runs an eeh_evaluate of p takes only the summary of,
- * into kinds[0..return) (EEH_COMPANION_*): the no-EEH run and, with
- * eeh.mount = lever, the PAF reference of a two-way evaluation (or of a
- * rail harvester); none for one-way coupling, eeh.mount = none, run kinds
- * shaker and analytic. */
+/* The companion runs an eeh_evaluate of p needs, into kinds[0..return)
+ * (EEH_COMPANION_*): two-way (or a rail harvester) the no-EEH run and,
+ * with eeh.mount = lever, the PAF reference; one-way the drive; none for
+ * eeh.mount = none, run kinds shaker and analytic. */
 int eeh_companions_shareable(const eeh_params *p, int kinds[2]);
-/* The store's key of companion run `kind` of p: equal for two parameter
- * sets that have the same run (a hash: confirm with eeh_companions_find). */
+/* A key of companion run `kind` of p: equal for two parameter sets that
+ * have the same run (a hash: confirm with eeh_companions_find). */
 uint64_t eeh_companion_key(const eeh_params *p, int kind);
 /* Companion run `kind` of p, from ev's store or computed now (and kept
  * there): its summary in *s. */
@@ -74,11 +76,21 @@ eeh_status eeh_companion_run(eeh_evaluator *ev, const eeh_params *p, int kind, e
 /* 1 if c holds companion run `kind` of p, finished (its summary in *s;
  * s may be NULL); else 0. */
 int eeh_companions_find(eeh_companions *c, const eeh_params *p, int kind, eeh_summary *s);
-/* Put the summary s of companion run `kind` of p, computed elsewhere, into
- * c (nothing if c has that run already); an evaluation that needs only its
- * summary takes it from there. Counted neither as a run nor a hit. */
+/* Put the summary s of companion run `kind` of p (not a drive), computed
+ * elsewhere, into c (nothing if c has that run already). Counted neither
+ * as a run nor a hit. */
 eeh_status eeh_companions_put(eeh_companions *c, const eeh_params *p, int kind, const eeh_summary *s,
                               eeh_error *err);
+/* Companion run `kind` of p as bytes for another process running the
+ * same eeh (*buf: malloc'd, *len bytes; the summary, and a drive's trace);
+ * EEH_E_INPUT if c does not hold it. */
+eeh_status eeh_companions_export(eeh_companions *c, const eeh_params *p, int kind, void **buf, size_t *len,
+                                 eeh_error *err);
+/* Put the run eeh_companions_export wrote for the same p and kind into c
+ * (nothing if c has it already); EEH_E_INPUT for bytes that are not such
+ * an export. */
+eeh_status eeh_companions_import(eeh_companions *c, const eeh_params *p, int kind, const void *buf, size_t len,
+                                 eeh_error *err);
 
 /* Evaluate; tr (may be NULL) receives the main run's trace (one-way: the
  * lever run's channels; shaker: the magnet's). ev may be NULL for run kinds

@@ -27,6 +27,34 @@ static int add(eeh_trace *tr, const char *name, const char *unit)
     return c;
 }
 
+/* every other name and unit eeh_recorder_init gives a channel */
+static const char *const fixed_names[] = {"t",     "x_front", "z_rail", "v_rail", "a_rail",      "a_body",     "F_pad",
+                                          "z_slab", "v_slab", "a_slab", "z_tip",  "v_tip", "F_harvester", "P_electric",
+                                          "I_coil", "U_oc",   "U_load", "M_lever"};
+static const char *const fixed_units[] = {"s", "m", "m/s", "m/s^2", "N", "W", "A", "V", "N m"};
+
+static const char *find_in(const char *const *t, size_t n, const char *x)
+{
+    for (size_t i = 0; i < n; i++)
+        if (!strcmp(t[i], x)) return t[i];
+    return NULL;
+}
+
+int eeh_recorder_static_names(eeh_trace *tr)
+{
+    for (size_t c = 0; c < tr->n_channels; c++) {
+        const char *n = tr->names[c], *u = tr->units[c];
+        const char *sn = find_in(fixed_names, sizeof fixed_names / sizeof *fixed_names, n);
+        if (!sn) sn = find_in(wname_F, EEH_MAX_WHEELS, n);
+        if (!sn) sn = find_in(wname_r, EEH_MAX_WHEELS, n);
+        for (int j = 0; !sn && j < EEH_CH_COUNT; j++) sn = find_in(eeh_ch_name[j], EEH_MAX_EEH, n);
+        const char *su = find_in(fixed_units, sizeof fixed_units / sizeof *fixed_units, u);
+        if (!sn || !su) return -1;
+        tr->names[c] = sn, tr->units[c] = su;
+    }
+    return 0;
+}
+
 /* the harvester of the array at place k (attachment k), NULL without */
 static const eeh_attachment *array_harvester(const eeh_model *m, int k)
 {

@@ -27,6 +27,11 @@ typedef struct eeh_recorder {
 
 /* Define the channels of the model's run; tr is emptied. */
 int eeh_recorder_init(eeh_recorder *rec, const eeh_model *m, eeh_trace *tr);
+/* Point every name and unit of tr (strings of any lifetime, e.g. a trace
+ * received from another process) to the static string of the same text
+ * that eeh_recorder_init uses, as eeh_trace asks; -1 if one is not a name
+ * or unit a recorder gives (tr then partly converted). */
+int eeh_recorder_static_names(eeh_trace *tr);
 /* The observer callback for the integrators (ctx = eeh_recorder *). */
 int eeh_recorder_sample(void *ctx, double t, const double *q, const double *v, const double *a, const double *P,
                         const eeh_cgeom *g);

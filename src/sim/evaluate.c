@@ -31,6 +31,7 @@
 #include "eeh/modes.h"
 #include "model/lever.h"
 #include "observe/harvest.h"
+#include "observe/record.h"
 #include "sim/companion.h"
 
 /* One companion run in a store: its parameters (mount and coupling already
@@ -348,7 +349,10 @@ static int kind_mount(int kind) { return kind == EEH_COMPANION_REFERENCE ? EEH_M
 int eeh_companions_shareable(const eeh_params *p, int kinds[2])
 {
     if (p->run_kind != EEH_RUN_TRACK || p->mount == EEH_MOUNT_NONE) return 0;
-    if (p->mount != EEH_MOUNT_RAIL && p->coupling == EEH_COUPLING_ONE_WAY) return 0;
+    if (p->mount != EEH_MOUNT_RAIL && p->coupling == EEH_COUPLING_ONE_WAY) {
+        kinds[0] = EEH_COMPANION_DRIVE;
+        return 1;
+    }
     int n = 0;
     kinds[n++] = EEH_COMPANION_NOEEH;
     if (p->mount == EEH_MOUNT_LEVER) kinds[n++] = EEH_COMPANION_REFERENCE;
@@ -357,48 +361,57 @@ int eeh_companions_shareable(const eeh_params *p, int kinds[2])
 
 uint64_t eeh_companion_key(const eeh_params *p, int kind)
 {
-    return params_key(p, kind_mount(kind) == EEH_MOUNT_NONE) * 2 + (uint64_t)(kind == EEH_COMPANION_REFERENCE);
+    return params_key(p, kind_mount(kind) == EEH_MOUNT_NONE) * 4 + (uint64_t)(kind & 3);
 }
 
 eeh_status eeh_companion_run(eeh_evaluator *ev, const eeh_params *p, int kind, eeh_summary *s, eeh_error *err)
 {
     comp_entry *en = NULL;
-    eeh_status st = companion(ev, ev->cc, p, kind_mount(kind), 0, &en, err);
+    eeh_status st = companion(ev, ev->cc, p, kind_mount(kind), kind == EEH_COMPANION_DRIVE, &en, err);
     if (st == EEH_OK) *s = en->s;
     release(ev->cc, en);
     return st;
 }
 
-/* The finished entry of run mount of p in c, or NULL (under c->mu) */
-static comp_entry *find_done(eeh_companions *c, const eeh_params *p, int mount)
+/* The finished entry of companion run `kind` of p in c (DRIVE: with its
+ * trace), or NULL (under c->mu) */
+static comp_entry *find_done(eeh_companions *c, const eeh_params *p, int kind)
 {
-    int skip_h = mount == EEH_MOUNT_NONE;
+    int mount = kind_mount(kind), skip_h = mount == EEH_MOUNT_NONE;
     uint64_t key = params_key(p, skip_h);
     for (comp_entry *en = c->head; en; en = en->next)
-        if (en->done && en->mount == mount && en->key == key && same_params(&en->p, p, skip_h)) return en;
+        if (en->done && en->mount == mount && en->key == key && (en->has_trace || kind != EEH_COMPANION_DRIVE) &&
+            same_params(&en->p, p, skip_h))
+            return en;
     return NULL;
 }
 
 int eeh_companions_find(eeh_companions *c, const eeh_params *p, int kind, eeh_summary *s)
 {
     pthread_mutex_lock(&c->mu);
-    comp_entry *en = find_done(c, p, kind_mount(kind));
+    comp_entry *en = find_done(c, p, kind);
     if (en && s) *s = en->s;
     pthread_mutex_unlock(&c->mu);
     return en != NULL;
 }
 
-eeh_status eeh_companions_put(eeh_companions *c, const eeh_params *p, int kind, const eeh_summary *s, eeh_error *err)
+/* A finished entry for run `kind` of p with summary s and (DRIVE) the
+ * trace *tr, whose data it takes over (tr is left empty); nothing if c has
+ * the run already. */
+static eeh_status insert_done(eeh_companions *c, const eeh_params *p, int kind, const eeh_summary *s, eeh_trace *tr,
+                              eeh_error *err)
 {
     int mount = kind_mount(kind);
     pthread_mutex_lock(&c->mu);
-    if (find_done(c, p, mount)) {
+    if (find_done(c, p, kind)) {
         pthread_mutex_unlock(&c->mu);
+        if (tr) eeh_trace_free(tr);
         return EEH_OK;
     }
     comp_entry *en = calloc(1, sizeof *en);
     if (!en) {
         pthread_mutex_unlock(&c->mu);
+        if (tr) eeh_trace_free(tr);
         return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     }
     en->done = 1;
@@ -408,6 +421,11 @@ eeh_status eeh_companions_put(eeh_companions *c, const eeh_params *p, int kind, 
     en->p.mount = mount;
     en->p.coupling = EEH_COUPLING_TWO_WAY;
     en->s = *s;
+    if (tr) {
+        en->tr = *tr;
+        en->has_trace = 1;
+        memset(tr, 0, sizeof *tr);
+    }
     en->used = ++c->tick;
     en->next = c->head;
     c->head = en;
@@ -416,6 +434,95 @@ eeh_status eeh_companions_put(eeh_companions *c, const eeh_params *p, int kind, 
     pthread_cond_broadcast(&c->cv);
     pthread_mutex_unlock(&c->mu);
     return EEH_OK;
+}
+
+eeh_status eeh_companions_put(eeh_companions *c, const eeh_params *p, int kind, const eeh_summary *s, eeh_error *err)
+{
+    if (kind == EEH_COMPANION_DRIVE)
+        return eeh_fail(err, EEH_E_INPUT, "eeh_companions_put: a drive has a trace (eeh_companions_import)");
+    return insert_done(c, p, kind, s, NULL, err);
+}
+
+/* The bytes of an exported run: a header, the summary, and for a drive
+ * n_samples, n_channels, the names and units (NUL-terminated, in column
+ * order) and the samples (doubles, row-major). One binary on both sides. */
+enum { EXPORT_MAGIC = 0x45454843 /* "EEHC" */ };
+typedef struct export_head {
+    uint32_t magic;
+    int32_t kind;
+    uint64_t n_samples, n_channels, text; /* text: bytes of the names and units */
+} export_head;
+
+eeh_status eeh_companions_export(eeh_companions *c, const eeh_params *p, int kind, void **buf, size_t *len,
+                                 eeh_error *err)
+{
+    *buf = NULL, *len = 0;
+    pthread_mutex_lock(&c->mu);
+    comp_entry *en = find_done(c, p, kind);
+    if (!en) {
+        pthread_mutex_unlock(&c->mu);
+        return eeh_fail(err, EEH_E_INPUT, "eeh_companions_export: the store does not hold that run");
+    }
+    export_head h = {EXPORT_MAGIC, kind, 0, 0, 0};
+    const eeh_trace *tr = kind == EEH_COMPANION_DRIVE ? &en->tr : NULL;
+    if (tr) {
+        h.n_samples = tr->n_samples, h.n_channels = tr->n_channels;
+        for (size_t k = 0; k < tr->n_channels; k++) h.text += strlen(tr->names[k]) + strlen(tr->units[k]) + 2;
+    }
+    size_t data = (size_t)(h.n_samples * h.n_channels) * sizeof(double);
+    size_t n = sizeof h + sizeof en->s + (size_t)h.text + data;
+    char *b = malloc(n), *q = b;
+    if (!b) {
+        pthread_mutex_unlock(&c->mu);
+        return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    }
+    memcpy(q, &h, sizeof h), q += sizeof h;
+    memcpy(q, &en->s, sizeof en->s), q += sizeof en->s;
+    if (tr) {
+        for (size_t k = 0; k < tr->n_channels; k++) q = stpcpy(q, tr->names[k]) + 1;
+        for (size_t k = 0; k < tr->n_channels; k++) q = stpcpy(q, tr->units[k]) + 1;
+        memcpy(q, tr->data, data);
+    }
+    pthread_mutex_unlock(&c->mu);
+    *buf = b, *len = n;
+    return EEH_OK;
+}
+
+eeh_status eeh_companions_import(eeh_companions *c, const eeh_params *p, int kind, const void *buf, size_t len,
+                                 eeh_error *err)
+{
+    const char *b = buf, *end = b + len, *q = b;
+    export_head h;
+    eeh_summary s;
+    if (len < sizeof h + sizeof s) return eeh_fail(err, EEH_E_INPUT, "eeh_companions_import: %zu bytes: too short", len);
+    memcpy(&h, q, sizeof h), q += sizeof h;
+    memcpy(&s, q, sizeof s), q += sizeof s;
+    int drive = kind == EEH_COMPANION_DRIVE;
+    if (h.magic != EXPORT_MAGIC || h.kind != kind || (drive && (h.n_channels == 0 || h.n_channels > EEH_TRACE_CHANNELS)) ||
+        (!drive && (h.n_samples || h.n_channels || h.text)) || h.text > (uint64_t)(end - q) ||
+        (h.n_channels && h.n_samples > (uint64_t)(end - q) / h.n_channels / sizeof(double)) ||
+        (uint64_t)(end - q) != h.text + h.n_samples * h.n_channels * sizeof(double))
+        return eeh_fail(err, EEH_E_INPUT, "eeh_companions_import: not an export of this kind of run (%zu bytes)", len);
+    if (!drive) return insert_done(c, p, kind, &s, NULL, err);
+    eeh_trace tr;
+    memset(&tr, 0, sizeof tr);
+    tr.n_channels = (size_t)h.n_channels;
+    const char *t = q, *tend = q + h.text;
+    for (size_t k = 0; k < 2 * tr.n_channels; k++) {
+        const char *z = memchr(t, '\0', (size_t)(tend - t));
+        if (!z) return eeh_fail(err, EEH_E_INPUT, "eeh_companions_import: channel names cut short");
+        if (k < tr.n_channels) tr.names[k] = t;
+        else tr.units[k - tr.n_channels] = t;
+        t = z + 1;
+    }
+    if (t != tend || eeh_recorder_static_names(&tr))
+        return eeh_fail(err, EEH_E_INPUT, "eeh_companions_import: a channel this eeh does not record");
+    size_t data = (size_t)(h.n_samples * h.n_channels) * sizeof(double);
+    tr.data = malloc(data ? data : 1);
+    if (!tr.data) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    memcpy(tr.data, tend, data);
+    tr.n_samples = tr.cap = (size_t)h.n_samples;
+    return insert_done(c, p, kind, &s, &tr, err);
 }
 
 /* the vehicle-track part of a summary (everything before the harvester

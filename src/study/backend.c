@@ -117,9 +117,7 @@ void study_runner_run(const study_runner *r, eeh_evaluator *ev, const study_job 
                                       res->infeasible, sizeof res->infeasible, &err);
             break;
         case STUDY_JOB_COMPANION:
-            rs = ev ? eeh_companion_run(ev, &p,
-                                        job->flags & STUDY_JOB_REFERENCE ? EEH_COMPANION_REFERENCE : EEH_COMPANION_NOEEH,
-                                        &res->summary, &err)
+            rs = ev ? eeh_companion_run(ev, &p, study_job_companion(job), &res->summary, &err)
                     : eeh_fail(&err, EEH_E_INPUT, "a companion run needs an evaluator");
             break;
         default:

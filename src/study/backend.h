@@ -32,10 +32,11 @@
  *                       value, runs. A calibration design is n_targets jobs.
  *   STUDY_JOB_COMPANION a companion run of the design (index -1) or of
  *                       scenario `index` at x (flag STUDY_JOB_REFERENCE: the
- *                       PAF reference, else the no-EEH run), on the worker's
+ *                       PAF reference, STUDY_JOB_DRIVE: the no-EEH run with
+ *                       its trace, else the no-EEH run), on the worker's
  *                       companion store; summary (the run's own). The MPI
- *                       backend's way of computing a run shared by a batch's
- *                       jobs once for every rank (eeh_companions_put).
+ *                       backend's way of naming a run shared by a batch's
+ *                       jobs, computed once for every rank.
  *   flag STUDY_JOB_TWO_WAY: eeh.coupling = two_way before x (the two-way
  *                       confirmations of a one-way search).
  * The [traffic] figures (energy_per_day, power_day_mean) are filled by the
@@ -65,15 +66,23 @@
 /* ---- jobs and results ---- */
 
 enum { STUDY_JOB_DESIGN = 0, STUDY_JOB_SCENARIO = 1, STUDY_JOB_TARGET = 2, STUDY_JOB_COMPANION = 3 };
-enum { STUDY_JOB_TWO_WAY = 1, STUDY_JOB_REFERENCE = 2 };
+enum { STUDY_JOB_TWO_WAY = 1, STUDY_JOB_REFERENCE = 2, STUDY_JOB_DRIVE = 4 };
 
 typedef struct study_job {
     int kind;                     /* STUDY_JOB_* */
     int index;                    /* scenario (SCENARIO, COMPANION: -1 = none) or target (TARGET) index; 0 for DESIGN */
-    int flags;                    /* STUDY_JOB_TWO_WAY, STUDY_JOB_REFERENCE */
+    int flags;                    /* STUDY_JOB_TWO_WAY, STUDY_JOB_REFERENCE, STUDY_JOB_DRIVE */
     int n_var;                    /* entries of x used (the problem's n_var) */
     double x[EEH_STUDY_MAX_VARS]; /* the design, each variable in its own unit (already rounded to its step) */
 } study_job;
+
+/* The EEH_COMPANION_* run a COMPANION job names. */
+static inline int study_job_companion(const study_job *j)
+{
+    return j->flags & STUDY_JOB_REFERENCE ? EEH_COMPANION_REFERENCE
+           : j->flags & STUDY_JOB_DRIVE   ? EEH_COMPANION_DRIVE
+                                          : EEH_COMPANION_NOEEH;
+}
 
 typedef struct study_result {
     int ran;                      /* 1: the job was run; 0: cancelled before it started (nothing else is set) */

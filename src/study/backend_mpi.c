@@ -1,6 +1,7 @@
 /* backend_mpi.c: the MPI backend (study/backend_mpi.h; compiled only with
  * -DEEH_MPI=ON). */
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -29,13 +30,9 @@ typedef struct wire_result {
     study_result res;
 } wire_result;
 
-/* A companion run rank 0 has (computed on some rank): the COMPANION job
- * that names it and its summary, for the workers' stores (~3.7 kB: sent
- * eagerly). */
-typedef struct wire_companion {
-    study_job job;
-    eeh_summary s;
-} wire_companion;
+/* A companion run rank 0 has (computed on some rank), for the workers'
+ * stores: the COMPANION job that names it, then eeh_companions_export's
+ * bytes (a summary: ~3.7 kB, sent eagerly; a drive: its trace too). */
 
 /* On the wire a result leaves out the unused ends of its two strings:
  * ~3.6 kB instead of 4.3 kB, under the 4 kB Open MPI sends at once
@@ -289,7 +286,8 @@ static void *watch_main(void *arg)
         until.tv_nsec = (long)((t - (double)until.tv_sec) * 1e9);
         while (!s->quit && pthread_cond_timedwait(&s->cv, &s->mu, &until) != ETIMEDOUT) {}
         if (s->quit) break;
-        if (study_now() - t0 - s->period > stalled) stalled = study_now() - t0 - s->period;
+        double woke = study_now(); /* the look's work takes milliseconds: more is standing still too */
+        if (woke - t0 - s->period > stalled) stalled = woke - t0 - s->period;
         pthread_mutex_unlock(&s->mu);
 
         for (int k = 0; k < s->size; k++) {
@@ -313,6 +311,7 @@ static void *watch_main(void *arg)
 
         pthread_mutex_lock(&s->mu);
         double now = study_now();
+        if (now - woke > stalled) stalled = now - woke;
         for (int k = 0; k < s->size; k++) {
             if (k == s->rank || (s->rank != 0 && k != 0) || s->lost[k]) continue;
             int gone = proc_gone(s, k);
@@ -325,9 +324,10 @@ static void *watch_main(void *arg)
                 snprintf(s->why[k], sizeof s->why[k], "silent for %.0f s", now - s->heard[k]);
             if (s->rank == 0 && s->tolerate && s->keep_alive) continue; /* the backend takes it from here */
             const rank_id *p = &s->id[k];
-            if (s->rank != 0 && gone && s->keep_alive && stalled > s->timeout) {
-                /* this rank stood still longer than rank 0 waits: rank 0 gave it up (its jobs ran on the
-                 * other ranks), and has ended since; nothing of this rank's is wanted */
+            if (s->rank != 0 && gone && s->keep_alive && stalled > s->timeout - 2 * s->period) {
+                /* this rank stood still about as long as rank 0 waits (its last heartbeat left up to a period
+                 * before it stopped, and a period passes between two looks): rank 0 gave it up (its jobs ran
+                 * on the other ranks), and has ended since; nothing of this rank's is wanted */
                 if (s->tty >= 0)
                     dprintf(s->tty, "eeh: MPI rank %d stood still for %.1f s (EEH_MPI_TIMEOUT: %.0f s): rank 0 (pid %lld on "
                                     "%s) gave it up and has ended since; exiting\n",
@@ -497,15 +497,18 @@ int study_mpi_serve(const study_runner *r, MPI_Comm comm)
             MPI_Mrecv(&skip, 1, MPI_INT64_T, &m, MPI_STATUS_IGNORE);
             continue;
         }
-        if (ms.MPI_TAG == TAG_COMPANION && n == (int)sizeof(wire_companion)) {
-            /* a run the jobs to come share: into the store, where they find it */
-            wire_companion wc;
-            MPI_Mrecv(&wc, n, MPI_BYTE, &m, MPI_STATUS_IGNORE);
+        if (ms.MPI_TAG == TAG_COMPANION && n >= (int)sizeof(study_job)) {
+            /* a run the jobs to come share: into the store, where they find it (if
+             * anything fails, they compute it) */
+            char *msg = malloc((size_t)n);
+            MPI_Mrecv(msg, msg ? n : 0, MPI_BYTE, &m, MPI_STATUS_IGNORE);
+            study_job cj;
             eeh_params p;
-            if (r && !evs && ev && !study_runner_params(r, &wc.job, &p, NULL))
-                eeh_companions_put(study_runner_companions(r), &p,
-                                   wc.job.flags & STUDY_JOB_REFERENCE ? EEH_COMPANION_REFERENCE : EEH_COMPANION_NOEEH,
-                                   &wc.s, NULL);
+            if (msg) memcpy(&cj, msg, sizeof cj);
+            if (msg && r && !evs && ev && !study_runner_params(r, &cj, &p, NULL))
+                eeh_companions_import(study_runner_companions(r), &p, study_job_companion(&cj), msg + sizeof cj,
+                                      (size_t)n - sizeof cj, NULL);
+            free(msg);
             continue;
         }
         if (ms.MPI_TAG != TAG_JOB || n != (int)sizeof(wire_job)) {
@@ -611,6 +614,9 @@ typedef struct wslot {
     double started; /* study_now() when (as far as rank 0 knows) its running job began */
 } wslot;
 
+/* companion runs shared per batch at most (share_companions) */
+enum { SHARE_MAX = 64 };
+
 typedef struct mpi_backend {
     study_backend base;
     const study_runner *r;
@@ -651,9 +657,10 @@ typedef struct mpi_backend {
     /* companion runs shared by the ranks (share_companions) */
     uint64_t *shared;      /* eeh_companion_key of every run already handed to the workers (or failed) */
     size_t n_shared, cap_shared;
-    wire_companion *out;   /* the messages of the current batch's runs, [n_out] */
+    char *out[SHARE_MAX];  /* the messages of the current batch's runs, [n_out] */
     MPI_Request *out_rq;   /* [n_out * size]: to worker k of message j at j * size + k */
     size_t n_out;
+    eeh_evaluator *ev_share; /* rank 0's own for the drives it computes (share_companions) */
     unsigned long finished; /* (under mu) jobs finished so far: rank 0's thread wakes a napping rank 0 */
 } mpi_backend;
 
@@ -970,21 +977,22 @@ static int add_shared(mpi_backend *b, uint64_t key)
 }
 
 /* The companion runs a batch's jobs share (two-way: the no-EEH run and
- * the PAF reference, the same for every design that varies only lever
- * keys): each rank's store would compute each of them on its first job,
- * every rank at once (the cold start: on 2 ranks twice the runs of the
- * thread pool, whose threads share one store). Instead, of the runs the
- * batch's jobs need that the workers have not been given yet, those two or
- * more jobs need run first as COMPANION jobs spread over the ranks (those
- * rank 0's store has are not run again, only sent), and rank 0 sends each
- * one's summary to every worker (eeh_companions_put) before the batch's
- * jobs go out; the jobs then find them in their stores. The numbers are
- * those of computing them anywhere (each run is deterministic); a run
- * that fails is left to the jobs (they fail with its message). At most 64
- * runs per batch (a batch whose designs vary track keys has a run per
- * design: nothing to share). */
-enum { SHARE_MAX = 64 };
-
+ * the PAF reference; one-way: the drive, the no-EEH run and its trace; the
+ * same for every design that varies only lever keys): each rank's store
+ * would compute each of them on its first job that needs it, although
+ * rank 0 may have it already (a serial phase before the batch), or every
+ * rank at once (the cold start: on 2 ranks twice the runs of the thread
+ * pool, whose threads share one store). Instead, of the runs the batch's
+ * jobs need that the workers have not been given yet, those rank 0's store
+ * has are sent as they are, and those two or more jobs need are computed
+ * first (summaries as COMPANION jobs spread over the ranks; a drive by rank
+ * 0, which sends its trace) and sent; rank 0 sends each one
+ * (eeh_companions_export) to every worker (eeh_companions_import) before
+ * the batch's jobs go out, and the jobs then find them in their stores.
+ * The numbers are those of computing them anywhere (each run is
+ * deterministic); a run that fails is left to the jobs (they fail with its
+ * message). At most SHARE_MAX runs per batch (a batch whose designs vary
+ * track keys has a run per design: nothing to share). */
 static eeh_status share_companions(mpi_backend *b, const study_job *jobs, size_t n, eeh_error *err)
 {
     b->n_out = 0;
@@ -1012,61 +1020,78 @@ static eeh_status share_companions(mpi_backend *b, const study_job *jobs, size_t
             cand[nc] = jobs[i];
             cand[nc].kind = STUDY_JOB_COMPANION;
             cand[nc].index = jobs[i].kind == STUDY_JOB_SCENARIO ? jobs[i].index : -1;
-            cand[nc].flags = jobs[i].flags | (kinds[k] == EEH_COMPANION_REFERENCE ? STUDY_JOB_REFERENCE : 0);
+            cand[nc].flags = jobs[i].flags | (kinds[k] == EEH_COMPANION_REFERENCE ? STUDY_JOB_REFERENCE
+                                              : kinds[k] == EEH_COMPANION_DRIVE   ? STUDY_JOB_DRIVE
+                                                                                  : 0);
             key[nc] = h, uses[nc] = 1;
             nc++;
         }
     }
-    /* kept: the runs rank 0's store has (sent as they are) and the others
-     * two or more jobs need (run first) */
-    study_result *res = malloc((nc ? nc : 1) * sizeof *res);
-    wire_companion *out = realloc(b->out, (nc ? nc : 1) * sizeof *out);
-    if (out) b->out = out;
     MPI_Request *out_rq = realloc(b->out_rq, (nc ? nc : 1) * (size_t)b->size * sizeof *out_rq);
-    if (out_rq) b->out_rq = out_rq;
-    if (!res || !out || !out_rq) {
-        free(res);
-        return EEH_OK; /* no sharing: each rank computes the runs itself */
-    }
+    if (!out_rq) return EEH_OK; /* no sharing: each rank computes the runs itself */
+    b->out_rq = out_rq;
+    /* kept: the runs rank 0's store has (sent as they are) and the others
+     * two or more jobs need: a summary is computed first as a COMPANION job
+     * on any rank (a batch of them), a drive by rank 0 (it sends the trace) */
     study_job todo[SHARE_MAX];
-    size_t keep = 0, nt = 0, at[SHARE_MAX];
-    for (size_t c = 0; c < nc; c++) {
+    size_t keep = 0, nt = 0;
+    eeh_status rs = EEH_OK;
+    for (size_t c = 0; c < nc && !rs; c++) {
         eeh_params p;
-        int kind = cand[c].flags & STUDY_JOB_REFERENCE ? EEH_COMPANION_REFERENCE : EEH_COMPANION_NOEEH;
-        res[keep].ran = 0;
-        int have = !study_runner_params(b->r, &cand[c], &p, NULL) && eeh_companions_find(cc, &p, kind, &res[keep].summary);
+        int kind = study_job_companion(&cand[c]);
+        if (study_runner_params(b->r, &cand[c], &p, NULL)) continue;
+        int have = eeh_companions_find(cc, &p, kind, NULL);
         if (!have && uses[c] < 2) continue;
+        if (!have && kind == EEH_COMPANION_DRIVE) {
+            eeh_summary s;
+            eeh_error e = {0};
+            if (!b->ev_share && study_runner_evaluator(b->r, &b->ev_share, &e)) b->ev_share = NULL;
+            if (!b->ev_share || eeh_companion_run(b->ev_share, &p, kind, &s, &e)) {
+                add_shared(b, key[c]); /* failed: left to the jobs (they fail with its message) */
+                continue;
+            }
+            b->base.tally.companion_runs++;
+        } else if (!have) {
+            todo[nt++] = cand[c];
+        }
         cand[keep] = cand[c], key[keep] = key[c];
-        if (have) res[keep].ran = 1, res[keep].status = EEH_OK;
-        else at[nt] = keep, todo[nt++] = cand[c];
         keep++;
     }
-    eeh_status rs = EEH_OK;
     if (nt) {
         study_result tres[SHARE_MAX];
         rs = run_batch(b, todo, nt, tres, NULL, NULL, err);
-        for (size_t t = 0; t < nt; t++) {
-            res[at[t]] = tres[t];
-            if (tres[t].ran) b->base.tally.companion_runs += tres[t].companion_runs, b->base.tally.job_time += tres[t].wall_time;
+        for (size_t t = 0; t < nt && !rs; t++) {
+            if (!tres[t].ran) continue;
+            b->base.tally.companion_runs += tres[t].companion_runs, b->base.tally.job_time += tres[t].wall_time;
+            eeh_params p;
+            if (tres[t].status == EEH_OK && !study_runner_params(b->r, &todo[t], &p, NULL)) /* rank 0's threads need it too */
+                eeh_companions_put(cc, &p, study_job_companion(&todo[t]), &tres[t].summary, NULL);
         }
     }
     for (size_t c = 0; c < keep && !rs; c++) {
-        add_shared(b, key[c]); /* failed or not: not tried again */
-        if (!res[c].ran || res[c].status != EEH_OK) continue;
+        add_shared(b, key[c]); /* sent or failed: not tried again */
         eeh_params p;
-        int kind = cand[c].flags & STUDY_JOB_REFERENCE ? EEH_COMPANION_REFERENCE : EEH_COMPANION_NOEEH;
-        if (study_runner_params(b->r, &cand[c], &p, NULL)) continue;
-        eeh_companions_put(cc, &p, kind, &res[c].summary, NULL); /* computed by a worker: rank 0's threads need it too */
-        wire_companion *wc = &b->out[b->n_out];
-        wc->job = cand[c], wc->s = res[c].summary;
+        void *blob = NULL;
+        size_t len = 0;
+        if (study_runner_params(b->r, &cand[c], &p, NULL) ||
+            eeh_companions_export(cc, &p, study_job_companion(&cand[c]), &blob, &len, NULL))
+            continue; /* failed (its jobs fail with the message), or evicted already */
+        char *msg = malloc(sizeof cand[c] + len);
+        if (!msg || sizeof cand[c] + len > (size_t)INT_MAX) {
+            free(msg), free(blob);
+            continue;
+        }
+        memcpy(msg, &cand[c], sizeof cand[c]);
+        memcpy(msg + sizeof cand[c], blob, len);
+        free(blob);
+        b->out[b->n_out] = msg;
         for (int k = 0; k < b->size; k++) {
             MPI_Request *rq = &b->out_rq[b->n_out * (size_t)b->size + (size_t)k];
             *rq = MPI_REQUEST_NULL;
-            if (k > 0 && !b->w[k].lost) MPI_Isend(wc, (int)sizeof *wc, MPI_BYTE, k, TAG_COMPANION, b->comm, rq);
+            if (k > 0 && !b->w[k].lost) MPI_Isend(msg, (int)(sizeof cand[c] + len), MPI_BYTE, k, TAG_COMPANION, b->comm, rq);
         }
         b->n_out++;
     }
-    free(res);
     return rs;
 }
 
@@ -1080,6 +1105,11 @@ static void share_done(mpi_backend *b)
             if (b->w[k].lost) MPI_Request_free(rq);
             else MPI_Wait(rq, MPI_STATUS_IGNORE);
         }
+    for (size_t j = 0; j < b->n_out; j++) {
+        int freed = 1; /* a buffer a lost rank's send may still read stays (not freed) */
+        for (int k = 1; k < b->size; k++) freed &= !b->w[k].lost;
+        if (freed) free(b->out[j]);
+    }
     b->n_out = 0;
 }
 
@@ -1109,7 +1139,8 @@ static void mpi_destroy(study_backend *base)
     eeh_evaluator_destroy(b->ev);
     pthread_mutex_destroy(&b->mu);
     pthread_cond_destroy(&b->cv);
-    free(b->w), free(b->recvbuf), free(b->pk), free(b->redo), free(b->shared), free(b->out), free(b->out_rq);
+    eeh_evaluator_destroy(b->ev_share);
+    free(b->w), free(b->recvbuf), free(b->pk), free(b->redo), free(b->shared), free(b->out_rq);
     free(b);
 }
 

@@ -72,6 +72,10 @@ same_journal thr/journal-confirm.tsv mpi/journal-confirm.tsv
 same_report thr/report.json mpi/report.json optimum
 same_report thr/report.json mpi/report.json confirmation
 same_report thr/report.json mpi/report.json starts_detail
+# the one-way drive (the no-EEH run and its trace) goes from rank 0 to the workers, and the
+# confirmation's runs are shared: 4 companion runs, as with threads (each rank its own drive: 6)
+[ "$(runs thr/report.json)" = "$(runs mpi/report.json)" ] ||
+  { echo "FAIL: optimize companion runs: $(runs thr/report.json) with threads, $(runs mpi/report.json) under MPI"; exit 1; }
 echo "optimize: $(($(wc -l < mpi/journal-optimize.tsv) - 2)) + $(($(wc -l < mpi/journal-confirm.tsv) - 2)) records, same under mpirun -np 3"
 
 # Pareto front: epsilon levels over the ranks (one-way, small budget)

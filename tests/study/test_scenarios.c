@@ -384,7 +384,10 @@ static void same_summary(const eeh_summary *a, const eeh_summary *b)
  * another, give the second store's evaluations the numbers of computing
  * them (expected: a private evaluator's, bit for bit), without a run; an
  * evaluation that needs the no-EEH trace (eeh_evaluate_traces) computes
- * the run, as the summary alone has none. */
+ * the run, as the summary alone has none. A one-way drive exported (as
+ * bytes, its trace with it) and imported gives the one-way evaluation the
+ * private numbers without a run; bytes cut short or of another kind are
+ * refused. */
 START_TEST(store_shared_between_processes)
 {
     eeh_problem pb;
@@ -393,7 +396,8 @@ START_TEST(store_shared_between_processes)
     ck_assert_msg(eeh_problem_parse(&pb, "share.ini", TRACK_BASE, strlen(TRACK_BASE), &err) == EEH_OK, "%s", err.msg);
     eeh_params p = pb.params, q;
     int kinds[2];
-    ck_assert_int_eq(eeh_companions_shareable(&p, kinds), 0); /* one-way: its drive is the no-EEH run's trace */
+    ck_assert_int_eq(eeh_companions_shareable(&p, kinds), 1); /* one-way: the drive (the no-EEH run's trace) */
+    ck_assert_int_eq(kinds[0], EEH_COMPANION_DRIVE);
     q = p, q.mount = EEH_MOUNT_NONE;
     ck_assert_int_eq(eeh_companions_shareable(&q, kinds), 0);
     q = p, q.mount = EEH_MOUNT_RAIL;
@@ -455,6 +459,49 @@ START_TEST(store_shared_between_processes)
     ck_assert(tn.n_samples > 0);
     same_summary(&a, &b);
     eeh_trace_free(&tr), eeh_trace_free(&tn);
+
+    /* a summary travels as bytes too */
+    void *blob = NULL;
+    size_t len = 0;
+    eeh_companions *c3;
+    ck_assert(eeh_companions_create(&c3, 0, &err) == EEH_OK);
+    ck_assert(eeh_companions_export(c1, &p, kinds[1], &blob, &len, &err) == EEH_OK);
+    ck_assert(eeh_companions_import(c3, &q, kinds[1], blob, len, &err) == EEH_OK);
+    ck_assert(eeh_companions_find(c3, &q, kinds[1], &got));
+    same_summary(&got, &s[1]);
+    ck_assert(eeh_companions_import(c3, &q, kinds[0], blob, len, &err) == EEH_E_INPUT); /* not that kind */
+    ck_assert(eeh_companions_import(c3, &q, kinds[1], blob, len - 1, &err) == EEH_E_INPUT); /* cut short */
+    free(blob);
+
+    /* one-way: the drive, trace and all; the evaluation on the other store runs the lever alone */
+    eeh_params o = pb.params, o2 = o;
+    o2.lever_EI = 1.5e4;
+    eeh_summary sd;
+    ck_assert(eeh_companion_run(e1, &o, EEH_COMPANION_DRIVE, &sd, &err) == EEH_OK);
+    ck_assert(eeh_companions_export(c3, &o, EEH_COMPANION_DRIVE, &blob, &len, &err) == EEH_E_INPUT); /* c3 has none */
+    ck_assert(eeh_companions_export(c1, &o, EEH_COMPANION_DRIVE, &blob, &len, &err) == EEH_OK);
+    ck_assert(eeh_companions_import(c3, &o2, EEH_COMPANION_DRIVE, blob, len / 2, &err) == EEH_E_INPUT);
+    ck_assert(!eeh_companions_find(c3, &o2, EEH_COMPANION_DRIVE, NULL));
+    ck_assert_msg(eeh_companions_import(c3, &o2, EEH_COMPANION_DRIVE, blob, len, &err) == EEH_OK, "%s", err.msg);
+    free(blob);
+    ck_assert(eeh_companions_find(c3, &o2, EEH_COMPANION_DRIVE, &got));
+    same_summary(&got, &sd);
+    eeh_evaluator *e3;
+    ck_assert(eeh_evaluator_create_shared(&e3, c3, &err) == EEH_OK);
+    ck_assert_msg(eeh_evaluate(e3, &o2, NULL, &a, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_int_eq(eeh_evaluator_companion_runs(e3), 0);
+    eeh_evaluator_destroy(priv);
+    ck_assert(eeh_evaluator_create(&priv, &err) == EEH_OK);
+    ck_assert(eeh_evaluate(priv, &o2, NULL, &b, &err) == EEH_OK);
+    same_summary(&a, &b);
+    ck_assert(isfinite(a.paf) && a.paf > 1);
+    /* and the trace a caller asks for is the imported one, names and all */
+    ck_assert(eeh_evaluate_traces(e3, &o2, &tr, &tn, &a, &err) == EEH_OK);
+    ck_assert_int_eq(eeh_evaluator_companion_runs(e3), 0);
+    ck_assert(tn.n_samples > 0 && eeh_trace_channel(&tn, "F_w1") >= 0 && eeh_trace_channel(&tn, "v_rail") >= 0);
+    eeh_trace_free(&tr), eeh_trace_free(&tn);
+    eeh_evaluator_destroy(e3);
+    eeh_companions_destroy(c3);
 
     eeh_evaluator_destroy(e1), eeh_evaluator_destroy(e2), eeh_evaluator_destroy(priv);
     eeh_companions_destroy(c1), eeh_companions_destroy(c2);
