@@ -825,11 +825,23 @@ static void progress(cal_engine *e)
     study_progress_show(&e->pg, e->command, t);
 }
 
+/* The backend's done callback: a stop (Ctrl-C, SIGUSR1 under MPI) drops
+ * the batch's jobs not yet started. */
+static int cal_job_done(void *user, size_t i, const study_result *res)
+{
+    (void)i, (void)res;
+    const cal_engine *e = user;
+    return e->o.stop && *e->o.stop;
+}
+
 /* Evaluate the designs xs[0..nd) (nd x n_var, variables' units, rounded)
  * into f[0..nd): the targets of every new design go to the backend as one
  * batch; the designs are numbered, cached and journaled in list order.
  * Returns 1 if the study must stop (designs from the first one not
- * evaluated on have ok = 0). */
+ * evaluated on have ok = 0). A stop during the batch drops its jobs not
+ * yet started: the first design with a target not run and every design
+ * after it are not evaluated (nor numbered, nor journaled), so the journal
+ * is a prefix of the uninterrupted run's and --resume continues it. */
 static int design_eval_list(cal_engine *e, const double *xs, size_t nd, eeh_calibration_fit *f)
 {
     const eeh_study *st = e->st;
@@ -895,7 +907,23 @@ static int design_eval_list(cal_engine *e, const double *xs, size_t nd, eeh_cali
         }
     }
     eeh_error berr = {0};
-    eeh_status brs = nj ? study_backend_run(e->bref.b, jobs, nj, res, NULL, NULL, &berr) : EEH_OK;
+    eeh_status brs = nj ? study_backend_run(e->bref.b, jobs, nj, res, cal_job_done, e, &berr) : EEH_OK;
+    for (size_t d = 0; d < n && !brs; d++) {
+        int cut = 0;
+        for (size_t k = 0; from[d] == -1 && !prs[d] && k < nt; k++) cut |= !res[first[d] + k].ran;
+        if (!cut) continue;
+        /* stopped inside the batch: designs d.. were not (all) run; the
+         * numbers they took are given back (d has the first of them) */
+        e->seq = f[d].seq - 1;
+        for (size_t k = d; k < n; k++) {
+            if (from[k] == -1) e->started--;
+            memset(&f[k], 0, sizeof f[k]);
+        }
+        n = d;
+        stop = 1;
+        e->stop = 1;
+        break;
+    }
     for (size_t d = 0; d < n; d++) {
         eeh_calibration_fit *fi = &f[d];
         if (from[d] != -1) continue;
@@ -1221,7 +1249,7 @@ static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_option
     r->runs = e->runs;
     r->all = malloc((e->n ? e->n : 1) * sizeof *r->all);
     if (r->all) {
-        memcpy(r->all, e->pts, e->n * sizeof *r->all);
+        if (e->n) memcpy(r->all, e->pts, e->n * sizeof *r->all); /* none: a stop before the first design */
         r->n_all = e->n;
     }
     r->wall_time = study_now() - e->t0;

@@ -19,6 +19,8 @@
  * - a measured-trace target (rms of a CSV column, by hand), --resume
  *   (replays the journal: no new design, same fit), `eeh check` of the
  *   report, and bad files (one line, FILE:LINE). */
+#include <pthread.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -387,6 +389,95 @@ START_TEST(threads_do_not_change_the_fit)
 }
 END_TEST
 
+/* A stop inside a batch (Ctrl-C; SIGUSR1 under MPI) drops the batch's
+ * target jobs not yet started: four one-run targets per design on 2
+ * threads, the stop raised by the first run of the study. At most one more
+ * run follows it (the other thread's job; before, the batch's three other
+ * targets ran: 3 runs), the design is not journaled, and --resume then
+ * gives the uninterrupted run's journal, record for record. */
+typedef struct stop_hook {
+    pthread_mutex_t mu;
+    long calls, after; /* runs; runs that began after the stop was raised */
+    long stop_at;      /* raise the stop in this run (0: never) */
+    volatile sig_atomic_t flag;
+} stop_hook;
+
+static eeh_status stop_eval(void *user, const eeh_params *p, eeh_summary *s, eeh_error *err)
+{
+    stop_hook *h = user;
+    pthread_mutex_lock(&h->mu);
+    long k = ++h->calls;
+    if (h->flag) h->after++;
+    if (k == h->stop_at) h->flag = 1;
+    pthread_mutex_unlock(&h->mu);
+    return eeh_evaluate(NULL, p, NULL, s, err);
+}
+
+static char *read_all(const char *dir, const char *name)
+{
+    char path[700];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "rb");
+    ck_assert_msg(f != NULL, "%s", path);
+    static char buf[1 << 20];
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[n] = '\0';
+    return strdup(buf);
+}
+
+START_TEST(stop_inside_a_batch_drops_its_jobs)
+{
+    char text[2048];
+    snprintf(text, sizeof text,
+             "[run]\nkind = analytic\n[variable analytic.x]\nlower = 0.35\nupper = 0.75\n"
+             "[target a]\nfigure = analytic_f\nset = analytic.y=-0.5\nvalue = 3\n"
+             "[target b]\nfigure = analytic_f\nset = analytic.y=-0.6\nvalue = 2\n"
+             "[target c]\nfigure = analytic_f\nset = analytic.y=-0.8\nvalue = 2\n"
+             "[target d]\nfigure = analytic_f\nset = analytic.y=-0.9\nvalue = 3\n"
+             "[study]\nalgorithm = GN_DIRECT_L\nmaxeval = 12\nlocal_maxeval = 8\nthreads = 2\n");
+    eeh_calibration *c = cal_text("cal_stop.ini", text);
+    char whole[512], part[512];
+    tmp_dir(whole, sizeof whole, "cal_stop_whole");
+    tmp_dir(part, sizeof part, "cal_stop_part");
+    stop_hook h = {PTHREAD_MUTEX_INITIALIZER, 0, 0, 0, 0};
+    eeh_study_options o = {0};
+    o.quiet = 1;
+    o.eval = stop_eval, o.eval_user = &h;
+    eeh_calibration_result *r = malloc(sizeof *r);
+    eeh_error err = {0};
+    o.out_dir = whole;
+    ck_assert_msg(eeh_study_calibrate(c, &o, r, &err) == EEH_OK, "%s", err.msg);
+    ck_assert(!r->interrupted);
+    long designs = r->counts.simulated;
+    ck_assert_int_eq(h.calls, 4 * designs);
+    eeh_calibration_result_free(r);
+
+    /* stopped by the study's first run */
+    h.calls = h.after = 0, h.stop_at = 1, h.flag = 0;
+    o.out_dir = part;
+    o.stop = &h.flag;
+    ck_assert_msg(eeh_study_calibrate(c, &o, r, &err) == EEH_OK, "%s", err.msg);
+    ck_assert(r->interrupted);
+    ck_assert_msg(h.after <= 1, "%ld runs began after the stop (at most the other thread's one)", h.after);
+    ck_assert_int_eq(r->counts.simulated, 0); /* the first design had a target not run: not journaled */
+    eeh_calibration_result_free(r);
+
+    /* --resume completes it: the uninterrupted journal, record for record */
+    h.stop_at = 0, h.flag = 0;
+    o.resume = 1;
+    ck_assert_msg(eeh_study_calibrate(c, &o, r, &err) == EEH_OK, "%s", err.msg);
+    ck_assert(!r->interrupted);
+    ck_assert_int_eq(r->counts.simulated, designs);
+    eeh_calibration_result_free(r);
+    char *a = read_all(whole, "journal-calibrate.tsv"), *b = read_all(part, "journal-calibrate.tsv");
+    ck_assert_str_eq(a, b);
+    free(a), free(b);
+    free(r);
+    eeh_calibration_free(c);
+}
+END_TEST
+
 /* Feasibility: a [constraint FIGURE] (and, the same way, a run that loses
  * wheel-rail contact) makes a design infeasible; the fit is the best
  * feasible design. Target: analytic_f at y = -0.7 equal to its value at
@@ -503,6 +594,7 @@ int main(void)
     tcase_add_test(tc, cli_bad_file_exits_2_with_one_line);
     tcase_add_test(tc, set_list_is_recorded_and_rechecked);
     tcase_add_test(tc, threads_do_not_change_the_fit);
+    tcase_add_test(tc, stop_inside_a_batch_drops_its_jobs);
     tcase_add_test(tc, constraints_make_designs_infeasible);
     tcase_add_test(tc, cli_uniform_study_options);
     suite_add_tcase(s, tc);
