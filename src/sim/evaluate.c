@@ -175,6 +175,10 @@ static int skipped(const char *key, int skip_harvester)
            (skip_harvester && strncmp(key, "harvester.", 10) == 0);
 }
 
+/* Whether the companion run with mount skips the harvester keys (the
+ * no-EEH run does; the PAF reference depends on the harvester). */
+static int skip_of(int mount) { return mount == EEH_MOUNT_NONE; }
+
 /* Hash of every registry parameter except the skipped groups (read through
  * the table's offsets: this runs once per evaluation). */
 static uint64_t params_key(const eeh_params *p, int skip_harvester)
@@ -245,20 +249,47 @@ static void release(eeh_companions *c, comp_entry *en)
     pthread_mutex_unlock(&c->mu);
 }
 
+/* The entry of run mount of p (its key: params_key) in c, finished or
+ * not (done_only: finished only); need_trace: one with its trace. Under
+ * c->mu. */
+static comp_entry *lookup(eeh_companions *c, const eeh_params *p, int mount, uint64_t key, int need_trace,
+                          int done_only)
+{
+    for (comp_entry *en = c->head; en; en = en->next)
+        if ((en->done || !done_only) && en->mount == mount && en->key == key && (en->has_trace || !need_trace) &&
+            same_params(&en->p, p, skip_of(mount)))
+            return en;
+    return NULL;
+}
+
+/* A new entry for run mount of p at the head of c (under c->mu), or NULL
+ * when out of memory. */
+static comp_entry *entry_add(eeh_companions *c, const eeh_params *p, int mount, uint64_t key)
+{
+    comp_entry *en = calloc(1, sizeof *en);
+    if (!en) return NULL;
+    en->mount = mount;
+    en->key = key;
+    en->p = *p;
+    en->p.mount = mount;
+    en->p.coupling = EEH_COUPLING_TWO_WAY;
+    en->used = ++c->tick;
+    en->next = c->head;
+    c->head = en;
+    c->n++;
+    return en;
+}
+
 /* The companion run with mount (none or rail) for p, from the store or run
  * now (once: a second thread asking for the same run waits for the first).
  * The caller holds *out until release(). */
 static eeh_status companion(eeh_evaluator *ev, eeh_companions *c, const eeh_params *p, int mount,
                             int keep_trace, comp_entry **out, eeh_error *err)
 {
-    int skip_h = mount == EEH_MOUNT_NONE;
-    uint64_t key = params_key(p, skip_h);
+    uint64_t key = params_key(p, skip_of(mount));
     pthread_mutex_lock(&c->mu);
     for (;;) {
-        comp_entry *en = c->head;
-        for (; en; en = en->next)
-            if (en->mount == mount && en->key == key && (en->has_trace || !keep_trace) && same_params(&en->p, p, skip_h))
-                break;
+        comp_entry *en = lookup(c, p, mount, key, keep_trace, 0);
         if (!en) break;
         if (!en->done) {
             pthread_cond_wait(&c->cv, &c->mu); /* it may be gone on failure: search again */
@@ -271,22 +302,13 @@ static eeh_status companion(eeh_evaluator *ev, eeh_companions *c, const eeh_para
         *out = en;
         return EEH_OK;
     }
-    comp_entry *en = calloc(1, sizeof *en);
+    comp_entry *en = entry_add(c, p, mount, key);
     if (!en) {
         pthread_mutex_unlock(&c->mu);
         return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     }
-    en->mount = mount;
     en->has_trace = keep_trace;
-    en->key = key;
-    en->p = *p;
-    en->p.mount = mount;
-    en->p.coupling = EEH_COUPLING_TWO_WAY;
     en->users = 1;
-    en->used = ++c->tick;
-    en->next = c->head;
-    c->head = en;
-    c->n++;
     c->runs++;
     ev->comp_runs++;
     pthread_mutex_unlock(&c->mu);
@@ -361,7 +383,7 @@ int eeh_companions_shareable(const eeh_params *p, int kinds[2])
 
 uint64_t eeh_companion_key(const eeh_params *p, int kind)
 {
-    return params_key(p, kind_mount(kind) == EEH_MOUNT_NONE) * 4 + (uint64_t)(kind & 3);
+    return params_key(p, skip_of(kind_mount(kind))) * 4 + (uint64_t)(kind & 3);
 }
 
 eeh_status eeh_companion_run(eeh_evaluator *ev, const eeh_params *p, int kind, eeh_summary *s, eeh_error *err)
@@ -377,13 +399,8 @@ eeh_status eeh_companion_run(eeh_evaluator *ev, const eeh_params *p, int kind, e
  * trace), or NULL (under c->mu) */
 static comp_entry *find_done(eeh_companions *c, const eeh_params *p, int kind)
 {
-    int mount = kind_mount(kind), skip_h = mount == EEH_MOUNT_NONE;
-    uint64_t key = params_key(p, skip_h);
-    for (comp_entry *en = c->head; en; en = en->next)
-        if (en->done && en->mount == mount && en->key == key && (en->has_trace || kind != EEH_COMPANION_DRIVE) &&
-            same_params(&en->p, p, skip_h))
-            return en;
-    return NULL;
+    int mount = kind_mount(kind);
+    return lookup(c, p, mount, params_key(p, skip_of(mount)), kind == EEH_COMPANION_DRIVE, 1);
 }
 
 int eeh_companions_find(eeh_companions *c, const eeh_params *p, int kind, eeh_summary *s)
@@ -402,34 +419,26 @@ static eeh_status insert_done(eeh_companions *c, const eeh_params *p, int kind, 
                               eeh_error *err)
 {
     int mount = kind_mount(kind);
+    uint64_t key = params_key(p, skip_of(mount));
     pthread_mutex_lock(&c->mu);
-    if (find_done(c, p, kind)) {
+    if (lookup(c, p, mount, key, kind == EEH_COMPANION_DRIVE, 1)) {
         pthread_mutex_unlock(&c->mu);
         if (tr) eeh_trace_free(tr);
         return EEH_OK;
     }
-    comp_entry *en = calloc(1, sizeof *en);
+    comp_entry *en = entry_add(c, p, mount, key);
     if (!en) {
         pthread_mutex_unlock(&c->mu);
         if (tr) eeh_trace_free(tr);
         return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     }
     en->done = 1;
-    en->mount = mount;
-    en->key = params_key(p, mount == EEH_MOUNT_NONE);
-    en->p = *p;
-    en->p.mount = mount;
-    en->p.coupling = EEH_COUPLING_TWO_WAY;
     en->s = *s;
     if (tr) {
         en->tr = *tr;
         en->has_trace = 1;
         memset(tr, 0, sizeof *tr);
     }
-    en->used = ++c->tick;
-    en->next = c->head;
-    c->head = en;
-    c->n++;
     evict(c);
     pthread_cond_broadcast(&c->cv);
     pthread_mutex_unlock(&c->mu);
