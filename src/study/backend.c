@@ -106,7 +106,7 @@ void study_runner_run(const study_runner *r, eeh_evaluator *ev, const study_job 
         case STUDY_JOB_DESIGN:
         case STUDY_JOB_SCENARIO: /* p has the scenario's overrides */
             res->runs = 1;
-            rs = study_scen_job(r->sc, ev, (size_t)-1, &p, &res->summary, &err);
+            rs = study_scen_job(r->sc, ev, &p, &res->summary, &err);
             break;
         case STUDY_JOB_TARGET:
             if (!r->cal || job->index < 0 || (size_t)job->index >= eeh_calibration_n_targets(r->cal)) {

@@ -463,21 +463,11 @@ static void traffic(const eeh_study *st, eeh_summary *s)
     s->power_day_mean = s->energy_per_day / SECONDS_PER_DAY;
 }
 
-static eeh_status eval_one(const study_scen *sc, eeh_evaluator *ev, const eeh_params *p, eeh_summary *s, eeh_error *err)
+eeh_status study_scen_job(const study_scen *sc, eeh_evaluator *ev, const eeh_params *p, eeh_summary *s, eeh_error *err)
 {
     eeh_status r = sc->eval ? sc->eval(sc->user, p, s, err) : eeh_evaluate(ev, p, NULL, s, err);
     if (r == EEH_OK) traffic(sc->st, s);
     return r;
-}
-
-eeh_status study_scen_job(const study_scen *sc, eeh_evaluator *ev, size_t j, const eeh_params *p, eeh_summary *s,
-                          eeh_error *err)
-{
-    if (j == (size_t)-1) return eval_one(sc, ev, p, s, err);
-    eeh_params q;
-    eeh_status rs = study_scen_params(sc, j, p, &q, err);
-    if (rs == EEH_OK) rs = eval_one(sc, ev, &q, s, err);
-    return rs;
 }
 
 void study_scen_reduce(const eeh_study *st, const eeh_summary *per, eeh_summary *s)

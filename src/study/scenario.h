@@ -48,11 +48,11 @@ eeh_status study_scen_create(study_scen **out, const eeh_study *st, eeh_study_ev
                              void *user, eeh_error *err);
 void study_scen_destroy(study_scen *sc);
 size_t study_scen_count(const study_scen *sc); /* st->n_scen */
-/* One job of the backend's runner (study/backend.h): scenario j of the
- * design parameters p ((size_t)-1: p itself, no scenario), with the
- * [traffic] figures, on the evaluator ev. Thread-safe for distinct ev. */
-eeh_status study_scen_job(const study_scen *sc, eeh_evaluator *ev, size_t j, const eeh_params *p, eeh_summary *s,
-                          eeh_error *err);
+/* One job of the backend's runner (study/backend.h): the evaluation of p
+ * (a design's parameters, with its scenario's overrides already applied:
+ * study_runner_params), with the [traffic] figures, on the evaluator ev.
+ * Thread-safe for distinct ev. */
+eeh_status study_scen_job(const study_scen *sc, eeh_evaluator *ev, const eeh_params *p, eeh_summary *s, eeh_error *err);
 /* Reduce per-scenario summaries into s: each figure with its aggregate. */
 void study_scen_reduce(const eeh_study *st, const eeh_summary *per, eeh_summary *s);
 /* The parameters of scenario j for the design parameters p. */
