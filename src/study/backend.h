@@ -76,12 +76,16 @@ typedef struct study_job {
     double x[EEH_STUDY_MAX_VARS]; /* the design, each variable in its own unit (already rounded to its step) */
 } study_job;
 
-/* The EEH_COMPANION_* run a COMPANION job names. */
+/* The EEH_COMPANION_* run a COMPANION job names, and the flag naming a run. */
 static inline int study_job_companion(const study_job *j)
 {
     return j->flags & STUDY_JOB_REFERENCE ? EEH_COMPANION_REFERENCE
            : j->flags & STUDY_JOB_DRIVE   ? EEH_COMPANION_DRIVE
                                           : EEH_COMPANION_NOEEH;
+}
+static inline int study_job_companion_flag(int kind)
+{
+    return kind == EEH_COMPANION_REFERENCE ? STUDY_JOB_REFERENCE : kind == EEH_COMPANION_DRIVE ? STUDY_JOB_DRIVE : 0;
 }
 
 typedef struct study_result {

@@ -17,6 +17,10 @@
 #include "study/backend_mpi.h"
 #include "study/internal.h"
 
+/* TAG_COMPANION: a companion run rank 0 has (computed on some rank), for
+ * the workers' stores: the COMPANION study_job that names it, then
+ * eeh_companions_export's bytes (a summary: ~3.7 kB, sent eagerly; a drive:
+ * its trace too). */
 enum { TAG_JOB = 1, TAG_RESULT = 2, TAG_STOP = 3, TAG_CANCEL = 4, TAG_ALIVE = 5, TAG_COMPANION = 6 };
 
 /* The messages, sent as MPI_BYTE (one binary on every rank). */
@@ -29,10 +33,6 @@ typedef struct wire_result {
     int64_t seq;
     study_result res;
 } wire_result;
-
-/* A companion run rank 0 has (computed on some rank), for the workers'
- * stores: the COMPANION job that names it, then eeh_companions_export's
- * bytes (a summary: ~3.7 kB, sent eagerly; a drive: its trace too). */
 
 /* On the wire a result leaves out the unused ends of its two strings:
  * ~3.6 kB instead of 4.3 kB, under the 4 kB Open MPI sends at once
@@ -104,6 +104,18 @@ static void sleep_for(double d)
 {
     struct timespec ts = {(time_t)d, (long)((d - (double)(time_t)d) * 1e9)};
     while (nanosleep(&ts, &ts) && errno == EINTR) {}
+}
+
+/* The absolute CLOCK_REALTIME time d seconds from now, as
+ * pthread_cond_timedwait takes it. */
+static struct timespec realtime_in(double d)
+{
+    struct timespec until;
+    clock_gettime(CLOCK_REALTIME, &until);
+    double t = (double)until.tv_sec + until.tv_nsec * 1e-9 + d;
+    until.tv_sec = (time_t)t;
+    until.tv_nsec = (long)((t - (double)until.tv_sec) * 1e9);
+    return until;
 }
 
 static void wait_some(waiter *w)
@@ -279,11 +291,8 @@ static void *watch_main(void *arg)
     double stalled = 0; /* s this process stood still longest (SIGSTOP, a frozen node) between two looks */
     pthread_mutex_lock(&s->mu);
     for (;;) {
-        struct timespec until;
-        clock_gettime(CLOCK_REALTIME, &until);
-        double t = until.tv_sec + until.tv_nsec * 1e-9 + s->period, t0 = study_now();
-        until.tv_sec = (time_t)t;
-        until.tv_nsec = (long)((t - (double)until.tv_sec) * 1e9);
+        struct timespec until = realtime_in(s->period);
+        double t0 = study_now();
         while (!s->quit && pthread_cond_timedwait(&s->cv, &s->mu, &until) != ETIMEDOUT) {}
         if (s->quit) break;
         double woke = study_now(); /* the look's work takes milliseconds: more is standing still too */
@@ -854,7 +863,7 @@ static void absorb_losses(mpi_backend *b)
  * has been timed yet. */
 static void nap(mpi_backend *b, waiter *w)
 {
-    int queued = 0, any = 0;
+    int queued = 1, any = 0; /* queued: every live worker holds DEPTH jobs */
     double due = INFINITY, now = study_now();
     pthread_mutex_lock(&b->mu);
     double jt = 0; /* the shortest of the last jobs: a cold first job (companion runs) is not the rule */
@@ -862,7 +871,6 @@ static void nap(mpi_backend *b, waiter *w)
         if (b->recent[k] > 0 && (jt == 0 || b->recent[k] < jt)) jt = b->recent[k];
     unsigned long seen = b->finished;
     pthread_mutex_unlock(&b->mu);
-    queued = 1;
     for (int k = 1; k < b->size; k++) {
         const wslot *ws = &b->w[k];
         if (ws->lost) continue;
@@ -880,11 +888,7 @@ static void nap(mpi_backend *b, waiter *w)
         wait_some(w);
         return;
     }
-    struct timespec until;
-    clock_gettime(CLOCK_REALTIME, &until);
-    double t = (double)until.tv_sec + until.tv_nsec * 1e-9 + d;
-    until.tv_sec = (time_t)t;
-    until.tv_nsec = (long)((t - (double)until.tv_sec) * 1e9);
+    struct timespec until = realtime_in(d);
     pthread_mutex_lock(&b->mu);
     while (b->finished == seen && pthread_cond_timedwait(&b->cv, &b->mu, &until) != ETIMEDOUT) {}
     pthread_mutex_unlock(&b->mu);
@@ -1020,9 +1024,7 @@ static eeh_status share_companions(mpi_backend *b, const study_job *jobs, size_t
             cand[nc] = jobs[i];
             cand[nc].kind = STUDY_JOB_COMPANION;
             cand[nc].index = jobs[i].kind == STUDY_JOB_SCENARIO ? jobs[i].index : -1;
-            cand[nc].flags = jobs[i].flags | (kinds[k] == EEH_COMPANION_REFERENCE ? STUDY_JOB_REFERENCE
-                                              : kinds[k] == EEH_COMPANION_DRIVE   ? STUDY_JOB_DRIVE
-                                                                                  : 0);
+            cand[nc].flags = jobs[i].flags | study_job_companion_flag(kinds[k]);
             key[nc] = h, uses[nc] = 1;
             nc++;
         }
