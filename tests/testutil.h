@@ -6,6 +6,7 @@
  * - eeht_gauss_solve: dense Gaussian elimination with partial pivoting, an
  *   independent check of the skyline LDL^T;
  * - eeht_eig: LAPACK dsygv (K x = lambda M x);
+ * - eeht_same_summary: two summaries equal figure for figure, bit for bit;
  * - eeht_run_suite: the main() boilerplate of one Check suite.
  * Physics tests state their reference and tolerance next to each assertion. */
 #ifndef EEH_TESTUTIL_H
@@ -102,6 +103,19 @@ static inline void eeht_params_track(eeh_params *p)
     eeh_params_default(p);
     SET(p, "eeh.mount", "none");
     SET(p, "irregularity.kind", "none");
+}
+
+/* Every figure of the summary table of a and b the same bit for bit (NAN
+ * = NAN; wall_time aside); what names the comparison in a failure. */
+static inline void eeht_same_summary(const eeh_summary *a, const eeh_summary *b, const char *what)
+{
+    size_t n;
+    const eeh_summary_info *t = eeh_summary_table(&n);
+    for (size_t i = 0; i < n; i++) {
+        if (!strcmp(t[i].name, "wall_time")) continue;
+        double x = *(const double *)((const char *)a + t[i].offset), y = *(const double *)((const char *)b + t[i].offset);
+        ck_assert_msg((isnan(x) && isnan(y)) || x == y, "%s: %s %.17g vs %.17g", what, t[i].name, x, y);
+    }
 }
 
 static inline int eeht_run_suite(Suite *s)

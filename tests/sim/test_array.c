@@ -129,18 +129,6 @@ START_TEST(adjacent_harvesters_interact)
 }
 END_TEST
 
-/* every figure of the summary table, compared exactly (wall_time aside) */
-static void same_figures(const eeh_summary *a, const eeh_summary *b, const char *what)
-{
-    size_t n;
-    const eeh_summary_info *t = eeh_summary_table(&n);
-    for (size_t i = 0; i < n; i++) {
-        if (!strcmp(t[i].name, "wall_time")) continue;
-        double x = *(const double *)((const char *)a + t[i].offset), y = *(const double *)((const char *)b + t[i].offset);
-        ck_assert_msg((isnan(x) && isnan(y)) || x == y, "%s: %s %.17g vs %.17g", what, t[i].name, x, y);
-    }
-}
-
 static int is_ratio(const char *figure)
 {
     size_t n;
@@ -201,11 +189,11 @@ START_TEST(count_one_is_the_single_eeh)
     SET(&q, "eeh.pitch", "17");
     eeh_summary s2, s3;
     eval(&q, &s2);
-    same_figures(&s, &s2, "count 1, pitch 17");
+    eeht_same_summary(&s, &s2, "count 1, pitch 17");
     q = pb.params;
     SET(&q, "eeh.positions", "0");
     eval(&q, &s3);
-    same_figures(&s, &s3, "positions 0");
+    eeht_same_summary(&s, &s3, "positions 0");
     ck_assert_int_eq(s.n_eeh, 1);
     ck_assert_double_eq(s.eeh_energy[0], s.energy);
     ck_assert_double_eq(s.eeh_paf[0], s.paf);
@@ -230,7 +218,7 @@ START_TEST(positions_equal_pitch)
     p.vehicle_kind = EEH_VEH_LOADS;
     SET(&p, "eeh.positions", "0 1.2,2.4");
     eval(&p, &b);
-    same_figures(&a, &b, "positions vs pitch");
+    eeht_same_summary(&a, &b, "positions vs pitch");
     ck_assert_double_eq(a.array_length, 3 * 1.2);
     ck_assert_double_eq(b.array_length, 3 * 1.2); /* listed: count x the mean gap */
     SET(&p, "eeh.positions", "0, 0.45");

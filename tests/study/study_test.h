@@ -14,6 +14,7 @@
 #include <sys/stat.h>
 
 #include "eeh/study.h"
+#include "io/io_testutil.h"
 
 /* Write text to EEH_TEST_TMP/name and return the path (static buffer per call site). */
 static inline const char *tmp_file(char *path, size_t n, const char *name, const char *text)
@@ -25,6 +26,17 @@ static inline const char *tmp_file(char *path, size_t n, const char *name, const
     fputs(text, f);
     fclose(f);
     return path;
+}
+
+/* The whole file dir/name (io_testutil.h's read_text: malloc'd, free
+ * it); fails the test if it cannot be read. */
+static inline char *dir_text(const char *dir, const char *name)
+{
+    char path[600];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    char *s = read_text(path);
+    ck_assert_msg(s != NULL, "%s", path);
+    return s;
 }
 
 static inline void tmp_dir(char *path, size_t n, const char *name)

@@ -413,19 +413,6 @@ static eeh_status stop_eval(void *user, const eeh_params *p, eeh_summary *s, eeh
     return eeh_evaluate(NULL, p, NULL, s, err);
 }
 
-static char *read_all(const char *dir, const char *name)
-{
-    char path[700];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    FILE *f = fopen(path, "rb");
-    ck_assert_msg(f != NULL, "%s", path);
-    static char buf[1 << 20];
-    size_t n = fread(buf, 1, sizeof buf - 1, f);
-    fclose(f);
-    buf[n] = '\0';
-    return strdup(buf);
-}
-
 START_TEST(stop_inside_a_batch_drops_its_jobs)
 {
     char text[2048];
@@ -470,7 +457,7 @@ START_TEST(stop_inside_a_batch_drops_its_jobs)
     ck_assert(!r->interrupted);
     ck_assert_int_eq(r->counts.simulated, designs);
     eeh_calibration_result_free(r);
-    char *a = read_all(whole, "journal-calibrate.tsv"), *b = read_all(part, "journal-calibrate.tsv");
+    char *a = dir_text(whole, "journal-calibrate.tsv"), *b = dir_text(part, "journal-calibrate.tsv");
     ck_assert_str_eq(a, b);
     free(a), free(b);
     free(r);

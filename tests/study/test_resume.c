@@ -159,22 +159,6 @@ END_TEST
 
 /* ---- a stop in the middle of a batch ---- */
 
-static char *slurp_file(const char *dir, const char *name)
-{
-    char path[600];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    FILE *f = fopen(path, "rb");
-    ck_assert_msg(f != NULL, "%s", path);
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    rewind(f);
-    char *d = malloc((size_t)n + 1);
-    ck_assert_uint_eq(fread(d, 1, (size_t)n, f), (size_t)n);
-    d[n] = '\0';
-    fclose(f);
-    return d;
-}
-
 static long records(const char *journal)
 {
     long n = -2; /* the two header lines */
@@ -279,7 +263,7 @@ static void stop_and_resume(int scan, const char *name, const char *text, int sw
     o.quiet = 1;
     o.out_dir = full;
     ck_assert_msg(run_cmd(scan, &st, &o, &rf, &err) == EEH_OK, "%s", err.msg);
-    char *jf = slurp_file(full, jname);
+    char *jf = dir_text(full, jname);
 
     volatile sig_atomic_t flag = 0;
     swapped sw;
@@ -298,7 +282,7 @@ static void stop_and_resume(int scan, const char *name, const char *text, int sw
         study_backend_destroy(&sw.base);
     }
     ck_assert_msg(r1.interrupted, "%s %s: not interrupted", name, cmd);
-    char *jp = slurp_file(part, jname);
+    char *jp = dir_text(part, jname);
     long n1 = records(jp);
     /* what ran and was journaled is what is counted */
     ck_assert_int_eq(r1.counts.simulated, n1);
@@ -322,7 +306,7 @@ static void stop_and_resume(int scan, const char *name, const char *text, int sw
     ck_assert(!r2.interrupted);
     ck_assert_int_eq(r2.counts.resumed, n1);
     ck_assert_int_eq(r2.counts.resumed + r2.counts.simulated, rf.counts.simulated);
-    char *j2 = slurp_file(part, jname);
+    char *j2 = dir_text(part, jname);
     ck_assert_msg(!strcmp(jf, j2), "%s %s: resumed journal differs from the uninterrupted one", name, cmd);
     ck_assert(r2.best.f == rf.best.f && r2.best.seq == rf.best.seq);
     free(jf), free(jp), free(j2);

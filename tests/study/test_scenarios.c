@@ -367,18 +367,6 @@ START_TEST(store_shared_by_threads)
 }
 END_TEST
 
-/* Every figure but wall_time bit for bit (NAN = NAN). */
-static void same_summary(const eeh_summary *a, const eeh_summary *b)
-{
-    size_t nf;
-    const eeh_summary_info *t = eeh_summary_table(&nf);
-    for (size_t f = 0; f < nf; f++) {
-        if (!strcmp(t[f].name, "wall_time")) continue;
-        double x = *(const double *)((const char *)a + t[f].offset), y = *(const double *)((const char *)b + t[f].offset);
-        ck_assert_msg((isnan(x) && isnan(y)) || x == y, "%s: %.17g vs %.17g", t[f].name, x, y);
-    }
-}
-
 /* The store between processes (the MPI backend's sharing): the summaries
  * of a two-way design's companion runs, computed on one store and put into
  * another, give the second store's evaluations the numbers of computing
@@ -428,7 +416,7 @@ START_TEST(store_shared_between_processes)
     ck_assert_int_eq(eeh_evaluator_companion_runs(e1), 2);
     ck_assert(eeh_companion_run(e1, &p, kinds[0], &got, &err) == EEH_OK); /* from the store */
     ck_assert_int_eq(eeh_evaluator_companion_runs(e1), 2);
-    same_summary(&got, &s[0]);
+    eeht_same_summary(&got, &s[0], "no-EEH run from the store");
 
     /* "rank 0" puts them into its store, for a design of another lever */
     q = p, q.lever_EI = 1.5e4;
@@ -437,7 +425,7 @@ START_TEST(store_shared_between_processes)
     ck_assert(eeh_companions_put(c2, &q, kinds[0], &s[0], &err) == EEH_OK); /* a second put: nothing */
     for (int k = 0; k < 2; k++) {
         ck_assert(eeh_companions_find(c2, &q, kinds[k], &got));
-        same_summary(&got, &s[k]);
+        eeht_same_summary(&got, &s[k], "summary put");
     }
     long runs, hits;
     eeh_companions_counts(c2, &runs, &hits);
@@ -449,7 +437,7 @@ START_TEST(store_shared_between_processes)
     ck_assert(eeh_evaluator_create(&priv, &err) == EEH_OK);
     ck_assert(eeh_evaluate(priv, &q, NULL, &b, &err) == EEH_OK);
     ck_assert_int_eq(eeh_evaluator_companion_runs(priv), 2);
-    same_summary(&a, &b);
+    eeht_same_summary(&a, &b, "two-way on the summaries put vs private");
     ck_assert(isfinite(a.paf) && isfinite(a.force_increase));
 
     /* the no-EEH trace: not in a summary, so that run is computed */
@@ -457,7 +445,7 @@ START_TEST(store_shared_between_processes)
     ck_assert(eeh_evaluate_traces(e2, &q, &tr, &tn, &a, &err) == EEH_OK);
     ck_assert_int_eq(eeh_evaluator_companion_runs(e2), 1);
     ck_assert(tn.n_samples > 0);
-    same_summary(&a, &b);
+    eeht_same_summary(&a, &b, "eeh_evaluate_traces vs private");
     eeh_trace_free(&tr), eeh_trace_free(&tn);
 
     /* a summary travels as bytes too */
@@ -468,7 +456,7 @@ START_TEST(store_shared_between_processes)
     ck_assert(eeh_companions_export(c1, &p, kinds[1], &blob, &len, &err) == EEH_OK);
     ck_assert(eeh_companions_import(c3, &q, kinds[1], blob, len, &err) == EEH_OK);
     ck_assert(eeh_companions_find(c3, &q, kinds[1], &got));
-    same_summary(&got, &s[1]);
+    eeht_same_summary(&got, &s[1], "reference imported");
     ck_assert(eeh_companions_import(c3, &q, kinds[0], blob, len, &err) == EEH_E_INPUT); /* not that kind */
     ck_assert(eeh_companions_import(c3, &q, kinds[1], blob, len - 1, &err) == EEH_E_INPUT); /* cut short */
     free(blob);
@@ -485,7 +473,7 @@ START_TEST(store_shared_between_processes)
     ck_assert_msg(eeh_companions_import(c3, &o2, EEH_COMPANION_DRIVE, blob, len, &err) == EEH_OK, "%s", err.msg);
     free(blob);
     ck_assert(eeh_companions_find(c3, &o2, EEH_COMPANION_DRIVE, &got));
-    same_summary(&got, &sd);
+    eeht_same_summary(&got, &sd, "drive imported");
     eeh_evaluator *e3;
     ck_assert(eeh_evaluator_create_shared(&e3, c3, &err) == EEH_OK);
     ck_assert_msg(eeh_evaluate(e3, &o2, NULL, &a, &err) == EEH_OK, "%s", err.msg);
@@ -493,7 +481,7 @@ START_TEST(store_shared_between_processes)
     eeh_evaluator_destroy(priv);
     ck_assert(eeh_evaluator_create(&priv, &err) == EEH_OK);
     ck_assert(eeh_evaluate(priv, &o2, NULL, &b, &err) == EEH_OK);
-    same_summary(&a, &b);
+    eeht_same_summary(&a, &b, "one-way on the drive imported vs private");
     ck_assert(isfinite(a.paf) && a.paf > 1);
     /* and the trace a caller asks for is the imported one, names and all */
     ck_assert(eeh_evaluate_traces(e3, &o2, &tr, &tn, &a, &err) == EEH_OK);
