@@ -6,6 +6,7 @@
  * - eeht_gauss_solve: dense Gaussian elimination with partial pivoting, an
  *   independent check of the skyline LDL^T;
  * - eeht_eig: LAPACK dsygv (K x = lambda M x);
+ * - eeht_rel_diff: the largest difference of two vectors relative to the largest entry;
  * - eeht_same_summary: two summaries equal figure for figure, bit for bit;
  * - eeht_run_suite: the main() boilerplate of one Check suite.
  * Physics tests state their reference and tolerance next to each assertion. */
@@ -103,6 +104,17 @@ static inline void eeht_params_track(eeh_params *p)
     eeh_params_default(p);
     SET(p, "eeh.mount", "none");
     SET(p, "irregularity.kind", "none");
+}
+
+/* max |x - ref| over n entries, relative to max |ref| (0 when both are 0). */
+static inline double eeht_rel_diff(size_t n, const double *x, const double *ref)
+{
+    double big = 0, diff = 0;
+    for (size_t i = 0; i < n; i++) {
+        big = fmax(big, fabs(ref[i]));
+        diff = fmax(diff, fabs(x[i] - ref[i]));
+    }
+    return diff > 0 ? diff / big : 0;
 }
 
 /* Every figure of the summary table of a and b the same bit for bit (NAN

@@ -42,13 +42,9 @@ START_TEST(band_solve_matches_dense)
     memcpy(x, b, sizeof x);
     ck_assert_int_eq(eeh_small_solve(N, D, x), 0);
     ck_assert_int_eq(eeh_small_band_solve(N, P, Q, J, b), 0);
-    double big = 0, diff = 0;
-    for (int r = 0; r < N; r++) {
-        big = fmax(big, fabs(x[r]));
-        diff = fmax(diff, fabs(b[r] - x[r]));
-    }
-    printf("band solve: %.2e of the largest entry from the dense solve\n", diff / big);
-    ck_assert_msg(diff <= 1e-13 * big, "band solve off the dense one by %g", diff / big);
+    double rel = eeht_rel_diff(N, b, x);
+    printf("band solve: %.2e of the largest entry from the dense solve\n", rel);
+    ck_assert_msg(rel <= 1e-13, "band solve off the dense one by %g", rel);
 }
 END_TEST
 

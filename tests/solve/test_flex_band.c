@@ -99,13 +99,9 @@ START_TEST(train_band_equals_dense)
     }
     ck_assert_int_eq(eeh_small_solve(na, Sd, xd), 0);
     ck_assert_int_eq(eeh_small_band_solve(na, p1, q1, Sb, xb), 0);
-    double big = 0, diff = 0;
-    for (int a = 0; a < na; a++) {
-        big = fmax(big, fabs(xd[a]));
-        diff = fmax(diff, fabs(xb[a] - xd[a]));
-    }
-    printf("Woodbury system: banded vs dense solve %.2e of the largest entry\n", diff / big);
-    ck_assert_msg(diff <= 1e-12 * big, "banded Woodbury solve off the dense one by %g", diff / big);
+    double rel = eeht_rel_diff((size_t)na, xb, xd);
+    printf("Woodbury system: banded vs dense solve %.2e of the largest entry\n", rel);
+    ck_assert_msg(rel <= 1e-12, "banded Woodbury solve off the dense one by %g", rel);
     eeh_colcache_free(&cc);
     free(A);
     free(dinv);
