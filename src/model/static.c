@@ -19,7 +19,22 @@
  * the rail elements got short (element stiffness ~ EI/h^3): at
  * track.elements_per_bay >= 31 the increment stalled at ~3e-13 x max|q|
  * and every run failed (tests/model/test_static.c runs every allowed
- * value). */
+ * value).
+ *
+ * An equation whose own magnitudes are all at the underflow level has no
+ * relative precision to speak of: along a long rail (eeh.count = 8 at
+ * eeh.pitch = 100 m, ~700 m of rail) the bowl under the wheels decays as
+ * e^{-beta x} (beta ~ 1.3 /m) to below 1e-308 m, q and K q there are
+ * subnormal numbers or 0, r_i and its scale are the same subnormal and
+ * omega stuck at exactly 1 whatever Newton did (issue 20, item 12). As in
+ * Arioli, Demmel & Duff (1989), "Solving sparse linear systems with sparse
+ * backward error", SIAM J. Matrix Anal. Appl. 10(2), 165-190, the scale of
+ * every equation gets the floor n eps (|K| 1)_i max|q|: the size of the
+ * rounding in a product of row i with any q of the solution's magnitude.
+ * Where the local terms are larger (near the wheels) the floor changes
+ * omega by less than n eps relatively; where they vanish the floor is the
+ * physical scale, ~1e-7 N for the defaults. */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -82,12 +97,14 @@ eeh_status eeh_model_static_at(const eeh_model *m, double t, double *q, double *
     }
     free(first);
     double *A = malloc(pr.nnz * sizeof *A), *r = malloc(n * sizeof *r), *Kq = malloc(n * sizeof *Kq);
-    double *sc = malloc(n * sizeof *sc);
+    double *sc = malloc(n * sizeof *sc), *krow = malloc(n * sizeof *krow);
     eeh_status st = EEH_OK;
-    if (!A || !r || !Kq || !sc) {
+    if (!A || !r || !Kq || !sc || !krow) {
         st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
         goto done;
     }
+    for (size_t j = 0; j < n; j++) Kq[j] = 1.0;
+    abs_mul(&m->prof, m->K, Kq, krow); /* (|K| 1)_i, for the floor of the scale (above) */
     memset(q, 0, n * sizeof *q);
     for (int i = 0; i < m->n_wheels; i++) {
         P[i] = m->wheel[i].dof == EEH_NONE ? m->wheel[i].load : m->P0;
@@ -130,9 +147,14 @@ eeh_status eeh_model_static_at(const eeh_model *m, double t, double *q, double *
                     if (d[a] <= d[b]) *eeh_sky_at(&pr, A, d[a], d[b]) += kt[w] * c[a] * c[b];
         }
         if (it > 0) {
+            double qmax = 0;
+            for (size_t j = 0; j < n; j++)
+                if (fabs(q[j]) > qmax) qmax = fabs(q[j]);
+            const double floor_c = (double)n * DBL_EPSILON * qmax;
             omega = 0;
             for (size_t j = 0; j < n; j++) {
-                double w = r[j] == 0.0 ? 0.0 : fabs(r[j]) / sc[j]; /* sc >= |r|: terms of r */
+                /* sc >= |r|: terms of r; the floor (above) for equations at the underflow level */
+                double w = r[j] == 0.0 ? 0.0 : fabs(r[j]) / (sc[j] + floor_c * krow[j]);
                 if (!(w <= omega)) omega = w;
             }
             if (omega <= STATIC_OMEGA) break;
@@ -189,6 +211,7 @@ done:
     free(r);
     free(Kq);
     free(sc);
+    free(krow);
     eeh_profile_free(&pr);
     return st;
 }

@@ -14,6 +14,8 @@
  *     (e.g. Esveld, Modern Railway Track, 2nd ed., Sec. 5.4).
  * The FE model with Hermite elements is exact at the nodes for nodal loads on
  * a statically loaded beam, so (a) is a pure check of assembly and solver. */
+#include <float.h>
+
 #include "testutil.h"
 
 /* Build the track-only model with one load standing at observe.offset. */
@@ -169,6 +171,56 @@ START_TEST(influence_line_shape)
 }
 END_TEST
 
+
+/* Issue 20, item 12: a long rail (the track of `eeh simulate --set
+ * eeh.count=8 --set eeh.pitch=100`, ~700 m of rail; here without the
+ * harvester, as its no-EEH companion run) failed "static solve did not
+ * converge: relative residual 1 after 60 Newton iterations": far from the
+ * wheels the static bowl decays below the underflow threshold and the
+ * componentwise relative residual of those equations, subnormal over
+ * subnormal, stayed 1 (src/model/static.c). Now it converges, the tail is
+ * checked to reach the underflow level (so this test exercises that case),
+ * and the wheel-rail forces equal those on the default (~40 m) rail, the
+ * same vehicle on the same track: the rail beyond decays as e^{-beta x}
+ * (beta = 1.3 /m, e^{-beta 20 m} ~ 5e-12), so the two agree to round-off.
+ * Tolerance 1e-9 of the static wheel load (measured: see the printout). */
+START_TEST(long_rail_converges)
+{
+    double P[2][64];
+    int nw[2];
+    for (int c = 0; c < 2; c++) {
+        eeh_params p;
+        eeht_params_track(&p);
+        if (c) {
+            SET(&p, "eeh.count", "8");
+            SET(&p, "eeh.pitch", "100");
+        }
+        eeh_model *m = NULL;
+        eeh_error err = {0};
+        ck_assert_msg(eeh_model_create(&p, &m, &err) == EEH_OK, "%s", err.msg);
+        ck_assert_int_le(m->n_wheels, 64);
+        double *q = malloc(m->n * sizeof *q);
+        ck_assert_msg(eeh_model_static(m, q, P[c], &err) == EEH_OK, "%zu DOFs: %s", m->n, err.msg);
+        nw[c] = m->n_wheels;
+        double qmax = 0, qmin = INFINITY;
+        for (size_t i = 0; i < m->n; i++) {
+            qmax = fmax(qmax, fabs(q[i]));
+            if (i < m->vstart) qmin = fmin(qmin, fabs(q[i]));
+        }
+        printf("%s rail: %zu DOFs, max |q| %.3e, min |q| on the track %.3e\n", c ? "long" : "default", m->n, qmax,
+               qmin);
+        if (c) ck_assert_msg(qmin < DBL_MIN, "the long rail's tail does not reach the underflow level (%g)", qmin);
+        free(q);
+        eeh_model_destroy(m);
+    }
+    ck_assert_int_eq(nw[0], nw[1]);
+    double worst = 0;
+    for (int w = 0; w < nw[0]; w++) worst = fmax(worst, fabs(P[1][w] - P[0][w]) / P[0][w]);
+    printf("long vs default rail: wheel forces differ by %.3g relative at most\n", worst);
+    ck_assert_msg(worst <= 1e-9, "wheel forces differ by %g relative", worst);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("static_beam");
@@ -176,6 +228,7 @@ int main(void)
     tcase_add_test(tc, static_matches_dense_solve);
     tcase_add_test(tc, deflection_vs_zimmermann);
     tcase_add_test(tc, influence_line_shape);
+    tcase_add_test(tc, long_rail_converges);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }
