@@ -48,6 +48,7 @@ struct study_engine {
     eeh_error jerr;
     long journal_bad; /* records skipped on resume */
     long seq, simulated, resumed, hits, failed;
+    long asked; /* highest seq answered to a caller (study_engine_seq_asked) */
     long started; /* new simulations begun in this run (counted when begun, so
                      stop_after holds exactly across threads) */
     int stop;
@@ -752,6 +753,14 @@ long study_engine_seq(study_engine *e)
     return s;
 }
 
+long study_engine_seq_asked(study_engine *e)
+{
+    pthread_mutex_lock(&e->mu);
+    long s = e->asked;
+    pthread_mutex_unlock(&e->mu);
+    return s;
+}
+
 eeh_study_counts study_counts(study_engine *e)
 {
     pthread_mutex_lock(&e->mu);
@@ -1127,6 +1136,10 @@ int study_eval_batch(study_engine *e, const double *xs, size_t n, eeh_study_poin
     eeh_error berr = {0};
     int stop = 0;
     for (size_t i = 0; i < n; i += c) stop = eval_chunk(e, xs + i * nv, n - i < c ? n - i : c, pts + i, &berr);
+    pthread_mutex_lock(&e->mu);
+    for (size_t i = 0; i < n; i++)
+        if (pts[i].seq > e->asked) e->asked = pts[i].seq;
+    pthread_mutex_unlock(&e->mu);
     return stop;
 }
 

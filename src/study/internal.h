@@ -152,7 +152,12 @@ eeh_status study_report_read(const char *name, const char *buf, size_t len, stud
 /* Every distinct design evaluated, in seq order (caller frees). */
 eeh_study_point *study_all_points(study_engine *e, size_t *n);
 double study_elapsed(study_engine *e);
-long study_engine_seq(study_engine *e); /* evaluations numbered so far (the last seq) */
+long study_engine_seq(study_engine *e); /* evaluations numbered so far (the last seq), the journal's included */
+/* The highest seq of the designs answered to the engine's callers so far (a
+ * journaled design asked again keeps its seq): the last evaluation of what
+ * was asked. After --resume study_engine_seq is the whole journal's, which
+ * may hold evaluations asked only later (a report's slices). */
+long study_engine_seq_asked(study_engine *e);
 const eeh_study *study_engine_study(study_engine *e);
 size_t study_engine_ncon(study_engine *e); /* n_con (+1 for a Pareto figure) */
 

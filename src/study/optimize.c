@@ -572,7 +572,7 @@ static eeh_status optimize_one(const eeh_study *st, const eeh_study_options *o, 
         return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     }
     rs = study_search_run(e, &s, &r->best, &r->found, text, &r->status_code, err);
-    r->search_evals = study_engine_seq(e);
+    r->search_evals = study_engine_seq_asked(e); /* not the journal's last seq: on --resume it may be a slice's */
 
     /* objective along each variable through the optimum over the whole
      * search range (report plots): slice_points evenly in the search space
@@ -626,6 +626,7 @@ static eeh_status optimize_one(const eeh_study *st, const eeh_study_options *o, 
         double tn = study_now(); /* the comparison is part of the study's time (and its jobs of job_time) */
         rs = nominal(st, o, r, err);
         r->wall_time += study_now() - tn;
+        if (r->interrupted) r->status_code = NLOPT_FORCED_STOP; /* stopped in the nominal comparison */
     }
     study_backend_count(o->backend, t0, &r->counts);
     if (rs == EEH_OK && o && o->out_dir && r->found) {
@@ -678,15 +679,24 @@ static eeh_status nominal(const eeh_study *st, const eeh_study_options *o, eeh_s
     }
     eeh_study_result rn;
     eeh_status rs = eeh_study_optimize(b, &on, &rn, err);
-    if (rs == EEH_OK && !rn.found) rs = eeh_fail(err, EEH_E_DIVERGED, "nominal optimisation: no evaluation succeeded");
-    if (rs == EEH_OK) {
+    if (rs == EEH_OK && rn.interrupted) r->interrupted = 1; /* a stop in it stops the study: --resume goes on */
+    if (rs == EEH_OK && !rn.found && !rn.interrupted)
+        rs = eeh_fail(err, EEH_E_DIVERGED, "nominal optimisation: no evaluation succeeded");
+    if (rs == EEH_OK && !rn.interrupted) {
         r->nominal = rn.best;
         r->has_nominal = 1;
     }
+    /* its evaluations, split as its own engine counted them (on --resume
+     * some come from OUT/nominal's journal: nfev the same as uninterrupted) */
     long extra = rs == EEH_OK ? rn.counts.simulated : 0;
+    if (rs == EEH_OK) r->counts.resumed += rn.counts.resumed;
     eeh_study_result_free(&rn);
     free(b);
     if (rs) return rs;
+    if (r->interrupted) { /* no nominal optimum yet: nothing to compare */
+        r->counts.simulated += extra;
+        return EEH_OK;
+    }
 
     /* cross evaluations, in the reported optimum's coupling */
     eeh_study *sc = malloc(sizeof *sc), *b2 = base_study(st, r->confirmed, err);
@@ -705,7 +715,7 @@ static eeh_status nominal(const eeh_study *st, const eeh_study_options *o, eeh_s
     study_engine *e = NULL;
     rs = study_engine_create(&e, sc, &ox, "nominal", NULL, 1, err);
     if (rs == EEH_OK) {
-        study_eval_one(e, r->nominal.x, &r->nominal_agg);
+        if (study_eval_one(e, r->nominal.x, &r->nominal_agg)) r->interrupted = 1;
         rs = study_engine_error(e, err);
         if (rs == EEH_OK) rs = study_scenarios_new(e, sc, r->nominal.x, &r->scen_nominal, err);
         extra += study_counts(e).simulated;
@@ -713,7 +723,7 @@ static eeh_status nominal(const eeh_study *st, const eeh_study_options *o, eeh_s
     }
     if (rs == EEH_OK) rs = study_engine_create(&e, b2, &ox, "nominal", NULL, 1, err);
     if (rs == EEH_OK) {
-        study_eval_one(e, r->best.x, &r->best_at_base);
+        if (study_eval_one(e, r->best.x, &r->best_at_base)) r->interrupted = 1;
         rs = study_engine_error(e, err);
         extra += study_counts(e).simulated;
         study_engine_destroy(e);

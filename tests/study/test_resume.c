@@ -355,6 +355,132 @@ START_TEST(stop_with_jobs_finished_out_of_order)
 }
 END_TEST
 
+
+/* ---- issue 20, item 9: a resumed report equals the uninterrupted one ----
+ *
+ * The report of a study stopped (stop_after = k new simulations) and then
+ * resumed, repeatedly until it completes, must equal the uninterrupted
+ * run's except the facts of the run: wall and job times, the backend's
+ * busy share, and how the evaluations split into simulated / resumed /
+ * cache hits / companion runs (their sum simulated + resumed, status.nfev,
+ * is compared). Before the fix the resumed report's history took the
+ * journaled slice points for search points (34 -> 39 entries in the
+ * issue's case) with a best-so-far of theirs, and status.nfev lost the
+ * nominal study's journaled evaluations. The problems: a plain optimize
+ * with slices, and a robust one (five scenarios, the nominal comparison,
+ * slices); the stops fall in the search, the slices and (robust) the
+ * nominal study. history.csv must be byte-identical too. */
+static void drop_run_facts(json_t *j)
+{
+    if (json_is_array(j)) {
+        size_t i;
+        json_t *v;
+        json_array_foreach(j, i, v) drop_run_facts(v);
+        return;
+    }
+    if (!json_is_object(j)) return;
+    static const char *const facts[] = {"wall_time", "job_time", "busy", "cache_hits", "companion_runs"};
+    for (size_t k = 0; k < sizeof facts / sizeof *facts; k++) json_object_del(j, facts[k]);
+    json_t *sim = json_object_get(j, "simulated"), *res = json_object_get(j, "resumed");
+    if (json_is_integer(sim) && json_is_integer(res)) {
+        json_object_set_new(j, "simulated_or_resumed", json_integer(json_integer_value(sim) + json_integer_value(res)));
+        json_object_del(j, "simulated");
+        json_object_del(j, "resumed");
+    }
+    const char *key;
+    json_t *v;
+    json_object_foreach(j, key, v) drop_run_facts(v);
+}
+
+static char *report_facts(const char *dir)
+{
+    json_t *j = load_json(dir, "report.json");
+    drop_run_facts(j);
+    char *s = json_dumps(j, JSON_SORT_KEYS | JSON_INDENT(1) | JSON_REAL_PRECISION(17));
+    json_decref(j);
+    return s;
+}
+
+static void same_text(const char *what, const char *a, const char *b)
+{
+    if (!strcmp(a, b)) return;
+    size_t i = 0;
+    while (a[i] && a[i] == b[i]) i++;
+    size_t from = i > 200 ? i - 200 : 0;
+    ck_abort_msg("%s differs at byte %zu:\n--- uninterrupted\n%.400s\n--- resumed\n%.400s", what, i, a + from, b + from);
+}
+
+static void resumed_equals_uninterrupted(const char *name, const char *text, const double *stops, size_t n_stops)
+{
+    eeh_study st;
+    load_text(&st, name, text);
+    char full[512], part[512], cmd[1200];
+    tmp_dir(full, sizeof full, "resume_same_full");
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", full);
+    ck_assert_int_eq(system(cmd), 0);
+    eeh_study_options o = {0};
+    o.quiet = 1;
+    o.out_dir = full;
+    eeh_study_result rf;
+    eeh_error err = {0};
+    ck_assert_msg(eeh_study_optimize(&st, &o, &rf, &err) == EEH_OK, "%s", err.msg);
+    ck_assert(!rf.interrupted);
+    char *want = report_facts(full), *want_h = dir_text(full, "history.csv");
+    long total = rf.counts.simulated;
+    for (size_t k = 0; k < n_stops; k++) {
+        /* stop_after counts per engine: stops[k] < 0: two evaluations into
+         * the slices (after the search's); else that share of the main
+         * engine's designs (> 1: the main engine ends, the nominal study's
+         * stops) */
+        long every = stops[k] < 0 ? rf.search_evals + 2 : (long)(stops[k] * (double)rf.n_all) + 1;
+        tmp_dir(part, sizeof part, "resume_same_part");
+        snprintf(cmd, sizeof cmd, "rm -rf '%s'", part);
+        ck_assert_int_eq(system(cmd), 0);
+        o.out_dir = part;
+        o.resume = 0;
+        int runs = 0;
+        for (;;) { /* stopped after stops[k] new simulations, again and again, until done */
+            eeh_study_result r;
+            o.stop_after = every;
+            ck_assert_msg(eeh_study_optimize(&st, &o, &r, &err) == EEH_OK, "stop %ld: %s", every, err.msg);
+            int done = !r.interrupted;
+            eeh_study_result_free(&r);
+            o.resume = 1;
+            runs++;
+            if (done) break;
+            ck_assert_int_lt(runs, 20);
+        }
+        char *got = report_facts(part), *got_h = dir_text(part, "history.csv");
+        printf("%s: stopped every %ld of %ld simulations, %d runs: report %s\n", name, every, total, runs,
+               strcmp(want, got) || strcmp(want_h, got_h) ? "DIFFERS" : "the same");
+        same_text("report.json", want, got);
+        same_text("history.csv", want_h, got_h);
+        free(got), free(got_h);
+    }
+    free(want), free(want_h);
+    eeh_study_result_free(&rf);
+}
+
+START_TEST(resumed_report_equals_uninterrupted)
+{
+    static const double stops[] = {0.4, -1}; /* in the search (3 runs); in the slices */
+    resumed_equals_uninterrupted("resume_same.ini", text, stops, sizeof stops / sizeof *stops);
+}
+END_TEST
+
+START_TEST(resumed_robust_report_equals_uninterrupted)
+{
+    static const char *robust = "[run]\nkind = analytic\n"
+                                "[variable analytic.x]\nlower = -2\nupper = 12\n"
+                                "[objective]\nminimize = analytic_q\naggregate = mean\n"
+                                "[scenarios]\nvary = analytic.s: 0 1 3 6 10\nnominal = yes\n"
+                                "[study]\nalgorithm = GN_CRS2_LM\nlocal = LN_SBPLX\nmaxeval = 60\nlocal_maxeval = 40\n"
+                                "starts = 2\nthreads = 2\nseed = 5\nslice_points = 5\n";
+    static const double stops[] = {0.3, -1, 1.08}; /* in the search, the slices, the nominal study */
+    resumed_equals_uninterrupted("resume_same_robust.ini", robust, stops, sizeof stops / sizeof *stops);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("study_resume");
@@ -364,6 +490,8 @@ int main(void)
     tcase_add_test(tc, stop_flag_before_anything_writes_no_report);
     tcase_add_test(tc, stop_mid_batch_counts_what_ran);
     tcase_add_test(tc, stop_with_jobs_finished_out_of_order);
+    tcase_add_test(tc, resumed_report_equals_uninterrupted);
+    tcase_add_test(tc, resumed_robust_report_equals_uninterrupted);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
