@@ -517,15 +517,29 @@ static eeh_status confirm(const eeh_study *st, const eeh_study_options *o, eeh_s
     rs = study_search_run(e, &s, &best, &any, text, &code, err);
     if (rs == EEH_OK) rs = study_engine_error(e, err);
     if (rs == EEH_OK && any) {
+        /* the two-way value at exactly the search optimum: the polish's
+         * first point when that is x0, else (BOBYQA moves an x0 within its
+         * first step of a bound away from it) evaluated now, after the
+         * polish, so the journal of an x0 off the bounds is as it was */
+        eeh_study_point *pts;
+        size_t n;
+        int have = 0;
+        if ((pts = study_all_points(e, &n)))
+            for (size_t i = 0; i < n && !have; i++)
+                if (!memcmp(pts[i].x, r->best.x, st->n_var * sizeof *r->best.x)) r->confirm_start = pts[i], have = 1;
+        free(pts);
+        if (!have && !study_stopped(e)) {
+            study_eval_one(e, r->best.x, &r->confirm_start);
+            rs = study_engine_error(e, err);
+            /* better than every point of the polish: it is the two-way optimum */
+            if (rs == EEH_OK && r->confirm_start.ok > 0 && study_point_better(two, &r->confirm_start, &best))
+                best = r->confirm_start;
+        }
         r->status_code = code;
         r->search_best = r->best;
         r->best = best;
         r->confirmed = 1;
-        eeh_study_point *pts;
-        size_t n;
-        if ((pts = study_all_points(e, &n)) && n) r->confirm_start = pts[0]; /* first polish point = x0 */
-        free(pts);
-        if (st->n_scen) rs = study_scenarios_new(e, st, best.x, &r->scen_best, err);
+        if (rs == EEH_OK && st->n_scen) rs = study_scenarios_new(e, st, best.x, &r->scen_best, err);
     }
     r->confirm_counts = study_counts(e);
     r->confirm_time = study_elapsed(e);

@@ -214,6 +214,64 @@ START_TEST(report_answers)
 }
 END_TEST
 
+
+/* Issue 20, item 8: the report's confirmation.two_way_at_search_optimum is
+ * the two-way value at exactly the search optimum. A one-way objective
+ * f1 = -(x - 0.5)^2 (maximised) puts the search optimum at x = 0.5 in
+ * [0, 10], within the confirmation polish's first step (confirm_step 0.1
+ * of the range = 1) of the lower bound; BOBYQA then moves its x0 to
+ * lower + step = 1 (NLopt bobyqa.c, the start-point shift) and its first
+ * evaluation is there. The report took that evaluation as the value at the
+ * search optimum. Two-way the evaluator returns f2 = 7 - (x - 2)^2, so the
+ * expected value is f2(x*) for the reported search optimum x*, closed form
+ * and exact (the evaluator is this formula). */
+static eeh_status two_coupled(void *user, const eeh_params *p, eeh_summary *s, eeh_error *err)
+{
+    (void)user, (void)err;
+    eeh_summary_clear(s);
+    double x = p->analytic_x;
+    s->analytic_f = p->coupling == EEH_COUPLING_TWO_WAY ? 7 - (x - 2) * (x - 2) : -(x - 0.5) * (x - 0.5);
+    return EEH_OK;
+}
+
+START_TEST(confirm_reports_the_search_optimum)
+{
+    eeh_study st;
+    load_text(&st, "confirm_bound.ini",
+              "[run]\nkind = analytic\n[eeh]\ncoupling = one_way\n"
+              "[variable analytic.x]\nlower = 0\nupper = 10\ninitial = 4\n"
+              "[objective]\nmaximize = analytic_f\n"
+              "[study]\nalgorithm = none\nlocal = LN_BOBYQA\nlocal_maxeval = 60\nslice_points = 0\n"
+              "confirm = two_way\nconfirm_maxeval = 8\nconfirm_step = 0.1\n");
+    char dir[512];
+    tmp_dir(dir, sizeof dir, "confirm_bound");
+    eeh_study_options o = {0};
+    o.quiet = 1;
+    o.out_dir = dir;
+    o.eval = two_coupled;
+    eeh_study_result r;
+    eeh_error err = {0};
+    ck_assert_msg(eeh_study_optimize(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    ck_assert(r.confirmed);
+    double xs = r.search_best.x[0];
+    ck_assert_msg(fabs(xs - 0.5) < 1e-3, "search optimum %g, want 0.5", xs); /* within BOBYQA's first step of 0 */
+    printf("search optimum x = %.17g; two-way there %.17g (closed form %.17g); two-way optimum x = %.17g\n", xs,
+           r.confirm_start.f, 7 - (xs - 2) * (xs - 2), r.best.x[0]);
+    ck_assert(r.confirm_start.x[0] == xs);
+    ck_assert(r.confirm_start.f == 7 - (xs - 2) * (xs - 2));
+    json_t *j = load_json(dir, "report.json");
+    json_t *c = json_object_get(j, "confirmation");
+    json_t *at = json_object_get(c, "two_way_at_search_optimum");
+    ck_assert(json_real_value(json_object_get(json_object_get(at, "x"), "analytic.x")) == xs);
+    ck_assert(json_number_value(json_object_get(json_object_get(at, "objective"), "value")) ==
+              7 - (xs - 2) * (xs - 2));
+    ck_assert(json_real_value(json_object_get(json_object_get(json_object_get(c, "search_optimum"), "x"),
+                                              "analytic.x")) == xs);
+    json_decref(j);
+    eeh_study_result_free(&r);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("study_optimize");
@@ -223,6 +281,7 @@ int main(void)
     tcase_add_test(tc, same_seed_repeats);
     tcase_add_test(tc, constraint_is_respected);
     tcase_add_test(tc, report_answers);
+    tcase_add_test(tc, confirm_reports_the_search_optimum);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
