@@ -15,8 +15,12 @@
  * parameter key or a summary figure changes neither these signatures nor
  * the ABI. The one struct is the caller-owned eeh_error (eeh/status.h):
  * an int status and a fixed EEH_ERROR_LEN-byte message. The design is
- * described in docs/library.md. All functions are re-entrant; one eeh_case
- * must not be used by two threads at once (except eeh_case_interrupt). */
+ * described in docs/library.md. All functions are re-entrant. One eeh_case
+ * serves one call at a time: a call made from another thread while a study
+ * or simulation runs on the case fails EEH_E_INPUT "case is busy" and
+ * changes nothing (eeh_case_interrupt is the call meant for that moment;
+ * eeh_case_close then stops the run and the case is freed when it
+ * returns). */
 #ifndef EEH_API_H
 #define EEH_API_H
 
@@ -41,6 +45,9 @@ typedef struct eeh_case eeh_case;
  * `eeh optimize` without a file). Errors: "FILE:LINE: ..." (EEH_E_INPUT),
  * EEH_E_IO if the file cannot be read. *out is NULL on failure. */
 eeh_status eeh_case_open(eeh_case **out, const char *problem, eeh_error *err);
+/* Release the case. While another thread runs a study or simulation on it,
+ * that run is interrupted (as eeh_case_interrupt) and frees the case when
+ * it returns; c must not be used after this call either way. */
 void eeh_case_close(eeh_case *c);
 
 /* Set a model parameter by registry key from text ("83.3", "cvode", a
@@ -48,7 +55,9 @@ void eeh_case_close(eeh_case *c);
  * simulations and to the base parameters of studies. Study settings
  * ([study], [variable ...], ...) are not keys here. On failure nothing
  * changes and err names the key and what is allowed (EEH_E_INPUT). The
- * checks that involve several keys run when the case is run. */
+ * checks that involve several keys run when the case is run. A parameter is
+ * remembered once: its later assignment (by its key or an alias) replaces
+ * the earlier one in the list a study's report gives as problem.set. */
 eeh_status eeh_case_set(eeh_case *c, const char *key, const char *value, eeh_error *err);
 /* The same with a number (REAL and INT keys; an enum by its index). */
 eeh_status eeh_case_set_number(eeh_case *c, const char *key, double value, eeh_error *err);

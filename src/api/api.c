@@ -3,6 +3,7 @@
  * Nothing here computes anything of its own. */
 #define _XOPEN_SOURCE 700 /* nftw */
 #include <errno.h>
+#include <pthread.h>
 #include <ftw.h>
 #include <signal.h>
 #include <stdio.h>
@@ -29,14 +30,61 @@ void eeh_free(void *p) { free(p); }
 struct eeh_case {
     char *path;        /* problem file, NULL = built in */
     eeh_problem pb;    /* what eeh_case_simulate runs: file + assignments */
-    char **sets;       /* "key=value" assignments in order (re-applied to a study's base) */
+    char **sets;       /* "key=value" assignments in order (re-applied to a study's base); one per
+                          parameter: a later assignment of the same parameter (or an alias of it)
+                          replaces the earlier one, moved to the end (the same values) */
+    const eeh_param_info **set_param; /* the parameter each of sets assigns */
     size_t n_sets, cap_sets;
     volatile sig_atomic_t stop; /* eeh_case_interrupt: the running study's stop flag */
+    /* A case is used by one call at a time; a second call from another
+     * thread while a study or simulation runs is refused ("case is busy"),
+     * and eeh_case_close then interrupts the run and leaves the freeing to
+     * it (issue 20, item 13). Under mu. */
+    pthread_mutex_t mu;
+    int busy;    /* a call is using the case */
+    int closing; /* eeh_case_close came while busy: the running call frees the case */
 };
 
 void eeh_case_interrupt(eeh_case *c)
 {
     if (c) c->stop = 1;
+}
+
+static void case_free(eeh_case *c)
+{
+    for (size_t i = 0; i < c->n_sets; i++) free(c->sets[i]);
+    free(c->sets);
+    free(c->set_param);
+    eeh_problem_free(&c->pb);
+    free(c->path);
+    pthread_mutex_destroy(&c->mu);
+    free(c);
+}
+
+/* Take the case for one call (EEH_E_INPUT "case is busy" if another thread
+ * has it); case_leave gives it back, and frees it if it was closed meanwhile. */
+static eeh_status case_enter(const eeh_case *cc, eeh_error *err)
+{
+    eeh_case *c = (eeh_case *)cc; /* the lock is not the value: const for the readers */
+    pthread_mutex_lock(&c->mu);
+    int busy = c->busy || c->closing;
+    if (!busy) c->busy = 1;
+    pthread_mutex_unlock(&c->mu);
+    if (busy)
+        return eeh_fail(err, EEH_E_INPUT,
+                        "case is busy: another thread is running a study or simulation on it (wait for it, or stop it "
+                        "with eeh_case_interrupt)");
+    return EEH_OK;
+}
+
+static void case_leave(const eeh_case *cc)
+{
+    eeh_case *c = (eeh_case *)cc;
+    pthread_mutex_lock(&c->mu);
+    c->busy = 0;
+    int closing = c->closing;
+    pthread_mutex_unlock(&c->mu);
+    if (closing) case_free(c);
 }
 
 eeh_status eeh_case_open(eeh_case **out, const char *problem, eeh_error *err)
@@ -47,6 +95,7 @@ eeh_status eeh_case_open(eeh_case **out, const char *problem, eeh_error *err)
         free(c);
         return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     }
+    pthread_mutex_init(&c->mu, NULL);
     eeh_problem_init(&c->pb);
     eeh_status st = problem ? eeh_problem_read(&c->pb, problem, err) : EEH_OK;
     if (st) {
@@ -60,11 +109,14 @@ eeh_status eeh_case_open(eeh_case **out, const char *problem, eeh_error *err)
 void eeh_case_close(eeh_case *c)
 {
     if (!c) return;
-    for (size_t i = 0; i < c->n_sets; i++) free(c->sets[i]);
-    free(c->sets);
-    eeh_problem_free(&c->pb);
-    free(c->path);
-    free(c);
+    pthread_mutex_lock(&c->mu);
+    int busy = c->busy;
+    if (busy) {
+        c->closing = 1; /* the running call frees it (case_leave) */
+        c->stop = 1;
+    }
+    pthread_mutex_unlock(&c->mu);
+    if (!busy) case_free(c);
 }
 
 /* Apply "key=value" to the simulation's parameters (eeh_problem_set: the
@@ -80,30 +132,49 @@ static eeh_status case_assign(eeh_case *c, const char *key, const char *value, e
         free(a);
         return eeh_fail(err, EEH_E_INPUT, "key '%s': a key has no '='", key);
     }
+    const eeh_param_info *in = eeh_param_find(key); /* NULL: eeh_problem_set refuses it */
     eeh_status st = eeh_problem_set(&c->pb, a, err);
     if (st == EEH_OK && c->n_sets == c->cap_sets) {
         size_t cap = c->cap_sets ? 2 * c->cap_sets : 8;
         char **s = realloc(c->sets, cap * sizeof *s);
-        if (!s) st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
-        else {
-            c->sets = s;
-            c->cap_sets = cap;
-        }
+        if (s) c->sets = s;
+        const eeh_param_info **q = s ? realloc(c->set_param, cap * sizeof *q) : NULL;
+        if (q) c->set_param = q;
+        if (!s || !q) st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
+        else c->cap_sets = cap;
     }
     if (st) {
         free(a);
         return st;
     }
+    /* the parameter's earlier assignment (its key or an alias) is replaced:
+     * removed, and this one appended (applying the list in order gives the
+     * same values; the list stays one entry per parameter) */
+    size_t k = 0;
+    for (size_t i = 0; i < c->n_sets; i++) {
+        if (in && c->set_param[i] == in) {
+            free(c->sets[i]);
+            continue;
+        }
+        c->sets[k] = c->sets[i], c->set_param[k] = c->set_param[i];
+        k++;
+    }
+    c->n_sets = k;
+    c->set_param[c->n_sets] = in;
     c->sets[c->n_sets++] = a;
     return EEH_OK;
 }
 
 eeh_status eeh_case_set(eeh_case *c, const char *key, const char *value, eeh_error *err)
 {
-    return case_assign(c, key, value, err);
+    eeh_status st = case_enter(c, err);
+    if (st) return st;
+    st = case_assign(c, key, value, err);
+    case_leave(c);
+    return st;
 }
 
-eeh_status eeh_case_set_number(eeh_case *c, const char *key, double value, eeh_error *err)
+static eeh_status case_set_number(eeh_case *c, const char *key, double value, eeh_error *err)
 {
     const eeh_param_info *in = key ? eeh_param_find(key) : NULL;
     if (in && in->type == EEH_PT_ENUM) {
@@ -124,9 +195,22 @@ eeh_status eeh_case_set_number(eeh_case *c, const char *key, double value, eeh_e
     return case_assign(c, key, buf, err);
 }
 
+eeh_status eeh_case_set_number(eeh_case *c, const char *key, double value, eeh_error *err)
+{
+    eeh_status st = case_enter(c, err);
+    if (st) return st;
+    st = case_set_number(c, key, value, err);
+    case_leave(c);
+    return st;
+}
+
 eeh_status eeh_case_get_number(const eeh_case *c, const char *key, double *value, eeh_error *err)
 {
-    return eeh_params_get_number(&c->pb.params, key, value, err);
+    eeh_status st = case_enter(c, err);
+    if (st) return st;
+    st = eeh_params_get_number(&c->pb.params, key, value, err);
+    case_leave(c);
+    return st;
 }
 
 eeh_status eeh_case_get(const eeh_case *c, const char *key, char **value, eeh_error *err)
@@ -134,8 +218,11 @@ eeh_status eeh_case_get(const eeh_case *c, const char *key, char **value, eeh_er
     *value = NULL;
     const eeh_param_info *in = key ? eeh_param_find(key) : NULL;
     if (!in) return eeh_fail(err, EEH_E_INPUT, "unknown key '%s' (see `eeh keys`)", key ? key : "(null)");
+    eeh_status st = case_enter(c, err);
+    if (st) return st;
     char buf[EEH_PATH_LEN + 32];
     eeh_params_format(&c->pb.params, in, buf, sizeof buf);
+    case_leave(c);
     if (!(*value = strdup(buf))) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     return EEH_OK;
 }
@@ -151,7 +238,12 @@ static eeh_status dump(json_t *j, char **json, eeh_error *err)
 
 eeh_status eeh_case_params_json(const eeh_case *c, char **json, eeh_error *err)
 {
-    return dump(eeh_params_json(&c->pb.params), json, err);
+    *json = NULL;
+    eeh_status st = case_enter(c, err);
+    if (st) return st;
+    json_t *j = eeh_params_json(&c->pb.params);
+    case_leave(c);
+    return dump(j, json, err);
 }
 
 static eeh_status join(char *path, size_t n, const char *dir, const char *name, eeh_error *err)
@@ -177,9 +269,20 @@ static eeh_status write_run(const char *dir, const eeh_trace *tr, const json_t *
     return eeh_commit_finish(&g, err);
 }
 
+static eeh_status case_simulate(eeh_case *c, const char *out_dir, char **json, eeh_error *err);
+
 eeh_status eeh_case_simulate(eeh_case *c, const char *out_dir, char **json, eeh_error *err)
 {
     *json = NULL;
+    eeh_status st = case_enter(c, err);
+    if (st) return st;
+    st = case_simulate(c, out_dir, json, err);
+    case_leave(c);
+    return st;
+}
+
+static eeh_status case_simulate(eeh_case *c, const char *out_dir, char **json, eeh_error *err)
+{
     eeh_status st = eeh_params_check(&c->pb.params, err);
     if (st) return st;
     eeh_trace tr = {0};
@@ -256,10 +359,23 @@ static eeh_status case_study_load(const eeh_case *c, eeh_study *st, eeh_error *e
     return s;
 }
 
+static eeh_status case_study(eeh_case *c, const char *command, const char *out_dir, int resume, char **json,
+                             eeh_error *err);
+
 eeh_status eeh_case_study(eeh_case *c, const char *command, const char *out_dir, int resume, char **json,
                           eeh_error *err)
 {
     *json = NULL;
+    eeh_status st = case_enter(c, err);
+    if (st) return st;
+    st = case_study(c, command, out_dir, resume, json, err);
+    case_leave(c);
+    return st;
+}
+
+static eeh_status case_study(eeh_case *c, const char *command, const char *out_dir, int resume, char **json,
+                             eeh_error *err)
+{
     const char *doc = !command                        ? NULL
                       : strcmp(command, "optimize") == 0 ? "report.json"
                       : strcmp(command, "scan") == 0     ? "scan.json"
@@ -288,18 +404,22 @@ eeh_status eeh_case_study(eeh_case *c, const char *command, const char *out_dir,
         o.resume = resume;
         o.quiet = 1;
         o.stop = &c->stop;
+        o.sets = (const char *const *)c->sets; /* the report's problem.set: `eeh check` re-applies them */
+        o.n_sets = c->n_sets;
         s = command[0] == 'o' ? eeh_study_optimize(st, &o, &r, err)
             : command[0] == 's' ? eeh_study_scan(st, &o, &r, err)
                                 : eeh_study_pareto(st, &o, &r, err);
+        /* optimize and scan write no report without a design evaluated (a
+         * stop before the first): out_dir may hold an earlier run's, which
+         * is not this run's result */
+        if (s == EEH_OK && !r.found && command[0] != 'p')
+            s = r.interrupted ? eeh_fail(err, EEH_E_INTERRUPTED, "%s interrupted before any design was evaluated: no report",
+                                         command)
+                              : eeh_fail(err, EEH_E_SOLVER, "%s: no design evaluated: no report", command);
         eeh_study_result_free(&r);
     }
     char path[EEH_IO_PATH_MAX];
-    if (s == EEH_OK && (s = join(path, sizeof path, out_dir, doc, err)) == EEH_OK) {
-        if (c->stop && access(path, F_OK) != 0) /* stopped before any design was evaluated: no report */
-            s = eeh_fail(err, EEH_E_INTERRUPTED, "%s interrupted before any design was evaluated: no report", command);
-        else
-            s = read_text(path, json, err);
-    }
+    if (s == EEH_OK && (s = join(path, sizeof path, out_dir, doc, err)) == EEH_OK) s = read_text(path, json, err);
     c->stop = 0; /* cleared when the study returns (an interrupt just before it began still counts) */
     if (tmp[0]) nftw(tmp, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
     free(st);

@@ -16,6 +16,8 @@
 #include <time.h>
 
 #include "eeh/api.h"
+#include "eeh/io.h"
+#include "eeh/study.h"
 #include "io/io_testutil.h"
 #include "testutil.h"
 
@@ -294,6 +296,113 @@ START_TEST(registry_documents)
 }
 END_TEST
 
+
+/* Issue 20, item 11: a study run through the API keeps the case's
+ * assignments in its report (problem.set), so `eeh check` re-runs the same
+ * problem and passes (before: no problem.set, "changed since the report");
+ * the list holds one assignment per parameter, the last (item 13: 1000
+ * set() calls of one key left 1000 entries). And a study stopped before
+ * its first evaluation, in a folder holding an earlier run's report,
+ * fails EEH_E_INTERRUPTED instead of returning that stale report. */
+START_TEST(study_report_keeps_the_sets)
+{
+    char out[4096];
+    snprintf(out, sizeof out, "%s", tmp_path("sets"));
+    remove_tree(out);
+    eeh_error err = {0};
+    eeh_case *c = NULL;
+    ck_assert_int_eq(eeh_case_open(&c, RASTRIGIN, &err), EEH_OK);
+    for (int i = 0; i < 1000; i++) ck_assert_int_eq(eeh_case_set_number(c, "vehicle.speed", 20 + i * 0.01, &err), EEH_OK);
+    ck_assert_int_eq(eeh_case_set(c, "harvester.Cl", "50", &err), EEH_OK);
+    ck_assert_int_eq(eeh_case_set(c, "vehicle.speed_kmh", "144", &err), EEH_OK); /* an alias: replaces vehicle.speed */
+    double v;
+    ck_assert_int_eq(eeh_case_get_number(c, "vehicle.speed", &v, &err), EEH_OK);
+    ck_assert_double_eq_tol(v, 40, 1e-12);
+    char *text = NULL;
+    ck_assert_msg(eeh_case_study(c, "optimize", out, 0, &text, &err) == EEH_OK, "%s", err.msg);
+    json_t *r = parse(text);
+    json_t *set = json_object_get(json_object_get(r, "problem"), "set");
+    ck_assert_msg(json_is_array(set) && json_array_size(set) == 2, "problem.set: %s",
+                  set ? json_dumps(set, 0) : "absent");
+    ck_assert_str_eq(json_string_value(json_array_get(set, 0)), "harvester.Cl=50");
+    ck_assert_str_eq(json_string_value(json_array_get(set, 1)), "vehicle.speed_kmh=144");
+    json_decref(r);
+    char rep[4200];
+    snprintf(rep, sizeof rep, "%s/report.json", out);
+    int pass = 0;
+    ck_assert_msg(eeh_study_check(rep, NULL, &pass, &err) == EEH_OK, "%s", err.msg);
+    ck_assert(pass);
+
+    /* stopped before anything was evaluated: not the report already there */
+    eeh_case_interrupt(c);
+    text = NULL;
+    eeh_status st = eeh_case_study(c, "optimize", out, 0, &text, &err);
+    ck_assert_msg(st == EEH_E_INTERRUPTED, "status %d: %s", st, st ? err.msg : "the earlier report returned");
+    ck_assert_ptr_null(text);
+    eeh_case_close(c);
+}
+END_TEST
+
+/* Issue 20, item 13: a case used from two threads. While a study runs on
+ * it (a slow scan of track runs), eeh_case_set from another thread is
+ * refused "case is busy" and changes nothing, and eeh_case_close stops the
+ * study and leaves the freeing to it (before: heap-use-after-free under
+ * ASan in engine.c / api.c, corrupted heap in Release). Run under ASan by
+ * CI's sanitizer job. */
+typedef struct busy_run {
+    eeh_case *c;
+    eeh_status st;
+    char *text;
+    eeh_error err;
+} busy_run;
+
+static void *study_thread(void *arg)
+{
+    busy_run *b = arg;
+    b->st = eeh_case_study(b->c, "scan", NULL, 0, &b->text, &b->err);
+    return NULL;
+}
+
+START_TEST(close_and_set_during_a_study)
+{
+    char dir[4096], problem[4200];
+    snprintf(dir, sizeof dir, "%s", tmp_path("busy"));
+    remove_tree(dir);
+    ck_assert_int_eq(eeh_mkdir_p(dir, NULL), EEH_OK);
+    snprintf(problem, sizeof problem, "%s/slow.ini", dir);
+    write_text(problem, "[eeh]\nmount = none\n[irregularity]\nkind = none\n[solver]\nduration = 0.2\n"
+                        "[variable vehicle.speed]\nlower = 20\nupper = 80\n[objective]\nmaximize = force_max\n"
+                        "[scan]\npoints = 400\n[study]\nthreads = 1\n");
+    for (int closing = 0; closing < 2; closing++) {
+        busy_run b = {0};
+        eeh_error err = {0};
+        ck_assert_int_eq(eeh_case_open(&b.c, problem, &err), EEH_OK);
+        pthread_t th;
+        ck_assert_int_eq(pthread_create(&th, NULL, study_thread, &b), 0);
+        struct timespec ts = {0, 300000000};
+        nanosleep(&ts, NULL); /* the study is running (400 runs take ~30 s) */
+        eeh_status st = eeh_case_set(b.c, "vehicle.speed", "30", &err);
+        ck_assert_int_eq(st, EEH_E_INPUT);
+        ck_assert_msg(strstr(err.msg, "case is busy"), "%s", err.msg);
+        double v = 0;
+        ck_assert_int_eq(eeh_case_get_number(b.c, "vehicle.speed", &v, &err), EEH_E_INPUT);
+        if (closing) eeh_case_close(b.c); /* stops the study; the study thread frees the case */
+        else eeh_case_interrupt(b.c);
+        pthread_join(th, NULL);
+        ck_assert_msg(b.st == EEH_OK, "%s", b.err.msg);
+        json_t *r = parse(b.text);
+        ck_assert(json_is_true(json_object_get(r, "interrupted")));
+        json_decref(r);
+        if (!closing) { /* free again: usable, and the refused set changed nothing */
+            ck_assert_int_eq(eeh_case_get_number(b.c, "vehicle.speed", &v, &err), EEH_OK);
+            ck_assert_double_ne(v, 30);
+            ck_assert_int_eq(eeh_case_set(b.c, "vehicle.speed", "30", &err), EEH_OK);
+            eeh_case_close(b.c);
+        }
+    }
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("api");
@@ -305,6 +414,8 @@ static Suite *suite(void)
     tcase_add_test(tc, interrupt_from_another_thread);
     tcase_add_test(tc, open_failures);
     tcase_add_test(tc, registry_documents);
+    tcase_add_test(tc, study_report_keeps_the_sets);
+    tcase_add_test(tc, close_and_set_during_a_study);
     suite_add_tcase(s, tc);
     return s;
 }
