@@ -83,10 +83,18 @@ class Case:
 
     Problem None: simulate() runs the registry's defaults (as
     ``eeh simulate``), the studies the built-in paper problem (as
-    ``eeh optimize``)."""
+    ``eeh optimize``).
+
+    Threads: a case runs one thing at a time. While study() or simulate()
+    runs in one thread, set(), get(), params() and another run from a second
+    thread raise InputError "case is busy"; close() from a second thread
+    stops the running study (as Ctrl-C: its best-so-far report) and the case
+    is released when it returns. set() of a key given before replaces that
+    assignment (memory stays one entry per parameter)."""
 
     def __init__(self, problem=None, set=None):
         self._h = _c.c_void_p()
+        self._lock = _threading.Lock()  # guards self._h against close() racing an interrupt
         err = _native._Error()
         st = _lib.eeh_case_open(_c.byref(self._h), _native.encode(problem), _c.byref(err))
         _native.raise_for(st, err)
@@ -98,9 +106,15 @@ class Case:
             raise
 
     def close(self):
-        if self._h:
-            _lib.eeh_case_close(self._h)
-            self._h = _c.c_void_p()
+        """Release the case (during a study in another thread: stop it; the
+        library frees the case when it returns)."""
+        lock = getattr(self, "_lock", None)
+        if lock is None:  # __init__ did not get that far
+            return
+        with lock:
+            if self._h:
+                _lib.eeh_case_close(self._h)
+                self._h = _c.c_void_p()
 
     def __enter__(self):
         return self
@@ -201,7 +215,9 @@ class Case:
                 done.wait(0.2)
             except KeyboardInterrupt:
                 interrupted = True
-                _lib.eeh_case_interrupt(h)
+                with self._lock:
+                    if self._h:  # (closed meanwhile: close() stopped it already)
+                        _lib.eeh_case_interrupt(h)
         t.join()
         if "st" not in box:
             raise EehError(1, "the study did not run")

@@ -259,6 +259,51 @@ class Optimize(unittest.TestCase):
         finally:
             shutil.rmtree(d)
 
+    def test_case_used_from_two_threads(self):
+        # issue 20, item 13: set() and close() from another thread while a
+        # study runs (before: use-after-free in api.c / engine.c, then
+        # "corrupted size vs. prev_size" from glibc)
+        d = tempfile.mkdtemp(prefix="eeh-py-busy-")
+        try:
+            p = os.path.join(d, "slow.ini")
+            with open(p, "w") as f:
+                f.write("[eeh]\nmount = none\n[irregularity]\nkind = none\n[solver]\nduration = 0.2\n"
+                        "[variable vehicle.speed]\nlower = 20\nupper = 80\n[objective]\nmaximize = force_max\n"
+                        "[scan]\npoints = 400\n[study]\nthreads = 1\n")
+            c = eeh.Case(p)
+            box = {}
+            t = threading.Thread(target=lambda: box.update(doc=c.study("scan")))
+            t0 = time.monotonic()
+            t.start()
+            time.sleep(0.5)  # running: 400 runs take at least 40 s
+            with self.assertRaises(eeh.InputError) as e:
+                c.set("vehicle.speed", 30)
+            self.assertIn("case is busy", str(e.exception))
+            c.close()  # stops the study; the library frees the case when it returns
+            t.join(60)
+            self.assertFalse(t.is_alive())
+            self.assertLess(time.monotonic() - t0, 30.0)
+            self.assertTrue(box["doc"]["interrupted"])
+            with self.assertRaises(ValueError):
+                c.set("vehicle.speed", 30)  # closed
+        finally:
+            shutil.rmtree(d)
+
+    def test_study_report_keeps_the_sets(self):
+        # issue 20, items 11 and 13: the report of a study with set= has
+        # problem.set (so `eeh check` passes), one entry per parameter
+        d = tempfile.mkdtemp(prefix="eeh-py-sets-")
+        try:
+            with eeh.Case(RASTRIGIN) as c:
+                for i in range(1000):
+                    c.set("vehicle.speed", 20 + i / 10)
+                c.set("harvester.Cl", 50)
+                r = c.study("optimize", out=d)
+            self.assertEqual(r["problem"]["set"], ["vehicle.speed=119.9", "harvester.Cl=50"])
+            subprocess.run([BIN, "check", os.path.join(d, "report.json")], check=True, stdout=subprocess.DEVNULL)
+        finally:
+            shutil.rmtree(d)
+
     def test_study_without_its_sections(self):
         with self.assertRaises(eeh.EehError):
             eeh.scan(TINY)
