@@ -116,6 +116,7 @@ typedef struct eeh_params {
     double rtol;                /* 1, CVODE relative tolerance */
     double atol;                /* m, CVODE absolute tolerance on displacements (velocities: x 1000 1/s) */
     double duration;            /* s, simulated time; 0 = derived from the travel */
+    double max_memory;          /* B, largest recorded trace a run may need (eeh_run_plan.trace_bytes) */
 
     /* --- observation and evaluation window --- */
     double obs_offset;          /* m, observation point (= harvester position) past a support */

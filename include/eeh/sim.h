@@ -183,6 +183,10 @@ typedef struct eeh_run_plan {
     double dofs;           /* 1, DOFs of the coupled model (estimate, for cost estimates) */
     double seconds;        /* s, wall-time estimate of the evaluation: steps x DOFs x runs x
                             * EEH_SECONDS_PER_DOF_STEP (the lever-only one-way run neglected) */
+    double channels;       /* 1, recorded channels of a run (an upper bound of src/observe/record.c's list) */
+    double trace_bytes;    /* B, memory of one run's recorded trace: channels x 8 B x the sample capacity
+                            * (steps + 1 rounded up to 4096 x 2^k, eeh_trace_append's doubling); at most
+                            * solver.max_memory */
     /* resolution (docs/model.md, "Resolution"): the frequencies solver.dt must resolve */
     double f_contact;      /* Hz, wheelset on its contact spring sqrt(k_h / m_w) / (2 pi); NAN without wheel DOFs */
     double f_excite;       /* Hz, highest excitation: support passing V / s, irregularity V / lambda */

@@ -159,8 +159,9 @@ eeh_status eeh_cli_plan(const char *cmd, const eeh_params *p, int quiet, int *sh
     if ((st = eeh_run_check(p, err)) != EEH_OK) return st;
     fprintf(stderr,
             "eeh: %s: a long run: %.3g steps x %d run%s (%.3g s simulated each, ~%.0f DOFs), estimated %.0f s "
-            "at %.2g s per DOF and step\n",
-            cmd, pl.steps, pl.runs, pl.runs > 1 ? "s" : "", pl.t_end, pl.dofs, pl.seconds, EEH_SECONDS_PER_DOF_STEP);
+            "at %.2g s per DOF and step, %.2g GB of recorded trace per run (solver.max_memory %.2g GB)\n",
+            cmd, pl.steps, pl.runs, pl.runs > 1 ? "s" : "", pl.t_end, pl.dofs, pl.seconds, EEH_SECONDS_PER_DOF_STEP,
+            pl.trace_bytes / 1e9, p->max_memory / 1e9);
     *show_progress = isatty(STDERR_FILENO);
     return EEH_OK;
 }

@@ -19,6 +19,7 @@
 #include "model/mesh.h"
 #include "model/model.h"
 #include "model/vehicle.h"
+#include "observe/channels.h"
 
 /* The frequencies solver.dt must resolve, and the check (see eeh/sim.h). */
 static eeh_status resolution(const eeh_params *p, eeh_run_plan *pl, eeh_error *err)
@@ -154,6 +155,26 @@ static eeh_status run_length(const eeh_params *p, eeh_run_plan *pl, eeh_error *e
              : p->coupling == EEH_COUPLING_ONE_WAY ? 2 : 3;
     int full_runs = p->mount == EEH_MOUNT_LEVER && p->coupling == EEH_COUPLING_ONE_WAY ? 1 : pl->runs;
     pl->seconds = pl->steps * pl->dofs * full_runs * EEH_SECONDS_PER_DOF_STEP;
+    /* the recorded trace (issue 20, item 14: 16 cars, 32 harvesters at 1 m/s
+     * wanted ~19 GB and grew until the machine ran out): the channels of
+     * eeh_recorder_init (src/observe/record.c), counted from above: t,
+     * x_front, the rail's z, v, a; force and irregularity per wheel; body;
+     * pad; slab z, v, a; the harvester's 8 (with a mount); per further
+     * place of an array its rail and slab channels, and the harvester's
+     * (EEH_CH_COUNT in all) with a mount (test_run_length checks the bound
+     * against the recorder's list) */
+    const int harv = p->mount != EEH_MOUNT_NONE;
+    pl->channels = 5 + 2.0 * eeh_vehicle_wheels(p) + 1 + 1 + 3 + (harv ? 8 : 0) +
+                   (double)(ne - 1) * (harv ? EEH_CH_COUNT : 6);
+    double cap = 4096;
+    while (cap < pl->steps + 1) cap *= 2;
+    pl->trace_bytes = pl->channels * cap * sizeof(double);
+    if (pl->trace_bytes > p->max_memory)
+        return eeh_fail(err, EEH_E_INPUT,
+                        "key 'solver.max_memory' = %.3g B: the run's recorded trace needs %.3g B (%.0f channels x %.3g "
+                        "samples x 8 B, in doubling blocks); allowed >= %.3g B here, or shorten the run (vehicle.speed, "
+                        "solver.duration, solver.dt) or record fewer channels (vehicle.cars, eeh.count)",
+                        p->max_memory, pl->trace_bytes, pl->channels, cap, pl->trace_bytes);
     return EEH_OK;
 }
 

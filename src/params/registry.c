@@ -126,6 +126,9 @@ static const eeh_param_info table[] = {
     R("solver.duration", duration, "s", 0.0, 0.0, 1000.0,
       "simulated time; 0 = from the start position until the last wheel leaves the window (required when speed = 0); "
       "at most 1e7 steps of solver.dt"),
+    R("solver.max_memory", max_memory, "B", 4e9, 1e6, 1e15,
+      "largest memory a run's recorded trace may take (channels x samples x 8 B, allocated in doubling blocks); a "
+      "longer or wider run is refused before it starts, naming what it needs (docs/model.md, run length)"),
 
     /* observation */
     R("observe.offset", obs_offset, "m", 0.3, 0.0, 5.0,

@@ -172,6 +172,81 @@ START_TEST(cli_announces_a_long_run)
 }
 END_TEST
 
+
+/* Issue 20, item 14: the memory of the recorded trace is estimated with
+ * the time and a run that needs more than solver.max_memory (default 4e9 B)
+ * is refused before anything is built. Before: `--set vehicle.cars=16 --set
+ * eeh.count=32 --set vehicle.speed=1` printed a time estimate only and grew
+ * by 15 MB/s towards ~19 GB of data (548 channels x 4.26e6 samples x 8 B).
+ * Expected figures, by hand: 64 wheels, 32 harvesters: channels bound
+ * 5 + 2 x 64 + 1 + 1 + 3 + 8 + 31 x 14 = 580; travel 6 + 6 + 15 x 25 + 20.4
+ * + 31 x 0.6 ... / 1 m/s at dt 1e-4 s gives pl.steps, the capacity the
+ * first 4096 x 2^k above steps + 1. The bound is checked against the
+ * recorder's own channel list (eeh_recorder_init) for several vehicles and
+ * arrays: never below it. */
+#include "model/model.h"
+#include "observe/record.h"
+
+START_TEST(memory_refused_with_the_need)
+{
+    eeh_params p;
+    eeh_params_default(&p);
+    SET(&p, "vehicle.cars", "16");
+    SET(&p, "eeh.count", "32");
+    SET(&p, "vehicle.speed", "1");
+    eeh_error err = {0};
+    eeh_run_plan pl;
+    ck_assert_int_eq(eeh_run_plan_get(&p, &pl, &err), EEH_E_INPUT);
+    printf("%s\n", err.msg);
+    ck_assert_ptr_nonnull(strstr(err.msg, "key 'solver.max_memory' = 4e+09 B"));
+    ck_assert_ptr_nonnull(strstr(err.msg, "580 channels"));
+    eeh_summary s;
+    eeh_trace tr = {0};
+    eeh_error e2 = {0};
+    ck_assert_int_eq(eeh_run(&p, &tr, &s, &e2), EEH_E_INPUT); /* at once, nothing recorded */
+    ck_assert_str_eq(e2.msg, err.msg);
+    ck_assert_uint_eq(tr.n_samples, 0);
+    /* overridable: with a larger limit the plan holds, and says what it needs */
+    SET(&p, "solver.max_memory", "1e11");
+    ck_assert_msg(eeh_run_plan_get(&p, &pl, &err) == EEH_OK, "%s", err.msg);
+    double cap = 4096;
+    while (cap < pl.steps + 1) cap *= 2;
+    ck_assert(cap / 2 < pl.steps + 1);
+    ck_assert_double_eq(pl.channels, 580);
+    ck_assert_double_eq(pl.trace_bytes, 580 * cap * 8);
+    printf("16 cars x 32 harvesters at 1 m/s: %.3g steps, trace %.3g B\n", pl.steps, pl.trace_bytes);
+    ck_assert(pl.trace_bytes > 1.8e10 && pl.trace_bytes < 4e10);
+
+    /* the bound against the recorder's list */
+    static const char *const cfg[][4] = {
+        {"vehicle.cars", "1", "eeh.count", "1"},     {"vehicle.cars", "2", "eeh.count", "3"},
+        {"eeh.mount", "none", "eeh.count", "1"},     {"eeh.mount", "rail", "eeh.count", "4"},
+        {"track.layers", "1", "eeh.count", "2"},     {"lever.E", "2e11", "eeh.count", "5"},
+        {"vehicle.kind", "wheelset", "eeh.count", "1"},
+    };
+    for (size_t k = 0; k < sizeof cfg / sizeof *cfg; k++) {
+        eeh_params q;
+        eeh_params_default(&q);
+        SET(&q, cfg[k][0], cfg[k][1]);
+        SET(&q, cfg[k][2], cfg[k][3]);
+        SET(&q, "solver.duration", "0.01");
+        ck_assert_msg(eeh_run_plan_get(&q, &pl, &err) == EEH_OK, "%s", err.msg);
+        eeh_model *m = NULL;
+        ck_assert_msg(eeh_model_create(&q, &m, &err) == EEH_OK, "%s=%s: %s", cfg[k][0], cfg[k][1], err.msg);
+        eeh_recorder rec;
+        eeh_trace t = {0};
+        ck_assert_int_eq(eeh_recorder_init(&rec, m, &t), 0);
+        printf("%s=%s %s=%s: %zu channels recorded, bound %.0f\n", cfg[k][0], cfg[k][1], cfg[k][2], cfg[k][3],
+               t.n_channels, pl.channels);
+        ck_assert((double)t.n_channels <= pl.channels);
+        /* only optional ones missing: body, and per place its slab (3) and M_lever */
+        ck_assert((double)t.n_channels >= pl.channels - 1 - 4 * atof(cfg[k][3]));
+        eeh_trace_free(&t);
+        eeh_model_destroy(m);
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("run_length");
@@ -182,6 +257,7 @@ int main(void)
     tcase_add_test(tc, step_count_guard);
     tcase_add_test(tc, cli_refuses_and_writes_nothing);
     tcase_add_test(tc, cli_announces_a_long_run);
+    tcase_add_test(tc, memory_refused_with_the_need);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }
