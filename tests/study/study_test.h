@@ -76,4 +76,52 @@ static inline json_t *load_json(const char *dir, const char *name)
     return j;
 }
 
+/* The facts of one run in a report, dropped so that an interrupted and
+ * resumed study can be compared with an uninterrupted one (issue 20, item
+ * 9): wall and job times, the backend's busy share, cache hits, companion
+ * runs, and the simulated / resumed split (their sum kept, as
+ * "simulated_or_resumed"). */
+static inline void study_drop_run_facts(json_t *j)
+{
+    if (json_is_array(j)) {
+        size_t i;
+        json_t *v;
+        json_array_foreach(j, i, v) study_drop_run_facts(v);
+        return;
+    }
+    if (!json_is_object(j)) return;
+    static const char *const facts[] = {"wall_time", "job_time", "busy", "cache_hits", "companion_runs"};
+    for (size_t k = 0; k < sizeof facts / sizeof *facts; k++) json_object_del(j, facts[k]);
+    json_t *sim = json_object_get(j, "simulated"), *res = json_object_get(j, "resumed");
+    if (json_is_integer(sim) && json_is_integer(res)) {
+        json_object_set_new(j, "simulated_or_resumed", json_integer(json_integer_value(sim) + json_integer_value(res)));
+        json_object_del(j, "simulated");
+        json_object_del(j, "resumed");
+    }
+    const char *key;
+    json_t *v;
+    json_object_foreach(j, key, v) study_drop_run_facts(v);
+}
+
+/* DIR/report.json without the run's facts (study_drop_run_facts), as
+ * sorted, indented text (malloc'd). */
+static inline char *study_report_facts(const char *dir)
+{
+    json_t *j = load_json(dir, "report.json");
+    study_drop_run_facts(j);
+    char *s = json_dumps(j, JSON_SORT_KEYS | JSON_INDENT(1) | JSON_REAL_PRECISION(17));
+    json_decref(j);
+    return s;
+}
+
+/* a and b the same text, else a failure showing where they part. */
+static inline void study_same_text(const char *what, const char *a, const char *b)
+{
+    if (!strcmp(a, b)) return;
+    size_t i = 0;
+    while (a[i] && a[i] == b[i]) i++;
+    size_t from = i > 200 ? i - 200 : 0;
+    ck_abort_msg("%s differs at byte %zu:\n--- uninterrupted\n%.400s\n--- resumed\n%.400s", what, i, a + from, b + from);
+}
+
 #endif

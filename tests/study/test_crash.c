@@ -14,7 +14,16 @@
  * records are compared without their seq (and so checksum) columns: with
  * two threads, the order in which the two starts' designs are numbered is
  * the scheduler's too; the set of designs and their values is not.
- * Also: a second study on the same --out while the first runs is refused. */
+ * Also: a second study on the same --out while the first runs is refused.
+ *
+ * And a robust optimize (issue 20, "keep them out"): five scenarios, the
+ * nominal comparison (its own study and journal in OUT/nominal/) and the
+ * slices, killed 20 times at seeded points of both journals' combined
+ * growth, each time resumed: the final report.json equals the
+ * uninterrupted one except the facts of the run (times, and how the
+ * evaluations split into simulated / resumed / cache hits:
+ * study_report_facts), and history.csv and the nominal study's report
+ * likewise. */
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -30,6 +39,14 @@ static const char *text = "[run]\nkind = analytic\n"
                           "[objective]\nminimize = analytic_f\n"
                           "[study]\nalgorithm = GN_CRS2_LM\nlocal = LN_SBPLX\nmaxeval = 4000\nlocal_maxeval = 1000\n"
                           "starts = 8\nthreads = 2\nseed = 11\nslice_points = 0\n";
+
+static const char *robust = "[run]\nkind = analytic\n"
+                            "[variable analytic.x]\nlower = -2\nupper = 12\n"
+                            "[variable analytic.y]\nlower = -3\nupper = 3\n"
+                            "[objective]\nminimize = analytic_q\naggregate = mean\n"
+                            "[scenarios]\nvary = analytic.s: 0 1 3 6 10\nnominal = yes\n"
+                            "[study]\nalgorithm = GN_CRS2_LM\nlocal = LN_SBPLX\nmaxeval = 400\nlocal_maxeval = 200\n"
+                            "starts = 6\nthreads = 2\nseed = 3\nslice_points = 5\n";
 
 static pid_t start(const char *prob, const char *dir, int resume)
 {
@@ -231,12 +248,79 @@ START_TEST(two_studies_on_one_out)
 }
 END_TEST
 
+
+/* bytes of DIR's journals: the study's and its nominal study's */
+static long journals(const char *dir)
+{
+    char a[700], b[700];
+    snprintf(a, sizeof a, "%s/journal-optimize.tsv", dir);
+    snprintf(b, sizeof b, "%s/nominal/journal-optimize.tsv", dir);
+    return fsize(a) + fsize(b);
+}
+
+START_TEST(robust_killed_twenty_times_then_resumed)
+{
+    char prob[512], full[512], part[512], cmd[1200];
+    tmp_file(prob, sizeof prob, "crash_robust.ini", robust);
+    tmp_dir(full, sizeof full, "crash_robust_full");
+    tmp_dir(part, sizeof part, "crash_robust_part");
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' '%s'", full, part);
+    ck_assert_int_eq(system(cmd), 0);
+    int ws = finish(start(prob, full, 0));
+    ck_assert_msg(WIFEXITED(ws) && WEXITSTATUS(ws) == 0, "uninterrupted run: status %d", ws);
+    long total = journals(full);
+    eeh_rng rng;
+    eeh_rng_seed(&rng, 17);
+    int kills = 0, resumes = 0;
+    for (int k = 0; k < 20; k++) {
+        long target = (long)((double)total * (k + eeh_rng_uniform(&rng)) / 21.0);
+        if (journals(part) >= target) continue; /* an earlier kill landed past it */
+        pid_t pid = start(prob, part, resumes++ > 0 || journals(part) > 0);
+        int exited = 0;
+        while (journals(part) < target) {
+            if (waitpid(pid, &ws, WNOHANG) == pid) {
+                exited = 1;
+                break;
+            }
+            struct timespec ts = {0, 50000};
+            nanosleep(&ts, NULL);
+        }
+        ck_assert_msg(!exited, "run %d ended (status %d) before the journals reached %ld bytes", k, ws, target);
+        kill(pid, SIGKILL);
+        ws = finish(pid);
+        if (WIFSIGNALED(ws) && WTERMSIG(ws) == SIGKILL) kills++;
+    }
+    ck_assert_int_ge(kills, 15);
+    ws = finish(start(prob, part, 1));
+    ck_assert_msg(WIFEXITED(ws) && WEXITSTATUS(ws) == 0, "final resume: status %d", ws);
+    printf("robust optimize: %d kills, journals %ld bytes\n", kills, total);
+
+    char *want = study_report_facts(full), *got = study_report_facts(part);
+    study_same_text("report.json", want, got);
+    free(want), free(got);
+    want = dir_text(full, "history.csv"), got = dir_text(part, "history.csv");
+    study_same_text("history.csv", want, got);
+    free(want), free(got);
+    char nf[560], np[560];
+    snprintf(nf, sizeof nf, "%s/nominal", full);
+    snprintf(np, sizeof np, "%s/nominal", part);
+    want = study_report_facts(nf), got = study_report_facts(np);
+    study_same_text("nominal/report.json", want, got);
+    free(want), free(got);
+    json_t *j = load_json(part, "report.json");
+    ck_assert(json_is_false(json_object_get(j, "interrupted")));
+    ck_assert(json_is_object(json_object_get(json_object_get(j, "scenarios"), "nominal"))); /* the comparison ran */
+    json_decref(j);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("study_crash");
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, killed_twenty_times_then_resumed);
     tcase_add_test(tc, two_studies_on_one_out);
+    tcase_add_test(tc, robust_killed_twenty_times_then_resumed);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);

@@ -369,47 +369,8 @@ END_TEST
  * nominal study's journaled evaluations. The problems: a plain optimize
  * with slices, and a robust one (five scenarios, the nominal comparison,
  * slices); the stops fall in the search, the slices and (robust) the
- * nominal study. history.csv must be byte-identical too. */
-static void drop_run_facts(json_t *j)
-{
-    if (json_is_array(j)) {
-        size_t i;
-        json_t *v;
-        json_array_foreach(j, i, v) drop_run_facts(v);
-        return;
-    }
-    if (!json_is_object(j)) return;
-    static const char *const facts[] = {"wall_time", "job_time", "busy", "cache_hits", "companion_runs"};
-    for (size_t k = 0; k < sizeof facts / sizeof *facts; k++) json_object_del(j, facts[k]);
-    json_t *sim = json_object_get(j, "simulated"), *res = json_object_get(j, "resumed");
-    if (json_is_integer(sim) && json_is_integer(res)) {
-        json_object_set_new(j, "simulated_or_resumed", json_integer(json_integer_value(sim) + json_integer_value(res)));
-        json_object_del(j, "simulated");
-        json_object_del(j, "resumed");
-    }
-    const char *key;
-    json_t *v;
-    json_object_foreach(j, key, v) drop_run_facts(v);
-}
-
-static char *report_facts(const char *dir)
-{
-    json_t *j = load_json(dir, "report.json");
-    drop_run_facts(j);
-    char *s = json_dumps(j, JSON_SORT_KEYS | JSON_INDENT(1) | JSON_REAL_PRECISION(17));
-    json_decref(j);
-    return s;
-}
-
-static void same_text(const char *what, const char *a, const char *b)
-{
-    if (!strcmp(a, b)) return;
-    size_t i = 0;
-    while (a[i] && a[i] == b[i]) i++;
-    size_t from = i > 200 ? i - 200 : 0;
-    ck_abort_msg("%s differs at byte %zu:\n--- uninterrupted\n%.400s\n--- resumed\n%.400s", what, i, a + from, b + from);
-}
-
+ * nominal study. history.csv must be byte-identical too. (The comparison:
+ * study_report_facts, study_test.h.) */
 static void resumed_equals_uninterrupted(const char *name, const char *text, const double *stops, size_t n_stops)
 {
     eeh_study st;
@@ -425,7 +386,7 @@ static void resumed_equals_uninterrupted(const char *name, const char *text, con
     eeh_error err = {0};
     ck_assert_msg(eeh_study_optimize(&st, &o, &rf, &err) == EEH_OK, "%s", err.msg);
     ck_assert(!rf.interrupted);
-    char *want = report_facts(full), *want_h = dir_text(full, "history.csv");
+    char *want = study_report_facts(full), *want_h = dir_text(full, "history.csv");
     long total = rf.counts.simulated;
     for (size_t k = 0; k < n_stops; k++) {
         /* stop_after counts per engine: stops[k] < 0: two evaluations into
@@ -450,11 +411,11 @@ static void resumed_equals_uninterrupted(const char *name, const char *text, con
             if (done) break;
             ck_assert_int_lt(runs, 20);
         }
-        char *got = report_facts(part), *got_h = dir_text(part, "history.csv");
+        char *got = study_report_facts(part), *got_h = dir_text(part, "history.csv");
         printf("%s: stopped every %ld of %ld simulations, %d runs: report %s\n", name, every, total, runs,
                strcmp(want, got) || strcmp(want_h, got_h) ? "DIFFERS" : "the same");
-        same_text("report.json", want, got);
-        same_text("history.csv", want_h, got_h);
+        study_same_text("report.json", want, got);
+        study_same_text("history.csv", want_h, got_h);
         free(got), free(got_h);
     }
     free(want), free(want_h);
@@ -476,7 +437,7 @@ START_TEST(resumed_robust_report_equals_uninterrupted)
                                 "[scenarios]\nvary = analytic.s: 0 1 3 6 10\nnominal = yes\n"
                                 "[study]\nalgorithm = GN_CRS2_LM\nlocal = LN_SBPLX\nmaxeval = 60\nlocal_maxeval = 40\n"
                                 "starts = 2\nthreads = 2\nseed = 5\nslice_points = 5\n";
-    static const double stops[] = {0.3, -1, 1.08}; /* in the search, the slices, the nominal study */
+    static const double stops[] = {0.5, -1, 1.08}; /* in the search, the slices, the nominal study */
     resumed_equals_uninterrupted("resume_same_robust.ini", robust, stops, sizeof stops / sizeof *stops);
 }
 END_TEST
@@ -485,6 +446,7 @@ int main(void)
 {
     Suite *s = suite_create("study_resume");
     TCase *tc = tcase_create("core");
+    tcase_set_timeout(tc, 300); /* the resumed-report tests run each study 2-4 times, reports and plots each time */
     tcase_add_test(tc, resume_replays_without_repeating);
     tcase_add_test(tc, failures_are_counted_and_survived);
     tcase_add_test(tc, stop_flag_before_anything_writes_no_report);
