@@ -37,6 +37,8 @@ typedef enum { EEH_MOUNT_NONE = 0, EEH_MOUNT_LEVER = 1, EEH_MOUNT_RAIL = 2 } eeh
 typedef enum { EEH_COUPLING_TWO_WAY = 0, EEH_COUPLING_ONE_WAY = 1 } eeh_coupling;
 typedef enum { EEH_RUN_TRACK = 0, EEH_RUN_SHAKER = 1, EEH_RUN_ANALYTIC = 2 } eeh_run_kind;
 typedef enum { EEH_RAIL_SLIDING = 0, EEH_RAIL_FULL = 1, EEH_RAIL_AUTO = 2 } eeh_rail;
+/* S-N curve of the lever's material (lever.material; docs/model.md, "Fatigue") */
+typedef enum { EEH_MAT_NONE = 0, EEH_MAT_STEEL = 1, EEH_MAT_ALUMINIUM = 2, EEH_MAT_CUSTOM = 3 } eeh_material;
 
 #define EEH_PATH_LEN 256
 /* Most harvesters of one array (eeh.count, or the entries of eeh.positions). */
@@ -137,6 +139,12 @@ typedef struct eeh_params {
     double lever_density;       /* kg/m^3 */
     double lever_width;         /* m, rectangular section width */
     double lever_height;        /* m, rectangular section height (bending direction) */
+    double lever_section_modulus; /* m^3, W = I / c of a lever given by EI and m_l (0 = not given; the
+                                 * section form has W = b h^2 / 6) */
+    int lever_material;         /* eeh_material: the S-N curve of the fatigue figures (none = no fatigue) */
+    double sn_m;                /* 1, Basquin exponent m of N = (C / ds)^m (lever.material = custom) */
+    double sn_dsigma_c;         /* Pa, reference stress range at 2e6 cycles (custom): C = ds_c (2e6)^(1/m) */
+    double sn_limit;            /* Pa, endurance limit: stress ranges below it do no damage (custom) */
 
     /* --- the EEH: electromagnetic harvester --- */
     double Cl;                  /* N s/m, equivalent damping C_l (ignored when Bl > 0) */
@@ -146,6 +154,9 @@ typedef struct eeh_params {
     double inductance;          /* H, coil inductance L */
     double harvester_k;         /* N/m, suspension spring between far end (magnet) and coil: the
                                  * magnetic spring of the paper's Sec. 3 device; 0 = none */
+    double stroke_limit;        /* m, end stops at +-stroke_limit of the far end relative to the coil (0 = none) */
+    double stop_k;              /* N/m, stop contact stiffness (penalty) */
+    double stop_c;              /* N s/m, stop contact damping (only while in contact, force never pulls) */
 
     /* --- arrays of harvesters: each one a full lever + harvester --- */
     int eeh_count;              /* 1, harvesters at eeh_pitch from the observation point */

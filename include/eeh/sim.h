@@ -113,6 +113,14 @@ typedef struct eeh_summary {
                                 * one harvester: track.spacing, one per fastener) */
     double energy_per_eeh;     /* J, energy / eeh_count */
     double energy_per_metre;   /* J/m, energy / array_length: one passage, per metre of equipped track */
+    /* the device (docs/model.md, "Fatigue", "End stops"); NAN when p does not ask for it */
+    double fatigue_damage;     /* 1, Miner's damage of one passage at the lever's hinge (rainflow, ASTM E1049-85;
+                                * lever.material); over an array the most damaged lever's */
+    double stress_range_max;   /* Pa, largest rainflow stress range at the hinge in the window */
+    double damage_per_day;     /* 1/day, [traffic] trains_per_day x fatigue_damage (a study figure) */
+    double life_years;         /* year, 1 / (365.25 damage_per_day), at most EEH_LIFE_YEARS_MAX = 1e6 */
+    double stop_impacts;       /* 1, contacts with the end stops in the window (onsets; over an array the total) */
+    double stop_force_max;     /* N, max |end-stop force| in the window */
     /* per harvester (k = 0..n_eeh-1, k = 0 at the observation point); not
      * in eeh_summary_table (studies take the figures above); summary.json
      * has them as arrays under "eeh" */

@@ -48,8 +48,30 @@ void eeh_lever_section(const eeh_params *p, double *EI, double *mu, double *W)
     } else {
         *EI = p->lever_EI;
         *mu = p->lever_mass;
-        *W = NAN;
+        *W = p->lever_section_modulus > 0 ? p->lever_section_modulus : NAN;
     }
+}
+
+int eeh_lever_has_stress(const eeh_params *p)
+{
+    return p->mount == EEH_MOUNT_LEVER && (p->lever_E > 0 || p->lever_section_modulus > 0);
+}
+
+/* the PAF reference (eeh.mount = rail) has no stops: it is the harvester
+ * on the undisturbed rail */
+static int has_stops(const eeh_params *p) { return p->mount == EEH_MOUNT_LEVER && p->stroke_limit > 0; }
+
+int eeh_lever_is_linear(const eeh_params *p) { return !has_stops(p); }
+
+int eeh_stop_contact(const eeh_params *p, double z) { return has_stops(p) && fabs(z) > p->stroke_limit; }
+
+double eeh_stop_force(const eeh_params *p, double z, double v)
+{
+    double g = p->stroke_limit;
+    if (!has_stops(p)) return 0.0;
+    if (z > g) return fmin(-(p->stop_k * (z - g) + p->stop_c * v), 0.0);
+    if (z < -g) return fmax(-(p->stop_k * (z + g) + p->stop_c * v), 0.0);
+    return 0.0;
 }
 
 /* ---- layout (see lever.h) ---- */
@@ -224,10 +246,10 @@ void eeh_harvester_sample(const eeh_model *m, const eeh_attachment *at, const do
     }
     hs->u_oc = Bl * hs->v_rel;
     hs->u_load = p->R_load * hs->current;
-    hs->moment = NAN;
-    /* only the section form turns the moment into a stress; skipping it
+    hs->moment = hs->moment_hinge = NAN;
+    /* only a section modulus turns the moment into a stress; skipping it
      * otherwise keeps the one-way step cheap */
-    if (at->ops != &eeh_lever_ops || !(p->lever_E > 0)) return;
+    if (at->ops != &eeh_lever_ops || !eeh_lever_has_stress(p)) return;
     /* moment EI w'' at both ends of every element (Hermite curvature) */
     layout ly;
     get_layout(p, &ly);
@@ -242,6 +264,9 @@ void eeh_harvester_sample(const eeh_model *m, const eeh_attachment *at, const do
         double k0 = a - (4.0 * t1 + 2.0 * t2) / h, k1 = -a + (2.0 * t1 + 4.0 * t2) / h;
         double mk = fmax(fabs(k0), fabs(k1)) * EI;
         if (mk > mmax) mmax = mk;
+        /* at the hinge node the mean of its two elements' end values */
+        if (e == ly.nb - 1) hs->moment_hinge = 0.5 * EI * k1;
+        if (e == ly.nb) hs->moment_hinge += 0.5 * EI * k0;
     }
     hs->moment = mmax;
 }

@@ -38,8 +38,17 @@ double eeh_harvester_Cl(const eeh_params *p);
 double eeh_harvester_Bl(const eeh_params *p);
 
 /* Section properties: EI (N m^2), mass per metre (kg/m), section modulus
- * I/c (m^3; NAN when the lever is given by EI and m_l directly). */
+ * I/c (m^3): b h^2 / 6 of the section form, lever.section_modulus of the
+ * EI form, NAN when neither gives it. */
 void eeh_lever_section(const eeh_params *p, double *EI, double *mu, double *W);
+/* 1 when the lever's bending stress is defined (eeh.mount = lever and a
+ * section modulus): the moment channels are then recorded. */
+int eeh_lever_has_stress(const eeh_params *p);
+/* 1 when the EEH of p is a linear time-invariant system (no end stops on
+ * a lever; the rail-mounted PAF reference never has them):
+ * the condition for a frequency-domain one-way path; a nonlinear device
+ * (harvester.stroke_limit > 0) needs the time-stepping lever run. */
+int eeh_lever_is_linear(const eeh_params *p);
 
 /* Lever natural frequencies (Hz, ascending) with the rail DOF and the hinge
  * held, far end free (tip mass included, no harvester damping). Fills
@@ -54,6 +63,15 @@ eeh_status eeh_lever_freqs(const eeh_params *p, double *f, int nf, eeh_error *er
  * on rail and slab). */
 eeh_status eeh_lever_model_create(const eeh_params *p, struct eeh_model **out, eeh_error *err);
 
+/* End stops (harvester.stroke_limit = g > 0, stop_k = k, stop_c = c): the
+ * force on the far end (positive = +z, downward) at far-end displacement z
+ * and velocity v relative to the coil: -(k (z - g) + c v) for z > g,
+ * -(k (z + g) + c v) for z < -g, 0 between, and never pulling the far end
+ * into the stop (clipped at 0). eeh_stop_contact: 1 when |z| > g. Both 0
+ * without stops (also eeh.mount = rail: the PAF reference has none). */
+double eeh_stop_force(const eeh_params *p, double z, double v);
+int eeh_stop_contact(const eeh_params *p, double z);
+
 /* Harvester state at one instant. */
 typedef struct eeh_harv_sample {
     double z_rel;      /* m, far end (magnet) displacement relative to the coil */
@@ -63,7 +81,8 @@ typedef struct eeh_harv_sample {
     double power;      /* W, electrical power: (R_i + R_l) I^2 (= C_l v^2 with L = 0) */
     double u_oc;       /* V, open-circuit voltage B l v_rel */
     double u_load;     /* V, load voltage R_l I */
-    double moment;     /* N m, max |bending moment| along the lever (section form only, else NAN) */
+    double moment;     /* N m, max |bending moment| along the lever (with a section modulus, else NAN) */
+    double moment_hinge; /* N m, signed bending moment EI w'' at the hinge (with a section modulus, else NAN) */
 } eeh_harv_sample;
 
 /* Evaluate the harvester channels of attachment at from a model state. */

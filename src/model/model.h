@@ -88,6 +88,11 @@ typedef struct eeh_model {
      * drive of a lever-only model); NULL when unused */
     void (*force)(const void *ctx, double t, double *f_add);
     const void *force_ctx;
+    /* optional prescribed motion (m, m/s) of the coil at time t, for the
+     * end stops of a model whose base DOF is prescribed (the one-way lever
+     * run: DOF 1 held at 0 in the integrator); ctx = force_ctx. NULL: the
+     * coil moves with the attachment's base_dof */
+    void (*coil_motion)(const void *ctx, double t, double *z, double *v);
 } eeh_model;
 
 eeh_status eeh_model_create(const eeh_params *p, eeh_model **out, eeh_error *err);

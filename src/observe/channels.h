@@ -12,12 +12,12 @@
 enum {
     EEH_CH_Z_RAIL = 0, EEH_CH_V_RAIL, EEH_CH_A_RAIL, EEH_CH_Z_SLAB, EEH_CH_V_SLAB, EEH_CH_A_SLAB,
     EEH_CH_Z_TIP, EEH_CH_V_TIP, EEH_CH_F_HARVESTER, EEH_CH_P_ELECTRIC, EEH_CH_I_COIL, EEH_CH_U_OC,
-    EEH_CH_U_LOAD, EEH_CH_M_LEVER, EEH_CH_COUNT
+    EEH_CH_U_LOAD, EEH_CH_M_LEVER, EEH_CH_M_HINGE, EEH_CH_COUNT
 };
 
 /* unit of each EEH_CH_* channel */
 static const char *const eeh_ch_unit[EEH_CH_COUNT] = {"m", "m/s", "m/s^2", "m", "m/s", "m/s^2", "m",
-                                                      "m/s", "N", "W", "A", "V", "V", "N m"};
+                                                      "m/s", "N", "W", "A", "V", "V", "N m", "N m"};
 
 /* eeh_ch_name[c][k]: channel c of harvester k + 1 (k = 0: the first harvester's name) */
 static const char *const eeh_ch_name[EEH_CH_COUNT][EEH_MAX_EEH] = {
@@ -82,6 +82,11 @@ static const char *const eeh_ch_name[EEH_CH_COUNT][EEH_MAX_EEH] = {
      "M_lever_17", "M_lever_18", "M_lever_19", "M_lever_20", "M_lever_21", "M_lever_22", "M_lever_23",
      "M_lever_24", "M_lever_25", "M_lever_26", "M_lever_27", "M_lever_28", "M_lever_29", "M_lever_30",
      "M_lever_31", "M_lever_32"},
+    {"M_hinge", "M_hinge_2", "M_hinge_3", "M_hinge_4", "M_hinge_5", "M_hinge_6", "M_hinge_7", "M_hinge_8",
+     "M_hinge_9", "M_hinge_10", "M_hinge_11", "M_hinge_12", "M_hinge_13", "M_hinge_14", "M_hinge_15", "M_hinge_16",
+     "M_hinge_17", "M_hinge_18", "M_hinge_19", "M_hinge_20", "M_hinge_21", "M_hinge_22", "M_hinge_23",
+     "M_hinge_24", "M_hinge_25", "M_hinge_26", "M_hinge_27", "M_hinge_28", "M_hinge_29", "M_hinge_30",
+     "M_hinge_31", "M_hinge_32"},
 };
 
 _Static_assert(EEH_MAX_EEH == 32, "channels.h: one name per harvester of the largest array");

@@ -18,9 +18,59 @@ void eeh_harv_acc_init(eeh_harv_acc *a, double t_win0, double t_win1)
     a->tprev = NAN;
 }
 
+/* the stress-range reference of the codes: ds_c at 2e6 cycles */
+#define SN_N_REF 2e6
+
+int eeh_harv_sn(const eeh_params *p, eeh_sn_curve *sn)
+{
+    if (!eeh_lever_has_stress(p) || p->lever_material == EEH_MAT_NONE) return 0;
+    double m, dsc, lim;
+    switch (p->lever_material) {
+    case EEH_MAT_STEEL: /* EN 1993-1-9: detail category 160, m = 3, ds_D at 5e6 cycles */
+        m = 3.0, dsc = 160e6, lim = pow(2.0 / 5.0, 1.0 / 3.0) * 160e6;
+        break;
+    case EEH_MAT_ALUMINIUM: /* EN 1999-1-3: detail category 140-7, ds_D at 5e6 cycles */
+        m = 7.0, dsc = 140e6, lim = pow(2.0 / 5.0, 1.0 / 7.0) * 140e6;
+        break;
+    default:
+        m = p->sn_m, dsc = p->sn_dsigma_c, lim = p->sn_limit;
+        break;
+    }
+    sn->m = m;
+    sn->C = dsc * pow(SN_N_REF, 1.0 / m);
+    sn->limit = lim;
+    return 1;
+}
+
+void eeh_harv_acc_device(eeh_harv_acc *a, const eeh_params *p)
+{
+    eeh_sn_curve sn;
+    if (eeh_harv_sn(p, &sn)) {
+        double EI, mu;
+        eeh_lever_section(p, &EI, &mu, &a->W);
+        a->fatigue = 1;
+        a->mi = (eeh_miner){.sn = sn};
+        eeh_rainflow_init(&a->rf, eeh_miner_sink, &a->mi);
+    }
+    if (!eeh_lever_is_linear(p)) a->stops = p;
+}
+
+void eeh_harv_acc_free(eeh_harv_acc *a)
+{
+    if (a->fatigue) eeh_rainflow_free(&a->rf);
+}
+
 void eeh_harv_acc_add(eeh_harv_acc *a, double t, const eeh_harv_sample *hs)
 {
     if (t < a->t0 - 1e-12 || t > a->t1 + 1e-12) return;
+    if (a->fatigue) eeh_rainflow_add(&a->rf, hs->moment_hinge / a->W);
+    if (a->stops) {
+        double f = eeh_stop_force(a->stops, hs->z_rel, hs->v_rel);
+        int on = eeh_stop_contact(a->stops, hs->z_rel);
+        if (on && !a->in_contact) a->impacts++;
+        a->in_contact = on;
+        if (fabs(f) > a->fstop) a->fstop = fabs(f);
+    }
     a->n++;
     a->v2 += hs->v_rel * hs->v_rel;
     a->psum += hs->power;
@@ -34,7 +84,7 @@ void eeh_harv_acc_add(eeh_harv_acc *a, double t, const eeh_harv_sample *hs)
     if (fabs(hs->moment) > a->mmax) a->mmax = fabs(hs->moment);
 }
 
-void eeh_harv_acc_finish(const eeh_harv_acc *a, const eeh_params *p, eeh_summary *s)
+void eeh_harv_acc_finish(eeh_harv_acc *a, const eeh_params *p, eeh_summary *s)
 {
     double nn = a->n ? (double)a->n : NAN;
     s->tip_vel_rms = sqrt(a->v2 / nn);
@@ -48,6 +98,28 @@ void eeh_harv_acc_finish(const eeh_harv_acc *a, const eeh_params *p, eeh_summary
     double EI, mu, W;
     eeh_lever_section(p, &EI, &mu, &W);
     s->stress_max = p->mount == EEH_MOUNT_LEVER && !isnan(W) ? a->mmax / W : NAN;
+    s->fatigue_damage = s->stress_range_max = NAN;
+    if (a->fatigue) {
+        int ok = eeh_rainflow_finish(&a->rf) == 0;
+        s->fatigue_damage = ok ? a->mi.damage : NAN;
+        s->stress_range_max = ok ? a->mi.range_max : NAN;
+        eeh_rainflow_free(&a->rf);
+        a->fatigue = 0;
+    }
+    s->stop_impacts = a->stops ? a->impacts : NAN;
+    s->stop_force_max = a->stops ? a->fstop : NAN;
+}
+
+void eeh_harv_traffic(double trains_per_day, eeh_summary *s)
+{
+    s->damage_per_day = trains_per_day * s->fatigue_damage;
+    s->life_years = eeh_harv_life_years(s->damage_per_day);
+}
+
+double eeh_harv_life_years(double damage_per_day)
+{
+    double life = 1.0 / (EEH_DAYS_PER_YEAR * damage_per_day);
+    return isnan(life) ? NAN : fmin(life, EEH_LIFE_YEARS_MAX);
 }
 
 void eeh_harv_array(const eeh_summary *per, int n, const double *x, int with_ref, eeh_summary *s)
@@ -71,6 +143,10 @@ void eeh_harv_array(const eeh_summary *per, int n, const double *x, int with_ref
         s->voltage_oc_peak = per[0].voltage_oc_peak;
         s->voltage_load_peak = per[0].voltage_load_peak;
         s->stress_max = per[0].stress_max;
+        s->fatigue_damage = per[0].fatigue_damage;
+        s->stress_range_max = per[0].stress_range_max;
+        s->stop_impacts = per[0].stop_impacts;
+        s->stop_force_max = per[0].stop_force_max;
         if (with_ref) s->ref_vel_rms = per[0].ref_vel_rms;
         return;
     }
@@ -89,6 +165,11 @@ void eeh_harv_array(const eeh_summary *per, int n, const double *x, int with_ref
         s->voltage_oc_peak = fmax(s->voltage_oc_peak, e->voltage_oc_peak);
         s->voltage_load_peak = fmax(s->voltage_load_peak, e->voltage_load_peak);
         s->stress_max = isnan(e->stress_max) ? NAN : fmax(s->stress_max, e->stress_max);
+        /* the array's life is that of its most damaged lever; impacts add up */
+        s->fatigue_damage = k == 0 ? e->fatigue_damage : fmax(s->fatigue_damage, e->fatigue_damage);
+        s->stress_range_max = k == 0 ? e->stress_range_max : fmax(s->stress_range_max, e->stress_range_max);
+        s->stop_impacts = k == 0 ? e->stop_impacts : s->stop_impacts + e->stop_impacts;
+        s->stop_force_max = k == 0 ? e->stop_force_max : fmax(s->stop_force_max, e->stop_force_max);
     }
     s->tip_vel_rms = sqrt(v2 / n);
     if (with_ref) s->ref_vel_rms = sqrt(r2 / n);

@@ -9,6 +9,7 @@
 #include "eeh/params.h"
 #include "eeh/sim.h"
 #include "model/lever.h"
+#include "observe/rainflow.h"
 
 typedef struct eeh_harv_acc {
     double t0, t1;      /* s, window */
@@ -21,14 +22,48 @@ typedef struct eeh_harv_acc {
     double uoc, uload;  /* V, max |voltage| */
     double mmax;        /* N m, max |bending moment| */
     double tprev, pprev;/* s, W: previous window sample */
+    /* the device figures (eeh_harv_acc_device) */
+    int fatigue;        /* 1: rainflow of the hinge stress (lever.material, a section modulus) */
+    double W;           /* m^3, section modulus */
+    eeh_rainflow rf;    /* of the hinge bending stress (Pa) over the window */
+    eeh_miner mi;       /* its Miner sum */
+    const eeh_params *stops; /* the end stops' parameters (harvester.stroke_limit > 0), else NULL */
+    double impacts;     /* 1, contact onsets in the window */
+    double fstop;       /* N, max |stop force| */
+    int in_contact;
 } eeh_harv_acc;
 
 void eeh_harv_acc_init(eeh_harv_acc *a, double t_win0, double t_win1);
+/* The device figures p asks for: fatigue (rainflow of the hinge stress,
+ * Miner's sum) and the end-stop figures. Without it, or when p asks for
+ * neither, those figures are NAN. The parameters must outlive a. */
+void eeh_harv_acc_device(eeh_harv_acc *a, const eeh_params *p);
 /* Add one sample (ignored outside the window). */
 void eeh_harv_acc_add(eeh_harv_acc *a, double t, const eeh_harv_sample *hs);
 /* tip_vel_rms, power_mean, power_load, power_peak, energy, stroke,
- * voltage_oc_peak, voltage_load_peak, stress_max. */
-void eeh_harv_acc_finish(const eeh_harv_acc *a, const eeh_params *p, eeh_summary *s);
+ * voltage_oc_peak, voltage_load_peak, stress_max; fatigue_damage,
+ * stress_range_max, stop_impacts, stop_force_max. Frees the rainflow
+ * stack (a is then finished: eeh_harv_acc_free is a no-op). */
+void eeh_harv_acc_finish(eeh_harv_acc *a, const eeh_params *p, eeh_summary *s);
+/* Frees what an unfinished accumulator holds (error paths). */
+void eeh_harv_acc_free(eeh_harv_acc *a);
+
+/* The S-N curve of p's lever (lever.material; docs/model.md, "Fatigue"):
+ * 1 and *sn when the fatigue figures apply (eeh.mount = lever, a section
+ * modulus, a material), else 0. */
+int eeh_harv_sn(const eeh_params *p, eeh_sn_curve *sn);
+/* Years per day of traffic (365.25 days) and the longest life reported
+ * (a lever whose every stress range is below the endurance limit takes no
+ * damage; its life_years is this ceiling, not infinity, so constraints on
+ * it stay finite). */
+#define EEH_DAYS_PER_YEAR 365.25
+#define EEH_LIFE_YEARS_MAX 1e6
+/* damage_per_day and life_years of s from its fatigue_damage and the
+ * trains per day (NAN-safe: NAN in, NAN out). */
+void eeh_harv_traffic(double trains_per_day, eeh_summary *s);
+/* life_years of a damage per day (1/day): 1 / (365.25 d), at most
+ * EEH_LIFE_YEARS_MAX; NAN for NAN. */
+double eeh_harv_life_years(double damage_per_day);
 
 /* The harvester figures of an array from those of its n harvesters
  * (per[k]: the fields eeh_harv_acc_finish fills, and ref_vel_rms when

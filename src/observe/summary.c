@@ -70,6 +70,17 @@ static const eeh_summary_info table[] = {
                          "harvester: track.spacing)"),
     S(energy_per_eeh, "J", "energy per harvester, energy / eeh_count (one passage)"),
     S(energy_per_metre, "J/m", "energy per metre of equipped track, energy / array_length (one passage)"),
+    S(fatigue_damage, "1", "Miner's damage of one passage at the lever's hinge: rainflow-counted (ASTM E1049-85) "
+                           "bending stress ranges on the lever.material S-N curve (over an array the most damaged "
+                           "lever's; null without a material or a section modulus)"),
+    S(stress_range_max, "Pa", "largest rainflow stress range at the lever's hinge in the window"),
+    S(damage_per_day, "1/day", "[traffic] trains_per_day x fatigue_damage; aggregated with mean over [scenarios]: the "
+                               "traffic mix's Miner sum per day (study figure, with [traffic])"),
+    S(life_years, "year", "lever fatigue life 1 / (365.25 damage_per_day), at most 1e6 (no damage); over "
+                          "[scenarios] from the aggregated damage_per_day (study figure, with [traffic])"),
+    S(stop_impacts, "1", "contacts of the far end with the end stops in the window (harvester.stroke_limit; over an "
+                         "array the total)"),
+    S(stop_force_max, "N", "max |end-stop force| in the window (harvester.stroke_limit)"),
 };
 
 const eeh_summary_info *eeh_summary_table(size_t *count)

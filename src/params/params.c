@@ -251,6 +251,16 @@ eeh_status eeh_params_check(const eeh_params *p, eeh_error *err)
                         "key 'vehicle.car_length' = %g: allowed above 2 vehicle.lc + 2 vehicle.lt = %g m (the car's "
                         "first-to-last axle distance) when vehicle.cars > 1",
                         p->car_length, 2 * (p->half_bogie_spacing + p->half_axle_spacing));
+    if (p->stroke_limit > 0 && p->mount == EEH_MOUNT_LEVER && p->run_kind == EEH_RUN_TRACK) {
+        if (p->integrator != EEH_INT_NEWMARK)
+            return eeh_fail(err, EEH_E_INPUT,
+                            "key 'harvester.stroke_limit' = %g: end stops need solver.integrator = newmark (CVODE "
+                            "does not model them)", p->stroke_limit);
+        if (!(p->stop_k > 0))
+            return eeh_fail(err, EEH_E_INPUT,
+                            "key 'harvester.stop_k' = %g: allowed (0, 1e12] N/m with harvester.stroke_limit > 0",
+                            p->stop_k);
+    }
     if (p->Bl > 0 && !(p->R_internal + p->R_load > 0))
         return eeh_fail(err, EEH_E_INPUT, "key 'harvester.R_load': R_internal + R_load must be > 0 ohm");
     if (p->eeh_positions[0]) {

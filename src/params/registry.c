@@ -18,6 +18,7 @@ static const char *const coupling_names[] = {"two_way", "one_way", NULL};
 static const char *const rail_names[] = {"sliding", "full", "auto", NULL};
 /* an integer key whose value 0 is written as a word (EEH_PT_INT with names) */
 static const char *const auto_names[] = {"auto", NULL};
+static const char *const material_names[] = {"none", "steel", "aluminium", "custom", NULL};
 
 #define OFF(f) offsetof(eeh_params, f)
 #define R(key, f, unit, def, lo, hi, doc) {key, EEH_PT_REAL, OFF(f), unit, def, lo, hi, 0, NULL, doc}
@@ -151,6 +152,21 @@ static const eeh_param_info table[] = {
     RP("lever.density", lever_density, "kg/m^3", 7850.0, 1e5, "lever material density (section form)"),
     RP("lever.width", lever_width, "m", 0.05, 10.0, "lever section width (section form)"),
     RP("lever.height", lever_height, "m", 0.01, 10.0, "lever section height in the bending direction (section form)"),
+    R("lever.section_modulus", lever_section_modulus, "m^3", 0.0, 0.0, 1.0,
+      "section modulus W = I / c of a lever given by lever.EI and lever.mass, for the bending stress M / W (0 = not "
+      "given: no stress or fatigue figures); the section form (lever.E > 0) has W = width height^2 / 6"),
+    E("lever.material", lever_material, material_names, 4, 0,
+      "S-N curve of the fatigue figures (fatigue_damage, damage_per_day, life_years; needs a stress: section form or "
+      "lever.section_modulus). steel: EN 1993-1-9 detail category 160 (rolled plate and flat, Table 8.1), m = 3, "
+      "ds_c = 160 MPa at 2e6 cycles, endurance limit ds_D = (2/5)^(1/3) ds_c = 117.9 MPa at 5e6 (Sec. 7.1); "
+      "aluminium: EN 1999-1-3 detail category 140-7 (extruded or rolled base material, Annex J), m = 7, ds_c = 140 MPa, "
+      "ds_D = (2/5)^(1/7) ds_c = 122.8 MPa; custom: lever.sn_m, lever.sn_dsigma_c, lever.sn_limit; none: no fatigue"),
+    R("lever.sn_m", sn_m, "1", 3.0, 1.0, 30.0, "Basquin exponent m of the custom S-N curve N = (C / ds)^m (lever.material = custom)"),
+    RP("lever.sn_dsigma_c", sn_dsigma_c, "Pa", 160e6, 1e10,
+       "reference stress range ds_c at 2e6 cycles of the custom S-N curve (the codes' detail category): "
+       "C = ds_c (2e6)^(1/m) (lever.material = custom)"),
+    R("lever.sn_limit", sn_limit, "Pa", 117.9e6, 0.0, 1e10,
+      "endurance limit of the custom S-N curve: stress ranges below it do no damage (lever.material = custom)"),
 
     /* harvester */
     R("harvester.Cl", Cl, "N s/m", 100.0, 0.0, 1e7, "equivalent electromagnetic damping C_l (paper Eq. 15); ignored when harvester.Bl > 0"),
@@ -162,6 +178,14 @@ static const eeh_param_info table[] = {
       "suspension spring between the far end (magnet) and the coil, the magnetic spring of the paper's Sec. 3 device "
       "(0 = none); it adds about r_l^2 k of static stiffness to the rail at the EEH (rigid lever), the mechanism the "
       "paper gives for the force increase of Fig. 12; eeh.mount = rail: k between rail and coil"),
+    R("harvester.stroke_limit", stroke_limit, "m", 0.0, 0.0, 1.0,
+      "end stops of the coil's travel: a bilateral contact when |far end - coil| > stroke_limit, force "
+      "-stop_k (|z| - limit) - stop_c z' towards the centre, never pulling (0 = no stops; eeh.mount = lever, "
+      "solver.integrator = newmark)"),
+    R("harvester.stop_k", stop_k, "N/m", 1e6, 0.0, 1e12, "end-stop contact stiffness (harvester.stroke_limit > 0)"),
+    R("harvester.stop_c", stop_c, "N s/m", 0.0, 0.0, 1e9,
+      "end-stop contact damping, acting only in contact and never pulling the far end into the stop "
+      "(harvester.stroke_limit > 0)"),
 
     /* arrays of harvesters */
     I("eeh.count", eeh_count, 1, 1, EEH_MAX_EEH,
@@ -197,6 +221,8 @@ static const eeh_param_source sources[] = {
     {"TP", "docs/track-parameters.md: the default track, rail and lever parameters and their published sources"},
     {"MN", "docs/model-notes.md: how the paper's equations are read (lever arms, boundary conditions)"},
     {"Wikipedia", "the English Wikipedia article named, e.g. \"China Railway CRH380A\" (train lengths of the CRH380A/AL sets; docs/model.md, Trains)"},
+    {"EN 1993-1-9", "Eurocode 3: Design of steel structures, Part 1-9: Fatigue (2005): S-N curves by detail category (Sec. 7.1, Fig. 7.1, Table 8.1)"},
+    {"EN 1999-1-3", "Eurocode 9: Design of aluminium structures, Part 1-3: Structures susceptible to fatigue (2007): detail categories (Annex J)"},
     {"Zhai 2004", "Zhai, Wang & Lin, J. Sound Vib. 270 (2004): ballasted track parameters"},
     {"Sec., Eq., Fig.", "section, equation, figure of the paper (Wang et al. 2019, J. Vibroengineering; docs/paper-targets.md)"},
 };

@@ -90,6 +90,16 @@ static void drive_force(const void *ctx, double t, double *f)
     }
 }
 
+/* the coil sits on the slab at the hinge (DOF 1, prescribed): the end
+ * stops' offset */
+static void drive_coil(const void *ctx, double t, double *z, double *v)
+{
+    double q[2], vv[2], a[2];
+    prescribed(ctx, t, q, vv, a);
+    *z = q[1];
+    *v = vv[1];
+}
+
 typedef struct obs_ctx {
     const eeh_model *m;
     const drive *d;
@@ -106,9 +116,11 @@ typedef struct obs_ctx {
 } obs_ctx;
 
 static const char *const ow_names[] = {"t", "z_rail", "v_rail", "z_tip", "v_tip", "F_harvester", "P_electric",
-                                       "I_coil", "U_oc", "U_load", "M_lever", "F_lever_rail"};
-static const char *const ow_units[] = {"s", "m", "m/s", "m", "m/s", "N", "W", "A", "V", "V", "N m", "N"};
+                                       "I_coil", "U_oc", "U_load", "M_lever", "F_lever_rail", "M_hinge"};
+static const char *const ow_units[] = {"s", "m", "m/s", "m", "m/s", "N", "W", "A", "V", "V", "N m", "N", "N m"};
+/* the channels always recorded, and M_hinge with the fatigue figures */
 #define OW_NCH 12
+#define OW_NCH_MAX 13
 
 static int ow_sample(void *ctx, double t, const double *q, const double *v, const double *a, const double *P,
                      const eeh_cgeom *g)
@@ -151,9 +163,9 @@ static int ow_sample(void *ctx, double t, const double *q, const double *v, cons
             o->failed = 1;
             return 1;
         }
-        double vals[OW_NCH] = {t,        qp[0],       vp[0],     hs.z_rel,  hs.v_rel,  hs.force,
-                               hs.power, hs.current, hs.u_oc,   hs.u_load, hs.moment, F};
-        memcpy(row, vals, sizeof vals);
+        double vals[OW_NCH_MAX] = {t,        qp[0],      vp[0],   hs.z_rel,  hs.v_rel,  hs.force,          hs.power,
+                                   hs.current, hs.u_oc, hs.u_load, hs.moment, F, hs.moment_hinge};
+        memcpy(row, vals, tr->n_channels * sizeof *vals);
     }
     return 0;
 }
@@ -254,12 +266,14 @@ eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, int k_eeh,
     m->t_win1 = t_win1;
     m->force = drive_force;
     m->force_ctx = &d;
+    m->coil_motion = drive_coil;
     obs_ctx o = {.t_prev = -1.0, .m = m, .d = &d, .qf = qf, .vf = vf, .nr = nr, .rj = rj, .r0 = {rows, rows + n, rows + 2 * n}, .t0 = t_win0, .t1 = t_win1};
     eeh_harv_acc_init(&o.acc, t_win0, t_win1);
+    eeh_harv_acc_device(&o.acc, &m->p);
     if (tr) {
         eeh_trace_free(tr);
-        tr->n_channels = OW_NCH;
-        for (int c = 0; c < OW_NCH; c++) {
+        tr->n_channels = o.acc.fatigue ? OW_NCH_MAX : OW_NCH;
+        for (size_t c = 0; c < tr->n_channels; c++) {
             tr->names[c] = ow_names[c];
             tr->units[c] = ow_units[c];
         }
@@ -278,6 +292,7 @@ eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, int k_eeh,
         *F_freq = o.F2 > 0 ? sqrt(o.Fd2 / o.F2) : 0.0;
         s->steps = (double)steps;
     }
+    eeh_harv_acc_free(&o.acc);
 done:
     free(rj);
     free(rows);

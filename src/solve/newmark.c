@@ -17,6 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "model/lever.h"
 #include "solve/colcache.h"
 #include "solve/flex.h"
 #include "solve/integrator.h"
@@ -126,6 +127,77 @@ static eeh_status sys_build(nm_sys *y, const eeh_profile *pr, const double *M, c
     return EEH_OK;
 }
 
+/* ---- end stops (harvester.stroke_limit; model/lever.h eeh_stop_force) ----
+ *
+ * Stop k acts with a force S_k along u_k = e_tip - e_coil (the coil's DOF
+ * left out when it is ground or prescribed: then its motion is an offset).
+ * Like the wheel contacts it enters the step through the flexibility: with
+ * y_k = A0^-1 u_k (one solve per factorisation),
+ *     d_k  = u_k^T q_{n+1} = u_k^T qs + beta dt^2 (y_k . r' + sum_l (u_k . y_l) S_l)
+ *     d_k' = u_k^T v_{n+1} = u_k^T vs + gamma dt (the same bracket)
+ * with r' the right-hand side with the contact forces. The law S =
+ * F(d, d') is piecewise linear, so each stop's S_k given the others is
+ * solved exactly (stop_solve); stops and contacts are iterated in turn
+ * (block Gauss-Seidel: the contacts' ub gets beta dt^2 (u_i . y_k) S_k)
+ * until no S_k changes by more than 1e-9 of the largest (at most
+ * STOP_ITER rounds). A step with every stop open takes the one contact
+ * solve of a run without stops and adds nothing: results bit for bit those
+ * without stops. */
+#define STOP_ITER 200
+
+typedef struct nm_stop {
+    size_t tip, coil;  /* model DOFs; coil EEH_NONE = ground or prescribed (m->coil_motion) */
+    size_t ts, cs;     /* the same in the stepped system (EEH_NONE outside it) */
+    double *y;         /* A0^-1 u (stepped system) */
+    double S;          /* N, force on the tip this step */
+} nm_stop;
+
+/* the stops of the model: one per lever EEH, 0 without stroke_limit */
+static size_t stops_list(const eeh_model *m, nm_stop *st, size_t max)
+{
+    size_t n = 0;
+    if (eeh_lever_is_linear(&m->p)) return 0;
+    for (size_t i = 0; i < m->n_att && n < max; i++) {
+        const eeh_attachment *at = &m->att[i];
+        if (at->ops != &eeh_lever_ops) continue;
+        st[n] = (nm_stop){.tip = at->tip_dof, .coil = m->coil_motion ? EEH_NONE : at->base_dof};
+        n++;
+    }
+    return n;
+}
+
+static double u_dot(const nm_stop *k, const double *x) { return x[k->ts] - (k->cs == EEH_NONE ? 0.0 : x[k->cs]); }
+
+/* y_k = A0^-1 u_k of every stop in the stepped system (map: model DOF ->
+ * stepped, NULL = the same); a stop outside the window is left open */
+static void stops_bind(nm_stop *st, size_t ns, const nm_sys *y, const long *map)
+{
+    for (size_t k = 0; k < ns; k++) {
+        nm_stop *s = &st[k];
+        s->ts = map ? (map[s->tip] < 0 ? EEH_NONE : (size_t)map[s->tip]) : s->tip;
+        s->cs = s->coil == EEH_NONE ? EEH_NONE : map ? (map[s->coil] < 0 ? EEH_NONE : (size_t)map[s->coil]) : s->coil;
+        if (s->ts == EEH_NONE) continue;
+        memset(s->y, 0, y->n * sizeof *s->y);
+        s->y[s->ts] = 1.0;
+        if (s->cs != EEH_NONE) s->y[s->cs] = -1.0;
+        eeh_sky_solve_inv(y->pr, y->A, y->dinv, s->y);
+    }
+}
+
+/* The force S of one stop with d = d0 + b S, d' = e0 + c S (b = beta dt^2
+ * u.y, c = gamma dt u.y > 0): the law's fixed point, exact for the
+ * piecewise-linear law (the damping's jump at contact: d = +-g held). */
+static double stop_solve(const eeh_params *p, double d0, double e0, double b, double c)
+{
+    double g = p->stroke_limit, k = p->stop_k, cs = p->stop_c;
+    if (fabs(d0) <= g) return 0.0;
+    double sg = d0 > g ? 1.0 : -1.0;                 /* which stop */
+    double S = -(k * (d0 - sg * g) + cs * e0) / (1.0 + k * b + cs * c);
+    if (S * sg > 0) return 0.0;                      /* separating: the law never pulls */
+    if ((d0 + b * S - sg * g) * sg < 0) S = (sg * g - d0) / b; /* pushed back past the limit: held at it */
+    return S;
+}
+
 eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v0, const double *P0,
                            const eeh_observer *obs, size_t *steps, eeh_error *err)
 {
@@ -171,9 +243,13 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
     size_t *wd = malloc(nw1 * sizeof *wd);
     int *band = malloc(2 * nw1 * sizeof *band);
     eeh_wheel_cols *wc = malloc(nw1 * sizeof *wc);
+    nm_stop stops[EEH_MAX_EEH];
+    const size_t nst = stops_list(m, stops, EEH_MAX_EEH);
+    double *ys = nst ? calloc(nst * n, sizeof *ys) : NULL, *ub0 = nst ? malloc(nw1 * sizeof *ub0) : NULL;
+    for (size_t k = 0; k < nst; k++) stops[k].y = ys ? ys + k * n : NULL;
     eeh_status st = EEH_OK;
     if (!qf || !vf || !af || !q || !v || !a || !qs || !vs || !r || (slide && !win_ok) || !P || !kt || !ub || !F ||
-        !cw || !g || !gc || !wd || !band || !wc) {
+        !cw || !g || !gc || !wd || !band || !wc || (nst && (!ys || !ub0))) {
         st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
         goto done;
     }
@@ -182,6 +258,7 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
     if (!slide) {
         st = sys_build(&sy, &m->prof, m->M, m->C, m->K, m->f0, gdt, bdt2, NULL, cols, err);
         if (st != EEH_OK) goto done;
+        stops_bind(stops, nst, &sy, NULL);
     }
     for (int i = 0; i < nw; i++) P[i] = P0[i];
     eeh_model_contacts(m, 0.0, g);
@@ -212,6 +289,7 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
                 }
                 st = sys_build(&sy, &win.prof, win.M, win.C, win.K, win.f0, gdt, bdt2, win.dof, cols, err);
                 if (st != EEH_OK) goto done;
+                stops_bind(stops, nst, &sy, win.map);
             }
         }
         if (s == 0) {
@@ -244,6 +322,57 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
         if (eeh_contact_solve(m, gc, ub, F, per_car < nw ? band : NULL, P, kt, cw) != 0) {
             st = eeh_fail(err, EEH_E_DIVERGED, "wheel-rail contact iteration failed at t = %.6g s", t);
             goto done;
+        }
+        /* the end stops, in turn with the contacts (see stops_list) */
+        if (nst) {
+            double zc = 0, vc = 0;
+            if (m->coil_motion) m->coil_motion(m->force_ctx, t, &zc, &vc);
+            for (int i = 0; i < nw; i++) ub0[i] = ub[i];
+            int it = 0, any = 0;
+            for (size_t k = 0; k < nst; k++) stops[k].S = 0.0;
+            for (;; it++) {
+                double change = 0, big = 0;
+                for (size_t k = 0; k < nst; k++) {
+                    nm_stop *sk = &stops[k];
+                    if (sk->ts == EEH_NONE) continue;
+                    /* y_k . r' with r' = r + sum_j u_j P_j + sum_{l != k} u_l S_l (A0 symmetric) */
+                    double uy = u_dot(sk, sk->y), br = 0;
+                    for (size_t i = 0; i < sy.n; i++) br += sk->y[i] * r[i];
+                    for (int j = 0; j < nw; j++) br += P[j] * eeh_cgeom_dot(m, &gc[j], wd[j], sk->y);
+                    for (size_t l = 0; l < nst; l++)
+                        if (l != k && stops[l].ts != EEH_NONE) br += stops[l].S * u_dot(&stops[l], sk->y);
+                    double d0 = u_dot(sk, qs) - zc + bdt2 * br, e0 = u_dot(sk, vs) - vc + gdt * br;
+                    double S = stop_solve(p, d0, e0, bdt2 * uy, gdt * uy);
+                    change = fmax(change, fabs(S - sk->S));
+                    big = fmax(big, fabs(S));
+                    sk->S = S;
+                }
+                if (big > 0) any = 1;
+                if (!any || change <= 1e-9 * big) break;
+                if (it >= STOP_ITER) {
+                    st = eeh_fail(err, EEH_E_DIVERGED, "end-stop iteration did not converge at t = %.6g s (dt = %g s)",
+                                  t, dt);
+                    goto done;
+                }
+                if (nw == 0) continue;
+                /* the contacts again under the stop forces */
+                for (int i = 0; i < nw; i++) {
+                    ub[i] = ub0[i];
+                    for (size_t k = 0; k < nst; k++)
+                        if (stops[k].ts != EEH_NONE && stops[k].S != 0)
+                            ub[i] += bdt2 * stops[k].S * eeh_cgeom_dot(m, &gc[i], wd[i], stops[k].y);
+                }
+                if (eeh_contact_solve(m, gc, ub, F, per_car < nw ? band : NULL, P, kt, cw) != 0) {
+                    st = eeh_fail(err, EEH_E_DIVERGED, "wheel-rail contact iteration failed at t = %.6g s", t);
+                    goto done;
+                }
+            }
+            for (size_t k = 0; k < nst; k++) {
+                nm_stop *sk = &stops[k];
+                if (sk->ts == EEH_NONE || sk->S == 0) continue;
+                r[sk->ts] += sk->S;
+                if (sk->cs != EEH_NONE) r[sk->cs] -= sk->S;
+            }
         }
         /* a = A0^-1 (r + sum_j u_j P_j), then the correctors */
         for (int j = 0; j < nw; j++) eeh_cgeom_axpy(&gc[j], wd[j], P[j], r);
@@ -295,5 +424,7 @@ done:
     free(wd);
     free(band);
     free(wc);
+    free(ys);
+    free(ub0);
     return st;
 }

@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "observe/harvest.h"
 #include "study/internal.h"
 #include "study/scenario.h"
 
@@ -458,7 +459,9 @@ eeh_status study_scen_params(const study_scen *sc, size_t j, const eeh_params *p
 
 static void traffic(const eeh_study *st, eeh_summary *s)
 {
-    if (!isfinite(st->trains_per_day) || !isfinite(s->energy)) return;
+    if (!isfinite(st->trains_per_day)) return;
+    eeh_harv_traffic(st->trains_per_day, s);
+    if (!isfinite(s->energy)) return;
     s->energy_per_day = st->trains_per_day * s->energy;
     s->power_day_mean = s->energy_per_day / SECONDS_PER_DAY;
 }
@@ -507,6 +510,9 @@ void study_scen_reduce(const eeh_study *st, const eeh_summary *per, eeh_summary 
         if (agg < 0) continue;
         *(double *)((char *)s + t[f].offset) = study_aggregate(agg, ap, hi, v, w, n);
     }
+    /* the life follows from the aggregated damage (the mean: the traffic
+     * mix's Miner sum), not from an aggregate of lives */
+    s->life_years = eeh_harv_life_years(s->damage_per_day);
     /* the cost figures add up over the scenarios */
     s->steps = 0, s->wall_time = 0;
     for (size_t j = 0; j < n; j++) s->steps += per[j].steps, s->wall_time += per[j].wall_time;
