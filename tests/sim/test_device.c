@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "eeh/evaluate.h"
 #include "eeh/sim.h"
 #include "model/lever.h"
 #include "observe/harvest.h"
@@ -193,6 +194,142 @@ START_TEST(fatigue_damage_of_a_passage)
 }
 END_TEST
 
+/* every figure of the summary table the same bit for bit, the end-stop
+ * figures (null without stops, 0 impacts with far ones) aside */
+static void same_but_stops(const eeh_summary *a, const eeh_summary *b, const char *what)
+{
+    size_t n;
+    const eeh_summary_info *t = eeh_summary_table(&n);
+    for (size_t i = 0; i < n; i++) {
+        if (!strcmp(t[i].name, "wall_time") || !strncmp(t[i].name, "stop_", 5)) continue;
+        double x = *(const double *)((const char *)a + t[i].offset), y = *(const double *)((const char *)b + t[i].offset);
+        ck_assert_msg((isnan(x) && isnan(y)) || x == y, "%s: %s %.17g vs %.17g", what, t[i].name, x, y);
+    }
+}
+
+START_TEST(far_stops_change_nothing)
+{
+    /* End stops 1 m away (the default passage's stroke is ~5 mm): never
+     * touched, so every figure and every recorded sample is that of the
+     * run without stops, bit for bit, two-way and one-way; 0 impacts. */
+    for (int oneway_ = 0; oneway_ < 2; oneway_++) {
+        eeh_params p;
+        eeh_params_default(&p);
+        if (oneway_) SET(&p, "eeh.coupling", "one_way");
+        eeh_evaluator *ev = NULL;
+        eeh_error err = {0};
+        ck_assert_int_eq(eeh_evaluator_create(&ev, &err), EEH_OK);
+        eeh_trace t0 = {0}, t1 = {0};
+        eeh_summary s0, s1;
+        ck_assert_msg(eeh_evaluate(ev, &p, &t0, &s0, &err) == EEH_OK, "%s", err.msg);
+        SET(&p, "harvester.stroke_limit", "1");
+        ck_assert(!eeh_lever_is_linear(&p));
+        ck_assert_msg(eeh_evaluate(ev, &p, &t1, &s1, &err) == EEH_OK, "%s", err.msg);
+        printf("%s: stroke %.6g m, stop_impacts %g, energy %.17g J (without stops %.17g J)\n",
+               oneway_ ? "one-way" : "two-way", s1.stroke, s1.stop_impacts, s1.energy, s0.energy);
+        same_but_stops(&s1, &s0, oneway_ ? "one-way" : "two-way");
+        ck_assert(s1.stop_impacts == 0.0 && s1.stop_force_max == 0.0);
+        ck_assert(isnan(s0.stop_impacts));
+        ck_assert_int_eq(t0.n_samples, t1.n_samples);
+        ck_assert_int_eq(t0.n_channels, t1.n_channels);
+        ck_assert(!memcmp(t0.data, t1.data, t0.n_samples * t0.n_channels * sizeof *t0.data));
+        eeh_trace_free(&t0);
+        eeh_trace_free(&t1);
+        eeh_evaluator_destroy(ev);
+    }
+}
+END_TEST
+
+/* The default lever (EI 1.29e4 N m^2, first mode 37 Hz) driven at 1 Hz:
+ * quasi-static; no stop damping. */
+static void stop_lever(eeh_params *p, double g, double k)
+{
+    eeh_params_default(p);
+    SET(p, "eeh.coupling", "one_way");
+    char b[64];
+    snprintf(b, sizeof b, "%.17g", g);
+    SET(p, "harvester.stroke_limit", b);
+    snprintf(b, sizeof b, "%.17g", k);
+    SET(p, "harvester.stop_k", b);
+    /* loss 0.05 (a bolted lever): the 37 Hz ringing the engagement starts
+     * dies within the contact; at the default 0.01 the far end bounces
+     * once off each stop (8 impacts, a 1.1 % force overshoot) */
+    SET(p, "lever.loss_factor", "0.05");
+}
+
+START_TEST(stiff_stop_holds_far_end)
+{
+    /* Drive z_rail = Z sin^3(2 pi t) with r_l Z = 5 mm: free, the far end
+     * would swing +-5 mm; stops at g = 2 mm. Quasi-statically (1 Hz against
+     * the lever's 37 Hz) the lever is a spring at the far end in series
+     * with the stop: a beam on supports at the rail (x = 0) and the hinge
+     * (l_b) with the overhang l_a has the tip stiffness k_l = 3 EI / (l_a^2
+     * (l_b + l_a)) (e.g. Roark, overhanging beam, end load), so the
+     * largest stop force is F = (r_l Z - g) / (1/k_l + 1/k_s) and the far
+     * end stays at g + F / k_s. Checks:
+     *  - stop_force_max against F: 0.5 % (the lever's inertia at 1 Hz, ~0.3 %);
+     *  - stroke = g + stop_force_max / k_s (the far end within the limit
+     *    plus the stop's compliance): 1e-6 relative;
+     *  - with k_s = 1e7 N/m the far end within 1 % of the limit;
+     *  - two impacts a period (both stops): 4 in the window [0.5, 2.5] s;
+     *  - the step: stop_force_max at dt = 1e-4 and 5e-5 s within 1e-3
+     *    (the stop's force is solved exactly in each step, so halving the
+     *    step changes it by Newmark's O(dt^2) only). */
+    const double Z = 5e-4, w = 2 * EEHT_PI, g = 2e-3, ks = 1e7;
+    double Fdt[2];
+    for (int h = 0; h < 2; h++) {
+        eeh_params p;
+        stop_lever(&p, g, ks);
+        if (h) SET(&p, "solver.dt", "5e-5");
+        eeh_trace base, tr = {0};
+        drive(&base, Z, w, p.dt, 2.5);
+        eeh_summary s;
+        eeh_error err = {0};
+        ck_assert_msg(oneway(&p, &base, 0.5, 2.5, &tr, &s, &err) == EEH_OK, "%s", err.msg);
+        double r = p.lever_ratio, lb = p.lever_lb, la = r * lb;
+        double kl = 3 * p.lever_EI / (la * la * (lb + la)), F = (r * Z - g) / (1 / kl + 1 / ks);
+        printf("stop (dt %g s): stroke %.6g m (g + F/k_s = %.6g), stop_force_max %.6g N (quasi-static %.6g N), "
+               "impacts %g\n",
+               p.dt, s.stroke, g + s.stop_force_max / ks, s.stop_force_max, F, s.stop_impacts);
+        ck_assert_double_eq_tol(s.stop_force_max, F, 0.005 * F);
+        ck_assert_double_eq_tol(s.stroke, g + s.stop_force_max / ks, 1e-6 * g);
+        ck_assert_double_lt(s.stroke, 1.01 * g);
+        ck_assert(s.stop_impacts == 4.0);
+        Fdt[h] = s.stop_force_max;
+        eeh_trace_free(&tr);
+        eeh_trace_free(&base);
+    }
+    ck_assert_double_eq_tol(Fdt[0], Fdt[1], 1e-3 * Fdt[1]);
+}
+END_TEST
+
+START_TEST(stiff_stop_two_way)
+{
+    /* The default passage, two-way, stops at 2 mm (the free stroke is
+     * 4.9 mm), k_s = 1e7 N/m: the far end stays within the limit plus the
+     * stop's compliance (1e-6 relative), the stops are struck, and the
+     * energy drops (the stops cut the swing). */
+    eeh_params p;
+    eeh_params_default(&p);
+    SET(&p, "harvester.stroke_limit", "0.002");
+    SET(&p, "harvester.stop_k", "1e7");
+    eeh_summary s;
+    eeh_error err = {0};
+    eeh_evaluator *ev = NULL;
+    ck_assert_int_eq(eeh_evaluator_create(&ev, &err), EEH_OK);
+    ck_assert_msg(eeh_evaluate(ev, &p, NULL, &s, &err) == EEH_OK, "%s", err.msg);
+    printf("two-way stop: stroke %.6g m, stop_force_max %.6g N, impacts %g, energy %.6g J\n", s.stroke,
+           s.stop_force_max, s.stop_impacts, s.energy);
+    ck_assert_double_gt(s.stop_impacts, 0);
+    ck_assert_double_eq_tol(s.stroke, 0.002 + s.stop_force_max / 1e7, 1e-6 * 0.002);
+    /* CVODE does not model the stops: refused, naming the key */
+    SET(&p, "solver.integrator", "cvode");
+    ck_assert_int_eq(eeh_params_check(&p, &err), EEH_E_INPUT);
+    ck_assert_ptr_nonnull(strstr(err.msg, "harvester.stroke_limit"));
+    eeh_evaluator_destroy(ev);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("device");
@@ -200,6 +337,9 @@ int main(void)
     tcase_set_timeout(tc, 300);
     tcase_add_test(tc, rigid_lever_stress_closed_form);
     tcase_add_test(tc, fatigue_damage_of_a_passage);
+    tcase_add_test(tc, far_stops_change_nothing);
+    tcase_add_test(tc, stiff_stop_holds_far_end);
+    tcase_add_test(tc, stiff_stop_two_way);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }
