@@ -38,6 +38,9 @@ typedef enum { EEH_COUPLING_TWO_WAY = 0, EEH_COUPLING_ONE_WAY = 1 } eeh_coupling
 typedef enum { EEH_RUN_TRACK = 0, EEH_RUN_SHAKER = 1, EEH_RUN_ANALYTIC = 2 } eeh_run_kind;
 typedef enum { EEH_RAIL_SLIDING = 0, EEH_RAIL_FULL = 1, EEH_RAIL_AUTO = 2 } eeh_rail;
 /* S-N curve of the lever's material (lever.material; docs/model.md, "Fatigue") */
+/* the harvester's circuit (harvester.circuit) and storage (harvester.storage) */
+typedef enum { EEH_CIRCUIT_RESISTIVE = 0, EEH_CIRCUIT_BRIDGE = 1 } eeh_circuit;
+typedef enum { EEH_STORE_CAPACITOR = 0, EEH_STORE_BATTERY = 1 } eeh_storage;
 typedef enum { EEH_MAT_NONE = 0, EEH_MAT_STEEL = 1, EEH_MAT_ALUMINIUM = 2, EEH_MAT_CUSTOM = 3 } eeh_material;
 
 #define EEH_PATH_LEN 256
@@ -154,9 +157,23 @@ typedef struct eeh_params {
     double inductance;          /* H, coil inductance L */
     double harvester_k;         /* N/m, suspension spring between far end (magnet) and coil: the
                                  * magnetic spring of the paper's Sec. 3 device; 0 = none */
+    int circuit;                /* eeh_circuit: resistive load R_load, or a full-wave diode bridge into storage */
+    double diode_vf;            /* V, forward drop of each bridge diode (diode_is = 0) */
+    double diode_is;            /* A, Shockley saturation current (> 0: V_d = n V_T ln(1 + i / I_s)) */
+    double diode_n;             /* 1, Shockley ideality factor */
+    int storage;                /* eeh_storage: capacitor or battery behind the bridge */
+    double store_C;             /* F, storage capacitance */
+    double store_V0;            /* V, capacitor voltage at t = 0 */
+    double store_R_leak;        /* ohm, capacitor leakage (self-discharge) resistance */
+    double store_V;             /* V, battery voltage (constant) */
+    double store_R;             /* ohm, battery internal resistance */
     double stroke_limit;        /* m, end stops at +-stroke_limit of the far end relative to the coil (0 = none) */
     double stop_k;              /* N/m, stop contact stiffness (penalty) */
     double stop_c;              /* N s/m, stop contact damping (only while in contact, force never pulls) */
+
+    /* --- the sensor node the harvester feeds (figure measurements_per_day) --- */
+    double node_measurement_energy; /* J per measurement (sense, process, transmit); 0 = no node figure */
+    double node_standby_power;  /* W, drawn all day between measurements */
 
     /* --- arrays of harvesters: each one a full lever + harvester --- */
     int eeh_count;              /* 1, harvesters at eeh_pitch from the observation point */

@@ -119,6 +119,15 @@ typedef struct eeh_summary {
     double stress_range_max;   /* Pa, largest rainflow stress range at the hinge in the window */
     double damage_per_day;     /* 1/day, [traffic] trains_per_day x fatigue_damage (a study figure) */
     double life_years;         /* year, 1 / (365.25 damage_per_day), at most EEH_LIFE_YEARS_MAX = 1e6 */
+    double energy_stored;      /* J, energy into the storage behind the diode bridge over the window: integral of
+                                * V_store |I| (harvester.circuit = bridge; an array's total) */
+    double store_v_end;        /* V, storage voltage at the end of the window (an array's lowest) */
+    double conversion_efficiency; /* 1, energy_stored / the energy the same EMF gives a matched resistor,
+                                * integral of (B l v_rel)^2 / (4 R_i) over the window */
+    double energy_stored_per_day; /* J/day, [traffic] trains_per_day x energy_stored (a study figure) */
+    double measurements_per_day; /* 1/day, (daily energy - 86400 node.standby_power) / node.measurement_energy,
+                                * the daily energy energy_stored_per_day with the bridge, else the load's share
+                                * of energy_per_day (a study figure with [traffic] and node.measurement_energy > 0) */
     double stop_impacts;       /* 1, contacts with the end stops in the window (onsets; over an array the total) */
     double stop_force_max;     /* N, max |end-stop force| in the window */
     /* per harvester (k = 0..n_eeh-1, k = 0 at the observation point); not

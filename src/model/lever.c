@@ -61,7 +61,12 @@ int eeh_lever_has_stress(const eeh_params *p)
  * on the undisturbed rail */
 static int has_stops(const eeh_params *p) { return p->mount == EEH_MOUNT_LEVER && p->stroke_limit > 0; }
 
-int eeh_lever_is_linear(const eeh_params *p) { return !has_stops(p); }
+int eeh_lever_has_bridge(const eeh_params *p)
+{
+    return p->mount == EEH_MOUNT_LEVER && p->circuit == EEH_CIRCUIT_BRIDGE && has_charge(p);
+}
+
+int eeh_lever_is_linear(const eeh_params *p) { return !has_stops(p) && !eeh_lever_has_bridge(p); }
 
 int eeh_stop_contact(const eeh_params *p, double z) { return has_stops(p) && fabs(z) > p->stroke_limit; }
 
@@ -155,7 +160,9 @@ static void stamp_harvester(const eeh_attachment *at, const eeh_params *p, eeh_a
         size_t c[1] = {at->charge_dof};
         double one[1] = {1.0};
         eeh_asm_link(a, EEH_ASM_M, c, one, 1, -p->inductance);
-        eeh_asm_link(a, EEH_ASM_C, c, one, 1, -(p->R_internal + p->R_load));
+        /* with the bridge the loop is the coil alone; the diodes and the
+         * storage act through the integrator (solve/newmark.c) */
+        eeh_asm_link(a, EEH_ASM_C, c, one, 1, -(p->R_internal + (eeh_lever_has_bridge(p) ? 0.0 : p->R_load)));
         eeh_asm_offdiag(a, EEH_ASM_C, at->tip_dof, at->charge_dof, p->Bl);
         eeh_asm_offdiag(a, EEH_ASM_C, at->base_dof, at->charge_dof, -p->Bl);
         return;
@@ -235,17 +242,25 @@ void eeh_harvester_sample(const eeh_model *m, const eeh_attachment *at, const do
     double R = p->R_internal + p->R_load, Bl = eeh_harvester_Bl(p);
     hs->z_rel = rel(q, at->tip_dof, at->base_dof);
     hs->v_rel = rel(v, at->tip_dof, at->base_dof);
+    hs->v_store = NAN;
     if (at->charge_dof != EEH_NONE) {
         hs->current = v[at->charge_dof];
         hs->force = -Bl * hs->current;
         hs->power = R * hs->current * hs->current;
+        if (at->ops == &eeh_lever_ops && eeh_lever_has_bridge(p)) {
+            hs->power = Bl * rel(v, at->tip_dof, at->base_dof) * hs->current;
+            hs->u_oc = Bl * rel(v, at->tip_dof, at->base_dof);
+            hs->u_load = NAN;
+        }
     } else {
         hs->current = Bl * hs->v_rel / R;
         hs->force = -at->Cl * hs->v_rel;
         hs->power = at->Cl * hs->v_rel * hs->v_rel;
     }
-    hs->u_oc = Bl * hs->v_rel;
-    hs->u_load = p->R_load * hs->current;
+    if (!(at->ops == &eeh_lever_ops && eeh_lever_has_bridge(p))) {
+        hs->u_oc = Bl * hs->v_rel;
+        hs->u_load = p->R_load * hs->current;
+    }
     hs->moment = hs->moment_hinge = NAN;
     /* only a section modulus turns the moment into a stress; skipping it
      * otherwise keeps the one-way step cheap */

@@ -44,8 +44,12 @@ void eeh_lever_section(const eeh_params *p, double *EI, double *mu, double *W);
 /* 1 when the lever's bending stress is defined (eeh.mount = lever and a
  * section modulus): the moment channels are then recorded. */
 int eeh_lever_has_stress(const eeh_params *p);
+/* 1 when the lever EEH's coil feeds a diode bridge (harvester.circuit =
+ * bridge, eeh.mount = lever, with B l > 0 and L > 0: the current is a
+ * state); the PAF reference on the rail stays resistive. */
+int eeh_lever_has_bridge(const eeh_params *p);
 /* 1 when the EEH of p is a linear time-invariant system (no end stops on
- * a lever; the rail-mounted PAF reference never has them):
+ * a lever, no diode bridge; the rail-mounted PAF reference never has them):
  * the condition for a frequency-domain one-way path; a nonlinear device
  * (harvester.stroke_limit > 0) needs the time-stepping lever run. */
 int eeh_lever_is_linear(const eeh_params *p);
@@ -78,11 +82,12 @@ typedef struct eeh_harv_sample {
     double v_rel;      /* m/s, its velocity */
     double current;    /* A, coil current */
     double force;      /* N, transducer force on the far end (positive = downward) */
-    double power;      /* W, electrical power: (R_i + R_l) I^2 (= C_l v^2 with L = 0) */
+    double power;      /* W, electrical power: (R_i + R_l) I^2 (= C_l v^2 with L = 0); bridge: the EMF's power B l v_rel I */
     double u_oc;       /* V, open-circuit voltage B l v_rel */
-    double u_load;     /* V, load voltage R_l I */
+    double u_load;     /* V, load voltage R_l I (NAN with the bridge) */
     double moment;     /* N m, max |bending moment| along the lever (with a section modulus, else NAN) */
     double moment_hinge; /* N m, signed bending moment EI w'' at the hinge (with a section modulus, else NAN) */
+    double v_store;    /* V, storage voltage behind the bridge (set by the caller from the integrator; NAN without) */
 } eeh_harv_sample;
 
 /* Evaluate the harvester channels of attachment at from a model state. */

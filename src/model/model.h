@@ -93,6 +93,11 @@ typedef struct eeh_model {
      * run: DOF 1 held at 0 in the integrator); ctx = force_ctx. NULL: the
      * coil moves with the attachment's base_dof */
     void (*coil_motion)(const void *ctx, double t, double *z, double *v);
+    /* optional caller's buffer (EEH_MAX_EEH entries, NULL = none): Newmark
+     * writes the storage voltage (V) behind the diode bridge of lever EEH k
+     * (harvester.circuit = bridge) into store_v[k] before each sample, for
+     * the observer */
+    double *store_v;
 } eeh_model;
 
 eeh_status eeh_model_create(const eeh_params *p, eeh_model **out, eeh_error *err);

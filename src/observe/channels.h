@@ -12,12 +12,12 @@
 enum {
     EEH_CH_Z_RAIL = 0, EEH_CH_V_RAIL, EEH_CH_A_RAIL, EEH_CH_Z_SLAB, EEH_CH_V_SLAB, EEH_CH_A_SLAB,
     EEH_CH_Z_TIP, EEH_CH_V_TIP, EEH_CH_F_HARVESTER, EEH_CH_P_ELECTRIC, EEH_CH_I_COIL, EEH_CH_U_OC,
-    EEH_CH_U_LOAD, EEH_CH_M_LEVER, EEH_CH_M_HINGE, EEH_CH_COUNT
+    EEH_CH_U_LOAD, EEH_CH_M_LEVER, EEH_CH_M_HINGE, EEH_CH_V_STORE, EEH_CH_COUNT
 };
 
 /* unit of each EEH_CH_* channel */
 static const char *const eeh_ch_unit[EEH_CH_COUNT] = {"m", "m/s", "m/s^2", "m", "m/s", "m/s^2", "m",
-                                                      "m/s", "N", "W", "A", "V", "V", "N m", "N m"};
+                                                      "m/s", "N", "W", "A", "V", "V", "N m", "N m", "V"};
 
 /* eeh_ch_name[c][k]: channel c of harvester k + 1 (k = 0: the first harvester's name) */
 static const char *const eeh_ch_name[EEH_CH_COUNT][EEH_MAX_EEH] = {
@@ -87,6 +87,11 @@ static const char *const eeh_ch_name[EEH_CH_COUNT][EEH_MAX_EEH] = {
      "M_hinge_17", "M_hinge_18", "M_hinge_19", "M_hinge_20", "M_hinge_21", "M_hinge_22", "M_hinge_23",
      "M_hinge_24", "M_hinge_25", "M_hinge_26", "M_hinge_27", "M_hinge_28", "M_hinge_29", "M_hinge_30",
      "M_hinge_31", "M_hinge_32"},
+    {"V_store", "V_store_2", "V_store_3", "V_store_4", "V_store_5", "V_store_6", "V_store_7", "V_store_8",
+     "V_store_9", "V_store_10", "V_store_11", "V_store_12", "V_store_13", "V_store_14", "V_store_15", "V_store_16",
+     "V_store_17", "V_store_18", "V_store_19", "V_store_20", "V_store_21", "V_store_22", "V_store_23",
+     "V_store_24", "V_store_25", "V_store_26", "V_store_27", "V_store_28", "V_store_29", "V_store_30",
+     "V_store_31", "V_store_32"},
 };
 
 _Static_assert(EEH_MAX_EEH == 32, "channels.h: one name per harvester of the largest array");

@@ -52,7 +52,11 @@ void eeh_harv_acc_device(eeh_harv_acc *a, const eeh_params *p)
         a->mi = (eeh_miner){.sn = sn};
         eeh_rainflow_init(&a->rf, eeh_miner_sink, &a->mi);
     }
-    if (!eeh_lever_is_linear(p)) a->stops = p;
+    if (p->mount == EEH_MOUNT_LEVER && p->stroke_limit > 0) a->stops = p;
+    if (eeh_lever_has_bridge(p)) {
+        a->bridge = 1;
+        a->R_i = p->R_internal;
+    }
 }
 
 void eeh_harv_acc_free(eeh_harv_acc *a)
@@ -75,6 +79,16 @@ void eeh_harv_acc_add(eeh_harv_acc *a, double t, const eeh_harv_sample *hs)
     a->v2 += hs->v_rel * hs->v_rel;
     a->psum += hs->power;
     if (hs->power > a->pmax) a->pmax = hs->power;
+    if (a->bridge) {
+        double ps = hs->v_store * fabs(hs->current), pm = hs->u_oc * hs->u_oc / (4.0 * a->R_i);
+        if (!isnan(a->tprev)) {
+            a->estore += 0.5 * (ps + a->sprev) * (t - a->tprev);
+            a->ematch += 0.5 * (pm + a->mprev) * (t - a->tprev);
+        }
+        a->sprev = ps;
+        a->mprev = pm;
+        a->vend = hs->v_store;
+    }
     if (!isnan(a->tprev)) a->energy += 0.5 * (hs->power + a->pprev) * (t - a->tprev);
     a->tprev = t;
     a->pprev = hs->power;
@@ -106,6 +120,10 @@ void eeh_harv_acc_finish(eeh_harv_acc *a, const eeh_params *p, eeh_summary *s)
         eeh_rainflow_free(&a->rf);
         a->fatigue = 0;
     }
+    if (a->bridge) s->power_load = s->voltage_load_peak = NAN; /* no load resistor */
+    s->energy_stored = a->bridge ? a->estore : NAN;
+    s->store_v_end = a->bridge ? a->vend : NAN;
+    s->conversion_efficiency = a->bridge ? a->estore / a->ematch : NAN;
     s->stop_impacts = a->stops ? a->impacts : NAN;
     s->stop_force_max = a->stops ? a->fstop : NAN;
 }
@@ -113,7 +131,17 @@ void eeh_harv_acc_finish(eeh_harv_acc *a, const eeh_params *p, eeh_summary *s)
 void eeh_harv_traffic(double trains_per_day, eeh_summary *s)
 {
     s->damage_per_day = trains_per_day * s->fatigue_damage;
+    s->energy_stored_per_day = trains_per_day * s->energy_stored;
     s->life_years = eeh_harv_life_years(s->damage_per_day);
+}
+
+void eeh_harv_node(const eeh_params *p, eeh_summary *s)
+{
+    s->measurements_per_day = NAN;
+    if (!(p->node_measurement_energy > 0)) return;
+    double day = eeh_lever_has_bridge(p) ? s->energy_stored_per_day
+                                         : p->R_load / (p->R_internal + p->R_load) * s->energy_per_day;
+    s->measurements_per_day = (day - 86400.0 * p->node_standby_power) / p->node_measurement_energy;
 }
 
 double eeh_harv_life_years(double damage_per_day)
@@ -147,10 +175,13 @@ void eeh_harv_array(const eeh_summary *per, int n, const double *x, int with_ref
         s->stress_range_max = per[0].stress_range_max;
         s->stop_impacts = per[0].stop_impacts;
         s->stop_force_max = per[0].stop_force_max;
+        s->energy_stored = per[0].energy_stored;
+        s->store_v_end = per[0].store_v_end;
+        s->conversion_efficiency = per[0].conversion_efficiency;
         if (with_ref) s->ref_vel_rms = per[0].ref_vel_rms;
         return;
     }
-    double v2 = 0, r2 = 0;
+    double v2 = 0, r2 = 0, em = 0;
     s->power_mean = s->power_load = s->energy = 0;
     s->power_peak = s->stroke = s->voltage_oc_peak = s->voltage_load_peak = s->stress_max = -INFINITY;
     for (int k = 0; k < n; k++) {
@@ -170,7 +201,12 @@ void eeh_harv_array(const eeh_summary *per, int n, const double *x, int with_ref
         s->stress_range_max = k == 0 ? e->stress_range_max : fmax(s->stress_range_max, e->stress_range_max);
         s->stop_impacts = k == 0 ? e->stop_impacts : s->stop_impacts + e->stop_impacts;
         s->stop_force_max = k == 0 ? e->stop_force_max : fmax(s->stop_force_max, e->stop_force_max);
+        /* each harvester its own bridge and store: energies add, the lowest store voltage */
+        s->energy_stored = k == 0 ? e->energy_stored : s->energy_stored + e->energy_stored;
+        s->store_v_end = k == 0 ? e->store_v_end : fmin(s->store_v_end, e->store_v_end);
+        em += e->energy_stored / e->conversion_efficiency;
     }
+    s->conversion_efficiency = s->energy_stored / em;
     s->tip_vel_rms = sqrt(v2 / n);
     if (with_ref) s->ref_vel_rms = sqrt(r2 / n);
 }

@@ -31,6 +31,11 @@ typedef struct eeh_harv_acc {
     double impacts;     /* 1, contact onsets in the window */
     double fstop;       /* N, max |stop force| */
     int in_contact;
+    int bridge;         /* 1: the storage figures (harvester.circuit = bridge) */
+    double R_i;         /* ohm, coil resistance (the matched load of the efficiency's reference) */
+    double estore, ematch; /* J: trapezoidal integrals of V_store |I| and u_oc^2 / (4 R_i) */
+    double vend;        /* V, the last window sample's storage voltage */
+    double sprev, mprev;/* W: previous window samples of both */
 } eeh_harv_acc;
 
 void eeh_harv_acc_init(eeh_harv_acc *a, double t_win0, double t_win1);
@@ -42,7 +47,8 @@ void eeh_harv_acc_device(eeh_harv_acc *a, const eeh_params *p);
 void eeh_harv_acc_add(eeh_harv_acc *a, double t, const eeh_harv_sample *hs);
 /* tip_vel_rms, power_mean, power_load, power_peak, energy, stroke,
  * voltage_oc_peak, voltage_load_peak, stress_max; fatigue_damage,
- * stress_range_max, stop_impacts, stop_force_max. Frees the rainflow
+ * stress_range_max, stop_impacts, stop_force_max; energy_stored,
+ * store_v_end, conversion_efficiency. Frees the rainflow
  * stack (a is then finished: eeh_harv_acc_free is a no-op). */
 void eeh_harv_acc_finish(eeh_harv_acc *a, const eeh_params *p, eeh_summary *s);
 /* Frees what an unfinished accumulator holds (error paths). */
@@ -61,6 +67,10 @@ int eeh_harv_sn(const eeh_params *p, eeh_sn_curve *sn);
 /* damage_per_day and life_years of s from its fatigue_damage and the
  * trains per day (NAN-safe: NAN in, NAN out). */
 void eeh_harv_traffic(double trains_per_day, eeh_summary *s);
+/* and energy_stored_per_day = trains_per_day x energy_stored. */
+/* measurements_per_day of s (after eeh_harv_traffic and energy_per_day)
+ * from p's node (NAN without node.measurement_energy). */
+void eeh_harv_node(const eeh_params *p, eeh_summary *s);
 /* life_years of a damage per day (1/day): 1 / (365.25 d), at most
  * EEH_LIFE_YEARS_MAX; NAN for NAN. */
 double eeh_harv_life_years(double damage_per_day);

@@ -30,7 +30,7 @@ static int add(eeh_trace *tr, const char *name, const char *unit)
 /* every other name and unit eeh_recorder_init gives a channel */
 static const char *const fixed_names[] = {"t",     "x_front", "z_rail", "v_rail", "a_rail",      "a_body",     "F_pad",
                                           "z_slab", "v_slab", "a_slab", "z_tip",  "v_tip", "F_harvester", "P_electric",
-                                          "I_coil", "U_oc",   "U_load", "M_lever", "M_hinge"};
+                                          "I_coil", "U_oc",   "U_load", "M_lever", "M_hinge", "V_store"};
 static const char *const fixed_units[] = {"s", "m", "m/s", "m/s^2", "N", "W", "A", "V", "N m"};
 
 static const char *find_in(const char *const *t, size_t n, const char *x)
@@ -79,7 +79,7 @@ int eeh_recorder_init(eeh_recorder *rec, const eeh_model *m, eeh_trace *tr)
     rec->c_body = m->body_dof != EEH_NONE ? add(tr, "a_body", "m/s^2") : -1;
     rec->c_pad = add(tr, "F_pad", "N");
     rec->c_ztip = rec->c_vtip = rec->c_Fh = rec->c_P = -1;
-    rec->c_zs = rec->c_vs = rec->c_as = rec->c_I = rec->c_Uoc = rec->c_Ul = rec->c_M = rec->c_Mh = -1;
+    rec->c_zs = rec->c_vs = rec->c_as = rec->c_I = rec->c_Uoc = rec->c_Ul = rec->c_M = rec->c_Mh = rec->c_Vst = -1;
     rec->base_dof = eeh_model_obs_base(m);
     rec->eeh = eeh_model_harvester(m);
     if (rec->base_dof != EEH_NONE) { /* the one-way lever run is driven by these */
@@ -98,13 +98,14 @@ int eeh_recorder_init(eeh_recorder *rec, const eeh_model *m, eeh_trace *tr)
         if (eeh_lever_has_stress(&m->p)) rec->c_M = add(tr, "M_lever", "N m");
         eeh_sn_curve sn;
         if (eeh_harv_sn(&m->p, &sn)) rec->c_Mh = add(tr, "M_hinge", "N m");
+        if (eeh_lever_has_bridge(&m->p)) rec->c_Vst = add(tr, "V_store", "V");
     }
     /* the array: harvester 1's channels are the ones above; harvesters
      * k = 2.. get rail, slab (the one-way drive) and harvester channels
      * named NAME_k */
     int *c0 = rec->c_e[0];
     const int first[EEH_CH_COUNT] = {rec->c_z, rec->c_v,  rec->c_a,  rec->c_zs, rec->c_vs, rec->c_as, rec->c_ztip,
-                                     rec->c_vtip, rec->c_Fh, rec->c_P, rec->c_I, rec->c_Uoc, rec->c_Ul, rec->c_M, rec->c_Mh};
+                                     rec->c_vtip, rec->c_Fh, rec->c_P, rec->c_I, rec->c_Uoc, rec->c_Ul, rec->c_M, rec->c_Mh, rec->c_Vst};
     memcpy(c0, first, sizeof first);
     for (int k = 1; k < m->n_place; k++) {
         int harv = array_harvester(m, k) != NULL, *c = rec->c_e[k];
@@ -113,7 +114,8 @@ int eeh_recorder_init(eeh_recorder *rec, const eeh_model *m, eeh_trace *tr)
                    : j <= EEH_CH_A_SLAB   ? m->place[k].base_dof != EEH_NONE
                    : j < EEH_CH_M_LEVER   ? harv
                    : j == EEH_CH_M_LEVER  ? harv && rec->c_M >= 0
-                                          : harv && rec->c_Mh >= 0;
+                   : j == EEH_CH_M_HINGE  ? harv && rec->c_Mh >= 0
+                                          : harv && rec->c_Vst >= 0;
             c[j] = on ? add(tr, eeh_ch_name[j][k], eeh_ch_unit[j]) : -1;
         }
     }
@@ -162,6 +164,7 @@ int eeh_recorder_sample(void *ctx, double t, const double *q, const double *v, c
         row[rec->c_Ul] = hs.u_load;
         if (rec->c_M >= 0) row[rec->c_M] = hs.moment;
         if (rec->c_Mh >= 0) row[rec->c_Mh] = hs.moment_hinge;
+        if (rec->c_Vst >= 0) row[rec->c_Vst] = rec->store_v[0];
     }
     for (int k = 1; k < m->n_place; k++) {
         const eeh_place *pl = &m->place[k];
@@ -186,6 +189,7 @@ int eeh_recorder_sample(void *ctx, double t, const double *q, const double *v, c
             row[c[EEH_CH_U_LOAD]] = hs.u_load;
             if (c[EEH_CH_M_LEVER] >= 0) row[c[EEH_CH_M_LEVER]] = hs.moment;
             if (c[EEH_CH_M_HINGE] >= 0) row[c[EEH_CH_M_HINGE]] = hs.moment_hinge;
+            if (c[EEH_CH_V_STORE] >= 0) row[c[EEH_CH_V_STORE]] = rec->store_v[k];
         }
     }
     return 0;
@@ -281,7 +285,8 @@ void eeh_recorder_metrics(const eeh_recorder *rec, eeh_summary *s)
                                   eeh_trace_at(tr, i, c[EEH_CH_P_ELECTRIC]),  eeh_trace_at(tr, i, c[EEH_CH_U_OC]),
                                   eeh_trace_at(tr, i, c[EEH_CH_U_LOAD]),
                                   c[EEH_CH_M_LEVER] >= 0 ? eeh_trace_at(tr, i, c[EEH_CH_M_LEVER]) : NAN,
-                                  c[EEH_CH_M_HINGE] >= 0 ? eeh_trace_at(tr, i, c[EEH_CH_M_HINGE]) : NAN};
+                                  c[EEH_CH_M_HINGE] >= 0 ? eeh_trace_at(tr, i, c[EEH_CH_M_HINGE]) : NAN,
+                                  c[EEH_CH_V_STORE] >= 0 ? eeh_trace_at(tr, i, c[EEH_CH_V_STORE]) : NAN};
             eeh_harv_acc_add(&ha[k], t, &hs);
         }
     }

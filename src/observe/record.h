@@ -16,6 +16,8 @@ typedef struct eeh_recorder {
     int c_zs, c_vs, c_as;      /* slab (coil, hinge) motion; -1 over rigid ground */
     int c_I, c_Uoc, c_Ul, c_M; /* coil current, voltages, lever max moment; -1 without */
     int c_Mh;                  /* signed hinge moment (the fatigue figures); -1 without */
+    int c_Vst;                 /* storage voltage behind the bridge; -1 without */
+    double store_v[EEH_MAX_EEH]; /* V, the integrator's storage voltages (eeh_model.store_v) */
     size_t base_dof;          /* the slab (base of the seat nearest to the observation point) */
     const eeh_attachment *eeh; /* the harvester recorded, NULL without */
     int c_e[EEH_MAX_EEH][EEH_CH_COUNT]; /* column of channel EEH_CH_* of harvester k (k = 0: the ones above); -1 without */

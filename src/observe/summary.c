@@ -78,6 +78,18 @@ static const eeh_summary_info table[] = {
                                "traffic mix's Miner sum per day (study figure, with [traffic])"),
     S(life_years, "year", "lever fatigue life 1 / (365.25 damage_per_day), at most 1e6 (no damage); over "
                           "[scenarios] from the aggregated damage_per_day (study figure, with [traffic])"),
+    S(energy_stored, "J", "energy into the storage behind the diode bridge in the window, the integral of V_store |I| "
+                          "(harvester.circuit = bridge; the capacitor's leakage included; an array's total)"),
+    S(store_v_end, "V", "storage voltage at the end of the window (harvester.circuit = bridge)"),
+    S(conversion_efficiency, "1", "energy_stored over the energy the same EMF gives a matched resistor, the integral of "
+                                  "(B l v_rel)^2 / (4 R_i) over the window (harvester.circuit = bridge)"),
+    S(energy_stored_per_day, "J/day", "[traffic] trains_per_day x energy_stored; aggregated with mean over [scenarios] "
+                                      "(study figure, with [traffic])"),
+    S(measurements_per_day, "1/day", "measurements a day the sensor node can afford: (daily energy - 86400 s x "
+                                     "node.standby_power) / node.measurement_energy, the daily energy "
+                                     "energy_stored_per_day with the bridge, else the load's share of energy_per_day "
+                                     "(study figure, with [traffic] and node.measurement_energy > 0; negative: the "
+                                     "harvest does not cover the standby)"),
     S(stop_impacts, "1", "contacts of the far end with the end stops in the window (harvester.stroke_limit; over an "
                          "array the total)"),
     S(stop_force_max, "N", "max |end-stop force| in the window (harvester.stroke_limit)"),

@@ -261,6 +261,16 @@ eeh_status eeh_params_check(const eeh_params *p, eeh_error *err)
                             "key 'harvester.stop_k' = %g: allowed (0, 1e12] N/m with harvester.stroke_limit > 0",
                             p->stop_k);
     }
+    if (p->circuit == EEH_CIRCUIT_BRIDGE && p->mount == EEH_MOUNT_LEVER && p->run_kind == EEH_RUN_TRACK) {
+        if (!(p->Bl > 0) || !(p->inductance > 0))
+            return eeh_fail(err, EEH_E_INPUT,
+                            "key 'harvester.circuit' = bridge: needs harvester.Bl > 0 N/A and harvester.L > 0 H (the "
+                            "coil current is a state; given Bl = %g, L = %g)", p->Bl, p->inductance);
+        if (p->integrator != EEH_INT_NEWMARK)
+            return eeh_fail(err, EEH_E_INPUT,
+                            "key 'harvester.circuit' = bridge: needs solver.integrator = newmark (CVODE does not "
+                            "model the diodes)");
+    }
     if (p->Bl > 0 && !(p->R_internal + p->R_load > 0))
         return eeh_fail(err, EEH_E_INPUT, "key 'harvester.R_load': R_internal + R_load must be > 0 ohm");
     if (p->eeh_positions[0]) {

@@ -18,6 +18,8 @@ static const char *const coupling_names[] = {"two_way", "one_way", NULL};
 static const char *const rail_names[] = {"sliding", "full", "auto", NULL};
 /* an integer key whose value 0 is written as a word (EEH_PT_INT with names) */
 static const char *const auto_names[] = {"auto", NULL};
+static const char *const circuit_names[] = {"resistive", "bridge", NULL};
+static const char *const storage_names[] = {"capacitor", "battery", NULL};
 static const char *const material_names[] = {"none", "steel", "aluminium", "custom", NULL};
 
 #define OFF(f) offsetof(eeh_params, f)
@@ -178,6 +180,25 @@ static const eeh_param_info table[] = {
       "suspension spring between the far end (magnet) and the coil, the magnetic spring of the paper's Sec. 3 device "
       "(0 = none); it adds about r_l^2 k of static stiffness to the rail at the EEH (rigid lever), the mechanism the "
       "paper gives for the force increase of Fig. 12; eeh.mount = rail: k between rail and coil"),
+    E("harvester.circuit", circuit, circuit_names, 2, 0,
+      "resistive: the coil feeds harvester.R_load (paper Eq. 14-16); bridge: a full-wave diode bridge into "
+      "harvester.storage (needs harvester.Bl > 0, harvester.L > 0, eeh.mount = lever, solver.integrator = newmark; "
+      "the coil current and its force B l i are integrated with the lever, docs/model.md \"Rectifier\")"),
+    R("harvester.diode_vf", diode_vf, "V", 0.3, 0.0, 10.0,
+      "forward drop of each bridge diode (two conduct at a time), used when harvester.diode_is = 0 (0.3 V: a Schottky "
+      "rectifier at ~1 A)"),
+    R("harvester.diode_is", diode_is, "A", 0.0, 0.0, 1.0,
+      "Shockley saturation current of each bridge diode; > 0: V_d = n V_T ln(1 + i / I_s), V_T = 25.85 mV (300 K), "
+      "instead of harvester.diode_vf"),
+    RP("harvester.diode_n", diode_n, "1", 1.0, 10.0, "Shockley ideality factor n of the bridge diodes"),
+    E("harvester.storage", storage, storage_names, 2, 0,
+      "what the bridge charges: capacitor (store_C, store_V0, store_R_leak) or battery (store_V, store_R)"),
+    RP("harvester.store_C", store_C, "F", 0.1, 1e4, "storage capacitance (harvester.storage = capacitor)"),
+    R("harvester.store_V0", store_V0, "V", 0.0, 0.0, 1000.0, "capacitor voltage at the start of the run"),
+    RP("harvester.store_R_leak", store_R_leak, "ohm", 1e9, 1e15,
+       "capacitor leakage resistance (self-discharge; a load drawing from the store is part of it)"),
+    R("harvester.store_V", store_V, "V", 3.6, 0.0, 1000.0, "battery voltage (harvester.storage = battery; a Li-ion cell 3.6 V)"),
+    R("harvester.store_R", store_R, "ohm", 0.1, 0.0, 1e6, "battery internal resistance"),
     R("harvester.stroke_limit", stroke_limit, "m", 0.0, 0.0, 1.0,
       "end stops of the coil's travel: a bilateral contact when |far end - coil| > stroke_limit, force "
       "-stop_k (|z| - limit) - stop_c z' towards the centre, never pulling (0 = no stops; eeh.mount = lever, "
@@ -186,6 +207,14 @@ static const eeh_param_info table[] = {
     R("harvester.stop_c", stop_c, "N s/m", 0.0, 0.0, 1e9,
       "end-stop contact damping, acting only in contact and never pulling the far end into the stop "
       "(harvester.stroke_limit > 0)"),
+
+    /* the sensor node */
+    R("node.measurement_energy", node_measurement_energy, "J", 0.0, 0.0, 1e6,
+      "energy of one measurement of the sensor node the harvester feeds (sense, process, radio); > 0 gives the "
+      "study figure measurements_per_day (0 = none)"),
+    R("node.standby_power", node_standby_power, "W", 0.0, 0.0, 1e3,
+      "the node's standby power, drawn all day; measurements_per_day = (daily energy - 86400 s x this) / "
+      "node.measurement_energy"),
 
     /* arrays of harvesters */
     I("eeh.count", eeh_count, 1, 1, EEH_MAX_EEH,

@@ -90,6 +90,14 @@ static void drive_force(const void *ctx, double t, double *f)
     }
 }
 
+static const char *const ow_names[] = {"t", "z_rail", "v_rail", "z_tip", "v_tip", "F_harvester", "P_electric",
+                                       "I_coil", "U_oc", "U_load", "M_lever", "F_lever_rail", "M_hinge", "V_store"};
+static const char *const ow_units[] = {"s", "m", "m/s", "m", "m/s", "N", "W", "A", "V", "V", "N m", "N", "N m", "V"};
+/* the channels always recorded, then M_hinge with the fatigue figures and
+ * V_store with the bridge, each only when on */
+#define OW_NCH 12
+#define OW_NCH_MAX 14
+
 /* the coil sits on the slab at the hinge (DOF 1, prescribed): the end
  * stops' offset */
 static void drive_coil(const void *ctx, double t, double *z, double *v)
@@ -112,15 +120,11 @@ typedef struct obs_ctx {
     double Fd2, F_prev, t_prev; /* sum of (dF/dt)^2 (backward differences); previous sample */
     size_t nF;
     eeh_trace *tr;
+    int col[OW_NCH_MAX]; /* the trace column of each ow_names channel, -1 when not recorded */
+    double store_v[EEH_MAX_EEH]; /* V, from the integrator (eeh_model.store_v) */
     int failed;
 } obs_ctx;
 
-static const char *const ow_names[] = {"t", "z_rail", "v_rail", "z_tip", "v_tip", "F_harvester", "P_electric",
-                                       "I_coil", "U_oc", "U_load", "M_lever", "F_lever_rail", "M_hinge"};
-static const char *const ow_units[] = {"s", "m", "m/s", "m", "m/s", "N", "W", "A", "V", "V", "N m", "N", "N m"};
-/* the channels always recorded, and M_hinge with the fatigue figures */
-#define OW_NCH 12
-#define OW_NCH_MAX 13
 
 static int ow_sample(void *ctx, double t, const double *q, const double *v, const double *a, const double *P,
                      const eeh_cgeom *g)
@@ -139,6 +143,7 @@ static int ow_sample(void *ctx, double t, const double *q, const double *v, cons
     o->vf[1] = vp[1];
     eeh_harv_sample hs;
     eeh_harvester_sample(m, &m->att[0], o->qf, o->vf, &hs);
+    if (o->acc.bridge) hs.v_store = o->store_v[0];
     eeh_harv_acc_add(&o->acc, t, &hs);
     /* force of the lever on the rail = -(row 0 of M a + C v + K q) */
     double F = 0;
@@ -164,8 +169,9 @@ static int ow_sample(void *ctx, double t, const double *q, const double *v, cons
             return 1;
         }
         double vals[OW_NCH_MAX] = {t,        qp[0],      vp[0],   hs.z_rel,  hs.v_rel,  hs.force,          hs.power,
-                                   hs.current, hs.u_oc, hs.u_load, hs.moment, F, hs.moment_hinge};
-        memcpy(row, vals, tr->n_channels * sizeof *vals);
+                                   hs.current, hs.u_oc, hs.u_load, hs.moment, F, hs.moment_hinge, hs.v_store};
+        for (int c = 0; c < OW_NCH_MAX; c++)
+            if (o->col[c] >= 0) row[o->col[c]] = vals[c];
     }
     return 0;
 }
@@ -272,14 +278,18 @@ eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, int k_eeh,
     eeh_harv_acc_device(&o.acc, &m->p);
     if (tr) {
         eeh_trace_free(tr);
-        tr->n_channels = o.acc.fatigue ? OW_NCH_MAX : OW_NCH;
-        for (size_t c = 0; c < tr->n_channels; c++) {
-            tr->names[c] = ow_names[c];
-            tr->units[c] = ow_units[c];
+        tr->n_channels = 0;
+        for (int c = 0; c < OW_NCH_MAX; c++) {
+            int on = c < OW_NCH || (c == OW_NCH ? o.acc.fatigue : o.acc.bridge);
+            o.col[c] = on ? (int)tr->n_channels : -1;
+            if (!on) continue;
+            tr->names[tr->n_channels] = ow_names[c];
+            tr->units[tr->n_channels++] = ow_units[c];
         }
         o.tr = tr;
     }
     eeh_observer obs = {&o, ow_sample};
+    m->store_v = o.store_v;
     size_t steps = 0;
     double P0[1] = {0};
     st = eeh_newmark_run(m, q0, v0, P0, &obs, &steps, err);

@@ -54,6 +54,7 @@ eeh_status eeh_run_progress(const eeh_params *p, eeh_trace *tr_out, eeh_summary 
     size_t steps = 0;
     if (st == EEH_OK) {
         eeh_observer obs = {&rec, eeh_recorder_sample};
+        m->store_v = rec.store_v;
         st = p->integrator == EEH_INT_CVODE ? eeh_cvode_run(m, q0, v0, P0, &obs, &steps, err)
                                             : eeh_newmark_run(m, q0, v0, P0, &obs, &steps, err);
         if (st == EEH_OK && rec.failed) st = eeh_fail(err, EEH_E_NOMEM, "out of memory recording the trace");

@@ -142,26 +142,39 @@ static eeh_status sys_build(nm_sys *y, const eeh_profile *pr, const double *M, c
  * until no S_k changes by more than 1e-9 of the largest (at most
  * STOP_ITER rounds). A step with every stop open takes the one contact
  * solve of a run without stops and adds nothing: results bit for bit those
- * without stops. */
+ * without stops. The diode bridge (harvester.circuit = bridge) is the same
+ * kind of element on the circuit charge's row (u = e_charge, S the bridge
+ * voltage; bridge_solve below), iterated with the stops and contacts. */
 #define STOP_ITER 200
 
 typedef struct nm_stop {
-    size_t tip, coil;  /* model DOFs; coil EEH_NONE = ground or prescribed (m->coil_motion) */
+    int bridge;        /* 0: an end stop on the far end; 1: the diode bridge on the circuit charge's row */
+    int harv;          /* which lever EEH (attachment order): the observer's store_v index */
+    size_t tip, coil;  /* model DOFs; coil EEH_NONE = ground or prescribed (m->coil_motion); bridge: tip = charge */
     size_t ts, cs;     /* the same in the stepped system (EEH_NONE outside it) */
     double *y;         /* A0^-1 u (stepped system) */
-    double S;          /* N, force on the tip this step */
+    double S;          /* N on the tip (stop), V on the flipped charge row (bridge: the bridge voltage) */
+    double I;          /* A, bridge: the coil current of the step */
+    double V;          /* V, bridge: the storage voltage (capacitor state, or the battery's) */
 } nm_stop;
 
-/* the stops of the model: one per lever EEH, 0 without stroke_limit */
+/* the nonlinear elements of the model: per lever EEH an end stop
+ * (harvester.stroke_limit) and a bridge (harvester.circuit = bridge) */
 static size_t stops_list(const eeh_model *m, nm_stop *st, size_t max)
 {
     size_t n = 0;
-    if (eeh_lever_is_linear(&m->p)) return 0;
-    for (size_t i = 0; i < m->n_att && n < max; i++) {
+    const eeh_params *p = &m->p;
+    if (eeh_lever_is_linear(p)) return 0;
+    int h = 0;
+    for (size_t i = 0; i < m->n_att; i++) {
         const eeh_attachment *at = &m->att[i];
         if (at->ops != &eeh_lever_ops) continue;
-        st[n] = (nm_stop){.tip = at->tip_dof, .coil = m->coil_motion ? EEH_NONE : at->base_dof};
-        n++;
+        if (p->stroke_limit > 0 && n < max)
+            st[n++] = (nm_stop){.harv = h, .tip = at->tip_dof, .coil = m->coil_motion ? EEH_NONE : at->base_dof};
+        if (eeh_lever_has_bridge(p) && at->charge_dof != EEH_NONE && n < max)
+            st[n++] = (nm_stop){.bridge = 1, .harv = h, .tip = at->charge_dof, .coil = EEH_NONE,
+                                .V = p->storage == EEH_STORE_BATTERY ? p->store_V : p->store_V0};
+        h++;
     }
     return n;
 }
@@ -196,6 +209,59 @@ static double stop_solve(const eeh_params *p, double d0, double e0, double b, do
     if (S * sg > 0) return 0.0;                      /* separating: the law never pulls */
     if ((d0 + b * S - sg * g) * sg < 0) S = (sg * g - d0) / b; /* pushed back past the limit: held at it */
     return S;
+}
+
+/* The bridge on the flipped charge row (model/lever.c: -L I' - R_i I +
+ * B l v_rel = u_b): with the step's current I = e0 + c S (c = gamma dt
+ * e_c.A0^-1 e_c < 0 on the quasi-definite system, kappa = -c), the bridge
+ * voltage is u_b(I) = sign(I) (V0 + R_s |I| + 2 V_d(|I|)) while it
+ * conducts and anything in [-(V0 + 2 V_d(0+)), +] while it blocks (I = 0,
+ * both diode pairs reverse-biased). The storage enters as V0 + R_s |I|:
+ * a battery V_b with its internal resistance, or the capacitor's backward
+ * Euler step V_{n+1} = (V_n + dt |I| / C) / (1 + dt / (R_leak C)), so the
+ * step is implicit in the diodes and the storage. V_d = V_f, or Shockley
+ * n V_T ln(1 + |I| / I_s) (no blocking band: Newton from the left on the
+ * increasing concave residual, monotone). Returns S = u_b; *I the current. */
+#define EEH_VT 0.025852 /* V, thermal voltage k T / q at 300 K */
+static double bridge_solve(const eeh_params *p, double V0, double Rs, double e0, double c, double *I)
+{
+    double kap = -c, sh = p->diode_is > 0, nvt = p->diode_n * EEH_VT;
+    double band = kap * (V0 + (sh ? 0.0 : 2.0 * p->diode_vf));
+    if (!(kap > 0) || fabs(e0) <= band) {
+        *I = 0.0;
+        return kap > 0 ? e0 / kap : 0.0;
+    }
+    double sg = e0 > 0 ? 1.0 : -1.0, a = fabs(e0), x;
+    if (!sh) {
+        x = (a - band) / (1.0 + kap * Rs);
+    } else {
+        /* g(x) = x (1 + kap Rs) + 2 kap n V_T ln(1 + x / I_s) - (a - kap V0) */
+        double rhs = a - kap * V0, k1 = 1.0 + kap * Rs;
+        x = 0.0;
+        for (int it = 0; it < 200; it++) {
+            double gx = x * k1 + 2 * kap * nvt * log1p(x / p->diode_is) - rhs;
+            double dg = k1 + 2 * kap * nvt / (p->diode_is + x);
+            double dx = -gx / dg;
+            x += dx;
+            if (fabs(dx) <= 1e-15 * x) break;
+        }
+    }
+    *I = sg * x;
+    double vd = sh ? nvt * log1p(x / p->diode_is) : p->diode_vf;
+    return sg * (V0 + Rs * x + 2.0 * vd);
+}
+
+/* The storage behind bridge k over a step of dt: V0 and R_s of the law */
+static void storage_law(const eeh_params *p, double V, double dt, double *V0, double *Rs)
+{
+    if (p->storage == EEH_STORE_BATTERY) {
+        *V0 = p->store_V;
+        *Rs = p->store_R;
+        return;
+    }
+    double den = 1.0 + dt / (p->store_R_leak * p->store_C);
+    *V0 = V / den;
+    *Rs = dt / p->store_C / den;
 }
 
 eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v0, const double *P0,
@@ -294,6 +360,8 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
         }
         if (s == 0) {
             /* start: static equilibrium, carried along (v0) or at rest; a = 0 */
+            for (size_t k = 0; k < nst; k++)
+                if (stops[k].bridge && m->store_v) m->store_v[stops[k].harv] = stops[k].V;
             if (obs->sample(obs->ctx, 0.0, qf, vf, af, P, g)) goto done;
             continue;
         }
@@ -334,24 +402,35 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
                 double change = 0, big = 0;
                 for (size_t k = 0; k < nst; k++) {
                     nm_stop *sk = &stops[k];
-                    if (sk->ts == EEH_NONE) continue;
+                    if (sk->ts == EEH_NONE) {
+                        sk->I = 0.0;
+                        continue;
+                    }
                     /* y_k . r' with r' = r + sum_j u_j P_j + sum_{l != k} u_l S_l (A0 symmetric) */
                     double uy = u_dot(sk, sk->y), br = 0;
                     for (size_t i = 0; i < sy.n; i++) br += sk->y[i] * r[i];
                     for (int j = 0; j < nw; j++) br += P[j] * eeh_cgeom_dot(m, &gc[j], wd[j], sk->y);
                     for (size_t l = 0; l < nst; l++)
                         if (l != k && stops[l].ts != EEH_NONE) br += stops[l].S * u_dot(&stops[l], sk->y);
-                    double d0 = u_dot(sk, qs) - zc + bdt2 * br, e0 = u_dot(sk, vs) - vc + gdt * br;
-                    double S = stop_solve(p, d0, e0, bdt2 * uy, gdt * uy);
-                    change = fmax(change, fabs(S - sk->S));
+                    double S;
+                    if (sk->bridge) {
+                        double V0, Rs;
+                        storage_law(p, sk->V, dt, &V0, &Rs);
+                        S = bridge_solve(p, V0, Rs, u_dot(sk, vs) + gdt * br, gdt * uy, &sk->I);
+                    } else {
+                        double d0 = u_dot(sk, qs) - zc + bdt2 * br, e0 = u_dot(sk, vs) - vc + gdt * br;
+                        S = stop_solve(p, d0, e0, bdt2 * uy, gdt * uy);
+                    }
+                    /* relative per element (stop forces in N, bridge voltages in V) */
+                    change = fmax(change, fabs(S - sk->S) / (fabs(S) + 1e-300));
                     big = fmax(big, fabs(S));
                     sk->S = S;
                 }
                 if (big > 0) any = 1;
-                if (!any || change <= 1e-9 * big) break;
+                if (!any || change <= 1e-9) break;
                 if (it >= STOP_ITER) {
-                    st = eeh_fail(err, EEH_E_DIVERGED, "end-stop iteration did not converge at t = %.6g s (dt = %g s)",
-                                  t, dt);
+                    st = eeh_fail(err, EEH_E_DIVERGED,
+                                  "end-stop / diode-bridge iteration did not converge at t = %.6g s (dt = %g s)", t, dt);
                     goto done;
                 }
                 if (nw == 0) continue;
@@ -369,6 +448,12 @@ eeh_status eeh_newmark_run(const eeh_model *m, const double *q0, const double *v
             }
             for (size_t k = 0; k < nst; k++) {
                 nm_stop *sk = &stops[k];
+                if (sk->bridge) { /* the storage after the step */
+                    double V0, Rs;
+                    storage_law(p, sk->V, dt, &V0, &Rs);
+                    if (p->storage != EEH_STORE_BATTERY) sk->V = V0 + Rs * fabs(sk->I);
+                    if (m->store_v) m->store_v[sk->harv] = sk->V;
+                }
                 if (sk->ts == EEH_NONE || sk->S == 0) continue;
                 r[sk->ts] += sk->S;
                 if (sk->cs != EEH_NONE) r[sk->cs] -= sk->S;

@@ -457,19 +457,21 @@ eeh_status study_scen_params(const study_scen *sc, size_t j, const eeh_params *p
     return s;
 }
 
-static void traffic(const eeh_study *st, eeh_summary *s)
+static void traffic(const eeh_study *st, const eeh_params *p, eeh_summary *s)
 {
     if (!isfinite(st->trains_per_day)) return;
     eeh_harv_traffic(st->trains_per_day, s);
-    if (!isfinite(s->energy)) return;
-    s->energy_per_day = st->trains_per_day * s->energy;
-    s->power_day_mean = s->energy_per_day / SECONDS_PER_DAY;
+    if (isfinite(s->energy)) {
+        s->energy_per_day = st->trains_per_day * s->energy;
+        s->power_day_mean = s->energy_per_day / SECONDS_PER_DAY;
+    }
+    eeh_harv_node(p, s);
 }
 
 eeh_status study_scen_job(const study_scen *sc, eeh_evaluator *ev, const eeh_params *p, eeh_summary *s, eeh_error *err)
 {
     eeh_status r = sc->eval ? sc->eval(sc->user, p, s, err) : eeh_evaluate(ev, p, NULL, s, err);
-    if (r == EEH_OK) traffic(sc->st, s);
+    if (r == EEH_OK) traffic(sc->st, p, s);
     return r;
 }
 
