@@ -48,8 +48,35 @@ void eeh_lever_section(const eeh_params *p, double *EI, double *mu, double *W)
     } else {
         *EI = p->lever_EI;
         *mu = p->lever_mass;
-        *W = NAN;
+        *W = p->lever_section_modulus > 0 ? p->lever_section_modulus : NAN;
     }
+}
+
+int eeh_lever_has_stress(const eeh_params *p)
+{
+    return p->mount == EEH_MOUNT_LEVER && (p->lever_E > 0 || p->lever_section_modulus > 0);
+}
+
+/* the PAF reference (eeh.mount = rail) has no stops: it is the harvester
+ * on the undisturbed rail */
+static int has_stops(const eeh_params *p) { return p->mount == EEH_MOUNT_LEVER && p->stroke_limit > 0; }
+
+int eeh_lever_has_bridge(const eeh_params *p)
+{
+    return p->mount == EEH_MOUNT_LEVER && p->circuit == EEH_CIRCUIT_BRIDGE && has_charge(p);
+}
+
+int eeh_lever_is_linear(const eeh_params *p) { return !has_stops(p) && !eeh_lever_has_bridge(p); }
+
+int eeh_stop_contact(const eeh_params *p, double z) { return has_stops(p) && fabs(z) > p->stroke_limit; }
+
+double eeh_stop_force(const eeh_params *p, double z, double v)
+{
+    double g = p->stroke_limit;
+    if (!has_stops(p)) return 0.0;
+    if (z > g) return fmin(-(p->stop_k * (z - g) + p->stop_c * v), 0.0);
+    if (z < -g) return fmax(-(p->stop_k * (z + g) + p->stop_c * v), 0.0);
+    return 0.0;
 }
 
 /* ---- layout (see lever.h) ---- */
@@ -133,7 +160,9 @@ static void stamp_harvester(const eeh_attachment *at, const eeh_params *p, eeh_a
         size_t c[1] = {at->charge_dof};
         double one[1] = {1.0};
         eeh_asm_link(a, EEH_ASM_M, c, one, 1, -p->inductance);
-        eeh_asm_link(a, EEH_ASM_C, c, one, 1, -(p->R_internal + p->R_load));
+        /* with the bridge the loop is the coil alone; the diodes and the
+         * storage act through the integrator (solve/newmark.c) */
+        eeh_asm_link(a, EEH_ASM_C, c, one, 1, -(p->R_internal + (eeh_lever_has_bridge(p) ? 0.0 : p->R_load)));
         eeh_asm_offdiag(a, EEH_ASM_C, at->tip_dof, at->charge_dof, p->Bl);
         eeh_asm_offdiag(a, EEH_ASM_C, at->base_dof, at->charge_dof, -p->Bl);
         return;
@@ -213,21 +242,29 @@ void eeh_harvester_sample(const eeh_model *m, const eeh_attachment *at, const do
     double R = p->R_internal + p->R_load, Bl = eeh_harvester_Bl(p);
     hs->z_rel = rel(q, at->tip_dof, at->base_dof);
     hs->v_rel = rel(v, at->tip_dof, at->base_dof);
+    hs->v_store = NAN;
     if (at->charge_dof != EEH_NONE) {
         hs->current = v[at->charge_dof];
         hs->force = -Bl * hs->current;
         hs->power = R * hs->current * hs->current;
+        if (at->ops == &eeh_lever_ops && eeh_lever_has_bridge(p)) {
+            hs->power = Bl * rel(v, at->tip_dof, at->base_dof) * hs->current;
+            hs->u_oc = Bl * rel(v, at->tip_dof, at->base_dof);
+            hs->u_load = NAN;
+        }
     } else {
         hs->current = Bl * hs->v_rel / R;
         hs->force = -at->Cl * hs->v_rel;
         hs->power = at->Cl * hs->v_rel * hs->v_rel;
     }
-    hs->u_oc = Bl * hs->v_rel;
-    hs->u_load = p->R_load * hs->current;
-    hs->moment = NAN;
-    /* only the section form turns the moment into a stress; skipping it
+    if (!(at->ops == &eeh_lever_ops && eeh_lever_has_bridge(p))) {
+        hs->u_oc = Bl * hs->v_rel;
+        hs->u_load = p->R_load * hs->current;
+    }
+    hs->moment = hs->moment_hinge = NAN;
+    /* only a section modulus turns the moment into a stress; skipping it
      * otherwise keeps the one-way step cheap */
-    if (at->ops != &eeh_lever_ops || !(p->lever_E > 0)) return;
+    if (at->ops != &eeh_lever_ops || !eeh_lever_has_stress(p)) return;
     /* moment EI w'' at both ends of every element (Hermite curvature) */
     layout ly;
     get_layout(p, &ly);
@@ -242,6 +279,9 @@ void eeh_harvester_sample(const eeh_model *m, const eeh_attachment *at, const do
         double k0 = a - (4.0 * t1 + 2.0 * t2) / h, k1 = -a + (2.0 * t1 + 4.0 * t2) / h;
         double mk = fmax(fabs(k0), fabs(k1)) * EI;
         if (mk > mmax) mmax = mk;
+        /* at the hinge node the mean of its two elements' end values */
+        if (e == ly.nb - 1) hs->moment_hinge = 0.5 * EI * k1;
+        if (e == ly.nb) hs->moment_hinge += 0.5 * EI * k0;
     }
     hs->moment = mmax;
 }
