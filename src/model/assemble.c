@@ -159,13 +159,15 @@ static eeh_status run_length(const eeh_params *p, eeh_run_plan *pl, eeh_error *e
      * wanted ~19 GB and grew until the machine ran out): the channels of
      * eeh_recorder_init (src/observe/record.c), counted from above: t,
      * x_front, the rail's z, v, a; force and irregularity per wheel; body;
-     * pad; slab z, v, a; the harvester's 8 (with a mount); per further
+     * pad; slab z, v, a; the harvester's 8 (with a mount), and M_hinge
+     * and V_store where the fatigue and bridge models record them; per further
      * place of an array its rail and slab channels, and the harvester's
-     * (EEH_CH_COUNT in all) with a mount (test_run_length checks the bound
+     * (EEH_CH_COUNT less the two optional ones) with a mount (test_run_length checks the bound
      * against the recorder's list) */
     const int harv = p->mount != EEH_MOUNT_NONE;
-    pl->channels = 5 + 2.0 * eeh_vehicle_wheels(p) + 1 + 1 + 3 + (harv ? 8 : 0) +
-                   (double)(ne - 1) * (harv ? EEH_CH_COUNT : 6);
+    const int opt = (eeh_lever_has_stress(p) && p->lever_material != EEH_MAT_NONE) + eeh_lever_has_bridge(p);
+    pl->channels = 5 + 2.0 * eeh_vehicle_wheels(p) + 1 + 1 + 3 + (harv ? 8 + opt : 0) +
+                   (double)(ne - 1) * (harv ? EEH_CH_COUNT - 2 + opt : 6);
     double cap = 4096;
     while (cap < pl->steps + 1) cap *= 2;
     pl->trace_bytes = pl->channels * cap * sizeof(double);

@@ -218,17 +218,20 @@ START_TEST(memory_refused_with_the_need)
     ck_assert(pl.trace_bytes > 1.8e10 && pl.trace_bytes < 4e10);
 
     /* the bound against the recorder's list */
-    static const char *const cfg[][4] = {
-        {"vehicle.cars", "1", "eeh.count", "1"},     {"vehicle.cars", "2", "eeh.count", "3"},
-        {"eeh.mount", "none", "eeh.count", "1"},     {"eeh.mount", "rail", "eeh.count", "4"},
-        {"track.layers", "1", "eeh.count", "2"},     {"lever.E", "2e11", "eeh.count", "5"},
-        {"vehicle.kind", "wheelset", "eeh.count", "1"},
+    static const char *const cfg[][6] = {
+        {"vehicle.cars", "1", "eeh.count", "1", "", ""},     {"vehicle.cars", "2", "eeh.count", "3", "", ""},
+        {"eeh.mount", "none", "eeh.count", "1", "", ""},     {"eeh.mount", "rail", "eeh.count", "4", "", ""},
+        {"track.layers", "1", "eeh.count", "2", "", ""},     {"lever.E", "2e11", "eeh.count", "5", "", ""},
+        {"vehicle.kind", "wheelset", "eeh.count", "1", "", ""},
+        /* the fatigue model's M_hinge per harvester (issue 23) */
+        {"lever.E", "2e11", "eeh.count", "3", "lever.material", "steel"},
     };
     for (size_t k = 0; k < sizeof cfg / sizeof *cfg; k++) {
         eeh_params q;
         eeh_params_default(&q);
         SET(&q, cfg[k][0], cfg[k][1]);
         SET(&q, cfg[k][2], cfg[k][3]);
+        if (*cfg[k][4]) SET(&q, cfg[k][4], cfg[k][5]);
         SET(&q, "solver.duration", "0.01");
         ck_assert_msg(eeh_run_plan_get(&q, &pl, &err) == EEH_OK, "%s", err.msg);
         eeh_model *m = NULL;
