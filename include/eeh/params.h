@@ -186,6 +186,11 @@ typedef struct eeh_param_info {
  * entry of the parameter the alias sets (one concept, one place). */
 const eeh_param_info *eeh_param_table(size_t *count);
 const eeh_param_info *eeh_param_find(const char *key);
+/* 1 if a and b name the same registry parameter (a key and its alias, or
+ * the same key twice), 0 otherwise (also when either is unknown). Every
+ * check "is this key already a design variable / already listed" compares
+ * with this, so that an alias never gets past it. */
+int eeh_param_same(const char *a, const char *b);
 
 /* An alias: another name and unit for one registry parameter, e.g.
  * vehicle.speed_kmh for vehicle.speed in km/h. It is accepted wherever a

@@ -15,7 +15,12 @@
  *   - text after a section header's ']' ("[vehicle] speed = 10") would
  *     be ignored by libinih; we refuse it with file:line (a comment after
  *     ']' is fine). A key is never dropped: it is set, or the read fails.
- * Inline comments start with ';' or '#' after a blank and are removed here.
+ * Inline comments start with ';' or '#' after a blank and are removed here,
+ * except on the lines of a list key of a study section (list_key below:
+ * `vary`, `weights`, `set`), where ';' is part of the value (the separator
+ * of `vary` and `weights` lists) and only '#' after a blank starts a
+ * comment: libinih's rule would otherwise cut "vary = a: 1 2 ; b: 3 4" at
+ * " ;" and silently drop the second list (docs/problem-format.md).
  *
  * Every value goes through the registry (eeh_params_set), which checks it
  * and writes the message; this file adds the source ("FILE:LINE: "). The
@@ -48,6 +53,7 @@ typedef struct reader {
     /* state */
     int line;           /* line most recently handed to libinih (1-based) */
     int section_line;   /* line of the latest [section] header */
+    int in_study;       /* 1: the latest [section] header is a study section */
     eeh_problem *pb;    /* the working copy */
     size_t extra_start; /* first study entry added by this read */
     int *key_line;      /* per registry entry: line where this read set it, 0 = not */
@@ -58,6 +64,23 @@ typedef struct reader {
 } reader;
 
 static int is_blank(char c) { return c == ' ' || c == '\t'; }
+static int is_study_section(const char *section);
+static void normalise_section(const char *in, char *out, size_t n);
+
+/* Keys of study sections whose value is a list that may hold ';' (the
+ * separator of `vary` and `weights`; in `set` a ';' is refused by the
+ * value's own parser rather than read as a comment). */
+static int list_key(const char *s, size_t n)
+{
+    static const char *const keys[] = {"vary", "weights", "set", NULL};
+    size_t k = 0;
+    while (k < n && s[k] != '=' && s[k] != ':') k++;
+    if (k == n) return 0;
+    while (k > 0 && is_blank(s[k - 1])) k--;
+    for (int i = 0; keys[i]; i++)
+        if (strlen(keys[i]) == k && memcmp(s, keys[i], k) == 0) return 1;
+    return 0;
+}
 
 /* The fgets-style reader: one line per call, cleaned up (see above). */
 static char *read_line(char *str, int num, void *stream)
@@ -82,12 +105,28 @@ static char *read_line(char *str, int num, void *stream)
     while (n > 0 && is_blank(*s)) s++, n--;
     while (n > 0 && is_blank(s[n - 1])) n--;
     if (n > 0 && (*s == ';' || *s == '#')) n = 0; /* whole-line comment */
+    int semicolon_comments = !(r->in_study && n > 0 && *s != '[' && list_key(s, n));
     for (size_t i = 1; i < n; i++)                /* inline comment */
-        if ((s[i] == ';' || s[i] == '#') && is_blank(s[i - 1])) {
+        if (((s[i] == ';' && semicolon_comments) || s[i] == '#') && is_blank(s[i - 1])) {
             n = i;
             while (n > 0 && is_blank(s[n - 1])) n--;
             break;
         }
+    /* On a list line libinih would still cut the value at a ';' after
+     * white space (its own inline-comment rule): drop the white space
+     * before each ';' there (insignificant in every list syntax). */
+    char list_line[INI_MAX_LINE];
+    if (!semicolon_comments && n < sizeof list_line) {
+        size_t k = 0;
+        for (size_t i = 0; i < n; i++) {
+            if (s[i] == ';')
+                while (k > 0 && (list_line[k - 1] == ' ' || list_line[k - 1] == '\t' || list_line[k - 1] == '\v' ||
+                                 list_line[k - 1] == '\f'))
+                    k--;
+            list_line[k++] = s[i];
+        }
+        s = list_line, n = k;
+    }
     /* libinih needs room for the newline and the terminator. */
     size_t max = (size_t)num - 2;
     if (n > max) {
@@ -99,6 +138,14 @@ static char *read_line(char *str, int num, void *stream)
     if (n > 0 && *s == '[') {
         r->section_line = r->line;
         const char *close = memchr(s, ']', n);
+        char name[INIH_MAX_SECTION + 2], norm[INIH_MAX_SECTION + 2];
+        size_t w = close ? (size_t)(close - s - 1) : 0;
+        if (w < sizeof name) {
+            memcpy(name, s + 1, w);
+            name[w] = '\0';
+            normalise_section(name, norm, sizeof norm);
+            r->in_study = is_study_section(norm);
+        }
         if (close && (size_t)(close - s - 1) > INIH_MAX_SECTION) {
             r->failed = 1;
             eeh_fail(r->err, EEH_E_INPUT, "%s:%d: section name too long (at most %d characters)", r->source, r->line,

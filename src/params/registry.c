@@ -235,6 +235,12 @@ const eeh_param_info *eeh_param_find(const char *key)
     return a ? eeh_param_find(a->target) : NULL;
 }
 
+int eeh_param_same(const char *a, const char *b)
+{
+    const eeh_param_info *x = eeh_param_find(a);
+    return x && x == eeh_param_find(b);
+}
+
 const char *eeh_param_unit(const char *key)
 {
     const eeh_param_alias *a = eeh_param_alias_find(key);

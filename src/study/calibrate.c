@@ -243,7 +243,7 @@ static eeh_status target_done(eeh_calibration *c, cal_target *t, const tseen *s,
         if (info->type != EEH_PT_REAL && info->type != EEH_PT_INT)
             return study_entry_fail(file, s->search, err, "'%s' is not a number key; allowed a real or integer key", t->inner.key);
         for (size_t i = 0; i < st->n_var; i++)
-            if (!strcmp(st->var[i].key, t->inner.key))
+            if (eeh_param_same(st->var[i].key, t->inner.key))
                 return study_entry_fail(file, s->search, err,
                            "'%s' is a calibration variable ([variable %s] at line %d); the inner search would override it",
                            t->inner.key, t->inner.key, st->var[i].line);
@@ -270,7 +270,7 @@ static eeh_status target_done(eeh_calibration *c, cal_target *t, const tseen *s,
     }
     for (size_t i = 0; i < t->ov.n; i++)
         for (size_t j = 0; j < st->n_var; j++)
-            if (!strcmp(t->ov.key[i], st->var[j].key))
+            if (eeh_param_same(t->ov.key[i], st->var[j].key))
                 return study_entry_fail(file, s->set, err, "'%s' is a calibration variable ([variable %s] at line %d); a target cannot fix it",
                            t->ov.key[i], t->ov.key[i], st->var[j].line);
     t->line = s->first->line;

@@ -90,7 +90,7 @@ eeh_status study_overrides_apply(const study_overrides *ov, eeh_params *p, eeh_e
 int study_overrides_has(const study_overrides *ov, const char *key)
 {
     for (size_t i = 0; i < ov->n; i++)
-        if (strcmp(ov->key[i], key) == 0) return 1;
+        if (strcmp(ov->key[i], key) == 0 || eeh_param_same(ov->key[i], key)) return 1;
     return 0;
 }
 

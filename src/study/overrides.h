@@ -42,7 +42,7 @@ eeh_status study_overrides_parse(study_overrides *ov, const char *file, const ee
  * if p differs from the base the list was parsed against). */
 eeh_status study_overrides_apply(const study_overrides *ov, eeh_params *p, eeh_error *err);
 
-/* 1 if the list sets key. */
+/* 1 if the list sets key (itself or through an alias: eeh_param_same). */
 int study_overrides_has(const study_overrides *ov, const char *key);
 
 /* The list as text, "KEY=VALUE, KEY=VALUE" ("" for an empty list), for

@@ -604,12 +604,6 @@ static json_t *summary_obj(const eeh_summary *s)
     return o;
 }
 
-static double sum_weights(const eeh_study *st)
-{
-    double sw = 0;
-    for (size_t j = 0; j < st->n_scen; j++) sw += st->scen[j].weight;
-    return sw;
-}
 
 static double fig_of(const eeh_summary *s, const char *name)
 {
@@ -641,7 +635,8 @@ static json_t *scen_json(const eeh_study *st, const eeh_study_result *r)
         json_array_append_new(cons, c);
     }
     json_object_set_new(o, "constraint_aggregates", cons);
-    double sw = sum_weights(st);
+    double wn[EEH_STUDY_MAX_SCENARIOS];
+    study_scen_weights(st, wn);
     json_t *list = json_array();
     for (size_t j = 0; j < st->n_scen; j++) {
         const eeh_study_scenario *sc = &st->scen[j];
@@ -649,7 +644,7 @@ static json_t *scen_json(const eeh_study *st, const eeh_study_result *r)
         json_object_set_new(e, "name", json_string(sc->name));
         json_object_set_new(e, "set", json_string(sc->set));
         json_object_set_new(e, "weight", json_real(sc->weight));
-        json_object_set_new(e, "weight_normalised", json_real(sc->weight / sw));
+        json_object_set_new(e, "weight_normalised", json_real(wn[j]));
         json_object_set_new(e, "trains_per_day", eeh_json_number(sc->trains_per_day));
         json_object_set_new(e, "objective", r->scen_best ? eeh_json_number(fig_of(&r->scen_best[j], st->objective))
                                                          : json_null());
@@ -708,6 +703,8 @@ static void scen_plot(report *rp, FILE *md, const eeh_study *st, const eeh_study
         if (!isfinite(st->scen[j].vary_value[0])) by_key = 0;
     double *a = calloc(8 * n, sizeof *a);
     if (!a) return;
+    double wn[EEH_STUDY_MAX_SCENARIOS];
+    study_scen_weights(st, wn);
     double *xr = a, *yr = a + n, *yn = a + 2 * n, *ux = a + 3 * n, *mr = a + 4 * n, *mn = a + 5 * n, *wu = a + 6 * n;
     size_t nu = 0;
     for (size_t j = 0; j < n; j++) {
@@ -719,9 +716,9 @@ static void scen_plot(report *rp, FILE *md, const eeh_study *st, const eeh_study
         for (u = 0; u < nu; u++)
             if (ux[u] == xr[j]) break;
         if (u == nu) ux[nu] = xr[j], mr[nu] = mn[nu] = wu[nu] = 0, nu++;
-        mr[u] += st->scen[j].weight * yr[j];
-        mn[u] += st->scen[j].weight * yn[j];
-        wu[u] += st->scen[j].weight;
+        mr[u] += wn[j] * yr[j];
+        mn[u] += wn[j] * yn[j];
+        wu[u] += wn[j];
     }
     for (size_t u = 0; u < nu; u++) mr[u] /= wu[u], mn[u] /= wu[u];
     eeh_plot_series sr[4];
@@ -841,13 +838,14 @@ static void scen_md(report *rp, FILE *md, const eeh_study *st, const eeh_study_r
                          fig_unit(st->con[k].figure));
                 hdr[h++] = hbuf[2 + k];
             }
-            double sw = sum_weights(st);
+            double wn[EEH_STUDY_MAX_SCENARIOS];
+            study_scen_weights(st, wn);
             for (size_t j = 0; j < n; j++) {
                 char (*row)[96] = cells + j * nc;
                 size_t c = 0;
                 snprintf(row[c++], 96, "%s", st->scen[j].name);
                 snprintf(row[c++], 96, "%s", st->scen[j].set);
-                snprintf(row[c++], 96, "%.4g", st->scen[j].weight / sw);
+                snprintf(row[c++], 96, "%.4g", wn[j]);
                 snprintf(row[c++], 96, "%.6g", fig_of(&r->scen_best[j], st->objective));
                 if (r->scen_nominal) snprintf(row[c++], 96, "%.6g", fig_of(&r->scen_nominal[j], st->objective));
                 for (size_t k = 0; k < st->n_con; k++)

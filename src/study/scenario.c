@@ -10,8 +10,9 @@
  *                    weights = uniform | KEY: w1 w2 ...; KEY: ...   (grid point weight = product)
  *                    nominal = yes | no     (optimize: also the base problem alone, compared)
  *   [traffic]        trains_per_day = N     (1/day, all scenarios together)
- * The ';' between lists must follow a value directly: " ;" starts a
- * comment in a problem file. */
+ * On these lines the problem reader keeps ';' in the value (only " #"
+ * starts a comment there: src/io/problem.c, list_key). */
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -127,6 +128,15 @@ double study_aggregate(int agg, double p, int worst_high, const double *v, const
     return r;
 }
 
+void study_scen_weights(const eeh_study *st, double *w)
+{
+    size_t n = st->n_scen;
+    double big = 0, sum = 0;
+    for (size_t j = 0; j < n; j++) big = fmax(big, st->scen[j].weight);
+    for (size_t j = 0; j < n; j++) sum += (w[j] = st->scen[j].weight / big); /* each in (0, 1], sum in [1, n] */
+    for (size_t j = 0; j < n; j++) w[j] /= sum;
+}
+
 /* ---- building the scenarios ---- */
 
 typedef struct list {
@@ -156,7 +166,9 @@ static eeh_status parse_lists(const char *file, const eeh_problem_entry *en, lis
         memset(l, 0, sizeof *l);
         if (!k[0] || strlen(k) >= sizeof l->key) return study_entry_fail(file, en, err, "a list without its KEY");
         for (size_t i = 0; i < *nls; i++)
-            if (!strcmp(ls[i].key, k)) return study_entry_fail(file, en, err, "key '%s' listed twice", k);
+            if (!strcmp(ls[i].key, k) || eeh_param_same(ls[i].key, k))
+                return study_entry_fail(file, en, err, "key '%s' listed twice%s%s", k, strcmp(ls[i].key, k) ? " (as " : "",
+                                        strcmp(ls[i].key, k) ? ls[i].key : "");
         snprintf(l->key, sizeof l->key, "%s", k);
         char *s2 = NULL;
         for (char *t = strtok_r(colon + 1, " \t,", &s2); t; t = strtok_r(NULL, " \t,", &s2)) {
@@ -182,7 +194,7 @@ static const eeh_problem_entry *find_entry(const eeh_problem *pb, const char *se
 static int is_var(const eeh_study *st, const char *key)
 {
     for (size_t i = 0; i < st->n_var; i++)
-        if (!strcmp(st->var[i].key, key)) return 1;
+        if (eeh_param_same(st->var[i].key, key)) return 1;
     return 0;
 }
 
@@ -348,6 +360,16 @@ static eeh_status grid(eeh_study *st, const eeh_problem *pb, const char *file, e
             double x;
             if (number(ls[k].val[idx[k]], &x)) sc->vary_value[k] = x;
         }
+        if (!(sc->weight >= DBL_MIN && sc->weight <= DBL_MAX)) {
+            /* a product of per-value weights beyond the doubles (1e-200 x
+             * 1e-200): only ratios matter, so say how to scale them */
+            s = study_entry_fail(file, wts ? wts : vary, err,
+                                 "the weight of grid point %s (%s), the product of its per-value weights, is %g: outside "
+                                 "the doubles' range [%g, %g]; only the ratios of weights matter: scale each list so its "
+                                 "largest weight is 1",
+                                 sc->name, sc->set, sc->weight, DBL_MIN, DBL_MAX);
+            goto done;
+        }
         /* the combination passes the cross-key checks */
         if ((s = check_set(st, file, vary, sc->set, err))) goto done;
         st->n_scen++;
@@ -386,9 +408,9 @@ eeh_status study_scen_build(eeh_study *st, const eeh_problem *pb, const char *fi
         st->trains_per_day = 0;
         for (size_t j = 0; j < st->n_scen; j++) st->trains_per_day += st->scen[j].trains_per_day;
     } else if (isfinite(st->trains_per_day) && st->n_scen) {
-        double sw = 0;
-        for (size_t j = 0; j < st->n_scen; j++) sw += st->scen[j].weight;
-        for (size_t j = 0; j < st->n_scen; j++) st->scen[j].trains_per_day = st->trains_per_day * st->scen[j].weight / sw;
+        double w[EEH_STUDY_MAX_SCENARIOS];
+        study_scen_weights(st, w);
+        for (size_t j = 0; j < st->n_scen; j++) st->scen[j].trains_per_day = st->trains_per_day * w[j];
     }
     /* one value per figure in the reduced summary: a constrained figure
      * that is also the objective (or the Pareto figure) needs one aggregate */
@@ -477,9 +499,8 @@ void study_scen_reduce(const eeh_study *st, const eeh_summary *per, eeh_summary 
     double *v = malloc(2 * n * sizeof *v);
     eeh_summary_clear(s);
     if (!v) return;
-    double *w = v + n, sw = 0;
-    for (size_t j = 0; j < n; j++) sw += st->scen[j].weight;
-    for (size_t j = 0; j < n; j++) w[j] = st->scen[j].weight / sw;
+    double *w = v + n;
+    study_scen_weights(st, w);
     for (size_t f = 0; f < nf; f++) {
         for (size_t j = 0; j < n; j++) v[j] = *(const double *)((const char *)&per[j] + t[f].offset);
         int agg = st->aggregate, hi = !st->maximize;

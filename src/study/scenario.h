@@ -37,6 +37,12 @@ eeh_status study_scen_build(eeh_study *st, const eeh_problem *pb, const char *fi
 /* "mean", "quantile:0.1", ... */
 void study_aggregate_text(int agg, double p, char *buf, size_t n);
 
+/* w[j] = weight of scenario j / the sum of all weights, for j < st->n_scen,
+ * without overflow or underflow for any finite weights > 0 (each is divided
+ * by the largest first: two weights of 1e308, or of 1e-300, give 0.5 each).
+ * The one place scenario weights are normalised. */
+void study_scen_weights(const eeh_study *st, double *w);
+
 /* Reduce v[0..n) with normalised weights w. worst_high: the high values are
  * the bad ones (cvar). */
 double study_aggregate(int agg, double p, int worst_high, const double *v, const double *w, size_t n);

@@ -332,6 +332,12 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
             size_t k;
             for (k = 0; k < st->n_var; k++)
                 if (!strcmp(st->var[k].key, key)) break;
+            for (size_t j = 0; j < st->n_var && k == st->n_var; j++)
+                if (eeh_param_same(st->var[j].key, key))
+                    return eeh_fail(err, EEH_E_INPUT,
+                                    "%s:%d: [variable %s]: the same parameter as [variable %s] at line %d (an alias of "
+                                    "it); one design variable per parameter",
+                                    c.file, en->line, key, st->var[j].key, st->var[j].line);
             if (k == st->n_var) {
                 const eeh_param_info *info = eeh_param_find(key);
                 if (!info)
