@@ -8,7 +8,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-option(EEH_WERROR "Treat warnings as errors" ON)
+# -Werror belongs to CI (.ci/build turns it on when CI is set; .ci/run sets
+# CI=1): an install with a newer compiler should not fail on its new warnings.
+option(EEH_WERROR "Treat warnings as errors (CI)" OFF)
 option(EEH_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
 option(EEH_FUZZ "Build the libFuzzer target (clang)" OFF)
 option(EEH_SHARED "Build the shared library libeeh.so next to the static libeeh.a" ON)

@@ -27,6 +27,10 @@
 
 #define SRC EEH_SOURCE_DIR
 #define WORK EEH_TEST_TMP
+/* Buffers holding these paths are sized from them, so that the test builds
+ * from a clone at any path (issue 20, item 15; tests/scripts/deep_path_build.sh). */
+#define MD_LEN (sizeof SRC + 256)                 /* SRC/docs/NAME.md */
+#define WORK_LEN (sizeof WORK + sizeof SRC + 512) /* WORK/NAME or SRC/NAME */
 
 static char *slurp(const char *path)
 {
@@ -43,19 +47,19 @@ static char *slurp(const char *path)
 }
 
 /* The Markdown files: README.md and docs/NAME.md (sorted, so failures repeat). */
-static int md_files(char (*out)[512], int max)
+static int md_files(char (*out)[MD_LEN], int max)
 {
     int n = 0;
-    snprintf(out[n++], 512, "%s/README.md", SRC);
+    snprintf(out[n++], MD_LEN, "%s/README.md", SRC);
     DIR *d = opendir(SRC "/docs");
     ck_assert_ptr_nonnull(d);
     struct dirent *e;
     while ((e = readdir(d)) && n < max) {
         size_t l = strlen(e->d_name);
-        if (l > 3 && !strcmp(e->d_name + l - 3, ".md")) snprintf(out[n++], 512, "%s/docs/%s", SRC, e->d_name);
+        if (l > 3 && !strcmp(e->d_name + l - 3, ".md")) snprintf(out[n++], MD_LEN, "%s/docs/%s", SRC, e->d_name);
     }
     closedir(d);
-    qsort(out + 1, (size_t)(n - 1), 512, (int (*)(const void *, const void *))strcmp);
+    qsort(out + 1, (size_t)(n - 1), MD_LEN, (int (*)(const void *, const void *))strcmp);
     return n;
 }
 
@@ -81,8 +85,8 @@ static void check_links(const char *md, int line, const char *p, size_t len)
         target[strcspn(target, "# ")] = '\0';
         q = b;
         if (!target[0] || strstr(target, "://") || !strncmp(target, "mailto:", 7)) continue;
-        char dir[512], path[1100];
-        snprintf(dir, sizeof dir, "%.500s", md);
+        char dir[MD_LEN], path[MD_LEN + 512];
+        snprintf(dir, sizeof dir, "%.*s", (int)sizeof dir - 1, md);
         *strrchr(dir, '/') = '\0';
         snprintf(path, sizeof path, "%s/%s", dir, target);
         struct stat sb;
@@ -93,7 +97,7 @@ static void check_links(const char *md, int line, const char *p, size_t len)
 
 static int run(const char *cmd)
 {
-    char line[4096];
+    char line[2 * sizeof WORK + 4096];
     snprintf(line, sizeof line, "cd '%s' && %s >/dev/null 2>'%s/cmd.err'", WORK, cmd, WORK);
     int rc = system(line);
     return rc == -1 ? -1 : WEXITSTATUS(rc);
@@ -112,7 +116,7 @@ static void check_block(const char *md, int line, const char *text, size_t len)
         size_t w = strcspn(p, " :\n");
         if (w > 4 && w < sizeof name && !strncmp(p + w - 4, ".ini", 4)) snprintf(name, sizeof name, "%.*s", (int)w, p);
     }
-    char file[700];
+    char file[WORK_LEN];
     if (name[0]) snprintf(file, sizeof file, "%s/%s", WORK, name);
     else snprintf(file, sizeof file, "%s/block-%d-%s.ini", WORK, n_ini, strrchr(md, '/') + 1);
     FILE *f = fopen(file, "w");
@@ -140,7 +144,7 @@ static void check_block(const char *md, int line, const char *text, size_t len)
         ck_assert_msg(eeh_study_load(&st, file, &err) == EEH_OK, "%s: ```ini block as a study: %s", source, err.msg);
         n_study++;
     } else {
-        char cmd[1024];
+        char cmd[sizeof EEH_BIN + WORK_LEN + 64];
         snprintf(cmd, sizeof cmd, "'%s' simulate '%s' --quiet --out sim-%d", EEH_BIN, file, n_ini);
         ck_assert_msg(run(cmd) == 0, "%s: `eeh simulate` of the ```ini block failed (see %s/cmd.err)", source, WORK);
         n_sim++;
@@ -172,7 +176,7 @@ static void check_command(const char *md, int line, const char *cmd)
         if (strstr(w[i], "/P/") || strstr(w[i], "/X.")) return;
     }
     const char *c = w[1];
-    char full[2048];
+    char full[sizeof EEH_BIN + 2048];
     size_t o = (size_t)snprintf(full, sizeof full, "'%s'", EEH_BIN);
     for (int i = 1; i < n; i++) o += (size_t)snprintf(full + o, sizeof full - o, " '%s'", w[i]);
     if (!strcmp(c, "keys") || !strcmp(c, "simulate") || !strcmp(c, "modes") || !strcmp(c, "irregularity") ||
@@ -184,7 +188,7 @@ static void check_command(const char *md, int line, const char *cmd)
     } else if (!strcmp(c, "optimize") || !strcmp(c, "scan") || !strcmp(c, "pareto") || !strcmp(c, "check")) {
         for (int i = 2; i < n; i++) {
             if (w[i][0] == '-') continue;
-            char path[700];
+            char path[WORK_LEN];
             struct stat sb;
             if (!strchr(w[i], '/')) {
                 /* a bare file name: one of the named blocks, else a placeholder in prose */
@@ -259,10 +263,10 @@ static void scan_md(const char *md)
 
 START_TEST(docs_examples_work)
 {
-    char cmd[1024];
+    char cmd[3 * sizeof WORK + sizeof SRC + 64];
     snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s' && ln -s '%s/problems' '%s/problems'", WORK, WORK, SRC, WORK);
     ck_assert_int_eq(system(cmd), 0);
-    char files[64][512];
+    char files[64][MD_LEN];
     int n = md_files(files, 64);
     /* the named blocks first (commands refer to them), then everything */
     for (int i = 0; i < n; i++) scan_md(files[i]);

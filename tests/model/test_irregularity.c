@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "eeh/irregularity.h"
 #include "eeh/sim.h"
@@ -499,10 +500,14 @@ static void write_file(const char *path, const char *text)
     fclose(f);
 }
 
+/* name in the test's directory, as a path relative to it (the test works
+ * there): irr_file holds fewer than EEH_PATH_LEN characters, which a deep
+ * clone's EEH_TEST_TMP alone may exceed. */
 static void tmp_path(char *buf, size_t n, const char *name)
 {
     mkdir(EEH_TEST_TMP, 0777);
-    snprintf(buf, n, "%s/%s", EEH_TEST_TMP, name);
+    ck_assert_int_eq(chdir(EEH_TEST_TMP), 0);
+    ck_assert((size_t)snprintf(buf, n, "%s", name) < n);
 }
 
 START_TEST(csv_profile)

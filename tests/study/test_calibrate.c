@@ -282,7 +282,9 @@ END_TEST
 
 START_TEST(cli_bad_file_exits_2_with_one_line)
 {
-    char path[512], cmd[1200], out[512];
+    /* sized from the compiled-in paths: any clone path fits (issue 20, item 15) */
+    char path[sizeof EEH_TEST_TMP + 32], out[sizeof EEH_TEST_TMP + 32];
+    char cmd[sizeof EEH_BIN + sizeof path + 2 * sizeof EEH_TEST_TMP + 96];
     tmp_file(path, sizeof path, "cal_cli_bad.ini", AN "[target t]\nfigure = pafff\nvalue = 1\n");
     snprintf(out, sizeof out, "%s/cal_cli_bad.err", EEH_TEST_TMP);
     snprintf(cmd, sizeof cmd, "%s calibrate %s --out %s/cal_cli_bad >/dev/null 2>%s", EEH_BIN, path, EEH_TEST_TMP, out);
