@@ -14,7 +14,13 @@
  * calling thread (and restored by finish/abort), so Ctrl-C during writing
  * takes effect just after the group is finished or aborted and never leaves
  * temporary files behind. Always end a group with eeh_commit_finish or
- * eeh_commit_abort. */
+ * eeh_commit_abort.
+ *
+ * Only regular files (and new paths) are replaced: a symlink is followed to
+ * its target, which is replaced; a FIFO, a character device or /dev/stdout
+ * (/dev/stderr, /dev/fd/N) is written into by eeh_commit_finish after every
+ * rename succeeded (from a temporary file in $TMPDIR), never replaced; a
+ * block device or a socket is refused by eeh_commit_open (src/io/atomic.c). */
 #ifndef EEH_IO_H
 #define EEH_IO_H
 

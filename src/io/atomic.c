@@ -1,6 +1,19 @@
 /* atomic.c: output files are written under a temporary name and renamed
- * into place only when complete (see eeh/io.h for the contract). */
+ * into place only when complete (see eeh/io.h for the contract).
+ *
+ * The temporary-and-rename is for regular files and new paths only. What
+ * an output path names decides how it is written (out_kind):
+ *   - a symlink is followed (to its final target, up to 40 links): the
+ *     target is the file replaced atomically, the link stays a link;
+ *   - a FIFO or a character device (/dev/null, a terminal) is never
+ *     replaced: the output goes to a temporary file in $TMPDIR (or /tmp)
+ *     and is copied into it once every file of the group is complete;
+ *   - /dev/stdout, /dev/stderr, /dev/fd/N and /proc/self/fd/N are the
+ *     process's descriptor N, written the same way (so a redirection of
+ *     stdout to a regular file is appended to, not replaced);
+ *   - a block device or a socket is refused. */
 #include <errno.h>
+#include <fcntl.h>
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,8 +23,11 @@
 #include "eeh/io.h"
 
 struct eeh_commit_item {
-    char *target; /* final path */
-    char *tmp;    /* temporary path in the same directory */
+    char *target; /* final path, as given */
+    char *dest;   /* the file renamed over: target with its symlinks resolved; NULL = target */
+    char *tmp;    /* temporary path in dest's directory ($TMPDIR for direct outputs) */
+    int direct;   /* 1: dest is a FIFO or character device, or fd >= 0: copied into, never replaced */
+    int fd;       /* direct output to this descriptor of the process (/dev/stdout: 1), else -1 */
     FILE *fp;     /* open stream, or NULL for reserved files */
     /* while renaming (eeh_commit_finish) */
     char *backup; /* the file target replaces, kept until the group is through; NULL = none */
@@ -44,6 +60,7 @@ static void release(eeh_commit *g)
 {
     for (size_t i = 0; i < g->n_items; i++) {
         free(g->items[i].target);
+        free(g->items[i].dest);
         free(g->items[i].tmp);
     }
     for (size_t i = 0; i < g->n_dirs; i++) free(g->dirs[i]);
@@ -67,6 +84,7 @@ void eeh_commit_rollback(eeh_commit *g, eeh_commit_mark mark)
         if (it->fp) fclose(it->fp);
         unlink(it->tmp);
         free(it->target);
+        free(it->dest);
         free(it->tmp);
     }
     while (g->n_dirs > mark.n_dirs) {
@@ -123,6 +141,61 @@ static eeh_status mkdir_p(eeh_commit *g, const char *dir, eeh_error *err)
 
 eeh_status eeh_mkdir_p(const char *dir, eeh_error *err) { return mkdir_p(NULL, dir, err); }
 
+/* "/dev/stdout" -> 1, "/dev/fd/N" or "/proc/self/fd/N" -> N; else -1. */
+static int fd_path(const char *p)
+{
+    if (!strcmp(p, "/dev/stdin")) return 0;
+    if (!strcmp(p, "/dev/stdout")) return 1;
+    if (!strcmp(p, "/dev/stderr")) return 2;
+    const char *d = !strncmp(p, "/dev/fd/", 8) ? p + 8 : !strncmp(p, "/proc/self/fd/", 14) ? p + 14 : NULL;
+    if (!d || *d < '0' || *d > '9') return -1;
+    long n = 0;
+    for (; *d >= '0' && *d <= '9' && n < 1000000; d++) n = 10 * n + (*d - '0');
+    return *d == '\0' ? (int)n : -1;
+}
+
+enum { OUT_FILE, OUT_DIRECT, OUT_FD };
+
+/* What path names (see the top of this file): OUT_FILE with the file to
+ * replace in dest (symlinks resolved; may not exist yet), OUT_DIRECT for a
+ * FIFO or character device, OUT_FD with *fd; or an error (block device,
+ * socket, a loop of links). */
+static eeh_status out_kind(const char *path, char *dest, int *kind, int *fd, eeh_error *err)
+{
+    char cur[EEH_IO_PATH_MAX];
+    snprintf(cur, sizeof cur, "%s", path);
+    for (int hops = 0;; hops++) {
+        if ((*fd = fd_path(cur)) >= 0) return *kind = OUT_FD, EEH_OK;
+        struct stat st;
+        if (lstat(cur, &st) != 0) break; /* a new file (or a dangling link's target) */
+        if (!S_ISLNK(st.st_mode)) {
+            if (S_ISFIFO(st.st_mode) || S_ISCHR(st.st_mode)) return *kind = OUT_DIRECT, snprintf(dest, EEH_IO_PATH_MAX, "%s", cur), EEH_OK;
+            if (S_ISBLK(st.st_mode) || S_ISSOCK(st.st_mode))
+                return eeh_fail(err, EEH_E_IO, "cannot write '%s': it is a %s%s%s; give a regular file, a FIFO or a character device",
+                                path, S_ISBLK(st.st_mode) ? "block device" : "socket", strcmp(cur, path) ? " (via symlink to " : "",
+                                strcmp(cur, path) ? cur : "");
+            break;
+        }
+        if (hops == 40) return eeh_fail(err, EEH_E_IO, "cannot write '%s': too many levels of symbolic links", path);
+        char link[EEH_IO_PATH_MAX];
+        ssize_t n = readlink(cur, link, sizeof link - 1);
+        if (n < 0) return eeh_fail(err, EEH_E_IO, "cannot write '%s': cannot read the symlink '%s': %s", path, cur, strerror(errno));
+        link[n] = '\0';
+        if (link[0] == '/') {
+            memcpy(cur, link, (size_t)n + 1);
+        } else {
+            /* relative to the link's own directory */
+            char *slash = strrchr(cur, '/');
+            size_t dl = slash ? (size_t)(slash - cur) + 1 : 0;
+            if (dl + (size_t)n + 1 > sizeof cur) return eeh_fail(err, EEH_E_IO, "%.60s...: path too long", path);
+            memmove(cur + dl, link, (size_t)n + 1);
+        }
+    }
+    *kind = OUT_FILE;
+    snprintf(dest, EEH_IO_PATH_MAX, "%s", cur);
+    return EEH_OK;
+}
+
 /* Create the temporary file for path (and its parent directories). */
 static eeh_status add_item(eeh_commit *g, const char *path, FILE **fp, eeh_error *err)
 {
@@ -154,6 +227,18 @@ static eeh_status add_item(eeh_commit *g, const char *path, FILE **fp, eeh_error
             return st;
         }
     }
+    char dest[EEH_IO_PATH_MAX];
+    int kind = OUT_FILE, out_fd = -1;
+    eeh_status ks = out_kind(path, dest, &kind, &out_fd, err);
+    if (ks) {
+        g->failed = 1;
+        return ks;
+    }
+    if (kind == OUT_FD && (out_fd == 0 || fcntl(out_fd, F_GETFL) < 0 || (fcntl(out_fd, F_GETFL) & O_ACCMODE) == O_RDONLY)) {
+        g->failed = 1;
+        return eeh_fail(err, EEH_E_IO, "cannot write '%s': descriptor %d is %s", path, out_fd,
+                        out_fd == 0 ? "standard input" : fcntl(out_fd, F_GETFL) < 0 ? "not open" : "open for reading only");
+    }
     if (g->n_items == g->cap_items) {
         size_t cap = g->cap_items ? 2 * g->cap_items : 4;
         eeh_commit_item *it = realloc(g->items, cap * sizeof *it);
@@ -167,7 +252,19 @@ static eeh_status add_item(eeh_commit *g, const char *path, FILE **fp, eeh_error
     /* DIR/.NAME.tmp.XXXXXX: hidden, in the target's directory so that the
      * rename stays within one file system. */
     char tmp[EEH_IO_PATH_MAX];
-    snprintf(tmp, sizeof tmp, "%.*s.%s.tmp.XXXXXX", (int)(base - path), path, base);
+    if (kind == OUT_FILE) {
+        const char *ds = strrchr(dest, '/');
+        const char *db = ds ? ds + 1 : dest;
+        if ((size_t)snprintf(tmp, sizeof tmp, "%.*s.%s.tmp.XXXXXX", (int)(db - dest), dest, db) >= sizeof tmp) {
+            g->failed = 1;
+            return eeh_fail(err, EEH_E_IO, "%.60s...: path too long", dest);
+        }
+    } else {
+        /* never a file beside a device node: the temporary directory */
+        const char *td = getenv("TMPDIR");
+        if (!td || td[0] != '/' || strlen(td) > 256) td = "/tmp";
+        snprintf(tmp, sizeof tmp, "%s/eeh-output.tmp.XXXXXX", td);
+    }
     int fd = mkstemp(tmp);
     if (fd < 0) {
         g->failed = 1;
@@ -180,15 +277,19 @@ static eeh_status add_item(eeh_commit *g, const char *path, FILE **fp, eeh_error
     it->fp = NULL;
     it->backup = NULL;
     it->moved = it->renamed = 0;
+    it->direct = kind != OUT_FILE;
+    it->fd = kind == OUT_FD ? out_fd : -1;
     it->target = dup_str(path);
+    it->dest = dup_str(kind == OUT_FD ? path : dest);
     it->tmp = dup_str(tmp);
     if (fp) it->fp = fdopen(fd, "w");
     else close(fd);
-    if (!it->target || !it->tmp || (fp && !it->fp)) {
+    if (!it->target || !it->dest || !it->tmp || (fp && !it->fp)) {
         if (fp && !it->fp) close(fd);
         if (it->fp) fclose(it->fp);
         unlink(tmp);
         free(it->target);
+        free(it->dest);
         free(it->tmp);
         g->failed = 1;
         return eeh_fail(err, EEH_E_NOMEM, "cannot open a temporary file for '%s'", path);
@@ -233,6 +334,56 @@ eeh_status eeh_commit_blame(const eeh_commit *g, const FILE *fp, eeh_error *err)
     return err->status;
 }
 
+/* Copy a direct item's temporary file into its FIFO, device or descriptor
+ * (opened for writing only: never created, truncated or replaced). 0 or -1
+ * with errno. */
+static int copy_direct(const eeh_commit_item *it)
+{
+    int in = open(it->tmp, O_RDONLY | O_CLOEXEC);
+    if (in < 0) return -1;
+    int out = it->fd;
+    if (out == 1) fflush(stdout); /* what eeh printed before comes first */
+    if (out == 2) fflush(stderr);
+    if (out < 0) {
+        /* O_NONBLOCK: a FIFO nobody reads fails (ENXIO) instead of
+         * blocking with the signals held (eeh_commit_begin) */
+        out = open(it->dest, O_WRONLY | O_NOCTTY | O_CLOEXEC | O_NONBLOCK);
+        if (out >= 0) fcntl(out, F_SETFL, fcntl(out, F_GETFL) & ~O_NONBLOCK);
+    }
+    if (out < 0) {
+        int e = errno;
+        close(in);
+        errno = e;
+        return -1;
+    }
+    char buf[65536];
+    int rc = 0;
+    for (;;) {
+        ssize_t n = read(in, buf, sizeof buf);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            rc = n < 0 ? -1 : 0;
+            break;
+        }
+        for (ssize_t off = 0; off < n;) {
+            ssize_t w = write(out, buf + off, (size_t)(n - off));
+            if (w < 0 && errno == EINTR) continue;
+            if (w <= 0) {
+                if (w == 0) errno = EIO;
+                rc = -1;
+                break;
+            }
+            off += w;
+        }
+        if (rc) break;
+    }
+    int e = errno;
+    close(in);
+    if (it->fd < 0 && close(out) != 0 && rc == 0) rc = -1, e = errno;
+    errno = e;
+    return rc;
+}
+
 eeh_status eeh_commit_finish(eeh_commit *g, eeh_error *err)
 {
     if (g->failed) {
@@ -262,8 +413,9 @@ eeh_status eeh_commit_finish(eeh_commit *g, eeh_error *err)
     int failed_at = -1, e = 0;
     for (size_t i = 0; i < g->n_items && failed_at < 0; i++) {
         eeh_commit_item *it = &g->items[i];
+        if (it->direct) continue; /* copied in below, once every rename is through */
         struct stat tst;
-        if (lstat(it->target, &tst) == 0 && !S_ISDIR(tst.st_mode)) {
+        if (lstat(it->dest, &tst) == 0 && !S_ISDIR(tst.st_mode)) {
             size_t n = strlen(it->tmp) + 5;
             it->backup = malloc(n);
             if (!it->backup) {
@@ -271,9 +423,9 @@ eeh_status eeh_commit_finish(eeh_commit *g, eeh_error *err)
                 break;
             }
             snprintf(it->backup, n, "%s.old", it->tmp);
-            if (link(it->target, it->backup) != 0) {
+            if (link(it->dest, it->backup) != 0) {
                 /* no hard links here (some file systems): move it aside */
-                if (rename(it->target, it->backup) != 0) {
+                if (rename(it->dest, it->backup) != 0) {
                     e = errno, failed_at = (int)i;
                     free(it->backup), it->backup = NULL;
                     break;
@@ -281,24 +433,38 @@ eeh_status eeh_commit_finish(eeh_commit *g, eeh_error *err)
                 it->moved = 1;
             }
         }
-        if (rename(it->tmp, it->target) != 0) {
+        if (rename(it->tmp, it->dest) != 0) {
             e = errno, failed_at = (int)i;
-            if (it->moved && rename(it->backup, it->target) == 0) it->moved = 0;
+            if (it->moved && rename(it->backup, it->dest) == 0) it->moved = 0;
             break;
         }
         it->renamed = 1;
     }
+    int copy_failed = 0;
+    for (size_t i = 0; i < g->n_items && failed_at < 0; i++) {
+        eeh_commit_item *it = &g->items[i];
+        if (!it->direct) continue;
+        if (copy_direct(it) != 0) e = errno, failed_at = (int)i, copy_failed = 1 + (errno == ENXIO);
+        else unlink(it->tmp);
+    }
     if (failed_at >= 0) {
-        eeh_fail(err, EEH_E_IO, "cannot rename into '%s': %s; no file of this output written",
-                 g->items[failed_at].target, strerror(e));
+        if (copy_failed == 2)
+            eeh_fail(err, EEH_E_IO, "cannot write '%s': a FIFO that no process has open for reading (start the reader "
+                     "first); no other file of this output written", g->items[failed_at].target);
+        else if (copy_failed)
+            eeh_fail(err, EEH_E_IO, "cannot write '%s': %s; no other file of this output written",
+                     g->items[failed_at].target, strerror(e));
+        else
+            eeh_fail(err, EEH_E_IO, "cannot rename into '%s': %s; no file of this output written",
+                     g->items[failed_at].target, strerror(e));
         for (size_t j = g->n_items; j-- > 0;) {
             eeh_commit_item *it = &g->items[j];
             if (it->renamed) {
-                if (it->backup) rename(it->backup, it->target);
-                else unlink(it->target);
+                if (it->backup) rename(it->backup, it->dest);
+                else unlink(it->dest);
             } else {
                 unlink(it->tmp);
-                if (it->backup && it->moved) rename(it->backup, it->target);
+                if (it->backup && it->moved) rename(it->backup, it->dest);
                 else if (it->backup) unlink(it->backup);
             }
             free(it->backup), it->backup = NULL;
