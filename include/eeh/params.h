@@ -248,6 +248,16 @@ int eeh_params_list_parse(const char *text, double *x, int max);
 int eeh_params_eeh_offsets(const eeh_params *p, double x[EEH_MAX_EEH]);
 /* Checks that involve several keys; run after all sets. */
 eeh_status eeh_params_check(const eeh_params *p, eeh_error *err);
+/* The harvester places (eeh.positions, or eeh.count at eeh.pitch, from the
+ * observation point): consecutive harvesters at least eeh_params_min_gap
+ * apart, and each harvester's place in its support bay (the rail mesh
+ * repeats every track.spacing) on a rail seat or at least the gap from it,
+ * and on another harvester's place or at least the gap from it. Part of
+ * eeh_params_check; the message names the key, the harvesters and the gap. */
+eeh_status eeh_params_check_places(const eeh_params *p, eeh_error *err);
+/* The minimum gap, m: 1 % of a rail element, track.spacing /
+ * track.elements_per_bay / 100 (1.5 mm at the defaults). */
+double eeh_params_min_gap(const eeh_params *p);
 
 #ifdef __cplusplus
 }

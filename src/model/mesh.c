@@ -18,11 +18,12 @@ int eeh_mesh_bay_fractions(int n, const double *phis, int nphi, double *fr)
     int k = 0;
     for (int j = 0; j < n; j++) fr[k++] = (double)j / n;
     double tol = 0.25 / n;
-    int replaced = 0;
+    int replaced = 0, pinned = -1; /* pinned: the regular node the observation point took */
     for (int j = 0; j < k; j++)
         if (fabs(fr[j] - phi) < tol) {
             fr[j] = phi;
             replaced = 1;
+            pinned = j;
         }
     if (fabs(1.0 - phi) < tol) { /* phi close to 1: put the node at phi, not at the next support */
         fr[k++] = phi;
@@ -30,7 +31,10 @@ int eeh_mesh_bay_fractions(int n, const double *phis, int nphi, double *fr)
     }
     if (!replaced) fr[k++] = phi;
     int regular[EEH_MESH_FR_MAX] = {0}; /* fr[j] still the regular node j/n */
-    for (int j = 1; j < n; j++) regular[j] = fr[j] == (double)j / n;
+    /* the observation point's node is never moved to a harvester's place
+     * (it was, when phi fell on a regular node: "no rail node at the
+     * observation point" for eeh.positions = 0, 0.63) */
+    for (int j = 1; j < n; j++) regular[j] = fr[j] == (double)j / n && j != pinned;
     for (int e = 1; e < nphi; e++) {
         double f = phis[e];
         int have = 0, near = -1;

@@ -265,5 +265,57 @@ eeh_status eeh_params_check(const eeh_params *p, eeh_error *err)
                             "key 'eeh.count' = %d: with eeh.positions (%d values) allowed 1 or %d (the positions "
                             "give the count)", p->eeh_count, n, n);
     }
+    return eeh_params_check_places(p, err);
+}
+
+double eeh_params_min_gap(const eeh_params *p)
+{
+    return p->spacing / (100.0 * (p->elements_per_bay > 0 ? p->elements_per_bay : 1));
+}
+
+eeh_status eeh_params_check_places(const eeh_params *p, eeh_error *err)
+{
+    double x[EEH_MAX_EEH];
+    int ne = eeh_params_eeh_offsets(p, x);
+    if (ne < 2) return EEH_OK; /* the observation point alone: observe.offset's own range */
+    /* lim: the gap less a rounding allowance (fmod of 0.3 + 0.3015 is not 0.0015 exactly) */
+    const double s = p->spacing, gap = eeh_params_min_gap(p), same = 1e-9 * s, lim = gap * (1 - 1e-9);
+    const char *key = p->eeh_positions[0] ? "eeh.positions" : "eeh.pitch";
+    char val[EEH_PATH_LEN + 8];
+    if (p->eeh_positions[0]) snprintf(val, sizeof val, "'%s'", p->eeh_positions);
+    else snprintf(val, sizeof val, "%g", p->eeh_pitch > 0 ? p->eeh_pitch : s);
+    /* two harvesters closer than the gap (1e-300 m apart: one place, energy per metre 1e300) */
+    for (int e = 1; e < ne; e++)
+        if (!(x[e] - x[e - 1] >= lim))
+            return eeh_fail(err, EEH_E_INPUT,
+                            "key '%s' = %s: harvesters %d and %d are %g m apart: allowed at least the minimum gap %g m "
+                            "(1 %% of a rail element, track.spacing / track.elements_per_bay / 100)",
+                            key, val, e, e + 1, x[e] - x[e - 1], gap);
+    /* The rail mesh repeats every support bay: each harvester's place in
+     * its bay is a node of every bay, beside the rail seat (the bay's
+     * start) and the observation point's place (harvester 1). Two such
+     * places are one node or at least the gap apart (closer nodes make
+     * elements the solvers cannot handle). */
+    for (int e = 0; e < ne; e++) {
+        double a = fmod(p->obs_offset + x[e], s); /* place in its bay, [0, s) */
+        double ds = fmin(a, s - a);               /* from the nearest seat */
+        if (e > 0 && ds > same && ds < lim)
+            return eeh_fail(err, EEH_E_INPUT,
+                            "key '%s' = %s: harvester %d (offset %g m, observe.offset + offset = %g m) is %g m from a "
+                            "rail seat (every track.spacing = %g m): allowed on the seat or at least the minimum gap "
+                            "%g m from it (1 %% of a rail element, track.spacing / track.elements_per_bay / 100)",
+                            key, val, e + 1, x[e], p->obs_offset + x[e], ds, s, gap);
+        for (int f = 0; f < e; f++) {
+            double b = fmod(p->obs_offset + x[f], s), d = fabs(a - b);
+            d = fmin(d, s - d);
+            if (d > same && d < lim)
+                return eeh_fail(err, EEH_E_INPUT,
+                                "key '%s' = %s: harvester %d (offset %g m) sits %g m from the place of harvester %d "
+                                "(offset %g m) in its support bay (the rail mesh repeats every track.spacing = %g m): "
+                                "allowed the same place or at least the minimum gap %g m apart (1 %% of a rail "
+                                "element, track.spacing / track.elements_per_bay / 100)",
+                                key, val, e + 1, x[e], d, f + 1, x[f], s, gap);
+        }
+    }
     return EEH_OK;
 }
