@@ -248,6 +248,15 @@ int eeh_params_list_parse(const char *text, double *x, int max);
 int eeh_params_eeh_offsets(const eeh_params *p, double x[EEH_MAX_EEH]);
 /* Checks that involve several keys; run after all sets. */
 eeh_status eeh_params_check(const eeh_params *p, eeh_error *err);
+/* The one number parser of every value eeh reads (keys, study settings,
+ * lists, weights, targets): optional blanks, a decimal real
+ * [+-]DIGITS[.DIGITS][(e|E)[+-]DIGITS] (also .5 and 5.), optional blanks.
+ * Returns 1 with *v, or 0 for anything else: hexadecimal (0x10, which
+ * strtod reads as 16), inf, nan, a value beyond the doubles (1e999) or
+ * below the normal ones (1e-400, which strtod reads as 0). *end_out, if
+ * not NULL, receives the end of the number (then text may follow it:
+ * lists); with end_out NULL the whole text must be the number. */
+int eeh_parse_number(const char *text, double *v, const char **end_out);
 /* The harvester places (eeh.positions, or eeh.count at eeh.pitch, from the
  * observation point): consecutive harvesters at least eeh_params_min_gap
  * apart, and each harvester's place in its support bay (the rail mesh

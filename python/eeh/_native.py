@@ -136,10 +136,15 @@ def library_path():
 
 
 def encode(s):
-    """str / os.PathLike -> bytes for a char * argument (None stays None)."""
+    """str / os.PathLike -> bytes for a char * argument (None stays None).
+    An embedded NUL is refused (InputError): C would read only the text
+    before it, so set("vehicle.speed\\0x", 1) would set vehicle.speed."""
     if s is None:
         return None
-    return os.fsencode(s) if isinstance(s, os.PathLike) else str(s).encode("utf-8")
+    b = os.fsencode(s) if isinstance(s, os.PathLike) else str(s).encode("utf-8")
+    if b"\0" in b:
+        raise InputError(1, "%r: contains a NUL character (C strings end there); allowed text without NUL" % (s,))
+    return b
 
 
 def raise_for(status, err):

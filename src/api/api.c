@@ -135,7 +135,15 @@ eeh_status eeh_case_get(const eeh_case *c, const char *key, char **value, eeh_er
     const eeh_param_info *in = key ? eeh_param_find(key) : NULL;
     if (!in) return eeh_fail(err, EEH_E_INPUT, "unknown key '%s' (see `eeh keys`)", key ? key : "(null)");
     char buf[EEH_PATH_LEN + 32];
-    eeh_params_format(&c->pb.params, in, buf, sizeof buf);
+    double v;
+    if (eeh_param_alias_find(key)) {
+        /* an alias in its own unit, as eeh_case_get_number gives it (vehicle.speed_kmh: 180, not the 50 m/s) */
+        eeh_status s = eeh_params_get_number(&c->pb.params, key, &v, err);
+        if (s) return s;
+        snprintf(buf, sizeof buf, "%.10g", v);
+    } else {
+        eeh_params_format(&c->pb.params, in, buf, sizeof buf);
+    }
     if (!(*value = strdup(buf))) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     return EEH_OK;
 }

@@ -186,9 +186,7 @@ int eeh_cmd_irregularity(int argc, char **argv)
     }
     double L = NAN;
     if (length) {
-        char *end;
-        L = strtod(length, &end);
-        if (end == length || *end != '\0' || !isfinite(L) || !(L > 0) || L > 1e5) {
+        if (!eeh_parse_number(length, &L, NULL) || !(L > 0) || L > 1e5) {
             eeh_cli_problem_free(&po);
             return eeh_cli_usage_error("irregularity", "--length %s: allowed (0, 1e5] m", length);
         }

@@ -1,6 +1,7 @@
 /* params.c: defaults, parsing, range checks and formatting, all driven by
  * the registry in registry.c. Nothing here knows what a parameter means. */
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -65,6 +66,28 @@ static eeh_status unknown_key(const char *key, eeh_error *err)
     return eeh_fail(err, EEH_E_INPUT, "unknown key '%s' (run `eeh keys` for the list)", key);
 }
 
+/* A value eeh_parse_number does not take: say which rule it breaks (in:
+ * the key's entry, for inf and nan, which are out of every range). */
+static eeh_status range_error(const eeh_param_info *in, const char *value, eeh_error *err);
+static eeh_status not_a_number(const char *key, const char *value, const eeh_param_info *in, eeh_error *err)
+{
+    const char *c = value;
+    while (*c == ' ' || *c == '\t' || *c == '+' || *c == '-') c++;
+    if (c[0] == '0' && (c[1] == 'x' || c[1] == 'X'))
+        return eeh_fail(err, EEH_E_INPUT, "key '%s' = '%s': not a number (decimal numbers only, no hexadecimal)", key,
+                        value);
+    errno = 0;
+    char *end = NULL;
+    double x = strtod(value, &end);
+    while (end && end != value && (*end == ' ' || *end == '\t')) end++;
+    int whole = end && end != value && *end == '\0';
+    if (whole && errno == ERANGE)
+        return eeh_fail(err, EEH_E_INPUT, "key '%s' = '%s': %s the range of double-precision numbers (normal magnitudes "
+                        "%g to %g, or 0)", key, value, fabs(x) < 1 ? "below" : "beyond", DBL_MIN, DBL_MAX);
+    if (whole && !isfinite(x) && in) return range_error(in, value, err);
+    return eeh_fail(err, EEH_E_INPUT, "key '%s' = '%s': not a number", key, value);
+}
+
 /* The target's range in the alias's unit ("(0, 540] km/h"). */
 static eeh_status alias_range_error(const eeh_param_alias *a, const eeh_param_info *in, const char *value,
                                     eeh_error *err)
@@ -85,6 +108,45 @@ static eeh_status alias_set(eeh_params *p, const eeh_param_alias *a, double v, c
     return EEH_OK;
 }
 
+int eeh_parse_number(const char *text, double *v, const char **end_out)
+{
+    const char *c = text;
+    while (*c == ' ' || *c == '\t') c++;
+    const char *start = c;
+    if (*c == '+' || *c == '-') c++;
+    int digits = 0;
+    while (*c >= '0' && *c <= '9') c++, digits++;
+    if (*c == '.') {
+        c++;
+        while (*c >= '0' && *c <= '9') c++, digits++;
+    }
+    if (digits == 0) return 0;
+    if (*c == 'e' || *c == 'E') {
+        const char *e = c + 1;
+        if (*e == '+' || *e == '-') e++;
+        if (!(*e >= '0' && *e <= '9')) return 0;
+        while (*e >= '0' && *e <= '9') e++;
+        c = e;
+    }
+    /* the syntax is decimal; strtod now reads exactly [start, c) */
+    char buf[128];
+    if ((size_t)(c - start) >= sizeof buf) return 0;
+    memcpy(buf, start, (size_t)(c - start));
+    buf[c - start] = '\0';
+    errno = 0;
+    char *end = NULL;
+    double x = strtod(buf, &end);
+    if (end != buf + (c - start) || errno == ERANGE || !isfinite(x)) return 0; /* ERANGE: 1e999, 1e-400, 1e-310 */
+    if (end_out) {
+        *end_out = c;
+    } else {
+        while (*c == ' ' || *c == '\t') c++;
+        if (*c != '\0') return 0;
+    }
+    *v = x;
+    return 1;
+}
+
 int eeh_params_list_parse(const char *text, double *x, int max)
 {
     int n = 0;
@@ -92,9 +154,9 @@ int eeh_params_list_parse(const char *text, double *x, int max)
     for (;;) {
         while (*c == ' ' || *c == '\t' || *c == ',') c++;
         if (*c == '\0') return n;
-        char *end = NULL;
-        double v = strtod(c, &end);
-        if (end == c || !isfinite(v) || (*end && *end != ' ' && *end != '\t' && *end != ',')) return -1;
+        const char *end = NULL;
+        double v;
+        if (!eeh_parse_number(c, &v, &end) || (*end && *end != ' ' && *end != '\t' && *end != ',')) return -1;
         if (n > 0 && n <= max && !(v > x[n - 1])) return -1; /* strictly ascending */
         if (n < max) x[n] = v;
         n++;
@@ -139,11 +201,8 @@ eeh_status eeh_params_set(eeh_params *p, const char *key, const char *value, eeh
     const eeh_param_alias *al = eeh_param_alias_find(key);
     if (al) {
         while (*value == ' ' || *value == '\t') value++;
-        char *end = NULL;
-        double v = strtod(value, &end);
-        if (end == value) return eeh_fail(err, EEH_E_INPUT, "key '%s' = '%s': not a number", key, value);
-        while (*end == ' ' || *end == '\t') end++;
-        if (*end != '\0') return eeh_fail(err, EEH_E_INPUT, "key '%s' = '%s': not a number", key, value);
+        double v;
+        if (!eeh_parse_number(value, &v, NULL)) return not_a_number(key, value, NULL, err);
         return alias_set(p, al, v, value, err);
     }
     const eeh_param_info *in = eeh_param_find(key);
@@ -167,12 +226,8 @@ eeh_status eeh_params_set(eeh_params *p, const char *key, const char *value, eeh
         *(int *)field(p, in) = 0;
         return EEH_OK;
     }
-    char *end = NULL;
-    errno = 0;
-    double v = strtod(value, &end);
-    if (end == value) return eeh_fail(err, EEH_E_INPUT, "key '%s' = '%s': not a number", key, value);
-    while (*end == ' ' || *end == '\t') end++;
-    if (*end != '\0') return eeh_fail(err, EEH_E_INPUT, "key '%s' = '%s': not a number", key, value);
+    double v;
+    if (!eeh_parse_number(value, &v, NULL)) return not_a_number(key, value, in, err);
     if (in->type == EEH_PT_INT && (v != floor(v)))
         return eeh_fail(err, EEH_E_INPUT, "key '%s' = '%s': not an integer", key, value);
     if (!in_range(in, v)) return range_error(in, value, err);

@@ -114,11 +114,7 @@ void eeh_calibration_set_threads(eeh_calibration *c, int threads)
 
 static int parse_num(const char *s, double *v)
 {
-    char *end = NULL;
-    errno = 0;
-    *v = strtod(s, &end);
-    while (end && (*end == ' ' || *end == '\t')) end++;
-    return end != s && end && *end == '\0' && isfinite(*v);
+    return eeh_parse_number(s, v, NULL); /* the one number parser (params) */
 }
 
 static int known_figure(const char *name)

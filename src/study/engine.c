@@ -569,7 +569,9 @@ eeh_status study_run_locked(const eeh_study *st, const eeh_study_options *o, eeh
                             study_run_fn run)
 {
     study_lock lk;
-    eeh_status rs = study_lock_out(&lk, o, err);
+    eeh_status rs = study_vars_effective(st, err);
+    if (rs) return rs;
+    rs = study_lock_out(&lk, o, err);
     if (rs) return rs;
     eeh_study_options oo = {0};
     if (o) oo = *o;

@@ -36,6 +36,10 @@ eeh_status study_entry_vfail(const char *file, const eeh_problem_entry *en, eeh_
 
 /* ---- algorithms ---- */
 int study_alg_constrained(int alg);  /* supports NLopt inequality constraints */
+/* Refuse a design variable that cannot change anything with the study's
+ * final base parameters (after every --set): eeh.pitch with one harvester
+ * or with eeh.positions. Called where optimize, scan and pareto start. */
+eeh_status study_vars_effective(const eeh_study *st, eeh_error *err);
 int study_alg_tolerant(int alg);     /* tolerates a finite penalty for failed evaluations */
 const char *study_alg_name(int alg); /* "GN_DIRECT_L", "none" for -1 */
 

@@ -727,7 +727,9 @@ eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, e
 {
     memset(r, 0, sizeof *r);
     study_lock lk;
-    eeh_status rs = study_lock_out(&lk, o, err);
+    eeh_status rs = study_vars_effective(st, err);
+    if (rs) return rs;
+    rs = study_lock_out(&lk, o, err);
     if (rs) return rs;
     eeh_study_options oo = {0};
     if (o) oo = *o;

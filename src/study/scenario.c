@@ -31,10 +31,7 @@ int study_scen_section(const char *section)
 
 static int number(const char *s, double *v)
 {
-    char *end;
-    *v = strtod(s, &end);
-    while (*end == ' ' || *end == '\t') end++;
-    return end != s && *end == '\0' && isfinite(*v);
+    return eeh_parse_number(s, v, NULL);
 }
 
 /* ---- aggregates ---- */

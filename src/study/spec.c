@@ -86,12 +86,8 @@ eeh_status study_entry_fail(const char *file, const eeh_problem_entry *en, eeh_e
 
 static eeh_status num(ctx *c, const eeh_problem_entry *en, double *v)
 {
-    char *end = NULL;
-    errno = 0;
-    *v = strtod(en->value, &end);
-    while (end && (*end == ' ' || *end == '\t')) end++;
-    if (end == en->value || !end || *end != '\0') return bad(c, en, "not a number");
-    if (!isfinite(*v)) return bad(c, en, "allowed a finite number");
+    if (!eeh_parse_number(en->value, v, NULL))
+        return bad(c, en, "not a number (a finite decimal number within the doubles' range)");
     return EEH_OK;
 }
 
@@ -506,6 +502,22 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
                 return bad(&c, &pb->extra[i], "a two-way confirmation needs a one-way search: set [eeh] coupling = one_way");
     }
     if ((s = study_scen_build(st, pb, c.file, err))) return s;
+    /* the day figures exist only with trains per day: without them every
+     * design would fail at run time ("no value"), so say it now */
+    if (!isfinite(st->trains_per_day)) {
+        static const char *const day[] = {"energy_per_day", "power_day_mean"};
+        for (int d = 0; d < 2; d++) {
+            const char *why = "needs trains per day: add [traffic] trains_per_day = N (or trains_per_day to every "
+                              "[scenario NAME]); it is [traffic] trains_per_day x energy";
+            if (st->has_objective && !strcmp(st->objective, day[d]) && obj_entry)
+                return bad(&c, obj_entry, "the figure %s %s", day[d], why);
+            if (st->objective2[0] && !strcmp(st->objective2, day[d]))
+                return eeh_fail(err, EEH_E_INPUT, "%s: [pareto] objective2 = %s %s", c.file, day[d], why);
+            for (size_t k = 0; k < st->n_con; k++)
+                if (!strcmp(st->con[k].figure, day[d]))
+                    return eeh_fail(err, EEH_E_INPUT, "%s:%d: [constraint %s] %s", c.file, st->con[k].line, day[d], why);
+        }
+    }
     if (scan_ref_label && !st->has_scan_ref)
         return bad(&c, scan_ref_label, "a label needs its line: add reference = VALUE (objective's unit) to [scan]");
     (void)scan_method;
@@ -544,6 +556,27 @@ eeh_status eeh_study_set(eeh_study *st, const char *assignment, eeh_error *err)
     eeh_problem_free(pb);
     free(pb);
     return s;
+}
+
+eeh_status study_vars_effective(const eeh_study *st, eeh_error *err)
+{
+    for (size_t j = 0; j < st->n_scen; j++) /* a scenario may change the array: judged per run */
+        if (strstr(st->scen[j].set, "eeh.count") || strstr(st->scen[j].set, "eeh.positions")) return EEH_OK;
+    const char *file = st->path[0] ? st->path : "(built-in problem)";
+    for (size_t k = 0; k < st->n_var; k++) {
+        if (!eeh_param_same(st->var[k].key, "eeh.pitch")) continue;
+        if (st->base.eeh_positions[0])
+            return eeh_fail(err, EEH_E_INPUT,
+                            "%s:%d: [variable %s]: eeh.positions = '%s' gives the harvesters' places, so eeh.pitch "
+                            "changes nothing; remove eeh.positions (then eeh.count harvesters at eeh.pitch)",
+                            file, st->var[k].line, st->var[k].key, st->base.eeh_positions);
+        if (st->base.eeh_count < 2)
+            return eeh_fail(err, EEH_E_INPUT,
+                            "%s:%d: [variable %s]: with one harvester (eeh.count = %d) eeh.pitch changes nothing; "
+                            "allowed with eeh.count >= 2",
+                            file, st->var[k].line, st->var[k].key, st->base.eeh_count);
+    }
+    return EEH_OK;
 }
 
 eeh_status eeh_study_check_base(const eeh_study *st, eeh_error *err)

@@ -159,6 +159,22 @@ class CaseApi(unittest.TestCase):
                 c.set("study.algorithm", "GN_DIRECT_L")  # a study setting, not a model key
             self.assertEqual(c["lever.EI"], v)  # a refused set changes nothing
 
+    def test_nul_and_alias(self):
+        # issue 20 item 19: an embedded NUL is refused (C read "vehicle.speed"
+        # and set it); an alias reads in its own unit from get as from the
+        # number (180 km/h = 50 m/s; get gave "50")
+        with eeh.Case() as c:
+            before = c.get("vehicle.speed")
+            with self.assertRaises(eeh.InputError) as cm:
+                c.set("vehicle.speed\0x", 1)
+            self.assertIn("NUL", str(cm.exception))
+            self.assertEqual(c.get("vehicle.speed"), before)  # unchanged (it was set to 1 m/s)
+            with self.assertRaises(eeh.InputError):
+                c.set("vehicle.speed", "1\0 0")
+            c.set("vehicle.speed_kmh", 252)
+            self.assertAlmostEqual(c.get("vehicle.speed"), 70.0, places=12)
+            self.assertAlmostEqual(c.get("vehicle.speed_kmh"), 252.0, places=9)
+
     def test_closed_case(self):
         c = eeh.Case()
         c.close()

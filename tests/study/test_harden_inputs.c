@@ -165,6 +165,44 @@ START_TEST(weights_extreme)
 }
 END_TEST
 
+/* ---- item 19: one strict number parser ---- */
+
+START_TEST(strict_numbers)
+{
+    double v = -1;
+    const char *end = NULL;
+    /* accepted, with the value strtod gives the same decimal text */
+    ck_assert(eeh_parse_number(" 1.5e3 ", &v, NULL) && v == 1500);
+    ck_assert(eeh_parse_number(".5", &v, NULL) && v == 0.5);
+    ck_assert(eeh_parse_number("5.", &v, NULL) && v == 5);
+    ck_assert(eeh_parse_number("-0", &v, NULL) && v == 0);
+    ck_assert(eeh_parse_number("+3E-2", &v, NULL) && v == 0.03);
+    ck_assert(eeh_parse_number("2.2250738585072014e-308", &v, NULL) && v == DBL_MIN);
+    ck_assert(eeh_parse_number("1, 2", &v, &end) && v == 1 && !strcmp(end, ", 2")); /* a list's first value */
+    /* refused: strtod would read 16, 0, inf, nan, 1e-310 (subnormal), ... */
+    const char *bad[] = {"0x10", "0X1p3", "1e-400", "1e-310", "1e999", "-1e999", "inf", "nan", "infinity", "", " ",
+                         "1e", "e5", ".", "+", "1.5.2", "12abc", "1 2", "--1", "1e+"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++)
+        ck_assert_msg(!eeh_parse_number(bad[i], &v, NULL), "'%s' accepted (%g)", bad[i], v);
+    /* and through the registry: eeh.count = 0x10 was 16, eeh.pitch = 1e-400 was 0 */
+    eeh_params p;
+    eeh_params_default(&p);
+    eeh_error err = {0};
+    ck_assert_int_eq(eeh_params_set(&p, "eeh.count", "0x10", &err), EEH_E_INPUT);
+    ck_assert_msg(strstr(err.msg, "no hexadecimal"), "%s", err.msg);
+    ck_assert_int_eq(eeh_params_set(&p, "eeh.pitch", "1e-400", &err), EEH_E_INPUT);
+    ck_assert_msg(strstr(err.msg, "below the range of double-precision numbers"), "%s", err.msg);
+    ck_assert_int_eq(eeh_params_set(&p, "eeh.positions", "0, 0x10", &err), EEH_E_INPUT);
+    ck_assert_int_eq(p.eeh_count, 1);
+    ck_assert_double_eq(p.eeh_pitch, 0);
+    /* a study setting and a weight */
+    const char *msg = load_error("num_hex.ini", VX "[study]\nmaxeval = 0x10\n", &err);
+    ck_assert_msg(strstr(msg, "num_hex.ini:9:") && strstr(msg, "not a number"), "%s", msg);
+    msg = load_error("w_hex.ini", VX "[scenario a]\nset = analytic.s=1\nweight = 0x10\n", &err);
+    ck_assert_msg(strstr(msg, "w_hex.ini:10:"), "%s", msg);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("harden_inputs");
@@ -173,6 +211,7 @@ int main(void)
     tcase_add_test(tc, blank_before_semicolon_in_set_refused);
     tcase_add_test(tc, alias_past_variable_guard);
     tcase_add_test(tc, weights_extreme);
+    tcase_add_test(tc, strict_numbers);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }
