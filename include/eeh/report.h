@@ -91,6 +91,10 @@ typedef struct eeh_plot_style {
 
 /* 1 if fmt is a plot format eeh writes: "png", "svg" or "pdf". */
 int eeh_plot_format_ok(const char *fmt);
+/* 1 if gnuplot, which draws every plot, is an executable in PATH (as
+ * execlp finds it). Without it every command leaves its plots out, writes
+ * everything else and says so once (README, "Plots"). */
+int eeh_plot_gnuplot_found(void);
 
 /* Several series y(x) as lines. The legend sits below the plot; a log axis
  * is fitted to the data (not widened to whole decades). */

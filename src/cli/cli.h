@@ -81,6 +81,12 @@ void eeh_cli_print_usage(FILE *fp, const char *cmd);
  * "eeh: warning: ...", one line each. */
 void eeh_cli_warnings(const eeh_summary *s);
 
+/* Plots need gnuplot. With wanted != 0 and no gnuplot in PATH: one line
+ * "eeh: warning: gnuplot not found ..." on stderr and 0 (leave the plots
+ * out, write everything else); else wanted. The one behaviour of every
+ * command that plots (simulate --plot, irregularity, the studies). */
+int eeh_cli_plots(int wanted);
+
 /* Long runs. A track run is "long" when its plan (eeh_run_plan_get) has
  * at least EEH_CLI_LONG_STEPS output steps over all its runs or an
  * estimated wall time of EEH_CLI_LONG_SECONDS: it then says so on stderr

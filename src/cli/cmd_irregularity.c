@@ -59,7 +59,7 @@ static eeh_status table_trace(eeh_trace *tr, size_t nrows, size_t ncol, const ch
 }
 
 static eeh_status write_sample(eeh_commit *g, const char *dir, const char *ext, const eeh_irreg_psd_table *t,
-                               eeh_error *err)
+                               int plots, eeh_error *err)
 {
     char path[EEH_IO_PATH_MAX];
     static const char *const names[2] = {"x", "r"}, *const units[2] = {"m", "m"};
@@ -75,7 +75,7 @@ static eeh_status write_sample(eeh_commit *g, const char *dir, const char *ext, 
         !(st = eeh_commit_open(g, path, &fp, err)) && (st = eeh_trace_write_csv(fp, &tr, err)))
         eeh_commit_blame(g, fp, err);
     eeh_trace_free(&tr);
-    if (st) return st;
+    if (st || !plots) return st;
     size_t np = 0;
     while (np < t->n_samples && t->x[np] - t->x[0] <= SAMPLE_PLOT_LENGTH) np++;
     char title[160];
@@ -91,7 +91,7 @@ static eeh_status write_sample(eeh_commit *g, const char *dir, const char *ext, 
 }
 
 static eeh_status write_psd(eeh_commit *g, const char *dir, const char *ext, const eeh_irreg_psd_table *t,
-                            eeh_error *err)
+                            int plots, eeh_error *err)
 {
     char path[EEH_IO_PATH_MAX];
     static const char *const names[7] = {"n", "wavelength", "G_est", "G_target", "n_lo", "n_hi", "bins"};
@@ -114,7 +114,7 @@ static eeh_status write_psd(eeh_commit *g, const char *dir, const char *ext, con
     if (!(st = join(path, sizeof path, dir, "irregularity_psd.csv", err)) &&
         !(st = eeh_commit_open(g, path, &fp, err)) && (st = eeh_trace_write_csv(fp, &tr, err)))
         eeh_commit_blame(g, fp, err);
-    if (!st) {
+    if (!st && plots) {
         char title[200];
         snprintf(title, sizeof title, "irregularity PSD: Welch estimate (%zu segments of %.6g m) vs target",
                  t->segments, t->segment_length);
@@ -231,11 +231,12 @@ int eeh_cmd_irregularity(int argc, char **argv)
     eeh_irreg_psd_table t;
     st = random ? eeh_irreg_sample_psd(p, L, 0, &t, &err) : sample_plain(p, L, &t, &err);
     if (st) eeh_problem_locate(&pb, &err);
+    int plots = st == EEH_OK && eeh_cli_plots(1); /* no gnuplot: plots left out, said once */
     if (st == EEH_OK) {
         eeh_commit g;
         eeh_commit_begin(&g);
-        st = write_sample(&g, dir, format ? format : "png", &t, &err);
-        if (st == EEH_OK && random) st = write_psd(&g, dir, format ? format : "png", &t, &err);
+        st = write_sample(&g, dir, format ? format : "png", &t, plots, &err);
+        if (st == EEH_OK && random) st = write_psd(&g, dir, format ? format : "png", &t, plots, &err);
         if (st == EEH_OK) st = eeh_commit_finish(&g, &err);
         else eeh_commit_abort(&g);
     }
@@ -256,10 +257,10 @@ int eeh_cmd_irregularity(int argc, char **argv)
                    100.0 * (t.var_sample / t.var_target - 1.0));
             printf("  PSD: Welch, %zu segments of %.6g m, %zu third-octave bands\n", t.segments, t.segment_length,
                    t.n_rows);
-            printf("wrote %s/irregularity_sample.csv, irregularity_psd.csv and 2 plots\n", dir);
+            printf("wrote %s/irregularity_sample.csv, irregularity_psd.csv%s\n", dir, plots ? " and 2 plots" : "");
         } else {
             printf("  no PSD: kind %s is not a random sample of a PSD, so there is no target to compare\n", kind);
-            printf("wrote %s/irregularity_sample.csv and irregularity_sample.png\n", dir);
+            printf("wrote %s/irregularity_sample.csv%s\n", dir, plots ? " and irregularity_sample.png" : "");
         }
     }
     eeh_irreg_psd_table_free(&t);

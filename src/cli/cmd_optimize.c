@@ -151,6 +151,7 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
         eeh_cli_study_free(&a);
         return eeh_cli_error(&err);
     }
+    eeh_cli_plots(1); /* the report's plots need gnuplot: said once if it is missing */
     char dir[EEH_PATH_LEN + 16];
     if (a.out) snprintf(dir, sizeof dir, "%s", a.out);
     else eeh_cli_default_out(dir, sizeof dir, st.name, NULL);
@@ -263,6 +264,7 @@ static int calibrate(const eeh_cli_study *a, eeh_study_options *o)
         eeh_calibration_free(c);
         return eeh_cli_error(&err);
     }
+    eeh_cli_plots(1);
     const eeh_study *st = eeh_calibration_study(c);
     char dir[EEH_PATH_LEN + 16];
     if (out) snprintf(dir, sizeof dir, "%s", out);

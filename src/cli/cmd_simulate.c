@@ -393,6 +393,7 @@ int eeh_cmd_simulate(int argc, char **argv)
         if (!doc) st = eeh_fail(&err, EEH_E_NOMEM, "out of memory building the summary");
     }
     int n_plots = 0;
+    if (st == EEH_OK) o.plot = eeh_cli_plots(o.plot); /* no gnuplot: plots left out, said once */
     if (st == EEH_OK) st = write_outputs(&o, dir, &tr, &tr0, &s, doc, &n_plots, &err);
     int code = EEH_EXIT_OK;
     if (st) code = eeh_cli_error(&err);

@@ -190,6 +190,14 @@ void eeh_cli_progress_end(eeh_cli_progress *pr)
     pr->shown = 0;
 }
 
+int eeh_cli_plots(int wanted)
+{
+    if (!wanted || eeh_plot_gnuplot_found()) return wanted;
+    fprintf(stderr, "eeh: warning: gnuplot not found in PATH: the plots are left out, every other file is written "
+                    "(install gnuplot-nox for them)\n");
+    return 0;
+}
+
 void eeh_cli_warnings(const eeh_summary *s)
 {
     char w[8][EEH_WARNING_LEN];

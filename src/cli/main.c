@@ -8,6 +8,7 @@
 
 #include "cli/cli.h"
 #include "eeh/api.h"
+#include "study/backend.h"
 #ifdef EEH_MPI
 #include "study/backend_mpi.h"
 #endif
@@ -94,6 +95,25 @@ int main(int argc, char **argv)
     /* only when started by mpirun/srun: a plain `eeh ...` of an MPI build
      * does not touch MPI */
     if (study_mpi_launched()) return mpi_main(argc, argv);
+#else
+    /* several ranks of a build without MPI would each run the whole
+     * command and race for the output folder: say what is wrong (rank 0
+     * says it, or every rank if the launcher does not say which it is) */
+    int rank = -1, size = -1;
+    int version = argc >= 2 && (!strcmp(argv[1], "--version") || !strcmp(argv[1], "-V"));
+    if (study_launcher_env(&rank, &size) && size != 1 && !version) {
+        if (rank <= 0) {
+            char msg[400], of[32] = "";
+            if (size > 1) snprintf(of, sizeof of, " (rank %d of %d)", rank < 0 ? 0 : rank, size);
+            snprintf(msg, sizeof msg,
+                     "this eeh was built without MPI but runs under an MPI launcher%s, where each rank would run the "
+                     "whole command; run it without mpirun (-j N for threads), or build with -DEEH_MPI=ON "
+                     "(docs/cluster.md)",
+                     of);
+            eeh_cli_print_error(msg);
+        }
+        return EEH_EXIT_INPUT;
+    }
 #endif
     return run(argc, argv);
 }
@@ -113,7 +133,9 @@ static int run(int argc, char **argv)
         return EEH_EXIT_OK;
     }
     if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "-V") == 0) {
-        printf("eeh %s\n", eeh_version());
+        char b[400];
+        study_backends_text(b, sizeof b);
+        printf("eeh %s\n%s\n", eeh_version(), b);
         return EEH_EXIT_OK;
     }
     if (strcmp(cmd, "help") == 0) {

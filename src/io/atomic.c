@@ -262,7 +262,7 @@ static eeh_status add_item(eeh_commit *g, const char *path, FILE **fp, eeh_error
     } else {
         /* never a file beside a device node: the temporary directory */
         const char *td = getenv("TMPDIR");
-        if (!td || td[0] != '/' || strlen(td) > 256) td = "/tmp";
+        if (!td || td[0] != '/' || strlen(td) > 256 || strpbrk(td, "'\"\\")) td = "/tmp"; /* quotes: gnuplot's names */
         snprintf(tmp, sizeof tmp, "%s/eeh-output.tmp.XXXXXX", td);
     }
     int fd = mkstemp(tmp);

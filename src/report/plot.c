@@ -84,14 +84,32 @@ static void put_num(FILE *fp, double v)
     else fputs("NaN", fp);
 }
 
+/* The name gnuplot, working in dir, gives a temporary file: its base name
+ * when it is in dir (the usual case), else its absolute path (the output
+ * group keeps the temporary file of a symlink's target or of a FIFO
+ * elsewhere: src/io/atomic.c). */
+static const char *name_in(const char *tmp, const char *dir, char *buf, size_t n)
+{
+    const char *slash = strrchr(tmp, '/');
+    size_t dl = strlen(dir);
+    if (!slash) return !strcmp(dir, ".") ? tmp : NULL;
+    if ((size_t)(slash - tmp) == dl && !strncmp(tmp, dir, dl)) return slash + 1;
+    if (tmp[0] == '/') return tmp;
+    char cwd[EEH_IO_PATH_MAX];
+    if (!getcwd(cwd, sizeof cwd) || (size_t)snprintf(buf, n, "%s/%s", cwd, tmp) >= n) return NULL;
+    return buf;
+}
+
 /* Run gnuplot on the temporary script in dir; gnuplot draws into tmp_out. */
 static eeh_status run_gnuplot(const plot_files *pf, const char *tmp_dat, const char *tmp_gp, const char *tmp_out,
                               const char *target, eeh_error *err)
 {
-    const char *b_dat = strrchr(tmp_dat, '/'), *b_gp = strrchr(tmp_gp, '/'), *b_out = strrchr(tmp_out, '/');
-    b_dat = b_dat ? b_dat + 1 : tmp_dat;
-    b_gp = b_gp ? b_gp + 1 : tmp_gp;
-    b_out = b_out ? b_out + 1 : tmp_out;
+    char n_dat[EEH_IO_PATH_MAX + 8], n_gp[EEH_IO_PATH_MAX + 8], n_out[EEH_IO_PATH_MAX + 8];
+    const char *b_dat = name_in(tmp_dat, pf->dir, n_dat, sizeof n_dat);
+    const char *b_gp = name_in(tmp_gp, pf->dir, n_gp, sizeof n_gp);
+    const char *b_out = name_in(tmp_out, pf->dir, n_out, sizeof n_out);
+    if (!b_dat || !b_gp || !b_out || strpbrk(b_dat, "'\"") || strpbrk(b_out, "'\""))
+        return eeh_fail(err, EEH_E_IO, "plot '%s': its temporary files have no usable name", target);
     char vars[2 * EEH_IO_PATH_MAX + 128];
     if ((size_t)snprintf(vars, sizeof vars, "outfile='%s'; datafile='%s'", b_out, b_dat) >= sizeof vars)
         return eeh_fail(err, EEH_E_IO, "plot '%s': path too long", target);
@@ -186,6 +204,22 @@ static eeh_status make_plot(eeh_commit *g, const char *path, const eeh_plot_styl
         return st;
     }
     return g ? EEH_OK : eeh_commit_finish(&own, err);
+}
+
+int eeh_plot_gnuplot_found(void)
+{
+    const char *path = getenv("PATH");
+    if (!path) path = "/bin:/usr/bin"; /* execlp's default */
+    for (const char *p = path;;) {
+        size_t n = strcspn(p, ":");
+        char f[EEH_IO_PATH_MAX];
+        if (n + 9 < sizeof f) {
+            snprintf(f, sizeof f, "%.*s%sgnuplot", (int)n, n ? p : ".", "/");
+            if (access(f, X_OK) == 0) return 1;
+        }
+        if (!p[n]) return 0;
+        p += n + 1;
+    }
 }
 
 int eeh_plot_format_ok(const char *fmt)

@@ -15,6 +15,46 @@
 #include "study/backend.h"
 #include "study/internal.h"
 #include "study/scenario.h"
+#ifdef EEH_MPI
+#include <mpi.h>
+#endif
+
+static int env_int(const char *const *names)
+{
+    for (const char *const *v = names; *v; v++) {
+        const char *s = getenv(*v);
+        char *end = NULL;
+        long x = s ? strtol(s, &end, 10) : -1;
+        if (s && end != s && *end == '\0' && x >= 0 && x < 1L << 30) return (int)x;
+    }
+    return -1;
+}
+
+int study_launcher_env(int *rank, int *size)
+{
+    static const char *const vars[] = {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE", NULL};
+    static const char *const ranks[] = {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK", NULL};
+    static const char *const sizes[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE", "SLURM_NTASKS", NULL};
+    int launched = 0;
+    for (const char *const *v = vars; *v; v++)
+        if (getenv(*v)) launched = 1;
+    if (rank) *rank = launched ? env_int(ranks) : -1;
+    if (size) *size = launched ? env_int(sizes) : -1;
+    return launched;
+}
+
+void study_backends_text(char *buf, size_t n)
+{
+#ifdef EEH_MPI
+    char lib[MPI_MAX_LIBRARY_VERSION_STRING] = "";
+    int len = 0;
+    MPI_Get_library_version(lib, &len); /* callable before MPI_Init */
+    lib[strcspn(lib, ",\n")] = '\0';
+    snprintf(buf, n, "backends: serial, threads (-j N), mpi (under mpirun or srun: %s)", lib[0] ? lib : "MPI");
+#else
+    snprintf(buf, n, "backends: serial, threads (-j N); no MPI (a build with -DEEH_MPI=ON has it: docs/cluster.md)");
+#endif
+}
 
 /* ---- the runner ---- */
 

@@ -213,4 +213,14 @@ eeh_status study_backend_acquire(study_backend_ref *ref, const eeh_study *st, co
                                  const eeh_study_options *o, eeh_error *err);
 void study_backend_release(study_backend_ref *ref);
 
+/* The MPI launcher's environment of this process, in every build: 1 if
+ * started by mpirun/mpiexec (Open MPI: OMPI_COMM_WORLD_SIZE/RANK), PMI
+ * (MPICH, Slurm: PMI_SIZE/RANK) or PMIx (PMIX_RANK), with *rank and *size
+ * where the environment says them (else -1). The MPI build calls MPI_Init
+ * only then (study_mpi_launched); the build without MPI refuses to run as
+ * one of several ranks (main.c), which would race for the output. */
+int study_launcher_env(int *rank, int *size);
+/* The backends this build has, one line for `eeh --version`. */
+void study_backends_text(char *buf, size_t n);
+
 #endif

@@ -71,13 +71,7 @@ static int unpack_result(const char *buf, int n, wire_result *w)
     return 1;
 }
 
-int study_mpi_launched(void)
-{
-    static const char *const vars[] = {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE", NULL};
-    for (const char *const *v = vars; *v; v++)
-        if (getenv(*v)) return 1;
-    return 0;
-}
+int study_mpi_launched(void) { return study_launcher_env(NULL, NULL); }
 
 /* ---- waiting: poll, sleeping between polls at most 1/200 of the time
  * waited so far (between 10 us and 5 ms), so the latency a wait adds stays

@@ -213,15 +213,22 @@ END_TEST
 
 START_TEST(runtime_failure_leaves_nothing)
 {
-    /* --plot without gnuplot on PATH fails after the run: exit 1, one line,
-     * and none of trace.csv, summary.json or the directory remain. */
+    /* --plot without gnuplot on PATH: the one behaviour of every command
+     * that plots (issue 20, item 20; it failed here with exit 1 while the
+     * studies skipped their plots silently): the plots are left out, every
+     * other file is written, one warning line, exit 0. A failure after the
+     * run (a write error) leaves nothing: corpus rows out_json_dev_full,
+     * out_summary_is_directory. */
     const char *cwd = tmp_path("nogp");
     remove_tree(cwd);
-    run_result r = run_eeh(cwd, "/nonexistent", "simulate", PROBLEMS "tiny.ini", "--plot", "--out", "a/b", NULL);
-    ck_assert_int_eq(r.code, 1);
-    one_line_error(&r, "gnuplot not found");
+    run_result r = run_eeh(cwd, "/nonexistent", "simulate", PROBLEMS "tiny.ini", "--plot", "--quiet", "--out", "a/b",
+                           NULL);
+    ck_assert_int_eq(r.code, 0);
+    one_line_error(&r, "warning: gnuplot not found in PATH: the plots are left out");
     run_free(&r);
-    ck_assert_int_eq(dir_entries(cwd), 0);
+    char p[4200];
+    snprintf(p, sizeof p, "%s/a/b", cwd);
+    ck_assert_int_eq(dir_entries(p), 2); /* trace.csv, summary.json */
 }
 END_TEST
 

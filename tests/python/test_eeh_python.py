@@ -53,7 +53,7 @@ def without_wall_time(summary):
 class Library(unittest.TestCase):
     def test_version_is_the_commands(self):
         out = subprocess.run([BIN, "--version"], check=True, stdout=subprocess.PIPE, text=True).stdout
-        self.assertEqual(out.strip(), "eeh " + eeh.version())
+        self.assertEqual(out.splitlines()[0], "eeh " + eeh.version())  # then the backends line
         self.assertTrue(os.path.exists(eeh.library_path()))
 
     def test_keys_and_figures_are_the_registry(self):
