@@ -188,11 +188,12 @@ static const eeh_problem_entry *find_entry(const eeh_problem *pb, const char *se
     return NULL;
 }
 
-static int is_var(const eeh_study *st, const char *key)
+/* The design variable key sets (itself or through an alias), or NULL. */
+static const char *is_var(const eeh_study *st, const char *key)
 {
     for (size_t i = 0; i < st->n_var; i++)
-        if (eeh_param_same(st->var[i].key, key)) return 1;
-    return 0;
+        if (eeh_param_same(st->var[i].key, key)) return st->var[i].key;
+    return NULL;
 }
 
 /* Parse a set text for validation; refuse design variables in it. */
@@ -202,9 +203,14 @@ static eeh_status check_set(const eeh_study *st, const char *file, const eeh_pro
     study_overrides ov;
     eeh_status s = study_overrides_parse(&ov, file, en, text, &st->base, err);
     if (s) return s;
-    for (size_t i = 0; i < ov.n; i++)
-        if (is_var(st, ov.key[i]))
+    for (size_t i = 0; i < ov.n; i++) {
+        const char *var = is_var(st, ov.key[i]);
+        if (var && !strcmp(var, ov.key[i]))
             return study_entry_fail(file, en, err, "'%s' is a design variable of this study; a scenario may not set it", ov.key[i]);
+        if (var)
+            return study_entry_fail(file, en, err, "'%s' sets %s, a design variable of this study ([variable %s]); a "
+                                    "scenario may not set it", ov.key[i], var, var);
+    }
     return EEH_OK;
 }
 
