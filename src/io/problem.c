@@ -16,10 +16,10 @@
  *     be ignored by libinih; we refuse it with file:line (a comment after
  *     ']' is fine). A key is never dropped: it is set, or the read fails.
  * Inline comments start with ';' or '#' after a blank and are removed here,
- * except on the lines of a list key of a study section (list_key below:
- * `vary`, `weights`, `set`), where ';' is part of the value (the separator
- * of `vary` and `weights` lists) and only '#' after a blank starts a
- * comment: libinih's rule would otherwise cut "vary = a: 1 2 ; b: 3 4" at
+ * except on the lines of a list (list_key below: `vary`, `weights`, `set`
+ * of study sections, eeh.positions), where ';' is part of the value (the
+ * separator of `vary` and `weights` lists) and only '#' after a blank
+ * starts a comment: libinih's rule would otherwise cut "vary = a: 1 2 ; b: 3 4" at
  * " ;" and silently drop the second list (docs/problem-format.md).
  *
  * Every value goes through the registry (eeh_params_set), which checks it
@@ -54,6 +54,7 @@ typedef struct reader {
     int line;           /* line most recently handed to libinih (1-based) */
     int section_line;   /* line of the latest [section] header */
     int in_study;       /* 1: the latest [section] header is a study section */
+    char section[INIH_MAX_SECTION + 2]; /* its name, normalised ("" before the first) */
     eeh_problem *pb;    /* the working copy */
     size_t extra_start; /* first study entry added by this read */
     int *key_line;      /* per registry entry: line where this read set it, 0 = not */
@@ -67,19 +68,27 @@ static int is_blank(char c) { return c == ' ' || c == '\t'; }
 static int is_study_section(const char *section);
 static void normalise_section(const char *in, char *out, size_t n);
 
-/* Keys of study sections whose value is a list that may hold ';' (the
- * separator of `vary` and `weights`; in `set` a ';' is refused by the
- * value's own parser rather than read as a comment). */
-static int list_key(const char *s, size_t n)
+/* 1 if the line s (n characters, "key = value") sets a list: `vary`,
+ * `weights` or `set` of a study section (the separator of `vary` and
+ * `weights` is ';'; in `set` a ';' is refused by the value's own parser
+ * rather than read as a comment), or a list key of the registry
+ * (EEH_PT_LIST: eeh.positions) in a model section. */
+static int list_key(const char *s, size_t n, int in_study, const char *section)
 {
     static const char *const keys[] = {"vary", "weights", "set", NULL};
     size_t k = 0;
     while (k < n && s[k] != '=' && s[k] != ':') k++;
     if (k == n) return 0;
     while (k > 0 && is_blank(s[k - 1])) k--;
-    for (int i = 0; keys[i]; i++)
-        if (strlen(keys[i]) == k && memcmp(s, keys[i], k) == 0) return 1;
-    return 0;
+    if (in_study) {
+        for (int i = 0; keys[i]; i++)
+            if (strlen(keys[i]) == k && memcmp(s, keys[i], k) == 0) return 1;
+        return 0;
+    }
+    char full[128];
+    if (!section[0] || (size_t)snprintf(full, sizeof full, "%s.%.*s", section, (int)k, s) >= sizeof full) return 0;
+    const eeh_param_info *in = eeh_param_find(full);
+    return in && in->type == EEH_PT_LIST;
 }
 
 /* The fgets-style reader: one line per call, cleaned up (see above). */
@@ -105,7 +114,7 @@ static char *read_line(char *str, int num, void *stream)
     while (n > 0 && is_blank(*s)) s++, n--;
     while (n > 0 && is_blank(s[n - 1])) n--;
     if (n > 0 && (*s == ';' || *s == '#')) n = 0; /* whole-line comment */
-    int semicolon_comments = !(r->in_study && n > 0 && *s != '[' && list_key(s, n));
+    int semicolon_comments = !(n > 0 && *s != '[' && list_key(s, n, r->in_study, r->section));
     for (size_t i = 1; i < n; i++)                /* inline comment */
         if (((s[i] == ';' && semicolon_comments) || s[i] == '#') && is_blank(s[i - 1])) {
             n = i;
@@ -145,6 +154,7 @@ static char *read_line(char *str, int num, void *stream)
             name[w] = '\0';
             normalise_section(name, norm, sizeof norm);
             r->in_study = is_study_section(norm);
+            memcpy(r->section, norm, sizeof r->section);
         }
         if (close && (size_t)(close - s - 1) > INIH_MAX_SECTION) {
             r->failed = 1;

@@ -67,6 +67,12 @@ START_TEST(blank_before_semicolon_in_set_refused)
                      "[target t]\nfigure = analytic_f\nvalue = 1\nset = analytic.y=1 ; analytic.s=2\n",
                      &err);
     ck_assert_msg(strstr(msg, "target_semicolon.ini:9:") && strstr(msg, "analytic.y=1; analytic.s=2"), "%s", msg);
+    /* the model's list key: "0 ; 0.6" was the one harvester "0" */
+    msg = load_error("positions_semicolon.ini", VX "[eeh]\npositions = 0 ; 0.6\n", &err);
+    ck_assert_msg(strstr(msg, "positions_semicolon.ini:9: key 'eeh.positions' = '0; 0.6'"), "%s", msg);
+    eeh_study st;
+    load_text(&st, "positions_hash.ini", VX "[eeh]\npositions = 0, 0.6   # two harvesters\n");
+    ck_assert_str_eq(st.base.eeh_positions, "0, 0.6");
 }
 END_TEST
 
