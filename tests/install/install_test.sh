@@ -62,7 +62,7 @@ echo "install_test: find_package(eeh) consumers ok"
 # 4. pkg-config
 export PKG_CONFIG_PATH="$libdir/pkgconfig"
 pkg-config --exists eeh || fail "pkg-config cannot read eeh.pc"
-[ "$(pkg-config --modversion eeh)" = "$("$prefix/bin/eeh" --version | cut -d' ' -f2)" ] || fail "eeh.pc version"
+[ "$(pkg-config --modversion eeh)" = "$("$prefix/bin/eeh" --version | head -n 1 | cut -d' ' -f2)" ] || fail "eeh.pc version"
 # shellcheck disable=SC2046,SC2086
 "$cc" $cflags -o "$tmp/consumer_pc" "$src/tests/install/consumer/consumer.c" $(pkg-config --cflags --libs eeh) -lm \
   -Wl,-rpath,"$libdir" || fail "build with pkg-config"
@@ -93,7 +93,7 @@ d = eeh.simulate(set={"run.kind": "analytic", "analytic.x": 1.3, "analytic.y": -
 assert abs(d["summary"]["analytic_f"] - 1.0) < 1e-9, d["summary"]["analytic_f"]
 print("python: eeh", eeh.version(), "from", eeh.__file__, "with", eeh.library_path())
 '
-version=$("$prefix/bin/eeh" --version | cut -d' ' -f2)
+version=$("$prefix/bin/eeh" --version | head -n 1 | cut -d' ' -f2)
 (cd "$tmp" && env -u EEH_LIBRARY -u EEH_BUILD_DIR PYTHONPATH="$pydir" "$py" -c "$check_py" "$libdir/libeeh.so" "$version") ||
   fail "installed Python module"
 if "$py" -m pip --version >/dev/null 2>&1; then

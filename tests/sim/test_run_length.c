@@ -45,7 +45,22 @@ START_TEST(tiny_speeds_refused)
     /* travel 32.4 m (run-in 6 + 2 x 3 margins + 20.4 m of car) */
     refused("1e-6", "0", "1e-4", "key 'vehicle.speed' = 1e-06 m/s", "1000 s allowed");
     refused("1e-300", "0", "1e-4", "key 'vehicle.speed'", "1000 s allowed");
-    refused("1e-320", "0", "1e-4", "key 'vehicle.speed'", "1000 s allowed"); /* subnormal: t_end = inf */
+    {
+        /* subnormal: its text is refused by the number parser (issue 20, item
+         * 19: below the normal doubles); given as a number, by the run length
+         * (t_end = inf) */
+        eeh_params p;
+        eeh_params_default(&p);
+        SET(&p, "solver.duration", "0");
+        SET(&p, "solver.dt", "1e-4");
+        eeh_error err = {0};
+        ck_assert_int_eq(eeh_params_set(&p, "vehicle.speed", "1e-320", &err), EEH_E_INPUT);
+        ck_assert_msg(strstr(err.msg, "key 'vehicle.speed'") && strstr(err.msg, "below the range"), "%s", err.msg);
+        ck_assert_int_eq(eeh_params_set_number(&p, "vehicle.speed", 1e-320, &err), EEH_OK);
+        eeh_run_plan pl;
+        ck_assert_int_eq(eeh_run_plan_get(&p, &pl, &err), EEH_E_INPUT);
+        ck_assert_msg(strstr(err.msg, "key 'vehicle.speed'") && strstr(err.msg, "1000 s allowed"), "%s", err.msg);
+    }
     refused("0.01", "0", "1e-4", "key 'vehicle.speed'", "1000 s allowed");   /* 3240 s */
     /* within 1000 s but more than 1e7 steps: 810 s at dt = 5e-5 s */
     refused("0.04", "0", "5e-5", "key 'vehicle.speed'", "1e+07 allowed");
