@@ -103,7 +103,7 @@ int main(int argc, char **argv)
     int version = argc >= 2 && (!strcmp(argv[1], "--version") || !strcmp(argv[1], "-V"));
     if (study_launcher_env(&rank, &size) && size != 1 && !version) {
         if (rank <= 0) {
-            char msg[400], of[32] = "";
+            char msg[400], of[48] = "";
             if (size > 1) snprintf(of, sizeof of, " (rank %d of %d)", rank < 0 ? 0 : rank, size);
             snprintf(msg, sizeof msg,
                      "this eeh was built without MPI but runs under an MPI launcher%s, where each rank would run the "
