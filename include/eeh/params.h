@@ -215,6 +215,11 @@ typedef struct eeh_param_info {
  * entry of the parameter the alias sets (one concept, one place). */
 const eeh_param_info *eeh_param_table(size_t *count);
 const eeh_param_info *eeh_param_find(const char *key);
+/* 1 if a and b name the same registry parameter (a key and its alias, or
+ * the same key twice), 0 otherwise (also when either is unknown). Every
+ * check "is this key already a design variable / already listed" compares
+ * with this, so that an alias never gets past it. */
+int eeh_param_same(const char *a, const char *b);
 
 /* An alias: another name and unit for one registry parameter, e.g.
  * vehicle.speed_kmh for vehicle.speed in km/h. It is accepted wherever a
@@ -272,6 +277,25 @@ int eeh_params_list_parse(const char *text, double *x, int max);
 int eeh_params_eeh_offsets(const eeh_params *p, double x[EEH_MAX_EEH]);
 /* Checks that involve several keys; run after all sets. */
 eeh_status eeh_params_check(const eeh_params *p, eeh_error *err);
+/* The one number parser of every value eeh reads (keys, study settings,
+ * lists, weights, targets): optional blanks, a decimal real
+ * [+-]DIGITS[.DIGITS][(e|E)[+-]DIGITS] (also .5 and 5.), optional blanks.
+ * Returns 1 with *v, or 0 for anything else: hexadecimal (0x10, which
+ * strtod reads as 16), inf, nan, a value beyond the doubles (1e999) or
+ * below the normal ones (1e-400, which strtod reads as 0). *end_out, if
+ * not NULL, receives the end of the number (then text may follow it:
+ * lists); with end_out NULL the whole text must be the number. */
+int eeh_parse_number(const char *text, double *v, const char **end_out);
+/* The harvester places (eeh.positions, or eeh.count at eeh.pitch, from the
+ * observation point): consecutive harvesters at least eeh_params_min_gap
+ * apart, and each harvester's place in its support bay (the rail mesh
+ * repeats every track.spacing) on a rail seat or at least the gap from it,
+ * and on another harvester's place or at least the gap from it. Part of
+ * eeh_params_check; the message names the key, the harvesters and the gap. */
+eeh_status eeh_params_check_places(const eeh_params *p, eeh_error *err);
+/* The minimum gap, m: 1 % of a rail element, track.spacing /
+ * track.elements_per_bay / 100 (1.5 mm at the defaults). */
+double eeh_params_min_gap(const eeh_params *p);
 
 #ifdef __cplusplus
 }

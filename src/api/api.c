@@ -221,8 +221,17 @@ eeh_status eeh_case_get(const eeh_case *c, const char *key, char **value, eeh_er
     eeh_status st = case_enter(c, err);
     if (st) return st;
     char buf[EEH_PATH_LEN + 32];
-    eeh_params_format(&c->pb.params, in, buf, sizeof buf);
-    case_leave(c);
+    double v;
+    if (eeh_param_alias_find(key)) {
+        /* an alias in its own unit, as eeh_case_get_number gives it (vehicle.speed_kmh: 180, not the 50 m/s) */
+        st = eeh_params_get_number(&c->pb.params, key, &v, err);
+        case_leave(c);
+        if (st) return st;
+        snprintf(buf, sizeof buf, "%.10g", v);
+    } else {
+        eeh_params_format(&c->pb.params, in, buf, sizeof buf);
+        case_leave(c);
+    }
     if (!(*value = strdup(buf))) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     return EEH_OK;
 }

@@ -53,7 +53,7 @@ def without_wall_time(summary):
 class Library(unittest.TestCase):
     def test_version_is_the_commands(self):
         out = subprocess.run([BIN, "--version"], check=True, stdout=subprocess.PIPE, text=True).stdout
-        self.assertEqual(out.strip(), "eeh " + eeh.version())
+        self.assertEqual(out.splitlines()[0], "eeh " + eeh.version())  # then the backends line
         self.assertTrue(os.path.exists(eeh.library_path()))
 
     def test_keys_and_figures_are_the_registry(self):
@@ -158,6 +158,22 @@ class CaseApi(unittest.TestCase):
             with self.assertRaises(eeh.InputError):
                 c.set("study.algorithm", "GN_DIRECT_L")  # a study setting, not a model key
             self.assertEqual(c["lever.EI"], v)  # a refused set changes nothing
+
+    def test_nul_and_alias(self):
+        # issue 20 item 19: an embedded NUL is refused (C read "vehicle.speed"
+        # and set it); an alias reads in its own unit from get as from the
+        # number (180 km/h = 50 m/s; get gave "50")
+        with eeh.Case() as c:
+            before = c.get("vehicle.speed")
+            with self.assertRaises(eeh.InputError) as cm:
+                c.set("vehicle.speed\0x", 1)
+            self.assertIn("NUL", str(cm.exception))
+            self.assertEqual(c.get("vehicle.speed"), before)  # unchanged (it was set to 1 m/s)
+            with self.assertRaises(eeh.InputError):
+                c.set("vehicle.speed", "1\0 0")
+            c.set("vehicle.speed_kmh", 252)
+            self.assertAlmostEqual(c.get("vehicle.speed"), 70.0, places=12)
+            self.assertAlmostEqual(c.get("vehicle.speed_kmh"), 252.0, places=9)
 
     def test_closed_case(self):
         c = eeh.Case()
