@@ -348,6 +348,8 @@ typedef struct eeh_calibration_result {
     /* local sensitivity at search_best (the search's coupling), in u = the
      * fraction of each variable's search range (log10 range for log-scale) */
     int has_sensitivity;
+    long sensitivity_at;         /* the evaluation (seq) it was taken at: the fit's (search_best), unless the
+                                    differences kept finding better designs (the report says so) */
     double fd_step;              /* 1, finite-difference step in u */
     double jac[EEH_CAL_MAX_TARGETS][EEH_STUDY_MAX_VARS]; /* d residual_i / d u_j */
     double sv[EEH_STUDY_MAX_VARS];                       /* singular values of jac, descending */

@@ -439,26 +439,21 @@ eeh_status eeh_calibration_load(eeh_calibration **out, const char *path, eeh_err
     return EEH_OK;
 }
 
-/* ---- the engine: cache, journal, counters ---- */
+/* ---- evaluating designs: the study engine (engine.c) ---- */
 
+/* One engine of the calibration (the search's, or the two-way
+ * confirmation's): the study engine with the targets as a design's jobs,
+ * its cache and its v3 journal (OUT/journal-COMMAND.tsv, checksummed, read
+ * back by --resume), plus the best design requested in this run
+ * (deterministic on --resume: a design from the journal is requested
+ * again by the same search). */
 typedef struct cal_engine {
     const eeh_calibration *c;
     const eeh_study *st; /* the study whose base and coupling are evaluated (search or two-way copy) */
-    eeh_study_options o;
-    const char *command;
-    study_backend_ref bref; /* where the targets run (the options' backend, or a thread pool of the engine's) */
-    study_backend_tally tally0; /* the backend's tally when the engine began (counts: what it did since) */
-    int job_flags;          /* STUDY_JOB_TWO_WAY for the two-way confirmation */
-    eeh_calibration_fit *pts;
-    size_t n, cap;
-    FILE *journal;
-    long seq, simulated, resumed, hits, failed, infeasible, runs, started;
+    study_engine *e;
     int stop;
-    long best;                 /* best of the cache (journal included) */
-    eeh_calibration_fit rbest; /* best design requested in this run (deterministic on --resume) */
+    eeh_calibration_fit rbest;
     int have_rbest;
-    double t0;
-    study_progress pg; /* as the study engine's */
 } cal_engine;
 
 static void residuals(const eeh_calibration *c, eeh_calibration_fit *f)
@@ -470,10 +465,23 @@ static void residuals(const eeh_calibration *c, eeh_calibration_fit *f)
         if (!isfinite(v)) r = NAN;
         else if (t->log_res) r = v > 0 ? t->weight * log(v / t->value) : NAN;
         else r = t->weight * (v - t->value) / fabs(t->value);
-        f->residual[k] = r;
+        /* weight 0: reported, not fitted; its residual is 0 (it adds
+         * nothing), its miss is the relative error the reports show */
+        f->residual[k] = r == 0 ? 0.0 : r;
         f->cost += r * r;
     }
     if (!isfinite(f->cost)) f->ok = 0;
+}
+
+/* the engine's cost of a design's fitted values */
+static double cal_cost(const eeh_calibration *c, const double *fitted)
+{
+    eeh_calibration_fit f;
+    memset(&f, 0, sizeof f);
+    f.ok = 1;
+    memcpy(f.fitted, fitted, c->n * sizeof *fitted);
+    residuals(c, &f);
+    return f.ok ? f.cost : NAN;
 }
 
 /* a is a better fit than b (both ok): feasible first, then the cost */
@@ -483,179 +491,47 @@ static int fit_better(const eeh_calibration_fit *a, const eeh_calibration_fit *b
     return a->cost < b->cost;
 }
 
-static long find_design(const cal_engine *e, const double *x)
+/* The fit of an engine's point and its fitted values. */
+static void fit_from(const eeh_calibration *c, const eeh_study_point *pt, const double *tv, eeh_calibration_fit *f)
 {
-    size_t nv = e->st->n_var;
-    for (size_t i = 0; i < e->n; i++)
-        if (!memcmp(e->pts[i].x, x, nv * sizeof *x)) return (long)i;
-    return -1;
-}
-
-static int insert_design(cal_engine *e, const eeh_calibration_fit *f)
-{
-    if (e->n == e->cap) {
-        size_t cap = e->cap ? 2 * e->cap : 128;
-        eeh_calibration_fit *p = realloc(e->pts, cap * sizeof *p);
-        if (!p) return -1;
-        e->pts = p, e->cap = cap;
+    memset(f, 0, sizeof *f);
+    memcpy(f->x, pt->x, sizeof f->x);
+    f->seq = pt->seq;
+    f->ok = pt->ok > 0;
+    f->feasible = f->ok && pt->feasible;
+    for (size_t k = 0; k < c->n; k++) f->fitted[k] = tv[k];
+    if (f->ok) residuals(c, f);
+    if (!f->ok) {
+        for (size_t k = 0; k < c->n; k++) f->residual[k] = NAN;
+        f->cost = NAN;
+        f->feasible = 0;
     }
-    e->pts[e->n++] = *f;
-    if (f->ok && (e->best < 0 || fit_better(f, &e->pts[e->best]))) e->best = (long)e->n - 1;
-    return 0;
-}
-
-static void journal_header(cal_engine *e)
-{
-    fprintf(e->journal, "# eeh journal v1 command=%s problem=%s hash=%016llx\n", e->command, e->st->name,
-            (unsigned long long)e->st->problem_hash);
-    fprintf(e->journal, "seq\tstatus");
-    for (size_t i = 0; i < e->st->n_var; i++) fprintf(e->journal, "\tx:%s", e->st->var[i].key);
-    for (size_t k = 0; k < e->c->n; k++) fprintf(e->journal, "\tt:%s", e->c->t[k].name);
-    fprintf(e->journal, "\treason\n");
-    fflush(e->journal);
-}
-
-static void journal_line(cal_engine *e, const eeh_calibration_fit *f, const char *reason)
-{
-    if (!e->journal) return;
-    fprintf(e->journal, "%ld\t%s", f->seq, !f->ok ? "failed" : f->feasible ? "ok" : "infeasible");
-    for (size_t i = 0; i < e->st->n_var; i++) fprintf(e->journal, "\t%.17g", f->x[i]);
-    for (size_t k = 0; k < e->c->n; k++) fprintf(e->journal, "\t%.17g", f->fitted[k]);
-    char r[200];
-    snprintf(r, sizeof r, "%s", f->ok && f->feasible ? "" : reason);
-    for (char *p = r; *p; p++)
-        if (*p == '\t' || *p == '\n' || *p == '\r') *p = ' ';
-    fprintf(e->journal, "\t%s\n", r);
-    fflush(e->journal);
-}
-
-static eeh_status journal_read(cal_engine *e, const char *path, int *ends_nl, eeh_error *err)
-{
-    *ends_nl = 1;
-    FILE *f = fopen(path, "r");
-    if (!f) return errno == ENOENT ? EEH_OK : eeh_fail(err, EEH_E_IO, "%s: cannot read journal", path);
-    size_t nv = e->st->n_var, nt = e->c->n, ncol = 2 + nv + nt + 1;
-    char want[8192], hash[40];
-    size_t off = (size_t)snprintf(want, sizeof want, "seq\tstatus");
-    for (size_t i = 0; i < nv && off < sizeof want; i++) off += (size_t)snprintf(want + off, sizeof want - off, "\tx:%s", e->st->var[i].key);
-    for (size_t k = 0; k < nt && off < sizeof want; k++) off += (size_t)snprintf(want + off, sizeof want - off, "\tt:%s", e->c->t[k].name);
-    if (off < sizeof want) snprintf(want + off, sizeof want - off, "\treason");
-    snprintf(hash, sizeof hash, "hash=%016llx", (unsigned long long)e->st->problem_hash);
-    char line[16384];
-    int lineno = 0;
-    eeh_status rs = EEH_OK;
-    while (fgets(line, sizeof line, f)) {
-        lineno++;
-        size_t len = strlen(line);
-        *ends_nl = len && line[len - 1] == '\n';
-        if (!*ends_nl) continue;
-        line[--len] = '\0';
-        if (lineno == 1) {
-            if (strncmp(line, "# eeh journal v1", 16) || !strstr(line, hash)) {
-                rs = eeh_fail(err, EEH_E_INPUT, "%s:1: journal of another problem or version (want %s); remove it or run without --resume", path, hash);
-                break;
-            }
-            continue;
-        }
-        if (lineno == 2) {
-            if (strcmp(line, want)) {
-                rs = eeh_fail(err, EEH_E_INPUT, "%s:2: journal has other variables or targets; remove it or run without --resume", path);
-                break;
-            }
-            continue;
-        }
-        char *col[2 + EEH_STUDY_MAX_VARS + EEH_CAL_MAX_TARGETS + 1], *p = line;
-        size_t nc = 0;
-        while (nc < ncol) {
-            col[nc++] = p;
-            char *tab = strchr(p, '\t');
-            if (!tab) break;
-            *tab = '\0';
-            p = tab + 1;
-        }
-        if (nc != ncol) continue;
-        eeh_calibration_fit fit;
-        memset(&fit, 0, sizeof fit);
-        fit.seq = strtol(col[0], NULL, 10);
-        fit.ok = !strcmp(col[1], "ok") || !strcmp(col[1], "infeasible");
-        fit.feasible = !strcmp(col[1], "ok");
-        for (size_t i = 0; i < nv; i++) fit.x[i] = strtod(col[2 + i], NULL);
-        for (size_t k = 0; k < nt; k++) fit.fitted[k] = strtod(col[2 + nv + k], NULL);
-        if (fit.ok) residuals(e->c, &fit);
-        if (find_design(e, fit.x) >= 0) continue;
-        if (insert_design(e, &fit)) {
-            rs = eeh_fail(err, EEH_E_NOMEM, "out of memory");
-            break;
-        }
-        e->resumed++;
-        if (!fit.ok) e->failed++;
-        else if (!fit.feasible) e->infeasible++;
-        if (fit.seq > e->seq) e->seq = fit.seq;
-    }
-    fclose(f);
-    return rs;
-}
-
-static void progress_text(const cal_engine *e, char *buf, size_t n)
-{
-    char best[64] = "none yet";
-    if (e->best >= 0)
-        snprintf(best, sizeof best, "%.6g%s", e->pts[e->best].cost, e->pts[e->best].feasible ? "" : " (infeasible)");
-    snprintf(buf, n, "%ld designs (%ld cached, %ld failed, %ld infeasible), %ld runs, best cost %s, %.1f s",
-             e->simulated + e->resumed, e->hits, e->failed, e->infeasible, e->runs, best, study_now() - e->t0);
 }
 
 static void engine_destroy(cal_engine *e)
 {
     if (!e) return;
-    char t[256];
-    if (study_progress_wants_last(&e->pg)) progress_text(e, t, sizeof t); /* the last word of a batch log */
-    study_progress_end(&e->pg, e->command, e->stop, study_progress_wants_last(&e->pg) ? t : NULL);
-    if (e->journal) fclose(e->journal);
-    study_backend_release(&e->bref);
-    free(e->pts);
+    study_engine_destroy(e->e);
     free(e);
 }
 
 static eeh_status engine_create(cal_engine **out, const eeh_calibration *c, const eeh_study *st,
                                 const eeh_study_options *o, const char *command, eeh_error *err)
 {
+    *out = NULL;
     cal_engine *e = calloc(1, sizeof *e);
     if (!e) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
-    e->c = c, e->st = st, e->command = command;
-    if (o) e->o = *o;
-    e->best = -1;
-    e->t0 = study_now();
-    study_progress_init(&e->pg, &e->o);
-    /* the backend: the caller's, or a pool of [study] threads of this
-     * engine's own, whose runner keeps a few companion runs (a design's
-     * targets share one no-EEH run, and one PAF reference per C_l two-way;
-     * older designs' runs are not asked again) */
-    eeh_study_options ob = e->o;
-    ob.companions = NULL;
-    eeh_status cs = study_backend_acquire(&e->bref, st, c, &ob, err);
-    if (cs) {
+    e->c = c, e->st = st;
+    study_cal_spec cs;
+    memset(&cs, 0, sizeof cs);
+    cs.cal = c, cs.n = c->n, cs.cost = cal_cost;
+    for (size_t k = 0; k < c->n; k++) cs.name[k] = c->t[k].name;
+    eeh_study_options oo = {0};
+    if (o) oo = *o;
+    eeh_status s = study_engine_create_cal(&e->e, st, &oo, command, &cs, err);
+    if (s) {
         free(e);
-        return cs;
-    }
-    e->tally0 = e->bref.b->tally;
-    e->job_flags = st->base.coupling == EEH_COUPLING_TWO_WAY ? STUDY_JOB_TWO_WAY : 0;
-    if (e->o.out_dir) {
-        eeh_status s = eeh_mkdir_p(e->o.out_dir, err);
-        char path[EEH_PATH_LEN + 64];
-        snprintf(path, sizeof path, "%s/journal-%s.tsv", e->o.out_dir, command);
-        int ends_nl = 1;
-        if (!s && e->o.resume) s = journal_read(e, path, &ends_nl, err);
-        if (!s) {
-            e->journal = fopen(path, e->o.resume ? "a" : "w");
-            if (!e->journal) s = eeh_fail(err, EEH_E_IO, "%s: cannot write journal: %s", path, strerror(errno));
-        }
-        if (s) {
-            engine_destroy(e);
-            return s;
-        }
-        if (!ends_nl) fputc('\n', e->journal);
-        if (ftell(e->journal) == 0) journal_header(e);
+        return s;
     }
     *out = e;
     return EEH_OK;
@@ -816,162 +692,35 @@ eeh_status study_cal_target_run(const eeh_calibration *cal, size_t k, eeh_evalua
     return rs;
 }
 
-/* The calibration's progress line (study_progress): one per design. */
-static void progress(cal_engine *e)
-{
-    if (!study_progress_due(&e->pg)) return;
-    char t[256];
-    progress_text(e, t, sizeof t);
-    study_progress_show(&e->pg, e->command, t);
-}
-
-/* The backend's done callback: a stop (Ctrl-C, SIGUSR1 under MPI) drops
- * the batch's jobs not yet started. */
-static int cal_job_done(void *user, size_t i, const study_result *res)
-{
-    (void)i, (void)res;
-    const cal_engine *e = user;
-    return e->o.stop && *e->o.stop;
-}
-
 /* Evaluate the designs xs[0..nd) (nd x n_var, variables' units, rounded)
- * into f[0..nd): the targets of every new design go to the backend as one
- * batch; the designs are numbered, cached and journaled in list order.
- * Returns 1 if the study must stop (designs from the first one not
- * evaluated on have ok = 0). A stop during the batch drops its jobs not
- * yet started: the first design with a target not run and every design
- * after it are not evaluated (nor numbered, nor journaled), so the journal
- * is a prefix of the uninterrupted run's and --resume continues it. */
+ * into f[0..nd) on the study engine: a design in the cache (the journal's
+ * included) or earlier in the list is not evaluated again; the new ones'
+ * targets go to the backend as one batch, numbered and journaled in list
+ * order. Returns 1 if the study must stop (a stop flag, stop_after, a
+ * journal write error: designs not evaluated have ok = 0, seq 0; the
+ * journal is a prefix of the uninterrupted run's, so --resume continues
+ * it). */
 static int design_eval_list(cal_engine *e, const double *xs, size_t nd, eeh_calibration_fit *f)
 {
-    const eeh_study *st = e->st;
-    size_t nv = st->n_var, nt = e->c->n;
-    long *from = malloc(nd * sizeof *from); /* -1: new, -2: cache hit, >= 0: same as design from[i] */
-    char (*reason)[200] = calloc(nd, sizeof *reason);
-    study_job *jobs = calloc(nd * nt, sizeof *jobs);
-    study_result *res = malloc(nd * nt * sizeof *res);
-    size_t *first = calloc(nd, sizeof *first);
-    eeh_status *prs = calloc(nd, sizeof *prs);
-    int stop = 0;
-    size_t n = 0, nj = 0; /* designs taken (the rest after a stop), jobs */
-    if (!from || !reason || !jobs || !res || !first || !prs) {
-        free(from), free(reason), free(jobs), free(res), free(first), free(prs);
+    size_t nt = e->c->n;
+    eeh_study_point *pts = malloc(nd * sizeof *pts);
+    double *tv = malloc(nd * nt * sizeof *tv);
+    if (!pts || !tv) {
+        free(pts), free(tv);
         memset(f, 0, nd * sizeof *f);
         e->stop = 1;
         return 1;
     }
-    for (; n < nd; n++) {
-        eeh_calibration_fit *fi = &f[n];
-        memset(fi, 0, sizeof *fi);
-        for (size_t i = 0; i < nv; i++) fi->x[i] = xs[n * nv + i] == 0 ? 0.0 : xs[n * nv + i];
-        long r = find_design(e, fi->x);
-        if (r >= 0) {
-            *fi = e->pts[r];
-            e->hits++;
-            from[n] = -2;
-            continue;
-        }
-        from[n] = -1;
-        for (size_t k = 0; k < n && from[n] == -1; k++)
-            if (from[k] == -1 && !memcmp(f[k].x, fi->x, nv * sizeof *fi->x)) from[n] = (long)k;
-        if (from[n] >= 0) {
-            e->hits++;
-            continue;
-        }
-        if (e->o.stop && *e->o.stop) e->stop = 1;
-        if (e->o.stop_after > 0 && e->started >= e->o.stop_after) e->stop = 1;
-        if (st->maxtime > 0 && study_now() - e->t0 >= st->maxtime) e->stop = 1;
-        if (e->stop) {
-            stop = 1;
-            memset(fi, 0, sizeof *fi);
-            break;
-        }
-        e->started++;
-        fi->seq = ++e->seq;
-        eeh_params p = st->base;
-        eeh_error err = {0};
-        eeh_status rs = EEH_OK;
-        for (size_t i = 0; i < nv && !rs; i++) rs = eeh_params_set_number(&p, st->var[i].key, fi->x[i], &err);
-        if (!rs) rs = eeh_params_check(&p, &err);
-        prs[n] = rs;
-        first[n] = nj;
-        if (rs) {
-            snprintf(reason[n], sizeof reason[n], "%s: %.180s", eeh_status_name(rs), err.msg);
-            continue;
-        }
-        /* the design's targets: one job each, on the backend's workers */
-        for (size_t k = 0; k < nt; k++, nj++) {
-            jobs[nj].kind = STUDY_JOB_TARGET, jobs[nj].index = (int)k, jobs[nj].flags = e->job_flags;
-            jobs[nj].n_var = (int)nv;
-            memcpy(jobs[nj].x, fi->x, nv * sizeof *fi->x);
-        }
-    }
-    eeh_error berr = {0};
-    eeh_status brs = nj ? study_backend_run(e->bref.b, jobs, nj, res, cal_job_done, e, &berr) : EEH_OK;
-    for (size_t d = 0; d < n && !brs; d++) {
-        int cut = 0;
-        for (size_t k = 0; from[d] == -1 && !prs[d] && k < nt; k++) cut |= !res[first[d] + k].ran;
-        if (!cut) continue;
-        /* stopped inside the batch: designs d.. were not (all) run; the
-         * numbers they took are given back (d has the first of them) */
-        e->seq = f[d].seq - 1;
-        for (size_t k = d; k < n; k++) {
-            if (from[k] == -1) e->started--;
-            memset(&f[k], 0, sizeof f[k]);
-        }
-        n = d;
-        stop = 1;
-        e->stop = 1;
-        break;
-    }
-    for (size_t d = 0; d < n; d++) {
-        eeh_calibration_fit *fi = &f[d];
-        if (from[d] != -1) continue;
-        eeh_status rs = prs[d];
-        char infeasible[200] = "";
-        if (!rs && brs) {
-            rs = brs;
-            snprintf(reason[d], sizeof reason[d], "%s: %.180s", eeh_status_name(rs), berr.msg);
-        }
-        for (size_t k = 0; k < nt; k++) fi->fitted[k] = NAN;
-        for (size_t k = 0; k < nt && !prs[d] && !brs; k++) {
-            const study_result *q = &res[first[d] + k];
-            fi->fitted[k] = q->status ? NAN : q->value;
-            e->runs += q->runs;
-            if (q->status && !rs) {
-                rs = q->status;
-                snprintf(reason[d], sizeof reason[d], "target %s: %s: %.150s", e->c->t[k].name, eeh_status_name(rs), q->msg);
-            }
-            if (!q->status && q->infeasible[0] && !infeasible[0])
-                snprintf(infeasible, sizeof infeasible, "target %s: %.160s", e->c->t[k].name, q->infeasible);
-        }
-        fi->ok = rs == EEH_OK;
-        if (fi->ok) {
-            residuals(e->c, fi);
-            if (!fi->ok)
-                snprintf(reason[d], sizeof reason[d], "a residual is not finite (scale = log with a fitted value <= 0)");
-            fi->feasible = fi->ok && !infeasible[0];
-            if (fi->ok && !fi->feasible)
-                snprintf(reason[d], sizeof reason[d], "infeasible: %.180s", infeasible), e->infeasible++;
-        } else {
-            for (size_t k = 0; k < nt; k++) fi->residual[k] = NAN;
-            fi->cost = NAN;
-        }
-        e->simulated++;
-        if (!fi->ok) e->failed++;
-        if (insert_design(e, fi) == 0) journal_line(e, fi, reason[d]);
-    }
-    for (size_t d = 0; d < n; d++) {
-        if (from[d] >= 0) f[d] = f[from[d]];
+    int stop = study_eval_fits(e->e, xs, nd, pts, tv);
+    for (size_t d = 0; d < nd; d++) {
+        fit_from(e->c, &pts[d], tv + d * nt, &f[d]);
         if (f[d].ok && (!e->have_rbest || fit_better(&f[d], &e->rbest))) e->rbest = f[d], e->have_rbest = 1;
     }
-    for (size_t d = n; d < nd; d++) memset(&f[d], 0, sizeof f[d]);
-    progress(e);
-    free(from), free(reason), free(jobs), free(res), free(first), free(prs);
+    free(pts), free(tv);
+    if (stop) e->stop = 1;
     return stop;
 }
 
-/* One design (design_eval_list of one). */
 static int design_eval(cal_engine *e, const double *x, eeh_calibration_fit *f) { return design_eval_list(e, x, 1, f); }
 
 /* ---- the outer search ---- */
@@ -1016,10 +765,10 @@ static void run_nlopt(cal_engine *e, octx *c, int alg, int local, int maxeval, d
     const eeh_study *st = e->st;
     unsigned n = (unsigned)st->n_var;
     nlopt_opt opt = nlopt_create((nlopt_algorithm)alg, n);
-    study_nlopt_set(opt, st, maxeval, ftol, study_now() - e->t0);
+    study_nlopt_set(opt, st, maxeval, ftol, study_elapsed(e->e));
     if (local >= 0) {
         nlopt_opt lo = nlopt_create((nlopt_algorithm)local, n);
-        study_nlopt_set(lo, st, st->local_maxeval, st->ftol_rel, study_now() - e->t0);
+        study_nlopt_set(lo, st, st->local_maxeval, st->ftol_rel, study_elapsed(e->e));
         nlopt_set_local_optimizer(opt, lo);
         nlopt_destroy(lo);
     }
@@ -1168,6 +917,7 @@ static void sensitivity(cal_engine *e, eeh_calibration_result *r)
         for (size_t j = 0; j < n; j++) r->vt[k][j] = sg * V[j][kk];
     }
     r->has_sensitivity = 1;
+    r->sensitivity_at = b->seq;
     size_t mf = 0; /* fitted targets (weight > 0) */
     for (size_t i = 0; i < m; i++) mf += c->t[i].weight > 0;
     if (mf > n) {
@@ -1214,6 +964,31 @@ static void fit_of(const cal_engine *e, eeh_calibration_fit *f, int *found)
     if (*found) *f = e->rbest;
 }
 
+/* What engine e did, added to r (counts, runs, infeasible designs). */
+static void add_counts(cal_engine *e, eeh_calibration_result *r)
+{
+    eeh_study_counts c = study_counts(e->e);
+    long runs, infeasible;
+    study_engine_cal_counts(e->e, &runs, &infeasible);
+    if (!r->counts.backend[0]) snprintf(r->counts.backend, sizeof r->counts.backend, "%s", c.backend), r->counts.workers = c.workers;
+    r->counts.simulated += c.simulated, r->counts.resumed += c.resumed, r->counts.cache_hits += c.cache_hits;
+    r->counts.failed += c.failed, r->counts.companion_runs += c.companion_runs, r->counts.job_time += c.job_time;
+    r->counts.journal_bad += c.journal_bad;
+    r->runs += runs, r->infeasible += infeasible;
+}
+
+/* The error of a calibration in which no design succeeded: the first
+ * failure's reason (as optimize's study_no_success); no report. */
+static eeh_status no_success(const eeh_calibration *c, const eeh_study_point *all, size_t n, long failed, eeh_error *err)
+{
+    const eeh_study_point *f = NULL;
+    for (size_t i = 0; i < n && !f; i++)
+        if (!all[i].ok) f = &all[i];
+    return eeh_fail(err, EEH_E_SOLVER, "%s: no successful evaluation (%ld failed%s%.0ld%s%s); no report written",
+                    c->st.path[0] ? c->st.path : "(built-in problem)", failed, f ? "; the first, evaluation " : "",
+                    f ? f->seq : 0L, f ? ": " : "", f ? f->reason : "");
+}
+
 static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_options *o, eeh_calibration_result *r,
                                 eeh_error *err);
 
@@ -1225,9 +1000,14 @@ eeh_status eeh_study_calibrate(const eeh_calibration *c, const eeh_study_options
     eeh_status rs = study_lock_out(&lk, o, err);
     if (rs) return rs;
     rs = calibrate_run(c, o, r, err);
+    if (rs) eeh_calibration_result_free(r);
     study_unlock_out(&lk, rs);
     return rs;
 }
+
+/* at most this many sensitivity rounds (a round whose differences find a
+ * better design moves the fit there and takes the differences again) */
+enum { SENS_ROUNDS = 8 };
 
 static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_options *o, eeh_calibration_result *r,
                                 eeh_error *err)
@@ -1238,24 +1018,34 @@ static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_option
     if (rs) return rs;
     search(e);
     fit_of(e, &r->search_best, &r->found);
-    r->best = r->search_best;
-    if (r->found && c->sensitivity && !e->stop) sensitivity(e, r);
-    r->interrupted = e->stop;
-    memset(&r->counts, 0, sizeof r->counts);
-    r->counts.simulated = e->simulated, r->counts.resumed = e->resumed;
-    r->counts.cache_hits = e->hits, r->counts.failed = e->failed;
-    r->infeasible = e->infeasible;
-    study_backend_count(e->bref.b, &e->tally0, &r->counts);
-    r->runs = e->runs;
-    r->all = malloc((e->n ? e->n : 1) * sizeof *r->all);
-    if (r->all) {
-        if (e->n) memcpy(r->all, e->pts, e->n * sizeof *r->all); /* none: a stop before the first design */
-        r->n_all = e->n;
+    /* the fit is the best design evaluated: when the sensitivity's
+     * differences find a better one, it becomes the fit and the
+     * differences are taken there again */
+    for (int round = 0; r->found && c->sensitivity && !e->stop && round < SENS_ROUNDS; round++) {
+        long at = r->search_best.seq;
+        sensitivity(e, r);
+        int any;
+        fit_of(e, &r->search_best, &any);
+        if (r->search_best.seq == at) break;
     }
-    r->wall_time = study_now() - e->t0;
+    r->best = r->search_best;
+    rs = study_engine_error(e->e, err);
+    r->interrupted = e->stop || study_stopped(e->e);
+    add_counts(e, r);
+    eeh_study_point *pts = NULL;
+    double *tv = NULL;
+    size_t n = study_engine_cal_all(e->e, &pts, &tv);
+    r->all = malloc((n ? n : 1) * sizeof *r->all);
+    if (r->all) {
+        for (size_t i = 0; i < n; i++) fit_from(c, &pts[i], tv + i * c->n, &r->all[i]);
+        r->n_all = n;
+    }
+    if (!rs && !r->found && !r->interrupted) rs = no_success(c, pts, n, r->counts.failed, err);
+    free(pts), free(tv);
+    r->wall_time = study_elapsed(e->e);
     engine_destroy(e);
 
-    if (st->confirm && r->found && !r->interrupted) {
+    if (!rs && st->confirm && r->found && !r->interrupted) {
         eeh_study *two = malloc(sizeof *two);
         if (!two) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
         *two = *st;
@@ -1284,24 +1074,17 @@ static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_option
             r->best = best;
             r->confirmed = 1;
         }
-        r->confirm_designs = e->simulated + e->resumed;
-        r->confirm_time = study_now() - e->t0;
-        r->counts.simulated += e->simulated;
-        r->counts.resumed += e->resumed;
-        r->counts.cache_hits += e->hits;
-        r->counts.failed += e->failed;
-        r->infeasible += e->infeasible;
-        eeh_study_counts cc;
-        study_backend_count(e->bref.b, &e->tally0, &cc);
-        r->counts.companion_runs += cc.companion_runs;
-        r->counts.job_time += cc.job_time;
-        r->runs += e->runs;
+        rs = study_engine_error(e->e, err);
+        eeh_study_counts before = r->counts;
+        add_counts(e, r);
+        r->confirm_designs = (r->counts.simulated - before.simulated) + (r->counts.resumed - before.resumed);
+        r->confirm_time = study_elapsed(e->e);
         r->wall_time += r->confirm_time;
-        if (e->stop) r->interrupted = 1;
+        if (e->stop || study_stopped(e->e)) r->interrupted = 1;
         engine_destroy(e);
         free(two);
     }
-    if (o && o->out_dir) rs = report(c, o, r, err);
+    if (!rs && o && o->out_dir && r->found) rs = report(c, o, r, err);
     return rs;
 }
 

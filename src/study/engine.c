@@ -29,7 +29,7 @@
 struct study_engine {
     const eeh_study *st;
     eeh_study_options o;
-    char command[16];
+    char command[24];
     char figure2[EEH_STUDY_NAME_LEN];
     size_t ncon; /* figures kept in g[]: the constraints, then figure2 */
 
@@ -61,6 +61,15 @@ struct study_engine {
     study_scen *sc;       /* the scenarios (scenario.c) */
     eeh_summary *best_per; /* per-scenario summaries of pts[best_per_r] (n_scen), or NULL */
     long best_per_r;      /* -1: none */
+
+    /* a calibration's engine (study_engine_create_cal): a design is its
+     * targets' jobs; a record holds the fitted values (tv, nt per record),
+     * pt.f the cost, pt.feasible whether every run kept contact and met the
+     * [constraint]s (pt.reason why not) */
+    study_cal_spec cal;
+    size_t nt;            /* targets (0: not a calibration) */
+    double *tv;           /* cap x nt fitted values, target's unit (NAN if failed) */
+    long runs, infeasible; /* model runs of new designs; infeasible designs (new or resumed) */
 };
 
 double study_now(void)
@@ -119,6 +128,17 @@ int study_point_better(const eeh_study *st, const eeh_study_point *a, const eeh_
     return study_F(st, a->f) < study_F(st, b->f);
 }
 
+/* the engine's order of points: a calibration's (feasible first, then the
+ * lower cost), else study_point_better */
+static int point_better(const study_engine *e, const eeh_study_point *a, const eeh_study_point *b)
+{
+    if (!e->nt) return study_point_better(e->st, a, b);
+    if (a->ok != b->ok) return a->ok > b->ok;
+    if (!a->ok) return 0;
+    if (a->feasible != b->feasible) return a->feasible > b->feasible;
+    return a->f < b->f;
+}
+
 /* ---- cache ---- */
 
 static uint64_t xhash(const double *x, size_t n)
@@ -164,15 +184,23 @@ static int rehash(study_engine *e, size_t nslot)
     return 0;
 }
 
-/* Append a record (under the lock); returns its index or -1. */
-static long insert(study_engine *e, const eeh_study_point *pt)
+/* Append a record (under the lock), with a calibration's fitted values tv
+ * (nt; NULL otherwise); returns its index or -1. */
+static long insert(study_engine *e, const eeh_study_point *pt, const double *tv)
 {
     if (e->n == e->cap) {
         size_t cap = e->cap ? 2 * e->cap : 256;
         eeh_study_point *p = realloc(e->pts, cap * sizeof *p);
         if (!p) return -1;
-        e->pts = p, e->cap = cap;
+        e->pts = p;
+        if (e->nt) {
+            double *q = realloc(e->tv, cap * e->nt * sizeof *q);
+            if (!q) return -1;
+            e->tv = q;
+        }
+        e->cap = cap;
     }
+    if (e->nt) memcpy(e->tv + e->n * e->nt, tv, e->nt * sizeof *tv);
     e->pts[e->n++] = *pt;
     if (2 * e->n > e->nslot) {
         if (rehash(e, e->nslot ? 2 * e->nslot : 1024)) return -1;
@@ -217,6 +245,23 @@ static void fill_point(study_engine *e, const eeh_summary *s, eeh_study_point *p
         if (!isfinite(pt->g[k])) pt->feasible = 0;
 }
 
+/* A calibration's point from its fitted values tv (pt->ok, pt->feasible
+ * and pt->reason set by the caller): pt->f = the cost; a cost that is not
+ * finite fails the design. */
+static void cal_fill(study_engine *e, eeh_study_point *pt, const double *tv)
+{
+    eeh_summary_clear(&pt->summary);
+    for (size_t k = 0; k < EEH_STUDY_MAX_CONS; k++) pt->g[k] = NAN;
+    pt->f = NAN;
+    if (pt->ok) pt->f = e->cal.cost(e->cal.cal, tv);
+    if (pt->ok && !isfinite(pt->f)) {
+        pt->ok = 0;
+        snprintf(pt->reason, sizeof pt->reason, "a residual is not finite (scale = log with a fitted value <= 0)");
+    }
+    if (!pt->ok) pt->feasible = 0;
+    pt->valid = pt->feasible;
+}
+
 /* ---- journal ----
  *
  * Format v3 (docs/study-format.md, "Journal"):
@@ -235,7 +280,15 @@ static void fill_point(study_engine *e, const eeh_summary *s, eeh_study_point *p
  * the partial record again (ftruncate) and stops the study with the error.
  * On resume every record is checked (exact column count, numbers that parse
  * completely, finite design values, no overflow, the checksum, a design not
- * already journaled); a bad one is counted, reported and skipped. */
+ * already journaled); a bad one is counted, reported and skipped.
+ *
+ * A calibration's journal (study_engine_create_cal) is v3 with the
+ * targets' fitted values where a study has the summary figures:
+ *   line 2   seq, status, x:KEY..., t:TARGET..., reason, fnv1a64
+ *   records  SEQ  ok|infeasible|failed  X...  FITTED...  REASON  CCCCCCCCCCCCCCCC
+ * (infeasible: evaluated, but a run lost contact or broke a [constraint];
+ * REASON says which). The cost is recomputed from the fitted values on
+ * resume. The v1 journal of eeh calibrate before this is refused. */
 
 typedef struct jbuf_s jbuf;
 
@@ -274,25 +327,28 @@ static void journal_header_text(const study_engine *e, int ver, jbuf *b)
               (unsigned long long)st->problem_hash);
     jb_printf(b, "seq\tstatus");
     for (size_t i = 0; i < st->n_var; i++) jb_printf(b, "\tx:%s", st->var[i].key);
-    for (size_t i = 0; i < nf; i++)
+    for (size_t k = 0; k < e->nt; k++) jb_printf(b, "\tt:%s", e->cal.name[k]);
+    for (size_t i = 0; i < nf && !e->nt; i++)
         if (journal_has(ver, &t[i])) jb_printf(b, "\t%s", t[i].name);
     jb_printf(b, "\treason\tfnv1a64\n");
 }
 
-static void journal_record(const study_engine *e, const eeh_study_point *pt, const eeh_summary *s, jbuf *b)
+static void journal_record(const study_engine *e, const eeh_study_point *pt, const eeh_summary *s, const double *tv,
+                           jbuf *b)
 {
     size_t nf;
     const eeh_summary_info *t = eeh_summary_table(&nf);
     size_t start = b->n;
-    jb_printf(b, "%ld\t%s", pt->seq, pt->ok ? "ok" : "failed");
+    jb_printf(b, "%ld\t%s", pt->seq, !pt->ok ? "failed" : e->nt && !pt->feasible ? "infeasible" : "ok");
     for (size_t i = 0; i < e->st->n_var; i++) jb_printf(b, "\t%.17g", pt->x[i]);
-    for (size_t i = 0; i < nf; i++) {
+    for (size_t k = 0; k < e->nt; k++) jb_printf(b, "\t%.17g", tv[k]);
+    for (size_t i = 0; i < nf && !e->nt; i++) {
         if (!journal_has(e->jver, &t[i])) continue;
         double v = pt->ok ? *(const double *)((const char *)s + t[i].offset) : NAN;
         jb_printf(b, "\t%.17g", v);
     }
     char reason[sizeof pt->reason];
-    snprintf(reason, sizeof reason, "%s", pt->ok ? "" : pt->reason);
+    snprintf(reason, sizeof reason, "%s", pt->ok && (pt->feasible || !e->nt) ? "" : pt->reason);
     for (char *c = reason; *c; c++)
         if (*c == '\t' || *c == '\n' || *c == '\r') *c = ' ';
     jb_printf(b, "\t%s", reason);
@@ -315,11 +371,11 @@ static int write_all(int fd, const char *p, size_t n)
 }
 
 /* Append one record (under the lock). A failure stops the study. */
-static void journal_line(study_engine *e, const eeh_study_point *pt, const eeh_summary *s)
+static void journal_line(study_engine *e, const eeh_study_point *pt, const eeh_summary *s, const double *tv)
 {
     if (e->jfd < 0 || e->jfailed) return;
     e->jb.n = 0;
-    journal_record(e, pt, s, &e->jb);
+    journal_record(e, pt, s, tv, &e->jb);
     if (e->jb.oom) {
         eeh_fail(&e->jerr, EEH_E_NOMEM, "%s: out of memory writing the journal; study stopped", e->jpath);
     } else if (write_all(e->jfd, e->jb.p, e->jb.n)) {
@@ -352,13 +408,13 @@ static int parse_num(const char *c, int finite, double *v)
 /* Parse one record (n bytes, no newline) into pt and s; 0 = good, else
  * why says what is wrong. */
 static int record_parse(study_engine *e, const char *rec, size_t n, char **line, size_t *lcap, char **col,
-                        eeh_study_point *pt, eeh_summary *s, char *why, size_t nwhy)
+                        eeh_study_point *pt, eeh_summary *s, double *tv, char *why, size_t nwhy)
 {
     const eeh_study *st = e->st;
     size_t nf;
     const eeh_summary_info *t = eeh_summary_table(&nf);
-    size_t nfj = 0; /* the figures in the journal's columns */
-    for (size_t i = 0; i < nf; i++) nfj += journal_has(e->jver, &t[i]);
+    size_t nfj = e->nt; /* the figures (a calibration: the fitted values) in the journal's columns */
+    for (size_t i = 0; i < nf && !e->nt; i++) nfj += journal_has(e->jver, &t[i]);
     size_t ncol = 2 + st->n_var + nfj + 2;
     if (memchr(rec, '\0', n)) return snprintf(why, nwhy, "a NUL byte"), -1;
     if (n + 1 > *lcap) {
@@ -386,13 +442,18 @@ static int record_parse(study_engine *e, const char *rec, size_t n, char **line,
     if (!isdigit((unsigned char)col[0][0]) || *end || errno || seq < 1 || seq > LONG_MAX / 2)
         return snprintf(why, nwhy, "seq '%.20s' is not a positive integer", col[0]), -1;
     pt->seq = seq;
-    if (!strcmp(col[1], "ok")) pt->ok = 1;
-    else if (strcmp(col[1], "failed")) return snprintf(why, nwhy, "status '%.20s' is not ok|failed", col[1]), -1;
+    if (!strcmp(col[1], "ok")) pt->ok = pt->feasible = 1;
+    else if (e->nt && !strcmp(col[1], "infeasible")) pt->ok = 1;
+    else if (strcmp(col[1], "failed"))
+        return snprintf(why, nwhy, "status '%.20s' is not %s", col[1], e->nt ? "ok|infeasible|failed" : "ok|failed"), -1;
     for (size_t i = 0; i < st->n_var; i++)
         if (parse_num(col[2 + i], 1, &pt->x[i]))
             return snprintf(why, nwhy, "x:%s = '%.24s' is not a finite number", st->var[i].key, col[2 + i]), -1;
+    for (size_t k = 0; k < e->nt; k++)
+        if (parse_num(col[2 + st->n_var + k], 0, &tv[k]))
+            return snprintf(why, nwhy, "t:%.40s = '%.24s' is not a number", e->cal.name[k], col[2 + st->n_var + k]), -1;
     eeh_summary_clear(s); /* a figure the journal does not hold (v3: wall_time) is NAN */
-    for (size_t i = 0, c = 2 + st->n_var; i < nf; i++) {
+    for (size_t i = 0, c = 2 + st->n_var; i < nf && !e->nt; i++) {
         if (!journal_has(e->jver, &t[i])) continue;
         if (parse_num(col[c], 0, (double *)((char *)s + t[i].offset)))
             return snprintf(why, nwhy, "%s = '%.24s' is not a number", t[i].name, col[c]), -1;
@@ -421,14 +482,15 @@ eeh_status study_journal_parse(study_engine *e, const char *name, const char *bu
         free(h.p), free(h2.p);
         return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     }
-    if ((len < h.n && !memcmp(buf, h.p, len)) || (len < h2.n && !memcmp(buf, h2.p, len))) {
+    int v2 = !e->nt; /* a calibration's journal was never v2 */
+    if ((len < h.n && !memcmp(buf, h.p, len)) || (v2 && len < h2.n && !memcmp(buf, h2.p, len))) {
         /* empty, or cut inside the header: start afresh (v3) */
         js->cut = len > 0;
         js->cut_line = 1;
         free(h.p), free(h2.p);
         return EEH_OK;
     }
-    if (len >= h2.n && !memcmp(buf, h2.p, h2.n)) {
+    if (v2 && len >= h2.n && !memcmp(buf, h2.p, h2.n)) {
         e->jver = 2;
         free(h.p);
         h = h2;
@@ -438,13 +500,16 @@ eeh_status study_journal_parse(study_engine *e, const char *name, const char *bu
     if (len < h.n || memcmp(buf, h.p, h.n)) {
         size_t l1 = (size_t)(strchr(h.p, '\n') - h.p) + 1;
         /* line 1 of a v2 journal: "v2" where v3 has "v3" (byte 15), the rest alike */
-        int l1_v2 = len >= l1 && !memcmp(buf, h.p, 15) && buf[15] == '2' && !memcmp(buf + 16, h.p + 16, l1 - 16);
+        int l1_v2 = v2 && len >= l1 && !memcmp(buf, h.p, 15) && buf[15] == '2' && !memcmp(buf + 16, h.p + 16, l1 - 16);
         eeh_status s;
         if (len >= 16 && !memcmp(buf, "# eeh journal v1", 16))
             s = eeh_fail(err, EEH_E_INPUT,
                          "%s:1: journal of an older eeh (v1, without per-record checksums) cannot be resumed; remove it "
                          "or run without --resume",
                          name);
+        else if (!v2 && len >= 16 && !memcmp(buf, "# eeh journal v2", 16))
+            s = eeh_fail(err, EEH_E_INPUT, "%s:1: a v2 journal is a study's, not a calibration's (want 'eeh journal v3 "
+                                           "command=%s'); remove it or run without --resume", name, e->command);
         else if ((len < l1 || memcmp(buf, h.p, l1)) && !l1_v2)
             s = eeh_fail(err, EEH_E_INPUT,
                          "%s:1: journal of another problem, command or version (want 'eeh journal v3 command=%s', "
@@ -461,7 +526,7 @@ eeh_status study_journal_parse(study_engine *e, const char *name, const char *bu
     free(h.p);
     size_t nf;
     eeh_summary_table(&nf);
-    char **col = malloc((2 + st->n_var + nf + 2) * sizeof *col);
+    char **col = malloc((2 + st->n_var + nf + e->nt + 2) * sizeof *col);
     char *line = NULL;
     size_t lcap = 0;
     if (!col) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
@@ -476,11 +541,18 @@ eeh_status study_journal_parse(study_engine *e, const char *name, const char *bu
         }
         eeh_study_point pt;
         eeh_summary s;
+        double tv[EEH_CAL_MAX_TARGETS];
         char why[96];
-        int bad = record_parse(e, buf + pos, (size_t)(nl - (buf + pos)), &line, &lcap, col, &pt, &s, why, sizeof why);
+        int bad = record_parse(e, buf + pos, (size_t)(nl - (buf + pos)), &line, &lcap, col, &pt, &s, tv, why, sizeof why);
         js->keep = pos = (size_t)(nl - buf) + 1;
-        if (!bad) {
+        if (!bad && e->nt) {
+            int was_ok = pt.ok;
+            cal_fill(e, &pt, tv);
+            if (was_ok && !pt.ok) snprintf(why, sizeof why, "fitted values without a finite cost in a record not 'failed'"), bad = 1;
+        } else if (!bad) {
             fill_point(e, &s, &pt);
+        }
+        if (!bad) {
             long r = find(e, pt.x);
             if (r >= 0) {
                 snprintf(why, sizeof why, "design already journaled (evaluation %ld)", e->pts[r].seq);
@@ -494,14 +566,15 @@ eeh_status study_journal_parse(study_engine *e, const char *name, const char *bu
             }
             continue;
         }
-        if (insert(e, &pt) < 0) {
+        if (insert(e, &pt, tv) < 0) {
             rs = eeh_fail(err, EEH_E_NOMEM, "out of memory");
             break;
         }
         e->resumed++;
         if (!pt.ok) e->failed++;
+        else if (e->nt && !pt.feasible) e->infeasible++;
         if (pt.seq > e->seq) e->seq = pt.seq;
-        if (e->best < 0 || study_point_better(st, &pt, &e->pts[e->best])) e->best = (long)e->n - 1;
+        if (e->best < 0 || point_better(e, &pt, &e->pts[e->best])) e->best = (long)e->n - 1;
     }
     free(line);
     free(col);
@@ -654,18 +727,20 @@ void study_unlock_out(study_lock *l, eeh_status outcome)
 
 /* ---- life cycle ---- */
 
-eeh_status study_engine_create(study_engine **out, const eeh_study *st, const eeh_study_options *o,
-                               const char *command, const char *figure2, double budget, eeh_error *err)
+static eeh_status engine_new(study_engine **out, const eeh_study *st, const eeh_study_options *o, const char *command,
+                             const char *figure2, double budget, const study_cal_spec *cal, eeh_error *err)
 {
-    if (st->n_targets)
-        return eeh_fail(err, EEH_E_INPUT, "%s: a calibration problem ([target NAME] sections): run `eeh calibrate %s`",
-                        st->path[0] ? st->path : st->name, st->path[0] ? st->path : st->name);
     study_engine *e = calloc(1, sizeof *e);
     if (!e) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     e->st = st;
     e->jfd = -1;
     e->jver = 3;
     if (o) e->o = *o;
+    if (cal) {
+        e->cal = *cal;
+        e->nt = cal->n;
+        e->o.companions = NULL; /* the engine's own pool keeps the companion runs of its designs' targets */
+    }
     snprintf(e->command, sizeof e->command, "%s", command);
     if (figure2) snprintf(e->figure2, sizeof e->figure2, "%s", figure2);
     e->ncon = st->n_con + (figure2 ? 1 : 0);
@@ -675,7 +750,7 @@ eeh_status study_engine_create(study_engine **out, const eeh_study *st, const ee
     study_progress_init(&e->pg, &e->o);
     pthread_mutex_init(&e->mu, NULL);
     e->best_per_r = -1;
-    eeh_status cs = study_backend_acquire(&e->bref, st, NULL, &e->o, err);
+    eeh_status cs = study_backend_acquire(&e->bref, st, cal ? cal->cal : NULL, &e->o, err);
     if (cs == EEH_OK) {
         e->tally0 = e->bref.b->tally;
         e->job_flags = st->base.coupling == EEH_COUPLING_TWO_WAY ? STUDY_JOB_TWO_WAY : 0;
@@ -708,6 +783,48 @@ eeh_status study_engine_create(study_engine **out, const eeh_study *st, const ee
     return EEH_OK;
 }
 
+eeh_status study_engine_create(study_engine **out, const eeh_study *st, const eeh_study_options *o,
+                               const char *command, const char *figure2, double budget, eeh_error *err)
+{
+    if (st->n_targets)
+        return eeh_fail(err, EEH_E_INPUT, "%s: a calibration problem ([target NAME] sections): run `eeh calibrate %s`",
+                        st->path[0] ? st->path : st->name, st->path[0] ? st->path : st->name);
+    return engine_new(out, st, o, command, figure2, budget, NULL, err);
+}
+
+eeh_status study_engine_create_cal(study_engine **out, const eeh_study *st, const eeh_study_options *o,
+                                   const char *command, const study_cal_spec *cal, eeh_error *err)
+{
+    if (cal->n < 1 || cal->n > EEH_CAL_MAX_TARGETS || !cal->cost)
+        return eeh_fail(err, EEH_E_INPUT, "internal: a calibration engine needs 1..%d targets and a cost", EEH_CAL_MAX_TARGETS);
+    return engine_new(out, st, o, command, NULL, 0, cal, err);
+}
+
+void study_engine_cal_counts(study_engine *e, long *runs, long *infeasible)
+{
+    pthread_mutex_lock(&e->mu);
+    *runs = e->runs, *infeasible = e->infeasible;
+    pthread_mutex_unlock(&e->mu);
+}
+
+size_t study_engine_cal_all(study_engine *e, eeh_study_point **pts, double **tv)
+{
+    pthread_mutex_lock(&e->mu);
+    size_t n = e->n;
+    *pts = malloc((n ? n : 1) * sizeof **pts);
+    *tv = malloc((n ? n : 1) * (e->nt ? e->nt : 1) * sizeof **tv);
+    if (*pts && *tv) {
+        if (n) memcpy(*pts, e->pts, n * sizeof **pts);
+        if (n && e->nt) memcpy(*tv, e->tv, n * e->nt * sizeof **tv);
+    } else {
+        free(*pts), free(*tv);
+        *pts = NULL, *tv = NULL;
+        n = 0;
+    }
+    pthread_mutex_unlock(&e->mu);
+    return n; /* record order = seq order: the journal's, then the new designs' */
+}
+
 static void progress_text(study_engine *e, char *buf, size_t n);
 
 void study_engine_destroy(study_engine *e)
@@ -729,6 +846,7 @@ void study_engine_destroy(study_engine *e)
     study_backend_release(&e->bref);
     free(e->best_per);
     free(e->pts);
+    free(e->tv);
     free(e->slot);
     free(e);
 }
@@ -795,7 +913,13 @@ static void progress_text(study_engine *e, char *buf, size_t n)
     char left[48] = "";
     if (e->budget > done && done > 0 && !e->stop)
         snprintf(left, sizeof left, ", ~%.0f s left", el / (double)done * (e->budget - (double)done));
-    if (!strcmp(e->command, "scan"))
+    if (e->nt) {
+        char cb[64] = "none yet";
+        if (e->best >= 0 && e->pts[e->best].ok)
+            snprintf(cb, sizeof cb, "%.6g%s", e->pts[e->best].f, e->pts[e->best].feasible ? "" : " (infeasible)");
+        snprintf(buf, n, "%ld designs (%ld cached, %ld failed, %ld infeasible), %ld runs, best cost %s, %.1f s",
+                 e->simulated + e->resumed, e->hits, e->failed, e->infeasible, e->runs, cb, el);
+    } else if (!strcmp(e->command, "scan"))
         snprintf(buf, n, "%ld of %.0f designs (%ld from the journal or cache, %ld failed), best %s, %.1f s%s", done,
                  e->budget, e->hits, e->failed, best, el, left);
     else
@@ -859,6 +983,8 @@ static void progress(study_engine *e)
 typedef struct batch_design {
     size_t first, n_jobs, left; /* its jobs in the chunk */
     eeh_study_point pt;
+    double tv[EEH_CAL_MAX_TARGETS]; /* a calibration: the fitted values */
+    long runs;                      /* a calibration: model runs of its jobs */
     int complete, flushed;
     long rec;                   /* cache record once flushed (-1: could not cache) */
 } batch_design;
@@ -882,6 +1008,30 @@ static void design_finish(batch *b, batch_design *d)
     eeh_summary s;
     eeh_summary_clear(&s);
     const study_result *res = b->res + d->first;
+    if (e->nt) {
+        /* a calibration: the targets' values; the first failure, else the
+         * first infeasible run (by target), is the reason */
+        for (size_t k = 0; k < e->nt; k++) d->tv[k] = NAN;
+        pt->ok = d->n_jobs > 0;
+        pt->feasible = pt->ok;
+        for (size_t k = 0; k < d->n_jobs; k++) {
+            const study_result *q = &res[k];
+            d->tv[k] = q->status ? NAN : q->value;
+            d->runs += q->runs;
+            if (q->status && pt->ok) {
+                pt->ok = 0;
+                snprintf(pt->reason, sizeof pt->reason, "target %.30s: %.16s: %.90s", e->cal.name[k],
+                         eeh_status_name(q->status), q->msg);
+            }
+            if (!q->status && q->infeasible[0] && pt->ok && pt->feasible) {
+                pt->feasible = 0;
+                snprintf(pt->reason, sizeof pt->reason, "infeasible: target %.30s: %.100s", e->cal.name[k], q->infeasible);
+            }
+        }
+        if (d->n_jobs) cal_fill(e, pt, d->tv);
+        d->complete = 1;
+        return;
+    }
     size_t bad = d->n_jobs;
     for (size_t j = 0; j < d->n_jobs && bad == d->n_jobs; j++)
         if (res[j].status != EEH_OK) bad = j;
@@ -911,18 +1061,20 @@ static void design_flush(batch *b, batch_design *d)
     study_engine *e = b->e;
     const eeh_study *st = e->st;
     d->flushed = 1;
-    d->rec = insert(e, &d->pt);
+    d->rec = insert(e, &d->pt, d->tv);
     e->simulated++;
+    e->runs += d->runs;
     if (d->rec < 0) return; /* could not cache (out of memory): still answered, counted */
     if (!d->pt.ok) e->failed++;
-    if (e->best < 0 || study_point_better(st, &d->pt, &e->pts[e->best])) {
+    else if (e->nt && !d->pt.feasible) e->infeasible++;
+    if (e->best < 0 || point_better(e, &d->pt, &e->pts[e->best])) {
         e->best = d->rec;
         if (st->n_scen && d->pt.ok) {
             for (size_t j = 0; j < st->n_scen; j++) e->best_per[j] = b->res[d->first + j].summary;
             e->best_per_r = d->rec;
         }
     }
-    journal_line(e, &d->pt, &d->pt.summary);
+    journal_line(e, &d->pt, &d->pt.summary, d->tv);
 }
 
 static void batch_flush(batch *b)
@@ -974,17 +1126,20 @@ static void stopped_point(eeh_study_point *pt)
  * jobs. The journal is in seq order whatever the chunk. */
 static size_t chunk_designs(study_engine *e)
 {
-    size_t w = (size_t)study_backend_workers(e->bref.b), per_design = e->st->n_scen ? e->st->n_scen : 1;
+    size_t w = (size_t)study_backend_workers(e->bref.b), per_design = e->nt ? e->nt : e->st->n_scen ? e->st->n_scen : 1;
     size_t jobs = w * 128 > 256 ? w * 128 : 256;
     if (jobs > 16384) jobs = 16384;
     return jobs / per_design > 0 ? jobs / per_design : 1;
 }
 
-/* One chunk: xs[0..n) into pts[0..n). Returns the stop flag. */
-static int eval_chunk(study_engine *e, const double *xs, size_t n, eeh_study_point *pts, eeh_error *berr)
+/* One chunk: xs[0..n) into pts[0..n) (a calibration's fitted values into
+ * tv[0..n x nt) if not NULL). Returns the stop flag. */
+static int eval_chunk(study_engine *e, const double *xs, size_t n, eeh_study_point *pts, double *tv, eeh_error *berr)
 {
     const eeh_study *st = e->st;
-    size_t nv = st->n_var, per_design = st->n_scen ? st->n_scen : 1;
+    size_t nv = st->n_var, nt = e->nt, per_design = nt ? nt : st->n_scen ? st->n_scen : 1;
+    if (tv)
+        for (size_t i = 0; i < n * nt; i++) tv[i] = NAN;
     batch b;
     memset(&b, 0, sizeof b);
     b.e = e;
@@ -1019,6 +1174,7 @@ static int eval_chunk(study_engine *e, const double *xs, size_t n, eeh_study_poi
         long r = find(e, pt->x);
         if (r >= 0) {
             *pt = e->pts[r];
+            if (tv && nt) memcpy(tv + i * nt, e->tv + (size_t)r * nt, nt * sizeof *tv);
             e->hits++;
             from[i] = -1;
             continue;
@@ -1057,7 +1213,9 @@ static int eval_chunk(study_engine *e, const double *xs, size_t n, eeh_study_poi
             if (k > 0 && (size_t)k < sizeof d->pt.reason)
                 memcpy(d->pt.reason + k, perr.msg, strnlen(perr.msg, sizeof d->pt.reason - (size_t)k - 1));
             d->pt.reason[sizeof d->pt.reason - 1] = '\0';
-            fill_point(e, NULL, &d->pt);
+            for (size_t k = 0; k < nt; k++) d->tv[k] = NAN;
+            if (nt) cal_fill(e, &d->pt, d->tv);
+            else fill_point(e, NULL, &d->pt);
             d->complete = 1;
             continue;
         }
@@ -1065,8 +1223,8 @@ static int eval_chunk(study_engine *e, const double *xs, size_t n, eeh_study_poi
         for (size_t j = 0; j < per_design; j++) {
             study_job *jb = &b.jobs[nj++];
             memset(jb, 0, sizeof *jb);
-            jb->kind = st->n_scen ? STUDY_JOB_SCENARIO : STUDY_JOB_DESIGN;
-            jb->index = st->n_scen ? (int)j : 0;
+            jb->kind = nt ? STUDY_JOB_TARGET : st->n_scen ? STUDY_JOB_SCENARIO : STUDY_JOB_DESIGN;
+            jb->index = nt || st->n_scen ? (int)j : 0;
             jb->flags = e->job_flags;
             jb->n_var = (int)nv;
             memcpy(jb->x, pt->x, nv * sizeof *xs);
@@ -1112,6 +1270,7 @@ static int eval_chunk(study_engine *e, const double *xs, size_t n, eeh_study_poi
             memcpy(x, pts[i].x, nv * sizeof *x);
             pts[i] = d->pt;
             if (!d->flushed) memcpy(pts[i].x, x, nv * sizeof *x);
+            else if (tv && nt) memcpy(tv + i * nt, d->tv, nt * sizeof *tv);
         }
     if (e->o.stop && *e->o.stop) e->stop = 1;
     progress(e);
@@ -1121,13 +1280,19 @@ static int eval_chunk(study_engine *e, const double *xs, size_t n, eeh_study_poi
     return stop;
 }
 
-int study_eval_batch(study_engine *e, const double *xs, size_t n, eeh_study_point *pts)
+int study_eval_fits(study_engine *e, const double *xs, size_t n, eeh_study_point *pts, double *tv)
 {
     size_t nv = e->st->n_var, c = chunk_designs(e);
     eeh_error berr = {0};
     int stop = 0;
-    for (size_t i = 0; i < n; i += c) stop = eval_chunk(e, xs + i * nv, n - i < c ? n - i : c, pts + i, &berr);
+    for (size_t i = 0; i < n; i += c)
+        stop = eval_chunk(e, xs + i * nv, n - i < c ? n - i : c, pts + i, tv ? tv + i * e->nt : NULL, &berr);
     return stop;
+}
+
+int study_eval_batch(study_engine *e, const double *xs, size_t n, eeh_study_point *pts)
+{
+    return study_eval_fits(e, xs, n, pts, NULL);
 }
 
 int study_eval_one(study_engine *e, const double *x, eeh_study_point *pt) { return study_eval_batch(e, x, 1, pt); }

@@ -51,6 +51,28 @@ typedef struct study_engine study_engine;
 eeh_status study_engine_create(study_engine **out, const eeh_study *st, const eeh_study_options *o,
                                const char *command, const char *figure2, double budget, eeh_error *err);
 void study_engine_destroy(study_engine *e);
+/* A calibration's engine (calibrate.c): a design is its n targets' jobs
+ * (STUDY_JOB_TARGET) on the backend of cal's runner; a record holds the
+ * fitted values (journal columns t:NAME, the v3 journal's checksums, write
+ * errors stop the study), pt.f = cost(cal, fitted) (NAN: the design fails),
+ * pt.feasible = every run kept contact and met the [constraint]s. Best =
+ * feasible first, then the lower cost. */
+typedef struct study_cal_spec {
+    const eeh_calibration *cal;
+    size_t n;                                /* targets, 1..EEH_CAL_MAX_TARGETS */
+    const char *name[EEH_CAL_MAX_TARGETS];   /* their names (journal columns; kept by the caller) */
+    double (*cost)(const eeh_calibration *cal, const double *fitted); /* 1; NAN if not finite */
+} study_cal_spec;
+eeh_status study_engine_create_cal(study_engine **out, const eeh_study *st, const eeh_study_options *o,
+                                   const char *command, const study_cal_spec *cal, eeh_error *err);
+/* study_eval_batch with a calibration's fitted values into tv (n x targets,
+ * NAN where a design failed or was not evaluated; tv may be NULL). */
+int study_eval_fits(study_engine *e, const double *xs, size_t n, eeh_study_point *pts, double *tv);
+/* model runs of the new designs, infeasible designs (new or resumed) */
+void study_engine_cal_counts(study_engine *e, long *runs, long *infeasible);
+/* every record (journal order = seq order) and its fitted values (n x
+ * targets), both malloc'ed (NULL and 0 when out of memory) */
+size_t study_engine_cal_all(study_engine *e, eeh_study_point **pts, double **tv);
 /* Evaluate the designs xs[0..n) (row-major n x n_var, variables' units,
  * already rounded) into pts[0..n), on the engine's backend (study/backend.h;
  * the options' backend, or a pool of [study] threads of the engine's own).
