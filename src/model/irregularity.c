@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "eeh/irregularity.h"
+#include "io/textline.h"
 
 #define PI 3.14159265358979323846
 
@@ -384,45 +385,12 @@ static int parse_row(const char *s, double *x, double *r)
 /* A header line is one whose first character cannot start a number. */
 static int looks_like_header(const char *s) { return !strchr("0123456789+-.", *s); }
 
-/* One line of at most EEH_IRREG_CSV_MAX_LINE bytes into buf (line end
- * LF, CRLF or CR removed). 1 = a line, 0 = end of file, -1 = error (message
- * in err). *bytes counts every byte read, for the size limit. */
+/* One line of at most EEH_IRREG_CSV_MAX_LINE bytes into buf: the line
+ * reader every CSV input shares (io/textline.h). */
 static int csv_line(FILE *f, const char *path, size_t lineno, char *buf, size_t *bytes, eeh_error *err)
 {
-    size_t n = 0;
-    int c, any = 0;
-    while ((c = getc_unlocked(f)) != EOF) { /* the caller holds the lock */
-        any = 1;
-        if (++*bytes > EEH_IRREG_CSV_MAX_BYTES) {
-            eeh_fail(err, EEH_E_INPUT, "%s:%zu: key 'irregularity.file': larger than %lu bytes (the limit of a profile)", path,
-                     lineno, (unsigned long)EEH_IRREG_CSV_MAX_BYTES);
-            return -1;
-        }
-        if (c == '\n') break;
-        if (c == '\r') {
-            int d = getc_unlocked(f);
-            if (d == '\n') ++*bytes;
-            else if (d != EOF) ungetc(d, f);
-            break;
-        }
-        if (c == '\0') {
-            eeh_fail(err, EEH_E_INPUT, "%s:%zu: key 'irregularity.file': line contains a NUL byte (not a text file?)",
-                     path, lineno);
-            return -1;
-        }
-        if (n == EEH_IRREG_CSV_MAX_LINE) {
-            eeh_fail(err, EEH_E_INPUT, "%s:%zu: key 'irregularity.file': line longer than %d characters", path, lineno,
-                     EEH_IRREG_CSV_MAX_LINE);
-            return -1;
-        }
-        buf[n++] = (char)c;
-    }
-    buf[n] = '\0';
-    if (c == EOF && ferror(f)) {
-        eeh_fail(err, EEH_E_IO, "%s: key 'irregularity.file': read error: %s", path, strerror(errno ? errno : EIO));
-        return -1;
-    }
-    return any ? 1 : 0;
+    return eeh_text_line(f, path, lineno, "key 'irregularity.file'", buf, EEH_IRREG_CSV_MAX_LINE, bytes,
+                         EEH_IRREG_CSV_MAX_BYTES, "a profile", err);
 }
 
 eeh_status eeh_irreg_csv_read(FILE *f, const char *path, double scale, double **xs, double **rs, size_t *count,

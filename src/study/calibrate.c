@@ -48,10 +48,12 @@
 #include "eeh/irregularity.h"
 #include "eeh/api.h"
 #include "eeh/report.h"
+#include "io/textline.h"
 #include "report/json.h"
 #include "study/backend.h"
 #include "study/internal.h"
 #include "study/overrides.h"
+#include "study/scenario.h"
 
 enum { T_VALUE, T_ARGMAX, T_ARGMIN, T_MAX, T_MIN };
 static const char *const kind_names[] = {"value", "argmax", "argmin", "max", "min"};
@@ -141,48 +143,82 @@ static char *next_field(char **p)
     return s;
 }
 
-/* A statistic of one column of a CSV trace (header row of names, "name
- * [unit]" allowed; then rows of numbers). */
+/* Limits of a measured trace (trace = CSV): characters in a line, bytes. */
+#define CAL_TRACE_MAX_LINE 65536
+#define CAL_TRACE_MAX_BYTES (1ul << 30)
+
+/* The fields of a comma-separated line (cut in place). */
+static size_t split_fields(char *line, char **f, size_t nmax)
+{
+    size_t k = 0;
+    for (char *p = line, *tok; (tok = next_field(&p));) {
+        if (k == nmax) return nmax + 1;
+        f[k++] = tok;
+    }
+    return k;
+}
+
+/* A statistic of one column of a CSV trace: a header row of names ("name
+ * [unit]" allowed), then rows of numbers with as many fields as the header;
+ * '#' comment and blank lines; LF, CRLF or CR line ends. Read with the
+ * line reader of every CSV input (io/textline.h: a NUL byte, an overlong
+ * line are refused with FILE:LINE), and a ragged row is refused too. */
 static eeh_status trace_stat(const char *path, const char *column, const char *stat, double *out, char *why, size_t nwhy)
 {
-    FILE *f = fopen(path, "r");
+    enum { MAXF = 4096 };
+    FILE *f = fopen(path, "rb");
     if (!f) return snprintf(why, nwhy, "cannot open %s: %s", path, strerror(errno)), EEH_E_IO;
-    char line[65536];
-    int col = -1;
-    if (fgets(line, sizeof line, f)) {
-        int k = 0;
-        for (char *p = line, *tok; (tok = next_field(&p)); k++) {
-            while (*tok == ' ') tok++;
-            size_t len = strcspn(tok, "[");
-            while (len && tok[len - 1] == ' ') len--;
-            if (strlen(column) == len && !strncmp(tok, column, len)) {
-                col = k;
-                break;
-            }
-        }
+    char *line = malloc(CAL_TRACE_MAX_LINE + 1);
+    char **fld = malloc((MAXF + 1) * sizeof *fld);
+    if (!line || !fld) {
+        free(line), free(fld), fclose(f);
+        return snprintf(why, nwhy, "out of memory"), EEH_E_NOMEM;
     }
-    if (col < 0) {
-        fclose(f);
-        snprintf(why, nwhy, "%s has no column '%s' in its header row", path, column);
-        return EEH_E_INPUT;
-    }
+    size_t lineno = 0, bytes = 0, nhead = 0, col = 0;
+    int have_head = 0, got;
     double n = 0, sum = 0, sum2 = 0, mx = -INFINITY, mn = INFINITY, amx = 0;
-    int row = 1;
-    while (fgets(line, sizeof line, f)) {
-        row++;
-        if (line[0] == '\n' || line[0] == '\r' || line[0] == '#') continue;
-        char *p = line, *tok = NULL;
-        for (int k = 0; k <= col && (tok = next_field(&p)); k++) {}
+    eeh_status rs = EEH_OK;
+    eeh_error e = {0};
+    flockfile(f);
+    while (!rs && (got = eeh_text_line(f, path, ++lineno, "trace", line, CAL_TRACE_MAX_LINE, &bytes, CAL_TRACE_MAX_BYTES,
+                                       "a trace", &e)) > 0) {
+        if (line[0] == '\0' || line[0] == '#') continue;
+        size_t nf = split_fields(line, fld, MAXF);
+        if (nf > MAXF) {
+            rs = EEH_E_INPUT, snprintf(why, nwhy, "%s:%zu: more than %d columns", path, lineno, MAXF);
+            break;
+        }
+        if (!have_head) {
+            have_head = 1, nhead = nf, col = nf;
+            for (size_t k = 0; k < nf && col == nf; k++) {
+                char *tok = fld[k];
+                while (*tok == ' ') tok++;
+                size_t len = strcspn(tok, "[");
+                while (len && tok[len - 1] == ' ') len--;
+                if (strlen(column) == len && !strncmp(tok, column, len)) col = k;
+            }
+            if (col == nf) rs = EEH_E_INPUT, snprintf(why, nwhy, "%s has no column '%s' in its header row", path, column);
+            continue;
+        }
+        if (nf != nhead) {
+            rs = EEH_E_INPUT;
+            snprintf(why, nwhy, "%s:%zu: a row of %zu fields, the header has %zu (a ragged row)", path, lineno, nf, nhead);
+            break;
+        }
         double v;
-        if (!tok || !parse_num(tok, &v)) {
-            fclose(f);
-            snprintf(why, nwhy, "%s:%d: column '%s' is not a finite number", path, row, column);
-            return EEH_E_INPUT;
+        if (!parse_num(fld[col], &v)) {
+            rs = EEH_E_INPUT, snprintf(why, nwhy, "%s:%zu: column '%s' is not a finite number", path, lineno, column);
+            break;
         }
         n++, sum += v, sum2 += v * v;
         mx = fmax(mx, v), mn = fmin(mn, v), amx = fmax(amx, fabs(v));
     }
+    funlockfile(f);
     fclose(f);
+    free(line), free(fld);
+    if (!rs && got < 0) rs = e.status ? e.status : EEH_E_INPUT, snprintf(why, nwhy, "%s", e.msg);
+    if (rs) return rs;
+    if (!have_head) return snprintf(why, nwhy, "%s has no column '%s' in its header row", path, column), EEH_E_INPUT;
     if (n < 1) return snprintf(why, nwhy, "%s: no data rows", path), EEH_E_INPUT;
     double mean = sum / n;
     if (!strcmp(stat, "rms")) *out = sqrt(sum2 / n);
@@ -229,6 +265,9 @@ static eeh_status target_done(eeh_calibration *c, cal_target *t, const tseen *s,
     } else {
         snprintf(t->source, sizeof t->source, "given");
     }
+    if (!isfinite(st->trains_per_day) && (!strcmp(t->figure, "energy_per_day") || !strcmp(t->figure, "power_day_mean")))
+        return study_entry_fail(file, s->figure, err, "%s needs [traffic] trains_per_day = N (trains per day over the "
+                                "harvester); add it to the problem", t->figure);
     const eeh_problem_entry *ve = s->value ? s->value : s->trace;
     if (t->log_res && !(t->value > 0))
         return study_entry_fail(file, ve, err, "scale = log needs a target value > 0 (got %g)", t->value);
@@ -394,6 +433,20 @@ eeh_status eeh_calibration_load(eeh_calibration **out, const char *path, eeh_err
     memset(seen, 0, sizeof seen);
     for (size_t i = 0; !s && i < pb.n_extra; i++) {
         const eeh_problem_entry *en = &pb.extra[i];
+        /* what a calibration does not use is refused, never ignored:
+         * scenarios (a target's set = list is its operating point; give
+         * one target per scenario) and an objective (the cost is the sum
+         * of squared residuals); [traffic] is used (energy_per_day) */
+        if (!strncmp(en->section, "scenario ", 9) || !strcmp(en->section, "scenarios")) {
+            s = study_entry_fail(file, en, err, "a calibration has no scenarios: give each operating point its own "
+                                 "[target NAME] with set = KEY=VALUE; ...");
+            break;
+        }
+        if (!strcmp(en->section, "objective")) {
+            s = study_entry_fail(file, en, err, "a calibration ([target NAME] sections) has no objective: its cost is "
+                                 "the sum of squared target residuals; remove [objective]");
+            break;
+        }
         if (!strcmp(en->section, "calibrate")) {
             s = calibrate_entry(c, en, file, err);
             continue;
@@ -583,6 +636,7 @@ static eeh_status figure_at(tctx *c, const eeh_params *p, double *v)
     c->runs++;
     if (c->eval) rs = c->eval(c->user, p, &s, &c->err);
     else rs = eeh_evaluate(c->ev, p, NULL, &s, &c->err);
+    if (!rs) study_scen_traffic(c->st, &s); /* [traffic]: energy_per_day, power_day_mean */
     if (!rs) rs = run_feasibility(c, &s);
     if (rs) return rs;
     eeh_summary_get(&s, c->t->figure, v, NULL);
@@ -1363,6 +1417,7 @@ static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, c
     snprintf(path, sizeof path, "%s/calibration.json", o->out_dir);
     eeh_status s = eeh_commit_open(&g, path, &fj, err);
     json_t *root = s ? NULL : report_json(c, o, r);
+    if (root) study_problem_where(json_object_get(root, "problem"), o->out_dir); /* `eeh check` from anywhere */
     if (!s) s = root ? eeh_json_write(fj, root, err) : eeh_fail(err, EEH_E_NOMEM, "out of memory");
     json_decref(root);
     snprintf(path, sizeof path, "%s/calibration.md", o->out_dir);
@@ -1493,11 +1548,11 @@ static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, c
 
 static double jnum(json_t *v) { return json_is_number(v) ? json_number_value(v) : NAN; }
 
-eeh_status study_calibration_check(json_t *root, const char *report_json, FILE *out, int *pass, eeh_error *err)
+eeh_status study_calibration_check(json_t *root, const char *report_json, const char *path, FILE *out, int *pass,
+                                   eeh_error *err)
 {
     *pass = 0;
     json_t *pb = json_object_get(root, "problem");
-    const char *path = json_string_value(json_object_get(pb, "path"));
     const char *hash = json_string_value(json_object_get(pb, "hash"));
     json_t *params = json_object_get(root, "parameters");
     if (!path || !path[0] || !hash || !json_is_object(params))

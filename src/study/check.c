@@ -128,8 +128,10 @@ eeh_status study_report_read(const char *name, const char *buf, size_t len, stud
     json_t *fo = json_object_get(opt, "objective");
     json_t *fig = json_object_get(fo, "figure"), *val = json_object_get(fo, "value");
     if (!json_is_object(root) || !cmd || strcmp(cmd, "optimize"))
-        s = eeh_fail(err, EEH_E_INPUT, "%s: not an `eeh optimize` report (its \"command\" is %s%s%s)", name,
-                     cmd ? "'" : "", cmd ? cmd : jkind(json_object_get(root, "command")), cmd ? "'" : "");
+        s = eeh_fail(err, EEH_E_INPUT,
+                     "%s: not an `eeh optimize` report (its \"command\" is %s%s%s); `eeh check` checks the reports of "
+                     "`eeh optimize` (report.json) and `eeh calibrate` (calibration.json) only",
+                     name, cmd ? "'" : "", cmd ? cmd : jkind(json_object_get(root, "command")), cmd ? "'" : "");
     else if (!path || !hash)
         s = eeh_fail(err, EEH_E_INPUT, "%s: problem.%s is %s: expected a string", name, !path ? "path" : "hash",
                      jkind(json_object_get(pb, !path ? "path" : "hash")));
@@ -216,7 +218,8 @@ static void dir_of(const char *path, char *out, size_t n)
  * two (older ones), that path relative to each folder above the report.
  * The first candidate whose bytes have the report's hash wins; one that
  * exists with another hash is "changed"; none is "not found". */
-static eeh_status find_problem(const char *report, const study_report_ref *ref, char *found, size_t n, eeh_error *err)
+static eeh_status find_problem(const char *report, const study_report_ref *ref, const char *command, char *found,
+                               size_t n, eeh_error *err)
 {
     if (!ref->path[0]) {
         found[0] = '\0'; /* the built-in problem */
@@ -264,10 +267,41 @@ static eeh_status find_problem(const char *report, const study_report_ref *ref, 
         if (!changed) changed = cand[i], snprintf(now, sizeof now, "%s", h);
     }
     if (changed)
-        return eeh_fail(err, EEH_E_INPUT, "%s: problem %s changed since the report (hash %s, report %s); re-run `eeh optimize`",
-                        report, changed, now, ref->hash);
+        return eeh_fail(err, EEH_E_INPUT, "%s: problem %s changed since the report (hash %s, report %s); re-run `eeh %s`",
+                        report, changed, now, ref->hash, command);
     return eeh_fail(err, EEH_E_INPUT, "%s: problem file '%s' not found (looked relative to the report, at its absolute path, "
                     "and from here)", report, ref->from_report[0] ? ref->from_report : ref->path);
+}
+
+/* The problem reference of a calibration report (problem.path, hash,
+ * from_report, absolute, set); the rest is calibrate.c's to check. */
+static eeh_status calibration_ref(const char *name, json_t *root, study_report_ref *ref, eeh_error *err)
+{
+    json_t *pb = json_object_get(root, "problem");
+    const char *path = json_string_value(json_object_get(pb, "path"));
+    const char *hash = json_string_value(json_object_get(pb, "hash"));
+    const char *rel = json_string_value(json_object_get(pb, "from_report"));
+    const char *abs = json_string_value(json_object_get(pb, "absolute"));
+    json_t *sets = json_object_get(pb, "set");
+    eeh_status s = EEH_OK;
+    if (!path || !path[0] || !hash)
+        s = eeh_fail(err, EEH_E_INPUT, "%s: not an `eeh calibrate` report (needs problem.path, problem.hash, parameters)",
+                     name);
+    else if (sets && !json_is_array(sets))
+        s = eeh_fail(err, EEH_E_INPUT, "%s: problem.set: expected an array of \"KEY=VALUE\" strings (the --set list)", name);
+    else if (json_array_size(sets) > STUDY_MAX_SETS)
+        s = eeh_fail(err, EEH_E_INPUT, "%s: problem.set has %zu assignments; at most %d", name, json_array_size(sets),
+                     STUDY_MAX_SETS);
+    for (size_t k = 0; !s && k < json_array_size(sets); k++) {
+        const char *a = json_string_value(json_array_get(sets, k));
+        if (!a) s = eeh_fail(err, EEH_E_INPUT, "%s: problem.set[%zu]: expected a \"KEY=VALUE\" string", name, k);
+        else s = copy_str(ref->sets[ref->n_sets++], sizeof ref->sets[0], a, name, "an entry of problem.set", err);
+    }
+    if (!s) s = copy_str(ref->path, sizeof ref->path, path, name, "problem.path", err);
+    if (!s) s = copy_str(ref->hash, sizeof ref->hash, hash, name, "problem.hash", err);
+    if (!s && rel) s = copy_str(ref->from_report, sizeof ref->from_report, rel, name, "problem.from_report", err);
+    if (!s && abs) s = copy_str(ref->absolute, sizeof ref->absolute, abs, name, "problem.absolute", err);
+    return s;
 }
 
 static int row(FILE *out, const char *what, double expected, double got, double tol)
@@ -289,7 +323,14 @@ eeh_status eeh_study_check(const char *report_json, FILE *out, int *pass, eeh_er
     const char *cmd = root ? json_string_value(json_object_get(root, "command")) : NULL;
     if (cmd && !strcmp(cmd, "calibrate")) {
         free(data);
-        s = study_calibration_check(root, report_json, out, pass, err);
+        /* the problem found as for an optimize report (relative to the
+         * report, its absolute path, as recorded): from any directory */
+        study_report_ref *ref = calloc(1, sizeof *ref);
+        char path[EEH_PATH_LEN * 2];
+        s = ref ? calibration_ref(report_json, root, ref, err) : eeh_fail(err, EEH_E_NOMEM, "out of memory");
+        if (!s) s = find_problem(report_json, ref, "calibrate", path, sizeof path, err);
+        free(ref);
+        if (!s) s = study_calibration_check(root, report_json, path, out, pass, err);
         json_decref(root);
         return s;
     }
@@ -299,7 +340,7 @@ eeh_status eeh_study_check(const char *report_json, FILE *out, int *pass, eeh_er
     free(data);
     if (s) return s;
     char path[EEH_PATH_LEN * 2];
-    if ((s = find_problem(report_json, &ref, path, sizeof path, err))) return s;
+    if ((s = find_problem(report_json, &ref, "optimize", path, sizeof path, err))) return s;
     eeh_study st;
     s = eeh_study_load(&st, path[0] ? path : NULL, err);
     for (size_t k = 0; !s && k < ref.n_sets; k++) s = eeh_study_set(&st, ref.sets[k], err); /* the report's --set list */

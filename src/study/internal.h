@@ -143,6 +143,11 @@ uint64_t study_problem_hash(const void *data, size_t n, const char *parameter_se
 /* A report's problem.set: the --set list in order (eeh_study_options.sets),
  * only when there is one; `eeh check` re-applies it. */
 void study_json_sets(json_t *problem, const eeh_study_options *o);
+/* Where the problem is, for `eeh check` from any directory (report.c):
+ * besides problem.path (as given, relative to where the study ran),
+ * problem.from_report (relative to the report's folder dir) and
+ * problem.absolute, for a problem file that still resolves. */
+void study_problem_where(json_t *problem, const char *dir);
 
 /* Where a study's evaluations ran, from its counts (eeh_study_counts:
  * backend, workers, job_time): the reports' "backend" object {"name":
@@ -198,8 +203,10 @@ int study_point_better(const eeh_study *st, const eeh_study_point *a, const eeh_
 /* NLopt bounds [0, 1]^n, per-variable xtol from xtol_rel, ftol_rel,
  * maxeval and the rest of maxtime after `elapsed` s (optimize and calibrate). */
 void study_nlopt_set(nlopt_opt opt, const eeh_study *st, int maxeval, double ftol_rel, double elapsed);
-/* `eeh check` of a calibration report (root: the parsed calibration.json). */
-eeh_status study_calibration_check(json_t *root, const char *report_json, FILE *out, int *pass, eeh_error *err);
+/* `eeh check` of a calibration report (root: the parsed calibration.json;
+ * problem: its problem file, found by check.c). */
+eeh_status study_calibration_check(json_t *root, const char *report_json, const char *problem, FILE *out, int *pass,
+                                   eeh_error *err);
 
 /* ---- monotonic clock ---- */
 double study_now(void);

@@ -81,7 +81,7 @@ static int relpath(const char *from, const char *to, char *out, size_t n)
  * (as given, relative to where the study ran), "from_report" (relative to
  * the report's directory) and "absolute". Only for a problem file that
  * still resolves. */
-static void problem_where(json_t *pb, const char *dir)
+void study_problem_where(json_t *pb, const char *dir)
 {
     const char *path = json_string_value(json_object_get(pb, "path"));
     if (!path || !path[0]) return;
@@ -97,7 +97,7 @@ static void problem_where(json_t *pb, const char *dir)
 static eeh_status rep_json(report *r, const char *name, json_t *root)
 {
     FILE *fp;
-    if (root) problem_where(json_object_get(root, "problem"), r->dir);
+    if (root) study_problem_where(json_object_get(root, "problem"), r->dir);
     eeh_status s = root ? rep_open(r, name, &fp) : eeh_fail(r->err, EEH_E_NOMEM, "out of memory");
     if (!s && (s = eeh_json_write(fp, root, r->err))) eeh_commit_blame(&r->g, fp, r->err);
     json_decref(root);

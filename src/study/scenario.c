@@ -456,7 +456,7 @@ eeh_status study_scen_params(const study_scen *sc, size_t j, const eeh_params *p
     return s;
 }
 
-static void traffic(const eeh_study *st, eeh_summary *s)
+void study_scen_traffic(const eeh_study *st, eeh_summary *s)
 {
     if (!isfinite(st->trains_per_day) || !isfinite(s->energy)) return;
     s->energy_per_day = st->trains_per_day * s->energy;
@@ -466,7 +466,7 @@ static void traffic(const eeh_study *st, eeh_summary *s)
 eeh_status study_scen_job(const study_scen *sc, eeh_evaluator *ev, const eeh_params *p, eeh_summary *s, eeh_error *err)
 {
     eeh_status r = sc->eval ? sc->eval(sc->user, p, s, err) : eeh_evaluate(ev, p, NULL, s, err);
-    if (r == EEH_OK) traffic(sc->st, s);
+    if (r == EEH_OK) study_scen_traffic(sc->st, s);
     return r;
 }
 

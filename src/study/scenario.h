@@ -55,6 +55,10 @@ size_t study_scen_count(const study_scen *sc); /* st->n_scen */
 eeh_status study_scen_job(const study_scen *sc, eeh_evaluator *ev, const eeh_params *p, eeh_summary *s, eeh_error *err);
 /* Reduce per-scenario summaries into s: each figure with its aggregate. */
 void study_scen_reduce(const eeh_study *st, const eeh_summary *per, eeh_summary *s);
+/* The [traffic] figures of one run's summary (energy_per_day,
+ * power_day_mean from st->trains_per_day; nothing without [traffic]):
+ * the scenario jobs', and each run of a calibration target. */
+void study_scen_traffic(const eeh_study *st, eeh_summary *s);
 /* The parameters of scenario j for the design parameters p. */
 eeh_status study_scen_params(const study_scen *sc, size_t j, const eeh_params *p, eeh_params *out, eeh_error *err);
 
