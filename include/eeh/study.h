@@ -312,6 +312,7 @@ const eeh_study *eeh_calibration_study(const eeh_calibration *c);
 size_t eeh_calibration_n_targets(const eeh_calibration *c);
 const char *eeh_calibration_target_name(const eeh_calibration *c, size_t i);
 double eeh_calibration_target_value(const eeh_calibration *c, size_t i); /* target's unit; NAN if i is out of range */
+double eeh_calibration_target_weight(const eeh_calibration *c, size_t i); /* 1 (0: reported, not fitted); NAN if out of range */
 /* `--set KEY=VALUE` on the calibration's base parameters, like
  * eeh_study_set (folded into the problem hash; design variables refused),
  * and also refused for a key a target searches (argmax = KEY, ...). A

@@ -292,19 +292,28 @@ static int calibrate(const eeh_cli_study *a, eeh_study_options *o)
         return eeh_cli_error(&err);
     }
     if (o->quiet) {
-        /* --quiet: nothing on success, as the other studies; no fit is still said on stderr */
-        if (!r->found) fprintf(stderr, "eeh calibrate: no successful evaluation; report in %s/\n", dir);
+        /* --quiet: nothing on success, as the other studies (no design at all
+         * is an error, reported above; only a stop before the first can
+         * leave nothing) */
     } else if (r->found) {
         printf("calibrated%s%s:", r->confirmed ? " (two-way confirmed)" : "", r->best.feasible ? "" : " (infeasible: contact lost or a constraint broken)");
         for (size_t i = 0; i < st->n_var; i++)
             printf("%s %s = %.8g%s%s", i ? "," : "", st->var[i].key, r->best.x[i], unit_of(st->var[i].key)[0] ? " " : "",
                    unit_of(st->var[i].key));
         printf("; cost = %.6g\n", r->best.cost);
-        printf("  %-24s %-14s %-14s %s\n", "target", "value", "fitted", "residual");
-        for (size_t k = 0; k < eeh_calibration_n_targets(c); k++)
-            printf("  %-24s %-14.6g %-14.6g %+.4f\n", eeh_calibration_target_name(c, k), eeh_calibration_target_value(c, k), r->best.fitted[k], r->best.residual[k]);
+        printf("  %-24s %-14s %-14s %-10s %s\n", "target", "value", "fitted", "error", "residual");
+        for (size_t k = 0; k < eeh_calibration_n_targets(c); k++) {
+            /* a weight-0 target is reported, not fitted: its miss is in the
+             * error column, its residual (0, it adds nothing) is not shown */
+            double v = eeh_calibration_target_value(c, k), miss = 100 * (r->best.fitted[k] / v - 1);
+            char res[32], er[32];
+            if (eeh_calibration_target_weight(c, k) > 0) snprintf(res, sizeof res, "%+.4f", r->best.residual[k]);
+            else snprintf(res, sizeof res, "report only");
+            snprintf(er, sizeof er, "%+.1f %%", miss);
+            printf("  %-24s %-14.6g %-14.6g %-10s %s\n", eeh_calibration_target_name(c, k), v, r->best.fitted[k], er, res);
+        }
     } else {
-        printf("no successful evaluation\n");
+        printf("no design evaluated (stopped before the first)\n");
     }
     if (!o->quiet)
         printf("%ld designs evaluated (%ld from the journal, %ld cache hits, %ld failed, %ld infeasible), %ld model runs, "

@@ -86,6 +86,7 @@ const eeh_study *eeh_calibration_study(const eeh_calibration *c) { return &c->st
 size_t eeh_calibration_n_targets(const eeh_calibration *c) { return c->n; }
 const char *eeh_calibration_target_name(const eeh_calibration *c, size_t i) { return i < c->n ? c->t[i].name : NULL; }
 double eeh_calibration_target_value(const eeh_calibration *c, size_t i) { return i < c->n ? c->t[i].value : NAN; }
+double eeh_calibration_target_weight(const eeh_calibration *c, size_t i) { return i < c->n ? c->t[i].weight : NAN; }
 void eeh_calibration_free(eeh_calibration *c) { free(c); }
 
 eeh_status eeh_calibration_set(eeh_calibration *c, const char *assignment, eeh_error *err)
@@ -438,8 +439,8 @@ eeh_status eeh_calibration_load(eeh_calibration **out, const char *path, eeh_err
          * one target per scenario) and an objective (the cost is the sum
          * of squared residuals); [traffic] is used (energy_per_day) */
         if (!strncmp(en->section, "scenario ", 9) || !strcmp(en->section, "scenarios")) {
-            s = study_entry_fail(file, en, err, "a calibration has no scenarios: give each operating point its own "
-                                 "[target NAME] with set = KEY=VALUE; ...");
+            s = study_entry_fail(file, en, err, "a calibration has no scenarios (a target's set = KEY=VALUE list is its "
+                                 "operating point: give one [target NAME] per scenario); remove the section");
             break;
         }
         if (!strcmp(en->section, "objective")) {
@@ -784,6 +785,7 @@ typedef struct octx {
     nlopt_opt opt;
     double worst;
     int have_worst, stopped;
+    int timed;                /* the search: [study] maxtime ends it (a design is not begun after it) */
     eeh_calibration_fit best; /* best of the current start */
     int have_best;
 } octx;
@@ -792,6 +794,13 @@ static double outer_cb(unsigned n, const double *u, double *grad, void *data)
 {
     (void)grad;
     octx *c = data;
+    const eeh_study *st = c->e->st;
+    if (c->timed && st->maxtime > 0 && study_elapsed(c->e->e) >= st->maxtime) {
+        /* as optimize: maxtime is the search's budget, not an interrupt */
+        c->stopped = 1;
+        nlopt_force_stop(c->opt);
+        return HUGE_VAL;
+    }
     double x[EEH_STUDY_MAX_VARS];
     for (unsigned i = 0; i < n; i++) x[i] = study_u_to_x(&c->e->st->var[i], u[i]);
     eeh_calibration_fit f;
@@ -843,6 +852,7 @@ static void search(cal_engine *e)
     octx c;
     memset(&c, 0, sizeof c);
     c.e = e;
+    c.timed = 1;
     for (int k = 0; k < st->starts && !c.stopped; k++) {
         nlopt_srand((unsigned long)(st->seed + (uint64_t)k));
         if (k == 0) {
@@ -1038,6 +1048,10 @@ static eeh_status no_success(const eeh_calibration *c, const eeh_study_point *al
     const eeh_study_point *f = NULL;
     for (size_t i = 0; i < n && !f; i++)
         if (!all[i].ok) f = &all[i];
+    if (!n && c->st.maxtime > 0)
+        return eeh_fail(err, EEH_E_SOLVER, "%s: no successful evaluation (no design evaluated: [study] maxtime = %g s was "
+                        "spent before the first); no report written", c->st.path[0] ? c->st.path : "(built-in problem)",
+                        c->st.maxtime);
     return eeh_fail(err, EEH_E_SOLVER, "%s: no successful evaluation (%ld failed%s%.0ld%s%s); no report written",
                     c->st.path[0] ? c->st.path : "(built-in problem)", failed, f ? "; the first, evaluation " : "",
                     f ? f->seq : 0L, f ? ": " : "", f ? f->reason : "");
@@ -1307,6 +1321,9 @@ static json_t *report_json(const eeh_calibration *c, const eeh_study_options *op
         size_t n = st->n_var;
         json_t *se = json_object(), *jac = json_array(), *svs = json_array(), *dirs = json_array(), *ns = json_array();
         json_object_set_new(se, "at", json_string(r->confirmed ? "search optimum (search coupling)" : "optimum"));
+        json_object_set_new(se, "evaluation", json_integer(r->sensitivity_at));
+        if (r->sensitivity_at != r->search_best.seq) /* the rounds ran out: the differences found the fit */
+            json_object_set_new(se, "note", json_string("taken at an earlier design: its differences found the fit"));
         json_object_set_new(se, "coordinates", json_string("u: fraction of each variable's search range (log10 range for log scale)"));
         json_object_set_new(se, "fd_step", json_real(r->fd_step));
         for (size_t i = 0; i < c->n; i++) {
@@ -1401,7 +1418,8 @@ static void md_targets(FILE *md, study_md *t, const eeh_calibration *c, const ee
         study_md_cell(t, "%+.1f %%", 100 * (f->fitted[k] / tg->value - 1));
         if (tg->weight > 0) study_md_cell(t, "%g%s", tg->weight, tg->log_res ? " (log)" : "");
         else study_md_cell(t, "0 (reported, not fitted)");
-        study_md_cell(t, "%+.4f", f->residual[k]);
+        if (tg->weight > 0) study_md_cell(t, "%+.4f", f->residual[k]);
+        else study_md_cell(t, "report only");
     }
     mdput(md, t);
 }
@@ -1475,6 +1493,10 @@ static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, c
         fprintf(md, "## Local sensitivity\n\nAt the %s, in u = the fraction of each variable's search range "
                     "(of its log10 range for log scale); central differences, step %g.\n\n",
                 r->confirmed ? "search optimum (search coupling)" : "optimum", r->fd_step);
+        if (r->sensitivity_at != r->search_best.seq)
+            fprintf(md, "Taken at evaluation %ld: its differences found the fit (evaluation %ld) after %d rounds of "
+                        "differences, each moving to the best design they found.\n\n",
+                    r->sensitivity_at, r->search_best.seq, SENS_ROUNDS);
         t->ncols = n + 1;
         study_md_cell(t, "d residual / d u");
         for (size_t j = 0; j < n; j++) study_md_cell(t, "%s", st->var[j].key);
