@@ -14,7 +14,14 @@
  * records are compared without their seq (and so checksum) columns: with
  * two threads, the order in which the two starts' designs are numbered is
  * the scheduler's too; the set of designs and their values is not.
- * Also: a second study on the same --out while the first runs is refused. */
+ * Also: a second study on the same --out while the first runs is refused.
+ *
+ * `eeh calibrate` the same way (issue 20 item 2: calibrate on the engine's
+ * journal): an analytic calibration (three targets, two starts of CRS2 +
+ * SBPLX, ~1400 designs, ~0.8 s), 20 seeded kills (seed 8) and --resume:
+ * calibrate evaluates one design at a time (its targets are the batch), so
+ * the resumed journal is the uninterrupted one byte for byte, and the fit
+ * (parameters, cost) bit for bit. */
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -31,18 +38,29 @@ static const char *text = "[run]\nkind = analytic\n"
                           "[study]\nalgorithm = GN_CRS2_LM\nlocal = LN_SBPLX\nmaxeval = 4000\nlocal_maxeval = 1000\n"
                           "starts = 8\nthreads = 2\nseed = 11\nslice_points = 0\n";
 
-static pid_t start(const char *prob, const char *dir, int resume)
+static const char *cal_text = "[run]\nkind = analytic\n"
+                              "[variable analytic.x]\nlower = -3\nupper = 3\n"
+                              "[variable analytic.y]\nlower = -3\nupper = 3\n"
+                              "[target a]\nfigure = analytic_f\nvalue = 3\n"
+                              "[target b]\nfigure = analytic_q\nvalue = 0.5\n"
+                              "[target c]\nfigure = analytic_f\nset = analytic.s=0.5\nvalue = 4\n"
+                              "[study]\nalgorithm = GN_CRS2_LM\nlocal = LN_SBPLX\nmaxeval = 3000\nlocal_maxeval = 1000\n"
+                              "starts = 2\nthreads = 2\nseed = 11\n";
+
+static pid_t start_cmd(const char *command, const char *prob, const char *dir, int resume)
 {
     pid_t pid = fork();
     ck_assert_int_ge(pid, 0);
     if (pid == 0) {
         if (!freopen("/dev/null", "w", stdout)) _exit(98);
-        if (resume) execl(EEH_BIN, EEH_BIN, "optimize", prob, "--out", dir, "--quiet", "--resume", (char *)NULL);
-        else execl(EEH_BIN, EEH_BIN, "optimize", prob, "--out", dir, "--quiet", (char *)NULL);
+        if (resume) execl(EEH_BIN, EEH_BIN, command, prob, "--out", dir, "--quiet", "--resume", (char *)NULL);
+        else execl(EEH_BIN, EEH_BIN, command, prob, "--out", dir, "--quiet", (char *)NULL);
         _exit(99);
     }
     return pid;
 }
+
+static pid_t start(const char *prob, const char *dir, int resume) { return start_cmd("optimize", prob, dir, resume); }
 
 static int finish(pid_t pid)
 {
@@ -189,6 +207,58 @@ START_TEST(killed_twenty_times_then_resumed)
 }
 END_TEST
 
+START_TEST(calibrate_killed_twenty_times_then_resumed)
+{
+    char prob[512], full[512], part[512], jfull[600], jpart[600], cmd[1200];
+    tmp_file(prob, sizeof prob, "crash_cal.ini", cal_text);
+    tmp_dir(full, sizeof full, "crash_cal_full");
+    tmp_dir(part, sizeof part, "crash_cal_part");
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' '%s'", full, part);
+    ck_assert_int_eq(system(cmd), 0);
+    snprintf(jfull, sizeof jfull, "%s/journal-calibrate.tsv", full);
+    snprintf(jpart, sizeof jpart, "%s/journal-calibrate.tsv", part);
+    int ws = finish(start_cmd("calibrate", prob, full, 0));
+    ck_assert_msg(WIFEXITED(ws) && WEXITSTATUS(ws) == 0, "uninterrupted run: status %d", ws);
+    long total = fsize(jfull);
+    char *jf = slurp(jfull);
+    long header = (long)(strchr(strchr(jf, '\n') + 1, '\n') - jf) + 1;
+    eeh_rng rng;
+    eeh_rng_seed(&rng, 8);
+    int kills = 0, resumes = 0;
+    for (int k = 0; k < 20; k++) {
+        long target = header + (long)((double)(total - header) * (k + eeh_rng_uniform(&rng)) / 21.0);
+        if (fsize(jpart) >= target) continue;
+        pid_t pid = start_cmd("calibrate", prob, part, resumes++ > 0 || fsize(jpart) > 0);
+        int exited = 0;
+        while (fsize(jpart) < target) {
+            if (waitpid(pid, &ws, WNOHANG) == pid) {
+                exited = 1;
+                break;
+            }
+            struct timespec ts = {0, 50000};
+            nanosleep(&ts, NULL);
+        }
+        ck_assert_msg(!exited, "run %d ended (status %d) before the journal reached byte %ld", k, ws, target);
+        kill(pid, SIGKILL);
+        ws = finish(pid);
+        if (WIFSIGNALED(ws) && WTERMSIG(ws) == SIGKILL) kills++;
+    }
+    ck_assert_int_ge(kills, 15);
+    ws = finish(start_cmd("calibrate", prob, part, 1));
+    ck_assert_msg(WIFEXITED(ws) && WEXITSTATUS(ws) == 0, "final resume: status %d", ws);
+    char *jp = slurp(jpart);
+    ck_assert_msg(!strcmp(jf, jp), "the resumed journal differs from the uninterrupted one");
+    free(jf), free(jp);
+    json_t *a = load_json(full, "calibration.json"), *b = load_json(part, "calibration.json");
+    ck_assert(!json_is_true(json_object_get(b, "interrupted")));
+    ck_assert(json_number_value(json_object_get(a, "cost")) == json_number_value(json_object_get(b, "cost")));
+    ck_assert(json_equal(json_object_get(a, "parameters"), json_object_get(b, "parameters")));
+    ck_assert(json_equal(json_object_get(a, "targets"), json_object_get(b, "targets")));
+    ck_assert(json_equal(json_object_get(a, "history"), json_object_get(b, "history")));
+    json_decref(a), json_decref(b);
+}
+END_TEST
+
 START_TEST(two_studies_on_one_out)
 {
     /* the second `eeh optimize --out SAME`, started while the first runs, is
@@ -237,6 +307,7 @@ int main(void)
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, killed_twenty_times_then_resumed);
     tcase_add_test(tc, two_studies_on_one_out);
+    tcase_add_test(tc, calibrate_killed_twenty_times_then_resumed);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
