@@ -1,5 +1,8 @@
 /* fuzz_journal.c: libFuzzer target for the study journal reader
- * (study_journal_parse, what `--resume` runs on journal-COMMAND.tsv).
+ * (study_journal_parse, what `--resume` runs on journal-COMMAND.tsv), for
+ * a study's journal and for a calibration's (journal-calibrate.tsv: fitted
+ * values instead of the summary figures, status ok|infeasible|failed):
+ * every input is read by both.
  *
  * Build: CC=clang cmake -S . -B build-fuzz -DEEH_FUZZ=ON && cmake --build build-fuzz --target fuzz_journal
  * Run:   build-fuzz/fuzz/fuzz_journal -max_total_time=30 fuzz/corpus-journal
@@ -8,7 +11,10 @@
  * kept end at a line end; every complete record line is either loaded or
  * counted bad (none lost, none taken twice); every loaded design is finite
  * and distinct; and reading just the kept bytes loads the same records
- * with nothing cut (what resume leaves in the file reads back the same). */
+ * with nothing cut (what resume leaves in the file reads back the same);
+ * a calibration's loaded design has a finite cost unless it failed, and is
+ * feasible only if it did not. */
+#define _XOPEN_SOURCE 700 /* mkdtemp (fuzz_study_problem.h) */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -17,13 +23,15 @@
 #include "fuzz_study_problem.h"
 #include "study/internal.h"
 
-static long parse(const uint8_t *data, size_t size, study_journal_scan *js, eeh_study_point **pts, size_t *n)
+static long parse(int cal, const uint8_t *data, size_t size, study_journal_scan *js, eeh_study_point **pts, size_t *n)
 {
     study_engine *e;
     eeh_error err = {0};
     eeh_study_options o = {0};
     o.quiet = 1;
-    if (study_engine_create(&e, fuzz_study(), &o, "optimize", NULL, 0, &err)) abort();
+    if (cal ? study_cal_engine(&e, fuzz_calibration(), NULL, &o, "calibrate", &err)
+            : study_engine_create(&e, fuzz_study(), &o, "optimize", NULL, 0, &err))
+        abort();
     eeh_status s = study_journal_parse(e, "fuzz.tsv", (const char *)data, size, js, &err);
     long resumed = -1;
     if (s) {
@@ -37,13 +45,13 @@ static long parse(const uint8_t *data, size_t size, study_journal_scan *js, eeh_
     return resumed;
 }
 
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+static void one(int cal, const uint8_t *data, size_t size)
 {
     study_journal_scan js, js2;
     eeh_study_point *pts = NULL, *pts2 = NULL;
     size_t n = 0, n2 = 0;
-    long resumed = parse(data, size, &js, &pts, &n);
-    if (resumed < 0) return 0;
+    long resumed = parse(cal, data, size, &js, &pts, &n);
+    if (resumed < 0) return;
     if (js.keep > size || (js.keep && data[js.keep - 1] != '\n')) abort();
     if ((size_t)resumed != n) abort();
     if (js.keep) {
@@ -53,19 +61,27 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     } else if (resumed || js.bad) {
         abort();
     }
-    const eeh_study *st = fuzz_study();
+    const eeh_study *st = cal ? eeh_calibration_study(fuzz_calibration()) : fuzz_study();
     for (size_t i = 0; i < n; i++) {
+        if (cal && pts[i].ok && !isfinite(pts[i].f)) abort();
+        if (cal && !pts[i].ok && pts[i].feasible) abort();
         for (size_t k = 0; k < st->n_var; k++)
             if (!isfinite(pts[i].x[k])) abort();
         for (size_t j = 0; j < i; j++)
             if (!memcmp(pts[i].x, pts[j].x, st->n_var * sizeof(double))) abort();
     }
-    if (parse(data, js.keep, &js2, &pts2, &n2) != resumed || js2.cut || js2.bad != js.bad ||
+    if (parse(cal, data, js.keep, &js2, &pts2, &n2) != resumed || js2.cut || js2.bad != js.bad ||
         n2 != n)
         abort();
     for (size_t i = 0; i < n; i++)
         if (memcmp(pts[i].x, pts2[i].x, sizeof pts[i].x) || pts[i].seq != pts2[i].seq) abort();
     free(pts);
     free(pts2);
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    one(0, data, size);
+    one(1, data, size);
     return 0;
 }

@@ -9,6 +9,7 @@
  * terminated inside its field, a hash "fnv1a64:" + 16 hex digits, at most
  * EEH_STUDY_MAX_VARS design values, all finite, and an objective value
  * that is either absent or a number. */
+#define _XOPEN_SOURCE 700 /* mkdtemp (fuzz_study_problem.h) */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>

@@ -41,4 +41,37 @@ static const eeh_study *fuzz_study(void)
     return &st;
 }
 
+/* The calibration the journal fuzz target reads calibrate journals against
+ * (the same analytic problem with two targets instead of the objective),
+ * loaded once from a file fuzz_cal.ini in a fresh temporary folder (a
+ * calibration loads from a path). The seeds fuzz/corpus-journal/cal_*.tsv
+ * were written by `eeh calibrate fuzz_cal.ini --out DIR` on exactly this
+ * text. (mkdtemp: the includer defines _XOPEN_SOURCE 700 first.) */
+static const char fuzz_cal_text[] = "[run]\nkind = analytic\n"
+                                    "[variable analytic.x]\nlower = -3\nupper = 3\n"
+                                    "[variable analytic.y]\nlower = -3\nupper = 3\n"
+                                    "[target a]\nfigure = analytic_f\nvalue = 3\n"
+                                    "[target b]\nfigure = analytic_q\nvalue = 0.5\nscale = log\n"
+                                    "[constraint analytic_f]\nmax = 50\n"
+                                    "[study]\nalgorithm = GN_DIRECT_L\nlocal = LN_BOBYQA\nmaxeval = 12\n"
+                                    "local_maxeval = 6\n";
+
+static const eeh_calibration *fuzz_calibration(void)
+{
+    static eeh_calibration *c;
+    if (!c) {
+        char dir[] = "/tmp/eeh-fuzz-XXXXXX", path[64];
+        if (!mkdtemp(dir)) abort();
+        snprintf(path, sizeof path, "%s/fuzz_cal.ini", dir);
+        FILE *f = fopen(path, "wb");
+        if (!f || fwrite(fuzz_cal_text, 1, sizeof fuzz_cal_text - 1, f) != sizeof fuzz_cal_text - 1) abort();
+        fclose(f);
+        eeh_error err = {0};
+        if (eeh_calibration_load(&c, path, &err)) abort();
+        remove(path);
+        remove(dir);
+    }
+    return c;
+}
+
 #endif

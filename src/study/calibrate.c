@@ -164,15 +164,14 @@ static size_t split_fields(char *line, char **f, size_t nmax)
  * '#' comment and blank lines; LF, CRLF or CR line ends. Read with the
  * line reader of every CSV input (io/textline.h: a NUL byte, an overlong
  * line are refused with FILE:LINE), and a ragged row is refused too. */
-static eeh_status trace_stat(const char *path, const char *column, const char *stat, double *out, char *why, size_t nwhy)
+eeh_status study_cal_trace_stat(FILE *f, const char *path, const char *column, const char *stat, double *out, char *why,
+                                size_t nwhy)
 {
     enum { MAXF = 4096 };
-    FILE *f = fopen(path, "rb");
-    if (!f) return snprintf(why, nwhy, "cannot open %s: %s", path, strerror(errno)), EEH_E_IO;
     char *line = malloc(CAL_TRACE_MAX_LINE + 1);
     char **fld = malloc((MAXF + 1) * sizeof *fld);
     if (!line || !fld) {
-        free(line), free(fld), fclose(f);
+        free(line), free(fld);
         return snprintf(why, nwhy, "out of memory"), EEH_E_NOMEM;
     }
     size_t lineno = 0, bytes = 0, nhead = 0, col = 0;
@@ -215,7 +214,6 @@ static eeh_status trace_stat(const char *path, const char *column, const char *s
         mx = fmax(mx, v), mn = fmin(mn, v), amx = fmax(amx, fabs(v));
     }
     funlockfile(f);
-    fclose(f);
     free(line), free(fld);
     if (!rs && got < 0) rs = e.status ? e.status : EEH_E_INPUT, snprintf(why, nwhy, "%s", e.msg);
     if (rs) return rs;
@@ -229,6 +227,8 @@ static eeh_status trace_stat(const char *path, const char *column, const char *s
     else if (!strcmp(stat, "min")) *out = mn;
     else if (!strcmp(stat, "absmax")) *out = amx;
     else return snprintf(why, nwhy, "unknown statistic"), EEH_E_INPUT;
+    if (!isfinite(*out) || !isfinite(sum2))
+        return snprintf(why, nwhy, "%s: the %s of column '%s' overflows (values too large)", path, stat, column), EEH_E_INPUT;
     return EEH_OK;
 }
 
@@ -260,8 +260,11 @@ static eeh_status target_done(eeh_calibration *c, cal_target *t, const tseen *s,
         else
             snprintf(path, sizeof path, "%.*s/%s", (int)(slash - file), file, s->trace->value);
         const char *stat = s->statistic ? s->statistic->value : "rms";
-        if (trace_stat(path, s->column->value, stat, &t->value, why, sizeof why))
-            return study_entry_fail(file, s->trace, err, "%s", why);
+        FILE *f = fopen(path, "rb");
+        if (!f) return study_entry_fail(file, s->trace, err, "cannot open %s: %s", path, strerror(errno));
+        eeh_status ts = study_cal_trace_stat(f, path, s->column->value, stat, &t->value, why, sizeof why);
+        fclose(f);
+        if (ts) return study_entry_fail(file, s->trace, err, "%s", why);
         snprintf(t->source, sizeof t->source, "%.8s of column %.60s of %.300s", stat, s->column->value, s->trace->value);
     } else {
         snprintf(t->source, sizeof t->source, "given");
@@ -569,6 +572,18 @@ static void engine_destroy(cal_engine *e)
     free(e);
 }
 
+eeh_status study_cal_engine(study_engine **out, const eeh_calibration *c, const eeh_study *st,
+                            const eeh_study_options *o, const char *command, eeh_error *err)
+{
+    study_cal_spec cs;
+    memset(&cs, 0, sizeof cs);
+    cs.cal = c, cs.n = c->n, cs.cost = cal_cost;
+    for (size_t k = 0; k < c->n; k++) cs.name[k] = c->t[k].name;
+    eeh_study_options oo = {0};
+    if (o) oo = *o;
+    return study_engine_create_cal(out, st ? st : &c->st, &oo, command, &cs, err);
+}
+
 static eeh_status engine_create(cal_engine **out, const eeh_calibration *c, const eeh_study *st,
                                 const eeh_study_options *o, const char *command, eeh_error *err)
 {
@@ -576,13 +591,7 @@ static eeh_status engine_create(cal_engine **out, const eeh_calibration *c, cons
     cal_engine *e = calloc(1, sizeof *e);
     if (!e) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     e->c = c, e->st = st;
-    study_cal_spec cs;
-    memset(&cs, 0, sizeof cs);
-    cs.cal = c, cs.n = c->n, cs.cost = cal_cost;
-    for (size_t k = 0; k < c->n; k++) cs.name[k] = c->t[k].name;
-    eeh_study_options oo = {0};
-    if (o) oo = *o;
-    eeh_status s = study_engine_create_cal(&e->e, st, &oo, command, &cs, err);
+    eeh_status s = study_cal_engine(&e->e, c, st, o, command, err);
     if (s) {
         free(e);
         return s;
@@ -801,7 +810,7 @@ static double outer_cb(unsigned n, const double *u, double *grad, void *data)
         nlopt_force_stop(c->opt);
         return HUGE_VAL;
     }
-    double x[EEH_STUDY_MAX_VARS];
+    double x[EEH_STUDY_MAX_VARS] = {0};
     for (unsigned i = 0; i < n; i++) x[i] = study_u_to_x(&c->e->st->var[i], u[i]);
     eeh_calibration_fit f;
     if (design_eval(c->e, x, &f)) {
@@ -931,7 +940,7 @@ static void sensitivity(cal_engine *e, eeh_calibration_result *r)
     r->fd_step = h;
     /* the 2 n designs of the central differences, as one batch: row 2 j
      * below, row 2 j + 1 above the optimum in variable j */
-    double *xs = malloc(2 * n * n * sizeof *xs);
+    double *xs = calloc(2 * n * n, sizeof *xs);
     eeh_calibration_fit *fs = malloc(2 * n * sizeof *fs);
     if (!xs || !fs) {
         free(xs), free(fs);

@@ -68,6 +68,17 @@ eeh_status study_engine_create_cal(study_engine **out, const eeh_study *st, cons
 /* study_eval_batch with a calibration's fitted values into tv (n x targets,
  * NAN where a design failed or was not evaluated; tv may be NULL). */
 int study_eval_fits(study_engine *e, const double *xs, size_t n, eeh_study_point *pts, double *tv);
+/* The engine of calibration c (calibrate.c): its targets, its cost; st =
+ * the study evaluated (NULL: c's own; the two-way copy for the
+ * confirmation). The journal fuzzer reads through it too. */
+eeh_status study_cal_engine(study_engine **out, const eeh_calibration *c, const eeh_study *st,
+                            const eeh_study_options *o, const char *command, eeh_error *err);
+/* The statistic stat (rms, mean, std, max, min, absmax) of column `column`
+ * of the measured trace CSV read from f (path names it in messages): why
+ * gets one line "PATH:LINE: ..." on an error (calibrate.c; a [target]'s
+ * trace = CSV, and the trace fuzzer). */
+eeh_status study_cal_trace_stat(FILE *f, const char *path, const char *column, const char *stat, double *out, char *why,
+                                size_t nwhy);
 /* model runs of the new designs, infeasible designs (new or resumed) */
 void study_engine_cal_counts(study_engine *e, long *runs, long *infeasible);
 /* every record (journal order = seq order) and its fitted values (n x
