@@ -29,6 +29,7 @@ extern "C" {
 #endif
 
 #define EEH_STUDY_MAX_VARS 16
+#define EEH_STUDY_MAX_VALUES 16 /* values of a discrete [variable KEY] values = V1 V2 ... */
 #define EEH_STUDY_MAX_CONS 16
 #define EEH_STUDY_NAME_LEN 64
 
@@ -39,6 +40,9 @@ typedef struct eeh_study_var {
     double step;                  /* key's unit; > 0: values are lower + k step; 0 = continuous */
     double initial;               /* key's unit, first start point */
     int line;                     /* line of the [variable] section header entry */
+    int n_values;                 /* > 0: a discrete variable ([variable KEY] values = ..., eeh calibrate
+                                     only): one fit per value; lower, upper = the first and last value */
+    double values[EEH_STUDY_MAX_VALUES]; /* key's unit, strictly increasing */
 } eeh_study_var;
 
 /* How a figure is reduced over a study's scenarios (docs/study-format.md,
@@ -334,6 +338,17 @@ typedef struct eeh_calibration_fit {
     long seq;                            /* design number in its journal */
 } eeh_calibration_fit;
 
+/* One choice of the discrete variables' values ([variable KEY] values =
+ * ...): a whole calibration of the continuous variables with the discrete
+ * ones held at its values; its report in OUT/KEY=VALUE[,KEY=VALUE]/. */
+typedef struct eeh_calibration_choice {
+    double x[EEH_STUDY_MAX_VARS]; /* variables' units: the choice's discrete values, its fit's continuous ones */
+    int found, feasible, interrupted;
+    double cost;                  /* 1, its fit's (NAN if nothing succeeded) */
+    long designs;                 /* designs of its search (new and from its journal) */
+    char folder[EEH_STUDY_NAME_LEN * 2]; /* KEY=VALUE[,KEY=VALUE]: its sub-folder of the output folder */
+} eeh_calibration_choice;
+
 typedef struct eeh_calibration_result {
     int found;                   /* 1 if any design succeeded */
     int interrupted;
@@ -361,6 +376,12 @@ typedef struct eeh_calibration_result {
     double corr[EEH_STUDY_MAX_VARS][EEH_STUDY_MAX_VARS];
     size_t n_all;                /* designs of the search, in journal order (caller frees with the result) */
     eeh_calibration_fit *all;
+    /* discrete variables: every choice (caller frees with the result); the
+     * fit above is the best one's (feasible first, then the cost), all its
+     * designs; counts, runs and times are of every choice */
+    size_t n_choices;
+    eeh_calibration_choice *choices;
+    long choice;                 /* index of the fit's choice (-1: none) */
 } eeh_calibration_result;
 
 eeh_status eeh_study_calibrate(const eeh_calibration *c, const eeh_study_options *o, eeh_calibration_result *r,

@@ -312,6 +312,17 @@ static int calibrate(const eeh_cli_study *a, eeh_study_options *o)
             snprintf(er, sizeof er, "%+.1f %%", miss);
             printf("  %-24s %-14.6g %-14.6g %-10s %s\n", eeh_calibration_target_name(c, k), v, r->best.fitted[k], er, res);
         }
+        if (r->n_choices) { /* discrete variables: one fit per choice, the best is the fit */
+            printf("  %-40s %-14s %-9s %s\n", "choice", "cost", "feasible", "designs");
+            for (size_t q = 0; q < r->n_choices; q++) {
+                const eeh_calibration_choice *h = &r->choices[q];
+                char cost[32];
+                if (h->found) snprintf(cost, sizeof cost, "%.6g", h->cost);
+                else snprintf(cost, sizeof cost, "none");
+                printf("  %-40s %-14s %-9s %ld%s\n", h->folder, cost, h->feasible ? "yes" : "no", h->designs,
+                       (long)q == r->choice ? "  <- the fit" : "");
+            }
+        }
     } else {
         printf("no design evaluated (stopped before the first)\n");
     }

@@ -80,6 +80,12 @@ struct eeh_calibration {
     double fd_step;        /* [calibrate] fd_step: finite-difference step, fraction of each range */
     double singular_ratio; /* [calibrate] singular_ratio: sv / sv_max below it = not determined */
     int sensitivity;       /* [calibrate] sensitivity = yes|no */
+    /* discrete variables ([variable KEY] values = ...) come after the
+     * continuous ones: the search runs over var[0..ns); a run of one choice
+     * (has_choice) holds var[ns..n_var) at fixed[] */
+    size_t ns;
+    int has_choice;
+    double fixed[EEH_STUDY_MAX_VARS]; /* variables' units; [ns..n_var) used */
 };
 
 const eeh_study *eeh_calibration_study(const eeh_calibration *c) { return &c->st; }
@@ -411,6 +417,37 @@ static eeh_status calibrate_entry(eeh_calibration *c, const eeh_problem_entry *e
     return EEH_OK;
 }
 
+/* The discrete variables after the continuous ones (in file order within
+ * each), so the search runs over var[0..ns); at least one continuous
+ * variable; at most CAL_MAX_CHOICES combinations of the discrete values. */
+enum { CAL_MAX_CHOICES = 64 };
+static eeh_status discrete_order(eeh_calibration *c, const char *file, eeh_error *err)
+{
+    eeh_study *st = &c->st;
+    eeh_study_var v[EEH_STUDY_MAX_VARS];
+    double ex[EEH_STUDY_MAX_VARS];
+    int has[EEH_STUDY_MAX_VARS];
+    size_t k = 0, choices = 1;
+    for (int pass = 0; pass < 2; pass++)
+        for (size_t i = 0; i < st->n_var; i++)
+            if ((st->var[i].n_values > 0) == pass) v[k] = st->var[i], ex[k] = st->expected_x[i], has[k++] = st->has_expected_x[i];
+    c->ns = 0;
+    for (size_t i = 0; i < st->n_var; i++) {
+        st->var[i] = v[i], st->expected_x[i] = ex[i], st->has_expected_x[i] = has[i];
+        if (!v[i].n_values) c->ns++;
+        else choices *= (size_t)v[i].n_values;
+        c->fixed[i] = v[i].initial;
+    }
+    if (c->ns == 0)
+        return eeh_fail(err, EEH_E_INPUT, "%s:%d: [variable %s] values = ...: a calibration needs a continuous variable "
+                        "(lower, upper) besides the discrete ones", file, st->var[0].line, st->var[0].key);
+    if (choices > CAL_MAX_CHOICES)
+        return eeh_fail(err, EEH_E_INPUT, "%s:%d: [variable %s] values = ...: %zu combinations of the discrete values; "
+                        "allowed at most %d (one fit each)", file, st->var[st->n_var - 1].line, st->var[st->n_var - 1].key,
+                        choices, CAL_MAX_CHOICES);
+    return EEH_OK;
+}
+
 eeh_status eeh_calibration_load(eeh_calibration **out, const char *path, eeh_error *err)
 {
     *out = NULL;
@@ -487,6 +524,7 @@ eeh_status eeh_calibration_load(eeh_calibration **out, const char *path, eeh_err
         s = eeh_fail(err, EEH_E_INPUT, "%s: every target has weight 0: nothing to fit (give one a weight > 0)", file);
     if (!s && c->st.n_var == 0)
         s = eeh_fail(err, EEH_E_INPUT, "%s: no [variable KEY] section: nothing to calibrate", file);
+    if (!s) s = discrete_order(c, file, err);
     eeh_problem_free(&pb);
     if (s) {
         free(c);
@@ -811,6 +849,7 @@ static double outer_cb(unsigned n, const double *u, double *grad, void *data)
         return HUGE_VAL;
     }
     double x[EEH_STUDY_MAX_VARS] = {0};
+    memcpy(x, c->e->c->fixed, sizeof x); /* the discrete variables' choice, after the searched ones */
     for (unsigned i = 0; i < n; i++) x[i] = study_u_to_x(&c->e->st->var[i], u[i]);
     eeh_calibration_fit f;
     if (design_eval(c->e, x, &f)) {
@@ -828,14 +867,14 @@ static double outer_cb(unsigned n, const double *u, double *grad, void *data)
 
 static void best_u(const eeh_study *st, const octx *c, double *u)
 {
-    for (size_t i = 0; i < st->n_var; i++)
+    for (size_t i = 0; i < c->e->c->ns; i++)
         u[i] = study_x_to_u(&st->var[i], c->have_best ? c->best.x[i] : st->var[i].initial);
 }
 
 static void run_nlopt(cal_engine *e, octx *c, int alg, int local, int maxeval, double ftol, const double *step, double *u)
 {
     const eeh_study *st = e->st;
-    unsigned n = (unsigned)st->n_var;
+    unsigned n = (unsigned)e->c->ns; /* the continuous variables (first; study_nlopt_set's tolerances by index) */
     nlopt_opt opt = nlopt_create((nlopt_algorithm)alg, n);
     study_nlopt_set(opt, st, maxeval, ftol, study_elapsed(e->e));
     if (local >= 0) {
@@ -865,11 +904,11 @@ static void search(cal_engine *e)
     for (int k = 0; k < st->starts && !c.stopped; k++) {
         nlopt_srand((unsigned long)(st->seed + (uint64_t)k));
         if (k == 0) {
-            for (size_t i = 0; i < st->n_var; i++) u[i] = study_x_to_u(&st->var[i], st->var[i].initial);
+            for (size_t i = 0; i < e->c->ns; i++) u[i] = study_x_to_u(&st->var[i], st->var[i].initial);
         } else {
             eeh_rng rng;
             eeh_rng_seed(&rng, st->seed * 1000003ULL + (uint64_t)k);
-            for (size_t i = 0; i < st->n_var; i++) u[i] = eeh_rng_uniform(&rng);
+            for (size_t i = 0; i < e->c->ns; i++) u[i] = eeh_rng_uniform(&rng);
         }
         c.have_best = 0;
         if (st->algorithm >= 0) {
@@ -878,7 +917,7 @@ static void search(cal_engine *e)
             best_u(st, &c, u); /* polish from this start's best */
         }
         if (st->local >= 0 && !c.stopped) {
-            for (size_t i = 0; i < st->n_var; i++)
+            for (size_t i = 0; i < e->c->ns; i++)
                 step[i] = fmin(st->algorithm >= 0 ? st->local_step : fmax(st->local_step, 0.1), 0.5);
             run_nlopt(e, &c, st->local, -1, st->local_maxeval, st->ftol_rel, step, u);
         }
@@ -934,13 +973,13 @@ static void sensitivity(cal_engine *e, eeh_calibration_result *r)
 {
     const eeh_calibration *c = e->c;
     const eeh_study *st = e->st;
-    size_t n = st->n_var, m = c->n;
+    size_t n = c->ns, nv = st->n_var, m = c->n; /* differences in the continuous variables; rows of nv */
     const eeh_calibration_fit *b = &r->search_best;
     double h = c->fd_step;
     r->fd_step = h;
     /* the 2 n designs of the central differences, as one batch: row 2 j
      * below, row 2 j + 1 above the optimum in variable j */
-    double *xs = calloc(2 * n * n, sizeof *xs);
+    double *xs = calloc(2 * n * nv, sizeof *xs);
     eeh_calibration_fit *fs = malloc(2 * n * sizeof *fs);
     if (!xs || !fs) {
         free(xs), free(fs);
@@ -949,15 +988,15 @@ static void sensitivity(cal_engine *e, eeh_calibration_result *r)
     for (size_t j = 0; j < n; j++) {
         const eeh_study_var *v = &st->var[j];
         double u0 = study_x_to_u(v, b->x[j]), ua = fmax(0, u0 - h), ub = fmin(1, u0 + h);
-        double *xa = xs + 2 * j * n, *xb = xa + n;
-        memcpy(xa, b->x, n * sizeof *xs), memcpy(xb, b->x, n * sizeof *xs);
+        double *xa = xs + 2 * j * nv, *xb = xa + nv;
+        memcpy(xa, b->x, nv * sizeof *xs), memcpy(xb, b->x, nv * sizeof *xs);
         xa[j] = study_u_to_x(v, ua), xb[j] = study_u_to_x(v, ub);
     }
     int stop = design_eval_list(e, xs, 2 * n, fs);
     for (size_t j = 0; j < n && !stop; j++) {
         const eeh_calibration_fit *fa = &fs[2 * j], *fb = &fs[2 * j + 1];
         if (!fa->ok || !fb->ok) stop = 1;
-        double du = study_x_to_u(&st->var[j], xs[(2 * j + 1) * n + j]) - study_x_to_u(&st->var[j], xs[2 * j * n + j]);
+        double du = study_x_to_u(&st->var[j], xs[(2 * j + 1) * nv + j]) - study_x_to_u(&st->var[j], xs[2 * j * nv + j]);
         for (size_t i = 0; i < m && !stop; i++) r->jac[i][j] = du > 0 ? (fb->residual[i] - fa->residual[i]) / du : 0;
     }
     free(xs);
@@ -1026,10 +1065,10 @@ void eeh_calibration_result_free(eeh_calibration_result *r)
     free(r->all);
     r->all = NULL;
     r->n_all = 0;
+    free(r->choices);
+    r->choices = NULL;
+    r->n_choices = 0;
 }
-
-static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, const eeh_calibration_result *r,
-                         eeh_error *err);
 
 static void fit_of(const cal_engine *e, eeh_calibration_fit *f, int *found)
 {
@@ -1066,17 +1105,111 @@ static eeh_status no_success(const eeh_calibration *c, const eeh_study_point *al
                     f ? f->seq : 0L, f ? ": " : "", f ? f->reason : "");
 }
 
-static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_options *o, eeh_calibration_result *r,
-                                eeh_error *err);
+static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_options *o, int none_ok,
+                                eeh_calibration_result *r, eeh_error *err);
+static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, const eeh_calibration_result *r,
+                         eeh_error *err);
+
+/* "KEY=VALUE[,KEY=VALUE]" of a choice's discrete values */
+static void choice_name(const eeh_calibration *c, const double *x, char *buf, size_t n)
+{
+    size_t off = 0;
+    buf[0] = '\0';
+    for (size_t i = c->ns; i < c->st.n_var && off < n; i++)
+        off += (size_t)snprintf(buf + off, n - off, "%s%s=%.10g", i > c->ns ? "," : "", c->st.var[i].key, x[i]);
+}
+
+/* Discrete variables: one calibration per choice of their values (the
+ * last variable fastest), each with its journal and report in
+ * OUT/KEY=VALUE/; the fit is the best choice's, reported in OUT/ with the
+ * comparison of every choice. */
+static eeh_status calibrate_choices(const eeh_calibration *c, const eeh_study_options *o, eeh_calibration_result *r,
+                                    eeh_error *err)
+{
+    const eeh_study *st = &c->st;
+    size_t total = 1;
+    for (size_t i = c->ns; i < st->n_var; i++) total *= (size_t)st->var[i].n_values;
+    eeh_calibration *ck = malloc(sizeof *ck);
+    eeh_calibration_result *rk = malloc(sizeof *rk);
+    eeh_calibration_choice *ch = calloc(total, sizeof *ch);
+    if (!ck || !rk || !ch) {
+        free(ck), free(rk), free(ch);
+        return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    }
+    eeh_status rs = EEH_OK;
+    eeh_study_counts sum = {0};
+    long runs = 0, infeasible = 0, best = -1;
+    double wall = 0;
+    int interrupted = 0;
+    size_t done = 0;
+    for (size_t q = 0; q < total && !rs && !interrupted; q++) {
+        *ck = *c;
+        ck->has_choice = 1;
+        for (size_t i = st->n_var, rem = q; i-- > c->ns;) {
+            size_t nv = (size_t)st->var[i].n_values;
+            ck->fixed[i] = st->var[i].values[rem % nv];
+            rem /= nv;
+        }
+        eeh_calibration_choice *h = &ch[q];
+        memcpy(h->x, ck->fixed, sizeof h->x);
+        choice_name(ck, ck->fixed, h->folder, sizeof h->folder);
+        eeh_study_options ok = {0};
+        if (o) ok = *o;
+        char sub[EEH_PATH_LEN + sizeof h->folder + 2];
+        if (o && o->out_dir) {
+            snprintf(sub, sizeof sub, "%s/%s", o->out_dir, h->folder);
+            ok.out_dir = sub;
+        }
+        memset(rk, 0, sizeof *rk);
+        rs = calibrate_run(ck, &ok, 1, rk, err);
+        if (rs) break;
+        done++;
+        h->found = rk->found, h->interrupted = rk->interrupted;
+        h->feasible = rk->found && rk->best.feasible;
+        h->cost = rk->found ? rk->best.cost : NAN;
+        h->designs = rk->counts.simulated + rk->counts.resumed - rk->confirm_designs;
+        if (rk->found) memcpy(h->x, rk->best.x, sizeof h->x);
+        if (!sum.backend[0]) snprintf(sum.backend, sizeof sum.backend, "%s", rk->counts.backend), sum.workers = rk->counts.workers;
+        sum.simulated += rk->counts.simulated, sum.resumed += rk->counts.resumed, sum.cache_hits += rk->counts.cache_hits;
+        sum.failed += rk->counts.failed, sum.companion_runs += rk->counts.companion_runs, sum.job_time += rk->counts.job_time;
+        sum.journal_bad += rk->counts.journal_bad;
+        runs += rk->runs, infeasible += rk->infeasible, wall += rk->wall_time;
+        interrupted |= rk->interrupted;
+        if (rk->found && (best < 0 || fit_better(&rk->best, &r->best))) {
+            eeh_calibration_result_free(r);
+            *r = *rk; /* the best so far: its fit, sensitivity and designs */
+            best = (long)q;
+        } else {
+            eeh_calibration_result_free(rk);
+        }
+    }
+    free(ck), free(rk);
+    if (rs) {
+        free(ch);
+        return rs;
+    }
+    r->found = best >= 0;
+    r->choices = ch, r->n_choices = done, r->choice = best;
+    r->counts = sum, r->runs = runs, r->infeasible = infeasible, r->wall_time = wall;
+    r->interrupted = interrupted;
+    if (!r->found && !interrupted)
+        return eeh_fail(err, EEH_E_SOLVER, "%s: no successful evaluation for any of the %zu choices of the discrete "
+                        "variables (their journals are in the sub-folders); no report written",
+                        st->path[0] ? st->path : "(built-in problem)", total);
+    if (o && o->out_dir && r->found) rs = report(c, o, r, err);
+    return rs;
+}
 
 eeh_status eeh_study_calibrate(const eeh_calibration *c, const eeh_study_options *o, eeh_calibration_result *r,
                                eeh_error *err)
 {
     memset(r, 0, sizeof *r);
+    r->choice = -1;
     study_lock lk; /* one study per output folder (engine.c) */
     eeh_status rs = study_lock_out(&lk, o, err);
     if (rs) return rs;
-    rs = calibrate_run(c, o, r, err);
+    if (c->ns < c->st.n_var && !c->has_choice) rs = calibrate_choices(c, o, r, err);
+    else rs = calibrate_run(c, o, 0, r, err);
     if (rs) eeh_calibration_result_free(r);
     study_unlock_out(&lk, rs);
     return rs;
@@ -1086,8 +1219,9 @@ eeh_status eeh_study_calibrate(const eeh_calibration *c, const eeh_study_options
  * better design moves the fit there and takes the differences again) */
 enum { SENS_ROUNDS = 8 };
 
-static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_options *o, eeh_calibration_result *r,
-                                eeh_error *err)
+/* none_ok: nothing successful is not an error (one choice of several) */
+static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_options *o, int none_ok,
+                                eeh_calibration_result *r, eeh_error *err)
 {
     const eeh_study *st = &c->st;
     cal_engine *e;
@@ -1117,7 +1251,7 @@ static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_option
         for (size_t i = 0; i < n; i++) fit_from(c, &pts[i], tv + i * c->n, &r->all[i]);
         r->n_all = n;
     }
-    if (!rs && !r->found && !r->interrupted) rs = no_success(c, pts, n, r->counts.failed, err);
+    if (!rs && !r->found && !r->interrupted && !none_ok) rs = no_success(c, pts, n, r->counts.failed, err);
     free(pts), free(tv);
     r->wall_time = study_elapsed(e->e);
     engine_destroy(e);
@@ -1140,7 +1274,7 @@ static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_option
             double u[EEH_STUDY_MAX_VARS], step[EEH_STUDY_MAX_VARS];
             oc.best = r->confirm_start, oc.have_best = 1;
             best_u(two, &oc, u);
-            for (size_t i = 0; i < st->n_var; i++) step[i] = st->confirm_step;
+            for (size_t i = 0; i < c->ns; i++) step[i] = st->confirm_step;
             two->local_maxeval = st->confirm_maxeval;
             run_nlopt(e, &oc, st->local >= 0 ? st->local : NLOPT_LN_BOBYQA, -1, st->confirm_maxeval, st->ftol_rel, step, u);
         }
@@ -1263,11 +1397,16 @@ static json_t *report_json(const eeh_calibration *c, const eeh_study_options *op
         json_object_set_new(j, "unit", json_string(unit_of_key(v->key)));
         json_object_set_new(j, "lower", json_real(v->lower));
         json_object_set_new(j, "upper", json_real(v->upper));
-        json_object_set_new(j, "scale", json_string(v->log_scale ? "log" : "linear"));
+        json_object_set_new(j, "scale", json_string(v->n_values ? "discrete" : v->log_scale ? "log" : "linear"));
+        if (v->n_values) {
+            json_t *vals = json_array();
+            for (int k = 0; k < v->n_values; k++) json_array_append_new(vals, json_real(v->values[k]));
+            json_object_set_new(j, "values", vals);
+        }
         json_object_set_new(j, "fitted", json_real(r->best.x[i]));
         int bnd = at_bound(v, r->best.x[i]);
-        json_object_set_new(j, "at_bound", json_string(bnd < 0 ? "lower" : bnd > 0 ? "upper" : "no"));
-        json_object_set_new(j, "std_error", r->has_cov ? eeh_json_number(sqrt(r->cov[i][i])) : json_null());
+        json_object_set_new(j, "at_bound", json_string(v->n_values ? "discrete" : bnd < 0 ? "lower" : bnd > 0 ? "upper" : "no"));
+        json_object_set_new(j, "std_error", r->has_cov && i < c->ns ? eeh_json_number(sqrt(r->cov[i][i])) : json_null());
         json_array_append_new(vars, j);
     }
     json_object_set_new(o, "variables", vars);
@@ -1327,7 +1466,7 @@ static json_t *report_json(const eeh_calibration *c, const eeh_study_options *op
         json_object_set_new(o, "confirmation", json_null());
     }
     if (r->has_sensitivity) {
-        size_t n = st->n_var;
+        size_t n = c->ns; /* the continuous variables */
         json_t *se = json_object(), *jac = json_array(), *svs = json_array(), *dirs = json_array(), *ns = json_array();
         json_object_set_new(se, "at", json_string(r->confirmed ? "search optimum (search coupling)" : "optimum"));
         json_object_set_new(se, "evaluation", json_integer(r->sensitivity_at));
@@ -1398,6 +1537,27 @@ static json_t *report_json(const eeh_calibration *c, const eeh_study_options *op
         json_array_append_new(h, j);
     }
     json_object_set_new(o, "history", h);
+    if (c->has_choice) { /* one choice of the discrete variables: `eeh check` re-runs just it */
+        json_t *ch = json_object();
+        for (size_t i = c->ns; i < st->n_var; i++) json_object_set_new(ch, st->var[i].key, json_real(c->fixed[i]));
+        json_object_set_new(o, "choice", ch);
+    }
+    if (r->n_choices) { /* every choice, the fit's marked */
+        json_t *a = json_array();
+        for (size_t q = 0; q < r->n_choices; q++) {
+            const eeh_calibration_choice *h = &r->choices[q];
+            json_t *j = json_object(), *x = json_object();
+            for (size_t i = 0; i < st->n_var; i++) json_object_set_new(x, st->var[i].key, json_real(h->x[i]));
+            json_object_set_new(j, "folder", json_string(h->folder));
+            json_object_set_new(j, "parameters", x);
+            json_object_set_new(j, "cost", eeh_json_number(h->found ? h->cost : NAN));
+            json_object_set_new(j, "feasible", json_boolean(h->feasible));
+            json_object_set_new(j, "designs", json_integer(h->designs));
+            json_object_set_new(j, "fit", json_boolean((long)q == r->choice));
+            json_array_append_new(a, j);
+        }
+        json_object_set_new(o, "choices", a);
+    }
     return o;
 }
 
@@ -1477,12 +1637,40 @@ static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, c
         study_md_cell(t, "%s", v->key);
         study_md_cell(t, "%.6g", r->best.x[i]);
         study_md_cell(t, "%s", unit_of_key(v->key));
+        if (v->n_values) {
+            char vals[200];
+            size_t off = 0;
+            for (int k = 0; k < v->n_values && off < sizeof vals; k++)
+                off += (size_t)snprintf(vals + off, sizeof vals - off, "%s%g", k ? " " : "", v->values[k]);
+            study_md_cell(t, "values %s", vals);
+            study_md_cell(t, "discrete");
+            study_md_cell(t, "n/a (discrete)");
+            continue;
+        }
         study_md_cell(t, "[%g, %g]%s", v->lower, v->upper, v->log_scale ? " log" : "");
         study_md_cell(t, "%s", b < 0 ? "lower" : b > 0 ? "upper" : "no");
         if (r->has_cov && isfinite(r->cov[i][i])) study_md_cell(t, "%.3g", sqrt(r->cov[i][i]));
         else study_md_cell(t, "%s", r->has_cov ? "undetermined" : "n/a (targets <= variables)");
     }
     mdput(md, t);
+    if (r->n_choices) {
+        /* one fit per choice of the discrete variables; the best is the fit */
+        fprintf(md, "## Choices of the discrete variables\n\nOne calibration of the continuous variables per choice "
+                    "(its report in the sub-folder); the fit is the best (feasible first, then the lower cost).\n\n");
+        t->ncols = 5;
+        const char *hc[] = {"choice", "cost", "feasible", "designs", "fit"};
+        for (int i = 0; i < 5; i++) study_md_cell(t, "%s", hc[i]);
+        for (size_t q = 0; q < r->n_choices; q++) {
+            const eeh_calibration_choice *h = &r->choices[q];
+            study_md_cell(t, "[%s](%s/calibration.md)", h->folder, h->folder);
+            if (h->found) study_md_cell(t, "%.6g", h->cost);
+            else study_md_cell(t, "no successful design");
+            study_md_cell(t, "%s", h->feasible ? "yes" : "no");
+            study_md_cell(t, "%ld", h->designs);
+            study_md_cell(t, "%s", (long)q == r->choice ? "**the fit**" : "");
+        }
+        mdput(md, t);
+    }
     fprintf(md, "## Targets%s\n\n", r->confirmed ? " (two-way, reported fit)" : "");
     md_targets(md, t, c, &r->best);
     char where[128];
@@ -1498,7 +1686,7 @@ static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, c
                 r->search_best.cost, r->confirm_start.cost, r->confirm_designs, r->confirm_time, r->best.cost);
     }
     if (r->has_sensitivity) {
-        size_t n = st->n_var;
+        size_t n = c->ns; /* the continuous variables */
         fprintf(md, "## Local sensitivity\n\nAt the %s, in u = the fraction of each variable's search range "
                     "(of its log10 range for log scale); central differences, step %g.\n\n",
                 r->confirmed ? "search optimum (search coupling)" : "optimum", r->fd_step);
@@ -1599,6 +1787,19 @@ eeh_status study_calibration_check(json_t *root, const char *report_json, const 
     eeh_status s = eeh_calibration_load(&c, path, err);
     for (size_t k = 0; !s && k < json_array_size(sets); k++)
         s = eeh_calibration_set(c, json_string_value(json_array_get(sets, k)), err);
+    json_t *choice = json_object_get(root, "choice");
+    for (size_t i = s ? 0 : c->ns; !s && choice && i < c->st.n_var; i++) {
+        /* one choice of the discrete variables (its sub-folder's report): just it */
+        double v = jnum(json_object_get(choice, c->st.var[i].key));
+        const eeh_study_var *dv = &c->st.var[i];
+        int known = 0;
+        for (int k = 0; k < dv->n_values; k++) known |= dv->values[k] == v;
+        if (!known)
+            s = eeh_fail(err, EEH_E_INPUT, "%s: choice.%s = %g: not one of its values in the problem", report_json,
+                         dv->key, v);
+        c->fixed[i] = v;
+        c->has_choice = 1;
+    }
     if (!s && json_array_size(sets)) s = eeh_calibration_check_base(c, err);
     if (s) {
         if (c) eeh_calibration_free(c), c = NULL;

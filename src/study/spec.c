@@ -219,7 +219,29 @@ static eeh_status variable_entry(ctx *c, eeh_study_var *v, const eeh_problem_ent
         seen[4] = en->line;
         return EEH_OK;
     }
-    return bad(c, en, "unknown key; allowed lower, upper, scale, step, initial");
+    if (!strcmp(k, "values")) {
+        /* a discrete variable: space-separated numbers, strictly increasing */
+        const char *p = en->value;
+        v->n_values = 0;
+        while (*p) {
+            while (*p == ' ' || *p == '\t') p++;
+            if (!*p) break;
+            char *end;
+            errno = 0;
+            double x = strtod(p, &end);
+            if (end == p || (*end && *end != ' ' && *end != '\t') || !isfinite(x))
+                return bad(c, en, "allowed numbers separated by spaces (e.g. values = 1 2 4 8)");
+            if (v->n_values == EEH_STUDY_MAX_VALUES) return bad(c, en, "allowed at most %d values", EEH_STUDY_MAX_VALUES);
+            if (v->n_values && !(x > v->values[v->n_values - 1]))
+                return bad(c, en, "allowed strictly increasing values (%g after %g)", x, v->values[v->n_values - 1]);
+            v->values[v->n_values++] = x;
+            p = end;
+        }
+        if (v->n_values < 2) return bad(c, en, "allowed at least 2 values (one value: set the key instead)");
+        seen[5] = en->line;
+        return EEH_OK;
+    }
+    return bad(c, en, "unknown key; allowed lower, upper, scale, step, initial, values");
 }
 
 /* Finish one variable: bounds present, ordered, inside the key's range. */
@@ -229,6 +251,28 @@ static eeh_status variable_done(ctx *c, eeh_study *st, eeh_study_var *v, const i
     const eeh_problem_entry *at = hdr;
     const eeh_param_info *info = eeh_param_find(v->key);
     char r[200];
+    if (seen[5]) {
+        /* discrete: values only; each one inside the key's range (an integer for an integer key) */
+        int other = seen[0] ? seen[0] : seen[1] ? seen[1] : seen[2] ? seen[2] : seen[3] ? seen[3] : seen[4];
+        if (other)
+            return eeh_fail(c->err, EEH_E_INPUT, "%s:%d: [variable %s]: give values = ... or lower/upper (step, scale, "
+                            "initial), not both (values at line %d)", c->file, other, v->key, seen[5]);
+        for (int i = 0; i < v->n_values; i++) {
+            eeh_params tmp = st->base;
+            eeh_error e2;
+            if (info->type == EEH_PT_INT && v->values[i] != floor(v->values[i]))
+                return eeh_fail(c->err, EEH_E_INPUT, "%s:%d: [variable %s] values: %g is not an integer (an integer key)",
+                                c->file, seen[5], v->key, v->values[i]);
+            if (eeh_params_set_number(&tmp, v->key, v->values[i], &e2) != EEH_OK) {
+                eeh_param_range_text(info, r, sizeof r);
+                return eeh_fail(c->err, EEH_E_INPUT, "%s:%d: [variable %s] values: %g is outside the key's range %s %s",
+                                c->file, seen[5], v->key, v->values[i], r, info->unit);
+            }
+        }
+        v->lower = v->values[0], v->upper = v->values[v->n_values - 1], v->step = 0, v->log_scale = 0;
+        v->initial = v->values[0];
+        return EEH_OK;
+    }
     if (!seen[0] || !seen[1])
         return eeh_fail(c->err, EEH_E_INPUT, "%s:%d: [variable %s]: needs both lower and upper bounds", c->file,
                         hdr->line, v->key);
@@ -310,7 +354,7 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
     snprintf(st->path, sizeof st->path, "%s", pb->path);
     snprintf(st->name, sizeof st->name, "%s", pb->name[0] ? pb->name : "default");
 
-    int seen_var[EEH_STUDY_MAX_VARS][5];
+    int seen_var[EEH_STUDY_MAX_VARS][6];
     memset(seen_var, 0, sizeof seen_var);
     const eeh_problem_entry *var_hdr[EEH_STUDY_MAX_VARS] = {0};
     const eeh_problem_entry *obj_entry = NULL, *scan_method = NULL, *scan_ref_label = NULL;
@@ -474,6 +518,12 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
     if (st->n_var == 0)
         return eeh_fail(err, EEH_E_INPUT, "%s: no design variable; add a [variable KEY] section with lower and upper",
                         c.file);
+    for (size_t k = 0; k < st->n_var && !st->n_targets; k++)
+        if (st->var[k].n_values)
+            return eeh_fail(err, EEH_E_INPUT,
+                            "%s:%d: [variable %s] values = ...: a discrete variable is for `eeh calibrate` (one fit per "
+                            "value); for optimize, scan and pareto give lower, upper and step",
+                            c.file, seen_var[k][5], st->var[k].key);
     if (st->n_targets && st->has_objective && obj_entry)
         return bad(&c, obj_entry, "a calibration ([target NAME] sections) has no objective: its objective is the "
                                   "sum of squared target residuals; remove [objective] or the targets");

@@ -419,6 +419,75 @@ START_TEST(check_works_from_another_directory)
 }
 END_TEST
 
+START_TEST(discrete_variable_one_fit_per_value)
+{
+    /* [variable analytic.s] values = 0 0.25 0.5 with x continuous: q = (x -
+     * s)^2 = 0.01 and f(x, y = -0.7) = f(0.35) = 0.0025 + 10 (1 - cos 0.1 pi)
+     * (src/sim/evaluate.c) hold together only at s = 0.25, x = 0.35 (x = s
+     * + 0.1; s = 0.45 is not a value): one fit per value, the best is the
+     * fit (x within 1e-6: BOBYQA's xtol), every value has its report and
+     * journal, `eeh check` passes on the whole and on one value's report,
+     * --resume replays every value's journal. (Before: `values` was an
+     * unknown key.) */
+    char t[1500], prob[512], dir[512];
+    snprintf(t, sizeof t,
+             "[run]\nkind = analytic\n[variable analytic.s]\nvalues = 0 0.25 0.5\n"
+             "[variable analytic.x]\nlower = 0\nupper = 1\n"
+             "[target f]\nfigure = analytic_f\nset = analytic.y=-0.7\nvalue = %.17g\n"
+             "[target q]\nfigure = analytic_q\nvalue = 0.01\n"
+             "[study]\nalgorithm = GN_DIRECT_L\nmaxeval = 40\nlocal_maxeval = 60\nxtol_rel = 1e-10\nftol_rel = 1e-14\n",
+             0.0025 + 10 * (1 - cos(0.1 * M_PI)));
+    eeh_calibration *c = cal_load("cj_disc.ini", t, prob, sizeof prob);
+    const eeh_study *st = eeh_calibration_study(c);
+    ck_assert_str_eq(st->var[0].key, "analytic.x"); /* the discrete variable after the continuous one */
+    ck_assert_str_eq(st->var[1].key, "analytic.s");
+    tmp_dir(dir, sizeof dir, "cj_disc");
+    fresh(dir);
+    eeh_study_options o = {0};
+    o.quiet = 1, o.out_dir = dir;
+    eeh_calibration_result *r = malloc(2 * sizeof *r);
+    eeh_error err = {0};
+    ck_assert_msg(eeh_study_calibrate(c, &o, &r[0], &err) == EEH_OK, "%s", err.msg);
+    ck_assert_uint_eq(r[0].n_choices, 3);
+    ck_assert_int_eq(r[0].choice, 1);
+    ck_assert(r[0].best.x[1] == 0.25);
+    ck_assert_msg(fabs(r[0].best.x[0] - 0.35) < 1e-6 && r[0].best.cost < 1e-10, "x = %.9g, cost %g", r[0].best.x[0],
+                  r[0].best.cost);
+    long designs = 0;
+    for (size_t q = 0; q < 3; q++) {
+        ck_assert(r[0].choices[q].found && r[0].choices[q].x[1] == 0.25 * (double)q);
+        if (q != 1) ck_assert(r[0].choices[q].cost > 100 * r[0].best.cost);
+        designs += r[0].choices[q].designs;
+        char sub[4200];
+        snprintf(sub, sizeof sub, "%s/%s/calibration.json", dir, r[0].choices[q].folder);
+        json_t *j = json_load_file(sub, 0, NULL);
+        ck_assert_msg(j != NULL, "%s", sub);
+        ck_assert(json_number_value(json_object_get(json_object_get(j, "choice"), "analytic.s")) == 0.25 * (double)q);
+        json_decref(j);
+    }
+    ck_assert_str_eq(r[0].choices[1].folder, "analytic.s=0.25");
+    ck_assert_int_eq(designs, r[0].counts.simulated);
+    json_t *j = load_json(dir, "calibration.json");
+    ck_assert_int_eq((int)json_array_size(json_object_get(j, "choices")), 3);
+    ck_assert(json_is_true(json_object_get(json_array_get(json_object_get(j, "choices"), 1), "fit")));
+    json_decref(j);
+    char rep[700];
+    int pass = 0;
+    snprintf(rep, sizeof rep, "%s/calibration.json", dir);
+    ck_assert_msg(eeh_study_check(rep, NULL, &pass, &err) == EEH_OK && pass, "%s", err.msg);
+    snprintf(rep, sizeof rep, "%s/analytic.s=0.5/calibration.json", dir);
+    ck_assert_msg(eeh_study_check(rep, NULL, &pass, &err) == EEH_OK && pass, "%s", err.msg);
+    o.resume = 1;
+    ck_assert_msg(eeh_study_calibrate(c, &o, &r[1], &err) == EEH_OK, "%s", err.msg);
+    ck_assert_int_eq(r[1].counts.simulated, 0);
+    ck_assert_int_eq(r[1].counts.resumed, r[0].counts.simulated);
+    ck_assert(r[1].best.cost == r[0].best.cost && r[1].best.x[0] == r[0].best.x[0]);
+    eeh_calibration_result_free(&r[0]), eeh_calibration_result_free(&r[1]);
+    free(r);
+    eeh_calibration_free(c);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("calibrate_journal");
@@ -432,6 +501,7 @@ int main(void)
     tcase_add_test(tc, nothing_successful_is_one_error_line);
     tcase_add_test(tc, traffic_is_used_by_a_target);
     tcase_add_test(tc, check_works_from_another_directory);
+    tcase_add_test(tc, discrete_variable_one_fit_per_value);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
