@@ -11,4 +11,10 @@ extern void dsygv_(const int *itype, const char *jobz, const char *uplo, const i
                    double *b, const int *ldb, double *w, double *work, const int *lwork, int *info, size_t ljobz,
                    size_t luplo);
 
+/* Symmetric eigenproblem A x = lambda x (a: n x n, column-major, upper
+ * triangle used with uplo "U"); w ascending; jobz "V": the orthonormal
+ * eigenvectors into a's columns (a calibration's sensitivity, J^T J). */
+extern void dsyev_(const char *jobz, const char *uplo, const int *n, double *a, const int *lda, double *w, double *work,
+                   const int *lwork, int *info, size_t ljobz, size_t luplo);
+
 #endif

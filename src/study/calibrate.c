@@ -33,9 +33,19 @@
  * but is the fit only while no feasible design exists; the optimiser gets
  * the "worse than anything seen" value of a failed design.
  *
- * Designs are cached (never evaluated twice) and journaled, one line each,
- * in OUT/journal-calibrate.tsv (confirmation: journal-calibrate-confirm.tsv);
- * --resume pre-fills the cache from them. */
+ * Designs go through the study engine (engine.c, study_engine_create_cal):
+ * its cache (never evaluated twice) and its v3 journal, one checksummed
+ * record of fitted values per design, in OUT/journal-calibrate.tsv
+ * (confirmation: journal-calibrate-confirm.tsv); --resume pre-fills the
+ * cache from it; a write error stops the study.
+ *
+ * The fit is the best design evaluated (feasible first, then the cost):
+ * when the sensitivity's differences find a better design than the
+ * search's, the fit moves there and the differences are taken again (at
+ * most SENS_ROUNDS times). Discrete variables ([variable KEY] values = ...)
+ * come after the continuous ones; one whole calibration runs per choice of
+ * their values (calibrate_choices, sub-folders OUT/KEY=VALUE/), the best
+ * choice's is the fit. */
 #include <errno.h>
 #include <math.h>
 #include <nlopt.h>
@@ -49,6 +59,7 @@
 #include "eeh/api.h"
 #include "eeh/report.h"
 #include "io/textline.h"
+#include "model/lapack.h"
 #include "report/json.h"
 #include "study/backend.h"
 #include "study/internal.h"
@@ -926,41 +937,18 @@ static void search(cal_engine *e)
 
 /* ---- sensitivity ---- */
 
-/* Eigen-decomposition of the symmetric n x n matrix A (destroyed) by
- * cyclic Jacobi rotations: A = V diag(w) V^T, V[i][k] column k. */
-static void jacobi_eig(size_t n, double A[][EEH_STUDY_MAX_VARS], double *w, double V[][EEH_STUDY_MAX_VARS])
+/* Eigen-decomposition of the symmetric n x n matrix A by LAPACK dsyev:
+ * A = V diag(w) V^T, V[i][k] = component i of eigenvector k. 0 on success. */
+static int sym_eig(size_t n, double A[][EEH_STUDY_MAX_VARS], double *w, double V[][EEH_STUDY_MAX_VARS])
 {
-    for (size_t i = 0; i < n; i++)
-        for (size_t j = 0; j < n; j++) V[i][j] = i == j;
-    for (int sweep = 0; sweep < 100; sweep++) {
-        double off = 0, tot = 0;
-        for (size_t i = 0; i < n; i++)
-            for (size_t j = 0; j < n; j++) *(i == j ? &tot : &off) += A[i][j] * A[i][j];
-        if (off <= 1e-30 * (tot + off) || off == 0) break;
-        for (size_t p = 0; p < n; p++)
-            for (size_t q = p + 1; q < n; q++) {
-                if (A[p][q] == 0) continue;
-                double th = 0.5 * (A[q][q] - A[p][p]) / A[p][q];
-                double t = (th >= 0 ? 1.0 : -1.0) / (fabs(th) + sqrt(th * th + 1.0));
-                double cs = 1.0 / sqrt(t * t + 1.0), sn = t * cs;
-                for (size_t k = 0; k < n; k++) {
-                    double akp = A[k][p], akq = A[k][q];
-                    A[k][p] = cs * akp - sn * akq;
-                    A[k][q] = sn * akp + cs * akq;
-                }
-                for (size_t k = 0; k < n; k++) {
-                    double apk = A[p][k], aqk = A[q][k];
-                    A[p][k] = cs * apk - sn * aqk;
-                    A[q][k] = sn * apk + cs * aqk;
-                }
-                for (size_t k = 0; k < n; k++) {
-                    double vkp = V[k][p], vkq = V[k][q];
-                    V[k][p] = cs * vkp - sn * vkq;
-                    V[k][q] = sn * vkp + cs * vkq;
-                }
-            }
-    }
-    for (size_t i = 0; i < n; i++) w[i] = A[i][i];
+    double a[EEH_STUDY_MAX_VARS * EEH_STUDY_MAX_VARS], work[64 * EEH_STUDY_MAX_VARS];
+    int nn = (int)n, lwork = (int)(sizeof work / sizeof *work), info = 0;
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = 0; i < n; i++) a[j * n + i] = A[i][j]; /* column-major (symmetric: the same) */
+    dsyev_("V", "U", &nn, a, &nn, w, work, &lwork, &info, 1, 1);
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = 0; i < n; i++) V[i][j] = a[j * n + i];
+    return info;
 }
 
 /* dx/du of variable v at x */
@@ -1009,7 +997,7 @@ static void sensitivity(cal_engine *e, eeh_calibration_result *r)
             for (size_t i = 0; i < m; i++) s += r->jac[i][p] * r->jac[i][q];
             A[p][q] = s;
         }
-    jacobi_eig(n, A, w, V);
+    if (sym_eig(n, A, w, V)) return; /* no convergence (LAPACK info > 0): no sensitivity */
     size_t ord[EEH_STUDY_MAX_VARS] = {0};
     for (size_t k = 0; k < n; k++) ord[k] = k;
     for (size_t a = 0; a < n; a++)
