@@ -135,3 +135,36 @@ cmp thr/journal-calibrate.tsv mpi/journal-calibrate.tsv || { echo "FAIL: calibra
 same_report thr/calibration.json mpi/calibration.json parameters
 same_report thr/calibration.json mpi/calibration.json targets
 echo "calibrate: $(($(wc -l < mpi/journal-calibrate.tsv) - 2)) records, the same file under mpirun -np 3"
+
+# a calibration with a discrete variable (analytic.y values = -1 0 1, issue
+# 19 item 2): one fit per value, each value's journal the same file under
+# mpirun (the jobs carry the value; every rank's runner sets it)
+cat > cald.ini <<'INI'
+[run]
+kind = analytic
+[variable analytic.x]
+lower = -3
+upper = 3
+[variable analytic.y]
+values = -1 0 1
+[target f]
+figure = analytic_f
+value = 3
+[target q]
+figure = analytic_q
+value = 0.25
+[study]
+algorithm = GN_DIRECT_L
+maxeval = 12
+local_maxeval = 8
+INI
+rm -rf thr mpi
+"$eeh" calibrate cald.ini --out thr > /dev/null
+mpi 3 "$eeh" calibrate cald.ini --out mpi > /dev/null
+for v in -1 0 1; do
+  cmp "thr/analytic.y=$v/journal-calibrate.tsv" "mpi/analytic.y=$v/journal-calibrate.tsv" ||
+    { echo "FAIL: discrete calibration journals differ (analytic.y=$v)"; exit 1; }
+done
+same_report thr/calibration.json mpi/calibration.json parameters
+same_report thr/calibration.json mpi/calibration.json choices
+echo "calibrate (discrete): 3 choices, the same journals under mpirun -np 3"
