@@ -226,9 +226,12 @@ START_TEST(calibrate_killed_twenty_times_then_resumed)
     eeh_rng_seed(&rng, 8);
     int kills = 0, resumes = 0;
     for (int k = 0; k < 20; k++) {
-        long target = header + (long)((double)(total - header) * (k + eeh_rng_uniform(&rng)) / 21.0);
-        if (fsize(jpart) >= target) continue;
-        pid_t pid = start_cmd("calibrate", prob, part, resumes++ > 0 || fsize(jpart) > 0);
+        /* the seeded byte, or (when an earlier kill landed past it: a
+         * loaded machine) a byte ahead of where the journal is, so every
+         * one of the 20 runs is killed somewhere */
+        long target = header + (long)((double)(total - header) * (k + eeh_rng_uniform(&rng)) / 21.0), now = fsize(jpart);
+        if (now >= target) target = now + (total - now) / (2 * (21 - k));
+        pid_t pid = start_cmd("calibrate", prob, part, resumes++ > 0 || now > 0);
         int exited = 0;
         while (fsize(jpart) < target) {
             if (waitpid(pid, &ws, WNOHANG) == pid) {
