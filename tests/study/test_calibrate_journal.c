@@ -488,6 +488,57 @@ START_TEST(discrete_variable_one_fit_per_value)
 }
 END_TEST
 
+/* f = 3 x + y, q = x - 2 y: residuals linear in the design */
+static eeh_status linear_eval(void *user, const eeh_params *p, eeh_summary *s, eeh_error *err)
+{
+    (void)user, (void)err;
+    eeh_summary_clear(s);
+    s->analytic_f = 3 * p->analytic_x + p->analytic_y;
+    s->analytic_q = p->analytic_x - 2 * p->analytic_y;
+    s->contact_lost = 0, s->companion_contact_lost = 0;
+    return EEH_OK;
+}
+
+START_TEST(sensitivity_matches_the_closed_form)
+{
+    /* targets f = 10, q = 5 (relative residuals), x, y in [0, 1]: the
+     * Jacobian in u is exact for linear residuals, J = [[3/10, 1/10], [1/5,
+     * -2/5]], so the singular values are the square roots of the
+     * eigenvalues of J^T J = [[0.13, -0.05], [-0.05, 0.17]]: 0.15 +- sqrt(0.0029)
+     * (closed form), and the first right singular vector is the
+     * eigenvector (-0.05, lambda1 - 0.13) normalised, largest component
+     * positive. Pins the LAPACK dsyev decomposition (before: Jacobi
+     * rotations). Tolerance 1e-9 relative (central differences of linear
+     * functions: rounding only). */
+    char prob[512];
+    const char *t = "[run]\nkind = analytic\n[variable analytic.x]\nlower = 0\nupper = 1\n"
+                    "[variable analytic.y]\nlower = 0\nupper = 1\n"
+                    "[target a]\nfigure = analytic_f\nvalue = 10\n[target b]\nfigure = analytic_q\nvalue = 5\n"
+                    "[study]\nalgorithm = none\nlocal_maxeval = 20\n";
+    eeh_calibration *c = cal_load("cj_sens.ini", t, prob, sizeof prob);
+    eeh_study_options o = {0};
+    o.quiet = 1, o.eval = linear_eval;
+    eeh_calibration_result *r = malloc(sizeof *r);
+    eeh_error err = {0};
+    ck_assert_msg(eeh_study_calibrate(c, &o, r, &err) == EEH_OK, "%s", err.msg);
+    ck_assert(r->has_sensitivity);
+    double j[2][2] = {{0.3, 0.1}, {0.2, -0.4}};
+    for (int i = 0; i < 2; i++)
+        for (int k = 0; k < 2; k++) ck_assert_msg(fabs(r->jac[i][k] - j[i][k]) < 1e-9, "J[%d][%d] = %.12g", i, k, r->jac[i][k]);
+    double l1 = 0.15 + sqrt(0.0029), l2 = 0.15 - sqrt(0.0029);
+    ck_assert_msg(fabs(r->sv[0] / sqrt(l1) - 1) < 1e-9 && fabs(r->sv[1] / sqrt(l2) - 1) < 1e-9, "sv %.12g %.12g",
+                  r->sv[0], r->sv[1]);
+    double v0 = -0.05, v1 = l1 - 0.13, nv = sqrt(v0 * v0 + v1 * v1);
+    v0 /= nv, v1 /= nv;
+    if (fabs(v0) > fabs(v1) ? v0 < 0 : v1 < 0) v0 = -v0, v1 = -v1;
+    ck_assert_msg(fabs(r->vt[0][0] - v0) < 1e-9 && fabs(r->vt[0][1] - v1) < 1e-9, "v1 = (%.12g, %.12g), want (%.12g, %.12g)",
+                  r->vt[0][0], r->vt[0][1], v0, v1);
+    eeh_calibration_result_free(r);
+    free(r);
+    eeh_calibration_free(c);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("calibrate_journal");
@@ -502,6 +553,7 @@ int main(void)
     tcase_add_test(tc, traffic_is_used_by_a_target);
     tcase_add_test(tc, check_works_from_another_directory);
     tcase_add_test(tc, discrete_variable_one_fit_per_value);
+    tcase_add_test(tc, sensitivity_matches_the_closed_form);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
