@@ -29,6 +29,7 @@ extern "C" {
 #endif
 
 #define EEH_STUDY_MAX_VARS 16
+#define EEH_STUDY_MAX_VALUES 16 /* values of a discrete [variable KEY] values = V1 V2 ... */
 #define EEH_STUDY_MAX_CONS 16
 #define EEH_STUDY_NAME_LEN 64
 
@@ -39,6 +40,9 @@ typedef struct eeh_study_var {
     double step;                  /* key's unit; > 0: values are lower + k step; 0 = continuous */
     double initial;               /* key's unit, first start point */
     int line;                     /* line of the [variable] section header entry */
+    int n_values;                 /* > 0: a discrete variable ([variable KEY] values = ..., eeh calibrate
+                                     only): one fit per value; lower, upper = the first and last value */
+    double values[EEH_STUDY_MAX_VALUES]; /* key's unit, strictly increasing */
 } eeh_study_var;
 
 /* How a figure is reduced over a study's scenarios (docs/study-format.md,
@@ -312,6 +316,7 @@ const eeh_study *eeh_calibration_study(const eeh_calibration *c);
 size_t eeh_calibration_n_targets(const eeh_calibration *c);
 const char *eeh_calibration_target_name(const eeh_calibration *c, size_t i);
 double eeh_calibration_target_value(const eeh_calibration *c, size_t i); /* target's unit; NAN if i is out of range */
+double eeh_calibration_target_weight(const eeh_calibration *c, size_t i); /* 1 (0: reported, not fitted); NAN if out of range */
 /* `--set KEY=VALUE` on the calibration's base parameters, like
  * eeh_study_set (folded into the problem hash; design variables refused),
  * and also refused for a key a target searches (argmax = KEY, ...). A
@@ -333,6 +338,17 @@ typedef struct eeh_calibration_fit {
     long seq;                            /* design number in its journal */
 } eeh_calibration_fit;
 
+/* One choice of the discrete variables' values ([variable KEY] values =
+ * ...): a whole calibration of the continuous variables with the discrete
+ * ones held at its values; its report in OUT/KEY=VALUE[,KEY=VALUE]/. */
+typedef struct eeh_calibration_choice {
+    double x[EEH_STUDY_MAX_VARS]; /* variables' units: the choice's discrete values, its fit's continuous ones */
+    int found, feasible, interrupted;
+    double cost;                  /* 1, its fit's (NAN if nothing succeeded) */
+    long designs;                 /* designs of its search (new and from its journal) */
+    char folder[EEH_STUDY_NAME_LEN * 2]; /* KEY=VALUE[,KEY=VALUE]: its sub-folder of the output folder */
+} eeh_calibration_choice;
+
 typedef struct eeh_calibration_result {
     int found;                   /* 1 if any design succeeded */
     int interrupted;
@@ -348,6 +364,8 @@ typedef struct eeh_calibration_result {
     /* local sensitivity at search_best (the search's coupling), in u = the
      * fraction of each variable's search range (log10 range for log-scale) */
     int has_sensitivity;
+    long sensitivity_at;         /* the evaluation (seq) it was taken at: the fit's (search_best), unless the
+                                    differences kept finding better designs (the report says so) */
     double fd_step;              /* 1, finite-difference step in u */
     double jac[EEH_CAL_MAX_TARGETS][EEH_STUDY_MAX_VARS]; /* d residual_i / d u_j */
     double sv[EEH_STUDY_MAX_VARS];                       /* singular values of jac, descending */
@@ -358,6 +376,12 @@ typedef struct eeh_calibration_result {
     double corr[EEH_STUDY_MAX_VARS][EEH_STUDY_MAX_VARS];
     size_t n_all;                /* designs of the search, in journal order (caller frees with the result) */
     eeh_calibration_fit *all;
+    /* discrete variables: every choice (caller frees with the result); the
+     * fit above is the best one's (feasible first, then the cost), all its
+     * designs; counts, runs and times are of every choice */
+    size_t n_choices;
+    eeh_calibration_choice *choices;
+    long choice;                 /* index of the fit's choice (-1: none) */
 } eeh_calibration_result;
 
 eeh_status eeh_study_calibrate(const eeh_calibration *c, const eeh_study_options *o, eeh_calibration_result *r,

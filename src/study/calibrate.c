@@ -33,9 +33,19 @@
  * but is the fit only while no feasible design exists; the optimiser gets
  * the "worse than anything seen" value of a failed design.
  *
- * Designs are cached (never evaluated twice) and journaled, one line each,
- * in OUT/journal-calibrate.tsv (confirmation: journal-calibrate-confirm.tsv);
- * --resume pre-fills the cache from them. */
+ * Designs go through the study engine (engine.c, study_engine_create_cal):
+ * its cache (never evaluated twice) and its v3 journal, one checksummed
+ * record of fitted values per design, in OUT/journal-calibrate.tsv
+ * (confirmation: journal-calibrate-confirm.tsv); --resume pre-fills the
+ * cache from it; a write error stops the study.
+ *
+ * The fit is the best design evaluated (feasible first, then the cost):
+ * when the sensitivity's differences find a better design than the
+ * search's, the fit moves there and the differences are taken again (at
+ * most SENS_ROUNDS times). Discrete variables ([variable KEY] values = ...)
+ * come after the continuous ones; one whole calibration runs per choice of
+ * their values (calibrate_choices, sub-folders OUT/KEY=VALUE/), the best
+ * choice's is the fit. */
 #include <errno.h>
 #include <math.h>
 #include <nlopt.h>
@@ -48,10 +58,13 @@
 #include "eeh/irregularity.h"
 #include "eeh/api.h"
 #include "eeh/report.h"
+#include "io/textline.h"
+#include "model/lapack.h"
 #include "report/json.h"
 #include "study/backend.h"
 #include "study/internal.h"
 #include "study/overrides.h"
+#include "study/scenario.h"
 
 enum { T_VALUE, T_ARGMAX, T_ARGMIN, T_MAX, T_MIN };
 static const char *const kind_names[] = {"value", "argmax", "argmin", "max", "min"};
@@ -78,12 +91,19 @@ struct eeh_calibration {
     double fd_step;        /* [calibrate] fd_step: finite-difference step, fraction of each range */
     double singular_ratio; /* [calibrate] singular_ratio: sv / sv_max below it = not determined */
     int sensitivity;       /* [calibrate] sensitivity = yes|no */
+    /* discrete variables ([variable KEY] values = ...) come after the
+     * continuous ones: the search runs over var[0..ns); a run of one choice
+     * (has_choice) holds var[ns..n_var) at fixed[] */
+    size_t ns;
+    int has_choice;
+    double fixed[EEH_STUDY_MAX_VARS]; /* variables' units; [ns..n_var) used */
 };
 
 const eeh_study *eeh_calibration_study(const eeh_calibration *c) { return &c->st; }
 size_t eeh_calibration_n_targets(const eeh_calibration *c) { return c->n; }
 const char *eeh_calibration_target_name(const eeh_calibration *c, size_t i) { return i < c->n ? c->t[i].name : NULL; }
 double eeh_calibration_target_value(const eeh_calibration *c, size_t i) { return i < c->n ? c->t[i].value : NAN; }
+double eeh_calibration_target_weight(const eeh_calibration *c, size_t i) { return i < c->n ? c->t[i].weight : NAN; }
 void eeh_calibration_free(eeh_calibration *c) { free(c); }
 
 eeh_status eeh_calibration_set(eeh_calibration *c, const char *assignment, eeh_error *err)
@@ -137,48 +157,80 @@ static char *next_field(char **p)
     return s;
 }
 
-/* A statistic of one column of a CSV trace (header row of names, "name
- * [unit]" allowed; then rows of numbers). */
-static eeh_status trace_stat(const char *path, const char *column, const char *stat, double *out, char *why, size_t nwhy)
+/* Limits of a measured trace (trace = CSV): characters in a line, bytes. */
+#define CAL_TRACE_MAX_LINE 65536
+#define CAL_TRACE_MAX_BYTES (1ul << 30)
+
+/* The fields of a comma-separated line (cut in place). */
+static size_t split_fields(char *line, char **f, size_t nmax)
 {
-    FILE *f = fopen(path, "r");
-    if (!f) return snprintf(why, nwhy, "cannot open %s: %s", path, strerror(errno)), EEH_E_IO;
-    char line[65536];
-    int col = -1;
-    if (fgets(line, sizeof line, f)) {
-        int k = 0;
-        for (char *p = line, *tok; (tok = next_field(&p)); k++) {
-            while (*tok == ' ') tok++;
-            size_t len = strcspn(tok, "[");
-            while (len && tok[len - 1] == ' ') len--;
-            if (strlen(column) == len && !strncmp(tok, column, len)) {
-                col = k;
-                break;
-            }
-        }
+    size_t k = 0;
+    for (char *p = line, *tok; (tok = next_field(&p));) {
+        if (k == nmax) return nmax + 1;
+        f[k++] = tok;
     }
-    if (col < 0) {
-        fclose(f);
-        snprintf(why, nwhy, "%s has no column '%s' in its header row", path, column);
-        return EEH_E_INPUT;
+    return k;
+}
+
+/* A statistic of one column of a CSV trace: a header row of names ("name
+ * [unit]" allowed), then rows of numbers with as many fields as the header;
+ * '#' comment and blank lines; LF, CRLF or CR line ends. Read with the
+ * line reader of every CSV input (io/textline.h: a NUL byte, an overlong
+ * line are refused with FILE:LINE), and a ragged row is refused too. */
+eeh_status study_cal_trace_stat(FILE *f, const char *path, const char *column, const char *stat, double *out, char *why,
+                                size_t nwhy)
+{
+    enum { MAXF = 4096 };
+    char *line = malloc(CAL_TRACE_MAX_LINE + 1);
+    char **fld = malloc((MAXF + 1) * sizeof *fld);
+    if (!line || !fld) {
+        free(line), free(fld);
+        return snprintf(why, nwhy, "out of memory"), EEH_E_NOMEM;
     }
+    size_t lineno = 0, bytes = 0, nhead = 0, col = 0;
+    int have_head = 0, got;
     double n = 0, sum = 0, sum2 = 0, mx = -INFINITY, mn = INFINITY, amx = 0;
-    int row = 1;
-    while (fgets(line, sizeof line, f)) {
-        row++;
-        if (line[0] == '\n' || line[0] == '\r' || line[0] == '#') continue;
-        char *p = line, *tok = NULL;
-        for (int k = 0; k <= col && (tok = next_field(&p)); k++) {}
+    eeh_status rs = EEH_OK;
+    eeh_error e = {0};
+    flockfile(f);
+    while (!rs && (got = eeh_text_line(f, path, ++lineno, "trace", line, CAL_TRACE_MAX_LINE, &bytes, CAL_TRACE_MAX_BYTES,
+                                       "a trace", &e)) > 0) {
+        if (line[0] == '\0' || line[0] == '#') continue;
+        size_t nf = split_fields(line, fld, MAXF);
+        if (nf > MAXF) {
+            rs = EEH_E_INPUT, snprintf(why, nwhy, "%s:%zu: more than %d columns", path, lineno, MAXF);
+            break;
+        }
+        if (!have_head) {
+            have_head = 1, nhead = nf, col = nf;
+            for (size_t k = 0; k < nf && col == nf; k++) {
+                char *tok = fld[k];
+                while (*tok == ' ') tok++;
+                size_t len = strcspn(tok, "[");
+                while (len && tok[len - 1] == ' ') len--;
+                if (strlen(column) == len && !strncmp(tok, column, len)) col = k;
+            }
+            if (col == nf) rs = EEH_E_INPUT, snprintf(why, nwhy, "%s has no column '%s' in its header row", path, column);
+            continue;
+        }
+        if (nf != nhead) {
+            rs = EEH_E_INPUT;
+            snprintf(why, nwhy, "%s:%zu: a row of %zu fields, the header has %zu (a ragged row)", path, lineno, nf, nhead);
+            break;
+        }
         double v;
-        if (!tok || !parse_num(tok, &v)) {
-            fclose(f);
-            snprintf(why, nwhy, "%s:%d: column '%s' is not a finite number", path, row, column);
-            return EEH_E_INPUT;
+        if (!parse_num(fld[col], &v)) {
+            rs = EEH_E_INPUT, snprintf(why, nwhy, "%s:%zu: column '%s' is not a finite number", path, lineno, column);
+            break;
         }
         n++, sum += v, sum2 += v * v;
         mx = fmax(mx, v), mn = fmin(mn, v), amx = fmax(amx, fabs(v));
     }
-    fclose(f);
+    funlockfile(f);
+    free(line), free(fld);
+    if (!rs && got < 0) rs = e.status ? e.status : EEH_E_INPUT, snprintf(why, nwhy, "%s", e.msg);
+    if (rs) return rs;
+    if (!have_head) return snprintf(why, nwhy, "%s has no column '%s' in its header row", path, column), EEH_E_INPUT;
     if (n < 1) return snprintf(why, nwhy, "%s: no data rows", path), EEH_E_INPUT;
     double mean = sum / n;
     if (!strcmp(stat, "rms")) *out = sqrt(sum2 / n);
@@ -188,6 +240,8 @@ static eeh_status trace_stat(const char *path, const char *column, const char *s
     else if (!strcmp(stat, "min")) *out = mn;
     else if (!strcmp(stat, "absmax")) *out = amx;
     else return snprintf(why, nwhy, "unknown statistic"), EEH_E_INPUT;
+    if (!isfinite(*out) || !isfinite(sum2))
+        return snprintf(why, nwhy, "%s: the %s of column '%s' overflows (values too large)", path, stat, column), EEH_E_INPUT;
     return EEH_OK;
 }
 
@@ -219,12 +273,18 @@ static eeh_status target_done(eeh_calibration *c, cal_target *t, const tseen *s,
         else
             snprintf(path, sizeof path, "%.*s/%s", (int)(slash - file), file, s->trace->value);
         const char *stat = s->statistic ? s->statistic->value : "rms";
-        if (trace_stat(path, s->column->value, stat, &t->value, why, sizeof why))
-            return study_entry_fail(file, s->trace, err, "%s", why);
+        FILE *f = fopen(path, "rb");
+        if (!f) return study_entry_fail(file, s->trace, err, "cannot open %s: %s", path, strerror(errno));
+        eeh_status ts = study_cal_trace_stat(f, path, s->column->value, stat, &t->value, why, sizeof why);
+        fclose(f);
+        if (ts) return study_entry_fail(file, s->trace, err, "%s", why);
         snprintf(t->source, sizeof t->source, "%.8s of column %.60s of %.300s", stat, s->column->value, s->trace->value);
     } else {
         snprintf(t->source, sizeof t->source, "given");
     }
+    if (!isfinite(st->trains_per_day) && (!strcmp(t->figure, "energy_per_day") || !strcmp(t->figure, "power_day_mean")))
+        return study_entry_fail(file, s->figure, err, "%s needs [traffic] trains_per_day = N (trains per day over the "
+                                "harvester); add it to the problem", t->figure);
     const eeh_problem_entry *ve = s->value ? s->value : s->trace;
     if (t->log_res && !(t->value > 0))
         return study_entry_fail(file, ve, err, "scale = log needs a target value > 0 (got %g)", t->value);
@@ -364,6 +424,37 @@ static eeh_status calibrate_entry(eeh_calibration *c, const eeh_problem_entry *e
     return EEH_OK;
 }
 
+/* The discrete variables after the continuous ones (in file order within
+ * each), so the search runs over var[0..ns); at least one continuous
+ * variable; at most CAL_MAX_CHOICES combinations of the discrete values. */
+enum { CAL_MAX_CHOICES = 64 };
+static eeh_status discrete_order(eeh_calibration *c, const char *file, eeh_error *err)
+{
+    eeh_study *st = &c->st;
+    eeh_study_var v[EEH_STUDY_MAX_VARS];
+    double ex[EEH_STUDY_MAX_VARS];
+    int has[EEH_STUDY_MAX_VARS];
+    size_t k = 0, choices = 1;
+    for (int pass = 0; pass < 2; pass++)
+        for (size_t i = 0; i < st->n_var; i++)
+            if ((st->var[i].n_values > 0) == pass) v[k] = st->var[i], ex[k] = st->expected_x[i], has[k++] = st->has_expected_x[i];
+    c->ns = 0;
+    for (size_t i = 0; i < st->n_var; i++) {
+        st->var[i] = v[i], st->expected_x[i] = ex[i], st->has_expected_x[i] = has[i];
+        if (!v[i].n_values) c->ns++;
+        else choices *= (size_t)v[i].n_values;
+        c->fixed[i] = v[i].initial;
+    }
+    if (c->ns == 0)
+        return eeh_fail(err, EEH_E_INPUT, "%s:%d: [variable %s] values = ...: a calibration needs a continuous variable "
+                        "(lower, upper) besides the discrete ones", file, st->var[0].line, st->var[0].key);
+    if (choices > CAL_MAX_CHOICES)
+        return eeh_fail(err, EEH_E_INPUT, "%s:%d: [variable %s] values = ...: %zu combinations of the discrete values; "
+                        "allowed at most %d (one fit each)", file, st->var[st->n_var - 1].line, st->var[st->n_var - 1].key,
+                        choices, CAL_MAX_CHOICES);
+    return EEH_OK;
+}
+
 eeh_status eeh_calibration_load(eeh_calibration **out, const char *path, eeh_error *err)
 {
     *out = NULL;
@@ -390,6 +481,20 @@ eeh_status eeh_calibration_load(eeh_calibration **out, const char *path, eeh_err
     memset(seen, 0, sizeof seen);
     for (size_t i = 0; !s && i < pb.n_extra; i++) {
         const eeh_problem_entry *en = &pb.extra[i];
+        /* what a calibration does not use is refused, never ignored:
+         * scenarios (a target's set = list is its operating point; give
+         * one target per scenario) and an objective (the cost is the sum
+         * of squared residuals); [traffic] is used (energy_per_day) */
+        if (!strncmp(en->section, "scenario ", 9) || !strcmp(en->section, "scenarios")) {
+            s = study_entry_fail(file, en, err, "a calibration has no scenarios (a target's set = KEY=VALUE list is its "
+                                 "operating point: give one [target NAME] per scenario); remove the section");
+            break;
+        }
+        if (!strcmp(en->section, "objective")) {
+            s = study_entry_fail(file, en, err, "a calibration ([target NAME] sections) has no objective: its cost is "
+                                 "the sum of squared target residuals; remove [objective]");
+            break;
+        }
         if (!strcmp(en->section, "calibrate")) {
             s = calibrate_entry(c, en, file, err);
             continue;
@@ -426,6 +531,7 @@ eeh_status eeh_calibration_load(eeh_calibration **out, const char *path, eeh_err
         s = eeh_fail(err, EEH_E_INPUT, "%s: every target has weight 0: nothing to fit (give one a weight > 0)", file);
     if (!s && c->st.n_var == 0)
         s = eeh_fail(err, EEH_E_INPUT, "%s: no [variable KEY] section: nothing to calibrate", file);
+    if (!s) s = discrete_order(c, file, err);
     eeh_problem_free(&pb);
     if (s) {
         free(c);
@@ -435,26 +541,21 @@ eeh_status eeh_calibration_load(eeh_calibration **out, const char *path, eeh_err
     return EEH_OK;
 }
 
-/* ---- the engine: cache, journal, counters ---- */
+/* ---- evaluating designs: the study engine (engine.c) ---- */
 
+/* One engine of the calibration (the search's, or the two-way
+ * confirmation's): the study engine with the targets as a design's jobs,
+ * its cache and its v3 journal (OUT/journal-COMMAND.tsv, checksummed, read
+ * back by --resume), plus the best design requested in this run
+ * (deterministic on --resume: a design from the journal is requested
+ * again by the same search). */
 typedef struct cal_engine {
     const eeh_calibration *c;
     const eeh_study *st; /* the study whose base and coupling are evaluated (search or two-way copy) */
-    eeh_study_options o;
-    const char *command;
-    study_backend_ref bref; /* where the targets run (the options' backend, or a thread pool of the engine's) */
-    study_backend_tally tally0; /* the backend's tally when the engine began (counts: what it did since) */
-    int job_flags;          /* STUDY_JOB_TWO_WAY for the two-way confirmation */
-    eeh_calibration_fit *pts;
-    size_t n, cap;
-    FILE *journal;
-    long seq, simulated, resumed, hits, failed, infeasible, runs, started;
+    study_engine *e;
     int stop;
-    long best;                 /* best of the cache (journal included) */
-    eeh_calibration_fit rbest; /* best design requested in this run (deterministic on --resume) */
+    eeh_calibration_fit rbest;
     int have_rbest;
-    double t0;
-    study_progress pg; /* as the study engine's */
 } cal_engine;
 
 static void residuals(const eeh_calibration *c, eeh_calibration_fit *f)
@@ -466,10 +567,23 @@ static void residuals(const eeh_calibration *c, eeh_calibration_fit *f)
         if (!isfinite(v)) r = NAN;
         else if (t->log_res) r = v > 0 ? t->weight * log(v / t->value) : NAN;
         else r = t->weight * (v - t->value) / fabs(t->value);
-        f->residual[k] = r;
+        /* weight 0: reported, not fitted; its residual is 0 (it adds
+         * nothing), its miss is the relative error the reports show */
+        f->residual[k] = r == 0 ? 0.0 : r;
         f->cost += r * r;
     }
     if (!isfinite(f->cost)) f->ok = 0;
+}
+
+/* the engine's cost of a design's fitted values */
+static double cal_cost(const eeh_calibration *c, const double *fitted)
+{
+    eeh_calibration_fit f;
+    memset(&f, 0, sizeof f);
+    f.ok = 1;
+    memcpy(f.fitted, fitted, c->n * sizeof *fitted);
+    residuals(c, &f);
+    return f.ok ? f.cost : NAN;
 }
 
 /* a is a better fit than b (both ok): feasible first, then the cost */
@@ -479,179 +593,53 @@ static int fit_better(const eeh_calibration_fit *a, const eeh_calibration_fit *b
     return a->cost < b->cost;
 }
 
-static long find_design(const cal_engine *e, const double *x)
+/* The fit of an engine's point and its fitted values. */
+static void fit_from(const eeh_calibration *c, const eeh_study_point *pt, const double *tv, eeh_calibration_fit *f)
 {
-    size_t nv = e->st->n_var;
-    for (size_t i = 0; i < e->n; i++)
-        if (!memcmp(e->pts[i].x, x, nv * sizeof *x)) return (long)i;
-    return -1;
-}
-
-static int insert_design(cal_engine *e, const eeh_calibration_fit *f)
-{
-    if (e->n == e->cap) {
-        size_t cap = e->cap ? 2 * e->cap : 128;
-        eeh_calibration_fit *p = realloc(e->pts, cap * sizeof *p);
-        if (!p) return -1;
-        e->pts = p, e->cap = cap;
+    memset(f, 0, sizeof *f);
+    memcpy(f->x, pt->x, sizeof f->x);
+    f->seq = pt->seq;
+    f->ok = pt->ok > 0;
+    f->feasible = f->ok && pt->feasible;
+    for (size_t k = 0; k < c->n; k++) f->fitted[k] = tv[k];
+    if (f->ok) residuals(c, f);
+    if (!f->ok) {
+        for (size_t k = 0; k < c->n; k++) f->residual[k] = NAN;
+        f->cost = NAN;
+        f->feasible = 0;
     }
-    e->pts[e->n++] = *f;
-    if (f->ok && (e->best < 0 || fit_better(f, &e->pts[e->best]))) e->best = (long)e->n - 1;
-    return 0;
-}
-
-static void journal_header(cal_engine *e)
-{
-    fprintf(e->journal, "# eeh journal v1 command=%s problem=%s hash=%016llx\n", e->command, e->st->name,
-            (unsigned long long)e->st->problem_hash);
-    fprintf(e->journal, "seq\tstatus");
-    for (size_t i = 0; i < e->st->n_var; i++) fprintf(e->journal, "\tx:%s", e->st->var[i].key);
-    for (size_t k = 0; k < e->c->n; k++) fprintf(e->journal, "\tt:%s", e->c->t[k].name);
-    fprintf(e->journal, "\treason\n");
-    fflush(e->journal);
-}
-
-static void journal_line(cal_engine *e, const eeh_calibration_fit *f, const char *reason)
-{
-    if (!e->journal) return;
-    fprintf(e->journal, "%ld\t%s", f->seq, !f->ok ? "failed" : f->feasible ? "ok" : "infeasible");
-    for (size_t i = 0; i < e->st->n_var; i++) fprintf(e->journal, "\t%.17g", f->x[i]);
-    for (size_t k = 0; k < e->c->n; k++) fprintf(e->journal, "\t%.17g", f->fitted[k]);
-    char r[200];
-    snprintf(r, sizeof r, "%s", f->ok && f->feasible ? "" : reason);
-    for (char *p = r; *p; p++)
-        if (*p == '\t' || *p == '\n' || *p == '\r') *p = ' ';
-    fprintf(e->journal, "\t%s\n", r);
-    fflush(e->journal);
-}
-
-static eeh_status journal_read(cal_engine *e, const char *path, int *ends_nl, eeh_error *err)
-{
-    *ends_nl = 1;
-    FILE *f = fopen(path, "r");
-    if (!f) return errno == ENOENT ? EEH_OK : eeh_fail(err, EEH_E_IO, "%s: cannot read journal", path);
-    size_t nv = e->st->n_var, nt = e->c->n, ncol = 2 + nv + nt + 1;
-    char want[8192], hash[40];
-    size_t off = (size_t)snprintf(want, sizeof want, "seq\tstatus");
-    for (size_t i = 0; i < nv && off < sizeof want; i++) off += (size_t)snprintf(want + off, sizeof want - off, "\tx:%s", e->st->var[i].key);
-    for (size_t k = 0; k < nt && off < sizeof want; k++) off += (size_t)snprintf(want + off, sizeof want - off, "\tt:%s", e->c->t[k].name);
-    if (off < sizeof want) snprintf(want + off, sizeof want - off, "\treason");
-    snprintf(hash, sizeof hash, "hash=%016llx", (unsigned long long)e->st->problem_hash);
-    char line[16384];
-    int lineno = 0;
-    eeh_status rs = EEH_OK;
-    while (fgets(line, sizeof line, f)) {
-        lineno++;
-        size_t len = strlen(line);
-        *ends_nl = len && line[len - 1] == '\n';
-        if (!*ends_nl) continue;
-        line[--len] = '\0';
-        if (lineno == 1) {
-            if (strncmp(line, "# eeh journal v1", 16) || !strstr(line, hash)) {
-                rs = eeh_fail(err, EEH_E_INPUT, "%s:1: journal of another problem or version (want %s); remove it or run without --resume", path, hash);
-                break;
-            }
-            continue;
-        }
-        if (lineno == 2) {
-            if (strcmp(line, want)) {
-                rs = eeh_fail(err, EEH_E_INPUT, "%s:2: journal has other variables or targets; remove it or run without --resume", path);
-                break;
-            }
-            continue;
-        }
-        char *col[2 + EEH_STUDY_MAX_VARS + EEH_CAL_MAX_TARGETS + 1], *p = line;
-        size_t nc = 0;
-        while (nc < ncol) {
-            col[nc++] = p;
-            char *tab = strchr(p, '\t');
-            if (!tab) break;
-            *tab = '\0';
-            p = tab + 1;
-        }
-        if (nc != ncol) continue;
-        eeh_calibration_fit fit;
-        memset(&fit, 0, sizeof fit);
-        fit.seq = strtol(col[0], NULL, 10);
-        fit.ok = !strcmp(col[1], "ok") || !strcmp(col[1], "infeasible");
-        fit.feasible = !strcmp(col[1], "ok");
-        for (size_t i = 0; i < nv; i++) fit.x[i] = strtod(col[2 + i], NULL);
-        for (size_t k = 0; k < nt; k++) fit.fitted[k] = strtod(col[2 + nv + k], NULL);
-        if (fit.ok) residuals(e->c, &fit);
-        if (find_design(e, fit.x) >= 0) continue;
-        if (insert_design(e, &fit)) {
-            rs = eeh_fail(err, EEH_E_NOMEM, "out of memory");
-            break;
-        }
-        e->resumed++;
-        if (!fit.ok) e->failed++;
-        else if (!fit.feasible) e->infeasible++;
-        if (fit.seq > e->seq) e->seq = fit.seq;
-    }
-    fclose(f);
-    return rs;
-}
-
-static void progress_text(const cal_engine *e, char *buf, size_t n)
-{
-    char best[64] = "none yet";
-    if (e->best >= 0)
-        snprintf(best, sizeof best, "%.6g%s", e->pts[e->best].cost, e->pts[e->best].feasible ? "" : " (infeasible)");
-    snprintf(buf, n, "%ld designs (%ld cached, %ld failed, %ld infeasible), %ld runs, best cost %s, %.1f s",
-             e->simulated + e->resumed, e->hits, e->failed, e->infeasible, e->runs, best, study_now() - e->t0);
 }
 
 static void engine_destroy(cal_engine *e)
 {
     if (!e) return;
-    char t[256];
-    if (study_progress_wants_last(&e->pg)) progress_text(e, t, sizeof t); /* the last word of a batch log */
-    study_progress_end(&e->pg, e->command, e->stop, study_progress_wants_last(&e->pg) ? t : NULL);
-    if (e->journal) fclose(e->journal);
-    study_backend_release(&e->bref);
-    free(e->pts);
+    study_engine_destroy(e->e);
     free(e);
+}
+
+eeh_status study_cal_engine(study_engine **out, const eeh_calibration *c, const eeh_study *st,
+                            const eeh_study_options *o, const char *command, eeh_error *err)
+{
+    study_cal_spec cs;
+    memset(&cs, 0, sizeof cs);
+    cs.cal = c, cs.n = c->n, cs.cost = cal_cost;
+    for (size_t k = 0; k < c->n; k++) cs.name[k] = c->t[k].name;
+    eeh_study_options oo = {0};
+    if (o) oo = *o;
+    return study_engine_create_cal(out, st ? st : &c->st, &oo, command, &cs, err);
 }
 
 static eeh_status engine_create(cal_engine **out, const eeh_calibration *c, const eeh_study *st,
                                 const eeh_study_options *o, const char *command, eeh_error *err)
 {
+    *out = NULL;
     cal_engine *e = calloc(1, sizeof *e);
     if (!e) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
-    e->c = c, e->st = st, e->command = command;
-    if (o) e->o = *o;
-    e->best = -1;
-    e->t0 = study_now();
-    study_progress_init(&e->pg, &e->o);
-    /* the backend: the caller's, or a pool of [study] threads of this
-     * engine's own, whose runner keeps a few companion runs (a design's
-     * targets share one no-EEH run, and one PAF reference per C_l two-way;
-     * older designs' runs are not asked again) */
-    eeh_study_options ob = e->o;
-    ob.companions = NULL;
-    eeh_status cs = study_backend_acquire(&e->bref, st, c, &ob, err);
-    if (cs) {
+    e->c = c, e->st = st;
+    eeh_status s = study_cal_engine(&e->e, c, st, o, command, err);
+    if (s) {
         free(e);
-        return cs;
-    }
-    e->tally0 = e->bref.b->tally;
-    e->job_flags = st->base.coupling == EEH_COUPLING_TWO_WAY ? STUDY_JOB_TWO_WAY : 0;
-    if (e->o.out_dir) {
-        eeh_status s = eeh_mkdir_p(e->o.out_dir, err);
-        char path[EEH_PATH_LEN + 64];
-        snprintf(path, sizeof path, "%s/journal-%s.tsv", e->o.out_dir, command);
-        int ends_nl = 1;
-        if (!s && e->o.resume) s = journal_read(e, path, &ends_nl, err);
-        if (!s) {
-            e->journal = fopen(path, e->o.resume ? "a" : "w");
-            if (!e->journal) s = eeh_fail(err, EEH_E_IO, "%s: cannot write journal: %s", path, strerror(errno));
-        }
-        if (s) {
-            engine_destroy(e);
-            return s;
-        }
-        if (!ends_nl) fputc('\n', e->journal);
-        if (ftell(e->journal) == 0) journal_header(e);
+        return s;
     }
     *out = e;
     return EEH_OK;
@@ -703,6 +691,7 @@ static eeh_status figure_at(tctx *c, const eeh_params *p, double *v)
     c->runs++;
     if (c->eval) rs = c->eval(c->user, p, &s, &c->err);
     else rs = eeh_evaluate(c->ev, p, NULL, &s, &c->err);
+    if (!rs) study_scen_traffic(c->st, p, &s); /* [traffic]: energy_per_day, power_day_mean, damage_per_day, life_years */
     if (!rs) rs = run_feasibility(c, &s);
     if (rs) return rs;
     eeh_summary_get(&s, c->t->figure, v, NULL);
@@ -812,162 +801,35 @@ eeh_status study_cal_target_run(const eeh_calibration *cal, size_t k, eeh_evalua
     return rs;
 }
 
-/* The calibration's progress line (study_progress): one per design. */
-static void progress(cal_engine *e)
-{
-    if (!study_progress_due(&e->pg)) return;
-    char t[256];
-    progress_text(e, t, sizeof t);
-    study_progress_show(&e->pg, e->command, t);
-}
-
-/* The backend's done callback: a stop (Ctrl-C, SIGUSR1 under MPI) drops
- * the batch's jobs not yet started. */
-static int cal_job_done(void *user, size_t i, const study_result *res)
-{
-    (void)i, (void)res;
-    const cal_engine *e = user;
-    return e->o.stop && *e->o.stop;
-}
-
 /* Evaluate the designs xs[0..nd) (nd x n_var, variables' units, rounded)
- * into f[0..nd): the targets of every new design go to the backend as one
- * batch; the designs are numbered, cached and journaled in list order.
- * Returns 1 if the study must stop (designs from the first one not
- * evaluated on have ok = 0). A stop during the batch drops its jobs not
- * yet started: the first design with a target not run and every design
- * after it are not evaluated (nor numbered, nor journaled), so the journal
- * is a prefix of the uninterrupted run's and --resume continues it. */
+ * into f[0..nd) on the study engine: a design in the cache (the journal's
+ * included) or earlier in the list is not evaluated again; the new ones'
+ * targets go to the backend as one batch, numbered and journaled in list
+ * order. Returns 1 if the study must stop (a stop flag, stop_after, a
+ * journal write error: designs not evaluated have ok = 0, seq 0; the
+ * journal is a prefix of the uninterrupted run's, so --resume continues
+ * it). */
 static int design_eval_list(cal_engine *e, const double *xs, size_t nd, eeh_calibration_fit *f)
 {
-    const eeh_study *st = e->st;
-    size_t nv = st->n_var, nt = e->c->n;
-    long *from = malloc(nd * sizeof *from); /* -1: new, -2: cache hit, >= 0: same as design from[i] */
-    char (*reason)[200] = calloc(nd, sizeof *reason);
-    study_job *jobs = calloc(nd * nt, sizeof *jobs);
-    study_result *res = malloc(nd * nt * sizeof *res);
-    size_t *first = calloc(nd, sizeof *first);
-    eeh_status *prs = calloc(nd, sizeof *prs);
-    int stop = 0;
-    size_t n = 0, nj = 0; /* designs taken (the rest after a stop), jobs */
-    if (!from || !reason || !jobs || !res || !first || !prs) {
-        free(from), free(reason), free(jobs), free(res), free(first), free(prs);
+    size_t nt = e->c->n;
+    eeh_study_point *pts = malloc(nd * sizeof *pts);
+    double *tv = malloc(nd * nt * sizeof *tv);
+    if (!pts || !tv) {
+        free(pts), free(tv);
         memset(f, 0, nd * sizeof *f);
         e->stop = 1;
         return 1;
     }
-    for (; n < nd; n++) {
-        eeh_calibration_fit *fi = &f[n];
-        memset(fi, 0, sizeof *fi);
-        for (size_t i = 0; i < nv; i++) fi->x[i] = xs[n * nv + i] == 0 ? 0.0 : xs[n * nv + i];
-        long r = find_design(e, fi->x);
-        if (r >= 0) {
-            *fi = e->pts[r];
-            e->hits++;
-            from[n] = -2;
-            continue;
-        }
-        from[n] = -1;
-        for (size_t k = 0; k < n && from[n] == -1; k++)
-            if (from[k] == -1 && !memcmp(f[k].x, fi->x, nv * sizeof *fi->x)) from[n] = (long)k;
-        if (from[n] >= 0) {
-            e->hits++;
-            continue;
-        }
-        if (e->o.stop && *e->o.stop) e->stop = 1;
-        if (e->o.stop_after > 0 && e->started >= e->o.stop_after) e->stop = 1;
-        if (st->maxtime > 0 && study_now() - e->t0 >= st->maxtime) e->stop = 1;
-        if (e->stop) {
-            stop = 1;
-            memset(fi, 0, sizeof *fi);
-            break;
-        }
-        e->started++;
-        fi->seq = ++e->seq;
-        eeh_params p = st->base;
-        eeh_error err = {0};
-        eeh_status rs = EEH_OK;
-        for (size_t i = 0; i < nv && !rs; i++) rs = eeh_params_set_number(&p, st->var[i].key, fi->x[i], &err);
-        if (!rs) rs = eeh_params_check(&p, &err);
-        prs[n] = rs;
-        first[n] = nj;
-        if (rs) {
-            snprintf(reason[n], sizeof reason[n], "%s: %.180s", eeh_status_name(rs), err.msg);
-            continue;
-        }
-        /* the design's targets: one job each, on the backend's workers */
-        for (size_t k = 0; k < nt; k++, nj++) {
-            jobs[nj].kind = STUDY_JOB_TARGET, jobs[nj].index = (int)k, jobs[nj].flags = e->job_flags;
-            jobs[nj].n_var = (int)nv;
-            memcpy(jobs[nj].x, fi->x, nv * sizeof *fi->x);
-        }
-    }
-    eeh_error berr = {0};
-    eeh_status brs = nj ? study_backend_run(e->bref.b, jobs, nj, res, cal_job_done, e, &berr) : EEH_OK;
-    for (size_t d = 0; d < n && !brs; d++) {
-        int cut = 0;
-        for (size_t k = 0; from[d] == -1 && !prs[d] && k < nt; k++) cut |= !res[first[d] + k].ran;
-        if (!cut) continue;
-        /* stopped inside the batch: designs d.. were not (all) run; the
-         * numbers they took are given back (d has the first of them) */
-        e->seq = f[d].seq - 1;
-        for (size_t k = d; k < n; k++) {
-            if (from[k] == -1) e->started--;
-            memset(&f[k], 0, sizeof f[k]);
-        }
-        n = d;
-        stop = 1;
-        e->stop = 1;
-        break;
-    }
-    for (size_t d = 0; d < n; d++) {
-        eeh_calibration_fit *fi = &f[d];
-        if (from[d] != -1) continue;
-        eeh_status rs = prs[d];
-        char infeasible[200] = "";
-        if (!rs && brs) {
-            rs = brs;
-            snprintf(reason[d], sizeof reason[d], "%s: %.180s", eeh_status_name(rs), berr.msg);
-        }
-        for (size_t k = 0; k < nt; k++) fi->fitted[k] = NAN;
-        for (size_t k = 0; k < nt && !prs[d] && !brs; k++) {
-            const study_result *q = &res[first[d] + k];
-            fi->fitted[k] = q->status ? NAN : q->value;
-            e->runs += q->runs;
-            if (q->status && !rs) {
-                rs = q->status;
-                snprintf(reason[d], sizeof reason[d], "target %s: %s: %.150s", e->c->t[k].name, eeh_status_name(rs), q->msg);
-            }
-            if (!q->status && q->infeasible[0] && !infeasible[0])
-                snprintf(infeasible, sizeof infeasible, "target %s: %.160s", e->c->t[k].name, q->infeasible);
-        }
-        fi->ok = rs == EEH_OK;
-        if (fi->ok) {
-            residuals(e->c, fi);
-            if (!fi->ok)
-                snprintf(reason[d], sizeof reason[d], "a residual is not finite (scale = log with a fitted value <= 0)");
-            fi->feasible = fi->ok && !infeasible[0];
-            if (fi->ok && !fi->feasible)
-                snprintf(reason[d], sizeof reason[d], "infeasible: %.180s", infeasible), e->infeasible++;
-        } else {
-            for (size_t k = 0; k < nt; k++) fi->residual[k] = NAN;
-            fi->cost = NAN;
-        }
-        e->simulated++;
-        if (!fi->ok) e->failed++;
-        if (insert_design(e, fi) == 0) journal_line(e, fi, reason[d]);
-    }
-    for (size_t d = 0; d < n; d++) {
-        if (from[d] >= 0) f[d] = f[from[d]];
+    int stop = study_eval_fits(e->e, xs, nd, pts, tv);
+    for (size_t d = 0; d < nd; d++) {
+        fit_from(e->c, &pts[d], tv + d * nt, &f[d]);
         if (f[d].ok && (!e->have_rbest || fit_better(&f[d], &e->rbest))) e->rbest = f[d], e->have_rbest = 1;
     }
-    for (size_t d = n; d < nd; d++) memset(&f[d], 0, sizeof f[d]);
-    progress(e);
-    free(from), free(reason), free(jobs), free(res), free(first), free(prs);
+    free(pts), free(tv);
+    if (stop) e->stop = 1;
     return stop;
 }
 
-/* One design (design_eval_list of one). */
 static int design_eval(cal_engine *e, const double *x, eeh_calibration_fit *f) { return design_eval_list(e, x, 1, f); }
 
 /* ---- the outer search ---- */
@@ -977,6 +839,7 @@ typedef struct octx {
     nlopt_opt opt;
     double worst;
     int have_worst, stopped;
+    int timed;                /* the search: [study] maxtime ends it (a design is not begun after it) */
     eeh_calibration_fit best; /* best of the current start */
     int have_best;
 } octx;
@@ -985,7 +848,15 @@ static double outer_cb(unsigned n, const double *u, double *grad, void *data)
 {
     (void)grad;
     octx *c = data;
-    double x[EEH_STUDY_MAX_VARS];
+    const eeh_study *st = c->e->st;
+    if (c->timed && st->maxtime > 0 && study_elapsed(c->e->e) >= st->maxtime) {
+        /* as optimize: maxtime is the search's budget, not an interrupt */
+        c->stopped = 1;
+        nlopt_force_stop(c->opt);
+        return HUGE_VAL;
+    }
+    double x[EEH_STUDY_MAX_VARS] = {0};
+    memcpy(x, c->e->c->fixed, sizeof x); /* the discrete variables' choice, after the searched ones */
     for (unsigned i = 0; i < n; i++) x[i] = study_u_to_x(&c->e->st->var[i], u[i]);
     eeh_calibration_fit f;
     if (design_eval(c->e, x, &f)) {
@@ -1003,19 +874,19 @@ static double outer_cb(unsigned n, const double *u, double *grad, void *data)
 
 static void best_u(const eeh_study *st, const octx *c, double *u)
 {
-    for (size_t i = 0; i < st->n_var; i++)
+    for (size_t i = 0; i < c->e->c->ns; i++)
         u[i] = study_x_to_u(&st->var[i], c->have_best ? c->best.x[i] : st->var[i].initial);
 }
 
 static void run_nlopt(cal_engine *e, octx *c, int alg, int local, int maxeval, double ftol, const double *step, double *u)
 {
     const eeh_study *st = e->st;
-    unsigned n = (unsigned)st->n_var;
+    unsigned n = (unsigned)e->c->ns; /* the continuous variables (first; study_nlopt_set's tolerances by index) */
     nlopt_opt opt = nlopt_create((nlopt_algorithm)alg, n);
-    study_nlopt_set(opt, st, maxeval, ftol, study_now() - e->t0);
+    study_nlopt_set(opt, st, maxeval, ftol, study_elapsed(e->e));
     if (local >= 0) {
         nlopt_opt lo = nlopt_create((nlopt_algorithm)local, n);
-        study_nlopt_set(lo, st, st->local_maxeval, st->ftol_rel, study_now() - e->t0);
+        study_nlopt_set(lo, st, st->local_maxeval, st->ftol_rel, study_elapsed(e->e));
         nlopt_set_local_optimizer(opt, lo);
         nlopt_destroy(lo);
     }
@@ -1036,14 +907,15 @@ static void search(cal_engine *e)
     octx c;
     memset(&c, 0, sizeof c);
     c.e = e;
+    c.timed = 1;
     for (int k = 0; k < st->starts && !c.stopped; k++) {
         nlopt_srand((unsigned long)(st->seed + (uint64_t)k));
         if (k == 0) {
-            for (size_t i = 0; i < st->n_var; i++) u[i] = study_x_to_u(&st->var[i], st->var[i].initial);
+            for (size_t i = 0; i < e->c->ns; i++) u[i] = study_x_to_u(&st->var[i], st->var[i].initial);
         } else {
             eeh_rng rng;
             eeh_rng_seed(&rng, st->seed * 1000003ULL + (uint64_t)k);
-            for (size_t i = 0; i < st->n_var; i++) u[i] = eeh_rng_uniform(&rng);
+            for (size_t i = 0; i < e->c->ns; i++) u[i] = eeh_rng_uniform(&rng);
         }
         c.have_best = 0;
         if (st->algorithm >= 0) {
@@ -1052,7 +924,7 @@ static void search(cal_engine *e)
             best_u(st, &c, u); /* polish from this start's best */
         }
         if (st->local >= 0 && !c.stopped) {
-            for (size_t i = 0; i < st->n_var; i++)
+            for (size_t i = 0; i < e->c->ns; i++)
                 step[i] = fmin(st->algorithm >= 0 ? st->local_step : fmax(st->local_step, 0.1), 0.5);
             run_nlopt(e, &c, st->local, -1, st->local_maxeval, st->ftol_rel, step, u);
         }
@@ -1061,41 +933,18 @@ static void search(cal_engine *e)
 
 /* ---- sensitivity ---- */
 
-/* Eigen-decomposition of the symmetric n x n matrix A (destroyed) by
- * cyclic Jacobi rotations: A = V diag(w) V^T, V[i][k] column k. */
-static void jacobi_eig(size_t n, double A[][EEH_STUDY_MAX_VARS], double *w, double V[][EEH_STUDY_MAX_VARS])
+/* Eigen-decomposition of the symmetric n x n matrix A by LAPACK dsyev:
+ * A = V diag(w) V^T, V[i][k] = component i of eigenvector k. 0 on success. */
+static int sym_eig(size_t n, double A[][EEH_STUDY_MAX_VARS], double *w, double V[][EEH_STUDY_MAX_VARS])
 {
-    for (size_t i = 0; i < n; i++)
-        for (size_t j = 0; j < n; j++) V[i][j] = i == j;
-    for (int sweep = 0; sweep < 100; sweep++) {
-        double off = 0, tot = 0;
-        for (size_t i = 0; i < n; i++)
-            for (size_t j = 0; j < n; j++) *(i == j ? &tot : &off) += A[i][j] * A[i][j];
-        if (off <= 1e-30 * (tot + off) || off == 0) break;
-        for (size_t p = 0; p < n; p++)
-            for (size_t q = p + 1; q < n; q++) {
-                if (A[p][q] == 0) continue;
-                double th = 0.5 * (A[q][q] - A[p][p]) / A[p][q];
-                double t = (th >= 0 ? 1.0 : -1.0) / (fabs(th) + sqrt(th * th + 1.0));
-                double cs = 1.0 / sqrt(t * t + 1.0), sn = t * cs;
-                for (size_t k = 0; k < n; k++) {
-                    double akp = A[k][p], akq = A[k][q];
-                    A[k][p] = cs * akp - sn * akq;
-                    A[k][q] = sn * akp + cs * akq;
-                }
-                for (size_t k = 0; k < n; k++) {
-                    double apk = A[p][k], aqk = A[q][k];
-                    A[p][k] = cs * apk - sn * aqk;
-                    A[q][k] = sn * apk + cs * aqk;
-                }
-                for (size_t k = 0; k < n; k++) {
-                    double vkp = V[k][p], vkq = V[k][q];
-                    V[k][p] = cs * vkp - sn * vkq;
-                    V[k][q] = sn * vkp + cs * vkq;
-                }
-            }
-    }
-    for (size_t i = 0; i < n; i++) w[i] = A[i][i];
+    double a[EEH_STUDY_MAX_VARS * EEH_STUDY_MAX_VARS], work[64 * EEH_STUDY_MAX_VARS];
+    int nn = (int)n, lwork = (int)(sizeof work / sizeof *work), info = 0;
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = 0; i < n; i++) a[j * n + i] = A[i][j]; /* column-major (symmetric: the same) */
+    dsyev_("V", "U", &nn, a, &nn, w, work, &lwork, &info, 1, 1);
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = 0; i < n; i++) V[i][j] = a[j * n + i];
+    return info;
 }
 
 /* dx/du of variable v at x */
@@ -1108,13 +957,13 @@ static void sensitivity(cal_engine *e, eeh_calibration_result *r)
 {
     const eeh_calibration *c = e->c;
     const eeh_study *st = e->st;
-    size_t n = st->n_var, m = c->n;
+    size_t n = c->ns, nv = st->n_var, m = c->n; /* differences in the continuous variables; rows of nv */
     const eeh_calibration_fit *b = &r->search_best;
     double h = c->fd_step;
     r->fd_step = h;
     /* the 2 n designs of the central differences, as one batch: row 2 j
      * below, row 2 j + 1 above the optimum in variable j */
-    double *xs = malloc(2 * n * n * sizeof *xs);
+    double *xs = calloc(2 * n * nv, sizeof *xs);
     eeh_calibration_fit *fs = malloc(2 * n * sizeof *fs);
     if (!xs || !fs) {
         free(xs), free(fs);
@@ -1123,15 +972,15 @@ static void sensitivity(cal_engine *e, eeh_calibration_result *r)
     for (size_t j = 0; j < n; j++) {
         const eeh_study_var *v = &st->var[j];
         double u0 = study_x_to_u(v, b->x[j]), ua = fmax(0, u0 - h), ub = fmin(1, u0 + h);
-        double *xa = xs + 2 * j * n, *xb = xa + n;
-        memcpy(xa, b->x, n * sizeof *xs), memcpy(xb, b->x, n * sizeof *xs);
+        double *xa = xs + 2 * j * nv, *xb = xa + nv;
+        memcpy(xa, b->x, nv * sizeof *xs), memcpy(xb, b->x, nv * sizeof *xs);
         xa[j] = study_u_to_x(v, ua), xb[j] = study_u_to_x(v, ub);
     }
     int stop = design_eval_list(e, xs, 2 * n, fs);
     for (size_t j = 0; j < n && !stop; j++) {
         const eeh_calibration_fit *fa = &fs[2 * j], *fb = &fs[2 * j + 1];
         if (!fa->ok || !fb->ok) stop = 1;
-        double du = study_x_to_u(&st->var[j], xs[(2 * j + 1) * n + j]) - study_x_to_u(&st->var[j], xs[2 * j * n + j]);
+        double du = study_x_to_u(&st->var[j], xs[(2 * j + 1) * nv + j]) - study_x_to_u(&st->var[j], xs[2 * j * nv + j]);
         for (size_t i = 0; i < m && !stop; i++) r->jac[i][j] = du > 0 ? (fb->residual[i] - fa->residual[i]) / du : 0;
     }
     free(xs);
@@ -1144,7 +993,7 @@ static void sensitivity(cal_engine *e, eeh_calibration_result *r)
             for (size_t i = 0; i < m; i++) s += r->jac[i][p] * r->jac[i][q];
             A[p][q] = s;
         }
-    jacobi_eig(n, A, w, V);
+    if (sym_eig(n, A, w, V)) return; /* no convergence (LAPACK info > 0): no sensitivity */
     size_t ord[EEH_STUDY_MAX_VARS] = {0};
     for (size_t k = 0; k < n; k++) ord[k] = k;
     for (size_t a = 0; a < n; a++)
@@ -1164,6 +1013,7 @@ static void sensitivity(cal_engine *e, eeh_calibration_result *r)
         for (size_t j = 0; j < n; j++) r->vt[k][j] = sg * V[j][kk];
     }
     r->has_sensitivity = 1;
+    r->sensitivity_at = b->seq;
     size_t mf = 0; /* fitted targets (weight > 0) */
     for (size_t i = 0; i < m; i++) mf += c->t[i].weight > 0;
     if (mf > n) {
@@ -1199,10 +1049,10 @@ void eeh_calibration_result_free(eeh_calibration_result *r)
     free(r->all);
     r->all = NULL;
     r->n_all = 0;
+    free(r->choices);
+    r->choices = NULL;
+    r->n_choices = 0;
 }
-
-static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, const eeh_calibration_result *r,
-                         eeh_error *err);
 
 static void fit_of(const cal_engine *e, eeh_calibration_fit *f, int *found)
 {
@@ -1210,23 +1060,152 @@ static void fit_of(const cal_engine *e, eeh_calibration_fit *f, int *found)
     if (*found) *f = e->rbest;
 }
 
-static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_options *o, eeh_calibration_result *r,
-                                eeh_error *err);
+/* What engine e did, added to r (counts, runs, infeasible designs). */
+static void add_counts(cal_engine *e, eeh_calibration_result *r)
+{
+    eeh_study_counts c = study_counts(e->e);
+    long runs, infeasible;
+    study_engine_cal_counts(e->e, &runs, &infeasible);
+    if (!r->counts.backend[0]) snprintf(r->counts.backend, sizeof r->counts.backend, "%s", c.backend), r->counts.workers = c.workers;
+    r->counts.simulated += c.simulated, r->counts.resumed += c.resumed, r->counts.cache_hits += c.cache_hits;
+    r->counts.failed += c.failed, r->counts.companion_runs += c.companion_runs, r->counts.job_time += c.job_time;
+    r->counts.journal_bad += c.journal_bad;
+    r->runs += runs, r->infeasible += infeasible;
+}
+
+/* The error of a calibration in which no design succeeded: the first
+ * failure's reason (as optimize's study_no_success); no report. */
+static eeh_status no_success(const eeh_calibration *c, const eeh_study_point *all, size_t n, long failed, eeh_error *err)
+{
+    const eeh_study_point *f = NULL;
+    for (size_t i = 0; i < n && !f; i++)
+        if (!all[i].ok) f = &all[i];
+    if (!n && c->st.maxtime > 0)
+        return eeh_fail(err, EEH_E_SOLVER, "%s: no successful evaluation (no design evaluated: [study] maxtime = %g s was "
+                        "spent before the first); no report written", c->st.path[0] ? c->st.path : "(built-in problem)",
+                        c->st.maxtime);
+    return eeh_fail(err, EEH_E_SOLVER, "%s: no successful evaluation (%ld failed%s%.0ld%s%s); no report written",
+                    c->st.path[0] ? c->st.path : "(built-in problem)", failed, f ? "; the first, evaluation " : "",
+                    f ? f->seq : 0L, f ? ": " : "", f ? f->reason : "");
+}
+
+static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_options *o, int none_ok,
+                                eeh_calibration_result *r, eeh_error *err);
+static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, const eeh_calibration_result *r,
+                         eeh_error *err);
+
+/* "KEY=VALUE[,KEY=VALUE]" of a choice's discrete values */
+static void choice_name(const eeh_calibration *c, const double *x, char *buf, size_t n)
+{
+    size_t off = 0;
+    buf[0] = '\0';
+    for (size_t i = c->ns; i < c->st.n_var && off < n; i++)
+        off += (size_t)snprintf(buf + off, n - off, "%s%s=%.10g", i > c->ns ? "," : "", c->st.var[i].key, x[i]);
+}
+
+/* Discrete variables: one calibration per choice of their values (the
+ * last variable fastest), each with its journal and report in
+ * OUT/KEY=VALUE/; the fit is the best choice's, reported in OUT/ with the
+ * comparison of every choice. */
+static eeh_status calibrate_choices(const eeh_calibration *c, const eeh_study_options *o, eeh_calibration_result *r,
+                                    eeh_error *err)
+{
+    const eeh_study *st = &c->st;
+    size_t total = 1;
+    for (size_t i = c->ns; i < st->n_var; i++) total *= (size_t)st->var[i].n_values;
+    eeh_calibration *ck = malloc(sizeof *ck);
+    eeh_calibration_result *rk = malloc(sizeof *rk);
+    eeh_calibration_choice *ch = calloc(total, sizeof *ch);
+    if (!ck || !rk || !ch) {
+        free(ck), free(rk), free(ch);
+        return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    }
+    eeh_status rs = EEH_OK;
+    eeh_study_counts sum = {0};
+    long runs = 0, infeasible = 0, best = -1;
+    double wall = 0;
+    int interrupted = 0;
+    size_t done = 0;
+    for (size_t q = 0; q < total && !rs && !interrupted; q++) {
+        *ck = *c;
+        ck->has_choice = 1;
+        for (size_t i = st->n_var, rem = q; i-- > c->ns;) {
+            size_t nv = (size_t)st->var[i].n_values;
+            ck->fixed[i] = st->var[i].values[rem % nv];
+            rem /= nv;
+        }
+        eeh_calibration_choice *h = &ch[q];
+        memcpy(h->x, ck->fixed, sizeof h->x);
+        choice_name(ck, ck->fixed, h->folder, sizeof h->folder);
+        eeh_study_options ok = {0};
+        if (o) ok = *o;
+        char sub[EEH_PATH_LEN + sizeof h->folder + 2];
+        if (o && o->out_dir) {
+            snprintf(sub, sizeof sub, "%s/%s", o->out_dir, h->folder);
+            ok.out_dir = sub;
+        }
+        memset(rk, 0, sizeof *rk);
+        rs = calibrate_run(ck, &ok, 1, rk, err);
+        if (rs) break;
+        done++;
+        h->found = rk->found, h->interrupted = rk->interrupted;
+        h->feasible = rk->found && rk->best.feasible;
+        h->cost = rk->found ? rk->best.cost : NAN;
+        h->designs = rk->counts.simulated + rk->counts.resumed - rk->confirm_designs;
+        if (rk->found) memcpy(h->x, rk->best.x, sizeof h->x);
+        if (!sum.backend[0]) snprintf(sum.backend, sizeof sum.backend, "%s", rk->counts.backend), sum.workers = rk->counts.workers;
+        sum.simulated += rk->counts.simulated, sum.resumed += rk->counts.resumed, sum.cache_hits += rk->counts.cache_hits;
+        sum.failed += rk->counts.failed, sum.companion_runs += rk->counts.companion_runs, sum.job_time += rk->counts.job_time;
+        sum.journal_bad += rk->counts.journal_bad;
+        runs += rk->runs, infeasible += rk->infeasible, wall += rk->wall_time;
+        interrupted |= rk->interrupted;
+        if (rk->found && (best < 0 || fit_better(&rk->best, &r->best))) {
+            eeh_calibration_result_free(r);
+            *r = *rk; /* the best so far: its fit, sensitivity and designs */
+            best = (long)q;
+        } else {
+            eeh_calibration_result_free(rk);
+        }
+    }
+    free(ck), free(rk);
+    if (rs) {
+        free(ch);
+        return rs;
+    }
+    r->found = best >= 0;
+    r->choices = ch, r->n_choices = done, r->choice = best;
+    r->counts = sum, r->runs = runs, r->infeasible = infeasible, r->wall_time = wall;
+    r->interrupted = interrupted;
+    if (!r->found && !interrupted)
+        return eeh_fail(err, EEH_E_SOLVER, "%s: no successful evaluation for any of the %zu choices of the discrete "
+                        "variables (their journals are in the sub-folders); no report written",
+                        st->path[0] ? st->path : "(built-in problem)", total);
+    if (o && o->out_dir && r->found) rs = report(c, o, r, err);
+    return rs;
+}
 
 eeh_status eeh_study_calibrate(const eeh_calibration *c, const eeh_study_options *o, eeh_calibration_result *r,
                                eeh_error *err)
 {
     memset(r, 0, sizeof *r);
+    r->choice = -1;
     study_lock lk; /* one study per output folder (engine.c) */
     eeh_status rs = study_lock_out(&lk, o, err);
     if (rs) return rs;
-    rs = calibrate_run(c, o, r, err);
+    if (c->ns < c->st.n_var && !c->has_choice) rs = calibrate_choices(c, o, r, err);
+    else rs = calibrate_run(c, o, 0, r, err);
+    if (rs) eeh_calibration_result_free(r);
     study_unlock_out(&lk, rs);
     return rs;
 }
 
-static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_options *o, eeh_calibration_result *r,
-                                eeh_error *err)
+/* at most this many sensitivity rounds (a round whose differences find a
+ * better design moves the fit there and takes the differences again) */
+enum { SENS_ROUNDS = 8 };
+
+/* none_ok: nothing successful is not an error (one choice of several) */
+static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_options *o, int none_ok,
+                                eeh_calibration_result *r, eeh_error *err)
 {
     const eeh_study *st = &c->st;
     cal_engine *e;
@@ -1234,24 +1213,34 @@ static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_option
     if (rs) return rs;
     search(e);
     fit_of(e, &r->search_best, &r->found);
-    r->best = r->search_best;
-    if (r->found && c->sensitivity && !e->stop) sensitivity(e, r);
-    r->interrupted = e->stop;
-    memset(&r->counts, 0, sizeof r->counts);
-    r->counts.simulated = e->simulated, r->counts.resumed = e->resumed;
-    r->counts.cache_hits = e->hits, r->counts.failed = e->failed;
-    r->infeasible = e->infeasible;
-    study_backend_count(e->bref.b, &e->tally0, &r->counts);
-    r->runs = e->runs;
-    r->all = malloc((e->n ? e->n : 1) * sizeof *r->all);
-    if (r->all) {
-        if (e->n) memcpy(r->all, e->pts, e->n * sizeof *r->all); /* none: a stop before the first design */
-        r->n_all = e->n;
+    /* the fit is the best design evaluated: when the sensitivity's
+     * differences find a better one, it becomes the fit and the
+     * differences are taken there again */
+    for (int round = 0; r->found && c->sensitivity && !e->stop && round < SENS_ROUNDS; round++) {
+        long at = r->search_best.seq;
+        sensitivity(e, r);
+        int any;
+        fit_of(e, &r->search_best, &any);
+        if (r->search_best.seq == at) break;
     }
-    r->wall_time = study_now() - e->t0;
+    r->best = r->search_best;
+    rs = study_engine_error(e->e, err);
+    r->interrupted = e->stop || study_stopped(e->e);
+    add_counts(e, r);
+    eeh_study_point *pts = NULL;
+    double *tv = NULL;
+    size_t n = study_engine_cal_all(e->e, &pts, &tv);
+    r->all = malloc((n ? n : 1) * sizeof *r->all);
+    if (r->all) {
+        for (size_t i = 0; i < n; i++) fit_from(c, &pts[i], tv + i * c->n, &r->all[i]);
+        r->n_all = n;
+    }
+    if (!rs && !r->found && !r->interrupted && !none_ok) rs = no_success(c, pts, n, r->counts.failed, err);
+    free(pts), free(tv);
+    r->wall_time = study_elapsed(e->e);
     engine_destroy(e);
 
-    if (st->confirm && r->found && !r->interrupted) {
+    if (!rs && st->confirm && r->found && !r->interrupted) {
         eeh_study *two = malloc(sizeof *two);
         if (!two) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
         *two = *st;
@@ -1269,7 +1258,7 @@ static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_option
             double u[EEH_STUDY_MAX_VARS], step[EEH_STUDY_MAX_VARS];
             oc.best = r->confirm_start, oc.have_best = 1;
             best_u(two, &oc, u);
-            for (size_t i = 0; i < st->n_var; i++) step[i] = st->confirm_step;
+            for (size_t i = 0; i < c->ns; i++) step[i] = st->confirm_step;
             two->local_maxeval = st->confirm_maxeval;
             run_nlopt(e, &oc, st->local >= 0 ? st->local : NLOPT_LN_BOBYQA, -1, st->confirm_maxeval, st->ftol_rel, step, u);
         }
@@ -1280,24 +1269,17 @@ static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_option
             r->best = best;
             r->confirmed = 1;
         }
-        r->confirm_designs = e->simulated + e->resumed;
-        r->confirm_time = study_now() - e->t0;
-        r->counts.simulated += e->simulated;
-        r->counts.resumed += e->resumed;
-        r->counts.cache_hits += e->hits;
-        r->counts.failed += e->failed;
-        r->infeasible += e->infeasible;
-        eeh_study_counts cc;
-        study_backend_count(e->bref.b, &e->tally0, &cc);
-        r->counts.companion_runs += cc.companion_runs;
-        r->counts.job_time += cc.job_time;
-        r->runs += e->runs;
+        rs = study_engine_error(e->e, err);
+        eeh_study_counts before = r->counts;
+        add_counts(e, r);
+        r->confirm_designs = (r->counts.simulated - before.simulated) + (r->counts.resumed - before.resumed);
+        r->confirm_time = study_elapsed(e->e);
         r->wall_time += r->confirm_time;
-        if (e->stop) r->interrupted = 1;
+        if (e->stop || study_stopped(e->e)) r->interrupted = 1;
         engine_destroy(e);
         free(two);
     }
-    if (o && o->out_dir) rs = report(c, o, r, err);
+    if (!rs && o && o->out_dir && r->found) rs = report(c, o, r, err);
     return rs;
 }
 
@@ -1399,11 +1381,16 @@ static json_t *report_json(const eeh_calibration *c, const eeh_study_options *op
         json_object_set_new(j, "unit", json_string(unit_of_key(v->key)));
         json_object_set_new(j, "lower", json_real(v->lower));
         json_object_set_new(j, "upper", json_real(v->upper));
-        json_object_set_new(j, "scale", json_string(v->log_scale ? "log" : "linear"));
+        json_object_set_new(j, "scale", json_string(v->n_values ? "discrete" : v->log_scale ? "log" : "linear"));
+        if (v->n_values) {
+            json_t *vals = json_array();
+            for (int k = 0; k < v->n_values; k++) json_array_append_new(vals, json_real(v->values[k]));
+            json_object_set_new(j, "values", vals);
+        }
         json_object_set_new(j, "fitted", json_real(r->best.x[i]));
         int bnd = at_bound(v, r->best.x[i]);
-        json_object_set_new(j, "at_bound", json_string(bnd < 0 ? "lower" : bnd > 0 ? "upper" : "no"));
-        json_object_set_new(j, "std_error", r->has_cov ? eeh_json_number(sqrt(r->cov[i][i])) : json_null());
+        json_object_set_new(j, "at_bound", json_string(v->n_values ? "discrete" : bnd < 0 ? "lower" : bnd > 0 ? "upper" : "no"));
+        json_object_set_new(j, "std_error", r->has_cov && i < c->ns ? eeh_json_number(sqrt(r->cov[i][i])) : json_null());
         json_array_append_new(vars, j);
     }
     json_object_set_new(o, "variables", vars);
@@ -1463,9 +1450,12 @@ static json_t *report_json(const eeh_calibration *c, const eeh_study_options *op
         json_object_set_new(o, "confirmation", json_null());
     }
     if (r->has_sensitivity) {
-        size_t n = st->n_var;
+        size_t n = c->ns; /* the continuous variables */
         json_t *se = json_object(), *jac = json_array(), *svs = json_array(), *dirs = json_array(), *ns = json_array();
         json_object_set_new(se, "at", json_string(r->confirmed ? "search optimum (search coupling)" : "optimum"));
+        json_object_set_new(se, "evaluation", json_integer(r->sensitivity_at));
+        if (r->sensitivity_at != r->search_best.seq) /* the rounds ran out: the differences found the fit */
+            json_object_set_new(se, "note", json_string("taken at an earlier design: its differences found the fit"));
         json_object_set_new(se, "coordinates", json_string("u: fraction of each variable's search range (log10 range for log scale)"));
         json_object_set_new(se, "fd_step", json_real(r->fd_step));
         for (size_t i = 0; i < c->n; i++) {
@@ -1531,6 +1521,27 @@ static json_t *report_json(const eeh_calibration *c, const eeh_study_options *op
         json_array_append_new(h, j);
     }
     json_object_set_new(o, "history", h);
+    if (c->has_choice) { /* one choice of the discrete variables: `eeh check` re-runs just it */
+        json_t *ch = json_object();
+        for (size_t i = c->ns; i < st->n_var; i++) json_object_set_new(ch, st->var[i].key, json_real(c->fixed[i]));
+        json_object_set_new(o, "choice", ch);
+    }
+    if (r->n_choices) { /* every choice, the fit's marked */
+        json_t *a = json_array();
+        for (size_t q = 0; q < r->n_choices; q++) {
+            const eeh_calibration_choice *h = &r->choices[q];
+            json_t *j = json_object(), *x = json_object();
+            for (size_t i = 0; i < st->n_var; i++) json_object_set_new(x, st->var[i].key, json_real(h->x[i]));
+            json_object_set_new(j, "folder", json_string(h->folder));
+            json_object_set_new(j, "parameters", x);
+            json_object_set_new(j, "cost", eeh_json_number(h->found ? h->cost : NAN));
+            json_object_set_new(j, "feasible", json_boolean(h->feasible));
+            json_object_set_new(j, "designs", json_integer(h->designs));
+            json_object_set_new(j, "fit", json_boolean((long)q == r->choice));
+            json_array_append_new(a, j);
+        }
+        json_object_set_new(o, "choices", a);
+    }
     return o;
 }
 
@@ -1560,7 +1571,8 @@ static void md_targets(FILE *md, study_md *t, const eeh_calibration *c, const ee
         study_md_cell(t, "%+.1f %%", 100 * (f->fitted[k] / tg->value - 1));
         if (tg->weight > 0) study_md_cell(t, "%g%s", tg->weight, tg->log_res ? " (log)" : "");
         else study_md_cell(t, "0 (reported, not fitted)");
-        study_md_cell(t, "%+.4f", f->residual[k]);
+        if (tg->weight > 0) study_md_cell(t, "%+.4f", f->residual[k]);
+        else study_md_cell(t, "report only");
     }
     mdput(md, t);
 }
@@ -1576,6 +1588,7 @@ static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, c
     snprintf(path, sizeof path, "%s/calibration.json", o->out_dir);
     eeh_status s = eeh_commit_open(&g, path, &fj, err);
     json_t *root = s ? NULL : report_json(c, o, r);
+    if (root) study_problem_where(json_object_get(root, "problem"), o->out_dir); /* `eeh check` from anywhere */
     if (!s) s = root ? eeh_json_write(fj, root, err) : eeh_fail(err, EEH_E_NOMEM, "out of memory");
     json_decref(root);
     snprintf(path, sizeof path, "%s/calibration.md", o->out_dir);
@@ -1608,12 +1621,40 @@ static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, c
         study_md_cell(t, "%s", v->key);
         study_md_cell(t, "%.6g", r->best.x[i]);
         study_md_cell(t, "%s", unit_of_key(v->key));
+        if (v->n_values) {
+            char vals[200];
+            size_t off = 0;
+            for (int k = 0; k < v->n_values && off < sizeof vals; k++)
+                off += (size_t)snprintf(vals + off, sizeof vals - off, "%s%g", k ? " " : "", v->values[k]);
+            study_md_cell(t, "values %s", vals);
+            study_md_cell(t, "discrete");
+            study_md_cell(t, "n/a (discrete)");
+            continue;
+        }
         study_md_cell(t, "[%g, %g]%s", v->lower, v->upper, v->log_scale ? " log" : "");
         study_md_cell(t, "%s", b < 0 ? "lower" : b > 0 ? "upper" : "no");
         if (r->has_cov && isfinite(r->cov[i][i])) study_md_cell(t, "%.3g", sqrt(r->cov[i][i]));
         else study_md_cell(t, "%s", r->has_cov ? "undetermined" : "n/a (targets <= variables)");
     }
     mdput(md, t);
+    if (r->n_choices) {
+        /* one fit per choice of the discrete variables; the best is the fit */
+        fprintf(md, "## Choices of the discrete variables\n\nOne calibration of the continuous variables per choice "
+                    "(its report in the sub-folder); the fit is the best (feasible first, then the lower cost).\n\n");
+        t->ncols = 5;
+        const char *hc[] = {"choice", "cost", "feasible", "designs", "fit"};
+        for (int i = 0; i < 5; i++) study_md_cell(t, "%s", hc[i]);
+        for (size_t q = 0; q < r->n_choices; q++) {
+            const eeh_calibration_choice *h = &r->choices[q];
+            study_md_cell(t, "[%s](%s/calibration.md)", h->folder, h->folder);
+            if (h->found) study_md_cell(t, "%.6g", h->cost);
+            else study_md_cell(t, "no successful design");
+            study_md_cell(t, "%s", h->feasible ? "yes" : "no");
+            study_md_cell(t, "%ld", h->designs);
+            study_md_cell(t, "%s", (long)q == r->choice ? "**the fit**" : "");
+        }
+        mdput(md, t);
+    }
     fprintf(md, "## Targets%s\n\n", r->confirmed ? " (two-way, reported fit)" : "");
     md_targets(md, t, c, &r->best);
     char where[128];
@@ -1629,10 +1670,14 @@ static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, c
                 r->search_best.cost, r->confirm_start.cost, r->confirm_designs, r->confirm_time, r->best.cost);
     }
     if (r->has_sensitivity) {
-        size_t n = st->n_var;
+        size_t n = c->ns; /* the continuous variables */
         fprintf(md, "## Local sensitivity\n\nAt the %s, in u = the fraction of each variable's search range "
                     "(of its log10 range for log scale); central differences, step %g.\n\n",
                 r->confirmed ? "search optimum (search coupling)" : "optimum", r->fd_step);
+        if (r->sensitivity_at != r->search_best.seq)
+            fprintf(md, "Taken at evaluation %ld: its differences found the fit (evaluation %ld) after %d rounds of "
+                        "differences, each moving to the best design they found.\n\n",
+                    r->sensitivity_at, r->search_best.seq, SENS_ROUNDS);
         t->ncols = n + 1;
         study_md_cell(t, "d residual / d u");
         for (size_t j = 0; j < n; j++) study_md_cell(t, "%s", st->var[j].key);
@@ -1706,11 +1751,11 @@ static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, c
 
 static double jnum(json_t *v) { return json_is_number(v) ? json_number_value(v) : NAN; }
 
-eeh_status study_calibration_check(json_t *root, const char *report_json, FILE *out, int *pass, eeh_error *err)
+eeh_status study_calibration_check(json_t *root, const char *report_json, const char *path, FILE *out, int *pass,
+                                   eeh_error *err)
 {
     *pass = 0;
     json_t *pb = json_object_get(root, "problem");
-    const char *path = json_string_value(json_object_get(pb, "path"));
     const char *hash = json_string_value(json_object_get(pb, "hash"));
     json_t *params = json_object_get(root, "parameters");
     if (!path || !path[0] || !hash || !json_is_object(params))
@@ -1726,6 +1771,19 @@ eeh_status study_calibration_check(json_t *root, const char *report_json, FILE *
     eeh_status s = eeh_calibration_load(&c, path, err);
     for (size_t k = 0; !s && k < json_array_size(sets); k++)
         s = eeh_calibration_set(c, json_string_value(json_array_get(sets, k)), err);
+    json_t *choice = json_object_get(root, "choice");
+    for (size_t i = s ? 0 : c->ns; !s && choice && i < c->st.n_var; i++) {
+        /* one choice of the discrete variables (its sub-folder's report): just it */
+        double v = jnum(json_object_get(choice, c->st.var[i].key));
+        const eeh_study_var *dv = &c->st.var[i];
+        int known = 0;
+        for (int k = 0; k < dv->n_values; k++) known |= dv->values[k] == v;
+        if (!known)
+            s = eeh_fail(err, EEH_E_INPUT, "%s: choice.%s = %g: not one of its values in the problem", report_json,
+                         dv->key, v);
+        c->fixed[i] = v;
+        c->has_choice = 1;
+    }
     if (!s && json_array_size(sets)) s = eeh_calibration_check_base(c, err);
     if (s) {
         if (c) eeh_calibration_free(c), c = NULL;

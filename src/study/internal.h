@@ -55,6 +55,39 @@ typedef struct study_engine study_engine;
 eeh_status study_engine_create(study_engine **out, const eeh_study *st, const eeh_study_options *o,
                                const char *command, const char *figure2, double budget, eeh_error *err);
 void study_engine_destroy(study_engine *e);
+/* A calibration's engine (calibrate.c): a design is its n targets' jobs
+ * (STUDY_JOB_TARGET) on the backend of cal's runner; a record holds the
+ * fitted values (journal columns t:NAME, the v3 journal's checksums, write
+ * errors stop the study), pt.f = cost(cal, fitted) (NAN: the design fails),
+ * pt.feasible = every run kept contact and met the [constraint]s. Best =
+ * feasible first, then the lower cost. */
+typedef struct study_cal_spec {
+    const eeh_calibration *cal;
+    size_t n;                                /* targets, 1..EEH_CAL_MAX_TARGETS */
+    const char *name[EEH_CAL_MAX_TARGETS];   /* their names (journal columns; kept by the caller) */
+    double (*cost)(const eeh_calibration *cal, const double *fitted); /* 1; NAN if not finite */
+} study_cal_spec;
+eeh_status study_engine_create_cal(study_engine **out, const eeh_study *st, const eeh_study_options *o,
+                                   const char *command, const study_cal_spec *cal, eeh_error *err);
+/* study_eval_batch with a calibration's fitted values into tv (n x targets,
+ * NAN where a design failed or was not evaluated; tv may be NULL). */
+int study_eval_fits(study_engine *e, const double *xs, size_t n, eeh_study_point *pts, double *tv);
+/* The engine of calibration c (calibrate.c): its targets, its cost; st =
+ * the study evaluated (NULL: c's own; the two-way copy for the
+ * confirmation). The journal fuzzer reads through it too. */
+eeh_status study_cal_engine(study_engine **out, const eeh_calibration *c, const eeh_study *st,
+                            const eeh_study_options *o, const char *command, eeh_error *err);
+/* The statistic stat (rms, mean, std, max, min, absmax) of column `column`
+ * of the measured trace CSV read from f (path names it in messages): why
+ * gets one line "PATH:LINE: ..." on an error (calibrate.c; a [target]'s
+ * trace = CSV, and the trace fuzzer). */
+eeh_status study_cal_trace_stat(FILE *f, const char *path, const char *column, const char *stat, double *out, char *why,
+                                size_t nwhy);
+/* model runs of the new designs, infeasible designs (new or resumed) */
+void study_engine_cal_counts(study_engine *e, long *runs, long *infeasible);
+/* every record (journal order = seq order) and its fitted values (n x
+ * targets), both malloc'ed (NULL and 0 when out of memory) */
+size_t study_engine_cal_all(study_engine *e, eeh_study_point **pts, double **tv);
 /* Evaluate the designs xs[0..n) (row-major n x n_var, variables' units,
  * already rounded) into pts[0..n), on the engine's backend (study/backend.h;
  * the options' backend, or a pool of [study] threads of the engine's own).
@@ -125,6 +158,11 @@ uint64_t study_problem_hash(const void *data, size_t n, const char *parameter_se
 /* A report's problem.set: the --set list in order (eeh_study_options.sets),
  * only when there is one; `eeh check` re-applies it. */
 void study_json_sets(json_t *problem, const eeh_study_options *o);
+/* Where the problem is, for `eeh check` from any directory (report.c):
+ * besides problem.path (as given, relative to where the study ran),
+ * problem.from_report (relative to the report's folder dir) and
+ * problem.absolute, for a problem file that still resolves. */
+void study_problem_where(json_t *problem, const char *dir);
 
 /* Where a study's evaluations ran, from its counts (eeh_study_counts:
  * backend, workers, job_time): the reports' "backend" object {"name":
@@ -185,8 +223,10 @@ int study_point_better(const eeh_study *st, const eeh_study_point *a, const eeh_
 /* NLopt bounds [0, 1]^n, per-variable xtol from xtol_rel, ftol_rel,
  * maxeval and the rest of maxtime after `elapsed` s (optimize and calibrate). */
 void study_nlopt_set(nlopt_opt opt, const eeh_study *st, int maxeval, double ftol_rel, double elapsed);
-/* `eeh check` of a calibration report (root: the parsed calibration.json). */
-eeh_status study_calibration_check(json_t *root, const char *report_json, FILE *out, int *pass, eeh_error *err);
+/* `eeh check` of a calibration report (root: the parsed calibration.json;
+ * problem: its problem file, found by check.c). */
+eeh_status study_calibration_check(json_t *root, const char *report_json, const char *problem, FILE *out, int *pass,
+                                   eeh_error *err);
 
 /* ---- monotonic clock ---- */
 double study_now(void);

@@ -482,7 +482,7 @@ eeh_status study_scen_params(const study_scen *sc, size_t j, const eeh_params *p
     return s;
 }
 
-static void traffic(const eeh_study *st, const eeh_params *p, eeh_summary *s)
+void study_scen_traffic(const eeh_study *st, const eeh_params *p, eeh_summary *s)
 {
     if (!isfinite(st->trains_per_day)) return;
     eeh_harv_traffic(st->trains_per_day, s);
@@ -496,7 +496,7 @@ static void traffic(const eeh_study *st, const eeh_params *p, eeh_summary *s)
 eeh_status study_scen_job(const study_scen *sc, eeh_evaluator *ev, const eeh_params *p, eeh_summary *s, eeh_error *err)
 {
     eeh_status r = sc->eval ? sc->eval(sc->user, p, s, err) : eeh_evaluate(ev, p, NULL, s, err);
-    if (r == EEH_OK) traffic(sc->st, p, s);
+    if (r == EEH_OK) study_scen_traffic(sc->st, p, s);
     return r;
 }
 
