@@ -20,6 +20,28 @@ extern "C" {
  * (lever.elements); f[i] = NAN beyond the model's DOF count. */
 eeh_status eeh_lever_modes(const eeh_params *p, double f[], int nf, eeh_error *err);
 
+/* The first lever mode with its harvester (docs/eeh-coupling.md, "The
+ * damped lever mode"): the same lever as eeh_lever_modes, rail and slab
+ * held. */
+typedef struct eeh_lever_mode {
+    double f1;         /* Hz, first undamped natural frequency (eeh_lever_modes f[0]) */
+    double modal_mass; /* kg, its modal mass referred to the far end: 1 / phi_tip^2 with the
+                        * mode mass-normalised (phi^T M phi = 1), so f1 = sqrt(k / m) / 2 pi
+                        * with k the modal stiffness m (2 pi f1)^2 at the far end */
+    double fn;         /* Hz, |lambda| / 2 pi of the first damped mode: the oscillating
+                        * eigenvalue pair (Im lambda > 0) of least |lambda| of the lever with
+                        * the harvester (C_l or the circuit) and the loss factor */
+    double zeta;       /* 1, its damping ratio -Re lambda / |lambda|; about
+                        * C_l / (2 modal_mass 2 pi f1) + lever.loss_factor / 2 while that is
+                        * well below 1 (above, the far end is held by the damper and the first
+                        * oscillating mode is that held lever's) */
+} eeh_lever_mode;
+
+eeh_status eeh_lever_damped_mode(const eeh_params *p, eeh_lever_mode *m, eeh_error *err);
+
+/* The lever's half-power band f_n (1 - zeta) .. f_n (1 + zeta) (Hz). */
+void eeh_lever_band(const eeh_lever_mode *m, double *f_lo, double *f_hi);
+
 /* Groups of eeh_modes_report entries. */
 typedef enum {
     EEH_MODE_VEHICLE = 0,    /* vehicle on rigid track (wheels on their contact springs) */
@@ -48,6 +70,8 @@ typedef struct eeh_modes_report {
     double contact_k;                 /* N/m, wheel-rail contact stiffness k_h in the vehicle modes */
     double point_stiffness;           /* N/m, static track stiffness under a load at the observation point */
     double point_stiffness_zimmermann;/* N/m, 2 k_f / beta (continuous foundation k_f = k_series / spacing) */
+    eeh_lever_mode lever;             /* the first lever mode, undamped and damped (eeh.mount = lever; else NAN) */
+    double lever_band_lo, lever_band_hi; /* Hz, its half-power band f_n (1 -+ zeta) (eeh_lever_band) */
 } eeh_modes_report;
 
 /* All the frequencies for the parameters:
@@ -76,7 +100,10 @@ typedef struct eeh_modes_report {
  *   irregularity's band v / lambda_max .. v / lambda_min (random kinds) or
  *   v / lambda (harmonic). NAN at speed 0.
  * lever: the first 3 lever frequencies (eeh_lever_modes) when
- *   eeh.mount = lever. */
+ *   eeh.mount = lever, and r->lever: the first damped mode with the
+ *   harvester (eeh_lever_damped_mode: lever_zeta, lever_modal_mass of the
+ *   summary) and its half-power band. band_share needs the PAF reference
+ *   run: it is a summary figure only. */
 eeh_status eeh_modes(const eeh_params *p, eeh_modes_report *r, eeh_error *err);
 
 #ifdef __cplusplus

@@ -20,6 +20,10 @@ extern "C" {
  * harvester after the first (z_rail_k, ..., P_electric_k; at most
  * EEH_MAX_EEH): 128 + 26 + 31 x 14 = 588. */
 #define EEH_TRACE_CHANNELS 640
+/* grid of eeh_summary.ref_vel_cdf */
+#define EEH_SPECTRUM_POINTS 512
+#define EEH_SPECTRUM_F_MIN 0.5    /* Hz */
+#define EEH_SPECTRUM_F_MAX 5000.0 /* Hz */
 
 /* Recorded channels of one run: n_samples rows of n_channels columns. */
 typedef struct eeh_trace {
@@ -85,6 +89,11 @@ typedef struct eeh_summary {
     double voltage_load_peak;  /* V, peak load voltage */
     double oneway_error;       /* 1, estimated relative error of a one-way result */
     double lever_f1;           /* Hz, first lever natural frequency (near end held, far end free) */
+    double lever_zeta;         /* 1, damping ratio of the first damped lever mode with its harvester, rail and
+                                * slab held (eeh_lever_damped_mode, eeh/modes.h) */
+    double lever_modal_mass;   /* kg, modal mass of the first lever mode referred to the far end */
+    double band_share;         /* 1, share of the PAF reference's velocity variance in the lever's half-power
+                                * band f_n (1 +- zeta) (eeh_lever_band) */
     /* with / without the EEH (same problem, eeh.mount = none) */
     double noeeh_force_max;    /* N */
     double noeeh_acc_rms;      /* m/s^2 */
@@ -137,6 +146,15 @@ typedef struct eeh_summary {
     double car_force_min_at_eeh[EEH_MAX_CARS];       /* N */
     double car_noeeh_force_max_at_eeh[EEH_MAX_CARS]; /* N */
     double car_force_increase_at_eeh[EEH_MAX_CARS];  /* 1 */
+    /* the cumulative spectrum of the harvester velocity of a PAF reference
+     * run (eeh.mount = rail: harvester 0's; mount = none: the rail's
+     * velocity relative to the slab at the observation point, what the
+     * reference sees one-way) over the window: ref_vel_cdf[j] (1) = the
+     * share of its variance up to frequency f_j (Hz, geometric from
+     * EEH_SPECTRUM_F_MIN to EEH_SPECTRUM_F_MAX in EEH_SPECTRUM_POINTS
+     * points); NAN for other runs. Not in eeh_summary_table: band_share
+     * is read from it */
+    double ref_vel_cdf[EEH_SPECTRUM_POINTS];
 } eeh_summary;
 
 typedef struct eeh_summary_info {

@@ -22,7 +22,10 @@ const char eeh_usage_modes[] =
     "  excitation  axle, bogie, car and support passing at vehicle.speed, and the\n"
     "              irregularity's wavelength band\n"
     "  lever       first 3 lever frequencies (eeh.mount = lever; near end held by\n"
-    "              the rail, far end free)\n"
+    "              the rail, far end free) and the first damped mode with the\n"
+    "              harvester: its f_n, lever_zeta, lever_modal_mass (kg, at the\n"
+    "              far end) and half-power band f_n (1 -+ zeta); band_share, the\n"
+    "              reference's variance in that band, is in the run's summary\n"
     "and the track's static point stiffness at the observation point (with\n"
     "Zimmermann's continuous-support value for comparison).\n\n"
     "  PROBLEM      problem file (default: the built-in default problem)\n"
@@ -40,6 +43,10 @@ static void print_table(const eeh_problem *pb, const eeh_modes_report *r)
         if (isfinite(e->f)) printf("%-11s %-40s %12.5g\n", eeh_mode_group_name(e->group), e->label, e->f);
         else printf("%-11s %-40s %12s\n", eeh_mode_group_name(e->group), e->label, "-");
     }
+    if (isfinite(r->lever.zeta))
+        printf("first damped lever mode (harvester on, rail and slab held): f_n %.5g Hz, lever_zeta %.4g, "
+               "lever_modal_mass %.4g kg at the far end; half-power band %.5g .. %.5g Hz\n",
+               r->lever.fn, r->lever.zeta, r->lever.modal_mass, r->lever_band_lo, r->lever_band_hi);
     if (isfinite(r->point_stiffness))
         printf("track point stiffness at the observation point %.5g N/m (Zimmermann, continuous: %.5g N/m)\n",
                r->point_stiffness, r->point_stiffness_zimmermann);

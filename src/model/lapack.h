@@ -11,4 +11,12 @@ extern void dsygv_(const int *itype, const char *jobz, const char *uplo, const i
                    double *b, const int *ldb, double *w, double *work, const int *lwork, int *info, size_t ljobz,
                    size_t luplo);
 
+/* General eigenproblem A x = lambda x (values only with jobvl = jobvr = "N"). */
+extern void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda, double *wr,
+                   double *wi, double *vl, const int *ldvl, double *vr, const int *ldvr, double *work,
+                   const int *lwork, int *info, size_t ljobvl, size_t ljobvr);
+/* Solve A X = B by LU with partial pivoting (A overwritten by its factors). */
+extern void dgesv_(const int *n, const int *nrhs, double *a, const int *lda, int *ipiv, double *b, const int *ldb,
+                   int *info);
+
 #endif

@@ -305,44 +305,159 @@ fail:
     return st;
 }
 
+/* The lever alone's dense M, C, K (column-major, n x n) over its free DOFs
+ * (all but the rail, 0, and the hinge, 1) and the far end's index among
+ * them. Caller frees the three. */
+static eeh_status lever_dense(const eeh_params *q, int *n_out, double **M, double **C, double **K, int *tip,
+                              eeh_error *err)
+{
+    *M = *C = *K = NULL;
+    eeh_model *m = NULL;
+    eeh_status st = eeh_lever_model_create(q, &m, err);
+    if (st != EEH_OK) return st;
+    int n = (int)m->n - 2;
+    size_t nn = (size_t)n * (size_t)n;
+    *M = calloc(nn, sizeof **M), *C = calloc(nn, sizeof **C), *K = calloc(nn, sizeof **K);
+    if (!*M || !*C || !*K) {
+        free(*M), free(*C), free(*K);
+        *M = *C = *K = NULL;
+        eeh_model_destroy(m);
+        return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    }
+    double *src[3] = {m->M, m->C, m->K}, *dst[3] = {*M, *C, *K};
+    for (int t = 0; t < 3; t++)
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i <= j; i++) {
+                double *x = eeh_sky_at(&m->prof, src[t], (size_t)i + 2, (size_t)j + 2);
+                dst[t][(size_t)j * (size_t)n + (size_t)i] = dst[t][(size_t)i * (size_t)n + (size_t)j] = x ? *x : 0.0;
+            }
+    *n_out = n;
+    *tip = (int)m->att[0].tip_dof - 2;
+    eeh_model_destroy(m);
+    return EEH_OK;
+}
+
+/* Undamped modes of q (loss and inductance taken out by the caller):
+ * w[0..n-1] = omega^2 ascending; with vec, the M-orthonormal mode of w[0]
+ * at the far end, phi_tip, into *phi_tip. */
+static eeh_status lever_undamped(const eeh_params *q, double **w_out, int *n_out, double *phi_tip, eeh_error *err)
+{
+    *w_out = NULL;
+    int n, tip;
+    double *M, *C, *K;
+    eeh_status st = lever_dense(q, &n, &M, &C, &K, &tip, err);
+    if (st != EEH_OK) return st;
+    double *w = malloc((size_t)n * sizeof *w);
+    int lwork = 8 * n + 8;
+    double *work = malloc((size_t)lwork * sizeof *work);
+    if (!w || !work) {
+        st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
+        goto done;
+    }
+    int itype = 1, info = 0;
+    dsygv_(&itype, phi_tip ? "V" : "N", "U", &n, K, &n, M, &n, w, work, &lwork, &info, 1, 1);
+    if (info != 0) {
+        st = eeh_fail(err, EEH_E_SOLVER, "lever eigenproblem: LAPACK dsygv info = %d (check lever.EI, lever.mass)", info);
+        goto done;
+    }
+    if (phi_tip) *phi_tip = K[tip]; /* column 0 = the first mode, B(=M)-orthonormal */
+    *w_out = w;
+    *n_out = n;
+    w = NULL;
+done:
+    free(w);
+    free(work);
+    free(M);
+    free(C);
+    free(K);
+    return st;
+}
+
 eeh_status eeh_lever_freqs(const eeh_params *p, double *f, int nf, eeh_error *err)
 {
     for (int i = 0; i < nf; i++) f[i] = NAN;
     eeh_params q = *p;
     q.lever_loss = 0.0; /* undamped; and no recursion through the damping */
     q.inductance = 0.0; /* no circuit DOF */
-    eeh_model *m = NULL;
-    eeh_status st = eeh_lever_model_create(&q, &m, err);
+    double *w;
+    int n;
+    eeh_status st = lever_undamped(&q, &w, &n, NULL, err);
     if (st != EEH_OK) return st;
-    /* free DOFs: all but rail (0) and hinge (1) */
-    int n = (int)m->n - 2;
-    double *A = calloc((size_t)n * (size_t)n, sizeof *A), *B = calloc((size_t)n * (size_t)n, sizeof *B);
-    double *w = malloc((size_t)n * sizeof *w);
-    int lwork = 8 * n + 8;
-    double *work = malloc((size_t)lwork * sizeof *work);
-    if (!A || !B || !w || !work) {
+    for (int i = 0; i < nf && i < n; i++) f[i] = sqrt(fmax(w[i], 0.0)) / (2 * PI);
+    free(w);
+    return EEH_OK;
+}
+
+eeh_status eeh_lever_mode1(const eeh_params *p, eeh_lever_mode *lm, eeh_error *err)
+{
+    lm->f1 = lm->modal_mass = lm->fn = lm->zeta = NAN;
+    eeh_params q = *p;
+    q.lever_loss = 0.0;
+    q.inductance = 0.0;
+    double *w, phi;
+    int n;
+    /* f1 from the values-only solve, so it is eeh_lever_freqs' bit for bit
+     * (the vectors' solve may differ in the last digits) */
+    eeh_status st = eeh_lever_freqs(p, &lm->f1, 1, err);
+    if (st == EEH_OK) st = lever_undamped(&q, &w, &n, &phi, err);
+    if (st != EEH_OK) return st;
+    lm->modal_mass = 1.0 / (phi * phi);
+    free(w);
+    /* the damped lever (p itself: harvester, loss factor, circuit): the
+     * state matrix [0 I; -M^-1 K  -M^-1 C] of the 2n first-order system */
+    int tip;
+    double *M, *C, *K;
+    if ((st = lever_dense(p, &n, &M, &C, &K, &tip, err)) != EEH_OK) return st;
+    int n2 = 2 * n, nrhs = 2 * n, lwork = 8 * n2 + 8, info = 0;
+    size_t N2 = (size_t)n2;
+    double *A = calloc(N2 * N2, sizeof *A), *B = malloc((size_t)n * N2 * sizeof *B);
+    double *wr = malloc(N2 * sizeof *wr), *wi = malloc(N2 * sizeof *wi), *work = malloc((size_t)lwork * sizeof *work);
+    int *ipiv = malloc((size_t)n * sizeof *ipiv);
+    if (!A || !B || !wr || !wi || !work || !ipiv) {
         st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
         goto done;
     }
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i <= j; i++) {
-            double *k = eeh_sky_at(&m->prof, m->K, (size_t)i + 2, (size_t)j + 2);
-            double *mm = eeh_sky_at(&m->prof, m->M, (size_t)i + 2, (size_t)j + 2);
-            A[(size_t)j * (size_t)n + (size_t)i] = k ? *k : 0.0; /* column-major, upper */
-            B[(size_t)j * (size_t)n + (size_t)i] = mm ? *mm : 0.0;
-        }
-    int itype = 1, info = 0;
-    dsygv_(&itype, "N", "U", &n, A, &n, B, &n, w, work, &lwork, &info, 1, 1);
+    /* B = [K C] (n x 2n, column-major), then M^-1 [K C] */
+    memcpy(B, K, (size_t)n * (size_t)n * sizeof *B);
+    memcpy(B + (size_t)n * (size_t)n, C, (size_t)n * (size_t)n * sizeof *B);
+    dgesv_(&n, &nrhs, M, &n, ipiv, B, &n, &info);
     if (info != 0) {
-        st = eeh_fail(err, EEH_E_SOLVER, "lever eigenproblem: LAPACK dsygv info = %d (check lever.EI, lever.mass)", info);
+        st = eeh_fail(err, EEH_E_SOLVER, "damped lever mode: singular lever mass matrix (dgesv info = %d)", info);
         goto done;
     }
-    for (int i = 0; i < nf && i < n; i++) f[i] = sqrt(fmax(w[i], 0.0)) / (2 * PI);
+    for (int j = 0; j < n; j++) {
+        A[((size_t)n + (size_t)j) * N2 + (size_t)j] = 1.0; /* dq/dt = v */
+        for (int i = 0; i < n; i++) {
+            A[(size_t)j * N2 + (size_t)n + (size_t)i] = -B[(size_t)j * (size_t)n + (size_t)i];
+            A[((size_t)n + (size_t)j) * N2 + (size_t)n + (size_t)i] = -B[((size_t)n + (size_t)j) * (size_t)n + (size_t)i];
+        }
+    }
+    int one = 1;
+    dgeev_("N", "N", &n2, A, &n2, wr, wi, NULL, &one, NULL, &one, work, &lwork, &info, 1, 1);
+    if (info != 0) {
+        st = eeh_fail(err, EEH_E_SOLVER, "damped lever mode: LAPACK dgeev info = %d", info);
+        goto done;
+    }
+    /* the first damped mode: the oscillating pair (Im lambda > 0) of least
+     * |lambda| */
+    double best = INFINITY;
+    for (int i = 0; i < n2; i++) {
+        double r = hypot(wr[i], wi[i]);
+        if (wi[i] > 1e-9 * r && r < best) {
+            best = r;
+            lm->fn = r / (2 * PI);
+            lm->zeta = -wr[i] / r;
+        }
+    }
 done:
     free(A);
     free(B);
-    free(w);
+    free(wr);
+    free(wi);
     free(work);
-    eeh_model_destroy(m);
+    free(ipiv);
+    free(M);
+    free(C);
+    free(K);
     return st;
 }

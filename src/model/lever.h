@@ -21,6 +21,7 @@
 #define EEH_MODEL_LEVER_H
 
 #include <stddef.h>
+#include "eeh/modes.h"
 #include "eeh/params.h"
 #include "eeh/status.h"
 #include "model/attach.h"
@@ -45,6 +46,8 @@ void eeh_lever_section(const eeh_params *p, double *EI, double *mu, double *W);
  * held, far end free (tip mass included, no harvester damping). Fills
  * f[0..nf-1] (NAN beyond the model's DOF count). */
 eeh_status eeh_lever_freqs(const eeh_params *p, double *f, int nf, eeh_error *err);
+/* The first lever mode, undamped and damped (eeh_lever_mode in eeh/modes.h). */
+eeh_status eeh_lever_mode1(const eeh_params *p, eeh_lever_mode *lm, eeh_error *err);
 
 /* The lever alone as an eeh_model: DOF 0 = the rail at the near end, DOF 1 =
  * the slab at the hinge (and coil), lever DOFs from 2 (same layout and same

@@ -247,6 +247,8 @@ eeh_status eeh_modes(const eeh_params *p, eeh_modes_report *r, eeh_error *err)
     memset(r, 0, sizeof *r);
     r->speed = p->speed;
     r->contact_k = r->point_stiffness = r->point_stiffness_zimmermann = NAN;
+    r->lever.f1 = r->lever.modal_mass = r->lever.fn = r->lever.zeta = NAN;
+    r->lever_band_lo = r->lever_band_hi = NAN;
     eeh_status st = eeh_params_check(p, err);
     if (st != EEH_OK) return st;
     if (p->run_kind != EEH_RUN_TRACK)
@@ -262,6 +264,8 @@ eeh_status eeh_modes(const eeh_params *p, eeh_modes_report *r, eeh_error *err)
             snprintf(label, sizeof label, "lever mode %d", i + 1);
             add(r, EEH_MODE_LEVER, f[i], label, "near end pinned on the rail, hinge pinned, far end free with tip mass");
         }
+        if ((st = eeh_lever_damped_mode(p, &r->lever, err)) != EEH_OK) return st;
+        eeh_lever_band(&r->lever, &r->lever_band_lo, &r->lever_band_hi);
     }
     return EEH_OK;
 }

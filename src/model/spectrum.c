@@ -2,6 +2,7 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "eeh/sim.h"
 #include "model/spectrum.h"
 
 int eeh_is_pow2(size_t n) { return n >= 1 && (n & (n - 1)) == 0; }
@@ -83,4 +84,73 @@ eeh_status eeh_welch_psd(const double *x, size_t n, double dx, size_t seg, doubl
     if (segments) *segments = count;
     free(w); free(re); free(im);
     return st;
+}
+
+double eeh_spectrum_freq(int j)
+{
+    return EEH_SPECTRUM_F_MIN *
+           pow(EEH_SPECTRUM_F_MAX / EEH_SPECTRUM_F_MIN, (double)j / (double)(EEH_SPECTRUM_POINTS - 1));
+}
+
+eeh_status eeh_spectrum_cdf(const double *x, size_t n, double dt, double cdf[], eeh_error *err)
+{
+    for (int j = 0; j < EEH_SPECTRUM_POINTS; j++) cdf[j] = NAN;
+    if (n < 2) return eeh_fail(err, EEH_E_INPUT, "cumulative spectrum of %zu samples: allowed >= 2", n);
+    if (!(dt > 0.0) || !isfinite(dt)) return eeh_fail(err, EEH_E_INPUT, "cumulative spectrum: sample spacing %g s: allowed > 0", dt);
+    size_t m = 1;
+    while (m < 8 * n) m <<= 1;
+    double *re = calloc(m, sizeof *re), *im = calloc(m, sizeof *im);
+    if (!re || !im) {
+        free(re), free(im);
+        return eeh_fail(err, EEH_E_NOMEM, "cumulative spectrum: out of memory (%zu points)", m);
+    }
+    double mean = 0.0;
+    for (size_t i = 0; i < n; i++) mean += x[i];
+    mean /= (double)n;
+    for (size_t i = 0; i < n; i++) re[i] = x[i] - mean;
+    eeh_status st = eeh_fft(re, im, m, -1, err);
+    if (st == EEH_OK) {
+        /* one-sided periodogram P_k (k = 1..m/2, doubled below m/2) in
+         * re[k], cumulative in place: re[k] = sum over bins 1..k, each bin
+         * k spanning [(k - 1/2), (k + 1/2)] df */
+        size_t half = m / 2;
+        double sum = 0.0;
+        for (size_t k = 1; k <= half; k++) {
+            sum += (k == half ? 1.0 : 2.0) * (re[k] * re[k] + im[k] * im[k]);
+            re[k] = sum;
+        }
+        re[0] = 0.0;
+        double df = 1.0 / ((double)m * dt);
+        for (int j = 0; j < EEH_SPECTRUM_POINTS && sum > 0; j++) {
+            double u = eeh_spectrum_freq(j) / df - 0.5; /* bins wholly below: floor(u) */
+            if (u >= (double)half) {
+                cdf[j] = 1.0;
+                continue;
+            }
+            if (u < 0) u = 0;
+            size_t k = (size_t)u;
+            double a = re[k], b = re[k + 1];
+            cdf[j] = (a + (u - (double)k) * (b - a)) / sum;
+        }
+    }
+    free(re);
+    free(im);
+    return st;
+}
+
+static double cdf_at(const double cdf[], double f)
+{
+    if (!(f > 0)) return 0.0;
+    if (f <= EEH_SPECTRUM_F_MIN) return cdf[0] * f / EEH_SPECTRUM_F_MIN;
+    if (f >= EEH_SPECTRUM_F_MAX) return 1.0;
+    double u = log(f / EEH_SPECTRUM_F_MIN) / log(EEH_SPECTRUM_F_MAX / EEH_SPECTRUM_F_MIN) * (EEH_SPECTRUM_POINTS - 1);
+    int j = (int)u;
+    if (j >= EEH_SPECTRUM_POINTS - 1) return cdf[EEH_SPECTRUM_POINTS - 1];
+    return cdf[j] + (u - j) * (cdf[j + 1] - cdf[j]);
+}
+
+double eeh_band_share(const double cdf[], double f_lo, double f_hi)
+{
+    if (isnan(cdf[0]) || !(f_lo <= f_hi)) return NAN;
+    return cdf_at(cdf, f_hi) - cdf_at(cdf, f_lo);
 }

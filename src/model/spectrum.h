@@ -26,4 +26,20 @@ int eeh_is_pow2(size_t n);
 eeh_status eeh_welch_psd(const double *x, size_t n, double dx, size_t seg, double *G, size_t *segments,
                          eeh_error *err);
 
+/* The cumulative spectrum of x[0..n-1] (n >= 2, sampled at dt seconds):
+ * cdf[j] = the share of its variance (mean removed) at frequencies up to
+ * eeh_spectrum_freq(j), j = 0..EEH_SPECTRUM_POINTS-1 (eeh/sim.h). From the
+ * periodogram of the whole record (rectangular window, so the shares of a
+ * partition of [0, 1/(2 dt)] add up to 1 by Parseval), zero-padded to at
+ * least 8 n points; the cumulative sum is interpolated linearly inside a
+ * bin. A constant x (no variance) gives cdf = NAN. */
+eeh_status eeh_spectrum_cdf(const double *x, size_t n, double dt, double cdf[], eeh_error *err);
+/* Hz, the j-th frequency of the cumulative spectrum's grid: geometric from
+ * EEH_SPECTRUM_F_MIN to EEH_SPECTRUM_F_MAX. */
+double eeh_spectrum_freq(int j);
+/* The share of the variance in [f_lo, f_hi] (Hz) from cdf (eeh_spectrum_cdf):
+ * the cdf interpolated linearly in log f between grid points (linearly to 0
+ * at f = 0 below the grid; 1 above it). NAN if cdf is, or f_lo > f_hi. */
+double eeh_band_share(const double cdf[], double f_lo, double f_hi);
+
 #endif

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "model/spectrum.h"
 #include "model/vehicle.h"
 #include "observe/harvest.h"
 
@@ -235,6 +236,34 @@ static void forces_at_eeh(const eeh_recorder *rec, eeh_summary *s)
 #undef FIN
 }
 
+/* ref_vel_cdf of a PAF reference run (eeh_summary): the rail harvester's
+ * velocity (harvester 0, at the observation point) or, without an EEH, the
+ * rail's relative to the slab there. Left NAN when out of memory (then
+ * band_share is NAN: a figure missing, not a failed run). */
+static void ref_spectrum(const eeh_recorder *rec, eeh_summary *s)
+{
+    const eeh_model *m = rec->m;
+    const eeh_trace *tr = rec->tr;
+    int c = -1, cs = -1;
+    if (m->p.mount == EEH_MOUNT_RAIL && rec->c_vtip >= 0) c = rec->c_e[0][EEH_CH_V_TIP];
+    else if (m->p.mount == EEH_MOUNT_NONE) c = rec->c_v, cs = rec->c_vs;
+    if (c < 0 || tr->n_samples < 2) return;
+    double *x = malloc(tr->n_samples * sizeof *x);
+    if (!x) return;
+    size_t n = 0;
+    double t0 = NAN, t1 = NAN;
+    for (size_t i = 0; i < tr->n_samples; i++) {
+        double t = eeh_trace_at(tr, i, rec->c_t);
+        if (t < m->t_win0 - 1e-12 || t > m->t_win1 + 1e-12) continue;
+        if (n == 0) t0 = t;
+        t1 = t;
+        x[n++] = eeh_trace_at(tr, i, c) - (cs >= 0 ? eeh_trace_at(tr, i, cs) : 0.0);
+    }
+    eeh_error err = {0};
+    if (n >= 2) eeh_spectrum_cdf(x, n, (t1 - t0) / (double)(n - 1), s->ref_vel_cdf, &err);
+    free(x);
+}
+
 void eeh_recorder_metrics(const eeh_recorder *rec, eeh_summary *s)
 {
     const eeh_model *m = rec->m;
@@ -300,6 +329,7 @@ void eeh_recorder_metrics(const eeh_recorder *rec, eeh_summary *s)
         for (int k = 0; k < m->n_place; k++) eeh_harv_acc_finish(&ha[k], &m->p, &per[k]);
         eeh_harv_array(per, m->n_place, x, 0, s);
     }
+    ref_spectrum(rec, s);
 }
 
 void eeh_trace_free(eeh_trace *tr)

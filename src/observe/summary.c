@@ -47,6 +47,11 @@ static const eeh_summary_info table[] = {
     S(voltage_load_peak, "V", "peak load voltage"),
     S(oneway_error, "1", "estimated relative error of a one-way result"),
     S(lever_f1, "Hz", "first lever natural frequency"),
+    S(lever_zeta, "1", "damping ratio of the first damped lever mode with its harvester (rail and slab held; "
+                       "docs/eeh-coupling.md)"),
+    S(lever_modal_mass, "kg", "modal mass of the first lever mode referred to the far end (mass-normalised mode)"),
+    S(band_share, "1", "share of the PAF reference's rail-velocity variance inside the lever's half-power band "
+                       "f_n (1 +- lever_zeta)"),
     S(noeeh_force_max, "N", "max wheel-rail force without the EEH"),
     S(noeeh_acc_rms, "m/s^2", "rail acceleration rms without the EEH"),
     S(noeeh_acc_max, "m/s^2", "max |rail acceleration| without the EEH"),
@@ -88,6 +93,7 @@ void eeh_summary_clear(eeh_summary *s)
     for (int c = 0; c < EEH_MAX_CARS; c++)
         s->car_force_max_at_eeh[c] = s->car_force_min_at_eeh[c] = s->car_noeeh_force_max_at_eeh[c] =
             s->car_force_increase_at_eeh[c] = NAN;
+    for (int j = 0; j < EEH_SPECTRUM_POINTS; j++) s->ref_vel_cdf[j] = NAN;
 }
 
 eeh_status eeh_summary_get(const eeh_summary *s, const char *name, double *v, eeh_error *err)

@@ -23,10 +23,16 @@ json_t *eeh_modes_json(const eeh_modes_report *r, const eeh_report_info *info)
         bad |= json_object_set_new(doc, "contact_k", eeh_json_number(r->contact_k)) != 0;
         bad |= json_object_set_new(doc, "point_stiffness", eeh_json_number(r->point_stiffness)) != 0;
         bad |= json_object_set_new(doc, "point_stiffness_zimmermann", eeh_json_number(r->point_stiffness_zimmermann)) != 0;
+        json_t *lv = json_pack("{s:o,s:o,s:o,s:o,s:o,s:o}", "f1", eeh_json_number(r->lever.f1), "f_n",
+                               eeh_json_number(r->lever.fn), "lever_zeta", eeh_json_number(r->lever.zeta),
+                               "lever_modal_mass", eeh_json_number(r->lever.modal_mass), "band_lo",
+                               eeh_json_number(r->lever_band_lo), "band_hi", eeh_json_number(r->lever_band_hi));
+        bad |= json_object_set_new(doc, "lever_damped_mode", lv) != 0;
         bad |= json_object_set(doc, "groups", groups) != 0;
         bad |= json_object_set_new(doc, "units",
-                                   json_pack("{s:s,s:s,s:s,s:s,s:s}", "f", "Hz", "speed", "m/s", "contact_k", "N/m",
-                                             "point_stiffness", "N/m", "point_stiffness_zimmermann", "N/m")) != 0;
+                                   json_pack("{s:s,s:s,s:s,s:s,s:s,s:s,s:s}", "f", "Hz", "speed", "m/s", "contact_k", "N/m",
+                                             "point_stiffness", "N/m", "point_stiffness_zimmermann", "N/m",
+                                             "lever_zeta", "1", "lever_modal_mass", "kg")) != 0;
     }
     json_decref(groups);
     if (bad) {

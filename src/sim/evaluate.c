@@ -30,6 +30,7 @@
 #include "eeh/evaluate.h"
 #include "eeh/modes.h"
 #include "model/lever.h"
+#include "model/spectrum.h"
 #include "observe/harvest.h"
 #include "observe/record.h"
 #include "sim/companion.h"
@@ -602,7 +603,8 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
     if (p->mount == EEH_MOUNT_NONE) return run_named(ev, "run", p, tr, s, err);
     comp_entry *ne = NULL, *re = NULL;
     eeh_status st;
-    double f1 = NAN;
+    eeh_lever_mode lm = {NAN, NAN, NAN, NAN};
+    const double *ref_cdf = NULL; /* the PAF reference's cumulative spectrum */
     if (p->mount == EEH_MOUNT_RAIL || p->coupling != EEH_COUPLING_ONE_WAY) {
         /* two-way: the no-EEH run, the PAF reference (lever) and the design's
          * own run at once; errors reported in the order of a sequential
@@ -620,7 +622,7 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
             re = jr.en;
         }
         st = st_n;
-        if (st == EEH_OK && lever) st = eeh_lever_modes(p, &f1, 1, err);
+        if (st == EEH_OK && lever) st = eeh_lever_damped_mode(p, &lm, err);
         if (st == EEH_OK) st = st_r;
         if (st == EEH_OK && st_run != EEH_OK) {
             st = st_run;
@@ -642,6 +644,7 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
         }
         s->ref_vel_rms = re->s.tip_vel_rms;
         s->ref_power_mean = re->s.power_mean;
+        ref_cdf = re->s.ref_vel_cdf;
         for (int k = 0; k < s->n_eeh && k < re->s.n_eeh; k++) s->eeh_ref_vel_rms[k] = re->s.eeh_tip_vel_rms[k];
         with_without(s, ns);
         if (re->s.contact_lost > 0) s->companion_contact_lost = re->s.contact_lost;
@@ -649,9 +652,10 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
         st = companion(ev, ev->cc, p, EEH_MOUNT_NONE, 1, &ne, err);
         if (st != EEH_OK) return st;
         const eeh_summary *ns = &ne->s;
-        st = eeh_lever_modes(p, &f1, 1, err);
+        st = eeh_lever_damped_mode(p, &lm, err);
         if (st != EEH_OK) goto out;
         copy_track_part(s, ns);
+        ref_cdf = ns->ref_vel_cdf; /* the undisturbed rail relative to the slab, the one-way reference */
         /* every harvester of the array on its own lever run, driven by the
          * rail and slab motion recorded at its place */
         double x[EEH_MAX_EEH], err_max = -INFINITY;
@@ -684,7 +688,14 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
         s->oneway_error = err_max;
         s->companion_contact_lost = ns->contact_lost; /* the drive, and the track part of s */
     }
-    s->lever_f1 = f1;
+    s->lever_f1 = lm.f1;
+    s->lever_zeta = lm.zeta;
+    s->lever_modal_mass = lm.modal_mass;
+    if (ref_cdf) {
+        double f_lo, f_hi;
+        eeh_lever_band(&lm, &f_lo, &f_hi);
+        s->band_share = eeh_band_share(ref_cdf, f_lo, f_hi);
+    }
     s->paf_rigid = p->lever_ratio * p->lever_ratio;
     s->paf = (s->tip_vel_rms / s->ref_vel_rms) * (s->tip_vel_rms / s->ref_vel_rms);
     for (int k = 0; k < s->n_eeh; k++)

@@ -1,9 +1,11 @@
 /* test_spectrum.c: the library's radix-2 FFT and Welch PSD (model/spectrum.h). */
 #include <check.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 
 #include "eeh/irregularity.h"
+#include "eeh/sim.h"
 #include "model/spectrum.h"
 #include "testutil.h"
 
@@ -71,12 +73,55 @@ START_TEST(welch_white_noise_level)
 }
 END_TEST
 
+START_TEST(band_share_of_tones)
+{
+    /* Synthetic input of known spectrum: three sines of amplitudes 1, 0.5,
+     * 2 at 5, 37 and 120 Hz (10 s at 1 kHz): each holds A^2 / sum A^2 of the
+     * variance (1/5.25, 0.25/5.25, 4/5.25). A band around one tone, >= 7 Hz
+     * clear of it, misses only the rectangular window's leakage beyond the
+     * band edges, ~ 2 / (pi^2 T df) = 0.3 % of that tone: 1 % relative. */
+    const double A[3] = {1.0, 0.5, 2.0}, f[3] = {5.0, 37.0, 120.0}, ph[3] = {0.3, 1.1, -0.4};
+    const double lo[3] = {2.0, 30.0, 100.0}, hi[3] = {9.0, 45.0, 140.0};
+    size_t n = 10000;
+    double dt = 1e-3, *x = malloc(n * sizeof *x), cdf[EEH_SPECTRUM_POINTS];
+    for (size_t i = 0; i < n; i++) {
+        x[i] = 0.01; /* a mean, removed */
+        for (int k = 0; k < 3; k++) x[i] += A[k] * sin(2 * EEHT_PI * f[k] * (double)i * dt + ph[k]);
+    }
+    eeh_error err = {0};
+    ck_assert_msg(eeh_spectrum_cdf(x, n, dt, cdf, &err) == EEH_OK, "%s", err.msg);
+    double total = 0, sum = 0;
+    for (int k = 0; k < 3; k++) total += A[k] * A[k];
+    for (int k = 0; k < 3; k++) {
+        double share = eeh_band_share(cdf, lo[k], hi[k]), want = A[k] * A[k] / total;
+        printf("tone %g Hz: band %g .. %g Hz share %.6f, expected %.6f (%+.3g %%)\n", f[k], lo[k], hi[k], share, want,
+               100 * (share / want - 1));
+        ck_assert_double_le(fabs(share / want - 1), 0.01);
+        sum += share;
+    }
+    /* nothing between the bands but leakage: the three shares add up to 1 - 1 % */
+    ck_assert_double_ge(sum, 0.99);
+    /* a band clear of every tone holds only leakage: < 0.2 % */
+    ck_assert_double_le(eeh_band_share(cdf, 60.0, 80.0), 0.002);
+    /* the whole axis is the variance (Parseval; the last grid cell holds the
+     * Nyquist bin partly, leakage 1e-6 of it) */
+    printf("share 0 .. Nyquist + 1 Hz: 1 - %.3g\n", 1 - eeh_band_share(cdf, 0.0, 1.0 / (2 * dt) + 1.0));
+    ck_assert_double_eq_tol(eeh_band_share(cdf, 0.0, 1.0 / (2 * dt) + 1.0), 1.0, 1e-6);
+    /* a constant has no spectrum */
+    for (size_t i = 0; i < n; i++) x[i] = 2.0;
+    ck_assert(eeh_spectrum_cdf(x, n, dt, cdf, &err) == EEH_OK);
+    ck_assert(isnan(eeh_band_share(cdf, 1.0, 2.0)));
+    free(x);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("spectrum");
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, fft_matches_direct_dft);
     tcase_add_test(tc, welch_white_noise_level);
+    tcase_add_test(tc, band_share_of_tones);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }
