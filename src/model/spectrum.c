@@ -92,49 +92,64 @@ double eeh_spectrum_freq(int j)
            pow(EEH_SPECTRUM_F_MAX / EEH_SPECTRUM_F_MIN, (double)j / (double)(EEH_SPECTRUM_POINTS - 1));
 }
 
+/* longest record periodogram'd in one piece with the 8x padding; longer
+ * ones are cut into segments of EEH_CDF_SEG samples padded 2x, whose
+ * periodograms add up (Bartlett, rectangular: with the record's mean
+ * removed, their energies sum to the record's by Parseval), so memory
+ * stays <= 2 x 2^22 doubles for any run length */
+#define EEH_CDF_ONE ((size_t)1 << 19)
+#define EEH_CDF_SEG ((size_t)1 << 21)
+
 eeh_status eeh_spectrum_cdf(const double *x, size_t n, double dt, double cdf[], eeh_error *err)
 {
     for (int j = 0; j < EEH_SPECTRUM_POINTS; j++) cdf[j] = NAN;
     if (n < 2) return eeh_fail(err, EEH_E_INPUT, "cumulative spectrum of %zu samples: allowed >= 2", n);
     if (!(dt > 0.0) || !isfinite(dt)) return eeh_fail(err, EEH_E_INPUT, "cumulative spectrum: sample spacing %g s: allowed > 0", dt);
+    size_t seg = n <= EEH_CDF_ONE ? n : EEH_CDF_SEG, pad = n <= EEH_CDF_ONE ? 8 : 2;
+    if (seg > n) seg = n;
     size_t m = 1;
-    while (m < 8 * n) m <<= 1;
-    double *re = calloc(m, sizeof *re), *im = calloc(m, sizeof *im);
-    if (!re || !im) {
-        free(re), free(im);
+    while (m < pad * seg) m <<= 1;
+    size_t half = m / 2;
+    double *re = malloc(m * sizeof *re), *im = malloc(m * sizeof *im), *P = calloc(half + 1, sizeof *P);
+    if (!re || !im || !P) {
+        free(re), free(im), free(P);
         return eeh_fail(err, EEH_E_NOMEM, "cumulative spectrum: out of memory (%zu points)", m);
     }
     double mean = 0.0;
     for (size_t i = 0; i < n; i++) mean += x[i];
     mean /= (double)n;
-    for (size_t i = 0; i < n; i++) re[i] = x[i] - mean;
-    eeh_status st = eeh_fft(re, im, m, -1, err);
+    eeh_status st = EEH_OK;
+    for (size_t start = 0; start < n && st == EEH_OK; start += seg) {
+        size_t len = n - start < seg ? n - start : seg;
+        for (size_t i = 0; i < m; i++) re[i] = i < len ? x[start + i] - mean : 0.0, im[i] = 0.0;
+        if ((st = eeh_fft(re, im, m, -1, err)) != EEH_OK) break;
+        /* one-sided periodogram (doubled below m/2; DC holds what the
+         * segment's own mean leaves, the record's being removed) */
+        P[0] += re[0] * re[0];
+        for (size_t k = 1; k <= half; k++) P[k] += (k == half ? 1.0 : 2.0) * (re[k] * re[k] + im[k] * im[k]);
+    }
     if (st == EEH_OK) {
-        /* one-sided periodogram P_k (k = 1..m/2, doubled below m/2) in
-         * re[k], cumulative in place: re[k] = sum over bins 1..k, each bin
-         * k spanning [(k - 1/2), (k + 1/2)] df */
-        size_t half = m / 2;
-        double sum = 0.0;
-        for (size_t k = 1; k <= half; k++) {
-            sum += (k == half ? 1.0 : 2.0) * (re[k] * re[k] + im[k] * im[k]);
-            re[k] = sum;
-        }
-        re[0] = 0.0;
-        double df = 1.0 / ((double)m * dt);
+        /* cumulative in place: P[k] = sum over bins 0..k, bin k spanning
+         * [(k - 1/2), (k + 1/2)] df (bin 0: [0, 1/2] df) */
+        for (size_t k = 1; k <= half; k++) P[k] += P[k - 1];
+        double sum = P[half], df = 1.0 / ((double)m * dt);
         for (int j = 0; j < EEH_SPECTRUM_POINTS && sum > 0; j++) {
             double u = eeh_spectrum_freq(j) / df - 0.5; /* bins wholly below: floor(u) */
             if (u >= (double)half) {
                 cdf[j] = 1.0;
                 continue;
             }
-            if (u < 0) u = 0;
+            if (u < 0) {
+                cdf[j] = u > -0.5 ? P[0] * (2.0 * u + 1.0) / sum : 0.0; /* inside bin 0: [0, df/2] */
+                continue;
+            }
             size_t k = (size_t)u;
-            double a = re[k], b = re[k + 1];
-            cdf[j] = (a + (u - (double)k) * (b - a)) / sum;
+            cdf[j] = (P[k] + (u - (double)k) * (P[k + 1] - P[k])) / sum;
         }
     }
     free(re);
     free(im);
+    free(P);
     return st;
 }
 

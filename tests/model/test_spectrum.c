@@ -107,6 +107,22 @@ START_TEST(band_share_of_tones)
      * Nyquist bin partly, leakage 1e-6 of it) */
     printf("share 0 .. Nyquist + 1 Hz: 1 - %.3g\n", 1 - eeh_band_share(cdf, 0.0, 1.0 / (2 * dt) + 1.0));
     ck_assert_double_eq_tol(eeh_band_share(cdf, 0.0, 1.0 / (2 * dt) + 1.0), 1.0, 1e-6);
+    /* a record longer than one periodogram (2^19 samples): cut into 2^21-sample
+     * segments whose periodograms add up; 2.5e6 samples of the same tones
+     * (2500 s at 1 kHz): the same shares, 1 % */
+    size_t nl = 2500000;
+    double *xl = malloc(nl * sizeof *xl);
+    for (size_t i = 0; i < nl; i++) {
+        xl[i] = 0.01;
+        for (int k = 0; k < 3; k++) xl[i] += A[k] * sin(2 * EEHT_PI * f[k] * (double)i * dt + ph[k]);
+    }
+    ck_assert_msg(eeh_spectrum_cdf(xl, nl, dt, cdf, &err) == EEH_OK, "%s", err.msg);
+    for (int k = 0; k < 3; k++) {
+        double share = eeh_band_share(cdf, lo[k], hi[k]), want = A[k] * A[k] / total;
+        printf("long record, tone %g Hz: share %.6f, expected %.6f\n", f[k], share, want);
+        ck_assert_double_le(fabs(share / want - 1), 0.01);
+    }
+    free(xl);
     /* a constant has no spectrum */
     for (size_t i = 0; i < n; i++) x[i] = 2.0;
     ck_assert(eeh_spectrum_cdf(x, n, dt, cdf, &err) == EEH_OK);
