@@ -15,6 +15,7 @@
 #include "model/lapack.h"
 #include "model/lever.h"
 
+#include <complex.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -337,10 +338,9 @@ static eeh_status lever_dense(const eeh_params *q, int *n_out, double **M, doubl
     return EEH_OK;
 }
 
-/* Undamped modes of q (loss and inductance taken out by the caller):
- * w[0..n-1] = omega^2 ascending; with vec, the M-orthonormal mode of w[0]
- * at the far end, phi_tip, into *phi_tip. */
-static eeh_status lever_undamped(const eeh_params *q, double **w_out, int *n_out, double *phi_tip, eeh_error *err)
+/* Undamped frequencies of q (loss and inductance taken out by the caller):
+ * w[0..n-1] = omega^2 ascending (caller frees). */
+static eeh_status lever_undamped(const eeh_params *q, double **w_out, int *n_out, eeh_error *err)
 {
     *w_out = NULL;
     int n, tip;
@@ -355,12 +355,11 @@ static eeh_status lever_undamped(const eeh_params *q, double **w_out, int *n_out
         goto done;
     }
     int itype = 1, info = 0;
-    dsygv_(&itype, phi_tip ? "V" : "N", "U", &n, K, &n, M, &n, w, work, &lwork, &info, 1, 1);
+    dsygv_(&itype, "N", "U", &n, K, &n, M, &n, w, work, &lwork, &info, 1, 1);
     if (info != 0) {
         st = eeh_fail(err, EEH_E_SOLVER, "lever eigenproblem: LAPACK dsygv info = %d (check lever.EI, lever.mass)", info);
         goto done;
     }
-    if (phi_tip) *phi_tip = K[tip]; /* column 0 = the first mode, B(=M)-orthonormal */
     *w_out = w;
     *n_out = n;
     w = NULL;
@@ -380,44 +379,210 @@ eeh_status eeh_lever_freqs(const eeh_params *p, double *f, int nf, eeh_error *er
     q.lever_loss = 0.0; /* undamped; and no recursion through the damping */
     q.inductance = 0.0; /* no circuit DOF */
     double *w;
-    int n;
-    eeh_status st = lever_undamped(&q, &w, &n, NULL, err);
+    int n = 0;
+    eeh_status st = lever_undamped(&q, &w, &n, err);
     if (st != EEH_OK) return st;
     for (int i = 0; i < nf && i < n; i++) f[i] = sqrt(fmax(w[i], 0.0)) / (2 * PI);
     free(w);
     return EEH_OK;
 }
 
-eeh_status eeh_lever_mode1(const eeh_params *p, eeh_lever_mode *lm, eeh_error *err)
+/* Solve A x = b in place (complex, column-major n x n, A destroyed) by
+ * Gaussian elimination with partial pivoting; 0, or -1 for an exactly
+ * singular A. */
+static int csolve(int n, double complex *A, double complex *b)
 {
-    lm->f1 = lm->modal_mass = lm->fn = lm->zeta = NAN;
-    eeh_params q = *p;
-    q.lever_loss = 0.0;
-    q.inductance = 0.0;
-    double *w, phi;
-    int n;
-    /* f1 from the values-only solve, so it is eeh_lever_freqs' bit for bit
-     * (the vectors' solve may differ in the last digits) */
-    eeh_status st = eeh_lever_freqs(p, &lm->f1, 1, err);
-    if (st == EEH_OK) st = lever_undamped(&q, &w, &n, &phi, err);
-    if (st != EEH_OK) return st;
-    lm->modal_mass = 1.0 / (phi * phi);
-    free(w);
-    /* the damped lever (p itself: harvester, loss factor, circuit): the
-     * state matrix [0 I; -M^-1 K  -M^-1 C] of the 2n first-order system */
-    int tip;
-    double *M, *C, *K;
-    if ((st = lever_dense(p, &n, &M, &C, &K, &tip, err)) != EEH_OK) return st;
+    for (int c = 0; c < n; c++) {
+        int piv = c;
+        for (int r = c + 1; r < n; r++)
+            if (cabs(A[r + (size_t)c * n]) > cabs(A[piv + (size_t)c * n])) piv = r;
+        if (A[piv + (size_t)c * n] == 0) return -1;
+        if (piv != c) {
+            for (int k = c; k < n; k++) {
+                double complex t = A[c + (size_t)k * n];
+                A[c + (size_t)k * n] = A[piv + (size_t)k * n];
+                A[piv + (size_t)k * n] = t;
+            }
+            double complex t = b[c];
+            b[c] = b[piv];
+            b[piv] = t;
+        }
+        double complex inv = 1.0 / A[c + (size_t)c * n];
+        for (int r = c + 1; r < n; r++) {
+            double complex f = A[r + (size_t)c * n] * inv;
+            if (f == 0) continue;
+            for (int k = c + 1; k < n; k++) A[r + (size_t)k * n] -= f * A[c + (size_t)k * n];
+            b[r] -= f * b[c];
+        }
+    }
+    for (int r = n - 1; r >= 0; r--) {
+        double complex t = b[r];
+        for (int k = r + 1; k < n; k++) t -= A[r + (size_t)k * n] * b[k];
+        b[r] = t / A[r + (size_t)r * n];
+    }
+    return 0;
+}
+
+/* x^T A y (unconjugated; A real column-major n x n) */
+static double complex cform(int n, const double *A, const double complex *x, const double complex *y)
+{
+    double complex s = 0;
+    for (int j = 0; j < n; j++) {
+        double complex t = 0;
+        for (int i = 0; i < n; i++) t += A[i + (size_t)j * n] * x[i];
+        s += t * y[j];
+    }
+    return s;
+}
+
+/* The first undamped mode phi (n entries, the circuit's charge 0) of the
+ * mechanical block (the first nm DOFs) by inverse iteration shifted just
+ * below w1^2 (known): K - sigma M factored once (LU, partial pivoting),
+ * each iteration shrinks the other modes by (w1^2 - sigma) / (w_k^2 - sigma)
+ * <= 1e-3 w1^2 / (w2^2 - w1^2): 6 iterations are rounding. */
+static int undamped_mode(int n, int nm, const double *M, const double *K, double w1, double *phi)
+{
+    double *A = malloc((size_t)nm * (size_t)nm * sizeof *A), *y = malloc((size_t)nm * sizeof *y);
+    int *piv = malloc((size_t)nm * sizeof *piv);
+    if (!A || !y || !piv) {
+        free(A), free(y), free(piv);
+        return -1;
+    }
+    double sigma = w1 * w1 * (1.0 - 1e-3);
+    for (int j = 0; j < nm; j++)
+        for (int i = 0; i < nm; i++) A[i + (size_t)j * nm] = K[i + (size_t)j * n] - sigma * M[i + (size_t)j * n];
+    int sing = 0;
+    for (int c = 0; c < nm && !sing; c++) { /* LU in place, row swaps in piv */
+        int p = c;
+        for (int r = c + 1; r < nm; r++)
+            if (fabs(A[r + (size_t)c * nm]) > fabs(A[p + (size_t)c * nm])) p = r;
+        piv[c] = p;
+        if (A[p + (size_t)c * nm] == 0) {
+            sing = 1;
+            break;
+        }
+        if (p != c)
+            for (int k = 0; k < nm; k++) {
+                double t = A[c + (size_t)k * nm];
+                A[c + (size_t)k * nm] = A[p + (size_t)k * nm];
+                A[p + (size_t)k * nm] = t;
+            }
+        double inv = 1.0 / A[c + (size_t)c * nm];
+        for (int r = c + 1; r < nm; r++) {
+            double f = A[r + (size_t)c * nm] *= inv;
+            for (int k = c + 1; k < nm; k++) A[r + (size_t)k * nm] -= f * A[c + (size_t)k * nm];
+        }
+    }
+    for (int i = 0; i < n; i++) phi[i] = i < nm ? 1.0 : 0.0;
+    for (int it = 0; it < 6 && !sing; it++) {
+        for (int i = 0; i < nm; i++) {
+            double m = 0;
+            for (int j = 0; j < nm; j++) m += M[i + (size_t)j * n] * phi[j];
+            y[i] = m;
+        }
+        for (int c = 0; c < nm; c++) { /* the row swaps (whole rows were swapped, L included), in order */
+            double t = y[c];
+            y[c] = y[piv[c]];
+            y[piv[c]] = t;
+        }
+        for (int c = 0; c < nm; c++) /* then L (unit diagonal) */
+            for (int r = c + 1; r < nm; r++) y[r] -= A[r + (size_t)c * nm] * y[c];
+        for (int r = nm - 1; r >= 0; r--) { /* back: U */
+            double t = y[r];
+            for (int k = r + 1; k < nm; k++) t -= A[r + (size_t)k * nm] * y[k];
+            y[r] = t / A[r + (size_t)r * nm];
+        }
+        double big = 0;
+        for (int i = 0; i < nm; i++) big = fabs(y[i]) > fabs(big) ? y[i] : big;
+        for (int i = 0; i < nm; i++) phi[i] = y[i] / big;
+    }
+    /* mass-normalise */
+    double mm = 0;
+    for (int j = 0; j < nm; j++) {
+        double r = 0;
+        for (int i = 0; i < nm; i++) r += M[i + (size_t)j * n] * phi[i];
+        mm += r * phi[j];
+    }
+    for (int i = 0; i < nm; i++) phi[i] /= sqrt(mm);
+    free(A);
+    free(y);
+    free(piv);
+    return 0;
+}
+
+/* The damped mode continued from the undamped (phi, i w1): Rayleigh-
+ * functional iteration on T(lam) = lam^2 M + lam C + K (real symmetric, so
+ * x^T T(lam) x = 0 is the functional): lam the root of
+ * (x^T M x) lam^2 + (x^T C x) lam + x^T K x nearest the last, then
+ * x <- T(lam)^-1 (2 lam M + C) x. 1 when it converged (to 1e-12 of |lam|). */
+static int damped_pair(int n, const double *M, const double *C, const double *K, const double *phi, double w1,
+                       double complex *lam_out)
+{
+    double complex *x = malloc((size_t)n * sizeof *x), *T = malloc((size_t)n * (size_t)n * sizeof *T);
+    if (!x || !T) {
+        free(x), free(T);
+        return 0;
+    }
+    for (int i = 0; i < n; i++) x[i] = phi[i];
+    double complex lam = I * w1;
+    int ok = 0;
+    for (int it = 0; it < 40; it++) {
+        double complex a = cform(n, M, x, x), b = cform(n, C, x, x), c = cform(n, K, x, x);
+        double complex d = csqrt(b * b - 4.0 * a * c), r1 = (-b + d) / (2.0 * a), r2 = (-b - d) / (2.0 * a);
+        double complex nl = cabs(r1 - lam) <= cabs(r2 - lam) ? r1 : r2;
+        int conv = cabs(nl - lam) <= 1e-12 * cabs(nl);
+        lam = nl;
+        if (conv) {
+            ok = 1;
+            break;
+        }
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < n; i++) {
+                size_t k = (size_t)i + (size_t)j * n;
+                T[k] = lam * lam * M[k] + lam * C[k] + K[k];
+            }
+        double complex *y = x; /* rhs (2 lam M + C) x, into a fresh vector */
+        double complex *rhs = malloc((size_t)n * sizeof *rhs);
+        if (!rhs) break;
+        for (int i = 0; i < n; i++) {
+            double complex t = 0;
+            for (int j = 0; j < n; j++) t += (2.0 * lam * M[i + (size_t)j * n] + C[i + (size_t)j * n]) * y[j];
+            rhs[i] = t;
+        }
+        int sing = csolve(n, T, rhs);
+        if (!sing) {
+            double big = 0;
+            for (int i = 0; i < n; i++) big = fmax(big, cabs(rhs[i]));
+            for (int i = 0; i < n; i++) x[i] = rhs[i] / big;
+        }
+        free(rhs);
+        if (sing) { /* T(lam) exactly singular: lam is an eigenvalue */
+            ok = 1;
+            break;
+        }
+    }
+    free(x);
+    free(T);
+    *lam_out = lam;
+    return ok;
+}
+
+/* Every eigenvalue of the state matrix [0 I; -M^-1 K  -M^-1 C] (LAPACK
+ * dgeev): the oscillating pair (Im lambda > 0) of least |lambda| into
+ * *lam (NAN if none). */
+static eeh_status state_eigen(int n, double *M, const double *C, const double *K, double complex *lam, eeh_error *err)
+{
     int n2 = 2 * n, nrhs = 2 * n, lwork = 8 * n2 + 8, info = 0;
     size_t N2 = (size_t)n2;
     double *A = calloc(N2 * N2, sizeof *A), *B = malloc((size_t)n * N2 * sizeof *B);
     double *wr = malloc(N2 * sizeof *wr), *wi = malloc(N2 * sizeof *wi), *work = malloc((size_t)lwork * sizeof *work);
     int *ipiv = malloc((size_t)n * sizeof *ipiv);
+    eeh_status st = EEH_OK;
+    *lam = NAN;
     if (!A || !B || !wr || !wi || !work || !ipiv) {
         st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
         goto done;
     }
-    /* B = [K C] (n x 2n, column-major), then M^-1 [K C] */
     memcpy(B, K, (size_t)n * (size_t)n * sizeof *B);
     memcpy(B + (size_t)n * (size_t)n, C, (size_t)n * (size_t)n * sizeof *B);
     dgesv_(&n, &nrhs, M, &n, ipiv, B, &n, &info);
@@ -438,16 +603,10 @@ eeh_status eeh_lever_mode1(const eeh_params *p, eeh_lever_mode *lm, eeh_error *e
         st = eeh_fail(err, EEH_E_SOLVER, "damped lever mode: LAPACK dgeev info = %d", info);
         goto done;
     }
-    /* the first damped mode: the oscillating pair (Im lambda > 0) of least
-     * |lambda| */
     double best = INFINITY;
     for (int i = 0; i < n2; i++) {
         double r = hypot(wr[i], wi[i]);
-        if (wi[i] > 1e-9 * r && r < best) {
-            best = r;
-            lm->fn = r / (2 * PI);
-            lm->zeta = -wr[i] / r;
-        }
+        if (wi[i] > 1e-9 * r && r < best) best = r, *lam = wr[i] + I * wi[i];
     }
 done:
     free(A);
@@ -456,6 +615,38 @@ done:
     free(wi);
     free(work);
     free(ipiv);
+    return st;
+}
+
+eeh_status eeh_lever_mode1(const eeh_params *p, eeh_lever_mode *lm, eeh_error *err)
+{
+    lm->f1 = lm->modal_mass = lm->fn = lm->zeta = NAN;
+    /* f1 from the values-only solve, so it is eeh_lever_freqs' bit for bit */
+    eeh_status st = eeh_lever_freqs(p, &lm->f1, 1, err);
+    if (st != EEH_OK) return st;
+    /* the damped lever (p itself: harvester, loss factor, circuit) */
+    int n, tip;
+    double *M, *C, *K;
+    if ((st = lever_dense(p, &n, &M, &C, &K, &tip, err)) != EEH_OK) return st;
+    int nm = n - (has_charge(p) ? 1 : 0); /* the charge is the last DOF */
+    double w1 = 2 * PI * lm->f1, *phi = malloc((size_t)n * sizeof *phi);
+    if (!phi || undamped_mode(n, nm, M, K, w1, phi)) {
+        st = eeh_fail(err, EEH_E_NOMEM, "out of memory");
+        goto done;
+    }
+    lm->modal_mass = 1.0 / (phi[tip] * phi[tip]);
+    /* the damped mode continued from the first undamped one; where that is
+     * not an oscillating pair (overdamped: the far end held by the damper),
+     * the least-|lambda| oscillating eigenvalue of the state matrix */
+    double complex lam;
+    if (!damped_pair(n, M, C, K, phi, w1, &lam) || !(cimag(lam) > 1e-9 * cabs(lam)))
+        st = state_eigen(n, M, C, K, &lam, err);
+    if (st == EEH_OK && !isnan(creal(lam))) {
+        lm->fn = cabs(lam) / (2 * PI);
+        lm->zeta = -creal(lam) / cabs(lam);
+    }
+done:
+    free(phi);
     free(M);
     free(C);
     free(K);

@@ -197,6 +197,15 @@ START_TEST(zeta_matches_free_decay)
            lm.zeta, fn, z);
     ck_assert_double_le(fabs(lm.zeta / z - 1), 0.005);
     ck_assert_double_le(fabs(lm.fn / fn - 1), 0.005);
+    /* overdamped: C_l = 3000 N s/m > 2 m w1 = 510 N s/m holds the far end;
+     * the first oscillating mode is then the held lever's, above f1
+     * (docs/eeh-coupling.md): a finite zeta < 1 at f_n > f1 */
+    eeh_params_default(&p);
+    SET(&p, "eeh.mount", "lever");
+    SET(&p, "harvester.Cl", "3000");
+    ck_assert_msg(eeh_lever_damped_mode(&p, &lm, &err) == EEH_OK, "%s", err.msg);
+    printf("C_l 3000: f1 %.5g Hz; first oscillating damped mode f_n %.5g Hz zeta %.4g\n", lm.f1, lm.fn, lm.zeta);
+    ck_assert(lm.zeta > 0 && lm.zeta < 1 && lm.fn > lm.f1);
 }
 END_TEST
 
@@ -232,6 +241,28 @@ static void rayleigh(const eeh_params *p, double *m, double *f)
 
 START_TEST(modal_mass_tip_dominated)
 {
+    /* independent method first: the default lever (no tip mass), its first
+     * mode by LAPACK dsygv (eeht_eig, M-orthonormal vectors) on the same
+     * matrices: 1 / phi_tip^2 to 1e-8 (the eigenvector's rounding) */
+    {
+        eeh_params p;
+        eeh_params_default(&p);
+        SET(&p, "eeh.mount", "lever");
+        sub s;
+        sub_get(&p, &s);
+        int n = (int)s.nf;
+        double *lam = malloc((size_t)n * sizeof *lam);
+        ck_assert_int_eq(eeht_eig(n, s.K, s.M, lam), 0);
+        double m_ref = 1.0 / (s.K[s.tip] * s.K[s.tip]); /* column 0 = mode 1 */
+        eeh_lever_mode lm;
+        eeh_error err = {0};
+        ck_assert_msg(eeh_lever_damped_mode(&p, &lm, &err) == EEH_OK, "%s", err.msg);
+        printf("default lever: modal mass %.12g kg, dsygv %.12g kg (%.3g)\n", lm.modal_mass, m_ref, lm.modal_mass / m_ref - 1);
+        ck_assert_double_le(fabs(lm.modal_mass / m_ref - 1), 1e-8);
+        ck_assert_double_le(fabs(lm.f1 / (sqrt(lam[0]) / (2 * PI)) - 1), 1e-10);
+        free(lam);
+        sub_free(&s);
+    }
     const struct {
         double mass, tip, tol;
     } cs[] = {
