@@ -28,9 +28,12 @@ typedef struct eeh_lever_mode {
     double modal_mass; /* kg, its modal mass referred to the far end: 1 / phi_tip^2 with the
                         * mode mass-normalised (phi^T M phi = 1), so f1 = sqrt(k / m) / 2 pi
                         * with k the modal stiffness m (2 pi f1)^2 at the far end */
-    double fn;         /* Hz, |lambda| / 2 pi of the first damped mode: the oscillating
-                        * eigenvalue pair (Im lambda > 0) of least |lambda| of the lever with
-                        * the harvester (C_l or the circuit) and the loss factor */
+    double fn;         /* Hz, |lambda| / 2 pi of the first damped mode of the lever with the
+                        * harvester (C_l or the circuit) and the loss factor: the eigenvalue of
+                        * lambda^2 M + lambda C + K continued from the first undamped mode
+                        * (Rayleigh-functional iteration from i 2 pi f1); where that is not an
+                        * oscillating pair (Im lambda > 0), the oscillating eigenvalue of least
+                        * |lambda| of the state matrix */
     double zeta;       /* 1, its damping ratio -Re lambda / |lambda|; about
                         * C_l / (2 modal_mass 2 pi f1) + lever.loss_factor / 2 while that is
                         * well below 1 (above, the far end is held by the damper and the first
