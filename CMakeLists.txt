@@ -68,6 +68,14 @@ add_library(eeh_objects OBJECT ${EEH_LIB_SOURCES})
 set_target_properties(eeh_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(eeh_objects PUBLIC ${EEH_PUBLIC_INCLUDES} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(eeh_objects PRIVATE EEH_VERSION="${PROJECT_VERSION}")
+# Installed problems (src/io/problem_find.c): DATADIR/eeh/problems, found
+# from the running binary or libeeh.so by these relative paths (a moved
+# prefix still works), then at the configured absolute place.
+set(EEH_PROBLEMS_DIR ${CMAKE_INSTALL_DATADIR}/eeh/problems)
+file(RELATIVE_PATH _eeh_from_bin /_/${CMAKE_INSTALL_BINDIR} /_/${EEH_PROBLEMS_DIR})
+file(RELATIVE_PATH _eeh_from_lib /_/${CMAKE_INSTALL_LIBDIR} /_/${EEH_PROBLEMS_DIR})
+target_compile_definitions(eeh_objects PRIVATE EEH_PROBLEMS_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/eeh/problems"
+  EEH_PROBLEMS_FROM_BINDIR="${_eeh_from_bin}" EEH_PROBLEMS_FROM_LIBDIR="${_eeh_from_lib}")
 # The built-in default problem IS problems/fig10b_ei_peak.ini, embedded as
 # bytes (src/study/check.c), so `eeh optimize` without arguments and the file
 # cannot drift apart; re-configured whenever the file changes.
@@ -156,6 +164,11 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/eeh.bash-completion DESTINATION ${CMAK
         RENAME eeh)
 install(DIRECTORY include/eeh DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/eeh/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/eeh)
+# The problems of the source tree (found by name, `eeh problems`) and the
+# documentation.
+install(DIRECTORY problems/ DESTINATION ${EEH_PROBLEMS_DIR} FILES_MATCHING PATTERN "*.ini")
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs FILES_MATCHING PATTERN "*.md")
 include(CMakePackageConfigHelpers)
 set(EEH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/eeh)
 install(EXPORT eehTargets NAMESPACE eeh:: DESTINATION ${EEH_CMAKE_DIR})
@@ -219,6 +232,26 @@ if(EEH_SHARED AND EEH_PYTHON)
       message(STATUS \"Installing: \$ENV{DESTDIR}\${_dir}/eeh/_libpath.py\")")
   endif()
 endif()
+
+# The Debian package (`cpack -G DEB` in the build tree gives
+# eeh_VERSION_ARCH.deb): what `cmake --install` puts in the prefix, under
+# /usr. Its Depends are those dpkg-shlibdeps finds for the binary and
+# libeeh.so (SUNDIALS CVODE, NLopt, inih, jansson, LAPACK, libc, ...) plus
+# python3 for the module; gnuplot (for the plots) is recommended.
+set(CPACK_PACKAGE_NAME eeh)
+set(CPACK_PACKAGE_VENDOR "eeh")
+set(CPACK_PACKAGE_CONTACT "eeh maintainers <eeh@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "vehicle-track simulation with an elastic-lever electromagnetic energy harvester")
+set(CPACK_PACKAGE_DESCRIPTION "eeh simulates a railway vehicle over a track with an elastic-lever electromagnetic energy harvester (EEH) on the rail, and optimises the harvester (NLopt, SUNDIALS). The command eeh, its man page and bash completion, the library libeeh (shared and static, headers, pkg-config file, CMake package), the Python module eeh, the paper's problems (share/eeh/problems) and the documentation.")
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox | gnuplot")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-numpy, python3-pandas, python3-scipy, python3-matplotlib")
+include(CPack)
 
 enable_testing()
 add_subdirectory(tests)

@@ -42,6 +42,9 @@ if(EEH_SHARED)
   add_test(NAME install_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_C_COMPILER} "${EEH_CONSUMER_FLAGS}" "${EEH_PYTHON_TEST}")
   set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+  # the Debian package (cpack -G DEB), inspected with dpkg-deb, not installed
+  add_test(NAME install_deb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/deb_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install_deb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL ON)
   add_test(NAME library_exports COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/exports.sh
            $<TARGET_FILE:libeeh_shared> ${EEH_VERSION_SCRIPT})
 endif()

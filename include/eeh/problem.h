@@ -51,6 +51,29 @@ typedef struct eeh_problem {
 
 #define EEH_KEY_FROM_SET (-1)
 
+/* Problem files by name (src/io/problem_find.c; docs/problem-format.md,
+ * "Finding a problem by name"). eeh_problem_read, eeh_study_load and
+ * eeh_calibration_load accept a name wherever they accept a path: NAME is
+ * the file NAME if it exists, else the first of DIR/NAME, DIR/NAME.ini over
+ * the directories of eeh_problem_dirs. */
+/* The directories searched, in order: "problems" (of the current
+ * directory), then every directory of $EEH_PROBLEM_PATH (colon-separated)
+ * if set and not empty, else the installed DATADIR/eeh/problems (found
+ * next to the running libeeh.so or eeh binary, then the configured
+ * install prefix's). Fills at most max entries, returns how many. */
+size_t eeh_problem_dirs(char dirs[][EEH_PATH_LEN], size_t max);
+/* Resolve a problem name into path (n bytes): 1 if a file was found, else
+ * 0 with path = name (the caller's open then fails naming it). */
+int eeh_problem_find(const char *name, char *path, size_t n);
+/* Every problem found by name (`eeh problems`): the *.ini files of the
+ * directories of eeh_problem_dirs and of their subdirectories (name
+ * "SUB/NAME"), sorted by name within a directory, a name already found in
+ * an earlier directory left out. fn gets the name (what eeh_problem_find
+ * takes), the file and the first sentence of its leading comment ("" if
+ * none). EEH_E_NOMEM only. */
+typedef void (*eeh_problem_list_fn)(void *user, const char *name, const char *path, const char *about);
+eeh_status eeh_problem_list(eeh_problem_list_fn fn, void *user, eeh_error *err);
+
 /* Defaults of every parameter, no study sections. */
 void eeh_problem_init(eeh_problem *pb);
 /* Read a file on top of what pb holds; sets pb->path and pb->name.

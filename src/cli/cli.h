@@ -42,7 +42,8 @@ int eeh_cmd_keys(int argc, char **argv);
 int eeh_cmd_figures(int argc, char **argv);
 int eeh_cmd_modes(int argc, char **argv);
 int eeh_cmd_irregularity(int argc, char **argv);
-extern const char eeh_usage_figures[];
+int eeh_cmd_problems(int argc, char **argv);
+extern const char eeh_usage_figures[], eeh_usage_problems[];
 extern const char eeh_usage_simulate[], eeh_usage_keys[], eeh_usage_modes[], eeh_usage_irregularity[];
 
 /* --- helpers (common.c) --- */
@@ -65,6 +66,9 @@ int eeh_cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((fo
 int eeh_cli_value(int argc, char **argv, int *i, const char *name, const char **value);
 /* 1 if argv[i] is exactly the flag name. */
 int eeh_cli_flag(const char *arg, const char *name);
+/* The width to format text for on fp: the terminal's columns when fp is a
+ * terminal, else 80. */
+int eeh_cli_width(FILE *fp);
 /* 1 if arg is -h or --help. */
 int eeh_cli_is_help(const char *arg);
 /* The working output folder of a command when --out is not given:

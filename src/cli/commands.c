@@ -48,6 +48,8 @@ const eeh_cli_command eeh_cli_commands[] = {
     {"keys", eeh_cmd_keys, "list every parameter key: unit, default, allowed range, meaning", eeh_usage_keys},
     {"figures", eeh_cmd_figures, "list every summary figure: unit and meaning (what [objective] accepts)",
      eeh_usage_figures},
+    {"problems", eeh_cmd_problems, "list the problems found by name (./problems, the installed ones)",
+     eeh_usage_problems},
     {"modes", eeh_cmd_modes, "natural frequencies of vehicle, track and lever, and the excitation frequencies",
      eeh_usage_modes},
     {"irregularity", eeh_cmd_irregularity, "generate and inspect the track irregularity of a problem",

@@ -3,6 +3,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/ioctl.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -54,6 +55,13 @@ int eeh_cli_usage_error(const char *cmd, const char *fmt, ...)
 }
 
 int eeh_cli_flag(const char *arg, const char *name) { return strcmp(arg, name) == 0; }
+int eeh_cli_width(FILE *fp)
+{
+    struct winsize ws;
+    int fd = fileno(fp);
+    if (fd >= 0 && isatty(fd) && ioctl(fd, TIOCGWINSZ, &ws) == 0 && ws.ws_col >= 40) return ws.ws_col;
+    return 80;
+}
 int eeh_cli_is_help(const char *arg) { return strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0; }
 
 int eeh_cli_value(int argc, char **argv, int *i, const char *name, const char **value)

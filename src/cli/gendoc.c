@@ -170,12 +170,25 @@ int eeh_cli_man(FILE *fp)
         fputc('\n', fp);
     }
     fputs(".SH EXIT STATUS\n0 success, 1 runtime failure (solver, I/O), 2 bad input; a study stopped by Ctrl\\-C exits 130.\n"
+          ".SH ENVIRONMENT\n"
+          ".TP\n.B EEH_PROBLEM_PATH\n"
+          "Colon\\-separated directories searched for a problem given by name, instead of the installed\n"
+          "share/eeh/problems (./problems is searched first either way; see FILES).\n"
+          ".TP\n.B TMPDIR\n"
+          "Where the library makes the temporary directory of a study run without an output directory\n"
+          "(default /tmp).\n"
           ".SH FILES\n"
-          "Problem files are INI; their format is described in docs/problem-format.md and docs/study-format.md\n"
-          "of the source tree. Bash completion: share/bash\\-completion/completions/eeh.\n"
+          "Problem files are INI; their format is described in docs/problem\\-format.md and docs/study\\-format.md.\n"
+          "A PROBLEM argument is a file, or a name looked up in this order: the name as a path; ./problems/NAME\n"
+          "and ./problems/NAME.ini; then each directory of EEH_PROBLEM_PATH if set, else the installed\n"
+          "share/eeh/problems under the prefix (/usr/share/eeh/problems from the Debian package,\n"
+          "/usr/local/share/eeh/problems after cmake \\-\\-install); `eeh problems` lists them.\n"
+          "Documentation: share/doc/eeh/README.md and share/doc/eeh/docs/*.md under the prefix.\n"
+          "Bash completion: share/bash\\-completion/completions/eeh.\n"
           ".SH SEE ALSO\n"
           ".BR gnuplot (1);\n"
-          "the README and docs/ of the eeh source tree; the library: eeh/eeh.h, pkg\\-config eeh.\n",
+          "share/doc/eeh/ (the README and docs/); the library: eeh/eeh.h, eeh/api.h, pkg\\-config eeh,\n"
+          "find_package(eeh) in CMake; the Python module: import eeh.\n",
           fp);
     free(ov);
     return ferror(fp) ? EEH_EXIT_RUNTIME : EEH_EXIT_OK;

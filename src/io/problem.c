@@ -419,9 +419,12 @@ eeh_status eeh_problem_parse(eeh_problem *pb, const char *source, const char *te
     return st;
 }
 
-eeh_status eeh_problem_read(eeh_problem *pb, const char *path, eeh_error *err)
+eeh_status eeh_problem_read(eeh_problem *pb, const char *name, eeh_error *err)
 {
-    if (strlen(path) >= sizeof pb->path) return eeh_fail(err, EEH_E_INPUT, "%.60s...: path too long", path);
+    if (strlen(name) >= sizeof pb->path) return eeh_fail(err, EEH_E_INPUT, "%.60s...: path too long", name);
+    char found[EEH_PATH_LEN];
+    eeh_problem_find(name, found, sizeof found); /* a name: problems/NAME.ini, the installed ones */
+    const char *path = found;
     FILE *fp = fopen(path, "rb");
     if (!fp) return eeh_fail(err, EEH_E_IO, "%s: cannot open problem file: %s", path, strerror(errno));
     char *buf = malloc(MAX_FILE_BYTES + 1);

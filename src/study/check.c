@@ -59,8 +59,14 @@ uint64_t study_problem_hash(const void *data, size_t n, const char *parameter_se
     return text ? eeh_fnv1a64(text, len, h) : h;
 }
 
-eeh_status eeh_study_load(eeh_study *st, const char *path, eeh_error *err)
+eeh_status eeh_study_load(eeh_study *st, const char *name, eeh_error *err)
 {
+    char found[EEH_PATH_LEN];
+    const char *path = name;
+    if (name && strlen(name) < sizeof found) { /* a name: problems/NAME.ini, the installed ones */
+        eeh_problem_find(name, found, sizeof found);
+        path = found;
+    }
     eeh_problem pb;
     eeh_problem_init(&pb);
     eeh_status s = EEH_OK;

@@ -4,6 +4,9 @@
 # it as another project would:
 #   1. the installed layout: headers, both libraries, CMake package,
 #      pkg-config file, man page, bash completion, the command;
+#   1b. the installed problems found by name from another directory
+#      (`eeh problems`, `eeh optimize fig10b_ei_peak` = results/default),
+#      ./problems first, EEH_PROBLEM_PATH, a moved prefix; the docs;
 #   2. the public headers include no third-party header;
 #   3. tests/install/consumer built with find_package(eeh) against eeh::eeh
 #      (shared) and eeh::eeh_static, and run;
@@ -39,6 +42,43 @@ done
 [ -z "$(find "$prefix/include" -name '*.in')" ] || fail "a template was installed among the headers"
 "$prefix/bin/eeh" --version >"$tmp/version" && grep -q "^eeh " "$tmp/version" || fail "installed eeh --version"
 echo "install_test: layout ok ($(cd "$prefix" && find . -type f | wc -l) files; libdir ${libdir#"$prefix"/})"
+
+# 1b. the installed problems, found by name from any directory (no
+# ./problems there, no EEH_PROBLEM_PATH), and the documentation
+for f in share/eeh/problems/fig10b_ei_peak.ini share/eeh/problems/paper/fig10b_ei_peak.ini share/doc/eeh/README.md \
+         share/doc/eeh/docs/problem-format.md share/doc/eeh/docs/python.md; do
+  [ -f "$prefix/$f" ] || fail "$f not installed"
+done
+mkdir "$tmp/run"
+(cd "$tmp/run" && env -u EEH_PROBLEM_PATH "$prefix/bin/eeh" problems --paths >"$tmp/problems") || fail "eeh problems"
+grep -qx "fig10b_ei_peak  *$prefix/share/eeh/problems/fig10b_ei_peak.ini" "$tmp/problems" ||
+  { cat "$tmp/problems"; fail "eeh problems does not list the installed fig10b_ei_peak"; }
+grep -q "^paper/fig10b_ei_peak " "$tmp/problems" || fail "eeh problems does not list paper/fig10b_ei_peak"
+[ "$(wc -l <"$tmp/problems")" -eq "$(find "$src/problems" -name '*.ini' | wc -l)" ] ||
+  fail "eeh problems lists $(wc -l <"$tmp/problems") problems, the source tree has $(find "$src/problems" -name '*.ini' | wc -l)"
+# the paper's problem by name: the same optimum as the committed reference of
+# the same file (results/default: the built-in problem is its bytes); the
+# computation is deterministic, so equal to 1e-12 relative
+(cd "$tmp/run" && env -u EEH_PROBLEM_PATH "$prefix/bin/eeh" optimize fig10b_ei_peak --quiet) || fail "eeh optimize fig10b_ei_peak (installed, by name)"
+[ -f "$tmp/run/out/fig10b_ei_peak/report.json" ] || fail "eeh optimize fig10b_ei_peak wrote no out/fig10b_ei_peak/report.json"
+got=$(jq -r .optimum.objective "$tmp/run/out/fig10b_ei_peak/report.json")
+want=$(jq -r .optimum.objective "$src/results/default/report.json")
+awk -v g="$got" -v w="$want" 'BEGIN { d = g - w; if (d < 0) d = -d; exit !(d <= 1e-12 * w) }' ||
+  fail "installed fig10b_ei_peak: PAF $got, the committed results/default/report.json $want"
+# ./problems comes first, then EEH_PROBLEM_PATH replaces the installed directory
+mkdir -p "$tmp/run/problems" "$tmp/alt"
+printf '; local copy\n[run]\nkind = analytic\n' >"$tmp/run/problems/fig10b_ei_peak.ini"
+printf '; alternative\n[run]\nkind = analytic\n' >"$tmp/alt/only_alt.ini"
+(cd "$tmp/run" && EEH_PROBLEM_PATH="$tmp/alt" "$prefix/bin/eeh" problems --paths >"$tmp/problems2") || fail "eeh problems (EEH_PROBLEM_PATH)"
+[ "$(cat "$tmp/problems2")" = "$(printf 'fig10b_ei_peak            problems/fig10b_ei_peak.ini\nonly_alt                  %s/alt/only_alt.ini' "$tmp")" ] ||
+  { cat "$tmp/problems2"; fail "lookup order: ./problems, then EEH_PROBLEM_PATH instead of the installed problems"; }
+# a moved prefix still finds its problems (looked for next to the binary)
+mv "$prefix" "$tmp/moved"
+(cd "$tmp" && env -u EEH_PROBLEM_PATH "$tmp/moved/bin/eeh" problems --paths >"$tmp/problems3") || fail "eeh problems (moved prefix)"
+grep -qx "fig10b_ei_peak  *$tmp/moved/share/eeh/problems/fig10b_ei_peak.ini" "$tmp/problems3" ||
+  { cat "$tmp/problems3"; fail "a moved prefix does not find its problems"; }
+mv "$tmp/moved" "$prefix"
+echo "install_test: installed problems found by name; optimum of fig10b_ei_peak $got = reference; docs installed"
 
 # 2. public headers: only standard C / POSIX headers and eeh's own
 allowed='^(stddef|stdint|stdio|stdlib|signal|string|stdbool|stdarg)\.h$'

@@ -1,0 +1,60 @@
+/* cmd_problems.c: `eeh problems` — the problems found by name (the
+ * library's eeh_problem_list: ./problems, then the installed ones), one
+ * line each. */
+#include <jansson.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli/cli.h"
+#include "eeh/problem.h"
+#include "report/json.h"
+
+const char eeh_usage_problems[] =
+    "usage: eeh problems [--json] [--paths]\n\n"
+    "Lists the problems every command finds by name (`eeh optimize fig10b_ei_peak`),\n"
+    "one line each: NAME and the first sentence of the file's leading comment. A\n"
+    "name is looked for as a path, then in ./problems, then in $EEH_PROBLEM_PATH\n"
+    "(colon-separated directories) if set, else in the installed\n"
+    "share/eeh/problems; a name found earlier shadows a later one.\n\n"
+    "  --paths  print the file of each problem (in full) instead of its description\n"
+    "  --json   print a JSON array of {name, path, about}\n";
+
+typedef struct list_ctx {
+    int paths, width;
+    json_t *arr; /* --json */
+    int oom;
+} list_ctx;
+
+static void one(void *user, const char *name, const char *path, const char *about)
+{
+    list_ctx *c = user;
+    if (c->arr) {
+        json_t *o = json_pack("{s:s, s:s, s:s}", "name", name, "path", path, "about", about);
+        if (!o || json_array_append_new(c->arr, o)) c->oom = 1;
+        return;
+    }
+    const char *text = c->paths ? path : about;
+    int w = (int)strlen(name) < 24 ? 24 : (int)strlen(name);
+    int room = c->width - w - 2;
+    if (c->paths || room < 10 || (int)strlen(text) <= room) printf("%-*s  %s\n", w, name, text);
+    else printf("%-*s  %.*s...\n", w, name, room - 3, text);
+}
+
+int eeh_cmd_problems(int argc, char **argv)
+{
+    list_ctx c = {0, eeh_cli_width(stdout), NULL, 0};
+    int json = 0;
+    for (int i = 1; i < argc; i++) {
+        if (eeh_cli_flag(argv[i], "--json")) json = 1;
+        else if (eeh_cli_flag(argv[i], "--paths")) c.paths = 1;
+        else return eeh_cli_usage_error("problems", "unexpected argument '%s'", argv[i]);
+    }
+    eeh_error err = {0};
+    if (json && !(c.arr = json_array())) return eeh_fail(&err, EEH_E_NOMEM, "out of memory"), eeh_cli_error(&err);
+    eeh_status st = eeh_problem_list(one, &c, &err);
+    if (st == EEH_OK && c.oom) st = eeh_fail(&err, EEH_E_NOMEM, "out of memory");
+    if (st == EEH_OK && c.arr) st = eeh_json_write(stdout, c.arr, &err);
+    json_decref(c.arr);
+    if (st == EEH_OK && fflush(stdout) != 0) st = eeh_fail(&err, EEH_E_IO, "cannot write to stdout");
+    return st ? eeh_cli_error(&err) : EEH_EXIT_OK;
+}
