@@ -219,7 +219,7 @@ if(EEH_SHARED AND EEH_PYTHON)
     endif()
   endif()
   if(EEH_PYTHON_INSTALL_DIR)
-    install(DIRECTORY python/eeh DESTINATION ${EEH_PYTHON_INSTALL_DIR} FILES_MATCHING PATTERN "*.py"
+    install(DIRECTORY python/eeh DESTINATION ${EEH_PYTHON_INSTALL_DIR} FILES_MATCHING PATTERN "*.py" PATTERN "py.typed"
             PATTERN "__pycache__" EXCLUDE PATTERN "_libpath.py" EXCLUDE)
     install(CODE "
       set(_dir \"\${CMAKE_INSTALL_PREFIX}/${EEH_PYTHON_INSTALL_DIR}\")

@@ -35,7 +35,7 @@ void eeh_free(void *p);
 
 typedef struct eeh_case eeh_case;
 
-/* Open a problem file; problem NULL = the built-in default: the registry's
+/* Open a problem file (or a problem by name: eeh_find_problem); problem NULL = the built-in default: the registry's
  * defaults for eeh_case_simulate (as `eeh simulate` without a file), the
  * built-in study problems/fig10b_ei_peak.ini for eeh_case_study (as
  * `eeh optimize` without a file). Errors: "FILE:LINE: ..." (EEH_E_INPUT),
@@ -67,9 +67,12 @@ eeh_status eeh_case_params_json(const eeh_case *c, char **json, eeh_error *err);
  * DIR/summary.json are written together (atomically, or none). */
 eeh_status eeh_case_simulate(eeh_case *c, const char *out_dir, char **json, eeh_error *err);
 
-/* Run the problem's study: command "optimize", "scan" or "pareto" (as
- * `eeh optimize|scan|pareto`), silently, and return its report document
- * (report.json, scan.json or pareto.json) in *json (eeh_free). Every report
+/* Run the problem's study: command "optimize", "scan", "pareto" or
+ * "calibrate" (as `eeh optimize|scan|pareto|calibrate`), silently, and
+ * return its report document (report.json, scan.json, pareto.json or
+ * calibration.json) in *json (eeh_free). As on the command line, only
+ * "optimize" runs on the built-in problem (a case opened with NULL); the
+ * others need a problem file with their sections (EEH_E_INPUT otherwise). Every report
  * file, the history and the journal go to out_dir (existing journal:
  * resume = 1 continues it, else the run starts afresh and replaces it);
  * out_dir NULL = a temporary directory removed afterwards. The problem needs
@@ -85,6 +88,15 @@ eeh_status eeh_case_study(eeh_case *c, const char *command, const char *out_dir,
  * made on a case while another thread uses it. The request is cleared when
  * that study returns (one made just before it began still stops it). */
 void eeh_case_interrupt(eeh_case *c);
+
+/* The file a problem name stands for (eeh_problem_find of eeh/problem.h:
+ * the name as a path, ./problems/NAME[.ini], then $EEH_PROBLEM_PATH or the
+ * installed share/eeh/problems), to be eeh_free'd; NULL if no such file
+ * (or out of memory). eeh_case_open takes the same names. */
+char *eeh_find_problem(const char *name);
+/* The problems found by name (`eeh problems --json`): a JSON array of
+ * {"name", "path", "about"}; eeh_free it. NULL when out of memory. */
+char *eeh_problems_json(void);
 
 /* The parameter registry as JSON text (the `eeh keys --json` array: key,
  * type, unit, default, allowed, min, max, values, doc); eeh_free it. NULL

@@ -65,6 +65,9 @@ size_t eeh_problem_dirs(char dirs[][EEH_PATH_LEN], size_t max);
 /* Resolve a problem name into path (n bytes): 1 if a file was found, else
  * 0 with path = name (the caller's open then fails naming it). */
 int eeh_problem_find(const char *name, char *path, size_t n);
+/* 1 if name is a bare problem name ("fig10b_ei_peak": no '/', no ".ini"),
+ * which an error then calls a problem not found rather than a file. */
+int eeh_problem_is_name(const char *name);
 /* Every problem found by name (`eeh problems`): the *.ini files of the
  * directories of eeh_problem_dirs and of their subdirectories (name
  * "SUB/NAME"), sorted by name within a directory, a name already found in
@@ -73,6 +76,15 @@ int eeh_problem_find(const char *name, char *path, size_t n);
  * none). EEH_E_NOMEM only. */
 typedef void (*eeh_problem_list_fn)(void *user, const char *name, const char *path, const char *about);
 eeh_status eeh_problem_list(eeh_problem_list_fn fn, void *user, eeh_error *err);
+
+/* One answer per problem file: a problem whose model is one-way
+ * ([eeh] coupling = one_way, the fast path its study searches with) but
+ * whose study's answer is two-way ([study] confirm = two_way: the reported
+ * optimum is the two-way polish). A simulation of it is the one-way
+ * estimate, not the problem's answer; this returns the one line that says
+ * so (summary.json "estimate", the CLI's stderr note, the Python warning),
+ * or NULL when the simulation is the answer's own model. */
+const char *eeh_problem_estimate_note(const eeh_problem *pb);
 
 /* Defaults of every parameter, no study sections. */
 void eeh_problem_init(eeh_problem *pb);

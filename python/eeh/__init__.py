@@ -16,10 +16,14 @@ writes, so this module mirrors no C struct. Which libeeh is used: see
 numpy is optional: with it the loaders return numpy arrays, without it lists.
 """
 
+import errno as _errno
 import json as _json
 import os as _os
 import tempfile as _tempfile
 import threading as _threading
+import warnings as _warnings
+from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
+
 
 from . import _native
 from ._native import EehError, InputError
@@ -29,8 +33,11 @@ __all__ = [
     "Case",
     "EehError",
     "InputError",
+    "OneWayEstimate",
     "Table",
+    "calibrate",
     "figures",
+    "find_problem",
     "keys",
     "library_path",
     "load_csv",
@@ -39,6 +46,7 @@ __all__ = [
     "load_trace",
     "optimize",
     "pareto",
+    "problems",
     "run",
     "scan",
     "simulate",
@@ -46,7 +54,24 @@ __all__ = [
 ]
 
 library_path = _native.library_path
+
+
+class OneWayEstimate(UserWarning):
+    """Issued by simulate() on a problem whose model is one-way but whose
+    study answers two-way ([eeh] coupling = one_way with [study] confirm =
+    two_way, e.g. fig10b_ei_peak): the run is the fast one-way estimate,
+    not the model of the study's optimum. The summary document says the
+    same in "estimate". set={"eeh.coupling": "two_way"} runs that model."""
+
 _c = _native._c
+
+#: A problem: a file (str or os.PathLike) or a name (``"fig10b_ei_peak"``,
+#: found as ``eeh problems`` lists), None = the built-in one.
+Problem = Optional[Union[str, "_os.PathLike[str]"]]
+#: Parameter overrides {registry key: value}, applied in order.
+Settings = Optional[Mapping[str, Union[float, int, str]]]
+#: A JSON document of the library (summary.json, report.json, ...).
+Document = Dict[str, Any]
 
 
 class _Lib:
@@ -59,7 +84,7 @@ class _Lib:
 _lib = _Lib()
 
 
-def version():
+def version() -> str:
     """The version of the libeeh loaded, e.g. '0.1.0'."""
     return _lib.eeh_version().decode()
 
@@ -85,8 +110,10 @@ class Case:
     ``eeh simulate``), the studies the built-in paper problem (as
     ``eeh optimize``)."""
 
-    def __init__(self, problem=None, set=None):
+    def __init__(self, problem: Problem = None, set: Settings = None) -> None:
         self._h = _c.c_void_p()
+        if problem is not None:
+            problem = find_problem(problem)  # FileNotFoundError if there is no such file
         err = _native._Error()
         st = _lib.eeh_case_open(_c.byref(self._h), _native.encode(problem), _c.byref(err))
         _native.raise_for(st, err)
@@ -97,15 +124,15 @@ class Case:
             self.close()
             raise
 
-    def close(self):
+    def close(self) -> None:
         if self._h:
             _lib.eeh_case_close(self._h)
             self._h = _c.c_void_p()
 
-    def __enter__(self):
+    def __enter__(self) -> "Case":
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: Any) -> None:
         self.close()
 
     def __del__(self):
@@ -119,7 +146,7 @@ class Case:
             raise ValueError("eeh.Case is closed")
         return self._h
 
-    def set(self, key, value):
+    def set(self, key: str, value: Union[float, int, str]) -> None:
         """Set a model parameter by key: a number (in the key's SI unit),
         or text (an enum name such as 'cvode', a path, or a number)."""
         err = _native._Error()
@@ -128,7 +155,7 @@ class Case:
 
     __setitem__ = set
 
-    def get(self, key):
+    def get(self, key: str) -> Union[float, str]:
         """A parameter's value: a float for numeric keys, the name for enum
         and path keys."""
         err = _native._Error()
@@ -147,7 +174,7 @@ class Case:
 
     __getitem__ = get
 
-    def params(self):
+    def params(self) -> Dict[str, Any]:
         """Every model parameter: {key: value}."""
         err = _native._Error()
         out = _c.c_void_p()
@@ -155,7 +182,7 @@ class Case:
         _native.raise_for(st, err)
         return _json.loads(_native.take_string(out.value))
 
-    def simulate(self, out=None):
+    def simulate(self, out: Problem = None) -> Document:
         """Run the simulation (with its companion runs) and return the
         summary document (what summary.json holds: "summary", "units",
         "window", "integrator", "params", ...). With out, DIR/trace.csv and
@@ -164,11 +191,22 @@ class Case:
         res = _c.c_void_p()
         st = _lib.eeh_case_simulate(self._handle(), _native.encode(out), _c.byref(res), _c.byref(err))
         _native.raise_for(st, err)
-        return _json.loads(_native.take_string(res.value))
+        doc = _json.loads(_native.take_string(res.value))
+        if doc.get("estimate"):
+            _warnings.warn(doc["estimate"], OneWayEstimate, stacklevel=2)
+        return doc
 
-    def study(self, command="optimize", out=None, resume=False):
-        """Run the problem's study ('optimize', 'scan' or 'pareto') and
-        return its report document (report.json, scan.json, pareto.json).
+    def calibrate(self, out: Problem = None, resume: bool = False) -> Document:
+        """The problem's calibration ([target NAME] sections, as ``eeh
+        calibrate``); returns calibration.json as a dict."""
+        return self.study("calibrate", out, resume)
+
+    def study(self, command: str = "optimize", out: Problem = None, resume: bool = False) -> Document:
+        """Run the problem's study ('optimize', 'scan', 'pareto' or
+        'calibrate') and return its report document (report.json,
+        scan.json, pareto.json, calibration.json). As on the command line,
+        only 'optimize' runs on the built-in problem (problem None); the
+        others raise InputError without a problem file.
         out: the directory for every report file, the history and the
         journal (None = a temporary directory, removed afterwards);
         resume=True continues the journal found there.
@@ -215,7 +253,7 @@ class Case:
         return doc
 
 
-def simulate(problem=None, set=None, out=None):
+def simulate(problem: Problem = None, set: Settings = None, out: Problem = None) -> Document:
     """Run a problem (None = the registry defaults, as ``eeh simulate``)
     with the overrides set = {key: value} applied in order, and return the
     summary document as a dict: ``d["summary"][figure]`` (None = not
@@ -226,7 +264,7 @@ def simulate(problem=None, set=None, out=None):
         return c.simulate(out)
 
 
-def run(problem=None, set=None):
+def run(problem: Problem = None, set: Settings = None) -> Tuple[Document, Table]:
     """simulate() and its recorded channels in one call: (summary document,
     trace Table), the trace as load_trace reads trace.csv (written to a
     temporary directory that is removed)."""
@@ -235,7 +273,7 @@ def run(problem=None, set=None):
         return s, load_trace(_os.path.join(d, "trace.csv"))
 
 
-def optimize(problem=None, set=None, out=None, resume=False):
+def optimize(problem: Problem = None, set: Settings = None, out: Problem = None, resume: bool = False) -> Document:
     """Run the problem's optimisation (None = the built-in paper problem,
     as ``eeh optimize``) with set = {key: value} applied to its base
     parameters, and return the report (report.json) as a dict. out: where
@@ -244,24 +282,51 @@ def optimize(problem=None, set=None, out=None, resume=False):
         return c.study("optimize", out, resume)
 
 
-def scan(problem, set=None, out=None, resume=False):
-    """The problem's [scan] study; returns scan.json as a dict."""
+def scan(problem: Problem, set: Settings = None, out: Problem = None, resume: bool = False) -> Document:
+    """The problem's [scan] study; returns scan.json as a dict. problem
+    None is refused (InputError), as ``eeh scan`` without PROBLEM is."""
     with Case(problem, set) as c:
         return c.study("scan", out, resume)
 
 
-def pareto(problem, set=None, out=None, resume=False):
-    """The problem's [pareto] study; returns pareto.json as a dict."""
+def pareto(problem: Problem, set: Settings = None, out: Problem = None, resume: bool = False) -> Document:
+    """The problem's [pareto] study; returns pareto.json as a dict (problem
+    None refused, as for scan)."""
     with Case(problem, set) as c:
         return c.study("pareto", out, resume)
 
 
-def keys():
+def calibrate(problem: Problem, set: Settings = None, out: Problem = None, resume: bool = False) -> Document:
+    """The problem's calibration ([target NAME] sections; ``eeh
+    calibrate``); returns calibration.json as a dict (problem None refused)."""
+    with Case(problem, set) as c:
+        return c.study("calibrate", out, resume)
+
+
+def find_problem(name: Union[str, "_os.PathLike[str]"]) -> str:
+    """The file a problem name stands for, as every command looks it up:
+    the name as a path, ./problems/NAME[.ini], then $EEH_PROBLEM_PATH or
+    the installed share/eeh/problems. FileNotFoundError if there is none."""
+    ptr = _lib.eeh_find_problem(_native.encode(name))
+    if not ptr:
+        raise FileNotFoundError(
+            _errno.ENOENT, "no problem file %r (looked for as a path, in ./problems and the installed problems: "
+            "eeh.problems() lists them)" % _os.fspath(name), _os.fspath(name))
+    return _native.take_string(ptr)
+
+
+def problems() -> List[Dict[str, str]]:
+    """The problems found by name (``eeh problems --json``): a list of dicts
+    with name, path, about."""
+    return _json.loads(_native.take_string(_lib.eeh_problems_json()))
+
+
+def keys() -> List[Dict[str, Any]]:
     """The parameter registry (as ``eeh keys --json``): a list of dicts with
     key, type, unit, default, allowed, min, max, values, doc."""
     return _json.loads(_native.take_string(_lib.eeh_keys_json()))
 
 
-def figures():
+def figures() -> List[Dict[str, str]]:
     """The summary figures: a list of dicts with name, unit, doc."""
     return _json.loads(_native.take_string(_lib.eeh_figures_json()))

@@ -5,17 +5,27 @@ with results as JSON documents, so nothing here mirrors a C struct except
 the fixed eeh_error record (an int status and a 512-byte message).
 
 The library is looked for, in order:
-  1. the file named by the environment variable EEH_LIBRARY;
+  1. the file named by the environment variable EEH_LIBRARY (an explicit
+     choice wins);
   2. the library this package was installed with (``_libpath.py``,
-     written by ``cmake --install``);
+     written by ``cmake --install`` and carried by the Debian package);
   3. a build tree: $EEH_BUILD_DIR, else build/ next to python/ (the
      source tree this package lies in);
-  4. the system's loader (``libeeh.so.0`` on the library path).
+  4. an installed libeeh: the one pkg-config knows (``pkg-config
+     --variable=libdir eeh``: /usr, /usr/local, or any prefix on
+     PKG_CONFIG_PATH), then the loader's cache (``ldconfig -p``, through
+     ctypes.util.find_library), then ``libeeh.so.0`` on the library path.
+So ``pip install ./python`` (in a virtual environment too) finds a libeeh
+installed by ``cmake --install`` or by the Debian package with no
+environment variable set; without one, the ImportError says what to
+install.
 """
 
 import ctypes
 import ctypes.util
 import os
+import shutil
+import subprocess
 
 ERROR_LEN = 512  # EEH_ERROR_LEN of eeh/status.h
 
@@ -71,10 +81,34 @@ def _candidates():
             p = os.path.join(b, name)
             if os.path.exists(p):
                 yield os.path.normpath(p)
+    libdir = _pkg_config_libdir()
+    if libdir:
+        yield os.path.normpath(os.path.join(libdir, "libeeh.so.0"))
     found = ctypes.util.find_library("eeh")
     if found:
         yield found
     yield "libeeh.so.0"
+
+
+def _pkg_config_libdir():
+    """libdir of eeh.pc (pkg-config), or None."""
+    exe = shutil.which("pkg-config")
+    if not exe:
+        return None
+    try:
+        r = subprocess.run([exe, "--variable=libdir", "eeh"], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                           timeout=10, check=False)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    libdir = r.stdout.decode("utf-8", "replace").strip()
+    return libdir if r.returncode == 0 and libdir else None
+
+
+INSTALL_HINT = (
+    "install libeeh: the Debian package (in the build tree: cpack -G DEB && sudo dpkg -i eeh_*.deb), "
+    "or sudo cmake --install build (with --prefix DIR: export PKG_CONFIG_PATH=DIR/lib/pkgconfig), "
+    "or set EEH_LIBRARY to the path of libeeh.so.0"
+)
 
 
 def _load():
@@ -84,10 +118,7 @@ def _load():
             return ctypes.CDLL(path), path
         except OSError as e:
             tried.append("%s (%s)" % (path, e))
-    raise ImportError(
-        "eeh: cannot load libeeh; build it (bash .ci/build build) or set EEH_LIBRARY to "
-        "the path of libeeh.so. Tried: " + "; ".join(tried)
-    )
+    raise ImportError("eeh: cannot load libeeh; " + INSTALL_HINT + ". Tried: " + "; ".join(tried))
 
 
 _c = ctypes
@@ -109,6 +140,8 @@ _SIGNATURES = {
     "eeh_case_simulate": (_c.c_int, [_p, _s, _out, _err]),
     "eeh_case_study": (_c.c_int, [_p, _s, _s, _c.c_int, _out, _err]),
     "eeh_case_interrupt": (None, [_p]),
+    "eeh_find_problem": (_p, [_s]),
+    "eeh_problems_json": (_p, []),
     "eeh_keys_json": (_p, []),
     "eeh_figures_json": (_p, []),
 }
@@ -122,7 +155,10 @@ def lib():
     if _loaded is None:
         cdll, path = _load()
         for name, (res, args) in _SIGNATURES.items():
-            f = getattr(cdll, name)
+            try:
+                f = getattr(cdll, name)
+            except AttributeError:
+                raise ImportError("eeh: %s has no %s: a libeeh older than this module; %s" % (path, name, INSTALL_HINT))
             f.restype = res
             f.argtypes = args
         _loaded = (cdll, path)

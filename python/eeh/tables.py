@@ -19,6 +19,7 @@ Only the standard library is required.
 import csv
 import math
 import os
+from typing import Any, List, Union
 
 try:  # optional
     import numpy as _np
@@ -36,7 +37,7 @@ class Table(dict):
         self.meta = dict(meta or {})
 
     @property
-    def columns(self):
+    def columns(self) -> List[str]:
         return list(self.keys())
 
     def __len__(self):  # rows, like a DataFrame's len()
@@ -44,7 +45,7 @@ class Table(dict):
             return len(v)
         return 0
 
-    def to_pandas(self):
+    def to_pandas(self) -> Any:
         """A pandas.DataFrame of the table (needs pandas)."""
         import pandas as pd
 
@@ -95,7 +96,7 @@ def _split_unit(h):
     return h, None
 
 
-def load_csv(path):
+def load_csv(path: "Union[str, os.PathLike[str]]") -> "Table":
     """Any CSV eeh writes (a header row, then values): header cells
     'name [unit]' give the column 'name' with its unit."""
     with open(os.fspath(path), newline="") as f:
@@ -111,14 +112,14 @@ def load_csv(path):
     return Table(_columns(header, rows[1:]), units, {"path": os.fspath(path)})
 
 
-def load_trace(path):
+def load_trace(path: "Union[str, os.PathLike[str]]") -> "Table":
     """trace.csv of ``eeh simulate``: time 't' [s] and every recorded
     channel (rail velocity v_rail [m/s], wheel-rail forces F_w1.. [N], ...),
     one row per time step."""
     return load_csv(path)
 
 
-def load_history(path):
+def load_history(path: "Union[str, os.PathLike[str]]") -> "Table":
     """history.csv of ``eeh optimize``: one row per evaluation (eval,
     status, the design variables, the objective, best_so_far, reason)."""
     t = load_csv(path)
@@ -126,7 +127,7 @@ def load_history(path):
     return t
 
 
-def load_journal(path):
+def load_journal(path: "Union[str, os.PathLike[str]]") -> "Table":
     """journal-COMMAND.tsv of a study: the first line '# eeh journal v3
     command=... problem=... hash=...' (in .meta; v2 journals of older eeh
     read alike), then one row per simulation: seq, status, 'x:KEY' per

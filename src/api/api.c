@@ -191,7 +191,7 @@ eeh_status eeh_case_simulate(eeh_case *c, const char *out_dir, char **json, eeh_
     eeh_evaluator_destroy(ev);
     json_t *doc = NULL;
     if (st == EEH_OK) {
-        eeh_report_info info = {c->pb.name, c->pb.path};
+        eeh_report_info info = {c->pb.name, c->pb.path, eeh_problem_estimate_note(&c->pb)};
         if (!(doc = eeh_summary_json(&c->pb.params, &s, &info)))
             st = eeh_fail(err, EEH_E_NOMEM, "out of memory building the summary");
     }
@@ -256,20 +256,42 @@ static eeh_status case_study_load(const eeh_case *c, eeh_study *st, eeh_error *e
     return s;
 }
 
+/* The calibration of the case (eeh_calibration_load: the file's [target]
+ * sections), with the case's assignments, as `eeh calibrate --set`. */
+static eeh_status case_calibration_load(const eeh_case *c, eeh_calibration **cal, eeh_error *err)
+{
+    eeh_status s = eeh_calibration_load(cal, c->path, err);
+    for (size_t i = 0; s == EEH_OK && i < c->n_sets; i++) s = eeh_calibration_set(*cal, c->sets[i], err);
+    if (s == EEH_OK && c->n_sets) s = eeh_calibration_check_base(*cal, err);
+    return s;
+}
+
+/* Every study kind of the command line, with the report it writes (one table). */
+static const struct {
+    const char *command, *doc;
+} study_kinds[] = {
+    {"optimize", "report.json"}, {"scan", "scan.json"}, {"pareto", "pareto.json"}, {"calibrate", "calibration.json"}};
+#define N_STUDY_KINDS (sizeof study_kinds / sizeof study_kinds[0])
+
 eeh_status eeh_case_study(eeh_case *c, const char *command, const char *out_dir, int resume, char **json,
                           eeh_error *err)
 {
     *json = NULL;
-    const char *doc = !command                        ? NULL
-                      : strcmp(command, "optimize") == 0 ? "report.json"
-                      : strcmp(command, "scan") == 0     ? "scan.json"
-                      : strcmp(command, "pareto") == 0   ? "pareto.json"
-                                                          : NULL;
-    if (!doc)
-        return eeh_fail(err, EEH_E_INPUT, "study '%s': one of optimize, scan, pareto", command ? command : "(null)");
+    size_t kind = 0;
+    while (command && kind < N_STUDY_KINDS && strcmp(command, study_kinds[kind].command)) kind++;
+    if (!command || kind == N_STUDY_KINDS)
+        return eeh_fail(err, EEH_E_INPUT, "study '%s': one of optimize, scan, pareto, calibrate",
+                        command ? command : "(null)");
+    const char *doc = study_kinds[kind].doc;
+    int calibrate = kind == 3;
+    /* as the command line: only optimize has a built-in problem (Fig. 10b) */
+    if (kind && !c->path)
+        return eeh_fail(err, EEH_E_INPUT, "study '%s' needs a problem file (the built-in problem is the optimisation "
+                                          "of Fig. 10b; open the case with a file that has the study's sections)", command);
     eeh_study *st = malloc(sizeof *st);
     if (!st) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
-    eeh_status s = case_study_load(c, st, err);
+    eeh_calibration *cal = NULL;
+    eeh_status s = calibrate ? case_calibration_load(c, &cal, err) : case_study_load(c, st, err);
     char tmp[EEH_IO_PATH_MAX] = "";
     if (s == EEH_OK && !out_dir) {
         const char *t = getenv("TMPDIR");
@@ -288,11 +310,19 @@ eeh_status eeh_case_study(eeh_case *c, const char *command, const char *out_dir,
         o.resume = resume;
         o.quiet = 1;
         o.stop = &c->stop;
-        s = command[0] == 'o' ? eeh_study_optimize(st, &o, &r, err)
-            : command[0] == 's' ? eeh_study_scan(st, &o, &r, err)
-                                : eeh_study_pareto(st, &o, &r, err);
-        eeh_study_result_free(&r);
+        if (calibrate) {
+            eeh_calibration_result *cr = calloc(1, sizeof *cr);
+            s = cr ? eeh_study_calibrate(cal, &o, cr, err) : eeh_fail(err, EEH_E_NOMEM, "out of memory");
+            if (cr) eeh_calibration_result_free(cr);
+            free(cr);
+        } else {
+            s = kind == 0 ? eeh_study_optimize(st, &o, &r, err)
+                : kind == 1 ? eeh_study_scan(st, &o, &r, err)
+                            : eeh_study_pareto(st, &o, &r, err);
+            eeh_study_result_free(&r);
+        }
     }
+    eeh_calibration_free(cal);
     char path[EEH_IO_PATH_MAX];
     if (s == EEH_OK && (s = join(path, sizeof path, out_dir, doc, err)) == EEH_OK) {
         if (c->stop && access(path, F_OK) != 0) /* stopped before any design was evaluated: no report */
@@ -318,4 +348,17 @@ char *eeh_figures_json(void)
     char *out = NULL;
     eeh_error err;
     return dump(eeh_figures_doc(), &out, &err) == EEH_OK ? out : NULL;
+}
+
+char *eeh_find_problem(const char *name)
+{
+    char path[EEH_PATH_LEN];
+    return name && eeh_problem_find(name, path, sizeof path) ? strdup(path) : NULL;
+}
+
+char *eeh_problems_json(void)
+{
+    char *out = NULL;
+    eeh_error err;
+    return dump(eeh_problems_doc(), &out, &err) == EEH_OK ? out : NULL;
 }

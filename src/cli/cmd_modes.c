@@ -72,7 +72,7 @@ int eeh_cmd_modes(int argc, char **argv)
     if (st == EEH_OK && (st = eeh_modes(&pb.params, &rep, &err)) != EEH_OK) eeh_problem_locate(&pb, &err);
     json_t *doc = NULL;
     if (st == EEH_OK && json) {
-        eeh_report_info info = {pb.name, pb.path};
+        eeh_report_info info = {pb.name, pb.path, NULL};
         doc = eeh_modes_json(&rep, &info);
         if (!doc) st = eeh_fail(&err, EEH_E_NOMEM, "out of memory building the modes report");
     }

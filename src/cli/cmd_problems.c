@@ -21,18 +21,11 @@ const char eeh_usage_problems[] =
 
 typedef struct list_ctx {
     int paths, width;
-    json_t *arr; /* --json */
-    int oom;
 } list_ctx;
 
 static void one(void *user, const char *name, const char *path, const char *about)
 {
     list_ctx *c = user;
-    if (c->arr) {
-        json_t *o = json_pack("{s:s, s:s, s:s}", "name", name, "path", path, "about", about);
-        if (!o || json_array_append_new(c->arr, o)) c->oom = 1;
-        return;
-    }
     const char *text = c->paths ? path : about;
     int w = (int)strlen(name) < 24 ? 24 : (int)strlen(name);
     int room = c->width - w - 2;
@@ -42,7 +35,7 @@ static void one(void *user, const char *name, const char *path, const char *abou
 
 int eeh_cmd_problems(int argc, char **argv)
 {
-    list_ctx c = {0, eeh_cli_width(stdout), NULL, 0};
+    list_ctx c = {0, eeh_cli_width(stdout)};
     int json = 0;
     for (int i = 1; i < argc; i++) {
         if (eeh_cli_flag(argv[i], "--json")) json = 1;
@@ -50,11 +43,14 @@ int eeh_cmd_problems(int argc, char **argv)
         else return eeh_cli_usage_error("problems", "unexpected argument '%s'", argv[i]);
     }
     eeh_error err = {0};
-    if (json && !(c.arr = json_array())) return eeh_fail(&err, EEH_E_NOMEM, "out of memory"), eeh_cli_error(&err);
-    eeh_status st = eeh_problem_list(one, &c, &err);
-    if (st == EEH_OK && c.oom) st = eeh_fail(&err, EEH_E_NOMEM, "out of memory");
-    if (st == EEH_OK && c.arr) st = eeh_json_write(stdout, c.arr, &err);
-    json_decref(c.arr);
+    eeh_status st;
+    if (json) {
+        json_t *arr = eeh_problems_doc();
+        st = arr ? eeh_json_write(stdout, arr, &err) : eeh_fail(&err, EEH_E_NOMEM, "out of memory");
+        json_decref(arr);
+    } else {
+        st = eeh_problem_list(one, &c, &err);
+    }
     if (st == EEH_OK && fflush(stdout) != 0) st = eeh_fail(&err, EEH_E_IO, "cannot write to stdout");
     return st ? eeh_cli_error(&err) : EEH_EXIT_OK;
 }

@@ -388,7 +388,7 @@ int eeh_cmd_simulate(int argc, char **argv)
     if (st) eeh_problem_locate(&pb, &err);
     json_t *doc = NULL;
     if (st == EEH_OK) {
-        eeh_report_info info = {pb.name, pb.path};
+        eeh_report_info info = {pb.name, pb.path, eeh_problem_estimate_note(&pb)};
         doc = eeh_summary_json(&pb.params, &s, &info);
         if (!doc) st = eeh_fail(&err, EEH_E_NOMEM, "out of memory building the summary");
     }
@@ -400,6 +400,7 @@ int eeh_cmd_simulate(int argc, char **argv)
         print_table(&pb, &s, dir, n_plots);
     }
     if (!st) eeh_cli_warnings(&s);
+    if (!st && eeh_problem_estimate_note(&pb)) fprintf(stderr, "eeh: note: %s\n", eeh_problem_estimate_note(&pb));
     json_decref(doc);
     eeh_trace_free(&tr);
     eeh_trace_free(&tr0);

@@ -423,9 +423,12 @@ eeh_status eeh_problem_read(eeh_problem *pb, const char *name, eeh_error *err)
 {
     if (strlen(name) >= sizeof pb->path) return eeh_fail(err, EEH_E_INPUT, "%.60s...: path too long", name);
     char found[EEH_PATH_LEN];
-    eeh_problem_find(name, found, sizeof found); /* a name: problems/NAME.ini, the installed ones */
+    int known = eeh_problem_find(name, found, sizeof found); /* a name: problems/NAME.ini, the installed ones */
     const char *path = found;
     FILE *fp = fopen(path, "rb");
+    if (!fp && !known && errno == ENOENT && eeh_problem_is_name(name))
+        return eeh_fail(err, EEH_E_IO, "%s: no such problem file, nor a problem of that name in ./problems or the "
+                                       "installed problems (`eeh problems` lists them)", name);
     if (!fp) return eeh_fail(err, EEH_E_IO, "%s: cannot open problem file: %s", path, strerror(errno));
     char *buf = malloc(MAX_FILE_BYTES + 1);
     if (!buf) {
@@ -452,6 +455,17 @@ eeh_status eeh_problem_read(eeh_problem *pb, const char *name, eeh_error *err)
     memcpy(pb->name, base, w);
     pb->name[w] = '\0';
     return EEH_OK;
+}
+
+const char *eeh_problem_estimate_note(const eeh_problem *pb)
+{
+    if (pb->params.coupling != EEH_COUPLING_ONE_WAY) return NULL;
+    for (size_t i = 0; i < pb->n_extra; i++)
+        if (!strcmp(pb->extra[i].section, "study") && !strcmp(pb->extra[i].key, "confirm") &&
+            !strcmp(pb->extra[i].value, "two_way"))
+            return "one-way estimate: this problem's study answers in two-way coupling ([study] confirm = two_way), "
+                   "so its optimum differs; set eeh.coupling = two_way to simulate the model of that answer";
+    return NULL;
 }
 
 void eeh_problem_init(eeh_problem *pb)

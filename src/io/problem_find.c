@@ -104,6 +104,12 @@ size_t eeh_problem_dirs(char dirs[][EEH_PATH_LEN], size_t max)
     return n;
 }
 
+int eeh_problem_is_name(const char *name)
+{
+    size_t n = strlen(name);
+    return n > 0 && !strchr(name, '/') && !(n > 4 && strcmp(name + n - 4, ".ini") == 0);
+}
+
 int eeh_problem_find(const char *name, char *path, size_t n)
 {
     if (!name || !name[0] || n == 0) return 0;

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "eeh/api.h"
+#include "eeh/problem.h"
 #include "eeh/report.h"
 #include "report/json.h"
 
@@ -132,6 +133,7 @@ json_t *eeh_summary_json(const eeh_params *p, const eeh_summary *s, const eeh_re
         for (size_t i = 0; i < nw && i < 8 && !bad; i++) bad |= json_array_append_new(wa, json_string(w[i])) != 0;
         bad |= json_object_set_new(doc, "valid", json_boolean(eeh_summary_valid(s))) != 0;
         bad |= json_object_set_new(doc, "warnings", wa) != 0;
+        if (info && info->estimate) bad |= json_object_set_new(doc, "estimate", json_string(info->estimate)) != 0;
         bad |= json_object_set(doc, "summary", summary) != 0;
         bad |= json_object_set(doc, "units", units) != 0;
         /* per harvester of the array (k = 0 at the observation point) */
@@ -253,4 +255,26 @@ json_t *eeh_figures_doc(void)
         return NULL;
     }
     return arr;
+}
+
+typedef struct problems_ctx {
+    json_t *arr;
+    int bad;
+} problems_ctx;
+
+static void problems_one(void *user, const char *name, const char *path, const char *about)
+{
+    problems_ctx *c = user;
+    c->bad |= json_array_append_new(c->arr, json_pack("{ssssss}", "name", name, "path", path, "about", about)) != 0;
+}
+
+json_t *eeh_problems_doc(void)
+{
+    problems_ctx c = {json_array(), 0};
+    eeh_error err;
+    if (!c.arr || eeh_problem_list(problems_one, &c, &err) != EEH_OK || c.bad) {
+        json_decref(c.arr);
+        return NULL;
+    }
+    return c.arr;
 }

@@ -28,6 +28,7 @@ json_t *eeh_params_json(const eeh_params *p);
 typedef struct eeh_report_info {
     const char *problem;  /* problem name, or NULL */
     const char *path;     /* problem file, or NULL / "" for the built-in one */
+    const char *estimate; /* eeh_problem_estimate_note of the problem run, or NULL (summary documents) */
 } eeh_report_info;
 
 /* The fields every eeh document starts with: "tool", "version", "problem"
@@ -40,7 +41,8 @@ int eeh_json_header(json_t *doc, const eeh_report_info *info);
  *    "integrator": "newmark", "window": [t0, t1],
  *    "summary": {name: value (null = not applicable)}, "units": {name: unit},
  *    "params": {key: value}}
- * Returns a new reference (NULL only when out of memory). */
+ * and "estimate": info->estimate when that is not NULL (a one-way run of a
+ * problem whose answer is two-way). Returns a new reference (NULL only when out of memory). */
 json_t *eeh_summary_json(const eeh_params *p, const eeh_summary *s, const eeh_report_info *info);
 /* The `eeh modes` document:
  *   {"tool": "eeh", "version": ..., "problem": ..., "problem_file": ...,
@@ -60,6 +62,10 @@ json_t *eeh_keys_doc(void);
 /* The summary figures as the `eeh figures --json` array: [{"name", "unit",
  * "doc"}]. NULL when out of memory. */
 json_t *eeh_figures_doc(void);
+/* The problems found by name (eeh_problem_list): [{"name", "path",
+ * "about"}, ...] (`eeh problems --json`, eeh_problems_json); NULL when out
+ * of memory. */
+json_t *eeh_problems_doc(void);
 /* Dump j to fp with EEH_JSON_FLAGS and a final newline. */
 eeh_status eeh_json_write(FILE *fp, const json_t *j, eeh_error *err);
 

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "study/internal.h"
 
@@ -69,6 +70,8 @@ eeh_status eeh_study_load(eeh_study *st, const char *name, eeh_error *err)
     }
     eeh_problem pb;
     eeh_problem_init(&pb);
+    /* not found: eeh_problem_read says so, as for the model commands */
+    if (path && eeh_problem_is_name(name) && access(path, F_OK) != 0) return eeh_problem_read(&pb, name, err);
     eeh_status s = EEH_OK;
     uint64_t h = 0;
     if (path) {

@@ -194,7 +194,12 @@ START_TEST(study_with_and_without_a_directory)
     ck_assert_uint_eq(entries(tmp), 0);
 
     text = NULL;
+    /* calibrate is a study kind (issue 22): refused here only because the
+     * problem has no [target] (see calibrate_by_the_api) */
     ck_assert_int_eq(eeh_case_study(c, "calibrate", NULL, 0, &text, &err), EEH_E_INPUT);
+    ck_assert_msg(strstr(err.msg, "no target") != NULL, "%s", err.msg);
+    ck_assert_int_eq(eeh_case_study(c, "tolerance", NULL, 0, &text, &err), EEH_E_INPUT);
+    ck_assert_str_eq(err.msg, "study 'tolerance': one of optimize, scan, pareto, calibrate");
     ck_assert_int_eq(eeh_case_study(c, NULL, NULL, 0, &text, &err), EEH_E_INPUT);
     ck_assert_ptr_null(text);
     json_decref(r1);
@@ -267,6 +272,48 @@ START_TEST(interrupt_from_another_thread)
 }
 END_TEST
 
+/* Every study kind through eeh_case_study: a calibration with a closed-form
+ * answer, analytic_q = (x - s)^2 = 0.25 at s = 1 and at s = 0 only for
+ * x = 0.5 (src/sim/evaluate.c); NLopt's tolerances and the polish: 1e-6.
+ * Without a problem file only optimize runs (the command line's rule). */
+START_TEST(calibrate_by_the_api)
+{
+    char dir[4096], path[4200];
+    snprintf(dir, sizeof dir, "%s", tmp_path("calibrate"));
+    remove_tree(dir);
+    ck_assert_int_eq(eeh_mkdir_p(dir, NULL), EEH_OK);
+    snprintf(path, sizeof path, "%s/cal.ini", dir);
+    FILE *f = fopen(path, "w");
+    ck_assert_ptr_nonnull(f);
+    fputs("[run]\nkind = analytic\n[variable analytic.x]\nlower = -3\nupper = 3\n"
+          "[target at_s1]\nset = analytic.s=1\nfigure = analytic_q\nvalue = 0.25\n"
+          "[target at_s0]\nset = analytic.s=0\nfigure = analytic_q\nvalue = 0.25\n"
+          "[study]\nalgorithm = GN_DIRECT_L\nmaxeval = 40\nlocal_maxeval = 40\n", f);
+    ck_assert_int_eq(fclose(f), 0);
+    eeh_error err = {0};
+    eeh_case *c = NULL;
+    char *text = NULL;
+    ck_assert_int_eq(eeh_case_open(&c, path, &err), EEH_OK);
+    ck_assert_msg(eeh_case_study(c, "calibrate", NULL, 0, &text, &err) == EEH_OK, "%s", err.msg);
+    json_t *r = parse(text);
+    ck_assert_str_eq(json_string_value(json_object_get(r, "command")), "calibrate");
+    double x = json_number_value(json_object_get(json_object_get(r, "parameters"), "analytic.x"));
+    ck_assert_msg(fabs(x - 0.5) < 1e-6, "x = %.17g", x);
+    json_decref(r);
+    eeh_case_close(c);
+    const char *kinds[] = {"scan", "pareto", "calibrate"};
+    ck_assert_int_eq(eeh_case_open(&c, NULL, &err), EEH_OK);
+    for (int k = 0; k < 3; k++) {
+        text = NULL;
+        ck_assert_int_eq(eeh_case_study(c, kinds[k], NULL, 0, &text, &err), EEH_E_INPUT);
+        ck_assert_msg(strstr(err.msg, "needs a problem file") != NULL, "%s", err.msg);
+        ck_assert_ptr_null(text);
+    }
+    eeh_case_close(c);
+    remove_tree(dir);
+}
+END_TEST
+
 START_TEST(open_failures)
 {
     eeh_error err = {0};
@@ -303,6 +350,7 @@ static Suite *suite(void)
     tcase_add_test(tc, simulate_writes_trace_and_summary);
     tcase_add_test(tc, study_with_and_without_a_directory);
     tcase_add_test(tc, interrupt_from_another_thread);
+    tcase_add_test(tc, calibrate_by_the_api);
     tcase_add_test(tc, open_failures);
     tcase_add_test(tc, registry_documents);
     suite_add_tcase(s, tc);

@@ -16,7 +16,10 @@
 #   5. with PYTHON: the installed Python module imports from the prefix and
 #      loads the installed libeeh.so by itself; `pip install --no-build-isolation
 #      --no-deps --no-index` of a copy of python/ works offline (if pip is
-#      there) and carries the project's version.
+#      there) and carries the project's version; in a venv
+#      (--system-site-packages) the pip-installed module finds the installed
+#      libeeh by pkg-config with no EEH_LIBRARY, and without any libeeh
+#      says what to install.
 # Exit 0 only if all hold; the temporary prefix is removed. (No `cmd | grep -q`:
 # with pipefail, grep's early exit can fail the pipeline.)
 set -euo pipefail
@@ -145,6 +148,25 @@ if "$py" -m pip --version >/dev/null 2>&1; then
   (cd "$tmp" && env -u EEH_BUILD_DIR EEH_LIBRARY="$libdir/libeeh.so" PYTHONPATH="$tmp/pip" "$py" -c "$check_py" "$libdir/libeeh.so" "$version") ||
     fail "pip-installed Python module"
   echo "install_test: pip install --no-build-isolation --no-deps of python/ ok"
+  # in a virtual environment, offline: the module finds the installed libeeh
+  # through pkg-config, no EEH_LIBRARY
+  if "$py" -m venv --system-site-packages "$tmp/venv" >"$tmp/venv.log" 2>&1; then
+    "$tmp/venv/bin/python" -m pip install --quiet --no-build-isolation --no-index --no-cache-dir "$tmp/pysrc" \
+      >"$tmp/pip.log" 2>&1 || { cat "$tmp/pip.log"; fail "pip install ./python in a venv"; }
+    (cd "$tmp" && env -u EEH_LIBRARY -u EEH_BUILD_DIR PKG_CONFIG_PATH="$libdir/pkgconfig" "$tmp/venv/bin/python" -c "$check_py" \
+      "$libdir/libeeh.so.0" "$version") || fail "venv: the pip-installed module does not find the installed libeeh by pkg-config"
+    # no libeeh anywhere the module looks (unless the system has one): the
+    # ImportError says what to install
+    if ! pkg-config --exists eeh 2>/dev/null && ! /sbin/ldconfig -p 2>/dev/null | grep -q libeeh; then
+      (cd "$tmp" && env -u EEH_LIBRARY -u EEH_BUILD_DIR -u PKG_CONFIG_PATH "$tmp/venv/bin/python" -c \
+        'import eeh; eeh.version()' >"$tmp/noload.out" 2>&1) && fail "venv: loaded a libeeh that is not installed"
+      grep -q "ImportError: eeh: cannot load libeeh; install libeeh: the Debian package" "$tmp/noload.out" ||
+        { cat "$tmp/noload.out"; fail "venv: no libeeh, and the error does not say what to install"; }
+    fi
+    echo "install_test: pip install ./python in a venv finds the installed libeeh (pkg-config) with no EEH_LIBRARY"
+  else
+    echo "install_test: no python3 -m venv, venv install not checked"
+  fi
 else
   echo "install_test: no pip, pip install not checked"
 fi

@@ -2,7 +2,9 @@
 section, run as written: every ```python block in order, in one namespace,
 in a fresh directory that has the tree's problems/ (the examples write
 work/... and read it back). docs/python.md uses pandas: skipped, saying so,
-where pandas is not installed (CI installs python3-pandas)."""
+where pandas is not installed (CI installs python3-pandas); its scipy and
+matplotlib blocks are skipped one by one where those are not installed
+(CI: python3-scipy, python3-matplotlib)."""
 
 import contextlib
 import io
@@ -18,6 +20,17 @@ try:
     import pandas  # noqa: F401
 except ImportError:
     pandas = None
+OPTIONAL = {}
+for _m in ("scipy", "matplotlib"):
+    try:
+        OPTIONAL[_m] = __import__(_m) is not None
+    except ImportError:
+        OPTIONAL[_m] = False
+
+
+def needs(code):
+    """The optional modules a block imports that are not installed."""
+    return [m for m, ok in OPTIONAL.items() if not ok and re.search(r"^\s*(import|from) %s\b" % m, code, re.M)]
 
 
 def blocks(path):
@@ -37,6 +50,9 @@ def run_blocks(test, name, code):
         ns = {}
         out = io.StringIO()
         for i, c in enumerate(code):
+            if needs(c):
+                print("%s block %d skipped: %s not installed" % (name, i + 1, ", ".join(needs(c))))
+                continue
             with contextlib.redirect_stdout(out):
                 try:
                     exec(compile(c, "%s block %d" % (name, i + 1), "exec"), ns)
@@ -66,7 +82,21 @@ class DocsPython(unittest.TestCase):
         # what the examples' comments promise
         self.assertIn("allowed [0, 150] m/s", text)
         self.assertIn("['t [s]', 'x_front [m]', 'z_rail [m]']", text)
-        self.assertTrue(text.rstrip().endswith("True"))
+        self.assertIn("\nTrue\n", text)  # the journal: pandas reads as many rows as load_journal
+        m = re.search(r"scipy: EI (\S+) N m\^2, PAF (\S+); eeh optimize: EI (\S+) N m\^2, PAF (\S+)", text)
+        if OPTIONAL["scipy"]:
+            # one answer per problem: a scipy loop over Case.simulate() on the
+            # model of the study's answer (two-way) finds the optimum eeh
+            # optimize reports, within the study's own [check] tolerances
+            # (x_tol_rel, f_tol_rel = 1e-3 in problems/fig10b_ei_peak.ini)
+            self.assertIsNotNone(m, text)
+            ei, paf, ei_opt, paf_opt = map(float, m.groups())
+            self.assertLess(abs(ei - ei_opt), 1e-3 * ei_opt)
+            self.assertLess(abs(paf - paf_opt), 1e-3 * paf_opt)
+        if OPTIONAL["matplotlib"]:
+            m = re.search(r"tip/rail rms velocity ratio (\S+)", text)
+            self.assertIsNotNone(m, text)
+            self.assertGreater(float(m.group(1)), 1.0)  # the lever amplifies the rail's motion
 
 
 if __name__ == "__main__":

@@ -8,8 +8,10 @@ dx = x - 0.3, dy = y + 0.7) in closed form, and the command line itself:
 the module must return exactly what `eeh simulate --json -` prints for the
 same problem and overrides. numpy / pandas parts are skipped when absent."""
 
+import errno
 import json
 import math
+import warnings
 import os
 import shutil
 import subprocess
@@ -135,9 +137,15 @@ class Simulate(unittest.TestCase):
         self.assertIn("vehicle.speed", str(e.exception))
         with self.assertRaises(eeh.InputError):
             eeh.simulate(set={"solver.integrator": "euler"})
-        with self.assertRaises(eeh.EehError) as e:
-            eeh.simulate(os.path.join(SRC, "no", "such", "problem.ini"))
-        self.assertEqual(e.exception.status, 2)  # EEH_E_IO
+        # a missing file is the OSError Python programs expect, not an EehError
+        missing = os.path.join(SRC, "no", "such", "problem.ini")
+        for call in (lambda: eeh.simulate(missing), lambda: eeh.Case(missing), lambda: eeh.optimize("no_such_name")):
+            with self.assertRaises(FileNotFoundError) as e:
+                call()
+            self.assertIsInstance(e.exception, OSError)
+            self.assertNotIsInstance(e.exception, eeh.EehError)
+            self.assertEqual(e.exception.errno, errno.ENOENT)
+        self.assertEqual(e.exception.filename, "no_such_name")
         with self.assertRaises(eeh.InputError):
             eeh.simulate(os.path.join(SRC, "tests", "problems", "bad_key.ini"))
 
@@ -262,6 +270,117 @@ class Optimize(unittest.TestCase):
     def test_study_without_its_sections(self):
         with self.assertRaises(eeh.EehError):
             eeh.scan(TINY)
+
+
+# A calibration with a closed-form answer: analytic_q = (analytic.x -
+# analytic.s)^2 = 0.25 at s = 1 and at s = 0 holds only for x = 0.5.
+CAL_PROBLEM = """[run]
+kind = analytic
+[variable analytic.x]
+lower = -3
+upper = 3
+[target at_s1]
+set = analytic.s=1
+figure = analytic_q
+value = 0.25
+[target at_s0]
+set = analytic.s=0
+figure = analytic_q
+value = 0.25
+[study]
+algorithm = GN_DIRECT_L
+maxeval = 40
+local_maxeval = 40
+"""
+
+
+class EveryStudyKind(unittest.TestCase):
+    def test_calibrate_closed_form_and_same_as_the_command_line(self):
+        d = tempfile.mkdtemp(prefix="eeh-py-cal-")
+        try:
+            p = os.path.join(d, "cal.ini")
+            with open(p, "w") as f:
+                f.write(CAL_PROBLEM)
+            r = eeh.calibrate(p)
+            self.assertEqual(r["command"], "calibrate")
+            # closed form x = 0.5; NLopt's xtol and the polish: 1e-6
+            self.assertAlmostEqual(r["parameters"]["analytic.x"], 0.5, delta=1e-6)
+            with eeh.Case(p) as c:
+                r2 = c.calibrate(out=os.path.join(d, "py"))
+            subprocess.run([BIN, "calibrate", p, "--out", os.path.join(d, "cli"), "--quiet"], check=True)
+            with open(os.path.join(d, "cli", "calibration.json")) as f:
+                cli = json.load(f)
+            self.assertEqual(r2["parameters"], cli["parameters"])  # the same fit, bit for bit
+            self.assertEqual(r["parameters"], cli["parameters"])
+            self.assertEqual([t["fitted"] for t in r2["targets"]], [t["fitted"] for t in cli["targets"]])
+        finally:
+            shutil.rmtree(d)
+
+    def test_no_problem_is_refused_as_on_the_command_line(self):
+        # `eeh scan|pareto|calibrate` without PROBLEM exit 2 (bad input); so
+        # do the module's: InputError, not a run of some default grid
+        for cmd, call in (("scan", eeh.scan), ("pareto", eeh.pareto), ("calibrate", eeh.calibrate)):
+            rc = subprocess.run([BIN, cmd], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode
+            self.assertEqual(rc, 2, cmd)
+            with self.assertRaises(eeh.InputError) as e:
+                call(None)
+            self.assertIn("needs a problem file", str(e.exception))
+        with self.assertRaises(eeh.InputError):
+            eeh.Case().study("tolerance")
+
+
+class ByName(unittest.TestCase):
+    def test_find_problem_and_list_as_the_command(self):
+        old, root = os.getcwd(), os.path.abspath(SRC)
+        d = tempfile.mkdtemp(prefix="eeh-py-name-")
+        try:
+            os.chdir(root)
+            self.assertEqual(eeh.find_problem("fig10b_ei_peak"), "problems/fig10b_ei_peak.ini")
+            self.assertEqual(eeh.find_problem("paper/fig10b_ei_peak"), "problems/paper/fig10b_ei_peak.ini")
+            os.chdir(d)  # no ./problems: EEH_PROBLEM_PATH stands for the installed directory
+            env = dict(os.environ, EEH_PROBLEM_PATH=os.path.join(root, "problems"))
+            old_env = os.environ.get("EEH_PROBLEM_PATH")
+            os.environ["EEH_PROBLEM_PATH"] = env["EEH_PROBLEM_PATH"]
+            try:
+                self.assertEqual(eeh.find_problem("fig11_resonance"),
+                                 os.path.join(env["EEH_PROBLEM_PATH"], "fig11_resonance.ini"))
+                listed = eeh.problems()
+                cli = json.loads(subprocess.run([BIN, "problems", "--json"], check=True, stdout=subprocess.PIPE,
+                                                env=env).stdout)
+                self.assertEqual(listed, cli)
+                self.assertIn("fig10b_ei_peak", [p["name"] for p in listed])
+                with eeh.Case("analytic-rastrigin") as c:  # a Case opens a name too
+                    self.assertEqual(c["run.kind"], "analytic")
+            finally:
+                if old_env is None:
+                    del os.environ["EEH_PROBLEM_PATH"]
+                else:
+                    os.environ["EEH_PROBLEM_PATH"] = old_env
+        finally:
+            os.chdir(old)
+            shutil.rmtree(d)
+
+
+class OneAnswer(unittest.TestCase):
+    def test_simulate_says_it_is_the_one_way_estimate(self):
+        fig10b = os.path.join(SRC, "problems", "fig10b_ei_peak.ini")
+        short = {"solver.duration": 0.3}
+        with warnings.catch_warnings(record=True) as w:
+            warnings.simplefilter("always")
+            s = eeh.simulate(fig10b, set=short)
+        self.assertIn("one-way estimate", s["estimate"])
+        self.assertEqual([x.category for x in w], [eeh.OneWayEstimate])
+        # the command line says the same, on stderr and in summary.json
+        r = subprocess.run([BIN, "simulate", fig10b, "--set", "solver.duration=0.3", "--json", "-"],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, check=True, text=True)
+        self.assertEqual(json.loads(r.stdout)["estimate"], s["estimate"])
+        self.assertEqual(r.stderr, "eeh: note: " + s["estimate"] + "\n")
+        # the model of the answer: no note
+        with warnings.catch_warnings(record=True) as w:
+            warnings.simplefilter("always")
+            s2 = eeh.simulate(fig10b, set=dict(short, **{"eeh.coupling": "two_way"}))
+        self.assertNotIn("estimate", s2)
+        self.assertEqual(w, [])
 
 
 class Loaders(unittest.TestCase):

@@ -20,7 +20,7 @@ START_TEST(json_doubles_round_trip)
     s.window_start = 0.072;
     s.window_end = 0.3888;
     p.speed = 0.1 + 0.7;
-    eeh_report_info info = {"demo", "problems/demo.ini"};
+    eeh_report_info info = {"demo", "problems/demo.ini", NULL};
     json_t *doc = eeh_summary_json(&p, &s, &info);
     ck_assert_ptr_nonnull(doc);
     char *text = json_dumps(doc, EEH_JSON_FLAGS);
