@@ -84,10 +84,19 @@ typedef struct eeh_plot_style {
     size_t lower_panel;  /* line plots: > 0 = the last lower_panel series go to a second panel below,
                             on the same x axis (e.g. a difference), with y label ylabel2 */
     const char *ylabel2;
-    int has_xband;       /* 1 = shade xband0 <= x <= xband1 (e.g. the evaluation window), labelled xband_label */
+    int has_xband;       /* 1 = shade xband0 <= x <= xband1 (e.g. the evaluation window), named xband_label in the legend */
     double xband0, xband1;
     const char *xband_label;
+    int paper;           /* 1 = `--style paper`: one journal column (3.5 in), 8 pt, black/grey dashed lines; 0 = screen */
 } eeh_plot_style;
+
+/* Every plot: gnuplot's enhanced text (a symbol's subscript in a label,
+ * E_l I_l, is drawn as one: E_{l} I_{l}; other underscores stay), each
+ * linear axis whose label ends in "[UNIT]" of a plain SI unit (N, m, s, W,
+ * J, V, A, Hz, Pa first) in the SI prefix that puts its largest value in
+ * [1, 1000) (kN, mm, ms; the .dat keeps SI), a log axis spanning a decade
+ * with 10^n tic labels, the legend above the plot, and no title drawn (it
+ * is the report's caption and a comment of the .gp). */
 
 /* 1 if fmt is a plot format eeh writes: "png", "svg" or "pdf". */
 int eeh_plot_format_ok(const char *fmt);

@@ -200,6 +200,7 @@ typedef struct eeh_study_options {
     int progress;                /* 1: progress as periodic log lines on stderr (every 5 s and at the end),
                                     also when stderr is not a terminal (batch jobs); quiet wins */
     const char *plot_format;     /* plots: "png" (NULL or "" = png), "svg" or "pdf" */
+    int plot_paper;              /* plots: 1 = `--style paper` (eeh_plot_style.paper), 0 = screen */
     eeh_study_backend *backend;  /* runs the evaluations; NULL = a pool of [study] threads threads in this
                                     process, made and ended by the study command (src/study/backend.h) */
 } eeh_study_options;

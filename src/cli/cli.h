@@ -69,6 +69,9 @@ int eeh_cli_flag(const char *arg, const char *name);
 /* The width to format text for on fp: the terminal's columns when fp is a
  * terminal, else 80. */
 int eeh_cli_width(FILE *fp);
+/* `--style paper|screen` of the plots: *paper = 1 or 0, returns 1; else
+ * prints the usage error and returns -1. */
+int eeh_cli_style(const char *cmd, const char *value, int *paper);
 /* 1 if arg is -h or --help. */
 int eeh_cli_is_help(const char *arg);
 /* The working output folder of a command when --out is not given:

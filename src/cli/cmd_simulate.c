@@ -14,7 +14,8 @@
 
 const char eeh_usage_simulate[] =
     "usage: eeh simulate [PROBLEM] [--set SECTION.KEY=VALUE]... [--out DIR]\n"
-    "                    [--json FILE|-] [--plot] [--format png|svg|pdf] [--quiet|-q]\n\n"
+    "                    [--json FILE|-] [--plot] [--format png|svg|pdf]\n"
+    "                    [--style paper|screen] [--quiet|-q]\n\n"
     "Runs the simulation the problem describes and writes\n"
     "  DIR/trace.csv     recorded channels, header \"name [unit]\"\n"
     "  DIR/summary.json  summary figures, their units, and every parameter\n"
@@ -33,6 +34,8 @@ const char eeh_usage_simulate[] =
     "               (with and without the EEH, and their difference below; paper\n"
     "               Fig. 12). Each plot comes with its .dat and .gp (needs gnuplot)\n"
     "  --format F   plot format: png (default), svg or pdf\n"
+    "  --style S    paper: plots for a paper (one journal column, 3.5 in; 8 pt;\n"
+    "               greyscale-safe lines; best with --format pdf or svg); screen: default\n"
     "  --quiet, -q  print nothing on success but warnings\n\n"
     "A run that lost wheel-rail contact in its evaluation window exits 0 with\n"
     "\"valid\": false and its \"warnings\" in summary.json, and one line\n"
@@ -42,7 +45,7 @@ typedef struct sim_opts {
     eeh_cli_problem po;
     const char *out, *json;
     const char *format; /* plot format: png (default), svg, pdf */
-    int plot, quiet;
+    int plot, quiet, paper;
 } sim_opts;
 
 /* What every plot of the run shares: the commit group, the directory, the
@@ -52,10 +55,13 @@ typedef struct plot_ctx {
     const char *dir, *ext;
     double w0, w1; /* s, evaluation window (NAN = none) */
     int n_plots;
+    int paper;     /* --style paper */
 } plot_ctx;
 
+/* The run's part of every time plot's style: the window band, the paper style. */
 static void window_band(const plot_ctx *pc, eeh_plot_style *st)
 {
+    st->paper = pc->paper;
     if (!isfinite(pc->w0) || !isfinite(pc->w1)) return;
     st->has_xband = 1;
     st->xband0 = pc->w0, st->xband1 = pc->w1;
@@ -265,7 +271,8 @@ static eeh_status harvesters_plot(plot_ctx *pc, const eeh_summary *s, eeh_error 
     eeh_plot_style ps = {.title = "energy of each harvester of the array over the window (one passage)",
                          .xlabel = "harvester position from the observation point [m]",
                          .ylabel = "energy [J]",
-                         .points = 1};
+                         .points = 1,
+                         .paper = pc->paper};
     st = eeh_plot_lines(pc->g, path, &ps, &se, 1, err);
     if (st == EEH_OK) pc->n_plots++;
     return st;
@@ -292,7 +299,7 @@ static eeh_status write_outputs(const sim_opts *o, const char *dir, const eeh_tr
             (st = eeh_harvesters_write_csv(fp, s, err)))
             goto fail;
     if (o->plot) {
-        plot_ctx pc = {&g, dir, o->format ? o->format : "png", s->window_start, s->window_end, 0};
+        plot_ctx pc = {&g, dir, o->format ? o->format : "png", s->window_start, s->window_end, 0, o->paper};
         if ((st = time_plot(&pc, "rail_velocity", tr, "rail velocity at the observation point", "rail velocity", "m/s",
                             "v_rail", &pc.n_plots, err)))
             goto fail;
@@ -343,6 +350,8 @@ int eeh_cmd_simulate(int argc, char **argv)
         if (r == 0) r = eeh_cli_value(argc, argv, &i, "--out", &o.out);
         if (r == 0) r = eeh_cli_value(argc, argv, &i, "--json", &o.json);
         if (r == 0) r = eeh_cli_value(argc, argv, &i, "--format", &o.format);
+        const char *style = NULL;
+        if (r == 0 && (r = eeh_cli_value(argc, argv, &i, "--style", &style)) > 0) r = eeh_cli_style("simulate", style, &o.paper);
         if (r == 0 && eeh_cli_flag(argv[i], "--plot")) r = o.plot = 1;
         if (r == 0 && (eeh_cli_flag(argv[i], "--quiet") || eeh_cli_flag(argv[i], "-q"))) r = o.quiet = 1;
         if (r == 0) r = -eeh_cli_usage_error("simulate", "unknown option '%s'", argv[i]);

@@ -15,8 +15,10 @@
     "                        after the file; not a design variable; see `eeh keys`)\n"                       \
     "  -j N, --jobs N        worker threads (default [study] threads); the results do not depend on it\n"   \
     "  --progress            progress as log lines on stderr every 5 s (also when it is not a terminal)\n" \
-    "  --format png|svg|pdf  format of the plots (default png)\n"
-#define STUDY_SYNOPSIS "[--out DIR] [--resume] [--quiet] [--set K=V]... [-j N] [--progress] [--format F]"
+    "  --format png|svg|pdf  format of the plots (default png)\n"                                              \
+    "  --style paper|screen  plots for a paper: one journal column (3.5 in), 8 pt, greyscale-safe\n"        \
+    "                        lines (best with --format pdf or svg); default screen\n"
+#define STUDY_SYNOPSIS "[--out DIR] [--resume] [--quiet] [--set K=V]... [-j N] [--progress] [--format F] [--style S]"
 
 static const char usage_optimize[] =
     "eeh optimize [PROBLEM] " STUDY_SYNOPSIS "\n"

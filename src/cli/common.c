@@ -62,6 +62,15 @@ int eeh_cli_width(FILE *fp)
     if (fd >= 0 && isatty(fd) && ioctl(fd, TIOCGWINSZ, &ws) == 0 && ws.ws_col >= 40) return ws.ws_col;
     return 80;
 }
+int eeh_cli_style(const char *cmd, const char *value, int *paper)
+{
+    if (!strcmp(value, "paper") || !strcmp(value, "screen")) {
+        *paper = !strcmp(value, "paper");
+        return 1;
+    }
+    eeh_cli_usage_error(cmd, "--style %s: allowed paper, screen", value);
+    return -1;
+}
 int eeh_cli_is_help(const char *arg) { return strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0; }
 
 int eeh_cli_value(int argc, char **argv, int *i, const char *name, const char **value)

@@ -50,6 +50,7 @@ int eeh_cli_study_args(eeh_cli_study *s, const char *cmd, int need_problem, int 
             if (strcmp(f, "png") && strcmp(f, "svg") && strcmp(f, "pdf"))
                 r = -eeh_cli_usage_error(cmd, "--format %s: allowed png, svg or pdf", f);
         }
+        if (r == 0 && (r = eeh_cli_value(argc, argv, &i, "--style", &v)) > 0) r = eeh_cli_style(cmd, v, &s->o.plot_paper);
         if (r == 0) r = -eeh_cli_usage_error(cmd, "unknown option '%s'", a);
         if (r < 0) {
             eeh_cli_study_free(s);

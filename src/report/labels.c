@@ -2,7 +2,7 @@
  * names each quantity: the parameter registry (eeh/params.h) and the table
  * of summary figures (eeh/sim.h). A label is the first clause of the doc
  * ("lever bending stiffness E_l I_l") and the unit written as a reader
- * writes it ("N·m²", "m/s²"); no raw keys, no "m^2". */
+ * writes it ("N·m²", "m/s²"; "[–]" for a dimensionless ratio); no raw keys, no "m^2". */
 #include <string.h>
 
 #include "eeh/report.h"
@@ -53,7 +53,7 @@ static void label(const char *doc, const char *unit, const char *fallback, char 
     int dimless = !unit || !strcmp(unit, "1") || !strcmp(unit, "-") || !unit[0];
     if (!doc || !doc[0]) doc = fallback;
     int w = (int)clause(doc);
-    if (dimless) snprintf(buf, n, "%.*s", w, doc);
+    if (dimless) snprintf(buf, n, "%.*s [\xe2\x80\x93]", w, doc); /* [–]: a ratio, said so on its axis */
     else snprintf(buf, n, "%.*s [%s]", w, doc, u);
 }
 

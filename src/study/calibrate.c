@@ -1689,7 +1689,8 @@ static eeh_status report(const eeh_calibration *c, const eeh_study_options *o, c
         eeh_plot_draw dr[2] = {EEH_DRAW_LINES, EEH_DRAW_MARKER};
         char title[160];
         snprintf(title, sizeof title, "fitted / target value (targets 1..%zu as in the table)", c->n);
-        eeh_plot_style sty = {.title = title, .xlabel = "target number", .ylabel = "fitted / target", .draw = dr};
+        eeh_plot_style sty = {.title = title, .xlabel = "target number", .ylabel = "fitted / target", .draw = dr,
+                              .paper = o->plot_paper};
         eeh_error pe = {0};
         eeh_commit_mark m = eeh_commit_save(&g);
         const char *ext = o->plot_format && o->plot_format[0] ? o->plot_format : "png";

@@ -26,6 +26,7 @@ typedef struct report {
     eeh_commit g;
     const char *dir; /* results directory */
     const char *ext; /* plot file extension: "png", "svg" or "pdf" */
+    int paper;       /* plots in the paper style (eeh_plot_style.paper) */
     eeh_error *err;
 } report;
 
@@ -124,7 +125,7 @@ static void plot_done(report *r, FILE *md, eeh_commit_mark m, const char *name, 
         return;
     }
     eeh_commit_rollback(&r->g, m);
-    fprintf(md, "(%s: %s)\n\n", title, pe->msg);
+    fprintf(md, "(%s: %s)\n\n", name, pe->msg); /* the missing file, by name */
 }
 
 static void rep_lines(report *r, FILE *md, const char *name, const char *title, const eeh_plot_style *style,
@@ -134,7 +135,9 @@ static void rep_lines(report *r, FILE *md, const char *name, const char *title, 
     eeh_error pe = {0};
     eeh_commit_mark m = eeh_commit_save(&r->g);
     eeh_status s = rep_path(r, name, path, sizeof path, &pe);
-    if (!s) s = eeh_plot_lines(&r->g, path, style, series, n_series, &pe);
+    eeh_plot_style sty = *style;
+    sty.paper = r->paper;
+    if (!s) s = eeh_plot_lines(&r->g, path, &sty, series, n_series, &pe);
     plot_done(r, md, m, name, title, s, &pe);
 }
 
@@ -145,7 +148,9 @@ static void rep_surface(report *r, FILE *md, const char *name, const char *title
     eeh_error pe = {0};
     eeh_commit_mark m = eeh_commit_save(&r->g);
     eeh_status s = rep_path(r, name, path, sizeof path, &pe);
-    if (!s) s = eeh_plot_surface(&r->g, path, style, x, nx, y, ny, z, &pe);
+    eeh_plot_style sty = *style;
+    sty.paper = r->paper;
+    if (!s) s = eeh_plot_surface(&r->g, path, &sty, x, nx, y, ny, z, &pe);
     plot_done(r, md, m, name, title, s, &pe);
 }
 
@@ -943,7 +948,7 @@ static void optimize_md(report *rp, FILE *md, const eeh_study *st, const eeh_stu
 eeh_status study_report_optimize(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r,
                                  const study_slice *slices, const char *const *start_results, eeh_error *err)
 {
-    report rp = {.dir = o->out_dir, .ext = plot_ext(o), .err = err};
+    report rp = {.dir = o->out_dir, .ext = plot_ext(o), .paper = o->plot_paper, .err = err};
     FILE *csv, *md;
     double *conv = NULL;
     size_t n_conv = 0;
@@ -996,10 +1001,13 @@ eeh_status study_report_optimize(const eeh_study *st, const eeh_study_options *o
                  st->var[i].key, vw[0] ? vw : st->var[i].key, r->confirmed ? "one-way " : "");
         const eeh_plot_draw draw[3] = {EEH_DRAW_LINESPOINTS, EEH_DRAW_MARKER, EEH_DRAW_MARKER};
         eeh_plot_style sty = {.title = title, .xlabel = xl, .ylabel = yl, .logx = st->var[i].log_scale, .draw = draw};
-        eeh_plot_series sr[3] = {{r->confirmed ? "one-way" : "", slices[i].x, slices[i].f, slices[i].n, 1},
+        /* confirmed: the slice is of the search's one-way model, the answer
+         * is the two-way optimum; the legend says which is which */
+        eeh_plot_series sr[3] = {{r->confirmed ? "one-way slice (the search's model)" : "", slices[i].x, slices[i].f,
+                                  slices[i].n, 1},
                                  {r->confirmed ? "one-way optimum" : "optimum", &opt->x[i], &opt->f, 1, 1},
-                                 {"two-way optimum", &r->best.x[i], &r->best.f, 1, 1}};
-        rep_lines(&rp, md, name, name, &sty, sr, r->confirmed ? 3 : 2);
+                                 {"two-way optimum (the answer)", &r->best.x[i], &r->best.f, 1, 1}};
+        rep_lines(&rp, md, name, title, &sty, sr, r->confirmed ? 3 : 2);
     }
     return rep_end(&rp, EEH_OK);
 }
@@ -1059,7 +1067,7 @@ static void scan_map(report *rp, FILE *md, const eeh_study *st, const eeh_study_
         plot_name(rp, name, sizeof name, "scan");
         eeh_plot_style sty = {.title = title, .xlabel = xl, .ylabel = yl, .zlabel = zl,
                               .logx = st->var[0].log_scale, .logy = st->var[1].log_scale};
-        rep_surface(rp, md, name, name, &sty, x, P, y, P, z);
+        rep_surface(rp, md, name, title, &sty, x, P, y, P, z);
     }
     free(x), free(y), free(z);
 }
@@ -1086,13 +1094,13 @@ static void scan_line(report *rp, FILE *md, const eeh_study *st, const eeh_study
                           .has_ref = st->has_scan_ref, .yref = st->scan_ref,
                           .ref_label = st->scan_ref_label[0] ? st->scan_ref_label : "reference", .draw = &draw};
     eeh_plot_series sr = {"", xy, xy + 1, r->n_points, 2};
-    rep_lines(rp, md, name, name, &sty, &sr, 1);
+    rep_lines(rp, md, name, title, &sty, &sr, 1);
     free(xy);
 }
 
 eeh_status study_report_scan(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r, eeh_error *err)
 {
-    report rp = {.dir = o->out_dir, .ext = plot_ext(o), .err = err};
+    report rp = {.dir = o->out_dir, .ext = plot_ext(o), .paper = o->plot_paper, .err = err};
     FILE *csv, *md;
     eeh_commit_begin(&rp.g);
     eeh_status s = rep_json(&rp, "scan.json", with_sets(scan_json(st, r), o));
@@ -1166,7 +1174,7 @@ static void pareto_plot(report *rp, FILE *md, const eeh_study *st, const eeh_stu
 eeh_status study_report_pareto(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r,
                                eeh_error *err)
 {
-    report rp = {.dir = o->out_dir, .ext = plot_ext(o), .err = err};
+    report rp = {.dir = o->out_dir, .ext = plot_ext(o), .paper = o->plot_paper, .err = err};
     FILE *csv, *md;
     eeh_commit_begin(&rp.g);
     eeh_status s = rep_json(&rp, "pareto.json", with_sets(pareto_json(st, r), o));

@@ -131,6 +131,69 @@ START_TEST(group_and_missing_gnuplot)
 }
 END_TEST
 
+/* Issue 22: labels for a paper. Expected script text from gnuplot's
+ * documentation: enhanced-text subscripts X_{s}, "\\_" for a literal
+ * underscore in a double-quoted string, "10^{%L}" for power-of-ten tics;
+ * the SI prefix is the power of 1000 that puts the axis' largest magnitude
+ * in [1, 1000): 2.4e4 N -> 24 kN (factor 1000), 0.39 s -> 390 ms (0.001). */
+START_TEST(labels_prefixes_and_log_tics)
+{
+    const char *dir = tmp_path("labels");
+    remove_tree(dir);
+    double t[4] = {0, 0.13, 0.26, 0.39}, f[4] = {1.2e4, 2.4e4, -1.8e4, 2.0e4};
+    double e[4] = {1e2, 1e3, 1e4, 1e5}, p[4] = {1e-8, 3e-8, 2e-7, 1e-6};
+    eeh_plot_series s1 = {"F_w1 of car_1", t, f, 4, 0};
+    eeh_plot_style st = {.title = "a_title", .xlabel = "time [s]", .ylabel = "force on E_l I_l [N]",
+                         .has_xband = 1, .xband0 = 0.1, .xband1 = 0.3, .xband_label = "evaluation window",
+                         .has_ref = 1, .yref = 1e4, .ref_label = "static"};
+    char path[4200];
+    snprintf(path, sizeof path, "%s/a.png", dir);
+    eeh_error err = {0};
+    ck_assert_msg(eeh_plot_lines(NULL, path, &st, &s1, 1, &err) == EEH_OK, "%s", err.msg);
+    ck_assert(is_png(path));
+    snprintf(path, sizeof path, "%s/a.gp", dir);
+    char *gp = read_text(path);
+    ck_assert_ptr_nonnull(strstr(gp, "set xlabel \"time [ms]\"\n"));
+    ck_assert_ptr_nonnull(strstr(gp, "set ylabel \"force on E_{l} I_{l} [kN]\"\n"));
+    ck_assert_ptr_nonnull(strstr(gp, "index 0 using ($1/0.001):($2/1000) with lines lw 1.5 title \"F_{w1} of car\\\\_1\""));
+    ck_assert_ptr_nonnull(strstr(gp, "10 with lines dt 2")); /* the reference line in kN */
+    ck_assert_ptr_nonnull(strstr(gp, "rect from 100, graph 0 to 300, graph 1")); /* the band in ms */
+    ck_assert_ptr_nonnull(strstr(gp, "NaN with boxes fs solid 1.0 noborder lc rgb '#e6e6e6' title \"evaluation window\""));
+    ck_assert_ptr_null(strstr(gp, "set title")); /* the title is the report's caption */
+    ck_assert_ptr_nonnull(strstr(gp, "# title: a_title\n"));
+    ck_assert_ptr_nonnull(strstr(gp, " enhanced "));
+    free(gp);
+
+    /* a log axis over decades: 10^n tics and no prefix; a dimensionless
+     * axis ("[–]", not an SI unit) keeps its numbers */
+    eeh_plot_series s2 = {"", e, p, 4, 0};
+    eeh_plot_style lg = {.xlabel = "stiffness [N m^2]", .ylabel = "power [W]", .logx = 1, .logy = 1, .paper = 1};
+    snprintf(path, sizeof path, "%s/b.pdf", dir);
+    ck_assert_msg(eeh_plot_lines(NULL, path, &lg, &s2, 1, &err) == EEH_OK, "%s", err.msg);
+    snprintf(path, sizeof path, "%s/b.gp", dir);
+    gp = read_text(path);
+    ck_assert_ptr_nonnull(strstr(gp, "set format x '10^{%L}'"));
+    ck_assert_ptr_nonnull(strstr(gp, "set format y '10^{%L}'"));
+    ck_assert_ptr_nonnull(strstr(gp, "index 0 using 1:2 "));
+    /* the paper style: one journal column, 8 pt, black and greys with dashes */
+    ck_assert_ptr_nonnull(strstr(gp, "set terminal pdfcairo size 3.5in,2.4in enhanced font 'Helvetica,8'"));
+    ck_assert_ptr_nonnull(strstr(gp, "set linetype 2 lc rgb '#555555' dt 2"));
+    free(gp);
+    /* no prefix for a squared unit (mm^2 is not 1e-3 m^2) */
+    double small[4] = {1e-4, 2e-4, 3e-4, 4e-4};
+    eeh_plot_series s3 = {"", small, small, 4, 0};
+    eeh_plot_style sq = {.xlabel = "area [m\xc2\xb2]", .ylabel = "ratio [\xe2\x80\x93]"};
+    snprintf(path, sizeof path, "%s/c.svg", dir);
+    ck_assert_msg(eeh_plot_lines(NULL, path, &sq, &s3, 1, &err) == EEH_OK, "%s", err.msg);
+    snprintf(path, sizeof path, "%s/c.gp", dir);
+    gp = read_text(path);
+    ck_assert_ptr_nonnull(strstr(gp, "index 0 using 1:2 "));
+    ck_assert_ptr_nonnull(strstr(gp, "set xlabel \"area [m\xc2\xb2]\""));
+    free(gp);
+    remove_tree(dir);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("plot");
@@ -138,6 +201,7 @@ int main(void)
     tcase_add_test(tc, lines_png_and_svg);
     tcase_add_test(tc, per_series_draw);
     tcase_add_test(tc, surface);
+    tcase_add_test(tc, labels_prefixes_and_log_tics);
     tcase_add_test(tc, group_and_missing_gnuplot);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);

@@ -210,7 +210,9 @@ START_TEST(report_files_and_reference_line)
     ck_assert(has);
     const char *gp = read_all(dir, "scan.gp");
     ck_assert_msg(strstr(gp, "12.5 with lines") && strstr(gp, "\"level \\\"L\\\" = 12.5\""), "%s", gp);
-    ck_assert_ptr_nonnull(strstr(read_all(dir, "scan.md"), "![scan.png](scan.png)"));
+    /* the plot's title is its caption in the report (issue 22: not drawn in the figure) */
+    ck_assert_ptr_nonnull(strstr(read_all(dir, "scan.md"), "![scan: analytic_f along analytic.x](scan.png)"));
+    ck_assert_ptr_null(strstr(gp, "set title"));
 
     /* without gnuplot: the report is written without its plot, which the
      * Markdown explains; the old plot files are left as they were */
