@@ -89,6 +89,46 @@ eeh_status eeh_case_study(eeh_case *c, const char *command, const char *out_dir,
  * that study returns (one made just before it began still stops it). */
 void eeh_case_interrupt(eeh_case *c);
 
+/* ---- one run's results as values: no JSON to parse ----
+ *
+ *     eeh_result *r;
+ *     double paf;
+ *     if (eeh_case_run(c, &r, &err) == EEH_OK && eeh_result_number(r, "paf", &paf, &err) == EEH_OK)
+ *         printf("PAF %g %s, valid %d\n", paf, eeh_result_unit(r, "paf"), eeh_result_valid(r));
+ *     eeh_result_free(r);
+ */
+typedef struct eeh_result eeh_result;
+/* Run the simulation as eeh_case_simulate does and keep its summary
+ * figures and its recorded trace in memory (*out, eeh_result_free). */
+eeh_status eeh_case_run(eeh_case *c, eeh_result **out, eeh_error *err);
+void eeh_result_free(eeh_result *r);
+/* A summary figure by name (eeh_figures_json lists them): *value in its
+ * SI unit, NAN when it does not apply to this run (null in summary.json);
+ * EEH_E_INPUT (and *value NAN) for an unknown name. */
+eeh_status eeh_result_number(const eeh_result *r, const char *figure, double *value, eeh_error *err);
+/* The figure's SI unit ("1" = dimensionless); NULL for an unknown name. */
+const char *eeh_result_unit(const eeh_result *r, const char *figure);
+/* 1 if the run kept wheel-rail contact in its evaluation window
+ * (summary.json "valid"); its warnings (0-based; NULL past the end). */
+int eeh_result_valid(const eeh_result *r);
+size_t eeh_result_n_warnings(const eeh_result *r);
+const char *eeh_result_warning(const eeh_result *r, size_t i);
+/* The one-way-estimate note (summary.json "estimate"), or NULL. */
+const char *eeh_result_estimate(const eeh_result *r);
+/* The evaluation window [s]. */
+void eeh_result_window(const eeh_result *r, double *t0, double *t1);
+/* The recorded trace: channel 0 is time "t" [s]; names and SI units as in
+ * trace.csv; NULL / -1 / 0 for a channel that is not there. */
+size_t eeh_result_n_channels(const eeh_result *r);
+size_t eeh_result_n_samples(const eeh_result *r);
+const char *eeh_result_channel_name(const eeh_result *r, size_t c);
+const char *eeh_result_channel_unit(const eeh_result *r, size_t c);
+int eeh_result_channel_index(const eeh_result *r, const char *name);
+/* Copy up to n samples of channel c into buf; returns how many. */
+size_t eeh_result_channel_copy(const eeh_result *r, size_t c, double *buf, size_t n);
+/* The summary document (what eeh_case_simulate returns); *json eeh_free'd. */
+eeh_status eeh_result_json(const eeh_result *r, char **json, eeh_error *err);
+
 /* The file a problem name stands for (eeh_problem_find of eeh/problem.h:
  * the name as a path, ./problems/NAME[.ini], then $EEH_PROBLEM_PATH or the
  * installed share/eeh/problems), to be eeh_free'd; NULL if no such file

@@ -4,6 +4,7 @@
 #define _XOPEN_SOURCE 700 /* nftw */
 #include <errno.h>
 #include <ftw.h>
+#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -67,6 +68,26 @@ void eeh_case_close(eeh_case *c)
     free(c);
 }
 
+/* A message of the command line's --set path in the library's terms: no
+ * "--set " in front ("KEY=VALUE: ..."), the registry named by the function
+ * that lists it instead of the command `eeh keys`. */
+static void library_terms(eeh_error *err)
+{
+    if (!err) return;
+    char *m = err->msg;
+    if (!strncmp(m, "--set ", 6)) memmove(m, m + 6, strlen(m + 6) + 1);
+    static const char *const cmd[] = {"(run `eeh keys` for the list)", "(see `eeh keys`)"};
+    const char *lib = "(eeh_keys_json lists the keys)";
+    for (size_t k = 0; k < sizeof cmd / sizeof cmd[0]; k++) {
+        char *p = strstr(m, cmd[k]);
+        if (!p) continue;
+        size_t tail = strlen(p + strlen(cmd[k]));
+        if ((size_t)(p - m) + strlen(lib) + tail >= sizeof err->msg) continue;
+        memmove(p + strlen(lib), p + strlen(cmd[k]), tail + 1);
+        memcpy(p, lib, strlen(lib));
+    }
+}
+
 /* Apply "key=value" to the simulation's parameters (eeh_problem_set: the
  * `--set` path) and remember it for studies. */
 static eeh_status case_assign(eeh_case *c, const char *key, const char *value, eeh_error *err)
@@ -81,6 +102,7 @@ static eeh_status case_assign(eeh_case *c, const char *key, const char *value, e
         return eeh_fail(err, EEH_E_INPUT, "key '%s': a key has no '='", key);
     }
     eeh_status st = eeh_problem_set(&c->pb, a, err);
+    if (st) library_terms(err);
     if (st == EEH_OK && c->n_sets == c->cap_sets) {
         size_t cap = c->cap_sets ? 2 * c->cap_sets : 8;
         char **s = realloc(c->sets, cap * sizeof *s);
@@ -126,14 +148,16 @@ eeh_status eeh_case_set_number(eeh_case *c, const char *key, double value, eeh_e
 
 eeh_status eeh_case_get_number(const eeh_case *c, const char *key, double *value, eeh_error *err)
 {
-    return eeh_params_get_number(&c->pb.params, key, value, err);
+    eeh_status st = eeh_params_get_number(&c->pb.params, key, value, err);
+    if (st) library_terms(err);
+    return st;
 }
 
 eeh_status eeh_case_get(const eeh_case *c, const char *key, char **value, eeh_error *err)
 {
     *value = NULL;
     const eeh_param_info *in = key ? eeh_param_find(key) : NULL;
-    if (!in) return eeh_fail(err, EEH_E_INPUT, "unknown key '%s' (see `eeh keys`)", key ? key : "(null)");
+    if (!in) return eeh_fail(err, EEH_E_INPUT, "unknown key '%s' (eeh_keys_json lists the keys)", key ? key : "(null)");
     char buf[EEH_PATH_LEN + 32];
     eeh_params_format(&c->pb.params, in, buf, sizeof buf);
     if (!(*value = strdup(buf))) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
@@ -177,24 +201,35 @@ static eeh_status write_run(const char *dir, const eeh_trace *tr, const json_t *
     return eeh_commit_finish(&g, err);
 }
 
+/* The simulation of the case with its companion runs: the summary in *s,
+ * the trace in *tr if tr is not NULL. */
+static eeh_status case_run(eeh_case *c, eeh_trace *tr, eeh_summary *s, eeh_error *err)
+{
+    eeh_summary_clear(s);
+    eeh_status st = eeh_params_check(&c->pb.params, err);
+    if (st) return st;
+    eeh_evaluator *ev = NULL;
+    st = eeh_evaluator_create(&ev, err);
+    if (st == EEH_OK) st = eeh_evaluate(ev, &c->pb.params, tr, s, err);
+    eeh_evaluator_destroy(ev);
+    return st;
+}
+
+static json_t *case_summary_json(const eeh_case *c, const eeh_summary *s)
+{
+    eeh_report_info info = {c->pb.name, c->pb.path, eeh_problem_estimate_note(&c->pb)};
+    return eeh_summary_json(&c->pb.params, s, &info);
+}
+
 eeh_status eeh_case_simulate(eeh_case *c, const char *out_dir, char **json, eeh_error *err)
 {
     *json = NULL;
-    eeh_status st = eeh_params_check(&c->pb.params, err);
-    if (st) return st;
     eeh_trace tr = {0};
     eeh_summary s;
-    eeh_summary_clear(&s);
-    eeh_evaluator *ev = NULL;
-    st = eeh_evaluator_create(&ev, err);
-    if (st == EEH_OK) st = eeh_evaluate(ev, &c->pb.params, out_dir ? &tr : NULL, &s, err);
-    eeh_evaluator_destroy(ev);
+    eeh_status st = case_run(c, out_dir ? &tr : NULL, &s, err);
     json_t *doc = NULL;
-    if (st == EEH_OK) {
-        eeh_report_info info = {c->pb.name, c->pb.path, eeh_problem_estimate_note(&c->pb)};
-        if (!(doc = eeh_summary_json(&c->pb.params, &s, &info)))
-            st = eeh_fail(err, EEH_E_NOMEM, "out of memory building the summary");
-    }
+    if (st == EEH_OK && !(doc = case_summary_json(c, &s)))
+        st = eeh_fail(err, EEH_E_NOMEM, "out of memory building the summary");
     if (st == EEH_OK && out_dir) st = write_run(out_dir, &tr, doc, err);
     eeh_trace_free(&tr);
     if (st) {
@@ -361,4 +396,103 @@ char *eeh_problems_json(void)
     char *out = NULL;
     eeh_error err;
     return dump(eeh_problems_doc(), &out, &err) == EEH_OK ? out : NULL;
+}
+
+/* ---- results as values ---- */
+
+struct eeh_result {
+    eeh_summary s;
+    eeh_trace tr;
+    json_t *doc; /* the summary document (its "estimate", "warnings") */
+};
+
+eeh_status eeh_case_run(eeh_case *c, eeh_result **out, eeh_error *err)
+{
+    *out = NULL;
+    eeh_result *r = calloc(1, sizeof *r);
+    if (!r) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    eeh_status st = case_run(c, &r->tr, &r->s, err);
+    if (st == EEH_OK && !(r->doc = case_summary_json(c, &r->s)))
+        st = eeh_fail(err, EEH_E_NOMEM, "out of memory building the summary");
+    if (st) {
+        eeh_result_free(r);
+        return st;
+    }
+    *out = r;
+    return EEH_OK;
+}
+
+void eeh_result_free(eeh_result *r)
+{
+    if (!r) return;
+    eeh_trace_free(&r->tr);
+    json_decref(r->doc);
+    free(r);
+}
+
+eeh_status eeh_result_number(const eeh_result *r, const char *figure, double *value, eeh_error *err)
+{
+    *value = NAN;
+    if (!figure) return eeh_fail(err, EEH_E_INPUT, "no figure name (eeh_figures_json lists them)");
+    eeh_status st = eeh_summary_get(&r->s, figure, value, err);
+    if (st) eeh_fail(err, st, "unknown summary figure '%s' (eeh_figures_json lists them)", figure);
+    return st;
+}
+
+const char *eeh_result_unit(const eeh_result *r, const char *figure)
+{
+    (void)r;
+    size_t n;
+    const eeh_summary_info *t = eeh_summary_table(&n);
+    for (size_t i = 0; figure && i < n; i++)
+        if (!strcmp(t[i].name, figure)) return t[i].unit;
+    return NULL;
+}
+
+int eeh_result_valid(const eeh_result *r) { return eeh_summary_valid(&r->s); }
+
+size_t eeh_result_n_warnings(const eeh_result *r) { return json_array_size(json_object_get(r->doc, "warnings")); }
+
+const char *eeh_result_warning(const eeh_result *r, size_t i)
+{
+    return json_string_value(json_array_get(json_object_get(r->doc, "warnings"), i));
+}
+
+const char *eeh_result_estimate(const eeh_result *r) { return json_string_value(json_object_get(r->doc, "estimate")); }
+
+void eeh_result_window(const eeh_result *r, double *t0, double *t1)
+{
+    *t0 = r->s.window_start;
+    *t1 = r->s.window_end;
+}
+
+size_t eeh_result_n_channels(const eeh_result *r) { return r->tr.n_channels; }
+size_t eeh_result_n_samples(const eeh_result *r) { return r->tr.n_samples; }
+
+const char *eeh_result_channel_name(const eeh_result *r, size_t c)
+{
+    return c < r->tr.n_channels ? r->tr.names[c] : NULL;
+}
+
+const char *eeh_result_channel_unit(const eeh_result *r, size_t c)
+{
+    return c < r->tr.n_channels ? r->tr.units[c] : NULL;
+}
+
+int eeh_result_channel_index(const eeh_result *r, const char *name)
+{
+    return name ? eeh_trace_channel(&r->tr, name) : -1;
+}
+
+size_t eeh_result_channel_copy(const eeh_result *r, size_t c, double *buf, size_t n)
+{
+    if (c >= r->tr.n_channels || !buf) return 0;
+    size_t k = n < r->tr.n_samples ? n : r->tr.n_samples;
+    for (size_t i = 0; i < k; i++) buf[i] = eeh_trace_at(&r->tr, i, (int)c);
+    return k;
+}
+
+eeh_status eeh_result_json(const eeh_result *r, char **json, eeh_error *err)
+{
+    return dump(json_incref(r->doc), json, err);
 }

@@ -272,6 +272,92 @@ START_TEST(interrupt_from_another_thread)
 }
 END_TEST
 
+/* Issue 22: a C caller reads a run's figures and trace without JSON.
+ * Reference: the same run's summary document (eeh_case_simulate) and its
+ * trace.csv, which print the same doubles (%.17g in JSON, %.9g in the CSV:
+ * equal to 1e-8 relative). */
+START_TEST(results_as_values)
+{
+    const char *dir = tmp_path("result");
+    remove_tree(dir);
+    eeh_error err = {0};
+    eeh_case *c = NULL;
+    ck_assert_int_eq(eeh_case_open(&c, EEH_SOURCE_DIR "/tests/problems/tiny.ini", &err), EEH_OK);
+    eeh_result *r = NULL;
+    ck_assert_msg(eeh_case_run(c, &r, &err) == EEH_OK, "%s", err.msg);
+    char *text = NULL;
+    ck_assert_int_eq(eeh_case_simulate(c, dir, &text, &err), EEH_OK);
+    json_t *doc = parse(text), *summary = json_object_get(doc, "summary"), *units = json_object_get(doc, "units");
+    size_t n;
+    const eeh_summary_info *t = eeh_summary_table(&n);
+    for (size_t i = 0; i < n; i++) {
+        double v;
+        ck_assert_int_eq(eeh_result_number(r, t[i].name, &v, &err), EEH_OK);
+        json_t *j = json_object_get(summary, t[i].name);
+        if (!strcmp(t[i].name, "wall_time")) continue; /* the one figure two runs do not share */
+        if (json_is_null(j)) ck_assert_msg(isnan(v), "%s: %g, null in the document", t[i].name, v);
+        else ck_assert_msg(v == json_number_value(j), "%s: %.17g vs %.17g", t[i].name, v, json_number_value(j));
+        ck_assert_str_eq(eeh_result_unit(r, t[i].name), json_string_value(json_object_get(units, t[i].name)));
+    }
+    double v = 0;
+    ck_assert_int_eq(eeh_result_number(r, "pafx", &v, &err), EEH_E_INPUT);
+    ck_assert(isnan(v));
+    ck_assert_msg(strstr(err.msg, "'pafx'") && strstr(err.msg, "eeh_figures_json"), "%s", err.msg);
+    ck_assert_ptr_null(eeh_result_unit(r, "pafx"));
+    ck_assert_int_eq(eeh_result_valid(r), json_is_true(json_object_get(doc, "valid")));
+    ck_assert_uint_eq(eeh_result_n_warnings(r), json_array_size(json_object_get(doc, "warnings")));
+    ck_assert_ptr_null(eeh_result_warning(r, eeh_result_n_warnings(r)));
+    ck_assert_ptr_null(eeh_result_estimate(r)); /* tiny.ini is two-way */
+    double t0, t1;
+    eeh_result_window(r, &t0, &t1);
+    ck_assert(t0 == json_number_value(json_array_get(json_object_get(doc, "window"), 0)));
+    ck_assert(t1 == json_number_value(json_array_get(json_object_get(doc, "window"), 1)));
+    char *again = NULL;
+    ck_assert_int_eq(eeh_result_json(r, &again, &err), EEH_OK);
+    json_t *d2 = parse(again);
+    json_object_del(json_object_get(d2, "summary"), "wall_time");
+    json_object_del(summary, "wall_time");
+    ck_assert(json_equal(d2, doc)); /* the same document as eeh_case_simulate's */
+    json_decref(d2);
+    /* the trace: as trace.csv has it */
+    char path[4400];
+    snprintf(path, sizeof path, "%s/trace.csv", dir);
+    char *csv = read_text(path);
+    ck_assert_ptr_nonnull(csv);
+    size_t rows = 0;
+    for (const char *p = csv; *p; p++) rows += *p == '\n';
+    ck_assert_uint_eq(eeh_result_n_samples(r), rows - 1); /* less the header */
+    ck_assert_str_eq(eeh_result_channel_name(r, 0), "t");
+    ck_assert_str_eq(eeh_result_channel_unit(r, 0), "s");
+    ck_assert_ptr_null(eeh_result_channel_name(r, eeh_result_n_channels(r)));
+    int k = eeh_result_channel_index(r, "F_w1");
+    ck_assert_int_gt(k, 0);
+    ck_assert_int_eq(eeh_result_channel_index(r, "no_such"), -1);
+    ck_assert_str_eq(eeh_result_channel_unit(r, (size_t)k), "N");
+    size_t ns = eeh_result_n_samples(r);
+    double *f = malloc(ns * sizeof *f);
+    ck_assert_uint_eq(eeh_result_channel_copy(r, (size_t)k, f, ns), ns);
+    /* the last row of trace.csv, column k */
+    const char *last = csv + strlen(csv) - 1;
+    while (last > csv && last[-1] != '\n') last--;
+    for (int col = 0; col < k; col++) last = strchr(last, ',') + 1;
+    double want = strtod(last, NULL);
+    ck_assert_msg(fabs(f[ns - 1] - want) <= 1e-8 * fabs(want), "%.17g vs %.17g", f[ns - 1], want);
+    free(f);
+    free(csv);
+    json_decref(doc);
+    eeh_result_free(r);
+    /* library terms, not the command line's: no "--set", no `eeh keys` */
+    ck_assert_int_eq(eeh_case_set(c, "lever.EIx", "1", &err), EEH_E_INPUT);
+    ck_assert_msg(!strncmp(err.msg, "lever.EIx=1: ", 13) && strstr(err.msg, "eeh_keys_json") && !strstr(err.msg, "--set") &&
+                      !strstr(err.msg, "eeh keys"), "%s", err.msg);
+    ck_assert_int_eq(eeh_case_get_number(c, "lever.EIx", &v, &err), EEH_E_INPUT);
+    ck_assert_msg(strstr(err.msg, "eeh_keys_json") && !strstr(err.msg, "eeh keys"), "%s", err.msg);
+    eeh_case_close(c);
+    remove_tree(dir);
+}
+END_TEST
+
 /* Every study kind through eeh_case_study: a calibration with a closed-form
  * answer, analytic_q = (x - s)^2 = 0.25 at s = 1 and at s = 0 only for
  * x = 0.5 (src/sim/evaluate.c); NLopt's tolerances and the polish: 1e-6.
@@ -351,6 +437,7 @@ static Suite *suite(void)
     tcase_add_test(tc, study_with_and_without_a_directory);
     tcase_add_test(tc, interrupt_from_another_thread);
     tcase_add_test(tc, calibrate_by_the_api);
+    tcase_add_test(tc, results_as_values);
     tcase_add_test(tc, open_failures);
     tcase_add_test(tc, registry_documents);
     suite_add_tcase(s, tc);
