@@ -185,6 +185,15 @@ int eeh_cli_man(FILE *fp)
           "/usr/local/share/eeh/problems after cmake \\-\\-install); `eeh problems` lists them.\n"
           "Documentation: share/doc/eeh/README.md and share/doc/eeh/docs/*.md under the prefix.\n"
           "Bash completion: share/bash\\-completion/completions/eeh.\n"
+          ".SH EXAMPLES\n"
+          "The paper's resonance\\-peak search (Fig. 10b), by name from any directory once installed:\n"
+          ".PP\n.nf\n.RS\neeh optimize fig10b_ei_peak\n.RE\n.fi\n.PP\n"
+          "The problems found by name; one simulation with two parameters changed, its plots for a paper:\n"
+          ".PP\n.nf\n.RS\neeh problems\n"
+          "eeh simulate fig10b_ei_peak \\-\\-set eeh.coupling=two_way \\-\\-set vehicle.speed_kmh=250 \\\\\n"
+          "    \\-\\-plot \\-\\-style paper \\-\\-format pdf\n.RE\n.fi\n.PP\n"
+          "Every parameter key with its unit and range; re\\-check a committed result:\n"
+          ".PP\n.nf\n.RS\neeh keys\neeh check results/default/report.json\n.RE\n.fi\n"
           ".SH SEE ALSO\n"
           ".BR gnuplot (1);\n"
           "share/doc/eeh/ (the README and docs/); the library: eeh/eeh.h, eeh/api.h, pkg\\-config eeh,\n"
@@ -259,7 +268,9 @@ static size_t scan_options(const char *u, opt *o, size_t max)
             snprintf(o[n].name, sizeof o[n].name, "%s", name);
             n++;
         }
-        if (o[k].arg == ARG_NONE && kind != ARG_NONE) {
+        /* the first kind named wins, except that the alternatives of a
+         * later "--format png|svg|pdf" beat a synopsis' "--format F" */
+        if ((o[k].arg == ARG_NONE && kind != ARG_NONE) || (o[k].arg == ARG_VALUE && kind == ARG_WORDS)) {
             o[k].arg = kind;
             snprintf(o[k].words, sizeof o[k].words, "%s", words);
         }
@@ -282,6 +293,9 @@ int eeh_cli_bash_completion(FILE *fp)
     size_t n;
     const eeh_param_info *t = eeh_param_table(&n);
     for (size_t i = 0; i < n; i++) fprintf(fp, "%s%s", i ? " " : "", t[i].key);
+    size_t na;
+    const eeh_param_alias *al = eeh_param_aliases(&na); /* vehicle.speed_kmh ...: --set takes them too */
+    for (size_t i = 0; i < na; i++) fprintf(fp, " %s", al[i].key);
     fputs("'\n\n# _eeh_values KEY: the values of an enum key\n_eeh_values() {\n    case $1 in\n", fp);
     for (size_t i = 0; i < n; i++) {
         if (!t[i].names) continue;

@@ -124,6 +124,12 @@ static int run(int argc, char **argv)
         /* hidden: the generators of the man page and the bash completion (gendoc.c) */
         if (argc == 3 && strcmp(argv[2], "--man") == 0) return eeh_cli_man(stdout);
         if (argc == 3 && strcmp(argv[2], "--bash-completion") == 0) return eeh_cli_bash_completion(stdout);
+        if (strcmp(argv[2], "help") == 0) { /* help about help: a question, not an error */
+            fputs("usage: eeh help [COMMAND]\n\nPrints the usage of COMMAND (as `eeh COMMAND --help`), or without\n"
+                  "COMMAND the list of commands (as `eeh --help`). `man eeh` has them all.\n",
+                  stdout);
+            return EEH_EXIT_OK;
+        }
         if (!eeh_cli_find(argv[2])) {
             char msg[400];
             snprintf(msg, sizeof msg, "help: unknown command '%.300s' (see `eeh --help`)", argv[2]);

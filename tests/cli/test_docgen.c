@@ -222,9 +222,16 @@ START_TEST(completion_completes)
     ck_assert_str_eq(complete("eeh sim"), "simulate\n");
     ck_assert_str_eq(complete("eeh help opt"), "optimize\n");
     ck_assert_str_eq(complete("eeh simulate --pl"), "--plot\n");
-    ck_assert_str_eq(complete("eeh simulate --set vehicle.spe"), "vehicle.speed=\n");
+    /* the aliases too (issue 22): vehicle.speed_kmh is a --set key */
+    ck_assert_str_eq(complete("eeh simulate --set vehicle.spe"), "vehicle.speed=\nvehicle.speed_kmh=\n");
+    ck_assert_str_eq(complete("eeh simulate --set vehicle.speed_"), "vehicle.speed_kmh=\n");
     /* bash splits words at '=': only the part after it is replaced */
-    ck_assert_str_eq(complete("eeh simulate --set=vehicle.spe"), "vehicle.speed=\n");
+    ck_assert_str_eq(complete("eeh simulate --set=vehicle.speed_k"), "vehicle.speed_kmh=\n");
+    /* --format and --style values, for every command that has them (a
+     * study's synopsis says "--format F", its option list the values) */
+    ck_assert_str_eq(complete("eeh optimize --format "), "png\nsvg\npdf\n");
+    ck_assert_str_eq(complete("eeh calibrate --style p"), "paper\n");
+    ck_assert_str_eq(complete("eeh simulate --format s"), "svg\n");
     ck_assert_str_eq(complete("eeh modes --set solver.integrator=cv"), "cvode\n");
     ck_assert_str_eq(complete("eeh simulate --set eeh.coupling="), "two_way\none_way\n");
     /* every registry key is offered after --set */

@@ -44,11 +44,34 @@ START_TEST(every_figure_listed)
 }
 END_TEST
 
+/* `eeh help help` is a question, not an error (issue 22): exit 0, the usage
+ * of help on stdout, nothing on stderr; `eeh problems` lists the tree's
+ * problems/ run from the source tree (one line each: name, description). */
+START_TEST(help_help_and_problems)
+{
+    run_result r = run_eeh(tmp_path("help_help"), NULL, "help", "help", (const char *)NULL);
+    ck_assert_int_eq(r.code, 0);
+    ck_assert_ptr_nonnull(strstr(r.out, "usage: eeh help [COMMAND]"));
+    ck_assert_str_eq(r.err, "");
+    run_free(&r);
+    r = run_eeh(EEH_SOURCE_DIR, NULL, "problems", (const char *)NULL);
+    ck_assert_int_eq(r.code, 0);
+    ck_assert_ptr_nonnull(strstr(r.out, "\nfig10b_ei_peak            the paper's resonance-peak search"));
+    for (const char *p = r.out; *p;) { /* 80 columns when stdout is not a terminal */
+        size_t l = strcspn(p, "\n");
+        ck_assert_msg(l <= 80, "a line of %zu columns: %.*s", l, (int)l, p);
+        p += l + (p[l] == '\n');
+    }
+    run_free(&r);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("figures_cli");
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, every_figure_listed);
+    tcase_add_test(tc, help_help_and_problems);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }
