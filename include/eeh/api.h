@@ -83,6 +83,16 @@ eeh_status eeh_case_simulate(eeh_case *c, const char *out_dir, char **json, eeh_
  * is no report); the journal in out_dir lets resume = 1 continue it. */
 eeh_status eeh_case_study(eeh_case *c, const char *command, const char *out_dir, int resume, char **json,
                           eeh_error *err);
+/* Watch the studies of c as they run (a progress / objective callback, as
+ * NLopt and SUNDIALS let a caller watch a solve): after each design of an
+ * optimize, scan or pareto study is done, fn gets the number of designs
+ * done so far and the best objective so far (NAN: none yet); a non-zero
+ * return stops the study as eeh_case_interrupt does (the best-so-far report,
+ * "interrupted": true). Called one at a time, possibly from a worker thread
+ * of the study, with its lock held: fn must not call into c. Not (yet) for
+ * calibrate. fn NULL = none. */
+typedef int (*eeh_watch_fn)(void *user, long designs, double best);
+void eeh_case_watch(eeh_case *c, eeh_watch_fn fn, void *user);
 /* Ask the eeh_case_study running on c (in another thread; or from a signal
  * handler) to stop cleanly at the next evaluation. The one call that may be
  * made on a case while another thread uses it. The request is cleared when

@@ -201,6 +201,14 @@ typedef struct eeh_study_options {
                                     also when stderr is not a terminal (batch jobs); quiet wins */
     const char *plot_format;     /* plots: "png" (NULL or "" = png), "svg" or "pdf" */
     int plot_paper;              /* plots: 1 = `--style paper` (eeh_plot_style.paper), 0 = screen */
+    /* Watch the study as it runs (optimize, scan, pareto; a progress or
+     * objective callback, as NLopt and SUNDIALS let a caller watch a solve):
+     * called after each design is done, with the count of designs done
+     * (simulated + cache hits) and the best objective so far (NAN: none yet);
+     * non-zero stops the study cleanly (as *stop). Called with the study's
+     * lock held, possibly from a worker thread, one call at a time. NULL = none. */
+    int (*watch)(void *user, long designs, double best);
+    void *watch_user;
     eeh_study_backend *backend;  /* runs the evaluations; NULL = a pool of [study] threads threads in this
                                     process, made and ended by the study command (src/study/backend.h) */
 } eeh_study_options;

@@ -33,7 +33,15 @@ struct eeh_case {
     char **sets;       /* "key=value" assignments in order (re-applied to a study's base) */
     size_t n_sets, cap_sets;
     volatile sig_atomic_t stop; /* eeh_case_interrupt: the running study's stop flag */
+    eeh_watch_fn watch;          /* eeh_case_watch */
+    void *watch_user;
 };
+
+void eeh_case_watch(eeh_case *c, eeh_watch_fn fn, void *user)
+{
+    c->watch = fn;
+    c->watch_user = user;
+}
 
 void eeh_case_interrupt(eeh_case *c)
 {
@@ -345,6 +353,8 @@ eeh_status eeh_case_study(eeh_case *c, const char *command, const char *out_dir,
         o.resume = resume;
         o.quiet = 1;
         o.stop = &c->stop;
+        o.watch = c->watch;
+        o.watch_user = c->watch_user;
         if (calibrate) {
             eeh_calibration_result *cr = calloc(1, sizeof *cr);
             s = cr ? eeh_study_calibrate(cal, &o, cr, err) : eeh_fail(err, EEH_E_NOMEM, "out of memory");

@@ -52,6 +52,7 @@ struct study_engine {
                      stop_after holds exactly across threads) */
     int stop;
     long best; /* index of the best point so far, -1 */
+    long watched; /* designs done when o.watch was last called */
     double t0, budget;
     study_progress pg;
 
@@ -840,6 +841,12 @@ void study_progress_end(const study_progress *p, const char *command, int stoppe
 /* The study's progress line (study_progress). */
 static void progress(study_engine *e)
 {
+    long done = e->simulated + e->hits;
+    if (e->o.watch && done != e->watched) { /* the caller's watch (eeh_study_options.watch) */
+        e->watched = done;
+        double best = e->best >= 0 && e->pts[e->best].ok ? e->pts[e->best].f : NAN;
+        if (e->o.watch(e->o.watch_user, done, best)) e->stop = 1;
+    }
     if (!study_progress_due(&e->pg)) return;
     char t[256];
     progress_text(e, t, sizeof t);

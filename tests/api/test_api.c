@@ -358,6 +358,62 @@ START_TEST(results_as_values)
 }
 END_TEST
 
+/* eeh_case_watch: the callback sees the designs done rising (a count that
+ * only grows, up to the report's evaluation count) and a best that
+ * never gets worse (minimised Rastrigin: non-increasing, ending at the
+ * report's optimum exactly); a non-zero return stops the study after that
+ * design with an "interrupted" best-so-far report. */
+typedef struct watch_log {
+    long calls, last, stop_at;
+    double best;
+    int ordered, monotone;
+} watch_log;
+
+static int watcher(void *user, long designs, double best)
+{
+    watch_log *w = user;
+    w->calls++;
+    if (designs <= w->last) w->ordered = 0; /* a batch may finish several designs at once */
+    w->last = designs;
+    if (!isnan(best) && !isnan(w->best) && best > w->best) w->monotone = 0;
+    if (!isnan(best)) w->best = best;
+    return w->stop_at > 0 && designs >= w->stop_at;
+}
+
+START_TEST(watch_a_study)
+{
+    eeh_error err = {0};
+    eeh_case *c = NULL;
+    ck_assert_int_eq(eeh_case_open(&c, RASTRIGIN, &err), EEH_OK);
+    watch_log w = {0, 0, 0, NAN, 1, 1};
+    eeh_case_watch(c, watcher, &w);
+    char *text = NULL;
+    ck_assert_msg(eeh_case_study(c, "optimize", NULL, 0, &text, &err) == EEH_OK, "%s", err.msg);
+    json_t *r = parse(text);
+    json_t *ev = json_object_get(r, "evaluations");
+    long total = (long)json_integer_value(json_object_get(ev, "simulated")) +
+                 (long)json_integer_value(json_object_get(ev, "cache_hits"));
+    ck_assert_int_gt(w.calls, 10);
+    ck_assert_msg(w.ordered, "the count of designs done did not only rise");
+    ck_assert_msg(w.monotone, "the best got worse");
+    ck_assert_int_eq(w.last, total);
+    double opt = json_number_value(json_object_get(json_object_get(json_object_get(r, "optimum"), "objective"), "value"));
+    ck_assert_msg(w.best == opt, "watch best %.17g, report %.17g", w.best, opt);
+    json_decref(r);
+    /* stop after 5 designs: the report says interrupted, with at most a
+     * chunk of designs in flight more */
+    watch_log w2 = {0, 0, 5, NAN, 1, 1};
+    eeh_case_watch(c, watcher, &w2);
+    ck_assert_msg(eeh_case_study(c, "optimize", NULL, 0, &text, &err) == EEH_OK, "%s", err.msg);
+    r = parse(text);
+    ck_assert(json_is_true(json_object_get(r, "interrupted")));
+    ck_assert_int_lt(w2.last, total);
+    json_decref(r);
+    eeh_case_watch(c, NULL, NULL);
+    eeh_case_close(c);
+}
+END_TEST
+
 /* Every study kind through eeh_case_study: a calibration with a closed-form
  * answer, analytic_q = (x - s)^2 = 0.25 at s = 1 and at s = 0 only for
  * x = 0.5 (src/sim/evaluate.c); NLopt's tolerances and the polish: 1e-6.
@@ -438,6 +494,7 @@ static Suite *suite(void)
     tcase_add_test(tc, interrupt_from_another_thread);
     tcase_add_test(tc, calibrate_by_the_api);
     tcase_add_test(tc, results_as_values);
+    tcase_add_test(tc, watch_a_study);
     tcase_add_test(tc, open_failures);
     tcase_add_test(tc, registry_documents);
     suite_add_tcase(s, tc);
