@@ -72,6 +72,11 @@ int eeh_cli_width(FILE *fp);
 /* `--style paper|screen` of the plots: *paper = 1 or 0, returns 1; else
  * prints the usage error and returns -1. */
 int eeh_cli_style(const char *cmd, const char *value, int *paper);
+/* Print text (words separated by blanks) on fp from column col (the
+ * caller has already printed col columns of this line), wrapped before
+ * column width, each continuation line indented by indent spaces; ends
+ * the line. A word longer than a line is printed whole. */
+void eeh_cli_wrap(FILE *fp, const char *text, int col, int indent, int width);
 /* 1 if arg is -h or --help. */
 int eeh_cli_is_help(const char *arg);
 /* The working output folder of a command when --out is not given:

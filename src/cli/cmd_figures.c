@@ -36,7 +36,11 @@ int eeh_cmd_figures(int argc, char **argv)
         size_t w = 0;
         for (size_t i = 0; i < n; i++) w = strlen(t[i].name) > w ? strlen(t[i].name) : w;
         printf("%-*s  %-7s  %s\n", (int)w, "figure", "unit", "meaning");
-        for (size_t i = 0; i < n; i++) printf("%-*s  %-7s  %s\n", (int)w, t[i].name, t[i].unit, t[i].doc);
+        int width = eeh_cli_width(stdout);
+        for (size_t i = 0; i < n; i++) {
+            printf("%-*s  %-7s  ", (int)w, t[i].name, t[i].unit);
+            eeh_cli_wrap(stdout, t[i].doc, (int)w + 11, (int)w + 11, width);
+        }
     }
     if (st == EEH_OK && fflush(stdout) != 0) st = eeh_fail(&err, EEH_E_IO, "cannot write to stdout");
     return st ? eeh_cli_error(&err) : EEH_EXIT_OK;

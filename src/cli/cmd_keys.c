@@ -62,9 +62,11 @@ int eeh_cmd_keys(int argc, char **argv)
     const eeh_param_alias *al = eeh_param_aliases(&na);
     const eeh_param_source *src = eeh_param_sources(&ns);
     printf("# every model parameter: [section] then  key = default  unit  allowed values\n"
-           "# (units SI; '1' = dimensionless, '-' = a name or a path; --set SECTION.KEY=VALUE)\n");
+           "# (units SI; '1' = dimensionless, '-' = a name or a path;\n"
+           "#  --set SECTION.KEY=VALUE)\n");
     const char *prev = "";
     size_t prev_len = 0;
+    int width = eeh_cli_width(stdout), col0 = 2 + wk + 3 + wv + 2 + wu + 2; /* "  key = default  unit  " */
     for (size_t i = 0; i < n; i++) {
         const char *dot = strchr(t[i].key, '.');
         size_t sl = dot ? (size_t)(dot - t[i].key) : 0;
@@ -76,22 +78,32 @@ int eeh_cmd_keys(int argc, char **argv)
         char buf[EEH_PATH_LEN + 16], range[512];
         eeh_params_format(&def, &t[i], buf, sizeof buf);
         eeh_param_range_text(&t[i], range, sizeof range);
-        printf("  %-*s = %-*s  %-*s  allowed %s\n", wk, dot ? dot + 1 : t[i].key, wv, buf[0] ? buf : "\"\"", wu,
-               t[i].unit, range);
-        printf("  %*s   %s\n", wk, "", t[i].doc);
+        printf("  %-*s = %-*s  %-*s  ", wk, dot ? dot + 1 : t[i].key, wv, buf[0] ? buf : "\"\"", wu, t[i].unit);
+        char allowed[600];
+        snprintf(allowed, sizeof allowed, "allowed %s", range);
+        eeh_cli_wrap(stdout, allowed, col0, col0 + 8, width);
+        printf("  %*s   ", wk, "");
+        eeh_cli_wrap(stdout, t[i].doc, wk + 5, wk + 5, width);
         /* its aliases: another name and unit, accepted wherever the key is */
         for (size_t a = 0; a < na; a++) {
             if (strcmp(al[a].target, t[i].key)) continue;
             const char *adot = strchr(al[a].key, '.');
             char v[64];
             snprintf(v, sizeof v, "%.10g", t[i].def * al[a].per_si);
-            printf("  %-*s = %-*s  %-*s  alias of %s: sets it to value / %g %s\n", wk, adot ? adot + 1 : al[a].key, wv,
-                   v, wu, al[a].unit, dot ? dot + 1 : t[i].key, al[a].per_si, t[i].unit);
-            printf("  %*s   %s\n", wk, "", al[a].doc);
+            printf("  %-*s = %-*s  %-*s  ", wk, adot ? adot + 1 : al[a].key, wv, v, wu, al[a].unit);
+            char what[200];
+            snprintf(what, sizeof what, "alias of %s: sets it to value / %g %s", dot ? dot + 1 : t[i].key, al[a].per_si,
+                     t[i].unit);
+            eeh_cli_wrap(stdout, what, col0, col0 + 2, width);
+            printf("  %*s   ", wk, "");
+            eeh_cli_wrap(stdout, al[a].doc, wk + 5, wk + 5, width);
         }
     }
     printf("\n# sources cited above\n");
-    for (size_t i = 0; i < ns; i++) printf("  %-16s %s\n", src[i].abbrev, src[i].meaning);
+    for (size_t i = 0; i < ns; i++) {
+        printf("  %-16s ", src[i].abbrev);
+        eeh_cli_wrap(stdout, src[i].meaning, 19, 19, width);
+    }
     if (fflush(stdout) != 0) {
         fprintf(stderr, "eeh: cannot write to stdout\n");
         return EEH_EXIT_RUNTIME;

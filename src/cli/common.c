@@ -62,6 +62,29 @@ int eeh_cli_width(FILE *fp)
     if (fd >= 0 && isatty(fd) && ioctl(fd, TIOCGWINSZ, &ws) == 0 && ws.ws_col >= 40) return ws.ws_col;
     return 80;
 }
+void eeh_cli_wrap(FILE *fp, const char *text, int col, int indent, int width)
+{
+    int c = col, fresh = 1;
+    for (const char *p = text ? text : ""; *p;) {
+        while (*p == ' ') p++;
+        size_t w = strcspn(p, " ");
+        if (!w) break;
+        int cols = 0; /* columns, not bytes: UTF-8 continuation bytes take none */
+        for (size_t k = 0; k < w; k++) cols += ((unsigned char)p[k] & 0xc0) != 0x80;
+        if (!fresh && c + 1 + cols > width) {
+            fprintf(fp, "\n%*s", indent, "");
+            c = indent;
+            fresh = 1;
+        }
+        if (!fresh) fputc(' ', fp), c++;
+        fwrite(p, 1, w, fp);
+        c += cols;
+        fresh = 0;
+        p += w;
+    }
+    fputc('\n', fp);
+}
+
 int eeh_cli_style(const char *cmd, const char *value, int *paper)
 {
     if (!strcmp(value, "paper") || !strcmp(value, "screen")) {

@@ -44,6 +44,33 @@ START_TEST(every_figure_listed)
 }
 END_TEST
 
+/* The widest line of text, in columns (UTF-8: continuation bytes take none). */
+static size_t max_columns(const char *t)
+{
+    size_t m = 0, c = 0;
+    for (const unsigned char *p = (const unsigned char *)t; *p; p++) {
+        if (*p == '\n') c = 0;
+        else if ((*p & 0xc0) != 0x80) c++;
+        if (c > m) m = c;
+    }
+    return m;
+}
+
+/* Issue 22: the tables fit 80 columns when stdout is not a terminal (they
+ * ran to 546); nothing is lost by the wrapping (every key, every figure
+ * still listed, checked by every_figure_listed and test_cli). */
+START_TEST(tables_fit_80_columns)
+{
+    const char *const cmds[] = {"keys", "figures", "problems"};
+    for (int k = 0; k < 3; k++) {
+        run_result r = run_eeh(EEH_SOURCE_DIR, NULL, cmds[k], (const char *)NULL);
+        ck_assert_int_eq(r.code, 0);
+        ck_assert_msg(max_columns(r.out) <= 80, "eeh %s: a line of %zu columns", cmds[k], max_columns(r.out));
+        run_free(&r);
+    }
+}
+END_TEST
+
 /* `eeh help help` is a question, not an error (issue 22): exit 0, the usage
  * of help on stdout, nothing on stderr; `eeh problems` lists the tree's
  * problems/ run from the source tree (one line each: name, description). */
@@ -72,6 +99,7 @@ int main(void)
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, every_figure_listed);
     tcase_add_test(tc, help_help_and_problems);
+    tcase_add_test(tc, tables_fit_80_columns);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }
