@@ -20,6 +20,8 @@
 #ifndef EEH_API_H
 #define EEH_API_H
 
+#include <stddef.h>
+
 #include "eeh/status.h"
 
 #ifdef __cplusplus

@@ -235,7 +235,7 @@ eeh_status eeh_problem_list(eeh_problem_list_fn fn, void *user, eeh_error *err)
             free(all);
             return eeh_fail(err, EEH_E_NOMEM, "out of memory listing %s", dirs[i]);
         }
-        qsort(all + first, n - first, sizeof *all, by_name);
+        if (n > first) qsort(all + first, n - first, sizeof *all, by_name); /* (all is NULL while empty) */
         /* a name an earlier directory has is shadowed (found there first) */
         size_t keep = first;
         for (size_t k = first; k < n; k++) {

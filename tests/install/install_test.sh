@@ -64,8 +64,8 @@ grep -q "^paper/fig10b_ei_peak " "$tmp/problems" || fail "eeh problems does not 
 # computation is deterministic, so equal to 1e-12 relative
 (cd "$tmp/run" && env -u EEH_PROBLEM_PATH "$prefix/bin/eeh" optimize fig10b_ei_peak --quiet) || fail "eeh optimize fig10b_ei_peak (installed, by name)"
 [ -f "$tmp/run/out/fig10b_ei_peak/report.json" ] || fail "eeh optimize fig10b_ei_peak wrote no out/fig10b_ei_peak/report.json"
-got=$(jq -r .optimum.objective "$tmp/run/out/fig10b_ei_peak/report.json")
-want=$(jq -r .optimum.objective "$src/results/default/report.json")
+got=$(jq -r .optimum.objective.value "$tmp/run/out/fig10b_ei_peak/report.json")
+want=$(jq -r .optimum.objective.value "$src/results/default/report.json")
 awk -v g="$got" -v w="$want" 'BEGIN { d = g - w; if (d < 0) d = -d; exit !(d <= 1e-12 * w) }' ||
   fail "installed fig10b_ei_peak: PAF $got, the committed results/default/report.json $want"
 # ./problems comes first, then EEH_PROBLEM_PATH replaces the installed directory
