@@ -122,9 +122,11 @@ typedef struct eeh_cli_problem {
     const char *file;    /* NULL = built-in default */
     const char **sets;   /* "--set" values in order (argv pointers) */
     size_t n_sets;
+    int dashdash;        /* "--" seen: every later argument is the PROBLEM (GNU: the end of the options) */
 } eeh_cli_problem;
 
-/* Handle argv[*i] if it is --set or a positional PROBLEM: 1 = consumed,
+/* Handle argv[*i] if it is --set, "--" (the end of the options: what
+ * follows is PROBLEM, even if it starts with '-') or a positional PROBLEM: 1 = consumed,
  * 0 = not ours, -1 = error (message printed, exit EEH_EXIT_INPUT). */
 int eeh_cli_problem_arg(eeh_cli_problem *po, const char *cmd, int argc, char **argv, int *i);
 void eeh_cli_problem_free(eeh_cli_problem *po);

@@ -132,7 +132,8 @@ void eeh_cli_print_usage(FILE *fp, const char *cmd)
 int eeh_cli_problem_arg(eeh_cli_problem *po, const char *cmd, int argc, char **argv, int *i)
 {
     const char *v;
-    int r = eeh_cli_value(argc, argv, i, "--set", &v);
+    if (!po->dashdash && strcmp(argv[*i], "--") == 0) return po->dashdash = 1;
+    int r = po->dashdash ? 0 : eeh_cli_value(argc, argv, i, "--set", &v);
     if (r < 0) return -1;
     if (r > 0) {
         const char **s = realloc(po->sets, (po->n_sets + 1) * sizeof *s);
@@ -144,7 +145,7 @@ int eeh_cli_problem_arg(eeh_cli_problem *po, const char *cmd, int argc, char **a
         po->sets[po->n_sets++] = v;
         return 1;
     }
-    if (argv[*i][0] == '-' && argv[*i][1] != '\0') return 0;
+    if (!po->dashdash && argv[*i][0] == '-' && argv[*i][1] != '\0') return 0;
     if (po->file) {
         eeh_cli_usage_error(cmd, "more than one problem file ('%s' and '%s')", po->file, argv[*i]);
         return -1;

@@ -71,6 +71,32 @@ START_TEST(tables_fit_80_columns)
 }
 END_TEST
 
+/* GNU's "--" ends the options (issue 22: `eeh simulate --` was refused):
+ * what follows is the PROBLEM, even a file whose name starts with '-'. */
+START_TEST(double_dash_ends_the_options)
+{
+    const char *dir = tmp_path("dashdash");
+    char cmd[16600];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s' && cp '%s/tests/problems/tiny.ini' '%s/-tiny.ini'", dir, dir,
+             EEH_SOURCE_DIR, dir);
+    ck_assert_int_eq(system(cmd), 0);
+    run_result r = run_eeh(dir, NULL, "simulate", "--quiet", "--out", "o1", "--", "-tiny.ini", (const char *)NULL);
+    ck_assert_msg(r.code == 0, "%s", r.err);
+    run_free(&r);
+    r = run_eeh(dir, NULL, "modes", "--", "-tiny.ini", (const char *)NULL);
+    ck_assert_msg(r.code == 0, "%s", r.err);
+    run_free(&r);
+    r = run_eeh(dir, NULL, "simulate", "-tiny.ini", (const char *)NULL); /* without "--": an option */
+    ck_assert_int_eq(r.code, 2);
+    run_free(&r);
+    /* a second PROBLEM after "--" is still refused */
+    r = run_eeh(dir, NULL, "simulate", "--", "-tiny.ini", "--plot", (const char *)NULL);
+    ck_assert_int_eq(r.code, 2);
+    one_line_error(&r, "more than one problem file ('-tiny.ini' and '--plot')");
+    run_free(&r);
+}
+END_TEST
+
 /* `eeh help help` is a question, not an error (issue 22): exit 0, the usage
  * of help on stdout, nothing on stderr; `eeh problems` lists the tree's
  * problems/ run from the source tree (one line each: name, description). */
@@ -100,6 +126,7 @@ int main(void)
     tcase_add_test(tc, every_figure_listed);
     tcase_add_test(tc, help_help_and_problems);
     tcase_add_test(tc, tables_fit_80_columns);
+    tcase_add_test(tc, double_dash_ends_the_options);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }
