@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <pthread.h>
 #include <ftw.h>
+#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -43,7 +44,17 @@ struct eeh_case {
     pthread_mutex_t mu;
     int busy;    /* a call is using the case */
     int closing; /* eeh_case_close came while busy: the running call frees the case */
+    eeh_watch_fn watch;          /* eeh_case_watch */
+    void *watch_user;
 };
+
+void eeh_case_watch(eeh_case *c, eeh_watch_fn fn, void *user)
+{
+    pthread_mutex_lock(&c->mu); /* a running study read its watch when it began */
+    c->watch = fn;
+    c->watch_user = user;
+    pthread_mutex_unlock(&c->mu);
+}
 
 void eeh_case_interrupt(eeh_case *c)
 {
@@ -119,6 +130,26 @@ void eeh_case_close(eeh_case *c)
     if (!busy) case_free(c);
 }
 
+/* A message of the command line's --set path in the library's terms: no
+ * "--set " in front ("KEY=VALUE: ..."), the registry named by the function
+ * that lists it instead of the command `eeh keys`. */
+static void library_terms(eeh_error *err)
+{
+    if (!err) return;
+    char *m = err->msg;
+    if (!strncmp(m, "--set ", 6)) memmove(m, m + 6, strlen(m + 6) + 1);
+    static const char *const cmd[] = {"(run `eeh keys` for the list)", "(see `eeh keys`)"};
+    const char *lib = "(eeh_keys_json lists the keys)";
+    for (size_t k = 0; k < sizeof cmd / sizeof cmd[0]; k++) {
+        char *p = strstr(m, cmd[k]);
+        if (!p) continue;
+        size_t tail = strlen(p + strlen(cmd[k]));
+        if ((size_t)(p - m) + strlen(lib) + tail >= sizeof err->msg) continue;
+        memmove(p + strlen(lib), p + strlen(cmd[k]), tail + 1);
+        memcpy(p, lib, strlen(lib));
+    }
+}
+
 /* Apply "key=value" to the simulation's parameters (eeh_problem_set: the
  * `--set` path) and remember it for studies. */
 static eeh_status case_assign(eeh_case *c, const char *key, const char *value, eeh_error *err)
@@ -134,6 +165,7 @@ static eeh_status case_assign(eeh_case *c, const char *key, const char *value, e
     }
     const eeh_param_info *in = eeh_param_find(key); /* NULL: eeh_problem_set refuses it */
     eeh_status st = eeh_problem_set(&c->pb, a, err);
+    if (st) library_terms(err);
     if (st == EEH_OK && c->n_sets == c->cap_sets) {
         size_t cap = c->cap_sets ? 2 * c->cap_sets : 8;
         char **s = realloc(c->sets, cap * sizeof *s);
@@ -210,6 +242,7 @@ eeh_status eeh_case_get_number(const eeh_case *c, const char *key, double *value
     if (st) return st;
     st = eeh_params_get_number(&c->pb.params, key, value, err);
     case_leave(c);
+    if (st) library_terms(err);
     return st;
 }
 
@@ -217,7 +250,7 @@ eeh_status eeh_case_get(const eeh_case *c, const char *key, char **value, eeh_er
 {
     *value = NULL;
     const eeh_param_info *in = key ? eeh_param_find(key) : NULL;
-    if (!in) return eeh_fail(err, EEH_E_INPUT, "unknown key '%s' (see `eeh keys`)", key ? key : "(null)");
+    if (!in) return eeh_fail(err, EEH_E_INPUT, "unknown key '%s' (eeh_keys_json lists the keys)", key ? key : "(null)");
     eeh_status st = case_enter(c, err);
     if (st) return st;
     char buf[EEH_PATH_LEN + 32];
@@ -280,6 +313,26 @@ static eeh_status write_run(const char *dir, const eeh_trace *tr, const json_t *
 
 static eeh_status case_simulate(eeh_case *c, const char *out_dir, char **json, eeh_error *err);
 
+/* The simulation of the case with its companion runs: the summary in *s,
+ * the trace in *tr if tr is not NULL. */
+static eeh_status case_run(eeh_case *c, eeh_trace *tr, eeh_summary *s, eeh_error *err)
+{
+    eeh_summary_clear(s);
+    eeh_status st = eeh_params_check(&c->pb.params, err);
+    if (st) return st;
+    eeh_evaluator *ev = NULL;
+    st = eeh_evaluator_create(&ev, err);
+    if (st == EEH_OK) st = eeh_evaluate(ev, &c->pb.params, tr, s, err);
+    eeh_evaluator_destroy(ev);
+    return st;
+}
+
+static json_t *case_summary_json(const eeh_case *c, const eeh_summary *s)
+{
+    eeh_report_info info = {c->pb.name, c->pb.path, eeh_problem_estimate_note(&c->pb)};
+    return eeh_summary_json(&c->pb.params, s, &info);
+}
+
 eeh_status eeh_case_simulate(eeh_case *c, const char *out_dir, char **json, eeh_error *err)
 {
     *json = NULL;
@@ -292,21 +345,12 @@ eeh_status eeh_case_simulate(eeh_case *c, const char *out_dir, char **json, eeh_
 
 static eeh_status case_simulate(eeh_case *c, const char *out_dir, char **json, eeh_error *err)
 {
-    eeh_status st = eeh_params_check(&c->pb.params, err);
-    if (st) return st;
     eeh_trace tr = {0};
     eeh_summary s;
-    eeh_summary_clear(&s);
-    eeh_evaluator *ev = NULL;
-    st = eeh_evaluator_create(&ev, err);
-    if (st == EEH_OK) st = eeh_evaluate(ev, &c->pb.params, out_dir ? &tr : NULL, &s, err);
-    eeh_evaluator_destroy(ev);
+    eeh_status st = case_run(c, out_dir ? &tr : NULL, &s, err);
     json_t *doc = NULL;
-    if (st == EEH_OK) {
-        eeh_report_info info = {c->pb.name, c->pb.path};
-        if (!(doc = eeh_summary_json(&c->pb.params, &s, &info)))
-            st = eeh_fail(err, EEH_E_NOMEM, "out of memory building the summary");
-    }
+    if (st == EEH_OK && !(doc = case_summary_json(c, &s)))
+        st = eeh_fail(err, EEH_E_NOMEM, "out of memory building the summary");
     if (st == EEH_OK && out_dir) st = write_run(out_dir, &tr, doc, err);
     eeh_trace_free(&tr);
     if (st) {
@@ -371,6 +415,23 @@ static eeh_status case_study_load(const eeh_case *c, eeh_study *st, eeh_error *e
 static eeh_status case_study(eeh_case *c, const char *command, const char *out_dir, int resume, char **json,
                              eeh_error *err);
 
+/* The calibration of the case (eeh_calibration_load: the file's [target]
+ * sections), with the case's assignments, as `eeh calibrate --set`. */
+static eeh_status case_calibration_load(const eeh_case *c, eeh_calibration **cal, eeh_error *err)
+{
+    eeh_status s = eeh_calibration_load(cal, c->path, err);
+    for (size_t i = 0; s == EEH_OK && i < c->n_sets; i++) s = eeh_calibration_set(*cal, c->sets[i], err);
+    if (s == EEH_OK && c->n_sets) s = eeh_calibration_check_base(*cal, err);
+    return s;
+}
+
+/* Every study kind of the command line, with the report it writes (one table). */
+static const struct {
+    const char *command, *doc;
+} study_kinds[] = {
+    {"optimize", "report.json"}, {"scan", "scan.json"}, {"pareto", "pareto.json"}, {"calibrate", "calibration.json"}};
+#define N_STUDY_KINDS (sizeof study_kinds / sizeof study_kinds[0])
+
 eeh_status eeh_case_study(eeh_case *c, const char *command, const char *out_dir, int resume, char **json,
                           eeh_error *err)
 {
@@ -385,16 +446,21 @@ eeh_status eeh_case_study(eeh_case *c, const char *command, const char *out_dir,
 static eeh_status case_study(eeh_case *c, const char *command, const char *out_dir, int resume, char **json,
                              eeh_error *err)
 {
-    const char *doc = !command                        ? NULL
-                      : strcmp(command, "optimize") == 0 ? "report.json"
-                      : strcmp(command, "scan") == 0     ? "scan.json"
-                      : strcmp(command, "pareto") == 0   ? "pareto.json"
-                                                          : NULL;
-    if (!doc)
-        return eeh_fail(err, EEH_E_INPUT, "study '%s': one of optimize, scan, pareto", command ? command : "(null)");
+    size_t kind = 0;
+    while (command && kind < N_STUDY_KINDS && strcmp(command, study_kinds[kind].command)) kind++;
+    if (!command || kind == N_STUDY_KINDS)
+        return eeh_fail(err, EEH_E_INPUT, "study '%s': one of optimize, scan, pareto, calibrate",
+                        command ? command : "(null)");
+    const char *doc = study_kinds[kind].doc;
+    int calibrate = kind == 3;
+    /* as the command line: only optimize has a built-in problem (Fig. 10b) */
+    if (kind && !c->path)
+        return eeh_fail(err, EEH_E_INPUT, "study '%s' needs a problem file (the built-in problem is the optimisation "
+                                          "of Fig. 10b; open the case with a file that has the study's sections)", command);
     eeh_study *st = malloc(sizeof *st);
     if (!st) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
-    eeh_status s = case_study_load(c, st, err);
+    eeh_calibration *cal = NULL;
+    eeh_status s = calibrate ? case_calibration_load(c, &cal, err) : case_study_load(c, st, err);
     char tmp[EEH_IO_PATH_MAX] = "";
     if (s == EEH_OK && !out_dir) {
         const char *t = getenv("TMPDIR");
@@ -415,18 +481,28 @@ static eeh_status case_study(eeh_case *c, const char *command, const char *out_d
         o.stop = &c->stop;
         o.sets = (const char *const *)c->sets; /* the report's problem.set: `eeh check` re-applies them */
         o.n_sets = c->n_sets;
-        s = command[0] == 'o' ? eeh_study_optimize(st, &o, &r, err)
-            : command[0] == 's' ? eeh_study_scan(st, &o, &r, err)
-                                : eeh_study_pareto(st, &o, &r, err);
-        /* optimize and scan write no report without a design evaluated (a
-         * stop before the first): out_dir may hold an earlier run's, which
-         * is not this run's result */
-        if (s == EEH_OK && !r.found && command[0] != 'p')
-            s = r.interrupted ? eeh_fail(err, EEH_E_INTERRUPTED, "%s interrupted before any design was evaluated: no report",
-                                         command)
-                              : eeh_fail(err, EEH_E_SOLVER, "%s: no design evaluated: no report", command);
-        eeh_study_result_free(&r);
+        o.watch = c->watch;
+        o.watch_user = c->watch_user;
+        if (calibrate) {
+            eeh_calibration_result *cr = calloc(1, sizeof *cr);
+            s = cr ? eeh_study_calibrate(cal, &o, cr, err) : eeh_fail(err, EEH_E_NOMEM, "out of memory");
+            if (cr) eeh_calibration_result_free(cr);
+            free(cr);
+        } else {
+            s = kind == 0 ? eeh_study_optimize(st, &o, &r, err)
+                : kind == 1 ? eeh_study_scan(st, &o, &r, err)
+                            : eeh_study_pareto(st, &o, &r, err);
+            /* optimize and scan write no report without a design evaluated (a
+             * stop before the first): out_dir may hold an earlier run's, which
+             * is not this run's result */
+            if (s == EEH_OK && !r.found && kind != 2)
+                s = r.interrupted ? eeh_fail(err, EEH_E_INTERRUPTED,
+                                             "%s interrupted before any design was evaluated: no report", command)
+                                  : eeh_fail(err, EEH_E_SOLVER, "%s: no design evaluated: no report", command);
+            eeh_study_result_free(&r);
+        }
     }
+    eeh_calibration_free(cal);
     char path[EEH_IO_PATH_MAX];
     if (s == EEH_OK && (s = join(path, sizeof path, out_dir, doc, err)) == EEH_OK) s = read_text(path, json, err);
     c->stop = 0; /* cleared when the study returns (an interrupt just before it began still counts) */
@@ -447,4 +523,120 @@ char *eeh_figures_json(void)
     char *out = NULL;
     eeh_error err;
     return dump(eeh_figures_doc(), &out, &err) == EEH_OK ? out : NULL;
+}
+
+char *eeh_find_problem(const char *name)
+{
+    char path[EEH_PATH_LEN];
+    return name && eeh_problem_find(name, path, sizeof path) ? strdup(path) : NULL;
+}
+
+char *eeh_problems_json(void)
+{
+    char *out = NULL;
+    eeh_error err;
+    return dump(eeh_problems_doc(), &out, &err) == EEH_OK ? out : NULL;
+}
+
+/* ---- results as values ---- */
+
+struct eeh_result {
+    eeh_summary s;
+    eeh_trace tr;
+    json_t *doc; /* the summary document (its "estimate", "warnings") */
+};
+
+eeh_status eeh_case_run(eeh_case *c, eeh_result **out, eeh_error *err)
+{
+    *out = NULL;
+    eeh_result *r = calloc(1, sizeof *r);
+    if (!r) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    eeh_status st = case_enter(c, err);
+    if (st == EEH_OK) {
+        st = case_run(c, &r->tr, &r->s, err);
+        if (st == EEH_OK && !(r->doc = case_summary_json(c, &r->s)))
+            st = eeh_fail(err, EEH_E_NOMEM, "out of memory building the summary");
+        case_leave(c);
+    }
+    if (st) {
+        eeh_result_free(r);
+        return st;
+    }
+    *out = r;
+    return EEH_OK;
+}
+
+void eeh_result_free(eeh_result *r)
+{
+    if (!r) return;
+    eeh_trace_free(&r->tr);
+    json_decref(r->doc);
+    free(r);
+}
+
+eeh_status eeh_result_number(const eeh_result *r, const char *figure, double *value, eeh_error *err)
+{
+    *value = NAN;
+    if (!figure) return eeh_fail(err, EEH_E_INPUT, "no figure name (eeh_figures_json lists them)");
+    eeh_status st = eeh_summary_get(&r->s, figure, value, err);
+    if (st) eeh_fail(err, st, "unknown summary figure '%s' (eeh_figures_json lists them)", figure);
+    return st;
+}
+
+const char *eeh_result_unit(const eeh_result *r, const char *figure)
+{
+    (void)r;
+    size_t n;
+    const eeh_summary_info *t = eeh_summary_table(&n);
+    for (size_t i = 0; figure && i < n; i++)
+        if (!strcmp(t[i].name, figure)) return t[i].unit;
+    return NULL;
+}
+
+int eeh_result_valid(const eeh_result *r) { return eeh_summary_valid(&r->s); }
+
+size_t eeh_result_n_warnings(const eeh_result *r) { return json_array_size(json_object_get(r->doc, "warnings")); }
+
+const char *eeh_result_warning(const eeh_result *r, size_t i)
+{
+    return json_string_value(json_array_get(json_object_get(r->doc, "warnings"), i));
+}
+
+const char *eeh_result_estimate(const eeh_result *r) { return json_string_value(json_object_get(r->doc, "estimate")); }
+
+void eeh_result_window(const eeh_result *r, double *t0, double *t1)
+{
+    *t0 = r->s.window_start;
+    *t1 = r->s.window_end;
+}
+
+size_t eeh_result_n_channels(const eeh_result *r) { return r->tr.n_channels; }
+size_t eeh_result_n_samples(const eeh_result *r) { return r->tr.n_samples; }
+
+const char *eeh_result_channel_name(const eeh_result *r, size_t c)
+{
+    return c < r->tr.n_channels ? r->tr.names[c] : NULL;
+}
+
+const char *eeh_result_channel_unit(const eeh_result *r, size_t c)
+{
+    return c < r->tr.n_channels ? r->tr.units[c] : NULL;
+}
+
+int eeh_result_channel_index(const eeh_result *r, const char *name)
+{
+    return name ? eeh_trace_channel(&r->tr, name) : -1;
+}
+
+size_t eeh_result_channel_copy(const eeh_result *r, size_t c, double *buf, size_t n)
+{
+    if (c >= r->tr.n_channels || !buf) return 0;
+    size_t k = n < r->tr.n_samples ? n : r->tr.n_samples;
+    for (size_t i = 0; i < k; i++) buf[i] = eeh_trace_at(&r->tr, i, (int)c);
+    return k;
+}
+
+eeh_status eeh_result_json(const eeh_result *r, char **json, eeh_error *err)
+{
+    return dump(json_incref(r->doc), json, err);
 }

@@ -42,7 +42,8 @@ int eeh_cmd_keys(int argc, char **argv);
 int eeh_cmd_figures(int argc, char **argv);
 int eeh_cmd_modes(int argc, char **argv);
 int eeh_cmd_irregularity(int argc, char **argv);
-extern const char eeh_usage_figures[];
+int eeh_cmd_problems(int argc, char **argv);
+extern const char eeh_usage_figures[], eeh_usage_problems[];
 extern const char eeh_usage_simulate[], eeh_usage_keys[], eeh_usage_modes[], eeh_usage_irregularity[];
 
 /* --- helpers (common.c) --- */
@@ -65,6 +66,17 @@ int eeh_cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((fo
 int eeh_cli_value(int argc, char **argv, int *i, const char *name, const char **value);
 /* 1 if argv[i] is exactly the flag name. */
 int eeh_cli_flag(const char *arg, const char *name);
+/* The width to format text for on fp: the terminal's columns when fp is a
+ * terminal, else 80. */
+int eeh_cli_width(FILE *fp);
+/* `--style paper|screen` of the plots: *paper = 1 or 0, returns 1; else
+ * prints the usage error and returns -1. */
+int eeh_cli_style(const char *cmd, const char *value, int *paper);
+/* Print text (words separated by blanks) on fp from column col (the
+ * caller has already printed col columns of this line), wrapped before
+ * column width, each continuation line indented by indent spaces; ends
+ * the line. A word longer than a line is printed whole. */
+void eeh_cli_wrap(FILE *fp, const char *text, int col, int indent, int width);
 /* 1 if arg is -h or --help. */
 int eeh_cli_is_help(const char *arg);
 /* The working output folder of a command when --out is not given:
@@ -116,9 +128,11 @@ typedef struct eeh_cli_problem {
     const char *file;    /* NULL = built-in default */
     const char **sets;   /* "--set" values in order (argv pointers) */
     size_t n_sets;
+    int dashdash;        /* "--" seen: every later argument is the PROBLEM (GNU: the end of the options) */
 } eeh_cli_problem;
 
-/* Handle argv[*i] if it is --set or a positional PROBLEM: 1 = consumed,
+/* Handle argv[*i] if it is --set, "--" (the end of the options: what
+ * follows is PROBLEM, even if it starts with '-') or a positional PROBLEM: 1 = consumed,
  * 0 = not ours, -1 = error (message printed, exit EEH_EXIT_INPUT). */
 int eeh_cli_problem_arg(eeh_cli_problem *po, const char *cmd, int argc, char **argv, int *i);
 void eeh_cli_problem_free(eeh_cli_problem *po);

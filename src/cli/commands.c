@@ -15,8 +15,10 @@
     "                        after the file; not a design variable; see `eeh keys`)\n"                       \
     "  -j N, --jobs N        worker threads (default [study] threads); the results do not depend on it\n"   \
     "  --progress            progress as log lines on stderr every 5 s (also when it is not a terminal)\n" \
-    "  --format png|svg|pdf  format of the plots (default png)\n"
-#define STUDY_SYNOPSIS "[--out DIR] [--resume] [--quiet] [--set K=V]... [-j N] [--progress] [--format F]"
+    "  --format png|svg|pdf  format of the plots (default png)\n"                                              \
+    "  --style paper|screen  plots for a paper: one journal column (3.5 in), 8 pt, greyscale-safe\n"        \
+    "                        lines (best with --format pdf or svg); default screen\n"
+#define STUDY_SYNOPSIS "[--out DIR] [--resume] [--quiet] [--set K=V]... [-j N] [--progress] [--format F] [--style S]"
 
 static const char usage_optimize[] =
     "eeh optimize [PROBLEM] " STUDY_SYNOPSIS "\n"
@@ -48,6 +50,8 @@ const eeh_cli_command eeh_cli_commands[] = {
     {"keys", eeh_cmd_keys, "list every parameter key: unit, default, allowed range, meaning", eeh_usage_keys},
     {"figures", eeh_cmd_figures, "list every summary figure: unit and meaning (what [objective] accepts)",
      eeh_usage_figures},
+    {"problems", eeh_cmd_problems, "list the problems found by name (./problems, the installed ones)",
+     eeh_usage_problems},
     {"modes", eeh_cmd_modes, "natural frequencies of vehicle, track and lever, and the excitation frequencies",
      eeh_usage_modes},
     {"irregularity", eeh_cmd_irregularity, "generate and inspect the track irregularity of a problem",

@@ -3,6 +3,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/ioctl.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -54,6 +55,45 @@ int eeh_cli_usage_error(const char *cmd, const char *fmt, ...)
 }
 
 int eeh_cli_flag(const char *arg, const char *name) { return strcmp(arg, name) == 0; }
+int eeh_cli_width(FILE *fp)
+{
+    struct winsize ws;
+    int fd = fileno(fp);
+    if (fd >= 0 && isatty(fd) && ioctl(fd, TIOCGWINSZ, &ws) == 0 && ws.ws_col >= 40) return ws.ws_col;
+    return 80;
+}
+void eeh_cli_wrap(FILE *fp, const char *text, int col, int indent, int width)
+{
+    int c = col, fresh = 1;
+    for (const char *p = text ? text : ""; *p;) {
+        while (*p == ' ') p++;
+        size_t w = strcspn(p, " ");
+        if (!w) break;
+        int cols = 0; /* columns, not bytes: UTF-8 continuation bytes take none */
+        for (size_t k = 0; k < w; k++) cols += ((unsigned char)p[k] & 0xc0) != 0x80;
+        if (!fresh && c + 1 + cols > width) {
+            fprintf(fp, "\n%*s", indent, "");
+            c = indent;
+            fresh = 1;
+        }
+        if (!fresh) fputc(' ', fp), c++;
+        fwrite(p, 1, w, fp);
+        c += cols;
+        fresh = 0;
+        p += w;
+    }
+    fputc('\n', fp);
+}
+
+int eeh_cli_style(const char *cmd, const char *value, int *paper)
+{
+    if (!strcmp(value, "paper") || !strcmp(value, "screen")) {
+        *paper = !strcmp(value, "paper");
+        return 1;
+    }
+    eeh_cli_usage_error(cmd, "--style %s: allowed paper, screen", value);
+    return -1;
+}
 int eeh_cli_is_help(const char *arg) { return strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0; }
 
 int eeh_cli_value(int argc, char **argv, int *i, const char *name, const char **value)
@@ -92,7 +132,8 @@ void eeh_cli_print_usage(FILE *fp, const char *cmd)
 int eeh_cli_problem_arg(eeh_cli_problem *po, const char *cmd, int argc, char **argv, int *i)
 {
     const char *v;
-    int r = eeh_cli_value(argc, argv, i, "--set", &v);
+    if (!po->dashdash && strcmp(argv[*i], "--") == 0) return po->dashdash = 1;
+    int r = po->dashdash ? 0 : eeh_cli_value(argc, argv, i, "--set", &v);
     if (r < 0) return -1;
     if (r > 0) {
         const char **s = realloc(po->sets, (po->n_sets + 1) * sizeof *s);
@@ -104,7 +145,7 @@ int eeh_cli_problem_arg(eeh_cli_problem *po, const char *cmd, int argc, char **a
         po->sets[po->n_sets++] = v;
         return 1;
     }
-    if (argv[*i][0] == '-' && argv[*i][1] != '\0') return 0;
+    if (!po->dashdash && argv[*i][0] == '-' && argv[*i][1] != '\0') return 0;
     if (po->file) {
         eeh_cli_usage_error(cmd, "more than one problem file ('%s' and '%s')", po->file, argv[*i]);
         return -1;

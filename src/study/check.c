@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "study/internal.h"
 
@@ -59,10 +60,18 @@ uint64_t study_problem_hash(const void *data, size_t n, const char *parameter_se
     return text ? eeh_fnv1a64(text, len, h) : h;
 }
 
-eeh_status eeh_study_load(eeh_study *st, const char *path, eeh_error *err)
+eeh_status eeh_study_load(eeh_study *st, const char *name, eeh_error *err)
 {
+    char found[EEH_PATH_LEN];
+    const char *path = name;
+    if (name && strlen(name) < sizeof found) { /* a name: problems/NAME.ini, the installed ones */
+        eeh_problem_find(name, found, sizeof found);
+        path = found;
+    }
     eeh_problem pb;
     eeh_problem_init(&pb);
+    /* not found: eeh_problem_read says so, as for the model commands */
+    if (path && eeh_problem_is_name(name) && access(path, F_OK) != 0) return eeh_problem_read(&pb, name, err);
     eeh_status s = EEH_OK;
     uint64_t h = 0;
     if (path) {

@@ -196,7 +196,12 @@ START_TEST(study_with_and_without_a_directory)
     ck_assert_uint_eq(entries(tmp), 0);
 
     text = NULL;
+    /* calibrate is a study kind (issue 22): refused here only because the
+     * problem has no [target] (see calibrate_by_the_api) */
     ck_assert_int_eq(eeh_case_study(c, "calibrate", NULL, 0, &text, &err), EEH_E_INPUT);
+    ck_assert_msg(strstr(err.msg, "no target") != NULL, "%s", err.msg);
+    ck_assert_int_eq(eeh_case_study(c, "tolerance", NULL, 0, &text, &err), EEH_E_INPUT);
+    ck_assert_str_eq(err.msg, "study 'tolerance': one of optimize, scan, pareto, calibrate");
     ck_assert_int_eq(eeh_case_study(c, NULL, NULL, 0, &text, &err), EEH_E_INPUT);
     ck_assert_ptr_null(text);
     json_decref(r1);
@@ -266,6 +271,190 @@ START_TEST(interrupt_from_another_thread)
     ck_assert(json_is_false(json_object_get(r, "interrupted")));
     json_decref(r);
     eeh_case_close(c);
+}
+END_TEST
+
+/* Issue 22: a C caller reads a run's figures and trace without JSON.
+ * Reference: the same run's summary document (eeh_case_simulate) and its
+ * trace.csv, which print the same doubles (%.17g in JSON, %.9g in the CSV:
+ * equal to 1e-8 relative). */
+START_TEST(results_as_values)
+{
+    const char *dir = tmp_path("result");
+    remove_tree(dir);
+    eeh_error err = {0};
+    eeh_case *c = NULL;
+    ck_assert_int_eq(eeh_case_open(&c, EEH_SOURCE_DIR "/tests/problems/tiny.ini", &err), EEH_OK);
+    eeh_result *r = NULL;
+    ck_assert_msg(eeh_case_run(c, &r, &err) == EEH_OK, "%s", err.msg);
+    char *text = NULL;
+    ck_assert_int_eq(eeh_case_simulate(c, dir, &text, &err), EEH_OK);
+    json_t *doc = parse(text), *summary = json_object_get(doc, "summary"), *units = json_object_get(doc, "units");
+    size_t n;
+    const eeh_summary_info *t = eeh_summary_table(&n);
+    for (size_t i = 0; i < n; i++) {
+        double v;
+        ck_assert_int_eq(eeh_result_number(r, t[i].name, &v, &err), EEH_OK);
+        json_t *j = json_object_get(summary, t[i].name);
+        if (!strcmp(t[i].name, "wall_time")) continue; /* the one figure two runs do not share */
+        if (json_is_null(j)) ck_assert_msg(isnan(v), "%s: %g, null in the document", t[i].name, v);
+        else ck_assert_msg(v == json_number_value(j), "%s: %.17g vs %.17g", t[i].name, v, json_number_value(j));
+        ck_assert_str_eq(eeh_result_unit(r, t[i].name), json_string_value(json_object_get(units, t[i].name)));
+    }
+    double v = 0;
+    ck_assert_int_eq(eeh_result_number(r, "pafx", &v, &err), EEH_E_INPUT);
+    ck_assert(isnan(v));
+    ck_assert_msg(strstr(err.msg, "'pafx'") && strstr(err.msg, "eeh_figures_json"), "%s", err.msg);
+    ck_assert_ptr_null(eeh_result_unit(r, "pafx"));
+    ck_assert_int_eq(eeh_result_valid(r), json_is_true(json_object_get(doc, "valid")));
+    ck_assert_uint_eq(eeh_result_n_warnings(r), json_array_size(json_object_get(doc, "warnings")));
+    ck_assert_ptr_null(eeh_result_warning(r, eeh_result_n_warnings(r)));
+    ck_assert_ptr_null(eeh_result_estimate(r)); /* tiny.ini is two-way */
+    double t0, t1;
+    eeh_result_window(r, &t0, &t1);
+    ck_assert(t0 == json_number_value(json_array_get(json_object_get(doc, "window"), 0)));
+    ck_assert(t1 == json_number_value(json_array_get(json_object_get(doc, "window"), 1)));
+    char *again = NULL;
+    ck_assert_int_eq(eeh_result_json(r, &again, &err), EEH_OK);
+    json_t *d2 = parse(again);
+    json_object_del(json_object_get(d2, "summary"), "wall_time");
+    json_object_del(summary, "wall_time");
+    ck_assert(json_equal(d2, doc)); /* the same document as eeh_case_simulate's */
+    json_decref(d2);
+    /* the trace: as trace.csv has it */
+    char path[4400];
+    snprintf(path, sizeof path, "%s/trace.csv", dir);
+    char *csv = read_text(path);
+    ck_assert_ptr_nonnull(csv);
+    size_t rows = 0;
+    for (const char *p = csv; *p; p++) rows += *p == '\n';
+    ck_assert_uint_eq(eeh_result_n_samples(r), rows - 1); /* less the header */
+    ck_assert_str_eq(eeh_result_channel_name(r, 0), "t");
+    ck_assert_str_eq(eeh_result_channel_unit(r, 0), "s");
+    ck_assert_ptr_null(eeh_result_channel_name(r, eeh_result_n_channels(r)));
+    int k = eeh_result_channel_index(r, "F_w1");
+    ck_assert_int_gt(k, 0);
+    ck_assert_int_eq(eeh_result_channel_index(r, "no_such"), -1);
+    ck_assert_str_eq(eeh_result_channel_unit(r, (size_t)k), "N");
+    size_t ns = eeh_result_n_samples(r);
+    double *f = malloc(ns * sizeof *f);
+    ck_assert_uint_eq(eeh_result_channel_copy(r, (size_t)k, f, ns), ns);
+    /* the last row of trace.csv, column k */
+    const char *last = csv + strlen(csv) - 1;
+    while (last > csv && last[-1] != '\n') last--;
+    for (int col = 0; col < k; col++) last = strchr(last, ',') + 1;
+    double want = strtod(last, NULL);
+    ck_assert_msg(fabs(f[ns - 1] - want) <= 1e-8 * fabs(want), "%.17g vs %.17g", f[ns - 1], want);
+    free(f);
+    free(csv);
+    json_decref(doc);
+    eeh_result_free(r);
+    /* library terms, not the command line's: no "--set", no `eeh keys` */
+    ck_assert_int_eq(eeh_case_set(c, "lever.EIx", "1", &err), EEH_E_INPUT);
+    ck_assert_msg(!strncmp(err.msg, "lever.EIx=1: ", 13) && strstr(err.msg, "eeh_keys_json") && !strstr(err.msg, "--set") &&
+                      !strstr(err.msg, "eeh keys"), "%s", err.msg);
+    ck_assert_int_eq(eeh_case_get_number(c, "lever.EIx", &v, &err), EEH_E_INPUT);
+    ck_assert_msg(strstr(err.msg, "eeh_keys_json") && !strstr(err.msg, "eeh keys"), "%s", err.msg);
+    eeh_case_close(c);
+    remove_tree(dir);
+}
+END_TEST
+
+/* eeh_case_watch: the callback sees the designs done rising (a count that
+ * only grows, up to the report's evaluation count) and a best that
+ * never gets worse (minimised Rastrigin: non-increasing, ending at the
+ * report's optimum exactly); a non-zero return stops the study after that
+ * design with an "interrupted" best-so-far report. */
+typedef struct watch_log {
+    long calls, last, stop_at;
+    double best;
+    int ordered, monotone;
+} watch_log;
+
+static int watcher(void *user, long designs, double best)
+{
+    watch_log *w = user;
+    w->calls++;
+    if (designs <= w->last) w->ordered = 0; /* a batch may finish several designs at once */
+    w->last = designs;
+    if (!isnan(best) && !isnan(w->best) && best > w->best) w->monotone = 0;
+    if (!isnan(best)) w->best = best;
+    return w->stop_at > 0 && designs >= w->stop_at;
+}
+
+START_TEST(watch_a_study)
+{
+    eeh_error err = {0};
+    eeh_case *c = NULL;
+    ck_assert_int_eq(eeh_case_open(&c, RASTRIGIN, &err), EEH_OK);
+    watch_log w = {0, 0, 0, NAN, 1, 1};
+    eeh_case_watch(c, watcher, &w);
+    char *text = NULL;
+    ck_assert_msg(eeh_case_study(c, "optimize", NULL, 0, &text, &err) == EEH_OK, "%s", err.msg);
+    json_t *r = parse(text);
+    json_t *ev = json_object_get(r, "evaluations");
+    long total = (long)json_integer_value(json_object_get(ev, "simulated")) +
+                 (long)json_integer_value(json_object_get(ev, "cache_hits"));
+    ck_assert_int_gt(w.calls, 10);
+    ck_assert_msg(w.ordered, "the count of designs done did not only rise");
+    ck_assert_msg(w.monotone, "the best got worse");
+    ck_assert_int_eq(w.last, total);
+    double opt = json_number_value(json_object_get(json_object_get(json_object_get(r, "optimum"), "objective"), "value"));
+    ck_assert_msg(w.best == opt, "watch best %.17g, report %.17g", w.best, opt);
+    json_decref(r);
+    /* stop after 5 designs: the report says interrupted, with at most a
+     * chunk of designs in flight more */
+    watch_log w2 = {0, 0, 5, NAN, 1, 1};
+    eeh_case_watch(c, watcher, &w2);
+    ck_assert_msg(eeh_case_study(c, "optimize", NULL, 0, &text, &err) == EEH_OK, "%s", err.msg);
+    r = parse(text);
+    ck_assert(json_is_true(json_object_get(r, "interrupted")));
+    ck_assert_int_lt(w2.last, total);
+    json_decref(r);
+    eeh_case_watch(c, NULL, NULL);
+    eeh_case_close(c);
+}
+END_TEST
+
+/* Every study kind through eeh_case_study: a calibration with a closed-form
+ * answer, analytic_q = (x - s)^2 = 0.25 at s = 1 and at s = 0 only for
+ * x = 0.5 (src/sim/evaluate.c); NLopt's tolerances and the polish: 1e-6.
+ * Without a problem file only optimize runs (the command line's rule). */
+START_TEST(calibrate_by_the_api)
+{
+    char dir[4096], path[4200];
+    snprintf(dir, sizeof dir, "%s", tmp_path("calibrate"));
+    remove_tree(dir);
+    ck_assert_int_eq(eeh_mkdir_p(dir, NULL), EEH_OK);
+    snprintf(path, sizeof path, "%s/cal.ini", dir);
+    FILE *f = fopen(path, "w");
+    ck_assert_ptr_nonnull(f);
+    fputs("[run]\nkind = analytic\n[variable analytic.x]\nlower = -3\nupper = 3\n"
+          "[target at_s1]\nset = analytic.s=1\nfigure = analytic_q\nvalue = 0.25\n"
+          "[target at_s0]\nset = analytic.s=0\nfigure = analytic_q\nvalue = 0.25\n"
+          "[study]\nalgorithm = GN_DIRECT_L\nmaxeval = 40\nlocal_maxeval = 40\n", f);
+    ck_assert_int_eq(fclose(f), 0);
+    eeh_error err = {0};
+    eeh_case *c = NULL;
+    char *text = NULL;
+    ck_assert_int_eq(eeh_case_open(&c, path, &err), EEH_OK);
+    ck_assert_msg(eeh_case_study(c, "calibrate", NULL, 0, &text, &err) == EEH_OK, "%s", err.msg);
+    json_t *r = parse(text);
+    ck_assert_str_eq(json_string_value(json_object_get(r, "command")), "calibrate");
+    double x = json_number_value(json_object_get(json_object_get(r, "parameters"), "analytic.x"));
+    ck_assert_msg(fabs(x - 0.5) < 1e-6, "x = %.17g", x);
+    json_decref(r);
+    eeh_case_close(c);
+    const char *kinds[] = {"scan", "pareto", "calibrate"};
+    ck_assert_int_eq(eeh_case_open(&c, NULL, &err), EEH_OK);
+    for (int k = 0; k < 3; k++) {
+        text = NULL;
+        ck_assert_int_eq(eeh_case_study(c, kinds[k], NULL, 0, &text, &err), EEH_E_INPUT);
+        ck_assert_msg(strstr(err.msg, "needs a problem file") != NULL, "%s", err.msg);
+        ck_assert_ptr_null(text);
+    }
+    eeh_case_close(c);
+    remove_tree(dir);
 }
 END_TEST
 
@@ -412,6 +601,9 @@ static Suite *suite(void)
     tcase_add_test(tc, simulate_writes_trace_and_summary);
     tcase_add_test(tc, study_with_and_without_a_directory);
     tcase_add_test(tc, interrupt_from_another_thread);
+    tcase_add_test(tc, calibrate_by_the_api);
+    tcase_add_test(tc, results_as_values);
+    tcase_add_test(tc, watch_a_study);
     tcase_add_test(tc, open_failures);
     tcase_add_test(tc, registry_documents);
     tcase_add_test(tc, study_report_keeps_the_sets);
