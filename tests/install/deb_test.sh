@@ -25,7 +25,7 @@ fail() { echo "deb_test: FAIL: $*" >&2; exit 1; }
 debs=("$tmp"/pkg/eeh_*.deb)
 [ ${#debs[@]} -eq 1 ] && [ -f "${debs[0]}" ] || fail "cpack made no single eeh_*.deb: $(ls "$tmp/pkg")"
 deb=${debs[0]}
-version=$("$build/eeh" --version | cut -d' ' -f2)
+version=$("$build/eeh" --version | head -n 1 | cut -d' ' -f2)
 [ "$(dpkg-deb -f "$deb" Package)" = eeh ] || fail "Package is not eeh"
 [ "$(dpkg-deb -f "$deb" Version)" = "$version" ] || fail "Version $(dpkg-deb -f "$deb" Version), eeh --version $version"
 depends=$(dpkg-deb -f "$deb" Depends)
