@@ -1,14 +1,14 @@
 # Written by eeh 0.1.0. Redraw with `gnuplot scan.gp` in this directory.
+# title: scan of analytic_f over the grid of analytic.x and analytic.y
 if (!exists("outfile")) outfile = 'scan.png'
 if (!exists("datafile")) datafile = 'scan.dat'
-set terminal pngcairo size 1000,600 noenhanced font 'sans,10'
+set terminal pngcairo size 1000,600 enhanced font 'sans,10'
 set output outfile
 set grid
 set key above horizontal samplen 2 spacing 1 font ',9'
-set title "scan of analytic_f over the grid of analytic.x and analytic.y"
-set xlabel "first variable of the analytic test objective"
-set ylabel "second variable of the analytic test objective"
-set cblabel "analytic test objective"
+set xlabel "first variable of the analytic test objective [–]"
+set ylabel "second variable of the analytic test objective [–]"
+set cblabel "analytic test objective [–]"
 set view map
 set pm3d map corners2color c1
 set key off
@@ -16,4 +16,4 @@ set grid front
 set autoscale xfix
 set autoscale yfix
 set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')
-splot datafile using 1:2:3 with pm3d notitle
+splot datafile using ($1/1):($2/1):($3/1) with pm3d notitle

@@ -1,14 +1,14 @@
 # Written by eeh 0.1.0. Redraw with `gnuplot slice-1.gp` in this directory.
+# title: power amplification factor along lever.EI (lever bending stiffness E_l I_l) over its search range, through the one-way optimum
 if (!exists("outfile")) outfile = 'slice-1.png'
 if (!exists("datafile")) datafile = 'slice-1.dat'
-set terminal pngcairo size 1000,600 noenhanced font 'sans,10'
+set terminal pngcairo size 1000,600 enhanced font 'sans,10'
 set output outfile
 set grid
 set key above horizontal samplen 2 spacing 1 font ',9'
-set title "power amplification factor along lever.EI (lever bending stiffness E_l I_l) over its search range, through the one-way optimum"
-set xlabel "lever bending stiffness E_l I_l [N·m²]"
-set ylabel "power amplification factor"
+set xlabel "lever bending stiffness E_{l} I_{l} [kN·m²]"
+set ylabel "power amplification factor [–]"
 set key on
-plot datafile index 0 using 1:2 with linespoints pt 7 ps 0.6 lw 1.5 title "one-way", \
-     datafile index 1 using 1:2 with points pt 7 ps 2 title "one-way optimum", \
-     datafile index 2 using 1:2 with points pt 7 ps 2 title "two-way optimum"
+plot datafile index 0 using ($1/1000):2 with linespoints pt 7 ps 0.6 lw 1.5 title "one-way slice (the search's model)", \
+     datafile index 1 using ($1/1000):2 with points pt 7 ps 2 title "one-way optimum", \
+     datafile index 2 using ($1/1000):2 with points pt 7 ps 2 title "two-way optimum (the answer)"

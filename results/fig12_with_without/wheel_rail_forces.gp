@@ -1,17 +1,17 @@
 # Written by eeh 0.1.0. Redraw with `gnuplot wheel_rail_forces.gp` in this directory.
+# title: wheel-rail contact forces
 if (!exists("outfile")) outfile = 'wheel_rail_forces.png'
 if (!exists("datafile")) datafile = 'wheel_rail_forces.dat'
-set terminal pngcairo size 1000,600 noenhanced font 'sans,10'
+set terminal pngcairo size 1000,600 enhanced font 'sans,10'
 set output outfile
 set grid
 set key above horizontal samplen 2 spacing 1 font ',9'
-set title "wheel-rail contact forces"
-set xlabel "time [s]"
-set ylabel "wheel-rail force [N]"
-set object 1 rect from 0.072000000000000008, graph 0 to 0.38879999999999998, graph 1 behind fc rgb '#e6e6e6' fs solid 1.0 noborder
-set label 1 "evaluation window" at 0.072000000000000008, graph 0.96 offset 0.5,0 front font ',9'
+set xlabel "time [ms]"
+set ylabel "wheel-rail force [kN]"
+set object 1 rect from 72, graph 0 to 388.79999999999995, graph 1 behind fc rgb '#e6e6e6' fs solid 1.0 noborder
 set key on
-plot datafile index 0 using 1:2 with lines lw 1.5 title "wheel 1", \
-     datafile index 1 using 1:2 with lines lw 1.5 title "wheel 2", \
-     datafile index 2 using 1:2 with lines lw 1.5 title "wheel 3", \
-     datafile index 3 using 1:2 with lines lw 1.5 title "wheel 4"
+plot datafile index 0 using ($1/0.001):($2/1000) with lines lw 1.5 title "wheel 1", \
+     datafile index 1 using ($1/0.001):($2/1000) with lines lw 1.5 title "wheel 2", \
+     datafile index 2 using ($1/0.001):($2/1000) with lines lw 1.5 title "wheel 3", \
+     datafile index 3 using ($1/0.001):($2/1000) with lines lw 1.5 title "wheel 4", \
+     NaN with boxes fs solid 1.0 noborder lc rgb '#e6e6e6' title "evaluation window"

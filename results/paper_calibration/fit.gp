@@ -1,11 +1,11 @@
 # Written by eeh 0.1.0. Redraw with `gnuplot fit.gp` in this directory.
+# title: fitted / target value (targets 1..6 as in the table)
 if (!exists("outfile")) outfile = 'fit.png'
 if (!exists("datafile")) datafile = 'fit.dat'
-set terminal pngcairo size 1000,600 noenhanced font 'sans,10'
+set terminal pngcairo size 1000,600 enhanced font 'sans,10'
 set output outfile
 set grid
 set key above horizontal samplen 2 spacing 1 font ',9'
-set title "fitted / target value (targets 1..6 as in the table)"
 set xlabel "target number"
 set ylabel "fitted / target"
 set key on

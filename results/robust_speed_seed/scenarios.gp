@@ -1,13 +1,13 @@
 # Written by eeh 0.1.0. Redraw with `gnuplot scenarios.gp` in this directory.
+# title: energy_per_day per scenario: robust and nominal designs
 if (!exists("outfile")) outfile = 'scenarios.png'
 if (!exists("datafile")) datafile = 'scenarios.dat'
-set terminal pngcairo size 1000,600 noenhanced font 'sans,10'
+set terminal pngcairo size 1000,600 enhanced font 'sans,10'
 set output outfile
 set grid
 set key above horizontal samplen 2 spacing 1 font ',9'
-set title "energy_per_day per scenario: robust and nominal designs"
 set xlabel "train speed [m/s]"
-set ylabel "[traffic] trains_per_day x energy [J/day]"
+set ylabel "[traffic] trains\\_per\\_day x energy [J/day]"
 set key on
 plot datafile index 0 using 1:2 with points pt 7 ps 0.5 title "robust optimum", \
      datafile index 1 using 1:2 with points pt 7 ps 0.5 title "nominal optimum", \

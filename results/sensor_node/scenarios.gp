@@ -1,11 +1,11 @@
 # Written by eeh 0.1.0. Redraw with `gnuplot scenarios.gp` in this directory.
+# title: measurements_per_day per scenario: robust and nominal designs
 if (!exists("outfile")) outfile = 'scenarios.png'
 if (!exists("datafile")) datafile = 'scenarios.dat'
-set terminal pngcairo size 1000,600 noenhanced font 'sans,10'
+set terminal pngcairo size 1000,600 enhanced font 'sans,10'
 set output outfile
 set grid
 set key above horizontal samplen 2 spacing 1 font ',9'
-set title "measurements_per_day per scenario: robust and nominal designs"
 set xlabel "train speed [m/s]"
 set ylabel "measurements a day the sensor node can afford [1/day]"
 set key on

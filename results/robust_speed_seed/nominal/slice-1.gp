@@ -1,14 +1,14 @@
 # Written by eeh 0.1.0. Redraw with `gnuplot slice-1.gp` in this directory.
+# title:  along lever.ratio (leverage ratio r_l = l_a / l_b) over its search range, through the one-way optimum
 if (!exists("outfile")) outfile = 'slice-1.png'
 if (!exists("datafile")) datafile = 'slice-1.dat'
-set terminal pngcairo size 1000,600 noenhanced font 'sans,10'
+set terminal pngcairo size 1000,600 enhanced font 'sans,10'
 set output outfile
 set grid
 set key above horizontal samplen 2 spacing 1 font ',9'
-set title " along lever.ratio (leverage ratio r_l = l_a / l_b) over its search range, through the one-way optimum"
-set xlabel "leverage ratio r_l = l_a / l_b"
-set ylabel "[traffic] trains_per_day x energy [J/day]"
+set xlabel "leverage ratio r_{l} = l_{a} / l_{b} [–]"
+set ylabel "[traffic] trains\\_per\\_day x energy [J/day]"
 set key on
-plot datafile index 0 using 1:2 with linespoints pt 7 ps 0.6 lw 1.5 title "one-way", \
+plot datafile index 0 using 1:2 with linespoints pt 7 ps 0.6 lw 1.5 title "one-way slice (the search's model)", \
      datafile index 1 using 1:2 with points pt 7 ps 2 title "one-way optimum", \
-     datafile index 2 using 1:2 with points pt 7 ps 2 title "two-way optimum"
+     datafile index 2 using 1:2 with points pt 7 ps 2 title "two-way optimum (the answer)"

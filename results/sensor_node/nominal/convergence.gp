@@ -1,11 +1,11 @@
 # Written by eeh 0.1.0. Redraw with `gnuplot convergence.gp` in this directory.
+# title: convergence of the search: sensor_node
 if (!exists("outfile")) outfile = 'convergence.png'
 if (!exists("datafile")) datafile = 'convergence.dat'
-set terminal pngcairo size 1000,600 noenhanced font 'sans,10'
+set terminal pngcairo size 1000,600 enhanced font 'sans,10'
 set output outfile
 set grid
 set key above horizontal samplen 2 spacing 1 font ',9'
-set title "convergence of the search: sensor_node"
 set xlabel "evaluation"
 set ylabel "measurements a day the sensor node can afford [1/day]"
 set key on

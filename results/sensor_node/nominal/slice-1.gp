@@ -1,13 +1,13 @@
 # Written by eeh 0.1.0. Redraw with `gnuplot slice-1.gp` in this directory.
+# title: measurements a day the sensor node can afford along lever.height (lever section height in the bending direction) over its search range, through the optimum
 if (!exists("outfile")) outfile = 'slice-1.png'
 if (!exists("datafile")) datafile = 'slice-1.dat'
-set terminal pngcairo size 1000,600 noenhanced font 'sans,10'
+set terminal pngcairo size 1000,600 enhanced font 'sans,10'
 set output outfile
 set grid
 set key above horizontal samplen 2 spacing 1 font ',9'
-set title "measurements a day the sensor node can afford along lever.height (lever section height in the bending direction) over its search range, through the optimum"
-set xlabel "lever section height in the bending direction [m]"
+set xlabel "lever section height in the bending direction [mm]"
 set ylabel "measurements a day the sensor node can afford [1/day]"
 set key on
-plot datafile index 0 using 1:2 with linespoints pt 7 ps 0.6 lw 1.5 title "", \
-     datafile index 1 using 1:2 with points pt 7 ps 2 title "optimum"
+plot datafile index 0 using ($1/0.001):2 with linespoints pt 7 ps 0.6 lw 1.5 title "", \
+     datafile index 1 using ($1/0.001):2 with points pt 7 ps 2 title "optimum"
