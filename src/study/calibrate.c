@@ -1184,13 +1184,32 @@ static eeh_status calibrate_choices(const eeh_calibration *c, const eeh_study_op
     return rs;
 }
 
+/* 1: a target's set = or inner search changes the array (eeh.count,
+ * eeh.positions), so whether eeh.pitch acts is judged per run */
+static int targets_change_array(const eeh_calibration *c)
+{
+    static const char *const array_keys[] = {"eeh.count", "eeh.positions"};
+    for (size_t i = 0; i < c->n; i++)
+        for (size_t k = 0; k < 2; k++) {
+            for (size_t j = 0; j < c->t[i].ov.n; j++)
+                if (eeh_param_same(c->t[i].ov.key[j], array_keys[k])) return 1;
+            if (c->t[i].kind != T_VALUE && c->t[i].inner.key[0] && eeh_param_same(c->t[i].inner.key, array_keys[k]))
+                return 1;
+        }
+    return 0;
+}
+
 eeh_status eeh_study_calibrate(const eeh_calibration *c, const eeh_study_options *o, eeh_calibration_result *r,
                                eeh_error *err)
 {
     memset(r, 0, sizeof *r);
     r->choice = -1;
+    /* a variable that cannot change anything (eeh.pitch with one harvester)
+     * is refused as for optimize, unless a target changes the array */
+    eeh_status rs = targets_change_array(c) ? EEH_OK : study_vars_effective(&c->st, err);
+    if (rs) return rs;
     study_lock lk; /* one study per output folder (engine.c) */
-    eeh_status rs = study_lock_out(&lk, o, err);
+    rs = study_lock_out(&lk, o, err);
     if (rs) return rs;
     if (c->ns < c->st.n_var && !c->has_choice) rs = calibrate_choices(c, o, r, err);
     else rs = calibrate_run(c, o, 0, r, err);
