@@ -92,6 +92,41 @@ static long fsize(const char *path)
     return stat(path, &sb) ? 0 : (long)sb.st_size;
 }
 
+/* Twenty seeded kill -9s of `eeh COMMAND PROB --out PART` (resumed after the
+ * first), each once size(watched) -- the growth of its journal(s) -- passes
+ * a seeded byte between header and total (or, when an earlier kill landed
+ * past it, a byte ahead of where it is, so every run is killed somewhere);
+ * then a final --resume that must succeed. Returns how many runs SIGKILL
+ * ended (a run may rarely end between the target and the signal). */
+static int kill_twenty_times(const char *command, const char *prob, const char *part, const char *watched,
+                             long (*size)(const char *), unsigned seed, long header, long total)
+{
+    eeh_rng rng;
+    eeh_rng_seed(&rng, seed);
+    int kills = 0, ws = 0;
+    for (int k = 0; k < 20; k++) {
+        long target = header + (long)((double)(total - header) * (k + eeh_rng_uniform(&rng)) / 21.0), now = size(watched);
+        if (now >= target) target = now + (total - now) / (2 * (21 - k));
+        pid_t pid = start_cmd(command, prob, part, k > 0 || now > 0);
+        int exited = 0;
+        while (size(watched) < target) {
+            if (waitpid(pid, &ws, WNOHANG) == pid) {
+                exited = 1;
+                break;
+            }
+            struct timespec ts = {0, 50000};
+            nanosleep(&ts, NULL);
+        }
+        ck_assert_msg(!exited, "%s run %d ended (status %d) before %s reached byte %ld", command, k, ws, watched, target);
+        kill(pid, SIGKILL);
+        ws = finish(pid);
+        if (WIFSIGNALED(ws) && WTERMSIG(ws) == SIGKILL) kills++;
+    }
+    ws = finish(start_cmd(command, prob, part, 1));
+    ck_assert_msg(WIFEXITED(ws) && WEXITSTATUS(ws) == 0, "%s final resume: status %d", command, ws);
+    return kills;
+}
+
 static char *slurp(const char *path)
 {
     FILE *f = fopen(path, "rb");
@@ -179,30 +214,7 @@ START_TEST(killed_twenty_times_then_resumed)
     long header = (long)(strchr(strchr(jf, '\n') + 1, '\n') - jf) + 1;
     free(jf);
 
-    eeh_rng rng;
-    eeh_rng_seed(&rng, 7);
-    int kills = 0, resumes = 0;
-    for (int k = 0; k < 20; k++) {
-        long target = header + (long)((double)(total - header) * (k + eeh_rng_uniform(&rng)) / 21.0);
-        if (fsize(jpart) >= target) continue; /* an earlier kill landed past it */
-        pid_t pid = start(prob, part, resumes++ > 0 || fsize(jpart) > 0);
-        int exited = 0;
-        while (fsize(jpart) < target) {
-            if (waitpid(pid, &ws, WNOHANG) == pid) {
-                exited = 1;
-                break;
-            }
-            struct timespec ts = {0, 50000};
-            nanosleep(&ts, NULL);
-        }
-        ck_assert_msg(!exited, "run %d ended (status %d) before the journal reached byte %ld", k, ws, target);
-        kill(pid, SIGKILL);
-        ws = finish(pid);
-        if (WIFSIGNALED(ws) && WTERMSIG(ws) == SIGKILL) kills++;
-    }
-    ck_assert_int_ge(kills, 15); /* a run may rarely end between the target and the signal */
-    ws = finish(start(prob, part, 1));
-    ck_assert_msg(WIFEXITED(ws) && WEXITSTATUS(ws) == 0, "final resume: status %d", ws);
+    ck_assert_int_ge(kill_twenty_times("optimize", prob, part, jpart, fsize, 7, header, total), 15);
 
     double x1, y1, f1, x2, y2, f2;
     optimum(full, &x1, &y1, &f1);
@@ -239,33 +251,7 @@ START_TEST(calibrate_killed_twenty_times_then_resumed)
     long total = fsize(jfull);
     char *jf = slurp(jfull);
     long header = (long)(strchr(strchr(jf, '\n') + 1, '\n') - jf) + 1;
-    eeh_rng rng;
-    eeh_rng_seed(&rng, 8);
-    int kills = 0, resumes = 0;
-    for (int k = 0; k < 20; k++) {
-        /* the seeded byte, or (when an earlier kill landed past it: a
-         * loaded machine) a byte ahead of where the journal is, so every
-         * one of the 20 runs is killed somewhere */
-        long target = header + (long)((double)(total - header) * (k + eeh_rng_uniform(&rng)) / 21.0), now = fsize(jpart);
-        if (now >= target) target = now + (total - now) / (2 * (21 - k));
-        pid_t pid = start_cmd("calibrate", prob, part, resumes++ > 0 || now > 0);
-        int exited = 0;
-        while (fsize(jpart) < target) {
-            if (waitpid(pid, &ws, WNOHANG) == pid) {
-                exited = 1;
-                break;
-            }
-            struct timespec ts = {0, 50000};
-            nanosleep(&ts, NULL);
-        }
-        ck_assert_msg(!exited, "run %d ended (status %d) before the journal reached byte %ld", k, ws, target);
-        kill(pid, SIGKILL);
-        ws = finish(pid);
-        if (WIFSIGNALED(ws) && WTERMSIG(ws) == SIGKILL) kills++;
-    }
-    ck_assert_int_ge(kills, 15);
-    ws = finish(start_cmd("calibrate", prob, part, 1));
-    ck_assert_msg(WIFEXITED(ws) && WEXITSTATUS(ws) == 0, "final resume: status %d", ws);
+    ck_assert_int_ge(kill_twenty_times("calibrate", prob, part, jpart, fsize, 8, header, total), 15);
     char *jp = slurp(jpart);
     ck_assert_msg(!strcmp(jf, jp), "the resumed journal differs from the uninterrupted one");
     free(jf), free(jp);
@@ -342,30 +328,8 @@ START_TEST(robust_killed_twenty_times_then_resumed)
     int ws = finish(start(prob, full, 0));
     ck_assert_msg(WIFEXITED(ws) && WEXITSTATUS(ws) == 0, "uninterrupted run: status %d", ws);
     long total = journals(full);
-    eeh_rng rng;
-    eeh_rng_seed(&rng, 17);
-    int kills = 0, resumes = 0;
-    for (int k = 0; k < 20; k++) {
-        long target = (long)((double)total * (k + eeh_rng_uniform(&rng)) / 21.0);
-        if (journals(part) >= target) continue; /* an earlier kill landed past it */
-        pid_t pid = start(prob, part, resumes++ > 0 || journals(part) > 0);
-        int exited = 0;
-        while (journals(part) < target) {
-            if (waitpid(pid, &ws, WNOHANG) == pid) {
-                exited = 1;
-                break;
-            }
-            struct timespec ts = {0, 50000};
-            nanosleep(&ts, NULL);
-        }
-        ck_assert_msg(!exited, "run %d ended (status %d) before the journals reached %ld bytes", k, ws, target);
-        kill(pid, SIGKILL);
-        ws = finish(pid);
-        if (WIFSIGNALED(ws) && WTERMSIG(ws) == SIGKILL) kills++;
-    }
+    int kills = kill_twenty_times("optimize", prob, part, part, journals, 17, 0, total);
     ck_assert_int_ge(kills, 15);
-    ws = finish(start(prob, part, 1));
-    ck_assert_msg(WIFEXITED(ws) && WEXITSTATUS(ws) == 0, "final resume: status %d", ws);
     printf("robust optimize: %d kills, journals %ld bytes\n", kills, total);
 
     char *want = study_report_facts(full), *got = study_report_facts(part);
