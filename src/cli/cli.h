@@ -59,13 +59,32 @@ int eeh_cli_error(const eeh_error *err);
 /* Print "eeh: CMD: printf-message (see `eeh help CMD`)" and return EEH_EXIT_INPUT. */
 int eeh_cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
-/* Option matching while walking argv. For an option with a value, accepts
- * "--name VALUE" and "--name=VALUE": returns 1 and sets *value (advancing
- * *i past VALUE), 0 if argv[*i] is not this option, -1 if the value is
- * missing (message printed). */
-int eeh_cli_value(int argc, char **argv, int *i, const char *name, const char **value);
-/* 1 if argv[i] is exactly the flag name. */
-int eeh_cli_flag(const char *arg, const char *name);
+/* The ONE option parser of every command, on glibc's getopt_long: long
+ * options by any unique prefix ("--pl" for --plot), "--name VALUE" and
+ * "--name=VALUE", short options bundled ("-qj4"), "--" ends the options
+ * (every later argument is an operand, even if it starts with '-'),
+ * options and operands in any order (handled in the order given). -h and
+ * --help (and its prefixes) print the command's usage on stdout.
+ * A value that is a separate argument starting with "--" is a missing
+ * value ("--out --resume"; give it as --out=--resume). Errors, one line
+ * "eeh: CMD: ... (see `eeh help CMD`)": unknown option, ambiguous prefix
+ * (naming the candidates), missing value, value given to a flag. */
+typedef struct eeh_cli_opt {
+    const char *name; /* long name without "--" */
+    char letter;      /* short option letter, 0 = none */
+    int value;        /* 1 = takes a VALUE */
+} eeh_cli_opt;
+/* Called for opts[k] with its value (NULL for a flag): 0 = ok, -1 = error
+ * printed. */
+typedef int (*eeh_cli_opt_fn)(void *user, int k, const char *value);
+/* Called for each operand: 0 = ok, -1 = error printed. NULL: an operand is
+ * refused ("unexpected argument 'ARG'"). */
+typedef int (*eeh_cli_operand_fn)(void *user, const char *arg);
+/* Parse argv[1..] (argv[0] is the command name) against opts[0..n-1].
+ * Returns 0 = parsed, 1 = usage printed (exit 0), -1 = error printed
+ * (exit EEH_EXIT_INPUT). */
+int eeh_cli_parse(int argc, char **argv, const eeh_cli_opt *opts, size_t n, eeh_cli_opt_fn opt,
+                  eeh_cli_operand_fn operand, void *user);
 /* The width to format text for on fp: the terminal's columns when fp is a
  * terminal, else 80. */
 int eeh_cli_width(FILE *fp);
@@ -128,13 +147,12 @@ typedef struct eeh_cli_problem {
     const char *file;    /* NULL = built-in default */
     const char **sets;   /* "--set" values in order (argv pointers) */
     size_t n_sets;
-    int dashdash;        /* "--" seen: every later argument is the PROBLEM (GNU: the end of the options) */
 } eeh_cli_problem;
 
-/* Handle argv[*i] if it is --set, "--" (the end of the options: what
- * follows is PROBLEM, even if it starts with '-') or a positional PROBLEM: 1 = consumed,
- * 0 = not ours, -1 = error (message printed, exit EEH_EXIT_INPUT). */
-int eeh_cli_problem_arg(eeh_cli_problem *po, const char *cmd, int argc, char **argv, int *i);
+/* A --set value (appended in order) and a positional PROBLEM ("more than
+ * one problem file" refused): 0 = ok, -1 = error printed. */
+int eeh_cli_problem_set(eeh_cli_problem *po, const char *value);
+int eeh_cli_problem_file(eeh_cli_problem *po, const char *cmd, const char *arg);
 void eeh_cli_problem_free(eeh_cli_problem *po);
 /* Read the problem, apply the --set values in order, run the cross-key
  * checks. */
@@ -150,13 +168,10 @@ typedef struct eeh_cli_study {
     const char *out;      /* --out DIR; NULL = the command's default */
     eeh_study_options o;
 } eeh_cli_study;
-/* A command's own options: handle argv[*i] like eeh_cli_problem_arg
- * (1 consumed, 0 not ours, -1 error printed). */
-typedef int (*eeh_cli_extra_fn)(void *user, int argc, char **argv, int *i);
-/* Parse argv[1..]; need_problem: PROBLEM is required. 0 = ok, -1 = error
- * printed (exit EEH_EXIT_INPUT; nothing to free). */
-int eeh_cli_study_args(eeh_cli_study *s, const char *cmd, int need_problem, int argc, char **argv,
-                       eeh_cli_extra_fn extra, void *user);
+/* Parse argv[1..]; need_problem: PROBLEM is required. 0 = ok, 1 = usage
+ * printed (exit 0), -1 = error printed (exit EEH_EXIT_INPUT); nothing to
+ * free unless 0. */
+int eeh_cli_study_args(eeh_cli_study *s, const char *cmd, int need_problem, int argc, char **argv);
 /* Load the study (eeh_study_load), apply the --set values, their cross-key
  * checks, and -j (st->threads). */
 eeh_status eeh_cli_study_load(const eeh_cli_study *s, eeh_study *st, eeh_error *err);

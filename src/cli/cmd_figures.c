@@ -17,13 +17,19 @@ const char eeh_usage_figures[] =
     "does not apply to a run is null.\n\n"
     "  --json   print the table as a JSON array of {name, unit, doc} instead\n";
 
+static int set_flag(void *user, int k, const char *v)
+{
+    (void)v;
+    ((int *)user)[k] = 1;
+    return 0;
+}
+
 int eeh_cmd_figures(int argc, char **argv)
 {
+    static const eeh_cli_opt opts[] = {{"json", 0, 0}};
     int json = 0;
-    for (int i = 1; i < argc; i++) {
-        if (eeh_cli_flag(argv[i], "--json")) json = 1;
-        else return eeh_cli_usage_error("figures", "unexpected argument '%s'", argv[i]);
-    }
+    int r = eeh_cli_parse(argc, argv, opts, 1, set_flag, NULL, &json);
+    if (r) return r > 0 ? EEH_EXIT_OK : EEH_EXIT_INPUT;
     size_t n;
     const eeh_summary_info *t = eeh_summary_table(&n);
     eeh_error err = {0};

@@ -167,23 +167,40 @@ static eeh_status sample_plain(const eeh_params *p, double L, eeh_irreg_psd_tabl
     return EEH_OK;
 }
 
+typedef struct {
+    eeh_cli_problem po;
+    const char *length, *out, *format;
+    int quiet;
+} irr_opts;
+enum { I_LENGTH, I_OUT, I_FORMAT, I_QUIET, I_SET, I_N };
+static const eeh_cli_opt irr_options[I_N] = {
+    [I_LENGTH] = {"length", 0, 1}, [I_OUT] = {"out", 0, 1}, [I_FORMAT] = {"format", 0, 1},
+    [I_QUIET] = {"quiet", 'q', 0}, [I_SET] = {"set", 0, 1},
+};
+static int irr_opt(void *user, int k, const char *v)
+{
+    irr_opts *o = user;
+    switch (k) {
+    case I_LENGTH: o->length = v; return 0;
+    case I_OUT: o->out = v; return 0;
+    case I_FORMAT: o->format = v; return 0;
+    case I_QUIET: o->quiet = 1; return 0;
+    default: return eeh_cli_problem_set(&o->po, v);
+    }
+}
+static int irr_operand(void *user, const char *arg) { return eeh_cli_problem_file(&((irr_opts *)user)->po, "irregularity", arg); }
+
 int eeh_cmd_irregularity(int argc, char **argv)
 {
-    eeh_cli_problem po = {0};
-    const char *length = NULL, *out = NULL, *format = NULL;
-    int quiet = 0;
-    for (int i = 1; i < argc; i++) {
-        int r = eeh_cli_problem_arg(&po, "irregularity", argc, argv, &i);
-        if (r == 0) r = eeh_cli_value(argc, argv, &i, "--length", &length);
-        if (r == 0) r = eeh_cli_value(argc, argv, &i, "--out", &out);
-        if (r == 0) r = eeh_cli_value(argc, argv, &i, "--format", &format);
-        if (r == 0 && (eeh_cli_flag(argv[i], "--quiet") || eeh_cli_flag(argv[i], "-q"))) r = quiet = 1;
-        if (r == 0) r = -eeh_cli_usage_error("irregularity", "unknown option '%s'", argv[i]);
-        if (r < 0) {
-            eeh_cli_problem_free(&po);
-            return EEH_EXIT_INPUT;
-        }
+    irr_opts io = {0};
+    int r = eeh_cli_parse(argc, argv, irr_options, I_N, irr_opt, irr_operand, &io);
+    if (r) {
+        eeh_cli_problem_free(&io.po);
+        return r > 0 ? EEH_EXIT_OK : EEH_EXIT_INPUT;
     }
+    eeh_cli_problem po = io.po;
+    const char *length = io.length, *out = io.out, *format = io.format;
+    int quiet = io.quiet;
     double L = NAN;
     if (length) {
         if (!eeh_parse_number(length, &L, NULL) || !(L > 0) || L > 1e5) {

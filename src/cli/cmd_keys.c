@@ -30,13 +30,19 @@ static int keys_json(void)
     return st ? eeh_cli_error(&err) : EEH_EXIT_OK;
 }
 
+static int set_flag(void *user, int k, const char *v)
+{
+    (void)v;
+    ((int *)user)[k] = 1;
+    return 0;
+}
+
 int eeh_cmd_keys(int argc, char **argv)
 {
+    static const eeh_cli_opt opts[] = {{"json", 0, 0}};
     int json = 0;
-    for (int i = 1; i < argc; i++) {
-        if (eeh_cli_flag(argv[i], "--json")) json = 1;
-        else return eeh_cli_usage_error("keys", "unexpected argument '%s'", argv[i]);
-    }
+    int r = eeh_cli_parse(argc, argv, opts, 1, set_flag, NULL, &json);
+    if (r) return r > 0 ? EEH_EXIT_OK : EEH_EXIT_INPUT;
     size_t n;
     const eeh_param_info *t = eeh_param_table(&n);
     eeh_params def;

@@ -52,21 +52,35 @@ static void print_table(const eeh_problem *pb, const eeh_modes_report *r)
                r->point_stiffness, r->point_stiffness_zimmermann);
 }
 
+typedef struct {
+    eeh_cli_problem po;
+    const char *json;
+    int quiet;
+} modes_opts;
+enum { M_JSON, M_QUIET, M_SET, M_N };
+static const eeh_cli_opt modes_options[M_N] = {
+    [M_JSON] = {"json", 0, 1}, [M_QUIET] = {"quiet", 'q', 0}, [M_SET] = {"set", 0, 1}};
+static int modes_opt(void *user, int k, const char *v)
+{
+    modes_opts *o = user;
+    if (k == M_JSON) o->json = v;
+    else if (k == M_QUIET) o->quiet = 1;
+    else return eeh_cli_problem_set(&o->po, v);
+    return 0;
+}
+static int modes_operand(void *user, const char *arg) { return eeh_cli_problem_file(&((modes_opts *)user)->po, "modes", arg); }
+
 int eeh_cmd_modes(int argc, char **argv)
 {
-    eeh_cli_problem po = {0};
-    const char *json = NULL;
-    int quiet = 0;
-    for (int i = 1; i < argc; i++) {
-        int r = eeh_cli_problem_arg(&po, "modes", argc, argv, &i);
-        if (r == 0) r = eeh_cli_value(argc, argv, &i, "--json", &json);
-        if (r == 0 && (eeh_cli_flag(argv[i], "--quiet") || eeh_cli_flag(argv[i], "-q"))) r = quiet = 1;
-        if (r == 0) r = -eeh_cli_usage_error("modes", "unknown option '%s'", argv[i]);
-        if (r < 0) {
-            eeh_cli_problem_free(&po);
-            return EEH_EXIT_INPUT;
-        }
+    modes_opts mo = {0};
+    int r = eeh_cli_parse(argc, argv, modes_options, M_N, modes_opt, modes_operand, &mo);
+    if (r) {
+        eeh_cli_problem_free(&mo.po);
+        return r > 0 ? EEH_EXIT_OK : EEH_EXIT_INPUT;
     }
+    eeh_cli_problem po = mo.po;
+    const char *json = mo.json;
+    int quiet = mo.quiet;
     if (json && !json[0]) {
         eeh_cli_problem_free(&po);
         return eeh_cli_usage_error("modes", "empty file name");

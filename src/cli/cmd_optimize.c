@@ -120,10 +120,11 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
     eeh_cli_study a;
 #ifdef EEH_MPI
     int role = mpi_role();
-    if (eeh_cli_study_args(&a, names[which], which != EEH_CMD_OPTIMIZE, argc, argv, NULL, NULL))
-        return role == MPI_WORKER ? study_mpi_serve(NULL, MPI_COMM_WORLD) : EEH_EXIT_INPUT;
+    int pr = eeh_cli_study_args(&a, names[which], which != EEH_CMD_OPTIMIZE, argc, argv);
+    if (pr) return role == MPI_WORKER ? study_mpi_serve(NULL, MPI_COMM_WORLD) : pr > 0 ? EEH_EXIT_OK : EEH_EXIT_INPUT;
 #else
-    if (eeh_cli_study_args(&a, names[which], which != EEH_CMD_OPTIMIZE, argc, argv, NULL, NULL)) return EEH_EXIT_INPUT;
+    int pr = eeh_cli_study_args(&a, names[which], which != EEH_CMD_OPTIMIZE, argc, argv);
+    if (pr) return pr > 0 ? EEH_EXIT_OK : EEH_EXIT_INPUT;
 #endif
     eeh_study_options o = a.o;
 

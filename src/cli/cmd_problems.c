@@ -33,15 +33,21 @@ static void one(void *user, const char *name, const char *path, const char *abou
     else printf("%-*s  %.*s...\n", w, name, room - 3, text);
 }
 
+static int problems_opt(void *user, int k, const char *v)
+{
+    (void)v;
+    ((int *)user)[k] = 1;
+    return 0;
+}
+
 int eeh_cmd_problems(int argc, char **argv)
 {
-    list_ctx c = {0, eeh_cli_width(stdout)};
-    int json = 0;
-    for (int i = 1; i < argc; i++) {
-        if (eeh_cli_flag(argv[i], "--json")) json = 1;
-        else if (eeh_cli_flag(argv[i], "--paths")) c.paths = 1;
-        else return eeh_cli_usage_error("problems", "unexpected argument '%s'", argv[i]);
-    }
+    static const eeh_cli_opt opts[] = {{"json", 0, 0}, {"paths", 0, 0}};
+    int flags[2] = {0, 0}; /* --json, --paths */
+    int r = eeh_cli_parse(argc, argv, opts, 2, problems_opt, NULL, flags);
+    if (r) return r > 0 ? EEH_EXIT_OK : EEH_EXIT_INPUT;
+    list_ctx c = {flags[1], eeh_cli_width(stdout)};
+    int json = flags[0];
     eeh_error err = {0};
     eeh_status st;
     if (json) {

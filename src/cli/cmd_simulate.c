@@ -342,23 +342,33 @@ static void print_table(const eeh_problem *pb, const eeh_summary *s, const char 
     putchar('\n');
 }
 
+enum { S_OUT, S_JSON, S_FORMAT, S_STYLE, S_PLOT, S_QUIET, S_SET, S_N };
+static const eeh_cli_opt sim_options[S_N] = {
+    [S_OUT] = {"out", 0, 1},   [S_JSON] = {"json", 0, 1},   [S_FORMAT] = {"format", 0, 1}, [S_STYLE] = {"style", 0, 1},
+    [S_PLOT] = {"plot", 0, 0}, [S_QUIET] = {"quiet", 'q', 0}, [S_SET] = {"set", 0, 1},
+};
+static int sim_opt(void *user, int k, const char *v)
+{
+    sim_opts *o = user;
+    switch (k) {
+    case S_OUT: o->out = v; return 0;
+    case S_JSON: o->json = v; return 0;
+    case S_FORMAT: o->format = v; return 0;
+    case S_STYLE: return eeh_cli_style("simulate", v, &o->paper) < 0 ? -1 : 0;
+    case S_PLOT: o->plot = 1; return 0;
+    case S_QUIET: o->quiet = 1; return 0;
+    default: return eeh_cli_problem_set(&o->po, v);
+    }
+}
+static int sim_operand(void *user, const char *arg) { return eeh_cli_problem_file(&((sim_opts *)user)->po, "simulate", arg); }
+
 int eeh_cmd_simulate(int argc, char **argv)
 {
     sim_opts o = {0};
-    for (int i = 1; i < argc; i++) {
-        int r = eeh_cli_problem_arg(&o.po, "simulate", argc, argv, &i);
-        if (r == 0) r = eeh_cli_value(argc, argv, &i, "--out", &o.out);
-        if (r == 0) r = eeh_cli_value(argc, argv, &i, "--json", &o.json);
-        if (r == 0) r = eeh_cli_value(argc, argv, &i, "--format", &o.format);
-        const char *style = NULL;
-        if (r == 0 && (r = eeh_cli_value(argc, argv, &i, "--style", &style)) > 0) r = eeh_cli_style("simulate", style, &o.paper);
-        if (r == 0 && eeh_cli_flag(argv[i], "--plot")) r = o.plot = 1;
-        if (r == 0 && (eeh_cli_flag(argv[i], "--quiet") || eeh_cli_flag(argv[i], "-q"))) r = o.quiet = 1;
-        if (r == 0) r = -eeh_cli_usage_error("simulate", "unknown option '%s'", argv[i]);
-        if (r < 0) {
-            eeh_cli_problem_free(&o.po);
-            return EEH_EXIT_INPUT;
-        }
+    int r = eeh_cli_parse(argc, argv, sim_options, S_N, sim_opt, sim_operand, &o);
+    if (r) {
+        eeh_cli_problem_free(&o.po);
+        return r > 0 ? EEH_EXIT_OK : EEH_EXIT_INPUT;
     }
     if ((o.out && !o.out[0]) || (o.json && !o.json[0])) {
         eeh_cli_problem_free(&o.po);

@@ -1,5 +1,6 @@
 /* common.c: helpers shared by the subcommands (errors, options, problem). */
 #include <errno.h>
+#include <getopt.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -54,7 +55,6 @@ int eeh_cli_usage_error(const char *cmd, const char *fmt, ...)
     return EEH_EXIT_INPUT;
 }
 
-int eeh_cli_flag(const char *arg, const char *name) { return strcmp(arg, name) == 0; }
 int eeh_cli_width(FILE *fp)
 {
     struct winsize ws;
@@ -96,24 +96,91 @@ int eeh_cli_style(const char *cmd, const char *value, int *paper)
 }
 int eeh_cli_is_help(const char *arg) { return strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0; }
 
-int eeh_cli_value(int argc, char **argv, int *i, const char *name, const char **value)
+/* The getopt_long value of opts[k]: its letter, or 256 + k for a long-only
+ * option ('h' is --help). */
+#define OPT_HELP (-2)
+static int opt_val(const eeh_cli_opt *opts, size_t k) { return opts[k].letter ? opts[k].letter : 256 + (int)k; }
+static int opt_index(const eeh_cli_opt *opts, size_t n, int val)
 {
-    const char *a = argv[*i];
-    size_t n = strlen(name);
-    if (strncmp(a, name, n) != 0) return 0;
-    if (a[n] == '=') {
-        *value = a + n + 1;
-        return 1;
+    if (val == 'h') return OPT_HELP;
+    for (size_t k = 0; k < n; k++)
+        if (opt_val(opts, k) == val) return (int)k;
+    return -1;
+}
+
+/* The message of a refused long option argv text a ("--pl" ambiguous, "--x" unknown). */
+static int long_refused(const char *cmd, const char *a, const eeh_cli_opt *opts, size_t n)
+{
+    const char *name = a + 2;
+    size_t len = strcspn(name, "=");
+    char cand[400] = "";
+    int hits = 0;
+    for (size_t k = 0; k <= n; k++) {
+        const char *o = k < n ? opts[k].name : "help";
+        if (len && strncmp(o, name, len) == 0) {
+            size_t u = strlen(cand);
+            snprintf(cand + u, sizeof cand - u, "%s--%s", hits++ ? ", " : "", o);
+        }
     }
-    if (a[n] != '\0') return 0;
-    /* "--out --resume" is a missing value, not a directory named --resume
-     * (such a value can still be given as --out=--resume) */
-    if (*i + 1 >= argc || strncmp(argv[*i + 1], "--", 2) == 0) {
-        eeh_cli_usage_error(argv[0], "option %s needs a value", name);
+    if (hits > 1) return eeh_cli_usage_error(cmd, "ambiguous option '%.*s' (could be %s)", (int)(len + 2), a, cand);
+    return eeh_cli_usage_error(cmd, "unknown option '%s'", a);
+}
+
+int eeh_cli_parse(int argc, char **argv, const eeh_cli_opt *opts, size_t n, eeh_cli_opt_fn opt,
+                  eeh_cli_operand_fn operand, void *user)
+{
+    const char *cmd = argv[0];
+    /* getopt_long's tables: "-" = operands returned in order (code 1), ":" =
+     * a missing value returned as ':' (messages are ours: opterr = 0) */
+    char shorts[2 * 64 + 4] = "-:h";
+    struct option *lo = calloc(n + 2, sizeof *lo);
+    if (!lo) {
+        eeh_cli_print_error("out of memory");
         return -1;
     }
-    *value = argv[++*i];
-    return 1;
+    size_t ns = strlen(shorts);
+    for (size_t k = 0; k < n; k++) {
+        lo[k] = (struct option){opts[k].name, opts[k].value ? required_argument : no_argument, NULL, opt_val(opts, k)};
+        if (opts[k].letter && ns + 2 < sizeof shorts) {
+            shorts[ns++] = opts[k].letter;
+            if (opts[k].value) shorts[ns++] = ':';
+            shorts[ns] = '\0';
+        }
+    }
+    lo[n] = (struct option){"help", no_argument, NULL, 'h'};
+    int rc = 0, c;
+    optind = 0; /* glibc: a full re-initialisation (a second parse in one process) */
+    opterr = 0;
+    while (rc == 0 && (c = getopt_long(argc, argv, shorts, lo, NULL)) != -1) {
+        const char *prev = argv[optind - 1];
+        int k = opt_index(opts, n, c == '?' || c == ':' ? optopt : c);
+        if (c == 1) {
+            rc = operand ? operand(user, optarg)
+                         : -eeh_cli_usage_error(cmd, "unexpected argument '%s'", optarg);
+        } else if (c == '?' && optopt == 0) {
+            rc = -long_refused(cmd, prev, opts, n);
+        } else if (c == '?' && k != -1) { /* --flag=VALUE */
+            rc = -eeh_cli_usage_error(cmd, "option --%s takes no value", k == OPT_HELP ? "help" : opts[k].name);
+        } else if (c == '?') {
+            rc = -eeh_cli_usage_error(cmd, "unknown option '-%c'", optopt);
+        } else if (c == ':' || (optarg && optarg == prev && strncmp(optarg, "--", 2) == 0)) {
+            /* a missing value; "--out --resume" is one too, not a directory
+             * named --resume (such a value can still be given as
+             * --out=--resume). Named as it was given, long or short. */
+            const char *given = c == ':' ? prev : argv[optind - 2];
+            if (strncmp(given, "--", 2) == 0) rc = -eeh_cli_usage_error(cmd, "option --%s needs a value", opts[k].name);
+            else rc = -eeh_cli_usage_error(cmd, "option -%c needs a value", opts[k].letter);
+        } else if (k == OPT_HELP) {
+            eeh_cli_print_usage(stdout, cmd);
+            rc = 1;
+        } else {
+            rc = opt(user, k, optarg);
+        }
+    }
+    for (int i = optind; rc == 0 && i < argc; i++) /* after "--" */
+        rc = operand ? operand(user, argv[i]) : -eeh_cli_usage_error(cmd, "unexpected argument '%s'", argv[i]);
+    free(lo);
+    return rc > 0 ? 1 : rc < 0 ? -1 : 0;
 }
 
 int eeh_cli_default_out(char *dir, size_t n, const char *problem, const char *sub)
@@ -129,29 +196,23 @@ void eeh_cli_print_usage(FILE *fp, const char *cmd)
     if (c) fprintf(fp, "eeh %s: %s\n\n%s", c->name, c->summary, c->usage);
 }
 
-int eeh_cli_problem_arg(eeh_cli_problem *po, const char *cmd, int argc, char **argv, int *i)
+int eeh_cli_problem_set(eeh_cli_problem *po, const char *value)
 {
-    const char *v;
-    if (!po->dashdash && strcmp(argv[*i], "--") == 0) return po->dashdash = 1;
-    int r = po->dashdash ? 0 : eeh_cli_value(argc, argv, i, "--set", &v);
-    if (r < 0) return -1;
-    if (r > 0) {
-        const char **s = realloc(po->sets, (po->n_sets + 1) * sizeof *s);
-        if (!s) {
-            fprintf(stderr, "eeh: out of memory\n");
-            return -1;
-        }
-        po->sets = s;
-        po->sets[po->n_sets++] = v;
-        return 1;
-    }
-    if (!po->dashdash && argv[*i][0] == '-' && argv[*i][1] != '\0') return 0;
-    if (po->file) {
-        eeh_cli_usage_error(cmd, "more than one problem file ('%s' and '%s')", po->file, argv[*i]);
+    const char **s = realloc(po->sets, (po->n_sets + 1) * sizeof *s);
+    if (!s) {
+        eeh_cli_print_error("out of memory");
         return -1;
     }
-    po->file = argv[*i];
-    return 1;
+    po->sets = s;
+    po->sets[po->n_sets++] = value;
+    return 0;
+}
+
+int eeh_cli_problem_file(eeh_cli_problem *po, const char *cmd, const char *arg)
+{
+    if (po->file) return -eeh_cli_usage_error(cmd, "more than one problem file ('%s' and '%s')", po->file, arg);
+    po->file = arg;
+    return 0;
 }
 
 void eeh_cli_problem_free(eeh_cli_problem *po)

@@ -2,12 +2,12 @@
  * pareto, calibrate, ...), parsed in one place:
  *
  *   [PROBLEM] --out DIR|--out=DIR  --resume  --quiet|-q  --set KEY=VALUE...
- *   -j N|--jobs N|--jobs=N|-jN  --progress  --format png|svg|pdf
+ *   -j N|--jobs N|--jobs=N|-jN  --progress  --format png|svg|pdf  --style S
  *
+ * on the one option parser (eeh_cli_parse: prefixes, bundling, "--").
  * --set is applied to the study's base parameters after the file (like
  * `eeh simulate --set`), -j overrides [study] threads (results do not
- * depend on it). A command with options of its own passes an `extra`
- * callback that is offered every argument first. */
+ * depend on it). */
 #include <stdlib.h>
 #include <string.h>
 
@@ -28,34 +28,55 @@ static int parse_jobs(const char *cmd, const char *v, int *jobs)
     return 1;
 }
 
-int eeh_cli_study_args(eeh_cli_study *s, const char *cmd, int need_problem, int argc, char **argv,
-                       eeh_cli_extra_fn extra, void *user)
+enum { O_OUT, O_RESUME, O_QUIET, O_SET, O_JOBS, O_PROGRESS, O_FORMAT, O_STYLE, O_N };
+static const eeh_cli_opt study_opts[O_N] = {
+    [O_OUT] = {"out", 0, 1},          [O_RESUME] = {"resume", 0, 0},     [O_QUIET] = {"quiet", 'q', 0},
+    [O_SET] = {"set", 0, 1},          [O_JOBS] = {"jobs", 'j', 1},       [O_PROGRESS] = {"progress", 0, 0},
+    [O_FORMAT] = {"format", 0, 1},    [O_STYLE] = {"style", 0, 1},
+};
+
+typedef struct {
+    eeh_cli_study *s;
+    const char *cmd;
+} study_ctx;
+
+static int study_opt(void *user, int k, const char *v)
+{
+    study_ctx *c = user;
+    eeh_cli_study *s = c->s;
+    switch (k) {
+    case O_OUT:
+        if (!v[0]) return -eeh_cli_usage_error(c->cmd, "--out: empty directory name");
+        s->out = v;
+        return 0;
+    case O_RESUME: s->o.resume = 1; return 0;
+    case O_QUIET: s->o.quiet = 1; return 0;
+    case O_SET: return eeh_cli_problem_set(&s->po, v);
+    case O_JOBS: return parse_jobs(c->cmd, v, &s->o.jobs) < 0 ? -1 : 0;
+    case O_PROGRESS: s->o.progress = 1; return 0;
+    case O_FORMAT:
+        if (strcmp(v, "png") && strcmp(v, "svg") && strcmp(v, "pdf"))
+            return -eeh_cli_usage_error(c->cmd, "--format %s: allowed png, svg or pdf", v);
+        s->o.plot_format = v;
+        return 0;
+    default: return eeh_cli_style(c->cmd, v, &s->o.plot_paper) < 0 ? -1 : 0;
+    }
+}
+
+static int study_operand(void *user, const char *arg)
+{
+    study_ctx *c = user;
+    return eeh_cli_problem_file(&c->s->po, c->cmd, arg);
+}
+
+int eeh_cli_study_args(eeh_cli_study *s, const char *cmd, int need_problem, int argc, char **argv)
 {
     memset(s, 0, sizeof *s);
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = NULL;
-        int r = extra ? extra(user, argc, argv, &i) : 0;
-        if (r == 0) r = eeh_cli_problem_arg(&s->po, cmd, argc, argv, &i);
-        if (r == 0 && (r = eeh_cli_value(argc, argv, &i, "--out", &s->out)) > 0 && !s->out[0])
-            r = -eeh_cli_usage_error(cmd, "--out: empty directory name");
-        if (r == 0 && (eeh_cli_flag(a, "--resume"))) r = s->o.resume = 1;
-        if (r == 0 && (eeh_cli_flag(a, "--quiet") || eeh_cli_flag(a, "-q"))) r = s->o.quiet = 1;
-        if (r == 0 && eeh_cli_flag(a, "--progress")) r = s->o.progress = 1;
-        if (r == 0 && ((r = eeh_cli_value(argc, argv, &i, "--jobs", &v)) != 0 ||
-                       (r = eeh_cli_value(argc, argv, &i, "-j", &v)) != 0))
-            r = r < 0 ? -1 : parse_jobs(cmd, v, &s->o.jobs);
-        if (r == 0 && strncmp(a, "-j", 2) == 0 && a[2] >= '0' && a[2] <= '9') r = parse_jobs(cmd, a + 2, &s->o.jobs);
-        if (r == 0 && (r = eeh_cli_value(argc, argv, &i, "--format", &s->o.plot_format)) > 0) {
-            const char *f = s->o.plot_format;
-            if (strcmp(f, "png") && strcmp(f, "svg") && strcmp(f, "pdf"))
-                r = -eeh_cli_usage_error(cmd, "--format %s: allowed png, svg or pdf", f);
-        }
-        if (r == 0 && (r = eeh_cli_value(argc, argv, &i, "--style", &v)) > 0) r = eeh_cli_style(cmd, v, &s->o.plot_paper);
-        if (r == 0) r = -eeh_cli_usage_error(cmd, "unknown option '%s'", a);
-        if (r < 0) {
-            eeh_cli_study_free(s);
-            return -1;
-        }
+    study_ctx c = {s, cmd};
+    int r = eeh_cli_parse(argc, argv, study_opts, O_N, study_opt, study_operand, &c);
+    if (r) {
+        eeh_cli_study_free(s);
+        return r;
     }
     if (need_problem && !s->po.file) {
         eeh_cli_study_free(s);

@@ -39,7 +39,7 @@ START_TEST(every_figure_listed)
     run_free(&r);
     r = run_eeh(tmp_path("figures_bad"), NULL, "figures", "--bogus", (const char *)NULL);
     ck_assert_int_eq(r.code, 2);
-    one_line_error(&r, "unexpected argument '--bogus'");
+    one_line_error(&r, "unknown option '--bogus'");
     run_free(&r);
 }
 END_TEST
