@@ -16,8 +16,8 @@
 #define RANDOM_LENGTH_LAMBDA 128.0 /* default random sample: 128 lambda_max (about 15 Welch segments) */
 
 const char eeh_usage_irregularity[] =
-    "usage: eeh irregularity [PROBLEM] [--set SECTION.KEY=VALUE]... [--length M] [--out DIR]\n"
-    "                        [--format png|svg|pdf] [--quiet]\n\n"
+    "usage: eeh irregularity [PROBLEM] [--set SECTION.KEY=VALUE]... [--length M]\n"
+    "                        [--out DIR] [--format png|svg|pdf] [--quiet]\n\n"
     "Draws the track irregularity the problem describes over a length of track\n"
     "(same seed, same sample as in the simulation) and writes\n"
     "  DIR/irregularity_sample.csv   x [m] (from the observation point), r [m]\n"
@@ -29,8 +29,9 @@ const char eeh_usage_irregularity[] =
     "over the band). Nothing is written if anything fails.\n\n"
     "  PROBLEM      problem file (default: the built-in default problem)\n"
     "  --set K=V    override a parameter (repeatable, applied in order)\n"
-    "  --length M   sample length in m, (0, 1e5] (default: 128 irregularity.lambda_max\n"
-    "               for random kinds, at least 200; else 200)\n"
+    "  --length M   sample length in m, (0, 1e5] (default: 128\n"
+    "               irregularity.lambda_max for random kinds, at least 200; else\n"
+    "               200)\n"
     "  --out DIR    output directory (default: out/<problem>/irregularity)\n"
     "  --format F   plot format: png (default), svg or pdf\n"
     "  --quiet, -q  print nothing on success\n";

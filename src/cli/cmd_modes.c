@@ -11,7 +11,8 @@
 #include "report/json.h"
 
 const char eeh_usage_modes[] =
-    "usage: eeh modes [PROBLEM] [--set SECTION.KEY=VALUE]... [--json FILE|-] [--quiet]\n\n"
+    "usage: eeh modes [PROBLEM] [--set SECTION.KEY=VALUE]... [--json FILE|-]\n"
+    "                 [--quiet]\n\n"
     "Natural and excitation frequencies of the problem (frequencies only, no\n"
     "mode shapes), as a table of group, label and frequency in Hz:\n"
     "  vehicle     the vehicle on rigid track (wheels on their contact springs):\n"

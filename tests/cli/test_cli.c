@@ -327,6 +327,86 @@ START_TEST(study_jobs_and_set)
 }
 END_TEST
 
+/* Issue 22 item 4: every command's help has a "usage: eeh NAME" line and
+ * no line wider than 80 columns (the study texts ran to 103 and had no
+ * "usage:" before). Columns counted as UTF-8 characters. */
+START_TEST(help_texts_usage_and_80_columns)
+{
+    static const char *const cmds[] = {"simulate", "keys", "figures", "problems", "modes", "irregularity",
+                                       "optimize", "scan", "pareto", "calibrate", "check"};
+    const char *cwd = tmp_path("helpwidth");
+    for (size_t k = 0; k < sizeof cmds / sizeof *cmds; k++) {
+        run_result r = run_eeh(cwd, NULL, "help", cmds[k], NULL);
+        ck_assert_int_eq(r.code, 0);
+        char want[64];
+        snprintf(want, sizeof want, "\nusage: eeh %s ", cmds[k]);
+        ck_assert_msg(strstr(r.out, want), "eeh help %s: no '%s' line", cmds[k], want + 1);
+        for (const char *l = r.out; *l;) {
+            size_t n = strcspn(l, "\n");
+            int cols = 0;
+            for (size_t i = 0; i < n; i++) cols += ((unsigned char)l[i] & 0xc0) != 0x80;
+            ck_assert_msg(cols <= 80, "eeh help %s: %d columns: %.*s", cmds[k], cols, (int)n, l);
+            l += n + (l[n] == '\n');
+        }
+        run_free(&r);
+    }
+}
+END_TEST
+
+/* Issue 22 item 4: the one getopt_long parser: unique prefixes, bundled
+ * short options, "--" ending the options for every command, --help by
+ * prefix. Each case here was refused ("unknown option") before. */
+START_TEST(gnu_option_habits)
+{
+    char cwd[4096];
+    snprintf(cwd, sizeof cwd, "%s", tmp_path("gnuopts"));
+    remove_tree(cwd);
+    eeh_mkdir_p(cwd, NULL);
+    /* prefixes with a value, separate and "=": --js (--json), --se (--set) */
+    run_result r = run_eeh(cwd, NULL, "simulate", PROBLEMS "tiny.ini", "--js", "-", "--se=vehicle.speed=50", NULL);
+    ck_assert_msg(r.code == 0, "exit %d: %s", r.code, r.err);
+    json_t *doc = json_loads(r.out, 0, NULL);
+    ck_assert_ptr_nonnull(doc);
+    ck_assert(json_real_value(json_object_get(json_object_get(doc, "params"), "vehicle.speed")) == 50.0);
+    json_decref(doc);
+    run_free(&r);
+    /* "--" ends the options of every command, also those without operands */
+    r = run_eeh(cwd, NULL, "keys", "--", NULL);
+    ck_assert_msg(r.code == 0 && strstr(r.out, "vehicle"), "keys --: exit %d: %s", r.code, r.err);
+    run_free(&r);
+    r = run_eeh(cwd, NULL, "figures", "--js", "--", NULL);
+    ck_assert_msg(r.code == 0 && r.out[0] == '[', "figures --js --: exit %d: %s", r.code, r.err);
+    run_free(&r);
+    /* after "--" an argument starting with '-' is the PROBLEM */
+    r = run_eeh(cwd, NULL, "modes", "--", "-nosuch.ini", NULL);
+    ck_assert_int_ne(r.code, 0);
+    one_line_error(&r, "-nosuch.ini");
+    ck_assert_ptr_null(strstr(r.err, "option"));
+    run_free(&r);
+    /* --help by prefix */
+    r = run_eeh(cwd, NULL, "scan", "--hel", NULL);
+    ck_assert_int_eq(r.code, 0);
+    ck_assert(strstr(r.out, "usage: eeh scan"));
+    run_free(&r);
+    /* bundled short options: -qj2 = --quiet --jobs 2 (nothing on stdout,
+     * threads 2 recorded) on the analytic problem of study_jobs_and_set */
+    char prob[4200];
+    snprintf(prob, sizeof prob, "%s/../gnuopts.ini", cwd);
+    write_text(prob, "[run]\nkind = analytic\n[variable analytic.x]\nlower = -3\nupper = 3\n"
+                     "[objective]\nminimize = analytic_f\n[study]\nalgorithm = GN_CRS2_LM\nlocal = LN_BOBYQA\n"
+                     "maxeval = 40\nstarts = 1\nthreads = 1\nseed = 5\nslice_points = 0\n");
+    r = run_eeh(cwd, NULL, "optimize", "-qj2", "--ou=b", "--", prob, NULL);
+    ck_assert_msg(r.code == 0, "exit %d: %s", r.code, r.err);
+    ck_assert_str_eq(r.out, "");
+    run_free(&r);
+    char *rep = read_text(tmp_path("gnuopts/b/report.json"));
+    ck_assert_ptr_nonnull(rep);
+    ck_assert_msg(strstr(rep, "\"threads\": 2"), "%s", rep);
+    free(rep);
+    remove_tree(cwd);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("cli");
@@ -340,6 +420,8 @@ int main(void)
     tcase_add_test(tc, study_jobs_and_set);
     tcase_add_test(tc, write_errors_name_path_and_reason);
     tcase_add_test(tc, scan_says_what_it_does);
+    tcase_add_test(tc, help_texts_usage_and_80_columns);
+    tcase_add_test(tc, gnu_option_habits);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }
