@@ -25,8 +25,8 @@
     "  --style paper|screen  plots for a paper: one journal column (3.5 in), 8 pt,\n"      \
     "                        greyscale-safe lines (best with --format pdf or svg);\n"      \
     "                        default screen\n\n"                                            \
-    "Options may be abbreviated to a unique prefix (--pro for --progress), short\n"       \
-    "options bundled (-qj4), and `--` ends the options.\n"
+    "A long option may be abbreviated to a unique prefix, short options may be\n"      \
+    "bundled (-qj4), and `--` ends the options.\n"
 /* the options after "usage: eeh NAME PROBLEM ", continued on a second line */
 #define STUDY_SYNOPSIS1 "[--out DIR] [--resume] [--quiet] [--set K=V]...\n"
 #define STUDY_SYNOPSIS2 "[-j N] [--progress] [--format F] [--style S]\n\n"
