@@ -16,8 +16,8 @@
 #define RANDOM_LENGTH_LAMBDA 128.0 /* default random sample: 128 lambda_max (about 15 Welch segments) */
 
 const char eeh_usage_irregularity[] =
-    "usage: eeh irregularity [PROBLEM] [--set SECTION.KEY=VALUE]... [--length M] [--out DIR]\n"
-    "                        [--format png|svg|pdf] [--quiet]\n\n"
+    "usage: eeh irregularity [PROBLEM] [--set SECTION.KEY=VALUE]... [--length M]\n"
+    "                        [--out DIR] [--format png|svg|pdf] [--quiet]\n\n"
     "Draws the track irregularity the problem describes over a length of track\n"
     "(same seed, same sample as in the simulation) and writes\n"
     "  DIR/irregularity_sample.csv   x [m] (from the observation point), r [m]\n"
@@ -29,8 +29,9 @@ const char eeh_usage_irregularity[] =
     "over the band). Nothing is written if anything fails.\n\n"
     "  PROBLEM      problem file (default: the built-in default problem)\n"
     "  --set K=V    override a parameter (repeatable, applied in order)\n"
-    "  --length M   sample length in m, (0, 1e5] (default: 128 irregularity.lambda_max\n"
-    "               for random kinds, at least 200; else 200)\n"
+    "  --length M   sample length in m, (0, 1e5] (default: 128\n"
+    "               irregularity.lambda_max for random kinds, at least 200; else\n"
+    "               200)\n"
     "  --out DIR    output directory (default: out/<problem>/irregularity)\n"
     "  --format F   plot format: png (default), svg or pdf\n"
     "  --quiet, -q  print nothing on success\n";
@@ -167,23 +168,40 @@ static eeh_status sample_plain(const eeh_params *p, double L, eeh_irreg_psd_tabl
     return EEH_OK;
 }
 
+typedef struct {
+    eeh_cli_problem po;
+    const char *length, *out, *format;
+    int quiet;
+} irr_opts;
+enum { I_LENGTH, I_OUT, I_FORMAT, I_QUIET, I_SET, I_N };
+static const eeh_cli_opt irr_options[I_N] = {
+    [I_LENGTH] = {"length", 0, 1}, [I_OUT] = {"out", 0, 1}, [I_FORMAT] = {"format", 0, 1},
+    [I_QUIET] = {"quiet", 'q', 0}, [I_SET] = {"set", 0, 1},
+};
+static int irr_opt(void *user, int k, const char *v)
+{
+    irr_opts *o = user;
+    switch (k) {
+    case I_LENGTH: o->length = v; return 0;
+    case I_OUT: o->out = v; return 0;
+    case I_FORMAT: o->format = v; return 0;
+    case I_QUIET: o->quiet = 1; return 0;
+    default: return eeh_cli_problem_set(&o->po, v);
+    }
+}
+static int irr_operand(void *user, const char *arg) { return eeh_cli_problem_file(&((irr_opts *)user)->po, "irregularity", arg); }
+
 int eeh_cmd_irregularity(int argc, char **argv)
 {
-    eeh_cli_problem po = {0};
-    const char *length = NULL, *out = NULL, *format = NULL;
-    int quiet = 0;
-    for (int i = 1; i < argc; i++) {
-        int r = eeh_cli_problem_arg(&po, "irregularity", argc, argv, &i);
-        if (r == 0) r = eeh_cli_value(argc, argv, &i, "--length", &length);
-        if (r == 0) r = eeh_cli_value(argc, argv, &i, "--out", &out);
-        if (r == 0) r = eeh_cli_value(argc, argv, &i, "--format", &format);
-        if (r == 0 && (eeh_cli_flag(argv[i], "--quiet") || eeh_cli_flag(argv[i], "-q"))) r = quiet = 1;
-        if (r == 0) r = -eeh_cli_usage_error("irregularity", "unknown option '%s'", argv[i]);
-        if (r < 0) {
-            eeh_cli_problem_free(&po);
-            return EEH_EXIT_INPUT;
-        }
+    irr_opts io = {0};
+    int r = eeh_cli_parse(argc, argv, irr_options, I_N, irr_opt, irr_operand, &io);
+    if (r) {
+        eeh_cli_problem_free(&io.po);
+        return r > 0 ? EEH_EXIT_OK : EEH_EXIT_INPUT;
     }
+    eeh_cli_problem po = io.po;
+    const char *length = io.length, *out = io.out, *format = io.format;
+    int quiet = io.quiet;
     double L = NAN;
     if (length) {
         if (!eeh_parse_number(length, &L, NULL) || !(L > 0) || L > 1e5) {
