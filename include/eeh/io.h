@@ -24,7 +24,6 @@
 #ifndef EEH_IO_H
 #define EEH_IO_H
 
-#include <signal.h>
 #include <stddef.h>
 #include <stdio.h>
 #include "eeh/status.h"
@@ -44,7 +43,15 @@ typedef struct eeh_commit {
     size_t n_dirs, cap_dirs;
     int sync;                 /* 1: fsync each file before the rename (default 0) */
     int failed;               /* an open/reserve failed: finish will abort */
-    sigset_t saved_mask;      /* signal mask of the thread before eeh_commit_begin */
+    /* the thread's signal mask before eeh_commit_begin: a sigset_t, held as
+     * bytes so that this header needs no POSIX type and compiles as strict
+     * C11 (src/io/atomic.c asserts that a sigset_t fits) */
+    union {
+        unsigned char bytes[128];
+        long double align_ld;
+        void *align_p;
+        unsigned long long align_u;
+    } saved_mask;
 } eeh_commit;
 
 /* Start a group (blocks SIGINT/SIGTERM/SIGHUP in this thread). */

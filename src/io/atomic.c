@@ -15,6 +15,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <pthread.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -43,6 +44,8 @@ static char *dup_str(const char *s)
     return d;
 }
 
+_Static_assert(sizeof(sigset_t) <= sizeof(((eeh_commit *)0)->saved_mask), "eeh_commit.saved_mask holds a sigset_t");
+
 void eeh_commit_begin(eeh_commit *g)
 {
     memset(g, 0, sizeof *g);
@@ -51,7 +54,9 @@ void eeh_commit_begin(eeh_commit *g)
     sigaddset(&block, SIGINT);
     sigaddset(&block, SIGTERM);
     sigaddset(&block, SIGHUP);
-    pthread_sigmask(SIG_BLOCK, &block, &g->saved_mask);
+    sigset_t saved;
+    pthread_sigmask(SIG_BLOCK, &block, &saved);
+    memcpy(&g->saved_mask, &saved, sizeof saved);
 }
 
 /* Forget everything the group holds and restore the signal mask (a pending
@@ -66,7 +71,8 @@ static void release(eeh_commit *g)
     for (size_t i = 0; i < g->n_dirs; i++) free(g->dirs[i]);
     free(g->items);
     free(g->dirs);
-    sigset_t saved = g->saved_mask;
+    sigset_t saved;
+    memcpy(&saved, &g->saved_mask, sizeof saved);
     memset(g, 0, sizeof *g);
     pthread_sigmask(SIG_SETMASK, &saved, NULL);
 }
