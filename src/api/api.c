@@ -20,12 +20,6 @@
 #include "eeh/study.h"
 #include "report/json.h"
 
-#ifndef EEH_VERSION
-#define EEH_VERSION "unknown"
-#endif
-
-const char *eeh_version(void) { return EEH_VERSION; }
-
 void eeh_free(void *p) { free(p); }
 
 struct eeh_case {
