@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# exports.sh LIBEEH_SO VERSION_SCRIPT: libeeh.so exports exactly the
+# exports.sh LIBEEH_SO VERSION_SCRIPT [DOC]: libeeh.so exports exactly the
 # functions the public headers declare (the list cmake/EehExports.cmake
 # wrote into VERSION_SCRIPT): each one is defined (no declaration without
 # a definition), and no other function is exported (internal helpers stay
-# hidden).
+# hidden). With DOC (docs/library.md): the count it states, "(N public
+# functions", is the true one.
 set -euo pipefail
-so=$1 map=$2
+so=$1 map=$2 doc=${3:-}
 declared=$(grep -o 'eeh_[A-Za-z0-9_]*' "$map" | sort -u)
 exported=$(nm -D --defined-only "$so" | awk '$2 == "T" || $2 == "W" || $2 == "D" || $2 == "B" || $2 == "R" {print $3}' | sort -u)
 missing=$(comm -23 <(echo "$declared") <(echo "$exported"))
@@ -13,3 +14,8 @@ extra=$(comm -13 <(echo "$declared") <(echo "$exported") | grep -v '^_\(init\|fi
 [ -z "$missing" ] || { echo "exports: declared in include/eeh/ but not defined in libeeh.so:" $missing >&2; exit 1; }
 [ -z "$extra" ] || { echo "exports: exported but not in the public headers:" $extra >&2; exit 1; }
 echo "exports: $(echo "$declared" | wc -l) public functions, all defined, nothing else exported"
+if [ -n "$doc" ]; then
+  n=$(echo "$declared" | wc -l)
+  stated=$(grep -o '([0-9]* public functions' "$doc" | head -n 1 | tr -dc '0-9')
+  [ "$stated" = "$n" ] || { echo "exports: $doc says ${stated:-no count of} public functions; libeeh.so exports $n" >&2; exit 1; }
+fi
