@@ -19,7 +19,10 @@
 
 #define STUDY_MAX_OVERRIDES 24
 #define STUDY_OVERRIDE_KEY_LEN 64
-#define STUDY_OVERRIDE_VALUE_LEN 96
+/* a value may be a file path (irregularity.file), which the registry takes
+ * up to EEH_PATH_LEN - 1 characters: a scenario's set = of a CSV in a deep
+ * folder was refused "too long value" at 96 */
+#define STUDY_OVERRIDE_VALUE_LEN EEH_PATH_LEN
 
 typedef struct study_overrides {
     size_t n;

@@ -48,6 +48,29 @@ START_TEST(parse_and_apply)
 }
 END_TEST
 
+/* A value may be a long file path: a scenario's `set =
+ * irregularity.file=...` of a CSV in a deep clone (a 115-character path) was
+ * refused "missing or too long value" when values held 95 characters. Here
+ * a 200-character path, as much as a problem file's line (255 characters)
+ * leaves beside the other assignment. */
+START_TEST(long_path_value)
+{
+    eeh_params base;
+    eeh_params_default(&base);
+    char path[201], text[sizeof ((eeh_problem_entry *)0)->value];
+    memset(path, 'd', sizeof path - 1);
+    path[0] = '/';
+    memcpy(path + sizeof path - 5, ".csv", 5);
+    ck_assert_int_lt(snprintf(text, sizeof text, "irregularity.kind=csv, irregularity.file=%s", path), (int)sizeof text);
+    study_overrides ov;
+    eeh_error err = {0};
+    eeh_problem_entry en = entry(text);
+    ck_assert_msg(study_overrides_parse(&ov, "f.ini", &en, text, &base, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_uint_eq(ov.n, 2);
+    ck_assert_str_eq(ov.value[1], path);
+}
+END_TEST
+
 START_TEST(empty_list)
 {
     eeh_params base;
@@ -98,6 +121,7 @@ int main(void)
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, parse_and_apply);
     tcase_add_test(tc, empty_list);
+    tcase_add_test(tc, long_path_value);
     tcase_add_loop_test(tc, bad_list, 0, (int)(sizeof bad_lists / sizeof bad_lists[0]));
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
