@@ -922,7 +922,25 @@ static eeh_status run_batch(mpi_backend *b, const study_job *jobs, size_t n, stu
                 int k = ms.MPI_SOURCE, cnt = 0;
                 MPI_Get_count(&ms, MPI_BYTE, &cnt);
                 if (cnt < 0 || cnt > PACK_MAX) cnt = 0; /* not a result of this build: refused below */
-                MPI_Recv(b->pk, cnt, MPI_BYTE, k, TAG_RESULT, b->comm, MPI_STATUS_IGNORE);
+                /* not a blocking MPI_Recv: a result above the eager limit
+                 * (a summary is ~5 kB, shared memory's limit 4 kB) travels by
+                 * rendezvous, and a worker killed between the envelope
+                 * Iprobe saw and its data held rank 0 in MPI_Recv forever
+                 * (mpi_fault, kill -9); waiting while the rank is not
+                 * judged lost, absorb_losses then re-runs its jobs */
+                MPI_Request rq;
+                MPI_Irecv(b->pk, cnt, MPI_BYTE, k, TAG_RESULT, b->comm, &rq);
+                int got = 0;
+                for (;;) {
+                    MPI_Test(&rq, &got, MPI_STATUS_IGNORE);
+                    if (got) break;
+                    if (b->ss && is_lost(b->ss, k)) {
+                        MPI_Request_free(&rq);
+                        break;
+                    }
+                    sleep_for(1e-4);
+                }
+                if (!got) continue;
                 int unpacked = unpack_result(b->pk, cnt, b->recvbuf);
                 busy = 1;
                 heard(b->ss, k);
