@@ -97,8 +97,9 @@ typedef struct eeh_study {
     char name[128];              /* problem name: results/<name>/ */
     uint64_t problem_hash;       /* FNV-1a 64 of the problem file contents (0 if built in) */
 
-    int algorithm;               /* nlopt_algorithm of the global phase, -1 = none */
-    int local;                   /* nlopt_algorithm of the polish (and MLSL's local search), -1 = none */
+    int algorithm;               /* algorithm of the global phase, an id of the study's algorithm table (its
+                                    name: the [study] algorithm value, as in reports), -1 = none */
+    int local;                   /* algorithm of the polish (and MLSL's local search), such an id, -1 = none */
     int maxeval;                 /* 1, evaluations per start for the global phase */
     int local_maxeval;           /* 1, evaluations per start for the polish */
     double maxtime;              /* s, wall time of the whole study; 0 = unlimited */
@@ -106,7 +107,7 @@ typedef struct eeh_study {
     double ftol_rel;             /* 1, relative tolerance on the objective */
     double local_step;           /* 1, polish initial step as a fraction of each variable's search range */
     double penalty;              /* 1, weight of the constraint penalty for algorithms without constraints */
-    uint64_t seed;               /* NLopt and start-point seed */
+    uint64_t seed;               /* the algorithms' and the start points' seed */
     int starts;                  /* 1, independent starts (multi-start) */
     int threads;                 /* 1, worker threads for multi-start and scans */
     int slice_points;            /* 1, points of each objective slice through the optimum in the report; 0 = none */
@@ -264,8 +265,9 @@ typedef struct eeh_study_result {
     long search_evals;           /* optimize: evaluations of the search itself (seq 1..search_evals); later
                                     seqs in `all` are the report's slices */
     long planned;                /* scan: designs planned (n_points when complete) */
-    int status_code;             /* why the study stopped, NLopt's nlopt_result convention (> 0 success,
-                                    < 0 failure): optimize: the result of the stage that gave the optimum
+    int status_code;             /* why the study stopped, a result code (> 0 success, < 0 failure; the
+                                    numbers of NLopt's result codes; eeh_study_status_name): optimize:
+                                    the result of the stage that gave the optimum
                                     (the polish, else the global phase; the confirmation if confirmed);
                                     scan and pareto: 1 = every design done, -5 = stopped (FORCED_STOP) */
     /* scenarios (st->n_scen > 0) */
@@ -287,7 +289,8 @@ int eeh_study_at_bound(const eeh_study *st, size_t i, double x);
  * for side = eeh_study_at_bound(...) != 0. */
 void eeh_study_bound_text(const eeh_study *st, size_t i, double x, int side, char *buf, size_t n);
 
-/* NLopt's name of a status code ("XTOL_REACHED", "FORCED_STOP", ...). */
+/* The name of a status code ("XTOL_REACHED", "FORCED_STOP", ...; "NONE"
+ * for 0, "UNKNOWN" for a number that is no code). */
 const char *eeh_study_status_name(int code);
 
 /* Frees points and all (r stays valid, empty). The runners below free them
@@ -308,7 +311,7 @@ eeh_status eeh_study_pareto(const eeh_study *st, const eeh_study_options *o, eeh
  * (`argmax|argmin|max|min = KEY` over [lower, upper], an inner 1-D search),
  * against a value given or measured (`trace = CSV`: a statistic of one
  * column). The objective is the sum of squared weighted residuals (relative
- * or log); NLopt global search then local polish ([study] settings), every
+ * or log); a global search then a local polish ([study] settings), every
  * design cached and journaled; optional two-way confirmation; local
  * sensitivity (finite-difference Jacobian, covariance, correlations,
  * singular values) at the optimum. */

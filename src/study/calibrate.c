@@ -48,7 +48,6 @@
  * choice's is the fit. */
 #include <errno.h>
 #include <math.h>
-#include <nlopt.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -657,6 +656,7 @@ typedef struct tctx {
     long runs;
     eeh_error err;
     char infeasible[200]; /* why a run makes the design infeasible ("" = none yet) */
+    double sign;          /* an inner search: +1 maximises the figure (argmax, max), -1 minimises it */
 } tctx;
 
 /* A run's contact and [constraint] checks: the first reason to c->infeasible;
@@ -710,53 +710,11 @@ static eeh_status inner_at(tctx *c, double u, double sign, double *g)
     return rs;
 }
 
-/* Maximise g on [a, b] from x (g(x) = gx known): Brent's method (Brent
- * 1973, "Algorithms for minimization without derivatives", ch. 5, procedure
- * localmin) on -g. Returns the best point seen in *xb, *gb. */
-static eeh_status brent_max(tctx *c, double sign, double a, double b, double x, double gx, double tol, double *xb,
-                            double *gb)
+/* the inner search's function: sign * figure at u (search_brent_max) */
+static eeh_status inner_cb(void *user, double u, double *g)
 {
-    const double cg = 0.5 * (3.0 - sqrt(5.0)), eps = 1e-10;
-    double w = x, v = x, fx = -gx, fw = fx, fv = fx, d = 0, e = 0;
-    for (int it = 0; it < 100; it++) {
-        double m = 0.5 * (a + b), tol1 = eps * fabs(x) + tol / 3.0, t2 = 2.0 * tol1;
-        if (fabs(x - m) <= t2 - 0.5 * (b - a)) break;
-        double p = 0, q = 0, r = 0;
-        if (fabs(e) > tol1) {
-            r = (x - w) * (fx - fv);
-            q = (x - v) * (fx - fw);
-            p = (x - v) * q - (x - w) * r;
-            q = 2.0 * (q - r);
-            if (q > 0) p = -p;
-            else q = -q;
-            r = e;
-            e = d;
-        }
-        if (fabs(p) < fabs(0.5 * q * r) && p > q * (a - x) && p < q * (b - x)) {
-            d = p / q; /* parabolic step */
-            double u = x + d;
-            if (u - a < t2 || b - u < t2) d = x < m ? tol1 : -tol1;
-        } else {
-            e = (x < m ? b : a) - x; /* golden section */
-            d = cg * e;
-        }
-        double u = x + (fabs(d) >= tol1 ? d : d > 0 ? tol1 : -tol1), gu;
-        eeh_status rs = inner_at(c, u, sign, &gu);
-        if (rs) return rs;
-        double fu = -gu;
-        if (fu <= fx) {
-            if (u < x) b = x;
-            else a = x;
-            v = w, fv = fw, w = x, fw = fx, x = u, fx = fu;
-        } else {
-            if (u < x) a = u;
-            else b = u;
-            if (fu <= fw || w == x) v = w, fv = fw, w = u, fw = fu;
-            else if (fu <= fv || v == x || v == w) v = u, fv = fu;
-        }
-    }
-    *xb = x, *gb = -fx;
-    return EEH_OK;
+    tctx *c = user;
+    return inner_at(c, u, c->sign, g);
 }
 
 static eeh_status target_eval(tctx *c, double *fitted)
@@ -775,7 +733,8 @@ static eeh_status target_eval(tctx *c, double *fitted)
     }
     double a = ib > 0 ? (double)(ib - 1) / (np - 1) : 0, b = ib < np - 1 ? (double)(ib + 1) / (np - 1) : 1;
     double ub, gb;
-    eeh_status rs = brent_max(c, sign, a, b, (double)ib / (np - 1), gbest, t->xtol, &ub, &gb);
+    c->sign = sign;
+    eeh_status rs = search_brent_max(inner_cb, c, a, b, (double)ib / (np - 1), gbest, t->xtol, &ub, &gb);
     if (rs) return rs;
     if (t->kind == T_ARGMAX || t->kind == T_ARGMIN) *fitted = study_u_to_x(&t->inner, ub);
     else *fitted = sign * gb;
@@ -836,7 +795,6 @@ static int design_eval(cal_engine *e, const double *x, eeh_calibration_fit *f) {
 
 typedef struct octx {
     cal_engine *e;
-    nlopt_opt opt;
     double worst;
     int have_worst, stopped;
     int timed;                /* the search: [study] maxtime ends it (a design is not begun after it) */
@@ -844,15 +802,15 @@ typedef struct octx {
     int have_best;
 } octx;
 
-static double outer_cb(unsigned n, const double *u, double *grad, void *data)
+static double outer_cb(search_ctl *ctl, const double *u, void *data)
 {
-    (void)grad;
     octx *c = data;
     const eeh_study *st = c->e->st;
+    unsigned n = (unsigned)c->e->c->ns;
     if (c->timed && st->maxtime > 0 && study_elapsed(c->e->e) >= st->maxtime) {
         /* as optimize: maxtime is the search's budget, not an interrupt */
         c->stopped = 1;
-        nlopt_force_stop(c->opt);
+        search_ctl_stop(ctl);
         return HUGE_VAL;
     }
     double x[EEH_STUDY_MAX_VARS] = {0};
@@ -861,7 +819,7 @@ static double outer_cb(unsigned n, const double *u, double *grad, void *data)
     eeh_calibration_fit f;
     if (design_eval(c->e, x, &f)) {
         c->stopped = 1;
-        nlopt_force_stop(c->opt);
+        search_ctl_stop(ctl);
     }
     if (!f.ok || !f.feasible) {
         if (f.ok && (!c->have_best || fit_better(&f, &c->best))) c->best = f, c->have_best = 1;
@@ -878,56 +836,43 @@ static void best_u(const eeh_study *st, const octx *c, double *u)
         u[i] = study_x_to_u(&st->var[i], c->have_best ? c->best.x[i] : st->var[i].initial);
 }
 
-static void run_nlopt(cal_engine *e, octx *c, int alg, int local, int maxeval, double ftol, const double *step, double *u)
+/* the search over the continuous variables (first; the tolerances by index) */
+static search_fn outer_fn(octx *c) { return (search_fn){(unsigned)c->e->c->ns, outer_cb, 0, NULL, c}; }
+static double outer_elapsed(void *data) { return study_elapsed(((octx *)data)->e->e); }
+
+/* before a phase: each starts with its own worst value; the polish runs
+ * unless the search was stopped */
+static int outer_begin(void *data, const search_phase *ph, int polish)
 {
-    const eeh_study *st = e->st;
-    unsigned n = (unsigned)e->c->ns; /* the continuous variables (first; study_nlopt_set's tolerances by index) */
-    nlopt_opt opt = nlopt_create((nlopt_algorithm)alg, n);
-    study_nlopt_set(opt, st, maxeval, ftol, study_elapsed(e->e));
-    if (local >= 0) {
-        nlopt_opt lo = nlopt_create((nlopt_algorithm)local, n);
-        study_nlopt_set(lo, st, st->local_maxeval, st->ftol_rel, study_elapsed(e->e));
-        nlopt_set_local_optimizer(opt, lo);
-        nlopt_destroy(lo);
-    }
-    if (step) nlopt_set_initial_step(opt, step);
-    nlopt_set_min_objective(opt, outer_cb, c);
-    c->opt = opt;
+    (void)ph;
+    octx *c = data;
+    if (polish && c->stopped) return 1;
     c->have_worst = 0;
-    double f;
-    nlopt_optimize(opt, u, &f);
-    nlopt_destroy(opt);
-    c->opt = NULL;
+    return 0;
+}
+
+/* after the global phase: polish from this start's best */
+static void outer_between(void *data, double *u)
+{
+    octx *c = data;
+    best_u(c->e->st, c, u);
 }
 
 static void search(cal_engine *e)
 {
     const eeh_study *st = e->st;
-    double u[EEH_STUDY_MAX_VARS], step[EEH_STUDY_MAX_VARS];
+    double u[EEH_STUDY_MAX_VARS];
     octx c;
     memset(&c, 0, sizeof c);
     c.e = e;
     c.timed = 1;
+    search_start ss = {st, st->algorithm, st->local, outer_fn(&c), outer_elapsed, outer_begin, outer_between};
     for (int k = 0; k < st->starts && !c.stopped; k++) {
-        nlopt_srand((unsigned long)(st->seed + (uint64_t)k));
-        if (k == 0) {
-            for (size_t i = 0; i < e->c->ns; i++) u[i] = study_x_to_u(&st->var[i], st->var[i].initial);
-        } else {
-            eeh_rng rng;
-            eeh_rng_seed(&rng, st->seed * 1000003ULL + (uint64_t)k);
-            for (size_t i = 0; i < e->c->ns; i++) u[i] = eeh_rng_uniform(&rng);
-        }
+        search_seed(st, k);
+        search_start_point(st, e->c->ns, k, u);
         c.have_best = 0;
-        if (st->algorithm >= 0) {
-            int mlsl = st->algorithm == NLOPT_GN_MLSL || st->algorithm == NLOPT_GN_MLSL_LDS;
-            run_nlopt(e, &c, st->algorithm, mlsl ? st->local : -1, st->maxeval, 0.0, NULL, u);
-            best_u(st, &c, u); /* polish from this start's best */
-        }
-        if (st->local >= 0 && !c.stopped) {
-            for (size_t i = 0; i < e->c->ns; i++)
-                step[i] = fmin(st->algorithm >= 0 ? st->local_step : fmax(st->local_step, 0.1), 0.5);
-            run_nlopt(e, &c, st->local, -1, st->local_maxeval, st->ftol_rel, step, u);
-        }
+        search_outcome out;
+        search_start_run(&ss, u, &out);
     }
 }
 
@@ -1279,7 +1224,10 @@ static eeh_status calibrate_run(const eeh_calibration *c, const eeh_study_option
             best_u(two, &oc, u);
             for (size_t i = 0; i < c->ns; i++) step[i] = st->confirm_step;
             two->local_maxeval = st->confirm_maxeval;
-            run_nlopt(e, &oc, st->local >= 0 ? st->local : NLOPT_LN_BOBYQA, -1, st->confirm_maxeval, st->ftol_rel, step, u);
+            search_phase ph = {st->local >= 0 ? st->local : study_alg_default(1), -1, st->confirm_maxeval, 0,
+                               st->ftol_rel, 0.0, step};
+            search_fn fn = outer_fn(&oc);
+            search_phase_run(two, study_elapsed(e->e), &ph, &fn, u);
         }
         int any;
         eeh_calibration_fit best;

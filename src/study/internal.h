@@ -3,7 +3,8 @@
  * engine.c    evaluation of designs: variable transforms, cache, journal,
  *             counters, stop flag, progress line
  * spec.c      study sections -> eeh_study (validation)
- * optimize.c  NLopt driver (global + polish, multi-start, threads)
+ * search.c    the optimisers: algorithm table, phases, starts, codes, Brent (search.h)
+ * optimize.c  the optimisation study (its starts in lockstep threads)
  * scan.c      grid / Latin hypercube scans
  * pareto.c    epsilon-constraint fronts
  * check.c     `eeh check`
@@ -14,7 +15,6 @@
 #ifndef EEH_STUDY_INTERNAL_H
 #define EEH_STUDY_INTERNAL_H
 
-#include <nlopt.h>
 #include <pthread.h>
 #include <stddef.h>
 #include <stdarg.h>
@@ -23,6 +23,7 @@
 
 #include "eeh/evaluate.h"
 #include "eeh/study.h"
+#include "study/search.h"
 
 
 /* ---- errors of study-section entries (spec.c) ---- */
@@ -34,14 +35,10 @@ eeh_status study_entry_fail(const char *file, const eeh_problem_entry *en, eeh_e
 eeh_status study_entry_vfail(const char *file, const eeh_problem_entry *en, eeh_error *err, const char *fmt,
                              va_list ap);
 
-/* ---- algorithms ---- */
-int study_alg_constrained(int alg);  /* supports NLopt inequality constraints */
 /* Refuse a design variable that cannot change anything with the study's
  * final base parameters (after every --set): eeh.pitch with one harvester
  * or with eeh.positions. Called where optimize, scan and pareto start. */
 eeh_status study_vars_effective(const eeh_study *st, eeh_error *err);
-int study_alg_tolerant(int alg);     /* tolerates a finite penalty for failed evaluations */
-const char *study_alg_name(int alg); /* "GN_DIRECT_L", "none" for -1 */
 
 /* ---- variable transforms: u in [0, 1] <-> x in the variable's unit ---- */
 double study_u_to_x(const eeh_study_var *v, double u); /* rounds integer steps */
@@ -220,9 +217,6 @@ double study_violation(const eeh_study *st, const eeh_study_point *pt);
 /* a better than b for the optimum: feasible first, then lower F, then less violation. */
 int study_point_better(const eeh_study *st, const eeh_study_point *a, const eeh_study_point *b);
 
-/* NLopt bounds [0, 1]^n, per-variable xtol from xtol_rel, ftol_rel,
- * maxeval and the rest of maxtime after `elapsed` s (optimize and calibrate). */
-void study_nlopt_set(nlopt_opt opt, const eeh_study *st, int maxeval, double ftol_rel, double elapsed);
 /* `eeh check` of a calibration report (root: the parsed calibration.json;
  * problem: its problem file, found by check.c). */
 eeh_status study_calibration_check(json_t *root, const char *report_json, const char *problem, FILE *out, int *pass,
@@ -296,7 +290,7 @@ typedef struct study_search {
 /* Run every start of a search (the starts in lockstep rounds, optimize.c,
  * their designs evaluated in batches on the engine's backend); best is the
  * best point found (by the search's own objective); *best_code (may be
- * NULL) the nlopt_result of the start that found it (FORCED_STOP if
+ * NULL) the search_code of the start that found it (FORCED_STOP if
  * stopped). Returns EEH_OK even when stopped; *any is 0 if nothing
  * succeeded. study_search_run_many: ns independent searches together (the
  * ends, the epsilon levels of a Pareto front), best[q], any[q],

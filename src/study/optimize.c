@@ -1,21 +1,20 @@
-/* optimize.c: the NLopt driver.
+/* optimize.c: the optimisation study: the search's objective and
+ * constraints over the study's designs, the starts in lockstep, the
+ * two-way confirmation and eeh_study_optimize. The optimisers themselves
+ * (algorithms, phases, start points, result codes) are search.c's.
  *
- * The search runs in the unit cube u in [0, 1]^n (log-scale variables map
- * through log10, integer steps are rounded in study_u_to_x), so every
- * algorithm sees a well-scaled problem and xtol_rel becomes one absolute
- * tolerance per coordinate. Each start is a global phase (optional) then a
- * local polish (optional) from the best point found; the starts run in
- * lockstep rounds (below), each calling nlopt_srand(seed + start) on its
- * own thread, so a start repeats bit for bit whatever runs alongside it.
+ * Each start is a global phase (optional) then a local polish (optional)
+ * from the best point found (search_start_run); the starts run in lockstep
+ * rounds (below), each seeded (search_seed) on its own thread, so a start
+ * repeats bit for bit whatever runs alongside it.
  *
- * Constraints go to NLopt as inequality constraints for the algorithms
- * that take them (COBYLA, ISRES, ORIG_DIRECT); otherwise the objective gets
- * penalty * (sum of normalised violations). Failed evaluations never reach
- * NLopt as NaN: tolerant algorithms see a finite value worse than anything
- * seen so far in the start; the others are force-stopped and keep the best
- * point so far (toolchain-notes.md). */
+ * Constraints go to the algorithm as inequality constraints when it takes
+ * them (COBYLA, ISRES, ORIG_DIRECT: study_alg_constrained); otherwise the
+ * objective gets penalty * (sum of normalised violations). Failed
+ * evaluations never reach the algorithm as NaN: tolerant algorithms see a
+ * finite value worse than anything seen so far in the start; the others
+ * are stopped and keep the best point so far (toolchain-notes.md). */
 #include <math.h>
-#include <nlopt.h>
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,6 +23,7 @@
 #include "study/backend.h"
 #include "study/internal.h"
 #include "study/scenario.h"
+#include "study/search.h"
 
 /* ---- the search's own objective and constraints ---- */
 
@@ -85,10 +85,10 @@ typedef struct start_ctx {
     int d;                  /* driver index in the gang */
     study_engine *e;
     const study_search *s;
-    nlopt_opt opt;          /* the run in progress, for force_stop */
+    search_ctl *ctl;        /* the phase in progress, to stop it */
     int tolerant;           /* current run tolerates a finite penalty for failures */
     int penalised;          /* constraints folded into the objective */
-    double worst;           /* worst value returned to NLopt in this start */
+    double worst;           /* worst value returned to the algorithm in this start */
     int have_worst;
     eeh_study_point best;   /* best point of this start */
     int have_best;
@@ -96,7 +96,7 @@ typedef struct start_ctx {
     int failed_stop;        /* a failed evaluation stopped an intolerant algorithm */
     eeh_study_point last;   /* last point (constraints are asked at the objective's x) */
     int have_last;
-    int code;               /* nlopt_result of the last stage run (polish, else global); 0 = none ran */
+    int code;               /* search_code of the last stage run (polish, else global); 0 = none ran */
 } start_ctx;
 
 static void u_to_x(const eeh_study *st, const double *u, double *x)
@@ -115,7 +115,7 @@ static const eeh_study_point *point_at(start_ctx *c, const double *u)
     c->have_last = 1;
     if (stop) {
         c->stopped = 1;
-        nlopt_force_stop(c->opt);
+        search_ctl_stop(c->ctl);
     }
     const eeh_study_point *pt = &c->last;
     if (pt->ok > 0 && (!c->have_best || search_better(c->s, pt, &c->best))) {
@@ -124,7 +124,7 @@ static const eeh_study_point *point_at(start_ctx *c, const double *u)
     }
     if (!pt->ok && !c->stopped && !c->tolerant) {
         c->failed_stop = 1;
-        nlopt_force_stop(c->opt);
+        search_ctl_stop(c->ctl);
     }
     return pt;
 }
@@ -135,10 +135,10 @@ static double fallback(start_ctx *c)
     return c->have_worst ? c->worst + fmax(1.0, fabs(c->worst)) : 1e10;
 }
 
-static double obj_cb(unsigned n, const double *u, double *grad, void *data)
+static double obj_cb(search_ctl *ctl, const double *u, void *data)
 {
-    (void)n, (void)grad;
     start_ctx *c = data;
+    c->ctl = ctl;
     const eeh_study_point *pt = point_at(c, u);
     if (!pt->ok || (!pt->valid && c->s->st->invalid == EEH_INVALID_INFEASIBLE)) return fallback(c);
     double F = search_f(c->s, pt);
@@ -147,62 +147,44 @@ static double obj_cb(unsigned n, const double *u, double *grad, void *data)
     return F;
 }
 
-static void con_cb(unsigned m, double *res, unsigned n, const double *u, double *grad, void *data)
+static void con_cb(search_ctl *ctl, double *res, const double *u, void *data)
 {
-    (void)n, (void)grad;
     start_ctx *c = data;
+    c->ctl = ctl;
     const eeh_study_point *pt = point_at(c, u);
     if (!pt->ok) {
-        for (unsigned i = 0; i < m; i++) res[i] = 1.0;
+        for (size_t i = 0, m = n_limits(c->s); i < m; i++) res[i] = 1.0;
         return;
     }
     search_cons(c->s, pt, res);
 }
 
-void study_nlopt_set(nlopt_opt opt, const eeh_study *st, int maxeval, double ftol_rel, double elapsed)
+static double start_elapsed(void *data) { return study_elapsed(((start_ctx *)data)->e); }
+
+/* before a phase: what it tolerates and whether the constraints are folded
+ * into the objective; the polish runs unless the start or the study was
+ * stopped or maxtime is over */
+static int start_begin(void *data, const search_phase *ph, int polish)
 {
-    size_t n = st->n_var;
-    double tol[EEH_STUDY_MAX_VARS];
-    for (size_t i = 0; i < n; i++) {
-        const eeh_study_var *v = &st->var[i];
-        if (v->log_scale)
-            tol[i] = st->xtol_rel / log(10.0) / (log10(v->upper) - log10(v->lower));
-        else
-            tol[i] = st->xtol_rel * fmax(fabs(v->lower), fabs(v->upper)) / (v->upper - v->lower);
-    }
-    nlopt_set_lower_bounds1(opt, 0.0);
-    nlopt_set_upper_bounds1(opt, 1.0);
-    nlopt_set_xtol_abs(opt, tol); /* also avoids the MLSL/AUGLAG crash of NLopt 2.7.1 */
-    nlopt_set_ftol_rel(opt, ftol_rel);
-    nlopt_set_maxeval(opt, maxeval);
-    if (st->maxtime > 0) nlopt_set_maxtime(opt, fmax(1e-3, st->maxtime - elapsed));
+    start_ctx *c = data;
+    study_engine *e = c->e;
+    const eeh_study *st = c->s->st;
+    if (!polish && study_stopped(e)) return 1;
+    if (polish && (c->stopped || c->failed_stop || study_stopped(e) || (st->maxtime > 0 && study_elapsed(e) >= st->maxtime)))
+        return 1;
+    c->tolerant = study_alg_tolerant(ph->sub >= 0 ? ph->sub : ph->alg);
+    if (polish) c->have_worst = 0;
+    c->penalised = n_limits(c->s) > 0 && !study_alg_constrained(ph->alg);
+    return 0;
 }
 
-static void set_common(nlopt_opt opt, const eeh_study *st, int maxeval, double ftol_rel, study_engine *e)
+/* after the global phase: the polish starts from this start's best */
+static void start_between(void *data, double *u)
 {
-    study_nlopt_set(opt, st, maxeval, ftol_rel, study_elapsed(e));
-}
-
-static void add_constraints(nlopt_opt opt, start_ctx *c, int alg)
-{
-    size_t m = n_limits(c->s);
-    c->penalised = m > 0 && !study_alg_constrained(alg);
-    if (m > 0 && !c->penalised) {
-        double tol[2 * EEH_STUDY_MAX_CONS + 1];
-        for (size_t i = 0; i < m; i++) tol[i] = 1e-9;
-        nlopt_add_inequality_mconstraint(opt, (unsigned)m, con_cb, c, tol);
-    }
-}
-
-static void start_point(const eeh_study *st, int k, double *u)
-{
-    if (k == 0) {
-        for (size_t i = 0; i < st->n_var; i++) u[i] = study_x_to_u(&st->var[i], st->var[i].initial);
-        return;
-    }
-    eeh_rng rng;
-    eeh_rng_seed(&rng, st->seed * 1000003ULL + (uint64_t)k);
-    for (size_t i = 0; i < st->n_var; i++) u[i] = eeh_rng_uniform(&rng);
+    start_ctx *c = data;
+    const eeh_study *st = c->s->st;
+    if (c->have_best)
+        for (size_t i = 0; i < st->n_var; i++) u[i] = study_x_to_u(&st->var[i], c->best.x[i]);
 }
 
 static void run_start(start_ctx *c, int k, char *text)
@@ -210,61 +192,23 @@ static void run_start(start_ctx *c, int k, char *text)
     const study_search *s = c->s;
     const eeh_study *st = s->st;
     study_engine *e = c->e;
-    unsigned n = (unsigned)st->n_var;
-    double u[EEH_STUDY_MAX_VARS], f;
-    const char *r1 = "-", *r2 = "-";
-    nlopt_srand((unsigned long)(st->seed + (uint64_t)k));
-    start_point(st, k, u);
+    double u[EEH_STUDY_MAX_VARS];
+    search_seed(st, k);
+    search_start_point(st, st->n_var, k, u);
 
     if (st->maxtime > 0 && study_elapsed(e) >= st->maxtime) {
         snprintf(text, 96, "start %d: skipped (maxtime)", k);
-        c->code = NLOPT_MAXTIME_REACHED;
+        c->code = SEARCH_MAXTIME_REACHED;
         return;
     }
-    if (s->algorithm >= 0 && !study_stopped(e)) {
-        nlopt_opt opt = nlopt_create((nlopt_algorithm)s->algorithm, n);
-        set_common(opt, st, st->maxeval, 0.0, e); /* ftol would end a global search on a plateau */
-        c->tolerant = study_alg_tolerant(s->algorithm);
-        if (s->algorithm == NLOPT_GN_MLSL || s->algorithm == NLOPT_GN_MLSL_LDS) {
-            nlopt_opt lo = nlopt_create((nlopt_algorithm)s->local, n);
-            set_common(lo, st, st->local_maxeval, st->ftol_rel, e);
-            nlopt_set_local_optimizer(opt, lo);
-            nlopt_destroy(lo);
-            c->tolerant = study_alg_tolerant(s->local);
-        }
-        /* ISRES, CRS2 and ESCH keep NLopt's default population size */
-        add_constraints(opt, c, s->algorithm);
-        nlopt_set_min_objective(opt, obj_cb, c);
-        c->opt = opt;
-        nlopt_result res = nlopt_optimize(opt, u, &f);
-        r1 = nlopt_result_to_string(res);
-        c->code = c->stopped ? NLOPT_FORCED_STOP : (int)res;
-        nlopt_destroy(opt);
-        c->opt = NULL;
-        if (c->have_best)
-            for (size_t i = 0; i < n; i++) u[i] = study_x_to_u(&st->var[i], c->best.x[i]);
-    }
-    if (s->local >= 0 && !c->stopped && !c->failed_stop && !study_stopped(e) &&
-        !(st->maxtime > 0 && study_elapsed(e) >= st->maxtime)) {
-        nlopt_opt opt = nlopt_create((nlopt_algorithm)s->local, n);
-        set_common(opt, st, st->local_maxeval, st->ftol_rel, e);
-        double step[EEH_STUDY_MAX_VARS];
-        for (size_t i = 0; i < n; i++) {
-            double sp = s->algorithm >= 0 ? st->local_step : fmax(st->local_step, 0.1);
-            step[i] = fmin(sp, 0.5);
-        }
-        nlopt_set_initial_step(opt, step);
-        c->tolerant = study_alg_tolerant(s->local);
-        c->have_worst = 0;
-        add_constraints(opt, c, s->local);
-        nlopt_set_min_objective(opt, obj_cb, c);
-        c->opt = opt;
-        nlopt_result res = nlopt_optimize(opt, u, &f);
-        r2 = nlopt_result_to_string(res);
-        c->code = c->stopped ? NLOPT_FORCED_STOP : (int)res;
-        nlopt_destroy(opt);
-        c->opt = NULL;
-    }
+    search_start ss = {st, s->algorithm, s->local, {(unsigned)st->n_var, obj_cb, (unsigned)n_limits(s), con_cb, c},
+                       start_elapsed, start_begin, start_between};
+    search_outcome out;
+    search_start_run(&ss, u, &out);
+    const char *r1 = out.code[0] ? search_code_name(out.code[0]) : "-";
+    const char *r2 = out.code[1] ? search_code_name(out.code[1]) : "-";
+    int last = out.code[1] ? out.code[1] : out.code[0];
+    if (last) c->code = c->stopped ? SEARCH_FORCED_STOP : last;
     if (c->have_best)
         snprintf(text, 96, "start %d: global %s, polish %s, best %.10g%s", k, r1, r2,
                  s->use_f2 ? c->best.g[st->n_con] : c->best.f, search_viol(s, &c->best) > 0 ? " (infeasible)" : "");
@@ -275,17 +219,17 @@ static void run_start(start_ctx *c, int k, char *text)
 /* ---- the starts in lockstep ----
  *
  * Every start of the searches run together (the starts of a search; the
- * two ends of a Pareto front; its epsilon levels) is a DRIVER: one NLopt
- * run on a thread of its own, GANG_THREADS drivers at a time, the next one
+ * two ends of a Pareto front; its epsilon levels) is a DRIVER: one search
+ * start on a thread of its own, GANG_THREADS drivers at a time, the next one
  * taking the place of one that ends. The drivers advance in ROUNDS: each
- * posts the design its NLopt run asks for and waits; when every running
+ * posts the design its search asks for and waits; when every running
  * driver has posted, the designs of the round go to the engine as one batch
  * (in driver order), so the backend has up to GANG_THREADS designs (times
  * their scenarios) to share out, and which designs are simulated, their seq
  * numbers and the journal follow from the drivers' own sequences alone:
  * the same whatever the backend or the number of workers. A driver that
  * ends is replaced before the next round is formed, so the membership of a
- * round is deterministic too. NLopt's own algorithms stay sequential inside
+ * round is deterministic too. The algorithms themselves stay sequential inside
  * a start (docs/study-format.md, "Parallel evaluation"). */
 
 #define GANG_THREADS 64
@@ -308,7 +252,7 @@ struct gang {
     /* per driver */
     eeh_study_point *best;
     int *have;
-    int *code;             /* nlopt_result of its last stage */
+    int *code;             /* search_code of its last stage */
     char (*text)[96];
 };
 
@@ -365,7 +309,7 @@ static void gang_drive(gang *g, int d)
     run_start(&c, k, g->text[d]);
     g->best[d] = c.best;
     g->have[d] = c.have_best;
-    g->code[d] = c.code ? c.code : (study_stopped(g->e) ? NLOPT_FORCED_STOP : NLOPT_SUCCESS);
+    g->code[d] = c.code ? c.code : (study_stopped(g->e) ? SEARCH_FORCED_STOP : SEARCH_SUCCESS);
 }
 
 static void *gang_main(void *arg)
@@ -435,7 +379,7 @@ eeh_status study_search_run_many(study_engine *e, const study_search *s, int ns,
                     kbest = k;
                 }
             }
-            if (best_code) best_code[q] = study_stopped(e) ? NLOPT_FORCED_STOP : g.code[q * st->starts + kbest];
+            if (best_code) best_code[q] = study_stopped(e) ? SEARCH_FORCED_STOP : g.code[q * st->starts + kbest];
         }
     }
     free(g.posted), free(g.x), free(g.pt), free(g.stop), free(g.bx), free(g.bpt), free(g.bidx);
@@ -454,8 +398,7 @@ eeh_status study_search_run(study_engine *e, const study_search *s, eeh_study_po
 
 const char *eeh_study_status_name(int code)
 {
-    if (code == 0) return "NONE";
-    const char *n = nlopt_result_to_string((nlopt_result)code);
+    const char *n = search_code_name(code);
     return n ? n : "UNKNOWN";
 }
 
@@ -498,7 +441,7 @@ static eeh_status confirm(const eeh_study *st, const eeh_study_options *o, eeh_s
     *two = *st;
     eeh_status rs = eeh_params_set(&two->base, "eeh.coupling", "two_way", err);
     two->algorithm = -1;
-    if (two->local < 0) two->local = NLOPT_LN_BOBYQA;
+    if (two->local < 0) two->local = study_alg_default(1);
     two->local_maxeval = st->confirm_maxeval;
     two->local_step = st->confirm_step;
     two->starts = 1; /* one polish: the backend's workers run the scenarios of each design */
@@ -634,13 +577,13 @@ static eeh_status optimize_one(const eeh_study *st, const eeh_study_options *o, 
     if (rs == EEH_OK && st->n_scen && r->found && !do_confirm) rs = study_scenarios_new(e, st, r->best.x, &r->scen_best, err);
     study_engine_destroy(e);
     if (do_confirm) rs = confirm(st, o, r, err);
-    if (r->interrupted) r->status_code = NLOPT_FORCED_STOP;
+    if (r->interrupted) r->status_code = SEARCH_FORCED_STOP;
     if (rs == EEH_OK && !r->found && !r->interrupted) rs = study_no_success(st, r, err);
     if (rs == EEH_OK && st->n_scen && st->nominal && r->found && !r->interrupted) {
         double tn = study_now(); /* the comparison is part of the study's time (and its jobs of job_time) */
         rs = nominal(st, o, r, err);
         r->wall_time += study_now() - tn;
-        if (r->interrupted) r->status_code = NLOPT_FORCED_STOP; /* stopped in the nominal comparison */
+        if (r->interrupted) r->status_code = SEARCH_FORCED_STOP; /* stopped in the nominal comparison */
     }
     study_backend_count(o->backend, t0, &r->counts);
     if (rs == EEH_OK && o && o->out_dir && r->found) {

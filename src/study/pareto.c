@@ -3,12 +3,12 @@
  *
  * The two ends are the single-objective optima. Between them, for
  * points - 2 levels eps evenly spaced in the second objective, the first
- * objective is optimised subject to (second objective) <= eps, on NLopt's
- * constrained algorithms (ISRES / ORIG_DIRECT global, COBYLA local). The
+ * objective is optimised subject to (second objective) <= eps, on the
+ * algorithms that take constraints (study_alg_constrained: ISRES /
+ * ORIG_DIRECT global, COBYLA local). The
  * candidates are then filtered against every feasible design evaluated in
  * the study: a candidate dominated by any of them is removed and counted. */
 #include <math.h>
-#include <nlopt.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -45,11 +45,15 @@ eeh_status eeh_study_pareto(const eeh_study *st, const eeh_study_options *o, eeh
     if (!st->objective2[0])
         return eeh_fail(err, EEH_E_INPUT, "%s: missing [pareto] objective2 = FIGURE (the second objective)", file);
     if ((st->algorithm >= 0 && !study_alg_constrained(st->algorithm)) ||
-        (st->local >= 0 && st->local != NLOPT_LN_COBYLA))
+        (st->local >= 0 && !study_alg_constrained(st->local))) {
+        char g[256], l[256];
+        study_alg_list(g, sizeof g, 0, 1, 1, " | ", " | ");
+        study_alg_list(l, sizeof l, 1, 1, 1, " | ", " | ");
         return eeh_fail(err, EEH_E_INPUT,
                         "%s: [study] algorithm = %s, local = %s: pareto needs constrained algorithms: algorithm = "
-                        "GN_ISRES | GN_ORIG_DIRECT | GN_ORIG_DIRECT_L | none, local = LN_COBYLA | none",
-                        file, study_alg_name(st->algorithm), study_alg_name(st->local));
+                        "%s, local = %s",
+                        file, study_alg_name(st->algorithm), study_alg_name(st->local), g, l);
+    }
 
     return study_run_locked(st, o, r, err, pareto_run);
 }
@@ -125,7 +129,7 @@ static eeh_status pareto_run(const eeh_study *st, const eeh_study_options *o, ee
     }
     if (r->points) qsort(r->points, r->n_points, sizeof *r->points, by_f1);
     r->found = r->n_points > 0;
-    r->status_code = r->interrupted ? NLOPT_FORCED_STOP : NLOPT_SUCCESS;
+    r->status_code = r->interrupted ? SEARCH_FORCED_STOP : SEARCH_SUCCESS;
     if (r->found) r->best = r->end1;
     free(cand), free(have);
     if (rs == EEH_OK && o && o->out_dir) rs = study_report_pareto(st, o, r, err);

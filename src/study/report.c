@@ -295,8 +295,8 @@ static void status_message(const eeh_study *st, const eeh_study_result *r, const
 }
 
 /* "status": {success, code, name, nfev, message} (like scipy's
- * OptimizeResult: success/status/nfev/message; code and name follow NLopt's
- * nlopt_result). */
+ * OptimizeResult: success/status/nfev/message; code and name are
+ * study/search.h's search_code, NLopt's numbers and names). */
 static json_t *status_json(const eeh_study *st, const eeh_study_result *r, const char *command)
 {
     char msg[1024];

@@ -114,7 +114,7 @@ static eeh_status scan_run(const eeh_study *st, const eeh_study_options *o, eeh_
     if (!rs) rs = study_engine_error(e, err);
     r->interrupted = study_stopped(e);
     r->planned = (long)n;
-    r->status_code = r->interrupted ? -5 : 1; /* NLopt's FORCED_STOP / SUCCESS */
+    r->status_code = r->interrupted ? SEARCH_FORCED_STOP : SEARCH_SUCCESS;
     r->wall_time = study_elapsed(e);
     r->all = study_all_points(e, &r->n_all);
     if (rs == EEH_OK && st->n_scen && r->found) rs = study_scenarios_new(e, st, r->best.x, &r->scen_best, err);

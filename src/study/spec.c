@@ -6,44 +6,12 @@
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
-#include <nlopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "study/internal.h"
 #include "study/scenario.h"
-
-/* ---- algorithms ---- */
-
-const char *study_alg_name(int alg)
-{
-    if (alg < 0) return "none";
-    const char *s = nlopt_algorithm_to_string((nlopt_algorithm)alg);
-    return s ? s : "?";
-}
-
-int study_alg_constrained(int alg)
-{
-    return alg == NLOPT_LN_COBYLA || alg == NLOPT_GN_ISRES || alg == NLOPT_GN_ORIG_DIRECT ||
-           alg == NLOPT_GN_ORIG_DIRECT_L;
-}
-
-int study_alg_tolerant(int alg)
-{
-    switch (alg) {
-    case NLOPT_GN_DIRECT: case NLOPT_GN_DIRECT_L: case NLOPT_GN_DIRECT_L_RAND:
-    case NLOPT_GN_DIRECT_NOSCAL: case NLOPT_GN_DIRECT_L_NOSCAL: case NLOPT_GN_DIRECT_L_RAND_NOSCAL:
-    case NLOPT_GN_ORIG_DIRECT: case NLOPT_GN_ORIG_DIRECT_L:
-    case NLOPT_GN_CRS2_LM: case NLOPT_GN_ISRES: case NLOPT_GN_ESCH:
-    case NLOPT_LN_SBPLX: case NLOPT_LN_NELDERMEAD:
-        return 1;
-    default:
-        return 0;
-    }
-}
-
-static int is_mlsl(int alg) { return alg == NLOPT_GN_MLSL || alg == NLOPT_GN_MLSL_LDS; }
 
 /* ---- error helpers ---- */
 
@@ -123,22 +91,8 @@ static eeh_status figure(ctx *c, const eeh_problem_entry *en, const char *name, 
 
 static eeh_status algorithm(ctx *c, const eeh_problem_entry *en, int local, int *out)
 {
-    if (strcmp(en->value, "none") == 0) {
-        *out = -1;
-        return EEH_OK;
-    }
-    const char *allowed = local ? "LN_BOBYQA, LN_COBYLA, LN_SBPLX, LN_NELDERMEAD, LN_PRAXIS, LN_NEWUOA_BOUND or none"
-                                : "GN_DIRECT_L, GN_DIRECT, GN_DIRECT_L_RAND, GN_ORIG_DIRECT, GN_ORIG_DIRECT_L, "
-                                  "GN_CRS2_LM, GN_MLSL_LDS, GN_MLSL, GN_ISRES, GN_ESCH or none";
-    int a = (int)nlopt_algorithm_from_string(en->value);
-    if (a < 0 || a >= NLOPT_NUM_ALGORITHMS) return bad(c, en, "unknown algorithm; allowed %s", allowed);
-    if (strstr(nlopt_algorithm_name((nlopt_algorithm)a), "NOT COMPILED"))
-        return bad(c, en, "not compiled into this NLopt build; allowed %s", allowed);
-    const char *nm = nlopt_algorithm_to_string((nlopt_algorithm)a);
-    if (local ? strncmp(nm, "LN_", 3) != 0 || a == NLOPT_LN_AUGLAG || a == NLOPT_LN_AUGLAG_EQ
-              : strncmp(nm, "GN_", 3) != 0)
-        return bad(c, en, "not a %s derivative-free algorithm; allowed %s", local ? "local" : "global", allowed);
-    *out = a;
+    char why[512];
+    if (study_alg_parse(en->value, local, out, why, sizeof why)) return bad(c, en, "%s", why);
     return EEH_OK;
 }
 
@@ -316,8 +270,8 @@ static eeh_status variable_done(ctx *c, eeh_study *st, eeh_study_var *v, const i
 static void defaults(eeh_study *st)
 {
     memset(st, 0, sizeof *st);
-    st->algorithm = NLOPT_GN_DIRECT_L;
-    st->local = NLOPT_LN_BOBYQA;
+    st->algorithm = study_alg_default(0);
+    st->local = study_alg_default(1);
     st->maxeval = 200;
     st->local_maxeval = 100;
     st->maxtime = 0;
@@ -538,7 +492,7 @@ eeh_status eeh_study_from_problem(eeh_study *st, const eeh_problem *pb, eeh_erro
                 return bad(&c, &pb->extra[i], "algorithm and local cannot both be none");
         return eeh_fail(err, EEH_E_INPUT, "%s: [study] algorithm and local cannot both be none", c.file);
     }
-    if (is_mlsl(st->algorithm) && st->local < 0) {
+    if (study_alg_needs_local(st->algorithm) && st->local < 0) {
         for (size_t i = 0; i < pb->n_extra; i++)
             if (!strcmp(pb->extra[i].section, "study") && !strcmp(pb->extra[i].key, "algorithm"))
                 return bad(&c, &pb->extra[i], "MLSL needs a local optimiser: set [study] local = LN_BOBYQA (or another LN_ algorithm)");
