@@ -19,6 +19,7 @@
 #include "eeh/report.h"
 #include "eeh/study.h"
 #include "report/json.h"
+#include "study/study.h"
 
 void eeh_free(void *p) { free(p); }
 
@@ -394,37 +395,8 @@ static eeh_status read_text(const char *path, char **text, eeh_error *err)
     return EEH_OK;
 }
 
-/* The study of the case: the problem file (or the built-in one) with the
- * case's assignments applied to its base parameters; the assignments also
- * enter the problem hash, so a journal of the file without them is not
- * resumed with them (and `eeh check` sees the difference). */
-static eeh_status case_study_load(const eeh_case *c, eeh_study *st, eeh_error *err)
-{
-    eeh_status s = eeh_study_load(st, c->path, err);
-    for (size_t i = 0; s == EEH_OK && i < c->n_sets; i++) s = eeh_study_set(st, c->sets[i], err);
-    if (s == EEH_OK && c->n_sets) s = eeh_study_check_base(st, err);
-    return s;
-}
-
 static eeh_status case_study(eeh_case *c, const char *command, const char *out_dir, int resume, char **json,
                              eeh_error *err);
-
-/* The calibration of the case (eeh_calibration_load: the file's [target]
- * sections), with the case's assignments, as `eeh calibrate --set`. */
-static eeh_status case_calibration_load(const eeh_case *c, eeh_calibration **cal, eeh_error *err)
-{
-    eeh_status s = eeh_calibration_load(cal, c->path, err);
-    for (size_t i = 0; s == EEH_OK && i < c->n_sets; i++) s = eeh_calibration_set(*cal, c->sets[i], err);
-    if (s == EEH_OK && c->n_sets) s = eeh_calibration_check_base(*cal, err);
-    return s;
-}
-
-/* Every study kind of the command line, with the report it writes (one table). */
-static const struct {
-    const char *command, *doc;
-} study_kinds[] = {
-    {"optimize", "report.json"}, {"scan", "scan.json"}, {"pareto", "pareto.json"}, {"calibrate", "calibration.json"}};
-#define N_STUDY_KINDS (sizeof study_kinds / sizeof study_kinds[0])
 
 eeh_status eeh_case_study(eeh_case *c, const char *command, const char *out_dir, int resume, char **json,
                           eeh_error *err)
@@ -440,21 +412,19 @@ eeh_status eeh_case_study(eeh_case *c, const char *command, const char *out_dir,
 static eeh_status case_study(eeh_case *c, const char *command, const char *out_dir, int resume, char **json,
                              eeh_error *err)
 {
-    size_t kind = 0;
-    while (command && kind < N_STUDY_KINDS && strcmp(command, study_kinds[kind].command)) kind++;
-    if (!command || kind == N_STUDY_KINDS)
-        return eeh_fail(err, EEH_E_INPUT, "study '%s': one of optimize, scan, pareto, calibrate",
-                        command ? command : "(null)");
-    const char *doc = study_kinds[kind].doc;
-    int calibrate = kind == 3;
+    /* every study kind, through the kinds table (src/study/study.c) */
+    const eeh_study_kind *k = eeh_study_kind_find(command);
+    if (!k) {
+        char kinds[128];
+        eeh_study_kind_list(kinds, sizeof kinds);
+        return eeh_fail(err, EEH_E_INPUT, "study '%s': one of %s", command ? command : "(null)", kinds);
+    }
     /* as the command line: only optimize has a built-in problem (Fig. 10b) */
-    if (kind && !c->path)
+    if (!k->builtin && !c->path)
         return eeh_fail(err, EEH_E_INPUT, "study '%s' needs a problem file (the built-in problem is the optimisation "
                                           "of Fig. 10b; open the case with a file that has the study's sections)", command);
-    eeh_study *st = malloc(sizeof *st);
-    if (!st) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
-    eeh_calibration *cal = NULL;
-    eeh_status s = calibrate ? case_calibration_load(c, &cal, err) : case_study_load(c, st, err);
+    study_problem pb;
+    eeh_status s = eeh_study_problem_load(&pb, k, c->path, (const char *const *)c->sets, c->n_sets, 0, err);
     char tmp[EEH_IO_PATH_MAX] = "";
     if (s == EEH_OK && !out_dir) {
         const char *t = getenv("TMPDIR");
@@ -465,8 +435,6 @@ static eeh_status case_study(eeh_case *c, const char *command, const char *out_d
         }
         out_dir = tmp;
     }
-    eeh_study_result r;
-    memset(&r, 0, sizeof r);
     if (s == EEH_OK) {
         eeh_study_options o = {0};
         o.out_dir = out_dir;
@@ -477,31 +445,21 @@ static eeh_status case_study(eeh_case *c, const char *command, const char *out_d
         o.n_sets = c->n_sets;
         o.watch = c->watch;
         o.watch_user = c->watch_user;
-        if (calibrate) {
-            eeh_calibration_result *cr = calloc(1, sizeof *cr);
-            s = cr ? eeh_study_calibrate(cal, &o, cr, err) : eeh_fail(err, EEH_E_NOMEM, "out of memory");
-            if (cr) eeh_calibration_result_free(cr);
-            free(cr);
-        } else {
-            s = kind == 0 ? eeh_study_optimize(st, &o, &r, err)
-                : kind == 1 ? eeh_study_scan(st, &o, &r, err)
-                            : eeh_study_pareto(st, &o, &r, err);
-            /* optimize and scan write no report without a design evaluated (a
-             * stop before the first): out_dir may hold an earlier run's, which
-             * is not this run's result */
-            if (s == EEH_OK && !r.found && kind != 2)
-                s = r.interrupted ? eeh_fail(err, EEH_E_INTERRUPTED,
-                                             "%s interrupted before any design was evaluated: no report", command)
-                                  : eeh_fail(err, EEH_E_SOLVER, "%s: no design evaluated: no report", command);
-            eeh_study_result_free(&r);
-        }
+        study_outcome oc;
+        s = eeh_study_run(&pb, &o, NULL, &oc, err);
+        /* a kind that writes no report without a design evaluated (a stop
+         * before the first): out_dir may hold an earlier run's, which is not
+         * this run's result */
+        if (s == EEH_OK && !oc.wrote)
+            s = oc.interrupted ? eeh_fail(err, EEH_E_INTERRUPTED,
+                                          "%s interrupted before any design was evaluated: no report", command)
+                               : eeh_fail(err, EEH_E_SOLVER, "%s: no design evaluated: no report", command);
     }
-    eeh_calibration_free(cal);
+    eeh_study_problem_free(&pb);
     char path[EEH_IO_PATH_MAX];
-    if (s == EEH_OK && (s = join(path, sizeof path, out_dir, doc, err)) == EEH_OK) s = read_text(path, json, err);
+    if (s == EEH_OK && (s = join(path, sizeof path, out_dir, k->report, err)) == EEH_OK) s = read_text(path, json, err);
     c->stop = 0; /* cleared when the study returns (an interrupt just before it began still counts) */
     if (tmp[0]) nftw(tmp, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
-    free(st);
     return s;
 }
 

@@ -172,9 +172,6 @@ typedef struct eeh_cli_study {
  * printed (exit 0), -1 = error printed (exit EEH_EXIT_INPUT); nothing to
  * free unless 0. */
 int eeh_cli_study_args(eeh_cli_study *s, const char *cmd, int need_problem, int argc, char **argv);
-/* Load the study (eeh_study_load), apply the --set values, their cross-key
- * checks, and -j (st->threads). */
-eeh_status eeh_cli_study_load(const eeh_cli_study *s, eeh_study *st, eeh_error *err);
 void eeh_cli_study_free(eeh_cli_study *s);
 
 #endif

@@ -20,6 +20,7 @@
 #include "cli/cmd_study.h"
 #include "eeh/report.h"
 #include "eeh/study.h"
+#include "study/study.h"
 #ifdef EEH_MPI
 #include "study/backend_mpi.h"
 #endif
@@ -32,16 +33,6 @@ static void on_sigint(int sig)
     (void)sig;
     interrupted = 1;
 }
-
-static const char *const names[] = {"optimize", "scan", "pareto", "calibrate"};
-
-static const char *unit_of(const char *key)
-{
-    const char *u = eeh_param_unit(key);
-    return strcmp(u, "1") ? u : "";
-}
-
-static int calibrate(const eeh_cli_study *a, eeh_study_options *o);
 
 #ifdef EEH_MPI
 /* ---- under mpirun/srun (main.c, docs/cluster.md) ---- */
@@ -70,14 +61,15 @@ static int mpi_same_problem(int loaded, uint64_t hash)
     return lo[0] == 1 && lo[1] == hi[1];
 }
 
-/* A worker rank: serve rank 0's jobs with the runner of the problem (st or
- * cal; both NULL: the problem did not load, or not as on rank 0). Its
- * messages go nowhere: rank 0 has the same ones. */
-static int mpi_serve(const eeh_study *st, const eeh_calibration *cal)
+/* A worker rank: serve rank 0's jobs with the runner of the problem (NULL:
+ * the problem did not load, or not as on rank 0). Its messages go nowhere:
+ * rank 0 has the same ones. */
+static int mpi_serve(const study_problem *pb)
 {
     study_runner *r = NULL;
     eeh_error err = {0};
-    if ((st || cal) && study_runner_create(&r, st, cal, NULL, NULL, NULL, &err)) r = NULL;
+    study_kind_jobs kj = pb ? eeh_study_problem_jobs(pb) : (study_kind_jobs){0};
+    if (pb && study_runner_create(&r, pb->st, &kj, NULL, NULL, NULL, &err)) r = NULL;
     int rc = study_mpi_serve(r, MPI_COMM_WORLD);
     study_runner_destroy(r);
     return rc;
@@ -89,11 +81,11 @@ typedef struct cli_mpi {
     study_backend *b;
 } cli_mpi;
 
-static eeh_status mpi_begin(cli_mpi *m, const eeh_study *st, const eeh_calibration *cal, eeh_study_options *o,
-                            eeh_error *err)
+static eeh_status mpi_begin(cli_mpi *m, const study_problem *pb, eeh_study_options *o, eeh_error *err)
 {
     memset(m, 0, sizeof *m);
-    eeh_status s = study_runner_create(&m->r, st, cal, NULL, NULL, NULL, err);
+    study_kind_jobs kj = eeh_study_problem_jobs(pb);
+    eeh_status s = study_runner_create(&m->r, pb->st, &kj, NULL, NULL, NULL, err);
     if (!s) s = study_backend_mpi(&m->b, m->r, MPI_COMM_WORLD, 1, err);
     if (!s) o->backend = m->b;
     return s;
@@ -115,47 +107,47 @@ static eeh_status mpi_differs(const char *problem, eeh_error *err)
 }
 #endif
 
-int eeh_cmd_study_run(int which, int argc, char **argv)
+int eeh_cmd_study_run(const char *kind, int argc, char **argv)
 {
+    const eeh_study_kind *k = eeh_study_kind_find(kind);
     eeh_cli_study a;
 #ifdef EEH_MPI
     int role = mpi_role();
-    int pr = eeh_cli_study_args(&a, names[which], which != EEH_CMD_OPTIMIZE, argc, argv);
+    int pr = eeh_cli_study_args(&a, k->name, !k->builtin, argc, argv);
     if (pr) return role == MPI_WORKER ? study_mpi_serve(NULL, MPI_COMM_WORLD) : pr > 0 ? EEH_EXIT_OK : EEH_EXIT_INPUT;
 #else
-    int pr = eeh_cli_study_args(&a, names[which], which != EEH_CMD_OPTIMIZE, argc, argv);
+    int pr = eeh_cli_study_args(&a, k->name, !k->builtin, argc, argv);
     if (pr) return pr > 0 ? EEH_EXIT_OK : EEH_EXIT_INPUT;
 #endif
     eeh_study_options o = a.o;
 
-    eeh_study st;
+    study_problem pb;
     eeh_error err = {0};
-    if (which == EEH_CMD_CALIBRATE) {
-        int rc = calibrate(&a, &o);
-        eeh_cli_study_free(&a);
-        return rc;
-    }
-    eeh_status ls = eeh_cli_study_load(&a, &st, &err);
+    eeh_status ls = eeh_study_problem_load(&pb, k, a.po.file, (const char *const *)a.po.sets, a.po.n_sets, o.jobs, &err);
 #ifdef EEH_MPI
     cli_mpi mpi = {0};
     if (role != MPI_NONE) {
-        int same = mpi_same_problem(!ls, ls ? 0 : st.problem_hash);
+        /* the hash covers the --set list: every rank must have the same one */
+        int same = mpi_same_problem(!ls, ls ? 0 : pb.st->problem_hash);
         if (role == MPI_WORKER) {
+            int rc = mpi_serve(!ls && same ? &pb : NULL);
+            eeh_study_problem_free(&pb);
             eeh_cli_study_free(&a);
-            return mpi_serve(same ? &st : NULL, NULL);
+            return rc;
         }
         if (!ls && !same) ls = mpi_differs(a.po.file, &err);
-        if (!ls) ls = mpi_begin(&mpi, &st, NULL, &o, &err);
+        if (!ls) ls = mpi_begin(&mpi, &pb, &o, &err);
     }
 #endif
     if (ls) {
+        eeh_study_problem_free(&pb);
         eeh_cli_study_free(&a);
         return eeh_cli_error(&err);
     }
     eeh_cli_plots(1); /* the report's plots need gnuplot: said once if it is missing */
     char dir[EEH_PATH_LEN + 16];
     if (a.out) snprintf(dir, sizeof dir, "%s", a.out);
-    else eeh_cli_default_out(dir, sizeof dir, st.name, NULL);
+    else eeh_cli_default_out(dir, sizeof dir, pb.st->name, NULL);
     o.out_dir = dir;
     o.stop = &interrupted;
 
@@ -172,172 +164,26 @@ int eeh_cmd_study_run(int which, int argc, char **argv)
     if (role == MPI_RANK0) sigaction(SIGUSR1, &sa, &old_usr1);
 #endif
 
-    eeh_study_result r;
-    eeh_status s = which == EEH_CMD_OPTIMIZE ? eeh_study_optimize(&st, &o, &r, &err)
-                   : which == EEH_CMD_SCAN   ? eeh_study_scan(&st, &o, &r, &err)
-                                             : eeh_study_pareto(&st, &o, &r, &err);
+    study_outcome oc;
+    eeh_status s = eeh_study_run(&pb, &o, stdout, &oc, &err);
     sigaction(SIGINT, &old, NULL);
 #ifdef EEH_MPI
     if (role == MPI_RANK0) sigaction(SIGUSR1, &old_usr1, NULL);
     mpi_end(&mpi);
 #endif
     if (s) {
-        eeh_study_locate(&st, &err);
+        if (k->locate) eeh_study_locate(pb.st, &err);
+        eeh_study_problem_free(&pb);
         eeh_cli_study_free(&a);
         return eeh_cli_error(&err);
     }
-    if (o.quiet) {
-        /* --quiet: nothing on success; an interruption or a study without a
-         * successful evaluation is still said on stderr */
-    } else if (which == EEH_CMD_PARETO) {
-        printf("front: %zu non-dominated points (%ld dominated removed) between %s and %s\n", r.n_points,
-               r.pareto_dominated, st.objective, st.objective2);
-    } else if (r.found) {
-        printf("%s%s:", which == EEH_CMD_SCAN ? "best scanned design" : "optimum",
-               r.best.feasible ? "" : " (violates a constraint)");
-        for (size_t i = 0; i < st.n_var; i++)
-            printf("%s %s = %.8g%s%s", i ? "," : "", st.var[i].key, r.best.x[i], unit_of(st.var[i].key)[0] ? " " : "",
-                   unit_of(st.var[i].key));
-        printf("; %s = %.8g (%s)\n", st.objective, r.best.f, st.maximize ? "maximised" : "minimised");
-        for (size_t k = 0; k < st.n_con; k++) printf("  %s = %.6g\n", st.con[k].figure, r.best.g[k]);
-        for (size_t i = 0; i < st.n_var; i++) {
-            int side = eeh_study_at_bound(&st, i, r.best.x[i]);
-            char t[256];
-            if (!side) continue;
-            eeh_study_bound_text(&st, i, r.best.x[i], side, t, sizeof t);
-            printf("  %s\n", t);
-        }
-    } else {
-        printf("no successful evaluation before the interruption\n");
-    }
-    if (which == EEH_CMD_SCAN && !o.quiet) {
-        long done = 0;
-        for (size_t j = 0; j < r.n_points; j++) done += r.points[j].seq > 0;
-        printf("%ld of %ld designs evaluated%s\n", done, r.planned, r.interrupted ? " (interrupted)" : "");
-    }
-    int wrote = r.found || which == EEH_CMD_PARETO;
-    if (!o.quiet)
-        printf("%ld evaluations simulated (%ld from the journal, %ld cache hits, %ld failed), %.2f s on %d %s; %s%s%s\n",
-               r.counts.simulated, r.counts.resumed, r.counts.cache_hits, r.counts.failed, r.wall_time,
-               r.counts.workers, !strcmp(r.counts.backend, "mpi") ? (r.counts.workers == 1 ? "MPI rank" : "MPI ranks")
-                                 : r.counts.workers == 1 ? "thread" : "threads",
-               wrote ? "report in " : "no report written", wrote ? dir : "", wrote ? "/" : "");
-    else if (!r.found)
-        fprintf(stderr, "eeh %s: no successful evaluation; %s%s%s\n", names[which], wrote ? "report in " : "no report written",
-                wrote ? dir : "", wrote ? "/" : "");
-    int rc = r.interrupted ? 130 : (r.found ? 0 : 1);
-    if (r.interrupted) fprintf(stderr, "eeh %s: interrupted; best so far reported; continue with --resume\n", names[which]);
-    eeh_study_result_free(&r);
+    int rc = oc.interrupted ? 130 : (oc.found ? 0 : 1);
+    if (oc.interrupted) fprintf(stderr, "eeh %s: interrupted; best so far reported; continue with --resume\n", k->name);
+    eeh_study_problem_free(&pb);
     eeh_cli_study_free(&a);
     return rc;
 }
 
-int eeh_cmd_optimize(int argc, char **argv) { return eeh_cmd_study_run(EEH_CMD_OPTIMIZE, argc, argv); }
+int eeh_cmd_optimize(int argc, char **argv) { return eeh_cmd_study_run("optimize", argc, argv); }
 
-int eeh_cmd_calibrate(int argc, char **argv) { return eeh_cmd_study_run(EEH_CMD_CALIBRATE, argc, argv); }
-
-/* `eeh calibrate`: load (with --set, -j), fit, print the parameters and the target table. */
-static int calibrate(const eeh_cli_study *a, eeh_study_options *o)
-{
-    eeh_error err = {0};
-    eeh_calibration *c = NULL;
-    const char *out = a->out, *problem = a->po.file;
-    eeh_status ls = eeh_calibration_load(&c, problem, &err);
-    for (size_t k = 0; ls == EEH_OK && k < a->po.n_sets; k++) ls = eeh_calibration_set(c, a->po.sets[k], &err);
-    if (ls == EEH_OK && a->po.n_sets) ls = eeh_calibration_check_base(c, &err);
-    if (ls == EEH_OK) eeh_calibration_set_threads(c, o->jobs);
-#ifdef EEH_MPI
-    cli_mpi mpi = {0};
-    int role = mpi_role();
-    if (role != MPI_NONE) {
-        /* the hash covers the --set list: every rank must have the same one */
-        int same = mpi_same_problem(!ls, ls ? 0 : eeh_calibration_study(c)->problem_hash);
-        if (role == MPI_WORKER) {
-            int rc = mpi_serve(NULL, same ? c : NULL);
-            eeh_calibration_free(c);
-            return rc;
-        }
-        if (!ls && !same) ls = mpi_differs(problem, &err);
-        if (!ls) ls = mpi_begin(&mpi, NULL, c, o, &err);
-    }
-#endif
-    if (ls) {
-        eeh_calibration_free(c);
-        return eeh_cli_error(&err);
-    }
-    eeh_cli_plots(1);
-    const eeh_study *st = eeh_calibration_study(c);
-    char dir[EEH_PATH_LEN + 16];
-    if (out) snprintf(dir, sizeof dir, "%s", out);
-    else eeh_cli_default_out(dir, sizeof dir, st->name, NULL);
-    o->out_dir = dir;
-    o->stop = &interrupted;
-    struct sigaction sa, old;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_sigint;
-    sa.sa_flags = (int)SA_RESETHAND;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old);
-#ifdef EEH_MPI
-    struct sigaction old_usr1;
-    if (role == MPI_RANK0) sigaction(SIGUSR1, &sa, &old_usr1);
-#endif
-    eeh_calibration_result *r = malloc(sizeof *r);
-    eeh_status s = r ? eeh_study_calibrate(c, o, r, &err) : eeh_fail(&err, EEH_E_NOMEM, "out of memory");
-    sigaction(SIGINT, &old, NULL);
-#ifdef EEH_MPI
-    if (role == MPI_RANK0) sigaction(SIGUSR1, &old_usr1, NULL);
-    mpi_end(&mpi);
-#endif
-    if (s) {
-        free(r);
-        eeh_calibration_free(c);
-        return eeh_cli_error(&err);
-    }
-    if (o->quiet) {
-        /* --quiet: nothing on success, as the other studies (no design at all
-         * is an error, reported above; only a stop before the first can
-         * leave nothing) */
-    } else if (r->found) {
-        printf("calibrated%s%s:", r->confirmed ? " (two-way confirmed)" : "", r->best.feasible ? "" : " (infeasible: contact lost or a constraint broken)");
-        for (size_t i = 0; i < st->n_var; i++)
-            printf("%s %s = %.8g%s%s", i ? "," : "", st->var[i].key, r->best.x[i], unit_of(st->var[i].key)[0] ? " " : "",
-                   unit_of(st->var[i].key));
-        printf("; cost = %.6g\n", r->best.cost);
-        printf("  %-24s %-14s %-14s %-10s %s\n", "target", "value", "fitted", "error", "residual");
-        for (size_t k = 0; k < eeh_calibration_n_targets(c); k++) {
-            /* a weight-0 target is reported, not fitted: its miss is in the
-             * error column, its residual (0, it adds nothing) is not shown */
-            double v = eeh_calibration_target_value(c, k), miss = 100 * (r->best.fitted[k] / v - 1);
-            char res[32], er[32];
-            if (eeh_calibration_target_weight(c, k) > 0) snprintf(res, sizeof res, "%+.4f", r->best.residual[k]);
-            else snprintf(res, sizeof res, "report only");
-            snprintf(er, sizeof er, "%+.1f %%", miss);
-            printf("  %-24s %-14.6g %-14.6g %-10s %s\n", eeh_calibration_target_name(c, k), v, r->best.fitted[k], er, res);
-        }
-        if (r->n_choices) { /* discrete variables: one fit per choice, the best is the fit */
-            printf("  %-40s %-14s %-9s %s\n", "choice", "cost", "feasible", "designs");
-            for (size_t q = 0; q < r->n_choices; q++) {
-                const eeh_calibration_choice *h = &r->choices[q];
-                char cost[32];
-                if (h->found) snprintf(cost, sizeof cost, "%.6g", h->cost);
-                else snprintf(cost, sizeof cost, "none");
-                printf("  %-40s %-14s %-9s %ld%s\n", h->folder, cost, h->feasible ? "yes" : "no", h->designs,
-                       (long)q == r->choice ? "  <- the fit" : "");
-            }
-        }
-    } else {
-        printf("no design evaluated (stopped before the first)\n");
-    }
-    if (!o->quiet)
-        printf("%ld designs evaluated (%ld from the journal, %ld cache hits, %ld failed, %ld infeasible), %ld model runs, "
-               "%.2f s; report in %s/\n",
-               r->counts.simulated, r->counts.resumed, r->counts.cache_hits, r->counts.failed, r->infeasible, r->runs,
-               r->wall_time, dir);
-    int rc = r->interrupted ? 130 : (r->found ? 0 : 1);
-    if (r->interrupted) fprintf(stderr, "eeh calibrate: interrupted; best so far reported; continue with --resume\n");
-    eeh_calibration_result_free(r);
-    free(r);
-    eeh_calibration_free(c);
-    return rc;
-}
+int eeh_cmd_calibrate(int argc, char **argv) { return eeh_cmd_study_run("calibrate", argc, argv); }

@@ -11,7 +11,7 @@ int eeh_cmd_check(int argc, char **argv);
 int eeh_cmd_calibrate(int argc, char **argv);
 
 /* shared by the three study runners (cmd_optimize.c) */
-enum { EEH_CMD_OPTIMIZE, EEH_CMD_SCAN, EEH_CMD_PARETO, EEH_CMD_CALIBRATE };
-int eeh_cmd_study_run(int which, int argc, char **argv);
+/* `eeh KIND ...` of the study kind named kind (src/study/study.c's table) */
+int eeh_cmd_study_run(const char *kind, int argc, char **argv);
 
 #endif

@@ -9,6 +9,7 @@
 #include "cli/cli.h"
 #include "eeh/api.h"
 #include "study/backend.h"
+#include "study/study.h"
 #ifdef EEH_MPI
 #include "study/backend_mpi.h"
 #endif
@@ -34,11 +35,8 @@ static int run(int argc, char **argv);
  * same choice run() makes on rank 0. */
 static const eeh_cli_command *mpi_study_command(int argc, char **argv)
 {
-    static const char *const study[] = {"optimize", "scan", "pareto", "calibrate", NULL};
     if (argc < 2) return NULL;
-    const eeh_cli_command *c = NULL;
-    for (const char *const *n = study; *n && !c; n++)
-        if (!strcmp(argv[1], *n)) c = eeh_cli_find(*n);
+    const eeh_cli_command *c = eeh_study_kind_find(argv[1]) ? eeh_cli_find(argv[1]) : NULL;
     for (int i = 2; c && i < argc && strcmp(argv[i], "--"); i++)
         if (eeh_cli_is_help(argv[i])) c = NULL;
     return c;

@@ -88,15 +88,6 @@ int eeh_cli_study_args(eeh_cli_study *s, const char *cmd, int need_problem, int 
     return 0;
 }
 
-eeh_status eeh_cli_study_load(const eeh_cli_study *s, eeh_study *st, eeh_error *err)
-{
-    eeh_status r = eeh_study_load(st, s->po.file, err);
-    for (size_t k = 0; r == EEH_OK && k < s->po.n_sets; k++) r = eeh_study_set(st, s->po.sets[k], err);
-    if (r == EEH_OK && s->po.n_sets) r = eeh_study_check_base(st, err);
-    if (r == EEH_OK && s->o.jobs > 0) st->threads = s->o.jobs;
-    return r;
-}
-
 void eeh_cli_study_free(eeh_cli_study *s)
 {
     eeh_cli_problem_free(&s->po);

@@ -60,7 +60,7 @@ void study_backends_text(char *buf, size_t n)
 
 struct study_runner {
     const eeh_study *st;
-    const eeh_calibration *cal;
+    study_kind_jobs kj; /* the kind's own jobs (kj.ops NULL: none) */
     eeh_study_eval_fn eval;
     void *user;
     eeh_companions *cc;
@@ -68,18 +68,19 @@ struct study_runner {
     study_scen *sc; /* the scenarios' override lists */
 };
 
-eeh_status study_runner_create(study_runner **out, const eeh_study *st, const eeh_calibration *cal,
+eeh_status study_runner_create(study_runner **out, const eeh_study *st, const study_kind_jobs *kj,
                                eeh_study_eval_fn eval, void *user, eeh_companions *cc, eeh_error *err)
 {
-    if (cal) st = eeh_calibration_study(cal);
+    if (kj && kj->ops) st = kj->ops->study(kj->own);
     study_runner *r = calloc(1, sizeof *r);
     if (!r) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
-    r->st = st, r->cal = cal, r->eval = eval, r->user = user, r->cc = cc;
+    r->st = st, r->eval = eval, r->user = user, r->cc = cc;
+    if (kj && kj->ops) r->kj = *kj;
     eeh_status rs = EEH_OK;
     if (!cc) {
         /* a study: every scenario's companion runs and slack (engine.c); a
-         * calibration: a few, as a design's targets share them */
-        size_t bound = cal ? 4 + 2 * eeh_calibration_n_targets(cal) : study_companions_bound(st);
+         * kind with jobs of its own: what the kind says */
+        size_t bound = r->kj.ops ? r->kj.ops->companions(r->kj.own) : study_companions_bound(st);
         rs = eeh_companions_create(&r->cc, bound, err);
         r->own_cc = rs == EEH_OK;
     }
@@ -149,12 +150,11 @@ void study_runner_run(const study_runner *r, eeh_evaluator *ev, const study_job 
             rs = study_scen_job(r->sc, ev, &p, &res->summary, &err);
             break;
         case STUDY_JOB_TARGET:
-            if (!r->cal || job->index < 0 || (size_t)job->index >= eeh_calibration_n_targets(r->cal)) {
+            if (!r->kj.ops || job->index < 0 || (size_t)job->index >= r->kj.ops->count(r->kj.own)) {
                 rs = eeh_fail(&err, EEH_E_INPUT, "target %d: not a target of this problem", job->index);
                 break;
             }
-            rs = study_cal_target_run(r->cal, (size_t)job->index, ev, r->eval, r->user, &p, &res->value, &res->runs,
-                                      res->infeasible, sizeof res->infeasible, &err);
+            rs = r->kj.ops->run(r->kj.own, (size_t)job->index, ev, r->eval, r->user, &p, res, &err);
             break;
         case STUDY_JOB_COMPANION:
             rs = ev ? eeh_companion_run(ev, &p, study_job_companion(job), &res->summary, &err)
@@ -368,7 +368,7 @@ eeh_status study_backend_threads(study_backend **out, const study_runner *r, int
 
 /* ---- a study command's backend ---- */
 
-eeh_status study_backend_acquire(study_backend_ref *ref, const eeh_study *st, const eeh_calibration *cal,
+eeh_status study_backend_acquire(study_backend_ref *ref, const eeh_study *st, const study_kind_jobs *kj,
                                  const eeh_study_options *o, eeh_error *err)
 {
     memset(ref, 0, sizeof *ref);
@@ -376,8 +376,8 @@ eeh_status study_backend_acquire(study_backend_ref *ref, const eeh_study *st, co
         ref->b = o->backend;
         return EEH_OK;
     }
-    if (cal) st = eeh_calibration_study(cal);
-    eeh_status rs = study_runner_create(&ref->runner, st, cal, o ? o->eval : NULL, o ? o->eval_user : NULL,
+    if (kj && kj->ops) st = kj->ops->study(kj->own);
+    eeh_status rs = study_runner_create(&ref->runner, st, kj, o ? o->eval : NULL, o ? o->eval_user : NULL,
                                         o ? o->companions : NULL, err);
     if (rs == EEH_OK) rs = study_backend_threads(&ref->b, ref->runner, st->threads, err);
     if (rs) {

@@ -12,8 +12,8 @@
  *   mpi      worker ranks (-DEEH_MPI=ON, backend_mpi.c).
  *
  * A job is fully described by (kind, index, flags, x) relative to THE
- * PROBLEM: the eeh_study the command parsed (--set applied), and for
- * `eeh calibrate` the eeh_calibration. Every process that runs jobs parses
+ * PROBLEM: the eeh_study the command parsed (--set applied), and the
+ * kind's own problem (study_kind_jobs: `eeh calibrate`'s eeh_calibration). Every process that runs jobs parses
  * the same problem with the same options and builds the same RUNNER from it
  * (study_runner_create), so a worker needs nothing else to run a job, and a
  * job gives the same result bit for bit wherever it runs (same binary).
@@ -26,10 +26,11 @@
  *                       then the scenario's overrides; summary. A design of a
  *                       study with scenarios is n_scen such jobs, reduced by
  *                       the study in scenario order (study_scen_reduce).
- *   STUDY_JOB_TARGET    calibration target `index` (0..n_targets) at x: base,
- *                       then x, then the target's overrides, then the target's
- *                       evaluation (an inner 1-D search for argmax/max/...);
- *                       value, runs. A calibration design is n_targets jobs.
+ *   STUDY_JOB_TARGET    job `index` of the study kind's own (study_job_ops;
+ *                       calibrate: target `index` at x: base, then x, then
+ *                       the target's overrides, then its evaluation, an inner
+ *                       1-D search for argmax/max/...); value, runs. A
+ *                       calibration design is n_targets such jobs.
  *   STUDY_JOB_COMPANION a companion run of the design (index -1) or of
  *                       scenario `index` at x (flag STUDY_JOB_REFERENCE: the
  *                       PAF reference, STUDY_JOB_DRIVE: the no-EEH run with
@@ -44,7 +45,7 @@
  *
  * What every rank must do (MPI): parse the same problem, apply the same
  * --set list, build one runner from it (study_runner_create with the same
- * eeh_study, or with the eeh_calibration for `eeh calibrate`), make one
+ * eeh_study and the same kind's jobs, src/study/study.h), make one
  * worker evaluator per worker (study_runner_evaluator), then run each job it
  * is given with study_runner_run and return the study_result. Rank 0 sends
  * jobs and receives results through its backend (ops->run); it writes the
@@ -102,17 +103,40 @@ typedef struct study_result {
                                      0 when its worker's store had them (each MPI rank has its own store) */
 } study_result;
 
+/* ---- a study kind's own jobs ---- */
+
+/* The jobs of kind STUDY_JOB_TARGET belong to a study kind (calibrate: a
+ * design's targets, each with its inner search): the kind's ops say how
+ * many a problem has and run one, so the runner and the backends run them
+ * without knowing the kind (src/study/kind.h: eeh_study_kind.jobs). own is
+ * the kind's problem (the eeh_calibration), kept by the caller. */
+typedef struct study_job_ops {
+    const eeh_study *(*study)(const void *own); /* the study its jobs evaluate (base, variables) */
+    size_t (*count)(const void *own);           /* jobs of a design: indexes 0..count */
+    size_t (*companions)(const void *own);      /* bound of a runner's own companion store */
+    /* job `index` at the design parameters p (base + x, checked): fills
+     * res->value (the job's unit; NAN on failure), res->runs and
+     * res->infeasible ("" = none); EEH_OK or why it failed (err) */
+    eeh_status (*run)(const void *own, size_t index, eeh_evaluator *ev, eeh_study_eval_fn eval, void *user,
+                      const eeh_params *p, study_result *res, eeh_error *err);
+} study_job_ops;
+
+typedef struct study_kind_jobs {
+    const study_job_ops *ops; /* NULL: the problem has no jobs of its kind's own (DESIGN, SCENARIO only) */
+    const void *own;
+} study_kind_jobs;
+
 /* ---- the runner: what a worker does with a job ---- */
 
 typedef struct study_runner study_runner;
 
-/* The runner of a problem. cal: the calibration (its study is then
- * eeh_calibration_study(cal) and st is ignored; may be NULL), else st.
- * eval/user: the study options' replacement of eeh_evaluate (NULL =
- * eeh_evaluate; tests). cc: the companion store the workers' evaluators
+/* The runner of a problem. kj: the kind's own jobs (their study is then
+ * kj->ops->study(kj->own) and st is ignored; NULL or kj->ops NULL: none),
+ * else st. eval/user: the study options' replacement of eeh_evaluate (NULL
+ * = eeh_evaluate; tests). cc: the companion store the workers' evaluators
  * share (NULL: the runner makes its own). The runner keeps pointers to st,
- * cal and cc: they outlive it. */
-eeh_status study_runner_create(study_runner **out, const eeh_study *st, const eeh_calibration *cal,
+ * kj->own and cc: they outlive it. */
+eeh_status study_runner_create(study_runner **out, const eeh_study *st, const study_kind_jobs *kj,
                                eeh_study_eval_fn eval, void *user, eeh_companions *cc, eeh_error *err);
 void study_runner_destroy(study_runner *r);
 eeh_companions *study_runner_companions(const study_runner *r);
@@ -122,19 +146,11 @@ const eeh_study *study_runner_study(const study_runner *r);
 eeh_status study_runner_evaluator(const study_runner *r, eeh_evaluator **ev, eeh_error *err);
 /* The parameters job evaluates (checked): the base problem, the two-way
  * flag, x and (SCENARIO, COMPANION of a scenario) the scenario's
- * overrides; a TARGET job's before the target's own. */
+ * overrides; a TARGET job's before the kind's own (kj->ops->run). */
 eeh_status study_runner_params(const study_runner *r, const study_job *job, eeh_params *p, eeh_error *err);
 /* Run one job on the worker whose evaluator is ev. Thread-safe for
  * distinct ev. Fills every field of *res (ran = 1). */
 void study_runner_run(const study_runner *r, eeh_evaluator *ev, const study_job *job, study_result *res);
-
-/* The TARGET jobs (calibrate.c): target k of cal at the design parameters p
- * (base + x, checked): *fitted (target's unit; NAN on failure), *runs, and
- * infeasible[n_infeasible] (may be NULL): why a run makes the design
- * infeasible, "" if none. */
-eeh_status study_cal_target_run(const eeh_calibration *cal, size_t k, eeh_evaluator *ev, eeh_study_eval_fn eval,
-                                void *user, const eeh_params *p, double *fitted, long *runs, char *infeasible,
-                                size_t n_infeasible, eeh_error *err);
 
 /* ---- the backend ---- */
 
@@ -201,7 +217,7 @@ eeh_status study_backend_serial(study_backend **out, const study_runner *r, eeh_
 eeh_status study_backend_threads(study_backend **out, const study_runner *r, int threads, eeh_error *err);
 
 /* The backend of a study command: o->backend if the caller gave one (MPI),
- * else a new thread pool of st->threads over a new runner of (st, cal) on
+ * else a new thread pool of st->threads over a new runner of (st, kj) on
  * o->companions. *own is set when the caller must release it with
  * study_backend_release. */
 typedef struct study_backend_ref {
@@ -209,7 +225,7 @@ typedef struct study_backend_ref {
     study_runner *runner; /* the runner made here (NULL if o->backend) */
     int own;
 } study_backend_ref;
-eeh_status study_backend_acquire(study_backend_ref *ref, const eeh_study *st, const eeh_calibration *cal,
+eeh_status study_backend_acquire(study_backend_ref *ref, const eeh_study *st, const study_kind_jobs *kj,
                                  const eeh_study_options *o, eeh_error *err);
 void study_backend_release(study_backend_ref *ref);
 

@@ -63,6 +63,7 @@
 #include "report/json.h"
 #include "study/backend.h"
 #include "study/internal.h"
+#include "study/kind.h"
 #include "study/overrides.h"
 #include "study/scenario.h"
 
@@ -576,8 +577,9 @@ static void residuals(const eeh_calibration *c, eeh_calibration_fit *f)
 }
 
 /* the engine's cost of a design's fitted values */
-static double cal_cost(const eeh_calibration *c, const double *fitted)
+static double cal_cost(const void *own, const double *fitted)
 {
+    const eeh_calibration *c = own;
     eeh_calibration_fit f;
     memset(&f, 0, sizeof f);
     f.ok = 1;
@@ -617,12 +619,21 @@ static void engine_destroy(cal_engine *e)
     free(e);
 }
 
+/* A calibration's own jobs (study/backend.h, STUDY_JOB_TARGET): its targets. */
+static const eeh_study *jobs_study(const void *own) { return eeh_calibration_study(own); }
+static size_t jobs_count(const void *own) { return eeh_calibration_n_targets(own); }
+/* a few companion runs: a design's targets share them */
+static size_t jobs_companions(const void *own) { return 4 + 2 * eeh_calibration_n_targets(own); }
+static eeh_status target_run(const void *own, size_t k, eeh_evaluator *ev, eeh_study_eval_fn eval, void *user,
+                             const eeh_params *p, study_result *res, eeh_error *err);
+static const study_job_ops study_cal_job_ops = {jobs_study, jobs_count, jobs_companions, target_run};
+
 eeh_status study_cal_engine(study_engine **out, const eeh_calibration *c, const eeh_study *st,
                             const eeh_study_options *o, const char *command, eeh_error *err)
 {
     study_cal_spec cs;
     memset(&cs, 0, sizeof cs);
-    cs.cal = c, cs.n = c->n, cs.cost = cal_cost;
+    cs.jobs.ops = &study_cal_job_ops, cs.jobs.own = c, cs.n = c->n, cs.cost = cal_cost;
     for (size_t k = 0; k < c->n; k++) cs.name[k] = c->t[k].name;
     eeh_study_options oo = {0};
     if (o) oo = *o;
@@ -782,10 +793,17 @@ static eeh_status target_eval(tctx *c, double *fitted)
     return EEH_OK;
 }
 
-eeh_status study_cal_target_run(const eeh_calibration *cal, size_t k, eeh_evaluator *ev, eeh_study_eval_fn eval,
-                                void *user, const eeh_params *p, double *fitted, long *runs, char *infeasible,
-                                size_t n_infeasible, eeh_error *err)
+/* Target k of the calibration own at the design parameters p (base + x,
+ * checked): res->value (the target's unit; NAN on failure), res->runs and
+ * res->infeasible: why a run makes the design infeasible, "" if none. */
+static eeh_status target_run(const void *own, size_t k, eeh_evaluator *ev, eeh_study_eval_fn eval, void *user,
+                             const eeh_params *p, study_result *res, eeh_error *err)
 {
+    const eeh_calibration *cal = own;
+    double *fitted = &res->value;
+    long *runs = &res->runs;
+    char *infeasible = res->infeasible;
+    size_t n_infeasible = sizeof res->infeasible;
     tctx c;
     memset(&c, 0, sizeof c);
     c.ev = ev, c.eval = eval, c.user = user, c.st = &cal->st, c.t = &cal->t[k], c.q = *p;
@@ -1876,3 +1894,99 @@ eeh_status study_calibration_check(json_t *root, const char *report_json, const 
     eeh_calibration_free(c);
     return EEH_OK;
 }
+
+/* ---- the kind (study/kind.h) ---- */
+
+static eeh_status kind_parse(study_problem *pb, const char *path, const char *const *sets, size_t n_sets, int jobs,
+                             eeh_error *err)
+{
+    eeh_calibration *c = NULL;
+    eeh_status s = eeh_calibration_load(&c, path, err);
+    for (size_t k = 0; s == EEH_OK && k < n_sets; k++) s = eeh_calibration_set(c, sets[k], err);
+    if (s == EEH_OK && n_sets) s = eeh_calibration_check_base(c, err);
+    if (s) {
+        eeh_calibration_free(c);
+        return s;
+    }
+    eeh_calibration_set_threads(c, jobs);
+    pb->own = c, pb->st = eeh_calibration_study(c);
+    return EEH_OK;
+}
+
+static void kind_release(study_problem *pb) { eeh_calibration_free(pb->own); }
+
+static const char *unit_of(const char *key)
+{
+    const char *u = eeh_param_unit(key);
+    return strcmp(u, "1") ? u : "";
+}
+
+/* the fit, its target table and its choices (`eeh calibrate`) */
+static void say(const eeh_calibration *c, const eeh_calibration_result *r, const eeh_study_options *o, FILE *out)
+{
+    const eeh_study *st = &c->st;
+    if (o->quiet) {
+        /* --quiet: nothing on success, as the other studies (no design at all
+         * is an error, reported above; only a stop before the first can
+         * leave nothing) */
+    } else if (r->found) {
+        fprintf(out, "calibrated%s%s:", r->confirmed ? " (two-way confirmed)" : "",
+                r->best.feasible ? "" : " (infeasible: contact lost or a constraint broken)");
+        for (size_t i = 0; i < st->n_var; i++)
+            fprintf(out, "%s %s = %.8g%s%s", i ? "," : "", st->var[i].key, r->best.x[i],
+                    unit_of(st->var[i].key)[0] ? " " : "", unit_of(st->var[i].key));
+        fprintf(out, "; cost = %.6g\n", r->best.cost);
+        fprintf(out, "  %-24s %-14s %-14s %-10s %s\n", "target", "value", "fitted", "error", "residual");
+        for (size_t k = 0; k < eeh_calibration_n_targets(c); k++) {
+            /* a weight-0 target is reported, not fitted: its miss is in the
+             * error column, its residual (0, it adds nothing) is not shown */
+            double v = eeh_calibration_target_value(c, k), miss = 100 * (r->best.fitted[k] / v - 1);
+            char res[32], er[32];
+            if (eeh_calibration_target_weight(c, k) > 0) snprintf(res, sizeof res, "%+.4f", r->best.residual[k]);
+            else snprintf(res, sizeof res, "report only");
+            snprintf(er, sizeof er, "%+.1f %%", miss);
+            fprintf(out, "  %-24s %-14.6g %-14.6g %-10s %s\n", eeh_calibration_target_name(c, k), v, r->best.fitted[k],
+                    er, res);
+        }
+        if (r->n_choices) { /* discrete variables: one fit per choice, the best is the fit */
+            fprintf(out, "  %-40s %-14s %-9s %s\n", "choice", "cost", "feasible", "designs");
+            for (size_t q = 0; q < r->n_choices; q++) {
+                const eeh_calibration_choice *h = &r->choices[q];
+                char cost[32];
+                if (h->found) snprintf(cost, sizeof cost, "%.6g", h->cost);
+                else snprintf(cost, sizeof cost, "none");
+                fprintf(out, "  %-40s %-14s %-9s %ld%s\n", h->folder, cost, h->feasible ? "yes" : "no", h->designs,
+                        (long)q == r->choice ? "  <- the fit" : "");
+            }
+        }
+    } else {
+        fprintf(out, "no design evaluated (stopped before the first)\n");
+    }
+    if (!o->quiet)
+        fprintf(out,
+                "%ld designs evaluated (%ld from the journal, %ld cache hits, %ld failed, %ld infeasible), %ld model "
+                "runs, %.2f s; report in %s/\n",
+                r->counts.simulated, r->counts.resumed, r->counts.cache_hits, r->counts.failed, r->infeasible, r->runs,
+                r->wall_time, o->out_dir ? o->out_dir : "");
+}
+
+static eeh_status kind_run(const study_problem *pb, const eeh_study_options *o, FILE *out, study_outcome *oc,
+                           eeh_error *err)
+{
+    const eeh_calibration *c = pb->own;
+    eeh_calibration_result *r = calloc(1, sizeof *r);
+    eeh_status s = r ? eeh_study_calibrate(c, o, r, err) : eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    if (s == EEH_OK) {
+        /* a calibration writes its report whenever it returns EEH_OK */
+        oc->found = r->found, oc->interrupted = r->interrupted, oc->wrote = 1;
+        if (out) say(c, r, o, out);
+        eeh_calibration_result_free(r);
+    }
+    free(r);
+    return s;
+}
+
+const eeh_study_kind study_kind_calibrate = {
+    .name = "calibrate", .report = "calibration.json", .sections = "[variable] [target NAME]", .builtin = 0,
+    .locate = 0, .parse = kind_parse, .release = kind_release, .jobs = &study_cal_job_ops, .run = kind_run,
+    .check = study_check_calibrate};

@@ -1,5 +1,5 @@
-/* check.c: loading a study (problem file or the built-in default) and
- * `eeh check`: re-run the problem a report came from and compare. */
+/* check.c: `eeh check` of the reports of optimize and calibrate: read a
+ * report back, find the problem it came from, re-run it and compare. */
 #define _XOPEN_SOURCE 700 /* realpath */
 #include <errno.h>
 #include <jansson.h>
@@ -10,87 +10,6 @@
 
 #include "study/internal.h"
 
-/* The built-in default problem: the paper's resonance-peak search (Fig.
- * 10b): r_l = 10, C_l = 100 N s/m, EI over [1.2e4, 1.31e4] N m^2, maximise
- * PAF. It is the bytes of problems/fig10b_ei_peak.ini, embedded by
- * CMakeLists.txt, so its hash is that of the file. */
-#include "default_problem.h"
-
-eeh_status study_read_file(const char *path, char **data, size_t *n, eeh_error *err)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        int en = errno;
-        eeh_fail(err, EEH_E_IO, "%s: cannot open: %s", path, strerror(en));
-        errno = en;
-        return EEH_E_IO;
-    }
-    size_t cap = 4096, len = 0;
-    char *b = malloc(cap);
-    size_t k;
-    while (b && (k = fread(b + len, 1, cap - len, f)) > 0) {
-        len += k;
-        if (len == cap) {
-            char *nb = realloc(b, cap *= 2);
-            if (!nb) free(b);
-            b = nb;
-        }
-    }
-    int bad = ferror(f), en = errno;
-    fclose(f);
-    if (!b) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
-    if (bad) {
-        free(b);
-        eeh_fail(err, EEH_E_IO, "%s: cannot read: %s", path, strerror(en));
-        errno = en;
-        return EEH_E_IO;
-    }
-    *data = b, *n = len;
-    return EEH_OK;
-}
-
-/* The problem hash: the file's bytes, then the text of the named parameter
- * set it selects ([problem] parameter_set), so that editing the set (a
- * rebuilt binary) is a changed problem like editing the file. */
-uint64_t study_problem_hash(const void *data, size_t n, const char *parameter_set)
-{
-    uint64_t h = eeh_fnv1a64(data, n, 0);
-    size_t len = 0;
-    const char *text = parameter_set && parameter_set[0] ? eeh_parameter_set_text(parameter_set, &len) : NULL;
-    return text ? eeh_fnv1a64(text, len, h) : h;
-}
-
-eeh_status eeh_study_load(eeh_study *st, const char *name, eeh_error *err)
-{
-    char found[EEH_PATH_LEN];
-    const char *path = name;
-    if (name && strlen(name) < sizeof found) { /* a name: problems/NAME.ini, the installed ones */
-        eeh_problem_find(name, found, sizeof found);
-        path = found;
-    }
-    eeh_problem pb;
-    eeh_problem_init(&pb);
-    /* not found: eeh_problem_read says so, as for the model commands */
-    if (path && eeh_problem_is_name(name) && access(path, F_OK) != 0) return eeh_problem_read(&pb, name, err);
-    eeh_status s = EEH_OK;
-    uint64_t h = 0;
-    if (path) {
-        char *data = NULL;
-        size_t n = 0;
-        if ((s = study_read_file(path, &data, &n, err))) return s;
-        s = eeh_problem_read(&pb, path, err);
-        h = study_problem_hash(data, n, pb.parameter_set);
-        free(data);
-    } else {
-        h = study_problem_hash(eeh_default_problem, sizeof eeh_default_problem, NULL);
-        s = eeh_problem_parse(&pb, "(built-in problems/fig10b_ei_peak.ini)", (const char *)eeh_default_problem,
-                              sizeof eeh_default_problem, err);
-    }
-    if (s == EEH_OK) s = eeh_study_from_problem(st, &pb, err);
-    if (s == EEH_OK) st->problem_hash = h;
-    eeh_problem_free(&pb);
-    return s;
-}
 
 /* ---- eeh check ---- */
 
@@ -320,33 +239,29 @@ static int row(FILE *out, const char *what, double expected, double got, double 
     return ok;
 }
 
-eeh_status eeh_study_check(const char *report_json, FILE *out, int *pass, eeh_error *err)
+eeh_status study_check_calibrate(const char *report_json, const char *data, size_t len, json_t *root, FILE *out,
+                                 int *pass, eeh_error *err)
 {
+    (void)data, (void)len;
     *pass = 0;
-    char *data = NULL;
-    size_t len = 0;
-    eeh_status s = study_read_file(report_json, &data, &len, err);
-    if (s) return eeh_fail(err, EEH_E_INPUT, "%s: cannot read report: %s", report_json, strerror(errno));
-    /* a calibration report has its own check (calibrate.c) */
-    json_t *root = json_loadb(data, len, 0, NULL);
-    const char *cmd = root ? json_string_value(json_object_get(root, "command")) : NULL;
-    if (cmd && !strcmp(cmd, "calibrate")) {
-        free(data);
-        /* the problem found as for an optimize report (relative to the
-         * report, its absolute path, as recorded): from any directory */
-        study_report_ref *ref = calloc(1, sizeof *ref);
-        char path[EEH_PATH_LEN * 2];
-        s = ref ? calibration_ref(report_json, root, ref, err) : eeh_fail(err, EEH_E_NOMEM, "out of memory");
-        if (!s) s = find_problem(report_json, ref, "calibrate", path, sizeof path, err);
-        free(ref);
-        if (!s) s = study_calibration_check(root, report_json, path, out, pass, err);
-        json_decref(root);
-        return s;
-    }
-    json_decref(root);
+    /* the problem found as for an optimize report (relative to the report,
+     * its absolute path, as recorded): from any directory */
+    study_report_ref *ref = calloc(1, sizeof *ref);
+    char path[EEH_PATH_LEN * 2];
+    eeh_status s = ref ? calibration_ref(report_json, root, ref, err) : eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    if (!s) s = find_problem(report_json, ref, "calibrate", path, sizeof path, err);
+    free(ref);
+    if (!s) s = study_calibration_check(root, report_json, path, out, pass, err);
+    return s;
+}
+
+eeh_status study_check_optimize(const char *report_json, const char *data, size_t len, json_t *root, FILE *out,
+                                int *pass, eeh_error *err)
+{
+    (void)root;
+    *pass = 0;
     study_report_ref ref;
-    s = study_report_read(report_json, data, len, &ref, err);
-    free(data);
+    eeh_status s = study_report_read(report_json, data, len, &ref, err);
     if (s) return s;
     char path[EEH_PATH_LEN * 2];
     if ((s = find_problem(report_json, &ref, "optimize", path, sizeof path, err))) return s;

@@ -255,7 +255,7 @@ static void cal_fill(study_engine *e, eeh_study_point *pt, const double *tv)
     eeh_summary_clear(&pt->summary);
     for (size_t k = 0; k < EEH_STUDY_MAX_CONS; k++) pt->g[k] = NAN;
     pt->f = NAN;
-    if (pt->ok) pt->f = e->cal.cost(e->cal.cal, tv);
+    if (pt->ok) pt->f = e->cal.cost(e->cal.jobs.own, tv);
     if (pt->ok && !isfinite(pt->f)) {
         pt->ok = 0;
         snprintf(pt->reason, sizeof pt->reason, "a residual is not finite (scale = log with a fitted value <= 0)");
@@ -754,7 +754,7 @@ static eeh_status engine_new(study_engine **out, const eeh_study *st, const eeh_
     study_progress_init(&e->pg, &e->o);
     pthread_mutex_init(&e->mu, NULL);
     e->best_per_r = -1;
-    eeh_status cs = study_backend_acquire(&e->bref, st, cal ? cal->cal : NULL, &e->o, err);
+    eeh_status cs = study_backend_acquire(&e->bref, st, cal ? &cal->jobs : NULL, &e->o, err);
     if (cs == EEH_OK) {
         e->tally0 = e->bref.b->tally;
         e->job_flags = st->base.coupling == EEH_COUPLING_TWO_WAY ? STUDY_JOB_TWO_WAY : 0;
@@ -1362,4 +1362,44 @@ eeh_status study_engine_scenarios_at(study_engine *e, const double *x, eeh_summa
     }
     free(jobs), free(res);
     return rs;
+}
+
+/* ---- results of the studies on an engine (optimize, scan, pareto) ---- */
+
+void eeh_study_result_free(eeh_study_result *r)
+{
+    free(r->points);
+    free(r->all);
+    free(r->scen_best);
+    free(r->scen_nominal);
+    r->scen_best = r->scen_nominal = NULL;
+    r->points = r->all = NULL;
+    r->n_points = r->n_all = 0;
+}
+
+/* *out = the n_scen summaries at x (new array) */
+eeh_status study_scenarios_new(study_engine *e, const eeh_study *st, const double *x, eeh_summary **out,
+                               eeh_error *err)
+{
+    free(*out);
+    *out = calloc(st->n_scen, sizeof **out);
+    if (!*out) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    eeh_status rs = study_engine_scenarios_at(e, x, *out, err);
+    if (rs) {
+        free(*out);
+        *out = NULL;
+    }
+    return rs;
+}
+
+/* A study in which nothing succeeded has no optimum to report: the error
+ * gives the first failure's reason instead of a report of NaNs. */
+eeh_status study_no_success(const eeh_study *st, const eeh_study_result *r, eeh_error *err)
+{
+    const eeh_study_point *f = NULL;
+    for (size_t i = 0; i < r->n_all && !f; i++)
+        if (!r->all[i].ok) f = &r->all[i];
+    return eeh_fail(err, EEH_E_SOLVER, "%s: no successful evaluation (%ld failed%s%.0ld%s%s); no report written",
+                    st->path[0] ? st->path : "(built-in problem)", r->counts.failed, f ? "; the first, evaluation " : "",
+                    f ? f->seq : 0L, f ? ": " : "", f ? f->reason : "");
 }

@@ -6,7 +6,10 @@
  * optimize.c  NLopt driver (global + polish, multi-start, threads)
  * scan.c      grid / Latin hypercube scans
  * pareto.c    epsilon-constraint fronts
- * check.c     `eeh check`
+ * check.c     `eeh check` of optimize and calibrate reports
+ * load.c      a study's problem (file, name, built-in default) and its hash
+ * study.c     the table of study kinds (study/study.h, study/kind.h)
+ * output.c    the result lines of a study command
  * report.c    report files (JSON, Markdown, CSV, plots), one commit group each
  * calibrate.c `eeh calibrate`: [target NAME] sections, the fit, its report
  * overrides.c `set = KEY=VALUE, ...` lists of [target] and [scenario] sections
@@ -23,6 +26,7 @@
 
 #include "eeh/evaluate.h"
 #include "eeh/study.h"
+#include "study/backend.h"
 
 
 /* ---- errors of study-section entries (spec.c) ---- */
@@ -62,10 +66,10 @@ void study_engine_destroy(study_engine *e);
  * pt.feasible = every run kept contact and met the [constraint]s. Best =
  * feasible first, then the lower cost. */
 typedef struct study_cal_spec {
-    const eeh_calibration *cal;
+    study_kind_jobs jobs;                    /* the kind's own jobs (study/backend.h): a design's n targets */
     size_t n;                                /* targets, 1..EEH_CAL_MAX_TARGETS */
     const char *name[EEH_CAL_MAX_TARGETS];   /* their names (journal columns; kept by the caller) */
-    double (*cost)(const eeh_calibration *cal, const double *fitted); /* 1; NAN if not finite */
+    double (*cost)(const void *own, const double *fitted); /* 1, of jobs.own's fitted values; NAN if not finite */
 } study_cal_spec;
 eeh_status study_engine_create_cal(study_engine **out, const eeh_study *st, const eeh_study_options *o,
                                    const char *command, const study_cal_spec *cal, eeh_error *err);
@@ -223,6 +227,12 @@ int study_point_better(const eeh_study *st, const eeh_study_point *a, const eeh_
 /* NLopt bounds [0, 1]^n, per-variable xtol from xtol_rel, ftol_rel,
  * maxeval and the rest of maxtime after `elapsed` s (optimize and calibrate). */
 void study_nlopt_set(nlopt_opt opt, const eeh_study *st, int maxeval, double ftol_rel, double elapsed);
+/* `eeh check` of the reports of optimize and calibrate (check.c; the
+ * check op of study/kind.h). */
+eeh_status study_check_optimize(const char *report_json, const char *data, size_t len, json_t *root, FILE *out,
+                                int *pass, eeh_error *err);
+eeh_status study_check_calibrate(const char *report_json, const char *data, size_t len, json_t *root, FILE *out,
+                                 int *pass, eeh_error *err);
 /* `eeh check` of a calibration report (root: the parsed calibration.json;
  * problem: its problem file, found by check.c). */
 eeh_status study_calibration_check(json_t *root, const char *report_json, const char *problem, FILE *out, int *pass,

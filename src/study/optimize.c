@@ -23,6 +23,7 @@
 #include "eeh/irregularity.h"
 #include "study/backend.h"
 #include "study/internal.h"
+#include "study/kind.h"
 #include "study/scenario.h"
 
 /* ---- the search's own objective and constraints ---- */
@@ -459,32 +460,6 @@ const char *eeh_study_status_name(int code)
     return n ? n : "UNKNOWN";
 }
 
-void eeh_study_result_free(eeh_study_result *r)
-{
-    free(r->points);
-    free(r->all);
-    free(r->scen_best);
-    free(r->scen_nominal);
-    r->scen_best = r->scen_nominal = NULL;
-    r->points = r->all = NULL;
-    r->n_points = r->n_all = 0;
-}
-
-/* *out = the n_scen summaries at x (new array) */
-eeh_status study_scenarios_new(study_engine *e, const eeh_study *st, const double *x, eeh_summary **out,
-                               eeh_error *err)
-{
-    free(*out);
-    *out = calloc(st->n_scen, sizeof **out);
-    if (!*out) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
-    eeh_status rs = study_engine_scenarios_at(e, x, *out, err);
-    if (rs) {
-        free(*out);
-        *out = NULL;
-    }
-    return rs;
-}
-
 /* The two-way confirmation ([study] confirm = two_way): the search above
  * ran on the one-way fast path (the problem's eeh.coupling = one_way); a
  * local polish in two-way coupling, started at the one-way optimum with a
@@ -553,18 +528,6 @@ static eeh_status confirm(const eeh_study *st, const eeh_study_options *o, eeh_s
     study_engine_destroy(e);
     free(two);
     return rs;
-}
-
-/* A study in which nothing succeeded has no optimum to report: the error
- * gives the first failure's reason instead of a report of NaNs. */
-eeh_status study_no_success(const eeh_study *st, const eeh_study_result *r, eeh_error *err)
-{
-    const eeh_study_point *f = NULL;
-    for (size_t i = 0; i < r->n_all && !f; i++)
-        if (!r->all[i].ok) f = &r->all[i];
-    return eeh_fail(err, EEH_E_SOLVER, "%s: no successful evaluation (%ld failed%s%.0ld%s%s); no report written",
-                    st->path[0] ? st->path : "(built-in problem)", r->counts.failed, f ? "; the first, evaluation " : "",
-                    f ? f->seq : 0L, f ? ": " : "", f ? f->reason : "");
 }
 
 static eeh_status nominal(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err);
@@ -773,3 +736,26 @@ eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, e
     if (rs) eeh_study_result_free(r); /* on error nothing is left to free */
     return rs;
 }
+
+/* ---- the kind (study/kind.h) ---- */
+
+static eeh_status kind_run(const study_problem *pb, const eeh_study_options *o, FILE *out, study_outcome *oc,
+                           eeh_error *err)
+{
+    eeh_study_result r;
+    eeh_status s = eeh_study_optimize(pb->st, o, &r, err);
+    if (s) return s;
+    oc->found = r.found, oc->interrupted = r.interrupted, oc->wrote = r.found;
+    if (out && !o->quiet) {
+        if (r.found) study_say_best(pb->st, &r.best, "optimum", out);
+        else fprintf(out, "no successful evaluation before the interruption\n");
+    }
+    if (out) study_say_counts("optimize", o, &r, oc->wrote, out);
+    eeh_study_result_free(&r);
+    return EEH_OK;
+}
+
+const eeh_study_kind study_kind_optimize = {
+    .name = "optimize", .report = "report.json", .sections = "[variable] [objective]", .builtin = 1, .locate = 1,
+    .parse = study_problem_parse_study, .release = study_problem_release_study, .jobs = NULL, .run = kind_run,
+    .check = study_check_optimize};

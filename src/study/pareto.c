@@ -14,6 +14,7 @@
 
 #include "study/backend.h"
 #include "study/internal.h"
+#include "study/kind.h"
 
 static void forms(const eeh_study *st, const eeh_study_point *p, double *a, double *b)
 {
@@ -131,3 +132,27 @@ static eeh_status pareto_run(const eeh_study *st, const eeh_study_options *o, ee
     if (rs == EEH_OK && o && o->out_dir) rs = study_report_pareto(st, o, r, err);
     return rs;
 }
+
+/* ---- the kind (study/kind.h) ---- */
+
+static eeh_status kind_run(const study_problem *pb, const eeh_study_options *o, FILE *out, study_outcome *oc,
+                           eeh_error *err)
+{
+    eeh_study_result r;
+    const eeh_study *st = pb->st;
+    eeh_status s = eeh_study_pareto(st, o, &r, err);
+    if (s) return s;
+    /* a front is reported even without a point on it */
+    oc->found = r.found, oc->interrupted = r.interrupted, oc->wrote = 1;
+    if (out && !o->quiet)
+        fprintf(out, "front: %zu non-dominated points (%ld dominated removed) between %s and %s\n", r.n_points,
+                r.pareto_dominated, st->objective, st->objective2);
+    if (out) study_say_counts("pareto", o, &r, oc->wrote, out);
+    eeh_study_result_free(&r);
+    return EEH_OK;
+}
+
+const eeh_study_kind study_kind_pareto = {
+    .name = "pareto", .report = "pareto.json", .sections = "[variable] [objective] [pareto]", .builtin = 0,
+    .locate = 1, .parse = study_problem_parse_study, .release = study_problem_release_study, .jobs = NULL,
+    .run = kind_run, .check = NULL};

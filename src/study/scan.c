@@ -8,6 +8,7 @@
 #include "eeh/irregularity.h"
 #include "study/backend.h"
 #include "study/internal.h"
+#include "study/kind.h"
 
 /* Design points of the scan, row-major n x n_var. */
 static eeh_status scan_points(const eeh_study *st, double **xs_out, size_t *n_out, eeh_error *err)
@@ -130,3 +131,29 @@ eeh_status eeh_study_scan(const eeh_study *st, const eeh_study_options *o, eeh_s
     memset(r, 0, sizeof *r);
     return study_run_locked(st, o, r, err, scan_run);
 }
+
+/* ---- the kind (study/kind.h) ---- */
+
+static eeh_status kind_run(const study_problem *pb, const eeh_study_options *o, FILE *out, study_outcome *oc,
+                           eeh_error *err)
+{
+    eeh_study_result r;
+    eeh_status s = eeh_study_scan(pb->st, o, &r, err);
+    if (s) return s;
+    oc->found = r.found, oc->interrupted = r.interrupted, oc->wrote = r.found;
+    if (out && !o->quiet) {
+        if (r.found) study_say_best(pb->st, &r.best, "best scanned design", out);
+        else fprintf(out, "no successful evaluation before the interruption\n");
+        long done = 0;
+        for (size_t j = 0; j < r.n_points; j++) done += r.points[j].seq > 0;
+        fprintf(out, "%ld of %ld designs evaluated%s\n", done, r.planned, r.interrupted ? " (interrupted)" : "");
+    }
+    if (out) study_say_counts("scan", o, &r, oc->wrote, out);
+    eeh_study_result_free(&r);
+    return EEH_OK;
+}
+
+const eeh_study_kind study_kind_scan = {
+    .name = "scan", .report = "scan.json", .sections = "[variable] [objective] [scan]", .builtin = 0, .locate = 1,
+    .parse = study_problem_parse_study, .release = study_problem_release_study, .jobs = NULL, .run = kind_run,
+    .check = NULL};

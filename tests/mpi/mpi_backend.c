@@ -25,6 +25,7 @@
 
 #include "study/backend.h"
 #include "study/backend_mpi.h"
+#include "study/kind.h"
 
 static int failures;
 #define CHECK(cond, ...)                                                                                              \
@@ -116,7 +117,9 @@ static study_runner *setup(const char *tmp, const char *name, const char *text, 
     eeh_error err = {0};
     eeh_status s = cal ? eeh_calibration_load(cal, path, &err) : eeh_study_load(st, path, &err);
     study_runner *r = NULL;
-    if (!s) s = study_runner_create(&r, cal ? NULL : st, cal ? *cal : NULL, NULL, NULL, NULL, &err);
+    /* a calibration's targets are its kind's jobs (src/study/study.c) */
+    study_kind_jobs kj = {cal ? study_kind_calibrate.jobs : NULL, cal ? *cal : NULL};
+    if (!s) s = study_runner_create(&r, cal ? NULL : st, &kj, NULL, NULL, NULL, &err);
     if (s) {
         fprintf(stderr, "rank %d: %s: %s\n", rank, name, err.msg);
         MPI_Abort(MPI_COMM_WORLD, 1);
