@@ -6,7 +6,8 @@
  * optimize.c  NLopt driver (global + polish, multi-start, threads)
  * scan.c      grid / Latin hypercube scans
  * pareto.c    epsilon-constraint fronts
- * check.c     `eeh check` of optimize and calibrate reports
+ * check.c     `eeh check` of optimize reports
+ * reread.c    reading a report back: the problem it came from
  * load.c      a study's problem (file, name, built-in default) and its hash
  * study.c     the table of study kinds (study/study.h, study/kind.h)
  * output.c    the result lines of a study command
@@ -194,6 +195,17 @@ typedef struct study_report_ref {
     double value;
 } study_report_ref;
 eeh_status study_report_read(const char *name, const char *buf, size_t len, study_report_ref *ref, eeh_error *err);
+/* Reading a report back (reread.c): the problem a report came from (ref:
+ * its problem member), found from any directory (relative to the report,
+ * its absolute path, as recorded; the first whose bytes have the report's
+ * hash) into found[0..n) ("" = the built-in problem); command names the
+ * study in messages. */
+eeh_status study_report_problem(const char *report, const study_report_ref *ref, const char *command, char *found,
+                                size_t n, eeh_error *err);
+/* "missing", "a string", "an object", ... of a JSON member for a message */
+const char *study_json_kind(const json_t *v);
+/* src into dst[0..n), or EEH_E_INPUT "NAME: WHAT is longer than N-1 bytes" */
+eeh_status study_report_copy(char *dst, size_t n, const char *src, const char *name, const char *what, eeh_error *err);
 
 /* Every distinct design evaluated, in seq order (caller frees). */
 eeh_study_point *study_all_points(study_engine *e, size_t *n);

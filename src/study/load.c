@@ -9,6 +9,7 @@
 
 #include "eeh/io.h"
 #include "study/internal.h"
+#include "study/kind.h"
 
 /* The built-in default problem: the paper's resonance-peak search (Fig.
  * 10b): r_l = 10, C_l = 100 N s/m, EI over [1.2e4, 1.31e4] N m^2, maximise
@@ -92,3 +93,23 @@ eeh_status eeh_study_load(eeh_study *st, const char *name, eeh_error *err)
     return s;
 }
 
+/* ---- the problem of a kind on an eeh_study (study/kind.h) ---- */
+
+eeh_status study_problem_parse_study(study_problem *pb, const char *path, const char *const *sets, size_t n_sets,
+                                     int jobs, eeh_error *err)
+{
+    eeh_study *st = malloc(sizeof *st);
+    if (!st) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    eeh_status s = eeh_study_load(st, path, err);
+    for (size_t k = 0; s == EEH_OK && k < n_sets; k++) s = eeh_study_set(st, sets[k], err);
+    if (s == EEH_OK && n_sets) s = eeh_study_check_base(st, err);
+    if (s == EEH_OK && jobs > 0) st->threads = jobs;
+    if (s) {
+        free(st);
+        return s;
+    }
+    pb->st = st, pb->own = st;
+    return EEH_OK;
+}
+
+void study_problem_release_study(study_problem *pb) { free(pb->own); }

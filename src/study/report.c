@@ -18,30 +18,24 @@
 #include "eeh/report.h"
 #include "report/json.h"
 #include "study/internal.h"
+#include "study/report.h"
 #include "study/scenario.h"
 
 /* ---- the report's commit group ---- */
 
-typedef struct report {
-    eeh_commit g;
-    const char *dir; /* results directory */
-    const char *ext; /* plot file extension: "png", "svg" or "pdf" */
-    int paper;       /* plots in the paper style (eeh_plot_style.paper) */
-    eeh_error *err;
-} report;
 
-static const char *plot_ext(const eeh_study_options *o)
+const char *study_rep_plot_ext(const eeh_study_options *o)
 {
     return o && o->plot_format && o->plot_format[0] ? o->plot_format : "png";
 }
 
 /* "STEM.EXT" of a plot of this report. */
-static void plot_name(const report *r, char *name, size_t n, const char *stem)
+void study_rep_plot_name(const study_rep *r, char *name, size_t n, const char *stem)
 {
     snprintf(name, n, "%s.%s", stem, r->ext);
 }
 
-static eeh_status rep_path(const report *r, const char *name, char *path, size_t n, eeh_error *err)
+static eeh_status rep_path(const study_rep *r, const char *name, char *path, size_t n, eeh_error *err)
 {
     if ((size_t)snprintf(path, n, "%s/%s", r->dir, name) >= n)
         return eeh_fail(err, EEH_E_IO, "%.60s...: path too long", r->dir);
@@ -49,64 +43,26 @@ static eeh_status rep_path(const report *r, const char *name, char *path, size_t
 }
 
 /* Add DIR/NAME to the group, open for writing in *fp (owned by the group). */
-static eeh_status rep_open(report *r, const char *name, FILE **fp)
+eeh_status study_rep_open(study_rep *r, const char *name, FILE **fp)
 {
     char path[EEH_IO_PATH_MAX];
     eeh_status s = rep_path(r, name, path, sizeof path, r->err);
     return s ? s : eeh_commit_open(&r->g, path, fp, r->err);
 }
 
-/* The path of file `to` relative to directory `from` (both absolute,
- * canonical); 0 if it fits in out. */
-static int relpath(const char *from, const char *to, char *out, size_t n)
-{
-    size_t i = 0, common = 0;
-    while (from[i] && from[i] == to[i]) {
-        if (from[i] == '/') common = i + 1;
-        i++;
-    }
-    if (!from[i] && to[i] == '/') common = i + 1; /* from is an ancestor of to */
-    size_t off = 0;
-    for (const char *p = from + common; *p;) {
-        /* one "../" per remaining component of from */
-        off += (size_t)snprintf(out + off, off < n ? n - off : 0, "../");
-        p = strchr(p, '/');
-        if (!p) break;
-        p++;
-    }
-    off += (size_t)snprintf(out + off, off < n ? n - off : 0, "%s", to + common);
-    return off < n ? 0 : -1;
-}
-
-/* Where the problem is, for `eeh check` from any directory: besides "path"
- * (as given, relative to where the study ran), "from_report" (relative to
- * the report's directory) and "absolute". Only for a problem file that
- * still resolves. */
-void study_problem_where(json_t *pb, const char *dir)
-{
-    const char *path = json_string_value(json_object_get(pb, "path"));
-    if (!path || !path[0]) return;
-    char *ap = realpath(path, NULL), *ad = realpath(dir, NULL);
-    char rel[EEH_IO_PATH_MAX];
-    if (ap && ad && !relpath(ad, ap, rel, sizeof rel)) json_object_set_new(pb, "from_report", json_string(rel));
-    if (ap) json_object_set_new(pb, "absolute", json_string(ap));
-    free(ap);
-    free(ad);
-}
-
 /* DIR/NAME as JSON; takes the reference to root. */
-static eeh_status rep_json(report *r, const char *name, json_t *root)
+eeh_status study_rep_json(study_rep *r, const char *name, json_t *root)
 {
     FILE *fp;
     if (root) study_problem_where(json_object_get(root, "problem"), r->dir);
-    eeh_status s = root ? rep_open(r, name, &fp) : eeh_fail(r->err, EEH_E_NOMEM, "out of memory");
+    eeh_status s = root ? study_rep_open(r, name, &fp) : eeh_fail(r->err, EEH_E_NOMEM, "out of memory");
     if (!s && (s = eeh_json_write(fp, root, r->err))) eeh_commit_blame(&r->g, fp, r->err);
     json_decref(root);
     return s;
 }
 
 /* Commit the group if s is EEH_OK, else abort it; returns the outcome. */
-static eeh_status rep_end(report *r, eeh_status s)
+eeh_status study_rep_end(study_rep *r, eeh_status s)
 {
     if (s) {
         eeh_commit_abort(&r->g);
@@ -117,7 +73,7 @@ static eeh_status rep_end(report *r, eeh_status s)
 
 /* After an optional plot: link it from the Markdown, or drop its files from
  * the group again and say in the Markdown why it is missing. */
-static void plot_done(report *r, FILE *md, eeh_commit_mark m, const char *name, const char *title, eeh_status s,
+static void plot_done(study_rep *r, FILE *md, eeh_commit_mark m, const char *name, const char *title, eeh_status s,
                       const eeh_error *pe)
 {
     if (s == EEH_OK) {
@@ -128,7 +84,7 @@ static void plot_done(report *r, FILE *md, eeh_commit_mark m, const char *name, 
     fprintf(md, "(%s: %s)\n\n", name, pe->msg); /* the missing file, by name */
 }
 
-static void rep_lines(report *r, FILE *md, const char *name, const char *title, const eeh_plot_style *style,
+void study_rep_lines(study_rep *r, FILE *md, const char *name, const char *title, const eeh_plot_style *style,
                       const eeh_plot_series *series, size_t n_series)
 {
     char path[EEH_IO_PATH_MAX];
@@ -141,7 +97,7 @@ static void rep_lines(report *r, FILE *md, const char *name, const char *title, 
     plot_done(r, md, m, name, title, s, &pe);
 }
 
-static void rep_surface(report *r, FILE *md, const char *name, const char *title, const eeh_plot_style *style,
+void study_rep_surface(study_rep *r, FILE *md, const char *name, const char *title, const eeh_plot_style *style,
                         const double *x, size_t nx, const double *y, size_t ny, const double *z)
 {
     char path[EEH_IO_PATH_MAX];
@@ -154,30 +110,6 @@ static void rep_surface(report *r, FILE *md, const char *name, const char *title
     plot_done(r, md, m, name, title, s, &pe);
 }
 
-/* ---- Markdown tables (internal.h: study_md_*) ---- */
-
-void study_md_cell(study_md *t, const char *fmt, ...)
-{
-    if (t->n == STUDY_MD_CELLS) return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(t->text[t->n], sizeof t->text[t->n], fmt, ap);
-    va_end(ap);
-    t->cell[t->n] = t->text[t->n];
-    t->n++;
-}
-
-void study_md_str(study_md *t, const char *s)
-{
-    if (t->n < STUDY_MD_CELLS) t->cell[t->n++] = s;
-}
-
-void study_md_put(FILE *md, const study_md *t)
-{
-    eeh_error e = {0}; /* write errors show up when the group is finished */
-    eeh_md_table(md, t->ncols, t->cell, t->n / t->ncols - 1, t->cell + t->ncols, &e);
-}
-
 static const char *unit_of(const char *key) { return eeh_param_unit(key); }
 
 static const char *fig_unit(const char *fig)
@@ -187,32 +119,6 @@ static const char *fig_unit(const char *fig)
     for (size_t i = 0; i < n; i++)
         if (!strcmp(t[i].name, fig)) return t[i].unit;
     return "";
-}
-
-/* ---- variables on a bound ---- */
-
-/* -1: x sits on the variable's lower bound, +1: on its upper bound, 0: inside.
- * "On" = within the search's resolution: half a step for stepped variables,
- * else the optimiser's tolerance on that coordinate (xtol_rel relative to
- * the variable's magnitude, as in optimize.c), at least 1e-9 of the range. */
-int eeh_study_at_bound(const eeh_study *st, size_t i, double x)
-{
-    const eeh_study_var *v = &st->var[i];
-    double u = study_x_to_u(v, x), tol;
-    if (v->step > 0) tol = 0.5 * v->step / (v->upper - v->lower);
-    else if (v->log_scale) tol = st->xtol_rel / log(10.0) / (log10(v->upper) - log10(v->lower));
-    else tol = st->xtol_rel * fmax(fabs(v->lower), fabs(v->upper)) / (v->upper - v->lower);
-    tol = fmin(fmax(tol, 1e-9), 0.01);
-    if (u <= tol) return -1;
-    if (u >= 1.0 - tol) return 1;
-    return 0;
-}
-
-void eeh_study_bound_text(const eeh_study *st, size_t i, double x, int side, char *buf, size_t n)
-{
-    const eeh_study_var *v = &st->var[i];
-    snprintf(buf, n, "%s = %.6g = %s bound: widen it ([variable %s] %s)", v->key, x, side < 0 ? "lower" : "upper",
-             v->key, side < 0 ? "lower" : "upper");
 }
 
 static json_t *bounds_json(const eeh_study *st, const eeh_study_point *p)
@@ -238,7 +144,7 @@ static json_t *bounds_json(const eeh_study *st, const eeh_study_point *p)
 static long nfev(const eeh_study_result *r) { return r->counts.simulated + r->counts.resumed; }
 
 /* Designs of a scan that were evaluated (a stop leaves the rest with seq 0). */
-static long scan_done(const eeh_study_result *r)
+long study_rep_scan_done(const eeh_study_result *r)
 {
     long d = 0;
     for (size_t j = 0; j < r->n_points; j++) d += r->points[j].seq > 0;
@@ -259,8 +165,8 @@ static void status_message(const eeh_study *st, const eeh_study_result *r, const
     if (!strcmp(command, "scan")) {
         if (r->interrupted)
             PUT("interrupted: %ld of %ld designs evaluated; the best is of those; continue with --resume",
-                scan_done(r), r->planned);
-        else PUT("%ld of %ld designs evaluated", scan_done(r), r->planned);
+                study_rep_scan_done(r), r->planned);
+        else PUT("%ld of %ld designs evaluated", study_rep_scan_done(r), r->planned);
     } else if (!strcmp(command, "pareto")) {
         if (r->interrupted) PUT("interrupted after %ld evaluations: front so far; continue with --resume", nfev(r));
         else PUT("front of %zu points after %ld evaluations", r->n_points, nfev(r));
@@ -307,7 +213,7 @@ static json_t *status_json(const eeh_study *st, const eeh_study_result *r, const
     json_object_set_new(o, "name", json_string(eeh_study_status_name(r->status_code)));
     json_object_set_new(o, "nfev", json_integer(nfev(r)));
     if (!strcmp(command, "scan")) {
-        json_object_set_new(o, "done", json_integer(scan_done(r)));
+        json_object_set_new(o, "done", json_integer(study_rep_scan_done(r)));
         json_object_set_new(o, "planned", json_integer(r->planned));
     }
     json_object_set_new(o, "message", json_string(msg));
@@ -328,47 +234,14 @@ static void summary_json(json_t *o, const eeh_summary *s)
     json_object_set_new(o, "units", u);
 }
 
-void study_json_sets(json_t *problem, const eeh_study_options *o)
-{
-    if (!o || !o->n_sets) return;
-    json_t *sets = json_array();
-    for (size_t k = 0; k < o->n_sets; k++) json_array_append_new(sets, json_string(o->sets[k]));
-    json_object_set_new(problem, "set", sets);
-}
-
 /* root with its problem's --set list (study_json_sets) */
-static json_t *with_sets(json_t *root, const eeh_study_options *o)
+json_t *study_rep_with_sets(json_t *root, const eeh_study_options *o)
 {
     if (root) study_json_sets(json_object_get(root, "problem"), o);
     return root;
 }
 
-static double busy(const eeh_study_counts *c, double wall_time)
-{
-    return c->workers > 0 && wall_time > 0 ? c->job_time / (wall_time * c->workers) : NAN;
-}
-
-json_t *study_backend_json(const eeh_study_counts *c, double wall_time)
-{
-    json_t *b = json_object();
-    json_object_set_new(b, "name", json_string(c->backend[0] ? c->backend : "serial"));
-    json_object_set_new(b, "workers", json_integer(c->workers > 0 ? c->workers : 1));
-    json_object_set_new(b, "busy", eeh_json_number(busy(c, wall_time)));
-    return b;
-}
-
-void study_backend_text(const eeh_study_counts *c, double wall_time, char *buf, size_t n)
-{
-    int w = c->workers > 0 ? c->workers : 1;
-    const char *name = c->backend[0] ? c->backend : "serial";
-    int k = !strcmp(name, "mpi")       ? snprintf(buf, n, "MPI, %d rank%s running evaluations", w, w > 1 ? "s" : "")
-            : !strcmp(name, "threads") ? snprintf(buf, n, "%d threads", w)
-                                       : snprintf(buf, n, "serial (1 thread)");
-    double b = busy(c, wall_time);
-    if (k > 0 && (size_t)k < n && isfinite(b)) snprintf(buf + k, n - (size_t)k, ", busy %.0f %% of the wall time", 100 * b);
-}
-
-static json_t *common(const eeh_study *st, const eeh_study_result *r, const char *command)
+json_t *study_rep_common(const eeh_study *st, const eeh_study_result *r, const char *command)
 {
     json_t *o = json_object();
     char hash[40];
@@ -420,7 +293,7 @@ static json_t *common(const eeh_study *st, const eeh_study_result *r, const char
 
 /* A design; full = 1 adds every summary figure ("summary", "units") and
  * the variables on a bound ("on_bound"). */
-static json_t *point_json(const eeh_study *st, const eeh_study_point *p, int full)
+json_t *study_rep_point_json(const eeh_study *st, const eeh_study_point *p, int full)
 {
     json_t *o = json_object();
     json_t *x = json_object();
@@ -456,7 +329,7 @@ static json_t *point_json(const eeh_study *st, const eeh_study_point *p, int ful
 
 /* 1 if evaluation p belongs to the search, 0 if it is one of the report's
  * slices (evaluated after the search). */
-static int in_search(const eeh_study_result *r, const eeh_study_point *p)
+int study_rep_in_search(const eeh_study_result *r, const eeh_study_point *p)
 {
     return r->search_evals <= 0 || p->seq <= r->search_evals;
 }
@@ -466,7 +339,7 @@ static int in_search(const eeh_study_result *r, const eeh_study_point *p)
  * on: *n_conv rows of conv (3 per row, caller frees; NULL if out of memory).
  * The slices' evaluations are in history.csv (phase "slice", best_so_far
  * not advanced) but not in the convergence data. */
-static void history(FILE *csv, const eeh_study *st, const eeh_study_result *r, double **conv, size_t *n_conv)
+void study_rep_history(FILE *csv, const eeh_study *st, const eeh_study_result *r, double **conv, size_t *n_conv)
 {
     fprintf(csv, "eval,status");
     for (size_t i = 0; i < st->n_var; i++) fprintf(csv, ",%s", st->var[i].key);
@@ -478,7 +351,7 @@ static void history(FILE *csv, const eeh_study *st, const eeh_study_result *r, d
     double best = NAN;
     for (size_t j = 0; j < r->n_all; j++) {
         const eeh_study_point *p = &r->all[j];
-        int search = in_search(r, p);
+        int search = study_rep_in_search(r, p);
         if (search && p->feasible && (isnan(best) || study_F(st, p->f) < study_F(st, best))) best = p->f;
         fprintf(csv, "%ld,%s", p->seq, p->ok ? (p->feasible ? "ok" : "infeasible") : "failed");
         for (size_t i = 0; i < st->n_var; i++) fprintf(csv, ",%.17g", p->x[i]);
@@ -498,7 +371,7 @@ static void history(FILE *csv, const eeh_study *st, const eeh_study_result *r, d
     *n_conv = n;
 }
 
-static void md_header(FILE *md, const eeh_study *st, const eeh_study_result *r, const char *what,
+void study_rep_md_header(FILE *md, const eeh_study *st, const eeh_study_result *r, const char *what,
                       const char *command)
 {
     fprintf(md, "# %s: %s\n\n", what, st->name);
@@ -533,7 +406,7 @@ static void md_header(FILE *md, const eeh_study *st, const eeh_study_result *r, 
 }
 
 /* Every summary figure of a point that applies (NAN = not applicable is left out). */
-static void md_figures(FILE *md, const eeh_study_point *p)
+void study_rep_md_figures(FILE *md, const eeh_study_point *p)
 {
     size_t nf;
     const eeh_summary_info *t = eeh_summary_table(&nf);
@@ -554,7 +427,7 @@ static void md_figures(FILE *md, const eeh_study_point *p)
     fprintf(md, "\n");
 }
 
-static void md_point(FILE *md, const eeh_study *st, const eeh_study_point *p)
+void study_rep_md_point(FILE *md, const eeh_study *st, const eeh_study_point *p)
 {
     for (size_t i = 0; p->ok > 0 && i < st->n_var; i++) {
         int side = eeh_study_at_bound(st, i, p->x[i]);
@@ -620,7 +493,7 @@ static double fig_of(const eeh_summary *s, const char *name)
 /* "scenarios": the aggregate, every scenario with its overrides, weight and
  * every figure at the optimum (and at the nominal optimum), and the
  * robust-against-nominal comparison. */
-static json_t *scen_json(const eeh_study *st, const eeh_study_result *r)
+json_t *study_rep_scen_json(const eeh_study *st, const eeh_study_result *r)
 {
     json_t *o = json_object();
     char agg[48];
@@ -699,7 +572,7 @@ static void md_big(FILE *md, size_t ncols, const char *const *hdr, size_t nrows,
 /* The figure against the first vary key (or the scenario number): each
  * scenario's value for the robust and the nominal design, and their
  * weighted means over the other keys at each value of the first. */
-static void scen_plot(report *rp, FILE *md, const eeh_study *st, const eeh_study_result *r)
+static void scen_plot(study_rep *rp, FILE *md, const eeh_study *st, const eeh_study_result *r)
 {
     size_t n = st->n_scen;
     if (!r->scen_best || n < 2) return;
@@ -745,13 +618,13 @@ static void scen_plot(report *rp, FILE *md, const eeh_study *st, const eeh_study
     eeh_label_figure(st->objective, yl, sizeof yl);
     snprintf(title, sizeof title, "%s per scenario: robust and nominal designs", st->objective);
     eeh_plot_style sty = {.title = title, .xlabel = xl, .ylabel = yl, .draw = draw};
-    plot_name(rp, name, sizeof name, "scenarios");
-    rep_lines(rp, md, name, "scenarios", &sty, sr, ns);
+    study_rep_plot_name(rp, name, sizeof name, "scenarios");
+    study_rep_lines(rp, md, name, "scenarios", &sty, sr, ns);
     free(a);
 }
 
 /* The headline of a study with scenarios. */
-static void scen_md(report *rp, FILE *md, const eeh_study *st, const eeh_study_result *r)
+void study_rep_scen_md(study_rep *rp, FILE *md, const eeh_study *st, const eeh_study_result *r)
 {
     char agg[48];
     study_aggregate_text(st->aggregate, st->aggregate_p, agg, sizeof agg);
@@ -864,333 +737,3 @@ static void scen_md(report *rp, FILE *md, const eeh_study *st, const eeh_study_r
     }
 }
 
-/* ---- optimize ---- */
-
-static json_t *optimize_json(const eeh_study *st, const eeh_study_result *r, const char *const *start_results)
-{
-    json_t *root = common(st, r, "optimize");
-    json_object_set_new(root, "found", json_boolean(r->found));
-    json_object_set_new(root, "optimum", point_json(st, &r->best, 1));
-    json_t *sr = json_array();
-    for (size_t k = 0; start_results && start_results[k]; k++) json_array_append_new(sr, json_string(start_results[k]));
-    json_object_set_new(root, "starts_detail", sr);
-    json_t *h = json_array();
-    double best = NAN;
-    for (size_t j = 0; j < r->n_all; j++) {
-        const eeh_study_point *p = &r->all[j];
-        if (!in_search(r, p)) continue; /* the slices are in history.csv */
-        if (p->feasible && (isnan(best) || study_F(st, p->f) < study_F(st, best))) best = p->f;
-        json_t *row = json_array();
-        json_array_append_new(row, json_integer(p->seq));
-        json_array_append_new(row, eeh_json_number(p->ok ? p->f : NAN));
-        json_array_append_new(row, eeh_json_number(best));
-        json_array_append_new(h, row);
-    }
-    json_object_set_new(root, "history", h);
-    if (r->confirmed) {
-        json_t *c = json_object();
-        json_object_set_new(c, "coupling", json_string("two_way"));
-        json_object_set_new(c, "search_coupling", json_string("one_way"));
-        json_object_set_new(c, "search_optimum", point_json(st, &r->search_best, 1));
-        json_object_set_new(c, "two_way_at_search_optimum", point_json(st, &r->confirm_start, 0));
-        json_t *mv = json_object();
-        for (size_t i = 0; i < st->n_var; i++) {
-            double a = r->search_best.x[i];
-            json_object_set_new(mv, st->var[i].key,
-                                eeh_json_number(a != 0 ? (r->best.x[i] - a) / fabs(a) : r->best.x[i] - a));
-        }
-        json_object_set_new(c, "moved_rel", mv);
-        json_object_set_new(c, "simulated", json_integer(r->confirm_counts.simulated));
-        json_object_set_new(c, "resumed", json_integer(r->confirm_counts.resumed));
-        json_object_set_new(c, "wall_time", json_real(r->confirm_time));
-        json_object_set_new(root, "confirmation", c);
-    }
-    if (st->n_scen) json_object_set_new(root, "scenarios", scen_json(st, r));
-    return root;
-}
-
-static void optimize_md(report *rp, FILE *md, const eeh_study *st, const eeh_study_result *r,
-                        const char *const *start_results)
-{
-    md_header(md, st, r, "Optimum", "optimize");
-    if (st->n_scen) scen_md(rp, md, st, r);
-    if (!r->found) fprintf(md, "No evaluation succeeded.\n\n");
-    if (r->found && !r->best.feasible) fprintf(md, "**The best point found violates a constraint.**\n\n");
-    md_point(md, st, &r->best);
-    if (r->found) {
-        fprintf(md, "## Every figure at the optimum\n\n");
-        md_figures(md, &r->best);
-    }
-    if (r->confirmed) {
-        fprintf(md, "## Two-way confirmation\n\n");
-        fprintf(md, "The search ran one-way (the fast path); the optimum above is a two-way polish from its optimum "
-                    "(%ld simulations, %.3f s).\n\n", r->confirm_counts.simulated, r->confirm_time);
-        study_md t = {.ncols = 2 + st->n_var};
-        study_md_str(&t, "design"), study_md_str(&t, st->objective);
-        for (size_t i = 0; i < st->n_var; i++) study_md_str(&t, st->var[i].key);
-        const eeh_study_point *rows[3] = {&r->search_best, &r->confirm_start, &r->best};
-        const char *names[3] = {"one-way optimum, one-way value", "one-way optimum, two-way value", "two-way optimum"};
-        for (int k = 0; k < 3; k++) {
-            study_md_str(&t, names[k]);
-            study_md_cell(&t, "%.8g", rows[k]->f);
-            for (size_t i = 0; i < st->n_var; i++) study_md_cell(&t, "%.8g", rows[k]->x[i]);
-        }
-        study_md_put(md, &t);
-        fprintf(md, "\n");
-    }
-    fprintf(md, "## Starts\n\n");
-    for (size_t k = 0; start_results && start_results[k]; k++) fprintf(md, "- %s\n", start_results[k]);
-    fprintf(md, "\n## Plots\n\n");
-}
-
-eeh_status study_report_optimize(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r,
-                                 const study_slice *slices, const char *const *start_results, eeh_error *err)
-{
-    report rp = {.dir = o->out_dir, .ext = plot_ext(o), .paper = o->plot_paper, .err = err};
-    FILE *csv, *md;
-    double *conv = NULL;
-    size_t n_conv = 0;
-    eeh_commit_begin(&rp.g);
-    eeh_status s = rep_json(&rp, "report.json", with_sets(optimize_json(st, r, start_results), o));
-    if (!s) s = rep_open(&rp, "history.csv", &csv);
-    if (!s) {
-        history(csv, st, r, &conv, &n_conv);
-        if (!conv) s = eeh_fail(err, EEH_E_NOMEM, "out of memory");
-    }
-    if (!s) s = rep_open(&rp, "report.md", &md);
-    if (s) {
-        free(conv);
-        return rep_end(&rp, s);
-    }
-    optimize_md(&rp, md, st, r, start_results);
-
-    char title[256], xl[160], yl[160], name[64], words[160];
-    eeh_label_figure(st->objective, yl, sizeof yl);
-    eeh_label_figure(st->objective, words, sizeof words);
-    words[strcspn(words, "[")] = '\0'; /* the figure's words without the unit, for titles */
-    if (words[0] && words[strlen(words) - 1] == ' ') words[strlen(words) - 1] = '\0';
-    if (r->n_all) {
-        /* the search's evaluations and the best so far; the reported
-         * optimum marked (two-way: after the confirmation's evaluations) */
-        double ox = (double)(r->search_evals > 0 ? r->search_evals : (long)r->n_all), oy = r->best.f;
-        if (r->confirmed) ox += (double)(r->confirm_counts.simulated + r->confirm_counts.resumed);
-        else if (r->best.seq > 0) ox = (double)r->best.seq;
-        snprintf(title, sizeof title, "convergence of the search: %s", st->name);
-        const eeh_plot_draw draw[3] = {EEH_DRAW_POINTS, EEH_DRAW_STEPS, EEH_DRAW_MARKER};
-        eeh_plot_style sty = {.title = title, .xlabel = "evaluation", .ylabel = yl, .draw = draw};
-        eeh_plot_series sr[3] = {{"evaluated", conv, conv + 1, n_conv, 3},
-                                 {"best so far", conv, conv + 2, n_conv, 3},
-                                 {r->confirmed ? "two-way optimum (after the confirmation)" : "optimum", &ox, &oy, 1, 1}};
-        plot_name(&rp, name, sizeof name, "convergence");
-        rep_lines(&rp, md, name, "convergence", &sty, sr, r->found && n_conv ? 3 : 2);
-    }
-    free(conv);
-    const eeh_study_point *opt = r->confirmed ? &r->search_best : &r->best;
-    for (size_t i = 0; slices && i < st->n_var; i++) {
-        if (!slices[i].n) continue;
-        char stem[32], vw[160];
-        snprintf(stem, sizeof stem, "slice-%zu", i + 1);
-        plot_name(&rp, name, sizeof name, stem);
-        eeh_label_key(st->var[i].key, xl, sizeof xl);
-        eeh_label_key(st->var[i].key, vw, sizeof vw);
-        vw[strcspn(vw, "[")] = '\0';
-        for (size_t k = strlen(vw); k > 0 && vw[k - 1] == ' ';) vw[--k] = '\0';
-        snprintf(title, sizeof title, "%s along %s (%s) over its search range, through the %soptimum", words,
-                 st->var[i].key, vw[0] ? vw : st->var[i].key, r->confirmed ? "one-way " : "");
-        const eeh_plot_draw draw[3] = {EEH_DRAW_LINESPOINTS, EEH_DRAW_MARKER, EEH_DRAW_MARKER};
-        eeh_plot_style sty = {.title = title, .xlabel = xl, .ylabel = yl, .logx = st->var[i].log_scale, .draw = draw};
-        /* confirmed: the slice is of the search's one-way model, the answer
-         * is the two-way optimum; the legend says which is which */
-        eeh_plot_series sr[3] = {{r->confirmed ? "one-way slice (the search's model)" : "", slices[i].x, slices[i].f,
-                                  slices[i].n, 1},
-                                 {r->confirmed ? "one-way optimum" : "optimum", &opt->x[i], &opt->f, 1, 1},
-                                 {"two-way optimum (the answer)", &r->best.x[i], &r->best.f, 1, 1}};
-        rep_lines(&rp, md, name, title, &sty, sr, r->confirmed ? 3 : 2);
-    }
-    return rep_end(&rp, EEH_OK);
-}
-
-/* ---- scan ---- */
-
-static json_t *scan_json(const eeh_study *st, const eeh_study_result *r)
-{
-    json_t *root = common(st, r, "scan");
-    json_object_set_new(root, "method", json_string(st->scan_method == EEH_SCAN_GRID ? "grid" : "lhs"));
-    json_object_set_new(root, "points", json_integer((json_int_t)r->n_points));
-    json_object_set_new(root, "found", json_boolean(r->found));
-    json_object_set_new(root, "best", point_json(st, &r->best, 1));
-    if (st->n_scen) json_object_set_new(root, "scenarios", scen_json(st, r));
-    return root;
-}
-
-static void scan_csv(FILE *csv, const eeh_study *st, const eeh_study_result *r)
-{
-    fprintf(csv, "status");
-    for (size_t i = 0; i < st->n_var; i++) fprintf(csv, ",%s", st->var[i].key);
-    fprintf(csv, ",%s", st->objective);
-    for (size_t k = 0; k < st->n_con; k++) fprintf(csv, ",%s", st->con[k].figure);
-    fprintf(csv, "\n");
-    for (size_t j = 0; j < r->n_points; j++) {
-        const eeh_study_point *p = &r->points[j];
-        fprintf(csv, "%s", p->ok ? (p->feasible ? "ok" : "infeasible") : "failed");
-        for (size_t i = 0; i < st->n_var; i++) fprintf(csv, ",%.17g", p->x[i]);
-        fprintf(csv, ",%.17g", p->f);
-        for (size_t k = 0; k < st->n_con; k++) fprintf(csv, ",%.17g", p->g[k]);
-        fprintf(csv, "\n");
-    }
-}
-
-/* The objective over a full 2-D grid (last variable fastest, see scan.c)
- * as a map. */
-static void scan_map(report *rp, FILE *md, const eeh_study *st, const eeh_study_result *r)
-{
-    size_t P = (size_t)st->scan_points;
-    double *x = malloc(P * sizeof *x), *y = malloc(P * sizeof *y), *z = malloc(P * P * sizeof *z);
-    if (!x || !y || !z || r->n_points != P * P) {
-        fprintf(md, "(scan.%s: %s)\n\n", rp->ext, !x || !y || !z ? "out of memory" : "incomplete grid");
-    } else {
-        for (size_t i = 0; i < P; i++) x[i] = r->points[i * P].x[0], y[i] = r->points[i].x[1];
-        for (size_t i = 0; i < P; i++)
-            for (size_t j = 0; j < P; j++) {
-                const eeh_study_point *p = &r->points[i * P + j];
-                z[j * P + i] = p->ok ? p->f : NAN;
-            }
-        char xl[160], yl[160], zl[160];
-        eeh_label_key(st->var[0].key, xl, sizeof xl);
-        eeh_label_key(st->var[1].key, yl, sizeof yl);
-        eeh_label_figure(st->objective, zl, sizeof zl);
-        char title[256], name[64];
-        snprintf(title, sizeof title, "scan of %s over the grid of %s and %s", st->objective, st->var[0].key,
-                 st->var[1].key);
-        plot_name(rp, name, sizeof name, "scan");
-        eeh_plot_style sty = {.title = title, .xlabel = xl, .ylabel = yl, .zlabel = zl,
-                              .logx = st->var[0].log_scale, .logy = st->var[1].log_scale};
-        rep_surface(rp, md, name, title, &sty, x, P, y, P, z);
-    }
-    free(x), free(y), free(z);
-}
-
-/* The objective against variable i (every design of the scan), with the
- * [scan] reference line if given. */
-static void scan_line(report *rp, FILE *md, const eeh_study *st, const eeh_study_result *r, size_t i, int only)
-{
-    char name[64], stem[32], title[256], xl[160], yl[160];
-    snprintf(stem, sizeof stem, only ? "scan" : "scan-%zu", i + 1);
-    plot_name(rp, name, sizeof name, stem);
-    double *xy = malloc((r->n_points ? r->n_points : 1) * 2 * sizeof *xy);
-    if (!xy) {
-        fprintf(md, "(%s: out of memory)\n\n", name);
-        return;
-    }
-    for (size_t j = 0; j < r->n_points; j++)
-        xy[2 * j] = r->points[j].x[i], xy[2 * j + 1] = r->points[j].ok ? r->points[j].f : NAN;
-    snprintf(title, sizeof title, "scan: %s along %s", st->objective, st->var[i].key);
-    eeh_label_key(st->var[i].key, xl, sizeof xl);
-    eeh_label_figure(st->objective, yl, sizeof yl);
-    const eeh_plot_draw draw = only ? EEH_DRAW_LINESPOINTS : EEH_DRAW_POINTS;
-    eeh_plot_style sty = {.title = title, .xlabel = xl, .ylabel = yl, .logx = st->var[i].log_scale,
-                          .has_ref = st->has_scan_ref, .yref = st->scan_ref,
-                          .ref_label = st->scan_ref_label[0] ? st->scan_ref_label : "reference", .draw = &draw};
-    eeh_plot_series sr = {"", xy, xy + 1, r->n_points, 2};
-    rep_lines(rp, md, name, title, &sty, &sr, 1);
-    free(xy);
-}
-
-eeh_status study_report_scan(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r, eeh_error *err)
-{
-    report rp = {.dir = o->out_dir, .ext = plot_ext(o), .paper = o->plot_paper, .err = err};
-    FILE *csv, *md;
-    eeh_commit_begin(&rp.g);
-    eeh_status s = rep_json(&rp, "scan.json", with_sets(scan_json(st, r), o));
-    if (!s && !(s = rep_open(&rp, "scan.csv", &csv))) scan_csv(csv, st, r);
-    if (!s) s = rep_open(&rp, "scan.md", &md);
-    if (s) return rep_end(&rp, s);
-    md_header(md, st, r, "Scan", "scan");
-    fprintf(md, "%s, %ld of %ld designs evaluated%s; table: `scan.csv`.\n\nBest design of the scan:\n\n",
-            st->scan_method == EEH_SCAN_GRID ? "Full grid" : "Latin hypercube", scan_done(r), r->planned,
-            r->interrupted ? " (**interrupted**; continue with --resume)" : "");
-    md_point(md, st, &r->best);
-    if (r->found) {
-        fprintf(md, "Every figure at the best design:\n\n");
-        md_figures(md, &r->best);
-    }
-    if (st->n_scen) scen_md(&rp, md, st, r);
-    if (st->n_var == 2 && st->scan_method == EEH_SCAN_GRID) scan_map(&rp, md, st, r);
-    else
-        for (size_t i = 0; i < st->n_var; i++) scan_line(&rp, md, st, r, i, st->n_var == 1);
-    return rep_end(&rp, EEH_OK);
-}
-
-/* ---- pareto ---- */
-
-static json_t *pareto_json(const eeh_study *st, const eeh_study_result *r)
-{
-    json_t *root = common(st, r, "pareto");
-    json_object_set_new(root, "objective2", json_string(st->objective2));
-    json_object_set_new(root, "sense2", json_string(st->maximize2 ? "maximize" : "minimize"));
-    json_object_set_new(root, "dominated_removed", json_integer(r->pareto_dominated));
-    json_t *front = json_array();
-    for (size_t j = 0; j < r->n_points; j++) {
-        json_t *p = point_json(st, &r->points[j], 0);
-        json_object_set_new(p, "objective2", eeh_json_number(r->points[j].g[st->n_con]));
-        json_array_append_new(front, p);
-    }
-    json_object_set_new(root, "front", front);
-    if (st->n_scen) json_object_set_new(root, "scenarios", scen_json(st, r));
-    return root;
-}
-
-/* Every feasible evaluated design (grey cloud) and the front, in the plane
- * of the two objectives. */
-static void pareto_plot(report *rp, FILE *md, const eeh_study *st, const eeh_study_result *r)
-{
-    double *a = malloc((r->n_all + r->n_points + 1) * 2 * sizeof *a);
-    if (!a) {
-        fprintf(md, "(Pareto front: out of memory)\n\n");
-        return;
-    }
-    size_t na = 0;
-    for (size_t j = 0; j < r->n_all; j++)
-        if (r->all[j].feasible) a[2 * na] = r->all[j].f, a[2 * na + 1] = r->all[j].g[st->n_con], na++;
-    double *f = a + 2 * na;
-    for (size_t j = 0; j < r->n_points; j++) f[2 * j] = r->points[j].f, f[2 * j + 1] = r->points[j].g[st->n_con];
-    char xl[160], yl[160];
-    eeh_label_figure(st->objective, xl, sizeof xl);
-    eeh_label_figure(st->objective2, yl, sizeof yl);
-    eeh_plot_draw draw[2];
-    eeh_plot_series sr[2];
-    size_t n = 0;
-    if (na) draw[n] = EEH_DRAW_POINTS, sr[n++] = (eeh_plot_series){"evaluated", a, a + 1, na, 2};
-    if (r->n_points) draw[n] = EEH_DRAW_LINESPOINTS, sr[n++] = (eeh_plot_series){"front", f, f + 1, r->n_points, 2};
-    eeh_plot_style sty = {.title = "Pareto front", .xlabel = xl, .ylabel = yl, .draw = draw};
-    char name[64];
-    plot_name(rp, name, sizeof name, "pareto");
-    rep_lines(rp, md, name, "Pareto front", &sty, sr, n);
-    free(a);
-}
-
-eeh_status study_report_pareto(const eeh_study *st, const eeh_study_options *o, const eeh_study_result *r,
-                               eeh_error *err)
-{
-    report rp = {.dir = o->out_dir, .ext = plot_ext(o), .paper = o->plot_paper, .err = err};
-    FILE *csv, *md;
-    eeh_commit_begin(&rp.g);
-    eeh_status s = rep_json(&rp, "pareto.json", with_sets(pareto_json(st, r), o));
-    if (!s && !(s = rep_open(&rp, "pareto.csv", &csv))) {
-        for (size_t i = 0; i < st->n_var; i++) fprintf(csv, "%s,", st->var[i].key);
-        fprintf(csv, "%s,%s\n", st->objective, st->objective2);
-        for (size_t j = 0; j < r->n_points; j++) {
-            for (size_t i = 0; i < st->n_var; i++) fprintf(csv, "%.17g,", r->points[j].x[i]);
-            fprintf(csv, "%.17g,%.17g\n", r->points[j].f, r->points[j].g[st->n_con]);
-        }
-    }
-    if (!s) s = rep_open(&rp, "pareto.md", &md);
-    if (s) return rep_end(&rp, s);
-    md_header(md, st, r, "Pareto front", "pareto");
-    fprintf(md, "%s (%s) against %s (%s): %zu non-dominated points, %ld candidates removed as dominated; table: "
-                "`pareto.csv`.\n\n",
-            st->objective, st->maximize ? "max" : "min", st->objective2, st->maximize2 ? "max" : "min", r->n_points,
-            r->pareto_dominated);
-    pareto_plot(&rp, md, st, r);
-    return rep_end(&rp, EEH_OK);
-}

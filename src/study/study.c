@@ -29,25 +29,6 @@ void eeh_study_kind_list(char *buf, size_t n)
         len += (size_t)snprintf(buf + len, n - len, "%s%s", i ? ", " : "", kinds[i]->name);
 }
 
-eeh_status study_problem_parse_study(study_problem *pb, const char *path, const char *const *sets, size_t n_sets,
-                                     int jobs, eeh_error *err)
-{
-    eeh_study *st = malloc(sizeof *st);
-    if (!st) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
-    eeh_status s = eeh_study_load(st, path, err);
-    for (size_t k = 0; s == EEH_OK && k < n_sets; k++) s = eeh_study_set(st, sets[k], err);
-    if (s == EEH_OK && n_sets) s = eeh_study_check_base(st, err);
-    if (s == EEH_OK && jobs > 0) st->threads = jobs;
-    if (s) {
-        free(st);
-        return s;
-    }
-    pb->st = st, pb->own = st;
-    return EEH_OK;
-}
-
-void study_problem_release_study(study_problem *pb) { free(pb->own); }
-
 eeh_status eeh_study_problem_load(study_problem *pb, const eeh_study_kind *k, const char *path,
                                   const char *const *sets, size_t n_sets, int jobs, eeh_error *err)
 {
