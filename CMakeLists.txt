@@ -54,14 +54,20 @@ endif()
 # (target libeeh: the eeh binary, tests, benchmarks and fuzzers link it, as
 # they use internal headers under src/) and libeeh.so (target libeeh_shared,
 # EEH_SHARED; it exports only the functions of the public headers).
+# The study layer (src/study/): study.c is the table of study kinds (the one
+# place naming optimize | scan | pareto | calibrate); core/ is what every kind
+# uses (spec, engine, backend, backend_mpi, scenario, overrides, load, reread,
+# output, the report writer; the NLopt driver's home is core/search.c);
+# kinds/ is one kind per file group (X.c, X_report.c, X_check.c), which uses
+# core/ only. The glob takes every folder.
 file(GLOB_RECURSE EEH_LIB_SOURCES CONFIGURE_DEPENDS src/*.c)
 list(FILTER EEH_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
 set(EEH_DEPS SUNDIALS::cvode NLopt::nlopt PkgConfig::INIH PkgConfig::JANSSON Threads::Threads LAPACK::LAPACK m)
 if(EEH_MPI)
-  # the MPI backend (src/study/backend_mpi.c) exists only in this build
+  # the MPI backend (src/study/core/backend_mpi.c) exists only in this build
   list(APPEND EEH_DEPS MPI::MPI_C)
 else()
-  list(FILTER EEH_LIB_SOURCES EXCLUDE REGEX "/src/study/backend_mpi\\.c$")
+  list(FILTER EEH_LIB_SOURCES EXCLUDE REGEX "/src/study/core/backend_mpi\\.c$")
 endif()
 configure_file(include/eeh/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/eeh/version.h @ONLY)
 set(EEH_PUBLIC_INCLUDES $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -79,7 +85,7 @@ file(RELATIVE_PATH _eeh_from_lib /_/${CMAKE_INSTALL_LIBDIR} /_/${EEH_PROBLEMS_DI
 target_compile_definitions(eeh_objects PRIVATE EEH_PROBLEMS_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/eeh/problems"
   EEH_PROBLEMS_FROM_BINDIR="${_eeh_from_bin}" EEH_PROBLEMS_FROM_LIBDIR="${_eeh_from_lib}")
 # The built-in default problem IS problems/fig10b_ei_peak.ini, embedded as
-# bytes (src/study/check.c), so `eeh optimize` without arguments and the file
+# bytes (src/study/core/load.c), so `eeh optimize` without arguments and the file
 # cannot drift apart; re-configured whenever the file changes.
 set(EEH_DEFAULT_PROBLEM ${CMAKE_CURRENT_SOURCE_DIR}/problems/fig10b_ei_peak.ini)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${EEH_DEFAULT_PROBLEM})

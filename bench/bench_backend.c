@@ -1,5 +1,5 @@
 /* bench_backend.c: the per-evaluation overhead of the evaluation backend
- * (src/study/backend.h) against one one-way evaluation.
+ * (src/study/core/backend.h) against one one-way evaluation.
  *
  * The problem: the default (problems/fig10b_ei_peak.ini) with eeh.coupling
  * = one_way; designs of lever.EI spread over its range; every companion run
@@ -27,7 +27,7 @@
 
 #include "eeh/evaluate.h"
 #include "eeh/study.h"
-#include "study/internal.h"
+#include "study/core/internal.h"
 #include "timing.h"
 
 /* design i of repeat r: distinct over the whole run, so the engine's cache never answers */

@@ -21,7 +21,7 @@
 #include <string.h>
 
 #include "fuzz_study_problem.h"
-#include "study/internal.h"
+#include "study/core/internal.h"
 
 static long parse(int cal, const uint8_t *data, size_t size, study_journal_scan *js, eeh_study_point **pts, size_t *n)
 {

@@ -15,7 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "study/internal.h"
+#include "study/core/internal.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

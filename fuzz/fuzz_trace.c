@@ -1,6 +1,6 @@
 /* fuzz_trace.c: libFuzzer target for the measured-trace reader of a
  * calibration target (trace = CSV, column = NAME, statistic = ...:
- * study_cal_trace_stat in src/study/calibrate.c).
+ * study_cal_trace_stat in src/study/kinds/calibrate.c).
  *
  * Build: CC=clang cmake -S . -B build-fuzz -DEEH_FUZZ=ON && cmake --build build-fuzz --target fuzz_trace
  * Run:   build-fuzz/fuzz/fuzz_trace -max_total_time=30 fuzz/corpus-trace
@@ -18,7 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "study/internal.h"
+#include "study/core/internal.h"
 
 static int stat_of(const uint8_t *data, size_t size, const char *stat, double *v)
 {

@@ -26,9 +26,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "study/backend.h"
-#include "study/backend_mpi.h"
-#include "study/internal.h"
+#include "study/core/backend.h"
+#include "study/core/backend_mpi.h"
+#include "study/core/internal.h"
 
 static int cmp(const void *a, const void *b)
 {

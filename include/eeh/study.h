@@ -184,7 +184,7 @@ void eeh_study_locate(const eeh_study *st, eeh_error *err);
 /* Optional replacement of eeh_evaluate (tests and benchmarks). */
 typedef eeh_status (*eeh_study_eval_fn)(void *user, const eeh_params *p, eeh_summary *s, eeh_error *err);
 
-/* Where a study's evaluations run (src/study/backend.h: the thread pool, MPI). */
+/* Where a study's evaluations run (src/study/core/backend.h: the thread pool, MPI). */
 typedef struct eeh_study_backend eeh_study_backend;
 
 typedef struct eeh_study_options {
@@ -214,7 +214,7 @@ typedef struct eeh_study_options {
     int (*watch)(void *user, long designs, double best);
     void *watch_user;
     eeh_study_backend *backend;  /* runs the evaluations; NULL = a pool of [study] threads threads in this
-                                    process, made and ended by the study command (src/study/backend.h) */
+                                    process, made and ended by the study command (src/study/core/backend.h) */
 } eeh_study_options;
 
 /* One evaluated design. */
@@ -238,7 +238,7 @@ typedef struct eeh_study_counts {
     long companion_runs; /* no-EEH and PAF-reference runs computed, summed over the workers' stores: once per
                             scenario per study on threads (one shared store); under MPI once per rank that needed it */
     long journal_bad; /* journal records skipped on resume (damaged, invalid, repeated, cut short) */
-    char backend[16]; /* where the evaluations ran: "serial", "threads" or "mpi" (src/study/backend.h) */
+    char backend[16]; /* where the evaluations ran: "serial", "threads" or "mpi" (src/study/core/backend.h) */
     int workers;      /* evaluations at once there: threads, or MPI ranks running jobs */
     double job_time;  /* s, time the workers spent in evaluations, summed over workers (job_time / (wall_time x
                          workers): how busy they were) */

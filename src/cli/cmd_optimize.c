@@ -22,7 +22,7 @@
 #include "eeh/study.h"
 #include "study/study.h"
 #ifdef EEH_MPI
-#include "study/backend_mpi.h"
+#include "study/core/backend_mpi.h"
 #endif
 
 /* The one piece of global state: a signal handler can only reach a global. */

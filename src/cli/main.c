@@ -8,10 +8,10 @@
 
 #include "cli/cli.h"
 #include "eeh/api.h"
-#include "study/backend.h"
+#include "study/core/backend.h"
 #include "study/study.h"
 #ifdef EEH_MPI
-#include "study/backend_mpi.h"
+#include "study/core/backend_mpi.h"
 #endif
 
 void eeh_cli_overview(FILE *fp)

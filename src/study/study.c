@@ -1,11 +1,11 @@
 /* study.c: the table of study kinds and what reaches a kind through it
  * (study/study.h): the one place that names optimize | scan | pareto |
- * calibrate. Adding a kind: its file (study/kind.h's ops) and one row here. */
+ * calibrate. Adding a kind: its file (study/core/kind.h's ops) and one row here. */
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "study/internal.h"
+#include "study/core/internal.h"
 #include "study/study.h"
 
 static const eeh_study_kind *const kinds[] = {&study_kind_optimize, &study_kind_scan, &study_kind_pareto,

@@ -1,6 +1,6 @@
 /* study/study.h: the study kinds, for the callers (not public): cli/,
  * api/ (and the Python module through it) reach every study through these
- * and name no kind. The table is study.c; a kind is study/kind.h. */
+ * and name no kind. The table is study.c; a kind is study/core/kind.h. */
 #ifndef EEH_STUDY_STUDY_H
 #define EEH_STUDY_STUDY_H
 
@@ -8,8 +8,8 @@
 #include <stdio.h>
 
 #include "eeh/study.h"
-#include "study/backend.h"
-#include "study/kind.h"
+#include "study/core/backend.h"
+#include "study/core/kind.h"
 
 /* The kinds in table order (the command line's order); NULL past the last. */
 const eeh_study_kind *eeh_study_kind_at(size_t i);

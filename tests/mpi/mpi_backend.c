@@ -1,6 +1,6 @@
 /* mpi_backend.c (built and registered only with -DEEH_MPI=ON; run as
  * `mpirun -np 3 mpi_backend SOURCE_DIR TMP`): the MPI backend
- * (src/study/backend_mpi.h) against the serial backend of the same runner.
+ * (src/study/core/backend_mpi.h) against the serial backend of the same runner.
  *   - mixed design and scenario jobs of the analytic problem, with rank 0
  *     running jobs too and handing out only: every result the same bytes as
  *     the serial backend's (wall times aside), placed by job index, the done
@@ -23,9 +23,9 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "study/backend.h"
-#include "study/backend_mpi.h"
-#include "study/kind.h"
+#include "study/core/backend.h"
+#include "study/core/backend_mpi.h"
+#include "study/core/kind.h"
 
 static int failures;
 #define CHECK(cond, ...)                                                                                              \

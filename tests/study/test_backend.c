@@ -1,11 +1,11 @@
-/* test_backend.c: the evaluation backend (src/study/backend.h): jobs run by
+/* test_backend.c: the evaluation backend (src/study/core/backend.h): jobs run by
  * the serial backend and by thread pools of 2 and 4 give the same results
  * bit for bit, placed by job index; every result is what eeh_evaluate gives
  * for the same parameters; the done callback sees each job once and can
  * cancel the rest. */
 #include <pthread.h>
 
-#include "study/backend.h"
+#include "study/core/backend.h"
 #include "study_test.h"
 
 /* Two variables of the analytic objective, three scenarios moving s. */

@@ -9,7 +9,7 @@
 #include <float.h>
 #include <math.h>
 
-#include "study/scenario.h"
+#include "study/core/scenario.h"
 #include "study_test.h"
 #include "testutil.h"
 

@@ -17,7 +17,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "study/internal.h"
+#include "study/core/internal.h"
 #include "study_test.h"
 
 static const char *text = "[run]\nkind = analytic\n"

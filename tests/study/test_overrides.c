@@ -1,10 +1,10 @@
-/* test_overrides.c: `set = KEY=VALUE, ...` lists (src/study/overrides.c),
+/* test_overrides.c: `set = KEY=VALUE, ...` lists (src/study/core/overrides.c),
  * shared by [target] (calibration) and [scenario] (robust design). */
 #include <check.h>
 #include <math.h>
 #include <string.h>
 
-#include "study/overrides.h"
+#include "study/core/overrides.h"
 #include "testutil.h"
 
 static eeh_problem_entry entry(const char *value)

@@ -5,7 +5,7 @@
  * comparison, a Latin-hypercube scan, a Pareto front (ends and epsilon
  * levels together) and a calibration (the targets as jobs). The analytic
  * run kind has no timing figure (wall_time = 0), so the whole journal is
- * comparable. Before the one backend (src/study/backend.h) the journal of a
+ * comparable. Before the one backend (src/study/core/backend.h) the journal of a
  * multi-start study followed the threads' timing. */
 #include "study_test.h"
 

@@ -10,7 +10,7 @@
 #include <pthread.h>
 #include <unistd.h>
 
-#include "study/backend.h"
+#include "study/core/backend.h"
 #include "study_test.h"
 
 static const char *text = "[run]\nkind = analytic\n"

@@ -13,7 +13,7 @@
 
 #include "cli/cli_testutil.h"
 #include "eeh/evaluate.h"
-#include "study/scenario.h"
+#include "study/core/scenario.h"
 #include "study_test.h"
 #include "testutil.h"
 

@@ -1,7 +1,7 @@
 /* test_spec.c: bad study sections each get one line naming FILE:LINE, the
  * section and key, and what is allowed; good ones validate. */
 #include "study_test.h"
-#include "study/internal.h"
+#include "study/core/internal.h"
 
 typedef struct bad_case {
     const char *name, *text;

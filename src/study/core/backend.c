@@ -1,5 +1,5 @@
 /* backend.c: the runner of a problem's jobs, and the two in-process
- * backends (serial, threads) of study/backend.h.
+ * backends (serial, threads) of study/core/backend.h.
  *
  * The thread pool is the only pool of the study layer: its threads start
  * once per study command and live until the command ends; the thread that
@@ -12,9 +12,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "study/backend.h"
-#include "study/internal.h"
-#include "study/scenario.h"
+#include "study/core/backend.h"
+#include "study/core/internal.h"
+#include "study/core/scenario.h"
 #ifdef EEH_MPI
 #include <mpi.h>
 #endif

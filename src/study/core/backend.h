@@ -1,4 +1,4 @@
-/* study/backend.h: where a study's evaluations run (not public).
+/* study/core/backend.h: where a study's evaluations run (not public).
  *
  * A study (the calling thread; under MPI rank 0) owns the cache, the
  * journal, the counters and the reports. It hands the evaluations it needs
@@ -108,7 +108,7 @@ typedef struct study_result {
 /* The jobs of kind STUDY_JOB_TARGET belong to a study kind (calibrate: a
  * design's targets, each with its inner search): the kind's ops say how
  * many a problem has and run one, so the runner and the backends run them
- * without knowing the kind (src/study/kind.h: eeh_study_kind.jobs). own is
+ * without knowing the kind (src/study/core/kind.h: eeh_study_kind.jobs). own is
  * the kind's problem (the eeh_calibration), kept by the caller. */
 typedef struct study_job_ops {
     const eeh_study *(*study)(const void *own); /* the study its jobs evaluate (base, variables) */

@@ -1,4 +1,4 @@
-/* backend_mpi.c: the MPI backend (study/backend_mpi.h; compiled only with
+/* backend_mpi.c: the MPI backend (study/core/backend_mpi.h; compiled only with
  * -DEEH_MPI=ON). */
 #include <errno.h>
 #include <limits.h>
@@ -14,8 +14,8 @@
 #include <unistd.h>
 
 #include "eeh/api.h"
-#include "study/backend_mpi.h"
-#include "study/internal.h"
+#include "study/core/backend_mpi.h"
+#include "study/core/internal.h"
 
 /* TAG_COMPANION: a companion run rank 0 has (computed on some rank), for
  * the workers' stores: the COMPANION study_job that names it, then
@@ -144,7 +144,7 @@ static eeh_status check_ranks(MPI_Comm comm, eeh_error *err)
 }
 
 
-/* ---- the session: which ranks are alive (study/backend_mpi.h) ---- */
+/* ---- the session: which ranks are alive (study/core/backend_mpi.h) ---- */
 
 /* Who a rank is: enough for another rank on the same machine to tell from
  * /proc whether that process still lives (not a later one with its pid). */

@@ -1,4 +1,4 @@
-/* study/backend_mpi.h: the MPI backend of study/backend.h (built only with
+/* study/core/backend_mpi.h: the MPI backend of study/core/backend.h (built only with
  * -DEEH_MPI=ON; not public).
  *
  * Rank protocol (docs/cluster.md). Every rank runs the same command line.
@@ -42,7 +42,7 @@
 
 #include <mpi.h>
 
-#include "study/backend.h"
+#include "study/core/backend.h"
 
 /* The MPI launch environment of this process (mpirun/mpiexec of Open MPI,
  * PMI of MPICH or Slurm's srun, PMIx): only then does the CLI call MPI_Init,

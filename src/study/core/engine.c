@@ -5,7 +5,7 @@
  * line per simulation, appended and flushed in seq order as designs
  * complete, read back by --resume to pre-fill the cache), the counters and
  * the stop flag. The simulations are jobs of the study's backend
- * (study/backend.h; study_eval_batch below); everything mutable here is
+ * (study/core/backend.h; study_eval_batch below); everything mutable here is
  * behind one mutex, taken by the backend's done callback too. */
 #include <ctype.h>
 #include <errno.h>
@@ -22,9 +22,9 @@
 #include <unistd.h>
 
 #include "eeh/io.h"
-#include "study/backend.h"
-#include "study/internal.h"
-#include "study/scenario.h"
+#include "study/core/backend.h"
+#include "study/core/internal.h"
+#include "study/core/scenario.h"
 
 struct study_engine {
     const eeh_study *st;

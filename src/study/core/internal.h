@@ -1,4 +1,4 @@
-/* study/internal.h: what the study modules share (not public).
+/* study/core/internal.h: what the study modules share (not public).
  *
  * engine.c    evaluation of designs: variable transforms, cache, journal,
  *             counters, stop flag, progress line
@@ -9,7 +9,7 @@
  * check.c     `eeh check` of optimize reports
  * reread.c    reading a report back: the problem it came from
  * load.c      a study's problem (file, name, built-in default) and its hash
- * study.c     the table of study kinds (study/study.h, study/kind.h)
+ * study.c     the table of study kinds (study/study.h, study/core/kind.h)
  * output.c    the result lines of a study command
  * report.c    report files (JSON, Markdown, CSV, plots), one commit group each
  * calibrate.c `eeh calibrate`: [target NAME] sections, the fit, its report
@@ -27,7 +27,7 @@
 
 #include "eeh/evaluate.h"
 #include "eeh/study.h"
-#include "study/backend.h"
+#include "study/core/backend.h"
 
 
 /* ---- errors of study-section entries (spec.c) ---- */
@@ -67,7 +67,7 @@ void study_engine_destroy(study_engine *e);
  * pt.feasible = every run kept contact and met the [constraint]s. Best =
  * feasible first, then the lower cost. */
 typedef struct study_cal_spec {
-    study_kind_jobs jobs;                    /* the kind's own jobs (study/backend.h): a design's n targets */
+    study_kind_jobs jobs;                    /* the kind's own jobs (study/core/backend.h): a design's n targets */
     size_t n;                                /* targets, 1..EEH_CAL_MAX_TARGETS */
     const char *name[EEH_CAL_MAX_TARGETS];   /* their names (journal columns; kept by the caller) */
     double (*cost)(const void *own, const double *fitted); /* 1, of jobs.own's fitted values; NAN if not finite */
@@ -94,7 +94,7 @@ void study_engine_cal_counts(study_engine *e, long *runs, long *infeasible);
  * targets), both malloc'ed (NULL and 0 when out of memory) */
 size_t study_engine_cal_all(study_engine *e, eeh_study_point **pts, double **tv);
 /* Evaluate the designs xs[0..n) (row-major n x n_var, variables' units,
- * already rounded) into pts[0..n), on the engine's backend (study/backend.h;
+ * already rounded) into pts[0..n), on the engine's backend (study/core/backend.h;
  * the options' backend, or a pool of [study] threads of the engine's own).
  * A design in the cache or earlier in the list is not simulated again; the
  * new ones are numbered (seq) in list order and journaled in seq order, so
@@ -240,7 +240,7 @@ int study_point_better(const eeh_study *st, const eeh_study_point *a, const eeh_
  * maxeval and the rest of maxtime after `elapsed` s (optimize and calibrate). */
 void study_nlopt_set(nlopt_opt opt, const eeh_study *st, int maxeval, double ftol_rel, double elapsed);
 /* `eeh check` of the reports of optimize and calibrate (check.c; the
- * check op of study/kind.h). */
+ * check op of study/core/kind.h). */
 eeh_status study_check_optimize(const char *report_json, const char *data, size_t len, json_t *root, FILE *out,
                                 int *pass, eeh_error *err);
 eeh_status study_check_calibrate(const char *report_json, const char *data, size_t len, json_t *root, FILE *out,

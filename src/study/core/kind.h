@@ -1,4 +1,4 @@
-/* study/kind.h: a study kind (not public): the ops one row of the kinds
+/* study/core/kind.h: a study kind (not public): the ops one row of the kinds
  * table (study.c) holds for each of `eeh optimize|scan|pareto|calibrate`.
  *
  * A kind is its file (optimize.c, scan.c, pareto.c, calibrate.c: the run,
@@ -17,7 +17,7 @@
  * build the same problem, so the loader is the one the CLI, the API and
  * the workers share), with `release`; `jobs` is new: the kind's own jobs
  * (calibrate's targets), which the runner and the backends run through
- * their ops without knowing the kind (study/backend.h). */
+ * their ops without knowing the kind (study/core/backend.h). */
 #ifndef EEH_STUDY_KIND_H
 #define EEH_STUDY_KIND_H
 
@@ -26,7 +26,7 @@
 #include <stdio.h>
 
 #include "eeh/study.h"
-#include "study/backend.h"
+#include "study/core/backend.h"
 
 typedef struct eeh_study_kind eeh_study_kind;
 

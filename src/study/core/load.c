@@ -8,8 +8,8 @@
 #include <unistd.h>
 
 #include "eeh/io.h"
-#include "study/internal.h"
-#include "study/kind.h"
+#include "study/core/internal.h"
+#include "study/core/kind.h"
 
 /* The built-in default problem: the paper's resonance-peak search (Fig.
  * 10b): r_l = 10, C_l = 100 N s/m, EI over [1.2e4, 1.31e4] N m^2, maximise
@@ -93,7 +93,7 @@ eeh_status eeh_study_load(eeh_study *st, const char *name, eeh_error *err)
     return s;
 }
 
-/* ---- the problem of a kind on an eeh_study (study/kind.h) ---- */
+/* ---- the problem of a kind on an eeh_study (study/core/kind.h) ---- */
 
 eeh_status study_problem_parse_study(study_problem *pb, const char *path, const char *const *sets, size_t n_sets,
                                      int jobs, eeh_error *err)

@@ -1,6 +1,6 @@
 /* output.c: what every study kind's output shares: the problem's place and
  * --set list in a report, the backend's facts, Markdown tables, variables on
- * a bound, and the result lines of a study command (study/kind.h). */
+ * a bound, and the result lines of a study command (study/core/kind.h). */
 #define _XOPEN_SOURCE 700 /* realpath */
 #include <jansson.h>
 #include <math.h>
@@ -13,8 +13,8 @@
 #include "eeh/params.h"
 #include "eeh/report.h"
 #include "report/json.h"
-#include "study/internal.h"
-#include "study/kind.h"
+#include "study/core/internal.h"
+#include "study/core/kind.h"
 
 /* ---- a report's problem ---- */
 

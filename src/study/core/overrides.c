@@ -1,10 +1,10 @@
 /* overrides.c: `set = KEY=VALUE, ...` lists of [target] and [scenario]
- * sections (study/overrides.h). */
+ * sections (study/core/overrides.h). */
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
-#include "study/overrides.h"
+#include "study/core/overrides.h"
 
 static eeh_status bad(const char *file, const eeh_problem_entry *en, const char *text, eeh_error *err,
                       const char *fmt, ...) __attribute__((format(printf, 5, 6)));

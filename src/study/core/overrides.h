@@ -1,4 +1,4 @@
-/* study/overrides.h: override lists, the `set = KEY=VALUE, KEY=VALUE` of a
+/* study/core/overrides.h: override lists, the `set = KEY=VALUE, KEY=VALUE` of a
  * [target NAME] (calibration) or [scenario NAME] (robust design) section.
  *
  * One concept in one place: a study evaluates a design under an override

@@ -1,4 +1,4 @@
-/* study/report.h: the writer every study report shares (report.c, not
+/* study/core/report.h: the writer every study report shares (report.c, not
  * public): one commit group per report, the JSON and Markdown parts common
  * to the reports of optimize, scan and pareto (optimize_report.c, ...). */
 #ifndef EEH_STUDY_REPORT_H
@@ -9,7 +9,7 @@
 
 #include "eeh/io.h"
 #include "eeh/report.h"
-#include "study/internal.h"
+#include "study/core/internal.h"
 
 typedef struct study_rep {
     eeh_commit g;

@@ -8,7 +8,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "study/internal.h"
+#include "study/core/internal.h"
 
 /* optimum.x.KEY as text for a message: "missing", "a string", ... */
 const char *study_json_kind(const json_t *v)

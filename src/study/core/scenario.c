@@ -1,9 +1,9 @@
 /* scenario.c: scenarios, their aggregates and the [traffic] figures
- * (study/scenario.h; format: docs/study-format.md, "Designing for
+ * (study/core/scenario.h; format: docs/study-format.md, "Designing for
  * service").
  *
  * Sections:
- *   [scenario NAME]  set = KEY=VALUE, ...   (study/overrides.h)
+ *   [scenario NAME]  set = KEY=VALUE, ...   (study/core/overrides.h)
  *                    weight = W             (> 0, default 1)
  *                    trains_per_day = N     (1/day, > 0: this scenario's trains; then the weight is N)
  *   [scenarios]      vary = KEY: v1 v2 ...; KEY: v1 v2 ...   (cross product, at most 4 keys)
@@ -20,8 +20,8 @@
 #include <string.h>
 
 #include "observe/harvest.h"
-#include "study/internal.h"
-#include "study/scenario.h"
+#include "study/core/internal.h"
+#include "study/core/scenario.h"
 
 #define SECONDS_PER_DAY 86400.0
 

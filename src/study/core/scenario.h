@@ -1,4 +1,4 @@
-/* study/scenario.h: designing for service (not public).
+/* study/core/scenario.h: designing for service (not public).
  *
  * A study with scenarios evaluates every design under each scenario (the
  * base parameters, then the design variables, then the scenario's override
@@ -14,7 +14,7 @@
  *     gives trains per day, so their mean aggregate is the traffic-weighted
  *     daily energy.
  * The scenarios of a design are separate jobs of the study's backend
- * (study/backend.h: one STUDY_JOB_SCENARIO each, run by study_scen_job on
+ * (study/core/backend.h: one STUDY_JOB_SCENARIO each, run by study_scen_job on
  * any worker), reduced by the engine in scenario order, so the numbers do
  * not depend on the backend or the worker count. */
 #ifndef EEH_STUDY_SCENARIO_H
@@ -23,7 +23,7 @@
 #include "eeh/evaluate.h"
 #include "eeh/problem.h"
 #include "eeh/study.h"
-#include "study/overrides.h"
+#include "study/core/overrides.h"
 
 /* spec.c: sections handled here */
 int study_scen_section(const char *section);
@@ -54,7 +54,7 @@ eeh_status study_scen_create(study_scen **out, const eeh_study *st, eeh_study_ev
                              void *user, eeh_error *err);
 void study_scen_destroy(study_scen *sc);
 size_t study_scen_count(const study_scen *sc); /* st->n_scen */
-/* One job of the backend's runner (study/backend.h): the evaluation of p
+/* One job of the backend's runner (study/core/backend.h): the evaluation of p
  * (a design's parameters, with its scenario's overrides already applied:
  * study_runner_params), with the [traffic] figures, on the evaluator ev.
  * Thread-safe for distinct ev. */

@@ -11,8 +11,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "study/internal.h"
-#include "study/scenario.h"
+#include "study/core/internal.h"
+#include "study/core/scenario.h"
 
 /* ---- algorithms ---- */
 

@@ -2,7 +2,7 @@
  * parameters to [target NAME] sections (docs/study-format.md, "Calibration").
  *
  * A design x is evaluated by evaluating every target at base + x + the
- * target's `set =` overrides (study/overrides.h):
+ * target's `set =` overrides (study/core/overrides.h):
  *   value target:      the figure there;
  *   argmax/argmin KEY: the KEY value in [lower, upper] where the figure is
  *                      largest/smallest (an inner 1-D search);
@@ -17,7 +17,7 @@
  * `xtol` (a fraction of the range). Ties on the grid go to the first point.
  *
  * Parallel: the targets of one design are jobs of the study's backend
- * (study/backend.h, STUDY_JOB_TARGET: one target with its inner search per
+ * (study/core/backend.h, STUDY_JOB_TARGET: one target with its inner search per
  * job), run on its workers: the thread pool of [study] threads, whose
  * evaluators share one eeh_companions store, so every distinct companion
  * run (the no-EEH run a design's targets share, a target's own when it
@@ -61,11 +61,11 @@
 #include "io/textline.h"
 #include "model/lapack.h"
 #include "report/json.h"
-#include "study/backend.h"
-#include "study/internal.h"
-#include "study/kind.h"
-#include "study/overrides.h"
-#include "study/scenario.h"
+#include "study/core/backend.h"
+#include "study/core/internal.h"
+#include "study/core/kind.h"
+#include "study/core/overrides.h"
+#include "study/core/scenario.h"
 
 enum { T_VALUE, T_ARGMAX, T_ARGMIN, T_MAX, T_MIN };
 static const char *const kind_names[] = {"value", "argmax", "argmin", "max", "min"};
@@ -619,7 +619,7 @@ static void engine_destroy(cal_engine *e)
     free(e);
 }
 
-/* A calibration's own jobs (study/backend.h, STUDY_JOB_TARGET): its targets. */
+/* A calibration's own jobs (study/core/backend.h, STUDY_JOB_TARGET): its targets. */
 static const eeh_study *jobs_study(const void *own) { return eeh_calibration_study(own); }
 static size_t jobs_count(const void *own) { return eeh_calibration_n_targets(own); }
 /* a few companion runs: a design's targets share them */
@@ -1944,7 +1944,7 @@ eeh_status study_check_calibrate(const char *report_json, const char *data, size
     return s;
 }
 
-/* ---- the kind (study/kind.h) ---- */
+/* ---- the kind (study/core/kind.h) ---- */
 
 static eeh_status kind_parse(study_problem *pb, const char *path, const char *const *sets, size_t n_sets, int jobs,
                              eeh_error *err)

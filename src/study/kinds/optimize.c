@@ -21,10 +21,10 @@
 #include <string.h>
 
 #include "eeh/irregularity.h"
-#include "study/backend.h"
-#include "study/internal.h"
-#include "study/kind.h"
-#include "study/scenario.h"
+#include "study/core/backend.h"
+#include "study/core/internal.h"
+#include "study/core/kind.h"
+#include "study/core/scenario.h"
 
 /* ---- the search's own objective and constraints ---- */
 
@@ -737,7 +737,7 @@ eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, e
     return rs;
 }
 
-/* ---- the kind (study/kind.h) ---- */
+/* ---- the kind (study/core/kind.h) ---- */
 
 static eeh_status kind_run(const study_problem *pb, const eeh_study_options *o, FILE *out, study_outcome *oc,
                            eeh_error *err)

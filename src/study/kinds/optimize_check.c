@@ -8,7 +8,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "study/internal.h"
+#include "study/core/internal.h"
 
 
 /* ---- eeh check ---- */

@@ -7,9 +7,9 @@
 #include "eeh/io.h"
 #include "eeh/report.h"
 #include "report/json.h"
-#include "study/internal.h"
-#include "study/report.h"
-#include "study/scenario.h"
+#include "study/core/internal.h"
+#include "study/core/report.h"
+#include "study/core/scenario.h"
 
 /* ---- optimize ---- */
 

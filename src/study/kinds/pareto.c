@@ -12,9 +12,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "study/backend.h"
-#include "study/internal.h"
-#include "study/kind.h"
+#include "study/core/backend.h"
+#include "study/core/internal.h"
+#include "study/core/kind.h"
 
 static void forms(const eeh_study *st, const eeh_study_point *p, double *a, double *b)
 {
@@ -133,7 +133,7 @@ static eeh_status pareto_run(const eeh_study *st, const eeh_study_options *o, ee
     return rs;
 }
 
-/* ---- the kind (study/kind.h) ---- */
+/* ---- the kind (study/core/kind.h) ---- */
 
 static eeh_status kind_run(const study_problem *pb, const eeh_study_options *o, FILE *out, study_outcome *oc,
                            eeh_error *err)

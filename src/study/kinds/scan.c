@@ -6,9 +6,9 @@
 #include <string.h>
 
 #include "eeh/irregularity.h"
-#include "study/backend.h"
-#include "study/internal.h"
-#include "study/kind.h"
+#include "study/core/backend.h"
+#include "study/core/internal.h"
+#include "study/core/kind.h"
 
 /* Design points of the scan, row-major n x n_var. */
 static eeh_status scan_points(const eeh_study *st, double **xs_out, size_t *n_out, eeh_error *err)
@@ -132,7 +132,7 @@ eeh_status eeh_study_scan(const eeh_study *st, const eeh_study_options *o, eeh_s
     return study_run_locked(st, o, r, err, scan_run);
 }
 
-/* ---- the kind (study/kind.h) ---- */
+/* ---- the kind (study/core/kind.h) ---- */
 
 static eeh_status kind_run(const study_problem *pb, const eeh_study_options *o, FILE *out, study_outcome *oc,
                            eeh_error *err)
