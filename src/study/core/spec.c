@@ -675,3 +675,11 @@ double study_x_to_u(const eeh_study_var *v, double x)
         u = (x - v->lower) / (v->upper - v->lower);
     return u < 0 ? 0 : u > 1 ? 1 : u;
 }
+
+/* NLopt's name of a status code (eeh/study.h), next to the algorithms' names */
+const char *eeh_study_status_name(int code)
+{
+    if (code == 0) return "NONE";
+    const char *n = nlopt_result_to_string((nlopt_result)code);
+    return n ? n : "UNKNOWN";
+}

@@ -453,13 +453,6 @@ eeh_status study_search_run(study_engine *e, const study_search *s, eeh_study_po
 
 /* ---- eeh_study_optimize ---- */
 
-const char *eeh_study_status_name(int code)
-{
-    if (code == 0) return "NONE";
-    const char *n = nlopt_result_to_string((nlopt_result)code);
-    return n ? n : "UNKNOWN";
-}
-
 /* The two-way confirmation ([study] confirm = two_way): the search above
  * ran on the one-way fast path (the problem's eeh.coupling = one_way); a
  * local polish in two-way coupling, started at the one-way optimum with a
