@@ -107,9 +107,10 @@ static eeh_status mpi_differs(const char *problem, eeh_error *err)
 }
 #endif
 
-int eeh_cmd_study_run(const char *kind, int argc, char **argv)
+int eeh_cmd_study(int argc, char **argv)
 {
-    const eeh_study_kind *k = eeh_study_kind_find(kind);
+    const eeh_study_kind *k = eeh_study_kind_find(argv[0]);
+    if (!k) return eeh_cli_usage_error(argv[0], "not a study kind"), EEH_EXIT_INPUT;
     eeh_cli_study a;
 #ifdef EEH_MPI
     int role = mpi_role();
@@ -183,7 +184,3 @@ int eeh_cmd_study_run(const char *kind, int argc, char **argv)
     eeh_cli_study_free(&a);
     return rc;
 }
-
-int eeh_cmd_optimize(int argc, char **argv) { return eeh_cmd_study_run("optimize", argc, argv); }
-
-int eeh_cmd_calibrate(int argc, char **argv) { return eeh_cmd_study_run("calibrate", argc, argv); }

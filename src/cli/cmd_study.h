@@ -4,14 +4,10 @@
 #ifndef EEH_CMD_STUDY_H
 #define EEH_CMD_STUDY_H
 
-int eeh_cmd_optimize(int argc, char **argv);
-int eeh_cmd_scan(int argc, char **argv);
-int eeh_cmd_pareto(int argc, char **argv);
 int eeh_cmd_check(int argc, char **argv);
-int eeh_cmd_calibrate(int argc, char **argv);
 
-/* shared by the three study runners (cmd_optimize.c) */
-/* `eeh KIND ...` of the study kind named kind (src/study/study.c's table) */
-int eeh_cmd_study_run(const char *kind, int argc, char **argv);
+/* `eeh KIND ...` for every study kind of src/study/study.c's table: argv[0]
+ * names the kind (cmd_optimize.c) */
+int eeh_cmd_study(int argc, char **argv);
 
 #endif

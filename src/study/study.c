@@ -8,6 +8,8 @@
 #include "study/core/internal.h"
 #include "study/study.h"
 
+/* the rows, each defined in its kind's file (kinds/X.c) */
+extern const eeh_study_kind study_kind_optimize, study_kind_scan, study_kind_pareto, study_kind_calibrate;
 static const eeh_study_kind *const kinds[] = {&study_kind_optimize, &study_kind_scan, &study_kind_pareto,
                                               &study_kind_calibrate};
 #define N_KINDS (sizeof kinds / sizeof kinds[0])

@@ -25,7 +25,7 @@
 
 #include "study/core/backend.h"
 #include "study/core/backend_mpi.h"
-#include "study/core/kind.h"
+#include "study/study.h"
 
 static int failures;
 #define CHECK(cond, ...)                                                                                              \
@@ -118,7 +118,7 @@ static study_runner *setup(const char *tmp, const char *name, const char *text, 
     eeh_status s = cal ? eeh_calibration_load(cal, path, &err) : eeh_study_load(st, path, &err);
     study_runner *r = NULL;
     /* a calibration's targets are its kind's jobs (src/study/study.c) */
-    study_kind_jobs kj = {cal ? study_kind_calibrate.jobs : NULL, cal ? *cal : NULL};
+    study_kind_jobs kj = {cal ? eeh_study_kind_find("calibrate")->jobs : NULL, cal ? *cal : NULL};
     if (!s) s = study_runner_create(&r, cal ? NULL : st, &kj, NULL, NULL, NULL, &err);
     if (s) {
         fprintf(stderr, "rank %d: %s: %s\n", rank, name, err.msg);

@@ -69,9 +69,6 @@ struct eeh_study_kind {
                         eeh_error *err);
 };
 
-/* The rows (each kind's file) */
-extern const eeh_study_kind study_kind_optimize, study_kind_scan, study_kind_pareto, study_kind_calibrate;
-
 /* The common parse / release of the kinds whose problem is an eeh_study
  * (eeh_study_load, --set, eeh_study_check_base, -j) (study.c). */
 eeh_status study_problem_parse_study(study_problem *pb, const char *path, const char *const *sets, size_t n_sets,
