@@ -156,18 +156,18 @@ static int study_success(const eeh_study_result *r)
     return r->found && r->best.feasible && !r->interrupted && r->status_code > 0;
 }
 
-static void status_message(const eeh_study *st, const eeh_study_result *r, const char *command, char *buf, size_t n)
+static void status_message(const eeh_study *st, const eeh_study_result *r, const study_rep_kind *k, char *buf, size_t n)
 {
     size_t o = 0;
 #define PUT(...) (o += (size_t)snprintf(buf + (o < n ? o : n), o < n ? n - o : 0, __VA_ARGS__))
     buf[0] = '\0';
     int code = r->status_code;
-    if (!strcmp(command, "scan")) {
+    if (k->design_list) {
         if (r->interrupted)
             PUT("interrupted: %ld of %ld designs evaluated; the best is of those; continue with --resume",
                 study_rep_scan_done(r), r->planned);
         else PUT("%ld of %ld designs evaluated", study_rep_scan_done(r), r->planned);
-    } else if (!strcmp(command, "pareto")) {
+    } else if (k->front) {
         if (r->interrupted) PUT("interrupted after %ld evaluations: front so far; continue with --resume", nfev(r));
         else PUT("front of %zu points after %ld evaluations", r->n_points, nfev(r));
     } else if (r->interrupted || code == -5) {
@@ -190,7 +190,7 @@ static void status_message(const eeh_study *st, const eeh_study_result *r, const
     }
     if (!r->found) PUT("; no evaluation succeeded");
     else if (!r->best.feasible) PUT("; the best point violates a constraint");
-    for (size_t i = 0; r->found && strcmp(command, "pareto") && i < st->n_var; i++) {
+    for (size_t i = 0; r->found && !k->front && i < st->n_var; i++) {
         int side = eeh_study_at_bound(st, i, r->best.x[i]);
         if (!side) continue;
         char t[256];
@@ -203,16 +203,16 @@ static void status_message(const eeh_study *st, const eeh_study_result *r, const
 /* "status": {success, code, name, nfev, message} (like scipy's
  * OptimizeResult: success/status/nfev/message; code and name follow NLopt's
  * nlopt_result). */
-static json_t *status_json(const eeh_study *st, const eeh_study_result *r, const char *command)
+static json_t *status_json(const eeh_study *st, const eeh_study_result *r, const study_rep_kind *k)
 {
     char msg[1024];
-    status_message(st, r, command, msg, sizeof msg);
+    status_message(st, r, k, msg, sizeof msg);
     json_t *o = json_object();
     json_object_set_new(o, "success", json_boolean(study_success(r)));
     json_object_set_new(o, "code", json_integer(r->status_code));
     json_object_set_new(o, "name", json_string(eeh_study_status_name(r->status_code)));
     json_object_set_new(o, "nfev", json_integer(nfev(r)));
-    if (!strcmp(command, "scan")) {
+    if (k->design_list) {
         json_object_set_new(o, "done", json_integer(study_rep_scan_done(r)));
         json_object_set_new(o, "planned", json_integer(r->planned));
     }
@@ -241,25 +241,25 @@ json_t *study_rep_with_sets(json_t *root, const eeh_study_options *o)
     return root;
 }
 
-json_t *study_rep_common(const eeh_study *st, const eeh_study_result *r, const char *command)
+json_t *study_rep_common(const eeh_study *st, const eeh_study_result *r, const study_rep_kind *k)
 {
     json_t *o = json_object();
     char hash[40];
     snprintf(hash, sizeof hash, "fnv1a64:%016llx", (unsigned long long)st->problem_hash);
     json_object_set_new(o, "tool", json_string("eeh"));
     json_object_set_new(o, "version", json_string(eeh_version()));
-    json_object_set_new(o, "command", json_string(command));
+    json_object_set_new(o, "command", json_string(k->command));
     json_t *pb = json_object();
     json_object_set_new(pb, "path", json_string(st->path));
     json_object_set_new(pb, "name", json_string(st->name));
     json_object_set_new(pb, "hash", json_string(hash));
     json_object_set_new(o, "problem", pb);
-    if (strcmp(command, "scan")) { /* a scan uses no optimiser: it names none */
+    if (!k->design_list) { /* a list of designs (a scan) uses no optimiser: it names none */
         json_object_set_new(o, "algorithm", json_string(study_alg_name(st->algorithm)));
         json_object_set_new(o, "local", json_string(study_alg_name(st->local)));
         json_object_set_new(o, "starts", json_integer(st->starts));
     }
-    if (strcmp(command, "scan") || st->scan_method == EEH_SCAN_LHS)
+    if (!k->design_list || st->scan_method == EEH_SCAN_LHS)
         json_object_set_new(o, "seed", json_integer((json_int_t)st->seed));
     json_object_set_new(o, "threads", json_integer(st->threads));
     json_object_set_new(o, "backend", study_backend_json(&r->counts, r->wall_time));
@@ -286,7 +286,7 @@ json_t *study_rep_common(const eeh_study *st, const eeh_study_result *r, const c
     json_object_set_new(ev, "job_time", json_real(r->counts.job_time));
     json_object_set_new(o, "evaluations", ev);
     json_object_set_new(o, "interrupted", json_boolean(r->interrupted));
-    json_object_set_new(o, "status", status_json(st, r, command));
+    json_object_set_new(o, "status", status_json(st, r, k));
     json_object_set_new(o, "wall_time", json_real(r->wall_time));
     return o;
 }
@@ -372,7 +372,7 @@ void study_rep_history(FILE *csv, const eeh_study *st, const eeh_study_result *r
 }
 
 void study_rep_md_header(FILE *md, const eeh_study *st, const eeh_study_result *r, const char *what,
-                      const char *command)
+                      const study_rep_kind *k)
 {
     fprintf(md, "# %s: %s\n\n", what, st->name);
     study_md t = {.ncols = 2};
@@ -382,7 +382,7 @@ void study_rep_md_header(FILE *md, const eeh_study *st, const eeh_study_result *
     study_md_str(&t, "item"), study_md_str(&t, "value");
     study_md_str(&t, "problem"), study_md_str(&t, problem);
     study_md_str(&t, "tool"), study_md_cell(&t, "eeh %s", eeh_version());
-    if (strcmp(command, "scan")) {
+    if (!k->design_list) {
         study_md_str(&t, "algorithm");
         study_md_cell(&t, "%s + %s, %d start(s), seed %llu", study_alg_name(st->algorithm), study_alg_name(st->local),
                 st->starts, (unsigned long long)st->seed);
@@ -400,7 +400,7 @@ void study_rep_md_header(FILE *md, const eeh_study *st, const eeh_study_result *
     study_md_str(&t, "evaluated on"), study_md_str(&t, where);
     study_md_put(md, &t);
     char msg[1024];
-    status_message(st, r, command, msg, sizeof msg);
+    status_message(st, r, k, msg, sizeof msg);
     fprintf(md, "\n**Status: %s**%s (%s, code %d): %s.\n\n", study_success(r) ? "success" : "no success",
             r->interrupted ? ", **interrupted**" : "", eeh_study_status_name(r->status_code), r->status_code, msg);
 }

@@ -19,12 +19,19 @@ typedef struct study_rep {
     eeh_error *err;
 } study_rep;
 
-json_t *study_rep_common(const eeh_study *st, const eeh_study_result *r, const char *command);
+/* What the shared report parts need to know of a kind's report (no kind
+ * is named here: the kind's report file says it). */
+typedef struct study_rep_kind {
+    const char *command; /* the report's "command" (the kind's name) */
+    int design_list;     /* 1: a list of designs (a scan): no optimiser, status counts done / planned designs */
+    int front;           /* 1: a front, not one best design: no "on a bound" in the status */
+} study_rep_kind;
+json_t *study_rep_common(const eeh_study *st, const eeh_study_result *r, const study_rep_kind *k);
 void study_rep_history(FILE *csv, const eeh_study *st, const eeh_study_result *r, double **conv, size_t *n_conv);
 int study_rep_in_search(const eeh_study_result *r, const eeh_study_point *p);
 void study_rep_md_figures(FILE *md, const eeh_study_point *p);
 void study_rep_md_header(FILE *md, const eeh_study *st, const eeh_study_result *r, const char *what,
-                      const char *command);
+                      const study_rep_kind *k);
 void study_rep_md_point(FILE *md, const eeh_study *st, const eeh_study_point *p);
 const char *study_rep_plot_ext(const eeh_study_options *o);
 void study_rep_plot_name(const study_rep *r, char *name, size_t n, const char *stem);

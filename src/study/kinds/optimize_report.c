@@ -11,11 +11,14 @@
 #include "study/core/report.h"
 #include "study/core/scenario.h"
 
+/* what the shared report parts need of this kind (core/report.h) */
+static const study_rep_kind rep_kind = {"optimize", 0, 0};
+
 /* ---- optimize ---- */
 
 static json_t *optimize_json(const eeh_study *st, const eeh_study_result *r, const char *const *start_results)
 {
-    json_t *root = study_rep_common(st, r, "optimize");
+    json_t *root = study_rep_common(st, r, &rep_kind);
     json_object_set_new(root, "found", json_boolean(r->found));
     json_object_set_new(root, "optimum", study_rep_point_json(st, &r->best, 1));
     json_t *sr = json_array();
@@ -59,7 +62,7 @@ static json_t *optimize_json(const eeh_study *st, const eeh_study_result *r, con
 static void optimize_md(study_rep *rp, FILE *md, const eeh_study *st, const eeh_study_result *r,
                         const char *const *start_results)
 {
-    study_rep_md_header(md, st, r, "Optimum", "optimize");
+    study_rep_md_header(md, st, r, "Optimum", &rep_kind);
     if (st->n_scen) study_rep_scen_md(rp, md, st, r);
     if (!r->found) fprintf(md, "No evaluation succeeded.\n\n");
     if (r->found && !r->best.feasible) fprintf(md, "**The best point found violates a constraint.**\n\n");

@@ -11,11 +11,14 @@
 #include "study/core/report.h"
 #include "study/core/scenario.h"
 
+/* what the shared report parts need of this kind (core/report.h) */
+static const study_rep_kind rep_kind = {"pareto", 0, 1};
+
 /* ---- pareto ---- */
 
 static json_t *pareto_json(const eeh_study *st, const eeh_study_result *r)
 {
-    json_t *root = study_rep_common(st, r, "pareto");
+    json_t *root = study_rep_common(st, r, &rep_kind);
     json_object_set_new(root, "objective2", json_string(st->objective2));
     json_object_set_new(root, "sense2", json_string(st->maximize2 ? "maximize" : "minimize"));
     json_object_set_new(root, "dominated_removed", json_integer(r->pareto_dominated));
@@ -76,7 +79,7 @@ eeh_status study_report_pareto(const eeh_study *st, const eeh_study_options *o, 
     }
     if (!s) s = study_rep_open(&rp, "pareto.md", &md);
     if (s) return study_rep_end(&rp, s);
-    study_rep_md_header(md, st, r, "Pareto front", "pareto");
+    study_rep_md_header(md, st, r, "Pareto front", &rep_kind);
     fprintf(md, "%s (%s) against %s (%s): %zu non-dominated points, %ld candidates removed as dominated; table: "
                 "`pareto.csv`.\n\n",
             st->objective, st->maximize ? "max" : "min", st->objective2, st->maximize2 ? "max" : "min", r->n_points,

@@ -11,11 +11,14 @@
 #include "study/core/report.h"
 #include "study/core/scenario.h"
 
+/* what the shared report parts need of this kind (core/report.h) */
+static const study_rep_kind rep_kind = {"scan", 1, 0};
+
 /* ---- scan ---- */
 
 static json_t *scan_json(const eeh_study *st, const eeh_study_result *r)
 {
-    json_t *root = study_rep_common(st, r, "scan");
+    json_t *root = study_rep_common(st, r, &rep_kind);
     json_object_set_new(root, "method", json_string(st->scan_method == EEH_SCAN_GRID ? "grid" : "lhs"));
     json_object_set_new(root, "points", json_integer((json_int_t)r->n_points));
     json_object_set_new(root, "found", json_boolean(r->found));
@@ -106,7 +109,7 @@ eeh_status study_report_scan(const eeh_study *st, const eeh_study_options *o, co
     if (!s && !(s = study_rep_open(&rp, "scan.csv", &csv))) scan_csv(csv, st, r);
     if (!s) s = study_rep_open(&rp, "scan.md", &md);
     if (s) return study_rep_end(&rp, s);
-    study_rep_md_header(md, st, r, "Scan", "scan");
+    study_rep_md_header(md, st, r, "Scan", &rep_kind);
     fprintf(md, "%s, %ld of %ld designs evaluated%s; table: `scan.csv`.\n\nBest design of the scan:\n\n",
             st->scan_method == EEH_SCAN_GRID ? "Full grid" : "Latin hypercube", study_rep_scan_done(r), r->planned,
             r->interrupted ? " (**interrupted**; continue with --resume)" : "");
