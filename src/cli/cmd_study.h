@@ -4,14 +4,10 @@
 #ifndef EEH_CMD_STUDY_H
 #define EEH_CMD_STUDY_H
 
-int eeh_cmd_optimize(int argc, char **argv);
-int eeh_cmd_scan(int argc, char **argv);
-int eeh_cmd_pareto(int argc, char **argv);
 int eeh_cmd_check(int argc, char **argv);
-int eeh_cmd_calibrate(int argc, char **argv);
 
-/* shared by the three study runners (cmd_optimize.c) */
-enum { EEH_CMD_OPTIMIZE, EEH_CMD_SCAN, EEH_CMD_PARETO, EEH_CMD_CALIBRATE };
-int eeh_cmd_study_run(int which, int argc, char **argv);
+/* `eeh KIND ...` for every study kind of src/study/study.c's table: argv[0]
+ * names the kind (cmd_optimize.c) */
+int eeh_cmd_study(int argc, char **argv);
 
 #endif

@@ -1,6 +1,6 @@
 /* mpi_backend.c (built and registered only with -DEEH_MPI=ON; run as
  * `mpirun -np 3 mpi_backend SOURCE_DIR TMP`): the MPI backend
- * (src/study/backend_mpi.h) against the serial backend of the same runner.
+ * (src/study/core/backend_mpi.h) against the serial backend of the same runner.
  *   - mixed design and scenario jobs of the analytic problem, with rank 0
  *     running jobs too and handing out only: every result the same bytes as
  *     the serial backend's (wall times aside), placed by job index, the done
@@ -23,8 +23,9 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "study/backend.h"
-#include "study/backend_mpi.h"
+#include "study/core/backend.h"
+#include "study/core/backend_mpi.h"
+#include "study/study.h"
 
 static int failures;
 #define CHECK(cond, ...)                                                                                              \
@@ -116,7 +117,9 @@ static study_runner *setup(const char *tmp, const char *name, const char *text, 
     eeh_error err = {0};
     eeh_status s = cal ? eeh_calibration_load(cal, path, &err) : eeh_study_load(st, path, &err);
     study_runner *r = NULL;
-    if (!s) s = study_runner_create(&r, cal ? NULL : st, cal ? *cal : NULL, NULL, NULL, NULL, &err);
+    /* a calibration's targets are its kind's jobs (src/study/study.c) */
+    study_kind_jobs kj = {cal ? eeh_study_kind_find("calibrate")->jobs : NULL, cal ? *cal : NULL};
+    if (!s) s = study_runner_create(&r, cal ? NULL : st, &kj, NULL, NULL, NULL, &err);
     if (s) {
         fprintf(stderr, "rank %d: %s: %s\n", rank, name, err.msg);
         MPI_Abort(MPI_COMM_WORLD, 1);

@@ -1,12 +1,12 @@
-/* test_search.c: the optimisers of the studies (src/study/search.c) on
+/* test_search.c: the optimisers of the studies (src/study/core/search.c) on
  * problems whose answers are known in closed form: the algorithm table
  * (names, kinds, the lists the messages give), the result codes' names,
  * one phase (an unconstrained and a constrained quadratic, a stop from the
  * objective), a start (global phase then polish), start points, and the
  * 1-D Brent search of the calibration's argmax / max targets. */
 #include "study_test.h"
-#include "study/internal.h"
-#include "study/search.h"
+#include "study/core/internal.h"
+#include "study/core/search.h"
 
 /* A study of n linear variables on [0, 1] (u = x), the defaults of
  * docs/study-format.md ([study] section): xtol_rel 1e-6, ftol_rel 1e-10,

@@ -1,4 +1,4 @@
-/* study/internal.h: what the study modules share (not public).
+/* study/core/internal.h: what the study modules share (not public).
  *
  * engine.c    evaluation of designs: variable transforms, cache, journal,
  *             counters, stop flag, progress line
@@ -7,7 +7,11 @@
  * optimize.c  the optimisation study (its starts in lockstep threads)
  * scan.c      grid / Latin hypercube scans
  * pareto.c    epsilon-constraint fronts
- * check.c     `eeh check`
+ * check.c     `eeh check` of optimize reports
+ * reread.c    reading a report back: the problem it came from
+ * load.c      a study's problem (file, name, built-in default) and its hash
+ * study.c     the table of study kinds (study/study.h, study/core/kind.h)
+ * output.c    the result lines of a study command
  * report.c    report files (JSON, Markdown, CSV, plots), one commit group each
  * calibrate.c `eeh calibrate`: [target NAME] sections, the fit, its report
  * overrides.c `set = KEY=VALUE, ...` lists of [target] and [scenario] sections
@@ -23,7 +27,8 @@
 
 #include "eeh/evaluate.h"
 #include "eeh/study.h"
-#include "study/search.h"
+#include "study/core/backend.h"
+#include "study/core/search.h"
 
 
 /* ---- errors of study-section entries (spec.c) ---- */
@@ -59,10 +64,10 @@ void study_engine_destroy(study_engine *e);
  * pt.feasible = every run kept contact and met the [constraint]s. Best =
  * feasible first, then the lower cost. */
 typedef struct study_cal_spec {
-    const eeh_calibration *cal;
+    study_kind_jobs jobs;                    /* the kind's own jobs (study/core/backend.h): a design's n targets */
     size_t n;                                /* targets, 1..EEH_CAL_MAX_TARGETS */
     const char *name[EEH_CAL_MAX_TARGETS];   /* their names (journal columns; kept by the caller) */
-    double (*cost)(const eeh_calibration *cal, const double *fitted); /* 1; NAN if not finite */
+    double (*cost)(const void *own, const double *fitted); /* 1, of jobs.own's fitted values; NAN if not finite */
 } study_cal_spec;
 eeh_status study_engine_create_cal(study_engine **out, const eeh_study *st, const eeh_study_options *o,
                                    const char *command, const study_cal_spec *cal, eeh_error *err);
@@ -86,7 +91,7 @@ void study_engine_cal_counts(study_engine *e, long *runs, long *infeasible);
  * targets), both malloc'ed (NULL and 0 when out of memory) */
 size_t study_engine_cal_all(study_engine *e, eeh_study_point **pts, double **tv);
 /* Evaluate the designs xs[0..n) (row-major n x n_var, variables' units,
- * already rounded) into pts[0..n), on the engine's backend (study/backend.h;
+ * already rounded) into pts[0..n), on the engine's backend (study/core/backend.h;
  * the options' backend, or a pool of [study] threads of the engine's own).
  * A design in the cache or earlier in the list is not simulated again; the
  * new ones are numbered (seq) in list order and journaled in seq order, so
@@ -187,6 +192,17 @@ typedef struct study_report_ref {
     double value;
 } study_report_ref;
 eeh_status study_report_read(const char *name, const char *buf, size_t len, study_report_ref *ref, eeh_error *err);
+/* Reading a report back (reread.c): the problem a report came from (ref:
+ * its problem member), found from any directory (relative to the report,
+ * its absolute path, as recorded; the first whose bytes have the report's
+ * hash) into found[0..n) ("" = the built-in problem); command names the
+ * study in messages. */
+eeh_status study_report_problem(const char *report, const study_report_ref *ref, const char *command, char *found,
+                                size_t n, eeh_error *err);
+/* "missing", "a string", "an object", ... of a JSON member for a message */
+const char *study_json_kind(const json_t *v);
+/* src into dst[0..n), or EEH_E_INPUT "NAME: WHAT is longer than N-1 bytes" */
+eeh_status study_report_copy(char *dst, size_t n, const char *src, const char *name, const char *what, eeh_error *err);
 
 /* Every distinct design evaluated, in seq order (caller frees). */
 eeh_study_point *study_all_points(study_engine *e, size_t *n);
@@ -217,6 +233,12 @@ double study_violation(const eeh_study *st, const eeh_study_point *pt);
 /* a better than b for the optimum: feasible first, then lower F, then less violation. */
 int study_point_better(const eeh_study *st, const eeh_study_point *a, const eeh_study_point *b);
 
+/* `eeh check` of the reports of optimize and calibrate (check.c; the
+ * check op of study/core/kind.h). */
+eeh_status study_check_optimize(const char *report_json, const char *data, size_t len, json_t *root, FILE *out,
+                                int *pass, eeh_error *err);
+eeh_status study_check_calibrate(const char *report_json, const char *data, size_t len, json_t *root, FILE *out,
+                                 int *pass, eeh_error *err);
 /* `eeh check` of a calibration report (root: the parsed calibration.json;
  * problem: its problem file, found by check.c). */
 eeh_status study_calibration_check(json_t *root, const char *report_json, const char *problem, FILE *out, int *pass,

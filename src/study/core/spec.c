@@ -10,8 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "study/internal.h"
-#include "study/scenario.h"
+#include "study/core/internal.h"
+#include "study/core/scenario.h"
 
 /* ---- error helpers ---- */
 
@@ -628,4 +628,11 @@ double study_x_to_u(const eeh_study_var *v, double x)
     else
         u = (x - v->lower) / (v->upper - v->lower);
     return u < 0 ? 0 : u > 1 ? 1 : u;
+}
+
+/* NLopt's name of a status code (eeh/study.h), next to the algorithms' names */
+const char *eeh_study_status_name(int code)
+{
+    const char *n = search_code_name(code);
+    return n ? n : "UNKNOWN";
 }

@@ -17,8 +17,8 @@
 #include <string.h>
 
 #include "eeh/irregularity.h"
-#include "study/internal.h"
-#include "study/search.h"
+#include "study/core/internal.h"
+#include "study/core/search.h"
 
 /* ---- result codes (NLopt's numbers and names) ---- */
 
