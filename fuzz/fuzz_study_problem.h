@@ -13,6 +13,7 @@
 
 #include "eeh/problem.h"
 #include "eeh/study.h"
+#include "util/util.h"
 
 static const char fuzz_problem_text[] = "[run]\nkind = analytic\n"
                                         "[variable analytic.x]\nlower = -3\nupper = 3\n"

@@ -46,7 +46,8 @@ if(EEH_SHARED)
   add_test(NAME install_deb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/deb_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(install_deb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL ON)
   add_test(NAME library_exports COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/exports.sh
-           $<TARGET_FILE:libeeh_shared> ${EEH_VERSION_SCRIPT} ${PROJECT_SOURCE_DIR}/docs/library.md)
+           $<TARGET_FILE:libeeh_shared> ${EEH_VERSION_SCRIPT} ${PROJECT_SOURCE_DIR}/docs/library.md
+           ${PROJECT_SOURCE_DIR}/src/util/util.h)
 endif()
 
 # The Python module (python/eeh, ctypes over the built libeeh.so), with

@@ -101,9 +101,6 @@ void eeh_commit_rollback(eeh_commit *g, eeh_commit_mark mark);
 typedef eeh_status (*eeh_write_fn)(FILE *fp, void *ctx, eeh_error *err);
 eeh_status eeh_write_atomic(const char *path, eeh_write_fn write, void *ctx, eeh_error *err);
 
-/* mkdir -p (mode 0777 before umask). Existing directories are fine. */
-eeh_status eeh_mkdir_p(const char *dir, eeh_error *err);
-
 #ifdef __cplusplus
 }
 #endif

@@ -17,7 +17,6 @@
 #define EEH_IRREGULARITY_H
 
 #include <stddef.h>
-#include <stdint.h>
 #include <stdio.h>
 #include "eeh/params.h"
 #include "eeh/status.h"
@@ -119,12 +118,6 @@ double eeh_irreg_psd(int kind, double n);
 double eeh_irreg_psd_integral(int kind, double n_lo, double n_hi);
 /* 1 if kind is one of the random PSD kinds. */
 int eeh_irreg_kind_is_random(int kind);
-
-/* The project's deterministic PRNG (splitmix64-seeded xoshiro256**). */
-typedef struct eeh_rng { uint64_t s[4]; } eeh_rng;
-void eeh_rng_seed(eeh_rng *r, uint64_t seed);
-uint64_t eeh_rng_next(eeh_rng *r);
-double eeh_rng_uniform(eeh_rng *r); /* in [0, 1) */
 
 /* --- `eeh irregularity`: a long sample and its estimated PSD ------------- */
 

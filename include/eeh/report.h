@@ -29,11 +29,6 @@ eeh_status eeh_trace_write_csv(FILE *fp, const eeh_trace *tr, eeh_error *err);
  * %.9g, empty = not applicable. */
 eeh_status eeh_harvesters_write_csv(FILE *fp, const eeh_summary *s, eeh_error *err);
 
-/* A Markdown table: header of ncols cells, then nrows rows of ncols cells
- * (cells row-major; NULL cell = empty). '|' in cells is escaped. */
-eeh_status eeh_md_table(FILE *fp, size_t ncols, const char *const *header, size_t nrows, const char *const *cells,
-                        eeh_error *err);
-
 /* --- labels: words and units from the registry and the summary table --- */
 
 /* A unit as a reader writes it: "N m^2" -> "N·m²", "m/s^2" -> "m/s²" (UTF-8). */

@@ -408,9 +408,6 @@ eeh_status eeh_study_check(const char *report_json, FILE *out, int *pass, eeh_er
  * over lever.EI in [1.2e4, 1.31e4] N m^2 with r_l = 10, C_l = 100 N s/m). */
 eeh_status eeh_study_load(eeh_study *st, const char *path, eeh_error *err);
 
-/* FNV-1a 64-bit hash (h = 0 starts a new hash). */
-uint64_t eeh_fnv1a64(const void *data, size_t n, uint64_t h);
-
 #ifdef __cplusplus
 }
 #endif

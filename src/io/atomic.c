@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include "eeh/io.h"
+#include "util/util.h"
 
 struct eeh_commit_item {
     char *target; /* final path, as given */

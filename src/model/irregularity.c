@@ -15,6 +15,7 @@
 
 #include "eeh/irregularity.h"
 #include "io/textline.h"
+#include "util/util.h"
 
 #define PI 3.14159265358979323846
 

@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "eeh/report.h"
+#include "util/util.h"
 
 static int cell(FILE *fp, const char *s)
 {

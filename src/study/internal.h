@@ -23,6 +23,7 @@
 
 #include "eeh/evaluate.h"
 #include "eeh/study.h"
+#include "util/util.h"
 
 
 /* ---- errors of study-section entries (spec.c) ---- */

@@ -20,6 +20,7 @@
 #include "eeh/study.h"
 #include "io/io_testutil.h"
 #include "testutil.h"
+#include "util/util.h"
 
 #define RASTRIGIN EEH_SOURCE_DIR "/problems/analytic-rastrigin.ini"
 

@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# exports.sh LIBEEH_SO VERSION_SCRIPT [DOC]: libeeh.so exports exactly the
-# functions the public headers declare (the list cmake/EehExports.cmake
-# wrote into VERSION_SCRIPT): each one is defined (no declaration without
-# a definition), and no other function is exported (internal helpers stay
-# hidden). With DOC (docs/library.md): the count it states, "(N public
-# functions", is the true one.
+# exports.sh LIBEEH_SO VERSION_SCRIPT [DOC [UTIL_H]]: libeeh.so exports
+# exactly the functions the public headers declare (the list
+# cmake/EehExports.cmake wrote into VERSION_SCRIPT): each one is defined (no
+# declaration without a definition), and no other function is exported
+# (internal helpers stay hidden). With DOC (docs/library.md): the count it
+# states, "(N public functions", is the true one. With UTIL_H
+# (src/util/util.h, the non-domain helpers): none of the functions it
+# declares is in the public list or exported.
 set -euo pipefail
-so=$1 map=$2 doc=${3:-}
+so=$1 map=$2 doc=${3:-} util=${4:-}
 declared=$(grep -o 'eeh_[A-Za-z0-9_]*' "$map" | sort -u)
 exported=$(nm -D --defined-only "$so" | awk '$2 == "T" || $2 == "W" || $2 == "D" || $2 == "B" || $2 == "R" {print $3}' | sort -u)
 missing=$(comm -23 <(echo "$declared") <(echo "$exported"))
@@ -18,4 +20,11 @@ if [ -n "$doc" ]; then
   n=$(echo "$declared" | wc -l)
   stated=$(grep -o '([0-9]* public functions' "$doc" | head -n 1 | tr -dc '0-9')
   [ "$stated" = "$n" ] || { echo "exports: $doc says ${stated:-no count of} public functions; libeeh.so exports $n" >&2; exit 1; }
+fi
+if [ -n "$util" ]; then
+  helpers=$(grep -o 'eeh_[A-Za-z0-9_]*(' "$util" | tr -d '(' | sort -u)
+  [ -n "$helpers" ] || { echo "exports: $util declares no eeh_ function" >&2; exit 1; }
+  public=$(comm -12 <(echo "$helpers") <(sort -u <(echo "$declared") <(echo "$exported")))
+  [ -z "$public" ] || { echo "exports: internal helpers of $util are public:" $public >&2; exit 1; }
+  echo "exports: $(echo "$helpers" | wc -l) helpers of $util, none exported"
 fi

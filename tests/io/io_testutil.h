@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 
 #include "eeh/io.h"
+#include "util/util.h"
 
 /* EEH_TEST_TMP/name (the directory is created). */
 static inline const char *tmp_path(const char *name)

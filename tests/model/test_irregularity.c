@@ -18,6 +18,7 @@
 #include "eeh/irregularity.h"
 #include "eeh/sim.h"
 #include "testutil.h"
+#include "util/util.h"
 
 static const int random_kinds[4] = {EEH_IRR_GERMAN_LOW, EEH_IRR_GERMAN_HIGH, EEH_IRR_CHINESE, EEH_IRR_FRA6};
 static const char *const random_names[4] = {"german_low", "german_high", "chinese", "fra6"};

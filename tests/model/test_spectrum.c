@@ -8,6 +8,7 @@
 #include "eeh/sim.h"
 #include "model/spectrum.h"
 #include "testutil.h"
+#include "util/util.h"
 
 START_TEST(fft_matches_direct_dft)
 {

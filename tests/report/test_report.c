@@ -7,6 +7,7 @@
 #include "report/json.h"
 #include "io/io_testutil.h"
 #include "testutil.h"
+#include "util/util.h"
 
 START_TEST(json_doubles_round_trip)
 {

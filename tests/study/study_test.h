@@ -15,6 +15,7 @@
 
 #include "eeh/study.h"
 #include "io/io_testutil.h"
+#include "util/util.h"
 
 /* Write text to EEH_TEST_TMP/name and return the path (static buffer per call site). */
 static inline const char *tmp_file(char *path, size_t n, const char *name, const char *text)
