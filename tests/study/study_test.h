@@ -67,6 +67,32 @@ static inline const char *load_error(const char *name, const char *text, eeh_err
     return err->msg;
 }
 
+/* A study kind of the struct-level API: eeh_study_optimize, eeh_study_scan
+ * or eeh_study_pareto. */
+typedef eeh_status (*study_kind_fn)(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r,
+                                    eeh_error *err);
+
+/* run_study: the scaffold of a study test. Runs kind on st quietly with the
+ * options *o (NULL = none; copied, then quiet = 1 and out_dir set) into the
+ * directory EEH_TEST_TMP/OUT (out NULL = no output directory: nothing is
+ * written), and fails the test, with the library's message, unless kind
+ * returns EEH_OK. dir (512 bytes, may be NULL) receives the directory's path
+ * ("" without one). *r is the caller's to free (eeh_study_result_free). */
+static inline void run_study(study_kind_fn kind, const eeh_study *st, const char *out, const eeh_study_options *o,
+                             eeh_study_result *r, char *dir)
+{
+    char here[512] = "";
+    if (out) tmp_dir(here, sizeof here, out);
+    eeh_study_options opt = {0};
+    if (o) opt = *o;
+    opt.quiet = 1;
+    opt.out_dir = out ? here : NULL;
+    eeh_error err = {0};
+    eeh_status rc = kind(st, &opt, r, &err);
+    ck_assert_msg(rc == EEH_OK, "%s: %s (%s)", out ? out : st->path, err.msg, eeh_status_name(rc));
+    if (dir) snprintf(dir, 512, "%s", here);
+}
+
 static inline json_t *load_json(const char *dir, const char *name)
 {
     char path[600];

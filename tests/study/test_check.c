@@ -49,12 +49,8 @@ START_TEST(check_fresh_and_doctored)
     eeh_study st;
     eeh_error err = {0};
     ck_assert_msg(eeh_study_load(&st, prob, &err) == EEH_OK, "%s", err.msg);
-    tmp_dir(dir, sizeof dir, "checked");
-    eeh_study_options o = {0};
-    o.quiet = 1;
-    o.out_dir = dir;
     eeh_study_result r;
-    ck_assert_int_eq(eeh_study_optimize(&st, &o, &r, &err), EEH_OK);
+    run_study(eeh_study_optimize, &st, "checked", NULL, &r, dir);
     eeh_study_result_free(&r);
     snprintf(rep, sizeof rep, "%s/report.json", dir);
 
@@ -285,14 +281,8 @@ START_TEST(check_reapplies_the_set_list)
     const char *sets[] = {"analytic.x=1.3"};
     ck_assert_msg(eeh_study_load(&st, prob, &err) == EEH_OK, "%s", err.msg);
     ck_assert_msg(eeh_study_set(&st, sets[0], &err) == EEH_OK, "%s", err.msg);
-    tmp_dir(dir, sizeof dir, "checked_set");
-    eeh_study_options o = {0};
-    o.quiet = 1;
-    o.out_dir = dir;
-    o.sets = sets;
-    o.n_sets = 1;
     eeh_study_result r;
-    ck_assert_int_eq(eeh_study_optimize(&st, &o, &r, &err), EEH_OK);
+    run_study(eeh_study_optimize, &st, "checked_set", &(eeh_study_options){.sets = sets, .n_sets = 1}, &r, dir);
     ck_assert_msg(fabs(r.best.x[0] + 0.7) < 1e-4, "y = %g", r.best.x[0]);
     eeh_study_result_free(&r);
     snprintf(rep, sizeof rep, "%s/report.json", dir);

@@ -127,17 +127,11 @@ static int kill_twenty_times(const char *command, const char *prob, const char *
     return kills;
 }
 
+/* The whole file (io_testutil.h's read_text); fails the test if it cannot be read. */
 static char *slurp(const char *path)
 {
-    FILE *f = fopen(path, "rb");
-    ck_assert_ptr_nonnull(f);
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *d = malloc((size_t)n + 1);
-    ck_assert_uint_eq(fread(d, 1, (size_t)n, f), (size_t)n);
-    d[n] = '\0';
-    fclose(f);
+    char *d = read_text(path);
+    ck_assert_msg(d != NULL, "%s", path);
     return d;
 }
 

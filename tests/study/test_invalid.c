@@ -38,12 +38,9 @@ static void scan(const char *rule, double best_x, int n_failed, int n_infeasible
 {
     eeh_study st;
     problem(&st, rule, rule ? "\n" : "");
-    eeh_study_options o = {0};
-    o.quiet = 1;
-    o.eval = lossy;
+    eeh_study_options o = {.eval = lossy};
     eeh_study_result r;
-    eeh_error err = {0};
-    ck_assert_msg(eeh_study_scan(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    run_study(eeh_study_scan, &st, NULL, &o, &r, NULL);
     ck_assert_uint_eq(r.n_all, 11);
     int failed = 0, infeasible = 0;
     for (size_t i = 0; i < r.n_all; i++) {
@@ -79,12 +76,9 @@ START_TEST(optimizer_avoids_invalid_designs)
     for (int k = 0; k < 2; k++) {
         eeh_study st;
         problem(&st, rules[k], "\nalgorithm = GN_DIRECT_L\nmaxeval = 40\nlocal = none\n");
-        eeh_study_options o = {0};
-        o.quiet = 1;
-        o.eval = lossy;
+        eeh_study_options o = {.eval = lossy};
         eeh_study_result r;
-        eeh_error err = {0};
-        ck_assert_msg(eeh_study_optimize(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+        run_study(eeh_study_optimize, &st, NULL, &o, &r, NULL);
         printf("invalid = %s: optimum x = %.6g\n", rules[k] ? rules[k] : "(default)", r.best.x[0]);
         if (k == 0) {
             ck_assert(r.best.valid && r.best.feasible);

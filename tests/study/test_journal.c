@@ -57,11 +57,7 @@ static void full_run(eeh_study *st, char *dir, size_t n, const char *name, eeh_s
     char cmd[1200];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     ck_assert_int_eq(system(cmd), 0);
-    eeh_study_options o = {0};
-    o.quiet = 1;
-    o.out_dir = dir;
-    eeh_error err = {0};
-    ck_assert_msg(eeh_study_optimize(st, &o, r, &err) == EEH_OK, "%s", err.msg);
+    run_study(eeh_study_optimize, st, name, NULL, r, NULL);
 }
 
 static size_t count_char(const char *s, size_t n, char c)

@@ -42,13 +42,8 @@ START_TEST(algorithm_finds_optimum)
     eeh_study st;
     load_text(&st, name, text);
     snprintf(name, sizeof name, "opt_%s", c->name);
-    tmp_dir(dir, sizeof dir, name);
-    eeh_study_options o = {0};
-    o.out_dir = dir;
-    o.quiet = 1;
     eeh_study_result r;
-    eeh_error err = {0};
-    ck_assert_msg(eeh_study_optimize(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    run_study(eeh_study_optimize, &st, name, NULL, &r, dir);
     ck_assert(r.found);
     ck_assert_msg(fabs(r.best.x[0] - 0.3) <= 1e-4 && fabs(r.best.x[1] + 0.7) <= 1e-4 && r.best.f <= 1e-6,
                   "%s: x = (%.9g, %.9g), f = %.3g after %ld evaluations", c->name, r.best.x[0], r.best.x[1],
@@ -101,12 +96,9 @@ START_TEST(same_seed_repeats)
                        "seed = 3\nslice_points = 0\n";
     eeh_study st;
     load_text(&st, "seed.ini", text);
-    eeh_study_options o = {0};
-    o.quiet = 1;
     eeh_study_result a, b;
-    eeh_error err = {0};
-    ck_assert_int_eq(eeh_study_optimize(&st, &o, &a, &err), EEH_OK);
-    ck_assert_int_eq(eeh_study_optimize(&st, &o, &b, &err), EEH_OK);
+    run_study(eeh_study_optimize, &st, NULL, NULL, &a, NULL);
+    run_study(eeh_study_optimize, &st, NULL, NULL, &b, NULL);
     ck_assert(a.best.x[0] == b.best.x[0] && a.best.x[1] == b.best.x[1] && a.best.f == b.best.f);
     ck_assert_int_eq(a.counts.simulated, b.counts.simulated);
     eeh_study_result_free(&a);
@@ -126,11 +118,8 @@ START_TEST(constraint_is_respected)
                        "[study]\nalgorithm = GN_DIRECT_L\nlocal = LN_SBPLX\nmaxeval = 400\nxtol_rel = 1e-8\n";
     eeh_study st;
     load_text(&st, "step.ini", text);
-    eeh_study_options o = {0};
-    o.quiet = 1;
     eeh_study_result r;
-    eeh_error err = {0};
-    ck_assert_int_eq(eeh_study_optimize(&st, &o, &r, &err), EEH_OK);
+    run_study(eeh_study_optimize, &st, NULL, NULL, &r, NULL);
     double f = 0.09 + 10 * (1 - cos(0.6 * 3.14159265358979323846));
     ck_assert_double_eq(r.best.x[0], 0.0);
     ck_assert_double_eq_tol(r.best.x[1], -0.7, 1e-4);
@@ -157,13 +146,8 @@ START_TEST(report_answers)
     eeh_study st;
     load_text(&st, "bound.ini", text);
     char dir[512];
-    tmp_dir(dir, sizeof dir, "bound");
-    eeh_study_options o = {0};
-    o.out_dir = dir;
-    o.quiet = 1;
     eeh_study_result r;
-    eeh_error err = {0};
-    ck_assert_msg(eeh_study_optimize(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    run_study(eeh_study_optimize, &st, "bound", NULL, &r, dir);
     double f = 0.0025 + 10 * (1 - cos(0.1 * M_PI));
     ck_assert_double_eq_tol(r.best.x[0], 0.35, 1e-6);
     ck_assert_double_eq_tol(r.best.f, f, 1e-6);
@@ -244,14 +228,9 @@ START_TEST(confirm_reports_the_search_optimum)
               "[study]\nalgorithm = none\nlocal = LN_BOBYQA\nlocal_maxeval = 60\nslice_points = 0\n"
               "confirm = two_way\nconfirm_maxeval = 8\nconfirm_step = 0.1\n");
     char dir[512];
-    tmp_dir(dir, sizeof dir, "confirm_bound");
-    eeh_study_options o = {0};
-    o.quiet = 1;
-    o.out_dir = dir;
-    o.eval = two_coupled;
+    eeh_study_options o = {.eval = two_coupled};
     eeh_study_result r;
-    eeh_error err = {0};
-    ck_assert_msg(eeh_study_optimize(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    run_study(eeh_study_optimize, &st, "confirm_bound", &o, &r, dir);
     ck_assert(r.confirmed);
     double xs = r.search_best.x[0];
     ck_assert_msg(fabs(xs - 0.5) < 1e-3, "search optimum %g, want 0.5", xs); /* within BOBYQA's first step of 0 */

@@ -9,34 +9,17 @@
  * multi-start study followed the threads' timing. */
 #include "study_test.h"
 
-static char *slurp(const char *dir, const char *name, size_t *n)
-{
-    char path[700];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    FILE *f = fopen(path, "rb");
-    ck_assert_msg(f != NULL, "%s missing", path);
-    fseek(f, 0, SEEK_END);
-    long len = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *p = malloc((size_t)len + 1);
-    ck_assert_int_eq(fread(p, 1, (size_t)len, f), (size_t)len);
-    p[len] = '\0';
-    fclose(f);
-    *n = (size_t)len;
-    return p;
-}
-
 /* dirs[0..3) hold the same journal `name`, of more than min_lines records */
 static void same_journal(char dirs[3][512], const char *name, int min_lines)
 {
-    size_t n0, n;
-    char *a = slurp(dirs[0], name, &n0);
+    char *a = dir_text(dirs[0], name); /* a journal is text: no NUL byte */
+    size_t n0 = strlen(a);
     int lines = 0;
     for (size_t i = 0; i < n0; i++) lines += a[i] == '\n';
     ck_assert_msg(lines > min_lines + 2, "%s: %d lines", name, lines);
     for (int t = 1; t < 3; t++) {
-        char *b = slurp(dirs[t], name, &n);
-        ck_assert_msg(n == n0 && !memcmp(a, b, n), "%s: %s differs from %s", name, dirs[t], dirs[0]);
+        char *b = dir_text(dirs[t], name);
+        ck_assert_msg(strlen(b) == n0 && !memcmp(a, b, n0), "%s: %s differs from %s", name, dirs[t], dirs[0]);
         free(b);
     }
     free(a);
@@ -57,7 +40,40 @@ static void same_counts(const eeh_study_counts *a, const eeh_study_counts *b)
     ck_assert_int_eq(a->failed, b->failed);
 }
 
+/* r[1], r[2] (2 and 4 threads) are r[0] (1 thread): the best design, or
+ * with points every point of the front or scan, and the counts. */
+static void same_results(const eeh_study_result r[3], size_t nv, int points)
+{
+    for (int t = 1; t < 3; t++) {
+        if (points) {
+            ck_assert_int_eq(r[0].n_points, r[t].n_points);
+            for (size_t i = 0; i < r[0].n_points; i++) same_point(&r[0].points[i], &r[t].points[i], nv);
+        } else {
+            same_point(&r[0].best, &r[t].best, nv);
+        }
+        same_counts(&r[0].counts, &r[t].counts);
+    }
+}
+
 static const int threads[3] = {1, 2, 4};
+
+/* The study kind of problem text (file EEH_TEST_TMP/TAG.ini) with 1, 2
+ * and 4 threads, into EEH_TEST_TMP/TAG_jN: results r[0..3), directories
+ * dirs[0..3). */
+static void run_threads(study_kind_fn kind, const char *tag, const char *text, const eeh_study_options *o,
+                        eeh_study_result r[3], char dirs[3][512])
+{
+    char ini[64];
+    snprintf(ini, sizeof ini, "%s.ini", tag);
+    for (int t = 0; t < 3; t++) {
+        eeh_study st;
+        load_text(&st, ini, text);
+        st.threads = threads[t];
+        char name[64];
+        snprintf(name, sizeof name, "%s_j%d", tag, threads[t]);
+        run_study(kind, &st, name, o, &r[t], dirs[t]);
+    }
+}
 
 START_TEST(multistart_optimize)
 {
@@ -69,25 +85,10 @@ START_TEST(multistart_optimize)
                        "seed = 3\nslice_points = 5\n";
     eeh_study_result r[3];
     char dirs[3][512];
-    for (int t = 0; t < 3; t++) {
-        eeh_study st;
-        load_text(&st, "par_ms.ini", text);
-        st.threads = threads[t];
-        char name[32];
-        snprintf(name, sizeof name, "par_ms_j%d", threads[t]);
-        tmp_dir(dirs[t], sizeof dirs[t], name);
-        eeh_study_options o = {0};
-        o.quiet = 1;
-        o.out_dir = dirs[t];
-        eeh_error err = {0};
-        ck_assert_msg(eeh_study_optimize(&st, &o, &r[t], &err) == EEH_OK, "%s", err.msg);
-    }
+    run_threads(eeh_study_optimize, "par_ms", text, NULL, r, dirs);
     same_journal(dirs, "journal-optimize.tsv", 1000);
-    for (int t = 1; t < 3; t++) {
-        same_point(&r[0].best, &r[t].best, 2);
-        same_counts(&r[0].counts, &r[t].counts);
-        ck_assert_int_eq(r[0].search_evals, r[t].search_evals);
-    }
+    same_results(r, 2, 0);
+    for (int t = 1; t < 3; t++) ck_assert_int_eq(r[0].search_evals, r[t].search_evals);
     /* the six starts found the global minimum 0 of the analytic objective, at (0.3, -0.7) */
     ck_assert_double_le(r[0].best.f, 1e-8);
     for (int t = 0; t < 3; t++) eeh_study_result_free(&r[t]);
@@ -107,24 +108,11 @@ START_TEST(robust_optimize_with_nominal)
                        "xtol_rel = 1e-10\nslice_points = 4\n";
     eeh_study_result r[3];
     char dirs[3][512];
-    for (int t = 0; t < 3; t++) {
-        eeh_study st;
-        load_text(&st, "par_robust.ini", text);
-        st.threads = threads[t];
-        char name[32];
-        snprintf(name, sizeof name, "par_robust_j%d", threads[t]);
-        tmp_dir(dirs[t], sizeof dirs[t], name);
-        eeh_study_options o = {0};
-        o.quiet = 1;
-        o.out_dir = dirs[t];
-        eeh_error err = {0};
-        ck_assert_msg(eeh_study_optimize(&st, &o, &r[t], &err) == EEH_OK, "%s", err.msg);
-    }
+    run_threads(eeh_study_optimize, "par_robust", text, NULL, r, dirs);
     same_journal(dirs, "journal-optimize.tsv", 40);
+    same_results(r, 1, 0);
     for (int t = 1; t < 3; t++) {
-        same_point(&r[0].best, &r[t].best, 1);
         same_point(&r[0].nominal, &r[t].nominal, 1);
-        same_counts(&r[0].counts, &r[t].counts);
         for (int j = 0; j < 3; j++) ck_assert(r[0].scen_best[j].analytic_q == r[t].scen_best[j].analytic_q);
     }
     /* mean of (x - s)^2 with weights 1, 2, 1 is least at the weighted mean
@@ -143,25 +131,9 @@ START_TEST(lhs_scan)
                        "[scan]\nmethod = lhs\nsamples = 700\n[study]\nseed = 5\n"; /* chunks of 256 or 512 designs */
     eeh_study_result r[3];
     char dirs[3][512];
-    for (int t = 0; t < 3; t++) {
-        eeh_study st;
-        load_text(&st, "par_scan.ini", text);
-        st.threads = threads[t];
-        char name[32];
-        snprintf(name, sizeof name, "par_scan_j%d", threads[t]);
-        tmp_dir(dirs[t], sizeof dirs[t], name);
-        eeh_study_options o = {0};
-        o.quiet = 1;
-        o.out_dir = dirs[t];
-        eeh_error err = {0};
-        ck_assert_msg(eeh_study_scan(&st, &o, &r[t], &err) == EEH_OK, "%s", err.msg);
-    }
+    run_threads(eeh_study_scan, "par_scan", text, NULL, r, dirs);
     same_journal(dirs, "journal-scan.tsv", 690);
-    for (int t = 1; t < 3; t++) {
-        ck_assert_int_eq(r[0].n_points, r[t].n_points);
-        for (size_t i = 0; i < r[0].n_points; i++) same_point(&r[0].points[i], &r[t].points[i], 2);
-        same_counts(&r[0].counts, &r[t].counts);
-    }
+    same_results(r, 2, 1);
     for (int t = 0; t < 3; t++) eeh_study_result_free(&r[t]);
 }
 END_TEST
@@ -190,26 +162,10 @@ START_TEST(pareto_front)
                        "local_step = 0.1\nstarts = 2\n";
     eeh_study_result r[3];
     char dirs[3][512];
-    for (int t = 0; t < 3; t++) {
-        eeh_study st;
-        load_text(&st, "par_pareto.ini", text);
-        st.threads = threads[t];
-        char name[32];
-        snprintf(name, sizeof name, "par_pareto_j%d", threads[t]);
-        tmp_dir(dirs[t], sizeof dirs[t], name);
-        eeh_study_options o = {0};
-        o.quiet = 1;
-        o.out_dir = dirs[t];
-        o.eval = two;
-        eeh_error err = {0};
-        ck_assert_msg(eeh_study_pareto(&st, &o, &r[t], &err) == EEH_OK, "%s", err.msg);
-    }
+    eeh_study_options o = {.eval = two};
+    run_threads(eeh_study_pareto, "par_pareto", text, &o, r, dirs);
     same_journal(dirs, "journal-pareto.tsv", 100);
-    for (int t = 1; t < 3; t++) {
-        ck_assert_int_eq(r[0].n_points, r[t].n_points);
-        for (size_t i = 0; i < r[0].n_points; i++) same_point(&r[0].points[i], &r[t].points[i], 2);
-        same_counts(&r[0].counts, &r[t].counts);
-    }
+    same_results(r, 2, 1);
     /* on the front sqrt f1 + sqrt f2 = 2 (closed form, as test_pareto.c) */
     for (size_t i = 0; i < r[0].n_points; i++)
         ck_assert_double_eq_tol(sqrt(r[0].points[i].f) + sqrt(r[0].points[i].g[0]), 2.0, 1e-3);

@@ -34,14 +34,9 @@ START_TEST(front_is_non_dominated_and_ends_match)
     eeh_study st;
     load_text(&st, "pareto.ini", text);
     char dir[512];
-    tmp_dir(dir, sizeof dir, "pareto");
-    eeh_study_options o = {0};
-    o.quiet = 1;
-    o.out_dir = dir;
-    o.eval = two;
+    eeh_study_options o = {.eval = two};
     eeh_study_result r;
-    eeh_error err = {0};
-    ck_assert_msg(eeh_study_pareto(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    run_study(eeh_study_pareto, &st, "pareto", &o, &r, dir);
     ck_assert_int_ge(r.n_points, 5);
     size_t nc = st.n_con;
     for (size_t k = 0; k < r.n_points; k++) {

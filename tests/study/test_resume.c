@@ -26,20 +26,12 @@ START_TEST(resume_replays_without_repeating)
     eeh_study st;
     load_text(&st, "resume.ini", text);
     char full[512], part[512];
-    tmp_dir(full, sizeof full, "resume_full");
-    tmp_dir(part, sizeof part, "resume_part");
-    eeh_study_options o = {0};
-    o.quiet = 1;
-    o.out_dir = full;
     eeh_study_result rf, r1, r2;
-    eeh_error err = {0};
-    ck_assert_msg(eeh_study_optimize(&st, &o, &rf, &err) == EEH_OK, "%s", err.msg);
+    run_study(eeh_study_optimize, &st, "resume_full", NULL, &rf, full);
     ck_assert(!rf.interrupted);
 
     /* interrupted after 150 new simulations: the best-so-far report is written */
-    o.out_dir = part;
-    o.stop_after = 150;
-    ck_assert_msg(eeh_study_optimize(&st, &o, &r1, &err) == EEH_OK, "%s", err.msg);
+    run_study(eeh_study_optimize, &st, "resume_part", &(eeh_study_options){.stop_after = 150}, &r1, part);
     ck_assert(r1.interrupted);
     ck_assert_int_eq(r1.counts.simulated, 150);
     json_t *j = load_json(part, "report.json");
@@ -53,9 +45,8 @@ START_TEST(resume_replays_without_repeating)
     fputs("151\tok\t0.1", f);
     fclose(f);
 
-    o.stop_after = 0;
-    o.resume = 1;
-    ck_assert_msg(eeh_study_optimize(&st, &o, &r2, &err) == EEH_OK, "%s", err.msg);
+    eeh_study_options o = {.resume = 1};
+    run_study(eeh_study_optimize, &st, "resume_part", &o, &r2, NULL);
     ck_assert(!r2.interrupted);
     ck_assert_int_eq(r2.counts.resumed, 150);
     /* no design simulated twice: journaled + new = the uninterrupted count */
@@ -70,6 +61,9 @@ START_TEST(resume_replays_without_repeating)
     eeh_study other = st;
     other.problem_hash ^= 1;
     eeh_study_result r3;
+    eeh_error err = {0};
+    o.out_dir = part;
+    o.quiet = 1;
     ck_assert_int_eq(eeh_study_optimize(&other, &o, &r3, &err), EEH_E_INPUT);
     ck_assert_ptr_nonnull(strstr(err.msg, "journal"));
     eeh_study_result_free(&rf);
@@ -103,14 +97,9 @@ START_TEST(failures_are_counted_and_survived)
               "[objective]\nminimize = analytic_f\n"
               "[study]\nalgorithm = GN_DIRECT_L\nlocal = LN_BOBYQA\nmaxeval = 600\nxtol_rel = 1e-8\n");
     char dir[512];
-    tmp_dir(dir, sizeof dir, "flaky");
-    eeh_study_options o = {0};
-    o.quiet = 1;
-    o.out_dir = dir;
-    o.eval = flaky;
+    eeh_study_options o = {.eval = flaky};
     eeh_study_result r;
-    eeh_error err = {0};
-    ck_assert_msg(eeh_study_optimize(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    run_study(eeh_study_optimize, &st, "flaky", &o, &r, dir);
     ck_assert_int_gt(r.counts.failed, 0);
     ck_assert_double_eq_tol(r.best.x[0], 0.3, 1e-4);
     ck_assert_double_eq_tol(r.best.x[1], -0.7, 1e-4);

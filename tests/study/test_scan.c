@@ -27,14 +27,9 @@ START_TEST(optimize_and_scan_agree)
     eeh_study st;
     load_text(&st, "scan1d.ini", one_d);
     char dir[512];
-    tmp_dir(dir, sizeof dir, "scan1d");
-    eeh_study_options o = {0};
-    o.out_dir = dir;
-    o.quiet = 1;
     eeh_study_result ro, rs;
-    eeh_error err = {0};
-    ck_assert_msg(eeh_study_optimize(&st, &o, &ro, &err) == EEH_OK, "%s", err.msg);
-    ck_assert_msg(eeh_study_scan(&st, &o, &rs, &err) == EEH_OK, "%s", err.msg);
+    run_study(eeh_study_optimize, &st, "scan1d", NULL, &ro, dir);
+    run_study(eeh_study_scan, &st, "scan1d", NULL, &rs, dir);
     ck_assert_int_eq(rs.n_points, 2501);
     double h = 2.5 / 2500, fpp = 2 + 40 * M_PI * M_PI;
     ck_assert_double_eq_tol(ro.best.x[0], 0.3, 1e-6);
@@ -68,11 +63,8 @@ START_TEST(lhs_fills_every_stratum)
                        "[scan]\nmethod = lhs\nsamples = 50\n";
     eeh_study st;
     load_text(&st, "lhs.ini", text);
-    eeh_study_options o = {0};
-    o.quiet = 1;
     eeh_study_result r;
-    eeh_error err = {0};
-    ck_assert_int_eq(eeh_study_scan(&st, &o, &r, &err), EEH_OK);
+    run_study(eeh_study_scan, &st, NULL, NULL, &r, NULL);
     ck_assert_int_eq(r.n_points, 50);
     int cx[50] = {0}, cy[50] = {0};
     for (size_t i = 0; i < 50; i++) {
@@ -98,13 +90,8 @@ START_TEST(grid_2d)
     eeh_study st;
     load_text(&st, "grid2.ini", text);
     char dir[512];
-    tmp_dir(dir, sizeof dir, "grid2");
-    eeh_study_options o = {0};
-    o.out_dir = dir;
-    o.quiet = 1;
     eeh_study_result r;
-    eeh_error err = {0};
-    ck_assert_int_eq(eeh_study_scan(&st, &o, &r, &err), EEH_OK);
+    run_study(eeh_study_scan, &st, "grid2", NULL, &r, dir);
     ck_assert_int_eq(r.n_points, 121);
     ck_assert_double_eq_tol(r.best.x[0], 0.3, 1e-12);
     ck_assert_double_eq_tol(r.best.x[1], -0.7, 1e-12);
@@ -159,14 +146,9 @@ START_TEST(interrupted_scan_says_how_far)
     eeh_study st;
     load_text(&st, "stop81.ini", text);
     char dir[512];
-    tmp_dir(dir, sizeof dir, "stop81");
-    eeh_study_options o = {0};
-    o.out_dir = dir;
-    o.quiet = 1;
-    o.stop_after = 74;
+    eeh_study_options o = {.stop_after = 74};
     eeh_study_result r;
-    eeh_error err = {0};
-    ck_assert_msg(eeh_study_scan(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    run_study(eeh_study_scan, &st, "stop81", &o, &r, dir);
     ck_assert(r.interrupted);
     ck_assert_int_eq(r.planned, 81);
     ck_assert_int_eq(r.status_code, -5);
@@ -196,13 +178,8 @@ START_TEST(report_files_and_reference_line)
     eeh_study st;
     load_text(&st, "scanref.ini", text);
     char dir[512];
-    tmp_dir(dir, sizeof dir, "scanref");
-    eeh_study_options o = {0};
-    o.out_dir = dir;
-    o.quiet = 1;
     eeh_study_result r;
-    eeh_error err = {0};
-    ck_assert_msg(eeh_study_scan(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    run_study(eeh_study_scan, &st, "scanref", NULL, &r, dir);
     eeh_study_result_free(&r);
     int has;
     /* journal, scan.json, scan.csv, scan.md, scan.png, scan.dat, scan.gp */
@@ -218,7 +195,8 @@ START_TEST(report_files_and_reference_line)
      * Markdown explains; the old plot files are left as they were */
     char sub[512];
     tmp_dir(sub, sizeof sub, "scanref_nognuplot");
-    o.out_dir = sub;
+    eeh_study_options o = {.quiet = 1, .out_dir = sub};
+    eeh_error err = {0};
     const char *old = getenv("PATH");
     char *saved = old ? strdup(old) : NULL;
     setenv("PATH", "/nonexistent", 1);

@@ -94,13 +94,8 @@ START_TEST(robust_optimum)
     load_text(&st, name, text);
     ck_assert_uint_eq(st.n_scen, 5);
     snprintf(name, sizeof name, "robust_%s", c->name);
-    tmp_dir(dir, sizeof dir, name);
-    eeh_study_options o = {0};
-    o.out_dir = dir;
-    o.quiet = 1;
     eeh_study_result r;
-    eeh_error err = {0};
-    ck_assert_msg(eeh_study_optimize(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    run_study(eeh_study_optimize, &st, name, NULL, &r, dir);
     /* DIRECT-L in 1-D with 300 evaluations resolves x to ~1e-5 of the range;
      * the kinks of min/max/quantile stop BOBYQA from doing better, so 1e-3
      * on x and 1e-2 on f (slope <= 10 near the optima) */
@@ -144,10 +139,7 @@ START_TEST(threads_do_not_change_numbers)
         robust_text(text, sizeof text, &cases[5], t + 1);
         eeh_study st;
         load_text(&st, t ? "thr2.ini" : "thr1.ini", text);
-        eeh_study_options o = {0};
-        o.quiet = 1;
-        eeh_error err = {0};
-        ck_assert_msg(eeh_study_optimize(&st, &o, &r[t], &err) == EEH_OK, "%s", err.msg);
+        run_study(eeh_study_optimize, &st, NULL, NULL, &r[t], NULL);
     }
     ck_assert(r[0].best.x[0] == r[1].best.x[0] && r[0].best.f == r[1].best.f);
     ck_assert_int_eq(r[0].counts.simulated, r[1].counts.simulated);
@@ -166,15 +158,9 @@ START_TEST(resume_replays_aggregates)
     eeh_study st;
     load_text(&st, "resume_scen.ini", text);
     st.nominal = 0;
-    tmp_dir(dir, sizeof dir, "resume_scen");
-    eeh_study_options o = {0};
-    o.out_dir = dir;
-    o.quiet = 1;
     eeh_study_result a, b;
-    eeh_error err = {0};
-    ck_assert_msg(eeh_study_optimize(&st, &o, &a, &err) == EEH_OK, "%s", err.msg);
-    o.resume = 1;
-    ck_assert_msg(eeh_study_optimize(&st, &o, &b, &err) == EEH_OK, "%s", err.msg);
+    run_study(eeh_study_optimize, &st, "resume_scen", NULL, &a, dir);
+    run_study(eeh_study_optimize, &st, "resume_scen", &(eeh_study_options){.resume = 1}, &b, NULL);
     ck_assert_int_eq(b.counts.simulated, 0);
     ck_assert_int_eq(b.counts.resumed, a.counts.simulated);
     ck_assert(a.best.x[0] == b.best.x[0] && a.best.f == b.best.f);
@@ -195,13 +181,8 @@ START_TEST(scan_aggregates)
     load_text(&st, "scan_scen.ini",
               "[run]\nkind = analytic\n[variable analytic.x]\nlower = 0\nupper = 10\n"
               "[objective]\nminimize = analytic_q\naggregate = max\n" SCEN "[scan]\npoints = 11\n");
-    tmp_dir(dir, sizeof dir, "scan_scen");
-    eeh_study_options o = {0};
-    o.out_dir = dir;
-    o.quiet = 1;
     eeh_study_result r;
-    eeh_error err = {0};
-    ck_assert_msg(eeh_study_scan(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    run_study(eeh_study_scan, &st, "scan_scen", NULL, &r, dir);
     for (size_t i = 0; i < r.n_points; i++) {
         double x = r.points[i].x[0];
         ck_assert_double_eq_tol(r.points[i].f, fmax(x * x, (10 - x) * (10 - x)), 1e-12);
@@ -255,12 +236,8 @@ START_TEST(companions_once_and_aggregate_equals_simulate)
     eeh_study st;
     eeh_error err = {0};
     ck_assert_msg(eeh_study_load(&st, path, &err) == EEH_OK, "%s", err.msg);
-    tmp_dir(dir, sizeof dir, "track_scen");
-    eeh_study_options o = {0};
-    o.out_dir = dir;
-    o.quiet = 1;
     eeh_study_result r;
-    ck_assert_msg(eeh_study_optimize(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
+    run_study(eeh_study_optimize, &st, "track_scen", NULL, &r, dir);
     ck_assert(r.found && r.confirmed && r.has_nominal);
     /* Companion runs: once per scenario per study, whatever the threads,
      * starts, slice, confirmation and nominal comparison: 3 no-EEH runs
