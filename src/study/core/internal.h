@@ -29,6 +29,7 @@
 #include "eeh/study.h"
 #include "study/core/backend.h"
 #include "study/core/search.h"
+#include "util/util.h"
 
 
 /* ---- errors of study-section entries (spec.c) ---- */
