@@ -41,7 +41,7 @@ int main(int argc, char **argv)
     fclose(g);
     eeh_calibration *c;
     eeh_error err = {0};
-    if (eeh_calibration_load(&c, tmp, &err)) return fprintf(stderr, "bench_calibrate: %s\n", err.msg), 1;
+    if (eeh_calibration_create(&c, tmp, &err)) return fprintf(stderr, "bench_calibrate: %s\n", err.msg), 1;
 
     /* baseline: one one-way evaluation of the default problem, rail run included */
     eeh_study st;
@@ -69,7 +69,7 @@ int main(int argc, char **argv)
         if (eeh_study_calibrate(c, &o, r, &err)) return fprintf(stderr, "bench_calibrate: %s\n", err.msg), 1;
         wall[k] = bt_now() - t0, cput[k] = bt_cpu() - c0;
         designs = r->counts.simulated, nruns = r->runs, cost = r->best.cost;
-        eeh_calibration_result_free(r);
+        eeh_calibration_result_destroy(r);
     }
     double w = bt_median(wall, runs), cp = bt_median(cput, runs);
     printf("paper calibration, one-way search (%s), %d run%s, medians:\n", src, runs, runs == 1 ? "" : "s");
@@ -78,7 +78,7 @@ int main(int argc, char **argv)
     printf("  baseline: one one-way evaluation of the default problem %.4f s; wall per design %.3f s = %.1f baselines\n",
            base, w / (double)designs, w / (double)designs / base);
     free(r);
-    eeh_calibration_free(c);
+    eeh_calibration_destroy(c);
     remove(tmp);
     return 0;
 }

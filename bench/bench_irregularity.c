@@ -62,6 +62,6 @@ int main(void)
     }
     t = bt_now() - t0;
     printf("eeh_irreg_sample_psd 20 km (80001 samples, %zu seg) %8.1f ms\n", tab.segments, 1e3 * t);
-    eeh_irreg_psd_table_free(&tab);
+    eeh_irreg_psd_table_destroy(&tab);
     return sum == 12345.0;
 }

@@ -70,11 +70,11 @@ int main(int argc, char **argv)
     for (int k = 0; k < runs; k++) {
         if (run(&one, 0, &r)) return 1;
         t1[k] = r.wall_time, n1[k] = (double)r.counts.simulated, ei1 = r.best.x[0], paf1 = r.best.f;
-        eeh_study_result_free(&r);
+        eeh_study_result_destroy(&r);
         if (run(&st, 0, &r)) return 1;
         t2[k] = r.confirm_time, n2[k] = (double)r.confirm_counts.simulated, ei2 = r.best.x[0], paf2 = r.best.f;
         paf12 = r.confirm_start.f;
-        eeh_study_result_free(&r);
+        eeh_study_result_destroy(&r);
     }
 
     eeh_study sc = one;
@@ -82,7 +82,7 @@ int main(int argc, char **argv)
     sc.scan_points = points;
     if (run(&sc, 1, &r)) return 1;
     double ref1 = scan_peak(&r);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
 
     eeh_study sc2 = sc;
     eeh_params_set(&sc2.base, "eeh.coupling", "two_way", NULL);
@@ -90,7 +90,7 @@ int main(int argc, char **argv)
     sc2.var[0].lower = 0.99 * ei2, sc2.var[0].upper = 1.01 * ei2;
     if (run(&sc2, 1, &r)) return 1;
     double ref2 = scan_peak(&r);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
 
     printf("default problem, median of %d runs\n", runs);
     printf("one-way search: %.0f evaluations, %.3f s, EI = %.7g N m^2, PAF = %.6g (one-way)\n", bt_median(n1, runs),

@@ -49,7 +49,7 @@ static int run(const eeh_study *st, eeh_companions *cc, timing *t)
     t->designs = (double)r.counts.simulated;
     t->companions = (double)r.counts.companion_runs;
     t->f = r.best.f, t->x0 = r.best.x[0], t->x1 = st->n_var > 1 ? r.best.x[1] : NAN;
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     return 0;
 }
 
@@ -75,7 +75,7 @@ static double per_design(const eeh_study *st, eeh_companions *cc, int designs)
     for (int d = 0; d < designs; d++) {
         for (size_t j = 0; j < st->n_scen; j++) {
             eeh_problem pb;
-            eeh_problem_init(&pb);
+            eeh_problem_create(&pb);
             pb.params = st->base;
             char set[EEH_STUDY_SCENARIO_SET_LEN + 8];
             /* the scenario's overrides, one by one */
@@ -93,7 +93,7 @@ static double per_design(const eeh_study *st, eeh_companions *cc, int designs)
             eeh_summary s;
             if (eeh_evaluate(ev, &p, NULL, &s, &err)) return NAN;
             n++;
-            eeh_problem_free(&pb);
+            eeh_problem_destroy(&pb);
         }
     }
     double dt = (bt_now() - t0) / n;

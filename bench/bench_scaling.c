@@ -63,7 +63,7 @@ static void child(const char *path, int threads, int fd)
             o.study = r.wall_time;
             o.simulated = r.counts.simulated;
             o.busy = r.counts.job_time / (r.wall_time * (r.counts.workers > 0 ? r.counts.workers : 1));
-            eeh_study_result_free(&r);
+            eeh_study_result_destroy(&r);
         }
     }
     if (!o.ok) fprintf(stderr, "bench_scaling: %s\n", err.msg[0] ? err.msg : "the scan found nothing");

@@ -44,12 +44,12 @@ int main(int argc, char **argv)
     if (slash) snprintf(slash, sizeof def - (size_t)(slash - def), "/ttb2d_case.ini");
     const char *path = argc > 2 ? argv[2] : def;
     eeh_problem pb;
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     eeh_error err = {0};
     if (eeh_problem_read(&pb, path, &err) != EEH_OK) return fprintf(stderr, "bench_ttb2d: %s\n", err.msg), 1;
     job full = {.p = pb.params}, sl = {.p = pb.params};
     eeh_params pb_params = pb.params; /* as written: track.rail = auto */
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
     if (eeh_params_set(&sl.p, "track.rail", "sliding", &err) != EEH_OK) return 1;
     if (eeh_params_set(&full.p, "track.rail", "full", &err) != EEH_OK) return 1;
     eeh_model *m;

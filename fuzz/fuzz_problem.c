@@ -16,7 +16,7 @@
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     eeh_problem pb;
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     eeh_params before = pb.params;
     eeh_error err = {0};
     eeh_status st = eeh_problem_parse(&pb, "fuzz/dir/f.ini", (const char *)data, size, &err);
@@ -43,6 +43,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             line[k++] = (char)data[i];
         }
     }
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
     return 0;
 }

@@ -29,18 +29,18 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     static eeh_problem pb; /* static: large; reset every run */
     static eeh_study st, saved;
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     eeh_error err = {0};
     if (eeh_problem_parse(&pb, "fuzz/dir/s.ini", (const char *)data, size, &err) != EEH_OK) {
         one_line(&err);
-        eeh_problem_free(&pb);
+        eeh_problem_destroy(&pb);
         return 0;
     }
     snprintf(pb.path, sizeof pb.path, "fuzz/dir/s.ini");
     if (eeh_study_from_problem(&st, &pb, &err) != EEH_OK) {
         one_line(&err);
         if (strncmp(err.msg, "fuzz/dir/s.ini", 14) != 0) abort();
-        eeh_problem_free(&pb);
+        eeh_problem_destroy(&pb);
         return 0;
     }
     /* an objective, or [target] sections (a calibration: its objective is the
@@ -73,6 +73,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             line[k++] = (char)data[i];
         }
     }
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
     return 0;
 }

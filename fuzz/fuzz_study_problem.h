@@ -29,14 +29,14 @@ static const eeh_study *fuzz_study(void)
     static int ready;
     if (!ready) {
         eeh_problem pb;
-        eeh_problem_init(&pb);
+        eeh_problem_create(&pb);
         eeh_error err = {0};
         if (eeh_problem_parse(&pb, "fuzz.ini", fuzz_problem_text, sizeof fuzz_problem_text - 1, &err) ||
             eeh_study_from_problem(&st, &pb, &err))
             abort();
         st.problem_hash = eeh_fnv1a64(fuzz_problem_text, sizeof fuzz_problem_text - 1, 0);
         snprintf(st.name, sizeof st.name, "fuzz"); /* as eeh_problem_read names fuzz.ini */
-        eeh_problem_free(&pb);
+        eeh_problem_destroy(&pb);
         ready = 1;
     }
     return &st;
@@ -68,7 +68,7 @@ static const eeh_calibration *fuzz_calibration(void)
         if (!f || fwrite(fuzz_cal_text, 1, sizeof fuzz_cal_text - 1, f) != sizeof fuzz_cal_text - 1) abort();
         fclose(f);
         eeh_error err = {0};
-        if (eeh_calibration_load(&c, path, &err)) abort();
+        if (eeh_calibration_create(&c, path, &err)) abort();
         remove(path);
         remove(dir);
     }

@@ -19,7 +19,7 @@
  * serves one call at a time: a call made from another thread while a study
  * or simulation runs on the case fails EEH_E_INPUT "case is busy" and
  * changes nothing (eeh_case_interrupt is the call meant for that moment;
- * eeh_case_close then stops the run and the case is freed when it
+ * eeh_case_destroy then stops the run and the case is freed when it
  * returns). */
 #ifndef EEH_API_H
 #define EEH_API_H
@@ -46,11 +46,11 @@ typedef struct eeh_case eeh_case;
  * built-in study problems/fig10b_ei_peak.ini for eeh_case_study (as
  * `eeh optimize` without a file). Errors: "FILE:LINE: ..." (EEH_E_INPUT),
  * EEH_E_IO if the file cannot be read. *out is NULL on failure. */
-eeh_status eeh_case_open(eeh_case **out, const char *problem, eeh_error *err);
+eeh_status eeh_case_create(eeh_case **out, const char *problem, eeh_error *err);
 /* Release the case. While another thread runs a study or simulation on it,
  * that run is interrupted (as eeh_case_interrupt) and frees the case when
  * it returns; c must not be used after this call either way. */
-void eeh_case_close(eeh_case *c);
+void eeh_case_destroy(eeh_case *c);
 
 /* Set a model parameter by registry key from text ("83.3", "cvode", a
  * path), exactly as `--set key=value`; the assignments apply in order, to
@@ -116,13 +116,13 @@ void eeh_case_interrupt(eeh_case *c);
  *     double paf;
  *     if (eeh_case_run(c, &r, &err) == EEH_OK && eeh_result_number(r, "paf", &paf, &err) == EEH_OK)
  *         printf("PAF %g %s, valid %d\n", paf, eeh_result_unit(r, "paf"), eeh_result_valid(r));
- *     eeh_result_free(r);
+ *     eeh_result_destroy(r);
  */
 typedef struct eeh_result eeh_result;
 /* Run the simulation as eeh_case_simulate does and keep its summary
- * figures and its recorded trace in memory (*out, eeh_result_free). */
+ * figures and its recorded trace in memory (*out, eeh_result_destroy). */
 eeh_status eeh_case_run(eeh_case *c, eeh_result **out, eeh_error *err);
-void eeh_result_free(eeh_result *r);
+void eeh_result_destroy(eeh_result *r);
 /* A summary figure by name (eeh_figures_json lists them): *value in its
  * SI unit, NAN when it does not apply to this run (null in summary.json);
  * EEH_E_INPUT (and *value NAN) for an unknown name. */
@@ -153,7 +153,7 @@ eeh_status eeh_result_json(const eeh_result *r, char **json, eeh_error *err);
 /* The file a problem name stands for (eeh_problem_find of eeh/problem.h:
  * the name as a path, ./problems/NAME[.ini], then $EEH_PROBLEM_PATH or the
  * installed share/eeh/problems), to be eeh_free'd; NULL if no such file
- * (or out of memory). eeh_case_open takes the same names. */
+ * (or out of memory). eeh_case_create takes the same names. */
 char *eeh_find_problem(const char *name);
 /* The problems found by name (`eeh problems --json`): a JSON array of
  * {"name", "path", "about"}; eeh_free it. NULL when out of memory. */

@@ -100,7 +100,7 @@ eeh_status eeh_evaluate(eeh_evaluator *ev, const eeh_params *p, eeh_trace *tr, e
 
 /* eeh_evaluate, and also the trace of the same problem without the EEH
  * (the no-EEH companion run, eeh.mount = none, same time steps) in
- * tr_noeeh (may be NULL; a copy, owned by the caller: eeh_trace_free). It is
+ * tr_noeeh (may be NULL; a copy, owned by the caller: eeh_trace_destroy). It is
  * left empty (n_samples = 0) when the evaluation has no such run: eeh.mount =
  * none (tr itself is then the run without EEH), run kinds shaker and
  * analytic. With one-way coupling it is the run that drove the lever. */

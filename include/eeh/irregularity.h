@@ -151,10 +151,10 @@ typedef struct eeh_irreg_psd_table {
  * octave (0 = 3, third octaves) between 1/lambda_max and 1/lambda_min (the
  * last band is cut at 1/lambda_min). Works for every kind; the target is NAN
  * for non-random ones. *out is zeroed first; free it with
- * eeh_irreg_psd_table_free (also after a failure). */
+ * eeh_irreg_psd_table_destroy (also after a failure). */
 eeh_status eeh_irreg_sample_psd(const eeh_params *p, double length_m, int bands_per_octave, eeh_irreg_psd_table *out,
                                 eeh_error *err);
-void eeh_irreg_psd_table_free(eeh_irreg_psd_table *t);
+void eeh_irreg_psd_table_destroy(eeh_irreg_psd_table *t);
 
 #ifdef __cplusplus
 }

@@ -53,7 +53,7 @@ typedef struct eeh_problem {
 
 /* Problem files by name (src/io/problem_find.c; docs/problem-format.md,
  * "Finding a problem by name"). eeh_problem_read, eeh_study_load and
- * eeh_calibration_load accept a name wherever they accept a path: NAME is
+ * eeh_calibration_create accept a name wherever they accept a path: NAME is
  * the file NAME if it exists, else the first of DIR/NAME, DIR/NAME.ini over
  * the directories of eeh_problem_dirs. */
 /* The directories searched, in order: "problems" (of the current
@@ -87,7 +87,7 @@ eeh_status eeh_problem_list(eeh_problem_list_fn fn, void *user, eeh_error *err);
 const char *eeh_problem_estimate_note(const eeh_problem *pb);
 
 /* Defaults of every parameter, no study sections. */
-void eeh_problem_init(eeh_problem *pb);
+void eeh_problem_create(eeh_problem *pb);
 /* Read a file on top of what pb holds; sets pb->path and pb->name.
  * Errors: "FILE:LINE: ..." (EEH_E_INPUT; EEH_E_IO if it cannot be read).
  * On failure pb is unchanged. */
@@ -101,7 +101,7 @@ eeh_status eeh_problem_parse(eeh_problem *pb, const char *source, const char *te
  * here). Errors: "--set KEY=VALUE: ...". On failure pb is unchanged. Run
  * eeh_params_check after the last one. */
 eeh_status eeh_problem_set(eeh_problem *pb, const char *assignment, eeh_error *err);
-void eeh_problem_free(eeh_problem *pb);
+void eeh_problem_destroy(eeh_problem *pb);
 
 /* Give an error raised later from these parameters (building the model,
  * running it) its source: a message "key 'K' ..." for a key set in the file

@@ -33,7 +33,7 @@ typedef struct eeh_trace {
     double *data;           /* row-major: data[i * n_channels + c] */
 } eeh_trace;
 
-void eeh_trace_free(eeh_trace *tr);
+void eeh_trace_destroy(eeh_trace *tr);
 /* A new row at the end of the trace (its n_channels values left for the
  * caller to fill), growing the storage as needed; NULL when out of memory. */
 double *eeh_trace_append(eeh_trace *tr);

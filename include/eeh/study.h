@@ -151,7 +151,7 @@ typedef struct eeh_study {
     int maximize2;
     int pareto_points;           /* 1, points on the front including its ends */
 
-    int n_targets;               /* [target NAME] sections: a calibration problem (eeh_calibration_load) */
+    int n_targets;               /* [target NAME] sections: a calibration problem (eeh_calibration_create) */
 
     double x_tol_rel, x_tol_abs; /* `eeh check`: tolerance on each variable (abs in its unit) */
     double f_tol_rel, f_tol_abs; /* `eeh check`: tolerance on the objective (abs in its unit) */
@@ -295,7 +295,7 @@ const char *eeh_study_status_name(int code);
 
 /* Frees points and all (r stays valid, empty). The runners below free them
  * themselves when they return an error (the counts are kept). */
-void eeh_study_result_free(eeh_study_result *r);
+void eeh_study_result_destroy(eeh_study_result *r);
 
 eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err);
 eeh_status eeh_study_scan(const eeh_study *st, const eeh_study_options *o, eeh_study_result *r, eeh_error *err);
@@ -322,8 +322,8 @@ typedef struct eeh_calibration eeh_calibration; /* the study plus its targets */
 
 /* Load a calibration problem (a problem file with [target NAME] sections).
  * Errors are one line "FILE:LINE: [target NAME] key = value: what is allowed". */
-eeh_status eeh_calibration_load(eeh_calibration **out, const char *path, eeh_error *err);
-void eeh_calibration_free(eeh_calibration *c);
+eeh_status eeh_calibration_create(eeh_calibration **out, const char *path, eeh_error *err);
+void eeh_calibration_destroy(eeh_calibration *c);
 const eeh_study *eeh_calibration_study(const eeh_calibration *c);
 size_t eeh_calibration_n_targets(const eeh_calibration *c);
 const char *eeh_calibration_target_name(const eeh_calibration *c, size_t i);
@@ -398,7 +398,7 @@ typedef struct eeh_calibration_result {
 
 eeh_status eeh_study_calibrate(const eeh_calibration *c, const eeh_study_options *o, eeh_calibration_result *r,
                                eeh_error *err);
-void eeh_calibration_result_free(eeh_calibration_result *r);
+void eeh_calibration_result_destroy(eeh_calibration_result *r);
 
 /* Re-run the problem an optimisation report came from and compare with the
  * [check] tolerances; prints a table to out (may be NULL). *pass = 1 only if

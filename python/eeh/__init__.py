@@ -123,7 +123,7 @@ class Case:
         if problem is not None:
             problem = find_problem(problem)  # FileNotFoundError if there is no such file
         err = _native._Error()
-        st = _lib.eeh_case_open(_c.byref(self._h), _native.encode(problem), _c.byref(err))
+        st = _lib.eeh_case_create(_c.byref(self._h), _native.encode(problem), _c.byref(err))
         _native.raise_for(st, err)
         try:
             for k, v in (set or {}).items():
@@ -140,7 +140,7 @@ class Case:
             return
         with lock:
             if self._h:
-                _lib.eeh_case_close(self._h)
+                _lib.eeh_case_destroy(self._h)
                 self._h = _c.c_void_p()
 
     def __enter__(self) -> "Case":

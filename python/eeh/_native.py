@@ -130,8 +130,8 @@ _out = _c.POINTER(_c.c_void_p)  # char ** (freed with eeh_free)
 _SIGNATURES = {
     "eeh_version": (_s, []),
     "eeh_free": (None, [_p]),
-    "eeh_case_open": (_c.c_int, [_c.POINTER(_p), _s, _err]),
-    "eeh_case_close": (None, [_p]),
+    "eeh_case_create": (_c.c_int, [_c.POINTER(_p), _s, _err]),
+    "eeh_case_destroy": (None, [_p]),
     "eeh_case_set": (_c.c_int, [_p, _s, _s, _err]),
     "eeh_case_set_number": (_c.c_int, [_p, _s, _c.c_double, _err]),
     "eeh_case_get_number": (_c.c_int, [_p, _s, _c.POINTER(_c.c_double), _err]),

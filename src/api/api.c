@@ -34,11 +34,11 @@ struct eeh_case {
     volatile sig_atomic_t stop; /* eeh_case_interrupt: the running study's stop flag */
     /* A case is used by one call at a time; a second call from another
      * thread while a study or simulation runs is refused ("case is busy"),
-     * and eeh_case_close then interrupts the run and leaves the freeing to
+     * and eeh_case_destroy then interrupts the run and leaves the freeing to
      * it (issue 20, item 13). Under mu. */
     pthread_mutex_t mu;
     int busy;    /* a call is using the case */
-    int closing; /* eeh_case_close came while busy: the running call frees the case */
+    int closing; /* eeh_case_destroy came while busy: the running call frees the case */
     eeh_watch_fn watch;          /* eeh_case_watch */
     void *watch_user;
 };
@@ -61,7 +61,7 @@ static void case_free(eeh_case *c)
     for (size_t i = 0; i < c->n_sets; i++) free(c->sets[i]);
     free(c->sets);
     free(c->set_param);
-    eeh_problem_free(&c->pb);
+    eeh_problem_destroy(&c->pb);
     free(c->path);
     pthread_mutex_destroy(&c->mu);
     free(c);
@@ -93,7 +93,7 @@ static void case_leave(const eeh_case *cc)
     if (closing) case_free(c);
 }
 
-eeh_status eeh_case_open(eeh_case **out, const char *problem, eeh_error *err)
+eeh_status eeh_case_create(eeh_case **out, const char *problem, eeh_error *err)
 {
     *out = NULL;
     eeh_case *c = calloc(1, sizeof *c);
@@ -102,17 +102,17 @@ eeh_status eeh_case_open(eeh_case **out, const char *problem, eeh_error *err)
         return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     }
     pthread_mutex_init(&c->mu, NULL);
-    eeh_problem_init(&c->pb);
+    eeh_problem_create(&c->pb);
     eeh_status st = problem ? eeh_problem_read(&c->pb, problem, err) : EEH_OK;
     if (st) {
-        eeh_case_close(c);
+        eeh_case_destroy(c);
         return st;
     }
     *out = c;
     return EEH_OK;
 }
 
-void eeh_case_close(eeh_case *c)
+void eeh_case_destroy(eeh_case *c)
 {
     if (!c) return;
     pthread_mutex_lock(&c->mu);
@@ -347,7 +347,7 @@ static eeh_status case_simulate(eeh_case *c, const char *out_dir, char **json, e
     if (st == EEH_OK && !(doc = case_summary_json(c, &s)))
         st = eeh_fail(err, EEH_E_NOMEM, "out of memory building the summary");
     if (st == EEH_OK && out_dir) st = write_run(out_dir, &tr, doc, err);
-    eeh_trace_free(&tr);
+    eeh_trace_destroy(&tr);
     if (st) {
         json_decref(doc);
         return st;
@@ -511,17 +511,17 @@ eeh_status eeh_case_run(eeh_case *c, eeh_result **out, eeh_error *err)
         case_leave(c);
     }
     if (st) {
-        eeh_result_free(r);
+        eeh_result_destroy(r);
         return st;
     }
     *out = r;
     return EEH_OK;
 }
 
-void eeh_result_free(eeh_result *r)
+void eeh_result_destroy(eeh_result *r)
 {
     if (!r) return;
-    eeh_trace_free(&r->tr);
+    eeh_trace_destroy(&r->tr);
     json_decref(r->doc);
     free(r);
 }

@@ -75,7 +75,7 @@ static eeh_status write_sample(eeh_commit *g, const char *dir, const char *ext, 
     if (!(st = join(path, sizeof path, dir, "irregularity_sample.csv", err)) &&
         !(st = eeh_commit_open(g, path, &fp, err)) && (st = eeh_trace_write_csv(fp, &tr, err)))
         eeh_commit_blame(g, fp, err);
-    eeh_trace_free(&tr);
+    eeh_trace_destroy(&tr);
     if (st || !plots) return st;
     size_t np = 0;
     while (np < t->n_samples && t->x[np] - t->x[0] <= SAMPLE_PLOT_LENGTH) np++;
@@ -131,7 +131,7 @@ static eeh_status write_psd(eeh_commit *g, const char *dir, const char *ext, con
         snprintf(name, sizeof name, "irregularity_psd.%s", ext);
         if (!(st = join(path, sizeof path, dir, name, err))) st = eeh_plot_lines(g, path, &sty, s, 2, err);
     }
-    eeh_trace_free(&tr);
+    eeh_trace_destroy(&tr);
     return st;
 }
 
@@ -222,7 +222,7 @@ int eeh_cmd_irregularity(int argc, char **argv)
     eeh_status st = eeh_cli_problem_load(&po, &pb, &err);
     eeh_cli_problem_free(&po);
     if (st) {
-        eeh_problem_free(&pb);
+        eeh_problem_destroy(&pb);
         return eeh_cli_error(&err);
     }
     /* irregularity.components = auto: the count of the problem's track (a
@@ -236,7 +236,7 @@ int eeh_cmd_irregularity(int argc, char **argv)
         if ((st = eeh_run_plan_get(&pb.params, &plan, &err)) != EEH_OK) {
             eeh_problem_locate(&pb, &err);
             int code = eeh_cli_error(&err);
-            eeh_problem_free(&pb);
+            eeh_problem_destroy(&pb);
             return code;
         }
         pa.irr_components = plan.irr_components;
@@ -281,7 +281,7 @@ int eeh_cmd_irregularity(int argc, char **argv)
             printf("wrote %s/irregularity_sample.csv%s\n", dir, plots ? " and irregularity_sample.png" : "");
         }
     }
-    eeh_irreg_psd_table_free(&t);
-    eeh_problem_free(&pb);
+    eeh_irreg_psd_table_destroy(&t);
+    eeh_problem_destroy(&pb);
     return code;
 }

@@ -118,6 +118,6 @@ int eeh_cmd_modes(int argc, char **argv)
         if (json) printf("wrote %s\n", json);
     }
     json_decref(doc);
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
     return code;
 }

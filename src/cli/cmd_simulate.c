@@ -387,7 +387,7 @@ int eeh_cmd_simulate(int argc, char **argv)
     eeh_status st = eeh_cli_problem_load(&o.po, &pb, &err);
     eeh_cli_problem_free(&o.po);
     if (st) {
-        eeh_problem_free(&pb);
+        eeh_problem_destroy(&pb);
         return eeh_cli_error(&err);
     }
     char dir[EEH_IO_PATH_MAX];
@@ -426,8 +426,8 @@ int eeh_cmd_simulate(int argc, char **argv)
     if (!st) eeh_cli_warnings(&s);
     if (!st && eeh_problem_estimate_note(&pb)) fprintf(stderr, "eeh: note: %s\n", eeh_problem_estimate_note(&pb));
     json_decref(doc);
-    eeh_trace_free(&tr);
-    eeh_trace_free(&tr0);
-    eeh_problem_free(&pb);
+    eeh_trace_destroy(&tr);
+    eeh_trace_destroy(&tr0);
+    eeh_problem_destroy(&pb);
     return code;
 }

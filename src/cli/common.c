@@ -224,7 +224,7 @@ void eeh_cli_problem_free(eeh_cli_problem *po)
 
 eeh_status eeh_cli_problem_load(const eeh_cli_problem *po, eeh_problem *pb, eeh_error *err)
 {
-    eeh_problem_init(pb);
+    eeh_problem_create(pb);
     eeh_status st;
     if (po->file && (st = eeh_problem_read(pb, po->file, err)) != EEH_OK) return st;
     for (size_t k = 0; k < po->n_sets; k++)

@@ -525,7 +525,7 @@ const char *eeh_problem_estimate_note(const eeh_problem *pb)
     return NULL;
 }
 
-void eeh_problem_init(eeh_problem *pb)
+void eeh_problem_create(eeh_problem *pb)
 {
     memset(pb, 0, sizeof *pb);
     snprintf(pb->name, sizeof pb->name, "default");
@@ -573,7 +573,7 @@ eeh_status eeh_problem_set(eeh_problem *pb, const char *assignment, eeh_error *e
     return EEH_OK;
 }
 
-void eeh_problem_free(eeh_problem *pb)
+void eeh_problem_destroy(eeh_problem *pb)
 {
     free(pb->extra);
     pb->extra = NULL;

@@ -12,7 +12,7 @@
 #define SEGMENT_LAMBDA_MAX 16.0     /* Welch segment >= 16 lambda_max: >= 16 bins in the lowest octave */
 #define MAX_SAMPLES ((size_t)1 << 24)
 
-void eeh_irreg_psd_table_free(eeh_irreg_psd_table *t)
+void eeh_irreg_psd_table_destroy(eeh_irreg_psd_table *t)
 {
     if (!t) return;
     free(t->rows);
@@ -69,7 +69,7 @@ eeh_status eeh_irreg_sample_psd(const eeh_params *p, double length_m, int bands_
     if (!out->x || !out->r || !G) {
         free(G);
         eeh_irreg_destroy(ir);
-        eeh_irreg_psd_table_free(out);
+        eeh_irreg_psd_table_destroy(out);
         return eeh_fail(err, EEH_E_NOMEM, "irregularity PSD: out of memory for %zu samples", ns);
     }
     out->n_samples = ns;
@@ -86,7 +86,7 @@ eeh_status eeh_irreg_sample_psd(const eeh_params *p, double length_m, int bands_
 
     if ((st = eeh_welch_psd(out->r, ns, dx, seg, G, &out->segments, err)) != EEH_OK) {
         free(G);
-        eeh_irreg_psd_table_free(out);
+        eeh_irreg_psd_table_destroy(out);
         return st;
     }
     out->segment_length = (double)seg * dx;
@@ -100,7 +100,7 @@ eeh_status eeh_irreg_sample_psd(const eeh_params *p, double length_m, int bands_
     out->rows = calloc(nb, sizeof *out->rows);
     if (!out->rows) {
         free(G);
-        eeh_irreg_psd_table_free(out);
+        eeh_irreg_psd_table_destroy(out);
         return eeh_fail(err, EEH_E_NOMEM, "irregularity PSD: out of memory");
     }
     out->n_rows = nb;

@@ -67,7 +67,7 @@ int eeh_recorder_init(eeh_recorder *rec, const eeh_model *m, eeh_trace *tr)
     memset(rec, 0, sizeof *rec);
     rec->m = m;
     rec->tr = tr;
-    eeh_trace_free(tr);
+    eeh_trace_destroy(tr);
     rec->c_t = add(tr, "t", "s");
     rec->c_x = add(tr, "x_front", "m");
     rec->c_z = add(tr, "z_rail", "m");
@@ -346,7 +346,7 @@ void eeh_recorder_metrics(const eeh_recorder *rec, eeh_summary *s)
     ref_spectrum(rec, s);
 }
 
-void eeh_trace_free(eeh_trace *tr)
+void eeh_trace_destroy(eeh_trace *tr)
 {
     if (!tr) return;
     free(tr->data);

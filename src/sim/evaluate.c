@@ -95,7 +95,7 @@ eeh_status eeh_companions_create(eeh_companions **out, size_t max_runs, eeh_erro
 
 static void entry_free(comp_entry *en)
 {
-    eeh_trace_free(&en->tr);
+    eeh_trace_destroy(&en->tr);
     free(en);
 }
 
@@ -424,13 +424,13 @@ static eeh_status insert_done(eeh_companions *c, const eeh_params *p, int kind, 
     pthread_mutex_lock(&c->mu);
     if (lookup(c, p, mount, key, kind == EEH_COMPANION_DRIVE, 1)) {
         pthread_mutex_unlock(&c->mu);
-        if (tr) eeh_trace_free(tr);
+        if (tr) eeh_trace_destroy(tr);
         return EEH_OK;
     }
     comp_entry *en = entry_add(c, p, mount, key);
     if (!en) {
         pthread_mutex_unlock(&c->mu);
-        if (tr) eeh_trace_free(tr);
+        if (tr) eeh_trace_destroy(tr);
         return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     }
     en->done = 1;
@@ -713,7 +713,7 @@ out:
 /* dst = a copy of src (names and units are static strings, shared) */
 static eeh_status trace_copy(eeh_trace *dst, const eeh_trace *src, eeh_error *err)
 {
-    eeh_trace_free(dst);
+    eeh_trace_destroy(dst);
     if (src->n_samples == 0) return EEH_OK;
     size_t n = src->n_samples * src->n_channels;
     double *d = malloc(n * sizeof *d);
@@ -753,7 +753,7 @@ eeh_status eeh_evaluate_traces(eeh_evaluator *ev, const eeh_params *p, eeh_trace
                                eeh_summary *s, eeh_error *err)
 {
     if (!tr_noeeh) return evaluate(ev, p, tr, s, NULL, err);
-    eeh_trace_free(tr_noeeh);
+    eeh_trace_destroy(tr_noeeh);
     comp_entry *ne = NULL;
     eeh_status st = evaluate(ev, p, tr, s, &ne, err);
     if (st == EEH_OK && ne) st = trace_copy(tr_noeeh, &ne->tr, err);

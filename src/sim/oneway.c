@@ -277,7 +277,7 @@ eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, int k_eeh,
     eeh_harv_acc_init(&o.acc, t_win0, t_win1);
     eeh_harv_acc_device(&o.acc, &m->p);
     if (tr) {
-        eeh_trace_free(tr);
+        eeh_trace_destroy(tr);
         tr->n_channels = 0;
         for (int c = 0; c < OW_NCH_MAX; c++) {
             int on = c < OW_NCH || (c == OW_NCH ? o.acc.fatigue : o.acc.bridge);

@@ -67,7 +67,7 @@ eeh_status eeh_run_progress(const eeh_params *p, eeh_trace *tr_out, eeh_summary 
     free(v0);
     free(P0);
     eeh_model_destroy(m);
-    if (!tr_out) eeh_trace_free(&local);
+    if (!tr_out) eeh_trace_destroy(&local);
     s->wall_time = now() - t0;
     return st;
 }

@@ -67,7 +67,7 @@ eeh_status eeh_shaker_run(const eeh_params *p, eeh_trace *tr, eeh_summary *out, 
     size_t nsteps = (size_t)nsd;
     h = t_end / (double)nsteps;
     if (tr) {
-        eeh_trace_free(tr);
+        eeh_trace_destroy(tr);
         tr->n_channels = 8;
         for (int c = 0; c < 8; c++) {
             tr->names[c] = sh_names[c];

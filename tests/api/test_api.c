@@ -44,7 +44,7 @@ START_TEST(set_get_and_simulate)
 {
     eeh_error err = {0};
     eeh_case *c = NULL;
-    ck_assert_int_eq(eeh_case_open(&c, NULL, &err), EEH_OK);
+    ck_assert_int_eq(eeh_case_create(&c, NULL, &err), EEH_OK);
     ck_assert_int_eq(eeh_case_set(c, "run.kind", "analytic", &err), EEH_OK);
     ck_assert_int_eq(eeh_case_set_number(c, "analytic.x", -1.25, &err), EEH_OK);
     ck_assert_int_eq(eeh_case_set(c, "analytic.y", "2.5", &err), EEH_OK);
@@ -85,8 +85,8 @@ START_TEST(set_get_and_simulate)
     ck_assert_str_eq(json_string_value(json_object_get(doc, "tool")), "eeh");
     ck_assert_str_eq(json_string_value(json_object_get(doc, "version")), eeh_version());
     json_decref(doc);
-    eeh_case_close(c);
-    eeh_case_close(NULL);
+    eeh_case_destroy(c);
+    eeh_case_destroy(NULL);
 }
 END_TEST
 
@@ -96,7 +96,7 @@ START_TEST(simulate_writes_trace_and_summary)
     remove_tree(dir);
     eeh_error err = {0};
     eeh_case *c = NULL;
-    ck_assert_int_eq(eeh_case_open(&c, EEH_SOURCE_DIR "/tests/problems/tiny.ini", &err), EEH_OK);
+    ck_assert_int_eq(eeh_case_create(&c, EEH_SOURCE_DIR "/tests/problems/tiny.ini", &err), EEH_OK);
     char *text = NULL;
     ck_assert_int_eq(eeh_case_simulate(c, dir, &text, &err), EEH_OK);
     json_t *doc = parse(text);
@@ -123,7 +123,7 @@ START_TEST(simulate_writes_trace_and_summary)
     ck_assert_ptr_nonnull(strstr(err.msg, "such.csv"));
     struct stat sb;
     ck_assert_msg(stat(dir, &sb) != 0, "a failed run left %s", dir);
-    eeh_case_close(c);
+    eeh_case_destroy(c);
 }
 END_TEST
 
@@ -150,7 +150,7 @@ START_TEST(study_with_and_without_a_directory)
     setenv("TMPDIR", tmp, 1);
     eeh_error err = {0};
     eeh_case *c = NULL;
-    ck_assert_int_eq(eeh_case_open(&c, RASTRIGIN, &err), EEH_OK);
+    ck_assert_int_eq(eeh_case_create(&c, RASTRIGIN, &err), EEH_OK);
     char *text = NULL;
     ck_assert_int_eq(eeh_case_study(c, "optimize", NULL, 0, &text, &err), EEH_OK);
     ck_assert_uint_eq(entries(tmp), 0); /* the temporary directory is gone */
@@ -210,7 +210,7 @@ START_TEST(study_with_and_without_a_directory)
     json_decref(r3);
     json_decref(r4);
     json_decref(sc);
-    eeh_case_close(c);
+    eeh_case_destroy(c);
     unsetenv("TMPDIR");
 }
 END_TEST
@@ -238,7 +238,7 @@ START_TEST(interrupt_from_another_thread)
                         "[scan]\npoints = 400\n[study]\nthreads = 1\n");
     eeh_error err = {0};
     eeh_case *c = NULL;
-    ck_assert_int_eq(eeh_case_open(&c, problem, &err), EEH_OK);
+    ck_assert_int_eq(eeh_case_create(&c, problem, &err), EEH_OK);
     pthread_t th;
     ck_assert_int_eq(pthread_create(&th, NULL, interrupt_later, c), 0);
     char *text = NULL;
@@ -250,8 +250,8 @@ START_TEST(interrupt_from_another_thread)
     ck_assert_msg(n > 0 && n < 400, "%lld simulated", (long long)n);
     json_decref(r);
     /* the request was cleared: the next study is not stopped (a quick one) */
-    eeh_case_close(c);
-    ck_assert_int_eq(eeh_case_open(&c, RASTRIGIN, &err), EEH_OK);
+    eeh_case_destroy(c);
+    ck_assert_int_eq(eeh_case_create(&c, RASTRIGIN, &err), EEH_OK);
     /* made before a study begins: that study stops at once, with no report
      * (EEH_E_INTERRUPTED) or, if the engine evaluated a design first, with
      * an interrupted one */
@@ -271,7 +271,7 @@ START_TEST(interrupt_from_another_thread)
     r = parse(text);
     ck_assert(json_is_false(json_object_get(r, "interrupted")));
     json_decref(r);
-    eeh_case_close(c);
+    eeh_case_destroy(c);
 }
 END_TEST
 
@@ -285,7 +285,7 @@ START_TEST(results_as_values)
     remove_tree(dir);
     eeh_error err = {0};
     eeh_case *c = NULL;
-    ck_assert_int_eq(eeh_case_open(&c, EEH_SOURCE_DIR "/tests/problems/tiny.ini", &err), EEH_OK);
+    ck_assert_int_eq(eeh_case_create(&c, EEH_SOURCE_DIR "/tests/problems/tiny.ini", &err), EEH_OK);
     eeh_result *r = NULL;
     ck_assert_msg(eeh_case_run(c, &r, &err) == EEH_OK, "%s", err.msg);
     char *text = NULL;
@@ -349,14 +349,14 @@ START_TEST(results_as_values)
     free(f);
     free(csv);
     json_decref(doc);
-    eeh_result_free(r);
+    eeh_result_destroy(r);
     /* library terms, not the command line's: no "--set", no `eeh keys` */
     ck_assert_int_eq(eeh_case_set(c, "lever.EIx", "1", &err), EEH_E_INPUT);
     ck_assert_msg(!strncmp(err.msg, "lever.EIx=1: ", 13) && strstr(err.msg, "eeh_keys_json") && !strstr(err.msg, "--set") &&
                       !strstr(err.msg, "eeh keys"), "%s", err.msg);
     ck_assert_int_eq(eeh_case_get_number(c, "lever.EIx", &v, &err), EEH_E_INPUT);
     ck_assert_msg(strstr(err.msg, "eeh_keys_json") && !strstr(err.msg, "eeh keys"), "%s", err.msg);
-    eeh_case_close(c);
+    eeh_case_destroy(c);
     remove_tree(dir);
 }
 END_TEST
@@ -387,7 +387,7 @@ START_TEST(watch_a_study)
 {
     eeh_error err = {0};
     eeh_case *c = NULL;
-    ck_assert_int_eq(eeh_case_open(&c, RASTRIGIN, &err), EEH_OK);
+    ck_assert_int_eq(eeh_case_create(&c, RASTRIGIN, &err), EEH_OK);
     watch_log w = {0, 0, 0, NAN, 1, 1};
     eeh_case_watch(c, watcher, &w);
     char *text = NULL;
@@ -413,7 +413,7 @@ START_TEST(watch_a_study)
     ck_assert_int_lt(w2.last, total);
     json_decref(r);
     eeh_case_watch(c, NULL, NULL);
-    eeh_case_close(c);
+    eeh_case_destroy(c);
 }
 END_TEST
 
@@ -438,23 +438,23 @@ START_TEST(calibrate_by_the_api)
     eeh_error err = {0};
     eeh_case *c = NULL;
     char *text = NULL;
-    ck_assert_int_eq(eeh_case_open(&c, path, &err), EEH_OK);
+    ck_assert_int_eq(eeh_case_create(&c, path, &err), EEH_OK);
     ck_assert_msg(eeh_case_study(c, "calibrate", NULL, 0, &text, &err) == EEH_OK, "%s", err.msg);
     json_t *r = parse(text);
     ck_assert_str_eq(json_string_value(json_object_get(r, "command")), "calibrate");
     double x = json_number_value(json_object_get(json_object_get(r, "parameters"), "analytic.x"));
     ck_assert_msg(fabs(x - 0.5) < 1e-6, "x = %.17g", x);
     json_decref(r);
-    eeh_case_close(c);
+    eeh_case_destroy(c);
     const char *kinds[] = {"scan", "pareto", "calibrate"};
-    ck_assert_int_eq(eeh_case_open(&c, NULL, &err), EEH_OK);
+    ck_assert_int_eq(eeh_case_create(&c, NULL, &err), EEH_OK);
     for (int k = 0; k < 3; k++) {
         text = NULL;
         ck_assert_int_eq(eeh_case_study(c, kinds[k], NULL, 0, &text, &err), EEH_E_INPUT);
         ck_assert_msg(strstr(err.msg, "needs a problem file") != NULL, "%s", err.msg);
         ck_assert_ptr_null(text);
     }
-    eeh_case_close(c);
+    eeh_case_destroy(c);
     remove_tree(dir);
 }
 END_TEST
@@ -463,9 +463,9 @@ START_TEST(open_failures)
 {
     eeh_error err = {0};
     eeh_case *c = (eeh_case *)&err; /* must be reset to NULL */
-    ck_assert_int_eq(eeh_case_open(&c, EEH_SOURCE_DIR "/no/such.ini", &err), EEH_E_IO);
+    ck_assert_int_eq(eeh_case_create(&c, EEH_SOURCE_DIR "/no/such.ini", &err), EEH_E_IO);
     ck_assert_ptr_null(c);
-    ck_assert_int_eq(eeh_case_open(&c, EEH_SOURCE_DIR "/tests/problems/bad_key.ini", &err), EEH_E_INPUT);
+    ck_assert_int_eq(eeh_case_create(&c, EEH_SOURCE_DIR "/tests/problems/bad_key.ini", &err), EEH_E_INPUT);
     ck_assert_ptr_null(c);
     ck_assert_ptr_nonnull(strstr(err.msg, "bad_key.ini:"));
 }
@@ -501,7 +501,7 @@ START_TEST(study_report_keeps_the_sets)
     remove_tree(out);
     eeh_error err = {0};
     eeh_case *c = NULL;
-    ck_assert_int_eq(eeh_case_open(&c, RASTRIGIN, &err), EEH_OK);
+    ck_assert_int_eq(eeh_case_create(&c, RASTRIGIN, &err), EEH_OK);
     for (int i = 0; i < 1000; i++) ck_assert_int_eq(eeh_case_set_number(c, "vehicle.speed", 20 + i * 0.01, &err), EEH_OK);
     ck_assert_int_eq(eeh_case_set(c, "harvester.Cl", "50", &err), EEH_OK);
     ck_assert_int_eq(eeh_case_set(c, "vehicle.speed_kmh", "144", &err), EEH_OK); /* an alias: replaces vehicle.speed */
@@ -529,13 +529,13 @@ START_TEST(study_report_keeps_the_sets)
     eeh_status st = eeh_case_study(c, "optimize", out, 0, &text, &err);
     ck_assert_msg(st == EEH_E_INTERRUPTED, "status %d: %s", st, st ? err.msg : "the earlier report returned");
     ck_assert_ptr_null(text);
-    eeh_case_close(c);
+    eeh_case_destroy(c);
 }
 END_TEST
 
 /* Issue 20, item 13: a case used from two threads. While a study runs on
  * it (a slow scan of track runs), eeh_case_set from another thread is
- * refused "case is busy" and changes nothing, and eeh_case_close stops the
+ * refused "case is busy" and changes nothing, and eeh_case_destroy stops the
  * study and leaves the freeing to it (before: heap-use-after-free under
  * ASan in engine.c / api.c, corrupted heap in Release). Run under ASan by
  * CI's sanitizer job. */
@@ -566,7 +566,7 @@ START_TEST(close_and_set_during_a_study)
     for (int closing = 0; closing < 2; closing++) {
         busy_run b = {0};
         eeh_error err = {0};
-        ck_assert_int_eq(eeh_case_open(&b.c, problem, &err), EEH_OK);
+        ck_assert_int_eq(eeh_case_create(&b.c, problem, &err), EEH_OK);
         pthread_t th;
         ck_assert_int_eq(pthread_create(&th, NULL, study_thread, &b), 0);
         struct timespec ts = {0, 300000000};
@@ -576,7 +576,7 @@ START_TEST(close_and_set_during_a_study)
         ck_assert_msg(strstr(err.msg, "case is busy"), "%s", err.msg);
         double v = 0;
         ck_assert_int_eq(eeh_case_get_number(b.c, "vehicle.speed", &v, &err), EEH_E_INPUT);
-        if (closing) eeh_case_close(b.c); /* stops the study; the study thread frees the case */
+        if (closing) eeh_case_destroy(b.c); /* stops the study; the study thread frees the case */
         else eeh_case_interrupt(b.c);
         pthread_join(th, NULL);
         ck_assert_msg(b.st == EEH_OK, "%s", b.err.msg);
@@ -587,7 +587,7 @@ START_TEST(close_and_set_during_a_study)
             ck_assert_int_eq(eeh_case_get_number(b.c, "vehicle.speed", &v, &err), EEH_OK);
             ck_assert_double_ne(v, 30);
             ck_assert_int_eq(eeh_case_set(b.c, "vehicle.speed", "30", &err), EEH_OK);
-            eeh_case_close(b.c);
+            eeh_case_destroy(b.c);
         }
     }
 }

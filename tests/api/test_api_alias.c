@@ -13,7 +13,7 @@ START_TEST(alias_text_is_its_number)
 {
     eeh_case *c = NULL;
     eeh_error err = {0};
-    ck_assert_msg(eeh_case_open(&c, NULL, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_msg(eeh_case_create(&c, NULL, &err) == EEH_OK, "%s", err.msg);
     double v = 0, ms = 0;
     char *text = NULL;
     ck_assert(eeh_case_get_number(c, "vehicle.speed_kmh", &v, &err) == EEH_OK);
@@ -36,7 +36,7 @@ START_TEST(alias_text_is_its_number)
     ck_assert(eeh_case_get(c, "vehicle.speed_kmh", &text, &err) == EEH_OK);
     ck_assert_str_eq(text, "252");
     eeh_free(text);
-    eeh_case_close(c);
+    eeh_case_destroy(c);
 }
 END_TEST
 

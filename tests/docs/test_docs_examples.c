@@ -126,12 +126,12 @@ static void check_block(const char *md, int line, const char *text, size_t len)
     n_ini++;
 
     eeh_problem pb;
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     eeh_error err = {0};
     ck_assert_msg(eeh_problem_parse(&pb, source, text, len, &err) == EEH_OK, "%s: ```ini block: %s", source, err.msg);
     ck_assert_msg(eeh_params_check(&pb.params, &err) == EEH_OK, "%s: ```ini block: %s", source, err.msg);
     size_t extra = pb.n_extra;
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
     int calibration = 0; /* a [target NAME] section inside this block (text is not NUL-terminated) */
     for (size_t k = 0; k + 8 <= len && !calibration; k++) calibration = !memcmp(text + k, "[target ", 8);
     if (extra && calibration) {

@@ -24,9 +24,9 @@ START_TEST(paper_set_is_applied_then_overridden)
     const char *text = eeh_parameter_set_text("paper", &len);
     ck_assert_ptr_nonnull(text);
     eeh_problem ref, pb, plain;
-    eeh_problem_init(&ref);
-    eeh_problem_init(&pb);
-    eeh_problem_init(&plain);
+    eeh_problem_create(&ref);
+    eeh_problem_create(&pb);
+    eeh_problem_create(&plain);
     eeh_error err = {0};
     ck_assert_msg(eeh_problem_parse(&ref, "(set)", text, len, &err) == EEH_OK, "%s", err.msg);
     ck_assert_int_eq((int)ref.n_extra, 0); /* model sections only */
@@ -52,21 +52,21 @@ START_TEST(paper_set_is_applied_then_overridden)
     double m;
     eeh_params_get_number(&plain.params, "lever.mass", &m, NULL);
     ck_assert(m == 5);
-    eeh_problem_free(&ref);
-    eeh_problem_free(&pb);
-    eeh_problem_free(&plain);
+    eeh_problem_destroy(&ref);
+    eeh_problem_destroy(&pb);
+    eeh_problem_destroy(&plain);
 }
 END_TEST
 
 static void fails(const char *text, const char *want1, const char *want2)
 {
     eeh_problem pb;
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     eeh_error err = {0};
     ck_assert_int_eq(parse(&pb, text, &err), EEH_E_INPUT);
     ck_assert_msg(strstr(err.msg, want1) && strstr(err.msg, want2), "message: %s", err.msg);
     ck_assert_ptr_null(strchr(err.msg, '\n'));
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
 }
 
 START_TEST(misuse_is_refused)

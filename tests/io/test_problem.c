@@ -21,20 +21,20 @@ static eeh_status parse(eeh_problem *pb, const char *text, eeh_error *err)
 #define FAILS(text, prefix, needle)                                                                   \
     do {                                                                                              \
         eeh_problem pb_;                                                                              \
-        eeh_problem_init(&pb_);                                                                       \
+        eeh_problem_create(&pb_);                                                                       \
         eeh_error e_ = {0};                                                                           \
         ck_assert_int_eq(parse(&pb_, text, &e_), EEH_E_INPUT);                                        \
         ck_assert_msg(strncmp(e_.msg, prefix, strlen(prefix)) == 0, "message '%s' lacks prefix '%s'", \
                       e_.msg, prefix);                                                                \
         ck_assert_msg(strstr(e_.msg, needle), "message '%s' lacks '%s'", e_.msg, needle);             \
         ck_assert_ptr_null(strchr(e_.msg, '\n'));                                                     \
-        eeh_problem_free(&pb_);                                                                       \
+        eeh_problem_destroy(&pb_);                                                                       \
     } while (0)
 
 START_TEST(good_file)
 {
     eeh_problem pb;
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     ck_assert_str_eq(pb.name, "default");
     eeh_error err = {0};
     ck_assert_msg(eeh_problem_read(&pb, PROBLEMS "good.ini", &err) == EEH_OK, "%s", err.msg);
@@ -58,14 +58,14 @@ START_TEST(good_file)
     ck_assert_int_eq(pb.extra[1].line, 15);
     ck_assert_str_eq(pb.extra[2].value, "1e4");
     ck_assert_int_eq(pb.extra[2].line, 16);
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
 }
 END_TEST
 
 START_TEST(unknown_key_names_file_line)
 {
     eeh_problem pb;
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     eeh_error err = {0};
     ck_assert_int_eq(eeh_problem_read(&pb, PROBLEMS "bad_key.ini", &err), EEH_E_INPUT);
     ck_assert_msg(strstr(err.msg, "bad_key.ini:4: "), "%s", err.msg);
@@ -76,7 +76,7 @@ START_TEST(unknown_key_names_file_line)
     eeh_params_default(&def);
     ck_assert_double_eq(pb.params.speed, def.speed);
     ck_assert_str_eq(pb.name, "default");
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
 }
 END_TEST
 
@@ -100,12 +100,12 @@ START_TEST(bad_inputs)
     /* embedded NUL byte (would otherwise hide the rest of the line) */
     {
         eeh_problem pb;
-        eeh_problem_init(&pb);
+        eeh_problem_create(&pb);
         eeh_error err = {0};
         const char text[] = "[vehicle]\nspeed = 8\0" "0\n";
         ck_assert_int_eq(eeh_problem_parse(&pb, "t.ini", text, sizeof text - 1, &err), EEH_E_INPUT);
         ck_assert_msg(strstr(err.msg, "t.ini:2: ") && strstr(err.msg, "NUL"), "%s", err.msg);
-        eeh_problem_free(&pb);
+        eeh_problem_destroy(&pb);
     }
 }
 END_TEST
@@ -122,11 +122,11 @@ START_TEST(long_lines)
     /* ... but a long comment is fine: comments are removed first */
     snprintf(text, sizeof text, "[vehicle]\nspeed = 50 ; %s\n; %s\n", pad, pad);
     eeh_problem pb;
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     eeh_error err = {0};
     ck_assert_msg(parse(&pb, text, &err) == EEH_OK, "%s", err.msg);
     ck_assert_double_eq(pb.params.speed, 50.0);
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
     /* section names beyond libinih's 50-byte section buffer */
     memset(pad, 'x', 60);
     pad[60] = '\0';
@@ -140,7 +140,7 @@ START_TEST(indentation_is_not_continuation)
     /* libinih would read an indented line as the continuation of the
      * previous value; here indentation is cosmetic. */
     eeh_problem pb;
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     eeh_error err = {0};
     ck_assert_msg(parse(&pb, "[vehicle]\n  speed = 40\n    car_mass = 20000\r\n\t[ study ]\n\tx = 1\n", &err) == EEH_OK,
                   "%s", err.msg);
@@ -149,31 +149,31 @@ START_TEST(indentation_is_not_continuation)
     ck_assert_uint_eq(pb.n_extra, 1);
     ck_assert_str_eq(pb.extra[0].section, "study");
     ck_assert_int_eq(pb.extra[0].line, 5);
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
 }
 END_TEST
 
 START_TEST(relative_paths_follow_the_file)
 {
     eeh_problem pb;
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     eeh_error err = {0};
     const char *text = "[irregularity]\nkind = csv\nfile = profile.csv\n";
     ck_assert_msg(eeh_problem_parse(&pb, "some/dir/p.ini", text, strlen(text), &err) == EEH_OK, "%s", err.msg);
     ck_assert_str_eq(pb.params.irr_file, "some/dir/profile.csv");
-    eeh_problem_free(&pb);
-    eeh_problem_init(&pb);
+    eeh_problem_destroy(&pb);
+    eeh_problem_create(&pb);
     text = "[irregularity]\nkind = csv\nfile = /abs/profile.csv\n";
     ck_assert_int_eq(eeh_problem_parse(&pb, "some/dir/p.ini", text, strlen(text), &err), EEH_OK);
     ck_assert_str_eq(pb.params.irr_file, "/abs/profile.csv");
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
 }
 END_TEST
 
 START_TEST(set_overrides)
 {
     eeh_problem pb;
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     eeh_error err = {0};
     ck_assert_int_eq(eeh_problem_set(&pb, "vehicle.speed=70", &err), EEH_OK);
     ck_assert_double_eq(pb.params.speed, 70.0);
@@ -191,7 +191,7 @@ START_TEST(set_overrides)
     ck_assert_int_eq(eeh_problem_set(&pb, "=3", &err), EEH_E_INPUT);
     ck_assert_int_eq(eeh_problem_set(&pb, "study.algorithm=LN_SBPLX", &err), EEH_E_INPUT);
     ck_assert_msg(strstr(err.msg, "--set study.algorithm=LN_SBPLX: "), "%s", err.msg);
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
 }
 END_TEST
 
@@ -207,23 +207,23 @@ START_TEST(no_key_dropped)
     FAILS("[vehicle]\n[solver] dt = 1e-4\n", "t.ini:2: ", "'dt = 1e-4'");
     eeh_problem pb;
     eeh_error err = {0};
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     ck_assert_msg(parse(&pb, "[vehicle] ; comment\nspeed = 10\n[solver];x\ndt = 1e-4\n", &err) == EEH_OK, "%s",
                   err.msg);
     ck_assert_double_eq(pb.params.speed, 10.0);
     ck_assert_double_eq(pb.params.dt, 1e-4);
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
     /* CR-only and CRLF line ends are line ends (lines counted the same) */
     const char *ends[] = {"\r", "\r\n", "\n"};
     for (int k = 0; k < 3; k++) {
         char text[256];
         snprintf(text, sizeof text, "[vehicle]%sspeed = 12.5%s%s[solver]%sdt = 2e-4%s", ends[k], ends[k], ends[k],
                  ends[k], ends[k]);
-        eeh_problem_init(&pb);
+        eeh_problem_create(&pb);
         ck_assert_msg(parse(&pb, text, &err) == EEH_OK, "ends %d: %s", k, err.msg);
         ck_assert_double_eq(pb.params.speed, 12.5);
         ck_assert_double_eq(pb.params.dt, 2e-4);
-        eeh_problem_free(&pb);
+        eeh_problem_destroy(&pb);
         snprintf(text, sizeof text, "[vehicle]%sspeed = 12.5%s%s[solver]%sdt = x%s", ends[k], ends[k], ends[k], ends[k],
                  ends[k]);
         FAILS(text, "t.ini:5: ", "solver.dt");
@@ -236,7 +236,7 @@ END_TEST
 START_TEST(later_errors_located)
 {
     eeh_problem pb;
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     eeh_error err = {0};
     const char *text = "[vehicle]\n\nspeed = 0\n[irregularity]\nkind = harmonic\n";
     ck_assert_msg(eeh_problem_parse(&pb, "d/p.ini", text, strlen(text), &err) == EEH_OK, "%s", err.msg);
@@ -260,7 +260,7 @@ START_TEST(later_errors_located)
     eeh_fail(&err, EEH_E_INPUT, "x.csv:3: key 'irregularity.file': bad row");
     eeh_problem_locate(&pb, &err);
     ck_assert_str_eq(err.msg, "x.csv:3: key 'irregularity.file': bad row");
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
     /* the registry fits the line table */
     size_t n;
     eeh_param_table(&n);
@@ -271,11 +271,11 @@ END_TEST
 START_TEST(missing_file)
 {
     eeh_problem pb;
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     eeh_error err = {0};
     ck_assert_int_eq(eeh_problem_read(&pb, PROBLEMS "no_such_file.ini", &err), EEH_E_IO);
     ck_assert_msg(strstr(err.msg, "no_such_file.ini") && strstr(err.msg, "No such file"), "%s", err.msg);
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
 }
 END_TEST
 

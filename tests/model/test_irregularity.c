@@ -213,7 +213,7 @@ START_TEST(random_psd_matches_target)
         ck_assert_double_eq_tol(t.var_target, quad_psd(p.irr_kind, 1.0 / 80.0, 1.0), 1e-6 * t.var_target);
         ck_assert_msg(fabs(t.var_sample / t.var_target - 1.0) < 0.05, "%s: %g vs %g", random_names[k], t.var_sample,
                       t.var_target);
-        eeh_irreg_psd_table_free(&t);
+        eeh_irreg_psd_table_destroy(&t);
         ck_assert_ptr_null(t.rows);
     }
 }
@@ -250,12 +250,12 @@ START_TEST(psd_report_of_a_harmonic)
         }
     }
     ck_assert(found);
-    eeh_irreg_psd_table_free(&t);
+    eeh_irreg_psd_table_destroy(&t);
     /* bad lengths are refused */
     ck_assert_int_eq(eeh_irreg_sample_psd(&p, 0.0, 0, &t, &err), EEH_E_INPUT);
     ck_assert_int_eq(eeh_irreg_sample_psd(&p, 1.0, 0, &t, &err), EEH_E_INPUT);
     ck_assert_int_eq(eeh_irreg_sample_psd(&p, 1000.0, 99, &t, &err), EEH_E_INPUT);
-    eeh_irreg_psd_table_free(&t);
+    eeh_irreg_psd_table_destroy(&t);
 }
 END_TEST
 

@@ -171,7 +171,7 @@ START_TEST(stress_from_moment)
     printf("section lever: stress_max %.4g Pa (max moment %.4g N m)\n", s.stress_max, mmax);
     ck_assert_double_gt(mmax, 0);
     ck_assert_double_eq_tol(s.stress_max, mmax / W, 1e-12 * s.stress_max);
-    eeh_trace_free(&tr);
+    eeh_trace_destroy(&tr);
 }
 END_TEST
 

@@ -345,7 +345,7 @@ START_TEST(band_share_from_reference_trace)
     ck_assert_double_eq_tol(sqrt(mean * mean + var), s.ref_vel_rms, 1e-9 * s.ref_vel_rms);
     ck_assert(s.band_share > 0 && s.band_share < 1);
     free(x);
-    eeh_trace_free(&tr);
+    eeh_trace_destroy(&tr);
 }
 END_TEST
 

@@ -115,7 +115,7 @@ static study_runner *setup(const char *tmp, const char *name, const char *text, 
     if (rank == 0) write_file(path, text);
     MPI_Barrier(MPI_COMM_WORLD);
     eeh_error err = {0};
-    eeh_status s = cal ? eeh_calibration_load(cal, path, &err) : eeh_study_load(st, path, &err);
+    eeh_status s = cal ? eeh_calibration_create(cal, path, &err) : eeh_study_load(st, path, &err);
     study_runner *r = NULL;
     /* a calibration's targets are its kind's jobs (src/study/study.c) */
     study_kind_jobs kj = {cal ? eeh_study_kind_find("calibrate")->jobs : NULL, cal ? *cal : NULL};
@@ -225,7 +225,7 @@ static void target_jobs(const char *tmp, int rank, int size)
     eeh_calibration *cal = NULL;
     study_runner *r = setup(tmp, "calibration.ini", calibration, NULL, &cal, rank);
     if (!r) {
-        eeh_calibration_free(cal);
+        eeh_calibration_destroy(cal);
         return;
     }
     enum { N = 12 };
@@ -254,7 +254,7 @@ static void target_jobs(const char *tmp, int rank, int size)
     study_backend_destroy(b);
     study_runner_destroy(r);
     study_mpi_stop_workers(MPI_COMM_WORLD);
-    eeh_calibration_free(cal);
+    eeh_calibration_destroy(cal);
     printf("mpi_backend: %d calibration target jobs on %d ranks = serial backend\n", N, size);
 }
 

@@ -38,10 +38,10 @@ START_TEST(train_peak_holds)
 
     eeh_problem pb;
     eeh_error err = {0};
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     ck_assert_msg(eeh_problem_read(&pb, "problems/paper_train/fig10b_ei_peak.ini", &err) == EEH_OK, "%s", err.msg);
     eeh_params p = pb.params;
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
     ck_assert(eeh_params_set_number(&p, "lever.EI", ei, &err) == EEH_OK);
     SET(&p, "eeh.coupling", "two_way");
     eeh_evaluator *ev;

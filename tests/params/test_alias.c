@@ -59,18 +59,18 @@ static const char *write_file(const char *name, const char *text)
 START_TEST(alias_in_files_and_variables)
 {
     eeh_problem pb;
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     eeh_error err = {0};
     ck_assert_msg(eeh_problem_read(&pb, write_file("kmh.ini", "[vehicle]\nspeed_kmh = 250 ; km/h\n"), &err) == EEH_OK,
                   "%s", err.msg);
     ck_assert(pb.params.speed == 250.0 / 3.6);
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
     /* the same parameter twice, under both names: refused like any key given twice */
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     ck_assert_int_eq(eeh_problem_read(&pb, write_file("twice.ini", "[vehicle]\nspeed = 70\nspeed_kmh = 250\n"), &err),
                      EEH_E_INPUT);
     ck_assert_msg(strstr(err.msg, "twice.ini:3:") && strstr(err.msg, "twice"), "%s", err.msg);
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
     /* a design variable in km/h */
     eeh_study st;
     ck_assert_msg(eeh_study_load(&st, write_file("var.ini", "[variable vehicle.speed_kmh]\nlower = 250\nupper = 350\n"

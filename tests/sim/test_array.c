@@ -155,7 +155,7 @@ START_TEST(count_one_is_the_single_eeh)
      * build exactly: count = 1 with any pitch, and eeh.positions = "0",
      * give the same run bit for bit. */
     eeh_problem pb;
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     eeh_error err = {0};
     ck_assert_msg(eeh_problem_read(&pb, EEH_SOURCE_DIR "/problems/fig12_with_without.ini", &err) == EEH_OK, "%s",
                   err.msg);
@@ -197,7 +197,7 @@ START_TEST(count_one_is_the_single_eeh)
     ck_assert_int_eq(s.n_eeh, 1);
     ck_assert_double_eq(s.eeh_energy[0], s.energy);
     ck_assert_double_eq(s.eeh_paf[0], s.paf);
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
 }
 END_TEST
 

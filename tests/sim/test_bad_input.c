@@ -38,7 +38,7 @@ START_TEST(unstable_time_step_refused)
     const char *al = strstr(err.msg, "allowed <= ");
     ck_assert_ptr_nonnull(al);
     ck_assert_uint_eq(tr.n_samples, 0); /* refused before integrating */
-    eeh_trace_free(&tr);
+    eeh_trace_destroy(&tr);
 
     /* 98 % of the stated limit runs and stays bounded: the limit is not
      * over-stated (the power-iteration estimate of w_max is from below) */
@@ -98,7 +98,7 @@ START_TEST(observation_offset_outside_bay_refused)
         ck_assert_ptr_nonnull(strstr(err.msg, "observe.offset"));
         ck_assert_ptr_nonnull(strstr(err.msg, "track.spacing"));
         ck_assert_uint_eq(tr.n_samples, 0);
-        eeh_trace_free(&tr);
+        eeh_trace_destroy(&tr);
         if (i == 0) printf("refused: %s\n", err.msg);
     }
     /* just inside the bay is accepted, and a rail node sits at the point -

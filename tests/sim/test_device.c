@@ -98,8 +98,8 @@ START_TEST(rigid_lever_stress_closed_form)
     /* the hinge is the most stressed section: its moment's peak is the same */
     int cM = eeh_trace_channel(&tr, "M_hinge");
     ck_assert_int_lt(cM, 0); /* recorded with a material only */
-    eeh_trace_free(&tr);
-    eeh_trace_free(&base);
+    eeh_trace_destroy(&tr);
+    eeh_trace_destroy(&base);
 }
 END_TEST
 
@@ -190,7 +190,7 @@ START_TEST(fatigue_damage_of_a_passage)
      * (the two differ by the element-end values beside the hinge) */
     ck_assert_double_gt(mh / ml, 0.97);
     free(x);
-    eeh_trace_free(&tr);
+    eeh_trace_destroy(&tr);
 }
 END_TEST
 
@@ -233,8 +233,8 @@ START_TEST(far_stops_change_nothing)
         ck_assert_int_eq(t0.n_samples, t1.n_samples);
         ck_assert_int_eq(t0.n_channels, t1.n_channels);
         ck_assert(!memcmp(t0.data, t1.data, t0.n_samples * t0.n_channels * sizeof *t0.data));
-        eeh_trace_free(&t0);
-        eeh_trace_free(&t1);
+        eeh_trace_destroy(&t0);
+        eeh_trace_destroy(&t1);
         eeh_evaluator_destroy(ev);
     }
 }
@@ -296,8 +296,8 @@ START_TEST(stiff_stop_holds_far_end)
         ck_assert_double_lt(s.stroke, 1.01 * g);
         ck_assert(s.stop_impacts == 4.0);
         Fdt[h] = s.stop_force_max;
-        eeh_trace_free(&tr);
-        eeh_trace_free(&base);
+        eeh_trace_destroy(&tr);
+        eeh_trace_destroy(&base);
     }
     ck_assert_double_eq_tol(Fdt[0], Fdt[1], 1e-3 * Fdt[1]);
 }

@@ -68,7 +68,7 @@ static void check_wavelength(const char *lambda)
                       f, df);
     }
     free(x);
-    eeh_trace_free(&tr);
+    eeh_trace_destroy(&tr);
 }
 
 START_TEST(force_oscillates_at_passing_frequency)
@@ -107,7 +107,7 @@ START_TEST(contact_loss_is_clipped_and_reported)
     ck_assert(s.contact_lost == 1);
     ck_assert(s.force_min == 0);
     ck_assert(s.loss_samples > 0);
-    eeh_trace_free(&tr);
+    eeh_trace_destroy(&tr);
 }
 END_TEST
 

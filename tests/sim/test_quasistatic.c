@@ -75,7 +75,7 @@ START_TEST(slow_load_follows_static_influence_line)
     free(Kf);
     free(r);
     eeh_model_destroy(m);
-    eeh_trace_free(&tr);
+    eeh_trace_destroy(&tr);
 }
 END_TEST
 

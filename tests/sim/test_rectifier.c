@@ -91,8 +91,8 @@ static battery_run battery_sh(double tau, double dt, double E, double w, double 
     }
     if (i_rms) *i_rms = sqrt(i2 / (double)n);
     ck_assert(s.store_v_end == Vb);
-    eeh_trace_free(&tr);
-    eeh_trace_free(&base);
+    eeh_trace_destroy(&tr);
+    eeh_trace_destroy(&base);
     return (battery_run){s.energy_stored / (Vb * (T1 - T0)), (double)on / (double)n};
 }
 

@@ -46,14 +46,14 @@ START_TEST(committed_problems_pass)
         snprintf(path, sizeof path, "%s/problems/%s", EEH_SOURCE_DIR, de->d_name);
         eeh_problem pb;
         eeh_error err = {0};
-        eeh_problem_init(&pb);
+        eeh_problem_create(&pb);
         ck_assert_msg(eeh_problem_read(&pb, path, &err) == EEH_OK, "%s: %s", de->d_name, err.msg);
         eeh_study st;
         memset(&st, 0, sizeof st);
         st.base = pb.params; /* a problem without [variable]: its base only */
         if (eeh_study_from_problem(&st, &pb, &err) != EEH_OK) st.n_var = 0;
         st.base = pb.params;
-        eeh_problem_free(&pb);
+        eeh_problem_destroy(&pb);
         if (st.base.run_kind != EEH_RUN_TRACK) continue;
         for (unsigned c = 0; c < (1u << st.n_var); c++) {
             eeh_params p = st.base;

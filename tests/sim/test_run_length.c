@@ -37,7 +37,7 @@ static void refused(const char *speed, const char *duration, const char *dt, con
     ck_assert_int_eq(eeh_run(&p, &tr, &s, &e2), EEH_E_INPUT);
     ck_assert_str_eq(e2.msg, err.msg);
     ck_assert_uint_eq(tr.n_samples, 0);
-    eeh_trace_free(&tr);
+    eeh_trace_destroy(&tr);
 }
 
 START_TEST(tiny_speeds_refused)
@@ -259,7 +259,7 @@ START_TEST(memory_refused_with_the_need)
         ck_assert((double)t.n_channels <= pl.channels);
         /* only optional ones missing: body, and per place its slab (3) and M_lever */
         ck_assert((double)t.n_channels >= pl.channels - 1 - 4 * atof(cfg[k][3]));
-        eeh_trace_free(&t);
+        eeh_trace_destroy(&t);
         eeh_model_destroy(m);
     }
 }

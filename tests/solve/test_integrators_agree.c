@@ -70,8 +70,8 @@ static void agree(const char *cars, const char *duration)
            sc.force_max, sn.steps, sc.steps, sn.wall_time, sc.wall_time);
     ck_assert_msg(worst <= 0.01 * P0, "wheel-rail forces differ by %g N (P0 = %g N)", worst, P0);
     ck_assert_msg(fabs(dv) < 0.01, "rail velocity rms differs by %.3f %%", 100 * dv);
-    eeh_trace_free(&tn);
-    eeh_trace_free(&tc);
+    eeh_trace_destroy(&tn);
+    eeh_trace_destroy(&tc);
 }
 
 START_TEST(newmark_and_cvode_agree) { agree("1", "0"); }

@@ -77,7 +77,7 @@ typedef eeh_status (*study_kind_fn)(const eeh_study *st, const eeh_study_options
  * directory EEH_TEST_TMP/OUT (out NULL = no output directory: nothing is
  * written), and fails the test, with the library's message, unless kind
  * returns EEH_OK. dir (512 bytes, may be NULL) receives the directory's path
- * ("" without one). *r is the caller's to free (eeh_study_result_free). */
+ * ("" without one). *r is the caller's to free (eeh_study_result_destroy). */
 static inline void run_study(study_kind_fn kind, const eeh_study *st, const char *out, const eeh_study_options *o,
                              eeh_study_result *r, char *dir)
 {

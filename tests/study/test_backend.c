@@ -293,8 +293,8 @@ START_TEST(companion_runs_counted_where_they_ran)
     ck_assert_msg(strstr(md, "| evaluated on | 2 threads, busy "), "%s", md);
     snprintf(cmd, sizeof cmd, "cmp -s '%s' '%s/journal-scan.tsv'", p2, d2);
     ck_assert_int_eq(system(cmd), 0);
-    eeh_study_result_free(&r1);
-    eeh_study_result_free(&r2);
+    eeh_study_result_destroy(&r1);
+    eeh_study_result_destroy(&r2);
 }
 END_TEST
 

@@ -33,7 +33,7 @@ static eeh_calibration *cal_text(const char *name, const char *text)
     tmp_file(path, sizeof path, name, text);
     eeh_error err = {0};
     eeh_calibration *c = NULL;
-    ck_assert_msg(eeh_calibration_load(&c, path, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_msg(eeh_calibration_create(&c, path, &err) == EEH_OK, "%s", err.msg);
     return c;
 }
 
@@ -114,13 +114,13 @@ START_TEST(recovers_known_parameters)
     /* --resume replays the journal: no new design, the same fit */
     long designs = r->counts.simulated;
     double k0 = r->best.x[0];
-    eeh_calibration_result_free(r);
+    eeh_calibration_result_destroy(r);
     o.resume = 1;
     ck_assert_msg(eeh_study_calibrate(c, &o, r, &err) == EEH_OK, "%s", err.msg);
     ck_assert_int_eq(r->counts.simulated, 0);
     ck_assert_int_eq(r->counts.resumed, designs);
     ck_assert(r->best.x[0] == k0);
-    eeh_calibration_result_free(r);
+    eeh_calibration_result_destroy(r);
 
     /* eeh check re-runs and compares */
     int pass = 0;
@@ -128,7 +128,7 @@ START_TEST(recovers_known_parameters)
     ck_assert_msg(eeh_study_check(p, NULL, &pass, &err) == EEH_OK, "%s", err.msg);
     ck_assert(pass);
     free(r);
-    eeh_calibration_free(c);
+    eeh_calibration_destroy(c);
 }
 END_TEST
 
@@ -146,9 +146,9 @@ START_TEST(lone_target_leaves_a_direction_undetermined)
     ck_assert(r->has_sensitivity && !r->has_cov);
     /* rank 1: the second singular value vanishes (to rounding of the differences) */
     ck_assert_msg(r->sv[1] < 1e-6 * r->sv[0], "sv = %g, %g", r->sv[0], r->sv[1]);
-    eeh_calibration_result_free(r);
+    eeh_calibration_result_destroy(r);
     free(r);
-    eeh_calibration_free(c);
+    eeh_calibration_destroy(c);
 }
 END_TEST
 
@@ -192,9 +192,9 @@ START_TEST(inner_search_matches_closed_forms)
     /* the argmax does not depend on x: a zero Jacobian row (to the inner
      * search's rounding: Brent's comparisons see f + const) */
     ck_assert_msg(r->has_sensitivity && fabs(r->jac[2][0]) < 1e-6, "d crest / du = %g", r->jac[2][0]);
-    eeh_calibration_result_free(r);
+    eeh_calibration_result_destroy(r);
     free(r);
-    eeh_calibration_free(c);
+    eeh_calibration_destroy(c);
 }
 END_TEST
 
@@ -208,7 +208,7 @@ START_TEST(trace_target_takes_its_value_from_the_csv)
              "[target field]\nfigure = analytic_f\ntrace = cal_field.csv\ncolumn = v\nstatistic = rms\n");
     eeh_calibration *c = cal_text("cal_trace.ini", text);
     ck_assert_double_eq_tol(eeh_calibration_target_value(c, 0), sqrt(25.0 / 3.0), 1e-14);
-    eeh_calibration_free(c);
+    eeh_calibration_destroy(c);
 }
 END_TEST
 
@@ -257,7 +257,7 @@ START_TEST(bad_files_are_refused)
     tmp_file(path, sizeof path, name, c->text);
     eeh_error err = {0};
     eeh_calibration *cal = NULL;
-    ck_assert_msg(eeh_calibration_load(&cal, path, &err) == EEH_E_INPUT, "%s: accepted or wrong status", c->name);
+    ck_assert_msg(eeh_calibration_create(&cal, path, &err) == EEH_E_INPUT, "%s: accepted or wrong status", c->name);
     ck_assert(cal == NULL);
     ck_assert_msg(strchr(err.msg, '\n') == NULL, "not one line: %s", err.msg);
     ck_assert_msg(strstr(err.msg, name) != NULL, "%s: message does not name the file: %s", c->name, err.msg);
@@ -333,7 +333,7 @@ START_TEST(set_list_is_recorded_and_rechecked)
     ck_assert_msg(eeh_study_calibrate(c, &o, r, &err) == EEH_OK, "%s", err.msg);
     ck_assert_msg(fabs(r->best.x[0] / 40 - 1) < 1e-4 && fabs(r->best.x[1] / 0.5 - 1) < 1e-4, "k = %g, Cl = %g",
                   r->best.x[0], r->best.x[1]);
-    eeh_calibration_result_free(r);
+    eeh_calibration_result_destroy(r);
     free(r);
     json_t *j = load_json(dir, "calibration.json");
     json_t *js = json_object_get(json_object_get(j, "problem"), "set");
@@ -349,13 +349,13 @@ START_TEST(set_list_is_recorded_and_rechecked)
     json_decref(j);
     ck_assert(eeh_study_check(p, NULL, &pass, &err) == EEH_E_INPUT);
     ck_assert_msg(strstr(err.msg, "changed") != NULL, "%s", err.msg);
-    eeh_calibration_free(c);
+    eeh_calibration_destroy(c);
 
     /* a key an inner search sets is refused */
     c = cal_text("cal_set_inner.ini", AN "[target t]\nfigure = analytic_f\nvalue = 1\nargmax = analytic.y\nlower = 0\nupper = 1\n");
     ck_assert(eeh_calibration_set(c, "analytic.y=0.5", &err) == EEH_E_INPUT);
     ck_assert_msg(strstr(err.msg, "--set analytic.y=0.5: analytic.y is searched by [target t]") != NULL, "%s", err.msg);
-    eeh_calibration_free(c);
+    eeh_calibration_destroy(c);
 }
 END_TEST
 
@@ -382,11 +382,11 @@ START_TEST(threads_do_not_change_the_fit)
         o.quiet = 1;
         eeh_error err = {0};
         ck_assert_msg(eeh_study_calibrate(c, &o, &r[k], &err) == EEH_OK, "%s", err.msg);
-        eeh_calibration_free(c);
+        eeh_calibration_destroy(c);
     }
     ck_assert_int_eq(r[0].counts.simulated, r[1].counts.simulated);
     ck_assert(r[0].best.x[0] == r[1].best.x[0] && r[0].best.cost == r[1].best.cost);
-    for (int k = 0; k < 2; k++) eeh_calibration_result_free(&r[k]);
+    for (int k = 0; k < 2; k++) eeh_calibration_result_destroy(&r[k]);
     free(r);
 }
 END_TEST
@@ -440,7 +440,7 @@ START_TEST(stop_inside_a_batch_drops_its_jobs)
     ck_assert(!r->interrupted);
     long designs = r->counts.simulated;
     ck_assert_int_eq(h.calls, 4 * designs);
-    eeh_calibration_result_free(r);
+    eeh_calibration_result_destroy(r);
 
     /* stopped by the study's first run */
     h.calls = h.after = 0, h.stop_at = 1, h.flag = 0;
@@ -450,7 +450,7 @@ START_TEST(stop_inside_a_batch_drops_its_jobs)
     ck_assert(r->interrupted);
     ck_assert_msg(h.after <= 1, "%ld runs began after the stop (at most the other thread's one)", h.after);
     ck_assert_int_eq(r->counts.simulated, 0); /* the first design had a target not run: not journaled */
-    eeh_calibration_result_free(r);
+    eeh_calibration_result_destroy(r);
 
     /* --resume completes it: the uninterrupted journal, record for record */
     h.stop_at = 0, h.flag = 0;
@@ -458,12 +458,12 @@ START_TEST(stop_inside_a_batch_drops_its_jobs)
     ck_assert_msg(eeh_study_calibrate(c, &o, r, &err) == EEH_OK, "%s", err.msg);
     ck_assert(!r->interrupted);
     ck_assert_int_eq(r->counts.simulated, designs);
-    eeh_calibration_result_free(r);
+    eeh_calibration_result_destroy(r);
     char *a = dir_text(whole, "journal-calibrate.tsv"), *b = dir_text(part, "journal-calibrate.tsv");
     ck_assert_str_eq(a, b);
     free(a), free(b);
     free(r);
-    eeh_calibration_free(c);
+    eeh_calibration_destroy(c);
 }
 END_TEST
 
@@ -521,16 +521,16 @@ START_TEST(constraints_make_designs_infeasible)
         /* --resume reads the journal's infeasible designs back as such */
         long designs = r->counts.simulated, infeasible = r->infeasible;
         double x0 = r->best.x[0];
-        eeh_calibration_result_free(r);
+        eeh_calibration_result_destroy(r);
         o.resume = 1;
         ck_assert_msg(eeh_study_calibrate(c, &o, r, &err) == EEH_OK, "%s", err.msg);
         ck_assert_int_eq(r->counts.simulated, 0);
         ck_assert_int_eq(r->counts.resumed, designs);
         ck_assert_int_eq(r->infeasible, infeasible);
         ck_assert(r->best.x[0] == x0);
-        eeh_calibration_result_free(r);
+        eeh_calibration_result_destroy(r);
         free(r);
-        eeh_calibration_free(c);
+        eeh_calibration_destroy(c);
     }
 }
 END_TEST

@@ -41,7 +41,7 @@ static eeh_calibration *cal_load(const char *name, const char *text, char *path,
     tmp_file(path, n, name, text);
     eeh_error err = {0};
     eeh_calibration *c = NULL;
-    ck_assert_msg(eeh_calibration_load(&c, path, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_msg(eeh_calibration_create(&c, path, &err) == EEH_OK, "%s", err.msg);
     return c;
 }
 
@@ -114,9 +114,9 @@ START_TEST(journal_is_v3_and_resume_replays_it)
     ck_assert_int_eq(r[1].counts.resumed, r[0].counts.simulated);
     ck_assert_int_eq(r[1].counts.journal_bad, 0);
     ck_assert(r[0].best.cost == r[1].best.cost && r[0].best.x[0] == r[1].best.x[0] && r[0].best.x[1] == r[1].best.x[1]);
-    eeh_calibration_result_free(&r[0]), eeh_calibration_result_free(&r[1]);
+    eeh_calibration_result_destroy(&r[0]), eeh_calibration_result_destroy(&r[1]);
     free(r);
-    eeh_calibration_free(c);
+    eeh_calibration_destroy(c);
 }
 END_TEST
 
@@ -167,7 +167,7 @@ START_TEST(edited_record_is_refused_naming_its_line)
     ck_assert_int_eq(json_integer_value(json_object_get(json_object_get(y, "evaluations"), "resumed")),
                      json_integer_value(json_object_get(json_object_get(x, "evaluations"), "designs")) - 1);
     json_decref(x), json_decref(y);
-    eeh_calibration_free(c);
+    eeh_calibration_destroy(c);
 }
 END_TEST
 
@@ -197,7 +197,7 @@ START_TEST(old_journal_is_refused_on_resume)
     ck_assert_str_eq(j, v1); /* left as it was */
     free(j);
     free(r);
-    eeh_calibration_free(c);
+    eeh_calibration_destroy(c);
 }
 END_TEST
 
@@ -241,9 +241,9 @@ START_TEST(write_error_stops_the_study)
     char *j1 = dir_text(dir, "journal-calibrate.tsv"), *j2 = dir_text(full, "journal-calibrate.tsv");
     ck_assert_str_eq(j1, j2);
     free(j1), free(j2);
-    eeh_calibration_result_free(&r[0]), eeh_calibration_result_free(&r[1]);
+    eeh_calibration_result_destroy(&r[0]), eeh_calibration_result_destroy(&r[1]);
     free(r);
-    eeh_calibration_free(c);
+    eeh_calibration_destroy(c);
 }
 END_TEST
 
@@ -277,9 +277,9 @@ START_TEST(fit_is_the_best_design_evaluated)
     ck_assert_msg(r[0].best.cost == lo && r[0].best.seq == at, "fit %g (evaluation %ld), best evaluated %g (evaluation %ld)",
                   r[0].best.cost, r[0].best.seq, lo, at);
     ck_assert(r[0].has_sensitivity);
-    eeh_calibration_result_free(&r[0]), eeh_calibration_result_free(&r[1]);
+    eeh_calibration_result_destroy(&r[0]), eeh_calibration_result_destroy(&r[1]);
     free(r);
-    eeh_calibration_free(cy), eeh_calibration_free(cn);
+    eeh_calibration_destroy(cy), eeh_calibration_destroy(cn);
 }
 END_TEST
 
@@ -379,15 +379,15 @@ START_TEST(traffic_is_used_by_a_target)
     ck_assert_msg(eeh_study_calibrate(c, &o, r, &err) == EEH_OK, "%s", err.msg);
     ck_assert_msg(r->found && fabs(r->best.x[0] - 0.3) < 1e-6, "x = %.9g", r->best.x[0]);
     ck_assert_double_eq_tol(r->best.fitted[0], 40 * r->best.x[0], 1e-12);
-    eeh_calibration_result_free(r);
+    eeh_calibration_result_destroy(r);
     free(r);
-    eeh_calibration_free(c);
+    eeh_calibration_destroy(c);
     /* without [traffic]: refused up front, naming the line (before: every design failed at run time) */
     const char *t2 = "[run]\nkind = analytic\n[variable analytic.x]\nlower = 0\nupper = 1\n"
                      "[target e]\nfigure = energy_per_day\nvalue = 12\n";
     tmp_file(prob, sizeof prob, "cj_notraffic.ini", t2);
     c = NULL;
-    ck_assert_int_eq(eeh_calibration_load(&c, prob, &err), EEH_E_INPUT);
+    ck_assert_int_eq(eeh_calibration_create(&c, prob, &err), EEH_E_INPUT);
     ck_assert_msg(strstr(err.msg, "cj_notraffic.ini:7: [target e] figure = 'energy_per_day': energy_per_day needs [traffic]"),
                   "%s", err.msg);
 }
@@ -482,9 +482,9 @@ START_TEST(discrete_variable_one_fit_per_value)
     ck_assert_int_eq(r[1].counts.simulated, 0);
     ck_assert_int_eq(r[1].counts.resumed, r[0].counts.simulated);
     ck_assert(r[1].best.cost == r[0].best.cost && r[1].best.x[0] == r[0].best.x[0]);
-    eeh_calibration_result_free(&r[0]), eeh_calibration_result_free(&r[1]);
+    eeh_calibration_result_destroy(&r[0]), eeh_calibration_result_destroy(&r[1]);
     free(r);
-    eeh_calibration_free(c);
+    eeh_calibration_destroy(c);
 }
 END_TEST
 
@@ -533,9 +533,9 @@ START_TEST(sensitivity_matches_the_closed_form)
     if (fabs(v0) > fabs(v1) ? v0 < 0 : v1 < 0) v0 = -v0, v1 = -v1;
     ck_assert_msg(fabs(r->vt[0][0] - v0) < 1e-9 && fabs(r->vt[0][1] - v1) < 1e-9, "v1 = (%.12g, %.12g), want (%.12g, %.12g)",
                   r->vt[0][0], r->vt[0][1], v0, v1);
-    eeh_calibration_result_free(r);
+    eeh_calibration_result_destroy(r);
     free(r);
-    eeh_calibration_free(c);
+    eeh_calibration_destroy(c);
 }
 END_TEST
 

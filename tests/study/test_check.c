@@ -51,7 +51,7 @@ START_TEST(check_fresh_and_doctored)
     ck_assert_msg(eeh_study_load(&st, prob, &err) == EEH_OK, "%s", err.msg);
     eeh_study_result r;
     run_study(eeh_study_optimize, &st, "checked", NULL, &r, dir);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     snprintf(rep, sizeof rep, "%s/report.json", dir);
 
     char *out;
@@ -139,7 +139,7 @@ static void fresh(const char *name, char *top, size_t n, char *rep, size_t nr)
     o.out_dir = out;
     eeh_study_result r;
     ck_assert_msg(eeh_study_optimize(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     snprintf(rep, nr, "%s/out/report.json", top);
 }
 
@@ -284,7 +284,7 @@ START_TEST(check_reapplies_the_set_list)
     eeh_study_result r;
     run_study(eeh_study_optimize, &st, "checked_set", &(eeh_study_options){.sets = sets, .n_sets = 1}, &r, dir);
     ck_assert_msg(fabs(r.best.x[0] + 0.7) < 1e-4, "y = %g", r.best.x[0]);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     snprintf(rep, sizeof rep, "%s/report.json", dir);
     json_t *j = json_load_file(rep, 0, NULL);
     json_t *js = json_object_get(json_object_get(j, "problem"), "set");

@@ -20,7 +20,7 @@ static const char *cal_error(const char *name, const char *text, eeh_error *err)
     tmp_file(path, sizeof path, name, text);
     eeh_calibration *c = NULL;
     memset(err, 0, sizeof *err);
-    ck_assert_msg(eeh_calibration_load(&c, path, err) == EEH_E_INPUT, "%s: accepted", name);
+    ck_assert_msg(eeh_calibration_create(&c, path, err) == EEH_E_INPUT, "%s: accepted", name);
     ck_assert_msg(strchr(err->msg, '\n') == NULL, "not one line: %s", err->msg);
     return err->msg;
 }

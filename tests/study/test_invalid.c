@@ -58,7 +58,7 @@ static void scan(const char *rule, double best_x, int n_failed, int n_infeasible
     ck_assert_int_eq(infeasible, n_infeasible);
     ck_assert_double_eq_tol(r.best.x[0], best_x, 1e-12);
     ck_assert(r.best.feasible);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
 }
 
 START_TEST(scan_rules)
@@ -87,7 +87,7 @@ START_TEST(optimizer_avoids_invalid_designs)
         } else {
             ck_assert_double_ge(r.best.x[0], 9.5);
         }
-        eeh_study_result_free(&r);
+        eeh_study_result_destroy(&r);
     }
 }
 END_TEST

@@ -107,7 +107,7 @@ START_TEST(cut_at_every_byte)
         study_engine_destroy(e);
     }
     free(j);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
 }
 END_TEST
 
@@ -201,7 +201,7 @@ START_TEST(bad_records_are_skipped)
         /* the lost design is simulated again, nothing else */
         ck_assert_msg(k.simulated == 1, "%s: %ld simulated", names[c], k.simulated);
         ck_assert(r.best.f == full.best.f && r.best.x[0] == full.best.x[0] && r.best.x[1] == full.best.x[1]);
-        eeh_study_result_free(&r);
+        eeh_study_result_destroy(&r);
         free(bad);
     }
     free(tabs);
@@ -215,10 +215,10 @@ START_TEST(bad_records_are_skipped)
     resume_on(&st, dir, v1, &s, &r, &err);
     ck_assert_int_eq(s, EEH_E_INPUT);
     ck_assert_msg(strstr(err.msg, "journal-optimize.tsv:1:") && strstr(err.msg, "v1"), "%s", err.msg);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     free(v1);
     free(l5), free(l6), free(j);
-    eeh_study_result_free(&full);
+    eeh_study_result_destroy(&full);
 }
 END_TEST
 
@@ -255,8 +255,8 @@ START_TEST(bad_records_reported_on_stderr)
     ck_assert_msg(strstr(e, "journal-optimize.tsv:4: ") && strstr(e, "2 bad journal record(s) skipped"), "%s", e);
     ck_assert_int_eq((int)count_char(e, strlen(e), '\n'), 1);
     free(e), free(b1), free(b2), free(j);
-    eeh_study_result_free(&r);
-    eeh_study_result_free(&full);
+    eeh_study_result_destroy(&r);
+    eeh_study_result_destroy(&full);
 }
 END_TEST
 
@@ -318,8 +318,8 @@ START_TEST(write_error_stops_the_study)
     ck_assert_int_eq(eeh_study_optimize(&st, &o, &full, &err), EEH_OK);
     ck_assert_int_eq(r.counts.resumed + r.counts.simulated, full.counts.simulated);
     ck_assert(r.best.f == full.best.f);
-    eeh_study_result_free(&r);
-    eeh_study_result_free(&full);
+    eeh_study_result_destroy(&r);
+    eeh_study_result_destroy(&full);
 }
 END_TEST
 
@@ -345,7 +345,7 @@ START_TEST(full_disk_names_the_journal)
     char want[800];
     snprintf(want, sizeof want, "%s: cannot write journal: %s", jp, strerror(ENOSPC));
     ck_assert_msg(!strcmp(err.msg, want), "%s", err.msg);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
 }
 END_TEST
 
@@ -375,7 +375,7 @@ START_TEST(second_study_on_the_same_out_is_refused)
     eeh_error err = {0};
     ck_assert_int_eq(eeh_study_optimize(&st, &o, &r, &err), EEH_E_IO);
     ck_assert_msg(strstr(err.msg, "output folder in use by another eeh study (pid 4242"), "%s", err.msg);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     size_t n1;
     char *j1 = slurp(jp, &n1);
     ck_assert(n0 == n1 && !memcmp(j0, j1, n0)); /* untouched */
@@ -396,9 +396,9 @@ START_TEST(second_study_on_the_same_out_is_refused)
     close(fd);
     ck_assert_int_eq(eeh_study_optimize(&st, &o, &r, &err), EEH_OK);
     ck_assert(r.best.f == full.best.f);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     free(j0);
-    eeh_study_result_free(&full);
+    eeh_study_result_destroy(&full);
 }
 END_TEST
 
@@ -418,7 +418,7 @@ START_TEST(calibrate_takes_the_lock_too)
     ck_assert_int_eq(flock(fd, LOCK_EX | LOCK_NB), 0);
     eeh_calibration *c;
     eeh_error err = {0};
-    ck_assert_msg(eeh_calibration_load(&c, prob, &err) == EEH_OK, "%s", err.msg);
+    ck_assert_msg(eeh_calibration_create(&c, prob, &err) == EEH_OK, "%s", err.msg);
     eeh_study_options o = {0};
     o.quiet = 1;
     o.out_dir = dir;
@@ -430,8 +430,8 @@ START_TEST(calibrate_takes_the_lock_too)
     ck_assert_int_ne(access(jp, F_OK), 0);
     close(fd);
     ck_assert_msg(eeh_study_calibrate(c, &o, &r, &err) == EEH_OK, "%s", err.msg);
-    eeh_calibration_result_free(&r);
-    eeh_calibration_free(c);
+    eeh_calibration_result_destroy(&r);
+    eeh_calibration_destroy(c);
 }
 END_TEST
 
@@ -462,7 +462,7 @@ START_TEST(bad_csv_is_an_input_error_up_front)
     ck_assert_int_eq(eeh_study_optimize(&st, &o, &r, &err), EEH_E_INPUT);
     ck_assert_msg(!strncmp(err.msg, "bad_profile.csv:3: ", 19) || strstr(err.msg, "bad_profile.csv:3: "), "%s", err.msg);
     ck_assert_int_eq(r.counts.simulated, 0);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     ck_assert_msg(access(dir, F_OK) != 0, "%s was left behind", dir); /* not even the folder */
 
     snprintf(cmd, sizeof cmd, "cd '%s' && '%s' optimize badcsv.ini --out '%s' --quiet 2>opt.stderr; echo $? >opt.rc",
@@ -504,7 +504,7 @@ START_TEST(bad_csv_in_a_scenario_is_caught_up_front)
     ck_assert_int_eq(eeh_study_optimize(&st, &o, &r, &err), EEH_E_INPUT);
     ck_assert_msg(strstr(err.msg, "badscen.ini:13: [scenario rough]: ") && strstr(err.msg, "bad_scen.csv:4: "), "%s", err.msg);
     ck_assert_int_eq(r.counts.simulated, 0);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
 }
 END_TEST
 
@@ -539,14 +539,14 @@ START_TEST(no_success_writes_no_report)
     ck_assert_msg(strstr(err.msg, "no successful evaluation") && strstr(err.msg, "test divergence everywhere") &&
                       strstr(err.msg, "no report written"),
                   "%s", err.msg);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     path_in(p, sizeof p, dir, "report.json");
     ck_assert_int_ne(access(p, F_OK), 0);
     path_in(p, sizeof p, dir, "report.md");
     ck_assert_int_ne(access(p, F_OK), 0);
     ck_assert_int_eq(eeh_study_scan(&st, &o, &r, &err), EEH_E_SOLVER);
     ck_assert_msg(strstr(err.msg, "4 failed"), "%s", err.msg);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     path_in(p, sizeof p, dir, "scan.json");
     ck_assert_int_ne(access(p, F_OK), 0);
 }
@@ -628,7 +628,7 @@ START_TEST(v2_journal_resumed_and_continued)
     o.out_dir = d3;
     eeh_study_result r;
     ck_assert_msg(eeh_study_scan(&st, &o, &r, &err) == EEH_OK, "%s", err.msg);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     path_in(jp, sizeof jp, d3, "journal-scan.tsv");
     size_t n3;
     char *j3 = slurp(jp, &n3);
@@ -660,7 +660,7 @@ START_TEST(v2_journal_resumed_and_continued)
     ck_assert_int_eq(r.counts.resumed, 41);
     ck_assert_int_eq(r.counts.journal_bad, 0);
     ck_assert_int_eq(r.counts.simulated, 1681 - 41);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     size_t n2;
     char *j2 = slurp(jp, &n2);
     ck_assert_msg(n2 == strlen(v2) && !memcmp(j2, v2, n2), "the continued v2 journal is not the whole v2 journal");
@@ -668,7 +668,7 @@ START_TEST(v2_journal_resumed_and_continued)
     ck_assert_int_eq(r.counts.resumed, 1681);
     ck_assert_int_eq(r.counts.journal_bad, 0);
     ck_assert_int_eq(r.counts.simulated, 0);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     free(j3), free(v2), free(j2);
 }
 END_TEST

@@ -45,12 +45,12 @@ START_TEST(api_names_the_table)
 {
     eeh_case *c = NULL;
     eeh_error err = {0};
-    ck_assert_int_eq(eeh_case_open(&c, NULL, &err), EEH_OK);
+    ck_assert_int_eq(eeh_case_create(&c, NULL, &err), EEH_OK);
     char *text = NULL;
     ck_assert_int_eq(eeh_case_study(c, "simulate", NULL, 0, &text, &err), EEH_E_INPUT);
     ck_assert_str_eq(err.msg, "study 'simulate': one of optimize, scan, pareto, calibrate");
     ck_assert_ptr_null(text);
-    eeh_case_close(c);
+    eeh_case_destroy(c);
 }
 END_TEST
 

@@ -80,7 +80,7 @@ START_TEST(algorithm_finds_optimum)
     /* the cache: the same design is never simulated twice */
     for (size_t a = 1; a < r.n_all; a++) ck_assert_int_gt(r.all[a].seq, r.all[a - 1].seq);
     ck_assert_int_eq((long)r.n_all, r.counts.simulated);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
 }
 END_TEST
 
@@ -101,8 +101,8 @@ START_TEST(same_seed_repeats)
     run_study(eeh_study_optimize, &st, NULL, NULL, &b, NULL);
     ck_assert(a.best.x[0] == b.best.x[0] && a.best.x[1] == b.best.x[1] && a.best.f == b.best.f);
     ck_assert_int_eq(a.counts.simulated, b.counts.simulated);
-    eeh_study_result_free(&a);
-    eeh_study_result_free(&b);
+    eeh_study_result_destroy(&a);
+    eeh_study_result_destroy(&b);
 }
 END_TEST
 
@@ -125,7 +125,7 @@ START_TEST(constraint_is_respected)
     ck_assert_double_eq_tol(r.best.x[1], -0.7, 1e-4);
     ck_assert_double_eq_tol(r.best.f, f, 1e-6);
     for (size_t i = 0; i < r.n_all; i++) ck_assert_double_eq(r.all[i].x[0], nearbyint(r.all[i].x[0]));
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
 }
 END_TEST
 
@@ -194,7 +194,7 @@ START_TEST(report_answers)
             hi |= fabs(r.all[a].x[0] - 0.6) < 1e-12;  /* u = 1 */
         }
     ck_assert_msg(mid && hi, "the slice of analytic.x does not span [0.35, 0.6]");
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
 }
 END_TEST
 
@@ -247,7 +247,7 @@ START_TEST(confirm_reports_the_search_optimum)
     ck_assert(json_real_value(json_object_get(json_object_get(json_object_get(c, "search_optimum"), "x"),
                                               "analytic.x")) == xs);
     json_decref(j);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
 }
 END_TEST
 

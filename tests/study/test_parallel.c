@@ -91,7 +91,7 @@ START_TEST(multistart_optimize)
     for (int t = 1; t < 3; t++) ck_assert_int_eq(r[0].search_evals, r[t].search_evals);
     /* the six starts found the global minimum 0 of the analytic objective, at (0.3, -0.7) */
     ck_assert_double_le(r[0].best.f, 1e-8);
-    for (int t = 0; t < 3; t++) eeh_study_result_free(&r[t]);
+    for (int t = 0; t < 3; t++) eeh_study_result_destroy(&r[t]);
 }
 END_TEST
 
@@ -118,7 +118,7 @@ START_TEST(robust_optimize_with_nominal)
     /* mean of (x - s)^2 with weights 1, 2, 1 is least at the weighted mean
      * of s: (-1 + 2 * 0.5 + 2) / 4 = 0.5 */
     ck_assert_double_eq_tol(r[0].best.x[0], 0.5, 1e-6);
-    for (int t = 0; t < 3; t++) eeh_study_result_free(&r[t]);
+    for (int t = 0; t < 3; t++) eeh_study_result_destroy(&r[t]);
 }
 END_TEST
 
@@ -134,7 +134,7 @@ START_TEST(lhs_scan)
     run_threads(eeh_study_scan, "par_scan", text, NULL, r, dirs);
     same_journal(dirs, "journal-scan.tsv", 690);
     same_results(r, 2, 1);
-    for (int t = 0; t < 3; t++) eeh_study_result_free(&r[t]);
+    for (int t = 0; t < 3; t++) eeh_study_result_destroy(&r[t]);
 }
 END_TEST
 
@@ -169,7 +169,7 @@ START_TEST(pareto_front)
     /* on the front sqrt f1 + sqrt f2 = 2 (closed form, as test_pareto.c) */
     for (size_t i = 0; i < r[0].n_points; i++)
         ck_assert_double_eq_tol(sqrt(r[0].points[i].f) + sqrt(r[0].points[i].g[0]), 2.0, 1e-3);
-    for (int t = 0; t < 3; t++) eeh_study_result_free(&r[t]);
+    for (int t = 0; t < 3; t++) eeh_study_result_destroy(&r[t]);
 }
 END_TEST
 
@@ -190,7 +190,7 @@ START_TEST(calibration)
         tmp_file(path, sizeof path, "par_cal.ini", text);
         eeh_calibration *c = NULL;
         eeh_error err = {0};
-        ck_assert_msg(eeh_calibration_load(&c, path, &err) == EEH_OK, "%s", err.msg);
+        ck_assert_msg(eeh_calibration_create(&c, path, &err) == EEH_OK, "%s", err.msg);
         ((eeh_study *)eeh_calibration_study(c))->threads = threads[t];
         char name[32];
         snprintf(name, sizeof name, "par_cal_j%d", threads[t]);
@@ -199,7 +199,7 @@ START_TEST(calibration)
         o.quiet = 1;
         o.out_dir = dirs[t];
         ck_assert_msg(eeh_study_calibrate(c, &o, &r[t], &err) == EEH_OK, "%s", err.msg);
-        eeh_calibration_free(c);
+        eeh_calibration_destroy(c);
     }
     same_journal(dirs, "journal-calibrate.tsv", 20);
     for (int t = 1; t < 3; t++) {
@@ -207,7 +207,7 @@ START_TEST(calibration)
         ck_assert(!memcmp(&r[0].best.cost, &r[t].best.cost, sizeof r[0].best.cost));
         ck_assert_int_eq(r[0].runs, r[t].runs);
     }
-    for (int t = 0; t < 3; t++) eeh_calibration_result_free(&r[t]);
+    for (int t = 0; t < 3; t++) eeh_calibration_result_destroy(&r[t]);
 }
 END_TEST
 

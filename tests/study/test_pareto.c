@@ -60,7 +60,7 @@ START_TEST(front_is_non_dominated_and_ends_match)
     ck_assert_int_eq(json_array_size(json_object_get(j, "front")), r.n_points);
     ck_assert_int_eq(json_integer_value(json_object_get(j, "dominated_removed")), r.pareto_dominated);
     json_decref(j);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
 }
 END_TEST
 

@@ -66,9 +66,9 @@ START_TEST(resume_replays_without_repeating)
     o.quiet = 1;
     ck_assert_int_eq(eeh_study_optimize(&other, &o, &r3, &err), EEH_E_INPUT);
     ck_assert_ptr_nonnull(strstr(err.msg, "journal"));
-    eeh_study_result_free(&rf);
-    eeh_study_result_free(&r1);
-    eeh_study_result_free(&r2);
+    eeh_study_result_destroy(&rf);
+    eeh_study_result_destroy(&r1);
+    eeh_study_result_destroy(&r2);
 }
 END_TEST
 
@@ -113,7 +113,7 @@ START_TEST(failures_are_counted_and_survived)
     json_t *j = load_json(dir, "report.json");
     ck_assert_int_eq(json_integer_value(json_object_get(json_object_get(j, "evaluations"), "failed")), nf);
     json_decref(j);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
 }
 END_TEST
 
@@ -141,7 +141,7 @@ START_TEST(stop_flag_before_anything_writes_no_report)
     ck_assert(!r.found);
     ck_assert_int_eq(r.counts.simulated, 0);
     ck_assert_int_ne(access(rep, F_OK), 0);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
 }
 END_TEST
 
@@ -299,9 +299,9 @@ static void stop_and_resume(int scan, const char *name, const char *text, int sw
     ck_assert_msg(!strcmp(jf, j2), "%s %s: resumed journal differs from the uninterrupted one", name, cmd);
     ck_assert(r2.best.f == rf.best.f && r2.best.seq == rf.best.seq);
     free(jf), free(jp), free(j2);
-    eeh_study_result_free(&rf);
-    eeh_study_result_free(&r1);
-    eeh_study_result_free(&r2);
+    eeh_study_result_destroy(&rf);
+    eeh_study_result_destroy(&r1);
+    eeh_study_result_destroy(&r2);
 }
 
 static const char *scan_text = "[run]\nkind = analytic\n"
@@ -394,7 +394,7 @@ static void resumed_equals_uninterrupted(const char *name, const char *text, con
             o.stop_after = every;
             ck_assert_msg(eeh_study_optimize(&st, &o, &r, &err) == EEH_OK, "stop %ld: %s", every, err.msg);
             int done = !r.interrupted;
-            eeh_study_result_free(&r);
+            eeh_study_result_destroy(&r);
             o.resume = 1;
             runs++;
             if (done) break;
@@ -408,7 +408,7 @@ static void resumed_equals_uninterrupted(const char *name, const char *text, con
         free(got), free(got_h);
     }
     free(want), free(want_h);
-    eeh_study_result_free(&rf);
+    eeh_study_result_destroy(&rf);
 }
 
 START_TEST(resumed_report_equals_uninterrupted)

@@ -46,8 +46,8 @@ START_TEST(optimize_and_scan_agree)
     ck_assert_int_eq(stat(p, &sb), 0);
     snprintf(p, sizeof p, "%s/scan.md", dir);
     ck_assert_int_eq(stat(p, &sb), 0);
-    eeh_study_result_free(&ro);
-    eeh_study_result_free(&rs);
+    eeh_study_result_destroy(&ro);
+    eeh_study_result_destroy(&rs);
 }
 END_TEST
 
@@ -74,7 +74,7 @@ START_TEST(lhs_fills_every_stratum)
         cx[kx]++, cy[ky]++;
     }
     for (int k = 0; k < 50; k++) ck_assert(cx[k] == 1 && cy[k] == 1);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
 }
 END_TEST
 
@@ -96,7 +96,7 @@ START_TEST(grid_2d)
     ck_assert_double_eq_tol(r.best.x[0], 0.3, 1e-12);
     ck_assert_double_eq_tol(r.best.x[1], -0.7, 1e-12);
     ck_assert_double_le(r.best.f, 1e-20);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
 }
 END_TEST
 
@@ -152,7 +152,7 @@ START_TEST(interrupted_scan_says_how_far)
     ck_assert(r.interrupted);
     ck_assert_int_eq(r.planned, 81);
     ck_assert_int_eq(r.status_code, -5);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     json_t *j = load_json(dir, "scan.json");
     json_t *stj = json_object_get(j, "status");
     ck_assert_int_eq(json_integer_value(json_object_get(stj, "done")), 74);
@@ -180,7 +180,7 @@ START_TEST(report_files_and_reference_line)
     char dir[512];
     eeh_study_result r;
     run_study(eeh_study_scan, &st, "scanref", NULL, &r, dir);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     int has;
     /* journal, scan.json, scan.csv, scan.md, scan.png, scan.dat, scan.gp */
     ck_assert_int_eq(entries(dir, "scan.png", &has), 7);
@@ -204,7 +204,7 @@ START_TEST(report_files_and_reference_line)
     if (saved) setenv("PATH", saved, 1);
     free(saved);
     ck_assert_msg(rc == EEH_OK, "%s", err.msg);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     ck_assert_int_eq(entries(sub, "scan.md", &has), 4); /* journal, scan.json, scan.csv, scan.md */
     ck_assert(has);
     ck_assert_ptr_nonnull(strstr(read_all(sub, "scan.md"), "(scan.png: plot '"));
@@ -224,7 +224,7 @@ START_TEST(report_files_and_reference_line)
     o.out_dir = blocked;
     ck_assert_int_eq(eeh_study_scan(&st, &o, &r, &err), EEH_E_IO);
     ck_assert_msg(strstr(err.msg, "scan.json"), "%s", err.msg);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     ck_assert_int_eq(entries(blocked, "scan.json", &has), 2); /* the journal and the directory in the way */
     ck_assert(has);
 }

@@ -125,7 +125,7 @@ START_TEST(robust_optimum)
         ck_assert_double_eq_tol(vals[k], (r.best.x[0] - s[k]) * (r.best.x[0] - s[k]), 1e-12);
     }
     json_decref(j);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
 }
 END_TEST
 
@@ -143,8 +143,8 @@ START_TEST(threads_do_not_change_numbers)
     }
     ck_assert(r[0].best.x[0] == r[1].best.x[0] && r[0].best.f == r[1].best.f);
     ck_assert_int_eq(r[0].counts.simulated, r[1].counts.simulated);
-    eeh_study_result_free(&r[0]);
-    eeh_study_result_free(&r[1]);
+    eeh_study_result_destroy(&r[0]);
+    eeh_study_result_destroy(&r[1]);
 }
 END_TEST
 
@@ -167,8 +167,8 @@ START_TEST(resume_replays_aggregates)
     /* the scenario figures at the resumed optimum are recomputed, the same */
     ck_assert_ptr_nonnull(b.scen_best);
     for (size_t j = 0; j < st.n_scen; j++) ck_assert(a.scen_best[j].analytic_q == b.scen_best[j].analytic_q);
-    eeh_study_result_free(&a);
-    eeh_study_result_free(&b);
+    eeh_study_result_destroy(&a);
+    eeh_study_result_destroy(&b);
 }
 END_TEST
 
@@ -193,7 +193,7 @@ START_TEST(scan_aggregates)
     ck_assert_uint_eq(json_array_size(list), 5);
     ck_assert_double_eq_tol(json_real_value(json_object_get(json_array_get(list, 4), "objective")), 25, 1e-12);
     json_decref(j);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
 }
 END_TEST
 
@@ -284,7 +284,7 @@ START_TEST(companions_once_and_aggregate_equals_simulate)
     ck_assert_msg(fabs(f - mean) <= 1e-12 * fabs(mean), "study %.17g, simulate runs %.17g", f, mean);
     ck_assert_msg(stroke == smax, "study stroke %.17g, max over simulate runs %.17g", stroke, smax);
     json_decref(j);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
 }
 END_TEST
 
@@ -311,7 +311,7 @@ static void *thr_main(void *arg)
 START_TEST(store_shared_by_threads)
 {
     eeh_problem pb;
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     eeh_error err = {0};
     ck_assert_msg(eeh_problem_parse(&pb, "store.ini", TRACK_BASE, strlen(TRACK_BASE), &err) == EEH_OK, "%s", err.msg);
     eeh_companions *cc;
@@ -340,7 +340,7 @@ START_TEST(store_shared_by_threads)
         eeh_evaluator_destroy(ev);
     }
     eeh_companions_destroy(cc);
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
 }
 END_TEST
 
@@ -356,7 +356,7 @@ END_TEST
 START_TEST(store_shared_between_processes)
 {
     eeh_problem pb;
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     eeh_error err = {0};
     ck_assert_msg(eeh_problem_parse(&pb, "share.ini", TRACK_BASE, strlen(TRACK_BASE), &err) == EEH_OK, "%s", err.msg);
     eeh_params p = pb.params, q;
@@ -423,7 +423,7 @@ START_TEST(store_shared_between_processes)
     ck_assert_int_eq(eeh_evaluator_companion_runs(e2), 1);
     ck_assert(tn.n_samples > 0);
     eeht_same_summary(&a, &b, "eeh_evaluate_traces vs private");
-    eeh_trace_free(&tr), eeh_trace_free(&tn);
+    eeh_trace_destroy(&tr), eeh_trace_destroy(&tn);
 
     /* a summary travels as bytes too */
     void *blob = NULL;
@@ -464,13 +464,13 @@ START_TEST(store_shared_between_processes)
     ck_assert(eeh_evaluate_traces(e3, &o2, &tr, &tn, &a, &err) == EEH_OK);
     ck_assert_int_eq(eeh_evaluator_companion_runs(e3), 0);
     ck_assert(tn.n_samples > 0 && eeh_trace_channel(&tn, "F_w1") >= 0 && eeh_trace_channel(&tn, "v_rail") >= 0);
-    eeh_trace_free(&tr), eeh_trace_free(&tn);
+    eeh_trace_destroy(&tr), eeh_trace_destroy(&tn);
     eeh_evaluator_destroy(e3);
     eeh_companions_destroy(c3);
 
     eeh_evaluator_destroy(e1), eeh_evaluator_destroy(e2), eeh_evaluator_destroy(priv);
     eeh_companions_destroy(c1), eeh_companions_destroy(c2);
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
 }
 END_TEST
 

@@ -657,7 +657,7 @@ eeh_status study_run_locked(const eeh_study *st, const eeh_study_options *o, eeh
     if (!rs) rs = run(st, &oo, r, err);
     study_backend_release(&bref);
     study_unlock_out(&lk, rs);
-    if (rs) eeh_study_result_free(r); /* on error nothing is left to free */
+    if (rs) eeh_study_result_destroy(r); /* on error nothing is left to free */
     return rs;
 }
 
@@ -1366,7 +1366,7 @@ eeh_status study_engine_scenarios_at(study_engine *e, const double *x, eeh_summa
 
 /* ---- results of the studies on an engine (optimize, scan, pareto) ---- */
 
-void eeh_study_result_free(eeh_study_result *r)
+void eeh_study_result_destroy(eeh_study_result *r)
 {
     free(r->points);
     free(r->all);

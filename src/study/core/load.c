@@ -70,7 +70,7 @@ eeh_status eeh_study_load(eeh_study *st, const char *name, eeh_error *err)
         path = found;
     }
     eeh_problem pb;
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     /* not found: eeh_problem_read says so, as for the model commands */
     if (path && eeh_problem_is_name(name) && access(path, F_OK) != 0) return eeh_problem_read(&pb, name, err);
     eeh_status s = EEH_OK;
@@ -89,7 +89,7 @@ eeh_status eeh_study_load(eeh_study *st, const char *name, eeh_error *err)
     }
     if (s == EEH_OK) s = eeh_study_from_problem(st, &pb, err);
     if (s == EEH_OK) st->problem_hash = h;
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
     return s;
 }
 

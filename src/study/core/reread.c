@@ -39,10 +39,10 @@ static uint64_t candidate_hash(const char *source, const char *data, size_t len)
     eeh_problem *pb = malloc(sizeof *pb);
     char set[sizeof pb->parameter_set] = "";
     if (pb) {
-        eeh_problem_init(pb);
+        eeh_problem_create(pb);
         eeh_error e2 = {0};
         if (eeh_problem_parse(pb, source, data, len, &e2) == EEH_OK) snprintf(set, sizeof set, "%s", pb->parameter_set);
-        eeh_problem_free(pb);
+        eeh_problem_destroy(pb);
         free(pb);
     }
     return study_problem_hash(data, len, set);

@@ -532,7 +532,7 @@ eeh_status eeh_study_set(eeh_study *st, const char *assignment, eeh_error *err)
 {
     eeh_problem *pb = malloc(sizeof *pb);
     if (!pb) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
-    eeh_problem_init(pb);
+    eeh_problem_create(pb);
     pb->params = st->base;
     memcpy(pb->key_line, st->key_line, sizeof pb->key_line);
     eeh_status s = eeh_problem_set(pb, assignment, err);
@@ -557,7 +557,7 @@ eeh_status eeh_study_set(eeh_study *st, const char *assignment, eeh_error *err)
          * the library's eeh_case_set assignments, src/api/api.c) */
         st->problem_hash = eeh_fnv1a64(assignment, strlen(assignment) + 1, st->problem_hash);
     }
-    eeh_problem_free(pb);
+    eeh_problem_destroy(pb);
     free(pb);
     return s;
 }

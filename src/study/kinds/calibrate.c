@@ -104,7 +104,7 @@ size_t eeh_calibration_n_targets(const eeh_calibration *c) { return c->n; }
 const char *eeh_calibration_target_name(const eeh_calibration *c, size_t i) { return i < c->n ? c->t[i].name : NULL; }
 double eeh_calibration_target_value(const eeh_calibration *c, size_t i) { return i < c->n ? c->t[i].value : NAN; }
 double eeh_calibration_target_weight(const eeh_calibration *c, size_t i) { return i < c->n ? c->t[i].weight : NAN; }
-void eeh_calibration_free(eeh_calibration *c) { free(c); }
+void eeh_calibration_destroy(eeh_calibration *c) { free(c); }
 
 eeh_status eeh_calibration_set(eeh_calibration *c, const char *assignment, eeh_error *err)
 {
@@ -455,12 +455,12 @@ static eeh_status discrete_order(eeh_calibration *c, const char *file, eeh_error
     return EEH_OK;
 }
 
-eeh_status eeh_calibration_load(eeh_calibration **out, const char *path, eeh_error *err)
+eeh_status eeh_calibration_create(eeh_calibration **out, const char *path, eeh_error *err)
 {
     *out = NULL;
     if (!path) return eeh_fail(err, EEH_E_INPUT, "eeh calibrate needs a problem file");
     eeh_problem pb;
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     eeh_status s = eeh_problem_read(&pb, path, err);
     if (s) return s;
     int any = 0;
@@ -532,7 +532,7 @@ eeh_status eeh_calibration_load(eeh_calibration **out, const char *path, eeh_err
     if (!s && c->st.n_var == 0)
         s = eeh_fail(err, EEH_E_INPUT, "%s: no [variable KEY] section: nothing to calibrate", file);
     if (!s) s = discrete_order(c, file, err);
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
     if (s) {
         free(c);
         return s;
@@ -1007,7 +1007,7 @@ static void sensitivity(cal_engine *e, eeh_calibration_result *r)
 
 /* ---- eeh_study_calibrate ---- */
 
-void eeh_calibration_result_free(eeh_calibration_result *r)
+void eeh_calibration_result_destroy(eeh_calibration_result *r)
 {
     free(r->all);
     r->all = NULL;
@@ -1123,11 +1123,11 @@ static eeh_status calibrate_choices(const eeh_calibration *c, const eeh_study_op
         runs += rk->runs, infeasible += rk->infeasible, wall += rk->wall_time;
         interrupted |= rk->interrupted;
         if (rk->found && (best < 0 || fit_better(&rk->best, &r->best))) {
-            eeh_calibration_result_free(r);
+            eeh_calibration_result_destroy(r);
             *r = *rk; /* the best so far: its fit, sensitivity and designs */
             best = (long)q;
         } else {
-            eeh_calibration_result_free(rk);
+            eeh_calibration_result_destroy(rk);
         }
     }
     free(ck), free(rk);
@@ -1176,7 +1176,7 @@ eeh_status eeh_study_calibrate(const eeh_calibration *c, const eeh_study_options
     if (rs) return rs;
     if (c->ns < c->st.n_var && !c->has_choice) rs = calibrate_choices(c, o, r, err);
     else rs = calibrate_run(c, o, 0, r, err);
-    if (rs) eeh_calibration_result_free(r);
+    if (rs) eeh_calibration_result_destroy(r);
     study_unlock_out(&lk, rs);
     return rs;
 }
@@ -1754,7 +1754,7 @@ eeh_status study_calibration_check(json_t *root, const char *report_json, const 
         if (!json_is_string(json_array_get(sets, k)))
             return eeh_fail(err, EEH_E_INPUT, "%s: problem.set[%zu]: expected a \"KEY=VALUE\" string", report_json, k);
     eeh_calibration *c;
-    eeh_status s = eeh_calibration_load(&c, path, err);
+    eeh_status s = eeh_calibration_create(&c, path, err);
     for (size_t k = 0; !s && k < json_array_size(sets); k++)
         s = eeh_calibration_set(c, json_string_value(json_array_get(sets, k)), err);
     json_t *choice = json_object_get(root, "choice");
@@ -1772,7 +1772,7 @@ eeh_status study_calibration_check(json_t *root, const char *report_json, const 
     }
     if (!s && json_array_size(sets)) s = eeh_calibration_check_base(c, err);
     if (s) {
-        if (c) eeh_calibration_free(c), c = NULL;
+        if (c) eeh_calibration_destroy(c), c = NULL;
         eeh_error_prefix(err, "%s: problem of the report: ", report_json);
         return s;
     }
@@ -1781,18 +1781,18 @@ eeh_status study_calibration_check(json_t *root, const char *report_json, const 
     if (strcmp(now, hash)) {
         s = eeh_fail(err, EEH_E_INPUT, "%s: problem %s changed since the report (hash %s, report %s); re-run `eeh calibrate`",
                      report_json, path, now, hash);
-        eeh_calibration_free(c);
+        eeh_calibration_destroy(c);
         return s;
     }
     eeh_study_options o = {0};
     o.quiet = 1;
     eeh_calibration_result *r = malloc(sizeof *r);
     if (!r) {
-        eeh_calibration_free(c);
+        eeh_calibration_destroy(c);
         return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     }
     if ((s = eeh_study_calibrate(c, &o, r, err))) {
-        eeh_calibration_free(c);
+        eeh_calibration_destroy(c);
         free(r);
         return s;
     }
@@ -1837,9 +1837,9 @@ eeh_status study_calibration_check(json_t *root, const char *report_json, const 
     }
     if (out) fprintf(out, "%s: %s\n", report_json, all ? "pass" : "FAIL");
     *pass = all;
-    eeh_calibration_result_free(r);
+    eeh_calibration_result_destroy(r);
     free(r);
-    eeh_calibration_free(c);
+    eeh_calibration_destroy(c);
     return EEH_OK;
 }
 
@@ -1898,11 +1898,11 @@ static eeh_status kind_parse(study_problem *pb, const char *path, const char *co
                              eeh_error *err)
 {
     eeh_calibration *c = NULL;
-    eeh_status s = eeh_calibration_load(&c, path, err);
+    eeh_status s = eeh_calibration_create(&c, path, err);
     for (size_t k = 0; s == EEH_OK && k < n_sets; k++) s = eeh_calibration_set(c, sets[k], err);
     if (s == EEH_OK && n_sets) s = eeh_calibration_check_base(c, err);
     if (s) {
-        eeh_calibration_free(c);
+        eeh_calibration_destroy(c);
         return s;
     }
     eeh_calibration_set_threads(c, jobs);
@@ -1910,7 +1910,7 @@ static eeh_status kind_parse(study_problem *pb, const char *path, const char *co
     return EEH_OK;
 }
 
-static void kind_release(study_problem *pb) { eeh_calibration_free(pb->own); }
+static void kind_release(study_problem *pb) { eeh_calibration_destroy(pb->own); }
 
 static const char *unit_of(const char *key)
 {
@@ -1977,7 +1977,7 @@ static eeh_status kind_run(const study_problem *pb, const eeh_study_options *o, 
         /* a calibration writes its report whenever it returns EEH_OK */
         oc->found = r->found, oc->interrupted = r->interrupted, oc->wrote = 1;
         if (out) say(c, r, o, out);
-        eeh_calibration_result_free(r);
+        eeh_calibration_result_destroy(r);
     }
     free(r);
     return s;

@@ -604,7 +604,7 @@ static eeh_status nominal(const eeh_study *st, const eeh_study_options *o, eeh_s
      * some come from OUT/nominal's journal: nfev the same as uninterrupted) */
     long extra = rs == EEH_OK ? rn.counts.simulated : 0;
     if (rs == EEH_OK) r->counts.resumed += rn.counts.resumed;
-    eeh_study_result_free(&rn);
+    eeh_study_result_destroy(&rn);
     free(b);
     if (rs) return rs;
     if (r->interrupted) { /* no nominal optimum yet: nothing to compare */
@@ -670,7 +670,7 @@ eeh_status eeh_study_optimize(const eeh_study *st, const eeh_study_options *o, e
     study_backend_release(&bref);
     eeh_companions_destroy(cc);
     study_unlock_out(&lk, rs);
-    if (rs) eeh_study_result_free(r); /* on error nothing is left to free */
+    if (rs) eeh_study_result_destroy(r); /* on error nothing is left to free */
     return rs;
 }
 
@@ -688,7 +688,7 @@ static eeh_status kind_run(const study_problem *pb, const eeh_study_options *o, 
         else fprintf(out, "no successful evaluation before the interruption\n");
     }
     if (out) study_say_counts("optimize", o, &r, oc->wrote, out);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     return EEH_OK;
 }
 

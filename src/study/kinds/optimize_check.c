@@ -140,7 +140,7 @@ eeh_status study_check_optimize(const char *report_json, const char *data, size_
     o.quiet = 1;
     eeh_study_result r;
     if ((s = eeh_study_optimize(&st, &o, &r, err))) {
-        eeh_study_result_free(&r);
+        eeh_study_result_destroy(&r);
         return s;
     }
     if (out) {
@@ -158,6 +158,6 @@ eeh_status study_check_optimize(const char *report_json, const char *data, size_
     }
     if (out) fprintf(out, "%s: %s\n", report_json, all ? "pass" : "FAIL");
     *pass = all;
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     return EEH_OK;
 }

@@ -152,7 +152,7 @@ static eeh_status kind_run(const study_problem *pb, const eeh_study_options *o, 
         fprintf(out, "front: %zu non-dominated points (%ld dominated removed) between %s and %s\n", r.n_points,
                 r.pareto_dominated, st->objective, st->objective2);
     if (out) study_say_counts("pareto", o, &r, oc->wrote, out);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     return EEH_OK;
 }
 

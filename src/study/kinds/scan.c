@@ -149,7 +149,7 @@ static eeh_status kind_run(const study_problem *pb, const eeh_study_options *o, 
         fprintf(out, "%ld of %ld designs evaluated%s\n", done, r.planned, r.interrupted ? " (interrupted)" : "");
     }
     if (out) study_say_counts("scan", o, &r, oc->wrote, out);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
     return EEH_OK;
 }
 

@@ -36,7 +36,7 @@ int main(void)
     /* the stable API: an opaque case, parameters by key, results as JSON */
     eeh_error err = {0};
     eeh_case *c = NULL;
-    check(eeh_case_open(&c, NULL, &err) == EEH_OK && c, "eeh_case_open(NULL)");
+    check(eeh_case_create(&c, NULL, &err) == EEH_OK && c, "eeh_case_create(NULL)");
     if (!c) return 1;
     check(eeh_case_set(c, "run.kind", "analytic", &err) == EEH_OK, "set run.kind = analytic");
     check(eeh_case_set_number(c, "analytic.x", 1.3, &err) == EEH_OK, "set analytic.x");
@@ -52,7 +52,7 @@ int main(void)
     printf("analytic_f(1.3, -0.7) = %.17g (closed form 1)\n", f);
     check(fabs(f - 1.0) < 1e-9, "analytic_f = 1 at (1.3, -0.7)");
     eeh_free(json);
-    eeh_case_close(c);
+    eeh_case_destroy(c);
 
     char *keys = eeh_keys_json();
     check(keys && strstr(keys, "\"vehicle.speed\""), "eeh_keys_json lists vehicle.speed");
