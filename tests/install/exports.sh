@@ -11,6 +11,11 @@ set -euo pipefail
 so=$1 map=$2 doc=${3:-} util=${4:-}
 declared=$(grep -o 'eeh_[A-Za-z0-9_]*' "$map" | sort -u)
 exported=$(nm -D --defined-only "$so" | awk '$2 == "T" || $2 == "W" || $2 == "D" || $2 == "B" || $2 == "R" {print $3}' | sort -u)
+# One pair of lifecycle verbs (docs/library.md, "Lifecycle"): eeh_X_create /
+# eeh_X_destroy; no other lifecycle verb ends a public name but these four.
+verbs=$(echo "$declared" | grep -E '_(init|free|open|close|load|new|delete|release|alloc)$' |
+        grep -vxE 'eeh_free|eeh_study_load|eeh_commit_open' || true)
+[ -z "$verbs" ] || { echo "exports: lifecycle verbs other than create/destroy (docs/library.md, Lifecycle):" $verbs >&2; exit 1; }
 missing=$(comm -23 <(echo "$declared") <(echo "$exported"))
 extra=$(comm -13 <(echo "$declared") <(echo "$exported") | grep -v '^_\(init\|fini\)$' || true)
 [ -z "$missing" ] || { echo "exports: declared in include/eeh/ but not defined in libeeh.so:" $missing >&2; exit 1; }
