@@ -35,6 +35,10 @@ typedef enum {
 typedef enum { EEH_INT_NEWMARK = 0, EEH_INT_CVODE = 1 } eeh_integrator;
 typedef enum { EEH_MOUNT_NONE = 0, EEH_MOUNT_LEVER = 1, EEH_MOUNT_RAIL = 2 } eeh_mount;
 typedef enum { EEH_COUPLING_TWO_WAY = 0, EEH_COUPLING_ONE_WAY = 1 } eeh_coupling;
+/* how a one-way lever run is solved (eeh.oneway_method): the fast exact
+ * path where it applies (auto), the fast path (refused where it does not
+ * apply), Newmark time stepping (the reference) */
+typedef enum { EEH_OW_AUTO = 0, EEH_OW_FAST = 1, EEH_OW_TIME = 2 } eeh_oneway_method;
 typedef enum { EEH_RUN_TRACK = 0, EEH_RUN_SHAKER = 1, EEH_RUN_ANALYTIC = 2 } eeh_run_kind;
 typedef enum { EEH_RAIL_SLIDING = 0, EEH_RAIL_FULL = 1, EEH_RAIL_AUTO = 2 } eeh_rail;
 /* S-N curve of the lever's material (lever.material; docs/model.md, "Fatigue") */
@@ -131,6 +135,7 @@ typedef struct eeh_params {
     /* --- the EEH: lever --- */
     int mount;                  /* eeh_mount: none, lever, or harvester directly on the rail */
     int coupling;               /* eeh_coupling */
+    int oneway_method;          /* eeh_oneway_method (-): how a one-way lever run is solved */
     double lever_ratio;         /* 1, r_l = l_a / l_b */
     double lever_EI;            /* N m^2, E_l I_l (ignored when lever_E > 0) */
     double lever_mass;          /* kg/m, m_l (ignored when lever_E > 0) */

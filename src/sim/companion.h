@@ -21,6 +21,20 @@
 eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, int k, double t_win0, double t_win1,
                           eeh_trace *tr, eeh_summary *s, double *F_rms, double *F_freq, eeh_error *err);
 
+/* The fast exact path of the one-way lever run (sim/oneway_fast.c):
+ * eeh.oneway_method = fast, and auto where it applies. The one test of
+ * where it applies (a linear lever: resistive circuit, no end stops; and an
+ * unconditionally stable Newmark): 1, or 0 with *why (may be NULL) the
+ * reason, one phrase. */
+int eeh_oneway_fast_applies(const eeh_params *p, const char **why);
+/* Newmark's recursion of a linear model without wheels (the decoupled
+ * lever of eeh_oneway_run) stepped on its band: the same observer samples
+ * as eeh_newmark_run (P and g NULL), equal to round-off. */
+struct eeh_model;
+struct eeh_observer;
+eeh_status eeh_oneway_fast_run(const struct eeh_model *m, const double *q0, const double *v0,
+                               const struct eeh_observer *obs, size_t *steps, eeh_error *err);
+
 /* Progress reporting of one run (see eeh_progress_fn). */
 typedef struct eeh_progress {
     eeh_progress_fn fn; /* NULL = none */

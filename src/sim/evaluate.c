@@ -167,13 +167,14 @@ static double analytic(const eeh_params *p)
 }
 
 /* Keys a companion run does not depend on: the lever, the EEH's mount and
- * coupling (the companions set their own) and, for the no-EEH run, the
+ * coupling (the companions set their own), how a one-way lever run is
+ * solved (eeh.oneway_method: both methods share one drive) and, for the no-EEH run, the
  * harvester. The array's layout (eeh.count, eeh.pitch, eeh.positions) is
  * kept: it sets the mesh and the window of every run of the evaluation. */
 static int skipped(const char *key, int skip_harvester)
 {
     return strncmp(key, "lever.", 6) == 0 || strcmp(key, "eeh.mount") == 0 || strcmp(key, "eeh.coupling") == 0 ||
-           (skip_harvester && strncmp(key, "harvester.", 10) == 0);
+           strcmp(key, "eeh.oneway_method") == 0 || (skip_harvester && strncmp(key, "harvester.", 10) == 0);
 }
 
 /* Whether the companion run with mount skips the harvester keys (the

@@ -292,7 +292,15 @@ eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, int k_eeh,
     m->store_v = o.store_v;
     size_t steps = 0;
     double P0[1] = {0};
-    st = eeh_newmark_run(m, q0, v0, P0, &obs, &steps, err);
+    /* eeh.oneway_method: the fast exact path (sim/oneway_fast.c) where it
+     * applies, else time stepping */
+    const char *why = NULL;
+    int fast = p->oneway_method != EEH_OW_TIME && eeh_oneway_fast_applies(p, &why);
+    if (p->oneway_method == EEH_OW_FAST && !fast)
+        st = eeh_fail(err, EEH_E_INPUT, "key 'eeh.oneway_method' = fast: does not apply here (%s); allowed: auto, time",
+                      why);
+    else
+        st = fast ? eeh_oneway_fast_run(m, q0, v0, &obs, &steps, err) : eeh_newmark_run(m, q0, v0, P0, &obs, &steps, err);
     if (st == EEH_OK && o.failed) st = eeh_fail(err, EEH_E_NOMEM, "out of memory recording the trace");
     if (st == EEH_OK) {
         eeh_harv_acc_finish(&o.acc, p, s);
