@@ -169,7 +169,7 @@ eeh_status eeh_oneway_fast_run(const eeh_model *m, const double *q0, const doubl
             const double *l1 = Lr, *l2 = Lr + n, *l3 = Lr + 2 * n, *u1 = Ur, *u2 = Ur + n, *u3 = Ur + 2 * n;
             double y1 = 0, y2 = 0, y3 = 0;
             for (size_t i = 0; i < n; i++) {
-                double y = r[i] - l1[i] * y1 - l2[i] * y2 - l3[i] * y3;
+                double y = (r[i] - l3[i] * y3 - l2[i] * y2) - l1[i] * y1; /* one multiply-subtract on the chain */
                 y3 = y2;
                 y2 = y1;
                 y1 = y;
@@ -177,7 +177,7 @@ eeh_status eeh_oneway_fast_run(const eeh_model *m, const double *q0, const doubl
             }
             y1 = y2 = y3 = 0;
             for (size_t i = n; i-- > 0;) {
-                double x = r[i] - u1[i] * y1 - u2[i] * y2 - u3[i] * y3;
+                double x = (r[i] - u3[i] * y3 - u2[i] * y2) - u1[i] * y1;
                 y3 = y2;
                 y2 = y1;
                 y1 = x;
