@@ -10,23 +10,24 @@
  *     v_{n+1} = v_n + cv a_n + gamma dt a_{n+1},
  * the same recursion eeh_newmark_run steps (solve/newmark.c) with the same
  * A0 = M + gamma dt C + beta dt^2 K, factored by the same eeh_sky_factor_inv.
- * This file steps it on the lever's band: M, C, K and the factor L D L^T
- * copied once per design into dense band rows (half-bandwidth b = 3 for the
- * beam lever once the prescribed rail and slab DOFs are taken out), so a
- * step is two fused band products and two band sweeps with no index
- * arrays, no contact, window or end-stop machinery. The arithmetic is the
- * same recursion in another order: the two paths agree to round-off
+ * This file steps it on the lever's band: C, K and the factor L D L^T
+ * copied once per design into dense diagonals (half-bandwidth 3 for the
+ * beam lever once the prescribed rail and slab DOFs are taken out), and a
+ * step is two passes over the rows (step3) with no index arrays, no
+ * contact, window or end-stop machinery. The arithmetic is the same
+ * recursion in another order: the two paths agree to round-off
  * (tests/sim/test_oneway_fast.c pins <= 1e-9 relative on every figure).
  *
  * Why not a modal or spectral solve (issue 24, measured): an exact modal
  * recursion needs the eigenvectors of the 2N x 2N step matrix (N = 32 free
- * DOFs on the default lever): LAPACK dgeev of 64 x 64 alone costs ~1.1 ms
- * (bench/bench_oneway.c), half of the whole 2.3 ms time-stepped run of
- * 3 888 steps, and the modal step itself (N complex modes, 6 input and 3-4
- * output projections) costs about as many flops as the band step; the
- * spectral solve of the previous attempt (branch spectral) measured 5-61x
- * slower than time stepping. The band step is the cheaper exact method at
- * this size; see docs/eeh-coupling.md for the figures. */
+ * DOFs on the default lever): LAPACK dgeev of 64 x 64 alone costs 0.7 ms
+ * (bench/bench_oneway.c), about half of a whole time-stepped one-way
+ * evaluation (3 888 steps), and the modal step itself (N complex modes fed
+ * by 6 drive channels, 3-4 output projections over all modes) costs about
+ * as many flops as the band step; the spectral solve of the previous
+ * attempt (branch spectral) measured 5-61x slower than time stepping. At
+ * the lever's size the band step is the cheaper exact method;
+ * docs/eeh-coupling.md has the figures. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -62,19 +63,66 @@ static void band_diags(const eeh_profile *pr, const double *A, size_t b, double 
         }
 }
 
-/* r = f0 - C x - K y for half-bandwidth 3 (the beam lever): the seven
- * diagonals of each row summed in one pass, rows in vector lanes; x and y
- * padded by 3 zeros on both sides */
-static void band7(size_t n, const double *restrict C, const double *restrict K, const double *restrict x,
-                  const double *restrict y, const double *restrict f0, double *restrict r)
+/* The steps of a half-bandwidth-3 system (the beam lever) with the passes
+ * fused so the independent work overlaps the sweeps' dependency chains
+ * (each row of L y = r and L^T x = y waits on the row before: one
+ * multiply-subtract on the chain): per row i, top down, r_i = f_i - (C vs
+ * + K qs)_i and the forward sweep; bottom up, the backward sweep, the
+ * corrector (a, q, v of the step) and the next step's predictors (qs, vs:
+ * only row i's own are read before the next step). Arrays as in
+ * eeh_oneway_fast_run: qs, vs padded by 3 zeros on both sides; the
+ * diagonals Cb, Kb (7 of n), the factor's Lr, Ur (3 of n), dinv. */
+static eeh_status step3(const eeh_model *m, size_t n, size_t nsteps, const double *restrict Cb,
+                        const double *restrict Kb, const double *restrict Lr, const double *restrict Ur,
+                        const double *restrict dinv, const double *restrict f0, double *restrict qs,
+                        double *restrict vs, double *restrict r, double *restrict q, double *restrict v,
+                        double *restrict a, const eeh_observer *obs, size_t *steps, eeh_error *err)
 {
-    x -= 3;
-    y -= 3;
+    const eeh_params *p = &m->p;
+    const double dt = p->dt, beta = p->newmark_beta, gam = p->newmark_gamma;
+    const double bdt2 = beta * dt * dt, gdt = gam * dt;
+    const double cq = dt * dt * (0.5 - beta), cv = dt * (1.0 - gam);
+    const double *l1 = Lr, *l2 = Lr + n, *l3 = Lr + 2 * n, *u1 = Ur, *u2 = Ur + n, *u3 = Ur + 2 * n;
     for (size_t i = 0; i < n; i++) {
-        double s = 0.0;
-        for (size_t d = 0; d < 7; d++) s += C[d * n + i] * x[i + d] + K[d * n + i] * y[i + d];
-        r[i] = f0[i] - s;
+        qs[i] = q[i] + dt * v[i] + cq * a[i];
+        vs[i] = v[i] + cv * a[i];
     }
+    for (size_t s = 1; s <= nsteps; s++) {
+        double t = (double)s * dt;
+        /* r starts as f0 + the model's force (the drive) */
+        memcpy(r, f0, n * sizeof *r);
+        if (m->force) m->force(m->force_ctx, t, r);
+        const double *x = vs - 3, *y = qs - 3;
+        double y1 = 0, y2 = 0, y3 = 0;
+        for (size_t i = 0; i < n; i++) {
+            double c = 0.0;
+            for (size_t d = 0; d < 7; d++) c += Cb[d * n + i] * x[i + d] + Kb[d * n + i] * y[i + d];
+            double z = (r[i] - c - l3[i] * y3 - l2[i] * y2) - l1[i] * y1;
+            y3 = y2;
+            y2 = y1;
+            y1 = z;
+            r[i] = z * dinv[i];
+        }
+        y1 = y2 = y3 = 0;
+        int blown = 0;
+        for (size_t i = n; i-- > 0;) {
+            double ai = (r[i] - u3[i] * y3 - u2[i] * y2) - u1[i] * y1;
+            y3 = y2;
+            y2 = y1;
+            y1 = ai;
+            double qi = qs[i] + bdt2 * ai, vi = vs[i] + gdt * ai;
+            a[i] = ai;
+            q[i] = qi;
+            v[i] = vi;
+            qs[i] = qi + dt * vi + cq * ai;
+            vs[i] = vi + cv * ai;
+            blown |= !(fabs(qi) < 10.0); /* as eeh_state_bad */
+        }
+        *steps = s;
+        if (blown) return eeh_fail(err, EEH_E_DIVERGED, "simulation diverged at t = %.6g s (dt = %g s)", t, dt);
+        if (obs->sample(obs->ctx, t, q, v, a, NULL, NULL)) return EEH_OK;
+    }
+    return EEH_OK;
 }
 
 /* largest |i - j| of a nonzero of any of the matrices */
@@ -95,12 +143,16 @@ eeh_status eeh_oneway_fast_run(const eeh_model *m, const double *q0, const doubl
     const size_t n = m->n;
     const double dt = p->dt, beta = p->newmark_beta, gam = p->newmark_gamma;
     const double bdt2 = beta * dt * dt, gdt = gam * dt;
-    const double cq = dt * dt * (0.5 - beta), cv = dt * (1.0 - gam);
     *steps = 0;
     if (m->n_wheels != 0 || !eeh_oneway_fast_applies(p, NULL))
         return eeh_fail(err, EEH_E_INPUT, "one-way fast path: not a linear lever run");
     const double *mats[3] = {m->M, m->C, m->K};
-    const size_t b = half_band(&m->prof, mats, 3), w = 2 * b + 1, np = n + 2 * b;
+    /* the beam lever's half-bandwidth is 3 (node w, theta; the coil current
+     * next to the tip): the arrays are for 3, a narrower band has zero
+     * diagonals; a wider one is a lever model this path does not know */
+    const size_t hb = half_band(&m->prof, mats, 3), b = 3, w = 2 * b + 1, np = n + 2 * b;
+    if (hb > b)
+        return eeh_fail(err, EEH_E_SOLVER, "one-way fast path: lever half-bandwidth %zu (more than 3)", hb);
     eeh_status st = EEH_OK;
     double *A0 = malloc((m->prof.nnz ? m->prof.nnz : 1) * sizeof *A0), *dinv = malloc(n * sizeof *dinv);
     double *Cb = malloc(n * w * sizeof *Cb), *Kb = malloc(n * w * sizeof *Kb);
@@ -147,70 +199,7 @@ eeh_status eeh_oneway_fast_run(const eeh_model *m, const double *q0, const doubl
     memcpy(q, q0, n * sizeof *q);
     if (v0) memcpy(v, v0, n * sizeof *v);
     if (obs->sample(obs->ctx, 0.0, q, v, a, NULL, NULL)) goto done;
-    for (size_t s = 1; s <= nsteps; s++) {
-        double t = (double)s * dt;
-        for (size_t i = 0; i < n; i++) {
-            qs[i] = q[i] + dt * v[i] + cq * a[i];
-            vs[i] = v[i] + cv * a[i];
-        }
-        /* r = f0 - C vs - K qs, diagonal by diagonal (pads are zero) */
-        if (b == 3) {
-            band7(n, Cb, Kb, vs, qs, f0, r);
-        } else {
-            for (size_t i = 0; i < n; i++) r[i] = f0[i];
-            for (size_t d = 0; d < w; d++) {
-                const double *c = Cb + d * n, *k = Kb + d * n, *x = vs + d - b, *y = qs + d - b;
-                for (size_t i = 0; i < n; i++) r[i] -= c[i] * x[i] + k[i] * y[i];
-            }
-        }
-        if (m->force) m->force(m->force_ctx, t, r);
-        /* a = A0^-1 r: L y = r, y *= D^-1, L^T x = y */
-        if (b == 3) { /* the beam lever: the last three in registers */
-            const double *l1 = Lr, *l2 = Lr + n, *l3 = Lr + 2 * n, *u1 = Ur, *u2 = Ur + n, *u3 = Ur + 2 * n;
-            double y1 = 0, y2 = 0, y3 = 0;
-            for (size_t i = 0; i < n; i++) {
-                double y = (r[i] - l3[i] * y3 - l2[i] * y2) - l1[i] * y1; /* one multiply-subtract on the chain */
-                y3 = y2;
-                y2 = y1;
-                y1 = y;
-                r[i] = y * dinv[i];
-            }
-            y1 = y2 = y3 = 0;
-            for (size_t i = n; i-- > 0;) {
-                double x = (r[i] - u3[i] * y3 - u2[i] * y2) - u1[i] * y1;
-                y3 = y2;
-                y2 = y1;
-                y1 = x;
-                r[i] = x;
-            }
-        } else {
-            for (size_t i = 0; i < n; i++) {
-                double acc = r[i];
-                for (size_t k = 1; k <= b; k++) acc -= Lr[(k - 1) * n + i] * r[(long)i - (long)k];
-                r[i] = acc;
-            }
-            for (size_t i = 0; i < n; i++) r[i] *= dinv[i];
-            for (size_t i = n; i-- > 0;) {
-                double acc = r[i];
-                for (size_t k = 1; k <= b; k++) acc -= Ur[(k - 1) * n + i] * r[i + k];
-                r[i] = acc;
-            }
-        }
-        int blown = 0;
-        for (size_t i = 0; i < n; i++) {
-            double ai = r[i], qi = qs[i] + bdt2 * ai;
-            a[i] = ai;
-            q[i] = qi;
-            v[i] = vs[i] + gdt * ai;
-            blown |= !(fabs(qi) < 10.0); /* as eeh_state_bad */
-        }
-        *steps = s;
-        if (blown) {
-            st = eeh_fail(err, EEH_E_DIVERGED, "simulation diverged at t = %.6g s (dt = %g s)", t, dt);
-            goto done;
-        }
-        if (obs->sample(obs->ctx, t, q, v, a, NULL, NULL)) goto done;
-    }
+    st = step3(m, n, nsteps, Cb, Kb, Lr, Ur, dinv, f0, qs, vs, r, q, v, a, obs, steps, err);
 done:
     free(A0);
     free(dinv);

@@ -216,6 +216,9 @@ START_TEST(far_stops_change_nothing)
         eeh_params p;
         eeh_params_default(&p);
         if (oneway_) SET(&p, "eeh.coupling", "one_way");
+        /* both runs time-stepped: the run without stops would take the
+         * fast path (eeh.oneway_method = auto), equal to round-off only */
+        SET(&p, "eeh.oneway_method", "time");
         eeh_evaluator *ev = NULL;
         eeh_error err = {0};
         ck_assert_int_eq(eeh_evaluator_create(&ev, &err), EEH_OK);
