@@ -148,9 +148,10 @@ static const eeh_param_info table[] = {
       "two_way: lever in the coupled system; one_way: lever driven by the recorded rail motion of a track-only run"),
     E("eeh.oneway_method", oneway_method, ow_method_names, 3, 0,
       "how a one-way lever run is solved: fast: Newmark's same recursion stepped on the lever's band (agrees with "
-      "time to round-off, <= 1e-9 relative in every figure; ~3x fewer instructions); time: the general Newmark "
-      "integrator (the reference); auto: fast where it applies (a linear lever: harvester.circuit = resistive, no "
-      "harvester.stroke_limit, solver.beta >= solver.gamma / 2), else time; fast where it does not apply is refused"),
+      "time to round-off, <= 1e-9 relative in every figure; 0.73x the CPU time of a one-way design on the default "
+      "lever, docs/eeh-coupling.md); time: the general Newmark integrator (the reference); auto: fast where it "
+      "applies (a linear lever: harvester.circuit = resistive, no harvester.stroke_limit, solver.beta >= "
+      "solver.gamma / 2), else time; fast where it does not apply is refused"),
     R("lever.ratio", lever_ratio, "1", 10.0, 0.1, 50.0, "leverage ratio r_l = l_a / l_b (paper Sec. 2.4)"),
     RP("lever.EI", lever_EI, "N m^2", 1.29e4, 1e12, "lever bending stiffness E_l I_l (paper Fig. 10b optimum 1.29e4)"),
     RP("lever.mass", lever_mass, "kg/m", 5.0, 1e4, "lever mass per metre m_l (TP: reduced-model starting value)"),
