@@ -15,9 +15,10 @@ eeh=$build/eeh
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 run() { # $1 = label, then extra args: wall seconds on stdout
-    local t0 t1
+    local t0 t1 label=$1
+    shift
     t0=$(date +%s.%N)
-    "$eeh" "$@" --out "$out/$1" > /dev/null 2>&1 || { echo "bench_oneway_cli: '$eeh $*' failed" >&2; exit 1; }
+    "$eeh" "$@" --out "$out/$label" --quiet > /dev/null 2>&1 || { echo "bench_oneway_cli: '$eeh $*' failed" >&2; exit 1; }
     t1=$(date +%s.%N)
     echo "$t1 - $t0" | bc -l
 }
