@@ -87,11 +87,11 @@ static void check_twin(const char *name)
 
     eeh_problem pb;
     eeh_error err = {0};
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     ck_assert_msg(eeh_problem_read(&pb, twin, &err) == EEH_OK, "%s", err.msg);
     /* the paper_train set is applied (src/params/sets/paper_train.ini): 8 cars, 10 kg far end */
     ck_assert_msg(pb.params.cars == 8, "%s: %d cars, not the paper_train set's 8", twin, pb.params.cars);
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
 
     static const char *const kinds[] = {"report.json", "scan.json", "summary.json"};
     int any = 0;
@@ -149,10 +149,10 @@ static double rerun(const char *twin, const char *key, double x, eeh_summary *s)
 {
     eeh_problem pb;
     eeh_error err = {0};
-    eeh_problem_init(&pb);
+    eeh_problem_create(&pb);
     ck_assert_msg(eeh_problem_read(&pb, twin, &err) == EEH_OK, "%s", err.msg);
     eeh_params p = pb.params;
-    eeh_problem_free(&pb);
+    eeh_problem_destroy(&pb);
     if (key) ck_assert(eeh_params_set_number(&p, key, x, &err) == EEH_OK);
     SET(&p, "eeh.coupling", "two_way");
     eeh_evaluator *ev;
