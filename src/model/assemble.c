@@ -56,9 +56,10 @@ static eeh_status resolution(const eeh_params *p, eeh_run_plan *pl, eeh_error *e
     double fmax = fe;
     const char *what = fe_what;
     if (pl->f_contact > fmax) fmax = pl->f_contact, what = "the wheelset on its contact spring";
-    if (p->mount == EEH_MOUNT_LEVER) {
+    const eeh_attach_ops *kind = eeh_attach_kind(p);
+    if (kind && kind->modes) { /* the EEH's own first mode (the lever's) */
         double f1[1] = {NAN};
-        eeh_status st = eeh_lever_modes(p, f1, 1, err);
+        eeh_status st = kind->modes->freqs(p, f1, 1, err);
         if (st != EEH_OK) return st;
         pl->f_lever = f1[0];
         double fo = fmax > 0 ? fmax : 0;
@@ -149,11 +150,10 @@ static eeh_status run_length(const eeh_params *p, eeh_run_plan *pl, eeh_error *e
     pl->rail_x1 = fmax(fmax(x_front_end, pl->x_front0), p->obs_offset + span) + p->end_margin;
     double kmin = floor(pl->rail_x0 / p->spacing), kmax = ceil(pl->rail_x1 / p->spacing), fr[EEH_MESH_FR_MAX];
     double bays = fmax(kmax - kmin, 2), nf = eeh_mesh_bay_fractions(p->elements_per_bay, phis, ne, fr);
-    pl->dofs = 2 * (bays * nf + 1) + (bays + 1) * (p->layers - 1) + (double)eeh_lever_ndof(p) * ne +
+    pl->dofs = 2 * (bays * nf + 1) + (bays + 1) * (p->layers - 1) + (double)eeh_attach_ndof(p) * ne +
                (double)eeh_vehicle_ndof(p);
-    pl->runs = p->mount == EEH_MOUNT_NONE ? 1 : p->mount == EEH_MOUNT_RAIL ? 2
-             : p->coupling == EEH_COUPLING_ONE_WAY ? 2 : 3;
-    int full_runs = p->mount == EEH_MOUNT_LEVER && p->coupling == EEH_COUPLING_ONE_WAY ? 1 : pl->runs;
+    int full_runs;
+    pl->runs = eeh_attach_runs(p, &full_runs);
     pl->seconds = pl->steps * pl->dofs * full_runs * EEH_SECONDS_PER_DOF_STEP;
     /* the recorded trace (issue 20, item 14: 16 cars, 32 harvesters at 1 m/s
      * wanted ~19 GB and grew until the machine ran out): the channels of
@@ -164,7 +164,7 @@ static eeh_status run_length(const eeh_params *p, eeh_run_plan *pl, eeh_error *e
      * place of an array its rail and slab channels, and the harvester's
      * (EEH_CH_COUNT less the two optional ones) with a mount (test_run_length checks the bound
      * against the recorder's list) */
-    const int harv = p->mount != EEH_MOUNT_NONE;
+    const int harv = eeh_attach_kind(p) != NULL;
     const int opt = (eeh_lever_has_stress(p) && p->lever_material != EEH_MAT_NONE) + eeh_lever_has_bridge(p);
     pl->channels = 5 + 2.0 * eeh_vehicle_wheels(p) + 1 + 1 + 3 + (harv ? 8 + opt : 0) +
                    (double)(ne - 1) * (harv ? EEH_CH_COUNT - 2 + opt : 6);

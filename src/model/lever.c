@@ -53,19 +53,21 @@ void eeh_lever_section(const eeh_params *p, double *EI, double *mu, double *W)
     }
 }
 
-int eeh_lever_has_stress(const eeh_params *p)
+/* the lever's device features (the rail harvester has none: the PAF
+ * reference is the harvester on the undisturbed rail, without stops,
+ * resistive) */
+static unsigned lever_features(const eeh_params *p)
 {
-    return p->mount == EEH_MOUNT_LEVER && (p->lever_E > 0 || p->lever_section_modulus > 0);
+    return (p->lever_E > 0 || p->lever_section_modulus > 0 ? EEH_ATT_STRESS : 0u) |
+           (p->stroke_limit > 0 ? EEH_ATT_STOPS : 0u) |
+           (p->circuit == EEH_CIRCUIT_BRIDGE && has_charge(p) ? EEH_ATT_BRIDGE : 0u);
 }
 
-/* the PAF reference (eeh.mount = rail) has no stops: it is the harvester
- * on the undisturbed rail */
-static int has_stops(const eeh_params *p) { return p->mount == EEH_MOUNT_LEVER && p->stroke_limit > 0; }
+int eeh_lever_has_stress(const eeh_params *p) { return (eeh_attach_features(p) & EEH_ATT_STRESS) != 0; }
 
-int eeh_lever_has_bridge(const eeh_params *p)
-{
-    return p->mount == EEH_MOUNT_LEVER && p->circuit == EEH_CIRCUIT_BRIDGE && has_charge(p);
-}
+static int has_stops(const eeh_params *p) { return (eeh_attach_features(p) & EEH_ATT_STOPS) != 0; }
+
+int eeh_lever_has_bridge(const eeh_params *p) { return (eeh_attach_features(p) & EEH_ATT_BRIDGE) != 0; }
 
 int eeh_lever_is_linear(const eeh_params *p) { return !has_stops(p) && !eeh_lever_has_bridge(p); }
 
@@ -133,12 +135,6 @@ static size_t lever_ndof(const eeh_params *p)
     return (size_t)(2 * ly.N + ly.kc) + rail_ndof(p);
 }
 
-size_t eeh_lever_ndof(const eeh_params *p)
-{
-    if (p->run_kind != EEH_RUN_TRACK || p->mount == EEH_MOUNT_NONE) return 0;
-    return p->mount == EEH_MOUNT_RAIL ? rail_ndof(p) : lever_ndof(p);
-}
-
 /* ---- the harvester: between the magnet (tip_dof) and the coil (base_dof) ---- */
 
 static void place_harvester(eeh_attachment *at, const eeh_params *p, size_t tip, size_t charge)
@@ -203,7 +199,7 @@ static eeh_status lever_place(eeh_attachment *at, const eeh_model *m, eeh_error 
          * is the dearest part of placing a lever) */
         if (at > m->att && at < m->att + m->n_att)
             for (const eeh_attachment *b = m->att; b < at; b++)
-                if (b->ops == &eeh_lever_ops) {
+                if (b->ops == at->ops) {
                     at->eta = b->eta;
                     return EEH_OK;
                 }
@@ -236,10 +232,11 @@ static void lever_stamp(const eeh_attachment *at, const eeh_model *m, eeh_asm *a
 static double rel(const double *x, size_t a, size_t b) { return x[a] - (b == EEH_NONE ? 0.0 : x[b]); }
 static double at_or0(const double *x, size_t i) { return i == EEH_NONE ? 0.0 : x[i]; }
 
-void eeh_harvester_sample(const eeh_model *m, const eeh_attachment *at, const double *q, const double *v,
-                          eeh_harv_sample *hs)
+/* the transducer's channels (bridge: the lever EEH's coil feeds a diode
+ * bridge); the moments NAN */
+static void transducer_sample(const eeh_attachment *at, const eeh_params *p, const double *q, const double *v, int bridge,
+                              eeh_harv_sample *hs)
 {
-    const eeh_params *p = &m->p;
     double R = p->R_internal + p->R_load, Bl = eeh_harvester_Bl(p);
     hs->z_rel = rel(q, at->tip_dof, at->base_dof);
     hs->v_rel = rel(v, at->tip_dof, at->base_dof);
@@ -248,7 +245,7 @@ void eeh_harvester_sample(const eeh_model *m, const eeh_attachment *at, const do
         hs->current = v[at->charge_dof];
         hs->force = -Bl * hs->current;
         hs->power = R * hs->current * hs->current;
-        if (at->ops == &eeh_lever_ops && eeh_lever_has_bridge(p)) {
+        if (bridge) {
             hs->power = Bl * rel(v, at->tip_dof, at->base_dof) * hs->current;
             hs->u_oc = Bl * rel(v, at->tip_dof, at->base_dof);
             hs->u_load = NAN;
@@ -258,14 +255,27 @@ void eeh_harvester_sample(const eeh_model *m, const eeh_attachment *at, const do
         hs->force = -at->Cl * hs->v_rel;
         hs->power = at->Cl * hs->v_rel * hs->v_rel;
     }
-    if (!(at->ops == &eeh_lever_ops && eeh_lever_has_bridge(p))) {
+    if (!bridge) {
         hs->u_oc = Bl * hs->v_rel;
         hs->u_load = p->R_load * hs->current;
     }
     hs->moment = hs->moment_hinge = NAN;
+}
+
+static void rail_sample(const eeh_attachment *at, const eeh_model *m, const double *q, const double *v,
+                        eeh_harv_sample *hs)
+{
+    transducer_sample(at, &m->p, q, v, 0, hs);
+}
+
+static void lever_sample(const eeh_attachment *at, const eeh_model *m, const double *q, const double *v,
+                         eeh_harv_sample *hs)
+{
+    const eeh_params *p = &m->p;
+    transducer_sample(at, p, q, v, eeh_lever_has_bridge(p), hs);
     /* only a section modulus turns the moment into a stress; skipping it
      * otherwise keeps the one-way step cheap */
-    if (at->ops != &eeh_lever_ops || !eeh_lever_has_stress(p)) return;
+    if (!eeh_lever_has_stress(p)) return;
     /* moment EI w'' at both ends of every element (Hermite curvature) */
     layout ly;
     get_layout(p, &ly);
@@ -287,15 +297,46 @@ void eeh_harvester_sample(const eeh_model *m, const eeh_attachment *at, const do
     hs->moment = mmax;
 }
 
-static void harvester_sample(const eeh_attachment *at, const eeh_model *m, const double *q, const double *v,
-                             eeh_harv_sample *hs)
+void eeh_harvester_sample(const eeh_model *m, const eeh_attachment *at, const double *q, const double *v,
+                          eeh_harv_sample *hs)
 {
-    eeh_harvester_sample(m, at, q, v, hs);
+    at->ops->sample(at, m, q, v, hs);
 }
 
-const eeh_attach_ops eeh_lever_ops = {"lever EEH", lever_ndof, lever_place, lever_stamp, harvester_sample};
-const eeh_attach_ops eeh_rail_harvester_ops = {"rail harvester", rail_ndof, rail_place, rail_stamp,
-                                               harvester_sample};
+/* ---- the kinds ---- */
+
+static double lever_paf_rigid(const eeh_params *p) { return p->lever_ratio * p->lever_ratio; }
+
+static const eeh_attach_modes lever_modes = {
+    .label = "lever mode",
+    .note = "near end pinned on the rail, hinge pinned, far end free with tip mass",
+    .freqs = eeh_lever_freqs,
+    .mode1 = eeh_lever_mode1,
+};
+
+const eeh_attach_ops eeh_rail_harvester_ops = {
+    .kind = "rail harvester",
+    .ndof = rail_ndof,
+    .place = rail_place,
+    .stamp = rail_stamp,
+    .sample = rail_sample,
+    .run_name = "rail harvester run",
+    .reference = NULL, /* its own: paf = 1 */
+};
+
+const eeh_attach_ops eeh_lever_ops = {
+    .kind = "lever EEH",
+    .ndof = lever_ndof,
+    .place = lever_place,
+    .stamp = lever_stamp,
+    .sample = lever_sample,
+    .run_name = "lever run",
+    .reference = &eeh_rail_harvester_ops, /* the same harvester, same C_l, on the rail */
+    .features = lever_features,
+    .modes = &lever_modes,
+    .paf_rigid = lever_paf_rigid,
+    .alone = eeh_lever_model_create,
+};
 
 /* ---- the lever alone ---- */
 
@@ -312,7 +353,7 @@ eeh_status eeh_lever_model_create(const eeh_params *p, eeh_model **out, eeh_erro
     if (!m) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
     m->p = *p;
     m->p.run_kind = EEH_RUN_TRACK;
-    m->p.mount = EEH_MOUNT_LEVER;
+    eeh_attach_set_kind(&m->p, &eeh_lever_ops);
     m->body_dof = m->obs_seat = EEH_NONE;
     m->n_nodes = 1;
     m->obs_node = 0;

@@ -30,8 +30,6 @@ struct eeh_model;
 
 extern const eeh_attach_ops eeh_lever_ops, eeh_rail_harvester_ops;
 
-/* DOFs the EEH of p adds (eeh.mount: lever, rail; 0 without one). */
-size_t eeh_lever_ndof(const eeh_params *p);
 /* C_l in use: given directly, or (B l)^2 / (R_i + R_l). */
 double eeh_harvester_Cl(const eeh_params *p);
 /* B l in use: given, or implied by a directly given C_l and the circuit,
@@ -42,8 +40,10 @@ double eeh_harvester_Bl(const eeh_params *p);
  * I/c (m^3): b h^2 / 6 of the section form, lever.section_modulus of the
  * EI form, NAN when neither gives it. */
 void eeh_lever_section(const eeh_params *p, double *EI, double *mu, double *W);
-/* 1 when the lever's bending stress is defined (eeh.mount = lever and a
- * section modulus): the moment channels are then recorded. */
+/* The features of p's EEH (eeh_attach_features; 0 for the rail harvester
+ * and without an EEH), one by one. 1 when the lever's bending stress is
+ * defined (a lever with a section modulus): the moment channels are then
+ * recorded. */
 int eeh_lever_has_stress(const eeh_params *p);
 /* 1 when the lever EEH's coil feeds a diode bridge (harvester.circuit =
  * bridge, eeh.mount = lever, with B l > 0 and L > 0: the current is a

@@ -104,7 +104,7 @@ static eeh_status vehicle_modes(const eeh_params *p, eeh_modes_report *r, eeh_er
     if (p->vehicle_kind == EEH_VEH_LOADS) return EEH_OK;
     eeh_params q = *p;
     q.irr_kind = EEH_IRR_NONE; /* the frequencies do not depend on it; no CSV read */
-    q.mount = EEH_MOUNT_NONE;
+    eeh_attach_set_kind(&q, NULL);
     q.cars = 1; /* the cars of a train are identical and uncoupled: each frequency is the car's, cars-fold */
     if (!(q.speed > 0) && !(q.duration > 0)) q.duration = 1.0; /* a standing vehicle still has a model */
     eeh_model *m = NULL;
@@ -152,7 +152,7 @@ static eeh_status point_stiffness(const eeh_params *p, double *kp, eeh_error *er
     q.speed = 0.0;
     q.duration = 1.0;
     q.irr_kind = EEH_IRR_NONE;
-    q.mount = EEH_MOUNT_NONE;
+    eeh_attach_set_kind(&q, NULL);
     eeh_model *m = NULL;
     eeh_status st = eeh_model_create(&q, &m, err);
     if (st != EEH_OK) return st;
@@ -256,15 +256,16 @@ eeh_status eeh_modes(const eeh_params *p, eeh_modes_report *r, eeh_error *err)
     if ((st = vehicle_modes(p, r, err)) != EEH_OK) return st;
     if ((st = track_modes(p, r, err)) != EEH_OK) return st;
     excitation(p, r);
-    if (p->mount == EEH_MOUNT_LEVER) {
+    const eeh_attach_modes *km = eeh_attach_kind(p) ? eeh_attach_kind(p)->modes : NULL;
+    if (km) { /* the EEH's own modes (the lever's) */
         double f[3];
-        if ((st = eeh_lever_modes(p, f, 3, err)) != EEH_OK) return st;
+        if ((st = km->freqs(p, f, 3, err)) != EEH_OK) return st;
         for (int i = 0; i < 3; i++) {
             char label[64];
-            snprintf(label, sizeof label, "lever mode %d", i + 1);
-            add(r, EEH_MODE_LEVER, f[i], label, "near end pinned on the rail, hinge pinned, far end free with tip mass");
+            snprintf(label, sizeof label, "%s %d", km->label, i + 1);
+            add(r, EEH_MODE_LEVER, f[i], label, km->note);
         }
-        if ((st = eeh_lever_damped_mode(p, &r->lever, err)) != EEH_OK) return st;
+        if ((st = km->mode1(p, &r->lever, err)) != EEH_OK) return st;
         eeh_lever_band(&r->lever, &r->lever_band_lo, &r->lever_band_hi);
     }
     return EEH_OK;

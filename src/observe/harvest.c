@@ -52,7 +52,7 @@ void eeh_harv_acc_device(eeh_harv_acc *a, const eeh_params *p)
         a->mi = (eeh_miner){.sn = sn};
         eeh_rainflow_init(&a->rf, eeh_miner_sink, &a->mi);
     }
-    if (p->mount == EEH_MOUNT_LEVER && p->stroke_limit > 0) a->stops = p;
+    if (eeh_attach_features(p) & EEH_ATT_STOPS) a->stops = p;
     if (eeh_lever_has_bridge(p)) {
         a->bridge = 1;
         a->R_i = p->R_internal;
@@ -111,7 +111,7 @@ void eeh_harv_acc_finish(eeh_harv_acc *a, const eeh_params *p, eeh_summary *s)
     s->voltage_load_peak = a->uload;
     double EI, mu, W;
     eeh_lever_section(p, &EI, &mu, &W);
-    s->stress_max = p->mount == EEH_MOUNT_LEVER && !isnan(W) ? a->mmax / W : NAN;
+    s->stress_max = eeh_lever_has_stress(p) ? a->mmax / W : NAN; /* a section modulus W: not NAN */
     s->fatigue_damage = s->stress_range_max = NAN;
     if (a->fatigue) {
         int ok = eeh_rainflow_finish(&a->rf) == 0;

@@ -254,8 +254,9 @@ static void ref_spectrum(const eeh_recorder *rec, eeh_summary *s)
     const eeh_model *m = rec->m;
     const eeh_trace *tr = rec->tr;
     int c = -1, cs = -1;
-    if (m->p.mount == EEH_MOUNT_RAIL && rec->c_vtip >= 0) c = rec->c_e[0][EEH_CH_V_TIP];
-    else if (m->p.mount == EEH_MOUNT_NONE) c = rec->c_v, cs = rec->c_vs;
+    const eeh_attach_ops *kind = eeh_attach_kind(&m->p);
+    if (kind && !kind->reference && rec->c_vtip >= 0) c = rec->c_e[0][EEH_CH_V_TIP]; /* its own reference */
+    else if (!kind) c = rec->c_v, cs = rec->c_vs;
     if (c < 0 || tr->n_samples < 2) return;
     double *x = malloc(tr->n_samples * sizeof *x);
     if (!x) return;

@@ -35,13 +35,13 @@
 #include "observe/record.h"
 #include "sim/companion.h"
 
-/* One companion run in a store: its parameters (mount and coupling already
+/* One companion run in a store: its parameters (kind and coupling already
  * set), summary and (no-EEH run only) trace. Immutable once done, so any
  * number of threads may read it while they hold it (users > 0). */
 typedef struct comp_entry {
     int done;              /* 0 while being computed (others wait on cv) */
     int has_trace;         /* tr was recorded (an evaluation that needs it takes no entry without) */
-    int mount;             /* EEH_MOUNT_NONE or EEH_MOUNT_RAIL */
+    const eeh_attach_ops *att; /* the kind it mounts: NULL (the no-EEH run) or a PAF reference (model/attach.h) */
     uint64_t key;          /* hash of the parameters it depends on */
     eeh_params p;
     eeh_summary s;
@@ -176,9 +176,9 @@ static int skipped(const char *key, int skip_harvester)
            (skip_harvester && strncmp(key, "harvester.", 10) == 0);
 }
 
-/* Whether the companion run with mount skips the harvester keys (the
- * no-EEH run does; the PAF reference depends on the harvester). */
-static int skip_of(int mount) { return mount == EEH_MOUNT_NONE; }
+/* Whether the companion run mounting att skips the harvester keys (the
+ * no-EEH run, att NULL, does; the PAF reference depends on the harvester). */
+static int skip_of(const eeh_attach_ops *att) { return att == NULL; }
 
 /* Hash of every registry parameter except the skipped groups (read through
  * the table's offsets: this runs once per evaluation). */
@@ -250,29 +250,29 @@ static void release(eeh_companions *c, comp_entry *en)
     pthread_mutex_unlock(&c->mu);
 }
 
-/* The entry of run mount of p (its key: params_key) in c, finished or
- * not (done_only: finished only); need_trace: one with its trace. Under
- * c->mu. */
-static comp_entry *lookup(eeh_companions *c, const eeh_params *p, int mount, uint64_t key, int need_trace,
-                          int done_only)
+/* The entry of the run of p mounting att (its key: params_key) in c,
+ * finished or not (done_only: finished only); need_trace: one with its
+ * trace. Under c->mu. */
+static comp_entry *lookup(eeh_companions *c, const eeh_params *p, const eeh_attach_ops *att, uint64_t key,
+                          int need_trace, int done_only)
 {
     for (comp_entry *en = c->head; en; en = en->next)
-        if ((en->done || !done_only) && en->mount == mount && en->key == key && (en->has_trace || !need_trace) &&
-            same_params(&en->p, p, skip_of(mount)))
+        if ((en->done || !done_only) && en->att == att && en->key == key && (en->has_trace || !need_trace) &&
+            same_params(&en->p, p, skip_of(att)))
             return en;
     return NULL;
 }
 
-/* A new entry for run mount of p at the head of c (under c->mu), or NULL
- * when out of memory. */
-static comp_entry *entry_add(eeh_companions *c, const eeh_params *p, int mount, uint64_t key)
+/* A new entry for the run of p mounting att at the head of c (under
+ * c->mu), or NULL when out of memory. */
+static comp_entry *entry_add(eeh_companions *c, const eeh_params *p, const eeh_attach_ops *att, uint64_t key)
 {
     comp_entry *en = calloc(1, sizeof *en);
     if (!en) return NULL;
-    en->mount = mount;
+    en->att = att;
     en->key = key;
     en->p = *p;
-    en->p.mount = mount;
+    eeh_attach_set_kind(&en->p, att);
     en->p.coupling = EEH_COUPLING_TWO_WAY;
     en->used = ++c->tick;
     en->next = c->head;
@@ -281,16 +281,17 @@ static comp_entry *entry_add(eeh_companions *c, const eeh_params *p, int mount, 
     return en;
 }
 
-/* The companion run with mount (none or rail) for p, from the store or run
- * now (once: a second thread asking for the same run waits for the first).
- * The caller holds *out until release(). */
-static eeh_status companion(eeh_evaluator *ev, eeh_companions *c, const eeh_params *p, int mount,
+/* The companion run of p mounting att (NULL: the no-EEH run; or its PAF
+ * reference kind), from the store or run now (once: a second thread
+ * asking for the same run waits for the first). The caller holds *out
+ * until release(). */
+static eeh_status companion(eeh_evaluator *ev, eeh_companions *c, const eeh_params *p, const eeh_attach_ops *att,
                             int keep_trace, comp_entry **out, eeh_error *err)
 {
-    uint64_t key = params_key(p, skip_of(mount));
+    uint64_t key = params_key(p, skip_of(att));
     pthread_mutex_lock(&c->mu);
     for (;;) {
-        comp_entry *en = lookup(c, p, mount, key, keep_trace, 0);
+        comp_entry *en = lookup(c, p, att, key, keep_trace, 0);
         if (!en) break;
         if (!en->done) {
             pthread_cond_wait(&c->cv, &c->mu); /* it may be gone on failure: search again */
@@ -303,7 +304,7 @@ static eeh_status companion(eeh_evaluator *ev, eeh_companions *c, const eeh_para
         *out = en;
         return EEH_OK;
     }
-    comp_entry *en = entry_add(c, p, mount, key);
+    comp_entry *en = entry_add(c, p, att, key);
     if (!en) {
         pthread_mutex_unlock(&c->mu);
         return eeh_fail(err, EEH_E_NOMEM, "out of memory");
@@ -315,7 +316,7 @@ static eeh_status companion(eeh_evaluator *ev, eeh_companions *c, const eeh_para
     pthread_mutex_unlock(&c->mu);
 
     eeh_summary_clear(&en->s);
-    eeh_status st = run_named(ev, mount == EEH_MOUNT_NONE ? "no-EEH companion run" : "PAF reference run", &en->p,
+    eeh_status st = run_named(ev, att ? "PAF reference run" : "no-EEH companion run", &en->p,
                               keep_trace ? &en->tr : NULL, &en->s, err);
 
     pthread_mutex_lock(&c->mu);
@@ -332,7 +333,7 @@ static eeh_status companion(eeh_evaluator *ev, eeh_companions *c, const eeh_para
          * whichever run found it: the message stays "key 'K' ..." so that
          * the caller can locate K (file:line). */
         if (st == EEH_E_SOLVER || st == EEH_E_DIVERGED)
-            eeh_error_prefix(err, "%s run: ", mount == EEH_MOUNT_NONE ? "no-EEH companion" : "PAF reference");
+            eeh_error_prefix(err, "%s run: ", att ? "PAF reference" : "no-EEH companion");
     } else {
         en->done = 1;
         evict(c);
@@ -367,30 +368,39 @@ static void with_without(eeh_summary *s, const eeh_summary *ns)
 
 /* ---- sharing between processes (eeh/evaluate.h) ---- */
 
-static int kind_mount(int kind) { return kind == EEH_COMPANION_REFERENCE ? EEH_MOUNT_RAIL : EEH_MOUNT_NONE; }
+/* The kind companion run `kind` of p mounts: the PAF reference's (a kind
+ * that is its own reference: itself), none for the no-EEH run and the
+ * drive. */
+static const eeh_attach_ops *kind_att(const eeh_params *p, int kind)
+{
+    const eeh_attach_ops *k = eeh_attach_kind(p);
+    if (kind != EEH_COMPANION_REFERENCE || !k) return NULL;
+    return k->reference ? k->reference : k;
+}
 
 int eeh_companions_shareable(const eeh_params *p, int kinds[2])
 {
-    if (p->run_kind != EEH_RUN_TRACK || p->mount == EEH_MOUNT_NONE) return 0;
-    if (p->mount != EEH_MOUNT_RAIL && p->coupling == EEH_COUPLING_ONE_WAY) {
+    const eeh_attach_ops *k = p->run_kind == EEH_RUN_TRACK ? eeh_attach_kind(p) : NULL;
+    if (!k) return 0;
+    if (eeh_attach_oneway(p)) {
         kinds[0] = EEH_COMPANION_DRIVE;
         return 1;
     }
     int n = 0;
     kinds[n++] = EEH_COMPANION_NOEEH;
-    if (p->mount == EEH_MOUNT_LEVER) kinds[n++] = EEH_COMPANION_REFERENCE;
+    if (k->reference) kinds[n++] = EEH_COMPANION_REFERENCE;
     return n;
 }
 
 uint64_t eeh_companion_key(const eeh_params *p, int kind)
 {
-    return params_key(p, skip_of(kind_mount(kind))) * 4 + (uint64_t)(kind & 3);
+    return params_key(p, skip_of(kind_att(p, kind))) * 4 + (uint64_t)(kind & 3);
 }
 
 eeh_status eeh_companion_run(eeh_evaluator *ev, const eeh_params *p, int kind, eeh_summary *s, eeh_error *err)
 {
     comp_entry *en = NULL;
-    eeh_status st = companion(ev, ev->cc, p, kind_mount(kind), kind == EEH_COMPANION_DRIVE, &en, err);
+    eeh_status st = companion(ev, ev->cc, p, kind_att(p, kind), kind == EEH_COMPANION_DRIVE, &en, err);
     if (st == EEH_OK) *s = en->s;
     release(ev->cc, en);
     return st;
@@ -400,8 +410,8 @@ eeh_status eeh_companion_run(eeh_evaluator *ev, const eeh_params *p, int kind, e
  * trace), or NULL (under c->mu) */
 static comp_entry *find_done(eeh_companions *c, const eeh_params *p, int kind)
 {
-    int mount = kind_mount(kind);
-    return lookup(c, p, mount, params_key(p, skip_of(mount)), kind == EEH_COMPANION_DRIVE, 1);
+    const eeh_attach_ops *att = kind_att(p, kind);
+    return lookup(c, p, att, params_key(p, skip_of(att)), kind == EEH_COMPANION_DRIVE, 1);
 }
 
 int eeh_companions_find(eeh_companions *c, const eeh_params *p, int kind, eeh_summary *s)
@@ -419,15 +429,15 @@ int eeh_companions_find(eeh_companions *c, const eeh_params *p, int kind, eeh_su
 static eeh_status insert_done(eeh_companions *c, const eeh_params *p, int kind, const eeh_summary *s, eeh_trace *tr,
                               eeh_error *err)
 {
-    int mount = kind_mount(kind);
-    uint64_t key = params_key(p, skip_of(mount));
+    const eeh_attach_ops *att = kind_att(p, kind);
+    uint64_t key = params_key(p, skip_of(att));
     pthread_mutex_lock(&c->mu);
-    if (lookup(c, p, mount, key, kind == EEH_COMPANION_DRIVE, 1)) {
+    if (lookup(c, p, att, key, kind == EEH_COMPANION_DRIVE, 1)) {
         pthread_mutex_unlock(&c->mu);
         if (tr) eeh_trace_free(tr);
         return EEH_OK;
     }
-    comp_entry *en = entry_add(c, p, mount, key);
+    comp_entry *en = entry_add(c, p, att, key);
     if (!en) {
         pthread_mutex_unlock(&c->mu);
         if (tr) eeh_trace_free(tr);
@@ -557,7 +567,8 @@ typedef struct comp_job {
     eeh_evaluator *ev;
     eeh_companions *cc;
     const eeh_params *p;
-    int mount, keep_trace;
+    const eeh_attach_ops *att; /* companion(): the kind the run mounts */
+    int keep_trace;
     comp_entry *en;
     eeh_status st;
     eeh_error err;
@@ -568,17 +579,17 @@ typedef struct comp_job {
 static void *comp_main(void *arg)
 {
     comp_job *j = arg;
-    j->st = companion(j->ev, j->cc, j->p, j->mount, j->keep_trace, &j->en, &j->err);
+    j->st = companion(j->ev, j->cc, j->p, j->att, j->keep_trace, &j->en, &j->err);
     return NULL;
 }
 
-static void comp_start(comp_job *j, eeh_evaluator *ev, const eeh_params *p, int mount, int keep_trace)
+static void comp_start(comp_job *j, eeh_evaluator *ev, const eeh_params *p, const eeh_attach_ops *att, int keep_trace)
 {
     memset(j, 0, sizeof *j);
     j->ev = ev;
     j->cc = ev->cc;
     j->p = p;
-    j->mount = mount;
+    j->att = att;
     j->keep_trace = keep_trace;
     /* a progress callback is not asked to be thread-safe: then one after the other */
     j->started = !ev->progress && pthread_create(&j->th, NULL, comp_main, j) == 0;
@@ -600,29 +611,31 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
     eeh_run_plan pl; /* the whole evaluation's limits and resolution (incl. the one-way lever), up front */
     eeh_status pst = eeh_run_plan_get(p, &pl, err);
     if (pst != EEH_OK) return pst;
-    if (p->mount == EEH_MOUNT_NONE) return run_named(ev, "run", p, tr, s, err);
+    const eeh_attach_ops *kind = eeh_attach_kind(p); /* the EEH's (model/attach.h) */
+    if (!kind) return run_named(ev, "run", p, tr, s, err);
     comp_entry *ne = NULL, *re = NULL;
     eeh_status st;
     eeh_lever_mode lm = {NAN, NAN, NAN, NAN};
     const double *ref_cdf = NULL; /* the PAF reference's cumulative spectrum */
-    if (p->mount == EEH_MOUNT_RAIL || p->coupling != EEH_COUPLING_ONE_WAY) {
-        /* two-way: the no-EEH run, the PAF reference (lever) and the design's
-         * own run at once; errors reported in the order of a sequential
-         * evaluation (no-EEH, lever modes, reference, the run) */
+    if (!eeh_attach_oneway(p)) {
+        /* two-way: the no-EEH run, the PAF reference (a kind with one: the
+         * lever) and the design's own run at once; errors reported in the
+         * order of a sequential evaluation (no-EEH, own modes, reference,
+         * the run) */
         comp_job jn, jr;
-        int lever = p->mount == EEH_MOUNT_LEVER;
-        comp_start(&jn, ev, p, EEH_MOUNT_NONE, held != NULL); /* its trace only for eeh_evaluate_traces */
-        if (lever) comp_start(&jr, ev, p, EEH_MOUNT_RAIL, 0);
+        const eeh_attach_ops *ref = kind->reference;
+        comp_start(&jn, ev, p, NULL, held != NULL); /* its trace only for eeh_evaluate_traces */
+        if (ref) comp_start(&jr, ev, p, ref, 0);
         eeh_error err_run = {0};
-        eeh_status st_run = run_named(ev, lever ? "lever run" : "rail harvester run", p, tr, s, &err_run);
+        eeh_status st_run = run_named(ev, kind->run_name, p, tr, s, &err_run);
         eeh_status st_n = comp_join(&jn, err), st_r = EEH_OK;
         ne = jn.en;
-        if (lever) {
+        if (ref) {
             st_r = comp_join(&jr, st_n == EEH_OK ? err : NULL);
             re = jr.en;
         }
         st = st_n;
-        if (st == EEH_OK && lever) st = eeh_lever_damped_mode(p, &lm, err);
+        if (st == EEH_OK && ref && kind->modes) st = kind->modes->mode1(p, &lm, err);
         if (st == EEH_OK) st = st_r;
         if (st == EEH_OK && st_run != EEH_OK) {
             st = st_run;
@@ -631,7 +644,7 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
         if (st != EEH_OK) goto out;
         const eeh_summary *ns = &ne->s;
         eeh_harv_array_figures(p, s);
-        if (!lever) {
+        if (!ref) { /* its own reference */
             s->paf = s->paf_rigid = 1.0;
             s->ref_vel_rms = s->tip_vel_rms;
             s->ref_power_mean = s->power_mean;
@@ -649,10 +662,10 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
         with_without(s, ns);
         if (re->s.contact_lost > 0) s->companion_contact_lost = re->s.contact_lost;
     } else {
-        st = companion(ev, ev->cc, p, EEH_MOUNT_NONE, 1, &ne, err);
+        st = companion(ev, ev->cc, p, NULL, 1, &ne, err);
         if (st != EEH_OK) return st;
         const eeh_summary *ns = &ne->s;
-        st = eeh_lever_damped_mode(p, &lm, err);
+        st = kind->modes ? kind->modes->mode1(p, &lm, err) : EEH_OK;
         if (st != EEH_OK) goto out;
         copy_track_part(s, ns);
         ref_cdf = ns->ref_vel_cdf; /* the undisturbed rail relative to the slab, the one-way reference */
@@ -696,7 +709,7 @@ static eeh_status evaluate_track(eeh_evaluator *ev, const eeh_params *p, eeh_tra
         eeh_lever_band(&lm, &f_lo, &f_hi);
         s->band_share = eeh_band_share(ref_cdf, f_lo, f_hi);
     }
-    s->paf_rigid = p->lever_ratio * p->lever_ratio;
+    s->paf_rigid = kind->paf_rigid ? kind->paf_rigid(p) : NAN;
     s->paf = (s->tip_vel_rms / s->ref_vel_rms) * (s->tip_vel_rms / s->ref_vel_rms);
     for (int k = 0; k < s->n_eeh; k++)
         s->eeh_paf[k] = (s->eeh_tip_vel_rms[k] / s->eeh_ref_vel_rms[k]) * (s->eeh_tip_vel_rms[k] / s->eeh_ref_vel_rms[k]);

@@ -190,7 +190,7 @@ eeh_status eeh_oneway_run(const eeh_params *p, const eeh_trace *base, int k_eeh,
     if (k_eeh < 0 || k_eeh >= EEH_MAX_EEH)
         return eeh_fail(err, EEH_E_INPUT, "one-way lever run: no harvester %d", k_eeh + 1);
     eeh_model *m = NULL;
-    eeh_status st = eeh_lever_model_create(p, &m, err);
+    eeh_status st = eeh_attach_alone(p, &m, err); /* the EEH kind's model alone (model/attach.h) */
     if (st != EEH_OK) return st;
     const size_t n = m->n;
     drive d = {0};

@@ -158,8 +158,9 @@ typedef struct nm_stop {
     double V;          /* V, bridge: the storage voltage (capacitor state, or the battery's) */
 } nm_stop;
 
-/* the nonlinear elements of the model: per lever EEH an end stop
- * (harvester.stroke_limit) and a bridge (harvester.circuit = bridge) */
+/* the nonlinear elements of the model: per EEH with them (its kind's
+ * features, model/attach.h) an end stop (harvester.stroke_limit) and a
+ * bridge (harvester.circuit = bridge) */
 static size_t stops_list(const eeh_model *m, nm_stop *st, size_t max)
 {
     size_t n = 0;
@@ -168,10 +169,11 @@ static size_t stops_list(const eeh_model *m, nm_stop *st, size_t max)
     int h = 0;
     for (size_t i = 0; i < m->n_att; i++) {
         const eeh_attachment *at = &m->att[i];
-        if (at->ops != &eeh_lever_ops) continue;
-        if (p->stroke_limit > 0 && n < max)
+        unsigned f = at->ops->features ? at->ops->features(p) : 0;
+        if (!(f & (EEH_ATT_STOPS | EEH_ATT_BRIDGE))) continue;
+        if ((f & EEH_ATT_STOPS) && n < max)
             st[n++] = (nm_stop){.harv = h, .tip = at->tip_dof, .coil = m->coil_motion ? EEH_NONE : at->base_dof};
-        if (eeh_lever_has_bridge(p) && at->charge_dof != EEH_NONE && n < max)
+        if ((f & EEH_ATT_BRIDGE) && at->charge_dof != EEH_NONE && n < max)
             st[n++] = (nm_stop){.bridge = 1, .harv = h, .tip = at->charge_dof, .coil = EEH_NONE,
                                 .V = p->storage == EEH_STORE_BATTERY ? p->store_V : p->store_V0};
         h++;

@@ -42,7 +42,9 @@ static void probe_stamp(const eeh_attachment *at, const eeh_model *m, eeh_asm *a
     eeh_asm_mass(a, at->first_dof, 1.0);
 }
 
-static const eeh_attach_ops probe_ops = {"test spring", probe_ndof, probe_place, probe_stamp, NULL};
+/* designated: the fields a harvesting kind adds (run_name, reference, ...) stay NULL */
+static const eeh_attach_ops probe_ops = {
+    .kind = "test spring", .ndof = probe_ndof, .place = probe_place, .stamp = probe_stamp, .sample = NULL};
 
 static void standing_load(eeh_params *p, const char *layers)
 {
