@@ -5,8 +5,12 @@
 
 #include <stdlib.h>
 
-#include "model/lever.h"
 #include "model/model.h"
+
+/* The kinds, each defined in its own file (a new kind: its file, its line
+ * here and its row below, and its eeh.mount value in the registry). */
+extern const eeh_attach_ops eeh_lever_ops;          /* lever.c: the elastic lever with the harvester at its far end */
+extern const eeh_attach_ops eeh_rail_harvester_ops; /* lever.c: the harvester directly on the rail (the PAF reference) */
 
 /* eeh.mount's values and their kinds (EEH_MOUNT_NONE: no row, no EEH) */
 static const struct {

@@ -28,6 +28,8 @@
 
 struct eeh_model;
 
+/* The two kinds (model/attach.h; eeh.mount = lever, rail: the table in
+ * attach.c names them). */
 extern const eeh_attach_ops eeh_lever_ops, eeh_rail_harvester_ops;
 
 /* C_l in use: given directly, or (B l)^2 / (R_i + R_l). */

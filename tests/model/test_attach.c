@@ -15,6 +15,7 @@
  * numbering is checked there. */
 #include "testutil.h"
 
+#include "eeh/evaluate.h"
 #include "model/assembler.h"
 
 #define K1 4e7 /* N/m */
@@ -127,12 +128,75 @@ START_TEST(numbered_after_node_and_seat)
 }
 END_TEST
 
+/* The kinds eeh.mount names (the table of src/model/attach.c) and what
+ * they tell the evaluation. Expected values: the model as documented in
+ * src/sim/evaluate.c (eeh.mount = lever, two-way: the lever run, its PAF
+ * reference with the same harvester on the rail, and the run without the
+ * EEH; one-way: the no-EEH run drives the lever alone; rail: paf = 1, its
+ * own reference, and the no-EEH run; none: one run). The run plan's count
+ * (eeh_run_plan.runs) is checked against the companion runs the evaluator
+ * actually makes, so the plan and the evaluation cannot drift apart. */
+START_TEST(kinds_table_and_runs)
+{
+    static const struct {
+        const char *mount, *coupling;
+        int runs, full, companions, reference; /* reference: the kind has one (a run of its own two-way) */
+    } c[] = {
+        {"none", "two_way", 1, 1, 0, 0},
+        {"rail", "two_way", 2, 2, 1, 0},
+        {"rail", "one_way", 2, 2, 1, 0}, /* the rail harvester has no one-way path */
+        {"lever", "two_way", 3, 3, 2, 1},
+        {"lever", "one_way", 2, 1, 1, 1},
+    };
+    eeh_params rail;
+    eeh_params_default(&rail);
+    SET(&rail, "eeh.mount", "rail");
+    const eeh_attach_ops *rail_kind = eeh_attach_kind(&rail);
+    ck_assert(rail_kind != NULL && rail_kind->sample != NULL);
+    for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
+        eeh_params p, q;
+        eeh_params_default(&p);
+        SET(&p, "vehicle.kind", "wheelset"); /* cheap: one wheelset passes */
+        SET(&p, "irregularity.kind", "none");
+        SET(&p, "eeh.mount", c[i].mount);
+        SET(&p, "eeh.coupling", c[i].coupling);
+        const eeh_attach_ops *k = eeh_attach_kind(&p);
+        ck_assert_msg((k == NULL) == !strcmp(c[i].mount, "none"), "%s", c[i].mount);
+        q = p;
+        q.mount = -1;
+        eeh_attach_set_kind(&q, k); /* the table both ways */
+        ck_assert_int_eq(q.mount, p.mount);
+        if (k) ck_assert(k->reference == (c[i].reference ? rail_kind : NULL));
+        eeh_error err = {0};
+        eeh_run_plan pl;
+        ck_assert_msg(eeh_run_plan_get(&p, &pl, &err) == EEH_OK, "%s", err.msg);
+        eeh_evaluator *ev = NULL;
+        ck_assert(eeh_evaluator_create(&ev, &err) == EEH_OK);
+        eeh_summary s;
+        ck_assert_msg(eeh_evaluate(ev, &p, NULL, &s, &err) == EEH_OK, "%s", err.msg);
+        long comp = eeh_evaluator_companion_runs(ev);
+        printf("eeh.mount = %s, %s: plan %d runs, %ld companion runs, paf %g\n", c[i].mount, c[i].coupling, pl.runs,
+               comp, s.paf);
+        ck_assert_int_eq(pl.runs, c[i].runs);
+        int full;
+        ck_assert_int_eq(eeh_attach_runs(&p, &full), c[i].runs);
+        ck_assert_int_eq(full, c[i].full);
+        ck_assert_int_eq(comp, c[i].companions);
+        /* the one-way path's lever runs are the runs the plan counts beyond the full ones */
+        ck_assert_int_eq(eeh_attach_oneway(&p), c[i].full < c[i].runs);
+        if (k && !k->reference) ck_assert(s.paf == 1.0); /* its own reference */
+        eeh_evaluator_destroy(ev);
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("attach");
     TCase *tc = tcase_create("interface");
     tcase_add_test(tc, spring_adds_closed_form_stiffness);
     tcase_add_test(tc, numbered_after_node_and_seat);
+    tcase_add_test(tc, kinds_table_and_runs);
     suite_add_tcase(s, tc);
     return eeht_run_suite(s);
 }
