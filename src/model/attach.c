@@ -72,8 +72,9 @@ eeh_status eeh_attach_alone(const eeh_params *p, eeh_model **out, eeh_error *err
     *out = NULL;
     const eeh_attach_ops *k = eeh_attach_kind(p);
     if (!k || !k->alone)
-        return eeh_fail(err, EEH_E_INPUT, "key 'eeh.mount': the %s has no model alone (allowed: a lever)",
-                        k ? k->kind : "track without an EEH");
+        return eeh_fail(err, EEH_E_INPUT,
+                        "key 'eeh.mount': the one-way path needs a kind with a model alone (allowed: lever), not %s",
+                        k ? k->kind : "none");
     return k->alone(p, out, err);
 }
 

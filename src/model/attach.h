@@ -85,7 +85,7 @@ typedef struct eeh_attach_ops {
     /* its own modes (NULL: none) */
     const eeh_attach_modes *modes;
     /* rigid PAF, 1: the amplification of the kind made rigid (lever:
-     * r_l^2; summary paf_rigid); with a reference */
+     * r_l^2; summary paf_rigid; NULL: NAN, and 1 for its own reference) */
     double (*paf_rigid)(const eeh_params *p);
     /* the attachment alone as a model (eeh_lever_model_create's layout: DOF
      * 0 the rail, 1 the base, own DOFs from 2; m->att[0]), for the one-way
@@ -124,8 +124,8 @@ const eeh_attachment *eeh_model_harvester(const struct eeh_model *m);
 /* The kind eeh.mount of p names, NULL for none (whatever run.kind): the
  * one reading of eeh.mount's value (attach.c). */
 const eeh_attach_ops *eeh_attach_kind(const eeh_params *p);
-/* p->eeh.mount = the value naming kind (NULL: none); a companion run's or
- * a kind's own model's parameters. */
+/* p->mount (eeh.mount) = the value naming kind (NULL: none): a companion
+ * run's or a kind's own model's parameters. */
 void eeh_attach_set_kind(eeh_params *p, const eeh_attach_ops *kind);
 /* DOFs one EEH of p adds (0 without one or off the track). */
 size_t eeh_attach_ndof(const eeh_params *p);
