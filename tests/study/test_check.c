@@ -225,7 +225,9 @@ START_TEST(check_damaged_reports_are_input_errors)
         {"optimum.objective.value", NULL, "optimum.objective.value is missing"},
         {"problem.hash", json_string("xyz"), "problem.hash = 'xyz'"},
         {"problem.path", NULL, "problem.path is missing"},
-        {"command", json_string("scan"), "not an `eeh optimize` report"},
+        {"command", json_string("simulate"), "not an `eeh optimize` report"},
+        /* the report's "command" picks the kind that reads it: a scan report needs its best */
+        {"command", json_string("scan"), "best is missing"},
         {"found", json_false(), "has no optimum"},
     };
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
@@ -342,6 +344,165 @@ START_TEST(hash_covers_the_parameter_set)
 }
 END_TEST
 
+/* ---- scan and pareto reports (issue 21 follow-up: every report kind is
+ * checked). The analytic problem (shifted Rastrigin, closed form) on a 7 x 7
+ * grid, and its front of analytic_f minimised against analytic_f maximised:
+ * cheap, deterministic; the re-evaluation of a recorded design reproduces
+ * its figures to the last bit, so the default [check] tolerances (f_tol_rel
+ * = x_tol_rel = 1e-3) pass a fresh report and fail every tampering below,
+ * which moves a figure by far more than 1e-3 relative. */
+static const char *two_kinds = "[run]\nkind = analytic\n"
+                               "[variable analytic.x]\nlower = -1\nupper = 1\n"
+                               "[variable analytic.y]\nlower = -1\nupper = 1\n"
+                               "[objective]\nminimize = analytic_f\n"
+                               "[pareto]\nobjective2 = analytic_f\nsense = maximize\npoints = 5\n"
+                               "[study]\nalgorithm = none\nlocal = LN_COBYLA\nlocal_maxeval = 200\n"
+                               "[scan]\nmethod = grid\npoints = 7\n";
+
+/* report src into dst with member KEY of design d (an object of the report)
+ * set: "value" = objective.value, "objective2", or a variable's key in x */
+static void tamper(const char *src, const char *dst, const char *design, int k, const char *key, double v)
+{
+    json_error_t je;
+    json_t *j = json_load_file(src, 0, &je);
+    ck_assert_ptr_nonnull(j);
+    json_t *d = json_object_get(j, design);
+    if (k >= 0) d = json_array_get(d, (size_t)k);
+    ck_assert_ptr_nonnull(d);
+    if (!strcmp(key, "value")) json_object_set_new(json_object_get(d, "objective"), "value", json_real(v));
+    else if (!strcmp(key, "objective2")) json_object_set_new(d, key, json_real(v));
+    else json_object_set_new(json_object_get(d, "x"), key, json_real(v));
+    ck_assert_int_eq(json_dump_file(j, dst, JSON_INDENT(2) | JSON_REAL_PRECISION(17)), 0);
+    json_decref(j);
+}
+
+/* the row of out that starts with "  WHAT " ends in FAIL */
+static int row_fails(const char *out, const char *what)
+{
+    char pat[160];
+    snprintf(pat, sizeof pat, "\n  %s ", what);
+    const char *r = strstr(out, pat);
+    if (!r) return 0;
+    const char *nl = strchr(r + 1, '\n');
+    return nl && nl - r > 4 && !strncmp(nl - 4, "FAIL", 4);
+}
+
+static void run_kind(const char *dir, const char *prob, int pareto)
+{
+    eeh_study st;
+    eeh_error err = {0};
+    ck_assert_msg(eeh_study_load(&st, prob, &err) == EEH_OK, "%s", err.msg);
+    eeh_study_options o = {0};
+    o.quiet = 1;
+    o.out_dir = dir;
+    eeh_study_result r;
+    eeh_status s = pareto ? eeh_study_pareto(&st, &o, &r, &err) : eeh_study_scan(&st, &o, &r, &err);
+    ck_assert_msg(s == EEH_OK, "%s", err.msg);
+    eeh_study_result_free(&r);
+}
+
+START_TEST(check_scan_report)
+{
+    char prob[512], dir[512], rep[600], bad[600];
+    tmp_file(prob, sizeof prob, "scan_checked.ini", two_kinds);
+    tmp_dir(dir, sizeof dir, "scan_checked");
+    run_kind(dir, prob, 0);
+    snprintf(rep, sizeof rep, "%s/scan.json", dir);
+    char *out;
+    eeh_status s;
+    ck_assert_msg(run_check(rep, &out, &s) == 1 && s == EEH_OK, "%s", out);
+    /* the best (7 x 7 grid over [-1, 1]^2: (1/3, -2/3), nearest to the
+     * minimum at (0.3, -0.7)) and 4 spread designs are re-run */
+    ck_assert_msg(strstr(out, "re-ran 6 of the 49 designs"), "%s", out);
+    free(out);
+
+    /* the best's objective changed: its row fails */
+    snprintf(bad, sizeof bad, "%s/tampered_f.json", dir);
+    tamper(rep, bad, "best", -1, "value", 0.25);
+    ck_assert_int_eq(run_check(bad, &out, &s), 0);
+    ck_assert_int_eq(s, EEH_OK);
+    ck_assert_msg(row_fails(out, "analytic_f"), "%s", out);
+    free(out);
+
+    /* the best moved off the grid: its variable's row fails */
+    snprintf(bad, sizeof bad, "%s/tampered_x.json", dir);
+    tamper(rep, bad, "best", -1, "analytic.x", 0.5);
+    ck_assert_int_eq(run_check(bad, &out, &s), 0);
+    ck_assert_msg(row_fails(out, "analytic.x"), "%s", out);
+    ck_assert_msg(!row_fails(out, "analytic.y"), "%s", out);
+    free(out);
+
+    /* a worse design recorded as the best, consistently (grid design 1 =
+     * (-1, -1) with its own objective): the best's rows pass, but a spread
+     * design beats it, so the check fails on that row */
+    snprintf(bad, sizeof bad, "%s/tampered_best.json", dir);
+    tamper(rep, bad, "best", -1, "analytic.x", -1.0);
+    tamper(bad, bad, "best", -1, "analytic.y", -1.0);
+    double f1 = NAN; /* design 1's objective, as the scan recorded it in scan.csv (row 1) */
+    {
+        char csv[600], line[512];
+        snprintf(csv, sizeof csv, "%s/scan.csv", dir);
+        FILE *f = fopen(csv, "r");
+        ck_assert_ptr_nonnull(f);
+        ck_assert_ptr_nonnull(fgets(line, sizeof line, f)); /* header */
+        ck_assert_ptr_nonnull(fgets(line, sizeof line, f));
+        fclose(f);
+        double x, y;
+        ck_assert_int_eq(sscanf(line, "ok,%lf,%lf,%lf", &x, &y, &f1), 3);
+        ck_assert(x == -1.0 && y == -1.0);
+    }
+    tamper(bad, bad, "best", -1, "value", f1);
+    ck_assert_int_eq(run_check(bad, &out, &s), 0);
+    ck_assert_msg(!row_fails(out, "analytic_f"), "%s", out);
+    ck_assert_msg(row_fails(out, "design 13: analytic_f"), "%s", out);
+    free(out);
+}
+END_TEST
+
+START_TEST(check_pareto_report)
+{
+    char prob[512], dir[512], rep[600], bad[600];
+    tmp_file(prob, sizeof prob, "pareto_checked.ini", two_kinds);
+    tmp_dir(dir, sizeof dir, "pareto_checked");
+    run_kind(dir, prob, 1);
+    snprintf(rep, sizeof rep, "%s/pareto.json", dir);
+    char *out;
+    eeh_status s;
+    ck_assert_msg(run_check(rep, &out, &s) == 1 && s == EEH_OK, "%s", out);
+    ck_assert_msg(strstr(out, "re-ran the 5 points of the front"), "%s", out);
+    free(out);
+
+    /* a point's second objective changed: its row fails, the others pass */
+    snprintf(bad, sizeof bad, "%s/tampered_f2.json", dir);
+    tamper(rep, bad, "front", 2, "objective2", 1e3);
+    ck_assert_int_eq(run_check(bad, &out, &s), 0);
+    ck_assert_int_eq(s, EEH_OK);
+    ck_assert_msg(row_fails(out, "front[2] analytic_f (objective2)"), "%s", out);
+    ck_assert_msg(!row_fails(out, "front[2] analytic_f"), "%s", out);
+    ck_assert_msg(!row_fails(out, "front[1] analytic_f (objective2)"), "%s", out);
+    free(out);
+
+    /* a point's design moved: its objective's row fails */
+    snprintf(bad, sizeof bad, "%s/tampered_x.json", dir);
+    tamper(rep, bad, "front", 1, "analytic.y", 0.9);
+    ck_assert_int_eq(run_check(bad, &out, &s), 0);
+    ck_assert_msg(row_fails(out, "front[1] analytic_f"), "%s", out);
+    free(out);
+
+    /* an empty front: nothing to check, an input error (not a pass) */
+    json_error_t je;
+    json_t *j = json_load_file(rep, 0, &je);
+    json_object_set_new(j, "front", json_array());
+    snprintf(bad, sizeof bad, "%s/empty.json", dir);
+    ck_assert_int_eq(json_dump_file(j, bad, 0), 0);
+    json_decref(j);
+    ck_assert_int_eq(run_check(bad, &out, &s), 0);
+    ck_assert_int_eq(s, EEH_E_INPUT);
+    ck_assert_msg(strstr(out, "front is empty"), "%s", out);
+    free(out);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("study_check");
@@ -352,6 +513,8 @@ int main(void)
     tcase_add_test(tc, check_damaged_reports_are_input_errors);
     tcase_add_test(tc, check_reapplies_the_set_list);
     tcase_add_test(tc, hash_covers_the_parameter_set);
+    tcase_add_test(tc, check_scan_report);
+    tcase_add_test(tc, check_pareto_report);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);

@@ -29,9 +29,8 @@ START_TEST(table_rows_complete)
     ck_assert_uint_eq(n, 4);
     ck_assert_ptr_null(eeh_study_kind_find("simulate"));
     ck_assert_ptr_null(eeh_study_kind_find(NULL));
-    /* a report's kind checks it: optimize and calibrate today */
-    ck_assert_ptr_nonnull(eeh_study_kind_find("optimize")->check);
-    ck_assert_ptr_nonnull(eeh_study_kind_find("calibrate")->check);
+    /* a report's kind checks it: every kind (before this, scan and pareto had none) */
+    for (size_t i = 0; i < n; i++) ck_assert_msg(eeh_study_kind_at(i)->check, "%s", names[i]);
     char list[128];
     eeh_study_kind_list(list, sizeof list);
     ck_assert_str_eq(list, "optimize, scan, pareto, calibrate");

@@ -184,11 +184,11 @@ typedef struct study_report_ref {
     char hash[40];                  /* problem.hash, "fnv1a64:" and 16 hex digits */
     size_t n_sets;                  /* problem.set: the --set list the study ran with */
     char sets[STUDY_MAX_SETS][320];
-    size_t n_x;                     /* optimum.x: every member, a finite number */
+    size_t n_x;                     /* a design's x (optimum.x, best.x, front[k].x): every member, a finite number */
     char x_key[EEH_STUDY_MAX_VARS][EEH_STUDY_NAME_LEN];
     double x[EEH_STUDY_MAX_VARS];
-    char figure[EEH_STUDY_NAME_LEN]; /* optimum.objective.figure */
-    int has_value;                   /* optimum.objective.value is a number */
+    char figure[EEH_STUDY_NAME_LEN]; /* the design's objective.figure */
+    int has_value;                   /* the design's objective.value is a number (its figure's unit) */
     double value;
 } study_report_ref;
 eeh_status study_report_read(const char *name, const char *buf, size_t len, study_report_ref *ref, eeh_error *err);
@@ -199,6 +199,30 @@ eeh_status study_report_read(const char *name, const char *buf, size_t len, stud
  * study in messages. */
 eeh_status study_report_problem(const char *report, const study_report_ref *ref, const char *command, char *found,
                                 size_t n, eeh_error *err);
+/* The parts every kind's `eeh check` shares (reread.c). The problem
+ * member of report root (path, hash, from_report, absolute, set) into ref. */
+eeh_status study_report_read_problem(const char *name, const json_t *root, study_report_ref *ref, eeh_error *err);
+/* A design of the report, pt (named where in messages: "optimum", "best",
+ * "front[3]"): its x and objective figure / value into ref's design fields. */
+eeh_status study_report_read_point(const char *name, const json_t *pt, const char *where, study_report_ref *ref,
+                                   eeh_error *err);
+/* The report's study: its problem file found (study_report_problem, into
+ * path[0..n), "" = built in), loaded, with the report's --set list. */
+eeh_status study_check_study(const char *report_json, const study_report_ref *ref, const char *command, eeh_study *st,
+                             char *path, size_t n, eeh_error *err);
+/* ref's design x in st's variable order into want (expected: a [check]
+ * expected_x overrides), and its objective figure is st's. */
+eeh_status study_check_x(const char *report_json, const eeh_study *st, const study_report_ref *ref, const char *where,
+                         int expected, double *want, eeh_error *err);
+/* Evaluate designs xs[0..n) (n x n_var) of st into pts on an engine of its
+ * own (no out_dir: nothing journaled or written; figure2 as study_engine_create). */
+eeh_status study_check_eval(const eeh_study *st, const char *command, const char *figure2, const double *xs, size_t n,
+                            eeh_study_point *pts, eeh_error *err);
+/* The check table: its header, and one row on out (may be NULL); returns
+ * 1 if got agrees with expected: side 0 |got - expected| <= tol, side > 0
+ * got <= expected + tol, side < 0 got >= expected - tol (both finite). */
+void study_check_head(FILE *out);
+int study_check_row(FILE *out, const char *what, double expected, double got, double tol, int side);
 /* "missing", "a string", "an object", ... of a JSON member for a message */
 const char *study_json_kind(const json_t *v);
 /* src into dst[0..n), or EEH_E_INPUT "NAME: WHAT is longer than N-1 bytes" */
@@ -233,8 +257,9 @@ double study_violation(const eeh_study *st, const eeh_study_point *pt);
 /* a better than b for the optimum: feasible first, then lower F, then less violation. */
 int study_point_better(const eeh_study *st, const eeh_study_point *a, const eeh_study_point *b);
 
-/* `eeh check` of the reports of optimize and calibrate (check.c; the
- * check op of study/core/kind.h). */
+/* `eeh check` of the reports of optimize and calibrate (optimize_check.c,
+ * calibrate.c; the check op of study/core/kind.h; scan's and pareto's are
+ * in their files). */
 eeh_status study_check_optimize(const char *report_json, const char *data, size_t len, json_t *root, FILE *out,
                                 int *pass, eeh_error *err);
 eeh_status study_check_calibrate(const char *report_json, const char *data, size_t len, json_t *root, FILE *out,

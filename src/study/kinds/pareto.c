@@ -7,7 +7,8 @@
  * algorithms that take constraints (study_alg_constrained: ISRES /
  * ORIG_DIRECT global, COBYLA local). The
  * candidates are then filtered against every feasible design evaluated in
- * the study: a candidate dominated by any of them is removed and counted. */
+ * the study: a candidate dominated by any of them is removed and counted.
+ * `eeh check` of its report re-evaluates the front (pareto_check). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -137,6 +138,93 @@ static eeh_status pareto_run(const eeh_study *st, const eeh_study_options *o, ee
     return rs;
 }
 
+/* ---- eeh check of a pareto report (pareto.json) ----
+ *
+ * Every point of the front is evaluated again from the report's problem:
+ * its objective within the [check] f tolerance (f_tol_rel, f_tol_abs) of
+ * the report's, its objective2 within f_tol_rel of the report's (f_tol_abs
+ * is in the objective's unit, not objective2's), feasible; and no point of
+ * the re-evaluated front may dominate another by more than those
+ * tolerances (a front is non-dominated). */
+static eeh_status pareto_check(const char *report_json, const char *data, size_t len, json_t *root, FILE *out,
+                               int *pass, eeh_error *err)
+{
+    (void)data, (void)len;
+    *pass = 0;
+    json_t *front = json_object_get(root, "front");
+    size_t n = json_array_size(front);
+    study_report_ref *ref = calloc(1, sizeof *ref);
+    double *want = calloc(n ? n : 1, (EEH_STUDY_MAX_VARS + 2) * sizeof *want); /* per point: x, f, f2 */
+    if (!ref || !want) {
+        free(ref), free(want);
+        return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    }
+    eeh_status s = study_report_read_problem(report_json, root, ref, err);
+    if (!s && (!json_is_array(front) || !n))
+        s = eeh_fail(err, EEH_E_INPUT, "%s: front is %s: expected an array of the front's designs (none: nothing to check)",
+                     report_json, json_is_array(front) ? "empty" : study_json_kind(front));
+    char path[EEH_PATH_LEN * 2];
+    eeh_study st;
+    if (!s) s = study_check_study(report_json, ref, "pareto", &st, path, sizeof path, err);
+    const size_t w = EEH_STUDY_MAX_VARS + 2;
+    for (size_t k = 0; !s && k < n; k++) {
+        char where[32];
+        snprintf(where, sizeof where, "front[%zu]", k);
+        json_t *p = json_array_get(front, k), *f2 = json_object_get(p, "objective2");
+        s = study_report_read_point(report_json, p, where, ref, err);
+        if (!s) s = study_check_x(report_json, &st, ref, where, 0, want + k * w, err);
+        if (!s && (!ref->has_value || !isfinite(ref->value) || !json_is_number(f2) || !isfinite(json_number_value(f2))))
+            s = eeh_fail(err, EEH_E_INPUT, "%s: %s.%s is %s: expected a finite number", report_json, where,
+                         ref->has_value && isfinite(ref->value) ? "objective2" : "objective.value",
+                         ref->has_value && isfinite(ref->value) ? study_json_kind(f2) : "not a finite number");
+        if (!s) want[k * w + EEH_STUDY_MAX_VARS] = ref->value, want[k * w + EEH_STUDY_MAX_VARS + 1] = json_number_value(f2);
+    }
+    free(ref);
+    double *xs = s ? NULL : malloc(n * st.n_var * sizeof *xs);
+    eeh_study_point *pts = s ? NULL : calloc(n, sizeof *pts);
+    if (!s && (!xs || !pts)) s = eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    for (size_t k = 0; !s && k < n; k++) memcpy(xs + k * st.n_var, want + k * w, st.n_var * sizeof *xs);
+    if (!s) s = study_check_eval(&st, "pareto", st.objective2, xs, n, pts, err);
+    free(xs);
+    if (s) {
+        free(want), free(pts);
+        return s;
+    }
+    if (out) fprintf(out, "%s: re-ran the %zu points of the front of %s\n", report_json, n, path[0] ? path : "the built-in problem");
+    study_check_head(out);
+    int all = 1;
+    for (size_t k = 0; k < n; k++) {
+        const double f = want[k * w + EEH_STUDY_MAX_VARS], f2 = want[k * w + EEH_STUDY_MAX_VARS + 1];
+        char what[128];
+        int ok = pts[k].ok > 0;
+        snprintf(what, sizeof what, "front[%zu] %s", k, st.objective);
+        all &= study_check_row(out, what, f, ok ? pts[k].f : NAN, fmax(st.f_tol_rel * fabs(f), st.f_tol_abs), 0);
+        snprintf(what, sizeof what, "front[%zu] %s (objective2)", k, st.objective2);
+        all &= study_check_row(out, what, f2, ok ? pts[k].g[st.n_con] : NAN, st.f_tol_rel * fabs(f2), 0);
+        if (ok && !pts[k].feasible) {
+            if (out) fprintf(out, "  front[%zu] violates a constraint: FAIL\n", k);
+            all = 0;
+        }
+        all &= ok;
+    }
+    /* non-dominated: a point better in both objectives by more than the tolerances breaks the front */
+    for (size_t a = 0; a < n; a++)
+        for (size_t b = 0; b < n; b++) {
+            if (a == b || pts[a].ok <= 0 || pts[b].ok <= 0) continue;
+            double a1, a2, b1, b2;
+            forms(&st, &pts[a], &a1, &a2);
+            forms(&st, &pts[b], &b1, &b2);
+            if (a1 < b1 - fmax(st.f_tol_rel * fabs(b1), st.f_tol_abs) && a2 < b2 - st.f_tol_rel * fabs(b2)) {
+                if (out) fprintf(out, "  front[%zu] dominates front[%zu]: FAIL\n", a, b);
+                all = 0;
+            }
+        }
+    if (out) fprintf(out, "%s: %s\n", report_json, all ? "pass" : "FAIL");
+    *pass = all;
+    free(want), free(pts);
+    return EEH_OK;
+}
+
 /* ---- the kind (study/core/kind.h) ---- */
 
 static eeh_status kind_run(const study_problem *pb, const eeh_study_options *o, FILE *out, study_outcome *oc,
@@ -159,4 +247,4 @@ static eeh_status kind_run(const study_problem *pb, const eeh_study_options *o, 
 const eeh_study_kind study_kind_pareto = {
     .name = "pareto", .report = "pareto.json", .sections = "[variable] [objective] [pareto]", .builtin = 0,
     .locate = 1, .parse = study_problem_parse_study, .release = study_problem_release_study, .jobs = NULL,
-    .run = kind_run, .check = NULL};
+    .run = kind_run, .check = pareto_check};

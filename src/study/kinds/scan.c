@@ -1,6 +1,6 @@
 /* scan.c: parameter studies (full grid or Latin hypercube): the designs
  * go to the engine as one list (study_eval_batch: chunks of the backend's
- * batches, journaled in design order). */
+ * batches, journaled in design order); `eeh check` of its report. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -132,6 +132,95 @@ eeh_status eeh_study_scan(const eeh_study *st, const eeh_study_options *o, eeh_s
     return study_run_locked(st, o, r, err, scan_run);
 }
 
+/* ---- eeh check of a scan report (scan.json) ----
+ *
+ * The designs of the scan are regenerated from the report's problem (the
+ * grid, or the Latin hypercube of its seed: deterministic), the report's
+ * best must be one of them (every variable within the [check] x tolerance),
+ * and a sample of them is evaluated again: the best (its objective within
+ * the [check] f tolerance of the report's) and up to 4 designs spread over
+ * the scan (first, quarter, middle, three quarters, last), none of which
+ * may beat the report's best by more than the f tolerance when feasible. */
+static eeh_status scan_check(const char *report_json, const char *data, size_t len, json_t *root, FILE *out,
+                             int *pass, eeh_error *err)
+{
+    (void)data, (void)len;
+    *pass = 0;
+    study_report_ref *ref = calloc(1, sizeof *ref);
+    if (!ref) return eeh_fail(err, EEH_E_NOMEM, "out of memory");
+    json_t *found = json_object_get(root, "found");
+    eeh_status s = study_report_read_problem(report_json, root, ref, err);
+    if (!s && !json_is_true(found))
+        s = eeh_fail(err, EEH_E_INPUT, "%s: the report has no best design (found = %s): nothing to check", report_json,
+                     study_json_kind(found));
+    if (!s) s = study_report_read_point(report_json, json_object_get(root, "best"), "best", ref, err);
+    char path[EEH_PATH_LEN * 2];
+    eeh_study st;
+    double want_x[EEH_STUDY_MAX_VARS];
+    if (!s) s = study_check_study(report_json, ref, "scan", &st, path, sizeof path, err);
+    if (!s) s = study_check_x(report_json, &st, ref, "best", 0, want_x, err);
+    double want_f = ref->value;
+    if (!s && !isfinite(want_f))
+        s = eeh_fail(err, EEH_E_INPUT, "%s: best.objective.value is %s: expected a finite number", report_json,
+                     ref->has_value ? "not finite" : "missing");
+    free(ref);
+    if (s) return s;
+    double *xs = NULL;
+    size_t n = 0;
+    if ((s = scan_points(&st, &xs, &n, err))) return s;
+    if (!n) {
+        free(xs);
+        return eeh_fail(err, EEH_E_INPUT, "%s: the scan of %s has no designs: nothing to check", report_json, path);
+    }
+    /* the design of the scan nearest the report's best, in tolerances */
+    size_t b = 0;
+    double bd = INFINITY;
+    for (size_t j = 0; j < n; j++) {
+        double d = 0;
+        for (size_t i = 0; i < st.n_var; i++)
+            d = fmax(d, fabs(xs[j * st.n_var + i] - want_x[i]) / fmax(st.x_tol_rel * fabs(want_x[i]), st.x_tol_abs));
+        if (d < bd) bd = d, b = j;
+    }
+    size_t pick[6] = {b, 0, n / 4, n / 2, (3 * n) / 4, n - 1}, np = 0;
+    double sx[6 * EEH_STUDY_MAX_VARS];
+    for (size_t k = 0; k < 6; k++) {
+        size_t q = 0;
+        while (q < k && pick[q] != pick[k]) q++;
+        if (q < k) continue; /* the same design twice */
+        pick[np] = pick[k];
+        memcpy(sx + np * st.n_var, xs + pick[k] * st.n_var, st.n_var * sizeof *sx);
+        np++;
+    }
+    free(xs);
+    eeh_study_point pts[6];
+    if ((s = study_check_eval(&st, "scan", NULL, sx, np, pts, err))) return s;
+    if (out) fprintf(out, "%s: re-ran %zu of the %zu designs of %s\n", report_json, np, n, path[0] ? path : "the built-in problem");
+    study_check_head(out);
+    int all = 1;
+    for (size_t i = 0; i < st.n_var; i++)
+        all &= study_check_row(out, st.var[i].key, want_x[i], sx[i], fmax(st.x_tol_rel * fabs(want_x[i]), st.x_tol_abs), 0);
+    double ftol = fmax(st.f_tol_rel * fabs(want_f), st.f_tol_abs);
+    all &= pts[0].ok > 0;
+    all &= study_check_row(out, st.objective, want_f, pts[0].ok > 0 ? pts[0].f : NAN, ftol, 0);
+    if (pts[0].ok > 0 && !pts[0].feasible) {
+        if (out) fprintf(out, "  best violates a constraint: FAIL\n");
+        all = 0;
+    }
+    for (size_t k = 1; k < np; k++) {
+        char what[128];
+        snprintf(what, sizeof what, "design %zu: %s", pick[k] + 1, st.objective);
+        if (pts[k].ok <= 0 || !pts[k].feasible) {
+            if (out) fprintf(out, "  %-28s %s: not compared\n", what, pts[k].ok > 0 ? "infeasible" : "failed");
+            continue;
+        }
+        /* no better than the best (maximised: <= best + tol; minimised: >= best - tol) */
+        all &= study_check_row(out, what, want_f, pts[k].f, ftol, st.maximize ? 1 : -1);
+    }
+    if (out) fprintf(out, "%s: %s\n", report_json, all ? "pass" : "FAIL");
+    *pass = all;
+    return EEH_OK;
+}
+
 /* ---- the kind (study/core/kind.h) ---- */
 
 static eeh_status kind_run(const study_problem *pb, const eeh_study_options *o, FILE *out, study_outcome *oc,
@@ -156,4 +245,4 @@ static eeh_status kind_run(const study_problem *pb, const eeh_study_options *o, 
 const eeh_study_kind study_kind_scan = {
     .name = "scan", .report = "scan.json", .sections = "[variable] [objective] [scan]", .builtin = 0, .locate = 1,
     .parse = study_problem_parse_study, .release = study_problem_release_study, .jobs = NULL, .run = kind_run,
-    .check = NULL};
+    .check = scan_check};
