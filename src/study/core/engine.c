@@ -55,6 +55,7 @@ struct study_engine {
     long best; /* index of the best point so far, -1 */
     long watched; /* designs done when o.watch was last called */
     double t0, budget;
+    int planned; /* study_engine_planned: budget is the exact count of a design list (progress: "N of M designs") */
     study_progress pg;
 
     study_backend_ref bref; /* the backend: the options' (o->backend) or one of the engine's own */
@@ -796,6 +797,8 @@ eeh_status study_engine_create(study_engine **out, const eeh_study *st, const ee
     return engine_new(out, st, o, command, figure2, budget, NULL, err);
 }
 
+void study_engine_planned(study_engine *e) { e->planned = 1; }
+
 eeh_status study_engine_create_cal(study_engine **out, const eeh_study *st, const eeh_study_options *o,
                                    const char *command, const study_cal_spec *cal, eeh_error *err)
 {
@@ -913,7 +916,8 @@ eeh_study_point *study_all_points(study_engine *e, size_t *n)
 }
 
 /* "74 of 81 designs (3 cached, 0 failed), best paf = 286.4, 12.3 s, ~1 s
- * left" (scan), "53 evaluations (...)" (the searches). Under the lock. */
+ * left" (a planned list: study_engine_planned), "53 evaluations (...)"
+ * (the searches). Under the lock. */
 static void progress_text(study_engine *e, char *buf, size_t n)
 {
     double el = study_now() - e->t0;
@@ -931,7 +935,7 @@ static void progress_text(study_engine *e, char *buf, size_t n)
             snprintf(cb, sizeof cb, "%.6g%s", e->pts[e->best].f, e->pts[e->best].feasible ? "" : " (infeasible)");
         snprintf(buf, n, "%ld designs (%ld cached, %ld failed, %ld infeasible), %ld runs, best cost %s, %.1f s",
                  e->simulated + e->resumed, e->hits, e->failed, e->infeasible, e->runs, cb, el);
-    } else if (!strcmp(e->command, "scan"))
+    } else if (e->planned)
         snprintf(buf, n, "%ld of %.0f designs (%ld from the journal or cache, %ld failed), best %s, %.1f s%s", done,
                  e->budget, e->hits, e->failed, best, el, left);
     else

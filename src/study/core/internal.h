@@ -57,6 +57,10 @@ typedef struct study_engine study_engine;
 eeh_status study_engine_create(study_engine **out, const eeh_study *st, const eeh_study_options *o,
                                const char *command, const char *figure2, double budget, eeh_error *err);
 void study_engine_destroy(study_engine *e);
+/* The engine's budget is the exact number of designs of one list known in
+ * advance (a scan's), not an estimate: its progress line counts "N of M
+ * designs" (the core names no kind: the kind says so after create). */
+void study_engine_planned(study_engine *e);
 /* A calibration's engine (calibrate.c): a design is its n targets' jobs
  * (STUDY_JOB_TARGET) on the backend of cal's runner; a record holds the
  * fitted values (journal columns t:NAME, the v3 journal's checksums, write

@@ -74,6 +74,7 @@ static eeh_status scan_run(const eeh_study *st, const eeh_study_options *o, eeh_
         free(xs);
         return rs;
     }
+    study_engine_planned(e); /* the n designs, all known now */
     r->points = calloc(n, sizeof *r->points);
     if (!r->points) rs = eeh_fail(err, EEH_E_NOMEM, "out of memory");
     size_t first = 0;
