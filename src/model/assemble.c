@@ -15,11 +15,11 @@
 #include "eeh/modes.h"
 #include "eeh/sim.h"
 #include "model/assembler.h"
+#include "model/channels.h"
 #include "model/lever.h"
 #include "model/mesh.h"
 #include "model/model.h"
 #include "model/vehicle.h"
-#include "observe/channels.h"
 
 /* The frequencies solver.dt must resolve, and the check (see eeh/sim.h). */
 static eeh_status resolution(const eeh_params *p, eeh_run_plan *pl, eeh_error *err)

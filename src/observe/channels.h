@@ -2,18 +2,13 @@
  * array (internal; the first harvester's channels keep their names, z_tip,
  * P_electric, ...). Names are static strings, as eeh_trace asks: the
  * table is written out (tests/observe/test_record.c checks it against
- * EEH_MAX_EEH). Generated text; the order of EEH_CH_* is that of the
- * columns. */
+ * EEH_MAX_EEH). Generated text; the order of EEH_CH_* (model/channels.h)
+ * is that of the columns. */
 #ifndef EEH_OBSERVE_CHANNELS_H
 #define EEH_OBSERVE_CHANNELS_H
 
 #include "eeh/params.h"
-
-enum {
-    EEH_CH_Z_RAIL = 0, EEH_CH_V_RAIL, EEH_CH_A_RAIL, EEH_CH_Z_SLAB, EEH_CH_V_SLAB, EEH_CH_A_SLAB,
-    EEH_CH_Z_TIP, EEH_CH_V_TIP, EEH_CH_F_HARVESTER, EEH_CH_P_ELECTRIC, EEH_CH_I_COIL, EEH_CH_U_OC,
-    EEH_CH_U_LOAD, EEH_CH_M_LEVER, EEH_CH_M_HINGE, EEH_CH_V_STORE, EEH_CH_COUNT
-};
+#include "model/channels.h" /* EEH_CH_*: the channels a harvester records, in column order */
 
 /* unit of each EEH_CH_* channel */
 static const char *const eeh_ch_unit[EEH_CH_COUNT] = {"m", "m/s", "m/s^2", "m", "m/s", "m/s^2", "m",
