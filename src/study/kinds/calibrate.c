@@ -1846,34 +1846,16 @@ eeh_status study_calibration_check(json_t *root, const char *report_json, const 
 /* ---- `eeh check` of a calibration report ---- */
 
 /* The problem reference of a calibration report (problem.path, hash,
- * from_report, absolute, set); the rest is calibrate.c's to check. */
+ * from_report, absolute, set: core/reread.c's reader, as every kind's
+ * check); the rest is calibrate.c's to check. */
 static eeh_status calibration_ref(const char *name, json_t *root, study_report_ref *ref, eeh_error *err)
 {
     json_t *pb = json_object_get(root, "problem");
     const char *path = json_string_value(json_object_get(pb, "path"));
-    const char *hash = json_string_value(json_object_get(pb, "hash"));
-    const char *rel = json_string_value(json_object_get(pb, "from_report"));
-    const char *abs = json_string_value(json_object_get(pb, "absolute"));
-    json_t *sets = json_object_get(pb, "set");
-    eeh_status s = EEH_OK;
-    if (!path || !path[0] || !hash)
-        s = eeh_fail(err, EEH_E_INPUT, "%s: not an `eeh calibrate` report (needs problem.path, problem.hash, parameters)",
-                     name);
-    else if (sets && !json_is_array(sets))
-        s = eeh_fail(err, EEH_E_INPUT, "%s: problem.set: expected an array of \"KEY=VALUE\" strings (the --set list)", name);
-    else if (json_array_size(sets) > STUDY_MAX_SETS)
-        s = eeh_fail(err, EEH_E_INPUT, "%s: problem.set has %zu assignments; at most %d", name, json_array_size(sets),
-                     STUDY_MAX_SETS);
-    for (size_t k = 0; !s && k < json_array_size(sets); k++) {
-        const char *a = json_string_value(json_array_get(sets, k));
-        if (!a) s = eeh_fail(err, EEH_E_INPUT, "%s: problem.set[%zu]: expected a \"KEY=VALUE\" string", name, k);
-        else s = study_report_copy(ref->sets[ref->n_sets++], sizeof ref->sets[0], a, name, "an entry of problem.set", err);
-    }
-    if (!s) s = study_report_copy(ref->path, sizeof ref->path, path, name, "problem.path", err);
-    if (!s) s = study_report_copy(ref->hash, sizeof ref->hash, hash, name, "problem.hash", err);
-    if (!s && rel) s = study_report_copy(ref->from_report, sizeof ref->from_report, rel, name, "problem.from_report", err);
-    if (!s && abs) s = study_report_copy(ref->absolute, sizeof ref->absolute, abs, name, "problem.absolute", err);
-    return s;
+    if (!path || !path[0] || !json_string_value(json_object_get(pb, "hash")))
+        return eeh_fail(err, EEH_E_INPUT, "%s: not an `eeh calibrate` report (needs problem.path, problem.hash, parameters)",
+                        name);
+    return study_report_read_problem(name, root, ref, err);
 }
 
 eeh_status study_check_calibrate(const char *report_json, const char *data, size_t len, json_t *root, FILE *out,
