@@ -388,7 +388,7 @@ static void run_kind(const char *dir, const char *prob, int pareto)
     eeh_study_result r;
     eeh_status s = pareto ? eeh_study_pareto(&st, &o, &r, &err) : eeh_study_scan(&st, &o, &r, &err);
     ck_assert_msg(s == EEH_OK, "%s", err.msg);
-    eeh_study_result_free(&r);
+    eeh_study_result_destroy(&r);
 }
 
 START_TEST(check_scan_report)
