@@ -57,7 +57,8 @@ endif()
 # The study layer (src/study/): study.c is the table of study kinds (the one
 # place naming optimize | scan | pareto | calibrate); core/ is what every kind
 # uses (spec, engine, backend, backend_mpi, scenario, overrides, load, reread,
-# output, the report writer; the NLopt driver's home is core/search.c);
+# output, the report writer, multistart: the starts in lockstep; the NLopt
+# driver is core/search.c);
 # kinds/ is one kind per file group (X.c, X_report.c, X_check.c), which uses
 # core/ only. The glob takes every folder.
 file(GLOB_RECURSE EEH_LIB_SOURCES CONFIGURE_DEPENDS src/*.c)

@@ -4,7 +4,9 @@
  *             counters, stop flag, progress line
  * spec.c      study sections -> eeh_study (validation)
  * search.c    the optimisers: algorithm table, phases, starts, codes, Brent (search.h)
- * optimize.c  the optimisation study (its starts in lockstep threads)
+ * multistart.c a search over the designs: objective, constraints, starts in
+ *             lockstep threads (optimize and pareto)
+ * optimize.c  the optimisation study
  * scan.c      grid / Latin hypercube scans
  * pareto.c    epsilon-constraint fronts
  * check.c     `eeh check` of optimize reports
