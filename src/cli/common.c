@@ -14,17 +14,35 @@
 
 void eeh_cli_print_error(const char *msg)
 {
+    /* The line is built whole and written with one fwrite: stderr is
+     * unbuffered, so a character at a time was one write(2) each, and under
+     * a launcher that forwards the streams (mpirun) its own lines could
+     * land inside ours (tests/scripts/mpi_without_mpi.sh saw "eeh: " cut
+     * from its message by mpirun's banner). */
     const unsigned char *m = (const unsigned char *)msg;
-    fputs("eeh: ", stderr);
+    size_t n = strlen(msg);
+    char *line = malloc(4 * n + 8); /* each byte becomes at most \xNN (4), then "eeh: " and '\n' */
+    if (!line) { /* no memory: the message unescaped rather than none */
+        fprintf(stderr, "eeh: %s\n", msg);
+        return;
+    }
+    memcpy(line, "eeh: ", 5);
+    size_t k = 5;
     for (size_t i = 0; m[i]; i++) {
         /* C0 controls, DEL and the C1 controls (UTF-8 C2 80..C2 9F) are
          * shown as \xNN: an echoed value must not drive the terminal. */
-        if (m[i] < 0x20 || m[i] == 0x7f) fprintf(stderr, "\\x%02x", m[i]);
-        else if (m[i] == 0xc2 && m[i + 1] >= 0x80 && m[i + 1] <= 0x9f) fprintf(stderr, "\\xc2\\x%02x", m[++i]);
-        else if (m[i] == '\\' && m[i + 1] == 'x') fputs("\\\\", stderr); /* keep \xNN unambiguous */
-        else fputc(m[i], stderr);
+        if (m[i] < 0x20 || m[i] == 0x7f) k += (size_t)snprintf(line + k, 5, "\\x%02x", m[i]);
+        else if (m[i] == 0xc2 && m[i + 1] >= 0x80 && m[i + 1] <= 0x9f) {
+            k += (size_t)snprintf(line + k, 9, "\\xc2\\x%02x", m[i + 1]);
+            i++;
+        } else if (m[i] == '\\' && m[i + 1] == 'x') {
+            line[k++] = '\\'; /* keep \xNN unambiguous */
+            line[k++] = '\\';
+        } else line[k++] = (char)m[i];
     }
-    fputc('\n', stderr);
+    line[k++] = '\n';
+    fwrite(line, 1, k, stderr);
+    free(line);
 }
 
 eeh_status eeh_cli_stdout_json(const json_t *doc, eeh_error *err)
