@@ -377,17 +377,15 @@ static int row_fails(const char *out, const char *what)
     return nl && nl - r > 4 && !strncmp(nl - 4, "FAIL", 4);
 }
 
-static void run_kind(const char *dir, const char *prob, int pareto)
+/* run kind on the problem file prob into EEH_TEST_TMP/out; dir (512 bytes)
+ * receives that directory's path */
+static void run_kind(char *dir, const char *prob, const char *out, study_kind_fn kind)
 {
     eeh_study st;
     eeh_error err = {0};
     ck_assert_msg(eeh_study_load(&st, prob, &err) == EEH_OK, "%s", err.msg);
-    eeh_study_options o = {0};
-    o.quiet = 1;
-    o.out_dir = dir;
     eeh_study_result r;
-    eeh_status s = pareto ? eeh_study_pareto(&st, &o, &r, &err) : eeh_study_scan(&st, &o, &r, &err);
-    ck_assert_msg(s == EEH_OK, "%s", err.msg);
+    run_study(kind, &st, out, NULL, &r, dir);
     eeh_study_result_destroy(&r);
 }
 
@@ -395,8 +393,7 @@ START_TEST(check_scan_report)
 {
     char prob[512], dir[512], rep[600], bad[600];
     tmp_file(prob, sizeof prob, "scan_checked.ini", two_kinds);
-    tmp_dir(dir, sizeof dir, "scan_checked");
-    run_kind(dir, prob, 0);
+    run_kind(dir, prob, "scan_checked", eeh_study_scan);
     snprintf(rep, sizeof rep, "%s/scan.json", dir);
     char *out;
     eeh_status s;
@@ -453,8 +450,7 @@ START_TEST(check_pareto_report)
 {
     char prob[512], dir[512], rep[600], bad[600];
     tmp_file(prob, sizeof prob, "pareto_checked.ini", two_kinds);
-    tmp_dir(dir, sizeof dir, "pareto_checked");
-    run_kind(dir, prob, 1);
+    run_kind(dir, prob, "pareto_checked", eeh_study_pareto);
     snprintf(rep, sizeof rep, "%s/pareto.json", dir);
     char *out;
     eeh_status s;
